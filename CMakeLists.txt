@@ -1,0 +1,59 @@
+# weave: compiler, runtime and machine interface for computer-controlled 3D surface weaving.
+cmake_minimum_required(VERSION 3.20)
+project(weave VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(WEAVE_TOP_LEVEL OFF)
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(WEAVE_TOP_LEVEL ON)
+endif()
+option(WEAVE_BUILD_TESTS "Build the Catch2 test suite" ${WEAVE_TOP_LEVEL})
+option(WEAVE_BUILD_BENCH "Build the benchmarks in bench/" ${WEAVE_TOP_LEVEL})
+option(WEAVE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WEAVE_WITH_GPIO "Build the libgpiod bench-rig backend" ON)
+
+find_program(WEAVE_CCACHE ccache)
+if(WEAVE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${WEAVE_CCACHE})
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(WeaveWarnings)
+
+find_package(fmt REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(pegtl REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+
+if(WEAVE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Where the tests and the CLI find shipped data (stdlib modules, examples).
+set(WEAVE_SOURCE_DIR ${PROJECT_SOURCE_DIR})
+
+add_subdirectory(lang)
+add_subdirectory(compiler)
+add_subdirectory(hal)
+add_subdirectory(runtime)
+add_subdirectory(cli)
+
+if(WEAVE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(WEAVE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+# The thin `weave` executable over the libraries; left at build/weave.
+add_executable(weave
+  main.cpp
+  cmd_knit2wcode.cpp
+  cmd_check.cpp
+  cmd_compile.cpp
+  cmd_run.cpp
+  cmd_repl.cpp
+)
+target_link_libraries(weave PRIVATE weave::lang weave::wcode weave::compiler weave::runtime weave::hal CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+set_target_properties(weave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+weave_warnings(weave)

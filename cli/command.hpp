@@ -1,0 +1,39 @@
+// The CLI's subcommand registry: each subcommand lives in its own cmd_*.cpp and registers itself here.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+namespace weave::cli {
+
+/// Exit codes of every subcommand.
+enum Exit : int { ok = 0, bad_input = 1, bad_usage = 2, internal = 3 };
+
+/// What a subcommand runs once its arguments are parsed; returns an exit code.
+/// It may throw lang::UserError (printed, exit 1) or lang::InternalError (exit 3).
+using Action = std::function<int()>;
+
+class Registry {
+public:
+  explicit Registry(CLI::App& app) : app_(app) {}
+  /// Adds subcommand `name`; the caller binds options on the returned app.
+  CLI::App* add(const std::string& name, const std::string& description, Action action);
+  /// The action of the subcommand that was parsed, or nullptr.
+  const Action* selected() const;
+
+private:
+  CLI::App& app_;
+  std::vector<std::pair<CLI::App*, Action>> commands_;
+};
+
+// One registration function per subcommand file.
+void register_knit2wcode(Registry& r);
+void register_check(Registry& r);
+void register_compile(Registry& r);
+void register_run(Registry& r);
+void register_repl(Registry& r);
+
+}  // namespace weave::cli

@@ -1,0 +1,71 @@
+// The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
+#include <cstdio>
+#include <exception>
+
+#include <fmt/core.h>
+
+#include "command.hpp"
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::cli {
+
+CLI::App* Registry::add(const std::string& name, const std::string& description, Action action) {
+  CLI::App* sub = app_.add_subcommand(name, description);
+  commands_.emplace_back(sub, std::move(action));
+  return sub;
+}
+
+const Action* Registry::selected() const {
+  for (const auto& [app, action] : commands_)
+    if (app->parsed()) return &action;
+  return nullptr;
+}
+
+}  // namespace weave::cli
+
+int main(int argc, char** argv) {
+  using namespace weave;
+  CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
+  app.set_version_flag("--version", "weave 0.1.0");
+  app.require_subcommand(1);
+  cli::Registry registry(app);
+  cli::register_knit2wcode(registry);
+  cli::register_check(registry);
+  cli::register_compile(registry);
+  cli::register_run(registry);
+  cli::register_repl(registry);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return cli::bad_usage;
+  }
+
+  const cli::Action* action = registry.selected();
+  if (!action) {
+    std::fputs(app.help().c_str(), stderr);
+    return cli::bad_usage;
+  }
+  try {
+    return (*action)();
+  } catch (const lang::UserError& e) {
+    e.diagnostics().print(stderr);
+    return cli::bad_input;
+  } catch (const lang::InternalError& e) {
+    fmt::print(stderr, "weave: {}\n", e.what());
+    return cli::internal;
+  } catch (const std::bad_alloc&) {
+    fmt::print(stderr, "weave: internal error: out of memory\n");
+    return cli::internal;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "weave: internal error (a bug in weave, please report it): {}\n", e.what());
+    return cli::internal;
+  }
+}

@@ -1,0 +1,2 @@
+// Placeholder until the geometry passes land.
+namespace weave::geom { void placeholder() {} }

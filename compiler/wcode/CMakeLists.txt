@@ -1,0 +1,8 @@
+# weave::wcode: knitting map, weaving map (Sec. 4.2 Steps 1-5), W-code IR, reader, writer, validator, pictures.
+add_library(weave_wcode
+  src/placeholder.cpp
+)
+add_library(weave::wcode ALIAS weave_wcode)
+target_include_directories(weave_wcode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(weave_wcode PUBLIC weave::lang fmt::fmt PRIVATE PNG::PNG)
+weave_warnings(weave_wcode)

@@ -1,0 +1,79 @@
+// The W-code instruction set, declared once: the writer, reader, validator, printer and runtime all use this table.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string_view>
+
+namespace weave::wcode {
+
+/// The paper's five commands (Sec. 4.2), in the order a row uses them.
+enum class Op : std::uint8_t { init, lift, release, shuttle, end };
+
+/// What follows the command letter on its line.
+enum class Payload : std::uint8_t {
+  none,       ///< nothing (A, E)
+  warp_bits,  ///< one '0'/'1' per warp thread, warp 1 first (B, C)
+  direction,  ///< a single '0' (left to right) or '1' (right to left) (D)
+};
+
+struct OpSpec {
+  Op op;
+  char letter;
+  std::string_view name;
+  Payload payload;
+  std::string_view summary;
+};
+
+inline constexpr std::array<OpSpec, 5> kOps{{
+    {Op::init, 'A', "init", Payload::none, "reset and home the machine for a new job"},
+    {Op::lift, 'B', "lift", Payload::warp_bits, "jacquard: lift the warps whose bit is 1, drop the others"},
+    {Op::release, 'C', "release", Payload::warp_bits,
+     "warp beams: release one stitch height of the warps whose bit is 1; 0 holds"},
+    {Op::shuttle, 'D', "shuttle", Payload::direction,
+     "weave one row: D0 shuttle left to right, D1 right to left"},
+    {Op::end, 'E', "end", Payload::none, "park the machine and end the job"},
+}};
+
+constexpr const OpSpec& spec(Op op) { return kOps[static_cast<std::size_t>(op)]; }
+
+/// The command for a line's first character, or nullptr when it is not one of A-E.
+constexpr const OpSpec* find_op(char letter) {
+  for (const auto& s : kOps)
+    if (s.letter == letter) return &s;
+  return nullptr;
+}
+
+}  // namespace weave::wcode
+
+namespace weave::wcode {
+
+/// Extended W-code annotations: lines `@name key=value ...`. A strict machine skips
+/// every line that does not start with A-E, so these never change what it does.
+/// The runtime honours the ones marked `runtime`.
+struct DirectiveSpec {
+  std::string_view name;
+  std::string_view keys;  ///< documented keys, space separated ("" = none)
+  bool runtime;           ///< the runtime acts on it (others are metadata)
+  std::string_view summary;
+};
+
+inline constexpr std::array<DirectiveSpec, 9> kDirectives{{
+    {"wcode", "version", false, "format version of the extended W-code (first line)"},
+    {"job", "piece source", false, "the piece's name and the recipe or chart it came from"},
+    {"machine", "name warps pitch_mm", true, "the machine profile the job was compiled for"},
+    {"stitch", "width_mm height_mm", true, "stitch width (reed pitch) and height (release per C bit)"},
+    {"warp", "index material", false, "material of one warp thread (1-based index)"},
+    {"weft", "material", false, "the weft material from here on"},
+    {"row", "index length_mm stitches", false, "annotates the next B/C/D row: weft length, stitch count"},
+    {"inlay", "material", true, "pause before the next row so the operator lays in a thread"},
+    {"pause", "message", true, "pause before the next row and show the message to the operator"},
+}};
+
+constexpr const DirectiveSpec* find_directive(std::string_view name) {
+  for (const auto& d : kDirectives)
+    if (d.name == name) return &d;
+  return nullptr;
+}
+
+}  // namespace weave::wcode

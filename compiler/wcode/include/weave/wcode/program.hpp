@@ -1,0 +1,52 @@
+// The W-code IR: what the compiler emits, the reader parses, and the runtime executes.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "weave/wcode/isa.hpp"
+
+namespace weave::wcode {
+
+/// One A-E command. `bits` holds one 0/1 per warp (warp 1 first) for B and C;
+/// `direction` is 0 (left to right) or 1 (right to left) for D. `line` is the
+/// 1-based source line when read from text (0 when generated).
+struct Instruction {
+  Op op = Op::init;
+  std::vector<std::uint8_t> bits;
+  int direction = 0;
+  int line = 0;
+};
+
+/// An extended annotation `@name key=value ...` (values may be "quoted").
+struct Directive {
+  std::string name;
+  std::vector<std::pair<std::string, std::string>> args;
+  int line = 0;
+
+  /// The value of `key`, or `fallback` when absent.
+  const std::string& get(const std::string& key, const std::string& fallback) const {
+    for (const auto& [k, v] : args)
+      if (k == key) return v;
+    return fallback;
+  }
+};
+
+/// A free comment line `; text` (kept so that a round trip is lossless).
+struct Comment {
+  std::string text;
+  int line = 0;
+};
+
+using Statement = std::variant<Instruction, Directive, Comment>;
+
+/// A whole job in program order. A valid program is: A, then rows of B C D
+/// (with directives and comments anywhere), then E.
+struct Program {
+  std::vector<Statement> statements;
+};
+
+}  // namespace weave::wcode

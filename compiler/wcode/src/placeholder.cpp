@@ -1,0 +1,2 @@
+// Placeholder until the W-code core lands.
+namespace weave::wcode { void placeholder() {} }

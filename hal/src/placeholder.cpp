@@ -1,0 +1,2 @@
+// Placeholder until the HAL lands.
+namespace weave::hal { void placeholder() {} }

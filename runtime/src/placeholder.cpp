@@ -1,0 +1,2 @@
+// Placeholder until the runtime lands.
+namespace weave::runtime { void placeholder() {} }

@@ -1,0 +1,1 @@
+# tests/cli: end-to-end tests of the weave executable.

@@ -1,0 +1,2 @@
+# Tests of weave::lang.
+weave_test(test_lang SOURCES diagnostics_test.cpp LIBS weave::lang)

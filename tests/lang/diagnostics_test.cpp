@@ -1,0 +1,35 @@
+// Tests of the shared diagnostic format.
+#include <catch2/catch.hpp>
+
+#include "weave/lang/diagnostics.hpp"
+
+using namespace weave::lang;
+
+TEST_CASE("diagnostics: file:line:col, source line and caret", "[diag]") {
+  SourceFile src("r.weave", "piece a {\n  stitch = 2 by 1 mm\n}\n");
+  auto d = Diagnostic::at(Severity::error, src, 2, 12, "a length needs a unit");
+  CHECK(format(d) == "r.weave:2:12: error: a length needs a unit\n"
+                     "    stitch = 2 by 1 mm\n"
+                     "             ^\n");
+}
+
+TEST_CASE("diagnostics: line without column and binary bytes", "[diag]") {
+  SourceFile src("x.wcode", std::string("A\n\x01\x02Z\n", 6));
+  auto d = Diagnostic::at(Severity::error, src, 2, 0, "unknown command");
+  CHECK(format(d) == "x.wcode:2: error: unknown command\n  ??Z\n");
+  Diagnostics ds;
+  ds.error(src, 1, 1, "one");
+  ds.warning(src, 2, 1, "two");
+  CHECK(ds.error_count() == 1);
+  CHECK(ds.has_errors());
+}
+
+TEST_CASE("diagnostics: positions from offsets", "[diag]") {
+  SourceFile src("f", "ab\ncd\n\nx");
+  CHECK(src.line_count() == 4);
+  CHECK(src.position(0) == std::pair{1, 1});
+  CHECK(src.position(4) == std::pair{2, 2});
+  CHECK(src.position(7) == std::pair{4, 1});
+  CHECK(src.line(4) == "x");
+  CHECK(src.line(5).empty());
+}

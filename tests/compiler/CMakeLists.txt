@@ -1,1 +1,4 @@
-# tests/compiler
+# Tests of weave::compiler and its parts.
+add_subdirectory(wcode)
+add_subdirectory(geom)
+add_subdirectory(passes)

@@ -1,0 +1,69 @@
+// The geometry job: what the recipe front end hands to the surface pipeline (plain data, no CGAL).
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::geom {
+
+using Point3 = std::array<double, 3>;  ///< millimetres in the surface's own frame (after units and scale)
+
+enum class SurfaceKind { mesh_file, hemisphere, cap, cylinder, plate, saddle, triple_peak };
+
+/// The surface of one piece. Parametric surfaces take their parameters from
+/// `params` in millimetres (lengths) or degrees (angles): hemisphere{radius},
+/// cap{radius, angle}, cylinder{radius, angle, length}, plate{width, height},
+/// saddle{width, height, depth}, triple_peak{width, height, peak}.
+struct SurfaceSpec {
+  SurfaceKind kind = SurfaceKind::mesh_file;
+  std::string path;      ///< mesh_file: path as the compiler should open it (already resolved)
+  double mm_per_unit = 1.0;  ///< mesh_file: units times scale
+  std::map<std::string, double> params;
+  lang::Location where;  ///< the `surface = ...` in the recipe, for diagnostics
+};
+
+enum class SourceKind { plane, polyline, boundary, point };
+
+/// The geodesic source. plane: `normal` (unitless) and `point`; polyline: `points`
+/// (snapped onto the surface, joined by geodesics); boundary: the boundary arc from
+/// points[0] to points[1]; point: points[0]. Distance is signed for curve sources,
+/// positive on the side `normal` points to (plane).
+struct SourceSpec {
+  SourceKind kind = SourceKind::plane;
+  Point3 normal{1, 0, 0};
+  Point3 point{0, 0, 0};
+  std::vector<Point3> points;
+  lang::Location where;
+};
+
+/// An explicit dart: a cut from `from` to the nearest boundary point, or to `to`.
+struct DartSpec {
+  Point3 from{};
+  Point3 to{};
+  bool to_boundary = true;
+  lang::Location where;
+};
+
+struct SurfaceJob {
+  std::string piece;
+  SurfaceSpec surface;
+  SourceSpec source;
+  bool auto_darts = false;
+  std::vector<DartSpec> darts;
+  double stitch_width_mm = 2.0;   ///< s_w, the reed pitch
+  double stitch_height_mm = 1.0;  ///< s_h
+  int max_warps = 100;            ///< the machine's warp count: more isocurves is a user error
+  std::string debug_dir;          ///< when set: field PLY, isocurves OBJ, stitch mesh PLY go here
+  std::string dump_after;         ///< pass name whose result is dumped to debug_dir ("" = none)
+};
+
+struct PassTiming {
+  std::string pass;
+  double ms = 0;
+};
+
+}  // namespace weave::geom

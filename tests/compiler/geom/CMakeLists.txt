@@ -1,0 +1,1 @@
+# tests/compiler/geom: tests of compiler/geom.

@@ -1,0 +1,1 @@
+# tests/compiler/passes: tests of compiler/passes.

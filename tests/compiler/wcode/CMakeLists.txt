@@ -1,0 +1,1 @@
+# tests/compiler/wcode: tests of compiler/wcode.

@@ -1,10 +1,46 @@
-// `weave check`: placeholder until its issue lands.
+// `weave check`: read and validate a W-code file (strict or extended), printing every problem found.
+#include <cstdio>
+#include <memory>
+
+#include <fmt/core.h>
+
 #include "command.hpp"
+#include "weave/wcode/wcode_reader.hpp"
 
 namespace weave::cli {
 
+namespace {
+
+struct CheckCliOptions {
+  std::string file;
+  int machine_warps = 0;
+  bool quiet = false;
+};
+
+int run_check(const CheckCliOptions& o) {
+  auto src = lang::SourceFile::load(o.file);
+  wcode::CheckOptions opt;
+  if (o.machine_warps > 0) opt.machine_warps = o.machine_warps;
+  wcode::CheckResult r = wcode::check_wcode(*src, opt);
+  r.diagnostics.print(stderr);
+  if (!r.ok()) return bad_input;
+  if (!o.quiet)
+    fmt::print("{}: ok: {} rows x {} warps (machine limit {} warps, from {})\n", o.file, r.summary.rows,
+               r.summary.warps, r.summary.machine_warps, r.summary.machine_source);
+  return ok;
+}
+
+}  // namespace
+
 void register_check(Registry& r) {
-  r.add("check", "(not built yet)", [] { return static_cast<int>(internal); });
+  auto o = std::make_shared<CheckCliOptions>();
+  CLI::App* app = r.add("check", "Validate a W-code file (strict or extended); exit 1 with located errors if bad",
+                        [o] { return run_check(*o); });
+  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required();
+  app->add_option("--machine-warps", o->machine_warps,
+                  "machine width in warps (default: the file's @machine warps=N, else the prototype's 100)")
+      ->check(CLI::Range(1, 1'000'000));
+  app->add_flag("-q,--quiet", o->quiet, "print nothing when the file is valid");
 }
 
 }  // namespace weave::cli

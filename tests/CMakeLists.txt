@@ -10,9 +10,9 @@ function(weave_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:weave_test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/support)
   target_compile_definitions(${name} PRIVATE
-    WEAVE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    WEAVE_TEST_DATA_DIR="${CMAKE_CURRENT_FUNCTION_LIST_DIR}/data"
     WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
     WEAVE_EXE="$<TARGET_FILE:weave>")
   add_dependencies(${name} weave)

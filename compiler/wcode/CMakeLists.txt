@@ -1,6 +1,13 @@
 # weave::wcode: knitting map, weaving map (Sec. 4.2 Steps 1-5), W-code IR, reader, writer, validator, pictures.
 add_library(weave_wcode
-  src/placeholder.cpp
+  src/atomic_file.cpp
+  src/knit_rules.cpp
+  src/knit_text.cpp
+  src/make_program.cpp
+  src/map_image.cpp
+  src/wcode_reader.cpp
+  src/wcode_writer.cpp
+  src/weaving_map.cpp
 )
 add_library(weave::wcode ALIAS weave_wcode)
 target_include_directories(weave_wcode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

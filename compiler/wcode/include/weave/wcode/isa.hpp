@@ -76,4 +76,52 @@ constexpr const DirectiveSpec* find_directive(std::string_view name) {
   return nullptr;
 }
 
+/// What a directive value must look like (checked by the reader).
+enum class ValueKind : std::uint8_t {
+  text,       ///< any text (written "quoted" when it has blanks, quotes, '=' or ';')
+  positive,   ///< a whole number >= 1
+  natural,    ///< a whole number >= 0
+  length_mm,  ///< a decimal number >= 0 (millimetres)
+};
+
+/// The keys of every directive with their value kinds; the same keys, in the same
+/// order, as DirectiveSpec::keys (a test holds the two together).
+struct DirectiveKeySpec {
+  std::string_view directive;
+  std::string_view key;
+  ValueKind kind;
+};
+
+inline constexpr std::array<DirectiveKeySpec, 16> kDirectiveKeys{{
+    {"wcode", "version", ValueKind::positive},
+    {"job", "piece", ValueKind::text},
+    {"job", "source", ValueKind::text},
+    {"machine", "name", ValueKind::text},
+    {"machine", "warps", ValueKind::positive},
+    {"machine", "pitch_mm", ValueKind::length_mm},
+    {"stitch", "width_mm", ValueKind::length_mm},
+    {"stitch", "height_mm", ValueKind::length_mm},
+    {"warp", "index", ValueKind::positive},
+    {"warp", "material", ValueKind::text},
+    {"weft", "material", ValueKind::text},
+    {"row", "index", ValueKind::positive},
+    {"row", "length_mm", ValueKind::length_mm},
+    {"row", "stitches", ValueKind::natural},
+    {"inlay", "material", ValueKind::text},
+    {"pause", "message", ValueKind::text},
+}};
+
+constexpr const DirectiveKeySpec* find_directive_key(std::string_view directive, std::string_view key) {
+  for (const auto& k : kDirectiveKeys)
+    if (k.directive == directive && k.key == key) return &k;
+  return nullptr;
+}
+
+/// The extended W-code version this build writes and reads (`@wcode version=1`).
+inline constexpr int kWcodeVersion = 1;
+
+/// Warps of the paper's prototype machine (Sec. 3: 100 warps at 2 mm), the default width limit.
+inline constexpr int kPrototypeWarps = 100;
+inline constexpr double kPrototypePitchMm = 2.0;
+
 }  // namespace weave::wcode

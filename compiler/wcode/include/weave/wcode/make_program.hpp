@@ -1,0 +1,59 @@
+// Weaving map + job metadata -> extended W-code Program; and the strict lowering.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "weave/wcode/isa.hpp"
+#include "weave/wcode/program.hpp"
+#include "weave/wcode/weaving_map.hpp"
+
+namespace weave::wcode {
+
+/// What the compiler knows about a job beyond the weaving map. Every field is
+/// optional: an empty/unset one writes no directive.
+struct JobInfo {
+  std::string piece;   ///< @job piece=
+  std::string source;  ///< @job source= (recipe or chart the job came from)
+
+  std::string machine_name = "prototype";  ///< @machine name= ("" = no @machine line)
+  int machine_warps = kPrototypeWarps;     ///< @machine warps= (the width limit `weave check` applies)
+  std::optional<double> pitch_mm = kPrototypePitchMm;  ///< @machine pitch_mm=
+
+  std::optional<double> stitch_width_mm;   ///< @stitch width_mm=
+  std::optional<double> stitch_height_mm;  ///< @stitch height_mm= (release per C bit)
+
+  /// Material of warp j at [j-1]; empty = none, else exactly one entry per warp (M+1).
+  /// Empty strings are skipped.
+  std::vector<std::string> warp_materials;
+  std::string weft_material;  ///< @weft material= before A
+
+  /// Weft length of weaving row i at [i-1] in mm; empty = none, else one per row (N+1).
+  std::vector<double> row_weft_length_mm;
+
+  /// Pause for the operator to lay in `material` after weaving row `after_row`
+  /// (0 = before row 1; at most N, since there is no row after N+1): an `@inlay`
+  /// line right before the next row's lines.
+  struct Inlay {
+    int after_row = 0;
+    std::string material;
+  };
+  std::vector<Inlay> inlays;
+
+  std::vector<std::string> comments;  ///< free `;` lines at the top (after @wcode)
+};
+
+/// The extended program for `w`:
+///   @wcode version=1, comments, @job, @machine, @stitch, @warp..., @weft, a comment with the sizes,
+///   A, then per weaving row i: @inlay (if any after row i-1), @row index=i [length_mm=] stitches=,
+///   B (1 = magenta), C (0 = blue, else 1), D (w.shuttle(i)); then E.
+/// lower_to_strict(make_program(w, job)) is the paper's strict W-code of w.
+/// Preconditions (InternalError when broken): vector sizes as documented, inlay rows in 0..N.
+/// Postcondition (checked): the program passes check_program with a limit of max(width, machine).
+Program make_program(const WeavingMap& w, const JobInfo& job = {});
+
+/// Only the A-E instructions of `p`, in order (a machine that skips everything else sees the same job).
+Program lower_to_strict(const Program& p);
+
+}  // namespace weave::wcode

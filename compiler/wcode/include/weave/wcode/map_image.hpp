@@ -1,0 +1,39 @@
+// Pictures of the maps in the paper's colours (PNG): knitting map white/gray/yellow/cyan, weaving map green/magenta/blue.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "weave/wcode/knit_map.hpp"
+#include "weave/wcode/weaving_map.hpp"
+
+namespace weave::wcode {
+
+struct ImageOptions {
+  /// Side of one cell in pixels, grid line included. Large maps shrink it so the
+  /// picture stays within `max_side` pixels (down to 1 px, where the grid is dropped).
+  int cell_px = 8;
+  int max_side = 8192;
+};
+
+/// PNG bytes of K: one square per cell, row 1 at the bottom, column 1 at the left, a 1 px grid.
+std::string knit_map_png(const KnitMap& k, const ImageOptions& opt = {});
+
+/// PNG bytes of W, drawn the same way.
+std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt = {});
+
+/// PNG bytes of K (left) and W (right) side by side, bottoms aligned, on a white background.
+std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt = {});
+
+}  // namespace weave::wcode
+
+namespace weave::wcode {
+
+/// Writes the pictures for `--png PATH`, each atomically: when PATH is an existing
+/// directory or ends in '/', two files PATH/<stem>.knit.png and PATH/<stem>.weave.png
+/// (the directory is not created); otherwise one side-by-side picture at PATH.
+/// Returns the paths written. UserError when a file cannot be written.
+std::vector<std::string> write_map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
+                                            const WeavingMap& w, const ImageOptions& opt = {});
+
+}  // namespace weave::wcode

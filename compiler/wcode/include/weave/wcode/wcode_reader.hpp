@@ -1,0 +1,56 @@
+// The W-code reader and validator (`weave check`): text -> Program, with every error located.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "weave/lang/diagnostics.hpp"
+#include "weave/wcode/program.hpp"
+
+namespace weave::wcode {
+
+struct CheckOptions {
+  /// Machine width in warps. Unset: `@machine warps=N` in the file, else the prototype's 100.
+  std::optional<int> machine_warps;
+  /// Errors kept before the rest are only counted (a closing note says how many).
+  std::size_t max_errors = 20;
+};
+
+/// What a checked program drives.
+struct WcodeSummary {
+  int rows = 0;           ///< complete B/C/D rows
+  int warps = 0;          ///< payload width (0 when no B/C line was readable)
+  int machine_warps = 0;  ///< the width limit that was applied
+  std::string machine_source;  ///< where that limit came from ("--machine-warps", "@machine at line 3", "prototype default")
+};
+
+struct CheckResult {
+  Program program;  ///< every well-formed statement, in order, with its line
+  lang::Diagnostics diagnostics;
+  WcodeSummary summary;
+  bool ok() const { return !diagnostics.has_errors(); }
+};
+
+/// Reads and validates W-code text (strict or extended). Never throws for bad input.
+/// Accepted: LF or CRLF, blank lines, `; comment` lines, `@directive key=value` lines
+/// (unknown directives and keys are warnings). Errors (each FILE:LINE:COL + line + caret):
+/// empty file, binary data, unknown commands, payloads that are not binary or not of one
+/// width, A-E lines with blanks, a missing A (first) or E (last), anything but comments
+/// after E, rows not in B C D order, a row with no bits, D not alternating, a warp lifted
+/// (B=1) while held (C=0), a width beyond the machine, bad directive syntax or values.
+CheckResult check_wcode(const lang::SourceFile& src, const CheckOptions& options = {});
+
+/// check_wcode, throwing lang::UserError with the diagnostics when there is an error.
+/// Warnings are dropped; call check_wcode to see them.
+Program read_wcode(const lang::SourceFile& src, const CheckOptions& options = {});
+
+/// Loads a file and reads it (UserError when it cannot be read or is invalid).
+Program load_wcode(const std::string& path, const CheckOptions& options = {});
+
+/// Validates an in-memory program by writing it and checking that text: the diagnostics
+/// point into the extended text write_wcode(p) under the name `name`.
+CheckResult check_program(const Program& p, const CheckOptions& options = {},
+                          const std::string& name = "<program>");
+
+}  // namespace weave::wcode

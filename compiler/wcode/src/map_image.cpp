@@ -1,0 +1,186 @@
+// Map pictures: an RGB raster of coloured cells, encoded with libpng into memory.
+#include "weave/wcode/map_image.hpp"
+
+#include <png.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "weave/lang/diagnostics.hpp"
+#include "weave/wcode/atomic_file.hpp"
+
+namespace weave::wcode {
+
+namespace {
+
+using Rgb = std::array<std::uint8_t, 3>;
+
+// The paper's colours (Fig. software (c), (d)).
+constexpr Rgb kWhite{255, 255, 255};
+constexpr Rgb kGray{160, 160, 160};
+constexpr Rgb kYellow{255, 215, 0};
+constexpr Rgb kCyan{0, 200, 235};
+constexpr Rgb kGreen{40, 170, 60};
+constexpr Rgb kMagenta{215, 0, 215};
+constexpr Rgb kBlue{40, 80, 220};
+constexpr Rgb kGrid{70, 70, 70};
+constexpr Rgb kBackground{255, 255, 255};
+
+Rgb colour(Cell c) {
+  switch (c) {
+    case Cell::white: return kWhite;
+    case Cell::gray: return kGray;
+    case Cell::ltr: return kYellow;
+    case Cell::rtl: return kCyan;
+  }
+  return kWhite;
+}
+
+Rgb colour(Weave w) {
+  switch (w) {
+    case Weave::green: return kGreen;
+    case Weave::magenta: return kMagenta;
+    case Weave::blue: return kBlue;
+  }
+  return kGreen;
+}
+
+struct Raster {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> px;
+  Raster(int w, int h) : width(w), height(h), px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 255) {}
+  void fill(int x0, int y0, int w, int h, Rgb c) {
+    for (int y = std::max(0, y0); y < std::min(height, y0 + h); ++y)
+      for (int x = std::max(0, x0); x < std::min(width, x0 + w); ++x) {
+        std::size_t o = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+        px[o] = c[0];
+        px[o + 1] = c[1];
+        px[o + 2] = c[2];
+      }
+  }
+};
+
+int cell_size(int rows, int cols, const ImageOptions& opt) {
+  int side = std::max(rows, cols);
+  int cell = std::max(1, opt.cell_px);
+  while (cell > 1 && static_cast<long long>(side) * cell + 1 > opt.max_side) --cell;
+  return cell;
+}
+
+// Draws a rows x cols grid of cells with its bottom-left corner at (x0, bottom y).
+template <typename At>
+void draw(Raster& r, int x0, int y_bottom, int rows, int cols, int cell, At at) {
+  const bool grid = cell >= 3;
+  const int h = rows * cell + (grid ? 1 : 0);
+  const int w = cols * cell + (grid ? 1 : 0);
+  const int y0 = y_bottom - h;
+  if (grid) r.fill(x0, y0, w, h, kGrid);
+  const int inner = grid ? cell - 1 : cell;
+  const int off = grid ? 1 : 0;
+  for (int i = 1; i <= rows; ++i)
+    for (int j = 1; j <= cols; ++j) {
+      int x = x0 + (j - 1) * cell + off;
+      int y = y0 + (rows - i) * cell + off;  // row 1 at the bottom
+      r.fill(x, y, inner, inner, at(i, j));
+    }
+}
+
+int extent(int n, int cell) { return n * cell + (cell >= 3 ? 1 : 0); }
+
+// libpng reports errors by longjmp; nothing with a destructor lives between setjmp and the calls.
+void write_bytes(png_structp p, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
+}
+void flush_nothing(png_structp) {}
+
+bool encode_into(const Raster& r, std::string& out) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  if (!png) return false;
+  png_infop info = png_create_info_struct(png);
+  if (!info) {
+    png_destroy_write_struct(&png, nullptr);
+    return false;
+  }
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    return false;
+  }
+  png_set_write_fn(png, &out, write_bytes, flush_nothing);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(r.width), static_cast<png_uint_32>(r.height), 8,
+               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_write_info(png, info);
+  for (int y = 0; y < r.height; ++y)
+    png_write_row(png, r.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) * 3);
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+  return true;
+}
+
+std::string encode(const Raster& r) {
+  std::string out;
+  WEAVE_ASSERT(encode_into(r, out), "libpng could not encode the map picture");
+  return out;
+}
+
+auto knit_at(const KnitMap& k) {
+  return [&k](int i, int j) { return colour(k.at(i, j)); };
+}
+auto weave_at(const WeavingMap& w) {
+  return [&w](int i, int j) { return colour(w.at(i, j)); };
+}
+
+}  // namespace
+
+std::string knit_map_png(const KnitMap& k, const ImageOptions& opt) {
+  int cell = cell_size(k.rows(), k.cols(), opt);
+  Raster r(extent(k.cols(), cell), extent(k.rows(), cell));
+  draw(r, 0, r.height, k.rows(), k.cols(), cell, knit_at(k));
+  return encode(r);
+}
+
+std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt) {
+  int cell = cell_size(w.rows(), w.cols(), opt);
+  Raster r(extent(w.cols(), cell), extent(w.rows(), cell));
+  draw(r, 0, r.height, w.rows(), w.cols(), cell, weave_at(w));
+  return encode(r);
+}
+
+std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt) {
+  int cell = cell_size(w.rows(), k.cols() + w.cols() + 2, opt);
+  const int margin = std::max(2, cell);
+  const int gap = std::max(4, 2 * cell);
+  const int wk = extent(k.cols(), cell);
+  const int ww = extent(w.cols(), cell);
+  const int h = extent(w.rows(), cell);
+  Raster r(margin + wk + gap + ww + margin, margin + h + margin);
+  r.fill(0, 0, r.width, r.height, kBackground);
+  draw(r, margin, margin + h, k.rows(), k.cols(), cell, knit_at(k));
+  draw(r, margin + wk + gap, margin + h, w.rows(), w.cols(), cell, weave_at(w));
+  return encode(r);
+}
+
+}  // namespace weave::wcode
+
+namespace weave::wcode {
+
+std::vector<std::string> write_map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
+                                            const WeavingMap& w, const ImageOptions& opt) {
+  std::error_code ec;
+  const bool dir = (!path.empty() && path.back() == '/') || std::filesystem::is_directory(path, ec);
+  if (!dir) {
+    write_file_atomic(path, maps_png(k, w, opt));
+    return {path};
+  }
+  std::string base = path;
+  if (base.back() != '/') base.push_back('/');
+  std::vector<std::string> out{base + stem + ".knit.png", base + stem + ".weave.png"};
+  write_file_atomic(out[0], knit_map_png(k, opt));
+  write_file_atomic(out[1], weaving_map_png(w, opt));
+  return out;
+}
+
+}  // namespace weave::wcode

@@ -1,2 +1,0 @@
-// Placeholder until the W-code core lands.
-namespace weave::wcode { void placeholder() {} }

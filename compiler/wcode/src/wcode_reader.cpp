@@ -1,0 +1,522 @@
+// The W-code reader: line syntax here, cross-line structure in one pass after it.
+#include "weave/wcode/wcode_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <set>
+
+#include <fmt/core.h>
+
+#include "bounded.hpp"
+#include "weave/wcode/isa.hpp"
+#include "weave/wcode/wcode_writer.hpp"
+
+namespace weave::wcode {
+
+namespace {
+
+using detail::BoundedDiagnostics;
+using detail::show_byte;
+
+bool is_ident_start(char c) { return (c >= 'a' && c <= 'z') || c == '_'; }
+bool is_ident(char c) { return is_ident_start(c) || (c >= '0' && c <= '9'); }
+
+std::string directive_names() {
+  std::string out;
+  for (const auto& d : kDirectives) out += (out.empty() ? "@" : ", @") + std::string(d.name);
+  return out;
+}
+
+std::string directive_keys(std::string_view name) {
+  std::string out;
+  for (const auto& k : kDirectiveKeys)
+    if (k.directive == name) out += (out.empty() ? "" : ", ") + std::string(k.key);
+  return out.empty() ? "none" : out;
+}
+
+// Parses a whole number (digits only) into `out`; false on junk or overflow.
+bool parse_int(std::string_view v, long long& out) {
+  if (v.empty() || !std::all_of(v.begin(), v.end(), [](char c) { return c >= '0' && c <= '9'; })) return false;
+  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  return ec == std::errc() && p == v.data() + v.size();
+}
+
+bool parse_length(std::string_view v, double& out) {
+  if (v.empty() || !std::all_of(v.begin(), v.end(), [](char c) { return (c >= '0' && c <= '9') || c == '.'; }))
+    return false;
+  auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), out);
+  return ec == std::errc() && p == v.data() + v.size();
+}
+
+// One reading pass over the lines; the structural pass runs on what it produced.
+class Reader {
+public:
+  Reader(const lang::SourceFile& src, BoundedDiagnostics& diags) : src_(src), diags_(diags) {}
+
+  // Statements in order; lines whose A-E payload was malformed are remembered so
+  // the structural pass keeps their place in the row but does not judge their bits.
+  Program program;
+  std::set<int> malformed;
+  std::vector<std::pair<int, int>> machine_lines;  // (line, warps) of @machine warps=N
+
+  void line(int no, std::string_view l) {
+    if (l.find_first_not_of(" \t") == std::string_view::npos) return;  // blank
+    char c = l.front();
+    if (c == ';') {
+      std::string_view t = l.substr(1);
+      if (!t.empty() && t.front() == ' ') t.remove_prefix(1);
+      program.statements.emplace_back(Comment{std::string(t), no});
+      return;
+    }
+    if (c == '@') return directive(no, l);
+    if (const OpSpec* op = find_op(c)) return instruction(no, l, *op);
+    std::string hint;
+    if (c == ' ' || c == '\t') hint = "; commands start in column 1, without blanks before them";
+    else if (find_op(static_cast<char>(c - 'a' + 'A')) && c >= 'a' && c <= 'z') hint = fmt::format("; commands are upper case: '{}'", static_cast<char>(c - 'a' + 'A'));
+    diags_.error(src_, no, 1,
+                 fmt::format("unknown command {}: a W-code line is one of A-E, a '; comment' or an '@directive'{}",
+                             show_byte(c), hint));
+  }
+
+private:
+  void instruction(int no, std::string_view l, const OpSpec& op) {
+    Instruction in;
+    in.op = op.op;
+    in.line = no;
+    std::string_view payload = l.substr(1);
+    bool bad = false;
+    switch (op.payload) {
+      case Payload::none:
+        if (!payload.empty()) {
+          diags_.error(src_, no, 2,
+                       fmt::format("{} ({}) takes nothing after its letter; found {}", op.letter, op.name,
+                                   show_byte(payload.front())));
+          bad = true;
+        }
+        break;
+      case Payload::warp_bits:
+        if (payload.empty()) {
+          diags_.error(src_, no, 2,
+                       fmt::format("{} ({}) needs one bit 0/1 per warp after its letter, e.g. {}0110", op.letter,
+                                   op.name, op.letter));
+          bad = true;
+          break;
+        }
+        in.bits.reserve(payload.size());
+        for (std::size_t k = 0; k < payload.size(); ++k) {
+          char b = payload[k];
+          if (b == '0' || b == '1') {
+            in.bits.push_back(static_cast<std::uint8_t>(b - '0'));
+            continue;
+          }
+          diags_.error(src_, no, static_cast<int>(k) + 2,
+                       fmt::format("{} in the bits of {} ({}): every warp bit is 0 or 1{}", show_byte(b) ,
+                                   op.letter, op.name,
+                                   b == ' ' || b == '\t' ? "; a W-code command has no blanks" : ""));
+          bad = true;
+          break;
+        }
+        break;
+      case Payload::direction:
+        if (payload == "0" || payload == "1") {
+          in.direction = payload.front() - '0';
+        } else {
+          int col = payload.empty() ? 2 : (payload.front() == '0' || payload.front() == '1' ? 3 : 2);
+          diags_.error(src_, no, col,
+                       fmt::format("{} ({}) takes one direction digit: {}0 (left to right) or {}1 (right to left)",
+                                   op.letter, op.name, op.letter, op.letter));
+          bad = true;
+        }
+        break;
+    }
+    if (bad) malformed.insert(no);
+    program.statements.emplace_back(std::move(in));
+  }
+
+  void directive(int no, std::string_view l) {
+    Directive d;
+    d.line = no;
+    std::size_t k = 1;
+    while (k < l.size() && is_ident(l[k])) ++k;
+    d.name = std::string(l.substr(1, k - 1));
+    if (d.name.empty() || !is_ident_start(d.name.front())) {
+      diags_.error(src_, no, 2, "a directive is '@name key=value ...' with a lower-case name");
+      return;
+    }
+    if (k < l.size() && l[k] != ' ' && l[k] != '\t') {
+      diags_.error(src_, no, static_cast<int>(k) + 1,
+                   fmt::format("{} after the directive name @{}; separate key=value pairs with blanks",
+                               show_byte(l[k]), d.name));
+      return;
+    }
+    std::vector<int> key_cols;
+    while (true) {
+      while (k < l.size() && (l[k] == ' ' || l[k] == '\t')) ++k;
+      if (k >= l.size()) break;
+      std::size_t ks = k;
+      while (k < l.size() && is_ident(l[k])) ++k;
+      if (k == ks || !is_ident_start(l[ks]) || k >= l.size() || l[k] != '=') {
+        std::size_t at = (k == ks || !is_ident_start(l[ks])) ? ks : k;
+        diags_.error(src_, no, static_cast<int>(at) + 1,
+                     fmt::format("expected key=value in @{} (a key is lower-case letters, digits and '_')", d.name));
+        return;
+      }
+      std::string key(l.substr(ks, k - ks));
+      ++k;  // '='
+      std::string value;
+      if (k < l.size() && l[k] == '"') {
+        std::size_t qs = k++;
+        bool closed = false;
+        while (k < l.size()) {
+          char c = l[k++];
+          if (c == '"') {
+            closed = true;
+            break;
+          }
+          if (c != '\\') {
+            value.push_back(c);
+            continue;
+          }
+          char e = k < l.size() ? l[k++] : '\0';
+          switch (e) {
+            case '"': value.push_back('"'); break;
+            case '\\': value.push_back('\\'); break;
+            case 'n': value.push_back('\n'); break;
+            case 't': value.push_back('\t'); break;
+            case 'r': value.push_back('\r'); break;
+            default:
+              diags_.error(src_, no, static_cast<int>(k) - 1,
+                           "unknown escape in a quoted value; use \\\" \\\\ \\n \\t or \\r");
+              return;
+          }
+        }
+        if (!closed) {
+          diags_.error(src_, no, static_cast<int>(qs) + 1, "unterminated quoted value: add the closing '\"'");
+          return;
+        }
+        if (k < l.size() && l[k] != ' ' && l[k] != '\t') {
+          diags_.error(src_, no, static_cast<int>(k) + 1, "expected a blank after the closing '\"'");
+          return;
+        }
+      } else {
+        std::size_t vs = k;
+        while (k < l.size() && l[k] != ' ' && l[k] != '\t') {
+          if (l[k] == '"') {
+            diags_.error(src_, no, static_cast<int>(k) + 1, "a quote inside a bare value; quote the whole value");
+            return;
+          }
+          ++k;
+        }
+        value = std::string(l.substr(vs, k - vs));
+      }
+      for (const auto& [ok, ov] : d.args)
+        if (ok == key) {
+          diags_.error(src_, no, static_cast<int>(ks) + 1, fmt::format("key '{}' given twice in @{}", key, d.name));
+          return;
+        }
+      d.args.emplace_back(std::move(key), std::move(value));
+      key_cols.push_back(static_cast<int>(ks) + 1);
+    }
+
+    const DirectiveSpec* spec_d = find_directive(d.name);
+    if (!spec_d) {
+      diags_.warning(src_, no, 2,
+                     fmt::format("unknown directive @{} (known: {}); it is kept, and a machine skips it", d.name,
+                                 directive_names()));
+    } else if (!value_checks(no, d, key_cols)) {
+      return;
+    }
+    program.statements.emplace_back(std::move(d));
+  }
+
+  // Checks the values of a known directive; false (after an error) when one is unusable.
+  bool value_checks(int no, const Directive& d, const std::vector<int>& cols) {
+    bool ok = true;
+    for (std::size_t a = 0; a < d.args.size(); ++a) {
+      const auto& [key, value] = d.args[a];
+      const DirectiveKeySpec* ks = find_directive_key(d.name, key);
+      int col = cols[a];
+      int vcol = col + static_cast<int>(key.size()) + 1;
+      if (!ks) {
+        diags_.warning(src_, no, col,
+                       fmt::format("unknown key '{}' for @{} (known: {}); it is kept but means nothing", key,
+                                   d.name, directive_keys(d.name)));
+        continue;
+      }
+      long long n = 0;
+      double x = 0;
+      switch (ks->kind) {
+        case ValueKind::text: break;
+        case ValueKind::positive:
+          if (!parse_int(value, n) || n < 1 || n > 1'000'000'000) {
+            diags_.error(src_, no, vcol, fmt::format("@{} {} must be a whole number >= 1, not \"{}\"", d.name, key, value));
+            ok = false;
+          }
+          break;
+        case ValueKind::natural:
+          if (!parse_int(value, n) || n > 1'000'000'000) {
+            diags_.error(src_, no, vcol, fmt::format("@{} {} must be a whole number >= 0, not \"{}\"", d.name, key, value));
+            ok = false;
+          }
+          break;
+        case ValueKind::length_mm:
+          if (!parse_length(value, x)) {
+            diags_.error(src_, no, vcol,
+                         fmt::format("@{} {} must be a length in millimetres like 2 or 1.5, not \"{}\"", d.name, key,
+                                     value));
+            ok = false;
+          }
+          break;
+      }
+      if (ok && d.name == "wcode" && key == "version" && n != kWcodeVersion) {
+        diags_.error(src_, no, vcol,
+                     fmt::format("W-code version {} is not supported; this weave reads version {}", value,
+                                 kWcodeVersion));
+        ok = false;
+      }
+      if (ok && d.name == "machine" && key == "warps") machine_lines.emplace_back(no, static_cast<int>(n));
+    }
+    return ok;
+  }
+
+  const lang::SourceFile& src_;
+  BoundedDiagnostics& diags_;
+};
+
+// The cross-line rules: A first, rows of B C D, E last, one width, alternating D,
+// no lift while held, the machine's width.
+class Structure {
+public:
+  Structure(const lang::SourceFile& src, BoundedDiagnostics& diags, const Reader& r) : src_(src), diags_(diags), r_(r) {}
+
+  WcodeSummary run(const CheckOptions& options) {
+    WcodeSummary sum;
+    if (options.machine_warps) {
+      sum.machine_warps = *options.machine_warps;
+      sum.machine_source = "--machine-warps";
+    } else if (!r_.machine_lines.empty()) {
+      sum.machine_warps = r_.machine_lines.front().second;
+      sum.machine_source = fmt::format("@machine at line {}", r_.machine_lines.front().first);
+    } else {
+      sum.machine_warps = kPrototypeWarps;
+      sum.machine_source = "the prototype's default";
+    }
+    for (std::size_t k = 1; k < r_.machine_lines.size(); ++k)
+      if (r_.machine_lines[k].second != r_.machine_lines.front().second)
+        diags_.error(src_, r_.machine_lines[k].first, 0,
+                     fmt::format("@machine says {} warps here but {} at line {}; one job runs on one machine",
+                                 r_.machine_lines[k].second, r_.machine_lines.front().second,
+                                 r_.machine_lines.front().first));
+
+    for (const auto& s : r_.program.statements) {
+      if (const auto* in = std::get_if<Instruction>(&s)) instruction(*in);
+      else if (const auto* d = std::get_if<Directive>(&s)) {
+        if (state_ == State::after_e)
+          diags_.error(src_, d->line, 1,
+                       fmt::format("@{} after E (line {}): only comments and blank lines may follow E", d->name, e_line_));
+      }
+    }
+    finish();
+    sum.rows = rows_;
+    sum.warps = width_;
+    if (width_ > sum.machine_warps)
+      diags_.error(src_, width_line_, sum.machine_warps + 2,
+                   fmt::format("this program drives {} warps but the machine has {} (limit from {}); use a wider "
+                               "machine (@machine warps=N or --machine-warps N) or a narrower piece",
+                               width_, sum.machine_warps, sum.machine_source));
+    return sum;
+  }
+
+private:
+  enum class State { before_a, row_or_e, need_c, need_d, after_e };
+
+  bool malformed(const Instruction& in) const { return r_.malformed.count(in.line) > 0; }
+
+  void instruction(const Instruction& in) {
+    const char letter = spec(in.op).letter;
+    if (state_ == State::after_e) {
+      diags_.error(src_, in.line, 1,
+                   fmt::format("{} after E (line {}): only comments and blank lines may follow E", letter, e_line_));
+      return;
+    }
+    if (state_ == State::before_a && in.op != Op::init) {
+      diags_.error(src_, in.line, 1,
+                   fmt::format("W-code starts with A (init), but the first command is {}; add a line 'A' before it",
+                               letter));
+      state_ = State::row_or_e;
+    }
+    switch (in.op) {
+      case Op::init:
+        if (state_ == State::before_a) {
+          state_ = State::row_or_e;
+          a_line_ = in.line;
+        } else {
+          diags_.error(src_, in.line, 1, fmt::format("a second A (the first is at line {}); A appears once, first", a_line_));
+        }
+        break;
+      case Op::lift:
+        if (state_ == State::need_c)
+          diags_.error(src_, in.line, 1,
+                       fmt::format("expected C (release) after the B at line {}; each row is B, C, D", b_->line));
+        else if (state_ == State::need_d)
+          diags_.error(src_, in.line, 1,
+                       fmt::format("expected D (shuttle) to finish the row that starts at line {}; each row is B, C, D",
+                                   b_ ? b_->line : c_->line));
+        b_ = &in;
+        c_ = nullptr;
+        state_ = State::need_c;
+        bits(in);
+        break;
+      case Op::release:
+        if (state_ != State::need_c) {
+          diags_.error(src_, in.line, 1,
+                       state_ == State::need_d
+                           ? fmt::format("a second C in the row that starts at line {}; each row is B, C, D",
+                                         b_ ? b_->line : c_->line)
+                           : std::string("C without a B before it; each row is B (lift), C (release), D (shuttle)"));
+          if (state_ != State::need_d) b_ = nullptr;
+        }
+        c_ = &in;
+        state_ = State::need_d;
+        bits(in);
+        if (b_) lift_while_held(*b_, in);
+        break;
+      case Op::shuttle:
+        if (state_ == State::need_c)
+          diags_.error(src_, in.line, 1,
+                       fmt::format("expected C (release) after the B at line {}; each row is B, C, D", b_->line));
+        else if (state_ != State::need_d)
+          diags_.error(src_, in.line, 1, "D without a B and C before it; each row is B (lift), C (release), D (shuttle)");
+        if (!malformed(in)) {
+          if (last_d_ && last_d_->direction == in.direction)
+            diags_.error(src_, in.line, 2,
+                         fmt::format("D{} repeats the direction of the previous row (line {}); the shuttle "
+                                     "alternates, so this row must be D{}",
+                                     in.direction, last_d_->line, 1 - in.direction));
+          last_d_ = &in;
+        }
+        if (state_ == State::need_d && b_) ++rows_;
+        b_ = c_ = nullptr;
+        state_ = State::row_or_e;
+        break;
+      case Op::end:
+        if (state_ == State::need_c || state_ == State::need_d)
+          diags_.error(src_, in.line, 1,
+                       fmt::format("E ends the job in the middle of the row that starts at line {}: {} missing",
+                                   b_ ? b_->line : c_->line, state_ == State::need_c ? "C and D are" : "D is"));
+        else if (rows_ == 0)
+          diags_.error(src_, in.line, 1, "E right after A: a job needs at least one row (B, C, D)");
+        state_ = State::after_e;
+        e_line_ = in.line;
+        break;
+    }
+  }
+
+  void bits(const Instruction& in) {
+    if (malformed(in)) return;
+    const int w = static_cast<int>(in.bits.size());
+    if (width_ == 0) {
+      width_ = w;
+      width_line_ = in.line;
+      width_letter_ = spec(in.op).letter;
+      return;
+    }
+    if (w != width_)
+      diags_.error(src_, in.line, std::min(w, width_) + 2,
+                   fmt::format("{} has {} bit{} but the {} at line {} has {}; every B and C line has one bit per warp",
+                               spec(in.op).letter, w, w == 1 ? "" : "s", width_letter_, width_line_, width_));
+  }
+
+  void lift_while_held(const Instruction& b, const Instruction& c) {
+    if (malformed(b) || malformed(c)) return;
+    std::size_t n = std::min(b.bits.size(), c.bits.size());
+    std::vector<std::size_t> bad;
+    for (std::size_t j = 0; j < n; ++j)
+      if (b.bits[j] == 1 && c.bits[j] == 0) bad.push_back(j + 1);
+    if (bad.empty()) return;
+    std::string list;
+    for (std::size_t k = 0; k < bad.size() && k < 8; ++k) list += (k ? ", " : "") + std::to_string(bad[k]);
+    if (bad.size() > 8) list += fmt::format(" and {} more", bad.size() - 8);
+    diags_.error(src_, c.line, static_cast<int>(bad.front()) + 1,
+                 fmt::format("warp{} {} lifted by the B at line {} but held here (C bit 0); a held warp (blue) "
+                             "stays down, a lifted one (magenta) is released",
+                             bad.size() == 1 ? "" : "s", list, b.line));
+  }
+
+  void finish() {
+    if (state_ == State::after_e) return;
+    if (state_ == State::before_a) {
+      const bool empty = src_.text().empty();
+      diags_.error(src_, std::max(1, src_.line_count()), 0,
+                   empty ? "empty file: W-code starts with A, then rows of B, C, D, then E"
+                         : "no commands: W-code starts with A, then rows of B, C, D, then E");
+      return;
+    }
+    diags_.error(src_, last_line(), 0, "the job does not end with E; add a line 'E' after the last row");
+  }
+
+  int last_line() const {
+    for (int l = src_.line_count(); l >= 1; --l)
+      if (src_.line(l).find_first_not_of(" \t") != std::string_view::npos) return l;
+    return std::max(1, src_.line_count());
+  }
+
+  const lang::SourceFile& src_;
+  BoundedDiagnostics& diags_;
+  const Reader& r_;
+  State state_ = State::before_a;
+  const Instruction* b_ = nullptr;
+  const Instruction* c_ = nullptr;
+  const Instruction* last_d_ = nullptr;
+  int a_line_ = 0;
+  int e_line_ = 0;
+  int rows_ = 0;
+  int width_ = 0;
+  int width_line_ = 0;
+  char width_letter_ = 'B';
+};
+
+}  // namespace
+
+CheckResult check_wcode(const lang::SourceFile& src, const CheckOptions& options) {
+  CheckResult out;
+  BoundedDiagnostics diags(src.path(), options.max_errors);
+  const std::string& text = src.text();
+  auto bin = std::find_if(text.begin(), text.end(), detail::is_binary_byte);
+  if (bin != text.end()) {
+    auto [line, col] = src.position(static_cast<std::size_t>(bin - text.begin()));
+    diags.error(src, line, col,
+                fmt::format("not a text file ({} here); W-code is text: lines A, B<bits>, C<bits>, D0/D1, E",
+                            show_byte(*bin)));
+    out.diagnostics = diags.finish();
+    return out;
+  }
+  Reader reader(src, diags);
+  detail::for_each_line(text, [&](int no, std::string_view l, bool) {
+    reader.line(no, l);
+    return true;
+  });
+  diags.next_phase();
+  Structure structure(src, diags, reader);
+  out.summary = structure.run(options);
+  out.program = std::move(reader.program);
+  out.diagnostics = diags.finish();
+  return out;
+}
+
+Program read_wcode(const lang::SourceFile& src, const CheckOptions& options) {
+  CheckResult r = check_wcode(src, options);
+  if (!r.ok()) throw lang::UserError(r.diagnostics);
+  return std::move(r.program);
+}
+
+Program load_wcode(const std::string& path, const CheckOptions& options) {
+  return read_wcode(*lang::SourceFile::load(path), options);
+}
+
+CheckResult check_program(const Program& p, const CheckOptions& options, const std::string& name) {
+  lang::SourceFile src(name, write_wcode(p));
+  return check_wcode(src, options);
+}
+
+}  // namespace weave::wcode

@@ -23,14 +23,20 @@ bool is_ident(char c) { return is_ident_start(c) || (c >= '0' && c <= '9'); }
 
 std::string directive_names() {
   std::string out;
-  for (const auto& d : kDirectives) out += (out.empty() ? "@" : ", @") + std::string(d.name);
+  for (const auto& d : kDirectives) {
+    out += out.empty() ? "@" : ", @";
+    out += d.name;
+  }
   return out;
 }
 
 std::string directive_keys(std::string_view name) {
   std::string out;
   for (const auto& k : kDirectiveKeys)
-    if (k.directive == name) out += (out.empty() ? "" : ", ") + std::string(k.key);
+    if (k.directive == name) {
+      if (!out.empty()) out += ", ";
+      out += k.key;
+    }
   return out.empty() ? "none" : out;
 }
 
@@ -345,6 +351,7 @@ private:
                                letter));
       state_ = State::row_or_e;
     }
+    if (in.op != Op::init && in.op != Op::end) any_row_ = true;
     switch (in.op) {
       case Op::init:
         if (state_ == State::before_a) {
@@ -404,7 +411,7 @@ private:
           diags_.error(src_, in.line, 1,
                        fmt::format("E ends the job in the middle of the row that starts at line {}: {} missing",
                                    b_ ? b_->line : c_->line, state_ == State::need_c ? "C and D are" : "D is"));
-        else if (rows_ == 0)
+        else if (!any_row_)
           diags_.error(src_, in.line, 1, "E right after A: a job needs at least one row (B, C, D)");
         state_ = State::after_e;
         e_line_ = in.line;
@@ -471,6 +478,7 @@ private:
   int a_line_ = 0;
   int e_line_ = 0;
   int rows_ = 0;
+  bool any_row_ = false;
   int width_ = 0;
   int width_line_ = 0;
   char width_letter_ = 'B';

@@ -2,5 +2,9 @@
 weave_test(test_wcode
   SOURCES
     golden_test.cpp
+    knit_rules_test.cpp
+    knit_text_test.cpp
+    wcode_test.cpp
+    weaving_map_test.cpp
   LIBS weave::wcode
 )

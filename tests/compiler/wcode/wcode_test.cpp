@@ -1,0 +1,226 @@
+// Tests of the W-code writer, reader and validator: forms, round trips, and one refused example per rule.
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+#include "weave/wcode/knit_text.hpp"
+#include "weave/wcode/make_program.hpp"
+#include "weave/wcode/wcode_reader.hpp"
+#include "weave/wcode/wcode_writer.hpp"
+
+using namespace weave::wcode;
+using weave::lang::Severity;
+using weave::lang::SourceFile;
+
+namespace {
+
+CheckResult check(const std::string& text, CheckOptions opt = {}) { return check_wcode(SourceFile("w.wcode", text), opt); }
+
+WeavingMap weaving(const std::string& knit_text) {
+  return build_weaving_map(parse_knit(std::make_shared<const SourceFile>("t.knit", knit_text)).map);
+}
+
+// Lines of `text` that start with A-E: what a strict machine executes.
+std::string only_commands(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.empty() && find_op(line[0])) out += line + "\n";
+  return out;
+}
+
+// The one error `text` must produce: its line, column and a piece of its message.
+void refuses(const std::string& text, int line, int col, const std::string& says, CheckOptions opt = {}) {
+  INFO(text);
+  CheckResult r = check(text, opt);
+  REQUIRE(r.diagnostics.error_count() == 1);
+  const auto& d = *std::find_if(r.diagnostics.items().begin(), r.diagnostics.items().end(),
+                                [](const auto& x) { return x.severity == Severity::error; });
+  CHECK(d.where.file == "w.wcode");
+  CHECK(d.where.line == line);
+  CHECK(d.where.column == col);
+  CHECK_THAT(d.message, Catch::Contains(says));
+  CHECK_THROWS_AS(read_wcode(SourceFile("w.wcode", text), opt), weave::lang::UserError);
+}
+
+const std::string kTiny = "A\nB01\nC11\nD1\nB10\nC11\nD0\nE\n";
+
+}  // namespace
+
+TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcode][writer]") {
+  JobInfo job;
+  job.piece = "tiny cap";
+  job.source = "examples/cap.weave";
+  job.machine_warps = 100;
+  job.stitch_width_mm = 2;
+  job.stitch_height_mm = 1.5;
+  job.warp_materials = {"cotton", ""};
+  job.weft_material = "wool \"blue\"";
+  job.row_weft_length_mm = {4, 4.25};
+  job.inlays = {{1, "copper wire"}};
+  job.comments = {"compiled by a test"};
+  Program p = make_program(weaving(">\n"), job);
+  const std::string text = write_wcode(p);
+  CHECK(text ==
+        "@wcode version=1\n"
+        "; compiled by a test\n"
+        "@job piece=\"tiny cap\" source=examples/cap.weave\n"
+        "@machine name=prototype warps=100 pitch_mm=2\n"
+        "@stitch width_mm=2 height_mm=1.5\n"
+        "@warp index=1 material=cotton\n"
+        "@weft material=\"wool \\\"blue\\\"\"\n"
+        "; weaving map: 2 rows x 2 warps (knitting map 1 x 1)\n"
+        "A\n"
+        "@row index=1 length_mm=4 stitches=1\n"
+        "B01\nC11\nD1\n"
+        "@inlay material=\"copper wire\"\n"
+        "@row index=2 length_mm=4.25 stitches=1\n"
+        "B10\nC11\nD0\n"
+        "E\n");
+  // Dropping every line that does not start with A-E gives the strict form byte for byte.
+  CHECK(only_commands(text) == kTiny);
+  CHECK(write_strict(p) == kTiny);
+  CHECK(write_wcode(lower_to_strict(p)) == kTiny);
+  CHECK(check(text).ok());
+}
+
+TEST_CASE("wcode: extended write/read/write is lossless, and the reader keeps directives", "[wcode][reader]") {
+  JobInfo job;
+  job.piece = "a \\ b = c; d";
+  job.weft_material = "";
+  job.comments = {"two\nlines", ""};
+  job.inlays = {{0, "x"}};
+  Program p = make_program(weaving("<<\n>>\n"), job);
+  const std::string once = write_wcode(p);
+  CheckResult r = check(once);
+  REQUIRE(r.ok());
+  CHECK(write_wcode(r.program) == once);
+  CHECK(write_strict(r.program) == write_strict(p));
+  const auto* job_line = std::get_if<Directive>(&r.program.statements[4]);
+  REQUIRE(job_line);
+  CHECK(job_line->name == "job");
+  CHECK(job_line->get("piece", "") == "a \\ b = c; d");
+  CHECK(job_line->line == 5);
+  CHECK(r.summary.rows == 3);
+  CHECK(r.summary.warps == 3);
+  CHECK(r.summary.machine_warps == 100);
+}
+
+TEST_CASE("wcode: value quoting", "[wcode][writer]") {
+  CHECK(quote_value("cotton") == "cotton");
+  CHECK(quote_value("") == "\"\"");
+  CHECK(quote_value("a b") == "\"a b\"");
+  CHECK(quote_value("k=v") == "\"k=v\"");
+  CHECK(quote_value("say \"hi\"\n") == "\"say \\\"hi\\\"\\n\"");
+  Directive d{"pause", {{"message", "tab\there; \\done"}}, 0};
+  const std::string line = format_statement(d);
+  CheckResult r = check("A\n" + line + "\nB01\nC11\nD0\nE\n");
+  REQUIRE(r.ok());
+  CHECK(std::get<Directive>(r.program.statements[1]).args[0].second == "tab\there; \\done");
+}
+
+TEST_CASE("wcode check: valid inputs", "[wcode][check]") {
+  CHECK(check(kTiny).ok());
+  CHECK(check("A\r\nB01\r\nC11\r\nD1\r\nE\r\n").ok());
+  CHECK(check("; header\n\n@wcode version=1\nA\n; row\nB01\n@row index=1\nC11\nD0\nE\n; trailer\n\n").ok());
+  CHECK(check("A\nB01\nC11\nD0\nE").ok());  // no final newline
+  CHECK(check("A\nB00\nC00\nD0\nE\n").ok());  // held warps stay down: blue
+}
+
+TEST_CASE("wcode check: unknown directives and keys are warnings", "[wcode][check]") {
+  CheckResult r = check("@colour name=red\nA\n@row index=1 speed=3\nB01\nC11\nD0\nE\n");
+  CHECK(r.ok());
+  REQUIRE(r.diagnostics.items().size() == 2);
+  CHECK(r.diagnostics.items()[0].severity == Severity::warning);
+  CHECK(r.diagnostics.items()[0].where.line == 1);
+  CHECK_THAT(r.diagnostics.items()[0].message, Catch::Contains("unknown directive @colour"));
+  CHECK(r.diagnostics.items()[1].where.line == 3);
+  CHECK(r.diagnostics.items()[1].where.column == 14);
+  CHECK_THAT(r.diagnostics.items()[1].message, Catch::Contains("unknown key 'speed'"));
+}
+
+TEST_CASE("wcode check: one refused example per rule", "[wcode][check]") {
+  refuses("", 1, 0, "empty file");
+  refuses("; only a comment\n", 1, 0, "no commands");
+  refuses(std::string("A\nB0\x00\x01\n", 8), 2, 3, "not a text file (byte 0x00");
+  refuses("B01\nC11\nD0\nE\n", 1, 1, "starts with A");
+  refuses("A\nB01\nC11\nD0\n", 4, 0, "does not end with E");
+  refuses("A\nB01\nC11\nD0\nE\nB01\n", 6, 1, "after E");
+  refuses("A\nB01\nC11\nD0\nE\n@pause message=x\n", 6, 1, "after E");
+  refuses("A\nA\nB01\nC11\nD0\nE\n", 2, 1, "second A");
+  refuses("A\nB01\nD0\nE\n", 3, 1, "expected C");
+  refuses("A\nC11\nD0\nB01\nC11\nD1\nE\n", 2, 1, "C without a B");
+  refuses("A\nB01\nC11\nB01\nC11\nD0\nE\n", 4, 1, "expected D");
+  refuses("A\nB01\nC11\nE\n", 4, 1, "D is missing");
+  refuses("A\nE\n", 2, 1, "at least one row");
+  refuses("A\nB0121\nC1111\nD0\nE\n", 2, 4, "'2' in the bits of B");
+  refuses("A\nB01\nC1 1\nD0\nE\n", 3, 3, "no blanks");
+  refuses("A\nB\nC11\nD0\nE\n", 2, 2, "one bit 0/1 per warp");
+  refuses("A\nB01\nC111\nD0\nE\n", 3, 4, "C has 3 bits but the B at line 2 has 2");
+  refuses("A\nB01\nC11\nD0\nB1\nC11\nD1\nE\n", 5, 3, "B has 1 bit but");
+  refuses("A\nB01\nC11\nD0\nB10\nC11\nD0\nE\n", 7, 2, "D0 repeats the direction of the previous row (line 4)");
+  refuses("A\nB01\nC11\nD2\nE\n", 4, 2, "D0 (left to right) or D1");
+  refuses("A\nB01\nC11\nD01\nE\n", 4, 3, "D0 (left to right) or D1");
+  refuses("A1\nB01\nC11\nD0\nE\n", 1, 2, "takes nothing");
+  refuses("A\nB0110\nC1010\nD0\nE\n", 3, 3, "warp 2 lifted by the B at line 2 but held here");
+  refuses("A\nX\nB01\nC11\nD0\nE\n", 2, 1, "unknown command 'X'");
+  refuses("A\nb01\nB01\nC11\nD0\nE\n", 2, 1, "commands are upper case: 'B'");
+  refuses("A\n B01\nB01\nC11\nD0\nE\n", 2, 1, "column 1");
+  refuses("@wcode version=2\nA\nB01\nC11\nD0\nE\n", 1, 16, "version 2 is not supported");
+  refuses("@machine warps=many\nA\nB01\nC11\nD0\nE\n", 1, 16, "whole number >= 1");
+  refuses("@row length_mm=-1\nA\nB01\nC11\nD0\nE\n", 1, 16, "length in millimetres");
+  refuses("@job piece=\"open\nA\nB01\nC11\nD0\nE\n", 1, 12, "unterminated");
+  refuses("@job piece\nA\nB01\nC11\nD0\nE\n", 1, 11, "expected key=value");
+  refuses("@job piece=a piece=b\nA\nB01\nC11\nD0\nE\n", 1, 14, "given twice");
+  refuses("@Job\nA\nB01\nC11\nD0\nE\n", 1, 2, "lower-case name");
+  refuses("@machine warps=2\n@machine warps=3\nA\nB01\nC11\nD0\nE\n", 2, 0, "one job runs on one machine");
+}
+
+TEST_CASE("wcode check: width within the machine", "[wcode][check]") {
+  auto program = [](int warps, const std::string& head) {
+    std::string b(static_cast<std::size_t>(warps), '0'), c(static_cast<std::size_t>(warps), '1');
+    return head + "A\nB" + b + "\nC" + c + "\nD0\nE\n";
+  };
+  CHECK(check(program(100, "")).ok());
+  refuses(program(101, ""), 2, 102, "drives 101 warps but the machine has 100 (limit from the prototype's default)");
+  CHECK(check(program(101, "@machine warps=144\n")).ok());
+  CheckOptions narrow;
+  narrow.machine_warps = 50;
+  refuses(program(51, "@machine warps=144\n"), 3, 52, "limit from --machine-warps", narrow);
+  refuses(program(20, "@machine warps=10\n"), 3, 12, "limit from @machine at line 1");
+  CheckOptions wide;
+  wide.machine_warps = 144;
+  CHECK(check(program(101, ""), wide).ok());
+}
+
+TEST_CASE("wcode check: all errors are reported, bounded, in line order", "[wcode][check]") {
+  std::string text = "A\n";
+  for (int i = 0; i < 30; ++i) text += "B0x\nC11\nD" + std::to_string(i % 2) + "\n";
+  text += "Q\n";  // no E: the structural error comes after 30 reader errors
+  CheckResult r = check(text);
+  CHECK(r.diagnostics.error_count() == 20);
+  CHECK(r.diagnostics.items()[0].where.line == 2);
+  CHECK(r.diagnostics.items()[19].where.line == 2 + 3 * 19);
+  CHECK_THAT(r.diagnostics.items().back().message, Catch::Contains("12 more errors not shown (32 in all)"));
+}
+
+TEST_CASE("wcode check: the caret format", "[wcode][check]") {
+  CheckResult r = check("A\nB0110\nC1010\nD0\nE\n");
+  CHECK(r.diagnostics.str() ==
+        "w.wcode:3:3: error: warp 2 lifted by the B at line 2 but held here (C bit 0); a held warp (blue) stays "
+        "down, a lifted one (magenta) is released\n  C1010\n    ^\n");
+}
+
+TEST_CASE("wcode: the directive key table matches the directive table", "[wcode][isa]") {
+  for (const auto& d : kDirectives) {
+    std::string keys;
+    for (const auto& k : kDirectiveKeys)
+      if (k.directive == d.name) {
+        if (!keys.empty()) keys += ' ';
+        keys += k.key;
+      }
+    CHECK(keys == d.keys);
+  }
+  for (const auto& k : kDirectiveKeys) CHECK(find_directive(k.directive) != nullptr);
+  for (const auto& o : kOps) CHECK(find_op(o.letter) == &spec(o.op));
+}

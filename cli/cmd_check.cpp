@@ -36,10 +36,11 @@ void register_check(Registry& r) {
   auto o = std::make_shared<CheckCliOptions>();
   CLI::App* app = r.add("check", "Validate a W-code file (strict or extended); exit 1 with located errors if bad",
                         [o] { return run_check(*o); });
-  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required();
+  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required()->type_name("FILE");
   app->add_option("--machine-warps", o->machine_warps,
                   "machine width in warps (default: the file's @machine warps=N, else the prototype's 100)")
-      ->check(CLI::Range(1, 1'000'000));
+      ->check(CLI::Range(1, 1'000'000))
+      ->type_name("N");
   app->add_flag("-q,--quiet", o->quiet, "print nothing when the file is valid");
 }
 

@@ -63,14 +63,18 @@ void register_knit2wcode(Registry& r) {
                         "Convert a knitting map (.knit) into W-code by Sec. 4.2 Steps 1-5 (extended form unless --strict)",
                         [o] { return run_knit2wcode(*o); });
   app->add_option("MAP", o->map, "the knitting map: rows of . # > < cells, top row first, ';' comments")
-      ->required();
+      ->required()
+      ->type_name("FILE");
   app->add_flag("--strict", o->strict, "write only the paper's A-E lines (no @directives or comments)");
-  app->add_option("-o,--output", o->output, "write the W-code to this file (atomically) instead of stdout ('-')");
+  app->add_option("-o,--output", o->output, "write the W-code to this file (atomically) instead of stdout ('-')")
+      ->type_name("FILE");
   app->add_option("--png", o->png,
                   "also draw the knitting and weaving maps: one side-by-side PNG, or two PNGs when this is a "
-                  "directory (or ends in '/')");
+                  "directory (or ends in '/')")
+      ->type_name("FILE|DIR");
   app->add_option("--machine-warps", o->machine_warps, "warps of the target machine (recorded as @machine warps=N)")
       ->check(CLI::Range(1, 1'000'000))
+      ->type_name("N")
       ->capture_default_str();
 }
 

@@ -16,8 +16,6 @@ namespace weave::wcode {
 
 namespace {
 
-using Rgb = std::array<std::uint8_t, 3>;
-
 // The paper's colours (Fig. software (c), (d)).
 constexpr Rgb kWhite{255, 255, 255};
 constexpr Rgb kGray{160, 160, 160};
@@ -26,27 +24,7 @@ constexpr Rgb kCyan{0, 200, 235};
 constexpr Rgb kGreen{40, 170, 60};
 constexpr Rgb kMagenta{215, 0, 215};
 constexpr Rgb kBlue{40, 80, 220};
-constexpr Rgb kGrid{70, 70, 70};
 constexpr Rgb kBackground{255, 255, 255};
-
-Rgb colour(Cell c) {
-  switch (c) {
-    case Cell::white: return kWhite;
-    case Cell::gray: return kGray;
-    case Cell::ltr: return kYellow;
-    case Cell::rtl: return kCyan;
-  }
-  return kWhite;
-}
-
-Rgb colour(Weave w) {
-  switch (w) {
-    case Weave::green: return kGreen;
-    case Weave::magenta: return kMagenta;
-    case Weave::blue: return kBlue;
-  }
-  return kGreen;
-}
 
 struct Raster {
   int width = 0;
@@ -57,9 +35,9 @@ struct Raster {
     for (int y = std::max(0, y0); y < std::min(height, y0 + h); ++y)
       for (int x = std::max(0, x0); x < std::min(width, x0 + w); ++x) {
         std::size_t o = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
-        px[o] = c[0];
-        px[o + 1] = c[1];
-        px[o + 2] = c[2];
+        px[o] = c.r;
+        px[o + 1] = c.g;
+        px[o + 2] = c.b;
       }
   }
 };
@@ -78,7 +56,7 @@ void draw(Raster& r, int x0, int y_bottom, int rows, int cols, int cell, At at) 
   const int h = rows * cell + (grid ? 1 : 0);
   const int w = cols * cell + (grid ? 1 : 0);
   const int y0 = y_bottom - h;
-  if (grid) r.fill(x0, y0, w, h, kGrid);
+  if (grid) r.fill(x0, y0, w, h, kGridColour);
   const int inner = grid ? cell - 1 : cell;
   const int off = grid ? 1 : 0;
   for (int i = 1; i <= rows; ++i)
@@ -134,6 +112,25 @@ auto weave_at(const WeavingMap& w) {
 }
 
 }  // namespace
+
+Rgb colour(Cell c) {
+  switch (c) {
+    case Cell::white: return kWhite;
+    case Cell::gray: return kGray;
+    case Cell::ltr: return kYellow;
+    case Cell::rtl: return kCyan;
+  }
+  return kWhite;
+}
+
+Rgb colour(Weave w) {
+  switch (w) {
+    case Weave::green: return kGreen;
+    case Weave::magenta: return kMagenta;
+    case Weave::blue: return kBlue;
+  }
+  return kGreen;
+}
 
 std::string knit_map_png(const KnitMap& k, const ImageOptions& opt) {
   int cell = cell_size(k.rows(), k.cols(), opt);

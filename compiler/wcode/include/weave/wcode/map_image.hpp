@@ -1,6 +1,7 @@
 // Pictures of the maps in the paper's colours (PNG): knitting map white/gray/yellow/cyan, weaving map green/magenta/blue.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,17 @@
 #include "weave/wcode/weaving_map.hpp"
 
 namespace weave::wcode {
+
+/// An 8-bit RGB colour.
+struct Rgb {
+  std::uint8_t r, g, b;
+  bool operator==(const Rgb&) const = default;
+};
+
+/// The paper's colours: white/gray/yellow (>)/cyan (<) for K, green/magenta/blue for W.
+Rgb colour(Cell c);
+Rgb colour(Weave w);
+inline constexpr Rgb kGridColour{70, 70, 70};
 
 struct ImageOptions {
   /// Side of one cell in pixels, grid line included. Large maps shrink it so the

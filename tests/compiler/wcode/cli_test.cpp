@@ -1,0 +1,174 @@
+// End-to-end tests of `weave knit2wcode` and `weave check`: exit codes 0/1/2, stdout bytes, files written.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "data_path.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void spit(const fs::path& p, const std::string& text) {
+  std::ofstream out(p, std::ios::binary);
+  out << text;
+}
+
+// A fresh scratch folder per test case, removed afterwards.
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    std::string tmpl = (fs::temp_directory_path() / "weave-cli-XXXXXX").string();
+    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
+    dir = tmpl;
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  fs::path operator/(const std::string& name) const { return dir / name; }
+};
+
+struct Run {
+  int code = -1;
+  std::string out, err;
+};
+
+std::string quoted(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+// Runs `weave ARGS` (args already shell-quoted where needed) in `cwd`.
+Run run_weave(const Scratch& s, const std::string& args) {
+  const std::string cmd = "cd " + quoted(s.dir.string()) + " && " + quoted(weave::test::weave_exe()) + " " + args +
+                          " >" + quoted((s / ".out").string()) + " 2>" + quoted((s / ".err").string());
+  int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(s / ".out");
+  r.err = slurp(s / ".err");
+  return r;
+}
+
+std::string acceptance(const std::string& name) { return weave::test::data_path("acceptance/knit/" + name); }
+
+}  // namespace
+
+TEST_CASE("cli knit2wcode: --strict reproduces the acceptance W-code on stdout", "[cli]") {
+  Scratch s;
+  for (const char* name : {"sample1", "sample2", "sample3"}) {
+    Run r = run_weave(s, "knit2wcode --strict " + quoted(acceptance(std::string(name) + ".knit")));
+    CHECK(r.code == 0);
+    CHECK(r.err.empty());
+    CHECK(r.out == slurp(acceptance(std::string(name) + ".wcode")));
+  }
+}
+
+TEST_CASE("cli knit2wcode: extended output to a file, then weave check accepts it", "[cli]") {
+  Scratch s;
+  fs::copy_file(acceptance("sample2.knit"), s / "cap.knit");
+  Run r = run_weave(s, "knit2wcode cap.knit -o cap.wcode");
+  REQUIRE(r.code == 0);
+  CHECK(r.out.empty());
+  const std::string ext = slurp(s / "cap.wcode");
+  CHECK(ext.rfind("@wcode version=1\n@job piece=cap source=cap.knit\n@machine name=prototype warps=100", 0) == 0);
+  Run c = run_weave(s, "check cap.wcode");
+  CHECK(c.code == 0);
+  CHECK(c.out == "cap.wcode: ok: 25 rows x 19 warps (machine limit 100 warps, from @machine at line 3)\n");
+  CHECK(run_weave(s, "check -q cap.wcode").out.empty());
+  // The strict form of the same map is the extended one without its non A-E lines.
+  Run strict = run_weave(s, "knit2wcode --strict cap.knit");
+  std::istringstream in(ext);
+  std::string line, dropped;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] >= 'A' && line[0] <= 'E') dropped += line + "\n";
+  CHECK(strict.out == dropped);
+}
+
+TEST_CASE("cli knit2wcode: an invalid map exits 1 with located rule errors and writes nothing", "[cli]") {
+  Scratch s;
+  spit(s / "bad.knit", "; two rows the same way\n>>>\n>>>\n");
+  Run r = run_weave(s, "knit2wcode bad.knit -o out.wcode --png out.png");
+  CHECK(r.code == 1);
+  CHECK(r.out.empty());
+  CHECK_THAT(r.err, Catch::StartsWith("bad.knit:2:1: error: rule 3 (consecutive rows alternate direction): row 2"));
+  CHECK_THAT(r.err, Catch::Contains("bad.knit:2:1: error: rule 4"));
+  CHECK(!fs::exists(s / "out.wcode"));
+  CHECK(!fs::exists(s / "out.png"));
+  spit(s / "garbage.knit", std::string("\x7f" "ELF\0\0", 6));
+  Run g = run_weave(s, "knit2wcode garbage.knit");
+  CHECK(g.code == 1);
+  CHECK_THAT(g.err, Catch::StartsWith("garbage.knit:1:1: error: not a text file"));
+  Run missing = run_weave(s, "knit2wcode nowhere.knit");
+  CHECK(missing.code == 1);
+  CHECK_THAT(missing.err, Catch::StartsWith("nowhere.knit: error: cannot read file"));
+}
+
+TEST_CASE("cli knit2wcode: --png writes one picture, or two into a folder", "[cli][png]") {
+  Scratch s;
+  fs::copy_file(acceptance("sample1.knit"), s / "s1.knit");
+  Run r = run_weave(s, "knit2wcode s1.knit --strict -o s1.wcode --png s1.png");
+  REQUIRE(r.code == 0);
+  CHECK(slurp(s / "s1.png").rfind("\x89PNG\r\n\x1a\n", 0) == 0);
+  fs::create_directory(s / "pics");
+  REQUIRE(run_weave(s, "knit2wcode s1.knit -o s1.wcode --png pics").code == 0);
+  CHECK(fs::exists(s / "pics" / "s1.knit.png"));
+  CHECK(fs::exists(s / "pics" / "s1.weave.png"));
+  for (const auto& e : fs::directory_iterator(s.dir))  // no temporary files left behind
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}
+
+TEST_CASE("cli knit2wcode: a map wider than the machine warns", "[cli]") {
+  Scratch s;
+  spit(s / "wide.knit", std::string(120, '>') + "\n");
+  Run r = run_weave(s, "knit2wcode wide.knit -o wide.wcode");
+  CHECK(r.code == 0);
+  CHECK_THAT(r.err, Catch::Contains("warning: the weaving map needs 121 warps but the machine has 100"));
+  CHECK(run_weave(s, "check wide.wcode").code == 1);
+  CHECK(run_weave(s, "check wide.wcode --machine-warps 121").code == 0);
+  Run w = run_weave(s, "knit2wcode wide.knit --machine-warps 121 -o wide.wcode");
+  CHECK(w.err.empty());
+  CHECK(run_weave(s, "check wide.wcode").code == 0);
+}
+
+TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and a caret", "[cli]") {
+  Scratch s;
+  spit(s / "bad.wcode", "A\nB0110\nC1010\nD0\n");
+  Run r = run_weave(s, "check bad.wcode");
+  CHECK(r.code == 1);
+  CHECK(r.out.empty());
+  CHECK(r.err ==
+        "bad.wcode:3:3: error: warp 2 lifted by the B at line 2 but held here (C bit 0); a held warp (blue) stays "
+        "down, a lifted one (magenta) is released\n  C1010\n    ^\n"
+        "bad.wcode:4: error: the job does not end with E; add a line 'E' after the last row\n  D0\n");
+  spit(s / "empty.wcode", "");
+  CHECK(run_weave(s, "check empty.wcode").code == 1);
+  spit(s / "crlf.wcode", "A\r\nB01\r\nC11\r\nD0\r\nE\r\n");
+  CHECK(run_weave(s, "check crlf.wcode").code == 0);
+}
+
+TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
+  Scratch s;
+  CHECK(run_weave(s, "check").code == 2);
+  CHECK(run_weave(s, "knit2wcode").code == 2);
+  CHECK(run_weave(s, "knit2wcode a.knit --bogus").code == 2);
+  CHECK(run_weave(s, "check a.wcode --machine-warps 0").code == 2);
+  Run h = run_weave(s, "knit2wcode --help");
+  CHECK(h.code == 0);
+  CHECK_THAT(h.out, Catch::Contains("--strict") && Catch::Contains("--png") && Catch::Contains("-o"));
+  CHECK(run_weave(s, "check --help").code == 0);
+}

@@ -1,0 +1,152 @@
+// Tests of the map pictures (decoded back with libpng) and of atomic file output.
+#include <catch2/catch.hpp>
+
+#include <png.h>
+#include <sys/stat.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "weave/wcode/atomic_file.hpp"
+#include "weave/wcode/knit_text.hpp"
+#include "weave/wcode/map_image.hpp"
+
+using namespace weave::wcode;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> px;
+  Rgb at(int x, int y) const {
+    std::size_t o = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+    return {px[o], px[o + 1], px[o + 2]};
+  }
+};
+
+Image decode(const std::string& bytes) {
+  png_image img{};
+  img.version = PNG_IMAGE_VERSION;
+  REQUIRE(png_image_begin_read_from_memory(&img, bytes.data(), bytes.size()));
+  img.format = PNG_FORMAT_RGB;
+  Image out;
+  out.width = static_cast<int>(img.width);
+  out.height = static_cast<int>(img.height);
+  out.px.resize(PNG_IMAGE_SIZE(img));
+  REQUIRE(png_image_finish_read(&img, nullptr, out.px.data(), 0, nullptr));
+  return out;
+}
+
+KnitMap knit(const std::string& text) {
+  return parse_knit(std::make_shared<const weave::lang::SourceFile>("t.knit", text)).map;
+}
+
+// Centre pixel of cell (row, col) in a picture of `rows` rows drawn at 8 px per cell, offset (x0, y0).
+Rgb cell(const Image& im, int rows, int row, int col, int x0 = 0, int y0 = 0) {
+  return im.at(x0 + (col - 1) * 8 + 4, y0 + (rows - row) * 8 + 4);
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct Scratch {
+  fs::path dir;
+  Scratch() {
+    std::string tmpl = (fs::temp_directory_path() / "weave-atomic-XXXXXX").string();
+    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
+    dir = tmpl;
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::permissions(dir, fs::perms::owner_all, ec);
+    fs::remove_all(dir, ec);
+  }
+  std::size_t entries() const {
+    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+  }
+};
+
+}  // namespace
+
+TEST_CASE("map image: knitting map cells in the paper's colours, row 1 at the bottom", "[png]") {
+  // From the top: '<<', '>#', '.<' (drawing does not need a valid map).
+  KnitMap k = knit("<<\n>#\n.<\n");
+  Image im = decode(knit_map_png(k));
+  CHECK(im.width == 2 * 8 + 1);
+  CHECK(im.height == 3 * 8 + 1);
+  CHECK(cell(im, 3, 1, 1) == colour(Cell::white));
+  CHECK(cell(im, 3, 1, 2) == colour(Cell::rtl));
+  CHECK(cell(im, 3, 2, 1) == colour(Cell::ltr));
+  CHECK(cell(im, 3, 2, 2) == colour(Cell::gray));
+  CHECK(cell(im, 3, 3, 1) == colour(Cell::rtl));
+  CHECK(im.at(0, 0) == kGridColour);
+  CHECK(im.at(8, 5) == kGridColour);
+  CHECK(colour(Cell::ltr) == Rgb{255, 215, 0});
+}
+
+TEST_CASE("map image: weaving map and the side-by-side picture", "[png]") {
+  KnitMap k = knit(">>\n<#\n>>\n");
+  WeavingMap w = build_weaving_map(k);  // rows from the top: mgm gbb mgm gmg
+  Image im = decode(weaving_map_png(w));
+  CHECK(im.width == 3 * 8 + 1);
+  CHECK(im.height == 4 * 8 + 1);
+  CHECK(cell(im, 4, 1, 1) == colour(Weave::green));
+  CHECK(cell(im, 4, 1, 2) == colour(Weave::magenta));
+  CHECK(cell(im, 4, 3, 2) == colour(Weave::blue));
+  CHECK(cell(im, 4, 3, 3) == colour(Weave::blue));
+  CHECK(cell(im, 4, 4, 1) == colour(Weave::magenta));
+
+  Image both = decode(maps_png(k, w));
+  // Margin 8, knitting map 17 px wide, gap 16, weaving map 25 px wide, margin 8; bottoms aligned.
+  CHECK(both.width == 8 + 17 + 16 + 25 + 8);
+  CHECK(both.height == 8 + 33 + 8);
+  const int bottom = 8 + 33;
+  CHECK(both.at(8 + 4, bottom - 4) == colour(Cell::ltr));  // K(1,1)
+  CHECK(both.at(8 + 17 + 16 + 8 + 4, bottom - 4) == colour(Weave::magenta));  // W(1,2)
+  CHECK(both.at(8 + 4, 8 + 4) == Rgb{255, 255, 255});  // above the shorter knitting map
+}
+
+TEST_CASE("map image: large maps shrink their cells", "[png]") {
+  KnitMap k(2, 3000, Cell::ltr);
+  ImageOptions opt;
+  opt.max_side = 4000;
+  Image im = decode(knit_map_png(k, opt));
+  CHECK(im.width <= 4000);
+  CHECK(im.width >= 3000);
+}
+
+TEST_CASE("atomic file: writes, replaces, keeps modes and links, and never leaves a temp file", "[atomic]") {
+  Scratch s;
+  const fs::path f = s.dir / "out.wcode";
+  write_file_atomic(f.string(), "one\n");
+  CHECK(slurp(f) == "one\n");
+  ::chmod(f.c_str(), 0600);
+  write_file_atomic(f.string(), "two\n");
+  CHECK(slurp(f) == "two\n");
+  CHECK((fs::status(f).permissions() & fs::perms::all) == (fs::perms::owner_read | fs::perms::owner_write));
+  fs::create_symlink("out.wcode", s.dir / "link.wcode");
+  write_file_atomic((s.dir / "link.wcode").string(), "three\n");
+  CHECK(fs::is_symlink(s.dir / "link.wcode"));
+  CHECK(slurp(f) == "three\n");
+  CHECK(s.entries() == 2);
+
+  CHECK_THROWS_AS(write_file_atomic(s.dir.string(), "x"), weave::lang::UserError);
+  CHECK_THROWS_AS(write_file_atomic((s.dir / "no" / "such.wcode").string(), "x"), weave::lang::UserError);
+  try {
+    write_file_atomic((s.dir / "no" / "such.wcode").string(), "x");
+  } catch (const weave::lang::UserError& e) {
+    CHECK_THAT(format(e.diagnostics().items()[0]), Catch::EndsWith("such.wcode: error: cannot write file: No such file or directory\n"));
+  }
+  CHECK(s.entries() == 2);
+
+  // Devices are written in place, never replaced.
+  write_file_atomic("/dev/null", "discarded");
+  CHECK(fs::is_character_file("/dev/null"));
+}

@@ -4,6 +4,7 @@ add_library(weave_wcode
   src/knit_rules.cpp
   src/knit_text.cpp
   src/make_program.cpp
+  src/program.cpp
   src/map_image.cpp
   src/wcode_reader.cpp
   src/wcode_writer.cpp

@@ -224,3 +224,27 @@ TEST_CASE("wcode: the directive key table matches the directive table", "[wcode]
   for (const auto& k : kDirectiveKeys) CHECK(find_directive(k.directive) != nullptr);
   for (const auto& o : kOps) CHECK(find_op(o.letter) == &spec(o.op));
 }
+
+TEST_CASE("wcode: row views, header directives and descriptions for the runtime", "[wcode][program]") {
+  JobInfo job;
+  job.inlays = {{1, "wire"}};
+  Program p = make_program(weaving("<<\n>>\n"), job);
+  auto rows = rows_of(p);
+  REQUIRE(rows.size() == 3);
+  CHECK(rows[0].index == 1);
+  CHECK(rows[0].shuttle->direction == 1);
+  CHECK(rows[1].directives.size() == 2);  // @inlay, @row
+  CHECK(rows[1].directives[0]->name == "inlay");
+  CHECK(rows[2].lift->bits == std::vector<std::uint8_t>{0, 1, 0});
+  const Directive* m = header_directive(p, "machine");
+  REQUIRE(m);
+  CHECK(m->get("warps", "") == "100");
+  CHECK(header_directive(p, "row") == nullptr);
+  CHECK(describe(*rows[1].lift) == "B lift: warps 1, 3 of 3 up");
+  CHECK(describe(*rows[0].release) == "C release: warps 1, 2, 3 of 3 released");
+  CHECK(describe(*rows[0].shuttle) == "D shuttle: right to left");
+  Instruction e;
+  e.op = Op::end;
+  CHECK(describe(e) == "E end");
+  CHECK_THROWS_AS(rows_of(Program{}), weave::lang::InternalError);
+}

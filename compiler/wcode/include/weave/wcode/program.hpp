@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -48,5 +49,26 @@ using Statement = std::variant<Instruction, Directive, Comment>;
 struct Program {
   std::vector<Statement> statements;
 };
+
+/// One woven row of a valid program, as the runtime executes it: the directives met
+/// since the previous row's D (e.g. @row, @inlay, @pause), then B, C, D.
+/// Pointers are into the Program, which must outlive the view.
+struct RowView {
+  int index = 0;  ///< 1-based weaving row
+  std::vector<const Directive*> directives;
+  const Instruction* lift = nullptr;     ///< B
+  const Instruction* release = nullptr;  ///< C
+  const Instruction* shuttle = nullptr;  ///< D
+};
+
+/// The rows of `p` in order. Precondition: `p` passes check_wcode/check_program
+/// (InternalError otherwise). O(statements).
+std::vector<RowView> rows_of(const Program& p);
+
+/// The first directive named `name` before A (job-level metadata such as @machine), or nullptr.
+const Directive* header_directive(const Program& p, std::string_view name);
+
+/// One instruction in words, from the ISA table: "B lift: warps 2, 4 of 5 up".
+std::string describe(const Instruction& in);
 
 }  // namespace weave::wcode

@@ -4,11 +4,9 @@
 #include <png.h>
 #include <sys/stat.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
+#include "test_files.hpp"
 #include "weave/wcode/atomic_file.hpp"
 #include "weave/wcode/knit_text.hpp"
 #include "weave/wcode/map_image.hpp"
@@ -48,30 +46,6 @@ KnitMap knit(const std::string& text) {
 Rgb cell(const Image& im, int rows, int row, int col, int x0 = 0, int y0 = 0) {
   return im.at(x0 + (col - 1) * 8 + 4, y0 + (rows - row) * 8 + 4);
 }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-struct Scratch {
-  fs::path dir;
-  Scratch() {
-    std::string tmpl = (fs::temp_directory_path() / "weave-atomic-XXXXXX").string();
-    REQUIRE(::mkdtemp(tmpl.data()) != nullptr);
-    dir = tmpl;
-  }
-  ~Scratch() {
-    std::error_code ec;
-    fs::permissions(dir, fs::perms::owner_all, ec);
-    fs::remove_all(dir, ec);
-  }
-  std::size_t entries() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
-  }
-};
 
 }  // namespace
 
@@ -123,7 +97,8 @@ TEST_CASE("map image: large maps shrink their cells", "[png]") {
 }
 
 TEST_CASE("atomic file: writes, replaces, keeps modes and links, and never leaves a temp file", "[atomic]") {
-  Scratch s;
+  weave::test::Scratch s;
+  using weave::test::slurp;
   const fs::path f = s.dir / "out.wcode";
   write_file_atomic(f.string(), "one\n");
   CHECK(slurp(f) == "one\n");

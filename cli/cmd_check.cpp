@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "weave/wcode/load_source.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
 namespace weave::cli {
@@ -18,7 +19,7 @@ struct CheckCliOptions {
 };
 
 int run_check(const CheckCliOptions& o) {
-  auto src = lang::SourceFile::load(o.file);
+  auto src = wcode::load_source(o.file);
   wcode::CheckOptions opt;
   if (o.machine_warps > 0) opt.machine_warps = o.machine_warps;
   wcode::CheckResult r = wcode::check_wcode(*src, opt);

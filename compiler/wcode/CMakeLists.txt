@@ -3,6 +3,7 @@ add_library(weave_wcode
   src/atomic_file.cpp
   src/knit_rules.cpp
   src/knit_text.cpp
+  src/load_source.cpp
   src/make_program.cpp
   src/program.cpp
   src/map_image.cpp

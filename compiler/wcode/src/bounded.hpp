@@ -85,6 +85,13 @@ inline bool is_binary_byte(char c) {
   return (u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f;
 }
 
+/// A hint when byte `k` of `line` starts a UTF-8 byte order mark at the top of the file.
+inline std::string bom_hint(const lang::SourceFile& src, int line, std::size_t k) {
+  if (line == 1 && k == 0 && src.text().rfind("\xEF\xBB\xBF", 0) == 0)
+    return "this is a UTF-8 byte order mark: save the file without it";
+  return {};
+}
+
 /// Splits text into lines (without '\n' and without one trailing '\r'); a final line
 /// without '\n' counts. Calls f(line_number, line_view, had_cr).
 template <typename F>

@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include "bounded.hpp"
+#include "weave/wcode/load_source.hpp"
 
 namespace weave::wcode {
 
@@ -46,9 +47,10 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
     if (cells.empty()) return true;
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (is_cell(cells[k])) continue;
-      std::string hint = cells[k] == ' ' || cells[k] == '\t'
-                             ? " (blanks are only allowed after the last cell)"
-                             : (cells[k] == '/' || cells[k] == '%' ? " (comment lines start with ';')" : "");
+      std::string hint = detail::bom_hint(src, line, k);
+      if (!hint.empty()) hint = " (" + hint + ")";
+      if (cells[k] == ' ' || cells[k] == '\t') hint = " (blanks are only allowed after the last cell)";
+      if (cells[k] == '/' || cells[k] == '%') hint = " (comment lines start with ';')";
       diags.error(src, line, static_cast<int>(k) + 1,
                   fmt::format("bad cell {}: a cell is '.' (white), '#' (gray), '>' (stitch left to right) "
                               "or '<' (stitch right to left){}",
@@ -92,7 +94,7 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
 }
 
 KnitFile load_knit(const std::string& path, std::size_t max_errors) {
-  return parse_knit(lang::SourceFile::load(path), max_errors);
+  return parse_knit(load_source(path), max_errors);
 }
 
 std::string write_knit(const KnitMap& map, std::string_view comment) {

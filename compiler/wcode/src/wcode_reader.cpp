@@ -9,6 +9,7 @@
 
 #include "bounded.hpp"
 #include "weave/wcode/isa.hpp"
+#include "weave/wcode/load_source.hpp"
 #include "weave/wcode/wcode_writer.hpp"
 
 namespace weave::wcode {
@@ -78,6 +79,7 @@ public:
     if (const OpSpec* op = find_op(c)) return instruction(no, l, *op);
     std::string hint;
     if (c == ' ' || c == '\t') hint = "; commands start in column 1, without blanks before them";
+    else if (!detail::bom_hint(src_, no, 0).empty()) hint = "; " + detail::bom_hint(src_, no, 0);
     else if (find_op(static_cast<char>(c - 'a' + 'A')) && c >= 'a' && c <= 'z') hint = fmt::format("; commands are upper case: '{}'", static_cast<char>(c - 'a' + 'A'));
     diags_.error(src_, no, 1,
                  fmt::format("unknown command {}: a W-code line is one of A-E, a '; comment' or an '@directive'{}",
@@ -519,7 +521,7 @@ Program read_wcode(const lang::SourceFile& src, const CheckOptions& options) {
 }
 
 Program load_wcode(const std::string& path, const CheckOptions& options) {
-  return read_wcode(*lang::SourceFile::load(path), options);
+  return read_wcode(*load_source(path), options);
 }
 
 CheckResult check_program(const Program& p, const CheckOptions& options, const std::string& name) {

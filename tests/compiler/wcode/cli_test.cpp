@@ -149,3 +149,12 @@ TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
   CHECK_THAT(h.out, Catch::Contains("--strict") && Catch::Contains("--png") && Catch::Contains("-o"));
   CHECK(run_weave(s, "check --help").code == 0);
 }
+
+TEST_CASE("cli: a directory given as input is refused", "[cli]") {
+  Scratch s;
+  fs::create_directory(s / "d");
+  Run c = run_weave(s, "check d");
+  CHECK(c.code == 1);
+  CHECK(c.err == "d: error: is a directory, not a file\n");
+  CHECK(run_weave(s, "knit2wcode d").code == 1);
+}

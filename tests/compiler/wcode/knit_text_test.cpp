@@ -110,3 +110,9 @@ TEST_CASE("knit writer: round trip of the text and of random maps", "[knit][writ
     CHECK(parse(write_knit(m, "x")).map == m);
   }
 }
+
+TEST_CASE("knit reader: a byte order mark gets a hint", "[knit][reader]") {
+  auto d = refused("\xEF\xBB\xBF>>\n");
+  CHECK(d.items()[0].where.column == 1);
+  CHECK_THAT(d.items()[0].message, Catch::Contains("byte 0xEF") && Catch::Contains("byte order mark"));
+}

@@ -59,9 +59,9 @@ int run_knit2wcode(const Knit2WcodeOptions& o) {
 
 void register_knit2wcode(Registry& r) {
   auto o = std::make_shared<Knit2WcodeOptions>();
-  CLI::App* app = r.add("knit2wcode",
-                        "Convert a knitting map (.knit) into W-code by Sec. 4.2 Steps 1-5 (extended form unless --strict)",
-                        [o] { return run_knit2wcode(*o); });
+  CLI::App* app = r.add(
+      "knit2wcode", "Convert a knitting map (.knit) into W-code by Sec. 4.2 Steps 1-5 (extended form unless --strict)",
+      [o] { return run_knit2wcode(*o); });
   app->add_option("MAP", o->map, "the knitting map: rows of . # > < cells, top row first, ';' comments")
       ->required()
       ->type_name("FILE");

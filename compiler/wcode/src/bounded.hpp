@@ -21,7 +21,10 @@ public:
 
   /// Checks run in phases that each report in line order; each phase keeps its own
   /// first `limit` errors so that the merged, sorted list shows the first ones in the file.
-  void next_phase() { phase_errors_ = 0; phase_items_ = 0; }
+  void next_phase() {
+    phase_errors_ = 0;
+    phase_items_ = 0;
+  }
 
   void add(lang::Diagnostic d) {
     if (d.severity == lang::Severity::error) {
@@ -55,9 +58,8 @@ public:
       out.add(std::move(d));
     }
     if (errors_ > limit_)
-      out.note(lang::Location{file_, 0, 0},
-               fmt::format("{} more error{} not shown ({} in all)", errors_ - limit_,
-                           errors_ - limit_ == 1 ? "" : "s", errors_));
+      out.note(lang::Location{file_, 0, 0}, fmt::format("{} more error{} not shown ({} in all)", errors_ - limit_,
+                                                        errors_ - limit_ == 1 ? "" : "s", errors_));
     return out;
   }
 

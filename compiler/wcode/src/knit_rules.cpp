@@ -9,8 +9,8 @@ namespace {
 
 // What a row looks like to the rules: its stitch extent and direction.
 struct RowShape {
-  int first_col = 0;  // leftmost stitch, 0 = none
-  int last_col = 0;   // rightmost stitch
+  int first_col = 0;       // leftmost stitch, 0 = none
+  int last_col = 0;        // rightmost stitch
   Cell dir = Cell::white;  // ltr/rtl when the row has stitches of one direction, else white
   int start() const { return dir == Cell::ltr ? first_col : last_col; }  // first stitch made
   int end() const { return dir == Cell::ltr ? last_col : first_col; }    // last stitch made
@@ -73,7 +73,8 @@ KnitCheck check_knit(const KnitMap& map, std::size_t limit) {
     // Rule 1: at least one stitch, all of one direction.
     if (s.first_col == 0) {
       out.add(KnitRule::one_direction, i, 1,
-              fmt::format("row {} (from the bottom) has no stitch; put at least one '>' or '<' in it, or remove the row", i));
+              fmt::format(
+                  "row {} (from the bottom) has no stitch; put at least one '>' or '<' in it, or remove the row", i));
     } else if (s.dir == Cell::white) {
       Cell first = map.at(i, s.first_col);
       for (int j = s.first_col + 1; j <= s.last_col; ++j)
@@ -97,9 +98,8 @@ KnitCheck check_knit(const KnitMap& map, std::size_t limit) {
                 out.wants_detail()
                     ? fmt::format("row {} (from the bottom) has a gap at column{} {} between its stitches in "
                                   "columns {} and {}; a row is one unbroken run of stitches",
-                                  i, k - j > 1 ? "s" : "", k - j > 1 ? fmt::format("{}-{}", j, k - 1)
-                                                                     : std::to_string(j),
-                                  j - 1, k)
+                                  i, k - j > 1 ? "s" : "",
+                                  k - j > 1 ? fmt::format("{}-{}", j, k - 1) : std::to_string(j), j - 1, k)
                     : std::string());
       }
     }

@@ -31,9 +31,9 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
   auto bin = std::find_if(text.begin(), text.end(), detail::is_binary_byte);
   if (bin != text.end()) {
     auto [line, col] = src.position(static_cast<std::size_t>(bin - text.begin()));
-    diags.error(src, line, col,
-                fmt::format("not a text file ({} here); a .knit file is text: rows of . # > < cells",
-                            detail::show_byte(*bin)));
+    diags.error(
+        src, line, col,
+        fmt::format("not a text file ({} here); a .knit file is text: rows of . # > < cells", detail::show_byte(*bin)));
     throw lang::UserError(diags.finish());
   }
 
@@ -88,7 +88,8 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
   for (int k = 0; k < n; ++k) {
     int row = n - k;  // the first row line is the top row N
     out.row_lines[static_cast<std::size_t>(row - 1)] = lines[static_cast<std::size_t>(k)];
-    for (int j = 1; j <= m; ++j) out.map.set(row, j, static_cast<Cell>(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j - 1)]));
+    for (int j = 1; j <= m; ++j)
+      out.map.set(row, j, static_cast<Cell>(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j - 1)]));
   }
   return out;
 }

@@ -8,8 +8,8 @@ namespace weave::wcode {
 lang::SourcePtr load_source(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw lang::UserError(lang::Diagnostic::at(lang::Severity::error, lang::Location{path, 0, 0},
-                                               "is a directory, not a file"));
+    throw lang::UserError(
+        lang::Diagnostic::at(lang::Severity::error, lang::Location{path, 0, 0}, "is a directory, not a file"));
   return lang::SourceFile::load(path);
 }
 

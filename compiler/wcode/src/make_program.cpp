@@ -35,7 +35,8 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
   WEAVE_ASSERT(job.row_weft_length_mm.empty() || static_cast<int>(job.row_weft_length_mm.size()) == rows,
                fmt::format("row_weft_length_mm has {} entries for {} rows", job.row_weft_length_mm.size(), rows));
   for (const auto& in : job.inlays)
-    WEAVE_ASSERT(in.after_row >= 0 && in.after_row < rows, fmt::format("in-lay after row {} of {}", in.after_row, rows));
+    WEAVE_ASSERT(in.after_row >= 0 && in.after_row < rows,
+                 fmt::format("in-lay after row {} of {}", in.after_row, rows));
   for (double v : job.row_weft_length_mm) WEAVE_ASSERT(v >= 0, "weft lengths are >= 0");
 
   Program p;
@@ -65,9 +66,8 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
     if (!job.warp_materials[j].empty())
       out.emplace_back(directive("warp", {{"index", std::to_string(j + 1)}, {"material", job.warp_materials[j]}}));
   if (!job.weft_material.empty()) out.emplace_back(directive("weft", {{"material", job.weft_material}}));
-  out.emplace_back(Comment{fmt::format("weaving map: {} rows x {} warps (knitting map {} x {})", rows, warps,
-                                       rows - 1, warps - 1),
-                           0});
+  out.emplace_back(Comment{
+      fmt::format("weaving map: {} rows x {} warps (knitting map {} x {})", rows, warps, rows - 1, warps - 1), 0});
 
   out.emplace_back(op(Op::init));
   for (int i = 1; i <= rows; ++i) {

@@ -34,7 +34,8 @@ struct Raster {
   void fill(int x0, int y0, int w, int h, Rgb c) {
     for (int y = std::max(0, y0); y < std::min(height, y0 + h); ++y)
       for (int x = std::max(0, x0); x < std::min(width, x0 + w); ++x) {
-        std::size_t o = (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
+        std::size_t o =
+            (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
         px[o] = c.r;
         px[o + 1] = c.g;
         px[o + 2] = c.b;
@@ -88,8 +89,8 @@ bool encode_into(const Raster& r, std::string& out) {
     return false;
   }
   png_set_write_fn(png, &out, write_bytes, flush_nothing);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(r.width), static_cast<png_uint_32>(r.height), 8,
-               PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(r.width), static_cast<png_uint_32>(r.height), 8, PNG_COLOR_TYPE_RGB,
+               PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_write_info(png, info);
   for (int y = 0; y < r.height; ++y)
     png_write_row(png, r.px.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(r.width) * 3);

@@ -73,9 +73,7 @@ std::string describe(const Instruction& in) {
                         : fmt::format(": warp{} {} of {} {}", count == 1 ? "" : "s", set, in.bits.size(), what);
       break;
     }
-    case Payload::direction:
-      out += in.direction == 0 ? ": left to right" : ": right to left";
-      break;
+    case Payload::direction: out += in.direction == 0 ? ": left to right" : ": right to left"; break;
   }
   return out;
 }

@@ -78,9 +78,12 @@ public:
     if (c == '@') return directive(no, l);
     if (const OpSpec* op = find_op(c)) return instruction(no, l, *op);
     std::string hint;
-    if (c == ' ' || c == '\t') hint = "; commands start in column 1, without blanks before them";
-    else if (!detail::bom_hint(src_, no, 0).empty()) hint = "; " + detail::bom_hint(src_, no, 0);
-    else if (find_op(static_cast<char>(c - 'a' + 'A')) && c >= 'a' && c <= 'z') hint = fmt::format("; commands are upper case: '{}'", static_cast<char>(c - 'a' + 'A'));
+    if (c == ' ' || c == '\t')
+      hint = "; commands start in column 1, without blanks before them";
+    else if (!detail::bom_hint(src_, no, 0).empty())
+      hint = "; " + detail::bom_hint(src_, no, 0);
+    else if (c >= 'a' && c <= 'z' && find_op(static_cast<char>(c - 'a' + 'A')))
+      hint = fmt::format("; commands are upper case: '{}'", static_cast<char>(c - 'a' + 'A'));
     diags_.error(src_, no, 1,
                  fmt::format("unknown command {}: a W-code line is one of A-E, a '; comment' or an '@directive'{}",
                              show_byte(c), hint));
@@ -118,9 +121,8 @@ private:
             continue;
           }
           diags_.error(src_, no, static_cast<int>(k) + 2,
-                       fmt::format("{} in the bits of {} ({}): every warp bit is 0 or 1{}", show_byte(b) ,
-                                   op.letter, op.name,
-                                   b == ' ' || b == '\t' ? "; a W-code command has no blanks" : ""));
+                       fmt::format("{} in the bits of {} ({}): every warp bit is 0 or 1{}", show_byte(b), op.letter,
+                                   op.name, b == ' ' || b == '\t' ? "; a W-code command has no blanks" : ""));
           bad = true;
           break;
         }
@@ -153,8 +155,8 @@ private:
     }
     if (k < l.size() && l[k] != ' ' && l[k] != '\t') {
       diags_.error(src_, no, static_cast<int>(k) + 1,
-                   fmt::format("{} after the directive name @{}; separate key=value pairs with blanks",
-                               show_byte(l[k]), d.name));
+                   fmt::format("{} after the directive name @{}; separate key=value pairs with blanks", show_byte(l[k]),
+                               d.name));
       return;
     }
     std::vector<int> key_cols;
@@ -247,8 +249,8 @@ private:
       int vcol = col + static_cast<int>(key.size()) + 1;
       if (!ks) {
         diags_.warning(src_, no, col,
-                       fmt::format("unknown key '{}' for @{} (known: {}); it is kept but means nothing", key,
-                                   d.name, directive_keys(d.name)));
+                       fmt::format("unknown key '{}' for @{} (known: {}); it is kept but means nothing", key, d.name,
+                                   directive_keys(d.name)));
         continue;
       }
       long long n = 0;
@@ -257,29 +259,31 @@ private:
         case ValueKind::text: break;
         case ValueKind::positive:
           if (!parse_int(value, n) || n < 1 || n > 1'000'000'000) {
-            diags_.error(src_, no, vcol, fmt::format("@{} {} must be a whole number >= 1, not \"{}\"", d.name, key, value));
+            diags_.error(src_, no, vcol,
+                         fmt::format("@{} {} must be a whole number >= 1, not \"{}\"", d.name, key, value));
             ok = false;
           }
           break;
         case ValueKind::natural:
           if (!parse_int(value, n) || n > 1'000'000'000) {
-            diags_.error(src_, no, vcol, fmt::format("@{} {} must be a whole number >= 0, not \"{}\"", d.name, key, value));
+            diags_.error(src_, no, vcol,
+                         fmt::format("@{} {} must be a whole number >= 0, not \"{}\"", d.name, key, value));
             ok = false;
           }
           break;
         case ValueKind::length_mm:
           if (!parse_length(value, x)) {
-            diags_.error(src_, no, vcol,
-                         fmt::format("@{} {} must be a length in millimetres like 2 or 1.5, not \"{}\"", d.name, key,
-                                     value));
+            diags_.error(
+                src_, no, vcol,
+                fmt::format("@{} {} must be a length in millimetres like 2 or 1.5, not \"{}\"", d.name, key, value));
             ok = false;
           }
           break;
       }
       if (ok && d.name == "wcode" && key == "version" && n != kWcodeVersion) {
-        diags_.error(src_, no, vcol,
-                     fmt::format("W-code version {} is not supported; this weave reads version {}", value,
-                                 kWcodeVersion));
+        diags_.error(
+            src_, no, vcol,
+            fmt::format("W-code version {} is not supported; this weave reads version {}", value, kWcodeVersion));
         ok = false;
       }
       if (ok && d.name == "machine" && key == "warps") machine_lines.emplace_back(no, static_cast<int>(n));
@@ -295,7 +299,8 @@ private:
 // no lift while held, the machine's width.
 class Structure {
 public:
-  Structure(const lang::SourceFile& src, BoundedDiagnostics& diags, const Reader& r) : src_(src), diags_(diags), r_(r) {}
+  Structure(const lang::SourceFile& src, BoundedDiagnostics& diags, const Reader& r)
+      : src_(src), diags_(diags), r_(r) {}
 
   WcodeSummary run(const CheckOptions& options) {
     WcodeSummary sum;
@@ -311,17 +316,19 @@ public:
     }
     for (std::size_t k = 1; k < r_.machine_lines.size(); ++k)
       if (r_.machine_lines[k].second != r_.machine_lines.front().second)
-        diags_.error(src_, r_.machine_lines[k].first, 0,
-                     fmt::format("@machine says {} warps here but {} at line {}; one job runs on one machine",
-                                 r_.machine_lines[k].second, r_.machine_lines.front().second,
-                                 r_.machine_lines.front().first));
+        diags_.error(
+            src_, r_.machine_lines[k].first, 0,
+            fmt::format("@machine says {} warps here but {} at line {}; one job runs on one machine",
+                        r_.machine_lines[k].second, r_.machine_lines.front().second, r_.machine_lines.front().first));
 
     for (const auto& s : r_.program.statements) {
-      if (const auto* in = std::get_if<Instruction>(&s)) instruction(*in);
+      if (const auto* in = std::get_if<Instruction>(&s))
+        instruction(*in);
       else if (const auto* d = std::get_if<Directive>(&s)) {
         if (state_ == State::after_e)
-          diags_.error(src_, d->line, 1,
-                       fmt::format("@{} after E (line {}): only comments and blank lines may follow E", d->name, e_line_));
+          diags_.error(
+              src_, d->line, 1,
+              fmt::format("@{} after E (line {}): only comments and blank lines may follow E", d->name, e_line_));
       }
     }
     finish();
@@ -348,9 +355,9 @@ private:
       return;
     }
     if (state_ == State::before_a && in.op != Op::init) {
-      diags_.error(src_, in.line, 1,
-                   fmt::format("W-code starts with A (init), but the first command is {}; add a line 'A' before it",
-                               letter));
+      diags_.error(
+          src_, in.line, 1,
+          fmt::format("W-code starts with A (init), but the first command is {}; add a line 'A' before it", letter));
       state_ = State::row_or_e;
     }
     if (in.op != Op::init && in.op != Op::end) any_row_ = true;
@@ -360,7 +367,8 @@ private:
           state_ = State::row_or_e;
           a_line_ = in.line;
         } else {
-          diags_.error(src_, in.line, 1, fmt::format("a second A (the first is at line {}); A appears once, first", a_line_));
+          diags_.error(src_, in.line, 1,
+                       fmt::format("a second A (the first is at line {}); A appears once, first", a_line_));
         }
         break;
       case Op::lift:
@@ -395,7 +403,8 @@ private:
           diags_.error(src_, in.line, 1,
                        fmt::format("expected C (release) after the B at line {}; each row is B, C, D", b_->line));
         else if (state_ != State::need_d)
-          diags_.error(src_, in.line, 1, "D without a B and C before it; each row is B (lift), C (release), D (shuttle)");
+          diags_.error(src_, in.line, 1,
+                       "D without a B and C before it; each row is B (lift), C (release), D (shuttle)");
         if (!malformed(in)) {
           if (last_d_ && last_d_->direction == in.direction)
             diags_.error(src_, in.line, 2,
@@ -495,9 +504,9 @@ CheckResult check_wcode(const lang::SourceFile& src, const CheckOptions& options
   auto bin = std::find_if(text.begin(), text.end(), detail::is_binary_byte);
   if (bin != text.end()) {
     auto [line, col] = src.position(static_cast<std::size_t>(bin - text.begin()));
-    diags.error(src, line, col,
-                fmt::format("not a text file ({} here); W-code is text: lines A, B<bits>, C<bits>, D0/D1, E",
-                            show_byte(*bin)));
+    diags.error(
+        src, line, col,
+        fmt::format("not a text file ({} here); W-code is text: lines A, B<bits>, C<bits>, D0/D1, E", show_byte(*bin)));
     out.diagnostics = diags.finish();
     return out;
   }

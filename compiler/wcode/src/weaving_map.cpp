@@ -17,8 +17,10 @@ WeavingMap build_weaving_map(const KnitMap& k) {
   // Step 2.
   for (int i = 1; i <= n; ++i)
     for (int j = 1; j <= m; ++j) {
-      if (is_stitch(k.at(i, j))) w.set(i + 1, j, Weave::magenta);
-      else if (k.at(i, j) == Cell::gray) w.set(i + 1, j, Weave::blue);
+      if (is_stitch(k.at(i, j)))
+        w.set(i + 1, j, Weave::magenta);
+      else if (k.at(i, j) == Cell::gray)
+        w.set(i + 1, j, Weave::blue);
     }
 
   // Step 3. After Step 2 only columns 1..M of rows 2..N+1 can be non-green, so j'+1 <= M+1.

@@ -86,7 +86,9 @@ TEST_CASE("cli knit2wcode: an invalid map exits 1 with located rule errors and w
   CHECK_THAT(r.err, Catch::Contains("bad.knit:2:1: error: rule 4"));
   CHECK(!fs::exists(s / "out.wcode"));
   CHECK(!fs::exists(s / "out.png"));
-  spit(s / "garbage.knit", std::string("\x7f" "ELF\0\0", 6));
+  spit(s / "garbage.knit", std::string("\x7f"
+                                       "ELF\0\0",
+                                       6));
   Run g = run_weave(s, "knit2wcode garbage.knit");
   CHECK(g.code == 1);
   CHECK_THAT(g.err, Catch::StartsWith("garbage.knit:1:1: error: not a text file"));

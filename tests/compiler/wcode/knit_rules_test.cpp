@@ -49,9 +49,9 @@ TEST_CASE("knit rules: the acceptance maps and a tiny map pass", "[knit][rules]"
 
 TEST_CASE("knit rules: rule 1, a row without stitches", "[knit][rules]") {
   // Row 2 (file line 2) is all white; also a white gap in column 1 between rows 1 and 3.
-  expect_violations("<<\n..\n>>\n", {{KnitRule::one_direction, 2, 1, 2},
-                                     {KnitRule::white_gray, 2, 1, 2},
-                                     {KnitRule::white_gray, 2, 2, 2}});
+  expect_violations(
+      "<<\n..\n>>\n",
+      {{KnitRule::one_direction, 2, 1, 2}, {KnitRule::white_gray, 2, 1, 2}, {KnitRule::white_gray, 2, 2, 2}});
 }
 
 TEST_CASE("knit rules: rule 1, a row with both directions", "[knit][rules]") {
@@ -60,9 +60,9 @@ TEST_CASE("knit rules: rule 1, a row with both directions", "[knit][rules]") {
 
 TEST_CASE("knit rules: rule 2, a gap inside a row", "[knit][rules]") {
   // Row 1 has stitches in columns 1 and 4 with gray 2-3 between them: one gap, at column 2.
-  expect_violations("<<<<\n>##>\n", {{KnitRule::contiguous, 1, 2, 2},
-                                     {KnitRule::white_gray, 1, 2, 2},
-                                     {KnitRule::white_gray, 1, 3, 2}});
+  expect_violations(
+      "<<<<\n>##>\n",
+      {{KnitRule::contiguous, 1, 2, 2}, {KnitRule::white_gray, 1, 2, 2}, {KnitRule::white_gray, 1, 3, 2}});
 }
 
 TEST_CASE("knit rules: rule 3, two rows in the same direction", "[knit][rules]") {

@@ -82,9 +82,9 @@ TEST_CASE("map image: weaving map and the side-by-side picture", "[png]") {
   CHECK(both.width == 8 + 17 + 16 + 25 + 8);
   CHECK(both.height == 8 + 33 + 8);
   const int bottom = 8 + 33;
-  CHECK(both.at(8 + 4, bottom - 4) == colour(Cell::ltr));  // K(1,1)
+  CHECK(both.at(8 + 4, bottom - 4) == colour(Cell::ltr));                     // K(1,1)
   CHECK(both.at(8 + 17 + 16 + 8 + 4, bottom - 4) == colour(Weave::magenta));  // W(1,2)
-  CHECK(both.at(8 + 4, 8 + 4) == Rgb{255, 255, 255});  // above the shorter knitting map
+  CHECK(both.at(8 + 4, 8 + 4) == Rgb{255, 255, 255});                         // above the shorter knitting map
 }
 
 TEST_CASE("map image: large maps shrink their cells", "[png]") {
@@ -117,7 +117,8 @@ TEST_CASE("atomic file: writes, replaces, keeps modes and links, and never leave
   try {
     write_file_atomic((s.dir / "no" / "such.wcode").string(), "x");
   } catch (const weave::lang::UserError& e) {
-    CHECK_THAT(format(e.diagnostics().items()[0]), Catch::EndsWith("such.wcode: error: cannot write file: No such file or directory\n"));
+    CHECK_THAT(format(e.diagnostics().items()[0]),
+               Catch::EndsWith("such.wcode: error: cannot write file: No such file or directory\n"));
   }
   CHECK(s.entries() == 2);
 

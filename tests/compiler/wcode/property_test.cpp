@@ -63,18 +63,20 @@ TEST_CASE("property: W-code of random valid maps keeps its invariants", "[proper
       REQUIRE((d == "D0" || d == "D1"));
       // D of weaving row i+1 is knitting row i's direction; row 1 runs opposite to row 2.
       const int dir = d[1] - '0';
-      if (i >= 2) REQUIRE(dir == direction_of(k, i - 1));
-      else REQUIRE(dir == 1 - direction_of(k, 1));
+      if (i >= 2)
+        REQUIRE(dir == direction_of(k, i - 1));
+      else
+        REQUIRE(dir == 1 - direction_of(k, 1));
       if (i >= 2) REQUIRE(d != lines[static_cast<std::size_t>(3 * i - 3)]);
       int held = 0;
       for (int j = 1; j <= m + 1; ++j) {
         const char bj = b[static_cast<std::size_t>(j)], cj = c[static_cast<std::size_t>(j)];
         REQUIRE((bj == '0' || bj == '1'));
         REQUIRE((cj == '0' || cj == '1'));
-        REQUIRE(!(bj == '1' && cj == '0'));                    // no lift while held
-        REQUIRE((cj == '0') == (w.at(i, j) == Weave::blue));   // C zero exactly at blue
+        REQUIRE(!(bj == '1' && cj == '0'));                   // no lift while held
+        REQUIRE((cj == '0') == (w.at(i, j) == Weave::blue));  // C zero exactly at blue
         REQUIRE((bj == '1') == (w.at(i, j) == Weave::magenta));
-        if (bj == '1') REQUIRE(i % 2 != j % 2);                // Step 5 parity
+        if (bj == '1') REQUIRE(i % 2 != j % 2);  // Step 5 parity
         held += cj == '0';
         if (i >= 2 && j <= m) {
           const Cell kc = k.at(i - 1, j);
@@ -143,7 +145,8 @@ TEST_CASE("property: single mutations of valid W-code are refused at their line"
         if (row > 1 && row < n + 1) want_errors = 2;
         break;
       case 2:  // lift a held warp, or hold a lifted one
-        if (b[static_cast<std::size_t>(j)] == '1') c[static_cast<std::size_t>(j)] = '0';
+        if (b[static_cast<std::size_t>(j)] == '1')
+          c[static_cast<std::size_t>(j)] = '0';
         else {
           b[static_cast<std::size_t>(j)] = '1';
           c[static_cast<std::size_t>(j)] = '0';

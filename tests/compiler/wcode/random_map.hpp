@@ -29,7 +29,7 @@ inline wcode::KnitMap random_valid_map(std::mt19937& rng, int rows, int cols, do
       if (dir == Cell::rtl) {  // starts at its right end
         hi = start;
         lo = shorten(rng) ? uniform(std::max(1, hi - cols / 3), hi) : uniform(1, hi);
-      } else {                 // starts at its left end
+      } else {  // starts at its left end
         lo = start;
         hi = shorten(rng) ? uniform(lo, std::min(cols, lo + cols / 3)) : uniform(lo, cols);
       }

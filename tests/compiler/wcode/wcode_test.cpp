@@ -14,7 +14,9 @@ using weave::lang::SourceFile;
 
 namespace {
 
-CheckResult check(const std::string& text, CheckOptions opt = {}) { return check_wcode(SourceFile("w.wcode", text), opt); }
+CheckResult check(const std::string& text, CheckOptions opt = {}) {
+  return check_wcode(SourceFile("w.wcode", text), opt);
+}
 
 WeavingMap weaving(const std::string& knit_text) {
   return build_weaving_map(parse_knit(std::make_shared<const SourceFile>("t.knit", knit_text)).map);
@@ -123,7 +125,7 @@ TEST_CASE("wcode check: valid inputs", "[wcode][check]") {
   CHECK(check(kTiny).ok());
   CHECK(check("A\r\nB01\r\nC11\r\nD1\r\nE\r\n").ok());
   CHECK(check("; header\n\n@wcode version=1\nA\n; row\nB01\n@row index=1\nC11\nD0\nE\n; trailer\n\n").ok());
-  CHECK(check("A\nB01\nC11\nD0\nE").ok());  // no final newline
+  CHECK(check("A\nB01\nC11\nD0\nE").ok());    // no final newline
   CHECK(check("A\nB00\nC00\nD0\nE\n").ok());  // held warps stay down: blue
 }
 

@@ -58,8 +58,7 @@ TEST_CASE("weaving map: gray becomes blue and Step 3 copies blue", "[weaving]") 
   // Step 5 turns W(3,1) (odd, odd) green: B000 C100.
   WeavingMap w = build_weaving_map(knit(">>\n<#\n>>\n"));
   CHECK(picture(w) == "mgm\ngbb\nmgm\ngmg\n");
-  CHECK(strict(">>\n<#\n>>\n") ==
-        "A\nB010\nC111\nD1\nB101\nC111\nD0\nB000\nC100\nD1\nB101\nC111\nD0\nE\n");
+  CHECK(strict(">>\n<#\n>>\n") == "A\nB010\nC111\nD1\nB101\nC111\nD0\nB000\nC100\nD1\nB101\nC111\nD0\nE\n");
 }
 
 TEST_CASE("weaving map: white cells stay green, Step 3 does not touch row 1", "[weaving]") {

@@ -17,8 +17,8 @@ struct JobInfo {
   std::string piece;   ///< @job piece=
   std::string source;  ///< @job source= (recipe or chart the job came from)
 
-  std::string machine_name = "prototype";  ///< @machine name= ("" = no @machine line)
-  int machine_warps = kPrototypeWarps;     ///< @machine warps= (the width limit `weave check` applies)
+  std::string machine_name = "prototype";              ///< @machine name= ("" = no @machine line)
+  int machine_warps = kPrototypeWarps;                 ///< @machine warps= (the width limit `weave check` applies)
   std::optional<double> pitch_mm = kPrototypePitchMm;  ///< @machine pitch_mm=
 
   std::optional<double> stitch_width_mm;   ///< @stitch width_mm=

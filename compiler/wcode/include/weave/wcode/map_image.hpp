@@ -1,4 +1,5 @@
-// Pictures of the maps in the paper's colours (PNG): knitting map white/gray/yellow/cyan, weaving map green/magenta/blue.
+// Pictures of the maps in the paper's colours (PNG): knitting map white/gray/yellow/cyan, weaving map
+// green/magenta/blue.
 #pragma once
 
 #include <cstdint>

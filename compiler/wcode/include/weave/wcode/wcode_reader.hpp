@@ -22,7 +22,8 @@ struct WcodeSummary {
   int rows = 0;           ///< complete B/C/D rows
   int warps = 0;          ///< payload width (0 when no B/C line was readable)
   int machine_warps = 0;  ///< the width limit that was applied
-  std::string machine_source;  ///< where that limit came from ("--machine-warps", "@machine at line 3", "prototype default")
+  std::string
+      machine_source;  ///< where that limit came from ("--machine-warps", "@machine at line 3", "prototype default")
 };
 
 struct CheckResult {
@@ -50,7 +51,6 @@ Program load_wcode(const std::string& path, const CheckOptions& options = {});
 
 /// Validates an in-memory program by writing it and checking that text: the diagnostics
 /// point into the extended text write_wcode(p) under the name `name`.
-CheckResult check_program(const Program& p, const CheckOptions& options = {},
-                          const std::string& name = "<program>");
+CheckResult check_program(const Program& p, const CheckOptions& options = {}, const std::string& name = "<program>");
 
 }  // namespace weave::wcode

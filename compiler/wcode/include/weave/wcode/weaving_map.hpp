@@ -23,9 +23,11 @@ class WeavingMap {
 public:
   WeavingMap() = default;
   WeavingMap(int rows, int cols)
-      : rows_(rows), cols_(cols),
+      : rows_(rows),
+        cols_(cols),
         cells_(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), Weave::green),
-        shuttle_(static_cast<std::size_t>(rows), 0), stitches_(static_cast<std::size_t>(rows), 0) {}
+        shuttle_(static_cast<std::size_t>(rows), 0),
+        stitches_(static_cast<std::size_t>(rows), 0) {}
 
   int rows() const { return rows_; }  ///< N + 1
   int cols() const { return cols_; }  ///< M + 1 (warps)

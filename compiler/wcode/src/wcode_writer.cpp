@@ -28,6 +28,14 @@ std::string format_instruction(const Instruction& in) {
   return out;
 }
 
+// Directive names and keys: [a-z_][a-z0-9_]*, as the reader accepts them.
+bool is_name(std::string_view n) {
+  if (n.empty() || !((n[0] >= 'a' && n[0] <= 'z') || n[0] == '_')) return false;
+  for (char c : n)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  return true;
+}
+
 bool needs_quotes(std::string_view v) {
   if (v.empty()) return true;
   for (char c : v) {
@@ -59,8 +67,12 @@ std::string quote_value(std::string_view value) {
 std::string format_statement(const Statement& s) {
   if (const auto* in = std::get_if<Instruction>(&s)) return format_instruction(*in);
   if (const auto* d = std::get_if<Directive>(&s)) {
+    WEAVE_ASSERT(is_name(d->name), "a directive name is lower-case letters, digits and '_': '" + d->name + "'");
     std::string out = "@" + d->name;
-    for (const auto& [k, v] : d->args) out += " " + k + "=" + quote_value(v);
+    for (const auto& [k, v] : d->args) {
+      WEAVE_ASSERT(is_name(k), "a directive key is lower-case letters, digits and '_': '" + k + "'");
+      out += " " + k + "=" + quote_value(v);
+    }
     return out;
   }
   const auto& c = std::get<Comment>(s);

@@ -250,3 +250,12 @@ TEST_CASE("wcode: row views, header directives and descriptions for the runtime"
   CHECK(describe(e) == "E end");
   CHECK_THROWS_AS(rows_of(Program{}), weave::lang::InternalError);
 }
+
+TEST_CASE("wcode writer: a directive the reader could not read back is a bug", "[wcode][writer]") {
+  CHECK_THROWS_AS(format_statement(Directive{"Bad name", {}, 0}), weave::lang::InternalError);
+  CHECK_THROWS_AS(format_statement(Directive{"job", {{"my key", "x"}}, 0}), weave::lang::InternalError);
+  Instruction b;
+  b.op = Op::lift;
+  b.bits = {0, 2};
+  CHECK_THROWS_AS(format_statement(b), weave::lang::InternalError);
+}

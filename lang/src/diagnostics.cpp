@@ -71,15 +71,34 @@ const char* severity_name(Severity s) {
   return "error";
 }
 
-// Control bytes (binary garbage) are shown as '?', tabs kept so the caret lines up.
+// Length of the valid UTF-8 sequence starting at s[i], or 0 when it is not one.
+std::size_t utf8_length(std::string_view s, std::size_t i) {
+  auto u = static_cast<unsigned char>(s[i]);
+  std::size_t n = u < 0x80 ? 1 : (u >> 5) == 0x6 ? 2 : (u >> 4) == 0xe ? 3 : (u >> 3) == 0x1e ? 4 : 0;
+  if (n == 0 || i + n > s.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((static_cast<unsigned char>(s[i + k]) >> 6) != 0x2) return 0;
+  return n;
+}
+
+// Control bytes and invalid UTF-8 (binary garbage) are shown as '?', one per byte so the
+// caret (a byte column) still lines up; tabs are kept.
 std::string printable(std::string_view s) {
   std::string out;
-  out.reserve(std::min<std::size_t>(s.size(), 200));
-  for (char c : s.substr(0, 200)) {
-    auto u = static_cast<unsigned char>(c);
-    out.push_back((u < 0x20 && c != '\t') || u == 0x7f ? '?' : c);
+  const std::size_t limit = std::min<std::size_t>(s.size(), 200);
+  for (std::size_t i = 0; i < limit;) {
+    auto u = static_cast<unsigned char>(s[i]);
+    std::size_t n = utf8_length(s, i);
+    if (n == 1 && ((u < 0x20 && s[i] != '\t') || u == 0x7f)) n = 0;
+    if (n == 0) {
+      out.push_back('?');
+      ++i;
+    } else {
+      out.append(s.substr(i, n));
+      i += n;
+    }
   }
-  if (s.size() > 200) out += "...";
+  if (s.size() > limit) out += "...";
   return out;
 }
 }  // namespace
@@ -96,8 +115,14 @@ std::string format(const Diagnostic& d) {
     out += "  " + line + "\n";
     if (d.where.column > 0) {
       std::string caret;
-      int col = std::min<int>(d.where.column, static_cast<int>(line.size()) + 1);
-      for (int i = 0; i + 1 < col; ++i) caret.push_back(line[static_cast<std::size_t>(i)] == '\t' ? '\t' : ' ');
+      // One caret cell per shown character before the (byte) column.
+      std::string_view raw(d.snippet);
+      std::size_t col = std::min<std::size_t>(static_cast<std::size_t>(d.where.column) - 1, raw.size());
+      for (std::size_t i = 0; i < col;) {
+        std::size_t n = std::max<std::size_t>(utf8_length(raw, i), 1);
+        caret.push_back(raw[i] == '\t' ? '\t' : ' ');
+        i += n;
+      }
       out += "  " + caret + "^\n";
     }
   }

@@ -33,3 +33,12 @@ TEST_CASE("diagnostics: positions from offsets", "[diag]") {
   CHECK(src.line(4) == "x");
   CHECK(src.line(5).empty());
 }
+
+TEST_CASE("diagnostics: invalid UTF-8 shown as '?', caret counts characters", "[diag]") {
+  SourceFile src("g.wcode", std::string("A\xff\xfe" "B\n"));
+  auto d = Diagnostic::at(Severity::error, src, 1, 4, "bad");
+  CHECK(format(d) == "g.wcode:1:4: error: bad\n  A??B\n     ^\n");
+  SourceFile utf("u.weave", "x = \"\xc3\xa9t\xc3\xa9\" !\n");
+  auto e = Diagnostic::at(Severity::error, utf, 1, 13, "here");
+  CHECK(format(e) == "u.weave:1:13: error: here\n  x = \"\xc3\xa9t\xc3\xa9\" !\n            ^\n");
+}

@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "weave/wcode/load_source.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
 namespace weave::cli {
@@ -18,7 +19,7 @@ struct CheckCliOptions {
 };
 
 int run_check(const CheckCliOptions& o) {
-  auto src = lang::SourceFile::load(o.file);
+  auto src = wcode::load_source(o.file);
   wcode::CheckOptions opt;
   if (o.machine_warps > 0) opt.machine_warps = o.machine_warps;
   wcode::CheckResult r = wcode::check_wcode(*src, opt);
@@ -36,10 +37,11 @@ void register_check(Registry& r) {
   auto o = std::make_shared<CheckCliOptions>();
   CLI::App* app = r.add("check", "Validate a W-code file (strict or extended); exit 1 with located errors if bad",
                         [o] { return run_check(*o); });
-  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required();
+  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required()->type_name("FILE");
   app->add_option("--machine-warps", o->machine_warps,
                   "machine width in warps (default: the file's @machine warps=N, else the prototype's 100)")
-      ->check(CLI::Range(1, 1'000'000));
+      ->check(CLI::Range(1, 1'000'000))
+      ->type_name("N");
   app->add_flag("-q,--quiet", o->quiet, "print nothing when the file is valid");
 }
 

@@ -1,6 +1,19 @@
-# weave::geom: CGAL-based geometry (mesh IO and checks, geodesic field, darts, isocurves). Placeholder.
-add_library(weave_geom src/placeholder.cpp)
+# weave::geom: the geometry passes from a surface to warp isocurves (CGAL only inside a few .cpp files).
+find_package(CGAL REQUIRED)
+add_library(weave_geom
+  src/topology.cpp
+  src/read_mesh_file.cpp
+  src/parametric_surface.cpp
+  src/check_surface.cpp
+  src/remesh_surface.cpp
+  src/cut_source.cpp
+  src/geodesic_distance.cpp
+  src/interior_extrema.cpp
+  src/cut_dart.cpp
+  src/isocurves.cpp
+  src/write_debug.cpp
+  src/warp_curves.cpp)
 add_library(weave::geom ALIAS weave_geom)
 target_include_directories(weave_geom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_geom PUBLIC weave::lang Eigen3::Eigen)
+target_link_libraries(weave_geom PUBLIC weave::lang Eigen3::Eigen PRIVATE CGAL::CGAL fmt::fmt)
 weave_warnings(weave_geom)

@@ -1,1 +1,8 @@
-# tests/compiler/geom: tests of compiler/geom.
+# tests/compiler/geom: tests of compiler/geom (analytic surfaces, exact-geodesic oracle, bad meshes).
+weave_test(test_geom
+  SOURCES test_surface_input.cpp test_field.cpp test_warp_curves.cpp
+  LIBS weave::geom weave::lang fmt::fmt)
+
+# Measurement tool for docs/geometry.md (not part of the test run).
+add_executable(geom_measure measure_geodesics.cpp)
+target_link_libraries(geom_measure PRIVATE weave::geom fmt::fmt)

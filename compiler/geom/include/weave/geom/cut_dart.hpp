@@ -1,0 +1,29 @@
+// Pass "darts": cut the surface open along a path so that the warps can end there.
+#pragma once
+
+#include <vector>
+
+#include "weave/geom/mesh.hpp"
+
+namespace weave::geom {
+
+/// A mesh after a cut, with where each vertex came from.
+struct DartCut {
+  Mesh mesh;                  ///< the input with the path's vertices duplicated on one side
+  std::vector<int> original;  ///< #V: the input vertex each vertex copies (identity for old ones)
+  std::vector<int> path;      ///< the cut's vertices (input ids), tip first
+};
+
+/// The shortest path over mesh edges from vertex `from` to the nearest vertex with
+/// target[v] (#V flags), entering only vertices with allowed[v]. Empty when none is reachable.
+std::vector<int> dart_path(const Mesh& m, int from, const std::vector<char>& target, const std::vector<char>& allowed);
+
+/// Opens `m` (manifold, consistently oriented) along `path`, a chain of mesh edges whose last
+/// vertex lies on the boundary and whose inner vertices do not: every path vertex but an
+/// interior tip gets a copy used by the faces on the right of the path (the tip also when it
+/// lies on a boundary, which joins two boundary loops). New vertices are appended after the
+/// old ones, so old vertex ids stay valid. A slit from an interior tip keeps a disk a disk.
+/// Complexity O(F + path x valence).
+DartCut cut_dart(const Mesh& m, const std::vector<int>& path);
+
+}  // namespace weave::geom

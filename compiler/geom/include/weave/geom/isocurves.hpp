@@ -1,0 +1,26 @@
+// Pass "isocurves": the warp polylines D = k * spacing by marching triangles.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "weave/geom/mesh.hpp"
+#include "weave/geom/warp_curves.hpp"
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::geom {
+
+/// Level sets of the piecewise-linear field D (#V, mm) on m at D = k * spacing_mm for every
+/// integer k with min D <= k * spacing <= max D, sorted by k. Each is extracted by marching
+/// triangles over the edge adjacency (vertices exactly on the level count as above it) and
+/// oriented by the contract in warp_curves.hpp. Consecutive duplicate points are merged.
+/// Postcondition, else lang::UserError at `where`: every level is ONE open polyline from
+/// boundary to boundary; a closed loop or a curve in several pieces names k, the distance,
+/// a point on it, and suggests `darts = auto` or a dart. Levels that touch the field's
+/// extreme values only at isolated vertices (zero length) are dropped.
+/// Complexity O(F) per level.
+std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double spacing_mm,
+                                const lang::Location& where);
+
+}  // namespace weave::geom

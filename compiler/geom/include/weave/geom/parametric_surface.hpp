@@ -1,0 +1,25 @@
+// Pass "surface input" for the stdlib's parametric surfaces: meshed with near-uniform, well-shaped triangles.
+#pragma once
+
+#include "weave/geom/job.hpp"
+#include "weave/geom/mesh.hpp"
+
+namespace weave::geom {
+
+/// Meshes `spec` (kind != mesh_file) with edges of about `edge_mm`. Shapes, in mm, normal
+/// pointing away from the viewer's inside (outward / +z), boundary one loop:
+///  - hemisphere{radius}: the sphere |p| = radius, z >= 0 (pole at +z).
+///  - cap{radius, angle}: the same sphere, polar angle <= angle (degrees, 0 < angle <= 180).
+///  - cylinder{radius, angle, length}: axis along y, p = (r sin a, y, r cos a) with
+///    |a| <= angle/2 (degrees, <= 360 excluded) and |y| <= length/2: rulings parallel to y.
+///  - plate{width, height}: z = 0, |x| <= width/2, |y| <= height/2.
+///  - saddle{width, height, depth}: z = depth ((2x/width)^2 - (2y/height)^2) over the plate.
+///  - triple_peak{width, height, peak}: z = peak * sum of three Gaussian bumps (sigma =
+///    min(width, height)/6) at (-width/4, -height/4), (width/4, -height/4), (0, height/4).
+/// Spheres are meshed in rings of constant polar angle, cylinders and plates as regular grids;
+/// saddle and triple peak as a fine grid that is isotropically remeshed and projected back.
+/// Throws lang::UserError at spec.where for a missing or out-of-range parameter.
+/// Complexity O(area / edge_mm^2).
+Mesh parametric_surface(const SurfaceSpec& spec, double edge_mm);
+
+}  // namespace weave::geom

@@ -1,0 +1,46 @@
+// The geometry stage's output for the stitch-mesh stage: warp isocurves, the cut mesh and its field.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "weave/geom/job.hpp"
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::geom {
+
+/// One warp thread's isocurve: the level set D = k * s_w of the signed geodesic distance.
+///
+/// ORIENTATION CONTRACT: `points` run so that, with n the surface normal and g the distance
+/// gradient of the face a segment lies in, every segment's tangent t = p[i+1] - p[i] satisfies
+/// (g x t) . n > 0. Equivalently t points along n x g: looking at the surface from its normal
+/// side with distance increasing to the right, every curve runs "up". So all curves start on the
+/// same side of the piece (the "bottom", where weaving starts) and end on the other.
+struct Isocurve {
+  int k = 0;                             ///< level index: distance_mm = k * s_w
+  double distance_mm = 0;                ///< signed geodesic distance of the level
+  std::vector<Eigen::Vector3d> points;   ///< ordered polyline, mm, first and last on the boundary
+  double length_mm = 0;                  ///< polyline length, mm
+};
+
+/// Everything the geometry passes produce for one piece.
+struct WarpCurves {
+  std::vector<Isocurve> curves;  ///< sorted by distance: left to right, warp 1 first
+  Eigen::MatrixXd V;             ///< #V x 3 final (remeshed, source-cut, darted) mesh, mm
+  Eigen::MatrixXi F;             ///< #F x 3 its triangles, counter-clockwise around the normal
+  Eigen::VectorXd D;             ///< #V signed geodesic distance, mm
+  std::vector<PassTiming> timings;
+  std::vector<lang::Diagnostic> warnings;
+};
+
+/// Runs the geometry passes in order, timing each: load_surface, check_surface, remesh (when
+/// edges are long against min(s_w, s_h)), cut_source, geodesic_distance, darts (explicit, then
+/// automatic while interior extrema remain when job.auto_darts), isocurves. Writes the debug
+/// files (field PLY, isocurves OBJ) to job.debug_dir when set.
+/// Throws lang::UserError with a located diagnostic for bad input (mesh, source, topology,
+/// interior extrema without darts, closed or broken isocurves, more warps than job.max_warps).
+WarpCurves warp_curves(const SurfaceJob& job);
+
+}  // namespace weave::geom

@@ -1,0 +1,184 @@
+// Surface checks: degeneracy, duplicates, manifoldness, orientation, components, disk topology.
+#include "weave/geom/check_surface.hpp"
+
+#include <algorithm>
+#include <map>
+#include <numeric>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "topology.hpp"
+
+namespace weave::geom {
+namespace {
+
+using lang::Diagnostic;
+using lang::Severity;
+
+struct Problems {
+  const lang::Location& where;
+  const MeshFile* file;
+  lang::Diagnostics diags;
+
+  void add(const std::string& msg, int first_face, const std::string& what) {
+    diags.add(Diagnostic::at(Severity::error, where, msg));
+    if (file && first_face >= 0 && static_cast<std::size_t>(first_face) < file->face_line.size() &&
+        file->face_line[static_cast<std::size_t>(first_face)] > 0)
+      diags.add(Diagnostic::at(Severity::note, lang::Location{file->path, file->face_line[static_cast<std::size_t>(first_face)], 0},
+                               fmt::format("first {} is here", what)));
+  }
+  void raise_if_any() {
+    if (!diags.empty()) throw lang::UserError(diags);
+  }
+};
+
+std::string mesh_name(const MeshFile* file) { return file ? fmt::format("mesh `{}`", file->path) : std::string("surface"); }
+
+int find_root(std::vector<int>& p, int x) {
+  while (p[static_cast<std::size_t>(x)] != x) x = p[static_cast<std::size_t>(x)] = p[static_cast<std::size_t>(p[static_cast<std::size_t>(x)])];
+  return x;
+}
+
+}  // namespace
+
+SurfaceStats check_surface(const Mesh& m, const lang::Location& where, const MeshFile* file, bool require_disk) {
+  Problems pr{where, file, {}};
+  const std::string name = mesh_name(file);
+  const int nf = m.faces();
+  if (nf == 0) {
+    pr.add(fmt::format("{} has no faces", name), -1, "");
+    pr.raise_if_any();
+  }
+
+  // Degenerate and duplicate faces.
+  int degenerate = 0, first_deg = -1, duplicate = 0, first_dup = -1;
+  std::map<std::array<int, 3>, int> seen;
+  for (int f = 0; f < nf; ++f) {
+    int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    bool deg = a == b || b == c || a == c;
+    if (!deg) {
+      Eigen::Vector3d pa = m.vertex(a), pb = m.vertex(b), pc = m.vertex(c);
+      double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+      deg = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
+    }
+    if (deg) {
+      if (!degenerate++) first_deg = f;
+      continue;
+    }
+    std::array<int, 3> key{a, b, c};
+    std::sort(key.begin(), key.end());
+    if (!seen.emplace(key, f).second && !duplicate++) first_dup = f;
+  }
+  if (degenerate)
+    pr.add(fmt::format("{} has {} degenerate face{} (repeated vertex or zero area) among {} faces; "
+                       "remove them or collapse their short edges before weaving", name, degenerate,
+                       degenerate == 1 ? "" : "s", nf), first_deg, "degenerate face");
+  if (duplicate)
+    pr.add(fmt::format("{} has {} duplicate face{} (same three vertices as another face); delete the copies",
+                       name, duplicate, duplicate == 1 ? "" : "s"), first_dup, "duplicate face");
+  pr.raise_if_any();
+
+  detail::Topology topo(m);
+  SurfaceStats st;
+  st.faces = nf;
+  st.edges = static_cast<int>(topo.edges.size());
+  for (const auto& vf : topo.vertex_faces) st.vertices += vf.empty() ? 0 : 1;
+
+  // Manifold edges and vertices.
+  int bad_edges = 0, first_bad_edge_face = -1;
+  for (const auto& ef : topo.edge_faces)
+    if (ef.size() > 2 && !bad_edges++) first_bad_edge_face = ef[0];
+  if (bad_edges)
+    pr.add(fmt::format("{} is not manifold: {} edge{} shared by more than two faces; split the surface there "
+                       "or delete the extra faces", name, bad_edges, bad_edges == 1 ? " is" : "s are"),
+           first_bad_edge_face, "face on a non-manifold edge");
+  pr.raise_if_any();
+  int bad_vertices = 0, first_bad_vertex_face = -1;
+  for (int v = 0; v < m.vertices(); ++v) {
+    const auto& fs = topo.vertex_faces[static_cast<std::size_t>(v)];
+    if (fs.size() < 2) continue;
+    // Faces around v joined through edges incident to v: must form one fan.
+    std::vector<int> parent(fs.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    for (std::size_t i = 0; i < fs.size(); ++i)
+      for (int c = 0; c < 3; ++c) {
+        int e = topo.face_edges(fs[i], c);
+        if (topo.edges[static_cast<std::size_t>(e)][0] != v && topo.edges[static_cast<std::size_t>(e)][1] != v) continue;
+        for (int g : topo.edge_faces[static_cast<std::size_t>(e)]) {
+          auto j = std::find(fs.begin(), fs.end(), g) - fs.begin();
+          parent[static_cast<std::size_t>(find_root(parent, static_cast<int>(i)))] = find_root(parent, static_cast<int>(j));
+        }
+      }
+    int roots = 0;
+    for (std::size_t i = 0; i < fs.size(); ++i) roots += find_root(parent, static_cast<int>(i)) == static_cast<int>(i);
+    if (roots > 1 && !bad_vertices++) first_bad_vertex_face = fs[0];
+  }
+  if (bad_vertices)
+    pr.add(fmt::format("{} is not manifold: {} vertex{} where separate sheets touch (bow-tie); "
+                       "duplicate the vertex for each sheet or remove a sheet", name, bad_vertices,
+                       bad_vertices == 1 ? " is a point" : "es are points"),
+           first_bad_vertex_face, "face at a non-manifold vertex");
+  pr.raise_if_any();
+
+  // Orientation: the two faces of an interior edge must use it in opposite directions.
+  int flipped = 0, first_flip = -1;
+  for (std::size_t e = 0; e < topo.edges.size(); ++e) {
+    const auto& ef = topo.edge_faces[e];
+    if (ef.size() != 2) continue;
+    auto dir = [&](int f) {
+      for (int i = 0; i < 3; ++i)
+        if (m.F(f, i) == topo.edges[e][0] && m.F(f, (i + 1) % 3) == topo.edges[e][1]) return 1;
+      return -1;
+    };
+    if (dir(ef[0]) == dir(ef[1]) && !flipped++) first_flip = ef[1];
+  }
+  if (flipped)
+    pr.add(fmt::format("{} is not consistently oriented: {} edge{} between faces with opposite normals; "
+                       "re-orient the faces coherently (every face counter-clockwise seen from the same side)",
+                       name, flipped, flipped == 1 ? " lies" : "s lie"), first_flip, "face with a flipped neighbour");
+  pr.raise_if_any();
+
+  // Components (faces joined through edges).
+  std::vector<int> parent(static_cast<std::size_t>(nf));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const auto& ef : topo.edge_faces)
+    if (ef.size() == 2) parent[static_cast<std::size_t>(find_root(parent, ef[0]))] = find_root(parent, ef[1]);
+  std::map<int, int> comp_size;
+  for (int f = 0; f < nf; ++f) ++comp_size[find_root(parent, f)];
+  st.components = static_cast<int>(comp_size.size());
+  if (st.components > 1) {
+    std::vector<int> sizes;
+    for (auto [r, s] : comp_size) sizes.push_back(s);
+    std::sort(sizes.rbegin(), sizes.rend());
+    std::string list;
+    for (std::size_t i = 0; i < std::min<std::size_t>(sizes.size(), 5); ++i) list += (i ? ", " : "") + std::to_string(sizes[i]);
+    if (sizes.size() > 5) list += ", ...";
+    pr.add(fmt::format("{} has {} separate pieces (faces per piece: {}); a piece must be one connected surface: "
+                       "delete the stray parts or weave each part as its own piece", name, st.components, list), -1, "");
+  }
+  pr.raise_if_any();
+
+  // Disk topology.
+  st.boundary_loops = static_cast<int>(detail::boundary_loops(m, topo).size());
+  st.euler = st.vertices - st.edges + st.faces;
+  st.genus = (2 - st.euler - st.boundary_loops) / 2;
+  if (!require_disk) return st;
+  if (st.boundary_loops == 0) {
+    pr.add(fmt::format("{} is closed (no boundary; V - E + F = {}): the weaving needs a disk; cut the surface open "
+                       "along a curve (e.g. delete a strip of faces) so that it has one boundary loop", name, st.euler), -1, "");
+  } else if (st.boundary_loops > 1) {
+    pr.add(fmt::format("{} is not a disk: it has {} boundary loops (V - E + F = {}{}); the weaving needs exactly one "
+                       "boundary loop. Cut it open with a dart from each inner boundary to the outer one "
+                       "(`dart from [x, y, z] to [x, y, z]`), or cut the mesh there",
+                       name, st.boundary_loops, st.euler,
+                       st.boundary_loops == 2 && st.genus == 0 ? ", an annulus" : ""), -1, "");
+  } else if (st.euler != 1) {
+    pr.add(fmt::format("{} is not a disk: V - E + F = {} with one boundary loop means {} handle{}; "
+                       "cut each handle open or fill it", name, st.euler, st.genus, st.genus == 1 ? "" : "s"), -1, "");
+  }
+  pr.raise_if_any();
+  return st;
+}
+
+}  // namespace weave::geom

@@ -1,0 +1,253 @@
+// Source embedding: exact plane sections, snapped polylines, boundary arcs and points.
+#include "weave/geom/cut_source.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <fmt/core.h>
+
+#include "topology.hpp"
+
+namespace weave::geom {
+namespace {
+
+using lang::Diagnostic;
+using lang::Severity;
+using lang::UserError;
+
+Eigen::Vector3d vec(const Point3& p) { return {p[0], p[1], p[2]}; }
+
+// Splits `m` along the zero set of the per-vertex linear function f (exact crossings on edges),
+// returns the refined mesh and f on it (0 on inserted vertices).
+std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) {
+  detail::Topology t(m);
+  std::vector<Eigen::Vector3d> V;
+  for (int v = 0; v < m.vertices(); ++v) V.push_back(m.vertex(v));
+  std::vector<double> fv(f.data(), f.data() + f.size());
+  std::vector<int> edge_vertex(t.edges.size(), -1);
+  for (std::size_t e = 0; e < t.edges.size(); ++e) {
+    int a = t.edges[e][0], b = t.edges[e][1];
+    double fa = fv[static_cast<std::size_t>(a)], fb = fv[static_cast<std::size_t>(b)];
+    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
+      double s = fa / (fa - fb);
+      V.push_back((1 - s) * V[static_cast<std::size_t>(a)] + s * V[static_cast<std::size_t>(b)]);
+      fv.push_back(0.0);
+      edge_vertex[e] = static_cast<int>(V.size()) - 1;
+    }
+  }
+  std::vector<Eigen::Vector3i> F;
+  auto tri = [&](const std::vector<int>& poly) {
+    if (poly.size() == 3) {
+      F.emplace_back(poly[0], poly[1], poly[2]);
+    } else if (poly.size() == 4) {  // shorter diagonal
+      double d02 = (V[static_cast<std::size_t>(poly[0])] - V[static_cast<std::size_t>(poly[2])]).squaredNorm();
+      double d13 = (V[static_cast<std::size_t>(poly[1])] - V[static_cast<std::size_t>(poly[3])]).squaredNorm();
+      if (d02 <= d13) {
+        F.emplace_back(poly[0], poly[1], poly[2]);
+        F.emplace_back(poly[0], poly[2], poly[3]);
+      } else {
+        F.emplace_back(poly[0], poly[1], poly[3]);
+        F.emplace_back(poly[1], poly[2], poly[3]);
+      }
+    } else {
+      WEAVE_ASSERT(false, "plane cut produced a polygon with more than 4 corners");
+    }
+  };
+  for (int fc = 0; fc < m.faces(); ++fc) {
+    std::vector<int> poly;
+    for (int i = 0; i < 3; ++i) {
+      poly.push_back(m.F(fc, i));
+      int e = t.face_edges(fc, (i + 2) % 3);  // edge from corner i to corner i+1
+      if (edge_vertex[static_cast<std::size_t>(e)] >= 0) poly.push_back(edge_vertex[static_cast<std::size_t>(e)]);
+    }
+    if (poly.size() == 3) {
+      tri(poly);
+      continue;
+    }
+    std::vector<int> zeros;
+    for (std::size_t i = 0; i < poly.size(); ++i)
+      if (fv[static_cast<std::size_t>(poly[i])] == 0.0) zeros.push_back(static_cast<int>(i));
+    WEAVE_ASSERT(zeros.size() == 2, "a face crossed by a plane has two points on it");
+    std::size_t i = static_cast<std::size_t>(zeros[0]), j = static_cast<std::size_t>(zeros[1]);
+    std::vector<int> p1(poly.begin() + static_cast<std::ptrdiff_t>(i), poly.begin() + static_cast<std::ptrdiff_t>(j) + 1);
+    std::vector<int> p2(poly.begin() + static_cast<std::ptrdiff_t>(j), poly.end());
+    p2.insert(p2.end(), poly.begin(), poly.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+    tri(p1);
+    tri(p2);
+  }
+  Mesh out;
+  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (std::size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i].transpose();
+  out.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (std::size_t i = 0; i < F.size(); ++i) out.F.row(static_cast<Eigen::Index>(i)) = F[i].transpose();
+  Eigen::VectorXd fo = Eigen::Map<Eigen::VectorXd>(fv.data(), static_cast<Eigen::Index>(fv.size()));
+  return {out, fo};
+}
+
+SourceCut plane_source(const Mesh& m, const SourceSpec& s) {
+  Eigen::Vector3d n = vec(s.normal);
+  if (!(n.norm() > 0))
+    throw UserError(Diagnostic::at(Severity::error, s.where, "source plane: `normal` must not be the zero vector"));
+  n.normalize();
+  const Eigen::Vector3d p = vec(s.point);
+  // Vertices within 1e-3 of an edge length of the plane are moved onto it: no sliver faces.
+  const double eps = 1e-3 * detail::mean_edge_length(m);
+  Mesh snapped = m;
+  Eigen::VectorXd f(m.vertices());
+  for (int v = 0; v < m.vertices(); ++v) {
+    f[v] = n.dot(m.vertex(v) - p);
+    if (std::abs(f[v]) < eps) {
+      snapped.V.row(v) -= f[v] * n.transpose();
+      f[v] = 0;
+    }
+  }
+  if (f.maxCoeff() < 0 || f.minCoeff() > 0)
+    throw UserError(Diagnostic::at(Severity::error, s.where,
+        fmt::format("source plane does not meet the surface: the surface lies {} mm to {} mm from it along the normal; "
+                    "move `point` inside the surface", f.minCoeff(), f.maxCoeff())));
+  auto [cut, fc] = cut_zero_set(snapped, f);
+  SourceCut out;
+  out.mesh = std::move(cut);
+  out.side.resize(static_cast<std::size_t>(out.mesh.vertices()));
+  bool pos = false, neg = false;
+  for (int v = 0; v < out.mesh.vertices(); ++v) {
+    int sd = fc[v] > 0 ? 1 : fc[v] < 0 ? -1 : 0;
+    out.side[static_cast<std::size_t>(v)] = sd;
+    if (sd == 0) out.source.push_back(v);
+    pos |= sd > 0;
+    neg |= sd < 0;
+  }
+  out.is_signed = pos && neg;
+  return out;
+}
+
+// Sides of a curve made of mesh edges: faces flood-filled without crossing the curve.
+void sides_of_curve(SourceCut& out, const std::vector<int>& curve) {
+  const Mesh& m = out.mesh;
+  detail::Topology t(m);
+  std::vector<char> on_curve_edge(t.edges.size(), 0);
+  for (std::size_t i = 0; i + 1 < curve.size(); ++i) {
+    int e = t.find_edge(std::min(curve[i], curve[i + 1]), std::max(curve[i], curve[i + 1]));
+    if (e >= 0) on_curve_edge[static_cast<std::size_t>(e)] = 1;
+  }
+  std::vector<int> region(static_cast<std::size_t>(m.faces()), -1);
+  int regions = 0;
+  for (int s = 0; s < m.faces(); ++s) {
+    if (region[static_cast<std::size_t>(s)] >= 0) continue;
+    std::vector<int> stack{s};
+    region[static_cast<std::size_t>(s)] = regions;
+    while (!stack.empty()) {
+      int f = stack.back();
+      stack.pop_back();
+      for (int i = 0; i < 3; ++i) {
+        int e = t.face_edges(f, i);
+        if (on_curve_edge[static_cast<std::size_t>(e)]) continue;
+        int g = t.opposite_face(e, f);
+        if (g >= 0 && region[static_cast<std::size_t>(g)] < 0) {
+          region[static_cast<std::size_t>(g)] = regions;
+          stack.push_back(g);
+        }
+      }
+    }
+    ++regions;
+  }
+  out.side.assign(static_cast<std::size_t>(m.vertices()), 1);
+  out.is_signed = false;
+  if (regions == 2 && curve.size() >= 2) {
+    // The face using curve[0] -> curve[1] in its own orientation lies to the left: negative.
+    int left = -1;
+    int e = t.find_edge(std::min(curve[0], curve[1]), std::max(curve[0], curve[1]));
+    for (int f : t.edge_faces[static_cast<std::size_t>(e)])
+      for (int i = 0; i < 3; ++i)
+        if (m.F(f, i) == curve[0] && m.F(f, (i + 1) % 3) == curve[1]) left = region[static_cast<std::size_t>(f)];
+    if (left >= 0) {
+      out.is_signed = true;
+      for (int f = 0; f < m.faces(); ++f)
+        for (int i = 0; i < 3; ++i) out.side[static_cast<std::size_t>(m.F(f, i))] = region[static_cast<std::size_t>(f)] == left ? -1 : 1;
+    }
+  }
+  for (int v : curve) out.side[static_cast<std::size_t>(v)] = 0;
+  out.source = curve;
+  std::sort(out.source.begin(), out.source.end());
+  out.source.erase(std::unique(out.source.begin(), out.source.end()), out.source.end());
+}
+
+SourceCut polyline_source(const Mesh& m, const SourceSpec& s) {
+  if (s.points.size() < 2)
+    throw UserError(Diagnostic::at(Severity::error, s.where, "source polyline needs at least two points"));
+  detail::Topology t(m);
+  std::vector<char> all(static_cast<std::size_t>(m.vertices()), 1);
+  std::vector<int> curve;
+  for (std::size_t i = 0; i < s.points.size(); ++i) {
+    int v = detail::nearest_vertex(m, vec(s.points[i]));
+    if (curve.empty()) {
+      curve.push_back(v);
+      continue;
+    }
+    if (v == curve.back()) continue;
+    std::vector<char> target(static_cast<std::size_t>(m.vertices()), 0);
+    target[static_cast<std::size_t>(v)] = 1;
+    auto path = detail::shortest_edge_path(m, t, curve.back(), target, all);
+    WEAVE_ASSERT(!path.empty(), "a connected surface has a path between any two vertices");
+    curve.insert(curve.end(), path.begin() + 1, path.end());
+  }
+  if (curve.size() < 2)
+    throw UserError(Diagnostic::at(Severity::error, s.where, "source polyline: all points snap to the same mesh vertex"));
+  SourceCut out;
+  out.mesh = m;
+  sides_of_curve(out, curve);
+  return out;
+}
+
+SourceCut boundary_source(const Mesh& m, const SourceSpec& s) {
+  if (s.points.size() != 2)
+    throw UserError(Diagnostic::at(Severity::error, s.where, "source boundary(from, to) needs two points"));
+  detail::Topology t(m);
+  auto loops = detail::boundary_loops(m, t);
+  WEAVE_ASSERT(loops.size() == 1, "checked surface has one boundary loop");
+  const auto& loop = loops[0];
+  auto nearest = [&](const Point3& p) {
+    std::size_t best = 0;
+    double bd = 1e300;
+    for (std::size_t i = 0; i < loop.size(); ++i) {
+      double d = (m.vertex(loop[i]) - vec(p)).squaredNorm();
+      if (d < bd) bd = d, best = i;
+    }
+    return best;
+  };
+  std::size_t a = nearest(s.points[0]), b = nearest(s.points[1]);
+  SourceCut out;
+  out.mesh = m;
+  out.side.assign(static_cast<std::size_t>(m.vertices()), 1);
+  for (std::size_t i = a;; i = (i + 1) % loop.size()) {
+    out.source.push_back(loop[i]);
+    out.side[static_cast<std::size_t>(loop[i])] = 0;
+    if (i == b) break;
+  }
+  return out;
+}
+
+}  // namespace
+
+SourceCut cut_source(const Mesh& m, const SourceSpec& s) {
+  switch (s.kind) {
+    case SourceKind::plane: return plane_source(m, s);
+    case SourceKind::polyline: return polyline_source(m, s);
+    case SourceKind::boundary: return boundary_source(m, s);
+    case SourceKind::point: {
+      if (s.points.empty()) throw UserError(Diagnostic::at(Severity::error, s.where, "source point needs a position"));
+      SourceCut out;
+      out.mesh = m;
+      out.side.assign(static_cast<std::size_t>(m.vertices()), 1);
+      int v = detail::nearest_vertex(m, vec(s.points[0]));
+      out.source = {v};
+      out.side[static_cast<std::size_t>(v)] = 0;
+      return out;
+    }
+  }
+  WEAVE_ASSERT(false, "unknown source kind");
+  return {};
+}
+
+}  // namespace weave::geom

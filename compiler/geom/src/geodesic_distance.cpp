@@ -1,0 +1,208 @@
+// Fast marching geodesic distance with obtuse-corner unfolding.
+#include "weave/geom/geodesic_distance.hpp"
+
+#include <cmath>
+#include <limits>
+#include <queue>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "topology.hpp"
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::geom {
+namespace {
+
+using Eigen::Vector2d;
+constexpr double inf = std::numeric_limits<double>::infinity();
+constexpr long richardson_face_limit = 2'400'000;  // subdivided faces: beyond, the mesh is fine enough as is
+
+double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Distance at the origin C given settled values dA, dB at A = a, B = b (vectors from C, in the
+// face plane): the planar front through both, when it arrives from inside the angle ACB.
+double planar_update(const Vector2d& a, const Vector2d& b, double dA, double dB) {
+  const double aa = a.dot(a), ab = a.dot(b), bb = b.dot(b);
+  const double det = aa * bb - ab * ab;
+  if (det <= 1e-14 * aa * bb) return inf;
+  // G^-1 = [bb -ab; -ab aa] / det
+  auto ginv = [&](double x, double y) { return Vector2d((bb * x - ab * y) / det, (-ab * x + aa * y) / det); };
+  const Vector2d g1 = ginv(1, 1), gd = ginv(dA, dB);
+  const double qa = g1.x() + g1.y();
+  const double qb = gd.x() + gd.y();  // 1' G^-1 d
+  const double qc = dA * gd.x() + dB * gd.y() - 1.0;
+  const double disc = qb * qb - qa * qc;
+  if (disc < 0 || qa <= 0) return inf;
+  const double p = (qb + std::sqrt(disc)) / qa;
+  const Vector2d alpha = ginv(dA - p, dB - p);
+  if (alpha.x() > 0 || alpha.y() > 0 || p < std::max(dA, dB)) return inf;
+  return p;
+}
+
+struct Corner {
+  Vector2d a = Vector2d::Zero(), b = Vector2d::Zero();  // the other two corners, C at the origin
+  int va, vb;         // their vertex ids
+  int virt = -1;      // obtuse corner: the unfolded vertex inside the cone, or -1
+  Vector2d d = Vector2d::Zero();  // its unfolded position
+};
+
+// For an obtuse corner (C; A, B) of face f: unfold faces across AB, then across the edge the cone
+// still crosses, until a vertex falls inside the cone. Returns the vertex and its position.
+std::pair<int, Vector2d> unfold(const Mesh& m, const detail::Topology& t, int f, const Corner& c) {
+  Vector2d A = c.a, B = c.b;
+  int ia = c.va, ib = c.vb, face = f;
+  for (int depth = 0; depth < 16; ++depth) {
+    int e = t.find_edge(std::min(ia, ib), std::max(ia, ib));
+    int g = t.opposite_face(e, face);
+    if (g < 0) return {-1, Vector2d::Zero()};
+    int vd = -1;
+    for (int i = 0; i < 3; ++i)
+      if (m.F(g, i) != ia && m.F(g, i) != ib) vd = m.F(g, i);
+    // D at distances |DA|, |DB| from A and B, on the side of AB away from `from`.
+    const double la = (m.vertex(vd) - m.vertex(ia)).norm(), lb = (m.vertex(vd) - m.vertex(ib)).norm();
+    const Vector2d ab = B - A;
+    const double L = ab.norm();
+    const double x = (la * la - lb * lb + L * L) / (2 * L);
+    const double y = std::sqrt(std::max(0.0, la * la - x * x));
+    const Vector2d u = ab / L, nrm(-u.y(), u.x());
+    // C (origin) must be on the negative side of nrm: flip if needed.
+    const double side = nrm.dot(-A) < 0 ? 1.0 : -1.0;
+    const Vector2d D = A + x * u + side * y * nrm;
+    const double ca = cross2(c.a, D), cb = cross2(D, c.b);
+    if (ca > 0 && cb > 0) return {vd, D};
+    if (ca <= 0) {  // D beyond ray CA: the cone crosses edge D-B
+      A = D, ia = vd;
+    } else {  // beyond ray CB: the cone crosses A-D
+      B = D, ib = vd;
+    }
+    face = g;
+  }
+  return {-1, Vector2d::Zero()};
+}
+
+// 1-to-4 midpoint subdivision: the same polyhedral surface with edges half as long. Coarse
+// vertices keep their ids; the midpoint of edge e is vertex nv + e. Sources grow by the
+// midpoints of edges joining two sources.
+std::pair<Mesh, std::vector<int>> subdivide(const Mesh& m, const detail::Topology& t, const std::vector<int>& sources) {
+  const int nv = m.vertices(), ne = static_cast<int>(t.edges.size());
+  Mesh s;
+  s.V.resize(nv + ne, 3);
+  s.V.topRows(nv) = m.V;
+  for (int e = 0; e < ne; ++e)
+    s.V.row(nv + e) = 0.5 * (m.V.row(t.edges[static_cast<std::size_t>(e)][0]) + m.V.row(t.edges[static_cast<std::size_t>(e)][1]));
+  s.F.resize(4 * m.faces(), 3);
+  for (int f = 0; f < m.faces(); ++f) {
+    // face_edges(f, i) is opposite corner i.
+    int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    int ea = nv + t.face_edges(f, 0), eb = nv + t.face_edges(f, 1), ec = nv + t.face_edges(f, 2);
+    s.F.row(4 * f + 0) << a, ec, eb;
+    s.F.row(4 * f + 1) << ec, b, ea;
+    s.F.row(4 * f + 2) << eb, ea, c;
+    s.F.row(4 * f + 3) << ea, eb, ec;
+  }
+  std::vector<char> is_src(static_cast<std::size_t>(nv), 0);
+  for (int v : sources) is_src[static_cast<std::size_t>(v)] = 1;
+  std::vector<int> fine = sources;
+  for (int e = 0; e < ne; ++e)
+    if (is_src[static_cast<std::size_t>(t.edges[static_cast<std::size_t>(e)][0])] && is_src[static_cast<std::size_t>(t.edges[static_cast<std::size_t>(e)][1])])
+      fine.push_back(nv + e);
+  return {s, fine};
+}
+
+}  // namespace
+
+Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources) {
+  WEAVE_ASSERT(!sources.empty(), "the field needs a source");
+  if (4L * m.faces() > richardson_face_limit) return fast_marching(m, sources);
+  detail::Topology t(m);
+  auto [fine, fine_sources] = subdivide(m, t, sources);
+  Eigen::VectorXd coarse = fast_marching(m, sources);
+  Eigen::VectorXd half = fast_marching(fine, fine_sources);
+  // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
+  Eigen::VectorXd D = 2.0 * half.head(m.vertices()) - coarse;
+  for (int v : sources) D[v] = 0;
+  D = D.cwiseMax(0.0);
+  return D;
+}
+
+Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
+  WEAVE_ASSERT(!sources.empty(), "the field needs a source");
+  const int nv = m.vertices(), nf = m.faces();
+  detail::Topology t(m);
+
+  // Per face corner: the other corners in the corner's plane, unfolded vertex when obtuse.
+  std::vector<Corner> corners(static_cast<std::size_t>(nf) * 3);
+  std::vector<std::vector<int>> dependents(static_cast<std::size_t>(nv));  // virt vertex -> corner ids
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) {
+      int vc = m.F(f, i), va = m.F(f, (i + 1) % 3), vb = m.F(f, (i + 2) % 3);
+      Eigen::Vector3d a = m.vertex(va) - m.vertex(vc), b = m.vertex(vb) - m.vertex(vc);
+      Corner c;
+      c.va = va, c.vb = vb;
+      const double la = a.norm();
+      c.a = Vector2d(la, 0);
+      const double bx = a.dot(b) / la;
+      c.b = Vector2d(bx, std::sqrt(std::max(0.0, b.squaredNorm() - bx * bx)));
+      if (bx < 0) {  // obtuse at C
+        auto [vd, D] = unfold(m, t, f, c);
+        c.virt = vd, c.d = D;
+        if (vd >= 0) dependents[static_cast<std::size_t>(vd)].push_back(f * 3 + i);
+      }
+      corners[static_cast<std::size_t>(f) * 3 + static_cast<std::size_t>(i)] = c;
+    }
+
+  Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
+  std::vector<char> alive(static_cast<std::size_t>(nv), 0);
+  auto corner_update = [&](int cid) {
+    const Corner& c = corners[static_cast<std::size_t>(cid)];
+    const bool ka = alive[static_cast<std::size_t>(c.va)], kb = alive[static_cast<std::size_t>(c.vb)];
+    const double da = D[c.va], db = D[c.vb];
+    double best = inf;
+    if (ka) best = std::min(best, da + c.a.norm());
+    if (kb) best = std::min(best, db + c.b.norm());
+    if (c.virt < 0) {
+      if (ka && kb) best = std::min(best, planar_update(c.a, c.b, da, db));
+    } else if (alive[static_cast<std::size_t>(c.virt)]) {
+      const double dd = D[c.virt];
+      best = std::min(best, dd + c.d.norm());
+      if (ka) best = std::min(best, planar_update(c.a, c.d, da, dd));
+      if (kb) best = std::min(best, planar_update(c.d, c.b, dd, db));
+    } else if (ka && kb) {
+      best = std::min(best, planar_update(c.a, c.b, da, db));
+    }
+    return best;
+  };
+
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (int s : sources) {
+    WEAVE_ASSERT(s >= 0 && s < nv, "source vertex out of range");
+    D[s] = 0;
+    heap.emplace(0.0, s);
+  }
+  auto relax = [&](int vc, int cid) {
+    if (alive[static_cast<std::size_t>(vc)]) return;
+    double d = corner_update(cid);
+    if (d < D[vc]) {
+      D[vc] = d;
+      heap.emplace(d, vc);
+    }
+  };
+  while (!heap.empty()) {
+    auto [d, v] = heap.top();
+    heap.pop();
+    if (alive[static_cast<std::size_t>(v)] || d > D[v]) continue;
+    alive[static_cast<std::size_t>(v)] = 1;
+    for (int f : t.vertex_faces[static_cast<std::size_t>(v)])
+      for (int i = 0; i < 3; ++i)
+        if (m.F(f, i) != v) relax(m.F(f, i), f * 3 + i);
+    for (int cid : dependents[static_cast<std::size_t>(v)]) relax(m.F(cid / 3, cid % 3), cid);
+  }
+  for (int v = 0; v < nv; ++v)
+    if (!std::isfinite(D[v]) || D[v] < 0)
+      lang::internal_error(__FILE__, __LINE__, fmt::format("geodesic distance not finite at vertex {} of {}", v, nv));
+  return D;
+}
+
+}  // namespace weave::geom

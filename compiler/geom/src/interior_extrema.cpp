@@ -1,0 +1,74 @@
+// Interior extrema by 0-dimensional persistence over the vertex graph.
+#include "weave/geom/interior_extrema.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "topology.hpp"
+
+namespace weave::geom {
+namespace {
+
+// Maxima of F (pass -D for minima).
+void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& on_boundary, const Eigen::VectorXd& F,
+            double tol, bool is_max, const Eigen::VectorXd& D, std::vector<Extremum>& out) {
+  const auto nv = static_cast<std::size_t>(m.vertices());
+  std::vector<std::vector<int>> nbr(nv);
+  for (const auto& e : t.edges) {
+    nbr[static_cast<std::size_t>(e[0])].push_back(e[1]);
+    nbr[static_cast<std::size_t>(e[1])].push_back(e[0]);
+  }
+  std::vector<int> order(nv);
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return F[a] > F[b] || (F[a] == F[b] && a < b); });
+  std::vector<int> parent(nv, -1), birth_vertex(nv, -1);
+  std::vector<char> boundary(nv, 0);
+  auto root = [&](int x) {
+    while (parent[static_cast<std::size_t>(x)] != x) x = parent[static_cast<std::size_t>(x)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(x)])];
+    return x;
+  };
+  auto die = [&](int r, double level) {
+    int v = birth_vertex[static_cast<std::size_t>(r)];
+    double pers = F[v] - level;
+    if (pers > tol) out.push_back(Extremum{v, m.vertex(v), D[v], pers, is_max});
+  };
+  for (int v : order) {
+    const auto sv = static_cast<std::size_t>(v);
+    parent[sv] = v;
+    birth_vertex[sv] = v;
+    boundary[sv] = on_boundary[sv];
+    for (int u : nbr[sv]) {
+      if (parent[static_cast<std::size_t>(u)] < 0) continue;
+      int a = root(v), b = root(u);
+      if (a == b) continue;
+      const auto sa = static_cast<std::size_t>(a), sb = static_cast<std::size_t>(b);
+      if (boundary[sa] && boundary[sb]) {
+        parent[sa] = b;
+      } else if (boundary[sa] || boundary[sb]) {
+        int interior = boundary[sa] ? b : a, other = boundary[sa] ? a : b;
+        die(interior, F[v]);
+        parent[static_cast<std::size_t>(interior)] = other;
+      } else {  // the younger (lower birth) region dies
+        int ba = birth_vertex[sa], bb = birth_vertex[sb];
+        bool a_older = F[ba] > F[bb] || (F[ba] == F[bb] && ba < bb);
+        int young = a_older ? b : a, old = a_older ? a : b;
+        die(young, F[v]);
+        parent[static_cast<std::size_t>(young)] = old;
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<Extremum> interior_extrema(const Mesh& m, const Eigen::VectorXd& D, double tolerance_mm) {
+  detail::Topology t(m);
+  auto on_boundary = detail::boundary_vertices(m, t);
+  std::vector<Extremum> out;
+  maxima(m, t, on_boundary, D, tolerance_mm, true, D, out);
+  maxima(m, t, on_boundary, -D, tolerance_mm, false, D, out);
+  std::sort(out.begin(), out.end(), [](const Extremum& a, const Extremum& b) { return a.prominence_mm > b.prominence_mm; });
+  return out;
+}
+
+}  // namespace weave::geom

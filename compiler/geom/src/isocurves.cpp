@@ -1,0 +1,116 @@
+// Marching triangles: ordered, oriented polylines of the distance field's level sets.
+#include "weave/geom/isocurves.hpp"
+
+#include <cmath>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+#include "topology.hpp"
+
+namespace weave::geom {
+namespace {
+
+using lang::Diagnostic;
+using lang::Severity;
+
+struct Piece {
+  std::vector<Eigen::Vector3d> pts;
+  bool closed = false;
+  double length = 0;
+};
+
+std::string at(const Eigen::Vector3d& p) { return fmt::format("[{:.1f}, {:.1f}, {:.1f}]", p.x(), p.y(), p.z()); }
+
+}  // namespace
+
+std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double spacing, const lang::Location& where) {
+  WEAVE_ASSERT(spacing > 0, "isocurve spacing must be positive");
+  WEAVE_ASSERT(D.size() == m.vertices(), "one distance per vertex");
+  detail::Topology t(m);
+  const int nf = m.faces();
+  const int kmin = static_cast<int>(std::ceil(D.minCoeff() / spacing - 1e-9));
+  const int kmax = static_cast<int>(std::floor(D.maxCoeff() / spacing + 1e-9));
+  std::vector<Isocurve> out;
+  std::vector<int> entry(static_cast<std::size_t>(nf)), exit(static_cast<std::size_t>(nf));
+  std::vector<char> used(static_cast<std::size_t>(nf));
+  for (int k = kmin; k <= kmax; ++k) {
+    const double L = k * spacing;
+    auto above = [&](int v) { return D[v] >= L; };
+    // Per face: the edge where the level enters (below -> above in face order) and leaves.
+    std::vector<int> crossing;
+    for (int f = 0; f < nf; ++f) {
+      entry[static_cast<std::size_t>(f)] = exit[static_cast<std::size_t>(f)] = -1;
+      used[static_cast<std::size_t>(f)] = 0;
+      for (int i = 0; i < 3; ++i) {
+        bool a = above(m.F(f, i)), b = above(m.F(f, (i + 1) % 3));
+        int e = t.face_edges(f, (i + 2) % 3);
+        if (!a && b) entry[static_cast<std::size_t>(f)] = e;
+        if (a && !b) exit[static_cast<std::size_t>(f)] = e;
+      }
+      if (entry[static_cast<std::size_t>(f)] >= 0) crossing.push_back(f);
+    }
+    auto point = [&](int e) {
+      int a = t.edges[static_cast<std::size_t>(e)][0], b = t.edges[static_cast<std::size_t>(e)][1];
+      double s = (L - D[a]) / (D[b] - D[a]);
+      return Eigen::Vector3d((1 - s) * m.vertex(a) + s * m.vertex(b));
+    };
+    auto trace = [&](int f0) {
+      Piece p;
+      p.pts.push_back(point(entry[static_cast<std::size_t>(f0)]));
+      int f = f0;
+      while (f >= 0 && !used[static_cast<std::size_t>(f)]) {
+        used[static_cast<std::size_t>(f)] = 1;
+        int e = exit[static_cast<std::size_t>(f)];
+        Eigen::Vector3d q = point(e);
+        if ((q - p.pts.back()).norm() > 1e-12 * spacing) {
+          p.length += (q - p.pts.back()).norm();
+          p.pts.push_back(q);
+        }
+        f = t.opposite_face(e, f);
+      }
+      p.closed = f >= 0;
+      return p;
+    };
+    std::vector<Piece> pieces;
+    for (int f : crossing)
+      if (!used[static_cast<std::size_t>(f)] && t.is_boundary_edge(entry[static_cast<std::size_t>(f)])) pieces.push_back(trace(f));
+    for (int f : crossing)
+      if (!used[static_cast<std::size_t>(f)]) pieces.push_back(trace(f));
+    std::vector<Piece> real;
+    for (auto& p : pieces)
+      if (p.length > 1e-9 * spacing) real.push_back(std::move(p));
+    if (real.empty()) continue;
+    int loops = 0;
+    for (const auto& p : real) loops += p.closed;
+    if (loops) {
+      const Piece* lp = nullptr;
+      for (const auto& p : real)
+        if (p.closed) lp = &p;
+      throw lang::UserError(Diagnostic::at(Severity::error, where,
+          fmt::format("warp isocurve k = {} (distance {:.2f} mm) is a closed loop of length {:.1f} mm through {}: the "
+                      "distance has an interior extremum there, so that warp would have no ends; add `darts = auto` "
+                      "or a `dart from [x, y, z] to boundary` inside the loop",
+                      k, L, lp->length, at(lp->pts.front()))));
+    }
+    if (real.size() > 1) {
+      std::string where_list;
+      for (std::size_t i = 0; i < real.size() && i < 4; ++i)
+        where_list += fmt::format("{}{} ({:.1f} mm)", i ? ", " : "", at(real[i].pts[real[i].pts.size() / 2]), real[i].length);
+      throw lang::UserError(Diagnostic::at(Severity::error, where,
+          fmt::format("warp isocurve k = {} (distance {:.2f} mm) falls apart into {} pieces, near {}: one warp must run "
+                      "from boundary to boundary in one piece; the surface narrows or folds back at that distance: "
+                      "cut a dart there (`darts = auto` or `dart from ...`) or choose a source across the narrow part",
+                      k, L, real.size(), where_list)));
+    }
+    Isocurve c;
+    c.k = k;
+    c.distance_mm = L;
+    c.points = std::move(real[0].pts);
+    c.length_mm = real[0].length;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+}  // namespace weave::geom

@@ -1,2 +1,0 @@
-// Placeholder until the geometry passes land.
-namespace weave::geom { void placeholder() {} }

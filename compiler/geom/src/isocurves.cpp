@@ -1,6 +1,7 @@
 // Marching triangles: ordered, oriented polylines of the distance field's level sets.
 #include "weave/geom/isocurves.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Geometry>
@@ -93,21 +94,36 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
                       "or a `dart from [x, y, z] to boundary` inside the loop",
                       k, L, lp->length, at(lp->pts.front()))));
     }
-    if (real.size() > 1) {
-      std::string where_list;
-      for (std::size_t i = 0; i < real.size() && i < 4; ++i)
-        where_list += fmt::format("{}{} ({:.1f} mm)", i ? ", " : "", at(real[i].pts[real[i].pts.size() / 2]), real[i].length);
-      throw lang::UserError(Diagnostic::at(Severity::error, where,
-          fmt::format("warp isocurve k = {} (distance {:.2f} mm) falls apart into {} pieces, near {}: one warp must run "
-                      "from boundary to boundary in one piece; the surface narrows or folds back at that distance: "
-                      "cut a dart there (`darts = auto` or `dart from ...`) or choose a source across the narrow part",
-                      k, L, real.size(), where_list)));
+    // Several open pieces are one warp with gaps (e.g. a vest's armhole) when they follow each
+    // other along the curve direction; pieces that overlap along it mean the level folds back.
+    Eigen::Vector3d up = Eigen::Vector3d::Zero();
+    for (const auto& p : real) up += p.pts.back() - p.pts.front();
+    up.normalize();
+    std::sort(real.begin(), real.end(), [&](const Piece& a, const Piece& b) { return up.dot(a.pts.front()) < up.dot(b.pts.front()); });
+    for (std::size_t i = 0; i < real.size(); ++i) {
+      const double s = up.dot(real[i].pts.front()), e = up.dot(real[i].pts.back());
+      const bool backwards = e < s;
+      const bool overlaps = i + 1 < real.size() && e > up.dot(real[i + 1].pts.front()) + 0.5 * spacing;
+      if (backwards || overlaps) {
+        std::string where_list;
+        for (std::size_t j = 0; j < real.size() && j < 4; ++j)
+          where_list += fmt::format("{}{} ({:.1f} mm)", j ? ", " : "", at(real[j].pts[real[j].pts.size() / 2]), real[j].length);
+        throw lang::UserError(Diagnostic::at(Severity::error, where,
+            fmt::format("warp isocurve k = {} (distance {:.2f} mm) falls apart into {} pieces that fold back over each "
+                        "other, near {}: one warp cannot be woven in two places of the same row; cut a dart there "
+                        "(`darts = auto` or `dart from ...`) or choose a source across the narrow part",
+                        k, L, real.size(), where_list)));
+      }
     }
     Isocurve c;
     c.k = k;
     c.distance_mm = L;
-    c.points = std::move(real[0].pts);
-    c.length_mm = real[0].length;
+    c.piece_begin.clear();
+    for (auto& p : real) {
+      c.piece_begin.push_back(static_cast<int>(c.points.size()));
+      c.points.insert(c.points.end(), p.pts.begin(), p.pts.end());
+      c.length_mm += p.length;
+    }
     out.push_back(std::move(c));
   }
   return out;

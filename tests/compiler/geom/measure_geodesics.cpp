@@ -1,51 +1,115 @@
-// Measurement tool (not a test): geodesic field error and warp lengths on analytic surfaces and shared meshes.
+// Measurement tool (not a test): geodesic error and time against exact geodesics, for docs/geometry.md.
+//   geom_measure mesh FILE MM_PER_UNIT [auto] [exact]   the plane x = 0 source on a mesh file
+//   geom_measure KIND P1 [P2 [P3]] [exact]              a parametric surface (hemisphere R, cap R A, ...)
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include <fmt/core.h>
 
-#include "weave/geom/warp_curves.hpp"
+#include "weave/geom/exact_geodesic_distance.hpp"
+#include "weave/geom/geodesic_distance.hpp"
 #include "weave/geom/isocurves.hpp"
+#include "weave/geom/warp_curves.hpp"
 
 using namespace weave::geom;
 
-int main(int argc, char** argv) {
-  std::string what = argc > 1 ? argv[1] : "hemisphere";
-  double R = argc > 2 ? std::stod(argv[2]) : 50;
-  double sw = argc > 3 ? std::stod(argv[3]) : 2, sh = argc > 4 ? std::stod(argv[4]) : 1;
+namespace {
+double now_ms() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+int main(int argc, char** argv) try {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: geom_measure mesh FILE MM_PER_UNIT [auto] [exact] | KIND P... [exact]\n");
+    return 2;
+  }
   SurfaceJob job;
-  job.surface.kind = SurfaceKind::hemisphere;
-  job.surface.params = {{"radius", R}};
+  job.piece = "measure";
   job.source.normal = {1, 0, 0};
-  job.stitch_width_mm = sw;
-  job.stitch_height_mm = sh;
+  job.stitch_width_mm = 2;
+  job.stitch_height_mm = 1;
   job.max_warps = 100000;
-  auto t0 = std::chrono::steady_clock::now();
+  bool exact = false;
+  std::string kind = argv[1];
+  std::vector<double> nums;
+  for (int i = 2; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "auto")) job.auto_darts = true;
+    else if (!std::strcmp(argv[i], "exact")) exact = true;
+    else if (kind == "mesh" && job.surface.path.empty()) job.surface.path = argv[i];
+    else nums.push_back(std::stod(argv[i]));
+  }
+  if (kind == "mesh") {
+    job.surface.kind = SurfaceKind::mesh_file;
+    job.surface.mm_per_unit = nums.at(0);
+  } else {
+    static const std::map<std::string, std::pair<SurfaceKind, std::vector<std::string>>> kinds = {
+        {"hemisphere", {SurfaceKind::hemisphere, {"radius"}}},
+        {"cap", {SurfaceKind::cap, {"radius", "angle"}}},
+        {"cylinder", {SurfaceKind::cylinder, {"radius", "angle", "length"}}},
+        {"plate", {SurfaceKind::plate, {"width", "height"}}},
+        {"saddle", {SurfaceKind::saddle, {"width", "height", "depth"}}},
+        {"triple_peak", {SurfaceKind::triple_peak, {"width", "height", "peak"}}}};
+    auto& k = kinds.at(kind);
+    job.surface.kind = k.first;
+    for (std::size_t i = 0; i < k.second.size(); ++i) job.surface.params[k.second[i]] = nums.at(i);
+  }
+  double t0 = now_ms();
   WarpCurves w = warp_curves(job);
-  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  double se = 0, mx = 0;
-  int n = 0;
-  for (int v = 0; v < w.V.rows(); ++v) {
-    double ex = R * std::asin(std::clamp(std::abs(w.V(v, 0)) / R, 0.0, 1.0));
-    if (ex < 1e-9) continue;
-    double e = std::abs(std::abs(w.D[v]) - ex) / ex;
-    se += e, mx = std::max(mx, e), ++n;
-  }
-  fmt::print("{}: V {} F {} time {:.1f} ms, field mean rel err {:.4f}% max {:.3f}%\n", what, w.V.rows(), w.F.rows(), ms, 100 * se / n, 100 * mx);
-  for (auto& t : w.timings) fmt::print("  {} {:.1f} ms\n", t.pass, t.ms);
-  Eigen::VectorXd DA(w.V.rows());
-  for (int v = 0; v < w.V.rows(); ++v) DA[v] = (w.V(v,0) < 0 ? -1 : 1) * R * std::asin(std::clamp(std::abs(w.V(v, 0)) / R, 0.0, 1.0));
-  Mesh mm{w.V, w.F};
-  auto ca = isocurves(mm, DA, sw, {});
-  for (std::size_t i = 0; i < ca.size(); ++i) {
-    auto& c = ca[i];
-    double ex = M_PI * R * std::cos(c.distance_mm / R);
-    fmt::print("analytic-field k {:4d} len {:9.3f} exact {:9.3f} err {:+.3f}% | fmm {:+.3f}%\n", c.k, c.length_mm, ex, 100 * (c.length_mm - ex) / ex, 100*(w.curves[i].length_mm-ex)/ex);
-  }
-  for (auto& c : w.curves) {
-    double ex = M_PI * R * std::cos(c.distance_mm / R);
-    fmt::print("k {:4d} d {:8.2f} len {:9.3f} exact {:9.3f} err {:+.3f}% pts {}\n", c.k, c.distance_mm, c.length_mm, ex, 100 * (c.length_mm - ex) / ex, c.points.size());
-  }
+  double total = now_ms() - t0;
+  fmt::print("{} {}: V {} F {}, {} warps (k {}..{}), total {:.0f} ms:", kind, job.surface.path, w.V.rows(), w.F.rows(),
+             w.curves.size(), w.curves.front().k, w.curves.back().k, total);
+  for (auto& t : w.timings) fmt::print(" {} {:.0f}", t.pass, t.ms);
+  fmt::print("\n");
+  for (auto& d : w.warnings) fmt::print("  {}", weave::lang::format(d));
+  if (!exact) return 0;
+  Mesh m{w.V, w.F};
+  std::vector<int> src;
+  for (int v = 0; v < m.vertices(); ++v)
+    if (w.D[v] == 0) src.push_back(v);
+  t0 = now_ms();
+  Eigen::VectorXd fm = fast_marching(m, src);
+  double t_fm = now_ms() - t0;
+  t0 = now_ms();
+  Eigen::VectorXd gd = geodesic_distance(m, src);
+  double t_gd = now_ms() - t0;
+  t0 = now_ms();
+  Eigen::VectorXd ex = exact_geodesic_distance(m, src);
+  double t_ex = now_ms() - t0;
+  auto err = [&](const Eigen::VectorXd& D) {
+    double s = 0, mx = 0;
+    int n = 0;
+    for (int v = 0; v < m.vertices(); ++v) {
+      if (ex[v] < 2.0) continue;  // relative error is meaningless at the source
+      double e = std::abs(D[v] - ex[v]) / ex[v];
+      s += e, mx = std::max(mx, e), ++n;
+    }
+    return std::pair{s / n, mx};
+  };
+  auto [fm_mean, fm_max] = err(fm);
+  auto [gd_mean, gd_max] = err(gd);
+  // Warp lengths from the exact field on the same mesh.
+  Eigen::VectorXd exs = ex;
+  for (int v = 0; v < m.vertices(); ++v) exs[v] *= w.D[v] < 0 ? -1 : 1;
+  auto ce = isocurves(m, exs, job.stitch_width_mm, {});
+  double worst = 0, worst_any = 0;
+  int compared = 0;
+  for (const auto& c : w.curves)
+    for (const auto& e : ce)
+      if (e.k == c.k) {
+        double r = std::abs(c.length_mm - e.length_mm) / e.length_mm;
+        worst_any = std::max(worst_any, r);
+        if (e.length_mm >= 20) worst = std::max(worst, r), ++compared;
+      }
+  fmt::print("  exact {:.0f} ms ({} warps) | fast marching {:.0f} ms: mean {:.3f}% max {:.2f}% | field (Richardson) {:.0f} ms: "
+             "mean {:.4f}% max {:.3f}% | warp length vs exact: worst {:.3f}% over {} warps >= 20 mm, {:.2f}% over all\n",
+             t_ex, ce.size(), t_fm, 100 * fm_mean, 100 * fm_max, t_gd, 100 * gd_mean, 100 * gd_max, 100 * worst, compared,
+             100 * worst_any);
+  return 0;
+} catch (const weave::lang::UserError& e) {
+  std::fprintf(stderr, "%s", e.diagnostics().str().c_str());
+  return 1;
 }

@@ -1,2 +1,174 @@
-// Tests of mesh input and surface checks.
+// Tests of mesh input (CGAL plain readers, located parse errors) and the surface checks, one bad-mesh class each.
 #include <catch2/catch.hpp>
+
+#include "data_path.hpp"
+#include "weave/geom/check_surface.hpp"
+#include "weave/geom/parametric_surface.hpp"
+#include "weave/geom/read_mesh_file.hpp"
+
+using namespace weave::geom;
+using weave::test::data_path;
+using weave::test::source_path;
+
+namespace {
+
+const weave::lang::Location recipe{"piece.weave", 4, 11};
+
+// The formatted diagnostics of the UserError that `fn` throws ("" if it does not throw).
+template <class Fn>
+std::string user_error(Fn&& fn) {
+  try {
+    fn();
+  } catch (const weave::lang::UserError& e) {
+    return e.diagnostics().str();
+  }
+  return "";
+}
+
+// Reads and checks a test mesh; returns the error text.
+std::string check_file(const std::string& rel) {
+  return user_error([&] {
+    MeshFile f = read_mesh_file(data_path(rel), 1.0, recipe);
+    check_surface(f.mesh, recipe, &f);
+  });
+}
+
+}  // namespace
+
+TEST_CASE("read_mesh_file: OBJ, OFF, PLY and STL give the same square, scaled to mm", "[geom][input]") {
+  for (const char* name : {"geom/square.off", "geom/square.ply", "geom/square.stl", "geom/quad.obj"}) {
+    INFO(name);
+    MeshFile f = read_mesh_file(data_path(name), 6.5, recipe);
+    CHECK(f.mesh.vertices() == 4);
+    CHECK(f.mesh.faces() == 2);
+    CHECK(f.mesh.V.colwise().maxCoeff().head<2>().isApprox(Eigen::RowVector2d(6.5, 6.5)));
+    SurfaceStats st = check_surface(f.mesh, recipe, &f);
+    CHECK(st.euler == 1);
+    CHECK(st.boundary_loops == 1);
+  }
+  MeshFile obj = read_mesh_file(data_path("geom/square.obj"), 1.0, recipe);
+  CHECK(obj.face_line.front() == 11);
+  SurfaceStats st = check_surface(obj.mesh, recipe, &obj);
+  CHECK(st.vertices == 9);
+  CHECK(st.edges == 16);
+  CHECK(st.faces == 8);
+}
+
+TEST_CASE("read_mesh_file: parse errors are located at FILE:LINE", "[geom][input]") {
+  std::string e = check_file("geom/bad_vertex.obj");
+  CHECK_THAT(e, Catch::Contains("bad_vertex.obj:4:1: error: vertex needs three numbers"));
+  e = check_file("geom/bad_index.obj");
+  CHECK_THAT(e, Catch::Contains("bad_index.obj:5:1: error: face refers to vertex 7 but only 3 vertices"));
+  e = check_file("geom/bad_index.off");
+  CHECK_THAT(e, Catch::Contains("bad_index.off:8:1: error: face refers to vertex `4`"));
+}
+
+TEST_CASE("read_mesh_file: unknown format and missing file are refused at the recipe", "[geom][input]") {
+  std::string e = user_error([] { read_mesh_file(data_path("geom/square.xyz"), 1.0, recipe); });
+  CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: cannot read") && Catch::Contains("unknown mesh format `.xyz`"));
+  e = user_error([] { read_mesh_file(data_path("geom/missing.obj"), 1.0, recipe); });
+  CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: cannot open mesh file"));
+  e = user_error([] { read_mesh_file(data_path("geom/square.obj"), 0.0, recipe); });
+  CHECK_THAT(e, Catch::Contains("mesh scale must be positive"));
+}
+
+TEST_CASE("check_surface: every bad-mesh class has its message, count and hint", "[geom][checks]") {
+  struct Case {
+    const char* file;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"geom/degenerate.obj", "has 1 degenerate face (repeated vertex or zero area) among 9 faces; remove them"},
+      {"geom/zero_area.obj", "has 1 degenerate face"},
+      {"geom/duplicate.obj", "has 1 duplicate face (same three vertices as another face); delete the copies"},
+      {"geom/nonmanifold_edge.obj", "is not manifold: 1 edge is shared by more than two faces"},
+      {"geom/bowtie.obj", "is not manifold: 1 vertex is a point where separate sheets touch (bow-tie)"},
+      {"geom/flipped.obj", "is not consistently oriented: 3 edges lie between faces with opposite normals; re-orient"},
+      {"geom/two_pieces.obj", "has 2 separate pieces (faces per piece: 1, 1)"},
+      {"geom/closed.obj", "is closed (no boundary; V - E + F = 2): the weaving needs a disk"},
+      {"geom/annulus.obj", "is not a disk: it has 2 boundary loops (V - E + F = 0, an annulus)"},
+  };
+  for (const auto& c : cases) {
+    INFO(c.file);
+    std::string e = check_file(c.file);
+    CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: mesh `"));
+    CHECK_THAT(e, Catch::Contains(c.message));
+  }
+}
+
+TEST_CASE("check_surface: the first bad face is pointed at in the mesh file", "[geom][checks]") {
+  CHECK_THAT(check_file("geom/degenerate.obj"), Catch::Contains("degenerate.obj:20: note: first degenerate face is here"));
+  CHECK_THAT(check_file("geom/duplicate.obj"), Catch::Contains("duplicate.obj:20: note: first duplicate face is here"));
+}
+
+TEST_CASE("check_surface: the skull cap (an annulus) is refused with a dart suggested", "[geom][checks][shared]") {
+  std::string e = user_error([] {
+    MeshFile f = read_mesh_file(source_path("examples/meshes/skullcap.obj"), 6.5, recipe);
+    check_surface(f.mesh, recipe, &f);
+  });
+  CHECK_THAT(e, Catch::Contains("skullcap.obj` is not a disk: it has 2 boundary loops"));
+  CHECK_THAT(e, Catch::Contains("an annulus"));
+  CHECK_THAT(e, Catch::Contains("dart"));
+}
+
+TEST_CASE("check_surface: the shared disk meshes pass", "[geom][checks][shared]") {
+  for (const char* name : {"mannequin_front", "mannequin_back", "triple_peak"}) {
+    INFO(name);
+    MeshFile f = read_mesh_file(source_path(std::string("examples/meshes/") + name + ".obj"), 6.5, recipe);
+    SurfaceStats st = check_surface(f.mesh, recipe, &f);
+    CHECK(st.euler == 1);
+    CHECK(st.boundary_loops == 1);
+    CHECK(st.components == 1);
+  }
+}
+
+TEST_CASE("parametric_surface: every stdlib surface is a well-shaped disk", "[geom][parametric]") {
+  struct Case {
+    SurfaceKind kind;
+    std::map<std::string, double> params;
+  };
+  const Case cases[] = {
+      {SurfaceKind::hemisphere, {{"radius", 30}}},
+      {SurfaceKind::cap, {{"radius", 30}, {"angle", 60}}},
+      {SurfaceKind::cylinder, {{"radius", 20}, {"angle", 120}, {"length", 40}}},
+      {SurfaceKind::plate, {{"width", 40}, {"height", 30}}},
+      {SurfaceKind::saddle, {{"width", 40}, {"height", 30}, {"depth", 5}}},
+      {SurfaceKind::triple_peak, {{"width", 60}, {"height", 40}, {"peak", 15}}},
+  };
+  const double h = 2.0;
+  for (const auto& c : cases) {
+    SurfaceSpec s;
+    s.kind = c.kind;
+    s.params = c.params;
+    s.where = recipe;
+    Mesh m = parametric_surface(s, h);
+    INFO("kind " << static_cast<int>(c.kind) << ", " << m.faces() << " faces");
+    SurfaceStats st = check_surface(m, recipe);
+    CHECK(st.euler == 1);
+    CHECK(st.boundary_loops == 1);
+    // Near-uniform, well-shaped: edges within [0.3 h, 2 h], no angle below 15 degrees.
+    double lmin = 1e9, lmax = 0, min_angle = 180;
+    for (int f = 0; f < m.faces(); ++f)
+      for (int i = 0; i < 3; ++i) {
+        Eigen::Vector3d a = m.vertex(m.F(f, i)), b = m.vertex(m.F(f, (i + 1) % 3)), cc = m.vertex(m.F(f, (i + 2) % 3));
+        lmin = std::min(lmin, (b - a).norm());
+        lmax = std::max(lmax, (b - a).norm());
+        min_angle = std::min(min_angle, std::acos((b - a).normalized().dot((cc - a).normalized())) * 180 / 3.14159265358979);
+      }
+    CHECK(lmin > 0.3 * h);
+    CHECK(lmax < 2.0 * h);
+    CHECK(min_angle > 15);
+  }
+}
+
+TEST_CASE("parametric_surface: missing and out-of-range parameters are refused at the recipe", "[geom][parametric]") {
+  SurfaceSpec s;
+  s.kind = SurfaceKind::cap;
+  s.where = recipe;
+  s.params = {{"radius", 30}};
+  CHECK_THAT(user_error([&] { parametric_surface(s, 1.0); }), Catch::Contains("piece.weave:4:11: error: cap needs `angle`"));
+  s.params = {{"radius", -3}, {"angle", 40}};
+  CHECK_THAT(user_error([&] { parametric_surface(s, 1.0); }), Catch::Contains("`radius` = -3 is out of range"));
+  s.params = {{"radius", 30}, {"angle", 180}};
+  CHECK_THAT(user_error([&] { parametric_surface(s, 1.0); }), Catch::Contains("closed sphere"));
+}

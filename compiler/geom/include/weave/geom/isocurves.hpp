@@ -15,9 +15,12 @@ namespace weave::geom {
 /// integer k with min D <= k * spacing <= max D, sorted by k. Each is extracted by marching
 /// triangles over the edge adjacency (vertices exactly on the level count as above it) and
 /// oriented by the contract in warp_curves.hpp. Consecutive duplicate points are merged.
-/// Postcondition, else lang::UserError at `where`: every level is ONE open polyline from
-/// boundary to boundary; a closed loop or a curve in several pieces names k, the distance,
-/// a point on it, and suggests `darts = auto` or a dart. Levels that touch the field's
+/// Postcondition, else lang::UserError at `where`: every level is open polylines from
+/// boundary to boundary, normally one; several pieces are accepted as one warp with gaps
+/// (Isocurve::piece_begin) only when they follow each other along the curve direction
+/// (projections on the mean direction disjoint, each running forward). A closed loop, or
+/// pieces that fold back over each other, is refused naming k, the distance, points on it,
+/// and suggesting `darts = auto` or a dart. Levels that touch the field's
 /// extreme values only at isolated vertices (zero length) are dropped.
 /// Complexity O(F) per level.
 std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double spacing_mm,

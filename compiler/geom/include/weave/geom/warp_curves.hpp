@@ -18,11 +18,19 @@ namespace weave::geom {
 /// (g x t) . n > 0. Equivalently t points along n x g: looking at the surface from its normal
 /// side with distance increasing to the right, every curve runs "up". So all curves start on the
 /// same side of the piece (the "bottom", where weaving starts) and end on the other.
+///
+/// PIECES: where the outline is concave (a vest's armhole) a level set can leave the surface
+/// and come back: the warp then has several pieces, one after the other along the curve
+/// direction, and floats over the gaps. piece_begin[i] is the index in `points` of piece i's
+/// first point (piece_begin[0] == 0; piece i ends just before piece_begin[i+1]); the segment
+/// between two pieces is NOT on the surface. Every piece starts and ends on the boundary.
+/// Pieces that fold back over each other are refused by the isocurves pass.
 struct Isocurve {
   int k = 0;                             ///< level index: distance_mm = k * s_w
   double distance_mm = 0;                ///< signed geodesic distance of the level
-  std::vector<Eigen::Vector3d> points;   ///< ordered polyline, mm, first and last on the boundary
-  double length_mm = 0;                  ///< polyline length, mm
+  std::vector<Eigen::Vector3d> points;   ///< ordered polyline(s), mm, bottom to top
+  double length_mm = 0;                  ///< woven length: sum of the pieces' lengths (gaps excluded), mm
+  std::vector<int> piece_begin{0};       ///< first point of each piece; size 1 for one piece
 };
 
 /// Everything the geometry passes produce for one piece.

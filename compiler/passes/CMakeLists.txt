@@ -1,6 +1,13 @@
-# weave::compiler: the pass pipeline from a surface to a knitting map.
-add_library(weave_compiler src/surface.cpp)
+# weave::compiler: the pass pipeline from warp isocurves to a knitting map (one pass per file pair).
+add_library(weave_compiler
+  src/sample_warps.cpp
+  src/link_strips.cpp
+  src/build_knit_map.cpp
+  src/check_knit_map.cpp
+  src/length_control.cpp
+  src/stitch_output.cpp
+  src/surface.cpp)
 add_library(weave::compiler ALIAS weave_compiler)
 target_include_directories(weave_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_compiler PUBLIC weave::wcode weave::geom weave::lang PRIVATE fmt::fmt)
+target_link_libraries(weave_compiler PUBLIC weave::wcode weave::geom weave::lang Eigen3::Eigen PRIVATE fmt::fmt)
 weave_warnings(weave_compiler)

@@ -1,7 +1,186 @@
-// Placeholder surface pipeline until the geometry passes land.
+// The surface pipeline as a list of passes, each timed, with --dump-after support.
 #include "weave/compiler/surface.hpp"
 
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "weave/compiler/build_knit_map.hpp"
+#include "weave/compiler/length_control.hpp"
+#include "weave/compiler/link_strips.hpp"
+#include "weave/compiler/stitch_output.hpp"
+
 namespace weave::compiler {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Runs one pass, records its time, and dumps its result when it is the one asked for.
+class Pipeline {
+public:
+  Pipeline(const SurfaceJob& job, std::vector<PassTiming>& timings) : job_(job), timings_(timings) {}
+
+  template <class Fn, class Dump>
+  auto operator()(const char* name, Fn&& fn, Dump&& dump) {
+    const auto t0 = Clock::now();
+    auto result = fn();
+    timings_.push_back({name, std::chrono::duration<double, std::milli>(Clock::now() - t0).count()});
+    if (job_.dump_after == name) {
+      dump(result, path(name));
+      dumped_ = true;
+    }
+    return result;
+  }
+  std::string path(const std::string& what) const {
+    const std::string dir = job_.debug_dir.empty() ? "." : job_.debug_dir;
+    const char* ext = what == "samples" ? "samples.obj"
+                      : what == "strips" ? "strips.ply"
+                      : what == "knitmap" ? "knit"
+                      : what == "lengths" ? "lengths.csv"
+                                          : "stitches.ply";
+    return dir + "/" + job_.piece + "." + ext;
+  }
+  bool dumped() const { return dumped_; }
+
+private:
+  const SurfaceJob& job_;
+  std::vector<PassTiming>& timings_;
+  bool dumped_ = false;
+};
+
+std::unique_ptr<std::FILE, int (*)(std::FILE*)> open_out(const std::string& path) {
+  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
+  if (!f) throw lang::UserError("cannot write " + path + ": check that the folder exists and is writable");
+  return f;
+}
+
+void dump_samples(const std::vector<SampledWarp>& warps, const std::string& path) {
+  auto f = open_out(path);
+  fmt::print(f.get(), "# weave: warp samples, one polyline per warp, left to right\n");
+  std::size_t base = 1;
+  for (const auto& w : warps) {
+    for (const auto& p : w.points) fmt::print(f.get(), "v {:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+    fmt::print(f.get(), "l");
+    for (std::size_t i = 0; i < w.points.size(); ++i) fmt::print(f.get(), " {}", base + i);
+    fmt::print(f.get(), "\n");
+    base += w.points.size();
+  }
+}
+
+void dump_strips(const StitchMesh& mesh, const std::string& path) {
+  auto f = open_out(path);
+  std::size_t nv = 0;
+  for (const auto& w : mesh.warps) nv += w.points.size();
+  fmt::print(f.get(),
+             "ply\nformat ascii 1.0\ncomment weave: raw strips (quads grey, right-ending turns red, left-ending blue)\n"
+             "element vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\n"
+             "property list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+             "end_header\n",
+             nv, mesh.faces.size());
+  for (const auto& w : mesh.warps)
+    for (const auto& p : w.points) fmt::print(f.get(), "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+  for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto v = mesh.face_vertices(static_cast<int>(i));
+    fmt::print(f.get(), "{}", v.size());
+    for (int x : v) fmt::print(f.get(), " {}", x);
+    const FaceKind k = mesh.faces[i].kind;
+    fmt::print(f.get(), "{}\n", k == FaceKind::quad ? " 200 200 200" : k == FaceKind::tri_left ? " 220 60 60" : " 60 60 220");
+  }
+}
+
+void dump_knit(const wcode::KnitMap& K, const std::string& piece, const std::string& path) {
+  auto f = open_out(path);
+  fmt::print(f.get(), "; weave: knitting map of piece {} ({} rows x {} columns), top row first\n", piece, K.rows(),
+             K.cols());
+  std::string line;
+  for (int i = K.rows(); i >= 1; --i) {
+    line.clear();
+    for (int j = 1; j <= K.cols(); ++j) line.push_back(static_cast<char>(K.at(i, j)));
+    fmt::print(f.get(), "{}\n", line);
+  }
+}
+
+void dump_lengths(const LengthReport& r, const std::string& path) {
+  auto f = open_out(path);
+  fmt::print(f.get(), "warp,distance_mm,length_mm,mapped_length_mm,stitches\n");
+  for (const auto& w : r.warps)
+    fmt::print(f.get(), "{},{:.4f},{:.4f},{:.4f},{}\n", w.index, w.distance_mm, w.length_mm, w.mapped_length_mm,
+               w.stitches);
+}
+
+}  // namespace
+
+SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings) {
+  const double s_w = job.stitch_width_mm, s_h = job.stitch_height_mm;
+  WEAVE_ASSERT(s_w > 0 && s_h > 0, "stitch size must be positive (the front end checks it)");
+  if (warps.size() < 2)
+    throw lang::UserError(lang::Diagnostic::at(
+        lang::Severity::error, job.surface.where,
+        fmt::format("piece `{}` is only {} warp wide: a knitting map needs at least two warps (the surface must be "
+                    "wider than one stitch width, {} mm, across the source)",
+                    job.piece, warps.size(), s_w)));
+  if (static_cast<int>(warps.size()) > job.max_warps)
+    throw lang::UserError(lang::Diagnostic::at(
+        lang::Severity::error, job.surface.where,
+        fmt::format("piece `{}` needs {} warps but the machine has {}: use a machine with more warps (e.g. "
+                    "`machine wide : prototype {{ warps = {} }}`) or scale the surface down",
+                    job.piece, warps.size(), job.max_warps, warps.size())));
+  std::vector<double> lengths, distances;
+  SurfaceResult out;
+  Pipeline run(job, timings);
+
+  auto sampled = run(
+      "samples", [&] { return sample_warps(warps, s_h); },
+      [](const auto& r, const std::string& p) { dump_samples(r, p); });
+  for (const auto& w : sampled) {
+    lengths.push_back(w.length_mm);
+    distances.push_back(w.distance_mm);
+  }
+  LinkOptions link;
+  link.stitch_width_mm = s_w;
+  link.stitch_height_mm = s_h;
+  const StitchMesh mesh = run(
+      "strips", [&] { return link_strips(std::move(sampled), link); },
+      [](const auto& r, const std::string& p) { dump_strips(r, p); });
+  const auto bounds = column_bounds(lengths, s_h);
+  std::vector<std::pair<double, double>> target;
+  for (const auto& b : bounds) target.emplace_back(b.lo, b.hi);
+  KnitMapBuild build = run(
+      "knitmap", [&] { return build_knit_map(mesh, target); },
+      [&](const auto& r, const std::string& p) { dump_knit(r.map, job.piece, p); });
+  const LengthReport lens = run(
+      "lengths", [&] { return length_control(build.map, lengths, distances, s_h, job.surface.where); },
+      [](const auto& r, const std::string& p) { dump_lengths(r, p); });
+  // The stitch mesh PLY is this pass's own output: written whenever there is a debug folder or a dump.
+  const bool ply = !job.debug_dir.empty() || job.dump_after == "stitches";
+  out.stats = run(
+      "stitches", [&] { return stitch_output(mesh, build, s_w, s_h, ply ? run.path("stitches") : std::string()); },
+      [](const auto&, const std::string&) {});
+
+  bool known = false;
+  for (const auto& t : timings) known = known || t.pass == job.dump_after;
+  if (!job.dump_after.empty() && !known) {
+    std::string names;
+    for (const auto& t : timings) names += (names.empty() ? "" : ", ") + t.pass;
+    throw lang::UserError(fmt::format("there is no pass `{}` to dump after; the passes are: {}", job.dump_after, names));
+  }
+
+  out.stats["warps"] = static_cast<double>(warps.size());
+  out.stats["columns"] = build.map.cols();
+  out.stats["map_rows"] = build.map.rows();
+  out.stats["worst_warp_error_mm"] = lens.worst_warp_error_mm;
+  out.stats["worst_warp"] = lens.worst_warp;
+  out.stats["worst_column_excess"] = lens.worst_column_excess;
+  out.stats["worst_column"] = lens.worst_column;
+  out.map = std::move(build.map);
+  out.warps = lens.warps;
+  out.warnings = lens.warnings;
+  out.timings = std::move(timings);
+  return out;
+}
 
 SurfaceResult compile_surface(const SurfaceJob& job) {
   throw lang::UserError(lang::Diagnostic::at(lang::Severity::error, job.surface.where,

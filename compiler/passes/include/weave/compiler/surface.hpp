@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "weave/compiler/sample_warps.hpp"
 #include "weave/geom/job.hpp"
 #include "weave/lang/diagnostics.hpp"
 #include "weave/wcode/knit_map.hpp"
@@ -42,5 +43,17 @@ struct SurfaceResult {
 /// field -> darts -> isocurves -> stitch mesh -> knitting map). Throws
 /// lang::UserError with a located diagnostic for bad input.
 SurfaceResult compile_surface(const SurfaceJob& job);
+
+/// The passes after the isocurves, on given warps (left to right, each running bottom to
+/// top): samples -> strips -> knitmap -> lengths -> stitches. `timings` (the geometry
+/// passes' so far) is continued. Each pass is timed; `job.dump_after` names a pass whose
+/// result is written to job.debug_dir (or the current folder): samples -> <piece>.samples.obj,
+/// strips -> <piece>.strips.ply, knitmap -> <piece>.knit, lengths -> <piece>.lengths.csv,
+/// stitches -> <piece>.stitches.ply (written whenever debug_dir is set).
+/// result.map always keeps the knitting-map rules (checked). stats holds the stitch
+/// statistics (see stitch_output.hpp) plus warps, columns, map_rows, worst_warp_error_mm,
+/// worst_warp, worst_column_excess, worst_column.
+SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps,
+                            std::vector<PassTiming> timings = {});
 
 }  // namespace weave::compiler

@@ -1,0 +1,48 @@
+// Pass "knitmap": rows traced through the stitch mesh, ordered, repaired for rule 4, laid out as K.
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "weave/compiler/link_strips.hpp"
+#include "weave/wcode/knit_map.hpp"
+
+namespace weave::compiler {
+
+/// A stitch added by a half-row repair: it has no face in the stitch mesh.
+struct AddedStitch {
+  int row = 0;  ///< 1-based map row
+  int col = 0;  ///< 1-based map column
+};
+
+struct KnitMapBuild {
+  wcode::KnitMap map;
+  std::vector<int> face_row;          ///< per stitch-mesh face: its 1-based map row, 0 if a repair dropped it
+  std::vector<AddedStitch> added;     ///< stitches added by half-row repairs
+  int traced_rows = 0;                ///< rows traced through the mesh (= map rows N)
+  int repaired_turns = 0;             ///< consecutive-row pairs whose ends had to be moved (rule 4)
+  int dropped_stitches = 0;           ///< mesh faces removed by those repairs
+};
+
+/// Builds the knitting map K (N rows x M columns, row 1 at the bottom) from the stitch mesh.
+///  1. Traces rows: a row enters a face through its left side and leaves through its right
+///     side onto the neighbouring column's face on the same warp segment; a triangle, or a
+///     warp segment with no stitch on the other side, ends it. Rows are contiguous column runs.
+///  2. Orders rows by a topological sort of "directly below in some column" (acyclic: rows
+///     are non-crossing), choosing among the ready rows the one whose end meets the previous
+///     row's end (rule 4), then the lowest (longest-path level); tried with row 1 going
+///     left-to-right and right-to-left, keeping the order that needs fewer repairs.
+///  3. Assigns alternating directions and repairs each consecutive pair whose meeting ends are
+///     more than one column apart by extending one row (a half row: stitches added) and/or
+///     shortening the other (stitches dropped), choosing the move that keeps each column's
+///     stitch count closest to `target[c]` = [lo, hi] (stitches), the column's two warp
+///     lengths / s_h.
+///  4. Fills cells: stitches '>'/'<' by row direction, gray between a column's first and last
+///     stitch, white outside.
+///
+/// Postcondition (checked; a failure is an internal error, never output): K keeps rules 1-4
+/// and the white/gray rule of the `.knit` format; M = mesh columns; every kept face has a row.
+/// Complexity: O(F + R log R + R * r + repairs * M), F faces, R rows, r ready rows at a time.
+KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<double, double>>& target);
+
+}  // namespace weave::compiler

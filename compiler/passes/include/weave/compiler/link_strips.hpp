@@ -1,0 +1,70 @@
+// Pass "strips": neighbouring sampled warps linked into strips of quads and short-row triangles.
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "weave/compiler/sample_warps.hpp"
+
+namespace weave::compiler {
+
+/// A stitch of the stitch mesh, in column `column` (0-based, between warps column and
+/// column + 1). Segment s of a warp joins its samples s and s + 1.
+///  - quad:      left side = segment left_seg of the left warp, right side = right_seg of the right warp.
+///  - tri_left:  base = left_seg on the left warp, apex = sample `apex` of the right warp
+///               (a row arriving from the left turns here: it ends on the right).
+///  - tri_right: base = right_seg on the right warp, apex = sample `apex` of the left warp
+///               (a row arriving from the right turns here).
+enum class FaceKind : unsigned char { quad, tri_left, tri_right };
+
+struct StitchFace {
+  int column = 0;
+  FaceKind kind = FaceKind::quad;
+  int left_seg = -1;   ///< segment on warp `column`, -1 for tri_right
+  int right_seg = -1;  ///< segment on warp `column + 1`, -1 for tri_left
+  int apex = -1;       ///< triangles: the apex sample index on the other warp
+};
+
+/// The stitch mesh: faces per column, listed bottom to top. Vertices are the warps'
+/// samples (vertex id = offset[warp] + sample).
+struct StitchMesh {
+  std::vector<SampledWarp> warps;
+  std::vector<int> offset;                  ///< #warps + 1 prefix sums of sample counts
+  std::vector<StitchFace> faces;
+  std::vector<std::vector<int>> columns;    ///< #warps - 1 lists of face ids, bottom to top
+  std::vector<int> uncovered;               ///< per column: warp segments left without a stitch
+  int columns_count() const { return static_cast<int>(columns.size()); }
+  /// Vertex ids of face f, counter-clockwise seen from the surface normal (3 or 4).
+  std::vector<int> face_vertices(int f) const;
+};
+
+/// Tuning of the strip optimisation (defaults follow Liu et al. 2021).
+struct LinkOptions {
+  double stitch_width_mm = 2.0;   ///< s_w: bridges longer than s_w + 2 s_h are not candidates
+  double stitch_height_mm = 1.0;  ///< s_h (the samples' nominal spacing)
+  double apex_weight = 100.0;     ///< attraction of a turn to the same-side turns of the previous strip
+  double steep_penalty = 10.0;    ///< factor on 3:1 and 1:3 steps
+  double skip_weight = 25.0;      ///< cost, in s_w per coarse step, of leaving warp segments unlinked
+};
+
+/// Links warp j and j + 1 for every j by a shortest path over candidate bridges
+/// ("coarse" sample pairs (2i, 2k) closer than s_w + 2 s_h, consistently oriented), with
+/// steps 1:1 (two quads), 2:1 and 1:2 (two quads and one short-row turn: two triangles
+/// sharing an apex), 3:1 and 1:3 (two turns, penalised), and unlinked-segment steps at
+/// high cost. A step costs the length of the rungs it adds; a turn adds
+/// apex_weight * s_w * (1 - exp(-(d / 2 s_h)^2)), d = distance to the nearest same-side
+/// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns.
+/// Turn layout (what the knitting-map pass relies on): a right-ending turn's two
+/// triangles use left segments (2t+2, 2t+3), a left-ending turn's right segments
+/// (2u+1, 2u+2); quads preserve segment parity, so each row has one parity.
+///
+/// In:  >= 2 sampled warps, left to right. Out: the stitch mesh (warps moved in).
+/// Postconditions (checked): per column, faces use each warp segment at most once and
+/// in increasing order on both sides; triangle apices lie on the face's other warp.
+/// Complexity: O(M * A * B) for candidate bridges (A, B: samples per warp; M columns)
+/// and O(M * C) for the shortest paths (C <= A * B candidates, ~8 A in practice).
+StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& options);
+
+}  // namespace weave::compiler

@@ -1,0 +1,29 @@
+// Pass "stitches": the final stitch mesh (as knitted) written as PLY, and its stitch-size statistics.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "weave/compiler/build_knit_map.hpp"
+#include "weave/compiler/link_strips.hpp"
+
+namespace weave::compiler {
+
+/// Statistics of the stitches that made it into K, against s_w and s_h (all mm unless said):
+/// stitch_width_{mean,min,max}_mm (distance between a stitch's left and right sides' midpoints;
+/// a triangle's apex is its degenerate side), stitch_height_{mean,min,max}_mm (quads: mean of
+/// the two side lengths), stitch_width_rel_error / stitch_height_rel_error (mean / target - 1),
+/// stitch_quads, stitch_triangles, stitches_added (half rows), stitches_dropped (repairs),
+/// stitch_rows (N), rule4_repairs.
+///
+/// When `ply_path` is not empty, also writes the mesh there: ASCII PLY, one face per stitch in
+/// K (quads and triangles; a triangle at the piece's edge, where its row ends against white,
+/// becomes a quad by splitting its apex along the warp, as knitted), plus a synthesised quad
+/// per half-row stitch (the nearest stitch of its column moved by one stitch height), each
+/// face coloured by its K row (alternating light/dark hues). Throws lang::UserError when the
+/// file cannot be written.
+/// Complexity: O(F + added * N).
+std::map<std::string, double> stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, double s_w,
+                                            double s_h, const std::string& ply_path);
+
+}  // namespace weave::compiler

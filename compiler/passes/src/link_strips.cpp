@@ -1,0 +1,248 @@
+// Strip optimisation between neighbouring warps (pass "strips"); idea after Liu et al. 2021, own formulation.
+#include "weave/compiler/link_strips.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::compiler {
+
+std::vector<int> StitchMesh::face_vertices(int f) const {
+  const StitchFace& face = faces[static_cast<std::size_t>(f)];
+  const int a = offset[static_cast<std::size_t>(face.column)];
+  const int b = offset[static_cast<std::size_t>(face.column) + 1];
+  switch (face.kind) {
+    case FaceKind::quad:
+      return {a + face.left_seg, b + face.right_seg, b + face.right_seg + 1, a + face.left_seg + 1};
+    case FaceKind::tri_left: return {a + face.left_seg, b + face.apex, a + face.left_seg + 1};
+    case FaceKind::tri_right: return {a + face.apex, b + face.right_seg, b + face.right_seg + 1};
+  }
+  return {};
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// The steps of the strip graph in coarse units (di on the left warp, dk on the right).
+enum Step : unsigned char { s11, s21, s31, s12, s13, skip_left, skip_right, start };
+constexpr int kStepDi[] = {1, 2, 3, 1, 1, 1, 0};
+constexpr int kStepDk[] = {1, 1, 1, 2, 3, 0, 1};
+
+struct Strip {
+  const std::vector<Eigen::Vector3d>& A;  // left warp samples
+  const std::vector<Eigen::Vector3d>& B;  // right warp samples
+  double rung(int a, int b) const {
+    return (A[static_cast<std::size_t>(a)] - B[static_cast<std::size_t>(b)]).norm();
+  }
+};
+
+/// Attraction term for a turn whose apex is at p, towards the same-side apices of the previous strip.
+double apex_term(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& previous, const LinkOptions& o) {
+  if (previous.empty() || o.apex_weight <= 0) return 0.0;
+  double best = kInf;
+  for (const auto& q : previous) best = std::min(best, (p - q).squaredNorm());
+  const double sw2 = o.stitch_width_mm * o.stitch_width_mm;
+  const double d2 = std::max(0.0, best - sw2);
+  const double sigma = 2.0 * o.stitch_height_mm;
+  return o.apex_weight * o.stitch_width_mm * (1.0 - std::exp(-d2 / (sigma * sigma)));
+}
+
+struct StripResult {
+  std::vector<StitchFace> faces;
+  std::vector<Eigen::Vector3d> apex_left;   // apices of right-ending turns (on the right warp)
+  std::vector<Eigen::Vector3d> apex_right;  // apices of left-ending turns (on the left warp)
+  int uncovered = 0;
+  bool linked = false;
+};
+
+StripResult link_one(int column, const SampledWarp& left, const SampledWarp& right,
+                     const std::vector<Eigen::Vector3d>& prev_apex_left,
+                     const std::vector<Eigen::Vector3d>& prev_apex_right, const LinkOptions& o) {
+  const Strip st{left.points, right.points};
+  const int nA = left.segments(), nB = right.segments();
+  const int mA = nA / 2, mB = nB / 2;
+  const double tol = o.stitch_width_mm + 2.0 * o.stitch_height_mm;
+  const double tol2 = tol * tol;
+  const double skip = o.skip_weight * o.stitch_width_mm;
+  const int W = mB + 1;
+
+  auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {
+    const auto k = static_cast<std::size_t>(2 * i);
+    return i < m ? Eigen::Vector3d(P[k + 2] - P[k]) : Eigen::Vector3d(P[k] - P[k - 2]);
+  };
+
+  // Candidate bridges, in lexicographic (i, k) order; id grid for predecessor lookup.
+  std::vector<int> id(static_cast<std::size_t>((mA + 1) * W), -1);
+  std::vector<std::pair<int, int>> nodes;
+  for (int i = 0; i <= mA; ++i) {
+    const Eigen::Vector3d& pa = st.A[static_cast<std::size_t>(2 * i)];
+    const Eigen::Vector3d da = coarse_dir(st.A, i, mA);
+    for (int k = 0; k <= mB; ++k) {
+      const Eigen::Vector3d& pb = st.B[static_cast<std::size_t>(2 * k)];
+      if ((pa - pb).squaredNorm() >= tol2) continue;
+      if (da.dot(coarse_dir(st.B, k, mB)) < 0) continue;
+      id[static_cast<std::size_t>(i * W + k)] = static_cast<int>(nodes.size());
+      nodes.emplace_back(i, k);
+    }
+  }
+  StripResult res;
+  if (nodes.empty()) {
+    res.uncovered = nA + nB;
+    return res;
+  }
+
+  // Turn costs depend only on the apex sample: precompute per sample.
+  std::vector<double> term_left(static_cast<std::size_t>(nB + 1), 0.0), term_right(static_cast<std::size_t>(nA + 1), 0.0);
+  if (!prev_apex_left.empty())
+    for (int b = 0; b <= nB; ++b) term_left[static_cast<std::size_t>(b)] = apex_term(st.B[static_cast<std::size_t>(b)], prev_apex_left, o);
+  if (!prev_apex_right.empty())
+    for (int a = 0; a <= nA; ++a) term_right[static_cast<std::size_t>(a)] = apex_term(st.A[static_cast<std::size_t>(a)], prev_apex_right, o);
+
+  auto step_cost = [&](int i, int k, int s) -> double {
+    const int a = 2 * i, b = 2 * k;
+    switch (s) {
+      case s11: return st.rung(a + 1, b + 1) + st.rung(a + 2, b + 2);
+      case s21:
+        return st.rung(a + 1, b + 1) + st.rung(a + 2, b + 2) + st.rung(a + 3, b + 2) + st.rung(a + 4, b + 2) +
+               term_left[static_cast<std::size_t>(b + 2)];
+      case s31: {
+        double c = st.rung(a + 1, b + 1);
+        for (int x = 2; x <= 6; ++x) c += st.rung(a + x, b + 2);
+        return o.steep_penalty * (c + term_left[static_cast<std::size_t>(b + 2)]);
+      }
+      case s12:
+        return st.rung(a + 1, b + 1) + st.rung(a + 1, b + 2) + st.rung(a + 1, b + 3) + st.rung(a + 2, b + 4) +
+               term_right[static_cast<std::size_t>(a + 1)];
+      case s13: {
+        double c = st.rung(a + 2, b + 6);
+        for (int y = 1; y <= 5; ++y) c += st.rung(a + 1, b + y);
+        return o.steep_penalty * (c + term_right[static_cast<std::size_t>(a + 1)]);
+      }
+      default: return skip;  // skip_left / skip_right: one coarse step of one warp left unlinked
+    }
+  };
+
+  const std::size_t n = nodes.size();
+  std::vector<double> cost(n, kInf);
+  std::vector<int> pred(n, -1);
+  std::vector<unsigned char> how(n, start);
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto [i, k] = nodes[v];
+    if (i == 0 || k == 0) cost[v] = skip * (i + k);
+    for (int s = s11; s <= skip_right; ++s) {
+      const int pi = i - kStepDi[s], pk = k - kStepDk[s];
+      if (pi < 0 || pk < 0) continue;
+      const int u = id[static_cast<std::size_t>(pi * W + pk)];
+      if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
+      const double c = cost[static_cast<std::size_t>(u)] + step_cost(pi, pk, s);
+      if (c < cost[v]) {
+        cost[v] = c;
+        pred[v] = u;
+        how[v] = static_cast<unsigned char>(s);
+      }
+    }
+  }
+  int best = -1;
+  double best_cost = kInf;
+  for (std::size_t v = 0; v < n; ++v) {
+    const auto [i, k] = nodes[v];
+    if (i != mA && k != mB) continue;
+    const double c = cost[v] + skip * ((mA - i) + (mB - k));
+    if (c < best_cost) {
+      best_cost = c;
+      best = static_cast<int>(v);
+    }
+  }
+  WEAVE_ASSERT(best >= 0, "strip graph has no end node although it has nodes");
+
+  std::vector<int> path;
+  for (int v = best; v >= 0; v = pred[static_cast<std::size_t>(v)]) path.push_back(v);
+  const auto [i0, k0] = nodes[static_cast<std::size_t>(path.back())];
+  const auto [i1, k1] = nodes[static_cast<std::size_t>(path.front())];
+  res.uncovered = 2 * (i0 + k0) + 2 * ((mA - i1) + (mB - k1));
+  res.linked = true;
+
+  auto quad = [&](int ls, int rs) { res.faces.push_back({column, FaceKind::quad, ls, rs, -1}); };
+  auto tri_l = [&](int ls, int apex) { res.faces.push_back({column, FaceKind::tri_left, ls, -1, apex}); };
+  auto tri_r = [&](int rs, int apex) { res.faces.push_back({column, FaceKind::tri_right, -1, rs, apex}); };
+  for (std::size_t p = path.size() - 1; p-- > 0;) {
+    const int v = path[p];
+    const auto [pi, pk] = nodes[static_cast<std::size_t>(pred[static_cast<std::size_t>(v)])];
+    const int a = 2 * pi, b = 2 * pk;
+    switch (how[static_cast<std::size_t>(v)]) {
+      case s11: quad(a, b); quad(a + 1, b + 1); break;
+      case s21:
+      case s31: {
+        const int turns = how[static_cast<std::size_t>(v)] == s21 ? 2 : 4;
+        quad(a, b);
+        quad(a + 1, b + 1);
+        for (int x = 0; x < turns; ++x) tri_l(a + 2 + x, b + 2);
+        res.apex_left.push_back(st.B[static_cast<std::size_t>(b + 2)]);
+        break;
+      }
+      case s12:
+      case s13: {
+        const int turns = how[static_cast<std::size_t>(v)] == s12 ? 2 : 4;
+        quad(a, b);
+        for (int y = 0; y < turns; ++y) tri_r(b + 1 + y, a + 1);
+        quad(a + 1, b + 1 + turns);
+        res.apex_right.push_back(st.A[static_cast<std::size_t>(a + 1)]);
+        break;
+      }
+      default: res.uncovered += 2; break;
+    }
+  }
+  return res;
+}
+
+}  // namespace
+
+StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& options) {
+  WEAVE_ASSERT(warps.size() >= 2, "linking needs at least two warps");
+  StitchMesh mesh;
+  mesh.offset.assign(warps.size() + 1, 0);
+  for (std::size_t j = 0; j < warps.size(); ++j) {
+    WEAVE_ASSERT(warps[j].segments() >= 2 && warps[j].segments() % 2 == 0, "warp samples must come in pairs");
+    mesh.offset[j + 1] = mesh.offset[j] + static_cast<int>(warps[j].points.size());
+  }
+  const int M = static_cast<int>(warps.size()) - 1;
+  mesh.columns.resize(static_cast<std::size_t>(M));
+  mesh.uncovered.assign(static_cast<std::size_t>(M), 0);
+  std::vector<Eigen::Vector3d> prev_left, prev_right;
+  for (int j = 0; j < M; ++j) {
+    const auto& L = warps[static_cast<std::size_t>(j)];
+    const auto& R = warps[static_cast<std::size_t>(j) + 1];
+    StripResult r = link_one(j, L, R, prev_left, prev_right, options);
+    if (!r.linked)
+      throw lang::UserError("warps " + std::to_string(j + 1) + " and " + std::to_string(j + 2) +
+                            " never come within one stitch width plus two stitch heights of each other, so no "
+                            "stitch can join them; check the surface and the source (isocurves must be one stitch "
+                            "width apart)");
+    // Postconditions: each side's segments used at most once, increasing bottom to top.
+    int last_l = -1, last_r = -1;
+    for (const StitchFace& f : r.faces) {
+      if (f.left_seg >= 0) {
+        WEAVE_ASSERT(f.left_seg > last_l && f.left_seg < L.segments(), "left segments out of order in strip");
+        last_l = f.left_seg;
+      }
+      if (f.right_seg >= 0) {
+        WEAVE_ASSERT(f.right_seg > last_r && f.right_seg < R.segments(), "right segments out of order in strip");
+        last_r = f.right_seg;
+      }
+      if (f.kind == FaceKind::tri_left) WEAVE_ASSERT(f.apex >= 0 && f.apex <= R.segments(), "apex off the right warp");
+      if (f.kind == FaceKind::tri_right) WEAVE_ASSERT(f.apex >= 0 && f.apex <= L.segments(), "apex off the left warp");
+      mesh.columns[static_cast<std::size_t>(j)].push_back(static_cast<int>(mesh.faces.size()));
+      mesh.faces.push_back(f);
+    }
+    mesh.uncovered[static_cast<std::size_t>(j)] = r.uncovered;
+    prev_left = std::move(r.apex_left);
+    prev_right = std::move(r.apex_right);
+  }
+  mesh.warps = std::move(warps);
+  return mesh;
+}
+
+}  // namespace weave::compiler

@@ -1,4 +1,10 @@
 # tests/compiler/passes: tests of compiler/passes (analytic warps; meshes once the geometry passes exist).
 weave_test(test_passes
-  SOURCES test_analytic_surfaces.cpp
+  SOURCES
+    test_sample_warps.cpp
+    test_link_strips.cpp
+    test_build_knit_map.cpp
+    test_length_control.cpp
+    test_pipeline.cpp
+    test_analytic_surfaces.cpp
   LIBS weave::compiler)

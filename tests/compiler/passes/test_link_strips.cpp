@@ -1,0 +1,143 @@
+// Tests of the strips pass: quads and short-row turns chosen by a shortest path over bridges.
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "analytic_warps.hpp"
+#include "weave/compiler/link_strips.hpp"
+#include "weave/lang/diagnostics.hpp"
+
+using namespace weave;
+using compiler::FaceKind;
+
+namespace {
+
+compiler::StitchMesh link(const std::vector<compiler::WarpPolyline>& ws, double apex_weight = 100.0) {
+  compiler::LinkOptions o;
+  o.stitch_width_mm = 2.0;
+  o.stitch_height_mm = 1.0;
+  o.apex_weight = apex_weight;
+  return compiler::link_strips(compiler::sample_warps(ws, 1.0), o);
+}
+
+int count(const compiler::StitchMesh& m, int col, FaceKind k) {
+  int n = 0;
+  for (int f : m.columns[static_cast<std::size_t>(col)]) n += m.faces[static_cast<std::size_t>(f)].kind == k;
+  return n;
+}
+
+/// Every warp segment is used by exactly one face on each side it borders (full coverage).
+void check_full_coverage(const compiler::StitchMesh& m, int col) {
+  std::set<int> left, right;
+  for (int f : m.columns[static_cast<std::size_t>(col)]) {
+    const auto& face = m.faces[static_cast<std::size_t>(f)];
+    if (face.left_seg >= 0) CHECK(left.insert(face.left_seg).second);
+    if (face.right_seg >= 0) CHECK(right.insert(face.right_seg).second);
+  }
+  CHECK(static_cast<int>(left.size()) == m.warps[static_cast<std::size_t>(col)].segments());
+  CHECK(static_cast<int>(right.size()) == m.warps[static_cast<std::size_t>(col) + 1].segments());
+}
+
+}  // namespace
+
+TEST_CASE("strips: equal parallel warps give only quads", "[passes][strips]") {
+  const auto m = link(test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double) { return 40.0; }));
+  REQUIRE(m.columns_count() == 1);
+  CHECK(count(m, 0, FaceKind::quad) == 40);
+  CHECK(count(m, 0, FaceKind::tri_left) + count(m, 0, FaceKind::tri_right) == 0);
+  CHECK(m.uncovered[0] == 0);
+  check_full_coverage(m, 0);
+}
+
+TEST_CASE("strips: a longer left warp turns rows on the right, and vice versa", "[passes][strips]") {
+  // 40 and 38 stitches: one turn (two triangles); the top edge slopes 45 degrees
+  SECTION("left longer") {
+    const auto m = link(test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double x) { return 40.0 - x; }));
+    CHECK(count(m, 0, FaceKind::tri_left) == 2);
+    CHECK(count(m, 0, FaceKind::tri_right) == 0);
+    CHECK(m.columns[0].size() == 40);  // the longer warp's stitch count
+    check_full_coverage(m, 0);
+  }
+  SECTION("right longer") {
+    const auto m = link(test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double x) { return 38.0 + x; }));
+    CHECK(count(m, 0, FaceKind::tri_right) == 2);
+    CHECK(count(m, 0, FaceKind::tri_left) == 0);
+    CHECK(m.columns[0].size() == 40);
+    check_full_coverage(m, 0);
+  }
+}
+
+TEST_CASE("strips: turns come in triangle pairs sharing an apex, with the documented segment parity",
+          "[passes][strips]") {
+  const auto m = link(test::cap_warps(46.0, test::kPi / 2, 2.0));
+  for (int c = 0; c < m.columns_count(); ++c) {
+    const auto& col = m.columns[static_cast<std::size_t>(c)];
+    for (std::size_t k = 0; k < col.size(); ++k) {
+      const auto& f = m.faces[static_cast<std::size_t>(col[k])];
+      if (f.kind == FaceKind::tri_left && f.left_seg % 2 == 0) {
+        REQUIRE(k + 1 < col.size());
+        const auto& g = m.faces[static_cast<std::size_t>(col[k + 1])];
+        CHECK(g.kind == FaceKind::tri_left);
+        CHECK(g.apex == f.apex);
+      }
+      if (f.kind == FaceKind::tri_right && f.right_seg % 2 == 1) {
+        REQUIRE(k + 1 < col.size());
+        const auto& g = m.faces[static_cast<std::size_t>(col[k + 1])];
+        CHECK(g.kind == FaceKind::tri_right);
+        CHECK(g.apex == f.apex);
+      }
+    }
+  }
+}
+
+TEST_CASE("strips: the apex attraction lines turns up across columns", "[passes][strips]") {
+  // A trapezoid: every column needs the same number of turns on its right.
+  const auto ws = test::plate_warps(20.0, 2.0, [](double) { return 0.0; }, [](double x) { return 60.0 - 1.2 * x; });
+  auto spread = [&](double weight) {
+    const auto m = link(ws, weight);
+    // mean distance from each turn apex (columns >= 1) to the nearest apex of the previous column
+    double sum = 0;
+    int n = 0;
+    for (int c = 1; c < m.columns_count(); ++c)
+      for (int f : m.columns[static_cast<std::size_t>(c)]) {
+        const auto& face = m.faces[static_cast<std::size_t>(f)];
+        if (face.kind != FaceKind::tri_left) continue;
+        const auto p = m.warps[static_cast<std::size_t>(c) + 1].points[static_cast<std::size_t>(face.apex)];
+        double best = -1;
+        for (int g : m.columns[static_cast<std::size_t>(c) - 1]) {
+          const auto& prev = m.faces[static_cast<std::size_t>(g)];
+          if (prev.kind != FaceKind::tri_left) continue;
+          const double d = (m.warps[static_cast<std::size_t>(c)].points[static_cast<std::size_t>(prev.apex)] - p).norm();
+          best = best < 0 ? d : std::min(best, d);
+        }
+        if (best < 0) continue;
+        sum += best;
+        ++n;
+      }
+    REQUIRE(n > 0);
+    return sum / n;
+  };
+  CHECK(spread(100.0) < spread(0.0));
+  CHECK(spread(100.0) < 2.5);  // about one stitch width: turns side by side
+}
+
+TEST_CASE("strips: a warp overhanging a steep edge is left unlinked there", "[passes][strips]") {
+  // 40 and 28 mm: the top edge drops 12 mm over one column, no bridge reaches the left warp's top
+  const auto m = link(test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double x) { return 40.0 - 6 * x; }));
+  CHECK(m.uncovered[0] >= 8);
+  CHECK(m.columns[0].size() >= 28);
+  CHECK(m.columns[0].size() <= 40);
+}
+
+TEST_CASE("strips: warps whose ends are offset leave the overhang unlinked", "[passes][strips]") {
+  const auto m = link(test::plate_warps(2.0, 2.0, [](double x) { return 5.0 * x; }, [](double x) { return 30.0 + 5.0 * x; }));
+  CHECK(m.uncovered[0] > 0);
+  CHECK(m.uncovered[0] <= 24);
+  CHECK(m.columns[0].size() >= 20);
+}
+
+TEST_CASE("strips: warps that never meet are refused with a message", "[passes][strips]") {
+  auto ws = test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double) { return 20.0; });
+  for (auto& p : ws[1].points) p.x() += 30.0;
+  CHECK_THROWS_WITH(link(ws), Catch::Contains("never come within"));
+}

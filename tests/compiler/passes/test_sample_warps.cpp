@@ -1,0 +1,48 @@
+// Tests of the samples pass: arc-length resampling of warp isocurves.
+#include <catch2/catch.hpp>
+
+#include "analytic_warps.hpp"
+#include "weave/compiler/sample_warps.hpp"
+#include "weave/lang/diagnostics.hpp"
+
+using namespace weave;
+
+TEST_CASE("samples: even segment counts close to length / s_h, ends kept", "[passes][samples]") {
+  const auto ws = test::cap_warps(40.0, test::kPi / 2, 2.0);
+  for (double s_h : {0.8, 1.0, 1.3}) {
+    const auto out = compiler::sample_warps(ws, s_h);
+    REQUIRE(out.size() == ws.size());
+    for (std::size_t j = 0; j < ws.size(); ++j) {
+      const auto& s = out[j];
+      CHECK(s.segments() % 2 == 0);
+      CHECK(s.segments() >= 2);
+      CHECK(s.distance_mm == ws[j].distance_mm);
+      CHECK((s.points.front() - ws[j].points.front()).norm() < 1e-12);
+      CHECK((s.points.back() - ws[j].points.back()).norm() < 1e-12);
+      if (s.length_mm > 2 * s_h) CHECK(std::abs(s.segments() - s.length_mm / s_h) <= 1.0 + 1e-9);
+    }
+  }
+}
+
+TEST_CASE("samples: equal arc-length spacing on a circle arc", "[passes][samples]") {
+  const auto ws = test::cap_warps(30.0, test::kPi / 2, 2.0, 0.0, 0.01);
+  const auto out = compiler::sample_warps({ws[ws.size() / 2]}, 1.0);
+  const auto& p = out[0].points;
+  const double chord = (p[1] - p[0]).norm();
+  for (std::size_t i = 1; i < p.size(); ++i) CHECK((p[i] - p[i - 1]).norm() == Approx(chord).epsilon(1e-4));
+  CHECK(out[0].length_mm == Approx(test::kPi * 30.0).epsilon(1e-4));
+}
+
+TEST_CASE("samples: a warp shorter than a stitch still gets one segment pair", "[passes][samples]") {
+  compiler::WarpPolyline w;
+  w.points = {{0, 0, 0}, {0, 0.3, 0}};
+  const auto out = compiler::sample_warps({w}, 1.0);
+  CHECK(out[0].segments() == 2);
+  CHECK(out[0].points[1].y() == Approx(0.15));
+}
+
+TEST_CASE("samples: a polyline with one point is a bug upstream", "[passes][samples]") {
+  compiler::WarpPolyline w;
+  w.points = {{0, 0, 0}};
+  CHECK_THROWS_AS(compiler::sample_warps({w}, 1.0), lang::InternalError);
+}

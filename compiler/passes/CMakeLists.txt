@@ -3,7 +3,6 @@ add_library(weave_compiler
   src/sample_warps.cpp
   src/link_strips.cpp
   src/build_knit_map.cpp
-  src/check_knit_map.cpp
   src/length_control.cpp
   src/stitch_output.cpp
   src/surface.cpp)

@@ -6,8 +6,8 @@
 #include <limits>
 #include <string>
 
-#include "check_knit_map.hpp"
 #include "weave/lang/diagnostics.hpp"
+#include "weave/wcode/knit_rules.hpp"
 
 namespace weave::compiler {
 namespace {
@@ -288,8 +288,8 @@ KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<
     for (int i = lo; lo != 0 && i <= hi; ++i)
       if (!wcode::is_stitch(out.map.at(i, c))) out.map.set(i, c, Cell::gray);
   }
-  const std::string bad = detail::knit_map_violation(out.map);
-  WEAVE_ASSERT(bad.empty(), "the knitting map pass produced an invalid map: " + bad);
+  const wcode::KnitCheck check = wcode::check_knit(out.map, 1);
+  WEAVE_ASSERT(check.ok(), "the knitting map pass produced an invalid map: " + wcode::describe(check.violations.front()));
   return out;
 }
 

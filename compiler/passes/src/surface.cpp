@@ -12,6 +12,7 @@
 #include "weave/compiler/length_control.hpp"
 #include "weave/compiler/link_strips.hpp"
 #include "weave/compiler/stitch_output.hpp"
+#include "weave/wcode/knit_text.hpp"
 
 namespace weave::compiler {
 namespace {
@@ -93,14 +94,9 @@ void dump_strips(const StitchMesh& mesh, const std::string& path) {
 
 void dump_knit(const wcode::KnitMap& K, const std::string& piece, const std::string& path) {
   auto f = open_out(path);
-  fmt::print(f.get(), "; weave: knitting map of piece {} ({} rows x {} columns), top row first\n", piece, K.rows(),
-             K.cols());
-  std::string line;
-  for (int i = K.rows(); i >= 1; --i) {
-    line.clear();
-    for (int j = 1; j <= K.cols(); ++j) line.push_back(static_cast<char>(K.at(i, j)));
-    fmt::print(f.get(), "{}\n", line);
-  }
+  const std::string text =
+      wcode::write_knit(K, fmt::format("weave: knitting map of piece {} ({} rows x {} columns)", piece, K.rows(), K.cols()));
+  std::fwrite(text.data(), 1, text.size(), f.get());
 }
 
 void dump_lengths(const LengthReport& r, const std::string& path) {

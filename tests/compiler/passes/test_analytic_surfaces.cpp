@@ -6,6 +6,7 @@
 #include "analytic_warps.hpp"
 #include "map_rules.hpp"
 #include "weave/compiler/surface.hpp"
+#include "weave/wcode/knit_rules.hpp"
 
 using namespace weave;
 using weave::test::kPi;
@@ -40,6 +41,7 @@ compiler::SurfaceResult check(const std::vector<compiler::WarpPolyline>& ws, dou
                 << res.stats["stitches_dropped"]);
   CHECK(res.map.cols() == static_cast<int>(ws.size()) - 1);
   CHECK(test::map_problem(res.map).empty());
+  CHECK(wcode::check_knit(res.map).ok());
   CHECK(test::worst_column_excess(res.map, L, s_h) <= 0.0);
   CHECK(res.warnings.empty());
   REQUIRE(res.warps.size() == ws.size());

@@ -1,7 +1,6 @@
 // Tests of the knitmap pass (row tracing, ordering, rule-4 repair) and of its rule check.
 #include <catch2/catch.hpp>
 
-#include "../../../compiler/passes/src/check_knit_map.hpp"
 #include "analytic_warps.hpp"
 #include "map_rules.hpp"
 #include "weave/compiler/build_knit_map.hpp"
@@ -10,14 +9,6 @@ using namespace weave;
 using wcode::Cell;
 
 namespace {
-
-wcode::KnitMap parse(const std::vector<std::string>& top_first) {
-  wcode::KnitMap K(static_cast<int>(top_first.size()), static_cast<int>(top_first[0].size()));
-  for (std::size_t r = 0; r < top_first.size(); ++r)
-    for (std::size_t c = 0; c < top_first[r].size(); ++c)
-      K.set(static_cast<int>(top_first.size() - r), static_cast<int>(c) + 1, static_cast<Cell>(top_first[r][c]));
-  return K;
-}
 
 compiler::StitchMesh mesh_of(const std::vector<compiler::WarpPolyline>& ws) {
   compiler::LinkOptions o;
@@ -29,19 +20,6 @@ compiler::StitchMesh mesh_of(const std::vector<compiler::WarpPolyline>& ws) {
 std::vector<std::pair<double, double>> loose(int M) { return std::vector<std::pair<double, double>>(static_cast<std::size_t>(M), {0.0, 1e9}); }
 
 }  // namespace
-
-TEST_CASE("knitmap rule check: each broken rule is named with its row", "[passes][knitmap]") {
-  CHECK(compiler::detail::knit_map_violation(parse({"<<<", ">>>"})).empty());
-  CHECK(compiler::detail::knit_map_violation(parse({"###", ">>>"})).find("rule 1") != std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({"<><", ">>>"})).find("rule 1") != std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({"<#<", ">>>"})).find("rule 2: row 2") != std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({">>>", ">>>"})).find("rule 3") != std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({"<..", "..>"})).find("rule 4: row 1") != std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({"<<.", "#>>", ">>>"})).find("white/gray") == std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({"<<<", ".>>", "<<<", ">>>"})).find("white/gray: row 3 column 1") !=
-        std::string::npos);
-  CHECK(compiler::detail::knit_map_violation(parse({"#<<", ">>>"})).find("white/gray: row 2 column 1") != std::string::npos);
-}
 
 TEST_CASE("knitmap: a rectangle is full rows alternating from the bottom", "[passes][knitmap]") {
   const auto mesh = mesh_of(test::plate_warps(8.0, 2.0, [](double) { return 0.0; }, [](double) { return 10.0; }));

@@ -1,7 +1,10 @@
 // Tests of the lengths pass: column stitch bands and the weaving-map definition of a warp's mapped length.
 #include <catch2/catch.hpp>
 
+#include "analytic_warps.hpp"
 #include "weave/compiler/length_control.hpp"
+#include "weave/compiler/surface.hpp"
+#include "weave/wcode/weaving_map.hpp"
 
 using namespace weave;
 using wcode::Cell;
@@ -52,4 +55,31 @@ TEST_CASE("lengths: band is max(2 stitches, 3 %)", "[passes][lengths]") {
   CHECK(b[1].lo == 5);
   CHECK(b[1].slack == Approx(3.0));
   CHECK(compiler::column_bounds({10, 12}, 1.0)[0].slack == 2.0);
+}
+
+TEST_CASE("lengths: mapped stitches are the weaving map's releases minus the floats outside the piece",
+          "[passes][lengths]") {
+  compiler::SurfaceJob job;
+  job.piece = "dome";
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  const auto r = compiler::compile_warps(job, test::cap_warps(25.0, test::kPi / 2, 2.0, 1.0));
+  const auto& K = r.map;
+  const auto W = wcode::build_weaving_map(K);
+  for (int j = 1; j <= W.cols(); ++j) {
+    int released = 0, floats = 0;
+    for (int i = 2; i <= W.rows(); ++i) {
+      if (W.at(i, j) == wcode::Weave::blue) continue;  // C = 0: held
+      ++released;
+      const int k = i - 1;  // the knitting row woven here
+      int last = 0;
+      for (int c = 1; c <= K.cols(); ++c)
+        if (K.at(k, c) != Cell::white) last = c;
+      const bool own = j <= K.cols() && wcode::is_stitch(K.at(k, j));
+      const bool extension = last == j - 1 && last >= 1 && wcode::is_stitch(K.at(k, last));
+      if (!own && !extension) ++floats;  // released outside the piece
+    }
+    INFO("warp " << j);
+    CHECK(r.warps[static_cast<std::size_t>(j) - 1].stitches == released - floats);
+  }
 }

@@ -41,7 +41,7 @@ struct KnitMapBuild {
 ///     stitch, white outside.
 ///
 /// Postcondition (checked; a failure is an internal error, never output): K keeps rules 1-4
-/// and the white/gray rule of the `.knit` format; M = mesh columns; every kept face has a row.
+/// and the white/gray rule (wcode::check_knit); M = mesh columns; every kept face has a row.
 /// Complexity: O(F + R log R + R * r + repairs * M), F faces, R rows, r ready rows at a time.
 KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<double, double>>& target);
 

@@ -1,6 +1,12 @@
-# weave::runtime: executes W-code on a HAL backend (journal, progress, REPL). Placeholder.
-add_library(weave_runtime src/placeholder.cpp)
+# weave::runtime: lowers W-code to motions and executes it on a HAL backend (journal, resume, console, REPL).
+add_library(weave_runtime
+  src/plan.cpp
+  src/executor.cpp
+  src/journal.cpp
+  src/digest.cpp
+  src/report.cpp
+)
 add_library(weave::runtime ALIAS weave_runtime)
 target_include_directories(weave_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_runtime PUBLIC weave::wcode weave::hal weave::lang fmt::fmt)
+target_link_libraries(weave_runtime PUBLIC weave::wcode weave::hal weave::lang fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
 weave_warnings(weave_runtime)

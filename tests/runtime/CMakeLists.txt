@@ -1,1 +1,4 @@
-# tests/runtime
+# tests/runtime: the HAL (interlocks, simulator, backends) and the runtime (lowering, executor, journal, CLI, REPL).
+weave_test(test_hal
+  SOURCES hal/interlocks_test.cpp hal/sim_test.cpp hal/backends_test.cpp
+  LIBS weave::hal)

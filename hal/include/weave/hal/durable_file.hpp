@@ -1,0 +1,17 @@
+// Durable file replacement: what a machine's non-volatile memory is to the simulator.
+#pragma once
+
+#include <string>
+
+namespace weave::hal {
+
+/// Replaces `path` with `text` atomically: writes `path.tmp`, fsyncs it, renames it over
+/// `path` and fsyncs the directory. A crash leaves either the old or the new content.
+/// Throws lang::UserError naming the path when the file system refuses.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+/// The whole file, or nullopt-like empty flag: returns false when `path` does not exist.
+/// Throws lang::UserError when it exists but cannot be read.
+bool read_file_if_exists(const std::string& path, std::string& text);
+
+}  // namespace weave::hal

@@ -1,0 +1,74 @@
+// Motions as data, the physical interlocks every backend and the host enforce, and their effect on the state.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "weave/hal/state.hpp"
+#include "weave/hal/types.hpp"
+
+namespace weave::hal {
+
+class Machine;
+struct Profile;
+
+/// One call on one capability, as a value (the runtime lowers W-code to lists of these,
+/// the journal and logs name them, the simulator times them).
+struct Motion {
+  enum class Kind : std::uint8_t {
+    reset,          ///< Machine::reset: clear a latched fault
+    home,           ///< Machine::home: home every axis; the shuttle is put on `side`
+    platform,       ///< Jacquard::move_platform(platform)
+    solenoids,      ///< Jacquard::set_solenoids(bits)
+    release,        ///< WarpBeams::release(bits, mm)
+    pull,           ///< WarpBeams::pull(bits, mm)
+    reed,           ///< Reed::move_to(reed)
+    blade,          ///< Reed::shift_middle_blade(flag)
+    limiters,       ///< Limiters::set_closed(flag)
+    clamp,          ///< Clamp::set_pressing(flag)
+    shuttle,        ///< Shuttle::travel(side, mm)
+    park,           ///< Machine::park
+  };
+  Kind kind = Kind::reset;
+  WarpBits bits;
+  double mm = 0;
+  Platform platform = Platform::up;
+  ReedPos reed = ReedPos::near_heddle;
+  Side side = Side::left;
+  bool flag = false;
+
+  static Motion make_reset();
+  static Motion make_home(Side shuttle_side);
+  static Motion make_platform(Platform to);
+  static Motion make_solenoids(WarpBits bits);
+  static Motion make_release(WarpBits bits, double mm);
+  static Motion make_pull(WarpBits bits, double mm);
+  static Motion make_reed(ReedPos to);
+  static Motion make_blade(bool hold);
+  static Motion make_limiters(bool closed);
+  static Motion make_clamp(bool pressing);
+  static Motion make_shuttle(Side to, double weft_mm);
+  static Motion make_park();
+  bool operator==(const Motion&) const = default;
+};
+
+/// Short human name: "platform down", "reed to middle", "release 14 warps 2 mm", ...
+std::string describe(const Motion& m);
+
+/// The physical interlocks (paper Sec. 3.1-3.3): why `m` must not start from `s`, or
+/// nullopt when it may. One definition used both by the host's precondition checks
+/// (before anything moves) and by the simulator's machine-side refusal.
+std::optional<std::string> refusal(const MachineState& s, const Motion& m);
+
+/// The state after `m` completes from `s` (no checks; call refusal() first). Counters
+/// (paid-out lengths, weft, travels, beat-ups) are updated; the clock is not.
+MachineState apply(MachineState s, const Motion& m, const Profile& profile);
+
+/// Seconds the prototype needs for `m` from `s` (0 when it is already there).
+double duration_s(const MachineState& s, const Motion& m, const Profile& profile);
+
+/// Performs `m` by calling the matching capability method of `machine`. Blocks and
+/// throws Fault exactly as that method does.
+void perform(Machine& machine, const Motion& m);
+
+}  // namespace weave::hal

@@ -1,0 +1,49 @@
+// The machine profile: geometry and the per-motion timing model (default: the paper's prototype, calibrated to Table 2).
+#pragma once
+
+#include <string>
+
+namespace weave::hal {
+
+/// Per-motion durations in seconds. The defaults make one row (B + C + D) take 60.9 s,
+/// so the 138-row hemisphere weaves in ~140.8 min (Table 2: 140 min, cotton weft):
+///   B  = platform down 4.0 + solenoids 0.5 + platform up 4.0          =  8.5 s
+///   C  = release 1.5 s/mm x 2 mm stitch height                        =  3.0 s
+///   D  = shuttle travel 24.4 (rod push, weft rotation, tightening)
+///        + reed to middle 3.0 + limiters close 2.0 + blade hold 2.0
+///        + clamp lift 2.0 + reed under clamp 4.0 + clamp press 2.0
+///        + blade release 2.0 + limiters open 2.0 + reed back 6.0        = 49.4 s
+///   (reed to near-heddle at the start of D is 0 s: it is already there)
+/// plus once per job: reset 1 s, home 30 s, park 10 s.
+struct Timings {
+  double reset_s = 1.0;
+  double home_s = 30.0;
+  double park_s = 10.0;
+  double platform_s = 4.0;          ///< each way
+  double solenoids_s = 0.5;
+  double beam_s_per_mm = 1.5;       ///< release or pull, all selected beams together
+  double reed_to_middle_s = 3.0;
+  double reed_under_clamp_s = 4.0;
+  double reed_back_s = 6.0;         ///< to near the heddles, from either other stop
+  double blade_s = 2.0;             ///< each way
+  double limiters_s = 2.0;          ///< each way
+  double clamp_s = 2.0;             ///< each way
+  double shuttle_travel_s = 24.4;   ///< one side to the other, including weft tightening
+};
+
+/// What the runtime and every backend need to know about the machine.
+struct Profile {
+  std::string name = "weave-prototype";
+  int warps = 100;                  ///< hooks = beams = maximal W-code width
+  double stitch_width_mm = 2.0;     ///< reed pitch s_w (fixed by the reed)
+  double stitch_height_mm = 2.0;    ///< s_h used when the job has no @stitch height_mm
+  Timings timings;
+
+  /// The prototype of the paper (100 warps, 2 mm pitch, Table 2 timings).
+  static Profile prototype() { return Profile{}; }
+  /// Reads a JSON profile; missing keys keep the prototype's values, unknown keys and
+  /// non-positive values are refused. Throws lang::UserError naming the file and key.
+  static Profile load(const std::string& path);
+};
+
+}  // namespace weave::hal

@@ -1,0 +1,63 @@
+// The simulator backend: a complete state model of the machine with interlocks, timing, thread accounting and a state file.
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+#include "weave/hal/machine.hpp"
+#include "weave/hal/motion.hpp"
+
+namespace weave::hal {
+
+/// A full backend, not a mock: every motion is checked against the same interlocks as
+/// the host (refusal() in motion.hpp), refused motions latch a fault, each motion takes
+/// its profile time on a machine clock (and, with speed > 0, duration/speed of real
+/// time), and thread paid out is accounted per beam and for the weft. With a state
+/// path, the physical state (including the last committed tag) is loaded at start and
+/// replaced atomically on every commit(), home, reset and fault, so it survives the host.
+class SimMachine final : public Machine {
+public:
+  SimMachine(Profile profile, double speed = 0, std::string state_path = "");
+  ~SimMachine() override;
+
+  std::string backend_name() const override { return "sim"; }
+  const Profile& profile() const override { return profile_; }
+  Jacquard& jacquard() override;
+  WarpBeams& beams() override;
+  Reed& reed() override;
+  Limiters& limiters() override;
+  Clamp& clamp() override;
+  Shuttle& shuttle() override;
+  const Sensors& sensors() const override;
+
+  void reset() override;
+  void home(Side shuttle_side) override;
+  void park() override;
+  void estop() noexcept override;
+  bool faulted() const override;
+  MachineState state() const override { return state_; }
+  void commit(const MotionTag& tag) override;
+
+  /// Simulator only: replaces the whole physical state (REPL `goto`). Not a motion.
+  void restore(const MachineState& s);
+  void set_speed(double speed) { speed_ = speed; }
+  double speed() const { return speed_; }
+
+  /// Runs one motion: machine-side interlock check (refusal latches a fault and throws),
+  /// wait, state update. Public so that the capability views can share it.
+  void run(const Motion& m);
+
+private:
+  void latch(const std::string& why);
+  void persist() const;
+  struct Views;
+  Profile profile_;
+  double speed_;
+  std::string state_path_;
+  MachineState state_;
+  std::atomic<bool> estop_requested_{false};
+  std::unique_ptr<Views> views_;
+};
+
+}  // namespace weave::hal

@@ -1,2 +1,0 @@
-// Placeholder until the HAL lands.
-namespace weave::hal { void placeholder() {} }

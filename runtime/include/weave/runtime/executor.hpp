@@ -1,0 +1,112 @@
+// The interpreter: runs a lowered job on a HAL backend with host-side precondition checks, journal and resume.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "weave/hal/machine.hpp"
+#include "weave/runtime/journal.hpp"
+#include "weave/runtime/plan.hpp"
+
+namespace weave::runtime {
+
+/// Something the operator must decide. Implemented by the CLI (terminal prompt, --yes)
+/// and by the REPL; called on the runtime thread at safe points only.
+class Operator {
+public:
+  virtual ~Operator() = default;
+  /// A W-code pause (@pause, @inlay) before `pause.row`: true continues, false stops the job.
+  virtual bool confirm_pause(const Step& pause) = 0;
+  /// Ctrl-C was pressed once; the machine is at rest before `next`: true continues,
+  /// false stops (the executor parks the machine).
+  virtual bool confirm_continue(const Step& next) = 0;
+};
+
+/// What the executor tells its observers (log, progress bar, REPL).
+struct Event {
+  enum class Kind { start, resume, begin, done, pause, stop, violation, fault };
+  Kind kind = Kind::start;
+  const Step* step = nullptr;  ///< the step concerned, when there is one
+  std::string text;            ///< a human sentence
+};
+
+/// How a resume found the job (reported in the run report).
+struct ResumeInfo {
+  bool resumed = false;
+  int sessions = 0;                       ///< runs that used the journal before this one
+  std::size_t steps_already_done = 0;
+  int rows_already_woven = 0;
+  std::optional<std::size_t> in_flight;   ///< step index of the command that was in flight
+  int in_flight_motions_done = 0;         ///< motions of it the machine had completed
+  std::string in_flight_action;           ///< "finished" (continued), "redone" (none had happened), "completed" (all had)
+  bool torn_tail = false;
+};
+
+/// Executes `job` on `machine`, one step at a time, in order. Before every motion the
+/// host checks the motion against its model of the machine (hal::refusal plus the
+/// job-level rules, e.g. a D needs this row's B); a violation moves nothing, stops the
+/// job with a located UserError naming the row and command. A hal::Fault from the
+/// backend stops the job the same way. After each motion the host compares its model
+/// with what the machine reports and commits the motion's tag to the machine; with a
+/// journal, `begin` is durable before a command's first motion and `done` after its last.
+class Executor {
+public:
+  using Observer = std::function<void(const Event&)>;
+  Executor(const Job& job, hal::Machine& machine, Journal* journal = nullptr, Operator* op = nullptr,
+           Observer observer = {});
+
+  /// Positions the executor after what `contents` records, asking the machine how far an
+  /// in-flight command got (its committed tag) and checking the machine's thread
+  /// accounting against the journal. Throws lang::UserError when they disagree.
+  void resume(const JournalContents& contents);
+
+  enum class Outcome { finished, rows_reached, stopped };
+  /// Runs until the job ends, `max_rows` more rows are woven (< 0: no limit), or the
+  /// operator stops it (then the machine is parked). Checks `interrupts` at every safe
+  /// point: 1 = ask the operator, >= 2 = stop and park without asking.
+  Outcome run(int max_rows = -1);
+
+  /// Executes one operator motion outside the job (REPL raw commands) with the same
+  /// host-side checks; throws lang::UserError on a violation or fault.
+  void operator_motions(const std::vector<hal::Motion>& motions, const std::string& what);
+
+  const Job& job() const { return job_; }
+  std::size_t position() const { return pos_; }
+  bool finished() const { return pos_ >= job_.steps.size(); }
+  int rows_woven() const { return rows_; }
+  const hal::MachineState& model() const { return model_; }
+  const ResumeInfo& resume_info() const { return resume_; }
+  /// The operator's stop reason when run() returned stopped, else "".
+  const std::string& stop_reason() const { return stop_reason_; }
+  /// Moves the executor to the start of `row` after the machine has been put into the
+  /// matching state (REPL goto on the simulator); rows before it count as woven.
+  void seek(std::size_t step_index);
+
+  /// Ctrl-C counter shared with the signal handler (see interrupt.hpp); tests may set it.
+  std::atomic<int>* interrupts = nullptr;
+
+private:
+  void execute(const Step& step, std::size_t from_motion);
+  void check(const Step* step, const hal::Motion& m, const std::string& where);
+  void move(const Step* step, const hal::Motion& m, const hal::MotionTag& tag, const std::string& where);
+  void stop_and_park(const std::string& why);
+  void emit(Event::Kind kind, const Step* step, std::string text);
+
+  const Job& job_;
+  hal::Machine& machine_;
+  Journal* journal_;
+  Operator* operator_;
+  Observer observer_;
+  hal::MachineState model_;
+  std::size_t pos_ = 0;
+  std::size_t resume_motion_ = 0;  ///< first motion of steps[pos_] still to do (after a resume)
+  bool resume_begun_ = false;      ///< steps[pos_]'s begin record is already in the journal
+  int rows_ = 0;
+  int shed_row_ = -1;              ///< row whose B formed the current shed
+  ResumeInfo resume_;
+  std::string stop_reason_;
+};
+
+}  // namespace weave::runtime

@@ -1,0 +1,63 @@
+// The crash-safe job journal: append-only, checksummed records, each fsync'ed before the next command starts.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <set>
+#include <string>
+
+namespace weave::runtime {
+
+/// What a journal file says about a job. Format (text, one record per line, each line
+/// `BODY|crc32=XXXXXXXX` with the CRC-32 of BODY):
+///   weave-journal 1 sha256=<hex of the W-code file> steps=<n>     (header, first line)
+///   start                                                         (a run or resume began)
+///   begin <stmt>                                                  (before the command's first motion)
+///   done <stmt>                                                   (after its last motion)
+///   ack <stmt>                                                    (an operator pause was confirmed)
+/// A torn last record (no newline, or a bad checksum on the last line) is a crash while
+/// appending and is dropped; a bad record followed by good ones is corruption: refused.
+struct JournalContents {
+  std::string sha256;
+  std::size_t steps = 0;
+  std::set<std::size_t> done;          ///< statements whose command completed (or pause acknowledged)
+  std::optional<std::size_t> in_flight;///< a `begin` without its `done`
+  int starts = 0;                      ///< runs that used this journal
+  bool torn_tail = false;              ///< a torn last record was dropped
+  std::size_t good_bytes = 0;          ///< length of the valid prefix
+};
+
+class Journal {
+public:
+  /// Creates `path` (must not exist, or exist empty) with its header; fsyncs. Throws
+  /// lang::UserError when it exists with content ("use --resume, or delete it").
+  static Journal create(const std::string& path, const std::string& sha256, std::size_t steps);
+  /// Reads `path` for a resume; throws lang::UserError when missing, corrupt, or written
+  /// for another W-code file (header hash != `sha256`).
+  static JournalContents read(const std::string& path, const std::string& sha256);
+  /// Opens `path` for appending after read(), cutting a torn tail first.
+  static Journal reopen(const std::string& path, const JournalContents& contents);
+
+  Journal(Journal&&) noexcept;
+  Journal& operator=(Journal&&) noexcept;
+  Journal(const Journal&) = delete;
+  ~Journal();
+
+  void start() { append("start"); }
+  void begin(std::size_t stmt) { append("begin " + std::to_string(stmt)); }
+  void done(std::size_t stmt) { append("done " + std::to_string(stmt)); }
+  void ack(std::size_t stmt) { append("ack " + std::to_string(stmt)); }
+  const std::string& path() const { return path_; }
+
+  /// The line `body|crc32=...\n` (exposed for tests that forge journals).
+  static std::string record(const std::string& body);
+
+private:
+  Journal(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
+  /// Appends one record and fsyncs (fdatasync) before returning.
+  void append(const std::string& body);
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace weave::runtime

@@ -1,0 +1,252 @@
+// The interpreter loop: checks, motions, commits, journal records, safe points, resume.
+#include "weave/runtime/executor.hpp"
+
+#include <cmath>
+
+#include <fmt/core.h>
+
+#include "weave/hal/fault.hpp"
+#include "weave/hal/motion.hpp"
+
+namespace weave::runtime {
+
+namespace {
+
+/// Where the host's model and the machine's report disagree on the physical state.
+std::optional<std::string> divergence(const hal::MachineState& host, const hal::MachineState& m) {
+  if (host.platform != m.platform) return fmt::format("platform {} (expected {})", hal::name(m.platform), hal::name(host.platform));
+  if (host.lifted != m.lifted) return fmt::format("lifted hooks {} (expected {})", hal::bits_text(m.lifted), hal::bits_text(host.lifted));
+  if (host.reed != m.reed) return fmt::format("reed at {} (expected {})", hal::name(m.reed), hal::name(host.reed));
+  if (host.blade_holding != m.blade_holding) return std::string("middle blade state differs");
+  if (host.limiters_closed != m.limiters_closed) return std::string("limiter state differs");
+  if (host.clamp_pressing != m.clamp_pressing) return std::string("clamp state differs");
+  if (host.shuttle != m.shuttle) return fmt::format("shuttle on the {} (expected {})", hal::name(m.shuttle), hal::name(host.shuttle));
+  for (std::size_t i = 0; i < host.paid_out_mm.size() && i < m.paid_out_mm.size(); ++i)
+    if (std::fabs(host.paid_out_mm[i] - m.paid_out_mm[i]) > 1e-6)
+      return fmt::format("warp {} paid out {:g} mm (expected {:g})", i + 1, m.paid_out_mm[i], host.paid_out_mm[i]);
+  return std::nullopt;
+}
+
+}  // namespace
+
+Executor::Executor(const Job& job, hal::Machine& machine, Journal* journal, Operator* op, Observer observer)
+    : job_(job), machine_(machine), journal_(journal), operator_(op), observer_(std::move(observer)),
+      model_(machine.state()) {}
+
+void Executor::emit(Event::Kind kind, const Step* step, std::string text) {
+  if (observer_) observer_(Event{kind, step, std::move(text)});
+}
+
+void Executor::check(const Step* step, const hal::Motion& m, const std::string& where) {
+  std::optional<std::string> why = hal::refusal(model_, m);
+  if (!why && step && step->op == wcode::Op::shuttle && m.kind == hal::Motion::Kind::shuttle && shed_row_ != step->row)
+    why = "no shed was formed for this row: a B command must come before D";
+  if (!why) return;
+  const std::string msg = fmt::format("cannot start `{}`: {}; stopped safely before moving", hal::describe(m), *why);
+  emit(Event::Kind::violation, step, where + ": " + msg);
+  if (step) throw job_error(job_, *step, msg);
+  throw lang::UserError(where + ": " + msg);
+}
+
+void Executor::move(const Step* step, const hal::Motion& m, const hal::MotionTag& tag, const std::string& where) {
+  check(step, m, where);
+  try {
+    hal::perform(machine_, m);
+  } catch (const hal::Fault& f) {
+    const std::string msg = fmt::format("machine fault during `{}`: {}; the machine refuses motion until it is reset "
+                                        "and homed",
+                                        hal::describe(m), f.what());
+    emit(Event::Kind::fault, step, where + ": " + msg);
+    model_ = machine_.state();
+    if (step) throw job_error(job_, *step, msg);
+    throw lang::UserError(where + ": " + msg);
+  }
+  model_ = hal::apply(std::move(model_), m, machine_.profile());
+  const hal::MachineState reported = machine_.state();
+  if (auto d = divergence(model_, reported)) {
+    machine_.estop();
+    const std::string msg = fmt::format("after `{}` the machine reports {}: emergency stop", hal::describe(m), *d);
+    emit(Event::Kind::fault, step, where + ": " + msg);
+    model_ = machine_.state();
+    if (step) throw job_error(job_, *step, msg);
+    throw lang::UserError(where + ": " + msg);
+  }
+  // Counters and clock come from the machine: it is the authority on what it did.
+  model_ = reported;
+  machine_.commit(tag);
+  model_.last = tag;
+}
+
+void Executor::execute(const Step& step, std::size_t from_motion) {
+  if (journal_ && !resume_begun_) journal_->begin(step.stmt);
+  resume_begun_ = false;
+  emit(Event::Kind::begin, &step, step.where());
+  for (std::size_t i = from_motion; i < step.motions.size(); ++i)
+    move(&step, step.motions[i], hal::MotionTag{static_cast<std::int64_t>(step.stmt), static_cast<int>(i)},
+         step.where());
+  if (step.op == wcode::Op::init) {
+    // Homing is confirmed by the sensors, not only by the controller's word.
+    const hal::Sensors& s = machine_.sensors();
+    const bool ok = s.read(hal::Sensor::platform_top) && s.read(hal::Sensor::reed_home) &&
+                    s.read(hal::Sensor::clamp_down) && !s.read(hal::Sensor::limiters_closed);
+    if (!ok) {
+      machine_.estop();
+      throw job_error(job_, step, "homing finished but the position sensors disagree (platform top, reed home, clamp "
+                                  "down, limiters open expected): check the machine");
+    }
+  }
+  if (step.op == wcode::Op::lift) shed_row_ = step.row;
+  if (step.op == wcode::Op::shuttle) {
+    ++rows_;
+    shed_row_ = -1;
+  }
+  if (journal_) journal_->done(step.stmt);
+  emit(Event::Kind::done, &step, step.where());
+}
+
+void Executor::stop_and_park(const std::string& why) {
+  stop_reason_ = why;
+  if (!machine_.faulted() && model_.homed) {
+    move(nullptr, hal::Motion::make_park(), hal::MotionTag{}, "stop");
+  }
+  emit(Event::Kind::stop, pos_ < job_.steps.size() ? &job_.steps[pos_] : nullptr, why);
+}
+
+Executor::Outcome Executor::run(int max_rows) {
+  int woven_here = 0;
+  while (pos_ < job_.steps.size()) {
+    const Step& step = job_.steps[pos_];
+    const bool at_rest = step.safe_point() && resume_motion_ == 0 && !resume_begun_;
+    if (at_rest && interrupts && interrupts->load() > 0) {
+      const bool twice = interrupts->load() >= 2;
+      const bool go_on = !twice && operator_ && operator_->confirm_continue(step);
+      if (!go_on || (interrupts->load() >= 2)) {
+        interrupts->store(0);
+        stop_and_park(fmt::format("stopped by the operator before {}", step.where()));
+        return Outcome::stopped;
+      }
+      interrupts->store(0);
+    }
+    if (at_rest && max_rows >= 0 && woven_here >= max_rows) return Outcome::rows_reached;
+    if (step.kind == Step::Kind::pause) {
+      emit(Event::Kind::pause, &step, fmt::format("{}: {}", step.where(), step.message));
+      if (!operator_ || !operator_->confirm_pause(step)) {
+        stop_and_park(fmt::format("stopped at the pause on line {} ({})", step.line, step.message));
+        return Outcome::stopped;
+      }
+      if (journal_) journal_->ack(step.stmt);
+      ++pos_;
+      continue;
+    }
+    const std::size_t from = resume_motion_;
+    resume_motion_ = 0;
+    const int before = rows_;
+    execute(step, from);
+    woven_here += rows_ - before;
+    ++pos_;
+  }
+  return Outcome::finished;
+}
+
+void Executor::operator_motions(const std::vector<hal::Motion>& motions, const std::string& what) {
+  for (const auto& m : motions) move(nullptr, m, hal::MotionTag{}, what);
+}
+
+void Executor::seek(std::size_t step_index) {
+  pos_ = step_index;
+  resume_motion_ = 0;
+  resume_begun_ = false;
+  rows_ = 0;
+  shed_row_ = -1;
+  for (std::size_t i = 0; i < step_index && i < job_.steps.size(); ++i)
+    if (job_.steps[i].kind == Step::Kind::command && job_.steps[i].op == wcode::Op::shuttle) ++rows_;
+  model_ = machine_.state();
+}
+
+void Executor::resume(const JournalContents& c) {
+  auto refuse = [&](const std::string& why) {
+    return lang::UserError(fmt::format("cannot resume from journal {}: {}",
+                                       journal_ ? journal_->path() : std::string("?"), why));
+  };
+  if (c.steps != job_.steps.size())
+    throw refuse(fmt::format("it records a job of {} steps, this one has {}", c.steps, job_.steps.size()));
+  std::size_t pos = 0;
+  while (pos < job_.steps.size() && c.done.count(job_.steps[pos].stmt)) ++pos;
+  for (std::size_t i = pos; i < job_.steps.size(); ++i)
+    if (c.done.count(job_.steps[i].stmt))
+      throw refuse(fmt::format("it records {} as done but not the earlier {}", job_.steps[i].where(),
+                               job_.steps[pos].where()));
+  if (c.done.size() != pos) throw refuse("it records statements that are not steps of this job");
+  if (c.in_flight && (pos >= job_.steps.size() || job_.steps[pos].stmt != *c.in_flight))
+    throw refuse(fmt::format("statement {} is in flight but the next step is another", *c.in_flight));
+
+  const hal::MachineState reported = machine_.state();
+  std::size_t from = 0;
+  resume_ = ResumeInfo{};
+  resume_.resumed = true;
+  resume_.sessions = c.starts;
+  resume_.steps_already_done = pos;
+  resume_.torn_tail = c.torn_tail;
+  std::int64_t last_done_cmd = -1;
+  for (std::size_t i = 0; i < pos; ++i)
+    if (job_.steps[i].kind == Step::Kind::command) last_done_cmd = static_cast<std::int64_t>(job_.steps[i].stmt);
+  if (c.in_flight) {
+    const Step& s = job_.steps[pos];
+    const auto k = static_cast<std::int64_t>(*c.in_flight);
+    if (reported.last.stmt == k) {
+      from = static_cast<std::size_t>(reported.last.motion) + 1;
+      resume_.in_flight_action = from >= s.motions.size() ? "completed" : "finished";
+    } else if (reported.last.stmt < k) {
+      from = 0;
+      resume_.in_flight_action = "redone";
+    } else {
+      throw refuse(fmt::format("the machine reports a motion of statement {}, beyond the in-flight {}",
+                               reported.last.stmt, k));
+    }
+    resume_.in_flight = pos;
+    resume_.in_flight_motions_done = static_cast<int>(from);
+  } else if (reported.last.stmt > last_done_cmd) {
+    throw refuse(fmt::format("the machine reports a motion of statement {} that the journal never began",
+                             reported.last.stmt));
+  }
+
+  // Replay what the journal says happened and compare the thread accounting with the
+  // machine's: a state file from another run must not be silently continued.
+  hal::MachineState replay = hal::MachineState::power_up(reported.warps);
+  int rows = 0;
+  int shed = -1;
+  for (std::size_t i = 0; i <= pos && i < job_.steps.size(); ++i) {
+    const Step& s = job_.steps[i];
+    if (s.kind != Step::Kind::command) continue;
+    const std::size_t n = i < pos ? s.motions.size() : from;
+    for (std::size_t k = 0; k < n; ++k) replay = hal::apply(std::move(replay), s.motions[k], machine_.profile());
+    if (i < pos && s.op == wcode::Op::shuttle) ++rows, shed = -1;
+    if (i < pos && s.op == wcode::Op::lift) shed = s.row;
+    if (i == pos && s.op == wcode::Op::lift && from == s.motions.size()) shed = s.row;
+  }
+  if (pos > 0) {
+    for (std::size_t w = 0; w < replay.paid_out_mm.size() && w < reported.paid_out_mm.size(); ++w)
+      if (std::fabs(replay.paid_out_mm[w] - reported.paid_out_mm[w]) > 1e-6)
+        throw refuse(fmt::format("the machine has paid out {:g} mm of warp {} but the journal implies {:g} mm: the "
+                                 "machine state does not belong to this job",
+                                 reported.paid_out_mm[w], w + 1, replay.paid_out_mm[w]));
+    if (std::fabs(replay.weft_mm - reported.weft_mm) > 1e-6 || replay.beatups != reported.beatups)
+      throw refuse(fmt::format("the machine has paid out {:g} mm of weft in {} beat-ups but the journal implies {:g} mm "
+                               "in {}: the machine state does not belong to this job",
+                               reported.weft_mm, reported.beatups, replay.weft_mm, replay.beatups));
+  }
+  pos_ = pos;
+  resume_motion_ = from;
+  resume_begun_ = c.in_flight.has_value();
+  rows_ = rows;
+  shed_row_ = shed;
+  resume_.rows_already_woven = rows;
+  model_ = reported;
+  std::string text = fmt::format("resumed after {} of {} steps ({} rows woven)", pos, job_.steps.size(), rows);
+  if (c.in_flight)
+    text += fmt::format("; {} was in flight with {} of {} motions done: {}", job_.steps[pos].where(), from,
+                        job_.steps[pos].motions.size(), resume_.in_flight_action);
+  emit(Event::Kind::resume, pos < job_.steps.size() ? &job_.steps[pos] : nullptr, text);
+}
+
+}  // namespace weave::runtime

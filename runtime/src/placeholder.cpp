@@ -1,2 +1,0 @@
-// Placeholder until the runtime lands.
-namespace weave::runtime { void placeholder() {} }

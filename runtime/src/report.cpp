@@ -1,0 +1,103 @@
+// Building the run report from the executor's position and the machine's own accounting.
+#include "weave/runtime/report.hpp"
+
+#include <algorithm>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include "weave/hal/sim.hpp"
+
+namespace weave::runtime {
+
+std::string report_json(const Executor& ex, const hal::Machine& machine) {
+  const Job& job = ex.job();
+  const hal::MachineState s = machine.state();
+  nlohmann::ordered_json j;
+  j["format"] = "weave-run-report-1";
+  j["wcode"] = job.path;
+  j["sha256"] = job.sha256;
+  j["backend"] = machine.backend_name();
+  j["machine"] = machine.profile().name;
+  j["completed"] = ex.finished();
+  j["stopped"] = ex.stop_reason().empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(ex.stop_reason());
+  j["rows_total"] = job.rows;
+  j["rows_woven"] = ex.rows_woven();
+  std::size_t commands = 0;
+  std::size_t done = 0;
+  for (std::size_t i = 0; i < job.steps.size(); ++i)
+    if (job.steps[i].kind == Step::Kind::command) {
+      ++commands;
+      if (i < ex.position()) ++done;
+    }
+  j["commands_total"] = commands;
+  j["commands_done"] = done;
+  j["warps"] = job.warps;
+  j["stitch_height_mm"] = job.stitch_height_mm;
+  j["estimated_minutes"] = s.clock_s / 60.0;
+  j["machine_seconds"] = s.clock_s;
+  j["seconds_per_row"] = ex.rows_woven() > 0 ? s.clock_s / ex.rows_woven() : 0.0;
+  std::vector<double> warp(s.paid_out_mm.begin(),
+                           s.paid_out_mm.begin() + std::min<std::ptrdiff_t>(job.warps, static_cast<std::ptrdiff_t>(s.paid_out_mm.size())));
+  j["warp_consumption_mm"] = warp;
+  j["warp_consumption_total_mm"] = [&] {
+    double t = 0;
+    for (double v : warp) t += v;
+    return t;
+  }();
+  j["weft_consumption_mm"] = s.weft_mm;
+  j["shuttle_travels"] = s.travels;
+  j["beatups"] = s.beatups;
+  const ResumeInfo& r = ex.resume_info();
+  if (!r.resumed) {
+    j["resumed"] = nullptr;
+  } else {
+    nlohmann::ordered_json rj;
+    rj["earlier_sessions"] = r.sessions;
+    rj["steps_already_done"] = r.steps_already_done;
+    rj["rows_already_woven"] = r.rows_already_woven;
+    rj["torn_record_dropped"] = r.torn_tail;
+    if (r.in_flight) {
+      const Step& st = job.steps[*r.in_flight];
+      rj["in_flight"] = {{"command", st.text}, {"line", st.line},           {"row", st.row},
+                         {"motions_done", r.in_flight_motions_done},        {"motions_total", st.motions.size()},
+                         {"action", r.in_flight_action}};
+    } else {
+      rj["in_flight"] = nullptr;
+    }
+    j["resumed"] = rj;
+  }
+  return j.dump(2) + "\n";
+}
+
+namespace {
+
+class AutoOperator final : public Operator {
+public:
+  bool confirm_pause(const Step&) override { return true; }
+  bool confirm_continue(const Step&) override { return true; }
+};
+
+}  // namespace
+
+std::string dry_run(const Job& job, const hal::Profile& profile) {
+  hal::SimMachine sim(profile);
+  AutoOperator op;
+  Executor ex(job, sim, nullptr, &op);
+  ex.run();
+  return report_json(ex, sim);
+}
+
+std::string dry_run_summary(const std::string& report) {
+  const auto j = nlohmann::json::parse(report);
+  const auto warp = j.at("warp_consumption_mm").get<std::vector<double>>();
+  const double lo = warp.empty() ? 0 : *std::min_element(warp.begin(), warp.end());
+  const double hi = warp.empty() ? 0 : *std::max_element(warp.begin(), warp.end());
+  return fmt::format("dry run: {} rows on `{}`, estimated {:.1f} min ({:.1f} s/row), warp {:g}..{:g} mm per thread, "
+                     "weft {:g} mm",
+                     j.at("rows_woven").get<int>(), j.at("machine").get<std::string>(),
+                     j.at("estimated_minutes").get<double>(), j.at("seconds_per_row").get<double>(), lo, hi,
+                     j.at("weft_consumption_mm").get<double>());
+}
+
+}  // namespace weave::runtime

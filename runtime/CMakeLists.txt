@@ -5,6 +5,7 @@ add_library(weave_runtime
   src/journal.cpp
   src/digest.cpp
   src/report.cpp
+  src/console.cpp
 )
 add_library(weave::runtime ALIAS weave_runtime)
 target_include_directories(weave_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

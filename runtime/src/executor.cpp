@@ -118,14 +118,15 @@ Executor::Outcome Executor::run(int max_rows) {
     const Step& step = job_.steps[pos_];
     const bool at_rest = step.safe_point() && resume_motion_ == 0 && !resume_begun_;
     if (at_rest && interrupts && interrupts->load() > 0) {
-      const bool twice = interrupts->load() >= 2;
-      const bool go_on = !twice && operator_ && operator_->confirm_continue(step);
-      if (!go_on || (interrupts->load() >= 2)) {
-        interrupts->store(0);
+      auto decision = Operator::Decision::stop;
+      if (interrupts->load() < 2 && operator_) decision = operator_->on_interrupt(step);
+      if (interrupts->load() >= 2) decision = Operator::Decision::stop;  // Ctrl-C again while asking
+      interrupts->store(0);
+      if (decision == Operator::Decision::stop) {
         stop_and_park(fmt::format("stopped by the operator before {}", step.where()));
         return Outcome::stopped;
       }
-      interrupts->store(0);
+      if (decision == Operator::Decision::pause) return Outcome::paused;
     }
     if (at_rest && max_rows >= 0 && woven_here >= max_rows) return Outcome::rows_reached;
     if (step.kind == Step::Kind::pause) {

@@ -75,7 +75,7 @@ namespace {
 class AutoOperator final : public Operator {
 public:
   bool confirm_pause(const Step&) override { return true; }
-  bool confirm_continue(const Step&) override { return true; }
+  Decision on_interrupt(const Step&) override { return Decision::resume; }
 };
 
 }  // namespace

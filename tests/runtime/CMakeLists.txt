@@ -2,3 +2,6 @@
 weave_test(test_hal
   SOURCES hal/interlocks_test.cpp hal/sim_test.cpp hal/backends_test.cpp
   LIBS weave::hal)
+weave_test(test_runtime
+  SOURCES executor_test.cpp
+  LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)

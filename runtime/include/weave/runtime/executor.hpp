@@ -19,9 +19,10 @@ public:
   virtual ~Operator() = default;
   /// A W-code pause (@pause, @inlay) before `pause.row`: true continues, false stops the job.
   virtual bool confirm_pause(const Step& pause) = 0;
-  /// Ctrl-C was pressed once; the machine is at rest before `next`: true continues,
-  /// false stops (the executor parks the machine).
-  virtual bool confirm_continue(const Step& next) = 0;
+  enum class Decision { resume, pause, stop };
+  /// Ctrl-C was pressed once; the machine is at rest before `next`: resume the run,
+  /// pause it (run() returns `paused`, nothing moves) or stop it (the machine is parked).
+  virtual Decision on_interrupt(const Step& next) = 0;
 };
 
 /// What the executor tells its observers (log, progress bar, REPL).
@@ -62,10 +63,10 @@ public:
   /// accounting against the journal. Throws lang::UserError when they disagree.
   void resume(const JournalContents& contents);
 
-  enum class Outcome { finished, rows_reached, stopped };
+  enum class Outcome { finished, rows_reached, paused, stopped };
   /// Runs until the job ends, `max_rows` more rows are woven (< 0: no limit), or the
-  /// operator stops it (then the machine is parked). Checks `interrupts` at every safe
-  /// point: 1 = ask the operator, >= 2 = stop and park without asking.
+  /// operator pauses or stops it (a stop parks the machine). Checks `interrupts` at every
+  /// safe point: 1 = ask the operator, >= 2 (a second Ctrl-C) = stop and park at once.
   Outcome run(int max_rows = -1);
 
   /// Executes one operator motion outside the job (REPL raw commands) with the same

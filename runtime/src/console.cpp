@@ -1,0 +1,185 @@
+// Console pieces of `weave run`: SIGINT counting, timestamped log, progress line, terminal prompts.
+#include "weave/runtime/console.hpp"
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <ctime>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <fmt/core.h>
+
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::runtime {
+
+namespace {
+
+std::atomic<int> g_interrupts{0};
+
+extern "C" void on_sigint(int) { g_interrupts.fetch_add(1); }
+
+std::string clock_text(double seconds) {
+  if (seconds < 0) seconds = 0;
+  const auto s = static_cast<long long>(seconds + 0.5);
+  return fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60);
+}
+
+const char* kind_word(Event::Kind k) {
+  switch (k) {
+    case Event::Kind::start: return "start";
+    case Event::Kind::resume: return "resume";
+    case Event::Kind::begin: return "begin";
+    case Event::Kind::done: return "done";
+    case Event::Kind::pause: return "pause";
+    case Event::Kind::stop: return "stop";
+    case Event::Kind::violation: return "refused";
+    case Event::Kind::fault: return "fault";
+  }
+  return "?";
+}
+
+}  // namespace
+
+std::atomic<int>& install_interrupt_handler() {
+  struct sigaction sa {};
+  sa.sa_handler = on_sigint;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // no SA_RESTART: a prompt blocked in read() sees EINTR on the second Ctrl-C
+  ::sigaction(SIGINT, &sa, nullptr);
+  return g_interrupts;
+}
+
+std::string utc_timestamp() {
+  const auto now = std::chrono::system_clock::now();
+  const auto t = std::chrono::system_clock::to_time_t(now);
+  const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  ::gmtime_r(&t, &tm);
+  return fmt::format("{:04}-{:02}-{:02}T{:02}:{:02}:{:02}.{:03}Z", tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday,
+                     tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
+}
+
+CommandLog::CommandLog(const std::string& path) : f_(std::fopen(path.c_str(), "a")) {
+  if (!f_) throw lang::UserError(fmt::format("cannot open log {}: {}", path, std::strerror(errno)));
+}
+
+CommandLog::~CommandLog() {
+  if (f_) std::fclose(f_);
+}
+
+void CommandLog::write(const std::string& text) {
+  fmt::print(f_, "{} {}\n", utc_timestamp(), text);
+  std::fflush(f_);
+}
+
+void CommandLog::event(const Event& e, const hal::MachineState& machine) {
+  write(fmt::format("{} {} (machine {:.2f} min)", kind_word(e.kind), e.text, machine.clock_s / 60.0));
+}
+
+Progress::Progress(const Job& job, std::FILE* out, bool terminal, double speed)
+    : job_(job), out_(out), terminal_(terminal), speed_(speed), t0_(std::chrono::steady_clock::now()) {}
+
+void Progress::event(const Event& e, const Executor& ex, const hal::MachineState& machine) {
+  if (e.kind != Event::Kind::done || !e.step) return;
+  if (e.step->op != wcode::Op::shuttle && e.step->op != wcode::Op::end) return;
+  if (rows_at_start_ < 0) rows_at_start_ = ex.rows_woven() - (e.step->op == wcode::Op::shuttle ? 1 : 0);
+  const int done = ex.rows_woven();
+  const int total = job_.rows;
+  const double pct = total > 0 ? 100.0 * done / total : 100.0;
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  const double machine_per_row = done > 0 ? machine.clock_s / done : 0;
+  const double machine_left = machine_per_row * (total - done);
+  double eta = 0;
+  if (speed_ > 0)
+    eta = machine_left / speed_;
+  else if (done > rows_at_start_)
+    eta = elapsed / (done - rows_at_start_) * (total - done);
+  const std::string text =
+      fmt::format("row {}/{} {:5.1f}%  elapsed {}  ETA {}  (machine {:.1f} of ~{:.1f} min)", done, total, pct,
+                  clock_text(elapsed), clock_text(eta), machine.clock_s / 60, (machine.clock_s + machine_left) / 60);
+  if (terminal_) {
+    constexpr int width = 24;
+    const int filled = total > 0 ? done * width / total : width;
+    const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
+                            std::string(static_cast<std::size_t>(width - filled), '-');
+    const auto cut = text.find(' ', 4);  // after "row K/N"
+    fmt::print(out_, "\r\033[K{} [{}]{}", text.substr(0, cut), bar, text.substr(cut));
+    std::fflush(out_);
+    drawn_ = true;
+  } else {
+    fmt::print(out_, "{}\n", text);
+  }
+}
+
+void Progress::finish() {
+  if (terminal_ && drawn_) fmt::print(out_, "\n");
+  drawn_ = false;
+}
+
+ConsoleOperator::ConsoleOperator(bool auto_continue, std::atomic<int>& interrupts, std::FILE* out, CommandLog* log)
+    : auto_(auto_continue), interrupts_(interrupts), out_(out), log_(log) {}
+
+bool ConsoleOperator::ask(const std::string& question, std::string& answer) {
+  const int fd = ::open("/dev/tty", O_RDWR | O_CLOEXEC);
+  if (fd < 0) return false;
+  const std::string q = "\n" + question + " ";
+  if (::write(fd, q.data(), q.size()) < 0) {
+    ::close(fd);
+    return false;
+  }
+  answer.clear();
+  char c = 0;
+  for (;;) {
+    const ssize_t n = ::read(fd, &c, 1);
+    if (n == 1) {
+      if (c == '\n') break;
+      answer.push_back(c);
+      continue;
+    }
+    if (n < 0 && errno == EINTR && interrupts_.load() < 2) continue;
+    ::close(fd);
+    return false;  // EOF, a second Ctrl-C, or a broken terminal
+  }
+  ::close(fd);
+  return true;
+}
+
+bool ConsoleOperator::confirm_pause(const Step& pause) {
+  refusal_.clear();
+  if (auto_) {
+    const std::string msg = fmt::format("auto-continued (--yes) the pause at {}: {}", pause.where(), pause.message);
+    fmt::print(out_, "weave: {}\n", msg);
+    if (log_) log_->write(msg);
+    return true;
+  }
+  std::string answer;
+  const std::string q = fmt::format("pause before row {} ({}): {}. Press Enter when done, or type `stop`:", pause.row,
+                                    pause.where(), pause.message);
+  if (!ask(q, answer)) {
+    refusal_ = fmt::format("the pause at {} needs the operator: run on a terminal, or pass --yes to continue "
+                           "automatically",
+                           pause.where());
+    return false;
+  }
+  if (answer == "stop" || answer == "s") {
+    refusal_ = "the operator stopped at the pause";
+    return false;
+  }
+  if (log_) log_->write(fmt::format("operator confirmed the pause at {}", pause.where()));
+  return true;
+}
+
+Operator::Decision ConsoleOperator::on_interrupt(const Step& next) {
+  std::string answer;
+  const std::string q = fmt::format("paused (Ctrl-C) before {}. Continue? [Enter = continue, `stop` = stop and park; "
+                                    "Ctrl-C again stops]:",
+                                    next.where());
+  if (!ask(q, answer)) return Decision::stop;
+  if (answer == "stop" || answer == "s" || answer == "q") return Decision::stop;
+  if (log_) log_->write(fmt::format("operator continued after Ctrl-C before {}", next.where()));
+  return Decision::resume;
+}
+
+}  // namespace weave::runtime

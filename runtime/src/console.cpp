@@ -146,13 +146,13 @@ bool ConsoleOperator::ask(const std::string& question, std::string& answer) {
   return true;
 }
 
-bool ConsoleOperator::confirm_pause(const Step& pause) {
+Operator::Decision ConsoleOperator::confirm_pause(const Step& pause) {
   refusal_.clear();
   if (auto_) {
     const std::string msg = fmt::format("auto-continued (--yes) the pause at {}: {}", pause.where(), pause.message);
     fmt::print(out_, "weave: {}\n", msg);
     if (log_) log_->write(msg);
-    return true;
+    return Decision::resume;
   }
   std::string answer;
   const std::string q = fmt::format("pause before row {} ({}): {}. Press Enter when done, or type `stop`:", pause.row,
@@ -161,14 +161,14 @@ bool ConsoleOperator::confirm_pause(const Step& pause) {
     refusal_ = fmt::format("the pause at {} needs the operator: run on a terminal, or pass --yes to continue "
                            "automatically",
                            pause.where());
-    return false;
+    return Decision::stop;
   }
   if (answer == "stop" || answer == "s") {
     refusal_ = "the operator stopped at the pause";
-    return false;
+    return Decision::stop;
   }
   if (log_) log_->write(fmt::format("operator confirmed the pause at {}", pause.where()));
-  return true;
+  return Decision::resume;
 }
 
 Operator::Decision ConsoleOperator::on_interrupt(const Step& next) {

@@ -131,7 +131,9 @@ Executor::Outcome Executor::run(int max_rows) {
     if (at_rest && max_rows >= 0 && woven_here >= max_rows) return Outcome::rows_reached;
     if (step.kind == Step::Kind::pause) {
       emit(Event::Kind::pause, &step, fmt::format("{}: {}", step.where(), step.message));
-      if (!operator_ || !operator_->confirm_pause(step)) {
+      const auto decision = operator_ ? operator_->confirm_pause(step) : Operator::Decision::stop;
+      if (decision == Operator::Decision::pause) return Outcome::paused;
+      if (decision == Operator::Decision::stop) {
         stop_and_park(fmt::format("stopped at the pause on line {} ({})", step.line, step.message));
         return Outcome::stopped;
       }

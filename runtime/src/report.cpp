@@ -74,7 +74,7 @@ namespace {
 
 class AutoOperator final : public Operator {
 public:
-  bool confirm_pause(const Step&) override { return true; }
+  Decision confirm_pause(const Step&) override { return Decision::resume; }
   Decision on_interrupt(const Step&) override { return Decision::resume; }
 };
 

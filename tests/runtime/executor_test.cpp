@@ -25,9 +25,9 @@ struct ScriptedOperator final : runtime::Operator {
   Decision interrupt_answer = Decision::resume;
   int pauses = 0;
   int interrupts = 0;
-  bool confirm_pause(const runtime::Step&) override {
+  Decision confirm_pause(const runtime::Step&) override {
     ++pauses;
-    return pause_answer;
+    return pause_answer ? Decision::resume : Decision::stop;
   }
   Decision on_interrupt(const runtime::Step&) override {
     ++interrupts;

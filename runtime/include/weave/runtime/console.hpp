@@ -62,7 +62,7 @@ private:
 class ConsoleOperator final : public Operator {
 public:
   ConsoleOperator(bool auto_continue, std::atomic<int>& interrupts, std::FILE* out, CommandLog* log);
-  bool confirm_pause(const Step& pause) override;
+  Decision confirm_pause(const Step& pause) override;
   Decision on_interrupt(const Step& next) override;
   /// Why the last pause was not confirmed ("" when it was).
   const std::string& refusal() const { return refusal_; }

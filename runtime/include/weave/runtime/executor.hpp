@@ -17,9 +17,11 @@ namespace weave::runtime {
 class Operator {
 public:
   virtual ~Operator() = default;
-  /// A W-code pause (@pause, @inlay) before `pause.row`: true continues, false stops the job.
-  virtual bool confirm_pause(const Step& pause) = 0;
   enum class Decision { resume, pause, stop };
+  /// A W-code pause (@pause, @inlay) before `pause.row`: resume = the operator has done what
+  /// it asks; pause = return from run() before it (asked again next time); stop = stop the
+  /// job and park.
+  virtual Decision confirm_pause(const Step& pause) = 0;
   /// Ctrl-C was pressed once; the machine is at rest before `next`: resume the run,
   /// pause it (run() returns `paused`, nothing moves) or stop it (the machine is parked).
   virtual Decision on_interrupt(const Step& next) = 0;

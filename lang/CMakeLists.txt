@@ -1,8 +1,17 @@
-# weave::lang: diagnostics and the .weave recipe front end (PEGTL).
-add_library(weave_lang
-  src/diagnostics.cpp
+# weave::lang: diagnostics and the .weave recipe front end (PEGTL grammar -> syntax tree -> typed recipe).
+set(WEAVE_LANG_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/diagnostics.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/suggest.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/builder.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/parse.cpp
 )
+# Exported so that tests/lang can build a sanitized copy of the front end.
+set(WEAVE_LANG_SOURCES ${WEAVE_LANG_SOURCES} CACHE INTERNAL "sources of weave::lang")
+set(WEAVE_STDLIB_DIR "${PROJECT_SOURCE_DIR}/stdlib" CACHE PATH "Where weave finds its standard library modules")
+
+add_library(weave_lang ${WEAVE_LANG_SOURCES})
 add_library(weave::lang ALIAS weave_lang)
 target_include_directories(weave_lang PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(weave_lang PRIVATE WEAVE_STDLIB_DIR="${WEAVE_STDLIB_DIR}")
 target_link_libraries(weave_lang PUBLIC fmt::fmt PRIVATE taocpp::pegtl)
 weave_warnings(weave_lang)

@@ -1,6 +1,7 @@
 # Tests mirror the source tree: one Catch2 executable per library, registered with ctest.
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
+set(WEAVE_TESTS_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 add_library(weave_test_main OBJECT support/main.cpp)
 target_link_libraries(weave_test_main PUBLIC Catch2::Catch2)
@@ -10,9 +11,9 @@ function(weave_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES} $<TARGET_OBJECTS:weave_test_main>)
   target_link_libraries(${name} PRIVATE Catch2::Catch2 ${T_LIBS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_include_directories(${name} PRIVATE ${WEAVE_TESTS_ROOT}/support)
   target_compile_definitions(${name} PRIVATE
-    WEAVE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    WEAVE_TEST_DATA_DIR="${WEAVE_TESTS_ROOT}/data"
     WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
     WEAVE_EXE="$<TARGET_FILE:weave>")
   add_dependencies(${name} weave)

@@ -1,0 +1,292 @@
+// The parser: grammar actions (each calls the SyntaxBuilder), error messages per must<> target, and recovery.
+#include "weave/lang/parse.hpp"
+
+#include <string_view>
+#include <type_traits>
+
+#include <fmt/core.h>
+#include <tao/pegtl.hpp>
+
+#include "builder.hpp"
+#include "suggest.hpp"
+#include "weave/lang/grammar.hpp"
+
+namespace weave::lang {
+namespace {
+
+namespace pegtl = tao::pegtl;
+namespace g = grammar;
+using Kind = ast::Decl::Kind;
+
+template <typename Input>
+ast::Pos pos_of(const Input& in) {
+  const auto p = in.position();
+  return {static_cast<int>(p.line), static_cast<int>(p.column)};
+}
+
+// ---- actions: one line each, forwarding to the builder -------------------------
+template <typename Rule>
+struct action : pegtl::nothing<Rule> {};
+
+#define WEAVE_ACTION(RULE, CALL)                                          \
+  template <>                                                             \
+  struct action<g::RULE> {                                                \
+    template <typename Input>                                             \
+    static void apply(const Input& in, SyntaxBuilder& b) {                \
+      [[maybe_unused]] const auto pos = pos_of(in);                       \
+      [[maybe_unused]] const std::string_view text(in.begin(), in.size()); \
+      CALL;                                                               \
+    }                                                                     \
+  };
+
+WEAVE_ACTION(number, b.number(text, pos))
+WEAVE_ACTION(unit, b.unit(text, pos))
+WEAVE_ACTION(string_literal, b.string(text, pos))
+WEAVE_ACTION(name_value, b.name(text, pos))
+WEAVE_ACTION(list_open, b.list_open(pos))
+WEAVE_ACTION(list_element, b.list_element())
+WEAVE_ACTION(next_list_element, b.list_element())
+WEAVE_ACTION(list_close, b.list_close())
+WEAVE_ACTION(call_open, b.call_open(text, pos))
+WEAVE_ACTION(arg_head, b.arg_key(text, pos))
+WEAVE_ACTION(arg_value, b.arg_value())
+WEAVE_ACTION(positional_arg, b.positional_arg())
+WEAVE_ACTION(call_close, b.call_close())
+WEAVE_ACTION(pair_second, b.pair())
+
+WEAVE_ACTION(assign_key, b.begin_assign(text, pos))
+WEAVE_ACTION(assigned_value, b.statement_value())
+WEAVE_ACTION(assignment, b.end_statement())
+WEAVE_ACTION(selector_open, b.begin_warp_select(pos))
+WEAVE_ACTION(every_count, b.select_every(text, pos))
+WEAVE_ACTION(every_origin, b.select_origin(text, pos))
+WEAVE_ACTION(select_first, b.select_first(text, pos))
+WEAVE_ACTION(range_end, b.select_last(text, pos))
+WEAVE_ACTION(warp_select, b.end_statement())
+WEAVE_ACTION(inlay_head, b.begin_inlay(pos))
+WEAVE_ACTION(inlay_material, b.inlay_material(text, pos))
+WEAVE_ACTION(inlay_stmt, b.end_statement())
+WEAVE_ACTION(dart_head, b.begin_dart(pos))
+WEAVE_ACTION(dart_point, b.dart_point())
+WEAVE_ACTION(dart_boundary, b.dart_boundary())
+WEAVE_ACTION(dart_to_point, b.dart_to_point())
+WEAVE_ACTION(dart_stmt, b.end_statement())
+
+WEAVE_ACTION(kw_import, b.begin_decl(Kind::import, text, pos))
+WEAVE_ACTION(import_path, b.import_path(text, pos))
+WEAVE_ACTION(import_decl, b.end_decl())
+WEAVE_ACTION(kw_machine, b.begin_decl(Kind::machine, text, pos))
+WEAVE_ACTION(machine_name, b.decl_name(text, pos))
+WEAVE_ACTION(machine_decl, b.end_decl())
+WEAVE_ACTION(kw_material, b.begin_decl(Kind::material, text, pos))
+WEAVE_ACTION(material_name, b.decl_name(text, pos))
+WEAVE_ACTION(material_decl, b.end_decl())
+WEAVE_ACTION(kw_piece, b.begin_decl(Kind::piece, text, pos))
+WEAVE_ACTION(piece_name, b.decl_name(text, pos))
+WEAVE_ACTION(piece_decl, b.end_decl())
+WEAVE_ACTION(base_name, b.decl_base(text, pos))
+WEAVE_ACTION(block_open, b.block_open(pos))
+WEAVE_ACTION(builtin_kind, b.begin_decl(Kind::function, text, pos))
+WEAVE_ACTION(builtin_name, b.decl_name(text, pos))
+WEAVE_ACTION(param_name, b.param_name(text, pos))
+WEAVE_ACTION(param_type, b.param_type(text, pos))
+WEAVE_ACTION(param_value, b.param_default())
+WEAVE_ACTION(builtin_decl, b.end_decl())
+
+#undef WEAVE_ACTION
+
+// ---- messages: one per must<> / raise<> target -----------------------------------
+template <typename Rule>
+inline constexpr const char* message = nullptr;
+
+#define WEAVE_MESSAGE(RULE, TEXT) \
+  template <>                     \
+  inline constexpr const char* message<g::RULE> = TEXT;
+
+WEAVE_MESSAGE(string_tail, "unterminated string: close it with `\"` on the same line")
+WEAVE_MESSAGE(next_list_element, "expected a value after `,`")
+WEAVE_MESSAGE(list_close, "expected `,` or `]` to continue or close the list")
+WEAVE_MESSAGE(arg_value, "expected a value after `=`")
+WEAVE_MESSAGE(next_argument, "expected an argument after `,`")
+WEAVE_MESSAGE(call_close, "expected `,` or `)` to continue or close the argument list")
+WEAVE_MESSAGE(pair_second, "expected a value after `by` (e.g. `2 mm by 1 mm`)")
+WEAVE_MESSAGE(end_of_statement, "unexpected text after the statement: put one statement per line")
+WEAVE_MESSAGE(assign_equals, "expected `=` after the key (write `key = value`)")
+WEAVE_MESSAGE(assigned_value, "expected a value after `=`")
+WEAVE_MESSAGE(range_end, "expected a number after `..` (a range is written `10..20`)")
+WEAVE_MESSAGE(next_select_item, "expected a number or a range after `,`")
+WEAVE_MESSAGE(every_count, "expected a count after `every` (e.g. `every 7 from center`)")
+WEAVE_MESSAGE(every_from, "expected `from` after the count (e.g. `every 7 from center`)")
+WEAVE_MESSAGE(every_origin, "expected `center`, `left` or `right` after `from`")
+WEAVE_MESSAGE(selector_body, "expected warp numbers (`3, 5, 10..20`) or `every K from center` inside `warp[...]`")
+WEAVE_MESSAGE(selector_close, "expected `,` or `]` to close the warp selector")
+WEAVE_MESSAGE(inlay_material, "expected the in-lay material after `inlay` (e.g. `inlay optical_fibre after rows 40, 80`)")
+WEAVE_MESSAGE(inlay_after, "expected `after rows ...` after the in-lay material")
+WEAVE_MESSAGE(inlay_rows, "expected `rows` after `after` (e.g. `after rows 40, 80`)")
+WEAVE_MESSAGE(row_list, "expected row numbers after `rows` (e.g. `40, 80` or `10..20`)")
+WEAVE_MESSAGE(dart_from, "expected `from` after `dart` (e.g. `dart from [10, 20, 30] to boundary`)")
+WEAVE_MESSAGE(dart_point, "expected the dart's start point after `from` (e.g. `[10, 20, 30]`)")
+WEAVE_MESSAGE(dart_to, "expected `to boundary` or `to [x, y, z]` after the dart's start point")
+WEAVE_MESSAGE(dart_target, "expected `boundary` or an end point after `to`")
+WEAVE_MESSAGE(bad_statement, "expected a statement (`key = value`, `warp[...] = material`, `inlay ...` or `dart ...`)")
+WEAVE_MESSAGE(block_close, "expected `}`")
+WEAVE_MESSAGE(machine_body, "expected `{` after the base machine: a derived machine needs a body")
+WEAVE_MESSAGE(material_body, "expected `{` to start the material's body (e.g. `material red : cotton { color = \"#c0392b\" }`)")
+WEAVE_MESSAGE(piece_body, "expected `{` to start the piece's body")
+WEAVE_MESSAGE(import_path, "expected a quoted module or file after `import` (e.g. `import \"materials\"`)")
+WEAVE_MESSAGE(base_name, "expected the name of the base after `:`")
+WEAVE_MESSAGE(machine_name, "expected a machine name after `machine`")
+WEAVE_MESSAGE(material_name, "expected a material name after `material`")
+WEAVE_MESSAGE(piece_name, "expected a piece name after `piece`")
+WEAVE_MESSAGE(builtin_kind, "expected `surface` or `source` after `builtin`")
+WEAVE_MESSAGE(builtin_name, "expected the built-in's name")
+WEAVE_MESSAGE(params_open, "expected `(` to start the parameter list")
+WEAVE_MESSAGE(params_close, "expected `,` or `)` to continue or close the parameter list")
+WEAVE_MESSAGE(param_colon, "expected `:` and a type after the parameter name (e.g. `radius: length`)")
+WEAVE_MESSAGE(param_type, "expected the parameter's type (length, angle, number, direction, position, positions, string, unit)")
+WEAVE_MESSAGE(param_value, "expected a default value after `=`")
+WEAVE_MESSAGE(next_param, "expected a parameter after `,`")
+WEAVE_MESSAGE(unknown_declaration, "expected `import`, `machine`, `material` or `piece`")
+
+#undef WEAVE_MESSAGE
+
+const char* const kTopKeywords[] = {"import", "machine", "material", "piece", "builtin"};
+
+std::string_view word_at(const char* p, const char* end) {
+  const char* q = p;
+  while (q < end && (std::isalnum(static_cast<unsigned char>(*q)) || *q == '_')) ++q;
+  return {p, static_cast<std::size_t>(q - p)};
+}
+
+// True when the line starting at `p` begins (after blanks) with a top-level keyword.
+bool declaration_line(const char* p, const char* end) {
+  while (p < end && (*p == ' ' || *p == '\t')) ++p;
+  auto w = word_at(p, end);
+  for (const char* k : kTopKeywords)
+    if (w == k) return true;
+  return false;
+}
+
+template <typename Rule>
+inline constexpr bool recovery_point = std::is_same_v<Rule, g::statement> || std::is_same_v<Rule, g::declaration>;
+
+// ---- the control: messages, action errors re-raised at their position, recovery --
+template <typename Rule>
+struct control : pegtl::normal<Rule> {
+  template <typename Input>
+  [[noreturn]] static void raise(const Input& in, SyntaxBuilder& b) {
+    static_assert(message<Rule> != nullptr, "every must<> target needs its own message");
+    auto p = in.position();
+    if constexpr (std::is_same_v<Rule, g::string_tail>) {
+      // Point at the opening quote: the last `"` before here (a string holds no `"` or new line).
+      std::size_t back = 1;
+      while (back < p.column && in.current()[-static_cast<std::ptrdiff_t>(back)] != '"') ++back;
+      throw pegtl::parse_error(message<Rule>, pegtl::position(p.byte - back, p.line, p.column - back, p.source));
+    } else if constexpr (std::is_same_v<Rule, g::block_close>) {
+      const ast::Pos open = b.open_block();
+      const bool at_end = in.empty();
+      throw pegtl::parse_error(
+          fmt::format("{}: the `{{` of {} at line {} is never closed", at_end ? "missing `}` at the end of the file"
+                                                                             : "expected `}` before this declaration",
+                      b.open_block_what(), open.line),
+          in);
+    } else if constexpr (std::is_same_v<Rule, g::unknown_declaration>) {
+      auto w = word_at(in.current(), in.end());
+      std::string msg = message<Rule>;
+      if (!w.empty()) {
+        std::vector<std::string> words(std::begin(kTopKeywords), std::end(kTopKeywords) - 1);
+        msg = fmt::format("unknown declaration `{}`: {}", w, msg);
+        if (auto s = did_you_mean(std::string(w), words); !s.empty()) msg += fmt::format("; did you mean `{}`?", s);
+      } else if (!in.empty() && (static_cast<unsigned char>(in.peek_char()) < 0x20 || in.peek_char() == 0x7f)) {
+        msg = "unexpected control byte: this does not look like a text recipe";
+      } else if (!in.empty() && static_cast<unsigned char>(in.peek_char()) >= 0x80) {
+        msg = "unexpected non-ASCII byte: names and keywords are ASCII (this may not be a text recipe)";
+      }
+      throw pegtl::parse_error(msg, in);
+    } else {
+      throw pegtl::parse_error(message<Rule>, in);
+    }
+  }
+
+  template <template <typename...> class Action, typename Iterator, typename Input, typename... States>
+  static auto apply(const Iterator& begin, const Input& in, States&&... st)
+      -> decltype(Action<Rule>::apply(std::declval<const typename Input::action_t&>(), st...)) {
+    const typename Input::action_t action_input(begin, in);
+    try {
+      return Action<Rule>::apply(action_input, st...);
+    } catch (const BuildError& e) {
+      throw pegtl::parse_error(e.what(), action_input.position());
+    }
+  }
+
+  template <pegtl::apply_mode A, pegtl::rewind_mode M, template <typename...> class Action,
+            template <typename...> class Control, typename Input>
+  [[nodiscard]] static bool match(Input& in, SyntaxBuilder& b) {
+    if constexpr (recovery_point<Rule>) {
+      const std::size_t start = in.byte();
+      try {
+        return pegtl::normal<Rule>::template match<A, M, Action, Control>(in, b);
+      } catch (const pegtl::parse_error& e) {
+        const auto& p = e.positions().front();
+        constexpr bool whole = std::is_same_v<Rule, g::declaration>;
+        b.syntax_error(static_cast<int>(p.line), static_cast<int>(p.column), std::string(e.message()), whole);
+        skip(in, start, p.byte, whole);
+        return true;
+      }
+    } else {
+      return pegtl::normal<Rule>::template match<A, M, Action, Control>(in, b);
+    }
+  }
+
+  // Moves `in` past the broken construct: a statement to the end of the line with the
+  // error (leaving a `}` for the block), a declaration to the next line that starts one.
+  template <typename Input>
+  static void skip(Input& in, std::size_t start, std::size_t error_byte, bool declaration) {
+    const char* base = in.current() - in.byte();
+    const char* end = in.end();
+    const std::size_t size = static_cast<std::size_t>(end - base);
+    std::size_t target = std::min(std::max(error_byte, in.byte()), size);
+    if (!declaration) {
+      if (target < size && base[target] != '}' && base[target] != '\n')
+        while (target < size && base[target] != '\n' && base[target] != '}') ++target;
+    } else {
+      auto line_start = [&](std::size_t q) {
+        while (q > 0 && base[q - 1] != '\n') --q;
+        return q;
+      };
+      std::size_t q = line_start(target);
+      if (!(q > start && declaration_line(base + q, end) && q <= target && [&] {
+            for (std::size_t i = q; i < target; ++i)
+              if (base[i] != ' ' && base[i] != '\t') return false;
+            return true;
+          }())) {
+        q = target;
+        for (;;) {
+          while (q < size && base[q] != '\n') ++q;
+          if (q >= size) break;
+          ++q;
+          if (declaration_line(base + q, end)) break;
+        }
+      }
+      target = std::min(q, size);
+    }
+    if (target <= start && start < size) target = start + 1;  // always make progress
+    if (target > in.byte()) in.bump(target - in.byte());
+  }
+};
+
+}  // namespace
+
+ast::File parse(const SourcePtr& src, Diagnostics& diags) {
+  SyntaxBuilder builder(src, diags);
+  pegtl::memory_input<> in(src->text().data(), src->text().size(), src->path());
+  try {
+    pegtl::parse<g::file, action, control>(in, builder);
+  } catch (const pegtl::parse_error& e) {
+    const auto& p = e.positions().front();
+    diags.error(*src, static_cast<int>(p.line), static_cast<int>(p.column), std::string(e.message()));
+  }
+  return builder.take();
+}
+
+}  // namespace weave::lang

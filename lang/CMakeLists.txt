@@ -4,6 +4,7 @@ set(WEAVE_LANG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/suggest.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/builder.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/parse.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze.cpp
 )
 # Exported so that tests/lang can build a sanitized copy of the front end.
 set(WEAVE_LANG_SOURCES ${WEAVE_LANG_SOURCES} CACHE INTERNAL "sources of weave::lang")

@@ -1,0 +1,171 @@
+// Semantic analysis tests: names, units, ranges, materials rules, imports and the typed recipe.
+#include <catch2/catch.hpp>
+
+#include "data_path.hpp"
+#include "weave/lang/front_end.hpp"
+
+using namespace weave::lang;
+
+namespace {
+std::string good(const std::string& f) { return weave::test::data_path("lang/good/" + f); }
+
+Recipe ok(const std::string& body) {
+  try {
+    return analyze_text(good("inline.weave"), "import \"materials\"\n" + body);
+  } catch (const UserError& e) {
+    FAIL("unexpected errors:\n" << e.diagnostics().str());
+  }
+  return {};
+}
+
+// Every error as "LINE:COL: message" (file omitted: it is always the inline one).
+std::vector<std::string> errors(const std::string& body) {
+  std::vector<std::string> out;
+  try {
+    analyze_text(good("inline.weave"), "import \"materials\"\n" + body);
+  } catch (const UserError& e) {
+    for (const auto& d : e.diagnostics().items())
+      if (d.severity == Severity::error)
+        out.push_back(std::to_string(d.where.line) + ":" + std::to_string(d.where.column) + ": " + d.message);
+  }
+  return out;
+}
+
+const char* kChart = "piece c {\n  knitmap = \"chart.knit\"\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n";
+}  // namespace
+
+TEST_CASE("analyze: the core syntax becomes a typed recipe", "[analyze]") {
+  Recipe r = load_recipe(good("core.weave"));
+  REQUIRE(r.pieces.size() == 2);
+  const Piece& dome = r.pieces[0];
+  CHECK(dome.machine == "prototype");
+  REQUIRE(dome.surface);
+  CHECK(dome.surface->kind == SurfaceKind::hemisphere);
+  CHECK(dome.surface->params.at("radius") == 46);
+  CHECK(dome.source.kind == SourceKind::plane);
+  CHECK(dome.source.normal == Vec3{1, 0, 0});
+  CHECK(dome.stitch_width_mm == 2);
+  CHECK(dome.stitch_height_mm == Approx(1.04));
+  CHECK(dome.auto_darts);
+  CHECK(dome.warp == "cotton");
+  CHECK(dome.weft == "red_cotton");
+  REQUIRE(dome.warp_selectors.size() == 1);
+  CHECK(dome.warp_selectors[0].every == 7);
+  REQUIRE(dome.inlays.size() == 1);
+  CHECK(dome.inlays[0].after_rows == std::vector<int>{40, 80});
+  CHECK(r.materials.at("red_cotton").color == "#c0392b");
+  CHECK(r.materials.at("red_cotton").diameter_mm == r.materials.at("cotton").diameter_mm);  // inherited
+  CHECK(r.machines.at("wide").warps == 200);
+  CHECK(r.machines.at("wide").reed_pitch_mm == 2);
+  const Piece& chart = r.pieces[1];
+  CHECK_FALSE(chart.surface);
+  CHECK(chart.knitmap == good("chart.knit"));
+}
+
+TEST_CASE("analyze: the prototype machine matches the paper", "[analyze][stdlib]") {
+  Recipe r = ok("");
+  const Machine& m = r.machines.at("prototype");
+  CHECK(m.warps == 100);
+  CHECK(m.reed_pitch_mm == 2);
+  // 138 rows of the cotton hemisphere in about 140 minutes (Table 2).
+  CHECK(138 * m.timings.row_ms() / 60000.0 == Approx(140).margin(2));
+  CHECK(r.materials.at("optical_fibre").stiff);
+  CHECK_FALSE(r.materials.at("optical_fibre").tolerates_uturn);
+  CHECK(r.materials.at("steel_wire").tolerates_uturn);
+  CHECK(r.materials.at("conductive_copper").resistance_ohm_per_m.has_value());
+}
+
+TEST_CASE("analyze: lengths need units, and say which", "[analyze]") {
+  CHECK(errors("piece p {\n  surface = hemisphere(radius = 46)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"3:33: `46` is a length and needs a unit: write `46 mm` (mm, cm or m)"});
+  CHECK(errors("piece p {\n  surface = hemisphere(radius = 46 in)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"3:36: unknown unit `in`: a length is written in mm, cm or m; did you mean `m`?"});
+  CHECK(errors("piece p {\n  surface = hemisphere(radius = 4 deg)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"3:35: `4 deg` is an angle, but a length is expected here (mm, cm or m)"});
+  auto r = ok("piece p {\n  surface = cap(radius = 4.6 cm, angle = 1 rad)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  CHECK(r.pieces[0].surface->params.at("radius") == Approx(46));
+  CHECK(r.pieces[0].surface->params.at("angle") == Approx(57.29578));
+}
+
+TEST_CASE("analyze: stitch width is the reed pitch and height is in range", "[analyze]") {
+  CHECK(errors("piece p {\n  knitmap = \"chart.knit\"\n  stitch = 2.5 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"4:12: stitch width 2.5 mm must equal the reed pitch of machine `prototype` (2 mm): the "
+                                 "reed fixes it; write `2 mm by ...`"});
+  CHECK(errors("piece p {\n  knitmap = \"chart.knit\"\n  stitch = 2 mm by 0 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"4:20: stitch height must be greater than 0 (found 0 mm)"});
+  // A machine that allows tiny stitches still refuses a map too large to make.
+  CHECK(errors("machine fine : prototype {\n  stitch_height_min = 0.001 mm\n}\nmachine fine\n"
+               "piece p {\n  surface = hemisphere(radius = 46 mm)\n  stitch = 2 mm by 0.001 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"8:20: stitch height 0.001 mm would need about 144513 rows for this surface; machine `fine` "
+                                 "weaves at most 4000 (use a larger stitch height)"});
+}
+
+TEST_CASE("analyze: materials rules", "[analyze][materials]") {
+  CHECK(errors(std::string(kChart).replace(std::string(kChart).find("weft = cotton"), 13, "weft = optical_fibre")) ==
+        std::vector<std::string>{"6:10: `optical_fibre` is stiff and cannot make the weft's U-turn at each row end: use it as "
+                                 "a warp, or lay it in between rows with `inlay optical_fibre after rows ...`"});
+  // Steel wire tolerates the U-turn: allowed both ways.
+  ok(std::string(kChart).replace(std::string(kChart).find("weft = cotton"), 13, "weft = steel_wire"));
+  // A derived material inherits stiffness.
+  CHECK(errors("material glow : optical_fibre {\n  color = \"#00ff00\"\n}\n" +
+               std::string(kChart).replace(std::string(kChart).find("weft = cotton"), 13, "weft = glow"))
+            .at(0)
+            .rfind("9:10: `glow` is stiff", 0) == 0);
+  auto r = ok("piece p {\n  knitmap = \"chart.knit\"\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  warp[3, 5, 10..12] = steel_wire\n"
+              "  warp[every 4 from center] = optical_fibre\n  weft = cotton\n  inlay optical_fibre after rows 2, 4..5\n}\n");
+  auto warps = assign_warp_materials(r.pieces[0], 15, 8);
+  CHECK(warps[2] == "steel_wire");
+  CHECK(warps[9] == "steel_wire");
+  CHECK(warps[3] == "optical_fibre");   // warp 4 = 8 - 4
+  CHECK(warps[7] == "optical_fibre");   // warp 8 = centre
+  CHECK(warps[11] == "optical_fibre");  // warp 12: the later selector wins
+  CHECK(warps[0] == "cotton");
+  CHECK(r.pieces[0].inlays[0].after_rows == std::vector<int>{2, 4, 5});
+  CHECK_THROWS_AS(assign_warp_materials(r.pieces[0], 11, 6), UserError);  // warp 12 does not exist
+}
+
+TEST_CASE("analyze: names resolve with did-you-mean, duplicates point at both", "[analyze]") {
+  CHECK(errors("piece p {\n  knitmap = \"chart.knit\"\n  stich = 2 mm by 1 mm\n  warp = coton\n  weft = cotton\n}\n") ==
+        std::vector<std::string>{"2:7: piece `p` needs `stitch = WIDTH by HEIGHT` (e.g. `2 mm by 1 mm`)",
+                                 "4:3: unknown key `stich` in a piece; did you mean `stitch`?",
+                                 "5:10: unknown material `coton`; did you mean `cotton`?"});
+  try {
+    analyze_text(good("inline.weave"), "import \"materials\"\nmaterial a {\n}\nmaterial a {\n}\n");
+    FAIL("no error");
+  } catch (const UserError& e) {
+    const auto& items = e.diagnostics().items();
+    REQUIRE(items.size() >= 2);
+    CHECK(items[0].message == "material `a` is defined twice");
+    CHECK(items[0].where.line == 4);
+    CHECK(items[1].severity == Severity::note);
+    CHECK(items[1].where.line == 2);
+  }
+}
+
+TEST_CASE("analyze: warnings for unused materials", "[analyze]") {
+  Recipe r = ok("material spare : cotton {\n}\n");
+  REQUIRE(r.warnings.items().size() == 1);
+  CHECK(r.warnings.items()[0].message == "material `spare` is never used");
+  CHECK(r.warnings.items()[0].severity == Severity::warning);
+}
+
+TEST_CASE("analyze: imports by module and by relative path; cycles are errors", "[analyze][imports]") {
+  Recipe r = load_recipe(good("uses_common.weave"));
+  CHECK(r.materials.count("shared_red"));
+  CHECK(r.files.size() >= 3);
+  try {
+    load_recipe(weave::test::data_path("lang/bad/import_cycle.weave"));
+    FAIL("no error");
+  } catch (const UserError& e) {
+    CHECK(e.diagnostics().items().at(0).message ==
+          "import cycle: import_cycle.weave -> cycle_b.weave -> import_cycle.weave; remove one of these imports");
+    CHECK(e.diagnostics().items().at(0).where.file == weave::test::data_path("lang/bad/parts/cycle_b.weave"));
+  }
+  CHECK(errors("import \"materals\"\n").at(0).find("no standard module `materals`") != std::string::npos);
+}
+
+TEST_CASE("analyze: the stdlib folder can be overridden", "[analyze][imports]") {
+  LoadOptions o;
+  o.stdlib_dir = weave::test::data_path("lang/no_such_stdlib");
+  CHECK_THROWS_WITH(analyze_text("x.weave", "", o), Catch::Contains("cannot find the standard library"));
+}

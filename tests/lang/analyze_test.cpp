@@ -79,7 +79,7 @@ TEST_CASE("analyze: lengths need units, and say which", "[analyze]") {
   CHECK(errors("piece p {\n  surface = hemisphere(radius = 46)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
         std::vector<std::string>{"3:33: `46` is a length and needs a unit: write `46 mm` (mm, cm or m)"});
   CHECK(errors("piece p {\n  surface = hemisphere(radius = 46 in)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
-        std::vector<std::string>{"3:36: unknown unit `in`: a length is written in mm, cm or m; did you mean `m`?"});
+        std::vector<std::string>{"3:36: unknown unit `in`: a length is written in mm, cm or m"});
   CHECK(errors("piece p {\n  surface = hemisphere(radius = 4 deg)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n") ==
         std::vector<std::string>{"3:35: `4 deg` is an angle, but a length is expected here (mm, cm or m)"});
   auto r = ok("piece p {\n  surface = cap(radius = 4.6 cm, angle = 1 rad)\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");

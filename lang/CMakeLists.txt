@@ -16,3 +16,4 @@ target_include_directories(weave_lang PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_compile_definitions(weave_lang PRIVATE WEAVE_STDLIB_DIR="${WEAVE_STDLIB_DIR}")
 target_link_libraries(weave_lang PUBLIC fmt::fmt PRIVATE taocpp::pegtl)
 weave_warnings(weave_lang)
+add_subdirectory(driver)

@@ -1,10 +1,48 @@
-// `weave compile`: placeholder until its issue lands.
+// `weave compile`: recipe -> per piece W-code, chart, report and picture (the work is in weave::lang_driver).
+#include <cstdio>
+#include <memory>
+
+#include <fmt/core.h>
+
 #include "command.hpp"
+#include "weave/lang/driver/compile.hpp"
 
 namespace weave::cli {
 
+namespace {
+
+struct CompileCliOptions {
+  std::string recipe;
+  lang::driver::CompileOptions compile;
+  bool quiet = false;
+};
+
+int run_compile(const CompileCliOptions& o) {
+  lang::driver::CompileResult r = lang::driver::compile_recipe(o.recipe, o.compile);
+  r.warnings.print(stderr);
+  if (!o.quiet)
+    for (const auto& p : r.pieces)
+      fmt::print("{}: {} warps x {} rows, about {:.0f} min on the machine -> {}\n", p.piece, p.warp_threads, p.weft_rows,
+                 p.weaving_minutes, p.files.front());
+  return ok;
+}
+
+}  // namespace
+
 void register_compile(Registry& r) {
-  r.add("compile", "(not built yet)", [] { return static_cast<int>(internal); });
+  auto o = std::make_shared<CompileCliOptions>();
+  CLI::App* app = r.add("compile",
+                        "Compile a .weave recipe: for each piece write DIR/<piece>.wcode, .knit, .report.json and .png",
+                        [o] { return run_compile(*o); });
+  app->add_option("RECIPE", o->recipe, "the recipe (.weave)")->required();
+  app->add_option("-o,--output", o->compile.output_dir, "folder for the outputs (created when missing)")
+      ->capture_default_str();
+  app->add_option("--piece", o->compile.piece, "compile only this piece");
+  app->add_option("--stdlib", o->compile.load.stdlib_dir,
+                  "folder of the standard library modules (default: $WEAVE_STDLIB, else the installed one)");
+  app->add_option("--debug-dir", o->compile.debug_dir, "write the geometry passes' intermediate meshes here");
+  app->add_option("--dump-after", o->compile.dump_after, "dump the result of this geometry pass into --debug-dir");
+  app->add_flag("-q,--quiet", o->quiet, "print only diagnostics");
 }
 
 }  // namespace weave::cli

@@ -523,7 +523,7 @@ struct Analyzer {
     m.where = loc(*u, d->name_pos);
     static const std::vector<std::string> keys{
         "description", "warps", "reed_pitch", "stitch_height_min", "stitch_height_max", "max_rows", "time_init", "time_lift",
-        "time_release", "time_shuttle", "time_tighten", "time_beat", "time_end", "time_inlay"};
+        "time_release_per_mm", "time_shuttle", "time_beat", "time_end", "time_inlay"};
     std::map<std::string, Pos> where;
     each_assignment(*u, *d, keys, [&](const ast::Statement& st) {
       const Value& v = st.value;
@@ -541,9 +541,8 @@ struct Analyzer {
       else if (st.key == "max_rows") m.max_rows = static_cast<int>(integer(*u, v, 1, 100000, "the row limit"));
       else if (st.key == "time_init") m.timings.init_ms = time();
       else if (st.key == "time_lift") m.timings.lift_ms = time();
-      else if (st.key == "time_release") m.timings.release_ms = time();
+      else if (st.key == "time_release_per_mm") m.timings.release_ms_per_mm = time();
       else if (st.key == "time_shuttle") m.timings.shuttle_ms = time();
-      else if (st.key == "time_tighten") m.timings.tighten_ms = time();
       else if (st.key == "time_beat") m.timings.beat_ms = time();
       else if (st.key == "time_end") m.timings.end_ms = time();
       else if (st.key == "time_inlay") m.timings.inlay_ms = time();

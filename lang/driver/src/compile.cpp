@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include <fmt/core.h>
 
@@ -20,7 +21,7 @@
 #include "weave/wcode/wcode_writer.hpp"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
+using json = nlohmann::ordered_json;
 
 namespace weave::lang::driver {
 namespace {
@@ -116,7 +117,7 @@ json material_json(const Material& m) {
   return j;
 }
 
-std::string number(double x) { return fmt::format("{:g}", x); }
+std::string number(double x) { return fmt::format("{:.0f}", std::round(x)); }
 
 struct Made {
   PieceOutput out;
@@ -218,9 +219,8 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
     wcode::Directive timing{"timing",
                             {{"init_ms", number(t.init_ms)},
                              {"lift_ms", number(t.lift_ms)},
-                             {"release_ms", number(t.release_ms)},
+                             {"release_ms_per_mm", number(t.release_ms_per_mm)},
                              {"shuttle_ms", number(t.shuttle_ms)},
-                             {"tighten_ms", number(t.tighten_ms)},
                              {"beat_ms", number(t.beat_ms)},
                              {"end_ms", number(t.end_ms)},
                              {"inlay_ms", number(t.inlay_ms)}},
@@ -240,7 +240,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   timings.push_back({"outputs", ms_since(t0)});
 
   const MachineTimings& t = machine.timings;
-  const double minutes = (t.init_ms + rows * t.row_ms() + inlay_count * t.inlay_ms + t.end_ms) / 60000.0;
+  const double minutes = (t.init_ms + rows * t.row_ms(p.stitch_height_mm) + inlay_count * t.inlay_ms + t.end_ms) / 60000.0;
 
   json warps_json = json::array();
   for (int j = 1; j <= warps; ++j) {
@@ -278,13 +278,12 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
         {"motion_ms",
          {{"init", t.init_ms},
           {"lift", t.lift_ms},
-          {"release", t.release_ms},
+          {"release_per_mm", t.release_ms_per_mm},
           {"shuttle", t.shuttle_ms},
-          {"tighten", t.tighten_ms},
           {"beat", t.beat_ms},
           {"end", t.end_ms},
           {"inlay", t.inlay_ms}}},
-        {"row_ms", t.row_ms()}}},
+        {"row_ms", t.row_ms(p.stitch_height_mm)}}},
       {"warp_threads", warps},
       {"weft_rows", rows},
       {"stitch", {{"width_mm", p.stitch_width_mm}, {"height_mm", p.stitch_height_mm}}},

@@ -32,17 +32,20 @@ struct Material {
   bool allows(Role r) const;
 };
 
-/// Time of each motion of one row and of the job's start and end (milliseconds).
+/// Duration of each motion (milliseconds), the same model as the runtime's hal::Profile:
+/// a row is B (lift) + C (release, proportional to the stitch height) + D (shuttle,
+/// including the weft tightening, then the beat-up: reed, limiters, blade, clamp).
 struct MachineTimings {
-  double init_ms = 0;      ///< A: home the machine
-  double lift_ms = 0;      ///< B: jacquard forms the shed
-  double release_ms = 0;   ///< C: warp beams release one stitch height
-  double shuttle_ms = 0;   ///< D: shuttle travel
-  double tighten_ms = 0;   ///< D: robotic weft tightening at the row end
-  double beat_ms = 0;      ///< D: reed, limiters and clamp push the row home
-  double end_ms = 0;       ///< E: park
-  double inlay_ms = 0;     ///< operator pause for one in-lay
-  double row_ms() const { return lift_ms + release_ms + shuttle_ms + tighten_ms + beat_ms; }
+  double init_ms = 0;             ///< A: reset and home
+  double lift_ms = 0;             ///< B: jacquard platform down, solenoids, platform up
+  double release_ms_per_mm = 0;   ///< C: warp beams, per mm of stitch height
+  double shuttle_ms = 0;          ///< D: shuttle travel with weft rotation and tightening
+  double beat_ms = 0;             ///< D: reed, limiters, blade and clamp push the row home
+  double end_ms = 0;              ///< E: park
+  double inlay_ms = 0;            ///< operator pause for one in-lay
+  double row_ms(double stitch_height_mm) const {
+    return lift_ms + release_ms_per_mm * stitch_height_mm + shuttle_ms + beat_ms;
+  }
 };
 
 struct Machine {

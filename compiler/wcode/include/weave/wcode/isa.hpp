@@ -58,7 +58,7 @@ struct DirectiveSpec {
   std::string_view summary;
 };
 
-inline constexpr std::array<DirectiveSpec, 9> kDirectives{{
+inline constexpr std::array<DirectiveSpec, 10> kDirectives{{
     {"wcode", "version", false, "format version of the extended W-code (first line)"},
     {"job", "piece source", false, "the piece's name and the recipe or chart it came from"},
     {"machine", "name warps pitch_mm", true, "the machine profile the job was compiled for"},
@@ -68,6 +68,8 @@ inline constexpr std::array<DirectiveSpec, 9> kDirectives{{
     {"row", "index length_mm stitches", false, "annotates the next B/C/D row: weft length, stitch count"},
     {"inlay", "material", true, "pause before the next row so the operator lays in a thread"},
     {"pause", "message", true, "pause before the next row and show the message to the operator"},
+    {"timing", "init_ms lift_ms release_ms_per_mm shuttle_ms beat_ms end_ms inlay_ms", true,
+     "the machine's per-motion durations (whole ms; release per mm of stitch height) for time estimates"},
 }};
 
 constexpr const DirectiveSpec* find_directive(std::string_view name) {
@@ -92,7 +94,7 @@ struct DirectiveKeySpec {
   ValueKind kind;
 };
 
-inline constexpr std::array<DirectiveKeySpec, 16> kDirectiveKeys{{
+inline constexpr std::array<DirectiveKeySpec, 23> kDirectiveKeys{{
     {"wcode", "version", ValueKind::positive},
     {"job", "piece", ValueKind::text},
     {"job", "source", ValueKind::text},
@@ -109,6 +111,13 @@ inline constexpr std::array<DirectiveKeySpec, 16> kDirectiveKeys{{
     {"row", "stitches", ValueKind::natural},
     {"inlay", "material", ValueKind::text},
     {"pause", "message", ValueKind::text},
+    {"timing", "init_ms", ValueKind::natural},
+    {"timing", "lift_ms", ValueKind::natural},
+    {"timing", "release_ms_per_mm", ValueKind::natural},
+    {"timing", "shuttle_ms", ValueKind::natural},
+    {"timing", "beat_ms", ValueKind::natural},
+    {"timing", "end_ms", ValueKind::natural},
+    {"timing", "inlay_ms", ValueKind::natural},
 }};
 
 constexpr const DirectiveKeySpec* find_directive_key(std::string_view directive, std::string_view key) {

@@ -27,7 +27,7 @@ struct PieceOutput {
   int warp_threads = 0;            ///< M + 1
   int weft_rows = 0;               ///< N + 1
   double weaving_minutes = 0;      ///< the machine's estimate
-  nlohmann::json report;
+  nlohmann::ordered_json report;
 };
 
 struct CompileResult {

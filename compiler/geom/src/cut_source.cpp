@@ -217,6 +217,13 @@ SourceCut boundary_source(const Mesh& m, const SourceSpec& s) {
     return best;
   };
   std::size_t a = nearest(s.points[0]), b = nearest(s.points[1]);
+  // Of the two arcs between a and b, the shorter one.
+  auto arc_length = [&](std::size_t from, std::size_t to) {
+    double len = 0;
+    for (std::size_t i = from; i != to; i = (i + 1) % loop.size()) len += (m.vertex(loop[(i + 1) % loop.size()]) - m.vertex(loop[i])).norm();
+    return len;
+  };
+  if (arc_length(b, a) < arc_length(a, b)) std::swap(a, b);
   SourceCut out;
   out.mesh = m;
   out.side.assign(static_cast<std::size_t>(m.vertices()), 1);

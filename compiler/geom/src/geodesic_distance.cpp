@@ -110,15 +110,49 @@ std::pair<Mesh, std::vector<int>> subdivide(const Mesh& m, const detail::Topolog
   return {s, fine};
 }
 
+// A point source: the vertices within `rings` edge rings get their straight-line distance
+// (exact to O(d^3 K) on a smooth surface), so that the front starts as a circle instead of
+// fast marching's poor first rings around a point.
+std::vector<std::pair<int, double>> point_seeds(const Mesh& m, int source, int rings) {
+  detail::Topology t(m);
+  std::vector<std::pair<int, double>> seeds{{source, 0.0}};
+  std::vector<char> seen(static_cast<std::size_t>(m.vertices()), 0);
+  seen[static_cast<std::size_t>(source)] = 1;
+  std::vector<int> front{source};
+  for (int r = 0; r < rings; ++r) {
+    std::vector<int> next;
+    for (int v : front)
+      for (int f : t.vertex_faces[static_cast<std::size_t>(v)])
+        for (int i = 0; i < 3; ++i) {
+          int u = m.F(f, i);
+          if (seen[static_cast<std::size_t>(u)]) continue;
+          seen[static_cast<std::size_t>(u)] = 1;
+          next.push_back(u);
+          seeds.emplace_back(u, (m.vertex(u) - m.vertex(source)).norm());
+        }
+    front = std::move(next);
+  }
+  return seeds;
+}
+
 }  // namespace
+
+Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<int, double>>& seeds);
 
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources) {
   WEAVE_ASSERT(!sources.empty(), "the field needs a source");
-  if (4L * m.faces() > richardson_face_limit) return fast_marching(m, sources);
+  if (4L * m.faces() > richardson_face_limit)
+    return sources.size() == 1 ? fast_marching_seeded(m, point_seeds(m, sources[0], 2)) : fast_marching(m, sources);
   detail::Topology t(m);
   auto [fine, fine_sources] = subdivide(m, t, sources);
-  Eigen::VectorXd coarse = fast_marching(m, sources);
-  Eigen::VectorXd half = fast_marching(fine, fine_sources);
+  Eigen::VectorXd coarse, half;
+  if (sources.size() == 1) {
+    coarse = fast_marching_seeded(m, point_seeds(m, sources[0], 2));
+    half = fast_marching_seeded(fine, point_seeds(fine, sources[0], 4));
+  } else {
+    coarse = fast_marching(m, sources);
+    half = fast_marching(fine, fine_sources);
+  }
   // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
   Eigen::VectorXd D = 2.0 * half.head(m.vertices()) - coarse;
   for (int v : sources) D[v] = 0;
@@ -127,7 +161,13 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 }
 
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
-  WEAVE_ASSERT(!sources.empty(), "the field needs a source");
+  std::vector<std::pair<int, double>> seeds;
+  for (int s : sources) seeds.emplace_back(s, 0.0);
+  return fast_marching_seeded(m, seeds);
+}
+
+Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<int, double>>& seeds) {
+  WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
   detail::Topology t(m);
 
@@ -176,10 +216,10 @@ Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
 
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (int s : sources) {
+  for (auto [s, d0] : seeds) {
     WEAVE_ASSERT(s >= 0 && s < nv, "source vertex out of range");
-    D[s] = 0;
-    heap.emplace(0.0, s);
+    D[s] = std::min(D[s], d0);
+    heap.emplace(D[s], s);
   }
   auto relax = [&](int vc, int cid) {
     if (alive[static_cast<std::size_t>(vc)]) return;

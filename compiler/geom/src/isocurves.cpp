@@ -37,7 +37,10 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
   std::vector<char> used(static_cast<std::size_t>(nf));
   for (int k = kmin; k <= kmax; ++k) {
     const double L = k * spacing;
-    auto above = [&](int v) { return D[v] >= L; };
+    // Vertices on the level count as above it, except at the field's minimum (a source on the
+    // boundary): there they count as below, so that the level runs along them.
+    const bool at_min = L <= D.minCoeff();
+    auto above = [&](int v) { return at_min ? D[v] > L : D[v] >= L; };
     // Per face: the edge where the level enters (below -> above in face order) and leaves.
     std::vector<int> crossing;
     for (int f = 0; f < nf; ++f) {
@@ -64,6 +67,10 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
         used[static_cast<std::size_t>(f)] = 1;
         int e = exit[static_cast<std::size_t>(f)];
         Eigen::Vector3d q = point(e);
+        {  // postcondition: the orientation contract of warp_curves.hpp, (g x t) . n >= 0
+          Eigen::Vector3d g = detail::face_gradient(m, D, f), n = detail::face_normal(m, f), tt = q - p.pts.back();
+          WEAVE_ASSERT(g.cross(tt).dot(n) >= -1e-9 * (g.norm() * tt.norm() + 1e-300), "isocurve segment runs against the orientation contract");
+        }
         if ((q - p.pts.back()).norm() > 1e-12 * spacing) {
           p.length += (q - p.pts.back()).norm();
           p.pts.push_back(q);

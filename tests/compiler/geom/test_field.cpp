@@ -1,2 +1,133 @@
-// Tests of the geodesic field against closed forms and CGAL's exact geodesics.
+// Tests of the source embedding and the geodesic field against closed forms and CGAL's exact geodesics.
+#include <cmath>
+
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
+
+#include "weave/geom/check_surface.hpp"
+#include "weave/geom/cut_source.hpp"
+#include "weave/geom/exact_geodesic_distance.hpp"
+#include "weave/geom/geodesic_distance.hpp"
+#include "weave/geom/parametric_surface.hpp"
+
+using namespace weave::geom;
+
+namespace {
+
+Mesh surface(SurfaceKind kind, std::map<std::string, double> params, double h) {
+  SurfaceSpec s;
+  s.kind = kind;
+  s.params = std::move(params);
+  return parametric_surface(s, h);
+}
+
+SourceSpec plane_x0() {
+  SourceSpec s;
+  s.kind = SourceKind::plane;
+  s.normal = {1, 0, 0};
+  s.point = {0, 0, 0};
+  return s;
+}
+
+// Mean and max relative error of D against E over vertices at least `skip` mm from the source.
+std::pair<double, double> rel_error(const Eigen::VectorXd& D, const Eigen::VectorXd& E, double skip) {
+  double sum = 0, mx = 0;
+  int n = 0;
+  for (Eigen::Index v = 0; v < D.size(); ++v) {
+    if (E[v] < skip) continue;
+    double e = std::abs(D[v] - E[v]) / E[v];
+    sum += e, mx = std::max(mx, e), ++n;
+  }
+  return {sum / n, mx};
+}
+
+}  // namespace
+
+TEST_CASE("cut_source: the plane x = 0 becomes mesh edges exactly, with signed sides", "[geom][source]") {
+  // Rotate the ring mesh so that no vertex lies on x = 0 (as on the vest meshes).
+  Mesh m = surface(SurfaceKind::hemisphere, {{"radius", 20}}, 2.0);
+  Eigen::Matrix3d rot = Eigen::AngleAxisd(0.1234, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  m.V = m.V * rot.transpose();
+  SourceCut cut = cut_source(m, plane_x0());
+  CHECK(cut.is_signed);
+  CHECK(cut.mesh.faces() > m.faces());
+  CHECK(check_surface(cut.mesh, {}).euler == 1);
+  REQUIRE(cut.source.size() > 20);
+  for (int v : cut.source) CHECK(std::abs(cut.mesh.V(v, 0)) < 1e-9);
+  for (int v = 0; v < cut.mesh.vertices(); ++v)
+    if (cut.side[static_cast<std::size_t>(v)] != 0) CHECK((cut.mesh.V(v, 0) > 0) == (cut.side[static_cast<std::size_t>(v)] > 0));
+}
+
+TEST_CASE("cut_source: a plane that misses the surface is refused at the source", "[geom][source]") {
+  Mesh m = surface(SurfaceKind::plate, {{"width", 10}, {"height", 10}}, 2.0);
+  SourceSpec s = plane_x0();
+  s.point = {30, 0, 0};
+  s.where = {"piece.weave", 7, 10};
+  try {
+    cut_source(m, s);
+    FAIL("no error");
+  } catch (const weave::lang::UserError& e) {
+    CHECK_THAT(e.diagnostics().str(), Catch::StartsWith("piece.weave:7:10: error: source plane does not meet the surface"));
+  }
+}
+
+TEST_CASE("cut_source: a polyline from -y to +y has +x on its positive side", "[geom][source]") {
+  Mesh m = surface(SurfaceKind::plate, {{"width", 20}, {"height", 20}}, 1.0);
+  SourceSpec s;
+  s.kind = SourceKind::polyline;
+  s.points = {{0, -10, 0}, {0, 10, 0}};
+  SourceCut cut = cut_source(m, s);
+  CHECK(cut.is_signed);
+  for (int v = 0; v < cut.mesh.vertices(); ++v)
+    if (std::abs(cut.mesh.V(v, 0)) > 1e-9) CHECK((cut.mesh.V(v, 0) > 0) == (cut.side[static_cast<std::size_t>(v)] > 0));
+}
+
+TEST_CASE("geodesic_distance: a plate's distance from x = 0 is |x|", "[geom][field]") {
+  Mesh m = surface(SurfaceKind::plate, {{"width", 31}, {"height", 17}}, 1.0);
+  SourceCut cut = cut_source(m, plane_x0());
+  Eigen::VectorXd D = geodesic_distance(cut.mesh, cut.source);
+  CHECK(D.allFinite());
+  for (int v = 0; v < cut.mesh.vertices(); ++v) CHECK(D[v] == Approx(std::abs(cut.mesh.V(v, 0))).margin(1e-9));
+}
+
+TEST_CASE("geodesic_distance: hemisphere from x = 0 is R asin(|x| / R) to 0.05 %", "[geom][field]") {
+  const double R = 30;
+  Mesh m = surface(SurfaceKind::hemisphere, {{"radius", R}}, 1.0);
+  SourceCut cut = cut_source(m, plane_x0());
+  Eigen::VectorXd D = geodesic_distance(cut.mesh, cut.source);
+  Eigen::VectorXd E(D.size());
+  for (int v = 0; v < cut.mesh.vertices(); ++v) E[v] = R * std::asin(std::min(1.0, std::abs(cut.mesh.V(v, 0)) / cut.mesh.vertex(v).norm()));
+  auto [mean, mx] = rel_error(D, E, 1.0);
+  INFO("mean " << mean << " max " << mx);
+  CHECK(mean < 0.0005);
+  // Plain fast marching is first order and visibly worse: Richardson is doing the work.
+  auto [fm_mean, fm_max] = rel_error(fast_marching(cut.mesh, cut.source), E, 1.0);
+  CHECK(fm_mean > 3 * mean);
+}
+
+TEST_CASE("geodesic_distance: matches CGAL's exact geodesics on small meshes", "[geom][field][oracle]") {
+  struct Case {
+    const char* name;
+    Mesh mesh;
+    SourceSpec source;
+  };
+  SourceSpec point;
+  point.kind = SourceKind::point;
+  point.points = {{-20, -12, 0}};
+  std::vector<Case> cases;
+  cases.push_back({"hemisphere, plane", surface(SurfaceKind::hemisphere, {{"radius", 25}}, 2.0), plane_x0()});
+  cases.push_back({"saddle, plane", surface(SurfaceKind::saddle, {{"width", 50}, {"height", 40}, {"depth", 8}}, 2.0), plane_x0()});
+  cases.push_back({"triple peak, plane", surface(SurfaceKind::triple_peak, {{"width", 60}, {"height", 40}, {"peak", 12}}, 2.0), plane_x0()});
+  cases.push_back({"saddle, point", surface(SurfaceKind::saddle, {{"width", 50}, {"height", 40}, {"depth", 8}}, 2.0), point});
+  for (auto& c : cases) {
+    SourceCut cut = cut_source(c.mesh, c.source);
+    INFO(c.name << ": " << cut.mesh.faces() << " faces");
+    REQUIRE(cut.mesh.faces() < 6000);
+    Eigen::VectorXd D = geodesic_distance(cut.mesh, cut.source);
+    Eigen::VectorXd E = exact_geodesic_distance(cut.mesh, cut.source);
+    auto [mean, mx] = rel_error(D, E, 2.0);
+    INFO("mean relative error " << mean << ", max " << mx);
+    CHECK(mean < 0.005);
+    CHECK(mx < 0.05);
+  }
+}

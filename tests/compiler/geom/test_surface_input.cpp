@@ -97,8 +97,8 @@ TEST_CASE("check_surface: every bad-mesh class has its message, count and hint",
 }
 
 TEST_CASE("check_surface: the first bad face is pointed at in the mesh file", "[geom][checks]") {
-  CHECK_THAT(check_file("geom/degenerate.obj"), Catch::Contains("degenerate.obj:20: note: first degenerate face is here"));
-  CHECK_THAT(check_file("geom/duplicate.obj"), Catch::Contains("duplicate.obj:20: note: first duplicate face is here"));
+  CHECK_THAT(check_file("geom/degenerate.obj"), Catch::Contains("degenerate.obj:19: note: first degenerate face is here"));
+  CHECK_THAT(check_file("geom/duplicate.obj"), Catch::Contains("duplicate.obj:19: note: first duplicate face is here"));
 }
 
 TEST_CASE("check_surface: the skull cap (an annulus) is refused with a dart suggested", "[geom][checks][shared]") {

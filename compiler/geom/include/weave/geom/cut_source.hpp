@@ -26,9 +26,8 @@ struct SourceCut {
 ///    RIGHT of the direction of travel (first point to last, surface normal up) is positive;
 ///    walking from -y to +y over a surface whose normal points to the viewer, right is +x,
 ///    the same as plane(normal = [1, 0, 0]).
-///  - boundary(from, to): the boundary arc from the boundary vertex nearest `from` to the one
-///    nearest `to`, following the boundary with the surface on the left (counter-clockwise
-///    seen from the normal side); unsigned (all positive).
+///  - boundary(from, to): the shorter of the two boundary arcs between the boundary vertices
+///    nearest `from` and `to`; unsigned (all positive).
 ///  - point(p): the vertex nearest p; unsigned.
 /// Throws lang::UserError at spec.where when the source misses the surface.
 /// Complexity O(F log F).

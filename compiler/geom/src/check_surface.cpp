@@ -53,7 +53,8 @@ SurfaceStats check_surface(const Mesh& m, const lang::Location& where, const Mes
 
   // Degenerate and duplicate faces.
   int degenerate = 0, first_deg = -1, duplicate = 0, first_dup = -1;
-  std::map<std::array<int, 3>, int> seen;
+  std::vector<std::pair<std::array<int, 3>, int>> keys;
+  keys.reserve(static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
     int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
     bool deg = a == b || b == c || a == c;
@@ -68,8 +69,14 @@ SurfaceStats check_surface(const Mesh& m, const lang::Location& where, const Mes
     }
     std::array<int, 3> key{a, b, c};
     std::sort(key.begin(), key.end());
-    if (!seen.emplace(key, f).second && !duplicate++) first_dup = f;
+    keys.emplace_back(key, f);
   }
+  std::sort(keys.begin(), keys.end());
+  for (std::size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].first == keys[i - 1].first) {
+      int f = std::max(keys[i].second, keys[i - 1].second);
+      if (!duplicate++ || f < first_dup) first_dup = f;
+    }
   if (degenerate)
     pr.add(fmt::format("{} has {} degenerate face{} (repeated vertex or zero area) among {} faces; "
                        "remove them or collapse their short edges before weaving", name, degenerate,
@@ -96,23 +103,35 @@ SurfaceStats check_surface(const Mesh& m, const lang::Location& where, const Mes
   pr.raise_if_any();
   int bad_vertices = 0, first_bad_vertex_face = -1;
   for (int v = 0; v < m.vertices(); ++v) {
-    const auto& fs = topo.vertex_faces[static_cast<std::size_t>(v)];
+    const auto fs = topo.vertex_faces[static_cast<std::size_t>(v)];
     if (fs.size() < 2) continue;
-    // Faces around v joined through edges incident to v: must form one fan.
-    std::vector<int> parent(fs.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    for (std::size_t i = 0; i < fs.size(); ++i)
-      for (int c = 0; c < 3; ++c) {
-        int e = topo.face_edges(fs[i], c);
-        if (topo.edges[static_cast<std::size_t>(e)][0] != v && topo.edges[static_cast<std::size_t>(e)][1] != v) continue;
-        for (int g : topo.edge_faces[static_cast<std::size_t>(e)]) {
-          auto j = std::find(fs.begin(), fs.end(), g) - fs.begin();
-          parent[static_cast<std::size_t>(find_root(parent, static_cast<int>(i)))] = find_root(parent, static_cast<int>(j));
+    // Walk the fan from the first face both ways through the edges at v: one fan visits all.
+    auto edges_at = [&](int f, int out[2]) {
+      int n = 0;
+      for (int i = 0; i < 3; ++i)
+        if (m.F(f, i) != v) out[n++] = topo.face_edges(f, i);
+    };
+    std::size_t seen = 1;
+    int e0[2];
+    edges_at(fs[0], e0);
+    bool closed = false;
+    for (int dir = 0; dir < 2 && !closed; ++dir) {
+      int f = fs[0], e = e0[dir];
+      for (std::size_t guard = 0; guard <= fs.size(); ++guard) {
+        int g = topo.opposite_face(e, f);
+        if (g < 0) break;
+        if (g == fs[0]) {
+          closed = true;
+          break;
         }
+        ++seen;
+        int eg[2];
+        edges_at(g, eg);
+        e = eg[0] == e ? eg[1] : eg[0];
+        f = g;
       }
-    int roots = 0;
-    for (std::size_t i = 0; i < fs.size(); ++i) roots += find_root(parent, static_cast<int>(i)) == static_cast<int>(i);
-    if (roots > 1 && !bad_vertices++) first_bad_vertex_face = fs[0];
+    }
+    if (seen < fs.size() && !bad_vertices++) first_bad_vertex_face = fs[0];
   }
   if (bad_vertices)
     pr.add(fmt::format("{} is not manifold: {} vertex{} where separate sheets touch (bow-tie); "

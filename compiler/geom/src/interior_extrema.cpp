@@ -13,11 +13,6 @@ namespace {
 void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& on_boundary, const Eigen::VectorXd& F,
             double tol, bool is_max, const Eigen::VectorXd& D, std::vector<Extremum>& out) {
   const auto nv = static_cast<std::size_t>(m.vertices());
-  std::vector<std::vector<int>> nbr(nv);
-  for (const auto& e : t.edges) {
-    nbr[static_cast<std::size_t>(e[0])].push_back(e[1]);
-    nbr[static_cast<std::size_t>(e[1])].push_back(e[0]);
-  }
   std::vector<int> order(nv);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return F[a] > F[b] || (F[a] == F[b] && a < b); });
@@ -37,10 +32,10 @@ void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& o
     parent[sv] = v;
     birth_vertex[sv] = v;
     boundary[sv] = on_boundary[sv];
-    for (int u : nbr[sv]) {
-      if (parent[static_cast<std::size_t>(u)] < 0) continue;
+    t.for_each_neighbour(v, [&](int u) {
+      if (parent[static_cast<std::size_t>(u)] < 0) return;
       int a = root(v), b = root(u);
-      if (a == b) continue;
+      if (a == b) return;
       const auto sa = static_cast<std::size_t>(a), sb = static_cast<std::size_t>(b);
       if (boundary[sa] && boundary[sb]) {
         parent[sa] = b;
@@ -55,7 +50,7 @@ void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& o
         die(young, F[v]);
         parent[static_cast<std::size_t>(young)] = old;
       }
-    }
+    });
   }
 }
 

@@ -33,19 +33,31 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
   const int kmin = static_cast<int>(std::ceil(D.minCoeff() / spacing - 1e-9));
   const int kmax = static_cast<int>(std::floor(D.maxCoeff() / spacing + 1e-9));
   std::vector<Isocurve> out;
-  std::vector<int> entry(static_cast<std::size_t>(nf)), exit(static_cast<std::size_t>(nf));
-  std::vector<char> used(static_cast<std::size_t>(nf));
+  if (kmax < kmin) return out;
+  // Faces bucketed by the levels their value range spans: O(F + crossings) for all levels.
+  const double dmin_all = D.minCoeff();
+  std::vector<std::pair<int, int>> level_faces;
+  for (int f = 0; f < nf; ++f) {
+    double lo = std::min({D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]}), hi = std::max({D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]});
+    int k0 = std::max(kmin, static_cast<int>(std::floor(lo / spacing)) - 1), k1 = std::min(kmax, static_cast<int>(std::ceil(hi / spacing)) + 1);
+    for (int k = k0; k <= k1; ++k)
+      if (lo <= k * spacing && k * spacing <= hi) level_faces.emplace_back(k - kmin, f);
+  }
+  detail::Csr by_level = detail::Csr::from_pairs(static_cast<std::size_t>(kmax - kmin + 1), level_faces);
+  level_faces.clear();
+  level_faces.shrink_to_fit();
+  std::vector<int> entry(static_cast<std::size_t>(nf), -1), exit(static_cast<std::size_t>(nf), -1);
+  std::vector<int> used(static_cast<std::size_t>(nf), kmin - 1);  // = k once traced at level k
   for (int k = kmin; k <= kmax; ++k) {
     const double L = k * spacing;
     // Vertices on the level count as above it, except at the field's minimum (a source on the
     // boundary): there they count as below, so that the level runs along them.
-    const bool at_min = L <= D.minCoeff();
+    const bool at_min = L <= dmin_all;
     auto above = [&](int v) { return at_min ? D[v] > L : D[v] >= L; };
     // Per face: the edge where the level enters (below -> above in face order) and leaves.
     std::vector<int> crossing;
-    for (int f = 0; f < nf; ++f) {
+    for (int f : by_level[static_cast<std::size_t>(k - kmin)]) {
       entry[static_cast<std::size_t>(f)] = exit[static_cast<std::size_t>(f)] = -1;
-      used[static_cast<std::size_t>(f)] = 0;
       for (int i = 0; i < 3; ++i) {
         bool a = above(m.F(f, i)), b = above(m.F(f, (i + 1) % 3));
         int e = t.face_edges(f, (i + 2) % 3);
@@ -63,8 +75,8 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
       Piece p;
       p.pts.push_back(point(entry[static_cast<std::size_t>(f0)]));
       int f = f0;
-      while (f >= 0 && !used[static_cast<std::size_t>(f)]) {
-        used[static_cast<std::size_t>(f)] = 1;
+      while (f >= 0 && used[static_cast<std::size_t>(f)] != k) {
+        used[static_cast<std::size_t>(f)] = k;
         int e = exit[static_cast<std::size_t>(f)];
         Eigen::Vector3d q = point(e);
         {  // postcondition: the orientation contract of warp_curves.hpp, (g x t) . n >= 0
@@ -82,9 +94,9 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
     };
     std::vector<Piece> pieces;
     for (int f : crossing)
-      if (!used[static_cast<std::size_t>(f)] && t.is_boundary_edge(entry[static_cast<std::size_t>(f)])) pieces.push_back(trace(f));
+      if (used[static_cast<std::size_t>(f)] != k && t.is_boundary_edge(entry[static_cast<std::size_t>(f)])) pieces.push_back(trace(f));
     for (int f : crossing)
-      if (!used[static_cast<std::size_t>(f)]) pieces.push_back(trace(f));
+      if (used[static_cast<std::size_t>(f)] != k) pieces.push_back(trace(f));
     std::vector<Piece> real;
     for (auto& p : pieces)
       if (p.length > 1e-9 * spacing) real.push_back(std::move(p));

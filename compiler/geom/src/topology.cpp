@@ -2,44 +2,85 @@
 #include "topology.hpp"
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Geometry>
 
 namespace weave::geom::detail {
 
+Csr Csr::from_pairs(std::size_t rows, const std::vector<std::pair<int, int>>& pairs) {
+  Csr c;
+  c.start.assign(rows + 1, 0);
+  for (auto [r, x] : pairs) ++c.start[static_cast<std::size_t>(r) + 1];
+  for (std::size_t i = 0; i < rows; ++i) c.start[i + 1] += c.start[i];
+  c.items.resize(pairs.size());
+  std::vector<int> fill(c.start.begin(), c.start.end() - 1);
+  for (auto [r, x] : pairs) c.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(r)]++)] = x;
+  return c;
+}
+
 Topology::Topology(const Mesh& m) {
   const int nv = m.vertices(), nf = m.faces();
-  vertex_edges_.assign(static_cast<std::size_t>(nv), {});
-  vertex_faces.assign(static_cast<std::size_t>(nv), {});
+  const auto snv = static_cast<std::size_t>(nv);
   face_edges.resize(nf, 3);
-  for (int f = 0; f < nf; ++f) {
-    for (int i = 0; i < 3; ++i) {
-      int a = m.F(f, (i + 1) % 3), b = m.F(f, (i + 2) % 3);
-      if (a > b) std::swap(a, b);
-      int e = find_edge(a, b);
-      if (e < 0) {
-        e = static_cast<int>(edges.size());
-        edges.push_back({a, b});
-        edge_faces.emplace_back();
-        vertex_edges_[static_cast<std::size_t>(a)].emplace_back(b, e);
-        vertex_edges_[static_cast<std::size_t>(b)].emplace_back(a, e);
+  // Corner records r = 3 f + i, bucketed by the lower vertex of the opposite edge; each
+  // bucket entry packs (higher vertex, record) in 64 bits so that sorting it groups edges.
+  std::vector<int> start(snv + 1, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(std::min(m.F(f, (i + 1) % 3), m.F(f, (i + 2) % 3))) + 1];
+  for (std::size_t v = 0; v < snv; ++v) start[v + 1] += start[v];
+  std::vector<std::uint64_t> packed(static_cast<std::size_t>(nf) * 3);
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int f = 0; f < nf; ++f)
+      for (int i = 0; i < 3; ++i) {
+        int a = m.F(f, (i + 1) % 3), b = m.F(f, (i + 2) % 3);
+        packed[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] =
+            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(a, b))) << 32) | static_cast<std::uint32_t>(3 * f + i);
       }
-      edge_faces[static_cast<std::size_t>(e)].push_back(f);
-      face_edges(f, i) = e;
-      vertex_faces[static_cast<std::size_t>(m.F(f, i))].push_back(f);
+  }
+  edges.reserve(static_cast<std::size_t>(nf) * 3 / 2 + 16);
+  edge_faces.items.reserve(static_cast<std::size_t>(nf) * 3);
+  edge_faces.start.reserve(static_cast<std::size_t>(nf) * 3 / 2 + 16);
+  for (int lo = 0; lo < nv; ++lo) {
+    auto first = packed.begin() + start[static_cast<std::size_t>(lo)], last = packed.begin() + start[static_cast<std::size_t>(lo) + 1];
+    std::sort(first, last);
+    for (auto it = first; it != last; ++it) {
+      const int hi = static_cast<int>(*it >> 32), r = static_cast<int>(*it & 0xffffffffu);
+      if (it == first || hi != static_cast<int>(*(it - 1) >> 32)) {
+        edges.push_back({lo, hi});
+        if (edges.size() > 1) edge_faces.start.push_back(static_cast<int>(edge_faces.items.size()));
+      }
+      face_edges(r / 3, r % 3) = static_cast<int>(edges.size()) - 1;
+      edge_faces.items.push_back(r / 3);
     }
   }
+  edge_faces.start.push_back(static_cast<int>(edge_faces.items.size()));
+  if (edges.empty()) edge_faces.start = {0};
+  std::vector<std::pair<int, int>> vf, ve;
+  vf.reserve(static_cast<std::size_t>(nf) * 3);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) vf.emplace_back(m.F(f, i), f);
+  vertex_faces = Csr::from_pairs(snv, vf);
+  ve.reserve(edges.size() * 2);
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    ve.emplace_back(edges[e][0], static_cast<int>(e));
+    ve.emplace_back(edges[e][1], static_cast<int>(e));
+  }
+  vertex_edges = Csr::from_pairs(snv, ve);
 }
 
 int Topology::find_edge(int a, int b) const {
-  for (auto [o, e] : vertex_edges_[static_cast<std::size_t>(a)])
-    if (o == b) return e;
+  for (int e : vertex_edges[static_cast<std::size_t>(a)]) {
+    const auto& ed = edges[static_cast<std::size_t>(e)];
+    if ((ed[0] == a && ed[1] == b) || (ed[0] == b && ed[1] == a)) return e;
+  }
   return -1;
 }
 
 int Topology::opposite_face(int e, int f) const {
-  const auto& fs = edge_faces[static_cast<std::size_t>(e)];
+  auto fs = edge_faces[static_cast<std::size_t>(e)];
   if (fs.size() != 2) return -1;
   return fs[0] == f ? fs[1] : fs[0];
 }
@@ -138,11 +179,6 @@ namespace weave::geom::detail {
 std::vector<int> shortest_edge_path(const Mesh& m, const Topology& t, int from,
                                     const std::vector<char>& is_target, const std::vector<char>& allowed) {
   const auto nv = static_cast<std::size_t>(m.vertices());
-  std::vector<std::vector<int>> nbr(nv);
-  for (const auto& e : t.edges) {
-    nbr[static_cast<std::size_t>(e[0])].push_back(e[1]);
-    nbr[static_cast<std::size_t>(e[1])].push_back(e[0]);
-  }
   std::vector<double> dist(nv, std::numeric_limits<double>::infinity());
   std::vector<int> pred(nv, -1);
   using Item = std::pair<double, int>;
@@ -158,15 +194,15 @@ std::vector<int> shortest_edge_path(const Mesh& m, const Topology& t, int from,
       hit = v;
       break;
     }
-    for (int u : nbr[static_cast<std::size_t>(v)]) {
-      if (!allowed[static_cast<std::size_t>(u)]) continue;
+    t.for_each_neighbour(v, [&, v = v, d = d](int u) {
+      if (!allowed[static_cast<std::size_t>(u)]) return;
       double nd = d + (m.vertex(u) - m.vertex(v)).norm();
       if (nd < dist[static_cast<std::size_t>(u)]) {
         dist[static_cast<std::size_t>(u)] = nd;
         pred[static_cast<std::size_t>(u)] = v;
         q.emplace(nd, u);
       }
-    }
+    });
   }
   std::vector<int> path;
   for (int v = hit; v >= 0; v = pred[static_cast<std::size_t>(v)]) path.push_back(v);

@@ -2,30 +2,55 @@
 #pragma once
 
 #include <array>
+#include <span>
 #include <vector>
 
 #include "weave/geom/mesh.hpp"
 
 namespace weave::geom::detail {
 
-/// Undirected edges of F with the faces on each side. Built in O(F log F).
+/// Compressed rows of ints: row i is items[start[i] .. start[i+1]).
+class Csr {
+ public:
+  std::vector<int> start{0}, items;
+  std::span<const int> operator[](std::size_t i) const {
+    return {items.data() + start[i], static_cast<std::size_t>(start[i + 1] - start[i])};
+  }
+  std::size_t size() const { return start.size() - 1; }
+  struct iterator {
+    const Csr* c;
+    std::size_t i;
+    std::span<const int> operator*() const { return (*c)[i]; }
+    iterator& operator++() { return ++i, *this; }
+    bool operator!=(const iterator& o) const { return i != o.i; }
+  };
+  iterator begin() const { return {this, 0}; }
+  iterator end() const { return {this, size()}; }
+  /// Rows from (row, item) pairs, in O(n + rows).
+  static Csr from_pairs(std::size_t rows, const std::vector<std::pair<int, int>>& pairs);
+};
+
+/// Undirected edges of F with the faces on each side. Built in O(F) (bucket sort by lower vertex).
 /// edge_faces[e] holds every face using edge e (more than 2 = non-manifold edge).
 /// face_edges(f, i) is the edge opposite corner i, i.e. from F(f,(i+1)%3) to F(f,(i+2)%3).
 struct Topology {
-  std::vector<std::array<int, 2>> edges;         ///< vertex pairs, first < second
-  std::vector<std::vector<int>> edge_faces;      ///< faces per edge
-  Eigen::MatrixXi face_edges;                    ///< #F x 3
-  std::vector<std::vector<int>> vertex_faces;    ///< faces per vertex
+  std::vector<std::array<int, 2>> edges;  ///< vertex pairs, first < second
+  Csr edge_faces;                         ///< faces per edge
+  Eigen::MatrixXi face_edges;             ///< #F x 3
+  Csr vertex_faces;                       ///< faces per vertex
+  Csr vertex_edges;                       ///< edges per vertex
 
   explicit Topology(const Mesh& m);
-  bool is_boundary_edge(int e) const { return edge_faces[e].size() == 1; }
+  bool is_boundary_edge(int e) const { return edge_faces[static_cast<std::size_t>(e)].size() == 1; }
   /// The other face across edge e from face f, or -1 on the boundary.
   int opposite_face(int e, int f) const;
-  /// Edge index of the vertex pair (a, b), or -1.
+  /// Edge index of the vertex pair (a, b) in any order, or -1.
   int find_edge(int a, int b) const;
-
- private:
-  std::vector<std::vector<std::pair<int, int>>> vertex_edges_;  ///< (other vertex, edge) per vertex
+  /// The vertices joined to v by an edge.
+  template <class Fn>
+  void for_each_neighbour(int v, Fn&& fn) const {
+    for (int e : vertex_edges[static_cast<std::size_t>(v)]) fn(edges[static_cast<std::size_t>(e)][0] == v ? edges[static_cast<std::size_t>(e)][1] : edges[static_cast<std::size_t>(e)][0]);
+  }
 };
 
 /// Per-vertex flag: the vertex lies on a boundary edge.

@@ -1,7 +1,12 @@
 // Dart cutting: split a mesh along an edge path by duplicating the vertices on one side.
 #include "weave/geom/cut_dart.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
+#include <queue>
+#include <tuple>
 
 #include "topology.hpp"
 #include "weave/lang/diagnostics.hpp"

@@ -17,6 +17,7 @@ namespace {
 using Eigen::Vector2d;
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr long richardson_face_limit = 2'400'000;  // subdivided faces: beyond, the mesh is fine enough as is
+constexpr double refine_above = 1e-3;              // mean relative Richardson correction that asks for h/4
 
 double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -141,20 +142,31 @@ Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<
 
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources) {
   WEAVE_ASSERT(!sources.empty(), "the field needs a source");
-  if (4L * m.faces() > richardson_face_limit)
-    return sources.size() == 1 ? fast_marching_seeded(m, point_seeds(m, sources[0], 2)) : fast_marching(m, sources);
-  detail::Topology t(m);
-  auto [fine, fine_sources] = subdivide(m, t, sources);
-  Eigen::VectorXd coarse, half;
-  if (sources.size() == 1) {
-    coarse = fast_marching_seeded(m, point_seeds(m, sources[0], 2));
-    half = fast_marching_seeded(fine, point_seeds(fine, sources[0], 4));
+  const bool point = sources.size() == 1;
+  auto solve = [&](const Mesh& mesh, const std::vector<int>& src, int rings) {
+    return point ? fast_marching_seeded(mesh, point_seeds(mesh, src[0], rings)) : fast_marching(mesh, src);
+  };
+  if (4L * m.faces() > richardson_face_limit) return solve(m, sources, 2);
+  auto [fine, fine_sources] = subdivide(m, detail::Topology(m), sources);
+  Eigen::VectorXd coarse = solve(m, sources, 2), half = solve(fine, fine_sources, 4);
+  // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
+  // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
+  const int nv = m.vertices();
+  const double skip = 2 * detail::mean_edge_length(m);
+  double corr = 0;
+  int n = 0;
+  for (int v = 0; v < nv; ++v)
+    if (half[v] > skip) corr += std::abs(half[v] - coarse[v]) / half[v], ++n;
+  corr = n ? corr / n : 0;
+  Eigen::VectorXd D;
+  if (corr > refine_above && 16L * m.faces() <= richardson_face_limit) {
+    auto [finer, finer_sources] = subdivide(fine, detail::Topology(fine), fine_sources);
+    Eigen::VectorXd quarter = solve(finer, finer_sources, 8);
+    D = 2.0 * quarter.head(nv) - half.head(nv);
   } else {
-    coarse = fast_marching(m, sources);
-    half = fast_marching(fine, fine_sources);
+    // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
+    D = 2.0 * half.head(nv) - coarse;
   }
-  // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
-  Eigen::VectorXd D = 2.0 * half.head(m.vertices()) - coarse;
   for (int v : sources) D[v] = 0;
   D = D.cwiseMax(0.0);
   return D;

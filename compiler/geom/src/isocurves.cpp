@@ -25,7 +25,8 @@ std::string at(const Eigen::Vector3d& p) { return fmt::format("[{:.1f}, {:.1f}, 
 
 }  // namespace
 
-std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double spacing, const lang::Location& where) {
+std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double spacing, const lang::Location& where,
+                                std::vector<lang::Diagnostic>* notes, bool allow_fold_back) {
   WEAVE_ASSERT(spacing > 0, "isocurve spacing must be positive");
   WEAVE_ASSERT(D.size() == m.vertices(), "one distance per vertex");
   detail::Topology t(m);
@@ -101,6 +102,18 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
     for (auto& p : pieces)
       if (p.length > 1e-9 * spacing) real.push_back(std::move(p));
     if (real.empty()) continue;
+    // Fragments: when a level has several pieces, those shorter than two stitch widths (a
+    // corner grazed by the level, a ripple of the field) are dropped with a note.
+    if (real.size() > 1) {
+      std::sort(real.begin(), real.end(), [](const Piece& a, const Piece& b) { return a.length > b.length; });
+      while (real.size() > 1 && real.back().length < 2 * spacing) {
+        if (notes)
+          notes->push_back(Diagnostic::at(Severity::note, where,
+              fmt::format("warp isocurve k = {}: dropped a {} {:.1f} mm piece at {} (shorter than two stitch widths)",
+                          k, real.back().closed ? "closed" : "open", real.back().length, at(real.back().pts.front()))));
+        real.pop_back();
+      }
+    }
     int loops = 0;
     for (const auto& p : real) loops += p.closed;
     if (loops) {
@@ -123,7 +136,7 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
       const double s = up.dot(real[i].pts.front()), e = up.dot(real[i].pts.back());
       const bool backwards = e < s;
       const bool overlaps = i + 1 < real.size() && e > up.dot(real[i + 1].pts.front()) + 0.5 * spacing;
-      if (backwards || overlaps) {
+      if ((backwards || overlaps) && !allow_fold_back) {
         std::string where_list;
         for (std::size_t j = 0; j < real.size() && j < 4; ++j)
           where_list += fmt::format("{}{} ({:.1f} mm)", j ? ", " : "", at(real[j].pts[real[j].pts.size() / 2]), real[j].length);

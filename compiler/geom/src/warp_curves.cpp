@@ -137,6 +137,7 @@ WarpCurves warp_curves(const SurfaceJob& job) {
   });
   dump(job, "remesh", m, nullptr, nullptr);
 
+  bool darted = !job.darts.empty();
   if (!job.darts.empty()) {
     timer.run("darts", [&] {
       for (const auto& d : job.darts) explicit_dart(m, d);
@@ -171,6 +172,7 @@ WarpCurves warp_curves(const SurfaceJob& job) {
             fmt::format("darts = auto: still {} interior extrema after {} rounds of darts (one at {}); cut darts by hand",
                         ext.size(), max_dart_rounds, at(ext.front().position))));
       int cuts = 0;
+      darted = true;
       for (const auto& e : ext) {
         detail::Topology t(m);
         auto on_boundary = detail::boundary_vertices(m, t);
@@ -181,6 +183,7 @@ WarpCurves warp_curves(const SurfaceJob& job) {
           allowed[v] = src.side[v] == s;
           target[v] = allowed[v] && on_boundary[v];
         }
+        // The geodesic (shortest over edges) to the nearest boundary point on the extremum's side.
         auto path = detail::shortest_edge_path(m, t, e.vertex, target, allowed);
         if (path.size() < 2)
           throw UserError(Diagnostic::at(Severity::error, where,
@@ -198,7 +201,7 @@ WarpCurves warp_curves(const SurfaceJob& job) {
   });
   dump(job, "darts", m, &D, nullptr);
 
-  out.curves = timer.run("isocurves", [&] { return isocurves(m, D, job.stitch_width_mm, where); });
+  out.curves = timer.run("isocurves", [&] { return isocurves(m, D, job.stitch_width_mm, where, &out.warnings, darted); });
   dump(job, "isocurves", m, &D, &out.curves);
   if (out.curves.empty())
     throw UserError(Diagnostic::at(Severity::error, where,

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 
@@ -33,6 +34,7 @@ int main(int argc, char** argv) try {
   job.stitch_width_mm = 2;
   job.stitch_height_mm = 1;
   job.max_warps = 100000;
+  if (const char* dir = std::getenv("WEAVE_DEBUG_DIR")) job.debug_dir = dir, job.dump_after = "darts";
   bool exact = false;
   std::string kind = argv[1];
   std::vector<double> nums;
@@ -94,7 +96,7 @@ int main(int argc, char** argv) try {
   // Warp lengths from the exact field on the same mesh.
   Eigen::VectorXd exs = ex;
   for (int v = 0; v < m.vertices(); ++v) exs[v] *= w.D[v] < 0 ? -1 : 1;
-  auto ce = isocurves(m, exs, job.stitch_width_mm, {});
+  auto ce = isocurves(m, exs, job.stitch_width_mm, {}, nullptr, true);
   double worst = 0, worst_any = 0;
   int compared = 0;
   for (const auto& c : w.curves)

@@ -15,7 +15,9 @@ namespace weave::geom {
 /// D = 2 D_{h/2} - D_h, which cancels fast marching's first-order error (measured: warp length
 /// errors fall from 4 % to below 0.15 % on a 1 mm hemisphere mesh). A single source vertex (a
 /// point source) starts from straight-line distances on its first rings (2 coarse, 4 fine),
-/// which removes the point singularity's offset. Meshes above 600k faces
+/// which removes the point singularity's offset. When the mean relative correction
+/// |D_{h/2} - D_h| / D exceeds 0.1 % (steep, strongly curved surfaces: the triple peak), the
+/// extrapolation uses h/2 and h/4 instead (16 F faces). Meshes above 600k faces
 /// skip the subdivision (their edges are short enough). Postcondition (checked,
 /// lang::InternalError otherwise): every distance finite and >= 0. Complexity O(F log F).
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources);

@@ -15,15 +15,20 @@ namespace weave::geom {
 /// integer k with min D <= k * spacing <= max D, sorted by k. Each is extracted by marching
 /// triangles over the edge adjacency (vertices exactly on the level count as above it) and
 /// oriented by the contract in warp_curves.hpp. Consecutive duplicate points are merged.
+/// When a level has several pieces, pieces shorter than 2 x spacing are dropped first (a note
+/// per piece goes to `notes` when given): corners grazed by a level, ripples of the field.
 /// Postcondition, else lang::UserError at `where`: every level is open polylines from
 /// boundary to boundary, normally one; several pieces are accepted as one warp with gaps
 /// (Isocurve::piece_begin) only when they follow each other along the curve direction
 /// (projections on the mean direction disjoint, each running forward). A closed loop, or
 /// pieces that fold back over each other, is refused naming k, the distance, points on it,
-/// and suggesting `darts = auto` or a dart. Levels that touch the field's
+/// and suggesting `darts = auto` or a dart. With allow_fold_back (the surface has darts, whose
+/// two lips end warps by design) folded pieces are kept, ordered by where they start along
+/// the mean direction; closed loops are still refused. Levels that touch the field's
 /// extreme values only at isolated vertices (zero length) are dropped.
 /// Complexity O(F) per level.
 std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double spacing_mm,
-                                const lang::Location& where);
+                                const lang::Location& where, std::vector<lang::Diagnostic>* notes = nullptr,
+                                bool allow_fold_back = false);
 
 }  // namespace weave::geom

@@ -6,7 +6,7 @@
 namespace weave::geom {
 
 /// True when the mesh has edges much longer than `target_edge_mm` (95th percentile above
-/// 1.5 x target) and so needs `remesh_surface` before the field is computed.
+/// 2 x target) and so needs `remesh_surface` before the field is computed.
 bool needs_remesh(const Mesh& m, double target_edge_mm);
 
 /// CGAL isotropic remeshing (split, collapse, flip, tangential relaxation; `iterations` rounds)

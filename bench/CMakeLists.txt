@@ -1,1 +1,5 @@
-# Benchmarks (not run by the test suite): see bench/README.md.
+# Benchmarks (not run by the test suite): `make bench` runs scripts/bench, which runs weave_bench.
+add_executable(weave_bench table1.cpp)
+target_link_libraries(weave_bench PRIVATE weave::compiler weave::wcode fmt::fmt)
+target_compile_definitions(weave_bench PRIVATE WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+weave_warnings(weave_bench)

@@ -1,0 +1,372 @@
+// Table 1 benchmark: per row end-to-end time, per-pass times, peak memory, ratio to the paper (run by scripts/bench).
+#include <fcntl.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "weave/compiler/surface.hpp"
+#include "weave/wcode/make_program.hpp"
+#include "weave/wcode/wcode_writer.hpp"
+#include "weave/wcode/weaving_map.hpp"
+
+namespace fs = std::filesystem;
+using namespace weave;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+/// One row of the paper's Table 1 and the job that reproduces it (the same values as the
+/// recipe in examples/table1/, which the harness checks it still says).
+struct Row {
+  std::string name;
+  std::string recipe;  // examples/table1/<recipe>
+  compiler::SurfaceKind kind;
+  std::string mesh;    // examples/meshes/<mesh>
+  double size;         // hemisphere radius (mm) or mm per mesh unit
+  double plane_x;      // source plane x (mm)
+  double s_h;
+  bool darts;
+  int max_warps;
+  int paper_weft, paper_warp;
+  double paper_knit_s, paper_wcode_s;
+};
+
+const std::vector<Row> kRows = {
+    {"Hemisphere", "hemisphere_72", compiler::SurfaceKind::hemisphere, "", 46, 1, 1.05, false, 100, 138, 72, 1.64, 0.38},
+    {"Hemisphere x2", "hemisphere_144", compiler::SurfaceKind::hemisphere, "", 92, 1, 1.05, false, 200, 276, 144, 1.67, 1.71},
+    {"Vest-Front", "vest_front_71", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 6.5, 0, 1.05, false, 100, 170, 71, 1.78, 0.49},
+    {"Vest-Front x2", "vest_front_142", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 13, 0, 1.05, false, 200, 340, 142, 7.01, 2.01},
+    {"Vest-Back", "vest_back_72", compiler::SurfaceKind::mesh_file, "mannequin_back.obj", 6.5, 0, 1.05, false, 100, 173, 72, 1.97, 0.52},
+    {"Vest-Back x2", "vest_back_144", compiler::SurfaceKind::mesh_file, "mannequin_back.obj", 13, 0, 1.05, false, 200, 346, 144, 7.75, 2.19},
+    {"Triple-Peak", "triple_peak_58", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 6.5, 0, 0.6, true, 100, 190, 58, 0.97, 0.45},
+    {"Triple-Peak x2", "triple_peak_116", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 13, 0, 0.6, true, 200, 380, 116, 3.85, 1.98},
+};
+
+std::string g_root;  // repository root
+
+compiler::SurfaceJob job_of(const Row& r, const std::string& mesh_override = {}) {
+  compiler::SurfaceJob job;
+  job.piece = r.recipe;
+  job.surface.kind = r.kind;
+  if (r.kind == compiler::SurfaceKind::hemisphere) {
+    job.surface.params["radius"] = r.size;
+  } else {
+    job.surface.path = mesh_override.empty() ? g_root + "/examples/meshes/" + r.mesh : mesh_override;
+    job.surface.mm_per_unit = r.size;
+  }
+  job.surface.where = {g_root + "/examples/table1/" + r.recipe + ".weave", 6, 3};
+  job.source.kind = compiler::SourceKind::plane;
+  job.source.normal = {1, 0, 0};
+  job.source.point = {r.plane_x, 0, 0};
+  job.auto_darts = r.darts;
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = r.s_h;
+  job.max_warps = r.max_warps;
+  return job;
+}
+
+/// The recipe must still say what the harness runs.
+std::string recipe_mismatch(const Row& r) {
+  std::ifstream in(g_root + "/examples/table1/" + r.recipe + ".weave");
+  std::stringstream s;
+  s << in.rdbuf();
+  const std::string text = s.str();
+  const std::string stitch = fmt::format("stitch  = 2 mm by {} mm", r.s_h);
+  if (text.find(stitch) == std::string::npos) return "recipe does not say `" + stitch + "`";
+  return {};
+}
+
+struct Measure {
+  bool ok = false;
+  std::string error;
+  int weft = 0, warp = 0;
+  double total_ms = 0, weaving_ms = 0, wcode_ms = 0;
+  std::vector<std::pair<std::string, double>> passes;
+  double worst_warp_mm = 0, column_excess = 0;
+  long peak_kb = 0;
+};
+
+Measure failure(std::string why) {
+  Measure m;
+  m.error = std::move(why);
+  return m;
+}
+
+/// In a child process (so that the peak RSS is this row's): compile `reps` times, keep the fastest.
+Measure measure_in_child(const compiler::SurfaceJob& job, int reps) {
+  int fd[2];
+  if (pipe(fd) != 0) return failure("pipe failed");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fd[0]);
+    std::string out;
+    try {
+      Measure best;
+      for (int k = 0; k < reps; ++k) {
+        Measure m;
+        const auto t0 = Clock::now();
+        const auto res = compiler::compile_surface(job);
+        const auto t1 = Clock::now();
+        const auto W = wcode::build_weaving_map(res.map);
+        const auto t2 = Clock::now();
+        wcode::JobInfo info;
+        info.piece = job.piece;
+        info.machine_warps = job.max_warps;
+        info.stitch_width_mm = job.stitch_width_mm;
+        info.stitch_height_mm = job.stitch_height_mm;
+        const std::string text = wcode::write_wcode(wcode::make_program(W, info));
+        const auto t3 = Clock::now();
+        m.ok = !text.empty();
+        m.weft = res.map.rows() + 1;
+        m.warp = res.map.cols() + 1;
+        m.weaving_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+        m.wcode_ms = std::chrono::duration<double, std::milli>(t3 - t2).count();
+        m.total_ms = std::chrono::duration<double, std::milli>(t3 - t0).count();
+        for (const auto& t : res.timings) m.passes.emplace_back(t.pass, t.ms);
+        m.worst_warp_mm = res.stats.count("worst_warp_error_mm") ? res.stats.at("worst_warp_error_mm") : 0;
+        m.column_excess = res.stats.count("worst_column_excess") ? res.stats.at("worst_column_excess") : 0;
+        if (k == 0 || m.total_ms < best.total_ms) best = m;
+      }
+      out = fmt::format("ok {} {} {} {} {} {} {}", best.weft, best.warp, best.total_ms, best.weaving_ms, best.wcode_ms,
+                        best.worst_warp_mm, best.column_excess);
+      for (const auto& [p, ms] : best.passes) out += fmt::format(" {}={}", p, ms);
+    } catch (const std::exception& e) {
+      out = std::string("error ") + e.what();
+      std::replace(out.begin(), out.end(), '\n', ' ');
+    }
+    out += "\n";
+    (void)!write(fd[1], out.data(), out.size());
+    close(fd[1]);
+    _exit(0);
+  }
+  close(fd[1]);
+  std::string text;
+  char buf[4096];
+  ssize_t n;
+  while ((n = read(fd[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  close(fd[0]);
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  Measure m;
+  m.peak_kb = ru.ru_maxrss;
+  std::istringstream s(text);
+  std::string tag;
+  s >> tag;
+  if (tag != "ok") {
+    m.error = text.size() > 6 ? text.substr(6) : "child crashed";
+    while (!m.error.empty() && m.error.back() == '\n') m.error.pop_back();
+    return m;
+  }
+  m.ok = true;
+  s >> m.weft >> m.warp >> m.total_ms >> m.weaving_ms >> m.wcode_ms >> m.worst_warp_mm >> m.column_excess;
+  std::string kv;
+  while (s >> kv) {
+    const auto eq = kv.find('=');
+    m.passes.emplace_back(kv.substr(0, eq), std::stod(kv.substr(eq + 1)));
+  }
+  return m;
+}
+
+/// `weave compile RECIPE -o DIR` as a user runs it: wall time and the child's peak RSS.
+std::string time_cli(const std::string& weave, const std::string& recipe, const std::string& dir) {
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int devnull = ::open("/dev/null", O_WRONLY);
+    dup2(devnull, 1);
+    dup2(devnull, 2);
+    execl(weave.c_str(), weave.c_str(), "compile", recipe.c_str(), "-o", dir.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  wait4(pid, &status, 0, &ru);
+  const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return fmt::format("fails (exit {})", WIFEXITED(status) ? WEXITSTATUS(status) : -1);
+  return fmt::format("{:.3f} s, {:.0f} MB", s, ru.ru_maxrss / 1024.0);
+}
+
+/// The vest front refined to about a million triangles: each triangle split into n x n.
+std::string refined_mesh(const std::string& src, int n, const std::string& dst) {
+  std::ifstream in(src);
+  std::vector<std::array<double, 3>> V;
+  std::vector<std::array<int, 3>> F;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string tag;
+    s >> tag;
+    if (tag == "v") {
+      std::array<double, 3> p{};
+      s >> p[0] >> p[1] >> p[2];
+      V.push_back(p);
+    } else if (tag == "f") {
+      std::array<int, 3> f{};
+      for (int& x : f) {
+        std::string tok;
+        s >> tok;
+        x = std::stoi(tok.substr(0, tok.find('/'))) - 1;
+      }
+      F.push_back(f);
+    }
+  }
+  // Grid point (i, j) of triangle (a, b, c): a + i/n (b - a) + j/n (c - a); points on edges shared.
+  std::unordered_map<long long, int> edge_pt;
+  std::vector<std::array<double, 3>> out = V;
+  auto lerp = [&](int a, int b, double t) {
+    std::array<double, 3> p{};
+    for (int k = 0; k < 3; ++k) p[static_cast<std::size_t>(k)] = V[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)] * (1 - t) + V[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)] * t;
+    return p;
+  };
+  auto on_edge = [&](int a, int b, int k) {  // k-th of n-1 inner points from a to b
+    const int lo = std::min(a, b), hi = std::max(a, b), kk = a < b ? k : n - k;
+    const long long key = (static_cast<long long>(lo) * 2000003LL + hi) * 64 + kk;
+    auto it = edge_pt.find(key);
+    if (it != edge_pt.end()) return it->second;
+    out.push_back(lerp(lo, hi, static_cast<double>(kk) / n));
+    edge_pt.emplace(key, static_cast<int>(out.size()) - 1);
+    return static_cast<int>(out.size()) - 1;
+  };
+  std::vector<std::array<int, 3>> G;
+  G.reserve(F.size() * static_cast<std::size_t>(n * n));
+  std::vector<int> idx(static_cast<std::size_t>((n + 1) * (n + 1)));
+  for (const auto& f : F) {
+    const int a = f[0], b = f[1], c = f[2];
+    auto at = [&](int i, int j) -> int& { return idx[static_cast<std::size_t>(i * (n + 1) + j)]; };
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; i + j <= n; ++j) {
+        int v;
+        if (i == 0 && j == 0) v = a;
+        else if (i == n) v = b;
+        else if (j == n) v = c;
+        else if (j == 0) v = on_edge(a, b, i);
+        else if (i == 0) v = on_edge(a, c, j);
+        else if (i + j == n) v = on_edge(b, c, j);
+        else {
+          std::array<double, 3> p{};
+          for (int k = 0; k < 3; ++k)
+            p[static_cast<std::size_t>(k)] = V[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)] +
+                                              (V[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)] - V[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)]) * i / n +
+                                              (V[static_cast<std::size_t>(c)][static_cast<std::size_t>(k)] - V[static_cast<std::size_t>(a)][static_cast<std::size_t>(k)]) * j / n;
+          out.push_back(p);
+          v = static_cast<int>(out.size()) - 1;
+        }
+        at(i, j) = v;
+      }
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; i + j < n; ++j) {
+        G.push_back({at(i, j), at(i + 1, j), at(i, j + 1)});
+        if (i + j + 1 < n) G.push_back({at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)});
+      }
+  }
+  std::FILE* f = std::fopen(dst.c_str(), "wb");
+  if (!f) return "cannot write " + dst;
+  fmt::print(f, "# {} refined {}x{} per triangle: {} vertices, {} faces\n", src, n, n, out.size(), G.size());
+  for (const auto& p : out) fmt::print(f, "v {:.7g} {:.7g} {:.7g}\n", p[0], p[1], p[2]);
+  for (const auto& t : G) fmt::print(f, "f {} {} {}\n", t[0] + 1, t[1] + 1, t[2] + 1);
+  std::fclose(f);
+  return fmt::format("{} faces", G.size());
+}
+
+std::string pass_summary(const Measure& m) {
+  std::string s;
+  for (const auto& [p, ms] : m.passes) s += fmt::format("{}{} {:.1f}", s.empty() ? "" : ", ", p, ms);
+  s += fmt::format(", weaving map {:.1f}, W-code {:.1f}", m.weaving_ms, m.wcode_ms);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string out_path, weave_exe, only;
+  int reps = 3;
+  bool big = true;
+  g_root = WEAVE_SOURCE_ROOT;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--out" && i + 1 < argc) out_path = argv[++i];
+    else if (a == "--weave" && i + 1 < argc) weave_exe = argv[++i];
+    else if (a == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--no-big") big = false;
+    else {
+      std::fprintf(stderr,
+                   "usage: weave_bench [--out results.md] [--weave build/weave] [--reps 3] [--only NAME] [--no-big]\n");
+      return 2;
+    }
+  }
+  const fs::path tmp = fs::temp_directory_path() / fmt::format("weave_bench_{}", getpid());
+  fs::create_directories(tmp);
+
+  std::string md;
+  md += "| Row | weft x warp (ours) | paper | off | ours total (s) | paper Knit Map + W-Code (s) | speed-up | peak MB | "
+        "worst warp error (mm) | per pass (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string cli;
+  for (const Row& r : kRows) {
+    if (!only.empty() && r.recipe.find(only) == std::string::npos) continue;
+    const std::string bad = recipe_mismatch(r);
+    const Measure m = bad.empty() ? measure_in_child(job_of(r), reps) : failure(bad);
+    const double paper = r.paper_knit_s + r.paper_wcode_s;
+    if (m.ok) {
+      const double off = std::max(std::abs(m.weft - r.paper_weft) / double(r.paper_weft),
+                                  std::abs(m.warp - r.paper_warp) / double(r.paper_warp)) * 100;
+      md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.3f} | {:.2f} | {:.0f}x | {:.0f} | {:.1f} | {} |\n", r.name,
+                        m.weft, m.warp, r.paper_weft, r.paper_warp, off, m.total_ms / 1000, paper,
+                        paper / (m.total_ms / 1000), m.peak_kb / 1024.0, m.worst_warp_mm, pass_summary(m));
+    } else {
+      md += fmt::format("| {} | - | {} x {} | - | - | {:.2f} | - | {:.0f} | - | fails: {} |\n", r.name, r.paper_weft,
+                        r.paper_warp, paper, m.peak_kb / 1024.0, m.error);
+    }
+    std::fputs(md.substr(md.rfind("\n| ") + 1).c_str(), stdout);
+    std::fflush(stdout);
+    if (!weave_exe.empty()) {
+      const fs::path dir = tmp / r.recipe;
+      fs::create_directories(dir);
+      cli += fmt::format("| {} | `weave compile examples/table1/{}.weave` | {} |\n", r.name, r.recipe,
+                         time_cli(weave_exe, g_root + "/examples/table1/" + r.recipe + ".weave", dir.string()));
+    }
+  }
+  std::string big_line;
+  if (big && only.empty()) {
+    const std::string mesh = (tmp / "mannequin_front_1m.obj").string();
+    const std::string made = refined_mesh(g_root + "/examples/meshes/mannequin_front.obj", 6, mesh);
+    const Measure m = measure_in_child(job_of(kRows[2], mesh), 1);
+    if (m.ok)
+      big_line = fmt::format("Vest-Front refined to {} (6 x 6 per triangle): {} x {} threads, {:.2f} s, peak {:.0f} MB "
+                             "(goal < 15 s, < 3 GB); per pass (ms): {}\n",
+                             made, m.weft, m.warp, m.total_ms / 1000, m.peak_kb / 1024.0, pass_summary(m));
+    else
+      big_line = fmt::format("Vest-Front refined to {}: fails after peak {:.0f} MB: {}\n", made, m.peak_kb / 1024.0, m.error);
+    std::fputs(big_line.c_str(), stdout);
+  }
+  fs::remove_all(tmp);
+  if (!out_path.empty()) {
+    std::ofstream o(out_path);
+    o << "# Benchmark results\n\nMade by `make bench` (= `scripts/bench build`), single-threaded, best of " << reps
+      << " runs per row, each row in its own process (peak MB = that process's getrusage maxrss, the whole process "
+         "including the loaded mesh). \"ours total\" = compile_surface (every pass from reading the surface to the "
+         "knitting map) + weaving map + extended W-code text, in process. The paper's times are Python on a Ryzen 7 "
+         "5800X; this machine is shared (2 cores, 5 engineers), so times are pessimistic.\n\n"
+      << md << "\n" << big_line << "\n";
+    if (!cli.empty()) o << "End to end, as a user runs it:\n\n| Row | command | wall, peak |\n|---|---|---|\n" << cli;
+  }
+  return 0;
+}

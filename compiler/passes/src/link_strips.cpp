@@ -1,6 +1,7 @@
 // Strip optimisation between neighbouring warps (pass "strips"); idea after Liu et al. 2021, own formulation.
 #include "weave/compiler/link_strips.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -27,9 +28,9 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The steps of the strip graph in coarse units (di on the left warp, dk on the right).
-enum Step : unsigned char { s11, s21, s31, s12, s13, skip_left, skip_right, start };
-constexpr int kStepDi[] = {1, 2, 3, 1, 1, 1, 0};
-constexpr int kStepDk[] = {1, 1, 1, 2, 3, 0, 1};
+enum Step : unsigned char { s11, s21, s31, s12, s13, start };
+constexpr int kStepDi[] = {1, 2, 3, 1, 1};
+constexpr int kStepDk[] = {1, 1, 1, 2, 3};
 
 struct Strip {
   const std::vector<Eigen::Vector3d>& A;  // left warp samples
@@ -121,35 +122,66 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         for (int y = 1; y <= 5; ++y) c += st.rung(a + 1, b + y);
         return o.steep_penalty * (c + term_right[static_cast<std::size_t>(a + 1)]);
       }
-      default: return skip;  // skip_left / skip_right: one coarse step of one warp left unlinked
+      default: return kInf;
     }
   };
 
+  // Coarse steps of a warp that are gaps between pieces: only a skip may cross them.
+  auto gap_in = [](const SampledWarp& w, int from, int count) {
+    for (int c = from; c < from + count; ++c)
+      if (w.gap[static_cast<std::size_t>(2 * c)]) return true;
+    return false;
+  };
+  const bool any_gap = std::find(left.gap.begin(), left.gap.end(), 1) != left.gap.end() ||
+                       std::find(right.gap.begin(), right.gap.end(), 1) != right.gap.end();
+
+  // Shortest path in (i, k) order. Besides the stitch steps, a "jump" from any earlier
+  // bridge (i2 <= i, k2 <= k) leaves the coarse steps in between unlinked at `skip` each;
+  // its best origin is a running 2D prefix minimum of cost - skip (i + k), so jumps cost
+  // O(1) per grid cell. The virtual origin (0, 0) with cost 0 makes any bridge a start.
   const std::size_t n = nodes.size();
   std::vector<double> cost(n, kInf);
   std::vector<int> pred(n, -1);
   std::vector<unsigned char> how(n, start);
-  for (std::size_t v = 0; v < n; ++v) {
-    const auto [i, k] = nodes[v];
-    if (i == 0 || k == 0) cost[v] = skip * (i + k);
-    for (int s = s11; s <= skip_right; ++s) {
-      const int pi = i - kStepDi[s], pk = k - kStepDk[s];
-      if (pi < 0 || pk < 0) continue;
-      const int u = id[static_cast<std::size_t>(pi * W + pk)];
-      if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
-      const double c = cost[static_cast<std::size_t>(u)] + step_cost(pi, pk, s);
-      if (c < cost[v]) {
-        cost[v] = c;
-        pred[v] = u;
-        how[v] = static_cast<unsigned char>(s);
+  struct Best {
+    double v = 0;  // min of cost - skip (i + k) over the dominated region; origin: 0
+    int node = -1;
+  };
+  std::vector<Best> prev_row(static_cast<std::size_t>(W)), row(static_cast<std::size_t>(W));
+  for (int i = 0; i <= mA; ++i) {
+    for (int k = 0; k <= mB; ++k) {
+      Best dom = prev_row[static_cast<std::size_t>(k)];  // i2 < i, k2 <= k
+      if (k > 0 && row[static_cast<std::size_t>(k) - 1].v < dom.v) dom = row[static_cast<std::size_t>(k) - 1];
+      const int v = id[static_cast<std::size_t>(i * W + k)];
+      if (v >= 0) {
+        const std::size_t uv = static_cast<std::size_t>(v);
+        cost[uv] = dom.v + skip * (i + k);
+        pred[uv] = dom.node;
+        how[uv] = start;
+        for (int st_ = s11; st_ <= s13; ++st_) {
+          const int pi = i - kStepDi[st_], pk = k - kStepDk[st_];
+          if (pi < 0 || pk < 0) continue;
+          const int u = id[static_cast<std::size_t>(pi * W + pk)];
+          if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
+          if (any_gap && (gap_in(left, pi, kStepDi[st_]) || gap_in(right, pk, kStepDk[st_]))) continue;
+          const double c = cost[static_cast<std::size_t>(u)] + step_cost(pi, pk, st_);
+          if (c < cost[uv]) {
+            cost[uv] = c;
+            pred[uv] = u;
+            how[uv] = static_cast<unsigned char>(st_);
+          }
+        }
+        const double val = cost[uv] - skip * (i + k);
+        if (val < dom.v) dom = {val, v};
       }
+      row[static_cast<std::size_t>(k)] = dom;
     }
+    std::swap(prev_row, row);
   }
   int best = -1;
   double best_cost = kInf;
   for (std::size_t v = 0; v < n; ++v) {
     const auto [i, k] = nodes[v];
-    if (i != mA && k != mB) continue;
     const double c = cost[v] + skip * ((mA - i) + (mB - k));
     if (c < best_cost) {
       best_cost = c;
@@ -172,6 +204,7 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
     const int v = path[p];
     const auto [pi, pk] = nodes[static_cast<std::size_t>(pred[static_cast<std::size_t>(v)])];
     const int a = 2 * pi, b = 2 * pk;
+    const auto [ci, ck] = nodes[static_cast<std::size_t>(v)];
     switch (how[static_cast<std::size_t>(v)]) {
       case s11: quad(a, b); quad(a + 1, b + 1); break;
       case s21:
@@ -192,7 +225,7 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         res.apex_right.push_back(st.A[static_cast<std::size_t>(a + 1)]);
         break;
       }
-      default: res.uncovered += 2; break;
+      default: res.uncovered += 2 * ((ci - pi) + (ck - pk)); break;  // a jump
     }
   }
   return res;
@@ -232,6 +265,9 @@ StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& option
         WEAVE_ASSERT(f.right_seg > last_r && f.right_seg < R.segments(), "right segments out of order in strip");
         last_r = f.right_seg;
       }
+      WEAVE_ASSERT((f.left_seg < 0 || !L.gap[static_cast<std::size_t>(f.left_seg)]) &&
+                       (f.right_seg < 0 || !R.gap[static_cast<std::size_t>(f.right_seg)]),
+                   "a stitch lies on a gap between warp pieces");
       if (f.kind == FaceKind::tri_left) WEAVE_ASSERT(f.apex >= 0 && f.apex <= R.segments(), "apex off the right warp");
       if (f.kind == FaceKind::tri_right) WEAVE_ASSERT(f.apex >= 0 && f.apex <= L.segments(), "apex off the left warp");
       mesh.columns[static_cast<std::size_t>(j)].push_back(static_cast<int>(mesh.faces.size()));

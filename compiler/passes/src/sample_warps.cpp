@@ -35,19 +35,38 @@ std::vector<SampledWarp> sample_warps(const std::vector<WarpPolyline>& polylines
   std::vector<SampledWarp> out;
   out.reserve(polylines.size());
   std::vector<double> cum;
+  std::vector<Eigen::Vector3d> piece;
   for (std::size_t w = 0; w < polylines.size(); ++w) {
-    const auto& pts = polylines[w].points;
-    WEAVE_ASSERT(pts.size() >= 2, "warp " + std::to_string(w + 1) + " has fewer than two points");
-    cum.assign(pts.size(), 0.0);
-    for (std::size_t i = 1; i < pts.size(); ++i) cum[i] = cum[i - 1] + (pts[i] - pts[i - 1]).norm();
-    const double length = cum.back();
-    int pairs = static_cast<int>(std::lround(length / (2.0 * s_h)));
-    if (pairs < 1) pairs = 1;
+    const auto& pl = polylines[w];
+    const auto& begins = pl.piece_begin;
+    WEAVE_ASSERT(!begins.empty() && begins.front() == 0, "warp " + std::to_string(w + 1) + ": pieces must start at point 0");
     SampledWarp sw;
-    sw.distance_mm = polylines[w].distance_mm;
-    sw.length_mm = length;
-    sw.points = resample(pts, cum, 2 * pairs);
-    WEAVE_ASSERT(sw.segments() == 2 * pairs && sw.segments() >= 2, "sampling produced an odd segment count");
+    sw.distance_mm = pl.distance_mm;
+    for (std::size_t p = 0; p < begins.size(); ++p) {
+      const std::size_t b = static_cast<std::size_t>(begins[p]);
+      const std::size_t e = p + 1 < begins.size() ? static_cast<std::size_t>(begins[p + 1]) : pl.points.size();
+      WEAVE_ASSERT(e <= pl.points.size() && e >= b + 2,
+                   "warp " + std::to_string(w + 1) + " has a piece with fewer than two points");
+      piece.assign(pl.points.begin() + static_cast<long>(b), pl.points.begin() + static_cast<long>(e));
+      cum.assign(piece.size(), 0.0);
+      for (std::size_t i = 1; i < piece.size(); ++i) cum[i] = cum[i - 1] + (piece[i] - piece[i - 1]).norm();
+      const double length = cum.back();
+      int pairs = static_cast<int>(std::lround(length / (2.0 * s_h)));
+      if (pairs < 1) pairs = 1;
+      const auto samples = resample(piece, cum, 2 * pairs);
+      if (p > 0) {  // the gap: two off-surface segments through the chord's midpoint
+        const Eigen::Vector3d mid = 0.5 * (sw.points.back() + samples.front());
+        sw.points.push_back(mid);
+        sw.gap.insert(sw.gap.end(), 2, 1);
+      }
+      sw.points.insert(sw.points.end(), samples.begin(), samples.end());
+      sw.gap.insert(sw.gap.end(), static_cast<std::size_t>(2 * pairs), 0);
+      sw.length_mm += length;
+    }
+    WEAVE_ASSERT(sw.segments() % 2 == 0 && sw.segments() >= 2 && sw.gap.size() == static_cast<std::size_t>(sw.segments()),
+                 "sampling produced an odd segment count");
+    WEAVE_ASSERT(sw.points.front() == pl.points.front() && sw.points.back() == pl.points.back(),
+                 "sampling moved a warp's ends");
     out.push_back(std::move(sw));
   }
   return out;

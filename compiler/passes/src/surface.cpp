@@ -12,6 +12,7 @@
 #include "weave/compiler/length_control.hpp"
 #include "weave/compiler/link_strips.hpp"
 #include "weave/compiler/stitch_output.hpp"
+#include "weave/geom/warp_curves.hpp"
 #include "weave/wcode/knit_text.hpp"
 
 namespace weave::compiler {
@@ -179,8 +180,16 @@ SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> war
 }
 
 SurfaceResult compile_surface(const SurfaceJob& job) {
-  throw lang::UserError(lang::Diagnostic::at(lang::Severity::error, job.surface.where,
-                                             "surface pieces are not supported yet; use `knitmap = \"FILE.knit\"`"));
+  // The geometry passes (surface -> ... -> isocurves) time and dump themselves.
+  geom::WarpCurves geometry = geom::warp_curves(job);
+  std::vector<WarpPolyline> warps;
+  warps.reserve(geometry.curves.size());
+  for (auto& c : geometry.curves) warps.push_back({c.distance_mm, std::move(c.points), std::move(c.piece_begin)});
+  SurfaceResult out = compile_warps(job, std::move(warps), std::move(geometry.timings));
+  out.warnings.insert(out.warnings.begin(), geometry.warnings.begin(), geometry.warnings.end());
+  out.stats["mesh_vertices"] = static_cast<double>(geometry.V.rows());
+  out.stats["mesh_faces"] = static_cast<double>(geometry.F.rows());
+  return out;
 }
 
 }  // namespace weave::compiler

@@ -52,8 +52,9 @@ struct LinkOptions {
 /// Links warp j and j + 1 for every j by a shortest path over candidate bridges
 /// ("coarse" sample pairs (2i, 2k) closer than s_w + 2 s_h, consistently oriented), with
 /// steps 1:1 (two quads), 2:1 and 1:2 (two quads and one short-row turn: two triangles
-/// sharing an apex), 3:1 and 1:3 (two turns, penalised), and unlinked-segment steps at
-/// high cost. A step costs the length of the rungs it adds; a turn adds
+/// sharing an apex), 3:1 and 1:3 (two turns, penalised), and jumps that leave coarse
+/// steps unlinked at skip_weight * s_w each (warps overhanging a steep edge, gaps between
+/// a warp's pieces; any bridge may start or end the path, paying for what it leaves). A step costs the length of the rungs it adds; a turn adds
 /// apex_weight * s_w * (1 - exp(-(d / 2 s_h)^2)), d = distance to the nearest same-side
 /// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns.
 /// Turn layout (what the knitting-map pass relies on): a right-ending turn's two
@@ -61,10 +62,12 @@ struct LinkOptions {
 /// (2u+1, 2u+2); quads preserve segment parity, so each row has one parity.
 ///
 /// In:  >= 2 sampled warps, left to right. Out: the stitch mesh (warps moved in).
+/// A gap between two pieces of a warp (off the surface) is only ever crossed by a skip.
 /// Postconditions (checked): per column, faces use each warp segment at most once and
-/// in increasing order on both sides; triangle apices lie on the face's other warp.
-/// Complexity: O(M * A * B) for candidate bridges (A, B: samples per warp; M columns)
-/// and O(M * C) for the shortest paths (C <= A * B candidates, ~8 A in practice).
+/// in increasing order on both sides, never a gap segment; triangle apices lie on the
+/// face's other warp.
+/// Complexity: O(M * A * B) for candidate bridges and jump minima (A, B: coarse samples
+/// per warp; M columns), O(M * C) for the stitch steps (C candidates, ~4-8 A in practice).
 StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& options);
 
 }  // namespace weave::compiler

@@ -7,4 +7,5 @@ weave_test(test_passes
     test_length_control.cpp
     test_pipeline.cpp
     test_analytic_surfaces.cpp
+    test_mesh_surfaces.cpp
   LIBS weave::compiler)

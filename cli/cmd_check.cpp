@@ -5,6 +5,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "weave/runtime/load.hpp"
 #include "weave/wcode/load_source.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
@@ -28,6 +29,9 @@ int run_check(const CheckCliOptions& o) {
   if (!o.quiet)
     fmt::print("{}: ok: {} rows x {} warps (machine limit {} warps, from {})\n", o.file, r.summary.rows,
                r.summary.warps, r.summary.machine_warps, r.summary.machine_source);
+  // Dry run on the simulator (runtime): every motion's interlocks, time and thread estimate.
+  const std::string dry = runtime::dry_run_program(r.program, src, r.summary.machine_warps);
+  if (!o.quiet) fmt::print("{}: {}\n", o.file, dry);
   return ok;
 }
 

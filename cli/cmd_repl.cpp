@@ -1,10 +1,53 @@
-// `weave repl`: placeholder until its issue lands.
+// `weave repl`: step a job by hand, inspect the machine, issue raw motions (libedit on a terminal, stdin otherwise).
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <unistd.h>
+
 #include "command.hpp"
+#include "weave/hal/backends.hpp"
+#include "weave/runtime/load.hpp"
+#include "weave/runtime/repl.hpp"
 
 namespace weave::cli {
 
+namespace {
+
+struct ReplOptions {
+  std::string file;
+  std::string backend = "sim";
+  std::string profile;
+  double speed = 0;
+  std::string state;
+};
+
+int run_repl_command(const ReplOptions& o) {
+  const hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  std::optional<runtime::Job> job;
+  if (!o.file.empty()) job = runtime::load_job(o.file, profile);
+  hal::BackendOptions bo;
+  bo.speed = o.speed;
+  bo.state_path = o.state;
+  auto machine = hal::open_backend(o.backend, profile, bo);
+  const bool terminal = ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
+  const bool color = ::isatty(STDOUT_FILENO) && !std::getenv("NO_COLOR");
+  runtime::Repl repl(std::move(job), *machine, stdout, stderr, color);
+  return runtime::run_repl(repl, terminal);
+}
+
+}  // namespace
+
 void register_repl(Registry& r) {
-  r.add("repl", "(not built yet)", [] { return static_cast<int>(internal); });
+  auto o = std::make_shared<ReplOptions>();
+  CLI::App* app = r.add("repl", "Step a W-code job row by row at the machine (type `help` inside)",
+                        [o] { return run_repl_command(*o); });
+  app->add_option("FILE", o->file, "the W-code file (.wcode); optional for raw commands only")->type_name("FILE");
+  app->add_option("--backend", o->backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
+  app->add_option("--profile", o->profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
+  app->add_option("--speed", o->speed, "simulator: play X times faster than real (default: instantly)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("X");
+  app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
 }
 
 }  // namespace weave::cli

@@ -1,10 +1,140 @@
-// `weave run`: placeholder until its issue lands.
+// `weave run`: execute a W-code job on a backend, with progress, log, report, journal and resume.
+#include <cstdio>
+#include <memory>
+#include <unistd.h>
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
 #include "command.hpp"
+#include "weave/hal/backends.hpp"
+#include "weave/hal/durable_file.hpp"
+#include "weave/runtime/console.hpp"
+#include "weave/runtime/load.hpp"
+#include "weave/runtime/report.hpp"
 
 namespace weave::cli {
 
+namespace {
+
+struct RunOptions {
+  std::string file;
+  std::string backend = "sim";
+  std::string profile;
+  std::string report;
+  double speed = 0;
+  std::string state;
+  std::string journal;
+  bool resume = false;
+  bool yes = false;
+  std::string log;
+  bool quiet = false;
+};
+
+int run_job(const RunOptions& o) {
+  if (o.resume && o.journal.empty()) {
+    fmt::print(stderr, "weave run: --resume needs --journal FILE (the journal of the job to continue)\n");
+    return bad_usage;
+  }
+  if (o.resume && o.backend == "sim" && o.state.empty()) {
+    fmt::print(stderr, "weave run: --resume on the simulator needs --state FILE: without it the simulated machine "
+                       "keeps nothing between runs\n");
+    return bad_usage;
+  }
+  const hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  // Everything about the file is checked before the machine is even opened.
+  const runtime::Job job = runtime::load_job(o.file, profile);
+  hal::BackendOptions bo;
+  bo.speed = o.speed;
+  bo.state_path = o.state;
+  auto machine = hal::open_backend(o.backend, profile, bo);
+
+  std::optional<runtime::JournalContents> contents;
+  std::optional<runtime::Journal> journal;
+  if (!o.journal.empty()) {
+    if (o.resume) {
+      contents = runtime::Journal::read(o.journal, job.sha256);
+      journal.emplace(runtime::Journal::reopen(o.journal, *contents));
+    } else {
+      journal.emplace(runtime::Journal::create(o.journal, job.sha256, job.steps.size()));
+    }
+  }
+  std::unique_ptr<runtime::CommandLog> log;
+  if (!o.log.empty()) log = std::make_unique<runtime::CommandLog>(o.log);
+
+  std::atomic<int>& interrupts = runtime::install_interrupt_handler();
+  runtime::ConsoleOperator op(o.yes, interrupts, stderr, log.get());
+  runtime::Progress progress(job, stderr, ::isatty(STDERR_FILENO) != 0, o.speed);
+  if (!o.quiet) {
+    try {
+      progress.set_estimate(nlohmann::json::parse(runtime::dry_run(job, profile)).at("machine_seconds").get<double>());
+    } catch (const lang::UserError&) {
+      // The real run reports the violation with its context; the bar extrapolates meanwhile.
+    }
+  }
+  runtime::Executor* exp = nullptr;
+  auto observer = [&](const runtime::Event& e) {
+    if (log) log->event(e, machine->state());
+    if (!o.quiet && exp) progress.event(e, *exp, machine->state());
+  };
+  runtime::Executor ex(job, *machine, journal ? &*journal : nullptr, &op, observer);
+  exp = &ex;
+  ex.interrupts = &interrupts;
+  if (log) log->write(fmt::format("{} {} on backend {} (machine `{}`, {} rows, {} warps)",
+                                  o.resume ? "resume" : "start", o.file, o.backend, profile.name, job.rows, job.warps));
+  if (contents) ex.resume(*contents);
+  if (journal) journal->start();
+
+  auto write_report = [&](const std::string& error) {
+    if (!o.report.empty()) hal::write_file_atomic(o.report, runtime::report_json(ex, *machine, error));
+  };
+  runtime::Executor::Outcome outcome{};
+  try {
+    outcome = ex.run();
+  } catch (const lang::UserError& e) {
+    progress.finish();
+    write_report(e.diagnostics().str());
+    if (log) log->write("stopped on error: " + e.diagnostics().str());
+    throw;
+  }
+  progress.finish();
+  write_report("");
+  const hal::MachineState s = machine->state();
+  if (outcome != runtime::Executor::Outcome::finished) {
+    std::string why = ex.stop_reason();
+    if (!op.refusal().empty()) why += ": " + op.refusal();
+    fmt::print(stderr, "weave run: {}; {} of {} rows woven{}\n", why, ex.rows_woven(), job.rows,
+               journal ? fmt::format("; continue with --resume --journal {}", o.journal) : std::string());
+    if (log) log->write(why);
+    return bad_input;
+  }
+  if (!o.quiet)
+    fmt::print("{}: {} of {} rows woven on `{}`, estimated {:.1f} min of machine time, weft {:g} mm{}\n", o.file,
+               ex.rows_woven(), job.rows, o.backend, s.clock_s / 60, s.weft_mm,
+               o.report.empty() ? "" : "; report " + o.report);
+  if (log) log->write(fmt::format("finished: {} rows", ex.rows_woven()));
+  return ok;
+}
+
+}  // namespace
+
 void register_run(Registry& r) {
-  r.add("run", "(not built yet)", [] { return static_cast<int>(internal); });
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* app = r.add("run", "Run a W-code job on a machine backend (sim: dry run with time and thread estimates)",
+                        [o] { return run_job(*o); });
+  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required()->type_name("FILE");
+  app->add_option("--backend", o->backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
+  app->add_option("--profile", o->profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
+  app->add_option("--report", o->report, "write the run report (JSON) here")->type_name("R.json");
+  app->add_option("--speed", o->speed, "simulator: play X times faster than the real machine (default: instantly)")
+      ->check(CLI::NonNegativeNumber)
+      ->type_name("X");
+  app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
+  app->add_option("--journal", o->journal, "record every command durably here (for --resume)")->type_name("FILE");
+  app->add_flag("--resume", o->resume, "continue the job recorded in --journal after a crash or stop");
+  app->add_flag("-y,--yes", o->yes, "confirm W-code pauses automatically (logged); for unattended runs");
+  app->add_option("--log", o->log, "append a timestamped line per command to this file")->type_name("FILE");
+  app->add_flag("-q,--quiet", o->quiet, "no progress and no summary");
 }
 
 }  // namespace weave::cli

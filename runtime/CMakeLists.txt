@@ -5,6 +5,7 @@ add_library(weave_runtime
   src/journal.cpp
   src/digest.cpp
   src/report.cpp
+  src/load.cpp
   src/console.cpp
   src/repl.cpp
   src/repl_input.cpp

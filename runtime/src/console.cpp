@@ -8,6 +8,8 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+
 #include <fmt/core.h>
 
 #include "weave/lang/diagnostics.hpp"
@@ -81,35 +83,34 @@ void CommandLog::event(const Event& e, const hal::MachineState& machine) {
 Progress::Progress(const Job& job, std::FILE* out, bool terminal, double speed)
     : job_(job), out_(out), terminal_(terminal), speed_(speed), t0_(std::chrono::steady_clock::now()) {}
 
+void Progress::set_estimate(double machine_total_s) { machine_total_s_ = machine_total_s; }
+
 void Progress::event(const Event& e, const Executor& ex, const hal::MachineState& machine) {
-  if (e.kind != Event::Kind::done || !e.step) return;
-  if (e.step->op != wcode::Op::shuttle && e.step->op != wcode::Op::end) return;
-  if (rows_at_start_ < 0) rows_at_start_ = ex.rows_woven() - (e.step->op == wcode::Op::shuttle ? 1 : 0);
+  if (e.kind != Event::Kind::done || !e.step || e.step->op != wcode::Op::shuttle) return;
+  if (rows_at_start_ < 0) rows_at_start_ = ex.rows_woven() - 1;
   const int done = ex.rows_woven();
   const int total = job_.rows;
   const double pct = total > 0 ? 100.0 * done / total : 100.0;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  const double machine_per_row = done > 0 ? machine.clock_s / done : 0;
-  const double machine_left = machine_per_row * (total - done);
+  const double machine_total = machine_total_s_ > 0 ? machine_total_s_ : machine.clock_s / done * total;
+  const double machine_left = std::max(0.0, machine_total - machine.clock_s);
   double eta = 0;
   if (speed_ > 0)
     eta = machine_left / speed_;
   else if (done > rows_at_start_)
     eta = elapsed / (done - rows_at_start_) * (total - done);
-  const std::string text =
-      fmt::format("row {}/{} {:5.1f}%  elapsed {}  ETA {}  (machine {:.1f} of ~{:.1f} min)", done, total, pct,
-                  clock_text(elapsed), clock_text(eta), machine.clock_s / 60, (machine.clock_s + machine_left) / 60);
+  const std::string tail = fmt::format(" {:5.1f}%  elapsed {}  ETA {}  (machine time {:.1f} of {:.1f} min)", pct,
+                                       clock_text(elapsed), clock_text(eta), machine.clock_s / 60, machine_total / 60);
   if (terminal_) {
     constexpr int width = 24;
     const int filled = total > 0 ? done * width / total : width;
     const std::string bar = std::string(static_cast<std::size_t>(filled), '#') +
                             std::string(static_cast<std::size_t>(width - filled), '-');
-    const auto cut = text.find(' ', 4);  // after "row K/N"
-    fmt::print(out_, "\r\033[K{} [{}]{}", text.substr(0, cut), bar, text.substr(cut));
+    fmt::print(out_, "\r\033[Krow {}/{} [{}]{}", done, total, bar, tail);
     std::fflush(out_);
     drawn_ = true;
   } else {
-    fmt::print(out_, "{}\n", text);
+    fmt::print(out_, "row {}/{}{}\n", done, total, tail);
   }
 }
 

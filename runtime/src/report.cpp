@@ -10,7 +10,7 @@
 
 namespace weave::runtime {
 
-std::string report_json(const Executor& ex, const hal::Machine& machine) {
+std::string report_json(const Executor& ex, const hal::Machine& machine, const std::string& error) {
   const Job& job = ex.job();
   const hal::MachineState s = machine.state();
   nlohmann::ordered_json j;
@@ -21,6 +21,7 @@ std::string report_json(const Executor& ex, const hal::Machine& machine) {
   j["machine"] = machine.profile().name;
   j["completed"] = ex.finished();
   j["stopped"] = ex.stop_reason().empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(ex.stop_reason());
+  j["error"] = error.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(error);
   j["rows_total"] = job.rows;
   j["rows_woven"] = ex.rows_woven();
   std::size_t commands = 0;

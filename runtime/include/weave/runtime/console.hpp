@@ -36,12 +36,14 @@ private:
 std::string utc_timestamp();
 
 /// Progress after every row: on a terminal one line redrawn in place
-///   row 12/138 [####------------------]   8.7%  elapsed 0:00:12  ETA 0:02:05  (machine 12.2 of 140.8 min)
+///   row 12/138 [##----------------------]   8.7%  elapsed 0:00:12  ETA 0:02:05  (machine time 12.7 of 140.8 min)
 /// otherwise one plain line per row. ETA is wall time: machine time left / speed when
 /// pacing, else extrapolated from this run's rows.
 class Progress {
 public:
   Progress(const Job& job, std::FILE* out, bool terminal, double speed);
+  /// The whole job's machine time (e.g. from a dry run); otherwise extrapolated per row.
+  void set_estimate(double machine_total_s);
   void event(const Event& e, const Executor& ex, const hal::MachineState& machine);
   /// Ends the in-place line (terminal) before other output.
   void finish();
@@ -51,6 +53,7 @@ private:
   std::FILE* out_;
   bool terminal_;
   double speed_;
+  double machine_total_s_ = 0;
   std::chrono::steady_clock::time_point t0_;
   int rows_at_start_ = -1;
   bool drawn_ = false;

@@ -10,8 +10,9 @@ namespace weave::runtime {
 /// JSON text (stable key order) with at least: rows_woven, rows_total, completed,
 /// estimated_minutes (the machine clock since A, so a resumed job reports the whole job),
 /// warp_consumption_mm (one entry per warp of the job, from the machine's beam
-/// accounting), weft_consumption_mm, and `resumed` (null, or what the resume found).
-std::string report_json(const Executor& ex, const hal::Machine& machine);
+/// accounting), weft_consumption_mm, `resumed` (null, or what the resume found) and
+/// `error` (null, or why the run stopped on a violation or fault).
+std::string report_json(const Executor& ex, const hal::Machine& machine, const std::string& error = "");
 
 /// Runs `job` on a fresh in-memory simulator of `profile`, instantly, with every pause
 /// auto-confirmed: the dry run of `weave check`. Returns the report JSON. Throws

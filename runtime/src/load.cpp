@@ -1,0 +1,28 @@
+// From a W-code file to a Job: one read through the shared reader/validator, one lowering.
+#include "weave/runtime/load.hpp"
+
+#include "weave/runtime/digest.hpp"
+#include "weave/runtime/report.hpp"
+#include "weave/wcode/load_source.hpp"
+#include "weave/wcode/wcode_reader.hpp"
+
+namespace weave::runtime {
+
+Job load_job(const std::string& path, const hal::Profile& profile, std::FILE* warnings) {
+  auto src = wcode::load_source(path);
+  wcode::CheckOptions opt;
+  opt.machine_warps = profile.warps;
+  wcode::CheckResult r = wcode::check_wcode(*src, opt);
+  if (!r.ok()) throw lang::UserError(r.diagnostics);
+  if (warnings && !r.diagnostics.empty()) r.diagnostics.print(warnings);
+  return plan(r.program, profile, src, sha256_hex(src->text()));
+}
+
+std::string dry_run_program(const wcode::Program& program, const lang::SourcePtr& src, int machine_warps) {
+  hal::Profile profile = hal::Profile::prototype();
+  if (machine_warps > 0) profile.warps = machine_warps;
+  const Job job = plan(program, profile, src, src ? sha256_hex(src->text()) : "");
+  return dry_run_summary(dry_run(job, profile));
+}
+
+}  // namespace weave::runtime

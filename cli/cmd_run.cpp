@@ -54,7 +54,7 @@ int run_job(const RunOptions& o) {
   if (!o.journal.empty()) {
     if (o.resume) {
       contents = runtime::Journal::read(o.journal, job.sha256);
-      journal.emplace(runtime::Journal::reopen(o.journal, *contents));
+      journal.emplace(runtime::Journal::reopen(o.journal, *contents, job.sha256, job.steps.size()));
     } else {
       journal.emplace(runtime::Journal::create(o.journal, job.sha256, job.steps.size()));
     }

@@ -171,6 +171,13 @@ void Executor::resume(const JournalContents& c) {
     return lang::UserError(fmt::format("cannot resume from journal {}: {}",
                                        journal_ ? journal_->path() : std::string("?"), why));
   };
+  if (c.unstarted) {
+    resume_ = ResumeInfo{};
+    resume_.resumed = true;
+    resume_.torn_tail = c.torn_tail;
+    emit(Event::Kind::resume, job_.steps.empty() ? nullptr : &job_.steps[0], "the journal was cut before the job began: starting it");
+    return;
+  }
   if (c.steps != job_.steps.size())
     throw refuse(fmt::format("it records a job of {} steps, this one has {}", c.steps, job_.steps.size()));
   std::size_t pos = 0;

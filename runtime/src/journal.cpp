@@ -100,7 +100,12 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
                                        "inspect the machine, delete the journal and start the job again)",
                                        path, i + 1, why));
   };
-  if (lines.empty()) throw lang::UserError(fmt::format("journal {} has no header: it is not a weave journal", path));
+  if (lines.empty()) {
+    // Cut while its header was being written: nothing can have moved yet.
+    c.unstarted = true;
+    c.torn_tail = !text.empty();
+    return c;
+  }
   for (std::size_t i = 0; i < lines.size(); ++i) {
     auto body = checked_body(lines[i].second);
     if (!body) {
@@ -154,14 +159,17 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
   return c;
 }
 
-Journal Journal::reopen(const std::string& path, const JournalContents& contents) {
+Journal Journal::reopen(const std::string& path, const JournalContents& contents, const std::string& sha256,
+                        std::size_t steps) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
   if (fd < 0) os_fail("open", path);
   if (::ftruncate(fd, static_cast<off_t>(contents.good_bytes)) != 0) {
     ::close(fd);
     os_fail("truncate the torn tail of", path);
   }
-  return Journal(path, fd);
+  Journal j(path, fd);
+  if (contents.unstarted) j.append(fmt::format("weave-journal 1 sha256={} steps={}", sha256, steps));
+  return j;
 }
 
 Journal::Journal(Journal&& o) noexcept : path_(std::move(o.path_)), fd_(o.fd_) { o.fd_ = -1; }

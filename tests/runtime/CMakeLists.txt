@@ -3,5 +3,5 @@ weave_test(test_hal
   SOURCES hal/interlocks_test.cpp hal/sim_test.cpp hal/backends_test.cpp
   LIBS weave::hal)
 weave_test(test_runtime
-  SOURCES executor_test.cpp journal_test.cpp
+  SOURCES executor_test.cpp journal_test.cpp cli_run_test.cpp repl_test.cpp
   LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)

@@ -22,9 +22,10 @@ public:
     p_.statements.emplace_back(wcode::Directive{std::move(name), std::move(args), ++line_});
     return *this;
   }
-  /// `rows` rows of width `warps`: alternating lift patterns, all warps released, D0/D1 alternating.
-  ProgramBuilder& rows(int rows, int warps) {
-    for (int r = 0; r < rows; ++r) {
+  /// `rows` rows of width `warps`: alternating lift patterns, most warps released, D alternating
+  /// starting with D`first`.
+  ProgramBuilder& rows(int rows, int warps, int first = 0) {
+    for (int r = first; r < rows + first; ++r) {
       std::string b, c;
       for (int w = 0; w < warps; ++w) {
         b.push_back(((w + r) % 2) ? '1' : '0');

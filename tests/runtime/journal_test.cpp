@@ -67,7 +67,7 @@ TEST_CASE("journal: records round-trip; torn tail tolerated; corruption and fore
     CHECK(t.torn_tail);
     CHECK(t.in_flight == std::size_t{2});
     {
-      auto j = runtime::Journal::reopen(path, t);
+      auto j = runtime::Journal::reopen(path, t, "abc", 5);
       j.done(2);
     }
     CHECK(slurp(path) == before + runtime::Journal::record("done 2"));
@@ -127,7 +127,7 @@ TEST_CASE("resume: a crash before any motion of the job resumes to the uninterru
     }
     RecordingMachine m(p, state);
     const auto contents = runtime::Journal::read(jpath, job.sha256);
-    auto journal = runtime::Journal::reopen(jpath, contents);
+    auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
     journal.start();
     runtime::Executor ex(job, m, &journal, &yes);
     ex.resume(contents);
@@ -162,7 +162,7 @@ TEST_CASE("resume: a state file of another job is refused", "[runtime][resume]")
   }
   RecordingMachine m(p, state);
   const auto contents = runtime::Journal::read(jpath, "h");
-  auto journal = runtime::Journal::reopen(jpath, contents);
+  auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
   runtime::Executor ex(job, m, &journal);
   CHECK_THROWS_WITH(ex.resume(contents), Catch::Contains("does not belong to this job"));
 }

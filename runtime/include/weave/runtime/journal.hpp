@@ -17,6 +17,8 @@ namespace weave::runtime {
 ///   ack <stmt>                                                    (an operator pause was confirmed)
 /// A torn last record (no newline, or a bad checksum on the last line) is a crash while
 /// appending and is dropped; a bad record followed by good ones is corruption: refused.
+/// A journal that is empty or holds only a torn header was cut before anything moved: it
+/// reads as `unstarted` and reopen() writes the header again.
 struct JournalContents {
   std::string sha256;
   std::size_t steps = 0;
@@ -25,6 +27,7 @@ struct JournalContents {
   int starts = 0;                      ///< runs that used this journal
   bool torn_tail = false;              ///< a torn last record was dropped
   std::size_t good_bytes = 0;          ///< length of the valid prefix
+  bool unstarted = false;              ///< no complete header: the job never started
 };
 
 class Journal {
@@ -35,8 +38,10 @@ public:
   /// Reads `path` for a resume; throws lang::UserError when missing, corrupt, or written
   /// for another W-code file (header hash != `sha256`).
   static JournalContents read(const std::string& path, const std::string& sha256);
-  /// Opens `path` for appending after read(), cutting a torn tail first.
-  static Journal reopen(const std::string& path, const JournalContents& contents);
+  /// Opens `path` for appending after read(), cutting a torn tail first (and writing the
+  /// header with `sha256`/`steps` when the journal was unstarted).
+  static Journal reopen(const std::string& path, const JournalContents& contents, const std::string& sha256,
+                        std::size_t steps);
 
   Journal(Journal&&) noexcept;
   Journal& operator=(Journal&&) noexcept;

@@ -1,0 +1,227 @@
+// End-to-end tests of `weave run` and `weave check`: examples, report, refusals before motion, journal, kill -9 and resume.
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "data_path.hpp"
+#include "process.hpp"
+#include "temp_dir.hpp"
+#include "weave/wcode/wcode_reader.hpp"
+
+using namespace weave;
+using weave::test::TempDir;
+
+namespace {
+
+const std::vector<std::string> kExamples{"sample1", "sample2", "sample3"};
+
+std::string example(const std::string& name) { return test::data_path("acceptance/knit/" + name + ".wcode"); }
+
+std::string slurp(const std::string& path) {
+  std::string t;
+  hal::read_file_if_exists(path, t);
+  return t;
+}
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
+
+/// The report without the fields that describe how the run went (not what the machine did).
+nlohmann::json essentials(nlohmann::json j) {
+  j.erase("resumed");
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("weave run: every example runs on the simulator within 15% of Table 2 with exact warp accounting",
+          "[runtime][cli]") {
+  for (const auto& name : kExamples) {
+    TempDir dir("example");
+    const std::string report = dir.file("r.json");
+    const auto r = test::run({test::weave_exe(), "run", example(name), "--backend", "sim", "--report", report, "-q"},
+                             dir.path().string());
+    INFO(name << ": " << r.err);
+    REQUIRE(r.exit_code == 0);
+    const auto j = read_json(report);
+    const auto program = wcode::load_wcode(example(name));
+    int rows = 0;
+    std::vector<double> expected;
+    for (const auto& st : program.statements) {
+      const auto* in = std::get_if<wcode::Instruction>(&st);
+      if (!in) continue;
+      if (in->op == wcode::Op::shuttle) ++rows;
+      if (in->op == wcode::Op::release) {
+        expected.resize(in->bits.size(), 0.0);
+        for (std::size_t w = 0; w < in->bits.size(); ++w) expected[w] += in->bits[w] * 2.0;  // s_h = 2 mm
+      }
+    }
+    CHECK(j["completed"] == true);
+    CHECK(j["rows_woven"] == rows);
+    // Table 2: 140 min for 138 rows (hemisphere), i.e. 60.9 s per row.
+    const double minutes_per_row = j["estimated_minutes"].get<double>() / rows;
+    CHECK(minutes_per_row == Approx(140.0 / 138.0).epsilon(0.15));
+    CHECK(j["warp_consumption_mm"].get<std::vector<double>>() == expected);
+    CHECK(j["weft_consumption_mm"].get<double>() == Approx(rows * expected.size() * 2.0));
+  }
+}
+
+TEST_CASE("weave check: validates, then dry-runs on the simulator", "[runtime][cli]") {
+  TempDir dir("check");
+  const auto r = test::run({test::weave_exe(), "check", example("sample1")}, dir.path().string());
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("dry run: 18 rows") && Catch::Contains("min"));
+}
+
+TEST_CASE("weave run: malformed or too-wide W-code is refused before any motion with exit 1", "[runtime][cli]") {
+  TempDir dir("refuse");
+  const std::string state = dir.file("state.json");
+  const std::string journal = dir.file("j.journal");
+  auto refused = [&](const std::string& text, const std::string& expect) {
+    const std::string file = dir.file("bad.wcode");
+    hal::write_file_atomic(file, text);
+    const auto r = test::run({test::weave_exe(), "run", file, "--backend", "sim", "--state", state, "--journal",
+                              journal, "-q"},
+                             dir.path().string());
+    INFO(r.err);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.err, Catch::Contains(expect));
+    CHECK_FALSE(std::filesystem::exists(state));    // the machine never moved (nothing to persist)
+    CHECK_FALSE(std::filesystem::exists(journal));  // no command began
+  };
+  refused("A\nB01x1\nC1111\nD0\nE\n", "bad.wcode:2");
+  refused("A\nB0101\nC1111\nD0\n", "E");
+  refused("B0101\nC1111\nD0\nE\n", "A");
+  std::string wide = "A\nB";
+  for (int i = 0; i < 101; ++i) wide.push_back(i % 2 ? '1' : '0');
+  wide += "\nC" + std::string(101, '1') + "\nD0\nE\n";
+  refused(wide, "101");
+  const auto r = test::run({test::weave_exe(), "run", dir.file("missing.wcode")}, dir.path().string());
+  CHECK(r.exit_code == 1);
+}
+
+TEST_CASE("weave run: backends are chosen by name; mcu and gpio are not available at this stage", "[runtime][cli]") {
+  TempDir dir("backend");
+  for (const std::string b : {"mcu", "gpio"}) {
+    const auto r = test::run({test::weave_exe(), "run", example("sample1"), "--backend", b}, dir.path().string());
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.err, Catch::Contains("not available in this build/stage"));
+  }
+  const auto r = test::run({test::weave_exe(), "run", example("sample1"), "--backend", "tcp"}, dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("unknown backend"));
+}
+
+TEST_CASE("weave run: pauses need the operator; --yes continues and logs it; --log timestamps every command",
+          "[runtime][cli]") {
+  TempDir dir("pause");
+  std::string text = slurp(example("sample1"));
+  const auto at = text.find("D0\n") + 3;
+  text.insert(at, "@pause message=\"check the weft tension\"\n");
+  const std::string file = dir.file("paused.wcode");
+  hal::write_file_atomic(file, text);
+  const std::string log = dir.file("run.log");
+  auto r = test::run({test::weave_exe(), "run", file, "-q"}, dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("needs the operator") && Catch::Contains("--yes"));
+  r = test::run({test::weave_exe(), "run", file, "--yes", "--log", log, "-q"}, dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  const std::string l = slurp(log);
+  CHECK_THAT(l, Catch::Contains("auto-continued (--yes)") && Catch::Contains("check the weft tension"));
+  int begins = 0;
+  int dones = 0;
+  std::istringstream in(l);
+  for (std::string line; std::getline(in, line);) {
+    CHECK(line.size() > 24);
+    CHECK(line[4] == '-');
+    CHECK(line[23] == 'Z');  // 2026-12-12T08:01:02.345Z
+    begins += line.find(" begin ") != std::string::npos;
+    dones += line.find(" done ") != std::string::npos;
+  }
+  CHECK(begins == 2 + 18 * 3);
+  CHECK(dones == 2 + 18 * 3);
+}
+
+TEST_CASE("weave run: a journal for another W-code file, or a corrupt one, is refused", "[runtime][cli][journal]") {
+  TempDir dir("foreign");
+  const std::string state = dir.file("s.json");
+  const std::string journal = dir.file("j.journal");
+  auto r = test::run({test::weave_exe(), "run", example("sample1"), "--state", state, "--journal", journal, "-q"},
+                     dir.path().string());
+  REQUIRE(r.exit_code == 0);
+  r = test::run({test::weave_exe(), "run", example("sample2"), "--state", state, "--journal", journal, "--resume", "-q"},
+                dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("another W-code file"));
+  r = test::run({test::weave_exe(), "run", example("sample1"), "--state", state, "--journal", journal, "-q"},
+                dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("already exists"));
+  std::string text = slurp(journal);
+  text[text.find("done 5") + 5] = '9';
+  hal::write_file_atomic(journal, text);
+  r = test::run({test::weave_exe(), "run", example("sample1"), "--state", state, "--journal", journal, "--resume", "-q"},
+                dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("corrupt"));
+  r = test::run({test::weave_exe(), "run", example("sample1"), "--resume"}, dir.path().string());
+  CHECK(r.exit_code == 2);
+}
+
+TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly like an uninterrupted run",
+          "[runtime][cli][kill]") {
+  const std::string job = example("sample3");  // 32 rows: ~2000 s of machine time
+  const std::string speed = "40000";           // ~50 ms of wall time per run
+  TempDir ref_dir("kill-ref");
+  const auto ref = test::run({test::weave_exe(), "run", job, "--state", ref_dir.file("s.json"), "--journal",
+                              ref_dir.file("j"), "--report", ref_dir.file("r.json"), "--speed", speed, "-q"},
+                             ref_dir.path().string());
+  REQUIRE(ref.exit_code == 0);
+  const std::string ref_state = slurp(ref_dir.file("s.json"));
+  const auto ref_report = essentials(read_json(ref_dir.file("r.json")));
+
+  std::mt19937 rng(20261212);
+  std::uniform_int_distribution<int> delay_us(0, 70000);
+  int kills = 0;
+  int resumed_in_flight = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    TempDir dir("kill");
+    const std::string state = dir.file("s.json");
+    const std::string journal = dir.file("j");
+    const std::string report = dir.file("r.json");
+    bool started = false;
+    int code = -1;
+    // Up to three kills per trial, then let it finish.
+    for (int attempt = 0; attempt < 4; ++attempt) {
+      std::vector<std::string> args{test::weave_exe(), "run",    job,   "--state", state,   "--journal",
+                                    journal,           "--report", report, "--speed", speed, "-q"};
+      if (started) args.push_back("--resume");
+      const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"));
+      if (attempt < 3) {
+        std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
+        ::kill(pid, SIGKILL);
+      }
+      code = test::wait_exit(pid);
+      if (code == -SIGKILL) ++kills;
+      // Killed before the journal existed: nothing moved; the operator simply starts again.
+      started = std::filesystem::exists(journal);
+      if (code == 0) break;
+      INFO("trial " << trial << " attempt " << attempt << ": " << slurp(dir.file("err.txt")));
+      REQUIRE(code == -SIGKILL);
+    }
+    INFO("trial " << trial << ": " << slurp(dir.file("err.txt")));
+    REQUIRE(code == 0);
+    CHECK(slurp(state) == ref_state);
+    const auto rep = read_json(report);
+    CHECK(essentials(rep) == ref_report);
+    if (!rep["resumed"].is_null() && !rep["resumed"]["in_flight"].is_null()) ++resumed_in_flight;
+  }
+  CHECK(kills >= 30);
+  CHECK(resumed_in_flight > 0);  // some kills landed mid-command and were finished or redone
+}

@@ -363,9 +363,11 @@ struct Analyzer {
   // ---- blocks of key = value -------------------------------------------------
   /// Checks the block's assignments against `known` keys (did you mean, duplicates)
   /// and calls `apply` for each; an error in one statement does not stop the others.
-  void each_assignment(const Unit& u, const ast::Decl& d, const std::vector<std::string>& known,
-                       const std::function<void(const ast::Statement&)>& apply, const char* where_kind) {
+  /// Returns how many keys were unknown.
+  int each_assignment(const Unit& u, const ast::Decl& d, const std::vector<std::string>& known,
+                      const std::function<void(const ast::Statement&)>& apply, const char* where_kind) {
     std::map<std::string, Pos> seen;
+    int unknown = 0;
     for (const auto& st : d.body) {
       try {
         if (st.kind != ast::Statement::Kind::assign) {
@@ -378,7 +380,7 @@ struct Analyzer {
           apply(st);
           continue;
         }
-        if (std::find(known.begin(), known.end(), st.key) == known.end())
+        if (std::find(known.begin(), known.end(), st.key) == known.end() && ++unknown)
           fail(u, st.key_pos, fmt::format("unknown key `{}` in a {}{}", st.key, where_kind, suggestion(st.key, known)));
         if (auto it = seen.find(st.key); it != seen.end()) {
           error(u, st.key_pos, fmt::format("`{}` is set twice in {} `{}`", st.key, where_kind, d.name));
@@ -390,6 +392,7 @@ struct Analyzer {
       } catch (const Reported&) {
       }
     }
+    return unknown;
   }
 
   // ---- declarations ---------------------------------------------------------------
@@ -774,9 +777,10 @@ struct Analyzer {
     std::map<std::string, const ast::Statement*> set;
     static const std::vector<std::string> keys{"surface", "knitmap", "source", "stitch", "darts", "warp", "weft", "machine"};
     bool shape_error = false;
-    each_assignment(u, d, keys, [&](const ast::Statement& st) {
+    // A misspelt key would also read as a missing one: then say only the first.
+    const bool misspelt = each_assignment(u, d, keys, [&](const ast::Statement& st) {
       if (st.kind == ast::Statement::Kind::assign) set[st.key] = &st;
-    }, "piece");
+    }, "piece") > 0;
 
     auto guarded = [&](const char* key, const std::function<void(const ast::Statement&)>& f) {
       auto it = set.find(key);
@@ -812,7 +816,7 @@ struct Analyzer {
     if (has_surface && has_chart) {
       error(u, set["knitmap"]->key_pos, fmt::format("piece `{}` has both `surface` and `knitmap`: keep one", d.name));
       note(u, set["surface"]->key_pos, "`surface` is set here");
-    } else if (!has_surface && !has_chart) {
+    } else if (!has_surface && !has_chart && !misspelt) {
       error(u, d.name_pos, fmt::format("piece `{}` needs a shape: `surface = hemisphere(radius = 46 mm)` or `knitmap = \"FILE.knit\"`",
                                        d.name));
     }
@@ -863,9 +867,9 @@ struct Analyzer {
       p.weft_where = loc(u, st.value.pos);
       material_ref(u, p.weft, st.value.pos, Role::weft);
     });
-    if (!has_stitch) error(u, d.name_pos, fmt::format("piece `{}` needs `stitch = WIDTH by HEIGHT` (e.g. `2 mm by 1 mm`)", d.name));
-    if (!has_warp) error(u, d.name_pos, fmt::format("piece `{}` needs a warp material (e.g. `warp = cotton`)", d.name));
-    if (!has_weft) error(u, d.name_pos, fmt::format("piece `{}` needs a weft material (e.g. `weft = cotton`)", d.name));
+    if (!has_stitch && !misspelt) error(u, d.name_pos, fmt::format("piece `{}` needs `stitch = WIDTH by HEIGHT` (e.g. `2 mm by 1 mm`)", d.name));
+    if (!has_warp && !misspelt) error(u, d.name_pos, fmt::format("piece `{}` needs a warp material (e.g. `warp = cotton`)", d.name));
+    if (!has_weft && !misspelt) error(u, d.name_pos, fmt::format("piece `{}` needs a weft material (e.g. `weft = cotton`)", d.name));
 
     // The sane-size guard: refuse a map too large to make, before any geometry runs.
     if (machine && p.surface && p.stitch_height_mm > 0) {

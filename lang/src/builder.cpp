@@ -313,7 +313,10 @@ void SyntaxBuilder::end_decl() {
 }
 
 void SyntaxBuilder::syntax_error(int line, int column, const std::string& message, bool whole_declaration) {
-  diags_.error(*file_.source, line, column, message);
+  // One error per place: a construct cut off at the end of the file also leaves its
+  // block open, which says nothing new.
+  if (line != last_error_.line || column != last_error_.column) diags_.error(*file_.source, line, column, message);
+  last_error_ = {line, column};
   in_stmt_ = false;
   values_.clear();
   frames_.clear();

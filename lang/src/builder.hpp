@@ -90,6 +90,7 @@ private:
   ast::Decl decl_;
   ast::Statement stmt_;
   ast::Pos open_block_;
+  ast::Pos last_error_;
 };
 
 }  // namespace weave::lang

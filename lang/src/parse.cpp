@@ -193,7 +193,10 @@ struct control : pegtl::normal<Rule> {
     } else if constexpr (std::is_same_v<Rule, g::unknown_declaration>) {
       auto w = word_at(in.current(), in.end());
       std::string msg = message<Rule>;
-      if (!w.empty()) {
+      const char* after = in.current() + w.size();
+      if (after < in.end() && static_cast<unsigned char>(*after) >= 0x80) {
+        msg = "unexpected non-ASCII text: names and keywords are made of ASCII letters, digits and `_`";
+      } else if (!w.empty()) {
         std::vector<std::string> words(std::begin(kTopKeywords), std::end(kTopKeywords) - 1);
         msg = fmt::format("unknown declaration `{}`: {}", w, msg);
         if (auto s = did_you_mean(std::string(w), words); !s.empty()) msg += fmt::format("; did you mean `{}`?", s);

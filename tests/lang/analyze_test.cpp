@@ -127,8 +127,7 @@ TEST_CASE("analyze: materials rules", "[analyze][materials]") {
 
 TEST_CASE("analyze: names resolve with did-you-mean, duplicates point at both", "[analyze]") {
   CHECK(errors("piece p {\n  knitmap = \"chart.knit\"\n  stich = 2 mm by 1 mm\n  warp = coton\n  weft = cotton\n}\n") ==
-        std::vector<std::string>{"2:7: piece `p` needs `stitch = WIDTH by HEIGHT` (e.g. `2 mm by 1 mm`)",
-                                 "4:3: unknown key `stich` in a piece; did you mean `stitch`?",
+        std::vector<std::string>{"4:3: unknown key `stich` in a piece; did you mean `stitch`?",
                                  "5:10: unknown material `coton`; did you mean `cotton`?"});
   try {
     analyze_text(good("inline.weave"), "import \"materials\"\nmaterial a {\n}\nmaterial a {\n}\n");

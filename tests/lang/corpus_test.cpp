@@ -1,0 +1,62 @@
+// The golden corpus: every broken recipe is refused with its expected located diagnostics, without a crash or hang.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fstream>
+
+#include "corpus.hpp"
+#include "data_path.hpp"
+#include "weave/lang/front_end.hpp"
+#ifndef WEAVE_CORPUS_FRONT_END_ONLY
+#include "weave/lang/driver/compile.hpp"
+#endif
+
+using namespace weave;
+
+namespace {
+// Runs the front end (and, in the full suite, the compile step) and returns the
+// diagnostics' headlines, or nothing when the recipe was accepted.
+std::vector<std::string> refuse(const test::CorpusCase& c, const std::string& dir, bool& front_end_passed) {
+  front_end_passed = false;
+  try {
+    lang::Recipe r = lang::load_recipe(c.weave);
+    front_end_passed = true;
+#ifndef WEAVE_CORPUS_FRONT_END_ONLY
+    lang::driver::CompileOptions o;
+    lang::driver::compile(r, o, /*write=*/false);
+#endif
+  } catch (const lang::UserError& e) {
+    return test::headlines(e.diagnostics(), dir);
+  }
+  return {};
+}
+}  // namespace
+
+TEST_CASE("corpus: every broken recipe is refused where it is wrong", "[corpus]") {
+  const std::string dir = test::data_path("lang/bad");
+  auto cases = test::load_corpus(dir);
+  REQUIRE(cases.size() >= 30);
+  const bool update = std::getenv("WEAVE_UPDATE_GOLDEN") != nullptr;
+  for (const auto& c : cases) {
+    INFO("corpus case " << c.name);
+    bool passed = false;
+    auto got = refuse(c, dir, passed);
+    if (update) {
+      std::ofstream out(c.expected_path);
+      std::ifstream old(c.expected_path + ".head");
+      out << "# " << c.name << ".weave is refused with these diagnostics (errors and notes, in order).\n";
+      if (c.compile_stage || (passed && !got.empty())) out << "# stage: compile\n";
+      for (const auto& l : got) out << l << "\n";
+      continue;
+    }
+    CHECK_FALSE(c.expected.empty());
+#ifdef WEAVE_CORPUS_FRONT_END_ONLY
+    if (c.compile_stage) {
+      CHECK(passed);  // the front end accepts it; the compile step (not in this build) refuses it
+      continue;
+    }
+#endif
+    CHECK(passed == c.compile_stage);
+    CHECK(got == c.expected);
+  }
+}

@@ -1,0 +1,180 @@
+// `weave compile` tests: chart pieces end to end, the report, examples through the front end, and the CLI on the corpus.
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "corpus.hpp"
+#include "data_path.hpp"
+#include "weave/lang/driver/compile.hpp"
+#include "weave/wcode/knit_rules.hpp"
+#include "weave/wcode/knit_text.hpp"
+#include "weave/wcode/make_program.hpp"
+#include "weave/wcode/wcode_writer.hpp"
+#include "weave/wcode/weaving_map.hpp"
+
+using namespace weave;
+namespace fs = std::filesystem;
+
+namespace {
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string strict_lines(const std::string& wcode) {
+  std::istringstream in(wcode);
+  std::string line, out;
+  while (std::getline(in, line))
+    if (!line.empty() && line[0] >= 'A' && line[0] <= 'E') out += line + "\n";
+  return out;
+}
+
+// knit2wcode's strict W-code of a chart, through the W-code core directly.
+std::string knit2wcode_strict(const std::string& knit) {
+  wcode::KnitFile k = wcode::load_knit(knit);
+  wcode::require_valid(k);
+  return wcode::write_strict(wcode::make_program(wcode::build_weaving_map(k.map)));
+}
+
+fs::path scratch(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("weave_lang_test_" + std::to_string(::getpid()) + "_" + name);
+  fs::remove_all(p);
+  return p;
+}
+
+struct Run {
+  int code = 0;
+  std::string err;
+};
+
+Run run_weave(const std::string& args) {
+  fs::path err = scratch("stderr.txt");
+  std::string cmd = test::weave_exe() + " " + args + " >/dev/null 2>" + err.string();
+  int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.err = slurp(err.string());
+  fs::remove(err);
+  return r;
+}
+}  // namespace
+
+TEST_CASE("compile: a chart piece's W-code equals knit2wcode of its chart", "[compile]") {
+  fs::path out = scratch("chart");
+  lang::driver::CompileOptions o;
+  o.output_dir = out.string();
+  auto r = lang::driver::compile_recipe(test::source_path("examples/chart.weave"), o);
+  REQUIRE(r.pieces.size() == 1);
+  const auto& files = r.pieces[0].files;
+  REQUIRE(files.size() == 4);
+  for (const auto& f : files) CHECK(fs::is_regular_file(f));
+  const std::string wcode = slurp((out / "chart.wcode").string());
+  CHECK(strict_lines(wcode) == knit2wcode_strict(test::source_path("examples/chart.knit")));
+  CHECK(wcode.find("@warp index=10 material=edge_steel") != std::string::npos);
+  CHECK(wcode.find("@weft material=conductive_copper") != std::string::npos);
+  CHECK(wcode.find("@inlay material=optical_fibre") != std::string::npos);
+  CHECK(wcode.find("@timing ") != std::string::npos);
+  // The chart written back reads as the same map.
+  CHECK(wcode::load_knit((out / "chart.knit").string()).map == wcode::load_knit(test::source_path("examples/chart.knit")).map);
+  CHECK(slurp((out / "chart.png").string()).substr(1, 3) == "PNG");
+  fs::remove_all(out);
+}
+
+TEST_CASE("compile: the report lists warps, materials, weft and in-lays", "[compile][report]") {
+  lang::Recipe recipe = lang::load_recipe(test::source_path("examples/chart.weave"));
+  auto r = lang::driver::compile(recipe, {}, /*write=*/false);
+  const auto& j = r.pieces.at(0).report;
+  const wcode::KnitMap k = wcode::load_knit(test::source_path("examples/chart.knit")).map;
+  CHECK(j["piece"] == "chart");
+  CHECK(j["warp_threads"] == k.cols() + 1);
+  CHECK(j["weft_rows"] == k.rows() + 1);
+  CHECK(j["stitch"]["width_mm"] == 2.0);
+  CHECK(j["stitch"]["height_mm"] == 1.0);
+  REQUIRE(j["warps"].size() == static_cast<std::size_t>(k.cols() + 1));
+  const int center = j["center_warp"];
+  for (const auto& w : j["warps"]) {
+    const int i = w["index"];
+    CHECK(w["distance_mm"] == Approx((i - center) * 2.0));
+    CHECK(w["length_mm"] == Approx(w["stitches"].get<int>() * 1.0));
+    CHECK(w["material"] == ((i == 1 || i == 10 || i == 19) ? "edge_steel" : "cotton"));
+  }
+  CHECK(j["weft"]["material"] == "conductive_copper");
+  CHECK(j["weft"]["row_lengths_mm"].size() == static_cast<std::size_t>(k.rows() + 1));
+  REQUIRE(j["inlays"].size() == 1);
+  CHECK(j["inlays"][0]["after_row"] == 12);
+  CHECK(j["materials"]["conductive_copper"]["resistance_ohm_per_m"] == 0.06);
+  CHECK(j["timings_ms"].contains("weaving_map"));
+  CHECK(j["machine"]["name"] == "prototype");
+  CHECK(j["estimated_weaving_min"].get<double>() > 0);
+}
+
+TEST_CASE("compile: every example passes the front end", "[compile][examples]") {
+  int count = 0;
+  for (const auto& e : fs::directory_iterator(test::source_path("examples"))) {
+    if (e.path().extension() != ".weave") continue;
+    INFO(e.path().string());
+    ++count;
+    try {
+      lang::Recipe r = lang::load_recipe(e.path().string());
+      CHECK_FALSE(r.pieces.empty());
+      CHECK_FALSE(r.warnings.has_errors());
+      for (const auto& p : r.pieces)
+        if (!p.surface) lang::driver::compile(r, {}, false);  // charts compile fully
+    } catch (const lang::UserError& err) {
+      FAIL(err.diagnostics().str());
+    }
+  }
+  CHECK(count >= 9);
+}
+
+TEST_CASE("compile: --piece picks one piece and refuses an unknown one", "[compile]") {
+  lang::Recipe recipe = lang::load_recipe(test::data_path("lang/good/core.weave"));
+  lang::driver::CompileOptions o;
+  o.piece = "chart";
+  CHECK(lang::driver::compile(recipe, o, false).pieces.size() == 1);
+  o.piece = "chrat";
+  CHECK_THROWS_WITH(lang::driver::compile(recipe, o, false), Catch::Contains("did you mean `chart`?"));
+}
+
+TEST_CASE("compile: the CLI writes the outputs and matches knit2wcode", "[compile][cli]") {
+  fs::path out = scratch("cli");
+  Run r = run_weave("compile " + test::source_path("examples/chart.weave") + " -o " + out.string());
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  fs::path strict = scratch("strict.wcode");
+  REQUIRE(run_weave("knit2wcode --strict " + test::source_path("examples/chart.knit") + " -o " + strict.string()).code == 0);
+  CHECK(strict_lines(slurp((out / "chart.wcode").string())) == slurp(strict.string()));
+  fs::remove_all(out);
+  fs::remove(strict);
+}
+
+TEST_CASE("compile: the CLI refuses every corpus recipe with exit 1 at the right place", "[compile][cli][corpus]") {
+  const std::string dir = test::data_path("lang/bad");
+  fs::path out = scratch("corpus_out");
+  for (const auto& c : test::load_corpus(dir)) {
+    INFO(c.name);
+    Run r = run_weave("compile " + c.weave + " -o " + out.string());
+    CHECK(r.code == 1);
+    REQUIRE_FALSE(c.expected.empty());
+    std::string first = r.err.substr(0, r.err.find('\n'));
+    const std::string prefix = dir + "/";
+    for (std::size_t at; (at = first.find(prefix)) != std::string::npos;) first.replace(at, prefix.size(), "");
+    for (std::size_t at; (at = first.find(std::string(WEAVE_SOURCE_ROOT) + "/")) != std::string::npos;)
+      first.replace(at, std::string(WEAVE_SOURCE_ROOT).size() + 1, "<root>/");
+    CHECK(first == c.expected.front());
+  }
+  CHECK_FALSE(fs::exists(out));  // nothing is written when a recipe is refused
+}
+
+TEST_CASE("compile: bad usage and unreadable recipes", "[compile][cli]") {
+  CHECK(run_weave("compile").code == 2);
+  Run r = run_weave("compile /nonexistent/x.weave");
+  CHECK(r.code == 1);
+  CHECK(r.err.find("/nonexistent/x.weave: error: cannot read file") == 0);
+}

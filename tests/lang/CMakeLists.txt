@@ -1,6 +1,6 @@
 # Tests of weave::lang: grammar, analysis, the corpus of broken recipes, docs examples, and `weave compile`.
 weave_test(test_lang
-  SOURCES diagnostics_test.cpp grammar_test.cpp analyze_test.cpp corpus_test.cpp compile_test.cpp
+  SOURCES diagnostics_test.cpp grammar_test.cpp analyze_test.cpp corpus_test.cpp compile_test.cpp docs_test.cpp
   LIBS weave::lang weave::lang_driver taocpp::pegtl)
 
 # The corpus again, through a copy of the front end built with AddressSanitizer and

@@ -167,6 +167,48 @@ bool declaration_line(const char* p, const char* end) {
   return false;
 }
 
+// True when the line starting at `p` looks like the start of a statement or the end of a
+// block: `}`, `name =`, `warp[`, `inlay `, `dart `, or a declaration.
+bool statement_line(const char* p, const char* end) {
+  while (p < end && (*p == ' ' || *p == '\t')) ++p;
+  if (p < end && *p == '}') return true;
+  if (declaration_line(p, end)) return true;
+  auto w = word_at(p, end);
+  if (w.empty() || std::isdigit(static_cast<unsigned char>(w[0]))) return false;
+  if (w == "inlay" || w == "dart") return true;
+  const char* q = p + w.size();
+  while (q < end && (*q == ' ' || *q == '\t')) ++q;
+  return q < end && (*q == '=' || (w == "warp" && *q == '['));
+}
+
+// Where to resume after an error at `error` in the statement that starts at `start`:
+// the end of the statement's last line. A statement runs on over new lines while a
+// bracket is open, unless the next line plainly starts another statement (so that an
+// unclosed `[` does not swallow the rest of the block). Never past a `}` on the error's
+// line, which belongs to the block.
+std::size_t statement_end(const char* base, std::size_t size, std::size_t start, std::size_t error) {
+  int depth = 0;
+  std::size_t i = start;
+  for (; i < size; ++i) {
+    const char c = base[i];
+    if (c == '"') {
+      while (i + 1 < size && base[i + 1] != '"' && base[i + 1] != '\n') ++i;
+      if (i + 1 < size && base[i + 1] == '"') ++i;
+    } else if (c == '#') {
+      while (i + 1 < size && base[i + 1] != '\n') ++i;
+    } else if (c == '(' || c == '[') {
+      ++depth;
+    } else if (c == ')' || c == ']') {
+      depth = std::max(0, depth - 1);
+    } else if (c == '}' && i >= error && depth == 0) {
+      return i;
+    } else if (c == '\n' && i >= error) {
+      if (depth == 0 || statement_line(base + i + 1, base + size)) return i;
+    }
+  }
+  return size;
+}
+
 template <typename Rule>
 inline constexpr bool recovery_point = std::is_same_v<Rule, g::statement> || std::is_same_v<Rule, g::declaration>;
 
@@ -250,8 +292,7 @@ struct control : pegtl::normal<Rule> {
     const std::size_t size = static_cast<std::size_t>(end - base);
     std::size_t target = std::min(std::max(error_byte, in.byte()), size);
     if (!declaration) {
-      if (target < size && base[target] != '}' && base[target] != '\n')
-        while (target < size && base[target] != '\n' && base[target] != '}') ++target;
+      target = statement_end(base, size, start, target);
     } else {
       auto line_start = [&](std::size_t q) {
         while (q > 0 && base[q - 1] != '\n') --q;

@@ -193,3 +193,15 @@ TEST_CASE("grammar: long decimals draw a warning", "[grammar][diag]") {
   CHECK(p.diags.items()[0].severity == Severity::warning);
   CHECK(p.diags.items()[0].where.column == 20);
 }
+
+TEST_CASE("grammar: recovery skips a whole multi-line statement, but not past the next one", "[grammar][diag]") {
+  auto multi = parse_text(
+      "piece p {\n  source = polyline(points = [\n    [0, 0 0],\n    [1, 2, 3]\n  ])\n  weft = x y\n}\n");
+  std::vector<std::string> got;
+  for (const auto& d : multi.diags.items()) got.push_back(std::to_string(d.where.line) + ":" + std::to_string(d.where.column));
+  CHECK(got == std::vector<std::string>{"3:11", "6:12"});
+  auto unclosed = parse_text("piece p {\n  warp = [1,\n  weft = cotton\n  stitch = 2 mm 1 mm\n}\n");
+  got.clear();
+  for (const auto& d : unclosed.diags.items()) got.push_back(std::to_string(d.where.line) + ":" + std::to_string(d.where.column));
+  CHECK(got == std::vector<std::string>{"3:8", "4:17"});
+}

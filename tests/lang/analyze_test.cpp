@@ -1,6 +1,8 @@
 // Semantic analysis tests: names, units, ranges, materials rules, imports and the typed recipe.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include "data_path.hpp"
 #include "weave/lang/front_end.hpp"
 
@@ -168,4 +170,15 @@ TEST_CASE("analyze: the stdlib folder can be overridden", "[analyze][imports]") 
   LoadOptions o;
   o.stdlib_dir = weave::test::data_path("lang/no_such_stdlib");
   CHECK_THROWS_WITH(analyze_text("x.weave", "", o), Catch::Contains("cannot find the standard library"));
+}
+
+TEST_CASE("analyze: $WEAVE_STDLIB overrides the built-in stdlib folder", "[analyze][imports]") {
+  ::setenv("WEAVE_STDLIB", weave::test::data_path("lang/no_such_stdlib").c_str(), 1);
+  CHECK(stdlib_dir() == weave::test::data_path("lang/no_such_stdlib"));
+  CHECK_THROWS_WITH(analyze_text("x.weave", ""), Catch::Contains("cannot find the standard library"));
+  LoadOptions o;
+  o.stdlib_dir = weave::test::source_path("stdlib");  // --stdlib wins over the environment
+  CHECK_NOTHROW(analyze_text("x.weave", "import \"materials\"\n", o));
+  ::unsetenv("WEAVE_STDLIB");
+  CHECK(stdlib_dir() == weave::test::source_path("stdlib"));
 }

@@ -1,6 +1,7 @@
 // `weave compile` tests: chart pieces end to end, the report, examples through the front end, and the CLI on the corpus.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -124,8 +125,16 @@ TEST_CASE("compile: every example passes the front end", "[compile][examples]") 
       lang::Recipe r = lang::load_recipe(e.path().string());
       CHECK_FALSE(r.pieces.empty());
       CHECK_FALSE(r.warnings.has_errors());
-      for (const auto& p : r.pieces)
-        if (!p.surface) lang::driver::compile(r, {}, false);  // charts compile fully
+      // Charts compile fully; surface pieces too once the geometry pipeline is in (until
+      // then it refuses them with its placeholder message, which is the only refusal allowed).
+      try {
+        lang::driver::compile(r, {}, false);
+      } catch (const lang::UserError& err) {
+        const std::string what = err.diagnostics().str();
+        const bool chart = std::all_of(r.pieces.begin(), r.pieces.end(), [](const auto& p) { return !p.surface; });
+        if (chart || what.find("not supported yet") == std::string::npos) FAIL(what);
+        WARN(e.path().filename().string() << ": the surface pipeline is not in yet");
+      }
     } catch (const lang::UserError& err) {
       FAIL(err.diagnostics().str());
     }

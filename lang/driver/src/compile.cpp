@@ -332,7 +332,7 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
     for (const auto& p : recipe.pieces) todo.push_back(&p);
   }
   if (todo.empty())
-    throw UserError(Diagnostic::at(Severity::error, Location{recipe.path, 0, 0},
+    throw UserError(Diagnostic::at(Severity::error, Location{recipe.path, 1, 0},
                                    "this recipe has no pieces to compile: add `piece NAME { ... }`"));
 
   std::vector<Made> made;

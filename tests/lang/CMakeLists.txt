@@ -11,10 +11,14 @@ target_include_directories(weave_lang_sanitized PUBLIC ${PROJECT_SOURCE_DIR}/lan
 target_compile_definitions(weave_lang_sanitized PRIVATE WEAVE_STDLIB_DIR="${WEAVE_STDLIB_DIR}")
 target_compile_options(weave_lang_sanitized PRIVATE ${WEAVE_LANG_SAN_FLAGS} -O1)
 target_link_libraries(weave_lang_sanitized PUBLIC fmt::fmt taocpp::pegtl)
-weave_test(test_lang_sanitized
-  SOURCES corpus_test.cpp grammar_test.cpp $<TARGET_OBJECTS:weave_lang_sanitized>
-  LIBS fmt::fmt taocpp::pegtl)
-target_include_directories(test_lang_sanitized PRIVATE ${PROJECT_SOURCE_DIR}/lang/include)
-target_compile_definitions(test_lang_sanitized PRIVATE WEAVE_CORPUS_FRONT_END_ONLY)
+add_executable(test_lang_sanitized corpus_test.cpp grammar_test.cpp $<TARGET_OBJECTS:weave_lang_sanitized>
+               $<TARGET_OBJECTS:weave_test_main>)
+target_link_libraries(test_lang_sanitized PRIVATE Catch2::Catch2 fmt::fmt taocpp::pegtl)
+target_include_directories(test_lang_sanitized PRIVATE ${PROJECT_SOURCE_DIR}/tests/support ${PROJECT_SOURCE_DIR}/lang/include)
+target_compile_definitions(test_lang_sanitized PRIVATE WEAVE_CORPUS_FRONT_END_ONLY
+  WEAVE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data" WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}" WEAVE_EXE="")
 target_compile_options(test_lang_sanitized PRIVATE ${WEAVE_LANG_SAN_FLAGS})
 target_link_options(test_lang_sanitized PRIVATE -fsanitize=address,undefined)
+weave_warnings(test_lang_sanitized)
+catch_discover_tests(test_lang_sanitized TEST_PREFIX "asan+ubsan: " DISCOVERY_MODE PRE_TEST
+                     PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")

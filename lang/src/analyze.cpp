@@ -140,6 +140,9 @@ const char* kind_name(const Value& v) {
   return "";
 }
 
+/// Bound on recursion through user input (import chains).
+constexpr std::size_t kMaxImportDepth = 64;
+
 /// Raised inside one statement's evaluation after its error was recorded.
 struct Reported {};
 
@@ -250,6 +253,10 @@ struct Analyzer {
       return;
     }
     if (by_path.count(canonical)) return;  // already loaded (diamond imports are fine)
+    if (stack.size() >= kMaxImportDepth) {
+      error(from, d.name_pos, fmt::format("imports are nested more than {} files deep", kMaxImportDepth));
+      return;
+    }
     std::shared_ptr<const SourceFile> src;
     try {
       src = SourceFile::load(display);
@@ -432,29 +439,57 @@ struct Analyzer {
     }
   }
 
-  // Evaluates a material or machine with its base first; `visiting` catches base cycles.
-  std::set<std::string> visiting;
+  // Derivation: a material or machine is evaluated after its base. Chains are walked
+  // iteratively (any length, no recursion); a cycle or an unknown base is reported once,
+  // and whatever derives from a failed definition fails silently.
+  using DeclTable = std::map<std::string, std::pair<const ast::Decl*, const Unit*>>;
+  std::set<std::string> failed_materials, failed_machines;
+
+  /// The names to evaluate for `name`, leaf first, down to a root or to a resolved base;
+  /// empty when the chain cannot be resolved (after reporting why, once).
+  template <typename Resolved>
+  std::vector<std::string> chain_of(const DeclTable& decls, const Resolved& resolved, std::set<std::string>& failed,
+                                    const std::string& name, const char* what, const std::string& hint) {
+    std::vector<std::string> chain;
+    std::set<std::string> seen;
+    auto give_up = [&] {
+      failed.insert(chain.begin(), chain.end());
+      return std::vector<std::string>{};
+    };
+    std::string cur = name;
+    while (!resolved.count(cur)) {
+      if (failed.count(cur)) return give_up();
+      auto it = decls.find(cur);
+      if (it == decls.end()) {
+        if (!chain.empty()) {
+          const auto& [d, u] = decls.at(chain.back());
+          error(*u, d->base_pos, fmt::format("unknown {} `{}`{}{}", what, cur, suggestion(cur, keys_of(decls)), hint));
+        }
+        return give_up();
+      }
+      if (!seen.insert(cur).second) {
+        const auto& [d, u] = decls.at(chain.back());
+        error(*u, d->base_pos, fmt::format("{} `{}` derives from itself (through `{}`)", what, cur, chain.back()));
+        return give_up();
+      }
+      chain.push_back(cur);
+      if (it->second.first->base.empty()) break;
+      cur = it->second.first->base;
+    }
+    return chain;
+  }
 
   bool resolve_material(const std::string& name) {
     if (recipe.materials.count(name)) return true;
-    auto it = material_decls.find(name);
-    if (it == material_decls.end()) return false;
-    const auto& [d, u] = it->second;
+    auto chain = chain_of(material_decls, recipe.materials, failed_materials, name, "material", material_hint());
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) evaluate_material(*it);
+    return !chain.empty();
+  }
+
+  void evaluate_material(const std::string& name) {
+    const auto& [d, u] = material_decls.at(name);
     Material m;
     if (!d->base.empty()) {
-      if (visiting.count(name)) {
-        error(*u, d->base_pos, fmt::format("material `{}` derives from itself (through `{}`)", name, d->base));
-        return false;
-      }
-      visiting.insert(name);
-      bool ok = resolve_material(d->base);
-      visiting.erase(name);
-      if (!ok) {
-        if (!material_decls.count(d->base))
-          error(*u, d->base_pos, fmt::format("unknown material `{}`{}{}", d->base, suggestion(d->base, keys_of(material_decls)),
-                                             material_hint()));
-        return false;
-      }
       m = recipe.materials.at(d->base);
       used_materials.insert(d->base);
     }
@@ -493,7 +528,6 @@ struct Analyzer {
       }
     }, "material");
     recipe.materials[name] = m;
-    return true;
   }
 
   std::string material_hint() const {
@@ -502,25 +536,15 @@ struct Analyzer {
 
   bool resolve_machine(const std::string& name) {
     if (recipe.machines.count(name)) return true;
-    auto it = machine_decls.find(name);
-    if (it == machine_decls.end()) return false;
-    const auto& [d, u] = it->second;
+    auto chain = chain_of(machine_decls, recipe.machines, failed_machines, name, "machine", "");
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) evaluate_machine(*it);
+    return !chain.empty();
+  }
+
+  void evaluate_machine(const std::string& name) {
+    const auto& [d, u] = machine_decls.at(name);
     Machine m;
-    if (!d->base.empty()) {
-      if (visiting.count("machine " + name)) {
-        error(*u, d->base_pos, fmt::format("machine `{}` derives from itself (through `{}`)", name, d->base));
-        return false;
-      }
-      visiting.insert("machine " + name);
-      bool ok = resolve_machine(d->base);
-      visiting.erase("machine " + name);
-      if (!ok) {
-        if (!machine_decls.count(d->base))
-          error(*u, d->base_pos, fmt::format("unknown machine `{}`{}", d->base, suggestion(d->base, keys_of(machine_decls))));
-        return false;
-      }
-      m = recipe.machines.at(d->base);
-    }
+    if (!d->base.empty()) m = recipe.machines.at(d->base);
     m.name = name;
     m.base = d->base;
     m.where = loc(*u, d->name_pos);
@@ -556,7 +580,6 @@ struct Analyzer {
                                m.stitch_height_min_mm, m.stitch_height_max_mm));
     }
     recipe.machines[name] = m;
-    return true;
   }
 
   void resolve_definitions() {

@@ -43,9 +43,8 @@ TEST_CASE("corpus: every broken recipe is refused where it is wrong", "[corpus]"
     auto got = refuse(c, dir, passed);
     if (update) {
       std::ofstream out(c.expected_path);
-      std::ifstream old(c.expected_path + ".head");
       out << "# " << c.name << ".weave is refused with these diagnostics (errors and notes, in order).\n";
-      if (c.compile_stage || (passed && !got.empty())) out << "# stage: compile\n";
+      if (passed && !got.empty()) out << "# stage: compile\n";
       for (const auto& l : got) out << l << "\n";
       continue;
     }

@@ -8,7 +8,7 @@
 #include <tao/pegtl.hpp>
 
 #include "builder.hpp"
-#include "suggest.hpp"
+#include "weave/lang/suggest.hpp"
 #include "weave/lang/grammar.hpp"
 
 namespace weave::lang {

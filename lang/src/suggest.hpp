@@ -1,3 +1,0 @@
-// Private alias of the public suggestion header for the parser's sources.
-#pragma once
-#include "weave/lang/suggest.hpp"

@@ -65,7 +65,9 @@ TEST_CASE("cli knit2wcode: extended output to a file, then weave check accepts i
   CHECK(ext.rfind("@wcode version=1\n@job piece=cap source=cap.knit\n@machine name=prototype warps=100", 0) == 0);
   Run c = run_weave(s, "check cap.wcode");
   CHECK(c.code == 0);
-  CHECK(c.out == "cap.wcode: ok: 25 rows x 19 warps (machine limit 100 warps, from @machine at line 3)\n");
+  // The validation line first, then the simulator's dry run of the same job.
+  CHECK(c.out.rfind("cap.wcode: ok: 25 rows x 19 warps (machine limit 100 warps, from @machine at line 3)\n", 0) == 0);
+  CHECK(c.out.find("cap.wcode: dry run: 25 rows") != std::string::npos);
   CHECK(run_weave(s, "check -q cap.wcode").out.empty());
   // The strict form of the same map is the extended one without its non A-E lines.
   Run strict = run_weave(s, "knit2wcode --strict cap.knit");

@@ -56,6 +56,7 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
     if (job.pitch_mm) a.emplace_back("pitch_mm", mm(*job.pitch_mm));
     out.emplace_back(directive("machine", std::move(a)));
   }
+  for (const auto& d : job.header_directives) out.emplace_back(Directive{d.name, d.args, 0});
   if (job.stitch_width_mm || job.stitch_height_mm) {
     std::vector<std::pair<std::string, std::string>> a;
     if (job.stitch_width_mm) a.emplace_back("width_mm", mm(*job.stitch_width_mm));

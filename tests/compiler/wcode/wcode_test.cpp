@@ -61,6 +61,7 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
   job.row_weft_length_mm = {4, 4.25};
   job.inlays = {{1, "copper wire"}};
   job.comments = {"compiled by a test"};
+  job.header_directives = {Directive{"timing", {{"lift_ms", "120"}}, 0}};
   Program p = make_program(weaving(">\n"), job);
   const std::string text = write_wcode(p);
   CHECK(text ==
@@ -68,6 +69,7 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
         "; compiled by a test\n"
         "@job piece=\"tiny cap\" source=examples/cap.weave\n"
         "@machine name=prototype warps=100 pitch_mm=2\n"
+        "@timing lift_ms=120\n"
         "@stitch width_mm=2 height_mm=1.5\n"
         "@warp index=1 material=cotton\n"
         "@weft material=\"wool \\\"blue\\\"\"\n"

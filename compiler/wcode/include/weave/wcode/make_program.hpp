@@ -42,10 +42,13 @@ struct JobInfo {
   std::vector<Inlay> inlays;
 
   std::vector<std::string> comments;  ///< free `;` lines at the top (after @wcode)
+
+  /// More job-level directives (e.g. @timing), written right after @machine.
+  std::vector<Directive> header_directives;
 };
 
 /// The extended program for `w`:
-///   @wcode version=1, comments, @job, @machine, @stitch, @warp..., @weft, a comment with the sizes,
+///   @wcode version=1, comments, @job, @machine, header_directives, @stitch, @warp..., @weft, a comment with the sizes,
 ///   A, then per weaving row i: @inlay (if any after row i-1), @row index=i [length_mm=] stitches=,
 ///   B (1 = magenta), C (0 = blue, else 1), D (w.shuttle(i)); then E.
 /// lower_to_strict(make_program(w, job)) is the paper's strict W-code of w.

@@ -324,14 +324,17 @@ public:
     for (const auto& s : r_.program.statements) {
       if (const auto* in = std::get_if<Instruction>(&s))
         instruction(*in);
-      else if (const auto* d = std::get_if<Directive>(&s)) {
-        if (state_ == State::after_e)
-          diags_.error(
-              src_, d->line, 1,
-              fmt::format("@{} after E (line {}): only comments and blank lines may follow E", d->name, e_line_));
-      }
+      else if (const auto* d = std::get_if<Directive>(&s))
+        directive(*d);
     }
     finish();
+    // Warp indices can only be judged once the width is known.
+    for (const Directive* d : warp_directives_) {
+      long long j = 0;
+      if (width_ > 0 && parse_int(d->get("index", ""), j) && j > width_)
+        diags_.warning(src_, d->line, 0,
+                       fmt::format("@warp index={} names a warp beyond the {} this program drives", j, width_));
+    }
     sum.rows = rows_;
     sum.warps = width_;
     if (width_ > sum.machine_warps)
@@ -346,6 +349,25 @@ private:
   enum class State { before_a, row_or_e, need_c, need_d, after_e };
 
   bool malformed(const Instruction& in) const { return r_.malformed.count(in.line) > 0; }
+
+  void directive(const Directive& d) {
+    if (state_ == State::after_e) {
+      diags_.error(src_, d.line, 1,
+                   fmt::format("@{} after E (line {}): only comments and blank lines may follow E", d.name, e_line_));
+      return;
+    }
+    if (d.name == "warp") warp_directives_.push_back(&d);
+    // @row annotates the next row: its index must be that row's number.
+    long long index = 0;
+    if (d.name == "row" && parse_int(d.get("index", ""), index)) {
+      const int next = rows_ + 1;
+      if (state_ == State::need_c || state_ == State::need_d)
+        diags_.warning(src_, d.line, 1, "@row inside a row (between its B and D); it annotates the next row");
+      else if (index != next)
+        diags_.warning(src_, d.line, 0,
+                       fmt::format("@row index={} stands before row {}; the index should be {}", index, next, next));
+    }
+  }
 
   void instruction(const Instruction& in) {
     const char letter = spec(in.op).letter;
@@ -486,6 +508,7 @@ private:
   const Instruction* b_ = nullptr;
   const Instruction* c_ = nullptr;
   const Instruction* last_d_ = nullptr;
+  std::vector<const Directive*> warp_directives_;
   int a_line_ = 0;
   int e_line_ = 0;
   int rows_ = 0;

@@ -261,3 +261,14 @@ TEST_CASE("wcode writer: a directive the reader could not read back is a bug", "
   b.bits = {0, 2};
   CHECK_THROWS_AS(format_statement(b), weave::lang::InternalError);
 }
+
+TEST_CASE("wcode check: @row and @warp indices that do not fit are warnings", "[wcode][check]") {
+  CheckResult r = check("@warp index=3 material=x\nA\n@row index=2\nB01\nC11\nD0\n@row index=2\nB10\nC11\nD1\nE\n");
+  CHECK(r.ok());
+  REQUIRE(r.diagnostics.items().size() == 2);
+  CHECK(r.diagnostics.items()[0].where.line == 1);
+  CHECK_THAT(r.diagnostics.items()[0].message, Catch::Contains("beyond the 2 this program drives"));
+  CHECK(r.diagnostics.items()[1].where.line == 3);
+  CHECK_THAT(r.diagnostics.items()[1].message, Catch::Contains("@row index=2 stands before row 1"));
+  CHECK(check("A\nB01\n@row index=1\nC11\nD0\nE\n").diagnostics.items().size() == 1);
+}

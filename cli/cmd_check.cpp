@@ -26,7 +26,7 @@ int run_check(const CheckCliOptions& o) {
   r.diagnostics.print(stderr);
   if (!r.ok()) return bad_input;
   if (!o.quiet)
-    fmt::print("{}: ok: {} rows x {} warps (machine limit {} warps, from {})\n", o.file, r.summary.rows,
+    fmt::print("{}: ok: {} rows x {} warps (machine limit {} warps, from {})\n", src->path(), r.summary.rows,
                r.summary.warps, r.summary.machine_warps, r.summary.machine_source);
   return ok;
 }
@@ -37,7 +37,7 @@ void register_check(Registry& r) {
   auto o = std::make_shared<CheckCliOptions>();
   CLI::App* app = r.add("check", "Validate a W-code file (strict or extended); exit 1 with located errors if bad",
                         [o] { return run_check(*o); });
-  app->add_option("FILE", o->file, "the W-code file (.wcode)")->required()->type_name("FILE");
+  app->add_option("FILE", o->file, "the W-code file (.wcode; '-' = stdin)")->required()->type_name("FILE");
   app->add_option("--machine-warps", o->machine_warps,
                   "machine width in warps (default: the file's @machine warps=N, else the prototype's 100)")
       ->check(CLI::Range(1, 1'000'000))

@@ -31,15 +31,15 @@ int run_knit2wcode(const Knit2WcodeOptions& o) {
   wcode::WeavingMap weaving = wcode::build_weaving_map(knit.map);
 
   wcode::JobInfo job;
-  job.piece = std::filesystem::path(o.map).stem().string();
-  job.source = o.map;
+  job.piece = o.map == "-" ? "stdin" : std::filesystem::path(o.map).stem().string();
+  job.source = knit.source->path();
   job.machine_warps = o.machine_warps;
   wcode::Program program = wcode::make_program(weaving, job);
   const std::string text = o.strict ? wcode::write_strict(program) : wcode::write_wcode(program);
 
   if (weaving.cols() > o.machine_warps) {
     lang::Diagnostics d;
-    d.warning(lang::Location{o.map, 0, 0},
+    d.warning(lang::Location{knit.source->path(), 0, 0},
               fmt::format("the weaving map needs {} warps but the machine has {}; `weave check` will refuse the "
                           "W-code unless given --machine-warps {} or more",
                           weaving.cols(), o.machine_warps, weaving.cols()));
@@ -62,7 +62,7 @@ void register_knit2wcode(Registry& r) {
   CLI::App* app = r.add(
       "knit2wcode", "Convert a knitting map (.knit) into W-code by Sec. 4.2 Steps 1-5 (extended form unless --strict)",
       [o] { return run_knit2wcode(*o); });
-  app->add_option("MAP", o->map, "the knitting map: rows of . # > < cells, top row first, ';' comments")
+  app->add_option("MAP", o->map, "the knitting map ('-' = stdin): rows of . # > < cells, top row first, ';' comments")
       ->required()
       ->type_name("FILE");
   app->add_flag("--strict", o->strict, "write only the paper's A-E lines (no @directives or comments)");

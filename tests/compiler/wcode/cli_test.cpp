@@ -160,3 +160,19 @@ TEST_CASE("cli: a directory given as input is refused", "[cli]") {
   CHECK(c.err == "d: error: is a directory, not a file\n");
   CHECK(run_weave(s, "knit2wcode d").code == 1);
 }
+
+TEST_CASE("cli: '-' reads standard input", "[cli]") {
+  Scratch s;
+  spit(s / "m.knit", "<<\n>>\n");
+  Run k = run_weave(s, "knit2wcode --strict - < m.knit");
+  CHECK(k.code == 0);
+  CHECK(k.out == "A\nB010\nC111\nD1\nB101\nC111\nD0\nB010\nC111\nD1\nE\n");
+  spit(s / "w.wcode", k.out);
+  Run c = run_weave(s, "check - < w.wcode");
+  CHECK(c.code == 0);
+  CHECK(c.out == "<stdin>: ok: 3 rows x 3 warps (machine limit 100 warps, from the prototype's default)\n");
+  spit(s / "bad.wcode", "A\nB2\n");
+  Run b = run_weave(s, "check - < bad.wcode");
+  CHECK(b.code == 1);
+  CHECK_THAT(b.err, Catch::Contains("<stdin>:2:2: error: '2' in the bits of B"));
+}

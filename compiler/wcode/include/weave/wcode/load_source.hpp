@@ -8,7 +8,8 @@
 namespace weave::wcode {
 
 /// lang::SourceFile::load, but a directory is refused with "is a directory, not a file"
-/// instead of reading as an empty file. Throws lang::UserError.
+/// instead of reading as an empty file, and "-" reads standard input (named "<stdin>"
+/// in diagnostics). Throws lang::UserError.
 lang::SourcePtr load_source(const std::string& path);
 
 }  // namespace weave::wcode

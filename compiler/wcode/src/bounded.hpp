@@ -95,7 +95,7 @@ inline std::string bom_hint(const lang::SourceFile& src, int line, std::size_t k
 }
 
 /// Splits text into lines (without '\n' and without one trailing '\r'); a final line
-/// without '\n' counts. Calls f(line_number, line_view, had_cr).
+/// without '\n' counts. Calls f(line_number, line_view) until it returns false.
 template <typename F>
 void for_each_line(std::string_view text, F&& f) {
   std::size_t pos = 0;
@@ -104,9 +104,8 @@ void for_each_line(std::string_view text, F&& f) {
     std::size_t e = text.find('\n', pos);
     if (e == std::string_view::npos) e = text.size();
     std::string_view l = text.substr(pos, e - pos);
-    bool cr = !l.empty() && l.back() == '\r';
-    if (cr) l.remove_suffix(1);
-    if (!f(++line, l, cr)) return;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    if (!f(++line, l)) return;
     pos = e + 1;
   }
 }

@@ -41,7 +41,7 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
   std::vector<int> lines;
   std::size_t width = 0;
   int width_line = 0;
-  detail::for_each_line(text, [&](int line, std::string_view l, bool) {
+  detail::for_each_line(text, [&](int line, std::string_view l) {
     if (!l.empty() && l.front() == ';') return true;
     std::string_view cells = trim_trailing_blanks(l);
     if (cells.empty()) return true;

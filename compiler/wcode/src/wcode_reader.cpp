@@ -534,7 +534,7 @@ CheckResult check_wcode(const lang::SourceFile& src, const CheckOptions& options
     return out;
   }
   Reader reader(src, diags);
-  detail::for_each_line(text, [&](int no, std::string_view l, bool) {
+  detail::for_each_line(text, [&](int no, std::string_view l) {
     reader.line(no, l);
     return true;
   });

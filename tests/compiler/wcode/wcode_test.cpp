@@ -272,3 +272,12 @@ TEST_CASE("wcode check: @row and @warp indices that do not fit are warnings", "[
   CHECK_THAT(r.diagnostics.items()[1].message, Catch::Contains("@row index=2 stands before row 1"));
   CHECK(check("A\nB01\n@row index=1\nC11\nD0\nE\n").diagnostics.items().size() == 1);
 }
+
+TEST_CASE("wcode: a job without machine or metadata writes only the version, sizes and rows", "[wcode][writer]") {
+  JobInfo job;
+  job.machine_name.clear();
+  job.machine_warps = 0;
+  CHECK(write_wcode(make_program(weaving(">\n"), job)) ==
+        "@wcode version=1\n; weaving map: 2 rows x 2 warps (knitting map 1 x 1)\nA\n@row index=1 stitches=1\nB01\nC11\nD1\n"
+        "@row index=2 stitches=1\nB10\nC11\nD0\nE\n");
+}

@@ -17,9 +17,11 @@ struct JobInfo {
   std::string piece;   ///< @job piece=
   std::string source;  ///< @job source= (recipe or chart the job came from)
 
-  std::string machine_name = "prototype";              ///< @machine name= ("" = no @machine line)
-  int machine_warps = kPrototypeWarps;                 ///< @machine warps= (the width limit `weave check` applies)
-  std::optional<double> pitch_mm = kPrototypePitchMm;  ///< @machine pitch_mm=
+  /// @machine name= warps= pitch_mm=. `warps` is the width limit `weave check` applies
+  /// (0 = none written); an empty name and warps 0 write no @machine line at all.
+  std::string machine_name = "prototype";
+  int machine_warps = kPrototypeWarps;
+  std::optional<double> pitch_mm = kPrototypePitchMm;
 
   std::optional<double> stitch_width_mm;   ///< @stitch width_mm=
   std::optional<double> stitch_height_mm;  ///< @stitch height_mm= (release per C bit)

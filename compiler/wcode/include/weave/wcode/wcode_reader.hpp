@@ -22,12 +22,14 @@ struct WcodeSummary {
   int rows = 0;           ///< complete B/C/D rows
   int warps = 0;          ///< payload width (0 when no B/C line was readable)
   int machine_warps = 0;  ///< the width limit that was applied
-  std::string
-      machine_source;  ///< where that limit came from ("--machine-warps", "@machine at line 3", "prototype default")
+  /// Where that limit came from: "--machine-warps", "@machine at line 3" or "the prototype's default".
+  std::string machine_source;
 };
 
 struct CheckResult {
-  Program program;  ///< every well-formed statement, in order, with its line
+  /// Every statement read, in order, with its line (malformed A-E lines included so that
+  /// rows keep their place; only trust it when ok()).
+  Program program;
   lang::Diagnostics diagnostics;
   WcodeSummary summary;
   bool ok() const { return !diagnostics.has_errors(); }

@@ -31,7 +31,7 @@ int run_check(const CheckCliOptions& o) {
                r.summary.warps, r.summary.machine_warps, r.summary.machine_source);
   // Dry run on the simulator (runtime): every motion's interlocks, time and thread estimate.
   const std::string dry = runtime::dry_run_program(r.program, src, r.summary.machine_warps);
-  if (!o.quiet) fmt::print("{}: {}\n", o.file, dry);
+  if (!o.quiet) fmt::print("{}: {}\n", src->path(), dry);
   return ok;
 }
 

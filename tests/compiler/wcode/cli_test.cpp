@@ -65,7 +65,9 @@ TEST_CASE("cli knit2wcode: extended output to a file, then weave check accepts i
   CHECK(ext.rfind("@wcode version=1\n@job piece=cap source=cap.knit\n@machine name=prototype warps=100", 0) == 0);
   Run c = run_weave(s, "check cap.wcode");
   CHECK(c.code == 0);
-  CHECK(c.out == "cap.wcode: ok: 25 rows x 19 warps (machine limit 100 warps, from @machine at line 3)\n");
+  // The first line is the validator's; the runtime's dry run follows.
+  CHECK_THAT(c.out, Catch::StartsWith("cap.wcode: ok: 25 rows x 19 warps (machine limit 100 warps, from @machine at "
+                                      "line 3)\ncap.wcode: dry run: 25 rows"));
   CHECK(run_weave(s, "check -q cap.wcode").out.empty());
   // The strict form of the same map is the extended one without its non A-E lines.
   Run strict = run_weave(s, "knit2wcode --strict cap.knit");
@@ -170,7 +172,8 @@ TEST_CASE("cli: '-' reads standard input", "[cli]") {
   spit(s / "w.wcode", k.out);
   Run c = run_weave(s, "check - < w.wcode");
   CHECK(c.code == 0);
-  CHECK(c.out == "<stdin>: ok: 3 rows x 3 warps (machine limit 100 warps, from the prototype's default)\n");
+  CHECK_THAT(c.out, Catch::StartsWith("<stdin>: ok: 3 rows x 3 warps (machine limit 100 warps, from the prototype's "
+                                      "default)\n<stdin>: dry run: 3 rows"));
   spit(s / "bad.wcode", "A\nB2\n");
   Run b = run_weave(s, "check - < bad.wcode");
   CHECK(b.code == 1);

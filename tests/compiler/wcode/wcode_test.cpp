@@ -61,6 +61,7 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
   job.row_weft_length_mm = {4, 4.25};
   job.inlays = {{1, "copper wire"}};
   job.comments = {"compiled by a test"};
+  job.header_directives = {Directive{"timing", {{"lift_ms", "120"}}, 0}};
   Program p = make_program(weaving(">\n"), job);
   const std::string text = write_wcode(p);
   CHECK(text ==
@@ -68,6 +69,7 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
         "; compiled by a test\n"
         "@job piece=\"tiny cap\" source=examples/cap.weave\n"
         "@machine name=prototype warps=100 pitch_mm=2\n"
+        "@timing lift_ms=120\n"
         "@stitch width_mm=2 height_mm=1.5\n"
         "@warp index=1 material=cotton\n"
         "@weft material=\"wool \\\"blue\\\"\"\n"
@@ -258,4 +260,24 @@ TEST_CASE("wcode writer: a directive the reader could not read back is a bug", "
   b.op = Op::lift;
   b.bits = {0, 2};
   CHECK_THROWS_AS(format_statement(b), weave::lang::InternalError);
+}
+
+TEST_CASE("wcode check: @row and @warp indices that do not fit are warnings", "[wcode][check]") {
+  CheckResult r = check("@warp index=3 material=x\nA\n@row index=2\nB01\nC11\nD0\n@row index=2\nB10\nC11\nD1\nE\n");
+  CHECK(r.ok());
+  REQUIRE(r.diagnostics.items().size() == 2);
+  CHECK(r.diagnostics.items()[0].where.line == 1);
+  CHECK_THAT(r.diagnostics.items()[0].message, Catch::Contains("beyond the 2 this program drives"));
+  CHECK(r.diagnostics.items()[1].where.line == 3);
+  CHECK_THAT(r.diagnostics.items()[1].message, Catch::Contains("@row index=2 stands before row 1"));
+  CHECK(check("A\nB01\n@row index=1\nC11\nD0\nE\n").diagnostics.items().size() == 1);
+}
+
+TEST_CASE("wcode: a job without machine or metadata writes only the version, sizes and rows", "[wcode][writer]") {
+  JobInfo job;
+  job.machine_name.clear();
+  job.machine_warps = 0;
+  CHECK(write_wcode(make_program(weaving(">\n"), job)) ==
+        "@wcode version=1\n; weaving map: 2 rows x 2 warps (knitting map 1 x 1)\nA\n@row index=1 stitches=1\nB01\nC11\nD1\n"
+        "@row index=2 stitches=1\nB10\nC11\nD0\nE\n");
 }

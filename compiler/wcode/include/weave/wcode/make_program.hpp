@@ -17,9 +17,11 @@ struct JobInfo {
   std::string piece;   ///< @job piece=
   std::string source;  ///< @job source= (recipe or chart the job came from)
 
-  std::string machine_name = "prototype";              ///< @machine name= ("" = no @machine line)
-  int machine_warps = kPrototypeWarps;                 ///< @machine warps= (the width limit `weave check` applies)
-  std::optional<double> pitch_mm = kPrototypePitchMm;  ///< @machine pitch_mm=
+  /// @machine name= warps= pitch_mm=. `warps` is the width limit `weave check` applies
+  /// (0 = none written); an empty name and warps 0 write no @machine line at all.
+  std::string machine_name = "prototype";
+  int machine_warps = kPrototypeWarps;
+  std::optional<double> pitch_mm = kPrototypePitchMm;
 
   std::optional<double> stitch_width_mm;   ///< @stitch width_mm=
   std::optional<double> stitch_height_mm;  ///< @stitch height_mm= (release per C bit)
@@ -42,10 +44,13 @@ struct JobInfo {
   std::vector<Inlay> inlays;
 
   std::vector<std::string> comments;  ///< free `;` lines at the top (after @wcode)
+
+  /// More job-level directives (e.g. @timing), written right after @machine.
+  std::vector<Directive> header_directives;
 };
 
 /// The extended program for `w`:
-///   @wcode version=1, comments, @job, @machine, @stitch, @warp..., @weft, a comment with the sizes,
+///   @wcode version=1, comments, @job, @machine, header_directives, @stitch, @warp..., @weft, a comment with the sizes,
 ///   A, then per weaving row i: @inlay (if any after row i-1), @row index=i [length_mm=] stitches=,
 ///   B (1 = magenta), C (0 = blue, else 1), D (w.shuttle(i)); then E.
 /// lower_to_strict(make_program(w, job)) is the paper's strict W-code of w.

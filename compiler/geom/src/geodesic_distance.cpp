@@ -183,31 +183,40 @@ Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<
   const int nv = m.vertices(), nf = m.faces();
   detail::Topology t(m);
 
-  // Per face corner: the other corners in the corner's plane, unfolded vertex when obtuse.
-  std::vector<Corner> corners(static_cast<std::size_t>(nf) * 3);
-  std::vector<std::vector<int>> dependents(static_cast<std::size_t>(nv));  // virt vertex -> corner ids
+  // Corner geometry is recomputed on the fly (cheaper than storing it for 3 F corners); only
+  // the obtuse corners' unfolded vertices are stored, with the reverse links that make an
+  // unfolded vertex update the corner when it settles.
+  auto corner_at = [&](int f, int i) {
+    Corner c;
+    const int vc = m.F(f, i);
+    c.va = m.F(f, (i + 1) % 3), c.vb = m.F(f, (i + 2) % 3);
+    Eigen::Vector3d a = m.vertex(c.va) - m.vertex(vc), b = m.vertex(c.vb) - m.vertex(vc);
+    const double la = a.norm(), bx = a.dot(b) / la;
+    c.a = Vector2d(la, 0);
+    c.b = Vector2d(bx, std::sqrt(std::max(0.0, b.squaredNorm() - bx * bx)));
+    return c;
+  };
+  std::vector<int> obtuse(static_cast<std::size_t>(nf) * 3, -1);  // corner id -> index in virts
+  std::vector<std::pair<int, Vector2d>> virts;
+  std::vector<std::pair<int, int>> dep_pairs;  // (unfolded vertex, corner id)
   for (int f = 0; f < nf; ++f)
     for (int i = 0; i < 3; ++i) {
-      int vc = m.F(f, i), va = m.F(f, (i + 1) % 3), vb = m.F(f, (i + 2) % 3);
-      Eigen::Vector3d a = m.vertex(va) - m.vertex(vc), b = m.vertex(vb) - m.vertex(vc);
-      Corner c;
-      c.va = va, c.vb = vb;
-      const double la = a.norm();
-      c.a = Vector2d(la, 0);
-      const double bx = a.dot(b) / la;
-      c.b = Vector2d(bx, std::sqrt(std::max(0.0, b.squaredNorm() - bx * bx)));
-      if (bx < 0) {  // obtuse at C
-        auto [vd, D] = unfold(m, t, f, c);
-        c.virt = vd, c.d = D;
-        if (vd >= 0) dependents[static_cast<std::size_t>(vd)].push_back(f * 3 + i);
-      }
-      corners[static_cast<std::size_t>(f) * 3 + static_cast<std::size_t>(i)] = c;
+      const int vc = m.F(f, i);
+      Eigen::Vector3d a = m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(vc), b = m.vertex(m.F(f, (i + 2) % 3)) - m.vertex(vc);
+      if (a.dot(b) >= 0) continue;  // not obtuse
+      auto [vd, pos] = unfold(m, t, f, corner_at(f, i));
+      if (vd < 0) continue;
+      obtuse[static_cast<std::size_t>(3 * f + i)] = static_cast<int>(virts.size());
+      virts.emplace_back(vd, pos);
+      dep_pairs.emplace_back(vd, 3 * f + i);
     }
+  const detail::Csr dependents = detail::Csr::from_pairs(static_cast<std::size_t>(nv), dep_pairs);
 
   Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   auto corner_update = [&](int cid) {
-    const Corner& c = corners[static_cast<std::size_t>(cid)];
+    Corner c = corner_at(cid / 3, cid % 3);
+    if (int o = obtuse[static_cast<std::size_t>(cid)]; o >= 0) c.virt = virts[static_cast<std::size_t>(o)].first, c.d = virts[static_cast<std::size_t>(o)].second;
     const bool ka = alive[static_cast<std::size_t>(c.va)], kb = alive[static_cast<std::size_t>(c.vb)];
     const double da = D[c.va], db = D[c.vb];
     double best = inf;

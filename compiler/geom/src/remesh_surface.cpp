@@ -26,7 +26,7 @@ bool needs_remesh(const Mesh& m, double target_edge_mm) {
   if (len.empty()) return false;
   auto k = len.begin() + static_cast<std::ptrdiff_t>(len.size() * 95 / 100);
   std::nth_element(len.begin(), k, len.end());
-  return *k > 2.0 * target_edge_mm;
+  return *k > 3.0 * target_edge_mm;
 }
 
 Mesh remesh_surface(const Mesh& m, double target_edge_mm, int iterations) {

@@ -21,7 +21,10 @@ public:
 
   /// Checks run in phases that each report in line order; each phase keeps its own
   /// first `limit` errors so that the merged, sorted list shows the first ones in the file.
-  void next_phase() { phase_errors_ = 0; phase_items_ = 0; }
+  void next_phase() {
+    phase_errors_ = 0;
+    phase_items_ = 0;
+  }
 
   void add(lang::Diagnostic d) {
     if (d.severity == lang::Severity::error) {
@@ -55,9 +58,8 @@ public:
       out.add(std::move(d));
     }
     if (errors_ > limit_)
-      out.note(lang::Location{file_, 0, 0},
-               fmt::format("{} more error{} not shown ({} in all)", errors_ - limit_,
-                           errors_ - limit_ == 1 ? "" : "s", errors_));
+      out.note(lang::Location{file_, 0, 0}, fmt::format("{} more error{} not shown ({} in all)", errors_ - limit_,
+                                                        errors_ - limit_ == 1 ? "" : "s", errors_));
     return out;
   }
 
@@ -83,6 +85,13 @@ inline std::string show_byte(char c) {
 inline bool is_binary_byte(char c) {
   auto u = static_cast<unsigned char>(c);
   return (u < 0x20 && c != '\t' && c != '\n' && c != '\r') || u == 0x7f;
+}
+
+/// A hint when byte `k` of `line` starts a UTF-8 byte order mark at the top of the file.
+inline std::string bom_hint(const lang::SourceFile& src, int line, std::size_t k) {
+  if (line == 1 && k == 0 && src.text().rfind("\xEF\xBB\xBF", 0) == 0)
+    return "this is a UTF-8 byte order mark: save the file without it";
+  return {};
 }
 
 /// Splits text into lines (without '\n' and without one trailing '\r'); a final line

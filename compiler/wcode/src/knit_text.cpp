@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include "bounded.hpp"
+#include "weave/wcode/load_source.hpp"
 
 namespace weave::wcode {
 
@@ -30,9 +31,9 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
   auto bin = std::find_if(text.begin(), text.end(), detail::is_binary_byte);
   if (bin != text.end()) {
     auto [line, col] = src.position(static_cast<std::size_t>(bin - text.begin()));
-    diags.error(src, line, col,
-                fmt::format("not a text file ({} here); a .knit file is text: rows of . # > < cells",
-                            detail::show_byte(*bin)));
+    diags.error(
+        src, line, col,
+        fmt::format("not a text file ({} here); a .knit file is text: rows of . # > < cells", detail::show_byte(*bin)));
     throw lang::UserError(diags.finish());
   }
 
@@ -46,9 +47,10 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
     if (cells.empty()) return true;
     for (std::size_t k = 0; k < cells.size(); ++k) {
       if (is_cell(cells[k])) continue;
-      std::string hint = cells[k] == ' ' || cells[k] == '\t'
-                             ? " (blanks are only allowed after the last cell)"
-                             : (cells[k] == '/' || cells[k] == '%' ? " (comment lines start with ';')" : "");
+      std::string hint = detail::bom_hint(src, line, k);
+      if (!hint.empty()) hint = " (" + hint + ")";
+      if (cells[k] == ' ' || cells[k] == '\t') hint = " (blanks are only allowed after the last cell)";
+      if (cells[k] == '/' || cells[k] == '%') hint = " (comment lines start with ';')";
       diags.error(src, line, static_cast<int>(k) + 1,
                   fmt::format("bad cell {}: a cell is '.' (white), '#' (gray), '>' (stitch left to right) "
                               "or '<' (stitch right to left){}",
@@ -86,13 +88,14 @@ KnitFile parse_knit(lang::SourcePtr source, std::size_t max_errors) {
   for (int k = 0; k < n; ++k) {
     int row = n - k;  // the first row line is the top row N
     out.row_lines[static_cast<std::size_t>(row - 1)] = lines[static_cast<std::size_t>(k)];
-    for (int j = 1; j <= m; ++j) out.map.set(row, j, static_cast<Cell>(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j - 1)]));
+    for (int j = 1; j <= m; ++j)
+      out.map.set(row, j, static_cast<Cell>(rows[static_cast<std::size_t>(k)][static_cast<std::size_t>(j - 1)]));
   }
   return out;
 }
 
 KnitFile load_knit(const std::string& path, std::size_t max_errors) {
-  return parse_knit(lang::SourceFile::load(path), max_errors);
+  return parse_knit(load_source(path), max_errors);
 }
 
 std::string write_knit(const KnitMap& map, std::string_view comment) {

@@ -1,0 +1,75 @@
+// Arc-length resampling of warp isocurves (pass "samples").
+#include "weave/compiler/sample_warps.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "weave/lang/diagnostics.hpp"
+
+namespace weave::compiler {
+namespace {
+
+/// Samples `count + 1` points at equal arc length along `pts` (cumulative lengths `cum`).
+std::vector<Eigen::Vector3d> resample(const std::vector<Eigen::Vector3d>& pts, const std::vector<double>& cum,
+                                      int count) {
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(static_cast<std::size_t>(count) + 1);
+  const double total = cum.back();
+  out.push_back(pts.front());
+  std::size_t seg = 0;  // current input segment [seg, seg+1]
+  for (int i = 1; i < count; ++i) {
+    const double s = total * static_cast<double>(i) / static_cast<double>(count);
+    while (seg + 2 < cum.size() && cum[seg + 1] < s) ++seg;
+    const double len = cum[seg + 1] - cum[seg];
+    const double t = len > 0 ? (s - cum[seg]) / len : 0.0;
+    out.push_back(pts[seg] + std::clamp(t, 0.0, 1.0) * (pts[seg + 1] - pts[seg]));
+  }
+  out.push_back(pts.back());
+  return out;
+}
+
+}  // namespace
+
+std::vector<SampledWarp> sample_warps(const std::vector<WarpPolyline>& polylines, double s_h) {
+  WEAVE_ASSERT(s_h > 0, "stitch height must be positive");
+  std::vector<SampledWarp> out;
+  out.reserve(polylines.size());
+  std::vector<double> cum;
+  std::vector<Eigen::Vector3d> piece;
+  for (std::size_t w = 0; w < polylines.size(); ++w) {
+    const auto& pl = polylines[w];
+    const auto& begins = pl.piece_begin;
+    WEAVE_ASSERT(!begins.empty() && begins.front() == 0, "warp " + std::to_string(w + 1) + ": pieces must start at point 0");
+    SampledWarp sw;
+    sw.distance_mm = pl.distance_mm;
+    for (std::size_t p = 0; p < begins.size(); ++p) {
+      const std::size_t b = static_cast<std::size_t>(begins[p]);
+      const std::size_t e = p + 1 < begins.size() ? static_cast<std::size_t>(begins[p + 1]) : pl.points.size();
+      WEAVE_ASSERT(e <= pl.points.size() && e >= b + 2,
+                   "warp " + std::to_string(w + 1) + " has a piece with fewer than two points");
+      piece.assign(pl.points.begin() + static_cast<long>(b), pl.points.begin() + static_cast<long>(e));
+      cum.assign(piece.size(), 0.0);
+      for (std::size_t i = 1; i < piece.size(); ++i) cum[i] = cum[i - 1] + (piece[i] - piece[i - 1]).norm();
+      const double length = cum.back();
+      int pairs = static_cast<int>(std::lround(length / (2.0 * s_h)));
+      if (pairs < 1) pairs = 1;
+      const auto samples = resample(piece, cum, 2 * pairs);
+      if (p > 0) {  // the gap: two off-surface segments through the chord's midpoint
+        const Eigen::Vector3d mid = 0.5 * (sw.points.back() + samples.front());
+        sw.points.push_back(mid);
+        sw.gap.insert(sw.gap.end(), 2, 1);
+      }
+      sw.points.insert(sw.points.end(), samples.begin(), samples.end());
+      sw.gap.insert(sw.gap.end(), static_cast<std::size_t>(2 * pairs), 0);
+      sw.length_mm += length;
+    }
+    WEAVE_ASSERT(sw.segments() % 2 == 0 && sw.segments() >= 2 && sw.gap.size() == static_cast<std::size_t>(sw.segments()),
+                 "sampling produced an odd segment count");
+    WEAVE_ASSERT(sw.points.front() == pl.points.front() && sw.points.back() == pl.points.back(),
+                 "sampling moved a warp's ends");
+    out.push_back(std::move(sw));
+  }
+  return out;
+}
+
+}  // namespace weave::compiler

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include <Eigen/Geometry>
+
 #include <fmt/core.h>
 
 #include "topology.hpp"
@@ -85,23 +87,28 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
   return {out, fo};
 }
 
+// Moves the vertices within 1e-3 of a mean edge of the plane (unit normal n through p) onto it
+// (no slivers) and returns the signed distances to the plane, exactly 0 for those.
+Eigen::VectorXd snap_to_plane(Mesh& m, const Eigen::Vector3d& n, const Eigen::Vector3d& p) {
+  const double eps = 1e-3 * detail::mean_edge_length(m);
+  Eigen::VectorXd f(m.vertices());
+  for (int v = 0; v < m.vertices(); ++v) {
+    f[v] = n.dot(m.vertex(v) - p);
+    if (std::abs(f[v]) < eps) {
+      m.V.row(v) -= f[v] * n.transpose();
+      f[v] = 0;
+    }
+  }
+  return f;
+}
+
 SourceCut plane_source(const Mesh& m, const SourceSpec& s) {
   Eigen::Vector3d n = vec(s.normal);
   if (!(n.norm() > 0))
     throw UserError(Diagnostic::at(Severity::error, s.where, "source plane: `normal` must not be the zero vector"));
   n.normalize();
-  const Eigen::Vector3d p = vec(s.point);
-  // Vertices within 1e-3 of an edge length of the plane are moved onto it: no sliver faces.
-  const double eps = 1e-3 * detail::mean_edge_length(m);
   Mesh snapped = m;
-  Eigen::VectorXd f(m.vertices());
-  for (int v = 0; v < m.vertices(); ++v) {
-    f[v] = n.dot(m.vertex(v) - p);
-    if (std::abs(f[v]) < eps) {
-      snapped.V.row(v) -= f[v] * n.transpose();
-      f[v] = 0;
-    }
-  }
+  Eigen::VectorXd f = snap_to_plane(snapped, n, vec(s.point));
   if (f.maxCoeff() < 0 || f.minCoeff() > 0)
     throw UserError(Diagnostic::at(Severity::error, s.where,
         fmt::format("source plane does not meet the surface: the surface lies {} mm to {} mm from it along the normal; "
@@ -173,29 +180,77 @@ void sides_of_curve(SourceCut& out, const std::vector<int>& curve) {
   out.source.erase(std::unique(out.source.begin(), out.source.end()), out.source.end());
 }
 
+Eigen::Vector3d vertex_normal(const Mesh& m, const detail::Topology& t, int v) {
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+  for (int f : t.vertex_faces[static_cast<std::size_t>(v)]) {
+    Eigen::Vector3d a = m.vertex(m.F(f, 0)), b = m.vertex(m.F(f, 1)), c = m.vertex(m.F(f, 2));
+    n += (b - a).cross(c - a);
+  }
+  return n.normalized();
+}
+
+// Each segment between snapped points is embedded as the normal section through both: the
+// mesh is cut (exactly, as for a plane source) by the plane through the two points that
+// contains their mean normal, and the segment follows the section's edges. A normal section
+// is a geodesic on planes, cylinders along rulings and spheres, and close to one elsewhere.
 SourceCut polyline_source(const Mesh& m, const SourceSpec& s) {
   if (s.points.size() < 2)
     throw UserError(Diagnostic::at(Severity::error, s.where, "source polyline needs at least two points"));
-  detail::Topology t(m);
-  std::vector<char> all(static_cast<std::size_t>(m.vertices()), 1);
+  Mesh cur = m;
   std::vector<int> curve;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
-    int v = detail::nearest_vertex(m, vec(s.points[i]));
-    if (curve.empty()) {
-      curve.push_back(v);
+    int v = detail::nearest_vertex(cur, vec(s.points[i]));
+    if (curve.empty() || v == curve.back()) {
+      if (curve.empty()) curve.push_back(v);
       continue;
     }
-    if (v == curve.back()) continue;
-    std::vector<char> target(static_cast<std::size_t>(m.vertices()), 0);
-    target[static_cast<std::size_t>(v)] = 1;
-    auto path = detail::shortest_edge_path(m, t, curve.back(), target, all);
+    const int u = curve.back();
+    std::vector<int> path;
+    {
+      detail::Topology t(cur);
+      const Eigen::Vector3d a = cur.vertex(u), b = cur.vertex(v);
+      Eigen::Vector3d pn = (b - a).cross(vertex_normal(cur, t, u) + vertex_normal(cur, t, v));
+      if (pn.norm() > 1e-12 * (b - a).norm()) {
+        pn.normalize();
+        Mesh snapped = cur;
+        Eigen::VectorXd f = snap_to_plane(snapped, pn, a);
+        f[u] = f[v] = 0;
+        auto [cut, fc] = cut_zero_set(snapped, f);
+        detail::Topology tc(cut);
+        std::vector<char> on(static_cast<std::size_t>(cut.vertices())), target(on.size(), 0);
+        for (int w = 0; w < cut.vertices(); ++w) on[static_cast<std::size_t>(w)] = fc[w] == 0;
+        target[static_cast<std::size_t>(v)] = 1;
+        path = detail::shortest_edge_path(cut, tc, u, target, on);
+        if (!path.empty()) cur = std::move(cut);
+      }
+      if (path.empty()) {  // the section does not join them: shortest path over edges
+        std::vector<char> all(static_cast<std::size_t>(cur.vertices()), 1), target(all.size(), 0);
+        target[static_cast<std::size_t>(v)] = 1;
+        path = detail::shortest_edge_path(cur, t, u, target, all);
+      }
+    }
     WEAVE_ASSERT(!path.empty(), "a connected surface has a path between any two vertices");
     curve.insert(curve.end(), path.begin() + 1, path.end());
   }
   if (curve.size() < 2)
     throw UserError(Diagnostic::at(Severity::error, s.where, "source polyline: all points snap to the same mesh vertex"));
+  {  // a later section may have split an earlier segment's edge: rejoin over the new vertex
+    detail::Topology t(cur);
+    std::vector<char> all(static_cast<std::size_t>(cur.vertices()), 1);
+    std::vector<int> joined{curve[0]};
+    for (std::size_t i = 1; i < curve.size(); ++i) {
+      if (t.find_edge(joined.back(), curve[i]) < 0) {
+        std::vector<char> target(all.size(), 0);
+        target[static_cast<std::size_t>(curve[i])] = 1;
+        auto path = detail::shortest_edge_path(cur, t, joined.back(), target, all);
+        if (path.size() > 2) joined.insert(joined.end(), path.begin() + 1, path.end() - 1);
+      }
+      joined.push_back(curve[i]);
+    }
+    curve = std::move(joined);
+  }
   SourceCut out;
-  out.mesh = m;
+  out.mesh = std::move(cur);
   sides_of_curve(out, curve);
   return out;
 }

@@ -247,3 +247,20 @@ TEST_CASE("warp_curves: debug files: field PLY and isocurve OBJ", "[geom][debug]
   CHECK(std::filesystem::exists(dir / "test.source.ply"));
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("warp_curves: a polyline source along the great circle x = 0 gives the plane's warps", "[geom][source]") {
+  const double R = 40;
+  SurfaceJob plane = job_for(SurfaceKind::hemisphere, {{"radius", R}});
+  SurfaceJob line = plane;
+  line.source.kind = SourceKind::polyline;
+  // From -y to +y over the pole: +x is on the right, as for plane(normal = [1, 0, 0]).
+  line.source.points = {{0, -R, 0}, {0, -R * 0.7071, R * 0.7071}, {0, 0, R}, {0, R * 0.7071, R * 0.7071}, {0, R, 0}};
+  auto wp = warp_curves(plane);
+  auto wl = warp_curves(line);
+  REQUIRE(wl.curves.size() == wp.curves.size());
+  for (std::size_t i = 0; i < wp.curves.size(); ++i) {
+    CHECK(wl.curves[i].k == wp.curves[i].k);
+    if (wp.curves[i].length_mm >= 20) CHECK(wl.curves[i].length_mm == Approx(wp.curves[i].length_mm).epsilon(0.005));
+  }
+  CHECK(worst_error(wl, [&](double d) { return pi * R * std::cos(d / R); }) < 0.005);
+}

@@ -22,7 +22,9 @@ struct SourceCut {
 ///    closer than 1e-3 x mean edge length to the plane are moved onto it: no slivers). side = sign of
 ///    normal . (p - point): positive on the side the normal points to.
 ///  - polyline(points): each point snaps to the nearest vertex; consecutive points are joined
-///    by the shortest path over mesh edges. When the curve splits the surface, the side to the
+///    by their normal section (the mesh cut exactly by the plane through both points that
+///    contains their mean normal: a geodesic on planes, along cylinder rulings and on spheres,
+///    close to one elsewhere), falling back to the shortest edge path. When the curve splits the surface, the side to the
 ///    RIGHT of the direction of travel (first point to last, surface normal up) is positive;
 ///    walking from -y to +y over a surface whose normal points to the viewer, right is +x,
 ///    the same as plane(normal = [1, 0, 0]).

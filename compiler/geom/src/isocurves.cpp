@@ -109,8 +109,8 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
       while (real.size() > 1 && real.back().length < 2 * spacing) {
         if (notes)
           notes->push_back(Diagnostic::at(Severity::note, where,
-              fmt::format("warp isocurve k = {}: dropped a {} {:.1f} mm piece at {} (shorter than two stitch widths)",
-                          k, real.back().closed ? "closed" : "open", real.back().length, at(real.back().pts.front()))));
+              fmt::format("warp isocurve k = {}: dropped {} {:.1f} mm piece at {} (shorter than two stitch widths)",
+                          k, real.back().closed ? "a closed" : "an open", real.back().length, at(real.back().pts.front()))));
         real.pop_back();
       }
     }

@@ -18,7 +18,7 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 
 }  // namespace
 
-bool needs_remesh(const Mesh& m, double target_edge_mm) {
+bool needs_remesh(const Mesh& m, double stitch_width_mm) {
   std::vector<double> len;
   len.reserve(static_cast<std::size_t>(m.faces()) * 3);
   for (int f = 0; f < m.faces(); ++f)
@@ -26,7 +26,7 @@ bool needs_remesh(const Mesh& m, double target_edge_mm) {
   if (len.empty()) return false;
   auto k = len.begin() + static_cast<std::ptrdiff_t>(len.size() * 95 / 100);
   std::nth_element(len.begin(), k, len.end());
-  return *k > 3.0 * target_edge_mm;
+  return *k > 2.0 * stitch_width_mm;
 }
 
 Mesh remesh_surface(const Mesh& m, double target_edge_mm, int iterations) {

@@ -83,6 +83,9 @@ void explicit_dart(Mesh& m, const DartSpec& d) {
     throw UserError(Diagnostic::at(Severity::error, d.where,
         fmt::format("dart starts at {}, already on the boundary: nothing to cut; start it inside the surface",
                     at(m.vertex(from)))));
+  // From a boundary point (joining an inner boundary to the outer one) the cut runs inside.
+  if (on_boundary[static_cast<std::size_t>(from)])
+    for (std::size_t v = 0; v < all.size(); ++v) all[v] = !on_boundary[v] || target[v];
   auto path = detail::shortest_edge_path(m, t, from, target, all);
   if (path.size() < 2)
     throw UserError(Diagnostic::at(Severity::error, d.where, "dart: no path over the surface between its ends"));
@@ -126,13 +129,14 @@ WarpCurves warp_curves(const SurfaceJob& job) {
   timer.run("check", [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty()); });
 
   timer.run("remesh", [&] {
-    if (!needs_remesh(m, edge)) return 0;
+    if (!needs_remesh(m, job.stitch_width_mm)) return 0;
     const int before = m.faces();
-    m = remesh_surface(m, edge);
+    const double target = std::max(edge, job.stitch_width_mm / 2);
+    m = remesh_surface(m, target);
     check_surface(m, where, nullptr, job.darts.empty());
     out.warnings.push_back(Diagnostic::at(Severity::note, where,
-        fmt::format("surface remeshed from {} to {} triangles (edges about {} mm, min of stitch width and height)",
-                    before, m.faces(), edge)));
+        fmt::format("surface remeshed from {} to {} triangles: its edges were long against the {} mm stitch width "
+                    "(now about {} mm)", before, m.faces(), job.stitch_width_mm, target)));
     return 0;
   });
   dump(job, "remesh", m, nullptr, nullptr);

@@ -5,6 +5,7 @@
 #include "weave/geom/check_surface.hpp"
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
+#include "weave/geom/remesh_surface.hpp"
 
 using namespace weave::geom;
 using weave::test::data_path;
@@ -171,4 +172,21 @@ TEST_CASE("parametric_surface: missing and out-of-range parameters are refused a
   CHECK_THAT(user_error([&] { parametric_surface(s, 1.0); }), Catch::Contains("`radius` = -3 is out of range"));
   s.params = {{"radius", 30}, {"angle", 180}};
   CHECK_THAT(user_error([&] { parametric_surface(s, 1.0); }), Catch::Contains("closed sphere"));
+}
+
+TEST_CASE("remesh_surface: isotropic to the target, boundary vertices kept", "[geom][remesh]") {
+  MeshFile f = read_mesh_file(data_path("geom/square.obj"), 10.0, recipe);  // 20 mm square, 10 mm edges
+  CHECK(needs_remesh(f.mesh, 1.0));
+  CHECK(!needs_remesh(f.mesh, 8.0));  // diagonals 14 mm < 16
+  Mesh r = remesh_surface(f.mesh, 1.0);
+  SurfaceStats st = check_surface(r, recipe);
+  CHECK(st.euler == 1);
+  CHECK(r.faces() > 600);
+  for (int v = 0; v < f.mesh.vertices(); ++v) {
+    if (v == 4) continue;  // the centre vertex is interior: free to move
+    Eigen::Index best;
+    (r.V.rowwise() - f.mesh.V.row(v)).rowwise().squaredNorm().minCoeff(&best);
+    CHECK((r.V.row(best) - f.mesh.V.row(v)).norm() < 1e-9);
+  }
+  CHECK(!needs_remesh(r, 1.0));
 }

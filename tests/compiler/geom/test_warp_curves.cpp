@@ -264,3 +264,25 @@ TEST_CASE("warp_curves: a polyline source along the great circle x = 0 gives the
   }
   CHECK(worst_error(wl, [&](double d) { return pi * R * std::cos(d / R); }) < 0.005);
 }
+
+TEST_CASE("warp_curves: an annulus is refused, and compiles once a dart joins its two boundaries", "[geom][darts]") {
+  SurfaceJob job = job_for(SurfaceKind::mesh_file, {});
+  job.surface.path = weave::test::data_path("geom/annulus.obj");
+  job.surface.mm_per_unit = 20;  // a 60 mm square ring around a 20 mm hole: remeshed to 1 mm
+  job.source.point = {30, 0, 0};
+  CHECK_THAT(user_error([&] { warp_curves(job); }), Catch::Contains("2 boundary loops"));
+  DartSpec d;
+  d.from = {20, 20, 0};  // inner corner
+  d.to = {0, 0, 0};      // outer corner
+  d.to_boundary = false;
+  job.darts = {d};
+  job.auto_darts = true;  // the hole's shadow has a ridge with an interior maximum beside the hole
+  auto w = warp_curves(job);
+  CHECK(w.curves.size() >= 31);  // x = 0 .. 60 in 2 mm steps, more where paths go around the hole
+  bool remeshed = false;
+  for (const auto& n : w.warnings) remeshed |= n.message.find("surface remeshed") != std::string::npos;
+  CHECK(remeshed);
+  // The warp at x = 30 crosses the ring twice around the hole: 2 x 20 mm of woven length.
+  for (const auto& c : w.curves)
+    if (c.k == 0) CHECK(c.length_mm == Approx(40).epsilon(0.01));
+}

@@ -8,4 +8,5 @@ weave_test(test_passes
     test_pipeline.cpp
     test_analytic_surfaces.cpp
     test_mesh_surfaces.cpp
+    test_table1.cpp
   LIBS weave::compiler)

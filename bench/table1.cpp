@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -317,8 +318,9 @@ int main(int argc, char** argv) {
   fs::create_directories(tmp);
 
   std::string md;
-  md += "| Row | weft x warp (ours) | paper | off | ours total (s) | paper Knit Map + W-Code (s) | speed-up | peak MB | "
-        "worst warp error (mm) | per pass (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "| Row | weft x warp (ours) | paper | off | ours total (s) | geometry passes (s) | knit-map passes + W-code (ms) | "
+        "paper Knit Map + W-Code (s) | speed-up | peak MB | worst warp error (mm) | per pass (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string cli;
   for (const Row& r : kRows) {
     if (!only.empty() && r.recipe.find(only) == std::string::npos) continue;
@@ -328,12 +330,17 @@ int main(int argc, char** argv) {
     if (m.ok) {
       const double off = std::max(std::abs(m.weft - r.paper_weft) / double(r.paper_weft),
                                   std::abs(m.warp - r.paper_warp) / double(r.paper_warp)) * 100;
-      md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.3f} | {:.2f} | {:.0f}x | {:.0f} | {:.1f} | {} |\n", r.name,
-                        m.weft, m.warp, r.paper_weft, r.paper_warp, off, m.total_ms / 1000, paper,
+      double knit = m.weaving_ms + m.wcode_ms;
+      for (const auto& [p, ms] : m.passes)
+        if (p == "samples" || p == "strips" || p == "knitmap" || p == "lengths" || p == "stitches") knit += ms;
+      const double geom_s = (m.total_ms - knit) / 1000;
+      md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.3f} | {:.3f} | {:.1f} | {:.2f} | {:.1f}x | {:.0f} | {:.1f} | {} |\n",
+                        r.name, m.weft, m.warp, r.paper_weft, r.paper_warp, off, m.total_ms / 1000, geom_s, knit, paper,
                         paper / (m.total_ms / 1000), m.peak_kb / 1024.0, m.worst_warp_mm, pass_summary(m));
     } else {
-      md += fmt::format("| {} | - | {} x {} | - | - | {:.2f} | - | {:.0f} | - | fails: {} |\n", r.name, r.paper_weft,
-                        r.paper_warp, paper, m.peak_kb / 1024.0, m.error);
+      const std::string why = m.error.size() > 200 ? m.error.substr(0, 200) + " ..." : m.error;
+      md += fmt::format("| {} | - | {} x {} | - | - | - | - | {:.2f} | - | {:.0f} | - | fails: {} |\n", r.name, r.paper_weft,
+                        r.paper_warp, paper, m.peak_kb / 1024.0, why);
     }
     std::fputs(md.substr(md.rfind("\n| ") + 1).c_str(), stdout);
     std::fflush(stdout);
@@ -360,7 +367,13 @@ int main(int argc, char** argv) {
   fs::remove_all(tmp);
   if (!out_path.empty()) {
     std::ofstream o(out_path);
-    o << "# Benchmark results\n\nMade by `make bench` (= `scripts/bench build`), single-threaded, best of " << reps
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) < 0) load[0] = -1;
+    const std::time_t now = std::time(nullptr);
+    char when[64];
+    std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    o << "# Benchmark results\n\n" << when << ", load average " << fmt::format("{:.1f}", load[0])
+      << " at the end. Made by `make bench` (= `scripts/bench build`), single-threaded, best of " << reps
       << " runs per row, each row in its own process (peak MB = that process's getrusage maxrss, the whole process "
          "including the loaded mesh). \"ours total\" = compile_surface (every pass from reading the surface to the "
          "knitting map) + weaving map + extended W-code text, in process. The paper's times are Python on a Ryzen 7 "

@@ -9,4 +9,5 @@ weave_test(test_passes
     test_analytic_surfaces.cpp
     test_mesh_surfaces.cpp
     test_table1.cpp
+    test_robustness.cpp
   LIBS weave::compiler)

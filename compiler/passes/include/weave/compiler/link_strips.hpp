@@ -46,7 +46,7 @@ struct LinkOptions {
   double stitch_height_mm = 1.0;  ///< s_h (the samples' nominal spacing)
   double apex_weight = 100.0;     ///< attraction of a turn to the same-side turns of the previous strip
   double steep_penalty = 10.0;    ///< factor on 3:1 and 1:3 steps
-  double skip_weight = 25.0;      ///< cost, in s_w per coarse step, of leaving warp segments unlinked
+  double skip_weight = 25.0;      ///< cost of a jump, in s_w per coarse step left unlinked
 };
 
 /// Links warp j and j + 1 for every j by a shortest path over candidate bridges

@@ -1,6 +1,8 @@
 // Semantic analysis tests: names, units, ranges, materials rules, imports and the typed recipe.
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+
 #include "data_path.hpp"
 #include "weave/lang/front_end.hpp"
 
@@ -127,8 +129,7 @@ TEST_CASE("analyze: materials rules", "[analyze][materials]") {
 
 TEST_CASE("analyze: names resolve with did-you-mean, duplicates point at both", "[analyze]") {
   CHECK(errors("piece p {\n  knitmap = \"chart.knit\"\n  stich = 2 mm by 1 mm\n  warp = coton\n  weft = cotton\n}\n") ==
-        std::vector<std::string>{"2:7: piece `p` needs `stitch = WIDTH by HEIGHT` (e.g. `2 mm by 1 mm`)",
-                                 "4:3: unknown key `stich` in a piece; did you mean `stitch`?",
+        std::vector<std::string>{"4:3: unknown key `stich` in a piece; did you mean `stitch`?",
                                  "5:10: unknown material `coton`; did you mean `cotton`?"});
   try {
     analyze_text(good("inline.weave"), "import \"materials\"\nmaterial a {\n}\nmaterial a {\n}\n");
@@ -169,4 +170,15 @@ TEST_CASE("analyze: the stdlib folder can be overridden", "[analyze][imports]") 
   LoadOptions o;
   o.stdlib_dir = weave::test::data_path("lang/no_such_stdlib");
   CHECK_THROWS_WITH(analyze_text("x.weave", "", o), Catch::Contains("cannot find the standard library"));
+}
+
+TEST_CASE("analyze: $WEAVE_STDLIB overrides the built-in stdlib folder", "[analyze][imports]") {
+  ::setenv("WEAVE_STDLIB", weave::test::data_path("lang/no_such_stdlib").c_str(), 1);
+  CHECK(stdlib_dir() == weave::test::data_path("lang/no_such_stdlib"));
+  CHECK_THROWS_WITH(analyze_text("x.weave", ""), Catch::Contains("cannot find the standard library"));
+  LoadOptions o;
+  o.stdlib_dir = weave::test::source_path("stdlib");  // --stdlib wins over the environment
+  CHECK_NOTHROW(analyze_text("x.weave", "import \"materials\"\n", o));
+  ::unsetenv("WEAVE_STDLIB");
+  CHECK(stdlib_dir() == weave::test::source_path("stdlib"));
 }

@@ -17,6 +17,7 @@ namespace {
 using Eigen::Vector2d;
 constexpr double inf = std::numeric_limits<double>::infinity();
 constexpr long richardson_face_limit = 2'400'000;  // subdivided faces: beyond, the mesh is fine enough as is
+constexpr double refine_above = 1e-3;              // mean relative Richardson correction that asks for h/4
 
 double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
@@ -110,24 +111,75 @@ std::pair<Mesh, std::vector<int>> subdivide(const Mesh& m, const detail::Topolog
   return {s, fine};
 }
 
+// A point source: the vertices within `rings` edge rings get their straight-line distance
+// (exact to O(d^3 K) on a smooth surface), so that the front starts as a circle instead of
+// fast marching's poor first rings around a point.
+std::vector<std::pair<int, double>> point_seeds(const Mesh& m, int source, int rings) {
+  detail::Topology t(m);
+  std::vector<std::pair<int, double>> seeds{{source, 0.0}};
+  std::vector<char> seen(static_cast<std::size_t>(m.vertices()), 0);
+  seen[static_cast<std::size_t>(source)] = 1;
+  std::vector<int> front{source};
+  for (int r = 0; r < rings; ++r) {
+    std::vector<int> next;
+    for (int v : front)
+      for (int f : t.vertex_faces[static_cast<std::size_t>(v)])
+        for (int i = 0; i < 3; ++i) {
+          int u = m.F(f, i);
+          if (seen[static_cast<std::size_t>(u)]) continue;
+          seen[static_cast<std::size_t>(u)] = 1;
+          next.push_back(u);
+          seeds.emplace_back(u, (m.vertex(u) - m.vertex(source)).norm());
+        }
+    front = std::move(next);
+  }
+  return seeds;
+}
+
 }  // namespace
+
+Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<int, double>>& seeds);
 
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources) {
   WEAVE_ASSERT(!sources.empty(), "the field needs a source");
-  if (4L * m.faces() > richardson_face_limit) return fast_marching(m, sources);
-  detail::Topology t(m);
-  auto [fine, fine_sources] = subdivide(m, t, sources);
-  Eigen::VectorXd coarse = fast_marching(m, sources);
-  Eigen::VectorXd half = fast_marching(fine, fine_sources);
-  // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
-  Eigen::VectorXd D = 2.0 * half.head(m.vertices()) - coarse;
+  const bool point = sources.size() == 1;
+  auto solve = [&](const Mesh& mesh, const std::vector<int>& src, int rings) {
+    return point ? fast_marching_seeded(mesh, point_seeds(mesh, src[0], rings)) : fast_marching(mesh, src);
+  };
+  if (4L * m.faces() > richardson_face_limit) return solve(m, sources, 2);
+  auto [fine, fine_sources] = subdivide(m, detail::Topology(m), sources);
+  Eigen::VectorXd coarse = solve(m, sources, 2), half = solve(fine, fine_sources, 4);
+  // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
+  // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
+  const int nv = m.vertices();
+  const double skip = 2 * detail::mean_edge_length(m);
+  double corr = 0;
+  int n = 0;
+  for (int v = 0; v < nv; ++v)
+    if (half[v] > skip) corr += std::abs(half[v] - coarse[v]) / half[v], ++n;
+  corr = n ? corr / n : 0;
+  Eigen::VectorXd D;
+  if (corr > refine_above && 16L * m.faces() <= richardson_face_limit) {
+    auto [finer, finer_sources] = subdivide(fine, detail::Topology(fine), fine_sources);
+    Eigen::VectorXd quarter = solve(finer, finer_sources, 8);
+    D = 2.0 * quarter.head(nv) - half.head(nv);
+  } else {
+    // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
+    D = 2.0 * half.head(nv) - coarse;
+  }
   for (int v : sources) D[v] = 0;
   D = D.cwiseMax(0.0);
   return D;
 }
 
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
-  WEAVE_ASSERT(!sources.empty(), "the field needs a source");
+  std::vector<std::pair<int, double>> seeds;
+  for (int s : sources) seeds.emplace_back(s, 0.0);
+  return fast_marching_seeded(m, seeds);
+}
+
+Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<int, double>>& seeds) {
+  WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
   detail::Topology t(m);
 
@@ -176,10 +228,10 @@ Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
 
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (int s : sources) {
+  for (auto [s, d0] : seeds) {
     WEAVE_ASSERT(s >= 0 && s < nv, "source vertex out of range");
-    D[s] = 0;
-    heap.emplace(0.0, s);
+    D[s] = std::min(D[s], d0);
+    heap.emplace(D[s], s);
   }
   auto relax = [&](int vc, int cid) {
     if (alive[static_cast<std::size_t>(vc)]) return;

@@ -51,12 +51,12 @@ struct Row {
 const std::vector<Row> kRows = {
     {"Hemisphere", "hemisphere_72", compiler::SurfaceKind::hemisphere, "", 46, 1, 1.05, false, 100, 138, 72, 1.64, 0.38},
     {"Hemisphere x2", "hemisphere_144", compiler::SurfaceKind::hemisphere, "", 92, 1, 1.05, false, 200, 276, 144, 1.67, 1.71},
-    {"Vest-Front", "vest_front_71", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 6.5, 0, 1.19, false, 100, 170, 71, 1.78, 0.49},
-    {"Vest-Front x2", "vest_front_142", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 13, 0, 1.2, false, 200, 340, 142, 7.01, 2.01},
+    {"Vest-Front", "vest_front_71", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 6.5, 0, 1.16, false, 100, 170, 71, 1.78, 0.49},
+    {"Vest-Front x2", "vest_front_142", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 13, 0, 1.16, false, 200, 340, 142, 7.01, 2.01},
     {"Vest-Back", "vest_back_72", compiler::SurfaceKind::mesh_file, "mannequin_back.obj", 6.5, 0, 1.15, false, 100, 173, 72, 1.97, 0.52},
     {"Vest-Back x2", "vest_back_144", compiler::SurfaceKind::mesh_file, "mannequin_back.obj", 13, 0, 1.16, false, 200, 346, 144, 7.75, 2.19},
-    {"Triple-Peak", "triple_peak_58", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 6.5, 0, 1.26, true, 100, 190, 58, 0.97, 0.45},
-    {"Triple-Peak x2", "triple_peak_116", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 13, 0, 1.33, true, 200, 380, 116, 3.85, 1.98},
+    {"Triple-Peak", "triple_peak_58", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 6.5, 0, 1.21, true, 100, 190, 58, 0.97, 0.45},
+    {"Triple-Peak x2", "triple_peak_116", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 13, 0, 1.31, true, 200, 380, 116, 3.85, 1.98},
 };
 
 std::string g_root;  // repository root

@@ -67,7 +67,9 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   const int mA = nA / 2, mB = nB / 2;
   const double tol = o.stitch_width_mm + 2.0 * o.stitch_height_mm;
   const double tol2 = tol * tol;
-  const double skip = o.skip_weight * o.stitch_width_mm;
+  // Leaving a coarse step unlinked must cost more than the dearest turn (rungs + full apex term), or
+  // strips far from earlier turns would rather drop stitches than turn.
+  const double skip = (o.skip_weight + std::max(0.0, o.apex_weight)) * o.stitch_width_mm;
   const int W = mB + 1;
 
   auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {

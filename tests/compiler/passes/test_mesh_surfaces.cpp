@@ -89,8 +89,8 @@ TEST_CASE("surfaces: plate", "[passes][surfaces]") {
 
 TEST_CASE("surfaces: vest front and back with the paper's warp counts", "[passes][surfaces][slow][.]") {
   for (const auto& [file, scale, s_h, warps] : std::vector<std::tuple<std::string, double, double, int>>{
-           {"mannequin_front.obj", 6.5, 1.19, 71}, {"mannequin_back.obj", 6.5, 1.15, 72},
-           {"mannequin_front.obj", 13, 1.2, 142}, {"mannequin_back.obj", 13, 1.16, 144}}) {
+           {"mannequin_front.obj", 6.5, 1.16, 71}, {"mannequin_back.obj", 6.5, 1.15, 72},
+           {"mannequin_front.obj", 13, 1.16, 142}, {"mannequin_back.obj", 13, 1.16, 144}}) {
     INFO(file << " x " << scale);
     const auto r = check(mesh(file, scale, s_h));
     CHECK(std::abs(static_cast<int>(r.warps.size()) - warps) <= 0.03 * warps);
@@ -99,7 +99,7 @@ TEST_CASE("surfaces: vest front and back with the paper's warp counts", "[passes
 
 // Known gap (bench/results.md): at double size, three columns beside the darts fall short of their band.
 TEST_CASE("surfaces: triple peak with automatic darts and the paper's warp counts", "[passes][surfaces][slow][.][!mayfail]") {
-  for (const auto& [scale, s_h, warps] : std::vector<std::tuple<double, double, int>>{{6.5, 1.26, 58}, {13.0, 1.33, 116}}) {
+  for (const auto& [scale, s_h, warps] : std::vector<std::tuple<double, double, int>>{{6.5, 1.21, 58}, {13.0, 1.31, 116}}) {
     INFO("scale " << scale);
     const auto r = check(mesh("triple_peak.obj", scale, s_h, true));
     CHECK(std::abs(static_cast<int>(r.warps.size()) - warps) <= 0.03 * warps);

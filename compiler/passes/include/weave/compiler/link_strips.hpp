@@ -46,14 +46,14 @@ struct LinkOptions {
   double stitch_height_mm = 1.0;  ///< s_h (the samples' nominal spacing)
   double apex_weight = 100.0;     ///< attraction of a turn to the same-side turns of the previous strip
   double steep_penalty = 10.0;    ///< factor on 3:1 and 1:3 steps
-  double skip_weight = 25.0;      ///< cost of a jump, in s_w per coarse step left unlinked
+  double skip_weight = 25.0;      ///< cost of a jump, in s_w per coarse step left unlinked, plus apex_weight
 };
 
 /// Links warp j and j + 1 for every j by a shortest path over candidate bridges
 /// ("coarse" sample pairs (2i, 2k) closer than s_w + 2 s_h, consistently oriented), with
 /// steps 1:1 (two quads), 2:1 and 1:2 (two quads and one short-row turn: two triangles
 /// sharing an apex), 3:1 and 1:3 (two turns, penalised), and jumps that leave coarse
-/// steps unlinked at skip_weight * s_w each (warps overhanging a steep edge, gaps between
+/// steps unlinked at (skip_weight + apex_weight) * s_w each (dearer than any turn) (warps overhanging a steep edge, gaps between
 /// a warp's pieces; any bridge may start or end the path, paying for what it leaves). A step costs the length of the rungs it adds; a turn adds
 /// apex_weight * s_w * (1 - exp(-(d / 2 s_h)^2)), d = distance to the nearest same-side
 /// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns.

@@ -322,6 +322,8 @@ int main(int argc, char** argv) {
         "paper Knit Map + W-Code (s) | speed-up | peak MB | worst warp error (mm) | per pass (ms) |\n"
         "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string cli;
+  int rows_run = 0, rows_20x = 0;
+  double geom_lo = 100, geom_hi = 0;
   for (const Row& r : kRows) {
     if (!only.empty() && r.recipe.find(only) == std::string::npos) continue;
     const std::string bad = recipe_mismatch(r);
@@ -334,6 +336,10 @@ int main(int argc, char** argv) {
       for (const auto& [p, ms] : m.passes)
         if (p == "samples" || p == "strips" || p == "knitmap" || p == "lengths" || p == "stitches") knit += ms;
       const double geom_s = (m.total_ms - knit) / 1000;
+      ++rows_run;
+      if (paper / (m.total_ms / 1000) >= 20) ++rows_20x;
+      geom_lo = std::min(geom_lo, 100 * geom_s * 1000 / m.total_ms);
+      geom_hi = std::max(geom_hi, 100 * geom_s * 1000 / m.total_ms);
       md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.3f} | {:.3f} | {:.1f} | {:.2f} | {:.1f}x | {:.0f} | {:.1f} | {} |\n",
                         r.name, m.weft, m.warp, r.paper_weft, r.paper_warp, off, m.total_ms / 1000, geom_s, knit, paper,
                         paper / (m.total_ms / 1000), m.peak_kb / 1024.0, m.worst_warp_mm, pass_summary(m));
@@ -365,6 +371,12 @@ int main(int argc, char** argv) {
     std::fputs(big_line.c_str(), stdout);
   }
   fs::remove_all(tmp);
+  const std::string verdict = fmt::format(
+      "Goal >= 20x faster than the paper per row: met on {} of {} rows. The geometry passes (surface input and checks, "
+      "remeshing, geodesic field, darts, isocurves; issue 4) take {:.1f}-{:.1f} % of each row's time; the knit-map "
+      "passes (samples, strips, knitmap, lengths, stitches) and the W-code take the rest.\n",
+      rows_20x, rows_run, geom_lo, geom_hi);
+  std::fputs(verdict.c_str(), stdout);
   if (!out_path.empty()) {
     std::ofstream o(out_path);
     double load[3] = {0, 0, 0};
@@ -378,7 +390,7 @@ int main(int argc, char** argv) {
          "including the loaded mesh). \"ours total\" = compile_surface (every pass from reading the surface to the "
          "knitting map) + weaving map + extended W-code text, in process. The paper's times are Python on a Ryzen 7 "
          "5800X; this machine is shared (2 cores, 5 engineers), so times are pessimistic.\n\n"
-      << md << "\n" << big_line << "\n";
+      << md << "\n" << verdict << "\n" << big_line << "\n";
     if (!cli.empty()) o << "End to end, as a user runs it:\n\n| Row | command | wall, peak |\n|---|---|---|\n" << cli;
   }
   return 0;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -50,12 +51,12 @@ struct Row {
 const std::vector<Row> kRows = {
     {"Hemisphere", "hemisphere_72", compiler::SurfaceKind::hemisphere, "", 46, 1, 1.05, false, 100, 138, 72, 1.64, 0.38},
     {"Hemisphere x2", "hemisphere_144", compiler::SurfaceKind::hemisphere, "", 92, 1, 1.05, false, 200, 276, 144, 1.67, 1.71},
-    {"Vest-Front", "vest_front_71", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 6.5, 0, 1.19, false, 100, 170, 71, 1.78, 0.49},
-    {"Vest-Front x2", "vest_front_142", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 13, 0, 1.2, false, 200, 340, 142, 7.01, 2.01},
+    {"Vest-Front", "vest_front_71", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 6.5, 0, 1.16, false, 100, 170, 71, 1.78, 0.49},
+    {"Vest-Front x2", "vest_front_142", compiler::SurfaceKind::mesh_file, "mannequin_front.obj", 13, 0, 1.16, false, 200, 340, 142, 7.01, 2.01},
     {"Vest-Back", "vest_back_72", compiler::SurfaceKind::mesh_file, "mannequin_back.obj", 6.5, 0, 1.15, false, 100, 173, 72, 1.97, 0.52},
     {"Vest-Back x2", "vest_back_144", compiler::SurfaceKind::mesh_file, "mannequin_back.obj", 13, 0, 1.16, false, 200, 346, 144, 7.75, 2.19},
-    {"Triple-Peak", "triple_peak_58", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 6.5, 0, 0.6, true, 100, 190, 58, 0.97, 0.45},
-    {"Triple-Peak x2", "triple_peak_116", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 13, 0, 0.6, true, 200, 380, 116, 3.85, 1.98},
+    {"Triple-Peak", "triple_peak_58", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 6.5, 0, 1.21, true, 100, 190, 58, 0.97, 0.45},
+    {"Triple-Peak x2", "triple_peak_116", compiler::SurfaceKind::mesh_file, "triple_peak.obj", 13, 0, 1.31, true, 200, 380, 116, 3.85, 1.98},
 };
 
 std::string g_root;  // repository root
@@ -317,9 +318,12 @@ int main(int argc, char** argv) {
   fs::create_directories(tmp);
 
   std::string md;
-  md += "| Row | weft x warp (ours) | paper | off | ours total (s) | paper Knit Map + W-Code (s) | speed-up | peak MB | "
-        "worst warp error (mm) | per pass (ms) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "| Row | weft x warp (ours) | paper | off | ours total (s) | geometry passes (s) | knit-map passes + W-code (ms) | "
+        "paper Knit Map + W-Code (s) | speed-up | peak MB | worst warp error (mm) | per pass (ms) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string cli;
+  int rows_run = 0, rows_20x = 0;
+  double geom_lo = 100, geom_hi = 0;
   for (const Row& r : kRows) {
     if (!only.empty() && r.recipe.find(only) == std::string::npos) continue;
     const std::string bad = recipe_mismatch(r);
@@ -328,12 +332,21 @@ int main(int argc, char** argv) {
     if (m.ok) {
       const double off = std::max(std::abs(m.weft - r.paper_weft) / double(r.paper_weft),
                                   std::abs(m.warp - r.paper_warp) / double(r.paper_warp)) * 100;
-      md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.3f} | {:.2f} | {:.0f}x | {:.0f} | {:.1f} | {} |\n", r.name,
-                        m.weft, m.warp, r.paper_weft, r.paper_warp, off, m.total_ms / 1000, paper,
+      double knit = m.weaving_ms + m.wcode_ms;
+      for (const auto& [p, ms] : m.passes)
+        if (p == "samples" || p == "strips" || p == "knitmap" || p == "lengths" || p == "stitches") knit += ms;
+      const double geom_s = (m.total_ms - knit) / 1000;
+      ++rows_run;
+      if (paper / (m.total_ms / 1000) >= 20) ++rows_20x;
+      geom_lo = std::min(geom_lo, 100 * geom_s * 1000 / m.total_ms);
+      geom_hi = std::max(geom_hi, 100 * geom_s * 1000 / m.total_ms);
+      md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.3f} | {:.3f} | {:.1f} | {:.2f} | {:.1f}x | {:.0f} | {:.1f} | {} |\n",
+                        r.name, m.weft, m.warp, r.paper_weft, r.paper_warp, off, m.total_ms / 1000, geom_s, knit, paper,
                         paper / (m.total_ms / 1000), m.peak_kb / 1024.0, m.worst_warp_mm, pass_summary(m));
     } else {
-      md += fmt::format("| {} | - | {} x {} | - | - | {:.2f} | - | {:.0f} | - | fails: {} |\n", r.name, r.paper_weft,
-                        r.paper_warp, paper, m.peak_kb / 1024.0, m.error);
+      const std::string why = m.error.size() > 200 ? m.error.substr(0, 200) + " ..." : m.error;
+      md += fmt::format("| {} | - | {} x {} | - | - | - | - | {:.2f} | - | {:.0f} | - | fails: {} |\n", r.name, r.paper_weft,
+                        r.paper_warp, paper, m.peak_kb / 1024.0, why);
     }
     std::fputs(md.substr(md.rfind("\n| ") + 1).c_str(), stdout);
     std::fflush(stdout);
@@ -358,14 +371,26 @@ int main(int argc, char** argv) {
     std::fputs(big_line.c_str(), stdout);
   }
   fs::remove_all(tmp);
+  const std::string verdict = fmt::format(
+      "Goal >= 20x faster than the paper per row: met on {} of {} rows. The geometry passes (surface input and checks, "
+      "remeshing, geodesic field, darts, isocurves; issue 4) take {:.1f}-{:.1f} % of each row's time; the knit-map "
+      "passes (samples, strips, knitmap, lengths, stitches) and the W-code take the rest.\n",
+      rows_20x, rows_run, geom_lo, geom_hi);
+  std::fputs(verdict.c_str(), stdout);
   if (!out_path.empty()) {
     std::ofstream o(out_path);
-    o << "# Benchmark results\n\nMade by `make bench` (= `scripts/bench build`), single-threaded, best of " << reps
+    double load[3] = {0, 0, 0};
+    if (getloadavg(load, 3) < 0) load[0] = -1;
+    const std::time_t now = std::time(nullptr);
+    char when[64];
+    std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
+    o << "# Benchmark results\n\n" << when << ", load average " << fmt::format("{:.1f}", load[0])
+      << " at the end. Made by `make bench` (= `scripts/bench build`), single-threaded, best of " << reps
       << " runs per row, each row in its own process (peak MB = that process's getrusage maxrss, the whole process "
          "including the loaded mesh). \"ours total\" = compile_surface (every pass from reading the surface to the "
          "knitting map) + weaving map + extended W-code text, in process. The paper's times are Python on a Ryzen 7 "
          "5800X; this machine is shared (2 cores, 5 engineers), so times are pessimistic.\n\n"
-      << md << "\n" << big_line << "\n";
+      << md << "\n" << verdict << "\n" << big_line << "\n";
     if (!cli.empty()) o << "End to end, as a user runs it:\n\n| Row | command | wall, peak |\n|---|---|---|\n" << cli;
   }
   return 0;

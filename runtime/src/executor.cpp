@@ -117,6 +117,7 @@ Executor::Outcome Executor::run(int max_rows) {
   while (pos_ < job_.steps.size()) {
     const Step& step = job_.steps[pos_];
     const bool at_rest = step.safe_point() && resume_motion_ == 0 && !resume_begun_;
+    if (at_rest && at_safe_point) at_safe_point();
     if (at_rest && interrupts && interrupts->load() > 0) {
       auto decision = Operator::Decision::stop;
       if (interrupts->load() < 2 && operator_) decision = operator_->on_interrupt(step);

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <poll.h>
 #include <sstream>
+#include <unistd.h>
 
 #include <fmt/core.h>
 
@@ -46,7 +48,7 @@ const char* kHelp =
     "commands:\n"
     "  step [n]            weave the next n rows of the job (default 1)\n"
     "  run                 weave to the end of the job or its next pause (Ctrl-C pauses at the next row)\n"
-    "  pause               how to pause: a run pauses with Ctrl-C; step/run continue\n"
+    "  pause               type it while a run is going (or press Ctrl-C): pause at the next row\n"
     "  status              `row: K/N` (K rows woven of N), then the machine state\n"
     "  show                the weaving map around the current row\n"
     "  goto ROW            simulator only: put the machine in the state before row ROW\n"
@@ -85,6 +87,33 @@ Repl::~Repl() = default;
 void Repl::set_interrupts(std::atomic<int>* counter) {
   interrupts_ = counter;
   ex_->interrupts = counter;
+  ex_->at_safe_point = [this] {
+    if (poll_terminal_) poll_input();
+  };
+}
+
+void Repl::poll_input() {
+  // Between el_gets() calls the terminal is back in canonical mode, so a typed line
+  // arrives whole; read it without blocking the run.
+  pollfd p{STDIN_FILENO, POLLIN, 0};
+  while (::poll(&p, 1, 0) == 1 && (p.revents & POLLIN)) {
+    char buf[256];
+    const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf - 1);
+    if (n <= 0) return;
+    const auto words = split(std::string(buf, static_cast<std::size_t>(n)));
+    if (words.empty()) continue;
+    if (words[0] == "pause") {
+      if (interrupts_) interrupts_->fetch_add(1);
+    } else if (words[0] == "status") {
+      status();
+    } else if (words[0] == "estop") {
+      machine_.estop();
+      fmt::print(out_, "emergency stop requested\n");
+    } else {
+      fmt::print(out_, "busy weaving: type `pause` (or Ctrl-C) first\n");
+    }
+    std::fflush(out_);
+  }
 }
 
 bool Repl::execute(const std::string& line) {
@@ -150,7 +179,8 @@ bool Repl::dispatch(const std::vector<std::string>& w) {
     need_job();
     advance(-1);
   } else if (cmd == "pause") {
-    fmt::print(out_, "nothing is running: a run pauses with Ctrl-C at the next row; step or run continues\n");
+    fmt::print(out_, "nothing is running: type `pause` (or press Ctrl-C) during a run to pause at the next row; step "
+                     "or run continues\n");
   } else if (cmd == "status") {
     status();
   } else if (cmd == "show") {
@@ -214,7 +244,7 @@ void Repl::advance(int rows) {
   const auto outcome = ex_->run(rows);
   if (outcome == Executor::Outcome::stopped) fmt::print(out_, "stopped: {}\n", ex_->stop_reason());
   if (outcome == Executor::Outcome::paused && operator_->announced != &job_->steps[ex_->position()])
-    fmt::print(out_, "paused before row {} (Ctrl-C)\n", ex_->rows_woven() + 1);
+    fmt::print(out_, "paused before row {}\n", ex_->rows_woven() + 1);
   fmt::print(out_, "wove {} row(s): row {}/{}{}\n", ex_->rows_woven() - before, ex_->rows_woven(), job_->rows,
              ex_->finished() ? " (job complete)" : "");
 }

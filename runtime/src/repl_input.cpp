@@ -96,7 +96,10 @@ int run_terminal(Repl& repl, std::atomic<int>& interrupts) {
 int run_repl(Repl& repl, bool terminal) {
   std::atomic<int>& interrupts = install_interrupt_handler();
   repl.set_interrupts(&interrupts);
-  if (terminal) return run_terminal(repl, interrupts);
+  if (terminal) {
+    repl.poll_terminal_while_running(true);
+    return run_terminal(repl, interrupts);
+  }
   char* buf = nullptr;
   std::size_t cap = 0;
   for (;;) {

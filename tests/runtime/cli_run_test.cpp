@@ -225,3 +225,37 @@ TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly lik
   CHECK(kills >= 30);
   CHECK(resumed_in_flight > 0);  // some kills landed mid-command and were finished or redone
 }
+
+TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and parks; --resume finishes the job",
+          "[runtime][cli][interrupt]") {
+  TempDir dir("sigint");
+  const std::string job = example("sample3");
+  std::vector<std::string> args{test::weave_exe(), "run",      job,   "--state", dir.file("s.json"), "--journal",
+                                dir.file("j"),     "--report", dir.file("r.json"), "--speed", "4000", "-q",
+                                "--log",           dir.file("log")};
+  const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ::kill(pid, SIGINT);
+  const int code = test::wait_exit(pid);
+  INFO(slurp(dir.file("err.txt")));
+  REQUIRE(code == 1);
+  CHECK_THAT(slurp(dir.file("err.txt")), Catch::Contains("stopped by the operator before row") &&
+                                             Catch::Contains("--resume"));
+  auto rep = read_json(dir.file("r.json"));
+  CHECK(rep["completed"] == false);
+  const int woven = rep["rows_woven"];
+  CHECK(woven > 0);
+  CHECK(woven < 32);
+  const auto state = nlohmann::json::parse(slurp(dir.file("s.json")));
+  CHECK(state["platform"] == "down");  // parked
+  CHECK(state["beatups"] == woven);
+  args.push_back("--resume");
+  const auto r = test::run(args, dir.path().string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  rep = read_json(dir.file("r.json"));
+  CHECK(rep["completed"] == true);
+  CHECK(rep["rows_woven"] == 32);
+  CHECK(rep["resumed"]["rows_already_woven"] == woven);
+  CHECK_THAT(slurp(dir.file("log")), Catch::Contains("stopped by the operator"));
+}

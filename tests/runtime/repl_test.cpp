@@ -122,7 +122,7 @@ TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colour
   const std::string tmux = "tmux -S " + sock + " -f /dev/null";
   auto sh = [](const std::string& cmd) { return std::system(cmd.c_str()); };
   const std::string cmd = "env HOME=" + dir.path().string() + " TERM=xterm-256color " + test::weave_exe() + " repl " +
-                          test::data_path("acceptance/knit/sample1.wcode") + " --backend sim";
+                          test::data_path("acceptance/knit/sample1.wcode") + " --backend sim --speed 300";
   REQUIRE(sh(tmux + " new-session -d -s weave -x 160 -y 50 '" + cmd + "'") == 0);
   auto capture = [&] {
     const std::string file = dir.file("pane.txt");
@@ -152,6 +152,23 @@ TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colour
   CHECK(wait_for("row 4/18"));
   sh(tmux + " send-keys -t weave Up Up Up Enter");  // -> "status" again (history: step 3, status, show, step 1)
   CHECK(wait_for("row: 4/18"));
+  // A run paces in real time (--speed 300: ~0.2 s a row); `pause` typed meanwhile pauses it at a row boundary.
+  sh(tmux + " send-keys -t weave 'run' Enter");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  sh(tmux + " send-keys -t weave 'pause' Enter");
+  CHECK(wait_for("paused before row"));
+  CHECK(capture().find("(job complete)") == std::string::npos);
+  sh(tmux + " send-keys -t weave 'run' Enter");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  sh(tmux + " send-keys -t weave C-c");  // Ctrl-C pauses too
+  bool paused_twice = false;
+  for (int i = 0; i < 100 && !paused_twice; ++i) {
+    const std::string pane = capture();
+    const auto first = pane.find("paused before row");
+    paused_twice = first != std::string::npos && pane.find("paused before row", first + 1) != std::string::npos;
+    if (!paused_twice) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  CHECK(paused_twice);
   sh(tmux + " send-keys -t weave 'quit' Enter");
   for (int i = 0; i < 100 && sh(tmux + " has-session -t weave 2>/dev/null") == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(50));

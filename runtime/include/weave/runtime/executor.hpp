@@ -87,8 +87,11 @@ public:
   /// matching state (REPL goto on the simulator); rows before it count as woven.
   void seek(std::size_t step_index);
 
-  /// Ctrl-C counter shared with the signal handler (see interrupt.hpp); tests may set it.
+  /// Ctrl-C counter shared with the signal handler (console.hpp); tests may set it.
   std::atomic<int>* interrupts = nullptr;
+  /// Called at every safe point before `interrupts` is read (the REPL polls the terminal
+  /// for a typed `pause` here). May increment `interrupts`.
+  std::function<void()> at_safe_point;
 
 private:
   void execute(const Step& step, std::size_t from_motion);

@@ -17,7 +17,8 @@ namespace weave::runtime {
 
 /// One REPL session over `machine`, optionally with a job. Commands (see help()):
 ///   step [n]   weave n rows (default 1)        run      weave to the end or the next pause
-///   pause      (a run pauses with Ctrl-C)       status   `row: K/N`, then the machine state
+///   pause      typed during a run on a terminal (or Ctrl-C): pause at the next row
+///   status     `row: K/N`, then the machine state
 ///   show       weaving map around the current row (coloured when `color`)
 ///   goto ROW   simulator only: put the machine in the state before row ROW
 ///   lift BITS  raw B     release BITS  raw C    shuttle left|right  raw D (row motions)
@@ -34,6 +35,10 @@ public:
   int failures() const { return failures_; }
   /// The Ctrl-C counter consulted during step/run (a press pauses at the next row).
   void set_interrupts(std::atomic<int>* counter);
+  /// On a terminal: while a step/run is going, lines typed at the terminal are read at
+  /// every row boundary: `pause` (or Ctrl-C) pauses, `status` prints the status, `estop`
+  /// stops at once (from the next motion); anything else is answered "busy".
+  void poll_terminal_while_running(bool on) { poll_terminal_ = on; }
 
   /// Command names, for completion.
   static const std::vector<std::string_view>& commands();
@@ -46,6 +51,7 @@ private:
   void status();
   void show();
   void go_to(int row);
+  void poll_input();
   std::vector<hal::Motion> raw_row(hal::Side to) const;
   hal::WarpBits parse_bits(const std::string& word) const;
 
@@ -60,6 +66,7 @@ private:
   std::unique_ptr<Executor> ex_;
   std::atomic<int>* interrupts_ = nullptr;
   int failures_ = 0;
+  bool poll_terminal_ = false;
 };
 
 /// Reads commands until quit or end of input: with libedit (line editing, history in

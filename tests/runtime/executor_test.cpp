@@ -243,3 +243,18 @@ TEST_CASE("executor: Ctrl-C pauses at the next row boundary; twice stops and par
     CHECK(ex.rows_woven() == 1);
   }
 }
+
+TEST_CASE("executor: a machine fault during a motion stops the job with its row and command", "[runtime][fault]") {
+  RecordingMachine m(profile(4));
+  m.fault_at = 2 + 3 + 1 + 1;  // A (2), B (3), C (1), reed (1): the shuttle travel of row 1
+  const auto job = runtime::plan(ProgramBuilder().A().rows(2, 4).E().program(), m.profile());
+  runtime::Executor ex(job, m);
+  CHECK_THROWS_WITH(ex.run(), Catch::Contains("row 1, line 4, D0") &&
+                                  Catch::Contains("machine fault during `shuttle travels") &&
+                                  Catch::Contains("emergency stop"));
+  CHECK(m.faulted());
+  CHECK(m.state().travels == 0);
+  // The backend refuses further motion until reset; the host refuses before asking it.
+  CHECK_THROWS_WITH(ex.run(), Catch::Contains("faulted"));
+  CHECK(m.log.size() == 8);  // the 7 done and the faulted travel; nothing was asked of the machine after
+}

@@ -52,7 +52,8 @@ private:
 };
 
 /// A backend that records every capability call (as the motion it stands for) and
-/// forwards it to a simulator; optionally throws a "crash" before motion number `crash_at`.
+/// forwards it to a simulator; optionally throws a "crash" before motion number `crash_at`
+/// or faults (emergency stop) at motion number `fault_at`.
 class RecordingMachine final : public hal::Machine {
 public:
   struct Crash {};
@@ -60,6 +61,7 @@ public:
       : sim_(std::move(p), 0, std::move(state_path)), j_(*this), w_(*this), r_(*this), l_(*this), c_(*this), s_(*this) {}
   std::vector<std::string> log;
   long crash_at = -1;
+  long fault_at = -1;  ///< press the emergency stop just before motion number `fault_at`
 
   std::string backend_name() const override { return "recording-sim"; }
   const hal::Profile& profile() const override { return sim_.profile(); }
@@ -80,6 +82,7 @@ public:
 
   void rec(const hal::Motion& m) {
     if (crash_at >= 0 && static_cast<long>(log.size()) == crash_at) throw Crash{};
+    if (fault_at >= 0 && static_cast<long>(log.size()) == fault_at) sim_.estop();
     log.push_back(hal::describe(m));
     hal::perform(sim_, m);
   }

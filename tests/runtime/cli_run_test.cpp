@@ -12,6 +12,7 @@
 #include "data_path.hpp"
 #include "process.hpp"
 #include "temp_dir.hpp"
+#include "tmux.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
 using namespace weave;
@@ -258,4 +259,22 @@ TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and park
   CHECK(rep["rows_woven"] == 32);
   CHECK(rep["resumed"]["rows_already_woven"] == woven);
   CHECK_THAT(slurp(dir.file("log")), Catch::Contains("stopped by the operator"));
+}
+
+TEST_CASE("weave run: on a terminal the progress bar shows row, percentage, elapsed time and ETA",
+          "[runtime][cli][tmux]") {
+  if (!test::Tmux::available()) {
+    WARN("tmux is not installed: skipping the terminal test of the progress bar");
+    return;
+  }
+  TempDir dir("progress-tmux");
+  test::Tmux t(dir.path().string(), test::weave_exe() + " run " + example("sample1") +
+                                        " --speed 1000; echo exit=$?; sleep 30");
+  REQUIRE(t.started());
+  CHECK(t.wait_for("ETA"));
+  const std::string pane = t.capture();
+  CHECK_THAT(pane, Catch::Contains("row ") && Catch::Contains("/18 [#") && Catch::Contains("%") &&
+                       Catch::Contains("elapsed 0:00:0"));
+  CHECK(t.wait_for("exit=0"));
+  CHECK_THAT(t.capture(), Catch::Contains("row 18/18 [########################] 100.0%"));
 }

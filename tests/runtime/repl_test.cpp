@@ -10,6 +10,7 @@
 #include "job_builder.hpp"
 #include "process.hpp"
 #include "temp_dir.hpp"
+#include "tmux.hpp"
 #include "weave/runtime/repl.hpp"
 
 using namespace weave;
@@ -113,65 +114,37 @@ TEST_CASE("repl: scripted through stdin prints `row: 5/N`", "[runtime][repl][cli
 }
 
 TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colours)", "[runtime][repl][tmux]") {
-  if (std::system("command -v tmux >/dev/null 2>&1") != 0) {
+  if (!test::Tmux::available()) {
     WARN("tmux is not installed: skipping the terminal test of the REPL");
     return;
   }
   TempDir dir("repl-tmux");
-  const std::string sock = dir.file("tmux.sock");
-  const std::string tmux = "tmux -S " + sock + " -f /dev/null";
-  auto sh = [](const std::string& cmd) { return std::system(cmd.c_str()); };
-  const std::string cmd = "env HOME=" + dir.path().string() + " TERM=xterm-256color " + test::weave_exe() + " repl " +
-                          test::data_path("acceptance/knit/sample1.wcode") + " --backend sim --speed 300";
-  REQUIRE(sh(tmux + " new-session -d -s weave -x 160 -y 50 '" + cmd + "'") == 0);
-  auto capture = [&] {
-    const std::string file = dir.file("pane.txt");
-    sh(tmux + " capture-pane -p -e -t weave > " + file);
-    std::string t;
-    hal::read_file_if_exists(file, t);
-    return t;
-  };
-  auto wait_for = [&](const std::string& needle) {
-    for (int i = 0; i < 100; ++i) {
-      if (capture().find(needle) != std::string::npos) return true;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return false;
-  };
-  CHECK(wait_for("weave>"));  // capture-pane trims the trailing blank
-  // "sta" + Tab completes to "status"; the line is edited with the libedit prompt.
-  sh(tmux + " send-keys -t weave 'step 3' Enter");
-  CHECK(wait_for("row 3/18"));
-  sh(tmux + " send-keys -t weave 'sta' Tab Enter");
-  CHECK(wait_for("row: 3/18"));
-  sh(tmux + " send-keys -t weave 'show' Enter");
-  CHECK(wait_for("legend"));
-  CHECK(capture().find("\033[") != std::string::npos);  // coloured cells on a terminal
-  // History: Up recalls "show"; Ctrl-A/Ctrl-K edit the line.
-  sh(tmux + " send-keys -t weave 'step 1' Enter");
-  CHECK(wait_for("row 4/18"));
-  sh(tmux + " send-keys -t weave Up Up Up Enter");  // -> "status" again (history: step 3, status, show, step 1)
-  CHECK(wait_for("row: 4/18"));
+  test::Tmux t(dir.path().string(), "env HOME=" + dir.path().string() + " TERM=xterm-256color " + test::weave_exe() +
+                                        " repl " + test::data_path("acceptance/knit/sample1.wcode") +
+                                        " --backend sim --speed 300");
+  REQUIRE(t.started());
+  CHECK(t.wait_for("weave>"));  // capture-pane trims the prompt's trailing blank
+  t.keys("'step 3' Enter");
+  CHECK(t.wait_for("row 3/18"));
+  t.keys("'sta' Tab Enter");  // Tab completes "sta" to "status"
+  CHECK(t.wait_for("row: 3/18"));
+  t.keys("'show' Enter");
+  CHECK(t.wait_for("legend"));
+  CHECK(t.capture().find("\033[") != std::string::npos);  // coloured cells on a terminal
+  t.keys("'step 1' Enter");
+  CHECK(t.wait_for("row 4/18"));
+  t.keys("Up Up Up Enter");  // history: step 3, status, show, step 1 -> "status" again
+  CHECK(t.wait_for("row: 4/18"));
   // A run paces in real time (--speed 300: ~0.2 s a row); `pause` typed meanwhile pauses it at a row boundary.
-  sh(tmux + " send-keys -t weave 'run' Enter");
+  t.keys("'run' Enter");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  sh(tmux + " send-keys -t weave 'pause' Enter");
-  CHECK(wait_for("paused before row"));
-  CHECK(capture().find("(job complete)") == std::string::npos);
-  sh(tmux + " send-keys -t weave 'run' Enter");
+  t.keys("'pause' Enter");
+  CHECK(t.wait_for("paused before row"));
+  CHECK(t.capture().find("(job complete)") == std::string::npos);
+  t.keys("'run' Enter");
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  sh(tmux + " send-keys -t weave C-c");  // Ctrl-C pauses too
-  bool paused_twice = false;
-  for (int i = 0; i < 100 && !paused_twice; ++i) {
-    const std::string pane = capture();
-    const auto first = pane.find("paused before row");
-    paused_twice = first != std::string::npos && pane.find("paused before row", first + 1) != std::string::npos;
-    if (!paused_twice) std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  CHECK(paused_twice);
-  sh(tmux + " send-keys -t weave 'quit' Enter");
-  for (int i = 0; i < 100 && sh(tmux + " has-session -t weave 2>/dev/null") == 0; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  CHECK(sh(tmux + " has-session -t weave 2>/dev/null") != 0);  // the REPL left on `quit`
-  sh(tmux + " kill-server 2>/dev/null");
+  t.keys("C-c");  // Ctrl-C pauses too
+  CHECK(t.wait_for("paused before row", 2));
+  t.keys("'quit' Enter");
+  CHECK(t.wait_exit());
 }

@@ -191,9 +191,8 @@ std::optional<std::string> refusal(const MachineState& s, const Motion& m) {
   return std::nullopt;
 }
 
-MachineState apply(MachineState s, const Motion& m, const Profile& profile) {
+MachineState apply(MachineState s, const Motion& m) {
   using K = Motion::Kind;
-  (void)profile;
   const auto n = static_cast<std::size_t>(s.warps);
   auto rest = [&] {
     s.reed = ReedPos::near_heddle;

@@ -61,7 +61,7 @@ void Executor::move(const Step* step, const hal::Motion& m, const hal::MotionTag
     if (step) throw job_error(job_, *step, msg);
     throw lang::UserError(where + ": " + msg);
   }
-  model_ = hal::apply(std::move(model_), m, machine_.profile());
+  model_ = hal::apply(std::move(model_), m);
   const hal::MachineState reported = machine_.state();
   if (auto d = divergence(model_, reported)) {
     machine_.estop();
@@ -230,8 +230,11 @@ void Executor::resume(const JournalContents& c) {
     const Step& s = job_.steps[i];
     if (s.kind != Step::Kind::command) continue;
     const std::size_t n = i < pos ? s.motions.size() : from;
-    for (std::size_t k = 0; k < n; ++k) replay = hal::apply(std::move(replay), s.motions[k], machine_.profile());
-    if (i < pos && s.op == wcode::Op::shuttle) ++rows, shed = -1;
+    for (std::size_t k = 0; k < n; ++k) replay = hal::apply(std::move(replay), s.motions[k]);
+    if (i < pos && s.op == wcode::Op::shuttle) {
+      ++rows;
+      shed = -1;
+    }
     if (i < pos && s.op == wcode::Op::lift) shed = s.row;
     if (i == pos && s.op == wcode::Op::lift && from == s.motions.size()) shed = s.row;
   }

@@ -307,7 +307,7 @@ void Repl::show() {
         cells.push_back(ch);
       }
     }
-    const char* mark = r == ex_->rows_woven() + 1 ? ">" : (r <= ex_->rows_woven() ? " " : " ");
+    const char* mark = r == ex_->rows_woven() + 1 ? ">" : " ";
     fmt::print(out_, "{} {:4} {} {}{}\n", mark, r, row.dir, cells, r <= ex_->rows_woven() ? "  (woven)" : "");
   }
   fmt::print(out_, "legend: ^ lifted+released (magenta)  . down+released (green)  # down+held (blue)  ! lifted+held\n");

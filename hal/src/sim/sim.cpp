@@ -137,7 +137,7 @@ void SimMachine::run(const Motion& m) {
       std::this_thread::sleep_for(left < slice ? left : slice);
     }
   }
-  state_ = apply(std::move(state_), m, profile_);
+  state_ = apply(std::move(state_), m);
   state_.clock_s += dur;
 }
 

@@ -9,7 +9,7 @@ using namespace weave::hal;
 namespace {
 
 MachineState homed(int warps = 4) {
-  return apply(MachineState::power_up(warps), Motion::make_home(Side::left), Profile::prototype());
+  return apply(MachineState::power_up(warps), Motion::make_home(Side::left));
 }
 
 std::string why(const MachineState& s, const Motion& m) {
@@ -37,18 +37,17 @@ TEST_CASE("interlocks: a faulted machine refuses everything but reset", "[hal][i
 }
 
 TEST_CASE("interlocks: each physical rule refuses its motion", "[hal][interlocks]") {
-  const Profile p = Profile::prototype();
   const auto rest = homed();
   SECTION("solenoids need the platform down") {
     CHECK(why(rest, Motion::make_solenoids({1, 0, 1, 0})).find("platform is up") != std::string::npos);
   }
   SECTION("a selection wider than the machine is refused") {
-    auto s = apply(rest, Motion::make_platform(Platform::down), p);
+    auto s = apply(rest, Motion::make_platform(Platform::down));
     CHECK(why(s, Motion::make_solenoids({1, 0, 1, 0, 1})).find("wider") != std::string::npos);
     CHECK(why(s, Motion::make_release({1, 0, 1, 0, 1}, 2)).find("wider") != std::string::npos);
   }
   SECTION("the shuttle needs a shed") {
-    auto s = apply(rest, Motion::make_platform(Platform::down), p);
+    auto s = apply(rest, Motion::make_platform(Platform::down));
     CHECK(why(s, Motion::make_shuttle(Side::right, 8)).find("no shed") != std::string::npos);
   }
   SECTION("the shuttle can only travel to the other side") {
@@ -56,25 +55,25 @@ TEST_CASE("interlocks: each physical rule refuses its motion", "[hal][interlocks
     CHECK_FALSE(refusal(rest, Motion::make_shuttle(Side::right, 8)));
   }
   SECTION("the shuttle needs the reed back near the heddles") {
-    auto s = apply(rest, Motion::make_reed(ReedPos::middle), p);
+    auto s = apply(rest, Motion::make_reed(ReedPos::middle));
     CHECK(why(s, Motion::make_shuttle(Side::right, 8)).find("back near the heddles") != std::string::npos);
   }
   SECTION("the shuttle needs the limiters open and the clamp pressing") {
-    auto s = apply(rest, Motion::make_limiters(true), p);
+    auto s = apply(rest, Motion::make_limiters(true));
     CHECK(why(s, Motion::make_shuttle(Side::right, 8)).find("limiters are closed") != std::string::npos);
     auto t = rest;
     t.clamp_pressing = false;
     CHECK(why(t, Motion::make_shuttle(Side::right, 8)).find("clamp is lifted") != std::string::npos);
   }
   SECTION("the reed cannot pass closed limiters") {
-    auto s = apply(rest, Motion::make_limiters(true), p);
+    auto s = apply(rest, Motion::make_limiters(true));
     CHECK(why(s, Motion::make_reed(ReedPos::middle)).find("cannot pass") != std::string::npos);
   }
   SECTION("the middle blade holds only at the middle stop with the limiters closed") {
     CHECK(why(rest, Motion::make_blade(true)).find("only at the middle stop") != std::string::npos);
-    auto s = apply(rest, Motion::make_reed(ReedPos::middle), p);
+    auto s = apply(rest, Motion::make_reed(ReedPos::middle));
     CHECK(why(s, Motion::make_blade(true)).find("close them") != std::string::npos);
-    s = apply(s, Motion::make_limiters(true), p);
+    s = apply(s, Motion::make_limiters(true));
     CHECK_FALSE(refusal(s, Motion::make_blade(true)));
   }
   SECTION("the clamp lifts only while the blade holds") {
@@ -82,14 +81,14 @@ TEST_CASE("interlocks: each physical rule refuses its motion", "[hal][interlocks
   }
   SECTION("the reed pushes under the clamp only from the middle, holding, with the clamp lifted") {
     CHECK(why(rest, Motion::make_reed(ReedPos::under_clamp)).find("only from the middle") != std::string::npos);
-    auto s = apply(rest, Motion::make_reed(ReedPos::middle), p);
+    auto s = apply(rest, Motion::make_reed(ReedPos::middle));
     CHECK(why(s, Motion::make_reed(ReedPos::under_clamp)).find("must hold") != std::string::npos);
-    s = apply(apply(s, Motion::make_limiters(true), p), Motion::make_blade(true), p);
+    s = apply(apply(s, Motion::make_limiters(true)), Motion::make_blade(true));
     CHECK(why(s, Motion::make_reed(ReedPos::under_clamp)).find("clamp is pressing") != std::string::npos);
-    s = apply(s, Motion::make_clamp(false), p);
+    s = apply(s, Motion::make_clamp(false));
     CHECK_FALSE(refusal(s, Motion::make_reed(ReedPos::under_clamp)));
     SECTION("and while holding the reed cannot go back, the limiters cannot open, the platform cannot move") {
-      s = apply(s, Motion::make_reed(ReedPos::under_clamp), p);
+      s = apply(s, Motion::make_reed(ReedPos::under_clamp));
       CHECK(why(s, Motion::make_reed(ReedPos::near_heddle)).find("release it") != std::string::npos);
       CHECK(why(s, Motion::make_limiters(false)).find("release it") != std::string::npos);
       CHECK(why(s, Motion::make_platform(Platform::down)).find("release it") != std::string::npos);
@@ -103,24 +102,23 @@ TEST_CASE("interlocks: each physical rule refuses its motion", "[hal][interlocks
     CHECK(why(rest, Motion::make_release({1, 0, 0, 0}, 0)).find("positive") != std::string::npos);
   }
   SECTION("the platform moves only with the reed back and the limiters open") {
-    auto s = apply(rest, Motion::make_reed(ReedPos::middle), p);
+    auto s = apply(rest, Motion::make_reed(ReedPos::middle));
     CHECK(why(s, Motion::make_platform(Platform::down)).find("move it back") != std::string::npos);
-    auto t = apply(rest, Motion::make_limiters(true), p);
+    auto t = apply(rest, Motion::make_limiters(true));
     CHECK(why(t, Motion::make_platform(Platform::down)).find("limiters are closed") != std::string::npos);
   }
 }
 
 TEST_CASE("interlocks: the effects of a row of motions", "[hal][interlocks]") {
-  const Profile p = Profile::prototype();
   auto s = homed();
-  s = apply(s, Motion::make_platform(Platform::down), p);
-  s = apply(s, Motion::make_solenoids({0, 1, 0, 1}), p);
+  s = apply(s, Motion::make_platform(Platform::down));
+  s = apply(s, Motion::make_solenoids({0, 1, 0, 1}));
   CHECK(s.lifted == WarpBits{0, 0, 0, 0});
-  s = apply(s, Motion::make_platform(Platform::up), p);
+  s = apply(s, Motion::make_platform(Platform::up));
   CHECK(s.lifted == WarpBits{0, 1, 0, 1});
-  s = apply(s, Motion::make_release({1, 1, 0, 1}, 2.5), p);
+  s = apply(s, Motion::make_release({1, 1, 0, 1}, 2.5));
   CHECK(s.paid_out_mm == std::vector<double>{2.5, 2.5, 0, 2.5});
-  s = apply(s, Motion::make_shuttle(Side::right, 8), p);
+  s = apply(s, Motion::make_shuttle(Side::right, 8));
   CHECK(s.shuttle == Side::right);
   CHECK(s.weft_mm == 8);
   CHECK(s.travels == 1);

@@ -62,7 +62,7 @@ std::optional<std::string> refusal(const MachineState& s, const Motion& m);
 
 /// The state after `m` completes from `s` (no checks; call refusal() first). Counters
 /// (paid-out lengths, weft, travels, beat-ups) are updated; the clock is not.
-MachineState apply(MachineState s, const Motion& m, const Profile& profile);
+MachineState apply(MachineState s, const Motion& m);
 
 /// Seconds the prototype needs for `m` from `s` (0 when it is already there).
 double duration_s(const MachineState& s, const Motion& m, const Profile& profile);

@@ -71,7 +71,7 @@ public:
   const std::string& refusal() const { return refusal_; }
 
 private:
-  /// Asks `question` on the terminal; returns the answer line, or nullopt on EOF, on a
+  /// Asks `question` on the terminal and stores the answer line; false on EOF, on a
   /// second Ctrl-C, or when there is no terminal.
   bool ask(const std::string& question, std::string& answer);
   bool auto_;

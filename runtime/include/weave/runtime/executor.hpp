@@ -83,8 +83,8 @@ public:
   const ResumeInfo& resume_info() const { return resume_; }
   /// The operator's stop reason when run() returned stopped, else "".
   const std::string& stop_reason() const { return stop_reason_; }
-  /// Moves the executor to the start of `row` after the machine has been put into the
-  /// matching state (REPL goto on the simulator); rows before it count as woven.
+  /// Moves the executor to step `step_index` after the machine has been put into the
+  /// matching state (REPL goto on the simulator); the rows before it count as woven.
   void seek(std::size_t step_index);
 
   /// Ctrl-C counter shared with the signal handler (console.hpp); tests may set it.

@@ -19,7 +19,7 @@ struct Step {
   Kind kind = Kind::command;
   std::size_t stmt = 0;       ///< index of the statement in Program::statements (journal key)
   int line = 0;               ///< source line (0 when the program was built in code)
-  int row = 0;                ///< 1-based row of a B/C/D; 0 for A and pauses before row 1; rows+1 for E
+  int row = 0;                ///< 1-based row of a B/C/D, or of the row a pause precedes; 0 for A; rows+1 for E
   wcode::Op op = wcode::Op::init;
   std::string text;           ///< the command as written ("D0", "B0110...") or the directive
   std::string message;        ///< pause: what the operator is asked to do

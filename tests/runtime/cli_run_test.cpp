@@ -235,7 +235,9 @@ TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and park
                                 dir.file("j"),     "--report", dir.file("r.json"), "--speed", "4000", "-q",
                                 "--log",           dir.file("log")};
   const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  // Press Ctrl-C once row 1 is done (statement 3 is its D), whatever the machine's load.
+  for (int i = 0; i < 1000 && slurp(dir.file("j")).find("done 3|") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   ::kill(pid, SIGINT);
   const int code = test::wait_exit(pid);
   INFO(slurp(dir.file("err.txt")));

@@ -111,6 +111,13 @@ TEST_CASE("repl: scripted through stdin prints `row: 5/N`", "[runtime][repl][cli
   const auto bad = test::run({test::weave_exe(), "repl", "--backend", "sim"}, dir.path().string(), "lift 01\nquit\n");
   CHECK(bad.exit_code == 1);
   CHECK_THAT(bad.err, Catch::Contains("not homed"));
+  // An emergency stop is kept by the machine (its state file) across sessions.
+  const std::string state = dir.file("s.json");
+  auto r2 = test::run({test::weave_exe(), "repl", "--state", state}, dir.path().string(), "home\nestop\n");
+  CHECK(r2.exit_code == 0);
+  r2 = test::run({test::weave_exe(), "repl", "--state", state}, dir.path().string(), "status\nlift 01\nhome\nlift 01\n");
+  CHECK_THAT(r2.out, Catch::Contains("faulted yes (emergency stop)") && Catch::Contains("lifted 01"));
+  CHECK_THAT(r2.err, Catch::Contains("faulted"));
 }
 
 TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colours)", "[runtime][repl][tmux]") {

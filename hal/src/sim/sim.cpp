@@ -91,7 +91,16 @@ SimMachine::SimMachine(Profile profile, double speed, std::string state_path)
   }
 }
 
-SimMachine::~SimMachine() = default;
+SimMachine::~SimMachine() {
+  // An emergency stop pressed from a signal handler is latched here at the latest, so that
+  // the state file remembers it as a real controller would.
+  if (estop_requested_.load() && !state_.faulted) {
+    try {
+      latch("emergency stop");
+    } catch (...) {
+    }
+  }
+}
 
 Jacquard& SimMachine::jacquard() { return views_->jacquard; }
 WarpBeams& SimMachine::beams() { return views_->beams; }

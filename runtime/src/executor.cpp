@@ -61,7 +61,7 @@ void Executor::move(const Step* step, const hal::Motion& m, const hal::MotionTag
     if (step) throw job_error(job_, *step, msg);
     throw lang::UserError(where + ": " + msg);
   }
-  model_ = hal::apply(std::move(model_), m, machine_.profile());
+  model_ = hal::apply(std::move(model_), m);
   const hal::MachineState reported = machine_.state();
   if (auto d = divergence(model_, reported)) {
     machine_.estop();
@@ -117,6 +117,7 @@ Executor::Outcome Executor::run(int max_rows) {
   while (pos_ < job_.steps.size()) {
     const Step& step = job_.steps[pos_];
     const bool at_rest = step.safe_point() && resume_motion_ == 0 && !resume_begun_;
+    if (at_rest && at_safe_point) at_safe_point();
     if (at_rest && interrupts && interrupts->load() > 0) {
       auto decision = Operator::Decision::stop;
       if (interrupts->load() < 2 && operator_) decision = operator_->on_interrupt(step);
@@ -229,8 +230,11 @@ void Executor::resume(const JournalContents& c) {
     const Step& s = job_.steps[i];
     if (s.kind != Step::Kind::command) continue;
     const std::size_t n = i < pos ? s.motions.size() : from;
-    for (std::size_t k = 0; k < n; ++k) replay = hal::apply(std::move(replay), s.motions[k], machine_.profile());
-    if (i < pos && s.op == wcode::Op::shuttle) ++rows, shed = -1;
+    for (std::size_t k = 0; k < n; ++k) replay = hal::apply(std::move(replay), s.motions[k]);
+    if (i < pos && s.op == wcode::Op::shuttle) {
+      ++rows;
+      shed = -1;
+    }
     if (i < pos && s.op == wcode::Op::lift) shed = s.row;
     if (i == pos && s.op == wcode::Op::lift && from == s.motions.size()) shed = s.row;
   }

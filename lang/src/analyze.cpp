@@ -799,7 +799,6 @@ struct Analyzer {
     p.machine = recipe.selected_machine;
     std::map<std::string, const ast::Statement*> set;
     static const std::vector<std::string> keys{"surface", "knitmap", "source", "stitch", "darts", "warp", "weft", "machine"};
-    bool shape_error = false;
     // A misspelt key would also read as a missing one: then say only the first.
     const bool misspelt = each_assignment(u, d, keys, [&](const ast::Statement& st) {
       if (st.kind == ast::Statement::Kind::assign) set[st.key] = &st;
@@ -811,7 +810,6 @@ struct Analyzer {
       try {
         f(*it->second);
       } catch (const Reported&) {
-        shape_error = true;
       }
       return true;
     };
@@ -963,7 +961,6 @@ struct Analyzer {
       } catch (const Reported&) {
       }
     }
-    (void)shape_error;
     recipe.pieces.push_back(std::move(p));
   }
 

@@ -212,9 +212,9 @@ std::size_t statement_end(const char* base, std::size_t size, std::size_t start,
 template <typename Rule>
 inline constexpr bool recovery_point = std::is_same_v<Rule, g::statement> || std::is_same_v<Rule, g::declaration>;
 
-// ---- the control: messages, action errors re-raised at their position, recovery --
+// ---- the errors control: messages, action errors re-raised at their position, recovery --
 template <typename Rule>
-struct control : pegtl::normal<Rule> {
+struct errors : pegtl::normal<Rule> {
   template <typename Input>
   [[noreturn]] static void raise(const Input& in, SyntaxBuilder& b) {
     static_assert(message<Rule> != nullptr, "every must<> target needs its own message");
@@ -325,7 +325,7 @@ ast::File parse(const SourcePtr& src, Diagnostics& diags) {
   SyntaxBuilder builder(src, diags);
   pegtl::memory_input<> in(src->text().data(), src->text().size(), src->path());
   try {
-    pegtl::parse<g::file, action, control>(in, builder);
+    pegtl::parse<g::file, action, errors>(in, builder);
   } catch (const pegtl::parse_error& e) {
     const auto& p = e.positions().front();
     diags.error(*src, static_cast<int>(p.line), static_cast<int>(p.column), std::string(e.message()));

@@ -1043,6 +1043,9 @@ Recipe run(const std::string& name, std::shared_ptr<const SourceFile> src, const
 }  // namespace
 
 Recipe load_recipe(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw UserError(Diagnostic::at(Severity::error, Location{path, 0, 0}, "this is a folder, not a .weave recipe"));
   return run(path, SourceFile::load(path), options);
 }
 

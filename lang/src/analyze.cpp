@@ -893,7 +893,8 @@ struct Analyzer {
     if (!has_weft && !misspelt) error(u, d.name_pos, fmt::format("piece `{}` needs a weft material (e.g. `weft = cotton`)", d.name));
 
     // The sane-size guard: refuse a map too large to make, before any geometry runs.
-    if (machine && p.surface && p.stitch_height_mm > 0) {
+    if (machine && p.surface && p.stitch_height_mm >= machine->stitch_height_min_mm &&
+        p.stitch_height_mm <= machine->stitch_height_max_mm) {
       double rows = estimated_rows(*p.surface, p.stitch_height_mm);
       if (rows > machine->max_rows)
         error(u, set["stitch"]->value.items[1].pos,

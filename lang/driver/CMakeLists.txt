@@ -2,6 +2,6 @@
 add_library(weave_lang_driver src/compile.cpp)
 add_library(weave::lang_driver ALIAS weave_lang_driver)
 target_include_directories(weave_lang_driver PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_lang_driver PUBLIC weave::lang weave::wcode nlohmann_json::nlohmann_json
+target_link_libraries(weave_lang_driver PUBLIC weave::lang weave::wcode weave::geom nlohmann_json::nlohmann_json
                       PRIVATE weave::compiler fmt::fmt)
 weave_warnings(weave_lang_driver)

@@ -315,7 +315,12 @@ void SyntaxBuilder::end_decl() {
 void SyntaxBuilder::syntax_error(int line, int column, const std::string& message, bool whole_declaration) {
   // One error per place: a construct cut off at the end of the file also leaves its
   // block open, which says nothing new.
-  if (line != last_error_.line || column != last_error_.column) diags_.error(*file_.source, line, column, message);
+  if (line != last_error_.line || column != last_error_.column) {
+    diags_.error(*file_.source, line, column, message);
+    if (pending_note_.line > 0)
+      diags_.add(Diagnostic::at(Severity::note, *file_.source, pending_note_.line, pending_note_.column, pending_note_text_));
+  }
+  pending_note_ = {};
   last_error_ = {line, column};
   in_stmt_ = false;
   values_.clear();

@@ -67,6 +67,11 @@ public:
   /// A syntax error at `pos` (1-based): recorded; the statement (or, when
   /// `whole_declaration`, the declaration) being built is dropped.
   void syntax_error(int line, int column, const std::string& message, bool whole_declaration);
+  /// A note to attach to the next syntax error (e.g. where an unclosed block opens).
+  void note_next_error(ast::Pos pos, std::string message) {
+    pending_note_ = pos;
+    pending_note_text_ = std::move(message);
+  }
   /// Where the innermost open `{` is, and what it opens (for "missing `}`" messages).
   ast::Pos open_block() const { return open_block_; }
   std::string open_block_what() const;
@@ -91,6 +96,8 @@ private:
   ast::Statement stmt_;
   ast::Pos open_block_;
   ast::Pos last_error_;
+  ast::Pos pending_note_;
+  std::string pending_note_text_;
 };
 
 }  // namespace weave::lang

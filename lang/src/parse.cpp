@@ -227,6 +227,7 @@ struct errors : pegtl::normal<Rule> {
     } else if constexpr (std::is_same_v<Rule, g::block_close>) {
       const ast::Pos open = b.open_block();
       const bool at_end = in.empty();
+      b.note_next_error(open, "the block opens here");
       throw pegtl::parse_error(
           fmt::format("{}: the `{{` of {} at line {} is never closed", at_end ? "missing `}` at the end of the file"
                                                                              : "expected `}` before this declaration",

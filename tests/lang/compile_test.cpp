@@ -190,3 +190,43 @@ TEST_CASE("compile: bad usage and unreadable recipes", "[compile][cli]") {
   CHECK(r.code == 1);
   CHECK(r.err.find("examples: error: this is a folder, not a .weave recipe") != std::string::npos);
 }
+
+TEST_CASE("compile: a surface piece becomes the geometry job the recipe says", "[compile][surface]") {
+  lang::Recipe r = lang::analyze_text(test::source_path("examples/inline.weave"),
+                                      "import \"materials\"\nmachine wide : prototype {\n  warps = 150\n}\n"
+                                      "piece v {\n  machine = wide\n"
+                                      "  surface = mesh(\"meshes/mannequin_front.obj\", units = cm, scale = 0.65)\n"
+                                      "  source = plane(normal = [0, 0, 1], point = [1, 2, 3] cm)\n"
+                                      "  stitch = 2 mm by 1.5 mm\n  dart from [1, 2, 3] to boundary\n"
+                                      "  dart from [0, 0, 0] to [1, 1, 1] cm\n  warp = cotton\n  weft = cotton\n}\n");
+  const lang::Piece& p = r.pieces.at(0);
+  lang::driver::CompileOptions o;
+  o.debug_dir = "dbg";
+  geom::SurfaceJob job = lang::driver::surface_job(p, r.machine_of(p), o);
+  CHECK(job.piece == "v");
+  CHECK(job.surface.kind == geom::SurfaceKind::mesh_file);
+  CHECK(job.surface.path == test::source_path("examples/meshes/mannequin_front.obj"));
+  CHECK(job.surface.mm_per_unit == Approx(6.5));
+  CHECK(job.surface.where.line == 7);
+  CHECK(job.source.kind == geom::SourceKind::plane);
+  CHECK(job.source.normal == geom::Point3{0, 0, 1});
+  CHECK(job.source.point == geom::Point3{10, 20, 30});
+  REQUIRE(job.darts.size() == 2);
+  CHECK(job.darts[0].to_boundary);
+  CHECK(job.darts[1].to == geom::Point3{10, 10, 10});
+  CHECK_FALSE(job.auto_darts);
+  CHECK(job.stitch_width_mm == 2);
+  CHECK(job.stitch_height_mm == 1.5);
+  CHECK(job.max_warps == 150);
+  CHECK(job.debug_dir == "dbg");
+
+  lang::Recipe h = lang::load_recipe(test::source_path("examples/triple_peak.weave"));
+  geom::SurfaceJob tp = lang::driver::surface_job(h.pieces.at(0), h.machine_of(h.pieces.at(0)));
+  CHECK(tp.auto_darts);
+  CHECK(tp.max_warps == 100);
+  lang::Recipe d = lang::load_recipe(test::source_path("examples/hemisphere.weave"));
+  geom::SurfaceJob dome = lang::driver::surface_job(d.pieces.at(0), d.machine_of(d.pieces.at(0)));
+  CHECK(dome.surface.kind == geom::SurfaceKind::hemisphere);
+  CHECK(dome.surface.params.at("radius") == 46);
+  CHECK(dome.stitch_height_mm == Approx(1.04));
+}

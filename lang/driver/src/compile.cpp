@@ -63,7 +63,10 @@ geom::SourceKind to_geom(SourceKind k) {
   return geom::SourceKind::plane;
 }
 
+}  // namespace
+
 geom::SurfaceJob surface_job(const Piece& p, const Machine& m, const CompileOptions& o) {
+  WEAVE_ASSERT(p.surface.has_value(), "surface_job is for surface pieces");
   geom::SurfaceJob job;
   job.piece = p.name;
   const Surface& s = *p.surface;
@@ -86,6 +89,8 @@ geom::SurfaceJob surface_job(const Piece& p, const Machine& m, const CompileOpti
   job.dump_after = o.dump_after;
   return job;
 }
+
+namespace {
 
 Diagnostic located(const Location& where, std::string message) {
   // Re-read the line so the diagnostic shows it with a caret, like the front end's.

@@ -864,7 +864,7 @@ struct Analyzer {
       double h = length(u, v.items[1]);
       p.stitch_width_mm = w;
       p.stitch_height_mm = h;
-      if (machine && std::fabs(w - machine->reed_pitch_mm) > 1e-9)
+      if (machine && std::fabs(w - machine->reed_pitch_mm) > 1e-6)
         error(u, v.items[0].pos, fmt::format("stitch width {:g} mm must equal the reed pitch of machine `{}` ({:g} mm): the reed "
                                              "fixes it; write `{:g} mm by ...`",
                                              w, machine->name, machine->reed_pitch_mm, machine->reed_pitch_mm));

@@ -64,6 +64,13 @@ TEST_CASE("analyze: the core syntax becomes a typed recipe", "[analyze]") {
   CHECK(chart.knitmap == good("chart.knit"));
 }
 
+TEST_CASE("analyze: examples/hemisphere.weave is the normative core syntax", "[analyze][examples]") {
+  Recipe r = load_recipe(weave::test::source_path("examples/hemisphere.weave"));
+  REQUIRE(r.pieces.size() == 2);
+  CHECK(r.pieces[0].name == "dome");
+  CHECK(r.pieces[1].name == "chart");
+}
+
 TEST_CASE("analyze: the prototype machine matches the paper", "[analyze][stdlib]") {
   Recipe r = ok("");
   const Machine& m = r.machines.at("prototype");

@@ -14,7 +14,9 @@ using weave::lang::SourceFile;
 
 namespace {
 
-CheckResult check(const std::string& text, CheckOptions opt = {}) { return check_wcode(SourceFile("w.wcode", text), opt); }
+CheckResult check(const std::string& text, CheckOptions opt = {}) {
+  return check_wcode(SourceFile("w.wcode", text), opt);
+}
 
 WeavingMap weaving(const std::string& knit_text) {
   return build_weaving_map(parse_knit(std::make_shared<const SourceFile>("t.knit", knit_text)).map);
@@ -123,7 +125,7 @@ TEST_CASE("wcode check: valid inputs", "[wcode][check]") {
   CHECK(check(kTiny).ok());
   CHECK(check("A\r\nB01\r\nC11\r\nD1\r\nE\r\n").ok());
   CHECK(check("; header\n\n@wcode version=1\nA\n; row\nB01\n@row index=1\nC11\nD0\nE\n; trailer\n\n").ok());
-  CHECK(check("A\nB01\nC11\nD0\nE").ok());  // no final newline
+  CHECK(check("A\nB01\nC11\nD0\nE").ok());    // no final newline
   CHECK(check("A\nB00\nC00\nD0\nE\n").ok());  // held warps stay down: blue
 }
 
@@ -247,4 +249,13 @@ TEST_CASE("wcode: row views, header directives and descriptions for the runtime"
   e.op = Op::end;
   CHECK(describe(e) == "E end");
   CHECK_THROWS_AS(rows_of(Program{}), weave::lang::InternalError);
+}
+
+TEST_CASE("wcode writer: a directive the reader could not read back is a bug", "[wcode][writer]") {
+  CHECK_THROWS_AS(format_statement(Directive{"Bad name", {}, 0}), weave::lang::InternalError);
+  CHECK_THROWS_AS(format_statement(Directive{"job", {{"my key", "x"}}, 0}), weave::lang::InternalError);
+  Instruction b;
+  b.op = Op::lift;
+  b.bits = {0, 2};
+  CHECK_THROWS_AS(format_statement(b), weave::lang::InternalError);
 }

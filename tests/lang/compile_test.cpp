@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -229,4 +230,25 @@ TEST_CASE("compile: a surface piece becomes the geometry job the recipe says", "
   CHECK(dome.surface.kind == geom::SurfaceKind::hemisphere);
   CHECK(dome.surface.params.at("radius") == 46);
   CHECK(dome.stitch_height_mm == Approx(1.04));
+}
+
+TEST_CASE("compile: the paper's hemisphere weaves in about 140 minutes on the prototype", "[compile][surface][timing]") {
+  lang::Recipe r = lang::load_recipe(test::source_path("examples/hemisphere.weave"));
+  lang::driver::CompileOptions o;
+  o.piece = "dome";
+  auto out = lang::driver::compile(r, o, /*write=*/false);
+  const auto& j = out.pieces.at(0).report;
+  // Table 1: 138 weft rows x 72 warps; Table 2: 140 min with a cotton weft.
+  CHECK(j["weft_rows"].get<int>() == Approx(139).margin(5));
+  CHECK(j["warp_threads"].get<int>() == Approx(72).margin(3));
+  CHECK(j["estimated_weaving_min"].get<double>() == Approx(140).margin(6));
+  // The fibres sit every 7 warps on both sides of the centre warp, which lies on the source.
+  const int center = j["center_warp"];
+  CHECK(std::fabs(j["warps"][center - 1]["distance_mm"].get<double>()) < 1.0);
+  for (const auto& w : j["warps"]) {
+    const int i = w["index"];
+    CHECK(w["material"] == ((i - center) % 7 == 0 ? "optical_fibre" : "cotton"));
+  }
+  REQUIRE(j["inlays"].size() == 2);
+  CHECK(j["inlays"][1]["after_row"] == 80);
 }

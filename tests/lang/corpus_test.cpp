@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <cstdint>
 #include <fstream>
+#include <sstream>
 
 #include "corpus.hpp"
 #include "data_path.hpp"
@@ -57,5 +59,33 @@ TEST_CASE("corpus: every broken recipe is refused where it is wrong", "[corpus]"
 #endif
     CHECK(passed == c.compile_stage);
     CHECK(got == c.expected);
+  }
+}
+
+TEST_CASE("corpus: every truncation and byte mutation of a good recipe is accepted or refused with a location", "[corpus][robust]") {
+  std::ifstream in(test::data_path("lang/good/core.weave"), std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string good = ss.str();
+  const std::string name = test::data_path("lang/good/mutated.weave");  // charts resolve next to core.weave
+  auto check = [&](const std::string& text) {
+    try {
+      lang::analyze_text(name, text);
+    } catch (const lang::UserError& e) {
+      REQUIRE(e.diagnostics().has_errors());
+      for (const auto& d : e.diagnostics().items()) {
+        CHECK(d.where.file == name);
+        CHECK(d.where.line >= 1);
+      }
+    }
+  };
+  for (std::size_t n = 0; n <= good.size(); n += 2) check(good.substr(0, n));
+  std::uint32_t seed = 12345;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  const char bytes[] = {'\0', '"', '[', ']', '{', '}', '(', ')', '=', '#', '\n', ',', '9', 'x', '\xff', '.'};
+  for (int i = 0; i < 300; ++i) {
+    std::string text = good;
+    for (int k = 0; k < 3; ++k) text[next() % text.size()] = bytes[next() % sizeof(bytes)];
+    check(text);
   }
 }

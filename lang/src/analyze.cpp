@@ -799,7 +799,6 @@ struct Analyzer {
     p.machine = recipe.selected_machine;
     std::map<std::string, const ast::Statement*> set;
     static const std::vector<std::string> keys{"surface", "knitmap", "source", "stitch", "darts", "warp", "weft", "machine"};
-    bool shape_error = false;
     // A misspelt key would also read as a missing one: then say only the first.
     const bool misspelt = each_assignment(u, d, keys, [&](const ast::Statement& st) {
       if (st.kind == ast::Statement::Kind::assign) set[st.key] = &st;
@@ -811,7 +810,6 @@ struct Analyzer {
       try {
         f(*it->second);
       } catch (const Reported&) {
-        shape_error = true;
       }
       return true;
     };
@@ -866,7 +864,7 @@ struct Analyzer {
       double h = length(u, v.items[1]);
       p.stitch_width_mm = w;
       p.stitch_height_mm = h;
-      if (machine && std::fabs(w - machine->reed_pitch_mm) > 1e-9)
+      if (machine && std::fabs(w - machine->reed_pitch_mm) > 1e-6)
         error(u, v.items[0].pos, fmt::format("stitch width {:g} mm must equal the reed pitch of machine `{}` ({:g} mm): the reed "
                                              "fixes it; write `{:g} mm by ...`",
                                              w, machine->name, machine->reed_pitch_mm, machine->reed_pitch_mm));
@@ -895,7 +893,8 @@ struct Analyzer {
     if (!has_weft && !misspelt) error(u, d.name_pos, fmt::format("piece `{}` needs a weft material (e.g. `weft = cotton`)", d.name));
 
     // The sane-size guard: refuse a map too large to make, before any geometry runs.
-    if (machine && p.surface && p.stitch_height_mm > 0) {
+    if (machine && p.surface && p.stitch_height_mm >= machine->stitch_height_min_mm &&
+        p.stitch_height_mm <= machine->stitch_height_max_mm) {
       double rows = estimated_rows(*p.surface, p.stitch_height_mm);
       if (rows > machine->max_rows)
         error(u, set["stitch"]->value.items[1].pos,
@@ -963,7 +962,6 @@ struct Analyzer {
       } catch (const Reported&) {
       }
     }
-    (void)shape_error;
     recipe.pieces.push_back(std::move(p));
   }
 
@@ -1046,6 +1044,9 @@ Recipe run(const std::string& name, std::shared_ptr<const SourceFile> src, const
 }  // namespace
 
 Recipe load_recipe(const std::string& path, const LoadOptions& options) {
+  std::error_code ec;
+  if (fs::is_directory(path, ec))
+    throw UserError(Diagnostic::at(Severity::error, Location{path, 0, 0}, "this is a folder, not a .weave recipe"));
   return run(path, SourceFile::load(path), options);
 }
 

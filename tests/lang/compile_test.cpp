@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -186,4 +187,68 @@ TEST_CASE("compile: bad usage and unreadable recipes", "[compile][cli]") {
   Run r = run_weave("compile /nonexistent/x.weave");
   CHECK(r.code == 1);
   CHECK(r.err.find("/nonexistent/x.weave: error: cannot read file") == 0);
+  r = run_weave("compile " + test::source_path("examples"));
+  CHECK(r.code == 1);
+  CHECK(r.err.find("examples: error: this is a folder, not a .weave recipe") != std::string::npos);
+}
+
+TEST_CASE("compile: a surface piece becomes the geometry job the recipe says", "[compile][surface]") {
+  lang::Recipe r = lang::analyze_text(test::source_path("examples/inline.weave"),
+                                      "import \"materials\"\nmachine wide : prototype {\n  warps = 150\n}\n"
+                                      "piece v {\n  machine = wide\n"
+                                      "  surface = mesh(\"meshes/mannequin_front.obj\", units = cm, scale = 0.65)\n"
+                                      "  source = plane(normal = [0, 0, 1], point = [1, 2, 3] cm)\n"
+                                      "  stitch = 2 mm by 1.5 mm\n  dart from [1, 2, 3] to boundary\n"
+                                      "  dart from [0, 0, 0] to [1, 1, 1] cm\n  warp = cotton\n  weft = cotton\n}\n");
+  const lang::Piece& p = r.pieces.at(0);
+  lang::driver::CompileOptions o;
+  o.debug_dir = "dbg";
+  geom::SurfaceJob job = lang::driver::surface_job(p, r.machine_of(p), o);
+  CHECK(job.piece == "v");
+  CHECK(job.surface.kind == geom::SurfaceKind::mesh_file);
+  CHECK(job.surface.path == test::source_path("examples/meshes/mannequin_front.obj"));
+  CHECK(job.surface.mm_per_unit == Approx(6.5));
+  CHECK(job.surface.where.line == 7);
+  CHECK(job.source.kind == geom::SourceKind::plane);
+  CHECK(job.source.normal == geom::Point3{0, 0, 1});
+  CHECK(job.source.point == geom::Point3{10, 20, 30});
+  REQUIRE(job.darts.size() == 2);
+  CHECK(job.darts[0].to_boundary);
+  CHECK(job.darts[1].to == geom::Point3{10, 10, 10});
+  CHECK_FALSE(job.auto_darts);
+  CHECK(job.stitch_width_mm == 2);
+  CHECK(job.stitch_height_mm == 1.5);
+  CHECK(job.max_warps == 150);
+  CHECK(job.debug_dir == "dbg");
+
+  lang::Recipe h = lang::load_recipe(test::source_path("examples/triple_peak.weave"));
+  geom::SurfaceJob tp = lang::driver::surface_job(h.pieces.at(0), h.machine_of(h.pieces.at(0)));
+  CHECK(tp.auto_darts);
+  CHECK(tp.max_warps == 100);
+  lang::Recipe d = lang::load_recipe(test::source_path("examples/hemisphere.weave"));
+  geom::SurfaceJob dome = lang::driver::surface_job(d.pieces.at(0), d.machine_of(d.pieces.at(0)));
+  CHECK(dome.surface.kind == geom::SurfaceKind::hemisphere);
+  CHECK(dome.surface.params.at("radius") == 46);
+  CHECK(dome.stitch_height_mm == Approx(1.04));
+}
+
+TEST_CASE("compile: the paper's hemisphere weaves in about 140 minutes on the prototype", "[compile][surface][timing]") {
+  lang::Recipe r = lang::load_recipe(test::source_path("examples/hemisphere.weave"));
+  lang::driver::CompileOptions o;
+  o.piece = "dome";
+  auto out = lang::driver::compile(r, o, /*write=*/false);
+  const auto& j = out.pieces.at(0).report;
+  // Table 1: 138 weft rows x 72 warps; Table 2: 140 min with a cotton weft.
+  CHECK(j["weft_rows"].get<int>() == Approx(139).margin(5));
+  CHECK(j["warp_threads"].get<int>() == Approx(72).margin(3));
+  CHECK(j["estimated_weaving_min"].get<double>() == Approx(140).margin(6));
+  // The fibres sit every 7 warps on both sides of the centre warp, which lies on the source.
+  const int center = j["center_warp"];
+  CHECK(std::fabs(j["warps"][center - 1]["distance_mm"].get<double>()) < 1.0);
+  for (const auto& w : j["warps"]) {
+    const int i = w["index"];
+    CHECK(w["material"] == ((i - center) % 7 == 0 ? "optical_fibre" : "cotton"));
+  }
+  REQUIRE(j["inlays"].size() == 2);
+  CHECK(j["inlays"][1]["after_row"] == 80);
 }

@@ -2,21 +2,12 @@
 #include "weave/geom/cut_dart.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <limits>
 #include <numeric>
-#include <queue>
-#include <tuple>
 
 #include "topology.hpp"
 #include "weave/lang/diagnostics.hpp"
 
 namespace weave::geom {
-
-std::vector<int> dart_path(const Mesh& m, int from, const std::vector<char>& target, const std::vector<char>& allowed) {
-  detail::Topology t(m);
-  return detail::shortest_edge_path(m, t, from, target, allowed);
-}
 
 DartCut cut_dart(const Mesh& m, const std::vector<int>& path) {
   WEAVE_ASSERT(path.size() >= 2, "a dart needs at least one edge");

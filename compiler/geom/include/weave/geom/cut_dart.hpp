@@ -14,10 +14,6 @@ struct DartCut {
   std::vector<int> path;      ///< the cut's vertices (input ids), tip first
 };
 
-/// The shortest path over mesh edges from vertex `from` to the nearest vertex with
-/// target[v] (#V flags), entering only vertices with allowed[v]. Empty when none is reachable.
-std::vector<int> dart_path(const Mesh& m, int from, const std::vector<char>& target, const std::vector<char>& allowed);
-
 /// Opens `m` (manifold, consistently oriented) along `path`, a chain of mesh edges whose last
 /// vertex lies on the boundary and whose inner vertices do not: every path vertex but an
 /// interior tip gets a copy used by the faces on the right of the path (the tip also when it

@@ -114,8 +114,7 @@ std::pair<Mesh, std::vector<int>> subdivide(const Mesh& m, const detail::Topolog
 // A point source: the vertices within `rings` edge rings get their straight-line distance
 // (exact to O(d^3 K) on a smooth surface), so that the front starts as a circle instead of
 // fast marching's poor first rings around a point.
-std::vector<std::pair<int, double>> point_seeds(const Mesh& m, int source, int rings) {
-  detail::Topology t(m);
+std::vector<std::pair<int, double>> point_seeds(const Mesh& m, const detail::Topology& t, int source, int rings) {
   std::vector<std::pair<int, double>> seeds{{source, 0.0}};
   std::vector<char> seen(static_cast<std::size_t>(m.vertices()), 0);
   seen[static_cast<std::size_t>(source)] = 1;
@@ -138,17 +137,25 @@ std::vector<std::pair<int, double>> point_seeds(const Mesh& m, int source, int r
 
 }  // namespace
 
-Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<int, double>>& seeds);
+namespace {
+// One fast-marching solve from (vertex, initial distance) seeds, on m with its topology t.
+Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds);
+}  // namespace
 
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources) {
   WEAVE_ASSERT(!sources.empty(), "the field needs a source");
   const bool point = sources.size() == 1;
-  auto solve = [&](const Mesh& mesh, const std::vector<int>& src, int rings) {
-    return point ? fast_marching_seeded(mesh, point_seeds(mesh, src[0], rings)) : fast_marching(mesh, src);
+  auto solve = [&](const Mesh& mesh, const detail::Topology& t, const std::vector<int>& src, int rings) {
+    std::vector<std::pair<int, double>> seeds;
+    if (point) seeds = point_seeds(mesh, t, src[0], rings);
+    else for (int v : src) seeds.emplace_back(v, 0.0);
+    return march(mesh, t, seeds);
   };
-  if (4L * m.faces() > richardson_face_limit) return solve(m, sources, 2);
-  auto [fine, fine_sources] = subdivide(m, detail::Topology(m), sources);
-  Eigen::VectorXd coarse = solve(m, sources, 2), half = solve(fine, fine_sources, 4);
+  const detail::Topology tm(m);
+  if (4L * m.faces() > richardson_face_limit) return solve(m, tm, sources, 2);
+  auto [fine, fine_sources] = subdivide(m, tm, sources);
+  const detail::Topology tf(fine);
+  Eigen::VectorXd coarse = solve(m, tm, sources, 2), half = solve(fine, tf, fine_sources, 4);
   // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
   // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
   const int nv = m.vertices();
@@ -160,8 +167,8 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
   corr = n ? corr / n : 0;
   Eigen::VectorXd D;
   if (corr > refine_above && 16L * m.faces() <= richardson_face_limit) {
-    auto [finer, finer_sources] = subdivide(fine, detail::Topology(fine), fine_sources);
-    Eigen::VectorXd quarter = solve(finer, finer_sources, 8);
+    auto [finer, finer_sources] = subdivide(fine, tf, fine_sources);
+    Eigen::VectorXd quarter = solve(finer, detail::Topology(finer), finer_sources, 8);
     D = 2.0 * quarter.head(nv) - half.head(nv);
   } else {
     // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term.
@@ -175,13 +182,14 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
   std::vector<std::pair<int, double>> seeds;
   for (int s : sources) seeds.emplace_back(s, 0.0);
-  return fast_marching_seeded(m, seeds);
+  return march(m, detail::Topology(m), seeds);
 }
 
-Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<int, double>>& seeds) {
+namespace {
+
+Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
-  detail::Topology t(m);
 
   // Corner geometry is recomputed on the fly (cheaper than storing it for 3 F corners); only
   // the obtuse corners' unfolded vertices are stored, with the reverse links that make an
@@ -265,5 +273,7 @@ Eigen::VectorXd fast_marching_seeded(const Mesh& m, const std::vector<std::pair<
       lang::internal_error(__FILE__, __LINE__, fmt::format("geodesic distance not finite at vertex {} of {}", v, nv));
   return D;
 }
+
+}  // namespace
 
 }  // namespace weave::geom

@@ -104,6 +104,9 @@ TEST_CASE("compile: the report lists warps, materials, weft and in-lays", "[comp
     const int i = w["index"];
     CHECK(w["distance_mm"] == Approx((i - center) * 2.0));
     CHECK(w["length_mm"] == Approx(w["stitches"].get<int>() * 1.0));
+    // Woven stitches are the releases while the warp bounds a stitch; the beam also pays out floats.
+    CHECK(w["stitches"].get<int>() <= w["released"].get<int>());
+    CHECK(w["released_mm"] == Approx(w["released"].get<int>() * 1.0));
     CHECK(w["material"] == ((i == 1 || i == 10 || i == 19) ? "edge_steel" : "cotton"));
   }
   CHECK(j["weft"]["material"] == "conductive_copper");

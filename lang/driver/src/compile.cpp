@@ -10,6 +10,7 @@
 
 #include <fmt/core.h>
 
+#include "weave/compiler/length_control.hpp"
 #include "weave/compiler/surface.hpp"
 #include "weave/lang/suggest.hpp"
 #include "weave/wcode/atomic_file.hpp"
@@ -247,20 +248,29 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   const MachineTimings& t = machine.timings;
   const double minutes = (t.init_ms + rows * t.row_ms(p.stitch_height_mm) + inlay_count * t.inlay_ms + t.end_ms) / 60000.0;
 
+  // Woven stitches per warp by the one definition the surface pipeline's length control uses
+  // (releases while the warp bounds a stitch); `released` counts every C bit, floats included,
+  // which is what the warp beam pays out.
+  std::vector<compiler::WarpResult> woven = shape.warps;
+  if (!have_warps) {
+    std::vector<double> distances, zero(static_cast<std::size_t>(warps), 0.0);
+    for (int j = 1; j <= warps; ++j) distances.push_back((j - center) * p.stitch_width_mm);
+    woven = compiler::length_control(shape.map, zero, distances, p.stitch_height_mm, shape_at).warps;
+    for (auto& w : woven) w.length_mm = w.mapped_length_mm;  // a chart demands what it maps
+  }
+  WEAVE_ASSERT(static_cast<int>(woven.size()) == warps, "one length-control result per warp");
   json warps_json = json::array();
   for (int j = 1; j <= warps; ++j) {
     const auto k = static_cast<std::size_t>(j - 1);
-    double distance = (j - center) * p.stitch_width_mm;
-    double length = released[k] * p.stitch_height_mm;
-    if (have_warps) {
-      distance = shape.warps[k].distance_mm;
-      length = shape.warps[k].length_mm;
-    }
+    const compiler::WarpResult& w = woven[k];
     warps_json.push_back({{"index", j},
-                          {"distance_mm", distance},
-                          {"length_mm", length},
+                          {"distance_mm", w.distance_mm},
+                          {"length_mm", w.length_mm},
+                          {"mapped_length_mm", w.mapped_length_mm},
                           {"material", warp_materials[k]},
-                          {"stitches", released[k]}});
+                          {"stitches", w.stitches},
+                          {"released", released[k]},
+                          {"released_mm", released[k] * p.stitch_height_mm}});
   }
   std::set<std::string> used(warp_materials.begin(), warp_materials.end());
   used.insert(p.weft);

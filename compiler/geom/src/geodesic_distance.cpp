@@ -3,7 +3,7 @@
 
 #include <cmath>
 #include <limits>
-#include <queue>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
@@ -108,7 +108,7 @@ std::pair<Mesh, std::vector<int>> subdivide(const Mesh& m, const detail::Topolog
   for (int e = 0; e < ne; ++e)
     if (is_src[static_cast<std::size_t>(t.edges[static_cast<std::size_t>(e)][0])] && is_src[static_cast<std::size_t>(t.edges[static_cast<std::size_t>(e)][1])])
       fine.push_back(nv + e);
-  return {s, fine};
+  return {std::move(s), std::move(fine)};
 }
 
 // A point source: the vertices within `rings` edge rings get their straight-line distance
@@ -243,25 +243,67 @@ Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vecto
     return best;
   };
 
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  // Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once
+  // (no stale entries), and the settle order is the same as a heap of (distance, vertex) pairs.
+  std::vector<int> heap, pos(static_cast<std::size_t>(nv), -1);
+  heap.reserve(1024);
+  auto less = [&](int a, int b) { return D[a] < D[b] || (D[a] == D[b] && a < b); };
+  auto place = [&](std::size_t i, int v) { heap[i] = v, pos[static_cast<std::size_t>(v)] = static_cast<int>(i); };
+  auto sift_up = [&](std::size_t i) {
+    const int v = heap[i];
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 2;
+      if (!less(v, heap[p])) break;
+      place(i, heap[p]);
+      i = p;
+    }
+    place(i, v);
+  };
+  auto sift_down = [&](std::size_t i) {
+    const int v = heap[i];
+    const std::size_t n = heap.size();
+    for (;;) {
+      std::size_t c = 2 * i + 1;
+      if (c >= n) break;
+      if (c + 1 < n && less(heap[c + 1], heap[c])) ++c;
+      if (!less(heap[c], v)) break;
+      place(i, heap[c]);
+      i = c;
+    }
+    place(i, v);
+  };
+  auto push_or_decrease = [&](int v) {
+    if (pos[static_cast<std::size_t>(v)] < 0) {
+      heap.push_back(v);
+      sift_up(heap.size() - 1);
+    } else {
+      sift_up(static_cast<std::size_t>(pos[static_cast<std::size_t>(v)]));
+    }
+  };
   for (auto [s, d0] : seeds) {
     WEAVE_ASSERT(s >= 0 && s < nv, "source vertex out of range");
-    D[s] = std::min(D[s], d0);
-    heap.emplace(D[s], s);
+    if (d0 < D[s]) {
+      D[s] = d0;
+      push_or_decrease(s);
+    }
   }
   auto relax = [&](int vc, int cid) {
     if (alive[static_cast<std::size_t>(vc)]) return;
     double d = corner_update(cid);
     if (d < D[vc]) {
       D[vc] = d;
-      heap.emplace(d, vc);
+      push_or_decrease(vc);
     }
   };
   while (!heap.empty()) {
-    auto [d, v] = heap.top();
-    heap.pop();
-    if (alive[static_cast<std::size_t>(v)] || d > D[v]) continue;
+    const int v = heap.front();
+    pos[static_cast<std::size_t>(v)] = -1;
+    const int last = heap.back();
+    heap.pop_back();
+    if (!heap.empty()) {
+      heap.front() = last;
+      sift_down(0);
+    }
     alive[static_cast<std::size_t>(v)] = 1;
     for (int f : t.vertex_faces[static_cast<std::size_t>(v)])
       for (int i = 0; i < 3; ++i)

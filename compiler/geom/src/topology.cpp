@@ -58,17 +58,28 @@ Topology::Topology(const Mesh& m) {
   }
   edge_faces.start.push_back(static_cast<int>(edge_faces.items.size()));
   if (edges.empty()) edge_faces.start = {0};
-  std::vector<std::pair<int, int>> vf, ve;
-  vf.reserve(static_cast<std::size_t>(nf) * 3);
+  // Vertex -> faces and vertex -> edges rows, counted then filled in place (no pair arrays).
+  vertex_faces.start.assign(snv + 1, 0);
   for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) vf.emplace_back(m.F(f, i), f);
-  vertex_faces = Csr::from_pairs(snv, vf);
-  ve.reserve(edges.size() * 2);
-  for (std::size_t e = 0; e < edges.size(); ++e) {
-    ve.emplace_back(edges[e][0], static_cast<int>(e));
-    ve.emplace_back(edges[e][1], static_cast<int>(e));
+    for (int i = 0; i < 3; ++i) ++vertex_faces.start[static_cast<std::size_t>(m.F(f, i)) + 1];
+  for (std::size_t v = 0; v < snv; ++v) vertex_faces.start[v + 1] += vertex_faces.start[v];
+  vertex_faces.items.resize(static_cast<std::size_t>(nf) * 3);
+  {
+    std::vector<int> fill(vertex_faces.start.begin(), vertex_faces.start.end() - 1);
+    for (int f = 0; f < nf; ++f)
+      for (int i = 0; i < 3; ++i) vertex_faces.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
   }
-  vertex_edges = Csr::from_pairs(snv, ve);
+  vertex_edges.start.assign(snv + 1, 0);
+  for (const auto& ed : edges) ++vertex_edges.start[static_cast<std::size_t>(ed[0]) + 1], ++vertex_edges.start[static_cast<std::size_t>(ed[1]) + 1];
+  for (std::size_t v = 0; v < snv; ++v) vertex_edges.start[v + 1] += vertex_edges.start[v];
+  vertex_edges.items.resize(edges.size() * 2);
+  {
+    std::vector<int> fill(vertex_edges.start.begin(), vertex_edges.start.end() - 1);
+    for (std::size_t e = 0; e < edges.size(); ++e) {
+      vertex_edges.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[e][0])]++)] = static_cast<int>(e);
+      vertex_edges.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[e][1])]++)] = static_cast<int>(e);
+    }
+  }
 }
 
 int Topology::find_edge(int a, int b) const {

@@ -13,6 +13,8 @@ namespace weave::cli {
 
 namespace {
 
+std::string count(long long n, const char* noun) { return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s"); }
+
 struct CheckCliOptions {
   std::string file;
   int machine_warps = 0;
@@ -27,8 +29,8 @@ int run_check(const CheckCliOptions& o) {
   r.diagnostics.print(stderr);
   if (!r.ok()) return bad_input;
   if (!o.quiet)
-    fmt::print("{}: ok: {} rows x {} warps (machine limit {} warps, from {})\n", src->path(), r.summary.rows,
-               r.summary.warps, r.summary.machine_warps, r.summary.machine_source);
+    fmt::print("{}: ok: {} x {} (machine limit {}, from {})\n", src->path(), count(r.summary.rows, "row"),
+               count(r.summary.warps, "warp"), count(r.summary.machine_warps, "warp"), r.summary.machine_source);
   // Dry run on the simulator (runtime): every motion's interlocks, time and thread estimate.
   const std::string dry = runtime::dry_run_program(r.program, src, r.summary.machine_warps);
   if (!o.quiet) fmt::print("{}: {}\n", src->path(), dry);

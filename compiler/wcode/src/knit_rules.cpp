@@ -3,6 +3,8 @@
 
 #include <fmt/core.h>
 
+#include "wording.hpp"
+
 namespace weave::wcode {
 
 namespace {
@@ -119,8 +121,8 @@ KnitCheck check_knit(const KnitMap& map, std::size_t limit) {
           out.add(KnitRule::neighbouring, i, s.start(),
                   out.wants_detail()
                       ? fmt::format("row {} (from the bottom) starts at column {} but row {} below it ends at "
-                                    "column {}, {} columns away",
-                                    i, s.start(), i - 1, below.end(), d < 0 ? -d : d)
+                                    "column {}, {} away",
+                                    i, s.start(), i - 1, below.end(), detail::count(d < 0 ? -d : d, "column"))
                       : std::string());
       }
     }
@@ -135,8 +137,8 @@ KnitCheck check_knit(const KnitMap& map, std::size_t limit) {
         out.add(KnitRule::white_gray, i, j,
                 out.wants_detail()
                     ? fmt::format("row {}, column {} is white '.' but lies between column {}'s stitches in "
-                                  "rows {}-{}; make it '#' (gray, warp held) or a stitch",
-                                  i, j, j, lo, hi)
+                                  "{}; make it '#' (gray, warp held) or a stitch",
+                                  i, j, j, detail::span("row", lo, hi))
                     : std::string());
       } else if (!inside && c == Cell::gray) {
         out.add(KnitRule::white_gray, i, j,
@@ -144,9 +146,10 @@ KnitCheck check_knit(const KnitMap& map, std::size_t limit) {
                     ? (lo == 0 ? fmt::format("row {}, column {} is gray '#' but column {} has no stitch, so all its "
                                              "cells must be white '.'",
                                              i, j, j)
-                               : fmt::format("row {}, column {} is gray '#' but lies {} column {}'s stitches in rows "
-                                             "{}-{}; cells outside that span must be white '.'",
-                                             i, j, i < lo ? "below" : "above", j, lo, hi))
+                               : fmt::format("row {}, column {} is gray '#' but lies {} column {}'s stitch{} in {}; "
+                                             "cells outside {} must be white '.'",
+                                             i, j, i < lo ? "below" : "above", j, lo == hi ? "" : "es",
+                                             detail::span("row", lo, hi), lo == hi ? "that row" : "that span"))
                     : std::string());
       }
     }

@@ -8,6 +8,7 @@
 #include <fmt/core.h>
 
 #include "bounded.hpp"
+#include "wording.hpp"
 #include "weave/wcode/isa.hpp"
 #include "weave/wcode/load_source.hpp"
 #include "weave/wcode/wcode_writer.hpp"
@@ -318,8 +319,10 @@ public:
       if (r_.machine_lines[k].second != r_.machine_lines.front().second)
         diags_.error(
             src_, r_.machine_lines[k].first, 0,
-            fmt::format("@machine says {} warps here but {} at line {}; one job runs on one machine",
-                        r_.machine_lines[k].second, r_.machine_lines.front().second, r_.machine_lines.front().first));
+            fmt::format("@machine says {} here but {} at line {}; one job runs on one machine: remove one "
+                        "of them or make them agree",
+                        detail::count(r_.machine_lines[k].second, "warp"),
+                        detail::count(r_.machine_lines.front().second, "warp"), r_.machine_lines.front().first));
 
     for (const auto& s : r_.program.statements) {
       if (const auto* in = std::get_if<Instruction>(&s))
@@ -333,15 +336,17 @@ public:
       long long j = 0;
       if (width_ > 0 && parse_int(d->get("index", ""), j) && j > width_)
         diags_.warning(src_, d->line, 0,
-                       fmt::format("@warp index={} names a warp beyond the {} this program drives", j, width_));
+                       fmt::format("@warp index={} names a warp beyond the {} this program drives; fix its index or "
+                                   "remove it",
+                                   j, width_));
     }
     sum.rows = rows_;
     sum.warps = width_;
     if (width_ > sum.machine_warps)
       diags_.error(src_, width_line_, sum.machine_warps + 2,
-                   fmt::format("this program drives {} warps but the machine has {} (limit from {}); use a wider "
+                   fmt::format("this program drives {} but the machine has {} (limit from {}); use a wider "
                                "machine (@machine warps=N or --machine-warps N) or a narrower piece",
-                               width_, sum.machine_warps, sum.machine_source));
+                               detail::count(width_, "warp"), sum.machine_warps, sum.machine_source));
     return sum;
   }
 

@@ -138,6 +138,11 @@ TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and 
         "bad.wcode:4: error: the job does not end with E; add a line 'E' after the last row\n  D0\n");
   spit(s / "empty.wcode", "");
   CHECK(run_weave(s, "check empty.wcode").code == 1);
+  // One row of one warp is counted in the singular.
+  spit(s / "one.wcode", "A\nB1\nC1\nD0\nE\n");
+  Run one = run_weave(s, "check one.wcode --machine-warps 1");
+  CHECK(one.code == 0);
+  CHECK_THAT(one.out, Catch::StartsWith("one.wcode: ok: 1 row x 1 warp (machine limit 1 warp, from --machine-warps)\n"));
   spit(s / "crlf.wcode", "A\r\nB01\r\nC11\r\nD0\r\nE\r\n");
   CHECK(run_weave(s, "check crlf.wcode").code == 0);
 }

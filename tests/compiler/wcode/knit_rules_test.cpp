@@ -98,6 +98,31 @@ TEST_CASE("knit rules: messages read well", "[knit][rules]") {
         "columns away\n  <<<<\n     ^\n");
 }
 
+TEST_CASE("knit rules: a span of one row says 'row N', not 'rows N-N'", "[knit][rules]") {
+  // Column 3's only stitch is in row 2; the gray cell below it is outside that one row.
+  KnitFile one = parse("<<<\n>>#\n");
+  auto d1 = knit_diagnostics(check_knit(one.map), one);
+  REQUIRE(d1.items().size() == 1);
+  CHECK_THAT(d1.items()[0].message,
+             Catch::EndsWith("row 1, column 3 is gray '#' but lies below column 3's stitch in row 2; cells outside "
+                             "that row must be white '.'"));
+  CHECK_THAT(d1.items()[0].message, !Catch::Contains("rows 2-2"));
+  // A real span keeps the range.
+  KnitFile two = parse("<<.\n>>>\n<<#\n");
+  auto d2 = knit_diagnostics(check_knit(two.map), two);
+  REQUIRE(d2.items().size() == 1);
+  CHECK_THAT(d2.items()[0].message, Catch::Contains("column 3's stitch in row 2; cells outside that row"));
+  KnitFile three = parse(">>\n.<\n>>\n");
+  auto d3 = knit_diagnostics(check_knit(three.map), three);
+  REQUIRE(d3.items().size() == 1);
+  CHECK_THAT(d3.items()[0].message, Catch::Contains("between column 1's stitches in rows 1-3;"));
+  KnitFile gap = parse("<<#<\n>..>\n");
+  auto dg = knit_diagnostics(check_knit(gap.map), gap);
+  REQUIRE(dg.items().size() == 3);
+  CHECK_THAT(dg.items()[0].message, Catch::Contains("has a gap at column 3 between"));
+  CHECK_THAT(dg.items()[2].message, Catch::Contains("has a gap at columns 2-3 between"));
+}
+
 TEST_CASE("knit rules: all violations are counted, the first ones kept, in file order", "[knit][rules]") {
   std::string text;
   for (int i = 0; i < 40; ++i) text += ">>>\n";  // 39 x (rule 3 + rule 4)

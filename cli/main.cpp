@@ -1,6 +1,7 @@
 // The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
 #include <cstdio>
 #include <exception>
+#include <string>
 
 #include <fmt/core.h>
 
@@ -34,6 +35,24 @@ int main(int argc, char** argv) {
   cli::register_compile(registry);
   cli::register_run(registry);
   cli::register_repl(registry);
+
+  // The top level has only flags (--help, --version), so its first other word names the subcommand.
+  // CLI11 would report an unknown one as "A subcommand is required"; name it instead.
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+  if (argc <= 1) {
+    fmt::print(stderr, "weave: a command is required; commands: {} (see weave --help)\n", names);
+    return cli::bad_usage;
+  }
+  for (int k = 1; k < argc; ++k) {
+    const std::string word = argv[k];
+    if (word.empty() || word[0] == '-') continue;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) known = known || sub->check_name(word);
+    if (known) break;
+    fmt::print(stderr, "weave: unknown command `{}`; commands: {} (see weave --help)\n", word, names);
+    return cli::bad_usage;
+  }
 
   try {
     app.parse(argc, argv);

@@ -159,6 +159,27 @@ TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
   CHECK(run_weave(s, "check --help").code == 0);
 }
 
+TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 2", "[cli]") {
+  Scratch s;
+  const std::string want =
+      "weave: unknown command `bogus`; commands: knit2wcode, check, compile, run, repl (see weave --help)\n";
+  Run r = run_weave(s, "bogus");
+  CHECK(r.code == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err == want);
+  CHECK(run_weave(s, "bogus map.knit -o x").err == want);
+  CHECK(run_weave(s, "--version bogus").code == 2);
+  // A near miss of a real command is not taken for it.
+  CHECK_THAT(run_weave(s, "chek a.wcode").err, Catch::StartsWith("weave: unknown command `chek`"));
+  // No subcommand at all: the list of commands, exit 2; real commands still work.
+  Run none = run_weave(s, "");
+  CHECK(none.code == 2);
+  CHECK(none.err ==
+        "weave: a command is required; commands: knit2wcode, check, compile, run, repl (see weave --help)\n");
+  CHECK(run_weave(s, "check --help").code == 0);
+  CHECK(run_weave(s, "--version").code == 0);
+}
+
 TEST_CASE("cli: a directory given as input is refused", "[cli]") {
   Scratch s;
   fs::create_directory(s / "d");

@@ -19,12 +19,19 @@ struct ReplOptions {
   std::string profile;
   double speed = 0;
   std::string state;
+  int machine_warps = 0;
 };
 
 int run_repl_command(const ReplOptions& o) {
-  const hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  runtime::MachineChoice choice;
+  if (o.machine_warps > 0) choice.warps = o.machine_warps;
+  choice.profile_fixed = !o.profile.empty();
   std::optional<runtime::Job> job;
-  if (!o.file.empty()) job = runtime::load_job(o.file, profile);
+  if (!o.file.empty())
+    job = runtime::load_job_for_machine(o.file, profile, choice);
+  else if (choice.warps)
+    profile.warps = *choice.warps;
   hal::BackendOptions bo;
   bo.speed = o.speed;
   bo.state_path = o.state;
@@ -47,6 +54,10 @@ void register_repl(Registry& r) {
   app->add_option("--speed", o->speed, "simulator: play X times faster than real (default: instantly)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("X");
+  app->add_option("--machine-warps", o->machine_warps,
+                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
   app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
 }
 

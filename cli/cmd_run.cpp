@@ -24,6 +24,7 @@ struct RunOptions {
   std::string report;
   double speed = 0;
   std::string state;
+  int machine_warps = 0;
   std::string journal;
   bool resume = false;
   bool yes = false;
@@ -41,9 +42,12 @@ int run_job(const RunOptions& o) {
                        "keeps nothing between runs\n");
     return bad_usage;
   }
-  const hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  runtime::MachineChoice choice;
+  if (o.machine_warps > 0) choice.warps = o.machine_warps;
+  choice.profile_fixed = !o.profile.empty();
   // Everything about the file is checked before the machine is even opened.
-  const runtime::Job job = runtime::load_job(o.file, profile);
+  const runtime::Job job = runtime::load_job_for_machine(o.file, profile, choice);
   hal::BackendOptions bo;
   bo.speed = o.speed;
   bo.state_path = o.state;
@@ -129,6 +133,10 @@ void register_run(Registry& r) {
   app->add_option("--speed", o->speed, "simulator: play X times faster than the real machine (default: instantly)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("X");
+  app->add_option("--machine-warps", o->machine_warps,
+                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
   app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
   app->add_option("--journal", o->journal, "record every command durably here (for --resume)")->type_name("FILE");
   app->add_flag("--resume", o->resume, "continue the job recorded in --journal after a crash or stop");

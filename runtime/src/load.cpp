@@ -18,6 +18,23 @@ Job load_job(const std::string& path, const hal::Profile& profile, std::FILE* wa
   return plan(r.program, profile, src, sha256_hex(src->text()));
 }
 
+Job load_job_for_machine(const std::string& path, hal::Profile& profile, const MachineChoice& choice,
+                         std::FILE* warnings) {
+  auto src = wcode::load_source(path);
+  wcode::CheckOptions opt;
+  // A fixed profile is judged by plan() against its own width (with its own message);
+  // otherwise the reader applies --machine-warps, or @machine, or the prototype's default.
+  if (choice.warps)
+    opt.machine_warps = *choice.warps;
+  else if (choice.profile_fixed)
+    opt.machine_warps = 1 << 20;
+  wcode::CheckResult r = wcode::check_wcode(*src, opt);
+  if (!r.ok()) throw lang::UserError(r.diagnostics);
+  if (warnings && !r.diagnostics.empty()) r.diagnostics.print(warnings);
+  if (choice.warps || !choice.profile_fixed) profile.warps = r.summary.machine_warps;
+  return plan(r.program, profile, src, sha256_hex(src->text()));
+}
+
 std::string dry_run_program(const wcode::Program& program, const lang::SourcePtr& src, int machine_warps) {
   hal::Profile profile = hal::Profile::prototype();
   if (machine_warps > 0) profile.warps = machine_warps;

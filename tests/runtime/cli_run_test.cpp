@@ -280,3 +280,49 @@ TEST_CASE("weave run: on a terminal the progress bar shows row, percentage, elap
   CHECK(t.wait_for("exit=0"));
   CHECK_THAT(t.capture(), Catch::Contains("row 18/18 [########################] 100.0%"));
 }
+
+namespace {
+
+/// A small W-code text of `warps` warps and two rows, with `header` lines before A.
+std::string wide_wcode(int warps, const std::string& header) {
+  std::string t = header + "A\n";
+  for (int r = 0; r < 2; ++r) {
+    t += "B";
+    for (int i = 0; i < warps; ++i) t.push_back((i + r) % 2 ? '1' : '0');
+    t += "\nC" + std::string(static_cast<std::size_t>(warps), '1') + "\nD" + std::to_string(r % 2) + "\n";
+  }
+  return t + "E\n";
+}
+
+}  // namespace
+
+TEST_CASE("weave run: the file's @machine warps=N sets the simulated machine's width; --machine-warps overrides",
+          "[runtime][cli][machine]") {
+  TempDir dir("machine");
+  const std::string wide = dir.file("wide.wcode");
+  hal::write_file_atomic(wide, wide_wcode(144, "@machine warps=200\n"));
+  auto r = test::run({test::weave_exe(), "run", wide, "--report", dir.file("r.json"), "-q"}, dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  if (r.exit_code == 0) CHECK(read_json(dir.file("r.json"))["warps"] == 144);
+  // Overriding with a narrower machine refuses, naming the option.
+  r = test::run({test::weave_exe(), "run", wide, "--machine-warps", "120", "-q"}, dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("144") && Catch::Contains("--machine-warps"));
+  // No @machine: the prototype's 100; the message says how to fix it, and the fix works.
+  const std::string w101 = dir.file("w101.wcode");
+  hal::write_file_atomic(w101, wide_wcode(101, ""));
+  r = test::run({test::weave_exe(), "run", w101, "-q"}, dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("prototype") && Catch::Contains("--machine-warps N"));
+  r = test::run({test::weave_exe(), "run", w101, "--machine-warps", "101", "-q"}, dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  // The REPL too.
+  r = test::run({test::weave_exe(), "repl", wide}, dir.path().string(), "step 2\nstatus\nquit\n");
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("row: 2/2") && Catch::Contains("200 warps"));
+  r = test::run({test::weave_exe(), "repl", w101, "--machine-warps", "101"}, dir.path().string(), "step 1\nquit\n");
+  CHECK(r.exit_code == 0);
+}

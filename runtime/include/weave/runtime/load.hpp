@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "weave/hal/profile.hpp"
@@ -15,6 +16,19 @@ namespace weave::runtime {
 /// Throws lang::UserError with every located diagnostic when the file cannot be read,
 /// is malformed, or does not fit the machine: nothing has moved yet.
 Job load_job(const std::string& path, const hal::Profile& profile, std::FILE* warnings = stderr);
+
+/// How `weave run`/`weave repl` choose the machine's width.
+struct MachineChoice {
+  std::optional<int> warps;    ///< --machine-warps N: the machine has N warps (wins over everything)
+  bool profile_fixed = false;  ///< --profile given: its `warps` is the machine's (a real machine's width)
+};
+
+/// load_job for a machine whose width may come from the file: with `choice.warps` the
+/// machine has that many warps; else with a fixed profile its `warps`; else the file's
+/// `@machine warps=N` (the compiled machine profile), else the prototype's 100.
+/// `profile.warps` is set to the width chosen, so the backend models that machine.
+Job load_job_for_machine(const std::string& path, hal::Profile& profile, const MachineChoice& choice,
+                         std::FILE* warnings = stderr);
 
 /// The dry run of `weave check`: lowers an already validated `program` (read from `src`)
 /// for the prototype narrowed/widened to `machine_warps`, runs it on an in-memory

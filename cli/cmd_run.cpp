@@ -57,7 +57,7 @@ int run_job(const RunOptions& o) {
   std::optional<runtime::Journal> journal;
   if (!o.journal.empty()) {
     if (o.resume) {
-      contents = runtime::Journal::read(o.journal, job.sha256);
+      contents = runtime::Journal::read(o.journal, job.sha256, job.steps.size());
       journal.emplace(runtime::Journal::reopen(o.journal, *contents, job.sha256, job.steps.size()));
     } else {
       journal.emplace(runtime::Journal::create(o.journal, job.sha256, job.steps.size()));

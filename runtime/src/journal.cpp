@@ -64,22 +64,17 @@ Journal Journal::create(const std::string& path, const std::string& sha256, std:
   if (::stat(path.c_str(), &st) == 0 && st.st_size > 0)
     throw lang::UserError(fmt::format(
         "journal {} already exists: pass --resume to continue that job, or delete the file to start over", path));
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) os_fail("create", path);
+  // The header appears atomically (temporary file, fsync, rename, fsync of the directory):
+  // weave never leaves an empty or half-written journal behind, so one found on --resume
+  // is not ours.
+  hal::write_file_atomic(path, record(fmt::format("weave-journal 1 sha256={} steps={}", sha256, steps)));
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  if (fd < 0) os_fail("open", path);
   Journal j(path, fd);
-  j.append(fmt::format("weave-journal 1 sha256={} steps={}", sha256, steps));
-  // Make the new directory entry durable too.
-  const auto slash = path.find_last_of('/');
-  const std::string dir = slash == std::string::npos ? "." : (slash == 0 ? "/" : path.substr(0, slash));
-  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd >= 0) {
-    ::fsync(dfd);
-    ::close(dfd);
-  }
   return j;
 }
 
-JournalContents Journal::read(const std::string& path, const std::string& sha256) {
+JournalContents Journal::read(const std::string& path, const std::string& sha256, std::optional<std::size_t> steps) {
   std::string text;
   if (!hal::read_file_if_exists(path, text))
     throw lang::UserError(fmt::format("nothing to resume: journal {} does not exist (run without --resume to start)", path));
@@ -100,10 +95,24 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
                                        "inspect the machine, delete the journal and start the job again)",
                                        path, i + 1, why));
   };
+  if (text.empty())
+    throw lang::UserError(fmt::format("journal {} is empty: no job was recorded in it, so there is nothing to "
+                                      "resume; run without --resume to start the job (it reuses the empty file)",
+                                      path));
   if (lines.empty()) {
-    // Cut while its header was being written: nothing can have moved yet.
+    // Cut while its header was being written: nothing can have moved yet. Only a prefix
+    // of this W-code's own header qualifies; anything else is not our journal.
+    const std::string header = steps ? record(fmt::format("weave-journal 1 sha256={} steps={}", sha256, *steps))
+                                     : fmt::format("weave-journal 1 sha256={} steps=", sha256);
+    const bool prefix = text.size() <= header.size() ? header.compare(0, text.size(), text) == 0
+                                                     : !steps && text.compare(0, header.size(), header) == 0;
+    if (!prefix)
+      throw lang::UserError(fmt::format(
+          "journal {} is not a weave journal of this W-code file ({} bytes without a complete record that do not "
+          "begin its header): it is left untouched; pass the right --journal, or delete the file to start over",
+          path, text.size()));
     c.unstarted = true;
-    c.torn_tail = !text.empty();
+    c.torn_tail = true;
     return c;
   }
   for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -123,9 +132,9 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
       const auto sp = b.find(" steps=", prefix.size());
       if (sp == std::string_view::npos) throw corrupt(i, "header without steps");
       c.sha256 = std::string(b.substr(prefix.size(), sp - prefix.size()));
-      auto steps = parse_index(b.substr(sp + 7));
-      if (!steps) throw corrupt(i, "header with a bad step count");
-      c.steps = *steps;
+      auto n_steps = parse_index(b.substr(sp + 7));
+      if (!n_steps) throw corrupt(i, "header with a bad step count");
+      c.steps = *n_steps;
       if (c.sha256 != sha256)
         throw lang::UserError(fmt::format("journal {} belongs to another W-code file (sha256 {}, this file is {}): "
                                           "resume with the file the job was started with",

@@ -326,3 +326,39 @@ TEST_CASE("weave run: the file's @machine warps=N sets the simulated machine's w
   r = test::run({test::weave_exe(), "repl", w101, "--machine-warps", "101"}, dir.path().string(), "step 1\nquit\n");
   CHECK(r.exit_code == 0);
 }
+
+TEST_CASE("weave run: --resume refuses a file that is not a journal of this W-code and leaves it untouched",
+          "[runtime][cli][journal]") {
+  TempDir dir("notjournal");
+  const std::string journal = dir.file("J");
+  const std::string state = dir.file("S");
+  auto resume = [&] {
+    return test::run({test::weave_exe(), "run", example("sample1"), "-q", "--journal", journal, "--state", state,
+                      "--resume"},
+                     dir.path().string());
+  };
+  for (const std::string& junk : {std::string("not a journal"), std::string(),
+                                  std::string("\x8f\x01\xfe\x7f random bytes \x02\x03", 22),
+                                  std::string("weave-journal 1 sha256=0000")}) {
+    hal::write_file_atomic(journal, junk);
+    std::filesystem::remove(state);
+    const auto r = resume();
+    INFO("journal content `" << junk << "`: " << r.err);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.err, Catch::Contains(journal));
+    CHECK(slurp(journal) == junk);  // never overwritten
+    CHECK_FALSE(std::filesystem::exists(state));
+  }
+  // A missing journal with --resume is an error too.
+  std::filesystem::remove(journal);
+  auto r = resume();
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("nothing to resume"));
+  CHECK_FALSE(std::filesystem::exists(journal));
+  // An empty journal is reused by a fresh start.
+  hal::write_file_atomic(journal, "");
+  r = test::run({test::weave_exe(), "run", example("sample1"), "-q", "--journal", journal, "--state", state},
+                dir.path().string());
+  CHECK(r.exit_code == 0);
+  CHECK(resume().exit_code == 0);  // a finished job resumes to "done"
+}

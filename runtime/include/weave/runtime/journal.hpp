@@ -17,8 +17,10 @@ namespace weave::runtime {
 ///   ack <stmt>                                                    (an operator pause was confirmed)
 /// A torn last record (no newline, or a bad checksum on the last line) is a crash while
 /// appending and is dropped; a bad record followed by good ones is corruption: refused.
-/// A journal that is empty or holds only a torn header was cut before anything moved: it
-/// reads as `unstarted` and reopen() writes the header again.
+/// create() writes the header atomically, so weave never leaves an empty journal: an empty
+/// file, or bytes without a newline that are not a prefix of this W-code's header, are
+/// refused by read() (and left untouched). A torn prefix of the right header (from an
+/// older weave) was cut before anything moved: it reads as `unstarted`.
 struct JournalContents {
   std::string sha256;
   std::size_t steps = 0;
@@ -37,7 +39,8 @@ public:
   static Journal create(const std::string& path, const std::string& sha256, std::size_t steps);
   /// Reads `path` for a resume; throws lang::UserError when missing, corrupt, or written
   /// for another W-code file (header hash != `sha256`).
-  static JournalContents read(const std::string& path, const std::string& sha256);
+  static JournalContents read(const std::string& path, const std::string& sha256,
+                              std::optional<std::size_t> steps = std::nullopt);
   /// Opens `path` for appending after read(), cutting a torn tail first (and writing the
   /// header with `sha256`/`steps` when the journal was unstarted).
   static Journal reopen(const std::string& path, const JournalContents& contents, const std::string& sha256,

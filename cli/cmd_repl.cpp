@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "weave/hal/backends.hpp"
+#include "weave/hal/durable_file.hpp"
 #include "weave/runtime/load.hpp"
 #include "weave/runtime/repl.hpp"
 
@@ -32,6 +33,8 @@ int run_repl_command(const ReplOptions& o) {
     job = runtime::load_job_for_machine(o.file, profile, choice);
   else if (choice.warps)
     profile.warps = *choice.warps;
+  std::optional<hal::FileLock> state_lock;
+  if (!o.state.empty()) state_lock.emplace(o.state, "machine state file");
   hal::BackendOptions bo;
   bo.speed = o.speed;
   bo.state_path = o.state;

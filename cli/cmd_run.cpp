@@ -48,6 +48,10 @@ int run_job(const RunOptions& o) {
   choice.profile_fixed = !o.profile.empty();
   // Everything about the file is checked before the machine is even opened.
   const runtime::Job job = runtime::load_job_for_machine(o.file, profile, choice);
+  // One run per journal and per machine state at a time, for the whole run.
+  std::optional<hal::FileLock> journal_lock, state_lock;
+  if (!o.journal.empty()) journal_lock.emplace(o.journal, "journal");
+  if (!o.state.empty()) state_lock.emplace(o.state, "machine state file");
   hal::BackendOptions bo;
   bo.speed = o.speed;
   bo.state_path = o.state;

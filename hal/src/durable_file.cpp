@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <fmt/core.h>
@@ -74,6 +75,41 @@ bool read_file_if_exists(const std::string& path, std::string& text) {
   }
   ::close(fd);
   return true;
+}
+
+FileLock::FileLock(const std::string& path, const std::string& what) {
+  const std::string lock = path + ".lock";
+  fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail("create the lock file", lock);
+  while (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    if (errno == EINTR) continue;
+    const int err = errno;
+    std::string holder;
+    char buf[32] = {};
+    if (err == EWOULDBLOCK) {
+      const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
+      if (n > 0) holder = std::string(buf, static_cast<std::size_t>(n));
+      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+    }
+    ::close(fd_);
+    fd_ = -1;
+    if (err != EWOULDBLOCK) {
+      errno = err;
+      fail("lock", lock);
+    }
+    throw lang::UserError(fmt::format("{} {} is in use by another weave process (pid {}); wait for it to finish or "
+                                      "stop it first (lock {})",
+                                      what, path, holder.empty() ? "unknown" : holder, lock));
+  }
+  const std::string pid = fmt::format("{}\n", ::getpid());
+  if (::ftruncate(fd_, 0) == 0) {
+    const ssize_t n = ::pwrite(fd_, pid.data(), pid.size(), 0);
+    (void)n;  // the pid is informative only; the lock is what protects
+  }
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);
 }
 
 }  // namespace weave::hal

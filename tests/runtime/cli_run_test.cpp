@@ -362,3 +362,37 @@ TEST_CASE("weave run: --resume refuses a file that is not a journal of this W-co
   CHECK(r.exit_code == 0);
   CHECK(resume().exit_code == 0);  // a finished job resumes to "done"
 }
+
+TEST_CASE("weave run: a second run on the same journal or state file is refused while the first runs",
+          "[runtime][cli][lock]") {
+  TempDir dir("lock");
+  const std::string journal = dir.file("J");
+  const std::string state = dir.file("S");
+  const pid_t pid = test::spawn({test::weave_exe(), "run", example("sample3"), "-q", "--journal", journal, "--state",
+                                 state, "--speed", "200"},
+                                dir.file("out.txt"), dir.file("err.txt"));
+  for (int i = 0; i < 1000 && slurp(journal).find("begin") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const std::string in_use = "in use by another weave process (pid " + std::to_string(pid) + ")";
+  auto r = test::run({test::weave_exe(), "run", example("sample3"), "-q", "--journal", journal, "--state",
+                      dir.file("S2"), "--resume"},
+                     dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("journal " + journal) && Catch::Contains(in_use));
+  r = test::run({test::weave_exe(), "run", example("sample3"), "-q", "--journal", dir.file("J2"), "--state", state},
+                dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("state file " + state) && Catch::Contains(in_use));
+  CHECK_FALSE(std::filesystem::exists(dir.file("J2")));
+  r = test::run({test::weave_exe(), "repl", "--state", state}, dir.path().string(), "status\nquit\n");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains(in_use));
+  ::kill(pid, SIGKILL);
+  CHECK(test::wait_exit(pid) == -SIGKILL);
+  // Once the holder is gone the lock is free again: the job resumes and finishes.
+  r = test::run({test::weave_exe(), "run", example("sample3"), "-q", "--journal", journal, "--state", state,
+                 "--resume"},
+                dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+}

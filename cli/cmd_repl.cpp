@@ -6,6 +6,7 @@
 
 #include "command.hpp"
 #include "weave/hal/backends.hpp"
+#include "weave/hal/durable_file.hpp"
 #include "weave/runtime/load.hpp"
 #include "weave/runtime/repl.hpp"
 
@@ -19,12 +20,21 @@ struct ReplOptions {
   std::string profile;
   double speed = 0;
   std::string state;
+  int machine_warps = 0;
 };
 
 int run_repl_command(const ReplOptions& o) {
-  const hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  runtime::MachineChoice choice;
+  if (o.machine_warps > 0) choice.warps = o.machine_warps;
+  choice.profile_fixed = !o.profile.empty();
   std::optional<runtime::Job> job;
-  if (!o.file.empty()) job = runtime::load_job(o.file, profile);
+  if (!o.file.empty())
+    job = runtime::load_job_for_machine(o.file, profile, choice);
+  else if (choice.warps)
+    profile.warps = *choice.warps;
+  std::optional<hal::FileLock> state_lock;
+  if (!o.state.empty()) state_lock.emplace(o.state, "machine state file");
   hal::BackendOptions bo;
   bo.speed = o.speed;
   bo.state_path = o.state;
@@ -47,6 +57,10 @@ void register_repl(Registry& r) {
   app->add_option("--speed", o->speed, "simulator: play X times faster than real (default: instantly)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("X");
+  app->add_option("--machine-warps", o->machine_warps,
+                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
   app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
 }
 

@@ -24,6 +24,7 @@ struct RunOptions {
   std::string report;
   double speed = 0;
   std::string state;
+  int machine_warps = 0;
   std::string journal;
   bool resume = false;
   bool yes = false;
@@ -41,9 +42,16 @@ int run_job(const RunOptions& o) {
                        "keeps nothing between runs\n");
     return bad_usage;
   }
-  const hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  hal::Profile profile = o.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(o.profile);
+  runtime::MachineChoice choice;
+  if (o.machine_warps > 0) choice.warps = o.machine_warps;
+  choice.profile_fixed = !o.profile.empty();
   // Everything about the file is checked before the machine is even opened.
-  const runtime::Job job = runtime::load_job(o.file, profile);
+  const runtime::Job job = runtime::load_job_for_machine(o.file, profile, choice);
+  // One run per journal and per machine state at a time, for the whole run.
+  std::optional<hal::FileLock> journal_lock, state_lock;
+  if (!o.journal.empty()) journal_lock.emplace(o.journal, "journal");
+  if (!o.state.empty()) state_lock.emplace(o.state, "machine state file");
   hal::BackendOptions bo;
   bo.speed = o.speed;
   bo.state_path = o.state;
@@ -53,7 +61,7 @@ int run_job(const RunOptions& o) {
   std::optional<runtime::Journal> journal;
   if (!o.journal.empty()) {
     if (o.resume) {
-      contents = runtime::Journal::read(o.journal, job.sha256);
+      contents = runtime::Journal::read(o.journal, job.sha256, job.steps.size());
       journal.emplace(runtime::Journal::reopen(o.journal, *contents, job.sha256, job.steps.size()));
     } else {
       journal.emplace(runtime::Journal::create(o.journal, job.sha256, job.steps.size()));
@@ -129,6 +137,10 @@ void register_run(Registry& r) {
   app->add_option("--speed", o->speed, "simulator: play X times faster than the real machine (default: instantly)")
       ->check(CLI::NonNegativeNumber)
       ->type_name("X");
+  app->add_option("--machine-warps", o->machine_warps,
+                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
   app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
   app->add_option("--journal", o->journal, "record every command durably here (for --resume)")->type_name("FILE");
   app->add_flag("--resume", o->resume, "continue the job recorded in --journal after a crash or stop");

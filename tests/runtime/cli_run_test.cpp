@@ -280,3 +280,119 @@ TEST_CASE("weave run: on a terminal the progress bar shows row, percentage, elap
   CHECK(t.wait_for("exit=0"));
   CHECK_THAT(t.capture(), Catch::Contains("row 18/18 [########################] 100.0%"));
 }
+
+namespace {
+
+/// A small W-code text of `warps` warps and two rows, with `header` lines before A.
+std::string wide_wcode(int warps, const std::string& header) {
+  std::string t = header + "A\n";
+  for (int r = 0; r < 2; ++r) {
+    t += "B";
+    for (int i = 0; i < warps; ++i) t.push_back((i + r) % 2 ? '1' : '0');
+    t += "\nC" + std::string(static_cast<std::size_t>(warps), '1') + "\nD" + std::to_string(r % 2) + "\n";
+  }
+  return t + "E\n";
+}
+
+}  // namespace
+
+TEST_CASE("weave run: the file's @machine warps=N sets the simulated machine's width; --machine-warps overrides",
+          "[runtime][cli][machine]") {
+  TempDir dir("machine");
+  const std::string wide = dir.file("wide.wcode");
+  hal::write_file_atomic(wide, wide_wcode(144, "@machine warps=200\n"));
+  auto r = test::run({test::weave_exe(), "run", wide, "--report", dir.file("r.json"), "-q"}, dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  if (r.exit_code == 0) CHECK(read_json(dir.file("r.json"))["warps"] == 144);
+  // Overriding with a narrower machine refuses, naming the option.
+  r = test::run({test::weave_exe(), "run", wide, "--machine-warps", "120", "-q"}, dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("144") && Catch::Contains("--machine-warps"));
+  // No @machine: the prototype's 100; the message says how to fix it, and the fix works.
+  const std::string w101 = dir.file("w101.wcode");
+  hal::write_file_atomic(w101, wide_wcode(101, ""));
+  r = test::run({test::weave_exe(), "run", w101, "-q"}, dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("prototype") && Catch::Contains("--machine-warps N"));
+  r = test::run({test::weave_exe(), "run", w101, "--machine-warps", "101", "-q"}, dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  // The REPL too.
+  r = test::run({test::weave_exe(), "repl", wide}, dir.path().string(), "step 2\nstatus\nquit\n");
+  INFO(r.out << r.err);
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("row: 2/2") && Catch::Contains("200 warps"));
+  r = test::run({test::weave_exe(), "repl", w101, "--machine-warps", "101"}, dir.path().string(), "step 1\nquit\n");
+  CHECK(r.exit_code == 0);
+}
+
+TEST_CASE("weave run: --resume refuses a file that is not a journal of this W-code and leaves it untouched",
+          "[runtime][cli][journal]") {
+  TempDir dir("notjournal");
+  const std::string journal = dir.file("J");
+  const std::string state = dir.file("S");
+  auto resume = [&] {
+    return test::run({test::weave_exe(), "run", example("sample1"), "-q", "--journal", journal, "--state", state,
+                      "--resume"},
+                     dir.path().string());
+  };
+  for (const std::string& junk : {std::string("not a journal"), std::string(),
+                                  std::string("\x8f\x01\xfe\x7f random bytes \x02\x03", 22),
+                                  std::string("weave-journal 1 sha256=0000")}) {
+    hal::write_file_atomic(journal, junk);
+    std::filesystem::remove(state);
+    const auto r = resume();
+    INFO("journal content `" << junk << "`: " << r.err);
+    CHECK(r.exit_code == 1);
+    CHECK_THAT(r.err, Catch::Contains(journal));
+    CHECK(slurp(journal) == junk);  // never overwritten
+    CHECK_FALSE(std::filesystem::exists(state));
+  }
+  // A missing journal with --resume is an error too.
+  std::filesystem::remove(journal);
+  auto r = resume();
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("nothing to resume"));
+  CHECK_FALSE(std::filesystem::exists(journal));
+  // An empty journal is reused by a fresh start.
+  hal::write_file_atomic(journal, "");
+  r = test::run({test::weave_exe(), "run", example("sample1"), "-q", "--journal", journal, "--state", state},
+                dir.path().string());
+  CHECK(r.exit_code == 0);
+  CHECK(resume().exit_code == 0);  // a finished job resumes to "done"
+}
+
+TEST_CASE("weave run: a second run on the same journal or state file is refused while the first runs",
+          "[runtime][cli][lock]") {
+  TempDir dir("lock");
+  const std::string journal = dir.file("J");
+  const std::string state = dir.file("S");
+  const pid_t pid = test::spawn({test::weave_exe(), "run", example("sample3"), "-q", "--journal", journal, "--state",
+                                 state, "--speed", "200"},
+                                dir.file("out.txt"), dir.file("err.txt"));
+  for (int i = 0; i < 1000 && slurp(journal).find("begin") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const std::string in_use = "in use by another weave process (pid " + std::to_string(pid) + ")";
+  auto r = test::run({test::weave_exe(), "run", example("sample3"), "-q", "--journal", journal, "--state",
+                      dir.file("S2"), "--resume"},
+                     dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("journal " + journal) && Catch::Contains(in_use));
+  r = test::run({test::weave_exe(), "run", example("sample3"), "-q", "--journal", dir.file("J2"), "--state", state},
+                dir.path().string());
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("state file " + state) && Catch::Contains(in_use));
+  CHECK_FALSE(std::filesystem::exists(dir.file("J2")));
+  r = test::run({test::weave_exe(), "repl", "--state", state}, dir.path().string(), "status\nquit\n");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains(in_use));
+  ::kill(pid, SIGKILL);
+  CHECK(test::wait_exit(pid) == -SIGKILL);
+  // Once the holder is gone the lock is free again: the job resumes and finishes.
+  r = test::run({test::weave_exe(), "run", example("sample3"), "-q", "--journal", journal, "--state", state,
+                 "--resume"},
+                dir.path().string());
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+}

@@ -138,6 +138,11 @@ TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and 
         "bad.wcode:4: error: the job does not end with E; add a line 'E' after the last row\n  D0\n");
   spit(s / "empty.wcode", "");
   CHECK(run_weave(s, "check empty.wcode").code == 1);
+  // One row of one warp is counted in the singular.
+  spit(s / "one.wcode", "A\nB1\nC1\nD0\nE\n");
+  Run one = run_weave(s, "check one.wcode --machine-warps 1");
+  CHECK(one.code == 0);
+  CHECK_THAT(one.out, Catch::StartsWith("one.wcode: ok: 1 row x 1 warp (machine limit 1 warp, from --machine-warps)\n"));
   spit(s / "crlf.wcode", "A\r\nB01\r\nC11\r\nD0\r\nE\r\n");
   CHECK(run_weave(s, "check crlf.wcode").code == 0);
 }
@@ -152,6 +157,27 @@ TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
   CHECK(h.code == 0);
   CHECK_THAT(h.out, Catch::Contains("--strict") && Catch::Contains("--png") && Catch::Contains("-o"));
   CHECK(run_weave(s, "check --help").code == 0);
+}
+
+TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 2", "[cli]") {
+  Scratch s;
+  const std::string want =
+      "weave: unknown command `bogus`; commands: knit2wcode, check, compile, run, repl (see weave --help)\n";
+  Run r = run_weave(s, "bogus");
+  CHECK(r.code == 2);
+  CHECK(r.out.empty());
+  CHECK(r.err == want);
+  CHECK(run_weave(s, "bogus map.knit -o x").err == want);
+  CHECK(run_weave(s, "--version bogus").code == 2);
+  // A near miss of a real command is not taken for it.
+  CHECK_THAT(run_weave(s, "chek a.wcode").err, Catch::StartsWith("weave: unknown command `chek`"));
+  // No subcommand at all: the list of commands, exit 2; real commands still work.
+  Run none = run_weave(s, "");
+  CHECK(none.code == 2);
+  CHECK(none.err ==
+        "weave: a command is required; commands: knit2wcode, check, compile, run, repl (see weave --help)\n");
+  CHECK(run_weave(s, "check --help").code == 0);
+  CHECK(run_weave(s, "--version").code == 0);
 }
 
 TEST_CASE("cli: a directory given as input is refused", "[cli]") {

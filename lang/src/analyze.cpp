@@ -187,6 +187,10 @@ struct Analyzer {
     return out;
   }
 
+  static std::string too_large(const std::string& digits) {
+    return fmt::format("`{}` is too large for a warp or row number (at most {})", digits, kMaxIndex);
+  }
+
   // ---- loading and imports ---------------------------------------------------
   Unit* load(const std::string& display, const std::string& canonical, std::shared_ptr<const SourceFile> src, bool is_stdlib,
              std::vector<std::string>& stack) {
@@ -198,6 +202,7 @@ struct Analyzer {
     units.push_back(std::move(unit));
     by_path[canonical] = raw;
     recipe.files.push_back(display);
+    recipe.sources.push_back(raw->src);
     stack.push_back(canonical);
     for (const auto& d : raw->file.decls)
       if (d.kind == ast::Decl::Kind::import) import(*raw, d, stack);
@@ -913,6 +918,7 @@ struct Analyzer {
           const auto& sel = st.selector;
           if (sel.every > 0 || !sel.from.empty()) {
             s.kind = WarpSelector::Kind::every;
+            if (!sel.every_too_large.empty()) fail(u, sel.every_pos, too_large(sel.every_too_large));
             if (sel.every < 1) fail(u, sel.every_pos, "`every` needs a count of at least 1");
             if (machine && sel.every > machine->warps)
               fail(u, sel.every_pos, fmt::format("`every {}` skips more warps than machine `{}` has ({})", sel.every,
@@ -924,6 +930,7 @@ struct Analyzer {
             s.from = sel.from;
           } else {
             for (const auto& it : sel.items) {
+              if (!it.too_large.empty()) fail(u, it.too_large_pos, too_large(it.too_large));
               if (it.first < 1) fail(u, it.pos, "warps are numbered from 1");
               if (it.last < it.first)
                 fail(u, it.pos, fmt::format("the range {}..{} is empty: write the smaller number first", it.first, it.last));
@@ -931,6 +938,7 @@ struct Analyzer {
                 fail(u, it.pos, fmt::format("warp {} does not exist: machine `{}` has {} warps", it.last, machine->name,
                                             machine->warps));
               s.ranges.emplace_back(static_cast<int>(it.first), static_cast<int>(it.last));
+              s.range_where.push_back(loc(u, it.last_pos.line ? it.last_pos : it.pos));
             }
           }
           material_ref(u, s.material, st.value.pos, Role::warp);
@@ -941,12 +949,16 @@ struct Analyzer {
           in.where = loc(u, st.pos);
           material_ref(u, st.key, st.key_pos, Role::inlay);
           for (const auto& it : st.rows) {
+            if (!it.too_large.empty()) fail(u, it.too_large_pos, too_large(it.too_large));
             if (it.first < 1) fail(u, it.pos, "rows are numbered from 1");
             if (it.last < it.first)
               fail(u, it.pos, fmt::format("the range {}..{} is empty: write the smaller number first", it.first, it.last));
             if (machine && it.last > machine->max_rows)
               fail(u, it.pos, fmt::format("row {} is beyond machine `{}`'s {} rows", it.last, machine->name, machine->max_rows));
-            for (long long r = it.first; r <= it.last; ++r) in.after_rows.push_back(static_cast<int>(r));
+            for (long long r = it.first; r <= it.last; ++r) {
+              in.after_rows.push_back(static_cast<int>(r));
+              in.row_where.push_back(loc(u, r > it.first && it.last_pos.line ? it.last_pos : it.pos));
+            }
           }
           p.inlays.push_back(in);
         } else if (st.kind == ast::Statement::Kind::dart) {
@@ -1067,11 +1079,13 @@ std::vector<std::string> assign_warp_materials(const Piece& piece, int count, in
         for (int i = center + s.every; i <= count; i += s.every) out[static_cast<std::size_t>(i - 1)] = s.material;
       }
     } else {
-      for (const auto& [a, b] : s.ranges) {
+      for (std::size_t k = 0; k < s.ranges.size(); ++k) {
+        const auto [a, b] = s.ranges[k];
         if (b > count)
-          throw UserError(Diagnostic::at(Severity::error, s.where,
-                                         fmt::format("warp {} does not exist: piece `{}` has {} warp threads", b, piece.name,
-                                                     count)));
+          throw UserError(Diagnostic::at(Severity::error, k < s.range_where.size() ? s.range_where[k] : s.where,
+                                         fmt::format("warp {} does not exist: piece `{}` has {} warp threads, so a "
+                                                     "selector can name warps 1 to {}",
+                                                     b, piece.name, count, count)));
         for (int i = a; i <= b; ++i) out[static_cast<std::size_t>(i - 1)] = s.material;
       }
     }

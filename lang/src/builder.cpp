@@ -205,20 +205,24 @@ void SyntaxBuilder::dart_to_point() {
 }
 
 namespace {
-long long parse_index(std::string_view digits) {
+// A warp or row number; one beyond kMaxIndex saturates to kMaxIndex + 1 and is kept as
+// written in `too_large` for analysis to report (a semantic error, so the file's other
+// errors are still found).
+long long parse_index(std::string_view digits, std::string& too_large) {
   long long x = 0;
   auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
-  if (ec != std::errc() || x > kMaxIndex)
-    throw BuildError(fmt::format("`{}` is too large for a warp or row number (at most {})",
-                                 digits.size() > 40 ? std::string(digits.substr(0, 40)) + "..." : std::string(digits),
-                                 kMaxIndex));
   (void)ptr;
+  if (ec != std::errc() || x > kMaxIndex) {
+    if (too_large.empty())
+      too_large = digits.size() > 40 ? std::string(digits.substr(0, 40)) + "..." : std::string(digits);
+    return kMaxIndex + 1;
+  }
   return x;
 }
 }  // namespace
 
 void SyntaxBuilder::select_every(std::string_view digits, ast::Pos pos) {
-  stmt().selector.every = parse_index(digits);
+  stmt().selector.every = parse_index(digits, stmt().selector.every_too_large);
   stmt().selector.every_pos = pos;
 }
 void SyntaxBuilder::select_origin(std::string_view name, ast::Pos pos) {
@@ -228,17 +232,21 @@ void SyntaxBuilder::select_origin(std::string_view name, ast::Pos pos) {
 
 void SyntaxBuilder::select_first(std::string_view digits, ast::Pos pos) {
   ast::SelectItem item;
-  item.first = item.last = parse_index(digits);
+  item.first = item.last = parse_index(digits, item.too_large);
   item.pos = pos;
+  if (!item.too_large.empty()) item.too_large_pos = pos;
   auto& st = stmt();
   (st.kind == ast::Statement::Kind::inlay ? st.rows : st.selector.items).push_back(item);
 }
 
-void SyntaxBuilder::select_last(std::string_view digits, ast::Pos) {
+void SyntaxBuilder::select_last(std::string_view digits, ast::Pos pos) {
   auto& st = stmt();
   auto& items = st.kind == ast::Statement::Kind::inlay ? st.rows : st.selector.items;
   if (items.empty()) throw InternalError("parser: range end without a start");
-  items.back().last = parse_index(digits);
+  const bool had = !items.back().too_large.empty();
+  items.back().last = parse_index(digits, items.back().too_large);
+  items.back().last_pos = pos;
+  if (!had && !items.back().too_large.empty()) items.back().too_large_pos = pos;
 }
 
 void SyntaxBuilder::statement_value() { stmt().value = pop(); }

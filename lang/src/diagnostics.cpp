@@ -147,6 +147,20 @@ void Diagnostics::note(Location where, std::string message) {
 void Diagnostics::append(const Diagnostics& other) {
   items_.insert(items_.end(), other.items_.begin(), other.items_.end());
 }
+void add_snippets(Diagnostics& diags, const std::vector<SourcePtr>& sources) {
+  Diagnostics out;
+  for (Diagnostic d : diags.items()) {
+    if (d.snippet.empty() && d.where.line > 0)
+      for (const auto& src : sources)
+        if (src && src->path() == d.where.file) {
+          d.snippet = std::string(src->line(d.where.line));
+          break;
+        }
+    out.add(std::move(d));
+  }
+  diags = std::move(out);
+}
+
 bool Diagnostics::has_errors() const { return error_count() > 0; }
 std::size_t Diagnostics::error_count() const {
   return static_cast<std::size_t>(std::count_if(items_.begin(), items_.end(),

@@ -255,3 +255,52 @@ TEST_CASE("compile: the paper's hemisphere weaves in about 140 minutes on the pr
   REQUIRE(j["inlays"].size() == 2);
   CHECK(j["inlays"][1]["after_row"] == 80);
 }
+
+TEST_CASE("compile: later-stage errors show their source line and caret", "[compile][diag]") {
+  // Held only in memory (the file does not exist): the line must come from the text the
+  // front end loaded, not from re-reading the disk.
+  const std::string name = test::data_path("lang/bad/in_memory_only.weave");
+  const std::string text =
+      "import \"materials\"\n"
+      "piece p {\n"
+      "  knitmap = \"charts/ok.knit\"\n"
+      "  stitch = 2 mm by 1 mm\n"
+      "  warp = cotton\n"
+      "  warp[3, 50] = steel_wire\n"
+      "  weft = cotton\n"
+      "}\n";
+  lang::Recipe r = lang::analyze_text(name, text);
+  try {
+    lang::driver::compile(r, {}, false);
+    FAIL("warp 50 of a 19-warp chart was accepted");
+  } catch (const lang::UserError& e) {
+    const std::string out = e.diagnostics().str();
+    CHECK(out == name + ":6:11: error: warp 50 does not exist: piece `p` has 19 warp threads, so a selector can name "
+                        "warps 1 to 19\n"
+                        "    warp[3, 50] = steel_wire\n"
+                        "            ^\n");
+  }
+
+  // An error from the geometry layer (an interior minimum of the distance) gets its line too.
+  const std::string surface =
+      "import \"materials\"\n"
+      "piece p {\n"
+      "  surface = hemisphere(radius = 20 mm)\n"
+      "  source = point(at = [0, 0, 20])\n"
+      "  stitch = 2 mm by 1 mm\n"
+      "  warp = cotton\n"
+      "  weft = cotton\n"
+      "}\n";
+  lang::Recipe s = lang::analyze_text(name, surface);
+  try {
+    lang::driver::compile(s, {}, false);
+    FAIL("a point source at the pole was accepted");
+  } catch (const lang::UserError& e) {
+    REQUIRE_FALSE(e.diagnostics().items().empty());
+    const lang::Diagnostic& d = e.diagnostics().items().front();
+    CHECK(d.where.file == name);
+    CHECK(d.where.line > 0);
+    CHECK(d.snippet == std::string(lang::SourceFile(name, surface).line(d.where.line)));
+    CHECK_THAT(lang::format(d), Catch::Contains("\n  " + d.snippet + "\n") && Catch::Contains("^\n"));
+  }
+}

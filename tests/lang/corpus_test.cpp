@@ -62,6 +62,31 @@ TEST_CASE("corpus: every broken recipe is refused where it is wrong", "[corpus]"
   }
 }
 
+#ifndef WEAVE_CORPUS_FRONT_END_ONLY
+TEST_CASE("corpus: compile-stage errors in a recipe show its source line and a caret", "[corpus][diag]") {
+  const std::string dir = test::data_path("lang/bad");
+  int checked = 0;
+  for (const auto& c : test::load_corpus(dir)) {
+    if (!c.compile_stage) continue;
+    INFO("corpus case " << c.name);
+    lang::Recipe r = lang::load_recipe(c.weave);
+    try {
+      lang::driver::compile(r, {}, /*write=*/false);
+      FAIL("accepted");
+    } catch (const lang::UserError& e) {
+      for (const auto& d : e.diagnostics().items()) {
+        if (d.where.file != c.weave || d.where.line < 1) continue;
+        ++checked;
+        auto src = lang::SourceFile::load(c.weave);
+        CHECK(d.snippet == std::string(src->line(d.where.line)));
+        if (d.where.column > 0) CHECK_THAT(lang::format(d), Catch::EndsWith("^\n"));
+      }
+    }
+  }
+  CHECK(checked >= 4);
+}
+#endif
+
 TEST_CASE("corpus: every truncation and byte mutation of a good recipe is accepted or refused with a location", "[corpus][robust]") {
   std::ifstream in(test::data_path("lang/good/core.weave"), std::ios::binary);
   std::ostringstream ss;

@@ -159,8 +159,21 @@ TEST_CASE("grammar: refused input is reported where it is wrong", "[grammar][dia
 TEST_CASE("grammar: errors in actions are located parse errors", "[grammar][diag]") {
   CHECK(first_error(parse_text("piece p {\n  x = 1e999 mm\n}\n")) ==
         "2:7: number `1e999` is too large: weave accepts numbers up to 1e+09 in size");
-  CHECK(first_error(parse_text("piece p {\n  warp[99999999999] = a\n}\n")) ==
-        "2:8: `99999999999` is too large for a warp or row number (at most 1000000)");
+  // A too-large warp or row number is a semantic error (analysis reports it at 2:8 with
+  // "`99999999999` is too large for a warp or row number (at most 1000000)", see the corpus's
+  // huge_index and huge_range_other_errors), so the parser keeps it as written and the file's
+  // other errors are still found.
+  {
+    Parsed big = parse_text("piece p {\n  warp[99999999999] = a\n}\n");
+    CHECK(first_error(big) == "");
+    REQUIRE(big.file.decls.size() == 1);
+    REQUIRE(big.file.decls[0].body.size() == 1);
+    const auto& item = big.file.decls[0].body[0].selector.items.at(0);
+    CHECK(item.too_large == "99999999999");
+    CHECK(item.too_large_pos.line == 2);
+    CHECK(item.too_large_pos.column == 8);
+    CHECK(item.first == kMaxIndex + 1);
+  }
   std::string deep = "piece p {\n  x = " + std::string(100000, '[') + "\n}\n";
   CHECK(first_error(parse_text(deep)) ==
         "2:" + std::to_string(7 + kMaxNesting) +

@@ -93,14 +93,10 @@ geom::SurfaceJob surface_job(const Piece& p, const Machine& m, const CompileOpti
 
 namespace {
 
+// A located error; its source line is filled in by compile() (with_snippets) from the
+// recipe's loaded files, like every other later-stage diagnostic.
 Diagnostic located(const Location& where, std::string message) {
-  // Re-read the line so the diagnostic shows it with a caret, like the front end's.
-  try {
-    auto src = SourceFile::load(where.file);
-    return Diagnostic::at(Severity::error, *src, where.line, where.column, std::move(message));
-  } catch (const UserError&) {
-    return Diagnostic::at(Severity::error, where, std::move(message));
-  }
+  return Diagnostic::at(Severity::error, where, std::move(message));
 }
 
 Shape chart_shape(const Piece& p, std::vector<geom::PassTiming>& timings) {
@@ -203,12 +199,17 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   job.row_weft_length_mm = row_lengths;
   json inlays = json::array();
   int inlay_count = 0;
+  // In-lay rows are weft rows (the weaving map's, `@row index=`): one goes in between row R
+  // and row R + 1, so R runs from 1 to rows - 1; anything else is refused, never dropped.
   for (const auto& in : p.inlays)
-    for (int row : in.after_rows) {
-      if (row > rows - 1)
-        throw UserError(located(in.where, fmt::format("an in-lay after row {} is impossible: piece `{}` has {} weft rows, so "
-                                                      "an in-lay can follow rows 1 to {}",
-                                                      row, p.name, rows, rows - 1)));
+    for (std::size_t k = 0; k < in.after_rows.size(); ++k) {
+      const int row = in.after_rows[k];
+      if (row < 1 || row > rows - 1)
+        throw UserError(located(k < in.row_where.size() ? in.row_where[k] : in.where,
+                                fmt::format("an in-lay after weft row {} is impossible: piece `{}` has {} weft rows "
+                                            "(its knitting map has {}), and an in-lay goes in between two weft rows, "
+                                            "so it can follow weft rows 1 to {}",
+                                            row, p.name, rows, rows - 1, rows - 1)));
       job.inlays.push_back({row, in.material});
       inlays.push_back({{"material", in.material}, {"after_row", row}});
       ++inlay_count;
@@ -350,8 +351,18 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
     throw UserError(Diagnostic::at(Severity::error, Location{recipe.path, 1, 0},
                                    "this recipe has no pieces to compile: add `piece NAME { ... }`"));
 
+  // The geometry and compiler layers locate their diagnostics (a Location into the recipe
+  // or an imported file) but never hold its text: give every such diagnostic its source
+  // line and caret here, in one place, from the files the front end loaded.
   std::vector<Made> made;
-  for (const Piece* p : todo) made.push_back(compile_piece(recipe, *p, options, result.warnings));
+  try {
+    for (const Piece* p : todo) made.push_back(compile_piece(recipe, *p, options, result.warnings));
+  } catch (const UserError& e) {
+    Diagnostics diags = e.diagnostics();
+    add_snippets(diags, recipe.sources);
+    throw UserError(std::move(diags));
+  }
+  add_snippets(result.warnings, recipe.sources);
 
   if (write) {
     std::error_code ec;

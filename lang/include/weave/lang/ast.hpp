@@ -42,12 +42,18 @@ struct Arg {
 struct SelectItem {
   long long first = 0;
   long long last = 0;
-  Pos pos;
+  Pos pos;       ///< the first number
+  Pos last_pos;  ///< the number after `..` (line 0 when there is none)
+  /// A number beyond kMaxIndex as written (its value is then kMaxIndex + 1); analysis
+  /// reports it, so a too-large number does not hide the file's other errors.
+  std::string too_large;
+  Pos too_large_pos;
 };
 
 /// `warp[every K from center]` (every > 0) or `warp[3, 5, 10..20]` (items).
 struct Selector {
   long long every = 0;
+  std::string every_too_large;  ///< as SelectItem::too_large
   Pos every_pos;
   std::string from;  ///< center, left or right (every form)
   Pos from_pos;

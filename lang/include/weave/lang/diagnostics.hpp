@@ -85,6 +85,11 @@ private:
   std::vector<Diagnostic> items_;
 };
 
+/// Fills in the source line of every diagnostic that has a line but no snippet and points
+/// into one of `sources` (matched by path as printed). Later stages (geometry, compiler)
+/// only know a Location; this is the one place their diagnostics get a caret.
+void add_snippets(Diagnostics& diags, const std::vector<SourcePtr>& sources);
+
 /// Bad input from the user (recipe, mesh, map, W-code, link bytes): exit code 1.
 class UserError : public std::runtime_error {
 public:

@@ -68,13 +68,18 @@ struct WarpSelector {
   int every = 0;
   std::string from = "center";  ///< center, left, right
   std::vector<std::pair<int, int>> ranges;  ///< inclusive, 1-based
+  std::vector<Location> range_where;        ///< where each range's last number is written
   std::string material;
   Location where;
 };
 
 struct Inlay {
   std::string material;
-  std::vector<int> after_rows;  ///< 1-based weft rows; the in-lay goes in after each
+  /// Weft rows (the weaving map's rows, `@row index=` in the W-code, 1 = the first woven);
+  /// the in-lay goes in between row R and row R + 1, so R runs from 1 to the piece's
+  /// weft rows minus one (checked once the map is known).
+  std::vector<int> after_rows;
+  std::vector<Location> row_where;  ///< where each of after_rows is written (parallel)
   Location where;
 };
 
@@ -135,6 +140,9 @@ struct Recipe {
   std::vector<Piece> pieces;     ///< in source order (main file only)
   Diagnostics warnings;
   std::vector<std::string> files;  ///< every file read, main file first
+  /// The text of every file the front end loaded (as read), so later stages' diagnostics
+  /// that point into them can show the source line and caret (see with_snippets).
+  std::vector<SourcePtr> sources;
 
   const Material& material(const std::string& name) const;
   const Machine& machine_of(const Piece& p) const;

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <vector>
 
 #include <fmt/core.h>
 
@@ -45,13 +46,18 @@ int run_knit2wcode(const Knit2WcodeOptions& o) {
                           weaving.cols(), o.machine_warps, weaving.cols()));
     d.print(stderr);
   }
-  if (!o.png.empty()) wcode::write_map_pictures(o.png, job.piece, knit.map, weaving);
+  // Everything is computed before anything is written; the files are then staged (folders
+  // created as needed) and only renamed into place once all of them, and stdout, succeeded.
+  std::vector<wcode::Picture> pictures;
+  if (!o.png.empty()) pictures = wcode::map_pictures(o.png, job.piece, knit.map, weaving);
+  wcode::OutputFiles files(true);
+  if (o.output != "-") files.stage(o.output, text);
+  for (const wcode::Picture& p : pictures) files.stage(p.path, p.png);
   if (o.output == "-") {
     if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
       throw lang::UserError("cannot write the W-code to standard output");
-  } else {
-    wcode::write_file_atomic(o.output, text);
   }
+  files.commit();
   return ok;
 }
 
@@ -66,11 +72,11 @@ void register_knit2wcode(Registry& r) {
       ->required()
       ->type_name("FILE");
   app->add_flag("--strict", o->strict, "write only the paper's A-E lines (no @directives or comments)");
-  app->add_option("-o,--output", o->output, "write the W-code to this file (atomically) instead of stdout ('-')")
+  app->add_option("-o,--output", o->output, "write the W-code to this file (atomically; a missing folder is created) instead of stdout ('-')")
       ->type_name("FILE");
   app->add_option("--png", o->png,
                   "also draw the knitting and weaving maps: one side-by-side PNG, or two PNGs when this is a "
-                  "directory (or ends in '/')")
+                  "directory (or ends in '/'; created when missing)")
       ->type_name("FILE|DIR");
   app->add_option("--machine-warps", o->machine_warps, "warps of the target machine (recorded as @machine warps=N)")
       ->check(CLI::Range(1, 1'000'000))

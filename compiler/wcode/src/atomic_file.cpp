@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 
 #include <fmt/core.h>
 
@@ -47,28 +48,10 @@ void write_in_place(const std::string& path, std::string_view bytes) {
   if (::close(fd) != 0) fail(path, errno);
 }
 
-}  // namespace
-
-void write_file_atomic(const std::string& given, std::string_view bytes) {
+// Writes `bytes` to a fresh temporary beside `path` (flushed to disk) and returns its name.
+std::string write_temporary(const std::string& given, const std::string& dir, const std::string& base,
+                            std::string_view bytes, const struct stat* keep_mode) {
   static std::atomic<unsigned> counter{0};
-  if (given.empty()) fail(given, ENOENT);
-  std::string path = given;
-  struct stat st {};
-  const bool exists = ::stat(given.c_str(), &st) == 0;
-  if (exists) {
-    if (S_ISDIR(st.st_mode)) fail(given, EISDIR);
-    if (!S_ISREG(st.st_mode)) return write_in_place(given, bytes);
-    // Replace the file a symlink points at, not the link.
-    if (char* real = ::realpath(given.c_str(), nullptr)) {
-      path = real;
-      std::free(real);
-    }
-  }
-  const std::size_t slash = path.rfind('/');
-  const std::string dir = slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
-  const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-  if (base.empty()) fail(given, EISDIR);
-
   std::string tmp;
   int fd = -1;
   for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
@@ -78,7 +61,7 @@ void write_file_atomic(const std::string& given, std::string_view bytes) {
   }
   if (fd < 0) fail(given, EEXIST);
 
-  if (exists) (void)::fchmod(fd, st.st_mode & 07777);  // keep the permissions of the file replaced
+  if (keep_mode) (void)::fchmod(fd, keep_mode->st_mode & 07777);  // keep the permissions of the file replaced
   write_all(fd, bytes, given, tmp);
   if (::fsync(fd) != 0) {
     int err = errno;
@@ -91,11 +74,135 @@ void write_file_atomic(const std::string& given, std::string_view bytes) {
     ::unlink(tmp.c_str());
     fail(given, err);
   }
-  if (::rename(tmp.c_str(), path.c_str()) != 0) {
-    int err = errno;
-    ::unlink(tmp.c_str());
-    fail(given, err);
+  return tmp;
+}
+
+// The folder part of `path` with its '/', or "" for a bare name.
+std::string folder_of(const std::string& path) {
+  const std::size_t slash = path.rfind('/');
+  return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
+}
+
+}  // namespace
+
+void write_file_atomic(const std::string& given, std::string_view bytes) {
+  OutputFiles out(false);
+  out.stage(given, bytes);
+  out.commit();
+}
+
+void OutputFiles::stage(const std::string& given, std::string_view bytes) {
+  if (given.empty()) fail(given, ENOENT);
+  WEAVE_ASSERT(!committed_, "OutputFiles::stage after commit");
+  std::string path = given;
+  struct stat st {};
+  const bool exists = ::stat(given.c_str(), &st) == 0;
+  if (exists) {
+    if (S_ISDIR(st.st_mode)) fail(given, EISDIR);
+    // Replace the file a symlink points at, not the link.
+    if (char* real = ::realpath(given.c_str(), nullptr)) {
+      path = real;
+      std::free(real);
+    }
   }
+  const std::string dir = folder_of(path);
+  const std::string base = path.substr(dir.size());
+  if (base.empty()) fail(given, EISDIR);
+
+  // One file named twice (directly, through "./" or a link) would keep only the last bytes.
+  const auto canonical = [](const std::string& p) {
+    std::error_code ec;
+    auto c = std::filesystem::weakly_canonical(std::filesystem::absolute(p, ec), ec);
+    return ec ? p : c.lexically_normal().string();
+  };
+  const std::string key = canonical(path);
+  for (const Staged& s : staged_) {
+    if (canonical(s.target) == key)
+      throw lang::UserError(lang::Diagnostic::at(
+          lang::Severity::error, lang::Location{given, 0, 0},
+          fmt::format("this file is also the output {}; give each output its own name", s.given)));
+  }
+
+  if (exists && !S_ISREG(st.st_mode)) {
+    staged_.push_back({given, path, {}, std::string(bytes)});
+    return;
+  }
+  if (create_folders_ && !dir.empty()) {
+    // Create the missing folders outermost first, remembering them for a rollback.
+    std::vector<std::string> missing;
+    for (std::string d = dir; !d.empty() && d != "/";) {
+      while (d.size() > 1 && d.back() == '/') d.pop_back();
+      struct stat ds {};
+      if (::stat(d.c_str(), &ds) == 0) break;
+      missing.push_back(d);
+      d = folder_of(d);
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (::mkdir(it->c_str(), 0777) != 0 && errno != EEXIST) {
+        const int err = errno;
+        throw lang::UserError(
+            lang::Diagnostic::at(lang::Severity::error, lang::Location{given, 0, 0},
+                                 fmt::format("cannot create the folder {}: {}{}", *it, std::strerror(err),
+                                             err == ENOTDIR || err == EEXIST
+                                                 ? "; a file is in the way: choose another path"
+                                                 : "")));
+      }
+      created_folders_.push_back(*it);
+    }
+  }
+  std::string tmp;
+  try {
+    tmp = write_temporary(given, dir, base, bytes, exists ? &st : nullptr);
+  } catch (const lang::UserError& e) {
+    struct stat ds {};
+    if (dir.empty() || ::stat(dir.c_str(), &ds) == 0) throw;
+    const int why = errno;
+    const std::string folder = dir.substr(0, dir.size() - 1);
+    lang::Diagnostics d = e.diagnostics();
+    if (why == ENOENT)
+      d.note(lang::Location{given, 0, 0}, fmt::format("the folder {} does not exist; create it first", folder));
+    else if (why == ENOTDIR)
+      d.note(lang::Location{given, 0, 0},
+             fmt::format("a part of {} is a file, not a folder; choose another path", folder));
+    throw lang::UserError(std::move(d));
+  }
+  staged_.push_back({given, path, tmp, {}});
+}
+
+void OutputFiles::commit() {
+  WEAVE_ASSERT(!committed_, "OutputFiles::commit twice");
+  committed_ = true;
+  for (std::size_t k = 0; k < staged_.size(); ++k) {
+    Staged& s = staged_[k];
+    try {
+      if (s.tmp.empty()) {
+        write_in_place(s.target, s.bytes);
+      } else if (::rename(s.tmp.c_str(), s.target.c_str()) != 0) {
+        fail(s.given, errno);
+      }
+      s.tmp.clear();
+    } catch (...) {
+      for (std::size_t r = k; r < staged_.size(); ++r)
+        if (!staged_[r].tmp.empty()) ::unlink(staged_[r].tmp.c_str());
+      staged_.clear();
+      throw;
+    }
+  }
+  staged_.clear();
+  created_folders_.clear();
+}
+
+void OutputFiles::rollback() {
+  for (const Staged& s : staged_)
+    if (!s.tmp.empty()) ::unlink(s.tmp.c_str());
+  staged_.clear();
+  // rmdir removes only empty folders: nothing the user put there meanwhile is lost.
+  for (auto it = created_folders_.rbegin(); it != created_folders_.rend(); ++it) ::rmdir(it->c_str());
+  created_folders_.clear();
+}
+
+OutputFiles::~OutputFiles() {
+  if (!committed_) rollback();
 }
 
 }  // namespace weave::wcode

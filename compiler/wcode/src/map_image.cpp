@@ -165,19 +165,25 @@ std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& 
 
 namespace weave::wcode {
 
-std::vector<std::string> write_map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
-                                            const WeavingMap& w, const ImageOptions& opt) {
+std::vector<Picture> map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
+                                  const WeavingMap& w, const ImageOptions& opt) {
   std::error_code ec;
   const bool dir = (!path.empty() && path.back() == '/') || std::filesystem::is_directory(path, ec);
-  if (!dir) {
-    write_file_atomic(path, maps_png(k, w, opt));
-    return {path};
-  }
+  if (!dir) return {{path, maps_png(k, w, opt)}};
   std::string base = path;
   if (base.back() != '/') base.push_back('/');
-  std::vector<std::string> out{base + stem + ".knit.png", base + stem + ".weave.png"};
-  write_file_atomic(out[0], knit_map_png(k, opt));
-  write_file_atomic(out[1], weaving_map_png(w, opt));
+  return {{base + stem + ".knit.png", knit_map_png(k, opt)}, {base + stem + ".weave.png", weaving_map_png(w, opt)}};
+}
+
+std::vector<std::string> write_map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
+                                            const WeavingMap& w, const ImageOptions& opt) {
+  OutputFiles files(true);
+  std::vector<std::string> out;
+  for (const Picture& p : map_pictures(path, stem, k, w, opt)) {
+    files.stage(p.path, p.png);
+    out.push_back(p.path);
+  }
+  files.commit();
   return out;
 }
 

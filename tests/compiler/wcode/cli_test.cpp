@@ -113,6 +113,54 @@ TEST_CASE("cli knit2wcode: --png writes one picture, or two into a folder", "[cl
     CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
 }
 
+TEST_CASE("cli knit2wcode: missing output folders are created, as weave compile -o does", "[cli][png]") {
+  Scratch s;
+  fs::copy_file(acceptance("sample1.knit"), s / "s1.knit");
+  Run r = run_weave(s, "knit2wcode s1.knit --png newdir/ -o out.wcode");
+  CHECK(r.code == 0);
+  CHECK(r.err.empty());
+  CHECK(slurp(s / "out.wcode").rfind("@wcode version=1\n", 0) == 0);
+  CHECK(slurp(s / "newdir" / "s1.knit.png").rfind("\x89PNG", 0) == 0);
+  CHECK(slurp(s / "newdir" / "s1.weave.png").rfind("\x89PNG", 0) == 0);
+  Run deep = run_weave(s, "knit2wcode s1.knit --strict --png a/b/pic.png -o c/d/out.wcode");
+  CHECK(deep.code == 0);
+  CHECK(slurp(s / "c" / "d" / "out.wcode") == slurp(acceptance("sample1.wcode")));
+  CHECK(fs::is_regular_file(s / "a" / "b" / "pic.png"));
+}
+
+TEST_CASE("cli knit2wcode: outputs are all or nothing", "[cli][png]") {
+  Scratch s;
+  fs::copy_file(acceptance("sample1.knit"), s / "s1.knit");
+  spit(s / "plain", "a file, not a folder\n");
+  const auto before = s.entries();
+  // The pictures cannot go under a file: no W-code, no new folder, no temporary is left.
+  Run r = run_weave(s, "knit2wcode s1.knit -o newdir/out.wcode --png plain/pics/");
+  CHECK(r.code == 1);
+  CHECK_THAT(r.err, Catch::StartsWith("plain/pics/s1.knit.png: error: cannot create the folder plain:") ||
+                        Catch::StartsWith("plain/pics/s1.knit.png: error: cannot create the folder plain/pics:"));
+  CHECK(!fs::exists(s / "newdir"));
+  CHECK(s.entries() == before + 2);  // the run's ".out" and ".err" aside, nothing new
+  // The same with the W-code on stdout: nothing is printed when a file fails.
+  Run o = run_weave(s, "knit2wcode s1.knit --png plain/x.png");
+  CHECK(o.code == 1);
+  CHECK(o.out.empty());
+  CHECK_THAT(r.err, Catch::Contains("a file is in the way: choose another path"));
+  Run under = run_weave(s, "knit2wcode s1.knit -o plain/x.wcode");
+  CHECK(under.code == 1);
+  CHECK_THAT(under.err, Catch::Contains("note: a part of plain is a file, not a folder; choose another path"));
+  // An existing output is kept as it was.
+  spit(s / "keep.wcode", "old\n");
+  CHECK(run_weave(s, "knit2wcode s1.knit -o keep.wcode --png plain/x.png").code == 1);
+  CHECK(slurp(s / "keep.wcode") == "old\n");
+  // One file named as two outputs is refused before anything is written.
+  Run same = run_weave(s, "knit2wcode s1.knit -o same.png --png ./same.png");
+  CHECK(same.code == 1);
+  CHECK_THAT(same.err, Catch::Contains("this file is also the output same.png; give each output its own name"));
+  CHECK(!fs::exists(s / "same.png"));
+  for (const auto& e : fs::directory_iterator(s.dir))
+    CHECK(e.path().filename().string().find(".tmp.") == std::string::npos);
+}
+
 TEST_CASE("cli knit2wcode: a map wider than the machine warns", "[cli]") {
   Scratch s;
   spit(s / "wide.knit", std::string(120, '>') + "\n");

@@ -122,7 +122,42 @@ TEST_CASE("atomic file: writes, replaces, keeps modes and links, and never leave
   }
   CHECK(s.entries() == 2);
 
+  // The reason comes with a fix.
+  try {
+    write_file_atomic((s.dir / "no" / "such.wcode").string(), "x");
+  } catch (const weave::lang::UserError& e) {
+    REQUIRE(e.diagnostics().items().size() == 2);
+    CHECK_THAT(e.diagnostics().items()[1].message, Catch::EndsWith("/no does not exist; create it first"));
+  }
+
   // Devices are written in place, never replaced.
   write_file_atomic("/dev/null", "discarded");
   CHECK(fs::is_character_file("/dev/null"));
+}
+
+TEST_CASE("atomic file: a set of outputs is all or nothing", "[atomic]") {
+  weave::test::Scratch s;
+  using weave::test::slurp;
+  {
+    OutputFiles out(true);
+    out.stage((s.dir / "new" / "deep" / "a.txt").string(), "a");
+    out.stage((s.dir / "b.txt").string(), "b");
+    CHECK(!fs::exists(s.dir / "b.txt"));  // staged, not yet in place
+  }  // never committed: temporaries and the folders it made are gone
+  CHECK(s.entries() == 0);
+  {
+    OutputFiles out(true);
+    out.stage((s.dir / "new" / "a.txt").string(), "a");
+    CHECK_THROWS_AS(out.stage((s.dir / "new" / "a.txt").string(), "again"), weave::lang::UserError);
+    out.stage((s.dir / "b.txt").string(), "b");
+    out.commit();
+  }
+  CHECK(slurp(s.dir / "new" / "a.txt") == "a");
+  CHECK(slurp(s.dir / "b.txt") == "b");
+  CHECK(s.entries() == 2);
+  {
+    OutputFiles out(false);  // without create_folders a missing folder is an error
+    CHECK_THROWS_AS(out.stage((s.dir / "none" / "c.txt").string(), "c"), weave::lang::UserError);
+  }
+  CHECK(!fs::exists(s.dir / "none"));
 }

@@ -3,6 +3,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace weave::wcode {
 
@@ -15,5 +16,37 @@ namespace weave::wcode {
 /// is not a regular file (/dev/null, /dev/stdout, a FIFO) cannot be replaced by a rename
 /// and is written in place instead; a directory is refused.
 void write_file_atomic(const std::string& path, std::string_view bytes);
+
+/// The outputs of one run, written all or nothing. stage() writes each file to a temporary
+/// beside its target, flushed to disk (creating missing folders when `create_folders`);
+/// commit() then renames them all into place. When a stage() fails (UserError as above, or
+/// "cannot create the folder DIR: reason"), or the set is destroyed without commit(), every
+/// temporary and every folder the set created is removed again: a failed run leaves the disk
+/// as it was. Naming one file twice is refused. Devices (/dev/null) are written at commit().
+class OutputFiles {
+public:
+  explicit OutputFiles(bool create_folders) : create_folders_(create_folders) {}
+  ~OutputFiles();
+  OutputFiles(const OutputFiles&) = delete;
+  OutputFiles& operator=(const OutputFiles&) = delete;
+
+  void stage(const std::string& path, std::string_view bytes);
+  /// Renames every staged file into place. A rename can only fail when the disk changes
+  /// under us (e.g. a folder removed); the remaining temporaries are then removed and UserError thrown.
+  void commit();
+
+private:
+  struct Staged {
+    std::string given;   // as the user wrote it, for messages
+    std::string target;  // where it goes (a symlink resolved)
+    std::string tmp;     // empty: written in place at commit (a device)
+    std::string bytes;   // for in-place writes only
+  };
+  void rollback();
+  bool create_folders_;
+  bool committed_ = false;
+  std::vector<Staged> staged_;
+  std::vector<std::string> created_folders_;  // in creation order (outermost first)
+};
 
 }  // namespace weave::wcode

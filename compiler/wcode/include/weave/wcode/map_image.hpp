@@ -42,10 +42,20 @@ std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& 
 
 namespace weave::wcode {
 
-/// Writes the pictures for `--png PATH`, each atomically: when PATH is an existing
-/// directory or ends in '/', two files PATH/<stem>.knit.png and PATH/<stem>.weave.png
-/// (the directory is not created); otherwise one side-by-side picture at PATH.
-/// Returns the paths written. UserError when a file cannot be written.
+/// One picture to write: where, and its PNG bytes.
+struct Picture {
+  std::string path;
+  std::string png;
+};
+
+/// The pictures for `--png PATH`, computed but not written: when PATH is an existing
+/// directory or ends in '/', two pictures PATH/<stem>.knit.png and PATH/<stem>.weave.png;
+/// otherwise one side-by-side picture at PATH.
+std::vector<Picture> map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
+                                  const WeavingMap& w, const ImageOptions& opt = {});
+
+/// Writes map_pictures(...) all or nothing (OutputFiles, creating a missing folder).
+/// Returns the paths written. UserError when a file cannot be written (then none is).
 std::vector<std::string> write_map_pictures(const std::string& path, const std::string& stem, const KnitMap& k,
                                             const WeavingMap& w, const ImageOptions& opt = {});
 

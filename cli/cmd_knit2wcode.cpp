@@ -1,5 +1,7 @@
 // `weave knit2wcode`: knitting map (.knit) -> weaving map -> W-code, optionally with map pictures.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <vector>
@@ -54,8 +56,13 @@ int run_knit2wcode(const Knit2WcodeOptions& o) {
   if (o.output != "-") files.stage(o.output, text);
   for (const wcode::Picture& p : pictures) files.stage(p.path, p.png);
   if (o.output == "-") {
-    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0)
-      throw lang::UserError("cannot write the W-code to standard output");
+    if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
+      const int err = errno;
+      throw lang::UserError(lang::Diagnostic::at(
+          lang::Severity::error, lang::Location{"<stdout>", 0, 0},
+          fmt::format("cannot write the W-code to standard output: {}; write it to a file with -o FILE instead",
+                      std::strerror(err))));
+    }
   }
   files.commit();
   return ok;

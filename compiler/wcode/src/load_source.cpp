@@ -12,7 +12,8 @@ lang::SourcePtr load_source(const std::string& path) {
     std::ostringstream ss;
     ss << std::cin.rdbuf();
     if (std::cin.bad())
-      throw lang::UserError(lang::Diagnostic::at(lang::Severity::error, lang::Location{"<stdin>", 0, 0}, "read error"));
+      throw lang::UserError(lang::Diagnostic::at(lang::Severity::error, lang::Location{"<stdin>", 0, 0},
+                                                 "cannot read standard input; give the file's name instead of '-'"));
     return std::make_shared<const lang::SourceFile>("<stdin>", ss.str());
   }
   std::error_code ec;

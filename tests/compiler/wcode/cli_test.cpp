@@ -148,6 +148,18 @@ TEST_CASE("cli knit2wcode: outputs are all or nothing", "[cli][png]") {
   Run under = run_weave(s, "knit2wcode s1.knit -o plain/x.wcode");
   CHECK(under.code == 1);
   CHECK_THAT(under.err, Catch::Contains("note: a part of plain is a file, not a folder; choose another path"));
+  // Standard output that cannot be written (a full device) is located and gets a fix; no file is left.
+  if (fs::exists("/dev/full")) {
+    const std::string cmd = "cd " + quoted(s.dir.string()) + " && " + quoted(weave::test::weave_exe()) +
+                            " knit2wcode s1.knit --png full.png >/dev/full 2>full.err";
+    const int status = std::system(cmd.c_str());
+    CHECK((WIFEXITED(status) ? WEXITSTATUS(status) : -1) == 1);
+    const std::string err = slurp(s / "full.err");
+    CHECK_THAT(err, Catch::StartsWith("<stdout>: error: cannot write the W-code to standard output: "));
+    CHECK_THAT(err, Catch::Contains("write it to a file with -o FILE instead"));
+    CHECK(!fs::exists(s / "full.png"));
+    fs::remove(s / "full.err");
+  }
   // An existing output is kept as it was.
   spit(s / "keep.wcode", "old\n");
   CHECK(run_weave(s, "knit2wcode s1.knit -o keep.wcode --png plain/x.png").code == 1);

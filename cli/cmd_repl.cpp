@@ -1,5 +1,7 @@
 // `weave repl`: step a job by hand, inspect the machine, issue raw motions (libedit on a terminal, stdin otherwise).
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <cstdlib>
 #include <memory>
 #include <unistd.h>
@@ -13,6 +15,25 @@
 namespace weave::cli {
 
 namespace {
+
+/// --speed X: a finite number > 0 (without the option the simulator runs instantly).
+CLI::Validator speed_validator() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        double x = 0;
+        std::size_t used = 0;
+        try {
+          x = std::stod(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || !(x > 0) || !std::isfinite(x))
+          return "--speed must be a finite number greater than 0 (X times faster than the real machine; omit it to "
+                 "run instantly), got `" + v + "`";
+        return "";
+      },
+      "X > 0");
+}
 
 struct ReplOptions {
   std::string file;
@@ -55,7 +76,7 @@ void register_repl(Registry& r) {
   app->add_option("--backend", o->backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
   app->add_option("--profile", o->profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
   app->add_option("--speed", o->speed, "simulator: play X times faster than real (default: instantly)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(speed_validator())
       ->type_name("X");
   app->add_option("--machine-warps", o->machine_warps,
                   "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")

@@ -1,5 +1,7 @@
 // `weave run`: execute a W-code job on a backend, with progress, log, report, journal and resume.
+#include <cmath>
 #include <cstdio>
+#include <string>
 #include <memory>
 #include <unistd.h>
 
@@ -16,6 +18,25 @@
 namespace weave::cli {
 
 namespace {
+
+/// --speed X: a finite number > 0 (without the option the simulator runs instantly).
+CLI::Validator speed_validator() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        double x = 0;
+        std::size_t used = 0;
+        try {
+          x = std::stod(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || !(x > 0) || !std::isfinite(x))
+          return "--speed must be a finite number greater than 0 (X times faster than the real machine; omit it to "
+                 "run instantly), got `" + v + "`";
+        return "";
+      },
+      "X > 0");
+}
 
 struct RunOptions {
   std::string file;
@@ -135,7 +156,7 @@ void register_run(Registry& r) {
   app->add_option("--profile", o->profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
   app->add_option("--report", o->report, "write the run report (JSON) here")->type_name("R.json");
   app->add_option("--speed", o->speed, "simulator: play X times faster than the real machine (default: instantly)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(speed_validator())
       ->type_name("X");
   app->add_option("--machine-warps", o->machine_warps,
                   "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")

@@ -212,12 +212,16 @@ MachineState apply(MachineState s, const Motion& m) {
       s.solenoids.assign(n, 0);
       s.lifted.assign(n, 0);
       s.shuttle = m.side;
-      s.paid_out_mm.assign(n, 0.0);
-      s.weft_mm = 0;
-      s.travels = 0;
-      s.beatups = 0;
-      s.clock_s = 0;
-      s.motions = 0;
+      if (!s.homed) {
+        // A new job (W-code A: reset, then home) or power-up: the accounting starts over.
+        // Homing a homed machine (REPL `home`) keeps the thread and time accounting.
+        s.paid_out_mm.assign(n, 0.0);
+        s.weft_mm = 0;
+        s.travels = 0;
+        s.beatups = 0;
+        s.clock_s = 0;
+        s.motions = 0;
+      }
       s.homed = true;
       break;
     case K::park:

@@ -135,6 +135,12 @@ hal::WarpBits Repl::parse_bits(const std::string& word) const {
     if (c != '0' && c != '1') throw lang::UserError(fmt::format("`{}`: BITS is a string of 0 and 1, warp 1 first", word));
     bits.push_back(c == '1' ? 1 : 0);
   }
+  // With a job, raw bits name every warp of it: exactly the job's width. Without one, at
+  // most the machine's (the warps not named stay down / held).
+  if (job_ && job_->warps > 0 && static_cast<int>(bits.size()) != job_->warps)
+    throw lang::UserError(fmt::format("`{}` has {} bits but the job is {} warps wide: give one bit per warp, warp 1 "
+                                      "first",
+                                      word, bits.size(), job_->warps));
   if (static_cast<int>(bits.size()) > machine_.profile().warps)
     throw lang::UserError(fmt::format("`{}` has {} bits but the machine has {} warps", word, bits.size(),
                                       machine_.profile().warps));
@@ -217,7 +223,12 @@ bool Repl::dispatch(const std::vector<std::string>& w) {
     if (job_ && ex_->position() == 0)
       for (const auto& s : job_->steps)
         if (s.op == wcode::Op::init && s.motions.size() == 2) side = s.motions[1].side;
-    ex_->operator_motions({hal::Motion::make_reset(), hal::Motion::make_home(side)}, "home");
+    // Reset only clears a fault (and with it the accounting, as W-code A does); homing a
+    // working machine keeps its thread and time accounting.
+    std::vector<hal::Motion> motions;
+    if (machine_.faulted()) motions.push_back(hal::Motion::make_reset());
+    motions.push_back(hal::Motion::make_home(side));
+    ex_->operator_motions(motions, "home");
     fmt::print(out_, "homed (shuttle on the {})\n", hal::name(side));
   } else if (cmd == "park") {
     arity(0, 0, "park");

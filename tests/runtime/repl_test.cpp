@@ -155,3 +155,39 @@ TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colour
   t.keys("'quit' Enter");
   CHECK(t.wait_exit());
 }
+
+TEST_CASE("repl: home keeps the thread and time accounting; raw bits must have the job's width",
+          "[runtime][repl][polish]") {
+  Session js(small_job(Session(std::nullopt).profile));
+  CHECK_THAT(js.run("step 2"), Catch::Contains("row 2/6"));
+  const hal::MachineState before = js.machine.state();
+  REQUIRE(before.beatups == 2);
+  CHECK_THAT(js.run("home"), Catch::Contains("homed"));
+  const hal::MachineState after = js.machine.state();
+  CHECK(after.beatups == before.beatups);
+  CHECK(after.weft_mm == before.weft_mm);
+  CHECK(after.paid_out_mm == before.paid_out_mm);
+  CHECK(after.clock_s > before.clock_s);  // homing took machine time, on top of the job's
+  // A 6-warp job on the 8-warp machine: raw bits name exactly its 6 warps.
+  Session base(std::nullopt);
+  Session narrow(runtime::plan(ProgramBuilder().A().rows(2, 6).E().program(), base.profile));
+  CHECK_THAT(narrow.run("step 1"), Catch::Contains("row 1/2"));
+  CHECK_THAT(narrow.run("lift 0101"), Catch::Contains("4 bits but the job is 6 warps wide"));
+  CHECK_THAT(narrow.run("lift 01010101"), Catch::Contains("8 bits but the job is 6 warps wide"));
+  CHECK_THAT(narrow.run("release 11"), Catch::Contains("2 bits but the job is 6 warps wide"));
+  CHECK_THAT(narrow.run("lift 010101"), Catch::Contains("lifted 010101"));
+}
+
+TEST_CASE("weave run/repl: --speed must be a finite number > 0", "[runtime][cli][polish]") {
+  TempDir dir("speed");
+  for (const char* bad : {"-1", "0", "inf", "nan", "fast", "1e999"}) {
+    for (const char* cmd : {"run", "repl"}) {
+      const auto r = test::run({test::weave_exe(), cmd, test::data_path("acceptance/knit/sample1.wcode"), "--speed", bad},
+                               dir.path().string(), "quit\n");
+      INFO(cmd << " --speed " << bad << ": " << r.err);
+      CHECK(r.exit_code == 2);
+      CHECK_THAT(r.err, Catch::Contains("--speed must be a finite number greater than 0"));
+      CHECK(r.err.size() < 400);  // no 300-digit DBL_MAX
+    }
+  }
+}

@@ -139,7 +139,7 @@ int run_job(const RunOptions& o) {
   }
   if (!o.quiet)
     fmt::print("{}: {} of {} rows woven on `{}`, estimated {:.1f} min of machine time, weft {:g} mm{}\n", o.file,
-               ex.rows_woven(), job.rows, o.backend, s.clock_s / 60, s.weft_mm,
+               ex.rows_woven(), job.rows, o.backend, (s.clock_s - ex.interruption_seconds()) / 60, s.weft_mm,
                o.report.empty() ? "" : "; report " + o.report);
   if (log) log->write(fmt::format("finished: {} rows", ex.rows_woven()));
   return ok;

@@ -107,7 +107,12 @@ void Executor::execute(const Step& step, std::size_t from_motion) {
 void Executor::stop_and_park(const std::string& why) {
   stop_reason_ = why;
   if (!machine_.faulted() && model_.homed) {
+    // The park of a stop is not job time: accounted (and journaled) as interruption.
+    const double t0 = machine_.state().clock_s;
     move(nullptr, hal::Motion::make_park(), hal::MotionTag{}, "stop");
+    const double dt = machine_.state().clock_s - t0;
+    interruption_s_ += dt;
+    if (journal_ && dt > 0) journal_->interruption(dt);
   }
   emit(Event::Kind::stop, pos_ < job_.steps.size() ? &job_.steps[pos_] : nullptr, why);
 }
@@ -248,6 +253,26 @@ void Executor::resume(const JournalContents& c) {
       throw refuse(fmt::format("the machine has paid out {:g} mm of weft in {} beat-ups but the journal implies {:g} mm "
                                "in {}: the machine state does not belong to this job",
                                reported.weft_mm, reported.beatups, replay.weft_mm, replay.beatups));
+  }
+  interruption_s_ = c.interruption_s;
+  model_ = reported;
+  if (!c.in_flight && pos > 0 && reported.homed && !machine_.faulted() &&
+      (reported.platform != replay.platform || reported.solenoids != replay.solenoids)) {
+    // Stopped at a safe point and parked: put the machine back in the pose the job left it
+    // in (solenoids, platform), so the rest of the job takes exactly the machine time it
+    // would have; the restoring is interruption time.
+    const double t0 = machine_.state().clock_s;
+    std::vector<hal::Motion> restore;
+    if (reported.solenoids != replay.solenoids) {
+      if (reported.platform != hal::Platform::down) restore.push_back(hal::Motion::make_platform(hal::Platform::down));
+      restore.push_back(hal::Motion::make_solenoids(hal::WarpBits(replay.solenoids.begin(), replay.solenoids.end())));
+    }
+    if (replay.platform != hal::Platform::down || reported.platform != replay.platform)
+      restore.push_back(hal::Motion::make_platform(replay.platform));
+    for (const auto& m : restore) move(nullptr, m, hal::MotionTag{}, "resume");
+    const double dt = machine_.state().clock_s - t0;
+    interruption_s_ += dt;
+    if (journal_ && dt > 0) journal_->interruption(dt);
   }
   pos_ = pos;
   resume_motion_ = from;

@@ -149,6 +149,11 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
     }
     auto idx = sp == std::string_view::npos ? std::nullopt : parse_index(b.substr(sp + 1));
     if (!idx) throw corrupt(i, "unknown record");
+    if (kind == "interruption") {
+      if (c.in_flight) throw corrupt(i, fmt::format("interruption while {} is in flight", *c.in_flight));
+      c.interruption_s += static_cast<double>(*idx) / 1e6;
+      continue;
+    }
     if (kind == "begin") {
       if (c.in_flight) throw corrupt(i, fmt::format("begin {} while {} is in flight", *idx, *c.in_flight));
       if (c.done.count(*idx)) throw corrupt(i, fmt::format("begin {} after it was done", *idx));

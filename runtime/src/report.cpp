@@ -35,9 +35,12 @@ std::string report_json(const Executor& ex, const hal::Machine& machine, const s
   j["commands_done"] = done;
   j["warps"] = job.warps;
   j["stitch_height_mm"] = job.stitch_height_mm;
-  j["estimated_minutes"] = s.clock_s / 60.0;
-  j["machine_seconds"] = s.clock_s;
-  j["seconds_per_row"] = ex.rows_woven() > 0 ? s.clock_s / ex.rows_woven() : 0.0;
+  // Job time: the machine clock without the parks and restorings of interruptions.
+  const double job_s = s.clock_s - ex.interruption_seconds();
+  j["estimated_minutes"] = job_s / 60.0;
+  j["machine_seconds"] = job_s;
+  j["interruption_seconds"] = ex.interruption_seconds();
+  j["seconds_per_row"] = ex.rows_woven() > 0 ? job_s / ex.rows_woven() : 0.0;
   std::vector<double> warp(s.paid_out_mm.begin(),
                            s.paid_out_mm.begin() + std::min<std::ptrdiff_t>(job.warps, static_cast<std::ptrdiff_t>(s.paid_out_mm.size())));
   j["warp_consumption_mm"] = warp;

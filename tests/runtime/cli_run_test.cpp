@@ -396,3 +396,70 @@ TEST_CASE("weave run: a second run on the same journal or state file is refused 
   INFO(r.err);
   CHECK(r.exit_code == 0);
 }
+
+TEST_CASE("weave run: a stop (Ctrl-C twice, or at a pause) then --resume reports the uninterrupted job time",
+          "[runtime][cli][interrupt][interruption]") {
+  TempDir dir("interruption");
+  // An in-lay pause between rows 2 and 3.
+  std::string text = wide_wcode(8, "");
+  text.insert(text.find("\n", text.find("D1")) + 1, "@inlay material=fibre\nB01010101\nC11111111\nD0\nB10101010\nC11111111\nD1\n");
+  const std::string file = dir.file("inlay.wcode");
+  hal::write_file_atomic(file, text);
+  auto run = [&](const std::string& tag, std::vector<std::string> extra) {
+    std::vector<std::string> args{test::weave_exe(), "run", file, "-q", "--state", dir.file(tag + ".s"),
+                                  "--journal", dir.file(tag + ".j"), "--report", dir.file(tag + ".r")};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return test::run(args, dir.path().string());
+  };
+  auto r = run("ref", {"-y"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto ref = read_json(dir.file("ref.r"));
+  CHECK(ref["interruption_seconds"] == 0.0);
+  // Without a terminal and without --yes the job stops (and parks) at the pause.
+  r = run("p", {});
+  REQUIRE(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("pause"));
+  r = run("p", {"--resume", "-y"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto got = read_json(dir.file("p.r"));
+  CHECK(got["completed"] == true);
+  CHECK(got["machine_seconds"] == ref["machine_seconds"]);
+  CHECK(got["interruption_seconds"].get<double>() > 0);
+  auto same = [](nlohmann::json j) {
+    j.erase("resumed");
+    j.erase("interruption_seconds");
+    return j;
+  };
+  CHECK(same(got) == same(ref));
+  // The machine's own clock did spend the interruption.
+  const auto st = read_json(dir.file("p.s"));
+  CHECK(st["clock_s"].get<double>() ==
+        Approx(ref["machine_seconds"].get<double>() + got["interruption_seconds"].get<double>()));
+}
+
+TEST_CASE("weave run: Ctrl-C twice then --resume ends with the uninterrupted run's machine time",
+          "[runtime][cli][interrupt][interruption]") {
+  TempDir dir("sigint-time");
+  const std::string job = example("sample3");
+  auto r = test::run({test::weave_exe(), "run", job, "-q", "--report", dir.file("ref.r")}, dir.path().string());
+  REQUIRE(r.exit_code == 0);
+  const auto ref = read_json(dir.file("ref.r"));
+  std::vector<std::string> args{test::weave_exe(), "run", job, "--state", dir.file("s.json"), "--journal",
+                                dir.file("j"), "--report", dir.file("r.json"), "--speed", "4000", "-q"};
+  const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"));
+  for (int i = 0; i < 1000 && slurp(dir.file("j")).find("done 3|") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ::kill(pid, SIGINT);
+  REQUIRE(test::wait_exit(pid) == 1);
+  args.push_back("--resume");
+  r = test::run(args, dir.path().string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto got = read_json(dir.file("r.json"));
+  CHECK(got["machine_seconds"] == ref["machine_seconds"]);
+  CHECK(got["estimated_minutes"] == ref["estimated_minutes"]);
+  CHECK(got["warp_consumption_mm"] == ref["warp_consumption_mm"]);
+  CHECK(got["interruption_seconds"].get<double>() > 0);
+}

@@ -81,6 +81,10 @@ public:
   int rows_woven() const { return rows_; }
   const hal::MachineState& model() const { return model_; }
   const ResumeInfo& resume_info() const { return resume_; }
+  /// Machine time spent on interruptions of this job (parks of stops, restoring the
+  /// machine's pose on resume), this session and earlier ones (from the journal). The job's
+  /// own machine time is the machine clock minus this.
+  double interruption_seconds() const { return interruption_s_; }
   /// The operator's stop reason when run() returned stopped, else "".
   const std::string& stop_reason() const { return stop_reason_; }
   /// Moves the executor to step `step_index` after the machine has been put into the
@@ -113,6 +117,7 @@ private:
   int shed_row_ = -1;              ///< row whose B formed the current shed
   ResumeInfo resume_;
   std::string stop_reason_;
+  double interruption_s_ = 0;
 };
 
 }  // namespace weave::runtime

@@ -15,6 +15,7 @@ namespace weave::runtime {
 ///   begin <stmt>                                                  (before the command's first motion)
 ///   done <stmt>                                                   (after its last motion)
 ///   ack <stmt>                                                    (an operator pause was confirmed)
+///   interruption <us>                                             (machine time of a stop's park / a resume's restoring)
 /// A torn last record (no newline, or a bad checksum on the last line) is a crash while
 /// appending and is dropped; a bad record followed by good ones is corruption: refused.
 /// create() writes the header atomically, so weave never leaves an empty journal: an empty
@@ -30,6 +31,7 @@ struct JournalContents {
   bool torn_tail = false;              ///< a torn last record was dropped
   std::size_t good_bytes = 0;          ///< length of the valid prefix
   bool unstarted = false;              ///< no complete header: the job never started
+  double interruption_s = 0;           ///< machine time of earlier interruptions (`interruption <us>` records)
 };
 
 class Journal {
@@ -55,6 +57,9 @@ public:
   void begin(std::size_t stmt) { append("begin " + std::to_string(stmt)); }
   void done(std::size_t stmt) { append("done " + std::to_string(stmt)); }
   void ack(std::size_t stmt) { append("ack " + std::to_string(stmt)); }
+  /// Machine time spent on an interruption (the park of a stop, the restoring on resume),
+  /// in microseconds: not job time.
+  void interruption(double seconds) { append("interruption " + std::to_string(static_cast<long long>(seconds * 1e6 + 0.5))); }
   const std::string& path() const { return path_; }
 
   /// The line `body|crc32=...\n` (exposed for tests that forge journals).

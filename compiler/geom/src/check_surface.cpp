@@ -94,12 +94,26 @@ SurfaceStats check_surface(const Mesh& m, const lang::Location& where, const Mes
 
   // Manifold edges and vertices.
   int bad_edges = 0, first_bad_edge_face = -1;
-  for (const auto& ef : topo.edge_faces)
-    if (ef.size() > 2 && !bad_edges++) first_bad_edge_face = ef[0];
-  if (bad_edges)
-    pr.add(fmt::format("{} is not manifold: {} edge{} shared by more than two faces; split the surface there "
-                       "or delete the extra faces", name, bad_edges, bad_edges == 1 ? " is" : "s are"),
+  std::size_t first_bad_edge = 0;
+  for (std::size_t e = 0; e < topo.edges.size(); ++e) {
+    const auto ef = topo.edge_faces[e];
+    if (ef.size() > 2 && !bad_edges++) {
+      first_bad_edge = e;
+      first_bad_edge_face = *std::max_element(ef.begin(), ef.end());  // the last in file order: usually the stray one
+    }
+  }
+  if (bad_edges) {
+    // Vertex numbers as the file counts them (OBJ from 1, OFF from 0).
+    const int base = file && file->path.size() >= 4 && file->path.substr(file->path.size() - 4) == ".off" ? 0 : 1;
+    const int va = topo.edges[first_bad_edge][0], vb = topo.edges[first_bad_edge][1];
+    const Eigen::Vector3d pa = m.vertex(va), pb = m.vertex(vb);
+    pr.add(fmt::format("{} is not manifold: {} edge{} shared by more than two faces (the first joins vertices {} and {}, "
+                       "at [{:.1f}, {:.1f}, {:.1f}] and [{:.1f}, {:.1f}, {:.1f}] mm); a woven surface is one sheet: delete "
+                       "the extra faces (a fin or a wall) or split the surface there",
+                       name, bad_edges, bad_edges == 1 ? " is" : "s are", va + base, vb + base, pa.x(), pa.y(), pa.z(),
+                       pb.x(), pb.y(), pb.z()),
            first_bad_edge_face, "face on a non-manifold edge");
+  }
   pr.raise_if_any();
   int bad_vertices = 0, first_bad_vertex_face = -1;
   for (int v = 0; v < m.vertices(); ++v) {

@@ -9,6 +9,7 @@
 
 #include <fmt/core.h>
 
+#include "format_mm.hpp"
 #include "topology.hpp"
 
 namespace weave::geom {
@@ -112,7 +113,7 @@ SourceCut plane_source(const Mesh& m, const SourceSpec& s) {
   if (f.maxCoeff() < 0 || f.minCoeff() > 0)
     throw UserError(Diagnostic::at(Severity::error, s.where,
         fmt::format("source plane does not meet the surface: the surface lies {} mm to {} mm from it along the normal; "
-                    "move `point` inside the surface", f.minCoeff(), f.maxCoeff())));
+                    "move `point` inside the surface", detail::mm(f.minCoeff()), detail::mm(f.maxCoeff()))));
   auto [cut, fc] = cut_zero_set(snapped, f);
   SourceCut out;
   out.mesh = std::move(cut);

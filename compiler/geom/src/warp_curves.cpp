@@ -6,6 +6,7 @@
 
 #include <fmt/core.h>
 
+#include "format_mm.hpp"
 #include "topology.hpp"
 #include "weave/geom/check_surface.hpp"
 #include "weave/geom/cut_dart.hpp"
@@ -110,7 +111,7 @@ void dump(const SurfaceJob& job, const char* pass, const Mesh& m, const Eigen::V
 WarpCurves warp_curves(const SurfaceJob& job) {
   if (!(job.stitch_width_mm > 0) || !(job.stitch_height_mm > 0))
     throw UserError(Diagnostic::at(Severity::error, job.surface.where,
-        fmt::format("stitch width and height must be positive (got {} mm x {} mm)", job.stitch_width_mm, job.stitch_height_mm)));
+        fmt::format("stitch width and height must be positive (got {} mm x {} mm)", detail::mm(job.stitch_width_mm), detail::mm(job.stitch_height_mm))));
   WarpCurves out;
   Timer timer(out.timings);
   const double edge = std::min(job.stitch_width_mm, job.stitch_height_mm);
@@ -136,7 +137,7 @@ WarpCurves warp_curves(const SurfaceJob& job) {
     check_surface(m, where, nullptr, job.darts.empty());
     out.warnings.push_back(Diagnostic::at(Severity::note, where,
         fmt::format("surface remeshed from {} to {} triangles: its edges were long against the {} mm stitch width "
-                    "(now about {} mm)", before, m.faces(), job.stitch_width_mm, target)));
+                    "(now about {} mm)", before, m.faces(), detail::mm(job.stitch_width_mm), detail::mm(target))));
     return 0;
   });
   dump(job, "remesh", m, nullptr, nullptr);
@@ -209,13 +210,13 @@ WarpCurves warp_curves(const SurfaceJob& job) {
   dump(job, "isocurves", m, &D, &out.curves);
   if (out.curves.empty())
     throw UserError(Diagnostic::at(Severity::error, where,
-        fmt::format("the surface is narrower than one stitch width ({} mm): no warp fits", job.stitch_width_mm)));
+        fmt::format("the surface is narrower than one stitch width ({} mm): no warp fits", detail::mm(job.stitch_width_mm))));
   if (static_cast<int>(out.curves.size()) > job.max_warps)
     throw UserError(Diagnostic::at(Severity::error, where,
         fmt::format("the piece needs {} warps (distance {:.1f} to {:.1f} mm at {} mm stitch width) but the machine has {}; "
                     "use a wider stitch, a smaller surface, or a machine with more warps",
                     out.curves.size(), out.curves.front().distance_mm, out.curves.back().distance_mm,
-                    job.stitch_width_mm, job.max_warps)));
+                    detail::mm(job.stitch_width_mm), job.max_warps)));
 
   if (!job.debug_dir.empty()) {
     const std::string base = job.debug_dir + "/" + (job.piece.empty() ? std::string("piece") : job.piece);

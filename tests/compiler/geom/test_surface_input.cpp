@@ -64,6 +64,35 @@ TEST_CASE("read_mesh_file: parse errors are located at FILE:LINE", "[geom][input
   CHECK_THAT(e, Catch::Contains("bad_index.off:8:1: error: face refers to vertex `4`"));
 }
 
+TEST_CASE("read_mesh_file: non-finite coordinates are refused at their line", "[geom][input]") {
+  std::string e = check_file("geom/huge_vertex.obj");
+  CHECK_THAT(e, Catch::Contains("huge_vertex.obj:3:1: error: vertex coordinate `1e309` is out of range"));
+  CHECK_THAT(e, Catch::Contains("finite number"));
+  e = check_file("geom/inf_vertex.obj");
+  CHECK_THAT(e, Catch::Contains("inf_vertex.obj:4:1: error: vertex coordinate `inf` is not finite"));
+  e = check_file("geom/nan_vertex.obj");
+  CHECK_THAT(e, Catch::Contains("nan_vertex.obj:5:1: error: vertex coordinate `nan` is not finite"));
+  e = check_file("geom/nan_vertex.off");
+  CHECK_THAT(e, Catch::Contains("nan_vertex.off:5:1: error: vertex coordinate `nan` is not finite"));
+}
+
+TEST_CASE("read_mesh_file: a file without vertices or faces says which and where", "[geom][input]") {
+  std::string e = check_file("geom/no_faces.obj");
+  CHECK_THAT(e, Catch::Contains("no_faces.obj:4:1: error: the file has 3 vertices but no face line"));
+  e = check_file("geom/no_vertices.obj");
+  CHECK_THAT(e, Catch::Contains("no_vertices.obj:1:1: error: no vertex line (`v X Y Z`) in this file"));
+  CHECK_THAT(e, !Catch::Contains("not a readable"));
+}
+
+TEST_CASE("check_surface: a fin on an interior edge names the edge's vertices and the fin's line", "[geom][checks]") {
+  std::string e = check_file("geom/fin_interior.obj");
+  CHECK_THAT(e, Catch::Contains("is not manifold: 1 edge is shared by more than two faces (the first joins vertices 107 and 128, "
+                                "at [-15.0, -27.0, 0.0] and [-12.0, -27.0, 0.0] mm)"));
+  CHECK_THAT(e, Catch::Contains("delete the extra faces"));
+  CHECK_THAT(e, Catch::Contains("fin_interior.obj:1244: note: first face on a non-manifold edge is here"));
+  CHECK_THAT(e, !Catch::Contains("oriented"));
+}
+
 TEST_CASE("read_mesh_file: unknown format and missing file are refused at the recipe", "[geom][input]") {
   std::string e = user_error([] { read_mesh_file(data_path("geom/square.xyz"), 1.0, recipe); });
   CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: cannot read") && Catch::Contains("unknown mesh format `.xyz`"));

@@ -31,8 +31,15 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
   WEAVE_ASSERT(D.size() == m.vertices(), "one distance per vertex");
   detail::Topology t(m);
   const int nf = m.faces();
-  const int kmin = static_cast<int>(std::ceil(D.minCoeff() / spacing - 1e-9));
-  const int kmax = static_cast<int>(std::floor(D.maxCoeff() / spacing + 1e-9));
+  // Levels within 0.01 spacing of the field's extreme values are not woven: the boundary lies on
+  // them (a 60 mm plate's edges at d = +-30 mm) or they only graze it, and the field's round-off
+  // there (measured 0.004 mm at a remeshed plate's corners) would cut them into fragments. The
+  // source level d = 0 is kept when it is an extreme (a source on the boundary: the level runs along it).
+  const double edge_tol = 0.01 * spacing;
+  int kmin = static_cast<int>(std::ceil((D.minCoeff() + edge_tol) / spacing));
+  int kmax = static_cast<int>(std::floor((D.maxCoeff() - edge_tol) / spacing));
+  if (std::abs(D.minCoeff()) <= edge_tol) kmin = std::min(kmin, 0);
+  if (std::abs(D.maxCoeff()) <= edge_tol) kmax = std::max(kmax, 0);
   std::vector<Isocurve> out;
   if (kmax < kmin) return out;
   // Faces bucketed by the levels their value range spans: O(F + crossings) for all levels.

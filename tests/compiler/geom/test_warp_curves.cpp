@@ -150,6 +150,41 @@ TEST_CASE("warp_curves: flat plate: every warp is the plate's height", "[geom][a
   CHECK(orientation_violations(w) < 0.005);
 }
 
+TEST_CASE("warp_curves: a boundary on a level is not woven, for OBJ and stdlib plates alike", "[geom][isocurves]") {
+  // 60 x 60 mm OBJ plate (3 mm grid, remeshed), source x = 0: its edges x = +-30 lie on the levels k = +-15.
+  SurfaceJob obj = job_for(SurfaceKind::mesh_file, {});
+  obj.surface.path = weave::test::data_path("geom/plate60.obj");
+  obj.surface.mm_per_unit = 1.0;
+  SurfaceJob plate = job_for(SurfaceKind::plate, {{"width", 60}, {"height", 60}});
+  for (const SurfaceJob* job : {&obj, &plate}) {
+    INFO((job == &obj ? "plate60.obj" : "plate(width = 60)"));
+    auto w = warp_curves(*job);
+    REQUIRE(w.curves.size() == 29);  // d = -28, -26, ..., 28: the edges d = +-30 lie on the boundary
+    CHECK(w.curves.front().distance_mm == -28);
+    CHECK(w.curves.back().distance_mm == 28);
+    for (const auto& c : w.curves) {
+      INFO("k = " << c.k);
+      CHECK(c.piece_begin.size() == 1);
+      CHECK(std::abs(c.length_mm - 60.0) < 1e-3);  // remeshed OBJ: ~1e-4 mm round-off
+    }
+    for (const auto& d : w.warnings) CHECK_THAT(d.message, !Catch::Contains("dropped"));
+    CHECK(orientation_violations(w) < 0.005);
+  }
+}
+
+TEST_CASE("warp_curves: lengths in messages are rounded", "[geom][messages]") {
+  SurfaceJob job = job_for(SurfaceKind::plate, {{"width", 60}, {"height", 40}});
+  job.source.point = {100.123456789, 0, 0};
+  std::string e = user_error([&] { warp_curves(job); });
+  CHECK_THAT(e, Catch::Contains("the surface lies -130.1 mm to -70.1 mm from it along the normal"));
+  CHECK_THAT(e, !Catch::Contains("123"));
+  job = job_for(SurfaceKind::plate, {{"width", 60}, {"height", 40}}, 10.0 / 3);
+  job.max_warps = 2;
+  e = user_error([&] { warp_curves(job); });
+  CHECK_THAT(e, Catch::Contains("at 3.33 mm stitch width"));
+  CHECK_THAT(e, !Catch::Contains("3.333"));
+}
+
 TEST_CASE("warp_curves: a boundary source on a plate gives warps parallel to that edge", "[geom][source]") {
   SurfaceJob job = job_for(SurfaceKind::plate, {{"width", 41}, {"height", 30}});
   job.source.kind = SourceKind::boundary;

@@ -12,7 +12,8 @@
 namespace weave::geom {
 
 /// Level sets of the piecewise-linear field D (#V, mm) on m at D = k * spacing_mm for every
-/// integer k with min D <= k * spacing <= max D, sorted by k. Each is extracted by marching
+/// integer k with min D < k * spacing < max D by more than 0.01 spacing (levels on or grazing the
+/// boundary at the field's extremes are not woven; d = 0 is kept when the source is there), sorted by k. Each is extracted by marching
 /// triangles over the edge adjacency (vertices exactly on the level count as above it) and
 /// oriented by the contract in warp_curves.hpp. Consecutive duplicate points are merged.
 /// When a level has several pieces, pieces shorter than 2 x spacing are dropped first (a note

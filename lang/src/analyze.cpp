@@ -782,6 +782,7 @@ struct Analyzer {
       if (line.size() < 2 || line[0] != 'v' || (line[1] != ' ' && line[1] != '\t')) continue;
       double x[3];
       if (std::sscanf(line.c_str() + 2, "%lf %lf %lf", &x[0], &x[1], &x[2]) != 3) continue;
+      if (!std::isfinite(x[0]) || !std::isfinite(x[1]) || !std::isfinite(x[2])) continue;  // the mesh reader refuses it at its line
       for (int i = 0; i < 3; ++i) {
         lo[i] = std::min(lo[i], x[i]);
         hi[i] = std::max(hi[i], x[i]);

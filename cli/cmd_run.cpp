@@ -19,25 +19,6 @@ namespace weave::cli {
 
 namespace {
 
-/// --speed X: a finite number > 0 (without the option the simulator runs instantly).
-CLI::Validator speed_validator() {
-  return CLI::Validator(
-      [](std::string& v) -> std::string {
-        double x = 0;
-        std::size_t used = 0;
-        try {
-          x = std::stod(v, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != v.size() || !(x > 0) || !std::isfinite(x))
-          return "--speed must be a finite number greater than 0 (X times faster than the real machine; omit it to "
-                 "run instantly), got `" + v + "`";
-        return "";
-      },
-      "X > 0");
-}
-
 struct RunOptions {
   std::string file;
   std::string backend = "sim";

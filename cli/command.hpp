@@ -29,6 +29,9 @@ private:
   std::vector<std::pair<CLI::App*, Action>> commands_;
 };
 
+/// --speed X for `run` and `repl`: a finite number > 0 (X times faster than the real machine).
+CLI::Validator speed_validator();
+
 // One registration function per subcommand file.
 void register_knit2wcode(Registry& r);
 void register_check(Registry& r);

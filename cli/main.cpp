@@ -1,4 +1,5 @@
 // The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -20,6 +21,24 @@ const Action* Registry::selected() const {
   for (const auto& [app, action] : commands_)
     if (app->parsed()) return &action;
   return nullptr;
+}
+
+CLI::Validator speed_validator() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        double x = 0;
+        std::size_t used = 0;
+        try {
+          x = std::stod(v, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != v.size() || !(x > 0) || !std::isfinite(x))
+          return "--speed must be a finite number greater than 0 (X times faster than the real machine; omit it to "
+                 "run instantly), got `" + v + "`";
+        return "";
+      },
+      "X > 0");
 }
 
 }  // namespace weave::cli

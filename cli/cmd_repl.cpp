@@ -16,13 +16,8 @@ namespace weave::cli {
 
 namespace {
 
-struct ReplOptions {
+struct ReplOptions : MachineOptions {
   std::string file;
-  std::string backend = "sim";
-  std::string profile;
-  double speed = 0;
-  std::string state;
-  int machine_warps = 0;
 };
 
 int run_repl_command(const ReplOptions& o) {
@@ -54,16 +49,7 @@ void register_repl(Registry& r) {
   CLI::App* app = r.add("repl", "Step a W-code job row by row at the machine (type `help` inside)",
                         [o] { return run_repl_command(*o); });
   app->add_option("FILE", o->file, "the W-code file (.wcode); optional for raw commands only")->type_name("FILE");
-  app->add_option("--backend", o->backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
-  app->add_option("--profile", o->profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
-  app->add_option("--speed", o->speed, "simulator: play X times faster than real (default: instantly)")
-      ->check(speed_validator())
-      ->type_name("X");
-  app->add_option("--machine-warps", o->machine_warps,
-                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
-      ->check(CLI::PositiveNumber)
-      ->type_name("N");
-  app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
+  add_machine_options(app, *o);
 }
 
 }  // namespace weave::cli

@@ -19,14 +19,9 @@ namespace weave::cli {
 
 namespace {
 
-struct RunOptions {
+struct RunOptions : MachineOptions {
   std::string file;
-  std::string backend = "sim";
-  std::string profile;
   std::string report;
-  double speed = 0;
-  std::string state;
-  int machine_warps = 0;
   std::string journal;
   bool resume = false;
   bool yes = false;
@@ -133,17 +128,8 @@ void register_run(Registry& r) {
   CLI::App* app = r.add("run", "Run a W-code job on a machine backend (sim: dry run with time and thread estimates)",
                         [o] { return run_job(*o); });
   app->add_option("FILE", o->file, "the W-code file (.wcode)")->required()->type_name("FILE");
-  app->add_option("--backend", o->backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
-  app->add_option("--profile", o->profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
+  add_machine_options(app, *o);
   app->add_option("--report", o->report, "write the run report (JSON) here")->type_name("R.json");
-  app->add_option("--speed", o->speed, "simulator: play X times faster than the real machine (default: instantly)")
-      ->check(speed_validator())
-      ->type_name("X");
-  app->add_option("--machine-warps", o->machine_warps,
-                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
-      ->check(CLI::PositiveNumber)
-      ->type_name("N");
-  app->add_option("--state", o->state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
   app->add_option("--journal", o->journal, "record every command durably here (for --resume)")->type_name("FILE");
   app->add_flag("--resume", o->resume, "continue the job recorded in --journal after a crash or stop");
   app->add_flag("-y,--yes", o->yes, "confirm W-code pauses automatically (logged); for unattended runs");

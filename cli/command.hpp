@@ -29,8 +29,18 @@ private:
   std::vector<std::pair<CLI::App*, Action>> commands_;
 };
 
-/// --speed X for `run` and `repl`: a finite number > 0 (X times faster than the real machine).
-CLI::Validator speed_validator();
+/// The machine options `run` and `repl` share: which backend, its profile and width, the
+/// simulator's pace and its state file.
+struct MachineOptions {
+  std::string backend = "sim";
+  std::string profile;
+  double speed = 0;        ///< 0: instantly; else X times faster than the real machine
+  int machine_warps = 0;   ///< 0: the file's @machine warps=N, else --profile's, else 100
+  std::string state;
+};
+
+/// Adds --backend, --profile, --speed, --machine-warps and --state bound to `m`.
+void add_machine_options(CLI::App* app, MachineOptions& m);
 
 // One registration function per subcommand file.
 void register_knit2wcode(Registry& r);

@@ -23,6 +23,9 @@ const Action* Registry::selected() const {
   return nullptr;
 }
 
+namespace {
+
+/// --speed X: a finite number > 0.
 CLI::Validator speed_validator() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
@@ -39,6 +42,21 @@ CLI::Validator speed_validator() {
         return "";
       },
       "X > 0");
+}
+
+}  // namespace
+
+void add_machine_options(CLI::App* app, MachineOptions& m) {
+  app->add_option("--backend", m.backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
+  app->add_option("--profile", m.profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
+  app->add_option("--speed", m.speed, "simulator: play X times faster than the real machine (default: instantly)")
+      ->check(speed_validator())
+      ->type_name("X");
+  app->add_option("--machine-warps", m.machine_warps,
+                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
+      ->check(CLI::PositiveNumber)
+      ->type_name("N");
+  app->add_option("--state", m.state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
 }
 
 }  // namespace weave::cli

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "job_builder.hpp"
+#include "user_error.hpp"
 #include "weave/runtime/executor.hpp"
 #include "weave/runtime/plan.hpp"
 #include "weave/runtime/report.hpp"
@@ -38,12 +39,7 @@ struct ScriptedOperator final : runtime::Operator {
 std::string run_error(const wcode::Program& prog, RecordingMachine& m) {
   const auto job = runtime::plan(prog, m.profile());
   runtime::Executor ex(job, m);
-  try {
-    ex.run();
-  } catch (const lang::UserError& e) {
-    return e.diagnostics().str();
-  }
-  return "";
+  return test::user_error([&] { ex.run(); });
 }
 
 }  // namespace

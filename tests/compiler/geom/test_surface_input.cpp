@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "data_path.hpp"
+#include "user_error.hpp"
 #include "weave/geom/check_surface.hpp"
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
@@ -9,22 +10,13 @@
 
 using namespace weave::geom;
 using weave::test::data_path;
+using weave::test::user_error;
 using weave::test::source_path;
 
 namespace {
 
 const weave::lang::Location recipe{"piece.weave", 4, 11};
 
-// The formatted diagnostics of the UserError that `fn` throws ("" if it does not throw).
-template <class Fn>
-std::string user_error(Fn&& fn) {
-  try {
-    fn();
-  } catch (const weave::lang::UserError& e) {
-    return e.diagnostics().str();
-  }
-  return "";
-}
 
 // Reads and checks a test mesh; returns the error text.
 std::string check_file(const std::string& rel) {

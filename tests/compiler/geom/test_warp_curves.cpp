@@ -8,9 +8,12 @@
 #include <catch2/catch.hpp>
 
 #include "data_path.hpp"
+#include "user_error.hpp"
 #include "weave/geom/warp_curves.hpp"
 
 using namespace weave::geom;
+
+using weave::test::user_error;
 
 namespace {
 
@@ -55,15 +58,6 @@ double worst_error(const WarpCurves& w, Exact exact, int* compared = nullptr) {
   return worst;
 }
 
-template <class Fn>
-std::string user_error(Fn&& fn) {
-  try {
-    fn();
-  } catch (const weave::lang::UserError& e) {
-    return e.diagnostics().str();
-  }
-  return "";
-}
 
 // The orientation contract: (g x t) . n > 0 on every sampled segment, g and n of the face
 // nearest the segment's midpoint (the pass checks the exact face itself; near darts and

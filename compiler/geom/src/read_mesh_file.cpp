@@ -11,6 +11,7 @@
 #include <CGAL/IO/STL.h>
 #include <fmt/core.h>
 
+#include "ply_header.hpp"
 #include "read_text_mesh.hpp"
 
 namespace weave::geom {
@@ -46,6 +47,7 @@ MeshFile read_mesh_file(const std::string& path, double mm_per_unit, const diag:
   std::vector<Point> pts;
   std::vector<std::vector<std::size_t>> polys;
   bool ok = false;
+  if (ext == "ply") detail::check_ply_header(path);
   if (ext == "ply") ok = CGAL::IO::read_PLY(path, pts, polys);
   else ok = CGAL::IO::read_STL(path, pts, polys);
   if (!ok || pts.empty() || polys.empty())

@@ -1,0 +1,44 @@
+// Helpers shared by the fuzz targets: inputs as text, and as a file for the readers that take a path.
+#pragma once
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include <unistd.h>
+
+namespace weave::fuzz {
+
+inline std::string text_of(const std::uint8_t* data, std::size_t size) {
+  return std::string(reinterpret_cast<const char*>(data), size);
+}
+
+/// A scratch folder of this process (removed at exit), for readers that only take a path.
+inline const std::filesystem::path& scratch_dir() {
+  static const std::filesystem::path dir = [] {
+    const char* tmp = std::getenv("TMPDIR");
+    std::filesystem::path d = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
+                              ("weave-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    static const std::filesystem::path keep = d;
+    std::atexit([] {
+      std::error_code ec;
+      std::filesystem::remove_all(keep, ec);
+    });
+    return d;
+  }();
+  return dir;
+}
+
+/// Writes the input to scratch_dir()/name (replacing it) and returns the path.
+inline std::string write_scratch(const std::string& name, const std::uint8_t* data, std::size_t size) {
+  const std::string path = (scratch_dir() / name).string();
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) std::abort();
+  if (size && std::fwrite(data, 1, size, f) != size) std::abort();
+  std::fclose(f);
+  return path;
+}
+
+}  // namespace weave::fuzz

@@ -1,8 +1,10 @@
 // Fuzz target `link_firmware`: the MCU link as the firmware reads it: bytes into the portable core
-// (parser, exactly-once queue, motion decoding, interlocks, executor), with time passing between bytes.
+// (parser, exactly-once queue, motion decoding, interlocks, executor), with time passing between bytes;
+// the input is read by link_stream (raw bytes, or frames given a correct CRC).
 #include <cstdint>
 #include <cstdlib>
 
+#include "link_stream.hpp"
 #include "weave/firmware/core.hpp"
 
 namespace {
@@ -25,7 +27,10 @@ private:
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* input, std::size_t input_size) {
+  const auto stream = weave::fuzz::link_stream(input, input_size);
+  const std::uint8_t* data = stream.data();
+  const std::size_t size = stream.size();
   FuzzBoard board;
   weave::firmware::BoardInfo info;
   weave::firmware::Core core(board, info, 0x12345678u);

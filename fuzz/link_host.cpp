@@ -1,11 +1,15 @@
 // Fuzz target `link_host`: the MCU link as the host reads it: the streaming frame parser and every
-// message decoder on the frames it accepts.
+// message decoder on the frames it accepts; the input is read by link_stream (raw bytes, or frames given a correct CRC).
 #include <cstdint>
 #include <cstdlib>
 
+#include "link_stream.hpp"
 #include "weave/protocol/protocol.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* input, std::size_t input_size) {
+  const auto stream = weave::fuzz::link_stream(input, input_size);
+  const std::uint8_t* data = stream.data();
+  const std::size_t size = stream.size();
   namespace proto = weave::protocol;
   proto::Parser parser;
   auto decode = [](const proto::Frame& f) {

@@ -78,7 +78,9 @@ bool Analyzer::resolve_material(const std::string& name) {
 }
 
 void Analyzer::evaluate_material(const std::string& name) {
-  const auto& [d, u] = material_decls.at(name);
+  // Plain references, not a structured binding: the lambdas below capture them (clang 14, the fuzz build).
+  const auto& d = material_decls.at(name).first;
+  const auto& u = material_decls.at(name).second;
   Material m;
   if (!d->base.empty()) {
     m = recipe.materials.at(d->base);
@@ -129,7 +131,8 @@ bool Analyzer::resolve_machine(const std::string& name) {
 }
 
 void Analyzer::evaluate_machine(const std::string& name) {
-  const auto& [d, u] = machine_decls.at(name);
+  const auto& d = machine_decls.at(name).first;  // not a structured binding: captured below (clang 14)
+  const auto& u = machine_decls.at(name).second;
   Machine m;
   if (!d->base.empty()) m = recipe.machines.at(d->base);
   m.name = name;

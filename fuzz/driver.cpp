@@ -189,9 +189,14 @@ int main(int argc, char** argv) {
   }
   if (files.empty()) usage();
 
-  for (int sig : {SIGSEGV, SIGABRT, SIGFPE, SIGBUS, SIGILL}) std::signal(sig, on_signal);
   std::set_terminate(on_terminate);
-  if (__sanitizer_set_death_callback) __sanitizer_set_death_callback(save_current);
+  if (__sanitizer_set_death_callback) {
+    // Sanitized: the sanitizer reports the crash (its own signal handlers) and then calls us.
+    __sanitizer_set_death_callback(save_current);
+    std::signal(SIGABRT, on_signal);
+  } else {
+    for (int sig : {SIGSEGV, SIGABRT, SIGFPE, SIGBUS, SIGILL}) std::signal(sig, on_signal);
+  }
 
   std::vector<Bytes> corpus;
   for (const auto& f : files) {

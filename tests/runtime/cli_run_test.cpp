@@ -338,7 +338,7 @@ TEST_CASE("weave run: --resume refuses a file that is not a journal of this W-co
                      dir.path().string());
   };
   for (const std::string& junk : {std::string("not a journal"), std::string(),
-                                  std::string("\x8f\x01\xfe\x7f random bytes \x02\x03", 22),
+                                  std::string("\x8f\x01\xfe\x7f random bytes \x02\x03", 20),
                                   std::string("weave-journal 1 sha256=0000")}) {
     diag::write_file_atomic(journal, junk);
     std::filesystem::remove(state);

@@ -164,7 +164,8 @@ void put(Frame& f, const MotionCmd& m) {
   w.u8(m.arg);
   w.i32(m.length);
   w.u16(m.width);
-  w.bytes(m.bits, size_t(m.width + 7) / 8);
+  // A width beyond the bitmap (refused by get) is sent with zero bytes past it, never read past it.
+  for (size_t i = 0; i < size_t(m.width + 7) / 8; ++i) w.u8(i < size_t(kBitmapBytes) ? m.bits[i] : 0);
   finish(f, w);
 }
 bool get(const Frame& f, MotionCmd& m) {

@@ -208,17 +208,26 @@ TEST_CASE("page: one self-contained file with its data, pictures and plot", "[ex
   CHECK_FALSE(std::regex_search(html, std::regex(R"((src|href)\s*=\s*["']?(https?:|//|file:))", std::regex::icase)));
   CHECK(html.find("<link") == std::string::npos);
   CHECK(html.find("<script src") == std::string::npos);
-  std::smatch m;
-  REQUIRE(std::regex_search(html, m, std::regex("<script type=\"application/json\" id=\"weave-data\">([^<]*)</script>")));
-  const auto data = nlohmann::json::parse(m[1].str());
+  // Found with find, not std::regex: libstdc++'s regex recurses once per character of a
+  // `[^<]*` match and overflows the stack on the page's data (seen under ASan).
+  auto between = [&](std::size_t from, const std::string& open, const std::string& close) {
+    const std::size_t b = from == std::string::npos ? from : html.find(open, from);
+    const std::size_t e = b == std::string::npos ? b : html.find(close, b + open.size());
+    REQUIRE(e != std::string::npos);
+    return html.substr(b + open.size(), e - b - open.size());
+  };
+  const std::string json_text = between(0, "<script type=\"application/json\" id=\"weave-data\">", "</script>");
+  CHECK(json_text.find('<') == std::string::npos);
+  const auto data = nlohmann::json::parse(json_text);
   CHECK(data["picks"] == in.draft.pick_count());
   CHECK(data["tri_pick"].size() * 3 == data["tris"].size());
   CHECK(data["short"].size() == static_cast<std::size_t>(in.draft.pick_count()));
   CHECK(data["surface"] == false);
   // Both pictures inline, and the plot with one woven length per warp.
   CHECK(occurrences(html, "src=\"data:image/png;base64,iVBORw0KGgo") == 2);
-  REQUIRE(std::regex_search(html, m, std::regex("<polyline id=\"woven-length\"[^>]*points=\"([^\"]*)\"")));
-  const std::string pts = m[1];
+  const std::string polyline = between(html.find("<polyline id=\"woven-length\""), "<polyline", ">");
+  const std::string pts = between(html.find("<polyline id=\"woven-length\""), "points=\"", "\"");
+  CHECK(polyline.find("points=\"") != std::string::npos);  // the points are the polyline's own
   CHECK(std::count(pts.begin(), pts.end(), ',') == in.draft.warps);
   CHECK(html.find("id=\"surface-length\"") == std::string::npos);  // not known for bare W-code
   CHECK(html.find("not known for this W-code") != std::string::npos);

@@ -9,6 +9,7 @@
 #include "command.hpp"
 #include "weave/hal/backends.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/diag/terminal.hpp"
 #include "weave/runtime/load.hpp"
 #include "weave/runtime/repl.hpp"
 
@@ -25,7 +26,7 @@ int run_repl_command(const ReplOptions& o) {
   auto& machine = opened.machine;
   std::optional<runtime::Job> job = std::move(opened.job);
   const bool terminal = ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
-  const bool color = ::isatty(STDOUT_FILENO) && !std::getenv("NO_COLOR");
+  const bool color = diag::colour_allowed(STDOUT_FILENO);  // not under TERM=dumb, NO_COLOR or off a terminal
   runtime::Repl repl(std::move(job), *machine, stdout, stderr, color);
   return runtime::run_repl(repl, terminal);
 }

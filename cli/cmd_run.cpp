@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "weave/hal/backends.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/diag/terminal.hpp"
 #include "weave/runtime/console.hpp"
 #include "weave/runtime/load.hpp"
 #include "weave/runtime/report.hpp"
@@ -27,6 +28,7 @@ struct RunOptions : MachineOptions {
   bool yes = false;
   std::string log;
   bool quiet = false;
+  bool verbose = false;
 };
 
 int run_job(const RunOptions& o) {
@@ -44,8 +46,11 @@ int run_job(const RunOptions& o) {
                        "runs (docs/gpio.md); run the job again from the start\n");
     return bad_usage;
   }
-  // Everything about the file is checked before the machine is even opened; one run per
-  // journal and per machine state at a time, for the whole run.
+  // Every output path is judged before anything runs (a bad --report must not wait for
+  // the end of a long job); everything about the file is checked before the machine is
+  // even opened; one run per journal and per machine state at a time, for the whole run.
+  for (const std::string* out : {&o.report, &o.journal, &o.state, &o.log})
+    if (!out->empty()) diag::check_output_path(*out);
   std::optional<diag::FileLock> journal_lock;
   OpenedMachine opened = open_machine(o, o.file, [&] {
     if (!o.journal.empty()) journal_lock.emplace(o.journal, "journal");
@@ -67,9 +72,9 @@ int run_job(const RunOptions& o) {
   std::unique_ptr<runtime::CommandLog> log;
   if (!o.log.empty()) log = std::make_unique<runtime::CommandLog>(o.log);
 
-  std::atomic<int>& interrupts = runtime::install_interrupt_handler();
-  runtime::ConsoleOperator op(o.yes, interrupts, stderr, log.get());
-  runtime::Progress progress(job, stderr, ::isatty(STDERR_FILENO) != 0, o.speed);
+  std::atomic<int>& interrupts = runtime::install_stop_handlers();
+  runtime::ConsoleOperator op(o.yes, interrupts, stderr, log.get(), o.quiet);
+  runtime::Progress progress(job, stderr, diag::ansi_terminal(STDERR_FILENO), o.speed, o.verbose ? 0.0 : 5.0);
   if (!o.quiet) {
     try {
       progress.set_estimate(runtime::dry_run(job, profile).machine_seconds);
@@ -111,6 +116,7 @@ int run_job(const RunOptions& o) {
     fmt::print(stderr, "weave run: {}; {} of {} rows woven{}\n", why, ex.rows_woven(), job.rows,
                journal ? fmt::format("; continue with --resume --journal {}", o.journal) : std::string());
     if (log) log->write(why);
+    if (log && !log->error().empty()) fmt::print(stderr, "weave run: {}\n", log->error());
     return bad_input;
   }
   if (!o.quiet)
@@ -119,6 +125,10 @@ int run_job(const RunOptions& o) {
                o.file, ex.rows_woven(), job.rows, o.backend, (s.clock_s - ex.interruption_seconds()) / 60,
                runtime::estimated_minutes(ex, *machine), s.weft_mm, o.report.empty() ? "" : "; report " + o.report);
   if (log) log->write(fmt::format("finished: {} rows", ex.rows_woven()));
+  if (log && !log->error().empty()) {
+    fmt::print(stderr, "weave run: the job finished, but {}\n", log->error());
+    return bad_input;
+  }
   return ok;
 }
 
@@ -135,7 +145,11 @@ void register_run(Registry& r) {
   app->add_flag("--resume", o->resume, "continue the job recorded in --journal after a crash or stop");
   app->add_flag("-y,--yes", o->yes, "confirm W-code pauses automatically (logged); for unattended runs");
   app->add_option("--log", o->log, "append a timestamped line per command to this file")->type_name("FILE");
-  app->add_flag("-q,--quiet", o->quiet, "no progress and no summary");
+  CLI::Option* quiet = app->add_flag("-q,--quiet", o->quiet,
+                "print only errors and why a run stopped: no progress, no summary, no --yes \"auto-continued\" lines");
+  app->add_flag("-v,--verbose", o->verbose,
+                "off a terminal, a progress line for every row (default: one every 5 s, and the last row)")
+      ->excludes(quiet);
 }
 
 }  // namespace weave::cli

@@ -1,6 +1,8 @@
 // The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <string>
 
@@ -96,7 +98,30 @@ OpenedMachine open_machine(const MachineOptions& m, const std::string& file, con
 
 }  // namespace weave::cli
 
+namespace {
+
+int run_main(int argc, char** argv);
+
+}  // namespace
+
+// Output that could not be written is an error, whatever the command: stdout is flushed and
+// checked here, in one place, for every exit path (`weave check X > /dev/full` exits 1).
 int main(int argc, char** argv) {
+  const int code = run_main(argc, argv);
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  const int err = errno;
+  if (!flushed || std::ferror(stdout)) {
+    std::fprintf(stderr, "weave: cannot write to standard output: %s\n",
+                 err ? std::strerror(err) : "an earlier write failed");
+    return code == weave::cli::ok ? weave::cli::bad_input : code;
+  }
+  return code;
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
   using namespace weave;
   CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
   app.set_version_flag("--version", "weave 0.1.0");
@@ -162,3 +187,5 @@ int main(int argc, char** argv) {
     return cli::internal;
   }
 }
+
+}  // namespace

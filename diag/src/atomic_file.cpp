@@ -10,12 +10,17 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include <fmt/core.h>
 
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::diag {
+
+namespace testing {
+std::function<int(const std::string&)> write_fault;
+}  // namespace testing
 
 namespace {
 
@@ -62,6 +67,13 @@ std::string write_temporary(const std::string& given, const std::string& dir, co
   if (fd < 0) fail(given, EEXIST);
 
   if (keep_mode) (void)::fchmod(fd, keep_mode->st_mode & 07777);  // keep the permissions of the file replaced
+  if (testing::write_fault) {
+    if (const int err = testing::write_fault(given)) {
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      fail(given, err);
+    }
+  }
   write_all(fd, bytes, given, tmp);
   if (::fsync(fd) != 0) {
     int err = errno;
@@ -94,7 +106,77 @@ std::string folder_of(const std::string& path) {
   return slash == std::string::npos ? std::string() : path.substr(0, slash + 1);
 }
 
+// The folder holding `path` without a trailing '/': "." for a bare name, "/" at the top.
+std::string parent_of(std::string path) {
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  const std::size_t slash = path.rfind('/');
+  if (slash == std::string::npos) return ".";
+  if (slash == 0) return "/";
+  path.resize(slash);
+  return path;
+}
+
 }  // namespace
+
+std::string resolve_links(const std::string& given) {
+  struct stat st {};
+  if (::stat(given.c_str(), &st) == 0) {
+    // An existing target: the kernel's own resolution (which also knows /dev/stdout ->
+    // /proc/self/fd/1 -> a pipe). A device or pipe is then opened through `given` itself.
+    if (!S_ISREG(st.st_mode)) return given;
+    if (char* real = ::realpath(given.c_str(), nullptr)) {
+      std::string path = real;
+      std::free(real);
+      return path;
+    }
+    return given;
+  }
+  // A dangling link (or none): follow it by hand to the file it names.
+  std::string path = given;
+  for (int hops = 0; hops < 40; ++hops) {
+    struct stat link {};
+    if (::lstat(path.c_str(), &link) != 0 || !S_ISLNK(link.st_mode)) return path;
+    char buf[4096];
+    const ssize_t n = ::readlink(path.c_str(), buf, sizeof buf);
+    if (n <= 0 || static_cast<std::size_t>(n) >= sizeof buf) return path;
+    const std::string target(buf, static_cast<std::size_t>(n));
+    // A relative link is relative to the folder holding it.
+    path = target[0] == '/' ? target : folder_of(path).append(target);
+  }
+  return path;  // a loop: the caller's open() reports ELOOP
+}
+
+void check_output_path(const std::string& given, bool create_folders) {
+  if (given.empty()) fail(given, ENOENT);
+  const std::string path = resolve_links(given);
+  const auto refuse = [&](const std::string& why) {
+    throw UserError(Diagnostic::at(Severity::error, Location{given, 0, 0}, "cannot write file: " + why));
+  };
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0) {
+    if (S_ISDIR(st.st_mode)) refuse("it is a folder, not a file; give a file name");
+    if (!S_ISREG(st.st_mode)) {
+      if (::access(path.c_str(), W_OK) != 0) refuse(std::strerror(errno));
+      return;  // a device or pipe: written through, in place
+    }
+  }
+  // A new or replaced file appears by a rename in its folder: the folder must be writable.
+  std::string dir = parent_of(path);
+  for (;;) {
+    struct stat ds {};
+    if (::stat(dir.c_str(), &ds) == 0) {
+      if (!S_ISDIR(ds.st_mode)) refuse(fmt::format("{} is a file, not a folder; choose another path", dir));
+      break;
+    }
+    if (errno == ENOTDIR) refuse(fmt::format("a part of {} is a file, not a folder; choose another path", dir));
+    if (errno != ENOENT) refuse(fmt::format("{}: {}", dir, std::strerror(errno)));
+    if (!create_folders) refuse(fmt::format("the folder {} does not exist; create it first", dir));
+    // Created at write time: the first folder up that exists must take it.
+    dir = parent_of(dir);
+  }
+  if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    refuse(fmt::format("the folder {} is not writable: {}", dir, std::strerror(errno)));
+}
 
 void write_file_atomic(const std::string& given, std::string_view bytes) {
   OutputFiles out(false);
@@ -105,17 +187,11 @@ void write_file_atomic(const std::string& given, std::string_view bytes) {
 void OutputFiles::stage(const std::string& given, std::string_view bytes) {
   if (given.empty()) fail(given, ENOENT);
   WEAVE_ASSERT(!committed_, "OutputFiles::stage after commit");
-  std::string path = given;
+  // Replace the file a symlink points at (or create it, for a dangling link), not the link.
+  const std::string path = resolve_links(given);
   struct stat st {};
-  const bool exists = ::stat(given.c_str(), &st) == 0;
-  if (exists) {
-    if (S_ISDIR(st.st_mode)) fail(given, EISDIR);
-    // Replace the file a symlink points at, not the link.
-    if (char* real = ::realpath(given.c_str(), nullptr)) {
-      path = real;
-      std::free(real);
-    }
-  }
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists && S_ISDIR(st.st_mode)) fail(given, EISDIR);
   const std::string dir = folder_of(path);
   const std::string base = path.substr(dir.size());
   if (base.empty()) fail(given, EISDIR);

@@ -166,6 +166,17 @@ std::size_t Diagnostics::error_count() const {
   return static_cast<std::size_t>(std::count_if(items_.begin(), items_.end(),
                                                 [](const Diagnostic& d) { return d.severity == Severity::error; }));
 }
+Diagnostics Diagnostics::without_notes() const {
+  Diagnostics out;
+  bool explains = false;  // the last item kept was an error or warning, or one of its notes
+  for (const Diagnostic& d : items_) {
+    if (d.severity != Severity::note) explains = true;
+    else if (!explains) continue;
+    out.add(d);
+  }
+  return out;
+}
+
 std::string Diagnostics::str() const {
   std::string out;
   for (const auto& d : items_) out += format(d);

@@ -10,19 +10,17 @@
 #include <nlohmann/json.hpp>
 
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/file_text.hpp"
 
 namespace weave::hal {
 
 Profile Profile::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw diag::UserError(fmt::format("cannot read machine profile {}", path));
-  std::stringstream buf;
-  buf << in.rdbuf();
+  const std::string text = diag::read_input_file(path, "machine profile");
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(buf.str());
-  } catch (const std::exception& e) {
-    throw diag::UserError(fmt::format("{}: machine profile is not valid JSON: {}", path, e.what()));
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw diag::UserError(fmt::format("{}: machine profile: {}", path, diag::json_syntax_problem(text, e.byte)));
   }
   if (!j.is_object()) throw diag::UserError(fmt::format("{}: machine profile must be a JSON object", path));
   Profile p;

@@ -3,7 +3,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <fmt/core.h>
+
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/file_text.hpp"
 
 namespace weave::hal {
 
@@ -72,35 +75,66 @@ std::string to_json(const MachineState& s) {
 }
 
 MachineState state_from_json(const std::string& text, const std::string& what) {
+  using nlohmann::json;
+  // Each key read by name, so that a problem names the key (never the JSON library's words).
+  const auto field = [](const json& obj, const char* key, json::value_t type, const char* kind) -> const json& {
+    const auto it = obj.find(key);
+    if (it == obj.end()) throw std::invalid_argument(fmt::format("key `{}` is missing", key));
+    const bool ok = type == json::value_t::number_float ? it->is_number()
+                    : type == json::value_t::number_integer ? it->is_number_integer()
+                    : type == json::value_t::number_unsigned ? it->is_number_unsigned()
+                                                             : it->type() == type;
+    if (!ok) throw std::invalid_argument(fmt::format("key `{}` must be {}", key, kind));
+    return *it;
+  };
+  const auto str = [&](const json& o, const char* k) { return field(o, k, json::value_t::string, "a string").get<std::string>(); };
+  const auto flag = [&](const json& o, const char* k) { return field(o, k, json::value_t::boolean, "true or false").get<bool>(); };
+  const auto real = [&](const json& o, const char* k) { return field(o, k, json::value_t::number_float, "a number").get<double>(); };
+  const auto integer = [&](const json& o, const char* k, long long lo, long long hi) {
+    const json& v = field(o, k, json::value_t::number_integer, "an integer");
+    const long long n = v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi) ? hi + 1 : v.get<long long>();
+    if (n < lo || n > hi) throw std::invalid_argument(fmt::format("key `{}` must be an integer {}..{}", k, lo, hi));
+    return n;
+  };
   try {
-    const auto j = nlohmann::json::parse(text);
-    if (j.at("format").get<std::string>() != "weave-machine-state-1")
+    json j;
+    try {
+      j = json::parse(text);
+    } catch (const json::parse_error& e) {
+      throw std::invalid_argument(diag::json_syntax_problem(text, e.byte));
+    }
+    if (!j.is_object()) throw std::invalid_argument("it must be a JSON object");
+    if (str(j, "format") != "weave-machine-state-1")
       throw std::invalid_argument("unknown format (expected weave-machine-state-1)");
     MachineState s;
-    s.warps = j.at("warps").get<int>();
-    if (s.warps <= 0 || s.warps > 100000) throw std::invalid_argument("warps out of range");
-    s.homed = j.at("homed").get<bool>();
-    s.faulted = j.at("faulted").get<bool>();
-    s.fault = j.at("fault").get<std::string>();
-    s.platform = platform_from(j.at("platform").get<std::string>());
-    s.solenoids = bits_from(j.at("solenoids").get<std::string>(), s.warps);
-    s.lifted = bits_from(j.at("lifted").get<std::string>(), s.warps);
-    s.reed = reed_from(j.at("reed").get<std::string>());
-    s.blade_holding = j.at("blade_holding").get<bool>();
-    s.limiters_closed = j.at("limiters_closed").get<bool>();
-    s.clamp_pressing = j.at("clamp_pressing").get<bool>();
-    s.shuttle = side_from(j.at("shuttle").get<std::string>());
-    s.paid_out_mm = j.at("paid_out_mm").get<std::vector<double>>();
+    s.warps = static_cast<int>(integer(j, "warps", 1, 100000));
+    s.homed = flag(j, "homed");
+    s.faulted = flag(j, "faulted");
+    s.fault = str(j, "fault");
+    s.platform = platform_from(str(j, "platform"));
+    s.solenoids = bits_from(str(j, "solenoids"), s.warps);
+    s.lifted = bits_from(str(j, "lifted"), s.warps);
+    s.reed = reed_from(str(j, "reed"));
+    s.blade_holding = flag(j, "blade_holding");
+    s.limiters_closed = flag(j, "limiters_closed");
+    s.clamp_pressing = flag(j, "clamp_pressing");
+    s.shuttle = side_from(str(j, "shuttle"));
+    const json& paid = field(j, "paid_out_mm", json::value_t::array, "an array of numbers");
+    for (const json& v : paid) {
+      if (!v.is_number()) throw std::invalid_argument("key `paid_out_mm` must be an array of numbers");
+      s.paid_out_mm.push_back(v.get<double>());
+    }
     if (static_cast<int>(s.paid_out_mm.size()) != s.warps) throw std::invalid_argument("paid_out_mm needs one entry per warp");
-    s.weft_mm = j.at("weft_mm").get<double>();
-    s.travels = j.at("travels").get<int>();
-    s.beatups = j.at("beatups").get<int>();
-    s.clock_s = j.at("clock_s").get<double>();
-    s.motions = j.at("motions").get<std::uint64_t>();
-    s.last.stmt = j.at("last_tag").at("stmt").get<std::int64_t>();
-    s.last.motion = j.at("last_tag").at("motion").get<int>();
+    s.weft_mm = real(j, "weft_mm");
+    s.travels = static_cast<int>(integer(j, "travels", 0, 2147483647));
+    s.beatups = static_cast<int>(integer(j, "beatups", 0, 2147483647));
+    s.clock_s = real(j, "clock_s");
+    s.motions = static_cast<std::uint64_t>(integer(j, "motions", 0, 9223372036854775807LL));
+    const json& tag = field(j, "last_tag", json::value_t::object, "an object {\"stmt\": N, \"motion\": N}");
+    s.last.stmt = integer(tag, "stmt", -9223372036854775807LL, 9223372036854775807LL);
+    s.last.motion = static_cast<int>(integer(tag, "motion", -2147483647, 2147483647));
     return s;
-  } catch (const std::exception& e) {
+  } catch (const std::invalid_argument& e) {
     throw diag::UserError(what + ": not a valid machine state file: " + e.what() +
                           " (delete it to start from a powered-up machine)");
   }

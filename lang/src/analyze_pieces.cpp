@@ -66,7 +66,8 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     std::string path = string_value(u, st.value, "a knitting chart path");
     fs::path resolved = fs::path(u.src->path()).parent_path() / path;
     p.knitmap_where = loc(u, st.value.pos);
-    if (path.empty() || !fs::is_regular_file(resolved))
+    const bool wanted = options.piece.empty() || options.piece == d.name;
+    if (path.empty() || (wanted && !fs::is_regular_file(resolved)))
       fail(u, st.value.pos, fmt::format("cannot find chart `{}` (looked for {}): chart paths are relative to the recipe",
                                         path, resolved.lexically_normal().string()));
     p.knitmap = resolved.lexically_normal().string();

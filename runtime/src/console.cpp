@@ -22,6 +22,9 @@ std::atomic<int> g_interrupts{0};
 
 extern "C" void on_sigint(int) { g_interrupts.fetch_add(1); }
 
+// A stop request counts as a second Ctrl-C: stop at the next safe point, no question asked.
+extern "C" void on_stop_signal(int) { g_interrupts.fetch_add(2); }
+
 std::string clock_text(double seconds) {
   if (seconds < 0) seconds = 0;
   const auto s = static_cast<long long>(seconds + 0.5);
@@ -53,6 +56,16 @@ std::atomic<int>& install_interrupt_handler() {
   return g_interrupts;
 }
 
+std::atomic<int>& install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = 0;  // as for SIGINT: a prompt blocked in read() returns
+  ::sigaction(SIGTERM, &sa, nullptr);
+  ::sigaction(SIGHUP, &sa, nullptr);
+  return install_interrupt_handler();
+}
+
 std::string utc_timestamp() {
   const auto now = std::chrono::system_clock::now();
   const auto t = std::chrono::system_clock::to_time_t(now);
@@ -63,7 +76,7 @@ std::string utc_timestamp() {
                      tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
 }
 
-CommandLog::CommandLog(const std::string& path) : f_(std::fopen(path.c_str(), "a")) {
+CommandLog::CommandLog(const std::string& path) : f_(std::fopen(path.c_str(), "a")), path_(path) {
   if (!f_) throw diag::UserError(fmt::format("cannot open log {}: {}", path, std::strerror(errno)));
 }
 
@@ -72,16 +85,22 @@ CommandLog::~CommandLog() {
 }
 
 void CommandLog::write(const std::string& text) {
-  fmt::print(f_, "{} {}\n", utc_timestamp(), text);
-  std::fflush(f_);
+  if (!error_.empty()) return;
+  const std::string line = fmt::format("{} {}\n", utc_timestamp(), text);
+  if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0) {
+    error_ = fmt::format("cannot write the log {}: {}; its lines from {} on are missing", path_, std::strerror(errno),
+                         line.substr(0, line.find(' ')));
+    std::clearerr(f_);
+  }
 }
 
 void CommandLog::event(const Event& e, const hal::MachineState& machine) {
   write(fmt::format("{} {} (machine {:.2f} min)", kind_word(e.kind), e.text, machine.clock_s / 60.0));
 }
 
-Progress::Progress(const Job& job, std::FILE* out, bool terminal, double speed)
-    : job_(job), out_(out), terminal_(terminal), speed_(speed), t0_(std::chrono::steady_clock::now()) {}
+Progress::Progress(const Job& job, std::FILE* out, bool terminal, double speed, double interval_s)
+    : job_(job), out_(out), terminal_(terminal), speed_(speed), interval_s_(interval_s),
+      t0_(std::chrono::steady_clock::now()) {}
 
 void Progress::set_estimate(double machine_total_s) { machine_total_s_ = machine_total_s; }
 
@@ -110,17 +129,27 @@ void Progress::event(const Event& e, const Executor& ex, const hal::MachineState
     std::fflush(out_);
     drawn_ = true;
   } else {
-    fmt::print(out_, "row {}/{}{}\n", done, total, tail);
+    std::string line = fmt::format("row {}/{}{}\n", done, total, tail);
+    if (printed_at_s_ < 0 || elapsed - printed_at_s_ >= interval_s_ || done >= total) {
+      std::fputs(line.c_str(), out_);
+      printed_at_s_ = elapsed;
+      held_.clear();
+    } else {
+      held_ = std::move(line);
+    }
   }
 }
 
 void Progress::finish() {
   if (terminal_ && drawn_) fmt::print(out_, "\n");
   drawn_ = false;
+  if (!held_.empty()) std::fputs(held_.c_str(), out_);  // the last row woven, when throttled away
+  held_.clear();
 }
 
-ConsoleOperator::ConsoleOperator(bool auto_continue, std::atomic<int>& interrupts, std::FILE* out, CommandLog* log)
-    : auto_(auto_continue), interrupts_(interrupts), out_(out), log_(log) {}
+ConsoleOperator::ConsoleOperator(bool auto_continue, std::atomic<int>& interrupts, std::FILE* out, CommandLog* log,
+                                 bool quiet)
+    : auto_(auto_continue), interrupts_(interrupts), out_(out), log_(log), quiet_(quiet) {}
 
 bool ConsoleOperator::ask(const std::string& question, std::string& answer) {
   const int fd = ::open("/dev/tty", O_RDWR | O_CLOEXEC);
@@ -151,7 +180,7 @@ Operator::Decision ConsoleOperator::confirm_pause(const Step& pause) {
   refusal_.clear();
   if (auto_) {
     const std::string msg = fmt::format("auto-continued (--yes) the pause at {}: {}", pause.where(), pause.message);
-    fmt::print(out_, "weave: {}\n", msg);
+    if (!quiet_) fmt::print(out_, "weave: {}\n", msg);
     if (log_) log_->write(msg);
     return Decision::resume;
   }

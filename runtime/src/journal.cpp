@@ -61,7 +61,15 @@ std::string Journal::record(const std::string& body) { return fmt::format("{}|cr
 
 Journal Journal::create(const std::string& path, const std::string& sha256, std::size_t steps) {
   struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && st.st_size > 0)
+  const bool exists = ::stat(path.c_str(), &st) == 0;
+  if (exists && S_ISDIR(st.st_mode))
+    throw diag::UserError(fmt::format("journal {} is a folder, not a file: give the journal a file name (e.g. {}/job.journal)",
+                                      path, path));
+  if (exists && !S_ISREG(st.st_mode))
+    throw diag::UserError(fmt::format("journal {} is not a regular file (a device or pipe): the journal is flushed to disk "
+                                      "and read back by --resume, so give it a file name",
+                                      path));
+  if (exists && st.st_size > 0)
     throw diag::UserError(fmt::format(
         "journal {} already exists: pass --resume to continue that job, or delete the file to start over", path));
   // The header appears atomically (temporary file, fsync, rename, fsync of the directory):
@@ -76,6 +84,9 @@ Journal Journal::create(const std::string& path, const std::string& sha256, std:
 
 JournalContents Journal::read(const std::string& path, const std::string& sha256, std::optional<std::size_t> steps) {
   std::string text;
+  struct stat st {};
+  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
+    throw diag::UserError(fmt::format("journal {} is a folder, not a journal file: pass the journal file itself", path));
   if (!diag::read_file_if_exists(path, text))
     throw diag::UserError(fmt::format("nothing to resume: journal {} does not exist (run without --resume to start)", path));
   JournalContents c;

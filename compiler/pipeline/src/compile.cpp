@@ -161,6 +161,21 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   return made;
 }
 
+// The files of one piece, in PieceOutput::files order, each with its bytes in `m` (null
+// when judging the paths before compiling). Charts have no lengths plot.
+std::vector<std::pair<std::string, const std::string*>> piece_files(const std::string& output_dir, const Piece& p,
+                                                                     const Made* m) {
+  const std::string base = (fs::path(output_dir) / p.name).string();
+  const exports::Paths ex = exports::paths_beside(base);
+  std::vector<std::pair<std::string, const std::string*>> out{
+      {base + ".wcode", m ? &m->wcode : nullptr},         {base + ".knit", m ? &m->knit : nullptr},
+      {base + ".report.json", m ? &m->report : nullptr},  {base + ".png", m ? &m->png : nullptr},
+      {base + ".lengths.png", m ? &m->lengths_png : nullptr}, {ex.wif, m ? &m->exports.wif : nullptr},
+      {ex.jacquard_png, m ? &m->exports.jacquard_png : nullptr}, {ex.html, m ? &m->exports.html : nullptr}};
+  if (!p.knitmap.empty()) out.erase(out.begin() + 4);
+  return out;
+}
+
 }  // namespace
 
 CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool write) {
@@ -194,6 +209,11 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
   // The geometry and compiler layers locate their diagnostics (a Location into the recipe
   // or an imported file) but never hold its text: give every such diagnostic its source
   // line and caret here, in one place, from the files the front end loaded.
+  // Every output path is judged before the geometry runs: a folder in the way fails now.
+  if (write)
+    for (const Piece* p : todo)
+      for (const auto& [path, bytes] : piece_files(options.output_dir, *p, nullptr)) diag::check_output_path(path, true);
+
   std::vector<Made> made;
   try {
     for (const Piece* p : todo) made.push_back(compile_piece(recipe, *p, options, result.warnings));
@@ -207,19 +227,10 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
   // All or nothing: every file of every piece is staged beside its target (creating the
   // output folder when missing), and only then renamed into place.
   diag::OutputFiles files(/*create_folders=*/true);
-  for (auto& m : made) {
-    const fs::path base = fs::path(options.output_dir) / m.out.piece;
-    const exports::Paths ex = exports::paths_beside(base.string());
-    const std::pair<std::string, const std::string*> outputs[8] = {{base.string() + ".wcode", &m.wcode},
-                                                                   {base.string() + ".knit", &m.knit},
-                                                                   {base.string() + ".report.json", &m.report},
-                                                                   {base.string() + ".png", &m.png},
-                                                                   {base.string() + ".lengths.png", &m.lengths_png},
-                                                                   {ex.wif, &m.exports.wif},
-                                                                   {ex.jacquard_png, &m.exports.jacquard_png},
-                                                                   {ex.html, &m.exports.html}};
-    for (const auto& [path, bytes] : outputs) {
-      if (bytes->empty()) continue;  // charts have no lengths plot
+  for (std::size_t k = 0; k < made.size(); ++k) {
+    Made& m = made[k];
+    for (const auto& [path, bytes] : piece_files(options.output_dir, *todo[k], &m)) {
+      if (bytes->empty()) continue;
       if (write) files.stage(path, *bytes);
       m.out.files.push_back(path);
     }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/file_text.hpp"
 
 namespace weave::hal::gpio {
 
@@ -113,15 +114,12 @@ std::vector<LineRequest> PinMap::requests() const {
 }
 
 PinMap PinMap::load(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw diag::UserError(fmt::format("cannot read pin map {}", path));
-  std::stringstream ss;
-  ss << f.rdbuf();
+  const std::string text = diag::read_input_file(path, "pin map");
   json j;
   try {
-    j = json::parse(ss.str());
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
-    throw diag::UserError(fmt::format("{}: not valid JSON: {}", path, e.what()));
+    throw diag::UserError(fmt::format("{}: pin map: {}", path, diag::json_syntax_problem(text, e.byte)));
   }
   PinMap p = defaults();
   check_keys(j, path, "", {"lines", "platform", "reed", "shuttle", "beams", "weft", "timing_us", "virtual"});

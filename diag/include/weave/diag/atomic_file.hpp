@@ -1,6 +1,7 @@
 // Durable files: atomic replacement (readers see the old file or the whole new one), all-or-nothing output sets, locks.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -13,9 +14,11 @@ namespace weave::diag {
 /// one keeps its own.
 /// On any failure the temporary is removed, `path` is left as it was, and
 /// UserError("PATH: error: cannot write file: reason") is thrown.
-/// A symlink is followed (its target is replaced, the link kept). An existing path that
-/// is not a regular file (/dev/null, /dev/stdout, a FIFO) cannot be replaced by a rename
-/// and is written in place instead; a directory is refused.
+/// A symlink is followed (its target is replaced in the target's own folder, the link kept;
+/// a dangling link's target is created). An existing path that is not a regular file
+/// (/dev/null, /dev/full, /dev/stdout, a FIFO) cannot be replaced by a rename and is opened
+/// and written in place instead, and a write error there is an error like any other; a
+/// directory is refused. Errors name `path` as given, never the temporary.
 /// The one atomic writer of weave: compile outputs, W-code, state files, journals, reports.
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
@@ -51,15 +54,35 @@ private:
   std::vector<std::string> created_folders_;  // in creation order (outermost first)
 };
 
+/// The path a write to `path` lands on: every symlink followed, dangling ones too (a
+/// relative link is relative to its own folder). `path` itself when it is no link.
+std::string resolve_links(const std::string& path);
+
+/// Judges an output path before any work is done, so that a long job does not fail at its
+/// end: throws UserError("PATH: error: cannot write file: why") when `path` is a folder, when
+/// its folder is missing (unless `create_folders`: then the first folder up that exists must
+/// be a writable folder), is a file, or is not writable, or when a device is not writable.
+void check_output_path(const std::string& path, bool create_folders = false);
+
+/// Test hook: when set, called with each output path as given before its temporary is
+/// written; a non-zero errno fails that write (e.g. ENOSPC for a full disk).
+namespace testing {
+extern std::function<int(const std::string&)> write_fault;
+}
+
 /// Reads the whole file into `text`; returns false when `path` does not exist.
 /// Throws UserError when it exists but cannot be read.
 bool read_file_if_exists(const std::string& path, std::string& text);
 
 /// An exclusive advisory lock (flock) on `path`, held for the object's lifetime (and
 /// released by the kernel when the process dies). The lock is taken on the companion file
-/// `path.lock` (created if needed, never removed), because `path` itself may be replaced by
-/// rename (state files) and because the lock file records the holder's pid. Throws
-/// UserError "<what> <path> is in use by another weave process (pid N)" when held.
+/// `path.lock` beside the file `path` resolves to (symlinks followed), because `path` itself
+/// may be replaced by rename (state files) and because the lock file records the holder's
+/// pid. The holder removes the lock file when it lets go (every return, error or signal
+/// that unwinds); a taker checks that the file it locked is still the one on disk, so a
+/// removal racing with it is harmless. Only a killed process (SIGKILL) leaves one behind,
+/// and the next run takes it over. A path that is a device (/dev/null) is not locked.
+/// Throws UserError "<what> <path> is in use by another weave process (pid N)" when held.
 class FileLock {
 public:
   FileLock(const std::string& path, const std::string& what);
@@ -69,6 +92,7 @@ public:
 
 private:
   int fd_ = -1;
+  std::string lock_path_;
 };
 
 }  // namespace weave::diag

@@ -77,6 +77,9 @@ public:
   std::size_t error_count() const;
   bool empty() const { return items_.empty(); }
   const std::vector<Diagnostic>& items() const { return items_; }
+  /// The same without the notes that stand alone (a note right after an error or warning,
+  /// or after one of its notes, explains it and stays): what `-q` prints.
+  Diagnostics without_notes() const;
   /// All diagnostics formatted, in order.
   std::string str() const;
   void print(std::FILE* out = stderr) const;

@@ -13,6 +13,9 @@ struct LoadOptions {
   std::string stdlib_dir;
   /// Load stdlib/prelude.weave (machines and built-in surfaces) before the recipe.
   bool prelude = true;
+  /// The one piece the caller will compile ("" = every piece): the other pieces are still
+  /// analysed, but their chart files are not looked for (`compile --piece`).
+  std::string piece;
 };
 
 /// The stdlib folder `options` resolves to.

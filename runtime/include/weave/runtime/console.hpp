@@ -15,6 +15,12 @@ namespace weave::runtime {
 /// at safe points. Returns the counter.
 std::atomic<int>& install_interrupt_handler();
 
+/// For `weave run`: SIGTERM and SIGHUP (a service stop, a closed terminal) stop the run
+/// like a second Ctrl-C: at the next safe point, without a question, parked, journaled and
+/// reported, with the same message and exit status as a Ctrl-C stop. Installs the Ctrl-C
+/// handler too and returns the same counter.
+std::atomic<int>& install_stop_handlers();
+
 /// `--log FILE`: one line per event, UTC timestamp with milliseconds first:
 ///   2026-12-12T08:01:02.345Z done row 3, line 9, D0 (machine 3.2 min)
 /// Lines are flushed as written (the log is for people; the journal is the durable record).
@@ -25,11 +31,17 @@ public:
   ~CommandLog();
   CommandLog(const CommandLog&) = delete;
   CommandLog& operator=(const CommandLog&) = delete;
+  /// A write error (a full disk) does not stop the machine: it is remembered, later lines
+  /// are skipped, and error() says it (the CLI then exits 1).
   void write(const std::string& text);
   void event(const Event& e, const hal::MachineState& machine);
+  /// "" while every line was written; else why the log is incomplete.
+  const std::string& error() const { return error_; }
 
 private:
   std::FILE* f_ = nullptr;
+  std::string path_;
+  std::string error_;
 };
 
 /// UTC "YYYY-MM-DDTHH:MM:SS.mmmZ" of now.
@@ -37,11 +49,13 @@ std::string utc_timestamp();
 
 /// Progress after every row: on a terminal one line redrawn in place
 ///   row 12/138 [##----------------------]   8.7%  elapsed 0:00:12  ETA 0:02:05  (machine time 12.7 of 140.8 min)
-/// otherwise one plain line per row. ETA is wall time: machine time left / speed when
-/// pacing, else extrapolated from this run's rows.
+/// otherwise (a file, a pipe, TERM=dumb) plain lines, throttled: the first row, then at most
+/// one line every `interval_s` seconds of wall time, and the last row woven (at the end of
+/// the job or when it stops). ETA is wall time: machine time left / speed when pacing, else
+/// extrapolated from this run's rows.
 class Progress {
 public:
-  Progress(const Job& job, std::FILE* out, bool terminal, double speed);
+  Progress(const Job& job, std::FILE* out, bool terminal, double speed, double interval_s = 5.0);
   /// The whole job's machine time (e.g. from a dry run); otherwise extrapolated per row.
   void set_estimate(double machine_total_s);
   void event(const Event& e, const Executor& ex, const hal::MachineState& machine);
@@ -53,8 +67,11 @@ private:
   std::FILE* out_;
   bool terminal_;
   double speed_;
+  double interval_s_;
   double machine_total_s_ = 0;
   std::chrono::steady_clock::time_point t0_;
+  double printed_at_s_ = -1;  // wall time of the last plain line, -1 before the first
+  std::string held_;           // off a terminal: the latest row's line when it was not printed
   int rows_at_start_ = -1;
   bool drawn_ = false;
 };
@@ -64,7 +81,8 @@ private:
 /// job (with a message saying to pass --yes), and Ctrl-C (SIGINT) stops and parks.
 class ConsoleOperator final : public Operator {
 public:
-  ConsoleOperator(bool auto_continue, std::atomic<int>& interrupts, std::FILE* out, CommandLog* log);
+  /// `quiet` (-q): the --yes "auto-continued" lines go only to the log.
+  ConsoleOperator(bool auto_continue, std::atomic<int>& interrupts, std::FILE* out, CommandLog* log, bool quiet = false);
   Decision confirm_pause(const Step& pause) override;
   Decision on_interrupt(const Step& next) override;
   /// Why the last pause was not confirmed ("" when it was).
@@ -78,6 +96,7 @@ private:
   std::atomic<int>& interrupts_;
   std::FILE* out_;
   CommandLog* log_;
+  bool quiet_;
   std::string refusal_;
 };
 

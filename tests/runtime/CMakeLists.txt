@@ -5,3 +5,7 @@ weave_test(test_hal
 weave_test(test_runtime
   SOURCES executor_test.cpp journal_test.cpp cli_run_test.cpp repl_test.cpp
   LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)
+# Issue 15's output and console behaviour, end to end (devices, links, all or nothing, messages, signals, locks, colour).
+weave_test(test_outputs
+  SOURCES outputs_test.cpp
+  LIBS weave::runtime weave::hal weave::pipeline weave::lang nlohmann_json::nlohmann_json)

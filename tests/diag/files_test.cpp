@@ -1,0 +1,204 @@
+// Durable files and input text: links followed, devices written through, up-front path checks, all-or-nothing sets under a failing disk, locks removed, plain JSON messages, colour rules.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fcntl.h>
+#include <filesystem>
+#include <unistd.h>
+
+#include "weave/diag/atomic_file.hpp"
+#include "weave/diag/diagnostics.hpp"
+#include "weave/diag/file_text.hpp"
+#include "weave/diag/terminal.hpp"
+
+using namespace weave;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& name)
+      : dir(fs::temp_directory_path() / ("weave-diag-" + std::to_string(::getpid()) + "-" + name)) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  std::string file(const std::string& n) const { return (dir / n).string(); }
+};
+
+std::string slurp(const std::string& path) {
+  std::string t;
+  diag::read_file_if_exists(path, t);
+  return t;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const diag::UserError& e) {
+    return e.diagnostics().str();
+  }
+  return "";
+}
+
+std::vector<std::string> names_in(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir)) out.push_back(e.path().filename().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("write_file_atomic: links are followed (dangling ones too), devices written through", "[diag][files]") {
+  Scratch s("links");
+  fs::create_directories(s.dir / "real");
+  fs::create_symlink("real/a.txt", s.dir / "dangling");
+  diag::write_file_atomic(s.file("dangling"), "new\n");
+  CHECK(fs::is_symlink(s.dir / "dangling"));
+  CHECK(slurp(s.file("real/a.txt")) == "new\n");
+  // A chain of two links, the last relative to its own folder.
+  fs::create_symlink("a.txt", s.dir / "real/b");
+  fs::create_symlink("real/b", s.dir / "chain");
+  diag::write_file_atomic(s.file("chain"), "again\n");
+  CHECK(fs::is_symlink(s.dir / "chain"));
+  CHECK(fs::is_symlink(s.dir / "real/b"));
+  CHECK(slurp(s.file("real/a.txt")) == "again\n");
+  CHECK(diag::resolve_links(s.file("chain")) == fs::canonical(s.dir / "real/a.txt").string());
+  CHECK(names_in(s.dir / "real") == std::vector<std::string>{"a.txt", "b"});
+  // Devices: written in place, a write error is an error, the device stays.
+  diag::write_file_atomic("/dev/null", "gone\n");
+  const std::string full = error_of([] { diag::write_file_atomic("/dev/full", "x"); });
+  CHECK_THAT(full, Catch::Contains("/dev/full: error: cannot write file: No space left on device"));
+  CHECK(fs::is_character_file("/dev/full"));
+  CHECK_THAT(error_of([&] { diag::write_file_atomic(s.dir.string(), "x"); }), Catch::Contains("Is a directory"));
+}
+
+TEST_CASE("check_output_path: folders, missing folders and devices judged before any work", "[diag][files]") {
+  Scratch s("check");
+  diag::check_output_path(s.file("new.json"));
+  diag::check_output_path("/dev/null");
+  CHECK_THAT(error_of([&] { diag::check_output_path(s.dir.string()); }), Catch::Contains("it is a folder, not a file"));
+  const std::string missing = error_of([&] { diag::check_output_path(s.file("no/such/r.json")); });
+  CHECK_THAT(missing, Catch::Contains("no/such/r.json: error: cannot write file: the folder") &&
+                          Catch::Contains("does not exist; create it first"));
+  diag::check_output_path(s.file("no/such/r.json"), /*create_folders=*/true);  // created later, at stage()
+  CHECK_FALSE(fs::exists(s.dir / "no"));  // judging creates nothing
+  diag::write_file_atomic(s.file("plain"), "x");
+  CHECK_THAT(error_of([&] { diag::check_output_path(s.file("plain/r.json"), true); }),
+             Catch::Contains("is a file, not a folder"));
+  CHECK_THAT(error_of([&] { diag::check_output_path(s.file("plain/a/b.json"), true); }),
+             Catch::Contains("is a file, not a folder"));
+  fs::create_symlink("nowhere/x", s.dir / "dangling");
+  CHECK_THAT(error_of([&] { diag::check_output_path(s.file("dangling")); }), Catch::Contains("nowhere does not exist"));
+}
+
+TEST_CASE("OutputFiles: a full disk on the last file leaves every old file and no temporary", "[diag][files]") {
+  Scratch s("full-disk");
+  diag::write_file_atomic(s.file("a.wcode"), "OLD a\n");
+  diag::write_file_atomic(s.file("b.knit"), "OLD b\n");
+  diag::testing::write_fault = [](const std::string& path) {
+    return path.find("c.png") != std::string::npos ? ENOSPC : 0;
+  };
+  const std::string err = error_of([&] {
+    diag::OutputFiles files(true);
+    files.stage(s.file("a.wcode"), "NEW a\n");
+    files.stage(s.file("b.knit"), "NEW b\n");
+    files.stage(s.file("sub/c.png"), "NEW c\n");
+    files.commit();
+  });
+  diag::testing::write_fault = nullptr;
+  CHECK_THAT(err, Catch::Contains("sub/c.png: error: cannot write file: No space left on device"));
+  CHECK(err.find(".tmp") == std::string::npos);
+  CHECK(slurp(s.file("a.wcode")) == "OLD a\n");
+  CHECK(slurp(s.file("b.knit")) == "OLD b\n");
+  CHECK(names_in(s.dir) == std::vector<std::string>{"a.wcode", "b.knit"});  // no temporaries, the new folder gone
+}
+
+TEST_CASE("FileLock: the lock file is removed when let go, kept while held, and taken over after a kill",
+          "[diag][files]") {
+  Scratch s("lock");
+  const std::string path = s.file("state.json");
+  {
+    diag::FileLock lock(path, "machine state file");
+    CHECK(fs::exists(path + ".lock"));
+    CHECK(slurp(path + ".lock") == std::to_string(::getpid()) + "\n");
+  }
+  CHECK_FALSE(fs::exists(path + ".lock"));
+  // A stale lock file (its holder was killed) is simply taken over, then removed.
+  diag::write_file_atomic(path + ".lock", "12345\n");
+  { diag::FileLock lock(path, "machine state file"); }
+  CHECK_FALSE(fs::exists(path + ".lock"));
+  // Through a link, the lock sits beside the target; a device is not locked.
+  fs::create_symlink("state.json", s.dir / "link");
+  {
+    diag::FileLock lock(s.file("link"), "machine state file");
+    CHECK(fs::exists(path + ".lock"));
+    CHECK_FALSE(fs::exists(s.file("link.lock")));
+  }
+  { diag::FileLock lock("/dev/null", "journal"); }
+  CHECK_FALSE(fs::exists("/dev/null.lock"));
+}
+
+TEST_CASE("json_syntax_problem and read_input_file: plain words and escaped excerpts", "[diag][files]") {
+  CHECK(diag::json_syntax_problem("", 1) == "the file is empty");
+  CHECK(diag::json_syntax_problem("{\"a\": tru}", 10) == "not valid JSON at line 1, column 10, near \"}\"");
+  CHECK(diag::json_syntax_problem("{\n  \"a\": 1,\n  ]", 15) == "not valid JSON at line 3, column 3, near \"]\"");
+  CHECK(diag::json_syntax_problem("{\"a\": ", 7) == "not valid JSON: it ends too early (at line 1)");
+  const std::string binary = diag::json_syntax_problem(std::string("\x7f" "ELF\0\0\0\0\x01\x02", 10), 1);
+  CHECK(binary == "it holds binary data, not JSON text (it begins \"\\x7fELF\\x00\\x00\\x00\\x00\\x01\\x02\")");
+  CHECK(diag::escaped_excerpt("ab\ncd\"\\", 0) == "\"ab\\ncd\\\"\\\\\"");
+  CHECK(diag::escaped_excerpt(std::string(100, 'x'), 0, 4) == "\"xxxx\"...");
+  Scratch s("read");
+  CHECK_THAT(error_of([&] { diag::read_input_file(s.dir.string(), "machine profile"); }),
+             Catch::Contains("cannot read machine profile") && Catch::Contains("it is a folder, not a file"));
+  CHECK_THAT(error_of([&] { diag::read_input_file(s.file("none"), "pin map"); }), Catch::Contains("it does not exist"));
+}
+
+TEST_CASE("colour_allowed: never under TERM=dumb, with NO_COLOR set or off a terminal", "[diag][terminal]") {
+  // A real terminal: the slave side of a pseudo-terminal.
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  REQUIRE(master >= 0);
+  REQUIRE(::grantpt(master) == 0);
+  REQUIRE(::unlockpt(master) == 0);
+  const int tty = ::open(::ptsname(master), O_RDWR | O_NOCTTY);
+  REQUIRE(tty >= 0);
+  const int devnull = ::open("/dev/null", O_WRONLY);
+  REQUIRE(devnull >= 0);
+  ::unsetenv("NO_COLOR");
+  ::setenv("TERM", "xterm-256color", 1);
+  CHECK(diag::colour_allowed(tty));
+  CHECK(diag::ansi_terminal(tty));
+  CHECK_FALSE(diag::colour_allowed(devnull));
+  ::setenv("NO_COLOR", "", 1);  // empty: no effect (no-color.org)
+  CHECK(diag::colour_allowed(tty));
+  ::setenv("NO_COLOR", "1", 1);
+  CHECK_FALSE(diag::colour_allowed(tty));
+  CHECK(diag::ansi_terminal(tty));  // redrawing a line is still fine
+  ::unsetenv("NO_COLOR");
+  ::setenv("TERM", "dumb", 1);
+  CHECK_FALSE(diag::colour_allowed(tty));
+  CHECK_FALSE(diag::ansi_terminal(tty));
+  ::unsetenv("TERM");
+  CHECK_FALSE(diag::ansi_terminal(tty));
+  ::close(devnull);
+  ::close(tty);
+  ::close(master);
+}
+
+TEST_CASE("Diagnostics::without_notes keeps errors, warnings and their notes", "[diag]") {
+  diag::Diagnostics d;
+  d.note(diag::Location{"r.weave", 1, 1}, "dropped an open piece");
+  d.warning(diag::Location{"r.weave", 2, 1}, "a warning");
+  d.note(diag::Location{"r.weave", 2, 1}, "about the warning");
+  d.error(diag::Location{"r.weave", 3, 1}, "an error");
+  const diag::Diagnostics q = d.without_notes();
+  REQUIRE(q.items().size() == 3);
+  CHECK(q.items()[0].message == "a warning");
+  CHECK(q.items()[1].message == "about the warning");
+  CHECK(q.items()[2].message == "an error");
+}

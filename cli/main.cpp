@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <iostream>
 #include <string>
 
 #include <fmt/core.h>
@@ -108,10 +109,11 @@ int run_main(int argc, char** argv);
 // checked here, in one place, for every exit path (`weave check X > /dev/full` exits 1).
 int main(int argc, char** argv) {
   const int code = run_main(argc, argv);
+  std::cout.flush();  // CLI11's help and errors go through std::cout (synced with stdout)
   errno = 0;
   const bool flushed = std::fflush(stdout) == 0;
   const int err = errno;
-  if (!flushed || std::ferror(stdout)) {
+  if (!flushed || std::ferror(stdout) || !std::cout.good()) {
     std::fprintf(stderr, "weave: cannot write to standard output: %s\n",
                  err ? std::strerror(err) : "an earlier write failed");
     return code == weave::cli::ok ? weave::cli::bad_input : code;

@@ -109,10 +109,12 @@ int run_main(int argc, char** argv);
 // checked here, in one place, for every exit path (`weave check X > /dev/full` exits 1).
 int main(int argc, char** argv) {
   const int code = run_main(argc, argv);
-  std::cout.flush();  // CLI11's help and errors go through std::cout (synced with stdout)
+  errno = 0;
+  std::cout.flush();  // CLI11's help goes through std::cout (synced with stdout: this flushes it)
+  int err = errno;
   errno = 0;
   const bool flushed = std::fflush(stdout) == 0;
-  const int err = errno;
+  if (!err) err = errno;
   if (!flushed || std::ferror(stdout) || !std::cout.good()) {
     std::fprintf(stderr, "weave: cannot write to standard output: %s\n",
                  err ? std::strerror(err) : "an earlier write failed");

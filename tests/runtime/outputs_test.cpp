@@ -399,10 +399,15 @@ TEST_CASE("outputs: lock files are removed after refused and finished runs, and 
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("already exists"));
   CHECK(files_named(dir.path(), ".lock").empty());
-  // Refused: a bad profile after the locks would be taken.
-  diag::write_file_atomic(dir.file("p.json"), "[]");
-  r = weave_run(dir, {"run", job, "-q", "-y", "--journal", dir.file("j2"), "--state", state, "--profile", dir.file("p.json")});
+  // Refused after both locks were taken: the simulator cannot read its state file.
+  diag::write_file_atomic(dir.file("bad-state.json"), "{}");
+  r = weave_run(dir, {"run", job, "-q", "-y", "--journal", dir.file("j2"), "--state", dir.file("bad-state.json")});
   CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("not a valid machine state file"));
+  CHECK(files_named(dir.path(), ".lock").empty());
+  // Refused by a usage error in the middle of the checks.
+  r = weave_run(dir, {"run", job, "-q", "--resume", "--journal", dir.file("j3")});
+  CHECK(r.exit_code == 2);
   CHECK(files_named(dir.path(), ".lock").empty());
   // Held by another process: refused, and the holder's lock stays.
   {

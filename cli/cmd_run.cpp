@@ -50,7 +50,8 @@ int run_job(const RunOptions& o) {
   // the end of a long job); everything about the file is checked before the machine is
   // even opened; one run per journal and per machine state at a time, for the whole run.
   for (const std::string* out : {&o.report, &o.journal, &o.state, &o.log})
-    if (!out->empty()) diag::check_output_path(*out);
+    if (!out->empty())
+      diag::check_output_path(*out, false, out == &o.log || (out == &o.journal && o.resume));
   std::optional<diag::FileLock> journal_lock;
   OpenedMachine opened = open_machine(o, o.file, [&] {
     if (!o.journal.empty()) journal_lock.emplace(o.journal, "journal");

@@ -146,7 +146,7 @@ std::string resolve_links(const std::string& given) {
   return path;  // a loop: the caller's open() reports ELOOP
 }
 
-void check_output_path(const std::string& given, bool create_folders) {
+void check_output_path(const std::string& given, bool create_folders, bool append) {
   if (given.empty()) fail(given, ENOENT);
   const std::string path = resolve_links(given);
   const auto refuse = [&](const std::string& why) {
@@ -158,6 +158,10 @@ void check_output_path(const std::string& given, bool create_folders) {
     if (!S_ISREG(st.st_mode)) {
       if (::access(path.c_str(), W_OK) != 0) refuse(std::strerror(errno));
       return;  // a device or pipe: written through, in place
+    }
+    if (append) {  // appended to in place: the file itself must be writable
+      if (::access(path.c_str(), W_OK) != 0) refuse(std::strerror(errno));
+      return;
     }
   }
   // A new or replaced file appears by a rename in its folder: the folder must be writable.

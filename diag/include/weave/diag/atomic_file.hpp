@@ -62,7 +62,9 @@ std::string resolve_links(const std::string& path);
 /// end: throws UserError("PATH: error: cannot write file: why") when `path` is a folder, when
 /// its folder is missing (unless `create_folders`: then the first folder up that exists must
 /// be a writable folder), is a file, or is not writable, or when a device is not writable.
-void check_output_path(const std::string& path, bool create_folders = false);
+/// `append`: the file is appended to in place (a log, a journal on --resume), so an
+/// existing one must itself be writable rather than its folder.
+void check_output_path(const std::string& path, bool create_folders = false, bool append = false);
 
 /// Test hook: when set, called with each output path as given before its temporary is
 /// written; a non-zero errno fails that write (e.g. ENOSPC for a full disk).

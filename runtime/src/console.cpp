@@ -188,6 +188,10 @@ Operator::Decision ConsoleOperator::confirm_pause(const Step& pause) {
   const std::string q = fmt::format("pause before row {} ({}): {}. Press Enter when done, or type `stop`:", pause.row,
                                     pause.where(), pause.message);
   if (!ask(q, answer)) {
+    if (interrupts_.load() >= 2) {
+      refusal_ = "the operator stopped the run while it waited (Ctrl-C twice, SIGTERM or SIGHUP)";
+      return Decision::stop;
+    }
     refusal_ = fmt::format("the pause at {} needs the operator: run on a terminal, or pass --yes to continue "
                            "automatically",
                            pause.where());

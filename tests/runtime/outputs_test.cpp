@@ -439,3 +439,24 @@ TEST_CASE("outputs: TERM=dumb and NO_COLOR give the REPL no colour codes on a te
     CHECK(t.wait_exit());
   }
 }
+
+TEST_CASE("outputs: SIGTERM while a pause waits for the operator on a terminal stops and parks", "[outputs][tmux][signals]") {
+  REQUIRE(test::Tmux::available());
+  TempDir dir("sigterm-prompt");
+  const std::string job = dome_job(dir);
+  const std::string state = dir.file("s.json"), report = dir.file("r.json");
+  // The exit status lands in a file: the session ends with the program.
+  test::Tmux t(dir.path().string(), "env TERM=xterm-256color " + test::weave_exe() + " run " + job + " --state " + state +
+                                        " --report " + report + " -q; echo $? > " + dir.file("rc"));
+  REQUIRE(t.started());
+  REQUIRE(t.wait_for("Press Enter when done"));
+  const std::string holder = slurp(state + ".lock");  // the lock file holds the run's pid
+  REQUIRE_FALSE(holder.empty());
+  ::kill(static_cast<pid_t>(std::stol(holder)), SIGTERM);
+  CHECK(t.wait_exit());
+  CHECK(slurp(dir.file("rc")) == "1\n");
+  const auto rep = nlohmann::json::parse(slurp(report));
+  CHECK(rep.at("completed") == false);
+  CHECK(rep.at("interruption_seconds").get<double>() > 0);  // parked
+  CHECK_FALSE(fs::exists(state + ".lock"));
+}

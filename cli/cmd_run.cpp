@@ -49,7 +49,7 @@ int run_job(const RunOptions& o) {
   // Every output path is judged before anything runs (a bad --report must not wait for
   // the end of a long job); everything about the file is checked before the machine is
   // even opened; one run per journal and per machine state at a time, for the whole run.
-  for (const std::string* out : {&o.report, &o.journal, &o.state, &o.log})
+  for (const std::string* out : {&o.report, &o.journal, &o.log})  // --state: open_machine
     if (!out->empty())
       diag::check_output_path(*out, false, out == &o.log || (out == &o.journal && o.resume));
   std::optional<diag::FileLock> journal_lock;

@@ -75,6 +75,7 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
 
 OpenedMachine open_machine(const MachineOptions& m, const std::string& file, const std::function<void()>& before_open) {
   OpenedMachine out;
+  if (!m.state.empty()) diag::check_output_path(m.state);  // rewritten on every motion: judged first
   out.profile = m.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(m.profile);
   runtime::MachineChoice choice;
   if (m.machine_warps > 0) choice.warps = m.machine_warps;

@@ -178,6 +178,10 @@ TEST_CASE("outputs: output paths are judged before the job runs, and no message 
     CHECK_FALSE(fs::exists(dir.file("r.json")));
     CHECK(files_named(dir.path(), ".lock").empty());
   }
+  // The REPL's state file too.
+  const auto repl = weave_run(dir, {"repl", job, "--state", dir.file("nodir/s.json")});
+  CHECK(repl.exit_code == 1);
+  CHECK_THAT(repl.err, Catch::Contains("nodir/s.json: error: cannot write file: the folder"));
   // A folder where a file is expected.
   fs::create_directories(dir.path() / "a-folder");
   auto r = weave_run(dir, {"run", job, "-q", "-y", "--report", dir.file("a-folder")});

@@ -20,6 +20,19 @@ function(weave_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
+# The runner can fail: a test spec that matches no test case exits 2 (main.cpp forces Catch's
+# NoTests warning), and an executable with a test name ctest would split refuses to run.
+add_executable(test_probe_unregistrable_name support/probe/unregistrable_name.cpp $<TARGET_OBJECTS:weave_test_main>)
+target_link_libraries(test_probe_unregistrable_name PRIVATE Catch2::Catch2)
+add_test(NAME "catch: a test spec that matches no test case fails"
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:test_diag> "-DARG=no such test case"
+                 -DEXPECT_RC=2 "-DEXPECT_OUTPUT=No test cases matched"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
+add_test(NAME "catch: a test name containing a ctest list separator fails the run"
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:test_probe_unregistrable_name>
+                 -DEXPECT_RC=1 "-DEXPECT_OUTPUT=unregistrable_name.cpp:4: test case .probe: this name. split by ctest. cannot be registered with ctest: it contains"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
+
 add_subdirectory(diag)
 add_subdirectory(lang)
 add_subdirectory(compiler)

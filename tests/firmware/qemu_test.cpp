@@ -32,19 +32,12 @@ bool have_qemu() {
   return false;
 }
 
-/// False (with a warning) where qemu-system-arm is absent; fails where the image was not built.
-bool qemu_ready() {
-  if (!have_qemu()) {
-    WARN("qemu-system-arm is not installed: the end-to-end tests under QEMU are skipped "
-         "(scripts/bootstrap installs qemu-system-arm)");
-    return false;
-  }
+/// Fails the test case where qemu-system-arm is absent or the image was not built.
+void require_qemu() {
+  if (!have_qemu()) FAIL("qemu-system-arm is not installed: run scripts/bootstrap (the end-to-end tests under QEMU need it)");
 #ifndef WEAVE_QEMU_IMAGE
   FAIL("qemu-system-arm is installed but the qemu board's image was not built (arm-none-eabi-gcc missing: run "
        "scripts/bootstrap and reconfigure)");
-  return false;
-#else
-  return true;
 #endif
 }
 
@@ -124,7 +117,7 @@ std::string repl_status(const test::TempDir& dir, const Emulator& emu) {
 }  // namespace
 
 TEST_CASE("qemu: weave run on the qemu board reports what the simulator reports", "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-clean");
   Emulator emu(dir, {"--speed", "0"});
   for (const char* name : {"sample1", "sample3"}) {
@@ -137,7 +130,7 @@ TEST_CASE("qemu: weave run on the qemu board reports what the simulator reports"
 }
 
 TEST_CASE("qemu: the hemisphere example, compiled, weaves on the qemu board as on the simulator", "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-dome");
   const auto c = test::run({test::weave_exe(), "compile", test::source_path("examples/hemisphere.weave"), "-o",
                             dir.file("out")},
@@ -153,7 +146,7 @@ TEST_CASE("qemu: the hemisphere example, compiled, weaves on the qemu board as o
 }
 
 TEST_CASE("qemu: 5 % drop, 5 % corruption and 2 % duplicates on the wire change nothing", "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-faults");
   Emulator emu(dir, {"--speed", "0", "--faults", "drop=0.05,corrupt=0.05,dup=0.02,seed=5"});
   const std::string job = test::data_path("acceptance/knit/sample2.wcode");
@@ -164,7 +157,7 @@ TEST_CASE("qemu: 5 % drop, 5 % corruption and 2 % duplicates on the wire change 
 }
 
 TEST_CASE("qemu: the host SIGKILLed at random moments and resumed finishes exactly once", "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-kill");
   Emulator emu(dir, {"--speed", "0"});
   const std::string job = test::data_path("acceptance/knit/sample3.wcode");
@@ -198,7 +191,7 @@ TEST_CASE("qemu: the host SIGKILLed at random moments and resumed finishes exact
 
 TEST_CASE("qemu: a host stopped with SIGSTOP makes the MCU fault within the watchdog time, nothing moves after",
           "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-stop");
   Emulator emu(dir, {"--speed", "1"});
   const std::string profile = even_profile(dir, 2.5);
@@ -231,7 +224,7 @@ TEST_CASE("qemu: a host stopped with SIGSTOP makes the MCU fault within the watc
 }
 
 TEST_CASE("qemu: e-stop latches on the MCU and every later motion is refused until reset", "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-estop");
   Emulator emu(dir, {"--speed", "0"});
   const auto r = test::run({test::weave_exe(), "repl", "--backend", "mcu", "--device", emu.device()}, dir.path(),
@@ -244,7 +237,7 @@ TEST_CASE("qemu: e-stop latches on the MCU and every later motion is refused unt
 }
 
 TEST_CASE("qemu: an MCU reset mid-job stops the host with an error naming the row", "[qemu]") {
-  if (!qemu_ready()) return;
+  require_qemu();
   test::TempDir dir("qemu-reset");
   Emulator emu(dir, {"--speed", "1"});
   const std::string profile = even_profile(dir, 0.02);

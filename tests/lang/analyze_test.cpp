@@ -161,7 +161,7 @@ TEST_CASE("analyze: warnings for unused materials", "[analyze]") {
   CHECK(r.warnings.items()[0].severity == Severity::warning);
 }
 
-TEST_CASE("analyze: imports by module and by relative path; cycles are errors", "[analyze][imports]") {
+TEST_CASE("analyze: imports by module and by relative path, cycles are errors", "[analyze][imports]") {
   Recipe r = load_recipe(good("uses_common.weave"));
   CHECK(r.materials.count("shared_red"));
   CHECK(r.files.size() >= 3);
@@ -239,4 +239,53 @@ TEST_CASE("analyze: a builtin surface declaration must match the surface catalog
                                     "compiler's surface catalogue `cap(radius: length, angle: angle = 90 deg)`"));
   // Same names, types and defaults: accepted.
   analyze_text(good("inline.weave"), "builtin surface plate(width: length, height: length)\n", bare);
+}
+
+TEST_CASE("analyze: every unit converts by its own factor", "[analyze][units]") {
+  // One value per unit, each distinct so that a wrong factor (or two units swapped) shows.
+  Recipe r = ok(
+      "machine u : prototype {\n"
+      "  reed_pitch = 0.3 cm\n"          // cm: 10 mm
+      "  stitch_height_max = 0.0035 m\n"  // m: 1000 mm
+      "  stitch_height_min = 0.7 mm\n"    // mm: 1
+      "  time_init = 0.75 min\n"          // min: 60000 ms
+      "  time_lift = 7 s\n"               // s: 1000 ms
+      "  time_shuttle = 1234 ms\n"        // ms: 1
+      "}\n"
+      "material wire : cotton {\n  resistance = 2.5 ohm_per_m\n}\n"
+      "piece a {\n  surface = cap(radius = 0.05 m, angle = 1 rad)\n  source = plane(normal = [1, 0, 0])\n"
+      "  stitch = 0.2 cm by 0.0015 m\n  warp = cotton\n  weft = cotton\n}\n"
+      "piece b {\n  surface = cylinder(radius = 2.5 cm, angle = 120 deg, length = 40 mm)\n"
+      "  source = plane(normal = [1, 0, 0])\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n"
+      "piece c {\n  surface = mesh(\"../../geom/square.obj\", units = m, scale = 2)\n  source = plane(normal = [1, 0, 0])\n"
+      "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n"
+      "piece d {\n  surface = mesh(\"../../geom/square.obj\", units = cm)\n  source = plane(normal = [1, 0, 0])\n"
+      "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  const Machine& m = r.machines.at("u");
+  CHECK(m.reed_pitch_mm == Approx(3));
+  CHECK(m.stitch_height_max_mm == Approx(3.5));
+  CHECK(m.stitch_height_min_mm == Approx(0.7));
+  CHECK(m.timings.init_ms == Approx(45000));
+  CHECK(m.timings.lift_ms == Approx(7000));
+  CHECK(m.timings.shuttle_ms == Approx(1234));
+  CHECK(r.materials.at("wire").resistance_ohm_per_m.value() == Approx(2.5));
+  REQUIRE(r.pieces.size() == 4);
+  CHECK(r.pieces[0].stitch_width_mm == Approx(2));
+  CHECK(r.pieces[0].stitch_height_mm == Approx(1.5));
+  REQUIRE(r.pieces[0].surface);
+  CHECK(r.pieces[0].surface->params.at("radius") == Approx(50));
+  CHECK(r.pieces[0].surface->params.at("angle") == Approx(57.29577951));
+  REQUIRE(r.pieces[1].surface);
+  CHECK(r.pieces[1].surface->params.at("radius") == Approx(25));
+  CHECK(r.pieces[1].surface->params.at("angle") == Approx(120));
+  CHECK(r.pieces[1].surface->params.at("length") == Approx(40));
+  REQUIRE(r.pieces[2].surface);
+  CHECK(r.pieces[2].surface->mm_per_unit == Approx(2000));
+  REQUIRE(r.pieces[3].surface);
+  CHECK(r.pieces[3].surface->mm_per_unit == Approx(10));
+  // A point's bracketed vector takes a length unit after the bracket too.
+  Recipe p = ok("piece e {\n  surface = hemisphere(radius = 4.6 cm)\n  source = point(at = [0.1, 0, 0.2] cm)\n"
+                "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  CHECK(p.pieces[0].surface->params.at("radius") == Approx(46));
+  CHECK(p.pieces[0].source.points == std::vector<Vec3>{Vec3{1, 0, 2}});
 }

@@ -124,7 +124,7 @@ TEST_CASE("compile: the report lists warps, materials, weft and in-lays", "[comp
   CHECK(j["estimated_weaving_min"].get<double>() > 0);
 }
 
-TEST_CASE("compile: every example passes the front end", "[compile][examples]") {
+TEST_CASE("compile: every example compiles", "[compile][examples]") {
   int count = 0;
   for (const auto& e : fs::directory_iterator(test::source_path("examples"))) {
     if (e.path().extension() != ".weave") continue;
@@ -134,16 +134,7 @@ TEST_CASE("compile: every example passes the front end", "[compile][examples]") 
       lang::Recipe r = lang::load_recipe(e.path().string());
       CHECK_FALSE(r.pieces.empty());
       CHECK_FALSE(r.warnings.has_errors());
-      // Charts compile fully; surface pieces too once the geometry pipeline is in (until
-      // then it refuses them with its placeholder message, which is the only refusal allowed).
-      try {
-        pipeline::compile(r, {}, false);
-      } catch (const diag::UserError& err) {
-        const std::string what = err.diagnostics().str();
-        const bool chart = std::all_of(r.pieces.begin(), r.pieces.end(), [](const auto& p) { return !p.surface; });
-        if (chart || what.find("not supported yet") == std::string::npos) FAIL(what);
-        WARN(e.path().filename().string() << ": the surface pipeline is not in yet");
-      }
+      pipeline::compile(r, {}, false);  // charts and surfaces alike compile fully
     } catch (const diag::UserError& err) {
       FAIL(err.diagnostics().str());
     }

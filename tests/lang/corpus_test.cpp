@@ -38,18 +38,15 @@ TEST_CASE("corpus: every broken recipe is refused where it is wrong", "[corpus]"
   const std::string dir = test::data_path("lang/bad");
   auto cases = test::load_corpus(dir);
   REQUIRE(cases.size() >= 30);
+  // WEAVE_UPDATE_GOLDEN=1 rewrites the expectations that differ, but the run still
+  // compares with the old ones and fails: review `git diff tests/data/lang/bad`, then
+  // run again without it.
   const bool update = std::getenv("WEAVE_UPDATE_GOLDEN") != nullptr;
+  int rewritten = 0;
   for (const auto& c : cases) {
     INFO("corpus case " << c.name);
     bool passed = false;
     auto got = refuse(c, dir, passed);
-    if (update) {
-      std::ofstream out(c.expected_path);
-      out << "# " << c.name << ".weave is refused with these diagnostics (errors and notes, in order).\n";
-      if (passed && !got.empty()) out << "# stage: compile\n";
-      for (const auto& l : got) out << l << "\n";
-      continue;
-    }
     CHECK_FALSE(c.expected.empty());
 #ifdef WEAVE_CORPUS_FRONT_END_ONLY
     if (c.compile_stage) {
@@ -59,7 +56,17 @@ TEST_CASE("corpus: every broken recipe is refused where it is wrong", "[corpus]"
 #endif
     CHECK(passed == c.compile_stage);
     CHECK(got == c.expected);
+    if (update && (got != c.expected || passed != c.compile_stage)) {
+      std::ofstream out(c.expected_path);
+      out << "# " << c.name << ".weave is refused with these diagnostics (errors and notes, in order).\n";
+      if (passed && !got.empty()) out << "# stage: compile\n";
+      for (const auto& l : got) out << l << "\n";
+      ++rewritten;
+    }
   }
+  if (rewritten > 0)
+    FAIL("WEAVE_UPDATE_GOLDEN: rewrote " << rewritten << " .expected file(s) in " << dir
+                                          << "; review the diff, then run again without WEAVE_UPDATE_GOLDEN");
 }
 
 #ifndef WEAVE_CORPUS_FRONT_END_ONLY

@@ -1,6 +1,6 @@
 # tests/runtime: the HAL (interlocks, simulator, backends) and the runtime (lowering, executor, journal, CLI, REPL).
 weave_test(test_hal
-  SOURCES hal/interlocks_test.cpp hal/sim_test.cpp hal/backends_test.cpp
+  SOURCES hal/interlocks_test.cpp hal/refusals_test.cpp hal/sim_test.cpp hal/backends_test.cpp
   LIBS weave::hal)
 weave_test(test_runtime
   SOURCES executor_test.cpp journal_test.cpp cli_run_test.cpp repl_test.cpp

@@ -106,7 +106,7 @@ TEST_CASE("weave run: malformed or too-wide W-code is refused before any motion 
   CHECK(r.exit_code == 1);
 }
 
-TEST_CASE("weave run: backends are chosen by name; mcu and gpio need --device", "[runtime][cli]") {
+TEST_CASE("weave run: backends are chosen by name, mcu and gpio need --device", "[runtime][cli]") {
   TempDir dir("backend");
   for (const std::string b : {"mcu", "gpio"}) {
     const auto r = test::run({test::weave_exe(), "run", example("sample1"), "--backend", b}, dir.path().string());
@@ -118,7 +118,7 @@ TEST_CASE("weave run: backends are chosen by name; mcu and gpio need --device", 
   CHECK_THAT(r.err, Catch::Contains("unknown backend"));
 }
 
-TEST_CASE("weave run: pauses need the operator; --yes continues and logs it; --log timestamps every command",
+TEST_CASE("weave run: pauses need the operator, --yes continues and logs it, --log timestamps every command",
           "[runtime][cli]") {
   TempDir dir("pause");
   std::string text = slurp(example("sample1"));
@@ -227,7 +227,7 @@ TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly lik
   CHECK(resumed_in_flight > 0);  // some kills landed mid-command and were finished or redone
 }
 
-TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and parks; --resume finishes the job",
+TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and parks, --resume finishes the job",
           "[runtime][cli][interrupt]") {
   TempDir dir("sigint");
   const std::string job = example("sample3");
@@ -265,10 +265,7 @@ TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and park
 
 TEST_CASE("weave run: on a terminal the progress bar shows row, percentage, elapsed time and ETA",
           "[runtime][cli][tmux]") {
-  if (!test::Tmux::available()) {
-    WARN("tmux is not installed: skipping the terminal test of the progress bar");
-    return;
-  }
+  if (!test::Tmux::available()) FAIL("tmux is not installed: run scripts/bootstrap (this terminal test needs it)");
   TempDir dir("progress-tmux");
   test::Tmux t(dir.path().string(), test::weave_exe() + " run " + example("sample1") +
                                         " --speed 1000; echo exit=$?; sleep 30");
@@ -296,7 +293,7 @@ std::string wide_wcode(int warps, const std::string& header) {
 
 }  // namespace
 
-TEST_CASE("weave run: the file's @machine warps=N sets the simulated machine's width; --machine-warps overrides",
+TEST_CASE("weave run: the file's @machine warps=N sets the simulated machine's width, --machine-warps overrides",
           "[runtime][cli][machine]") {
   TempDir dir("machine");
   const std::string wide = dir.file("wide.wcode");

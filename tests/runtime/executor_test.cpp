@@ -201,7 +201,7 @@ TEST_CASE("executor: @pause and @inlay wait for the operator before the next row
   }
 }
 
-TEST_CASE("executor: Ctrl-C pauses at the next row boundary; twice stops and parks", "[runtime][interrupt]") {
+TEST_CASE("executor: Ctrl-C pauses at the next row boundary, twice stops and parks", "[runtime][interrupt]") {
   const hal::Profile p = profile(4);
   const auto job = runtime::plan(ProgramBuilder().A().rows(4, 4).E().program(), p);
   std::atomic<int> interrupts{0};

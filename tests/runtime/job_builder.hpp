@@ -52,8 +52,9 @@ private:
 };
 
 /// A backend that records every capability call (as the motion it stands for) and
-/// forwards it to a simulator; optionally throws a "crash" before motion number `crash_at`
-/// or faults (emergency stop) at motion number `fault_at`.
+/// forwards it to a simulator; optionally throws a "crash" before motion number `crash_at`,
+/// or between motion number `crash_before_commit` (done and, for home and reset, already
+/// saved by the simulator) and its commit, or faults (emergency stop) at motion number `fault_at`.
 class RecordingMachine final : public hal::Machine {
 public:
   struct Crash {};
@@ -61,6 +62,7 @@ public:
       : sim_(std::move(p), 0, std::move(state_path)), j_(*this), w_(*this), r_(*this), l_(*this), c_(*this), s_(*this) {}
   std::vector<std::string> log;
   long crash_at = -1;
+  long crash_before_commit = -1;
   long fault_at = -1;  ///< press the emergency stop just before motion number `fault_at`
 
   std::string backend_name() const override { return "recording-sim"; }
@@ -78,7 +80,11 @@ public:
   void estop() noexcept override { sim_.estop(); }
   bool faulted() const override { return sim_.faulted(); }
   hal::MachineState state() const override { return sim_.state(); }
-  void commit(const hal::MotionTag& tag) override { sim_.commit(tag); }
+  void tag_next(const hal::MotionTag& tag) override { sim_.tag_next(tag); }
+  void commit(const hal::MotionTag& tag) override {
+    if (crash_before_commit >= 0 && static_cast<long>(log.size()) == crash_before_commit + 1) throw Crash{};
+    sim_.commit(tag);
+  }
 
   void rec(const hal::Motion& m) {
     if (crash_at >= 0 && static_cast<long>(log.size()) == crash_at) throw Crash{};

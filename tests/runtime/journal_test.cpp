@@ -38,7 +38,7 @@ TEST_CASE("digest: SHA-256 and CRC-32 known answers", "[runtime][journal]") {
   CHECK(runtime::crc32("123456789") == 0xCBF43926u);
 }
 
-TEST_CASE("journal: records round-trip; torn tail tolerated; corruption and foreign files refused", "[runtime][journal]") {
+TEST_CASE("journal: records round-trip, torn tail tolerated, corruption and foreign files refused", "[runtime][journal]") {
   TempDir dir("journal");
   const std::string path = dir.file("job.journal");
   {
@@ -91,7 +91,8 @@ TEST_CASE("journal: records round-trip; torn tail tolerated; corruption and fore
   }
 }
 
-TEST_CASE("resume: a crash before any motion of the job resumes to the uninterrupted state", "[runtime][resume]") {
+TEST_CASE("resume: a crash before any motion, or between any motion and its commit, resumes to the uninterrupted state",
+          "[runtime][resume]") {
   const hal::Profile p = [] {
     hal::Profile x = hal::Profile::prototype();
     x.warps = 6;
@@ -111,33 +112,37 @@ TEST_CASE("resume: a crash before any motion of the job resumes to the uninterru
   ref_ex.run();
   const auto total = static_cast<long>(ref.log.size());
   const std::string ref_state = hal::to_json(ref.state());
+  REQUIRE(ref.state().last.stmt >= 0);  // the comparison below checks the committed tag too
 
-  // Crash before every motion in turn (the motion did not happen), then resume.
-  for (long crash = 0; crash < total; ++crash) {
-    TempDir dir("resume");
-    const std::string state = dir.file("state.json");
-    const std::string jpath = dir.file("job.journal");
-    {
+  // Crash before every motion in turn (the motion did not happen), and after every motion
+  // before its commit (it happened; the reset and the home are already saved), then resume:
+  // each motion is done exactly once, so the end state, counters, clock and tag are the same.
+  for (const bool before_commit : {false, true}) {
+    for (long crash = 0; crash < total; ++crash) {
+      INFO((before_commit ? "crash between motion " : "crash before motion ") << crash << " (" << ref.log[crash]
+                                                                              << ")" << (before_commit ? " and its commit" : ""));
+      TempDir dir("resume");
+      const std::string state = dir.file("state.json");
+      const std::string jpath = dir.file("job.journal");
+      {
+        RecordingMachine m(p, state);
+        (before_commit ? m.crash_before_commit : m.crash_at) = crash;
+        auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
+        journal.start();
+        runtime::Executor ex(job, m, &journal, &yes);
+        CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
+      }
       RecordingMachine m(p, state);
-      m.crash_at = crash;
-      auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
+      const auto contents = runtime::Journal::read(jpath, job.sha256);
+      auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
       journal.start();
       runtime::Executor ex(job, m, &journal, &yes);
-      CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
+      ex.resume(contents);
+      REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
+      CHECK(hal::to_json(m.state()) == ref_state);
+      CHECK(ex.rows_woven() == 3);
+      CHECK(runtime::Journal::read(jpath, job.sha256).done.size() == job.steps.size());
     }
-    RecordingMachine m(p, state);
-    const auto contents = runtime::Journal::read(jpath, job.sha256);
-    auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
-    journal.start();
-    runtime::Executor ex(job, m, &journal, &yes);
-    ex.resume(contents);
-    REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
-    INFO("crash before motion " << crash);
-    auto got = m.state();
-    got.last = ref.state().last;
-    CHECK(hal::to_json(got) == ref_state);
-    CHECK(ex.rows_woven() == 3);
-    CHECK(runtime::Journal::read(jpath, job.sha256).done.size() == job.steps.size());
   }
 }
 

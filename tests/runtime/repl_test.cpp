@@ -121,10 +121,7 @@ TEST_CASE("repl: scripted through stdin prints `row: 5/N`", "[runtime][repl][cli
 }
 
 TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colours)", "[runtime][repl][tmux]") {
-  if (!test::Tmux::available()) {
-    WARN("tmux is not installed: skipping the terminal test of the REPL");
-    return;
-  }
+  if (!test::Tmux::available()) FAIL("tmux is not installed: run scripts/bootstrap (this terminal test needs it)");
   TempDir dir("repl-tmux");
   test::Tmux t(dir.path().string(), "env HOME=" + dir.path().string() + " TERM=xterm-256color " + test::weave_exe() +
                                         " repl " + test::data_path("acceptance/knit/sample1.wcode") +
@@ -156,7 +153,7 @@ TEST_CASE("repl: on a real terminal under tmux (line editing, completion, colour
   CHECK(t.wait_exit());
 }
 
-TEST_CASE("repl: home keeps the thread and time accounting; raw bits must have the job's width",
+TEST_CASE("repl: home keeps the thread and time accounting, raw bits must have the job's width",
           "[runtime][repl][polish]") {
   Session js(small_job(Session(std::nullopt).profile));
   CHECK_THAT(js.run("step 2"), Catch::Contains("row 2/6"));

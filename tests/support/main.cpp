@@ -1,3 +1,45 @@
-// The one Catch2 main shared by every test executable.
-#define CATCH_CONFIG_MAIN
+// The one Catch2 main shared by every test executable: a run that matches no test case fails, and so does a test name ctest cannot register.
+#define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <string>
+
+namespace {
+
+/// Why ctest (through catch_discover_tests) would not run the test case `name` as one
+/// entry that selects exactly it, or "" when it would. `;` splits a CMake list into
+/// entries that match nothing; `*` and `\` and a leading `~` change what the name selects
+/// as a Catch test spec; `"` and surrounding blanks do not survive the CTest script.
+std::string unregistrable(const std::string& name) {
+  for (const char c : std::string(";*\\\"\n\r\t"))
+    if (name.find(c) != std::string::npos) return std::string("it contains '") + (c == '\n' ? std::string("\\n") : std::string(1, c)) + "'";
+  if (name.empty()) return "it is empty";
+  if (name.front() == '~') return "it starts with '~'";
+  if (name.front() == ' ' || name.back() == ' ') return "it starts or ends with a space";
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char* argv[]) {
+  Catch::Session session;
+  if (const int rc = session.applyCommandLine(argc, argv)) return rc;
+  Catch::ConfigData& config = session.configData();
+  // Without this, a test spec that matches nothing ("No test cases matched") exits 0 and
+  // ctest counts a test that never ran as passed.
+  config.warnings = static_cast<Catch::WarnAbout::What>(config.warnings | Catch::WarnAbout::NoTests);
+  const bool listing = config.listTests || config.listTags || config.listReporters || config.listTestNamesOnly;
+  if (!listing) {
+    int bad = 0;
+    for (const Catch::TestCase& tc : Catch::getRegistryHub().getTestCaseRegistry().getAllTests()) {
+      const std::string why = unregistrable(tc.name);
+      if (why.empty()) continue;
+      std::fprintf(stderr, "%s:%zu: test case \"%s\" cannot be registered with ctest: %s; rename it\n",
+                   tc.lineInfo.file, tc.lineInfo.line, tc.name.c_str(), why.c_str());
+      ++bad;
+    }
+    if (bad > 0) return 1;
+  }
+  return session.run();
+}

@@ -56,6 +56,7 @@ bool SimMachine::faulted() const { return state_.faulted || estop_requested_.loa
 void SimMachine::estop() noexcept { estop_requested_.store(true); }
 
 void SimMachine::latch(const std::string& why) {
+  pending_.reset();  // the motion under way did not complete
   state_.faulted = true;
   state_.fault = why;
   if (!state_path_.empty()) persist();
@@ -92,20 +93,35 @@ void SimMachine::run(const Motion& m) {
   state_.clock_s += advance;
 }
 
+// Reset and home are saved as soon as they are done, since they change what the machine is
+// (no longer faulted, homed, counters zeroed) even when no commit follows. The save carries
+// the tag announced by tag_next(), so that the effect and "done" are one atomic write: a
+// kill before it leaves the state before the motion with the previous tag (the motion is
+// redone on resume), a kill after it leaves the state after the motion with its tag (the
+// motion is not repeated). Saving the effect with the old tag would make resume home twice.
+void SimMachine::save_with_pending_tag() {
+  if (pending_) state_.last = *pending_;
+  pending_.reset();
+  persist();
+}
+
 void SimMachine::reset() {
   estop_requested_.store(false);
   run(Motion::make_reset());
-  persist();
+  save_with_pending_tag();
 }
 
 void SimMachine::home(Side shuttle_side) {
   run(Motion::make_home(shuttle_side));
-  persist();
+  save_with_pending_tag();
 }
 
 void SimMachine::park() { run(Motion::make_park()); }
 
+void SimMachine::tag_next(const MotionTag& tag) { pending_ = tag; }
+
 void SimMachine::commit(const MotionTag& tag) {
+  pending_.reset();
   state_.last = tag;
   persist();
 }

@@ -92,6 +92,7 @@ TEST_CASE("knit rules: white/gray rule, gray outside and white inside a column's
 TEST_CASE("knit rules: messages read well", "[knit][rules]") {
   KnitFile k = parse("<<<<\n>>..\n");
   auto d = knit_diagnostics(check_knit(k.map), k);
+  REQUIRE(d.items().size() == 1);
   CHECK(format(d.items()[0]) ==
         "r.knit:1:4: error: rule 4 (the last stitch of a row and the first stitch of the next are in the same or a "
         "neighbouring column): row 2 (from the bottom) starts at column 4 but row 1 below it ends at column 2, 2 "

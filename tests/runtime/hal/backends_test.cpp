@@ -21,7 +21,7 @@ TEST_CASE("backends: sim opens, mcu and gpio need a device", "[hal][backends]") 
   CHECK_THROWS_WITH(open_backend("serial", Profile::prototype(), {}), Catch::Contains("unknown backend `serial`"));
 }
 
-TEST_CASE("profile: JSON keys override the prototype; bad keys are refused", "[hal][profile]") {
+TEST_CASE("profile: JSON keys override the prototype, bad keys are refused", "[hal][profile]") {
   const std::string path = "/tmp/weave-test-profile-" + std::to_string(::getpid()) + ".json";
   {
     std::ofstream(path) << R"({"name": "bench", "warps": 16, "timings_s": {"shuttle_travel": 10}})";

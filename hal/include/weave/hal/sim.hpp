@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "weave/hal/machine.hpp"
@@ -16,6 +17,8 @@ namespace weave::hal {
 /// time), and thread paid out is accounted per beam and for the weft. With a state
 /// path, the physical state (including the last committed tag) is loaded at start and
 /// replaced atomically on every commit(), home, reset and fault, so it survives the host.
+/// A home or reset is saved together with the tag given to tag_next() before it, so that
+/// no kill of the host can leave its effect recorded without its tag.
 class SimMachine final : public Machine {
 public:
   SimMachine(Profile profile, double speed = 0, std::string state_path = "");
@@ -37,6 +40,7 @@ public:
   void estop() noexcept override;
   bool faulted() const override;
   MachineState state() const override { return state_; }
+  void tag_next(const MotionTag& tag) override;
   void commit(const MotionTag& tag) override;
 
   bool can_restore() const override { return true; }
@@ -51,11 +55,13 @@ public:
 private:
   void latch(const std::string& why);
   void persist() const;
+  void save_with_pending_tag();
   struct Views;
   Profile profile_;
   double speed_;
   std::string state_path_;
   MachineState state_;
+  std::optional<MotionTag> pending_;  ///< the tag of the motion under way (tag_next), until commit
   std::atomic<bool> estop_requested_{false};
   std::unique_ptr<Views> views_;
 };

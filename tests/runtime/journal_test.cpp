@@ -1,6 +1,7 @@
 // Tests of the journal format and of resuming after a crash at every motion (in process).
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 
 #include "job_builder.hpp"
@@ -88,6 +89,30 @@ TEST_CASE("journal: records round-trip, torn tail tolerated, corruption and fore
     append_raw(path, runtime::Journal::record("begin 3"));
     append_raw(path, runtime::Journal::record("done 3"));
     CHECK_THROWS_WITH(runtime::Journal::read(path, "abc"), Catch::Contains("while 2 is in flight"));
+  }
+}
+
+TEST_CASE("journal: every contradiction between records is refused, naming the record", "[runtime][journal]") {
+  TempDir dir("journal-contradictions");
+  const std::string path = dir.file("job.journal");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"begin 0", "done 0", "begin 0"}, "corrupt at record 5: begin 0 after it was done"},
+      {{"ack 1", "begin 1"}, "corrupt at record 4: begin 1 after it was done"},
+      {{"begin 0", "begin 1"}, "corrupt at record 4: begin 1 while 0 is in flight"},
+      {{"done 0"}, "corrupt at record 3: done 0 without its begin"},
+      {{"begin 0", "done 1"}, "corrupt at record 4: done 1 without its begin"},
+      {{"begin 0", "ack 1"}, "corrupt at record 4: ack 1 while 0 is in flight"},
+      {{"begin 0", "interruption 5"}, "corrupt at record 4: interruption while 0 is in flight"},
+      {{"launch 0"}, "corrupt at record 3: unknown record"},
+      {{"begin x"}, "corrupt at record 3: unknown record"},
+  };
+  for (const auto& [records, expect] : cases) {
+    INFO(expect);
+    std::filesystem::remove(path);
+    { runtime::Journal::create(path, "abc", 5).start(); }
+    for (const auto& r : records) append_raw(path, runtime::Journal::record(r));
+    append_raw(path, runtime::Journal::record("start"));  // so that the last bad record is not a torn tail
+    CHECK_THROWS_WITH(runtime::Journal::read(path, "abc"), Catch::Contains(expect));
   }
 }
 

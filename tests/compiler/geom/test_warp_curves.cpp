@@ -94,7 +94,7 @@ TEST_CASE("warp_curves: hemisphere warps have length pi R cos(d/R)", "[geom][ana
     double err = worst_error(w, [&](double d) { return pi * R * std::cos(d / R); }, &n);
     INFO("worst relative warp length error " << err << " over " << n << " warps");
     CHECK(n > 2 * kmax - 8);
-    CHECK(err < 0.005);
+    CHECK(err < 0.002);  // docs/geometry.md: within 0.2 % (measured 0.15 % at R = 50, 0.13 % at R = 37)
     CHECK(orientation_violations(w) < 0.005);
     // Sorted left to right, each one piece, ends on the equator, running from -y to +y.
     for (std::size_t i = 1; i < w.curves.size(); ++i) CHECK(w.curves[i].distance_mm > w.curves[i - 1].distance_mm);

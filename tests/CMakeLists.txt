@@ -20,8 +20,9 @@ function(weave_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_MODE PRE_TEST)
 endfunction()
 
-# The runner can fail: a test spec that matches no test case exits 2 (main.cpp forces Catch's
-# NoTests warning), and an executable with a test name ctest would split refuses to run.
+# The runner can fail: a test spec that matches no test case exits 2 and a test case that
+# checks nothing exits 1 (main.cpp forces Catch's NoTests and NoAssertions warnings), and an executable with a test name ctest would split, or with a hidden
+# `[.]` case not tagged [benchmark], refuses to run.
 add_executable(test_probe_unregistrable_name support/probe/unregistrable_name.cpp $<TARGET_OBJECTS:weave_test_main>)
 target_link_libraries(test_probe_unregistrable_name PRIVATE Catch2::Catch2)
 add_test(NAME "catch: a test spec that matches no test case fails"
@@ -31,6 +32,16 @@ add_test(NAME "catch: a test spec that matches no test case fails"
 add_test(NAME "catch: a test name containing a ctest list separator fails the run"
          COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:test_probe_unregistrable_name>
                  -DEXPECT_RC=1 "-DEXPECT_OUTPUT=unregistrable_name.cpp:4: test case .probe: this name. split by ctest. cannot be registered with ctest: it contains"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
+add_test(NAME "catch: a hidden test case that is not a benchmark fails the run"
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:test_probe_unregistrable_name>
+                 -DEXPECT_RC=1 "-DEXPECT_OUTPUT=test case .probe: hidden from ctest. cannot be registered with ctest: it is hidden"
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
+add_executable(test_probe_no_assertions support/probe/no_assertions.cpp $<TARGET_OBJECTS:weave_test_main>)
+target_link_libraries(test_probe_no_assertions PRIVATE Catch2::Catch2)
+add_test(NAME "catch: a test case that checks nothing fails"
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:test_probe_no_assertions>
+                 -DEXPECT_RC=1 "-DEXPECT_OUTPUT=No assertions in test case .probe: checks nothing."
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_failure.cmake)
 
 add_subdirectory(diag)

@@ -1,7 +1,8 @@
-// The one Catch2 main shared by every test executable: a run that matches no test case fails, and so does a test name ctest cannot register.
+// The one Catch2 main shared by every test executable: a run that matches no test case fails, and so do a case that checks nothing and a case ctest cannot register or never runs.
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -20,22 +21,33 @@ std::string unregistrable(const std::string& name) {
   return "";
 }
 
+/// A hidden case (`[.]`) is not listed for catch_discover_tests, so ctest never runs it: it
+/// passes only as a benchmark, tagged `[benchmark]` and run by hand.
+bool hidden_test(const Catch::TestCase& tc) {
+  return tc.isHidden() && std::find(tc.tags.begin(), tc.tags.end(), "benchmark") == tc.tags.end();
+}
+
 }  // namespace
 
 int main(int argc, char* argv[]) {
   Catch::Session session;
   if (const int rc = session.applyCommandLine(argc, argv)) return rc;
   Catch::ConfigData& config = session.configData();
-  // Without this, a test spec that matches nothing ("No test cases matched") exits 0 and
-  // ctest counts a test that never ran as passed.
-  config.warnings = static_cast<Catch::WarnAbout::What>(config.warnings | Catch::WarnAbout::NoTests);
+  // Without NoTests, a test spec that matches nothing ("No test cases matched") exits 0 and
+  // ctest counts a test that never ran as passed; without NoAssertions, a test case (or a
+  // section) that checks nothing passes.
+  config.warnings = static_cast<Catch::WarnAbout::What>(config.warnings | Catch::WarnAbout::NoTests |
+                                                        Catch::WarnAbout::NoAssertions);
   const bool listing = config.listTests || config.listTags || config.listReporters || config.listTestNamesOnly;
   if (!listing) {
     int bad = 0;
     for (const Catch::TestCase& tc : Catch::getRegistryHub().getTestCaseRegistry().getAllTests()) {
-      const std::string why = unregistrable(tc.name);
+      std::string why = unregistrable(tc.name);
+      if (!why.empty()) why += "; rename it";
+      if (why.empty() && hidden_test(tc))
+        why = "it is hidden ([.]) and ctest never runs it: remove [.], or tag it [benchmark] and document how to run it";
       if (why.empty()) continue;
-      std::fprintf(stderr, "%s:%zu: test case \"%s\" cannot be registered with ctest: %s; rename it\n",
+      std::fprintf(stderr, "%s:%zu: test case \"%s\" cannot be registered with ctest: %s\n",
                    tc.lineInfo.file, tc.lineInfo.line, tc.name.c_str(), why.c_str());
       ++bad;
     }

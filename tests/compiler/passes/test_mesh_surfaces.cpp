@@ -85,7 +85,7 @@ TEST_CASE("surfaces: plate", "[passes][surfaces]") {
   for (int j = 1; j <= r.map.cols(); ++j) CHECK(std::abs(test::column_stitches(r.map, j) - 25) <= 1);
 }
 
-TEST_CASE("surfaces: vest front and back with the paper's warp counts", "[passes][surfaces][slow][.]") {
+TEST_CASE("surfaces: vest front and back with the paper's warp counts", "[passes][surfaces][slow]") {
   for (const auto& [file, scale, s_h, warps] : std::vector<std::tuple<std::string, double, double, int>>{
            {"mannequin_front.obj", 6.5, 1.16, 71}, {"mannequin_back.obj", 6.5, 1.15, 72},
            {"mannequin_front.obj", 13, 1.16, 142}, {"mannequin_back.obj", 13, 1.16, 144}}) {
@@ -97,7 +97,7 @@ TEST_CASE("surfaces: vest front and back with the paper's warp counts", "[passes
 
 // Columns beside the darts fell short of their band at double size until a warp's pieces there were
 // ordered by their middles (issue 10); now they must hold.
-TEST_CASE("surfaces: triple peak with automatic darts and the paper's warp counts", "[passes][surfaces][slow][.]") {
+TEST_CASE("surfaces: triple peak with automatic darts and the paper's warp counts", "[passes][surfaces][slow]") {
   for (const auto& [scale, s_h, warps] : std::vector<std::tuple<double, double, int>>{{6.5, 1.21, 58}, {13.0, 1.31, 116}}) {
     INFO("scale " << scale);
     const auto r = check(mesh("triple_peak.obj", scale, s_h, true));

@@ -72,8 +72,8 @@ void check_counts(const wcode::KnitMap& K, int weft, int warp) {
 TEST_CASE("table 1: hemisphere 138 x 72", "[passes][table1]") { check_counts(compile("hemisphere_72", "hemisphere"), 138, 72); }
 TEST_CASE("table 1: vest front 170 x 71", "[passes][table1]") { check_counts(compile("vest_front_71", "vest_front"), 170, 71); }
 TEST_CASE("table 1: vest back 173 x 72", "[passes][table1]") { check_counts(compile("vest_back_72", "vest_back"), 173, 72); }
-TEST_CASE("table 1: hemisphere 276 x 144", "[passes][table1][slow][.]") { check_counts(compile("hemisphere_144", "hemisphere"), 276, 144); }
-TEST_CASE("table 1: vest front 340 x 142", "[passes][table1][slow][.]") { check_counts(compile("vest_front_142", "vest_front"), 340, 142); }
-TEST_CASE("table 1: vest back 346 x 144", "[passes][table1][slow][.]") { check_counts(compile("vest_back_144", "vest_back"), 346, 144); }
-TEST_CASE("table 1: triple peak 190 x 58", "[passes][table1][slow][.]") { check_counts(compile("triple_peak_58", "triple_peak"), 190, 58); }
-TEST_CASE("table 1: triple peak 380 x 116", "[passes][table1][slow][.]") { check_counts(compile("triple_peak_116", "triple_peak"), 380, 116); }
+TEST_CASE("table 1: hemisphere 276 x 144", "[passes][table1][slow]") { check_counts(compile("hemisphere_144", "hemisphere"), 276, 144); }
+TEST_CASE("table 1: vest front 340 x 142", "[passes][table1][slow]") { check_counts(compile("vest_front_142", "vest_front"), 340, 142); }
+TEST_CASE("table 1: vest back 346 x 144", "[passes][table1][slow]") { check_counts(compile("vest_back_144", "vest_back"), 346, 144); }
+TEST_CASE("table 1: triple peak 190 x 58", "[passes][table1][slow]") { check_counts(compile("triple_peak_58", "triple_peak"), 190, 58); }
+TEST_CASE("table 1: triple peak 380 x 116", "[passes][table1][slow]") { check_counts(compile("triple_peak_116", "triple_peak"), 380, 116); }

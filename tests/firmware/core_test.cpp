@@ -131,6 +131,26 @@ TEST_CASE("firmware core: the MCU refuses with the shared interlocks and latches
   CHECK_FALSE(r.core.status().pose.homed);
 }
 
+TEST_CASE("firmware core: a pull of exactly what was paid out is allowed, one unit more is refused", "[firmware]") {
+  Rig r;
+  r.configure();
+  r.request(r.motion(hal::MotionKind::home));
+  CHECK(r.request(r.motion(hal::MotionKind::release, 0, 2000, 2)).type == Type::status_reply);
+  CHECK(r.request(r.motion(hal::MotionKind::pull, 0, 1000, 2)).type == Type::status_reply);
+  CHECK(r.request(r.motion(hal::MotionKind::pull, 0, 1000, 2)).type == Type::status_reply);  // exactly what is left
+  CHECK(r.core.counter(0) == 0);
+  CHECK(r.core.counter(1) == 0);
+  CHECK(r.request(r.motion(hal::MotionKind::release, 0, 500, 1)).type == Type::status_reply);
+  const Frame reply = r.request(r.motion(hal::MotionKind::pull, 0, 501, 1));
+  NakInfo n;
+  uint32_t nonce = 0;
+  REQUIRE(get(reply, nonce, n));
+  CHECK(n.why == Nak::refused);
+  CHECK(n.refusal == static_cast<uint8_t>(hal::interlock::Refusal::pull_more_than_paid_out));
+  CHECK(n.warp == 0);
+  CHECK(r.core.counter(0) == 500);  // nothing moved
+}
+
 TEST_CASE("firmware core: a silent host trips the watchdog during a motion and nothing moves after", "[firmware]") {
   Rig r;
   r.configure(100, 500000);  // every motion 0.5 s, watchdog 100 ms

@@ -2,6 +2,7 @@
 // plane (score, time), in rotated frames (angle to the paper's symmetry plane), and against an
 // exhaustive sweep of planes through the centroid at 5-degree steps. Prints a Markdown section
 // for bench/results.md; exits 1 when a "done when" of issue 16 fails.
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -123,7 +124,7 @@ int main(int argc, char** argv) {
 
   fmt::print("\n### Rotated frames\n\nThe vest meshes turned by fixed pseudo-random rotations; the angle is between the chosen "
              "plane and the paper's plane x = 0 turned with the mesh.\n\n| model | rotation | auto chose | warps | angle |\n|---|---|---|---|---|\n");
-  const fs::path tmp = fs::temp_directory_path() / "weave_bench_rotated";
+  const fs::path tmp = fs::temp_directory_path() / ("weave_bench_rotated_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
   for (const Model& m : kModels) {
     if (m.darts) continue;

@@ -1,4 +1,5 @@
 // Whole-pipeline tests of weave::geom::warp_curves: closed-form warp lengths, counts, orientation, darts, errors.
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -246,7 +247,7 @@ TEST_CASE("warp_curves: the shared triple peak needs darts = auto and then compi
 
 TEST_CASE("warp_curves: debug files: field PLY and isocurve OBJ", "[geom][debug]") {
   SurfaceJob job = job_for(SurfaceKind::plate, {{"width", 21}, {"height", 10}});
-  auto dir = std::filesystem::temp_directory_path() / "weave_geom_debug";
+  auto dir = std::filesystem::temp_directory_path() / ("weave_geom_debug_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   job.debug_dir = dir.string();
   job.dump_after = "source";

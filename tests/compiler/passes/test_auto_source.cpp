@@ -1,4 +1,5 @@
 // source = auto (issue 16): the choice on the paper's meshes in a turned frame, darts, determinism, report data.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -33,7 +34,7 @@ compiler::SurfaceJob mesh_job(const std::string& path, double s_h, bool darts) {
 /// The OBJ turned by R about the origin, in the temporary folder.
 std::string turned(const std::string& file, const Eigen::Matrix3d& R) {
   return test::turned_obj(test::source_path("examples/meshes/" + file), R,
-                          (std::filesystem::temp_directory_path() / ("weave_turned_" + file)).string());
+                          (std::filesystem::temp_directory_path() / ("weave_turned_" + std::to_string(::getpid()) + "_" + file)).string());
 }
 
 double plane_angle_deg(const geom::Point3& n, const Eigen::Vector3d& m) {

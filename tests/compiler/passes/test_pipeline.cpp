@@ -1,4 +1,5 @@
 // Tests of the pipeline after the isocurves: pass list, timings, dumps, stitch mesh file, user errors.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -24,7 +25,7 @@ compiler::SurfaceJob job_in(const fs::path& dir) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("weave_test_passes_" + name);
+  const fs::path d = fs::temp_directory_path() / ("weave_test_passes_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,4 +1,5 @@
 // The paper's Table 1 through `weave compile examples/table1/*.weave`: thread counts within 3 %, valid maps.
+#include <unistd.h>
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -49,7 +50,7 @@ void check_warps(const fs::path& out, const std::string& piece) {
 
 /// Compiles examples/table1/<recipe>.weave with the CLI; returns its knitting map.
 wcode::KnitMap compile(const std::string& recipe, const std::string& piece) {
-  const fs::path out = fs::temp_directory_path() / ("weave_table1_" + recipe);
+  const fs::path out = fs::temp_directory_path() / ("weave_table1_" + std::to_string(::getpid()) + "_" + recipe);
   fs::remove_all(out);
   const std::string cmd = test::weave_exe() + " compile -q " + test::source_path("examples/table1/" + recipe + ".weave") +
                           " -o " + out.string();

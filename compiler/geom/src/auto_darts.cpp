@@ -18,7 +18,7 @@ constexpr int max_dart_rounds = 16;
 
 }  // namespace
 
-bool cut_auto_darts(Mesh& m, SourceCut& src, Eigen::VectorXd& D, const SurfaceJob& job,
+bool cut_auto_darts(Mesh& m, SourceCut& src, GeodesicField& field, const SurfaceJob& job,
                     std::vector<diag::Diagnostic>& notes, std::vector<DartRecord>& cut) {
   using diag::Diagnostic;
   using diag::Severity;
@@ -26,9 +26,15 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, Eigen::VectorXd& D, const SurfaceJo
   const auto& where = job.surface.where;
   bool darted = false;
   const double tol = 0.02 * job.stitch_width_mm;
+  // Without darts = auto the error names the final field's extremum.
+  if (!job.auto_darts) field.finish();
   for (int round = 0;; ++round) {
-    auto ext = interior_extrema(m, D, tol);
-    if (ext.empty()) break;
+    auto ext = interior_extrema(m, field.values(), tol);
+    if (ext.empty()) {
+      if (field.complete()) break;
+      field.finish();
+      continue;
+    }
     if (!job.auto_darts) {
       const auto& e = ext.front();
       std::string more = ext.size() > 1 ? fmt::format(" (and {} more)", ext.size() - 1) : "";
@@ -69,7 +75,9 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, Eigen::VectorXd& D, const SurfaceJo
           fmt::format("darts = auto: cut a dart from the interior {} at {} ({:.1f} mm) to the boundary at {}",
                       e.maximum ? "maximum" : "minimum", detail::at(e.position), e.distance_mm, detail::at(m.vertex(path.back())))));
     }
-    D = signed_geodesic_distance(m, src.source, src.side);
+    // The cut surface is re-solved in full, h/4 beside h/2 when the last field needed it.
+    field = GeodesicField(m, src.source, src.side, field.refined());
+    field.finish();
   }
   return darted;
 }

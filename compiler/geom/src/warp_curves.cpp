@@ -102,13 +102,21 @@ WarpCurves warp_curves(const SurfaceJob& job, const PreparedSurface& prepared) {
   m = std::move(src.mesh);
   dump(timer, "source", m, nullptr, nullptr);
 
-  Eigen::VectorXd D = timer.run("field", [&] { return signed_geodesic_distance(m, src.source, src.side); });
-  dump(timer, "field", m, &D, nullptr);
+  // With darts = auto, a field that asks for h/4 first finds its extrema on the h/2 estimate: the
+  // darts they give are cut before the h/4 level is solved (on the cut surface only).
+  GeodesicField field = timer.run("field", [&] {
+    GeodesicField f(m, src.source, src.side);
+    if (!job.auto_darts) f.finish();
+    return f;
+  });
+  if (timer.dumps("field")) field.finish();
+  dump(timer, "field", m, &field.values(), nullptr);
 
   timer.run("auto_darts", [&] {
-    darted = cut_auto_darts(m, src, D, job, out.warnings, out.darts) || darted;
+    darted = cut_auto_darts(m, src, field, job, out.warnings, out.darts) || darted;
     return 0;
   });
+  Eigen::VectorXd D = field.values();
   dump(timer, "darts", m, &D, nullptr);
 
   out.curves = timer.run("isocurves", [&] { return isocurves(m, D, job.stitch_width_mm, where, &out.warnings, darted); });

@@ -1,6 +1,7 @@
 // Pass "field": geodesic distance from the source vertices over the mesh (fast marching).
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -23,8 +24,37 @@ namespace weave::geom {
 /// diag::InternalError otherwise): every distance finite and >= 0. Complexity O(F log F).
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources);
 
-/// geodesic_distance(m, sources) negated on the vertices whose `side` is < 0 (the signed
-/// field of a curve source; `side` from cut_source, #V).
+/// The field of geodesic_distance computed in stages, for `darts = auto`: the constructor solves h
+/// and h/2; when their correction asks for h/4, values() is first the h/2 estimate
+/// 2 D_{h/2} - D_h (enough to find the interior extrema that darts are cut from) and finish()
+/// adds the h/4 level. With `side` (#V, from cut_source: +1, -1, 0 on the source; empty =
+/// unsigned) the values are negated where side < 0, and a source that splits the surface into two
+/// sides (no face touching both) is marched one side per core; unfolding an obtuse corner then
+/// stops at a vertex on the other side (a geodesic does not cross its source). `expect_refine`
+/// (the last field of this surface needed h/4) starts h/4 beside h/2, cancelled if not needed:
+/// a schedule only, the values are the same.
+class GeodesicField {
+ public:
+  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool expect_refine = false);
+  ~GeodesicField();
+  GeodesicField(GeodesicField&&) noexcept;
+  GeodesicField& operator=(GeodesicField&&) noexcept;
+  /// #V, mm: the final field once complete(), else the h/2 estimate.
+  const Eigen::VectorXd& values() const;
+  /// No level is pending: values() is the final field.
+  bool complete() const;
+  /// The correction asked for the h/4 level.
+  bool refined() const;
+  /// Solves the pending h/4 level (nothing when complete()).
+  void finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+/// The final GeodesicField(m, sources, side): geodesic_distance negated on the vertices whose
+/// `side` is < 0 (the signed field of a curve source; `side` from cut_source, #V).
 Eigen::VectorXd signed_geodesic_distance(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side);
 
 /// One fast-marching solve, first order, the building block of geodesic_distance. on the triangle mesh (Kimmel-Sethian planar-front update, first order):

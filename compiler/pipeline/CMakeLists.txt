@@ -1,4 +1,5 @@
 # weave::pipeline: `weave compile` as a library, in named stages (shape, fit to the machine, job info, report, outputs).
+find_package(TBB REQUIRED)
 add_library(weave_pipeline
   src/shape.cpp
   src/fit_to_machine.cpp
@@ -9,5 +10,5 @@ add_library(weave_pipeline
 add_library(weave::pipeline ALIAS weave_pipeline)
 target_include_directories(weave_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom nlohmann_json::nlohmann_json
-                      PRIVATE weave::exports fmt::fmt)
+                      PRIVATE weave::exports fmt::fmt TBB::tbb)
 weave_warnings(weave_pipeline)

@@ -9,10 +9,12 @@
 #include <set>
 
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 #include "weave/compiler/length_control.hpp"
 #include "weave/diag/atomic_file.hpp"
 #include "weave/diag/suggest.hpp"
+#include "weave/exports/page.hpp"
 #include "weave/pipeline/fit_to_machine.hpp"
 #include "piece_exports.hpp"
 #include "weave/pipeline/job_info.hpp"
@@ -84,7 +86,12 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   timings.push_back({"wcode", ms_since(t0)});
   t0 = Clock::now();
   made.knit = wcode::write_knit(shape.map, fmt::format("piece {} from {}", p.name, r.path));
-  made.png = wcode::weaving_map_png(weaving);
+  // The weaving map's picture and the page's knitting map picture are independent: one core each.
+  MadePictures pictures;
+  pictures.weaving = &weaving;
+  tbb::parallel_invoke([&] { made.png = wcode::weaving_map_png(weaving); },
+                       [&] { pictures.page_knit_png = wcode::knit_map_png(shape.map, exports::kPagePictures); });
+  pictures.weaving_png = made.png;
   made.lengths_png = std::move(shape.lengths_png);
   timings.push_back({"outputs", ms_since(t0)});
 
@@ -157,7 +164,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.report = to_json(rep);
   made.report = made.out.report.dump(2) + "\n";
   made.exports = piece_exports(program, shape.map, shape.stitch_mesh ? &*shape.stitch_mesh : nullptr, made.out.report,
-                               p.name + ".report.json");
+                               p.name + ".report.json", pictures);
   return made;
 }
 

@@ -8,7 +8,7 @@ namespace weave::pipeline {
 
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              const compiler::KnittedMesh* mesh, const nlohmann::ordered_json& report,
-                             const std::string& report_path) {
+                             const std::string& report_path, const MadePictures& made) {
   exports::PageInput in;
   in.draft = exports::draft_of(program);
   if (mesh) {
@@ -19,8 +19,12 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
   } else {
     in.mesh = exports::woven_layout(in.draft, &knit);
   }
-  in.knit_map_png = wcode::knit_map_png(knit, exports::kPagePictures);
-  in.weaving_map_png = wcode::weaving_map_png(in.draft.weaving_map(), exports::kPagePictures);
+  in.knit_map_png = made.page_knit_png.empty() ? wcode::knit_map_png(knit, exports::kPagePictures) : made.page_knit_png;
+  // The page's weaving map is usually the compile's, drawn at the same cell size.
+  const wcode::WeavingMap page = in.draft.weaving_map();
+  const bool same = made.weaving && !made.weaving_png.empty() && page == *made.weaving &&
+                    wcode::map_cell_px(page.rows(), page.cols(), exports::kPagePictures) == wcode::map_cell_px(page.rows(), page.cols());
+  in.weaving_map_png = same ? made.weaving_png : wcode::weaving_map_png(page, exports::kPagePictures);
   in.provenance = "Written by weave compile.";
   exports::add_report(in, report, report_path);
   return exports::make_files(in);

@@ -7,14 +7,22 @@
 #include "weave/exports/exports.hpp"
 #include "weave/wcode/knit_map.hpp"
 #include "weave/wcode/program.hpp"
+#include "weave/wcode/weaving_map.hpp"
 
 namespace weave::pipeline {
 
 /// The exports of a compiled piece: its program, knitting map, the stitch mesh as knitted
 /// (null for a chart: the page then lays the W-code out flat) and its report (materials,
 /// warp lengths, time). The report's name `report_path` locates its errors (none expected).
+/// `made` holds the pictures the compile has already encoded, reused by the page when they are
+/// the ones it shows (not encoded twice).
+struct MadePictures {
+  const wcode::WeavingMap* weaving = nullptr;  ///< the compile's weaving map
+  std::string weaving_png;                     ///< weaving_map_png(*weaving) (default options)
+  std::string page_knit_png;                   ///< knit_map_png(knit, exports::kPagePictures), or empty
+};
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              const compiler::KnittedMesh* mesh, const nlohmann::ordered_json& report,
-                             const std::string& report_path);
+                             const std::string& report_path, const MadePictures& made = {});
 
 }  // namespace weave::pipeline

@@ -94,6 +94,8 @@ std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt) {
   return encode_png(r);
 }
 
+int map_cell_px(int rows, int cols, const ImageOptions& opt) { return cell_size(rows, cols, opt); }
+
 std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt) {
   int cell = cell_size(w.rows(), k.cols() + w.cols() + 2, opt);
   const int margin = std::max(2, cell);

@@ -259,21 +259,20 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   // that needed it), its subdivision and solve start as soon as h/2's mesh exists and are
   // cancelled if the correction does not ask for them. The result is the same either way.
   std::atomic<bool> not_needed{false};
-  tbb::task_group quarter_group;
-  tbb::parallel_invoke([&] { st.coarse = solve(base, tm, st.point, 2); },
-                       [&] {
-                         st.fine = subdivide(base, tm);
-                         st.tf.emplace(st.fine.mesh);
-                       });
+  tbb::task_group coarse_group, quarter_group;
+  coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2); });
+  st.fine = subdivide(base, tm);
+  st.tf.emplace(detail::Topology::of_subdivision(base.mesh, tm, st.fine.mesh));
   if (expect_refine && may_refine)
     quarter_group.run([&] {
       Level finer = subdivide(st.fine, *st.tf);
       if (not_needed) return;
-      const detail::Topology tq(finer.mesh);
+      const auto tq = detail::Topology::of_subdivision(st.fine.mesh, *st.tf, finer.mesh);
       if (not_needed) return;
       st.quarter = solve(finer, tq, st.point, 8, &not_needed);
     });
   st.half = solve(st.fine, *st.tf, st.point, 4);
+  coarse_group.wait();
   // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
   // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
   const double skip = 2 * detail::mean_edge_length(m);
@@ -310,7 +309,7 @@ void GeodesicField::finish() {
   if (st.complete) return;
   if (st.quarter.size() <= st.nv) {
     const Level finer = subdivide(st.fine, *st.tf);
-    const detail::Topology tq(finer.mesh);
+    const auto tq = detail::Topology::of_subdivision(st.fine.mesh, *st.tf, finer.mesh);
     st.quarter = solve(finer, tq, st.point, 8);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));

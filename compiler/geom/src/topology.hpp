@@ -42,6 +42,11 @@ struct Topology {
   Csr vertex_edges;                       ///< edges per vertex
 
   explicit Topology(const Mesh& m);
+  /// The topology of `fine`, the 1-to-4 midpoint subdivision of `coarse` (coarse vertices keep
+  /// their ids, the midpoint of coarse edge e is vertex #V + e, coarse face f becomes faces 4f ..
+  /// 4f + 3: corner a, corner b, corner c, centre), derived from the coarse topology `t` in O(F)
+  /// without sorting: the same members, in the same order, as Topology(fine).
+  static Topology of_subdivision(const Mesh& coarse, const Topology& t, const Mesh& fine);
   bool is_boundary_edge(int e) const { return edge_faces[static_cast<std::size_t>(e)].size() == 1; }
   /// The other face across edge e from face f, or -1 on the boundary.
   int opposite_face(int e, int f) const;
@@ -52,6 +57,11 @@ struct Topology {
   void for_each_neighbour(int v, Fn&& fn) const {
     for (int e : vertex_edges[static_cast<std::size_t>(v)]) fn(edges[static_cast<std::size_t>(e)][0] == v ? edges[static_cast<std::size_t>(e)][1] : edges[static_cast<std::size_t>(e)][0]);
   }
+
+ private:
+  Topology() = default;
+  /// vertex_faces and vertex_edges from F and `edges`.
+  void vertex_rows(const Mesh& m);
 };
 
 /// The topology of m, shared: the passes that follow one another on the same mesh (check, the

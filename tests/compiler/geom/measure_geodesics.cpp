@@ -60,7 +60,10 @@ int main(int argc, char** argv) try {
   fmt::print("{} {}: V {} F {}, {} warps (k {}..{}), total {:.0f} ms:", kind, job.surface.path, w.V.rows(), w.F.rows(),
              w.curves.size(), w.curves.front().k, w.curves.back().k, total);
   for (auto& t : w.timings) fmt::print(" {} {:.0f}", t.pass, t.ms);
-  fmt::print("\n");
+  // A digest of the final field, to compare two builds' fields bit for bit.
+  double sum = 0, sum2 = 0;
+  for (int v = 0; v < w.D.size(); ++v) sum += w.D[v], sum2 += w.D[v] * w.D[v] * (v % 7 + 1);
+  fmt::print(", field digest {:.17g} {:.17g}\n", sum, sum2);
   for (auto& d : w.warnings) fmt::print("  {}", weave::diag::format(d));
   if (!exact) return 0;
   Mesh m{w.V, w.F};
@@ -88,6 +91,7 @@ int main(int argc, char** argv) try {
   };
   auto [fm_mean, fm_max] = err(fm);
   auto [gd_mean, gd_max] = err(gd);
+  auto [pipe_mean, pipe_max] = err(w.D.cwiseAbs());  // the pipeline's field (signed: sides marched apart)
   // Warp lengths from the exact field on the same mesh.
   Eigen::VectorXd exs = ex;
   for (int v = 0; v < m.vertices(); ++v) exs[v] *= w.D[v] < 0 ? -1 : 1;
@@ -102,9 +106,10 @@ int main(int argc, char** argv) try {
         if (e.length_mm >= 20) worst = std::max(worst, r), ++compared;
       }
   fmt::print("  exact {:.0f} ms ({} warps) | fast marching {:.0f} ms: mean {:.3f}% max {:.2f}% | field (Richardson) {:.0f} ms: "
-             "mean {:.4f}% max {:.3f}% | warp length vs exact: worst {:.3f}% over {} warps >= 20 mm, {:.2f}% over all\n",
-             t_ex, ce.size(), t_fm, 100 * fm_mean, 100 * fm_max, t_gd, 100 * gd_mean, 100 * gd_max, 100 * worst, compared,
-             100 * worst_any);
+             "mean {:.4f}% max {:.3f}% | pipeline field mean {:.4f}% max {:.3f}% | warp length vs exact: worst {:.3f}% "
+             "over {} warps >= 20 mm, {:.2f}% over all\n",
+             t_ex, ce.size(), t_fm, 100 * fm_mean, 100 * fm_max, t_gd, 100 * gd_mean, 100 * gd_max, 100 * pipe_mean,
+             100 * pipe_max, 100 * worst, compared, 100 * worst_any);
   return 0;
 } catch (const weave::diag::UserError& e) {
   std::fprintf(stderr, "%s", e.diagnostics().str().c_str());

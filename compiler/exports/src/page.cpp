@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <iterator>
 #include <map>
+#include <type_traits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -85,38 +87,50 @@ std::string scene_json(const PageInput& in) {
   const Draft& d = in.draft;
   std::string o;
   o.reserve(in.mesh.positions.size() * 8 + in.mesh.faces.size() * 40);
-  auto ints = [&o](const std::vector<int>& v) {
+  // Numbers by std::to_chars (the text fmt's "{}" and "{:.3f}" give, without parsing a format
+  // string per number: the mesh has hundreds of thousands of them).
+  auto num = [&o](auto x, bool comma) {
+    char buf[64];
+    char* p = buf;
+    if (comma) *p++ = ',';
+    std::to_chars_result r;
+    if constexpr (std::is_floating_point_v<decltype(x)>) r = std::to_chars(p, buf + sizeof buf, x, std::chars_format::fixed, 3);
+    else r = std::to_chars(p, buf + sizeof buf, x);
+    o.append(buf, r.ptr);
+  };
+  auto ints = [&](const std::vector<int>& v) {
     o += '[';
-    for (std::size_t i = 0; i < v.size(); ++i) fmt::format_to(std::back_inserter(o), "{}{}", i ? "," : "", v[i]);
+    for (std::size_t i = 0; i < v.size(); ++i) num(v[i], i > 0);
     o += ']';
   };
   o += "{\"positions\":[";
-  for (std::size_t i = 0; i < in.mesh.positions.size(); ++i)
-    fmt::format_to(std::back_inserter(o), "{}{:.3f}", i ? "," : "", in.mesh.positions[i]);
+  for (std::size_t i = 0; i < in.mesh.positions.size(); ++i) num(in.mesh.positions[i], i > 0);
   o += "],\"tris\":[";
   bool first = true;
   for (const auto& f : in.mesh.faces)
     for (std::size_t k = 1; k + 1 < f.vertices.size(); ++k) {
-      fmt::format_to(std::back_inserter(o), "{}{},{},{}", first ? "" : ",", f.vertices[0], f.vertices[k], f.vertices[k + 1]);
+      num(f.vertices[0], !first), num(f.vertices[k], true), num(f.vertices[k + 1], true);
       first = false;
     }
   o += "],\"tri_pick\":[";
   first = true;
   for (const auto& f : in.mesh.faces)
     for (std::size_t k = 1; k + 1 < f.vertices.size(); ++k) {
-      fmt::format_to(std::back_inserter(o), "{}{}", first ? "" : ",", f.pick);
+      num(f.pick, !first);
       first = false;
     }
   o += "],\"warp_lines\":[";
   for (std::size_t i = 0; i < in.mesh.warp_lines.size(); ++i) {
-    fmt::format_to(std::back_inserter(o), "{}{{\"warp\":{},\"v\":", i ? "," : "", in.mesh.warp_lines[i].warp);
+    o += i ? ",{\"warp\":" : "{\"warp\":";
+    num(in.mesh.warp_lines[i].warp, false);
+    o += ",\"v\":";
     ints(in.mesh.warp_lines[i].vertices);
     o += '}';
   }
   o += "],\"short\":[";
-  for (int p = 1; p <= d.pick_count(); ++p) fmt::format_to(std::back_inserter(o), "{}{:.3f}", p > 1 ? "," : "", d.pick(p).shortness());
+  for (int p = 1; p <= d.pick_count(); ++p) num(d.pick(p).shortness(), p > 1);
   o += "],\"inlay\":[";
-  for (int p = 1; p <= d.pick_count(); ++p) fmt::format_to(std::back_inserter(o), "{}{}", p > 1 ? "," : "", d.pick(p).inlays_after.empty() ? 0 : 1);
+  for (int p = 1; p <= d.pick_count(); ++p) num(d.pick(p).inlays_after.empty() ? 0 : 1, p > 1);
   o += "],";
   // The small rest through the JSON library (names are user text: escaped there).
   json materials = json::object();

@@ -51,7 +51,9 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, GeodesicField& field, const Surface
     int cuts = 0;
     darted = true;
     for (const auto& e : ext) {
-      detail::Topology t(m);
+      // Shared with cut_dart below and, for the first dart, with the field: one build per cut.
+      const auto shared = detail::shared_topology(m);
+      const detail::Topology& t = *shared;
       auto on_boundary = detail::boundary_vertices(m, t);
       if (on_boundary[static_cast<std::size_t>(e.vertex)]) continue;  // an earlier dart of this round reached it
       const int s = src.side[static_cast<std::size_t>(e.vertex)];

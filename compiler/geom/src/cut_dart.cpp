@@ -11,7 +11,8 @@ namespace weave::geom {
 
 DartCut cut_dart(const Mesh& m, const std::vector<int>& path) {
   WEAVE_ASSERT(path.size() >= 2, "a dart needs at least one edge");
-  detail::Topology t(m);
+  const auto shared = detail::shared_topology(m);
+  const detail::Topology& t = *shared;
   auto on_boundary = detail::boundary_vertices(m, t);
   WEAVE_ASSERT(on_boundary[static_cast<std::size_t>(path.back())], "a dart ends on the boundary");
   DartCut out;

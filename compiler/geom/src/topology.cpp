@@ -7,6 +7,7 @@
 #include <mutex>
 
 #include <Eigen/Geometry>
+#include <tbb/parallel_invoke.h>
 
 namespace weave::geom::detail {
 
@@ -81,27 +82,38 @@ Topology::Topology(const Mesh& m) {
 void Topology::vertex_rows(const Mesh& m) {
   const int nf = m.faces();
   const auto snv = static_cast<std::size_t>(m.vertices());
-  // Vertex -> faces and vertex -> edges rows, counted then filled in place (no pair arrays).
-  vertex_faces.start.assign(snv + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) ++vertex_faces.start[static_cast<std::size_t>(m.F(f, i)) + 1];
-  for (std::size_t v = 0; v < snv; ++v) vertex_faces.start[v + 1] += vertex_faces.start[v];
-  vertex_faces.items.resize(static_cast<std::size_t>(nf) * 3);
-  {
-    std::vector<int> fill(vertex_faces.start.begin(), vertex_faces.start.end() - 1);
+  // Vertex -> faces and vertex -> edges rows, counted then filled in place (no pair arrays);
+  // independent, so one core each on a large mesh.
+  auto faces_rows = [&] {
+    vertex_faces.start.assign(snv + 1, 0);
     for (int f = 0; f < nf; ++f)
-      for (int i = 0; i < 3; ++i) vertex_faces.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
-  }
-  vertex_edges.start.assign(snv + 1, 0);
-  for (const auto& ed : edges) ++vertex_edges.start[static_cast<std::size_t>(ed[0]) + 1], ++vertex_edges.start[static_cast<std::size_t>(ed[1]) + 1];
-  for (std::size_t v = 0; v < snv; ++v) vertex_edges.start[v + 1] += vertex_edges.start[v];
-  vertex_edges.items.resize(edges.size() * 2);
-  {
-    std::vector<int> fill(vertex_edges.start.begin(), vertex_edges.start.end() - 1);
-    for (std::size_t e = 0; e < edges.size(); ++e) {
-      vertex_edges.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[e][0])]++)] = static_cast<int>(e);
-      vertex_edges.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[e][1])]++)] = static_cast<int>(e);
+      for (int i = 0; i < 3; ++i) ++vertex_faces.start[static_cast<std::size_t>(m.F(f, i)) + 1];
+    for (std::size_t v = 0; v < snv; ++v) vertex_faces.start[v + 1] += vertex_faces.start[v];
+    vertex_faces.items.resize(static_cast<std::size_t>(nf) * 3);
+    {
+      std::vector<int> fill(vertex_faces.start.begin(), vertex_faces.start.end() - 1);
+      for (int f = 0; f < nf; ++f)
+        for (int i = 0; i < 3; ++i) vertex_faces.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
     }
+  };
+  auto edges_rows = [&] {
+    vertex_edges.start.assign(snv + 1, 0);
+    for (const auto& ed : edges) ++vertex_edges.start[static_cast<std::size_t>(ed[0]) + 1], ++vertex_edges.start[static_cast<std::size_t>(ed[1]) + 1];
+    for (std::size_t v = 0; v < snv; ++v) vertex_edges.start[v + 1] += vertex_edges.start[v];
+    vertex_edges.items.resize(edges.size() * 2);
+    {
+      std::vector<int> fill(vertex_edges.start.begin(), vertex_edges.start.end() - 1);
+      for (std::size_t e = 0; e < edges.size(); ++e) {
+        vertex_edges.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[e][0])]++)] = static_cast<int>(e);
+        vertex_edges.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(edges[e][1])]++)] = static_cast<int>(e);
+      }
+    }
+  };
+  if (nf >= 20000) {
+    tbb::parallel_invoke(faces_rows, edges_rows);
+  } else {
+    faces_rows();
+    edges_rows();
   }
 }
 

@@ -100,7 +100,8 @@ std::pair<int, Vector2d> unfold(const Mesh& m, const detail::Topology& t, int f,
 // One Richardson level: a mesh, its sources and, for a signed field, each vertex's side (+1, -1,
 // 0 on the source); `label` is empty for an unsigned field.
 struct Level {
-  Mesh mesh;
+  std::unique_ptr<const Mesh> own;  // a subdivided level's mesh; the coarse one is the caller's
+  const Mesh* mesh = nullptr;
   std::vector<int> sources;
   std::vector<signed char> label;
 };
@@ -109,10 +110,11 @@ struct Level {
 // vertices keep their ids; the midpoint of edge e is vertex nv + e. Sources grow by the
 // midpoints of edges joining two sources; a midpoint takes the side of its edge's ends.
 Level subdivide(const Level& in, const detail::Topology& t) {
-  const Mesh& m = in.mesh;
+  const Mesh& m = *in.mesh;
   const int nv = m.vertices(), ne = static_cast<int>(t.edges.size());
   Level out;
-  Mesh& s = out.mesh;
+  auto made = std::make_unique<Mesh>();
+  Mesh& s = *made;
   s.V.resize(nv + ne, 3);
   s.V.topRows(nv) = m.V;
   for (int e = 0; e < ne; ++e)
@@ -127,6 +129,8 @@ Level subdivide(const Level& in, const detail::Topology& t) {
     s.F.row(4 * f + 2) << eb, ea, c;
     s.F.row(4 * f + 3) << ea, eb, ec;
   }
+  out.mesh = made.get();
+  out.own = std::move(made);
   std::vector<char> is_src(static_cast<std::size_t>(nv), 0);
   for (int v : in.sources) is_src[static_cast<std::size_t>(v)] = 1;
   out.sources = in.sources;
@@ -207,9 +211,9 @@ Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vecto
 Eigen::VectorXd solve(const Level& level, const detail::Topology& t, bool point, int rings,
                       const std::atomic<bool>* cancel = nullptr) {
   std::vector<std::pair<int, double>> seeds;
-  if (point) seeds = point_seeds(level.mesh, t, level.sources[0], rings);
+  if (point) seeds = point_seeds(*level.mesh, t, level.sources[0], rings);
   else for (int v : level.sources) seeds.emplace_back(v, 0.0);
-  return march(level.mesh, t, seeds, level.label.empty() ? nullptr : &level.label, cancel);
+  return march(*level.mesh, t, seeds, level.label.empty() ? nullptr : &level.label, cancel);
 }
 
 }  // namespace
@@ -243,7 +247,7 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   st.sources = sources;
   st.side = side;
   Level base;
-  base.mesh = m;
+  base.mesh = &m;
   base.sources = sources;
   if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
   const auto shared = detail::shared_topology(m);
@@ -262,12 +266,12 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   tbb::task_group coarse_group, quarter_group;
   coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2); });
   st.fine = subdivide(base, tm);
-  st.tf.emplace(detail::Topology::of_subdivision(base.mesh, tm, st.fine.mesh));
+  st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
   if (expect_refine && may_refine)
     quarter_group.run([&] {
       Level finer = subdivide(st.fine, *st.tf);
       if (not_needed) return;
-      const auto tq = detail::Topology::of_subdivision(st.fine.mesh, *st.tf, finer.mesh);
+      const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
       if (not_needed) return;
       st.quarter = solve(finer, tq, st.point, 8, &not_needed);
     });
@@ -309,7 +313,7 @@ void GeodesicField::finish() {
   if (st.complete) return;
   if (st.quarter.size() <= st.nv) {
     const Level finer = subdivide(st.fine, *st.tf);
-    const auto tq = detail::Topology::of_subdivision(st.fine.mesh, *st.tf, finer.mesh);
+    const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
     st.quarter = solve(finer, tq, st.point, 8);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));

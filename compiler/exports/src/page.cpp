@@ -66,10 +66,18 @@ std::string script_json(const json& j) {
 
 // A script body inlined into <script>: it must not close the element early.
 std::string_view checked_script(std::string_view js, const char* what) {
-  std::string lower(js.size(), ' ');
-  std::transform(js.begin(), js.end(), lower.begin(), [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
-  WEAVE_ASSERT(lower.find("</script") == std::string::npos && lower.find("<!--") == std::string::npos,
-               fmt::format("{} cannot be inlined: it contains </script or <!--", what));
+  // Case-insensitive search from each '<' (found by memchr), not over a lowered copy of the whole
+  // script (three.js is 600 kB, inlined on every page).
+  auto at = [&js](std::size_t i, std::string_view lower) {
+    if (js.size() - i < lower.size()) return false;
+    for (std::size_t k = 0; k < lower.size(); ++k)
+      if (std::tolower(static_cast<unsigned char>(js[i + k])) != lower[k]) return false;
+    return true;
+  };
+  bool bad = false;
+  for (std::size_t i = js.find('<'); i != std::string_view::npos && !bad; i = js.find('<', i + 1))
+    bad = at(i, "</script") || at(i, "<!--");
+  WEAVE_ASSERT(!bad, fmt::format("{} cannot be inlined: it contains </script or <!--", what));
   return js;
 }
 

@@ -2,6 +2,7 @@
 #include "weave/geom/cut_source.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -27,6 +28,7 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
   const auto shared = detail::shared_topology(m);
   const detail::Topology& t = *shared;
   std::vector<Eigen::Vector3d> V;
+  V.reserve(static_cast<std::size_t>(m.vertices()) + t.edges.size() / 8);
   for (int v = 0; v < m.vertices(); ++v) V.push_back(m.vertex(v));
   std::vector<double> fv(f.data(), f.data() + f.size());
   std::vector<int> edge_vertex(t.edges.size(), -1);
@@ -41,7 +43,17 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     }
   }
   std::vector<Eigen::Vector3i> F;
-  auto tri = [&](const std::vector<int>& poly) {
+  F.reserve(static_cast<std::size_t>(m.faces()) + static_cast<std::size_t>(m.faces()) / 8);
+  // A face with its crossings is a polygon of at most 5 corners, kept on the stack (no allocation
+  // per face); its two sides have at most 4.
+  struct Poly {
+    std::array<int, 5> v{};
+    std::size_t n = 0;
+    std::size_t size() const { return n; }
+    int operator[](std::size_t i) const { return v[i]; }
+    void push_back(int x) { v[n++] = x; }
+  };
+  auto tri = [&](const Poly& poly) {
     if (poly.size() == 3) {
       F.emplace_back(poly[0], poly[1], poly[2]);
     } else if (poly.size() == 4) {  // shorter diagonal
@@ -59,7 +71,7 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     }
   };
   for (int fc = 0; fc < m.faces(); ++fc) {
-    std::vector<int> poly;
+    Poly poly;
     for (int i = 0; i < 3; ++i) {
       poly.push_back(m.F(fc, i));
       int e = t.face_edges(fc, (i + 2) % 3);  // edge from corner i to corner i+1
@@ -69,14 +81,17 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
       tri(poly);
       continue;
     }
-    std::vector<int> zeros;
+    std::array<std::size_t, 5> zeros{};
+    std::size_t nz = 0;
     for (std::size_t i = 0; i < poly.size(); ++i)
-      if (fv[static_cast<std::size_t>(poly[i])] == 0.0) zeros.push_back(static_cast<int>(i));
-    WEAVE_ASSERT(zeros.size() == 2, "a face crossed by a plane has two points on it");
-    std::size_t i = static_cast<std::size_t>(zeros[0]), j = static_cast<std::size_t>(zeros[1]);
-    std::vector<int> p1(poly.begin() + static_cast<std::ptrdiff_t>(i), poly.begin() + static_cast<std::ptrdiff_t>(j) + 1);
-    std::vector<int> p2(poly.begin() + static_cast<std::ptrdiff_t>(j), poly.end());
-    p2.insert(p2.end(), poly.begin(), poly.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      if (fv[static_cast<std::size_t>(poly[i])] == 0.0 && nz < zeros.size()) zeros[nz++] = i;
+    WEAVE_ASSERT(nz == 2, "a face crossed by a plane has two points on it");
+    const std::size_t i = zeros[0], j = zeros[1];
+    Poly p1, p2;  // poly[i..j] and poly[j..end) + poly[0..i]
+    for (std::size_t k = i; k <= j; ++k) p1.push_back(poly[k]);
+    for (std::size_t k = j; k < poly.size(); ++k) p2.push_back(poly[k]);
+    for (std::size_t k = 0; k <= i; ++k) p2.push_back(poly[k]);
+    WEAVE_ASSERT(p1.size() <= 4 && p2.size() <= 4, "plane cut produced a polygon with more than 4 corners");
     tri(p1);
     tri(p2);
   }

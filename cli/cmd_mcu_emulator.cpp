@@ -63,7 +63,7 @@ void register_mcu_emulator(Registry& r) {
   app->add_option("--socket", c->o.socket, "listen on this Unix socket path")->required()->type_name("PATH");
   app->add_flag("--native", c->o.native, "run the native build of the firmware instead of QEMU");
   app->add_option("--speed", c->o.speed, "motions take machine time / X of real time (default 0: instantly)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(speed_validator())
       ->type_name("X");
   app->add_option("--faults", c->faults, "inject faults on the wire: drop=P,corrupt=P,dup=P,delay=MS,seed=N")
       ->type_name("SPEC");

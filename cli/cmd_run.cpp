@@ -72,7 +72,7 @@ int run_job(const RunOptions& o) {
   runtime::Progress progress(job, stderr, ::isatty(STDERR_FILENO) != 0, o.speed);
   if (!o.quiet) {
     try {
-      progress.set_estimate(runtime::dry_run(job, profile).machine_seconds);
+      progress.set_estimate(runtime::dry_run(job, profile).estimated_minutes * 60, profile.timings.inlay_s);
     } catch (const diag::UserError&) {
       // The real run reports the violation with its context; the bar extrapolates meanwhile.
     }

@@ -49,6 +49,12 @@ struct MachineOptions {
   std::string pins;        ///< gpio: pin map JSON
 };
 
+/// --speed X: 0 (as fast as possible) or kMinSpeed..kMaxSpeed times the real machine; the
+/// message names the range. Shared by run, repl and mcu-emulator.
+inline constexpr double kMinSpeed = 1e-3;
+inline constexpr double kMaxSpeed = 1e6;
+CLI::Validator speed_validator();
+
 /// Adds --backend, --profile, --speed, --machine-warps, --state, --device and --pins bound to `m`.
 void add_machine_options(CLI::App* app, MachineOptions& m);
 

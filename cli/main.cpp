@@ -8,6 +8,7 @@
 
 #include "command.hpp"
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/hal/backends.hpp"
 #include "weave/runtime/load.hpp"
 
@@ -25,38 +26,34 @@ const Action* Registry::selected() const {
   return nullptr;
 }
 
-namespace {
-
-/// --speed X: a finite number > 0.
 CLI::Validator speed_validator() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
-        double x = 0;
+        double x = -1;
         std::size_t used = 0;
         try {
           x = std::stod(v, &used);
         } catch (const std::exception&) {
           used = 0;
         }
-        if (used != v.size() || !(x > 0) || !std::isfinite(x))
-          return "--speed must be a finite number greater than 0 (X times faster than the real machine; omit it to "
-                 "run instantly), got `" + v + "`";
+        if (used != v.size() || !(x == 0 || (x >= kMinSpeed && x <= kMaxSpeed)))
+          return fmt::format("must be 0 (as fast as possible) or from {} to {} (X times faster than the real "
+                             "machine), got `{}`",
+                             diag::number(kMinSpeed), diag::number(kMaxSpeed), v);
         return "";
       },
-      "X > 0");
+      fmt::format("0 or {}..{}", diag::number(kMinSpeed), diag::number(kMaxSpeed)));
 }
-
-}  // namespace
 
 void add_machine_options(CLI::App* app, MachineOptions& m) {
   app->add_option("--backend", m.backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
   app->add_option("--profile", m.profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
-  app->add_option("--speed", m.speed, "sim, gpio virtual chip: play X times faster than the real machine (default: instantly)")
+  app->add_option("--speed", m.speed, "sim, gpio virtual chip: play X times faster than the real machine, 0.001..1000000 (default 0: instantly)")
       ->check(speed_validator())
       ->type_name("X");
   app->add_option("--machine-warps", m.machine_warps,
-                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
-      ->check(CLI::PositiveNumber)
+                  "the machine's width in warps, 1..1000000 (wins over everything; default: --profile's `warps`, else the backend's own width (gpio, mcu), else the file's @machine warps=N, else 100); a job narrower than the machine runs with the other warps held")
+      ->check(CLI::Range(1, 1'000'000))
       ->type_name("N");
   app->add_option("--state", m.state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
   app->add_option("--device", m.device,
@@ -64,7 +61,7 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
                   "virtual:TRACE.vcd (virtual chip, VCD trace)")
       ->type_name("DEV");
   app->add_option("--baud", m.baud, "mcu: serial rate of a /dev/tty device (default 115200)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(50, 10'000'000))
       ->type_name("N");
   app->add_option("--pins", m.pins, "gpio: the rig's pin map (JSON, docs/gpio.md; default: the documented wiring)")
       ->type_name("PINS.json");

@@ -5,6 +5,7 @@ set(WEAVE_DIAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/load_source.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_lock.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/numbers.cpp
 )
 # Exported so that tests/lang can build a sanitized copy of the front end (with its diagnostics).
 set(WEAVE_DIAG_SOURCES ${WEAVE_DIAG_SOURCES} CACHE INTERNAL "sources of weave::diag")

@@ -10,8 +10,34 @@
 #include <nlohmann/json.hpp>
 
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/numbers.hpp"
 
 namespace weave::hal {
+
+std::span<const ProfileKey> Profile::keys() {
+  static const ProfileKey table[] = {
+      {"warps", "", 1, 10000},
+      {"stitch_width_mm", "mm", 0.1, 50},
+      {"stitch_height_mm", "mm", 0.1, 50},
+      {"stitch_height_min_mm", "mm", 0.1, 50},
+      {"stitch_height_max_mm", "mm", 0.1, 50},
+      {"timings_s.reset", "s", 0.001, 3600},
+      {"timings_s.home", "s", 0.001, 3600},
+      {"timings_s.park", "s", 0.001, 3600},
+      {"timings_s.platform", "s", 0.001, 3600},
+      {"timings_s.solenoids", "s", 0.001, 3600},
+      {"timings_s.beam_per_mm", "s per mm", 0.001, 3600},
+      {"timings_s.reed_to_middle", "s", 0.001, 3600},
+      {"timings_s.reed_under_clamp", "s", 0.001, 3600},
+      {"timings_s.reed_back", "s", 0.001, 3600},
+      {"timings_s.blade", "s", 0.001, 3600},
+      {"timings_s.limiters", "s", 0.001, 3600},
+      {"timings_s.clamp", "s", 0.001, 3600},
+      {"timings_s.shuttle_travel", "s", 0.001, 3600},
+      {"timings_s.inlay", "s", 0.001, 86400},
+  };
+  return table;
+}
 
 Profile Profile::load(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -26,23 +52,36 @@ Profile Profile::load(const std::string& path) {
   }
   if (!j.is_object()) throw diag::UserError(fmt::format("{}: machine profile must be a JSON object", path));
   Profile p;
+  // Every number has a physical range (Profile::keys(), docs/runtime.md): a value outside it
+  // is refused naming the key and the range, so no estimate can overflow to inf.
   auto number = [&](const nlohmann::json& v, const std::string& key) {
-    if (!v.is_number() || !(v.get<double>() > 0))
-      throw diag::UserError(fmt::format("{}: profile key `{}` must be a positive number", path, key));
-    return v.get<double>();
+    const ProfileKey* k = nullptr;
+    for (const ProfileKey& c : keys())
+      if (c.key == key) k = &c;
+    if (!k) throw diag::InternalError("profile key `" + key + "` has no range in Profile::keys()");
+    const bool integer = k->unit.empty();
+    const bool is_num = integer ? v.is_number_integer() : v.is_number();
+    const double x = is_num ? v.get<double>() : 0;
+    if (!is_num || !(x >= k->min && x <= k->max))
+      throw diag::UserError(fmt::format("{}: profile key `{}` must be {} in {}{}", path, key,
+                                        integer ? "an integer" : "a number", diag::range(k->min, k->max, k->unit),
+                                        is_num ? fmt::format(", not {}", diag::number(x, 6)) : ""));
+    return x;
   };
   for (const auto& [key, v] : j.items()) {
     if (key == "name") {
       if (!v.is_string()) throw diag::UserError(fmt::format("{}: profile key `name` must be a string", path));
       p.name = v.get<std::string>();
     } else if (key == "warps") {
-      if (!v.is_number_integer() || v.get<int>() <= 0 || v.get<int>() > 10000)
-        throw diag::UserError(fmt::format("{}: profile key `warps` must be an integer 1..10000", path));
-      p.warps = v.get<int>();
+      p.warps = static_cast<int>(number(v, key));
     } else if (key == "stitch_width_mm") {
       p.stitch_width_mm = number(v, key);
     } else if (key == "stitch_height_mm") {
       p.stitch_height_mm = number(v, key);
+    } else if (key == "stitch_height_min_mm") {
+      p.stitch_height_min_mm = number(v, key);
+    } else if (key == "stitch_height_max_mm") {
+      p.stitch_height_max_mm = number(v, key);
     } else if (key == "timings_s") {
       if (!v.is_object()) throw diag::UserError(fmt::format("{}: profile key `timings_s` must be an object", path));
       Timings& t = p.timings;
@@ -66,10 +105,18 @@ Profile Profile::load(const std::string& path) {
         *slot = number(tv, "timings_s." + tk);
       }
     } else {
-      throw diag::UserError(fmt::format(
-          "{}: unknown profile key `{}` (known: name, warps, stitch_width_mm, stitch_height_mm, timings_s)", path, key));
+      throw diag::UserError(fmt::format("{}: unknown profile key `{}` (known: name, warps, stitch_width_mm, "
+                                        "stitch_height_mm, stitch_height_min_mm, stitch_height_max_mm, timings_s)",
+                                        path, key));
     }
   }
+  if (p.stitch_height_min_mm > p.stitch_height_max_mm)
+    throw diag::UserError(fmt::format("{}: stitch_height_min_mm {} is more than stitch_height_max_mm {}", path,
+                                      diag::mm(p.stitch_height_min_mm), diag::mm(p.stitch_height_max_mm)));
+  if (p.stitch_height_mm < p.stitch_height_min_mm || p.stitch_height_mm > p.stitch_height_max_mm)
+    throw diag::UserError(fmt::format("{}: stitch_height_mm {} is outside the machine's stitch height range {}", path,
+                                      diag::mm(p.stitch_height_mm),
+                                      diag::range(p.stitch_height_min_mm, p.stitch_height_max_mm, "mm")));
   return p;
 }
 

@@ -13,6 +13,7 @@
 #include <fmt/core.h>
 
 #include "weave/diag/diagnostics.hpp"
+#include "weave/runtime/report.hpp"
 
 namespace weave::runtime {
 
@@ -22,10 +23,15 @@ std::atomic<int> g_interrupts{0};
 
 extern "C" void on_sigint(int) { g_interrupts.fetch_add(1); }
 
+// H:MM:SS, or "Dd HH:MM:SS" from a day on; negative and NaN read 0, and anything beyond
+// 9999 days (a tiny --speed) reads ">9999d" rather than overflowing.
 std::string clock_text(double seconds) {
-  if (seconds < 0) seconds = 0;
+  if (!(seconds > 0)) seconds = 0;
+  if (seconds >= 9999.0 * 86400) return ">9999d";
   const auto s = static_cast<long long>(seconds + 0.5);
-  return fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60);
+  const std::string hms = fmt::format("{:02}:{:02}", (s / 60) % 60, s % 60);
+  if (s >= 86400) return fmt::format("{}d {:02}:{}", s / 86400, (s / 3600) % 24, hms);
+  return fmt::format("{}:{}", s / 3600, hms);
 }
 
 const char* kind_word(Event::Kind k) {
@@ -83,7 +89,10 @@ void CommandLog::event(const Event& e, const hal::MachineState& machine) {
 Progress::Progress(const Job& job, std::FILE* out, bool terminal, double speed)
     : job_(job), out_(out), terminal_(terminal), speed_(speed), t0_(std::chrono::steady_clock::now()) {}
 
-void Progress::set_estimate(double machine_total_s) { machine_total_s_ = machine_total_s; }
+void Progress::set_estimate(double job_total_s, double inlay_s) {
+  machine_total_s_ = job_total_s;
+  inlay_s_ = inlay_s;
+}
 
 void Progress::event(const Event& e, const Executor& ex, const hal::MachineState& machine) {
   if (e.kind != Event::Kind::done || !e.step || e.step->op != wcode::Op::shuttle) return;
@@ -92,15 +101,18 @@ void Progress::event(const Event& e, const Executor& ex, const hal::MachineState
   const int total = job_.rows;
   const double pct = total > 0 ? 100.0 * done / total : 100.0;
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  const double machine_total = machine_total_s_ > 0 ? machine_total_s_ : machine.clock_s / done * total;
-  const double machine_left = std::max(0.0, machine_total - machine.clock_s);
+  // The job's own time (runtime::job_seconds: no interruptions, in-lays included), so that a
+  // resumed run ends at its estimate, never beyond it.
+  const double so_far = job_seconds(ex, machine, inlay_s_);
+  const double machine_total = machine_total_s_ > 0 ? std::max(machine_total_s_, so_far) : so_far / done * total;
+  const double machine_left = std::max(0.0, machine_total - so_far);
   double eta = 0;
   if (speed_ > 0)
     eta = machine_left / speed_;
   else if (done > rows_at_start_)
     eta = elapsed / (done - rows_at_start_) * (total - done);
   const std::string tail = fmt::format(" {:5.1f}%  elapsed {}  ETA {}  (machine time {:.1f} of {:.1f} min)", pct,
-                                       clock_text(elapsed), clock_text(eta), machine.clock_s / 60, machine_total / 60);
+                                       clock_text(elapsed), clock_text(eta), so_far / 60, machine_total / 60);
   if (terminal_) {
     constexpr int width = 24;
     const int filled = total > 0 ? done * width / total : width;

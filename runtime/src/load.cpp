@@ -14,6 +14,8 @@ void read_machine(const wcode::Program& program, hal::Profile& profile) {
     if (!d) continue;
     if (d->name == "machine") {
       if (auto name = d->text("name")) profile.name = *name;
+      if (auto lo = d->number("height_min_mm")) profile.stitch_height_min_mm = *lo;
+      if (auto hi = d->number("height_max_mm")) profile.stitch_height_max_mm = *hi;
     } else if (d->name == "timing") {
       hal::PhaseTimings t = profile.phases();
       const std::pair<const char*, double*> keys[] = {

@@ -6,6 +6,8 @@
 
 #include <fmt/core.h>
 
+#include "weave/diag/numbers.hpp"
+
 namespace weave::runtime {
 
 using hal::Motion;
@@ -98,9 +100,15 @@ Job plan(const wcode::Program& program, const hal::Profile& profile, diag::Sourc
       };
       if (d->name == "stitch") {
         if (auto w = number("width_mm"); w && std::fabs(*w - profile.stitch_width_mm) > 1e-9)
-          throw fail(d->line, fmt::format("@stitch width_mm={:g} but machine `{}` has a fixed reed pitch of {:g} mm",
-                                          *w, profile.name, profile.stitch_width_mm));
-        if (auto h = number("height_mm")) stitch_height = *h;
+          throw fail(d->line, fmt::format("@stitch width_mm={} but machine `{}` has a fixed reed pitch of {}",
+                                          diag::number(*w), profile.name, diag::mm(profile.stitch_width_mm)));
+        if (auto h = number("height_mm")) {
+          if (*h < profile.stitch_height_min_mm || *h > profile.stitch_height_max_mm)
+            throw fail(d->line, fmt::format("@stitch height_mm={} is outside machine `{}`'s stitch height range {}",
+                                            diag::number(*h), profile.name,
+                                            diag::range(profile.stitch_height_min_mm, profile.stitch_height_max_mm, "mm")));
+          stitch_height = *h;
+        }
       } else if (d->name == "row") {
         next_weft = number("length_mm").value_or(-1);
       } else if (d->name == "machine") {
@@ -109,9 +117,8 @@ Job plan(const wcode::Program& program, const hal::Profile& profile, diag::Sourc
           auto n = d->number("warps");
           if (!n || *n < 1 || std::floor(*n) != *n)
             throw fail(d->line, fmt::format("@machine warps={} must be a positive integer", w));
-          if (*n > profile.warps)
-            throw fail(d->line, fmt::format("the job was compiled for a machine with {:g} warps; machine `{}` has only {}",
-                                            *n, profile.name, profile.warps));
+          // A machine narrower than the one compiled for still runs the job when the job's own
+          // width fits (checked on its B/C lines above): the unused warps are held.
         }
       } else if (d->name == "pause" || d->name == "inlay") {
         Step p;

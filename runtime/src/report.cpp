@@ -6,24 +6,29 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include "weave/diag/numbers.hpp"
 #include "weave/hal/backends.hpp"
 
 namespace weave::runtime {
 namespace {
 
 // The operator's in-lay time of every @inlay the run has passed (part of the job's estimate).
-double inlay_seconds(const Executor& ex, const hal::Profile& profile) {
+double inlay_seconds(const Executor& ex, double inlay_s) {
   const Job& job = ex.job();
   int inlays = 0;
   for (std::size_t i = 0; i < job.steps.size() && i < ex.position(); ++i)
     if (job.steps[i].kind == Step::Kind::pause && job.steps[i].text.rfind("@inlay", 0) == 0) ++inlays;
-  return inlays * profile.timings.inlay_s;
+  return inlays * inlay_s;
 }
 
 }  // namespace
 
+double job_seconds(const Executor& ex, const hal::MachineState& state, double inlay_s) {
+  return state.clock_s - ex.interruption_seconds() + inlay_seconds(ex, inlay_s);
+}
+
 double estimated_minutes(const Executor& ex, const hal::Machine& machine) {
-  return (machine.state().clock_s - ex.interruption_seconds() + inlay_seconds(ex, machine.profile())) / 60.0;
+  return job_seconds(ex, machine.state(), machine.profile().timings.inlay_s) / 60.0;
 }
 
 std::string report_json(const Executor& ex, const hal::Machine& machine, const std::string& error) {
@@ -87,7 +92,8 @@ std::string report_json(const Executor& ex, const hal::Machine& machine, const s
     }
     j["resumed"] = rj;
   }
-  return j.dump(2) + "\n";
+  diag::tidy_numbers(j);
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
 }
 
 DryRun dry_run(const Job& job, const hal::Profile& profile) {
@@ -101,7 +107,7 @@ DryRun dry_run(const Job& job, const hal::Profile& profile) {
   d.machine = profile.name;
   d.rows = ex.rows_woven();
   d.machine_seconds = s.clock_s - ex.interruption_seconds();
-  d.estimated_minutes = (d.machine_seconds + inlay_seconds(ex, profile)) / 60.0;
+  d.estimated_minutes = job_seconds(ex, s, profile.timings.inlay_s) / 60.0;
   d.seconds_per_row = d.rows > 0 ? d.machine_seconds / d.rows : 0.0;
   const auto first = s.paid_out_mm.begin();
   const auto last = first + std::min<std::ptrdiff_t>(job.warps, static_cast<std::ptrdiff_t>(s.paid_out_mm.size()));
@@ -114,9 +120,10 @@ DryRun dry_run(const Job& job, const hal::Profile& profile) {
 }
 
 std::string dry_run_summary(const DryRun& d) {
-  return fmt::format("dry run: {} rows on `{}`, estimated {:.1f} min ({:.1f} s/row), warp {:g}..{:g} mm per thread, "
-                     "weft {:g} mm",
-                     d.rows, d.machine, d.estimated_minutes, d.seconds_per_row, d.warp_min_mm, d.warp_max_mm, d.weft_mm);
+  return fmt::format("dry run: {} on `{}`, estimated {} min ({} s/row), warp {} per thread, weft {}",
+                     diag::count(d.rows, "row"), d.machine, diag::number(d.estimated_minutes, 1),
+                     diag::number(d.seconds_per_row, 1), diag::range(d.warp_min_mm, d.warp_max_mm, "mm", 2),
+                     diag::mm(d.weft_mm));
 }
 
 }  // namespace weave::runtime

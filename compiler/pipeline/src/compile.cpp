@@ -12,6 +12,7 @@
 
 #include "weave/compiler/length_control.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/diag/suggest.hpp"
 #include "weave/pipeline/fit_to_machine.hpp"
 #include "piece_exports.hpp"
@@ -155,7 +156,8 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.weft_rows = rows;
   made.out.weaving_minutes = rep.estimated_weaving_min;
   made.out.report = to_json(rep);
-  made.report = made.out.report.dump(2) + "\n";
+  diag::tidy_numbers(made.out.report);
+  made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, shape.stitch_mesh ? &*shape.stitch_mesh : nullptr, made.out.report,
                                p.name + ".report.json");
   return made;

@@ -18,6 +18,8 @@ hal::Profile profile_of(const lang::Machine& m) {
   p.name = m.name;
   p.warps = m.warps;
   p.stitch_width_mm = m.reed_pitch_mm;
+  p.stitch_height_min_mm = m.stitch_height_min_mm;
+  p.stitch_height_max_mm = m.stitch_height_max_mm;
   const lang::MachineTimings& t = m.timings;
   p.set_phases({t.init_ms, t.lift_ms, t.release_ms_per_mm, t.shuttle_ms, t.beat_ms, t.end_ms, t.inlay_ms});
   return p;
@@ -45,6 +47,12 @@ wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang:
   job.machine_name = machine.name;
   job.machine_warps = machine.warps;
   job.pitch_mm = machine.reed_pitch_mm;
+  const hal::Profile prototype = hal::Profile::prototype();
+  if (machine.stitch_height_min_mm != prototype.stitch_height_min_mm ||
+      machine.stitch_height_max_mm != prototype.stitch_height_max_mm) {
+    job.stitch_height_min_mm = machine.stitch_height_min_mm;
+    job.stitch_height_max_mm = machine.stitch_height_max_mm;
+  }
   job.header_directives.push_back(timing_directive(profile_of(machine)));
   job.stitch_width_mm = p.stitch_width_mm;
   job.stitch_height_mm = p.stitch_height_mm;

@@ -54,6 +54,8 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
     if (!job.machine_name.empty()) a.emplace_back("name", job.machine_name);
     if (job.machine_warps > 0) a.emplace_back("warps", std::to_string(job.machine_warps));
     if (job.pitch_mm) a.emplace_back("pitch_mm", mm(*job.pitch_mm));
+    if (job.stitch_height_min_mm) a.emplace_back("height_min_mm", mm(*job.stitch_height_min_mm));
+    if (job.stitch_height_max_mm) a.emplace_back("height_max_mm", mm(*job.stitch_height_max_mm));
     out.emplace_back(directive("machine", std::move(a)));
   }
   for (const auto& d : job.header_directives) out.emplace_back(Directive{d.name, d.args, 0});

@@ -5,12 +5,12 @@
 
 #include <fmt/core.h>
 
+#include "weave/diag/numbers.hpp"
+
 namespace weave::wcode::detail {
 
-/// "1 warp", "3 warps": `n` and the noun, plural unless n == 1.
-inline std::string count(long long n, const char* noun) {
-  return fmt::format("{} {}{}", n, noun, n == 1 ? "" : "s");
-}
+/// "1 warp", "3 warps": the one formatter of counts (weave/diag/numbers.hpp).
+using diag::count;
 
 /// "row 4" when lo == hi, else "rows 2-5".
 inline std::string span(const char* noun, int lo, int hi) {

@@ -1,7 +1,9 @@
 // The machine profile: geometry and the per-motion timing model (default: the paper's prototype, calibrated to Table 2).
 #pragma once
 
+#include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace weave::hal {
@@ -47,6 +49,15 @@ struct PhaseTimings {
   double inlay_ms = 0;
 };
 
+/// One number a JSON profile may set and its physical range (inclusive; `unit` empty = an
+/// integer count). Profile::keys() is the table docs/runtime.md lists.
+struct ProfileKey {
+  std::string_view key;   ///< as written in the file: "warps", "timings_s.shuttle_travel"
+  std::string_view unit;  ///< "mm", "s", "s per mm"; "" for a count
+  double min = 0;
+  double max = 0;
+};
+
 /// What the runtime and every backend need to know about the machine.
 /// The one model of the machine: the recipe's machine (compile), the W-code's @machine and
 /// @timing (check, run) and a --profile file are all read into this.
@@ -55,14 +66,21 @@ struct Profile {
   int warps = 100;                  ///< hooks = beams = maximal W-code width
   double stitch_width_mm = 2.0;     ///< reed pitch s_w (fixed by the reed)
   double stitch_height_mm = 2.0;    ///< s_h used when the job has no @stitch height_mm
+  /// The stitch heights the machine weaves (the recipe machine's stitch_height_min/max, the
+  /// same range `weave compile` checks); `@stitch height_mm=` outside it is refused by plan().
+  double stitch_height_min_mm = 0.5;
+  double stitch_height_max_mm = 4.0;
   Timings timings;
 
   /// The prototype of the paper (100 warps, 2 mm pitch, Table 2 timings).
   static Profile prototype() { return Profile{}; }
-  /// Reads a JSON profile; missing keys keep the prototype's values, unknown keys and
-  /// non-positive values are refused. Throws diag::UserError naming the file and key.
+  /// Reads a JSON profile; missing keys keep the prototype's values, unknown keys and values
+  /// outside their range (keys()) are refused. Throws diag::UserError naming the file, the
+  /// key and the range.
   static Profile load(const std::string& path);
 
+  /// Every number a profile file may set, with its range.
+  static std::span<const ProfileKey> keys();
   /// This profile's timings as the seven phases (what `@timing` writes).
   PhaseTimings phases() const;
   /// The motion timings scaled phase by phase so that each phase takes what `p` says (the

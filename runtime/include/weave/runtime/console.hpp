@@ -42,8 +42,10 @@ std::string utc_timestamp();
 class Progress {
 public:
   Progress(const Job& job, std::FILE* out, bool terminal, double speed);
-  /// The whole job's machine time (e.g. from a dry run); otherwise extrapolated per row.
-  void set_estimate(double machine_total_s);
+  /// The whole job's estimated time in seconds, in-lays included (a dry run's
+  /// estimated_minutes x 60), and the profile's time per in-lay; without it the total is
+  /// extrapolated per row. The line counts the job's time as runtime::job_seconds does.
+  void set_estimate(double job_total_s, double inlay_s);
   void event(const Event& e, const Executor& ex, const hal::MachineState& machine);
   /// Ends the in-place line (terminal) before other output.
   void finish();
@@ -54,6 +56,7 @@ private:
   bool terminal_;
   double speed_;
   double machine_total_s_ = 0;
+  double inlay_s_ = 0;
   std::chrono::steady_clock::time_point t0_;
   int rows_at_start_ = -1;
   bool drawn_ = false;

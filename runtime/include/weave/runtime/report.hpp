@@ -20,6 +20,9 @@ std::string report_json(const Executor& ex, const hal::Machine& machine, const s
 /// count it: the machine clock without the parks and restorings of interruptions, plus the
 /// operator's time for each in-lay woven (hal::Profile::timings.inlay_s).
 double estimated_minutes(const Executor& ex, const hal::Machine& machine);
+/// The same in seconds from the machine's `state` and the profile's in-lay time `inlay_s`:
+/// the one definition of "the job's time so far" (the progress line counts with it too).
+double job_seconds(const Executor& ex, const hal::MachineState& state, double inlay_s);
 
 /// What a dry run found.
 struct DryRun {

@@ -22,6 +22,10 @@ struct JobInfo {
   std::string machine_name = "prototype";
   int machine_warps = kPrototypeWarps;
   std::optional<double> pitch_mm = kPrototypePitchMm;
+  /// @machine height_min_mm= height_max_mm=: the machine's stitch height range, written only
+  /// when set (the job's pipeline sets them when they differ from the prototype's 0.5..4 mm).
+  std::optional<double> stitch_height_min_mm;
+  std::optional<double> stitch_height_max_mm;
 
   std::optional<double> stitch_width_mm;   ///< @stitch width_mm=
   std::optional<double> stitch_height_mm;  ///< @stitch height_mm= (release per C bit)

@@ -25,32 +25,45 @@ constexpr Rgb kMagenta{215, 0, 215};
 constexpr Rgb kBlue{40, 80, 220};
 constexpr Rgb kBackground{255, 255, 255};
 
-int cell_size(int rows, int cols, const ImageOptions& opt) {
-  int side = std::max(rows, cols);
-  int cell = std::max(1, opt.cell_px);
-  while (cell > 1 && static_cast<long long>(side) * cell + 1 > opt.max_side) --cell;
-  return cell;
+// How a map is drawn: `cell` pixels per drawn cell, and `step` map cells per drawn cell
+// along each axis (1, unless the map has more cells than `max_side` pixels: then it is
+// downscaled, each pixel showing one of its cells, so the picture always fits).
+struct Scale {
+  int cell = 1;
+  int step = 1;
+};
+
+Scale scale_for(int rows, int cols, const ImageOptions& opt) {
+  const long long side = std::max(rows, cols);
+  const long long max_side = std::max(16, opt.max_side);
+  Scale s;
+  s.cell = std::max(1, opt.cell_px);
+  while (s.cell > 1 && side * s.cell + 1 > max_side) --s.cell;
+  if (side > max_side) s.step = static_cast<int>((side + max_side - 1) / max_side);
+  return s;
 }
+
+int extent(int n, const Scale& s) { return (n + s.step - 1) / s.step * s.cell + (s.cell >= 3 ? 1 : 0); }
 
 // Draws a rows x cols grid of cells with its bottom-left corner at (x0, bottom y).
 template <typename At>
-void draw(Raster& r, int x0, int y_bottom, int rows, int cols, int cell, At at) {
+void draw(Raster& r, int x0, int y_bottom, int rows, int cols, const Scale& s, At at) {
+  const int cell = s.cell;
   const bool grid = cell >= 3;
-  const int h = rows * cell + (grid ? 1 : 0);
-  const int w = cols * cell + (grid ? 1 : 0);
+  const int h = extent(rows, s);
+  const int w = extent(cols, s);
   const int y0 = y_bottom - h;
   if (grid) r.fill(x0, y0, w, h, kGridColour);
   const int inner = grid ? cell - 1 : cell;
   const int off = grid ? 1 : 0;
+  const int drawn_rows = (rows + s.step - 1) / s.step;
   for (int i = 1; i <= rows; ++i)
     for (int j = 1; j <= cols; ++j) {
-      int x = x0 + (j - 1) * cell + off;
-      int y = y0 + (rows - i) * cell + off;  // row 1 at the bottom
+      int x = x0 + (j - 1) / s.step * cell + off;
+      int y = y0 + (drawn_rows - 1 - (i - 1) / s.step) * cell + off;  // row 1 at the bottom
       r.fill(x, y, inner, inner, at(i, j));
     }
 }
-
-int extent(int n, int cell) { return n * cell + (cell >= 3 ? 1 : 0); }
 
 auto knit_at(const KnitMap& k) {
   return [&k](int i, int j) { return colour(k.at(i, j)); };
@@ -81,30 +94,30 @@ Rgb colour(Weave w) {
 }
 
 std::string knit_map_png(const KnitMap& k, const ImageOptions& opt) {
-  int cell = cell_size(k.rows(), k.cols(), opt);
-  Raster r(extent(k.cols(), cell), extent(k.rows(), cell));
-  draw(r, 0, r.height, k.rows(), k.cols(), cell, knit_at(k));
+  const Scale s = scale_for(k.rows(), k.cols(), opt);
+  Raster r(extent(k.cols(), s), extent(k.rows(), s));
+  draw(r, 0, r.height, k.rows(), k.cols(), s, knit_at(k));
   return encode_png(r);
 }
 
 std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt) {
-  int cell = cell_size(w.rows(), w.cols(), opt);
-  Raster r(extent(w.cols(), cell), extent(w.rows(), cell));
-  draw(r, 0, r.height, w.rows(), w.cols(), cell, weave_at(w));
+  const Scale s = scale_for(w.rows(), w.cols(), opt);
+  Raster r(extent(w.cols(), s), extent(w.rows(), s));
+  draw(r, 0, r.height, w.rows(), w.cols(), s, weave_at(w));
   return encode_png(r);
 }
 
 std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt) {
-  int cell = cell_size(w.rows(), k.cols() + w.cols() + 2, opt);
-  const int margin = std::max(2, cell);
-  const int gap = std::max(4, 2 * cell);
-  const int wk = extent(k.cols(), cell);
-  const int ww = extent(w.cols(), cell);
-  const int h = extent(w.rows(), cell);
+  const Scale s = scale_for(w.rows(), k.cols() + w.cols() + 2, opt);
+  const int margin = std::max(2, s.cell);
+  const int gap = std::max(4, 2 * s.cell);
+  const int wk = extent(k.cols(), s);
+  const int ww = extent(w.cols(), s);
+  const int h = extent(w.rows(), s);
   Raster r(margin + wk + gap + ww + margin, margin + h + margin);
   r.fill(0, 0, r.width, r.height, kBackground);
-  draw(r, margin, margin + h, k.rows(), k.cols(), cell, knit_at(k));
-  draw(r, margin + wk + gap, margin + h, w.rows(), w.cols(), cell, weave_at(w));
+  draw(r, margin, margin + h, k.rows(), k.cols(), s, knit_at(k));
+  draw(r, margin + wk + gap, margin + h, w.rows(), w.cols(), s, weave_at(w));
   return encode_png(r);
 }
 

@@ -3,6 +3,8 @@
 
 #include <png.h>
 
+#include <fmt/core.h>
+
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::wcode {
@@ -14,10 +16,21 @@ void write_bytes(png_structp p, png_bytep data, png_size_t n) {
 }
 void flush_nothing(png_structp) {}
 
+// libpng's own handlers print to stderr; ours keep the message for our error instead
+// (errors) or drop it (warnings: nothing the user can act on).
+struct PngMessages {
+  std::string error;
+};
+[[noreturn]] void on_png_error(png_structp p, png_const_charp msg) {
+  if (auto* m = static_cast<PngMessages*>(png_get_error_ptr(p))) m->error = msg ? msg : "unknown libpng error";
+  png_longjmp(p, 1);
+}
+void on_png_warning(png_structp, png_const_charp) {}
+
 // Rows of `stride` bytes from `data`, top row first, as libpng takes them.
 bool encode_into(int width, int height, bool rgb, int bit_depth, const std::uint8_t* data, std::size_t stride,
-                 std::string& out) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+                 std::string& out, PngMessages& messages) {
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &messages, on_png_error, on_png_warning);
   if (!png) return false;
   png_infop info = png_create_info_struct(png);
   if (!info) {
@@ -43,12 +56,25 @@ bool encode_into(int width, int height, bool rgb, int bit_depth, const std::uint
   return true;
 }
 
+// A picture libpng refuses (in practice: too large) is the user's to change: an error that
+// says so, with libpng's reason and its limit, never an assertion.
+void encode_or_throw(int width, int height, bool rgb, int bit_depth, const std::uint8_t* data, std::size_t stride,
+                     std::string& out) {
+  if (width > kMaxPngSide || height > kMaxPngSide)
+    throw diag::UserError(fmt::format("cannot write a {} x {} pixel picture: PNG pictures are limited to {} pixels a "
+                                      "side; leave out the picture or draw a smaller part",
+                                      width, height, kMaxPngSide));
+  PngMessages messages;
+  if (!encode_into(width, height, rgb, bit_depth, data, stride, out, messages))
+    throw diag::UserError(fmt::format("cannot encode the {} x {} pixel picture: {}", width, height,
+                                      messages.error.empty() ? "libpng failed" : messages.error));
+}
+
 }  // namespace
 
 std::string encode_png(const Raster& r) {
   std::string out;
-  WEAVE_ASSERT(encode_into(r.width, r.height, true, 8, r.px.data(), static_cast<std::size_t>(r.width) * 3, out),
-               "libpng could not encode the picture");
+  encode_or_throw(r.width, r.height, true, 8, r.px.data(), static_cast<std::size_t>(r.width) * 3, out);
   return out;
 }
 
@@ -61,8 +87,7 @@ std::string encode_png(const RawImage& image) {
                    image.data.size() == image.stride() * static_cast<std::size_t>(image.height),
                "encode_png needs 8-bit RGB or 1/8-bit gray rows of the image's size");
   std::string out;
-  WEAVE_ASSERT(encode_into(image.width, image.height, image.rgb, image.bit_depth, image.data.data(), image.stride(), out),
-               "libpng could not encode the picture");
+  encode_or_throw(image.width, image.height, image.rgb, image.bit_depth, image.data.data(), image.stride(), out);
   return out;
 }
 

@@ -29,7 +29,12 @@ struct Raster {
   }
 };
 
-/// PNG bytes of `r` (8-bit RGB). An encoder failure is an InternalError.
+/// The widest and tallest picture written (libpng's own default user limit): a larger one is
+/// refused with a UserError that names it.
+inline constexpr int kMaxPngSide = 1'000'000;
+
+/// PNG bytes of `r` (8-bit RGB). A picture libpng refuses is a diag::UserError with its reason
+/// (libpng's messages never reach stderr).
 std::string encode_png(const Raster& r);
 
 }  // namespace weave::wcode

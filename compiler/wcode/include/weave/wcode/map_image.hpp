@@ -34,11 +34,14 @@ struct RawImage {
 };
 
 /// PNG bytes of `image` (libpng, in memory). Precondition: the sizes agree (InternalError otherwise).
+/// A picture wider or taller than 1000000 pixels, or one libpng refuses, is a diag::UserError.
 std::string encode_png(const RawImage& image);
 
 struct ImageOptions {
   /// Side of one cell in pixels, grid line included. Large maps shrink it so the
-  /// picture stays within `max_side` pixels (down to 1 px, where the grid is dropped).
+  /// picture stays within `max_side` pixels (down to 1 px, where the grid is dropped);
+  /// a map with more cells than `max_side` is downscaled (one pixel shows one of several
+  /// cells), so the picture never exceeds about `max_side` pixels a side.
   int cell_px = 8;
   int max_side = 8192;
 };

@@ -1,5 +1,6 @@
 // Analyzer: pieces (shape, stitch, machine, materials, warps, in-lays, darts) and their checks.
 #include "analyzer.hpp"
+#include <map>
 
 namespace weave::lang::analysis {
 
@@ -143,6 +144,7 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
   }
 
   // Repeatable statements.
+  std::map<std::pair<std::string, int>, Pos> inlay_rows;  // (material, row) -> where first given
   for (const auto& st : d.body) {
     try {
       if (st.kind == ast::Statement::Kind::warp_select) {
@@ -190,8 +192,17 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
           if (machine && it.last > machine->max_rows)
             fail(u, it.pos, fmt::format("row {} is beyond machine `{}`'s {} rows", it.last, machine->name, machine->max_rows));
           for (long long r = it.first; r <= it.last; ++r) {
+            const Pos at = r > it.first && it.last_pos.line ? it.last_pos : it.pos;
+            // The same thread twice after one row would be two @inlay pauses for one in-lay.
+            const auto [first, fresh] = inlay_rows.emplace(std::make_pair(st.key, static_cast<int>(r)), at);
+            if (!fresh) {
+              error(u, at, fmt::format("in-lay `{}` after row {} is already given at line {}, column {}: list each row "
+                                       "once",
+                                       st.key, r, first->second.line, first->second.column));
+              continue;
+            }
             in.after_rows.push_back(static_cast<int>(r));
-            in.row_where.push_back(loc(u, r > it.first && it.last_pos.line ? it.last_pos : it.pos));
+            in.row_where.push_back(loc(u, at));
           }
         }
         p.inlays.push_back(in);

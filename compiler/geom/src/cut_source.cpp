@@ -21,6 +21,36 @@ using diag::UserError;
 
 Eigen::Vector3d vec(const Point3& p) { return {p[0], p[1], p[2]}; }
 
+// How far a source point may lie from the surface and still be snapped to it: 1 % of the
+// bounding box's diagonal, or twice the mean edge length on a coarse mesh.
+double on_surface_tolerance(const Mesh& m) {
+  if (m.vertices() == 0) return 0;
+  Eigen::Vector3d lo = m.vertex(0), hi = lo;
+  for (int v = 1; v < m.vertices(); ++v) {
+    lo = lo.cwiseMin(m.vertex(v));
+    hi = hi.cwiseMax(m.vertex(v));
+  }
+  double edges = 0;
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) edges += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm();
+  const double mean_edge = m.faces() > 0 ? edges / (3.0 * m.faces()) : 0;
+  return std::max(0.01 * (hi - lo).norm(), 2 * mean_edge);
+}
+
+// `p` snaps to vertex `v`; a point farther than the tolerance from it is a located error
+// naming the distance and the nearest point, never a silent snap.
+void require_near(const Mesh& m, const Point3& p, int v, const SourceSpec& s, const char* what,
+                  const char* nearest = "surface point") {
+  const double d = (m.vertex(v) - vec(p)).norm();
+  const double tol = on_surface_tolerance(m);
+  if (d <= tol) return;
+  throw UserError(Diagnostic::at(
+      Severity::error, s.where,
+      fmt::format("{} {} mm is {} mm from the surface (the nearest {} is {} mm); a source point must lie on the "
+                  "surface, within {} mm",
+                  what, detail::at(p), detail::mm(d), nearest, detail::at(m.vertex(v)), detail::mm(tol))));
+}
+
 // Splits `m` along the zero set of the per-vertex linear function f (exact crossings on edges),
 // returns the refined mesh and f on it (0 on inserted vertices).
 std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) {
@@ -203,6 +233,7 @@ SourceCut polyline_source(const Mesh& m, const SourceSpec& s) {
   std::vector<int> curve;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     int v = detail::nearest_vertex(cur, vec(s.points[i]));
+    require_near(cur, s.points[i], v, s, "source polyline point");
     if (curve.empty() || v == curve.back()) {
       if (curve.empty()) curve.push_back(v);
       continue;
@@ -275,6 +306,8 @@ SourceCut boundary_source(const Mesh& m, const SourceSpec& s) {
     return best;
   };
   std::size_t a = nearest(s.points[0]), b = nearest(s.points[1]);
+  require_near(m, s.points[0], loop[a], s, "source boundary point `from`", "boundary point");
+  require_near(m, s.points[1], loop[b], s, "source boundary point `to`", "boundary point");
   // Of the two arcs between a and b, the shorter one.
   auto arc_length = [&](std::size_t from, std::size_t to) {
     double len = 0;
@@ -306,6 +339,7 @@ SourceCut cut_source(const Mesh& m, const SourceSpec& s) {
       out.mesh = m;
       out.side.assign(static_cast<std::size_t>(m.vertices()), 1);
       int v = detail::nearest_vertex(m, vec(s.points[0]));
+      require_near(m, s.points[0], v, s, "source point");
       out.source = {v};
       out.side[static_cast<std::size_t>(v)] = 0;
       return out;

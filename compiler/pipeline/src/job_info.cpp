@@ -6,6 +6,8 @@
 
 #include <fmt/core.h>
 
+#include "weave/diag/numbers.hpp"
+
 namespace weave::pipeline {
 namespace {
 
@@ -61,18 +63,34 @@ wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang:
   for (int i = 1; i <= rows; ++i) job.row_weft_length_mm.push_back(weaving.stitches(i) * p.stitch_width_mm);
   // In-lay rows are weft rows (the weaving map's, `@row index=`): one goes in between row R
   // and row R + 1, so R runs from 1 to rows - 1; anything else is refused, never dropped.
+  // Every impossible row is reported, not only the first; the rows of one range (one
+  // location, consecutive) in one message.
+  diag::Diagnostics bad;
   for (const auto& in : p.inlays)
     for (std::size_t k = 0; k < in.after_rows.size(); ++k) {
       const int row = in.after_rows[k];
-      if (row < 1 || row > rows - 1)
-        throw diag::UserError(diag::Diagnostic::at(
-            diag::Severity::error, k < in.row_where.size() ? in.row_where[k] : in.where,
-            fmt::format("an in-lay after weft row {} is impossible: piece `{}` has {} weft rows "
-                        "(its knitting map has {}), and an in-lay goes in between two weft rows, "
-                        "so it can follow weft rows 1 to {}",
-                        row, p.name, rows, rows - 1, rows - 1)));
-      job.inlays.push_back({row, in.material});
+      if (row >= 1 && row <= rows - 1) {
+        job.inlays.push_back({row, in.material});
+        continue;
+      }
+      const diag::Location where = k < in.row_where.size() ? in.row_where[k] : in.where;
+      std::size_t last = k;
+      while (last + 1 < in.after_rows.size() && in.after_rows[last + 1] == in.after_rows[last] + 1 &&
+             (in.after_rows[last + 1] < 1 || in.after_rows[last + 1] > rows - 1) &&
+             (last + 1 < in.row_where.size() ? in.row_where[last + 1] : in.where).line == where.line &&
+             (last + 1 < in.row_where.size() ? in.row_where[last + 1] : in.where).column == where.column)
+        ++last;
+      const std::string what = last == k ? fmt::format("an in-lay after weft row {} is", row)
+                                         : fmt::format("in-lays after weft rows {} to {} are", row, in.after_rows[last]);
+      bad.add(diag::Diagnostic::at(
+          diag::Severity::error, where,
+          fmt::format("{} impossible: piece `{}` has {} (its knitting map has {}), and an in-lay goes in between two "
+                      "weft rows, so it can follow {}",
+                      what, p.name, diag::count(rows, "weft row"), rows - 1,
+                      rows - 1 >= 1 ? fmt::format("weft rows 1 to {}", rows - 1) : std::string("no weft row"))));
+      k = last;
     }
+  if (bad.has_errors()) throw diag::UserError(bad);
   std::stable_sort(job.inlays.begin(), job.inlays.end(),
                    [](const auto& a, const auto& b) { return a.after_row < b.after_row; });
   job.comments.push_back(fmt::format("piece {} compiled by weave from {}", p.name, r.path));

@@ -5,6 +5,7 @@ add_library(weave_geom
   src/topology.cpp
   src/read_mesh_file.cpp
   src/read_text_mesh.cpp
+  src/read_ply_stl.cpp
   src/parametric_surface.cpp
   src/check_surface.cpp
   src/remesh_surface.cpp

@@ -89,9 +89,11 @@ Surface Analyzer::surface(const Unit& u, const Value& v) {
     } else if (p.type == "string" && p.name == "path") {
       std::string path = string_value(au, *a, "a mesh path");
       fs::path resolved = fs::path(u.src->path()).parent_path() / path;
-      if (path.empty() || !fs::is_regular_file(resolved))
+      if (path.empty() || !fs::exists(resolved))
         fail(au, a->pos, fmt::format("cannot find mesh `{}` (looked for {}): mesh paths are relative to the recipe", path,
                                      resolved.lexically_normal().string()));
+      if (const std::string why = mesh_file_problem(resolved.string()); !why.empty())
+        fail(au, a->pos, fmt::format("cannot read mesh `{}`: {}", resolved.lexically_normal().string(), why));
       s.path = resolved.lexically_normal().string();
     } else {
       fail(au, a->pos, fmt::format("parameter `{}` of type {} is not used by surfaces", p.name, p.type));

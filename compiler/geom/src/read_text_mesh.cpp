@@ -111,13 +111,6 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
   fail_at(*src, l, "this record could not be read; check the line's syntax");
 }
 
-struct Soup {
-  std::vector<double> xyz;          // 3 per vertex, file units
-  std::vector<int> vertex_line;     // per vertex
-  std::vector<int> tri;             // 3 per triangle, 0-based
-  std::vector<int> tri_line;        // per triangle
-};
-
 Soup scan_obj(const std::string& path, const std::string& text) {
   Soup s;
   s.xyz.reserve(text.size() / 12);
@@ -237,9 +230,7 @@ Soup scan_off(const std::string& path, std::string text) {
 
 }  // namespace
 
-MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
-  std::string text = read_bytes(path);
-  const Soup s = obj ? scan_obj(path, text) : scan_off(path, std::move(text));
+MeshFile to_mesh_file(const std::string& path, const Soup& s, double mm_per_unit) {
   MeshFile out;
   out.path = path;
   const auto nv = static_cast<Eigen::Index>(s.vertex_line.size());
@@ -261,6 +252,16 @@ MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
     for (int c = 0; c < 3; ++c) out.mesh.F(t, c) = s.tri[static_cast<std::size_t>(3 * t + c)];
   out.face_line = s.tri_line;
   return out;
+}
+
+MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
+  std::string text = read_bytes(path);
+  return read_text_mesh(path, std::move(text), obj, mm_per_unit);
+}
+
+MeshFile read_text_mesh(const std::string& path, std::string text, bool obj, double mm_per_unit) {
+  const Soup s = obj ? scan_obj(path, text) : scan_off(path, std::move(text));
+  return to_mesh_file(path, s, mm_per_unit);
 }
 
 }  // namespace weave::geom::detail

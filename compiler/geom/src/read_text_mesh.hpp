@@ -2,10 +2,23 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "weave/geom/read_mesh_file.hpp"
 
 namespace weave::geom::detail {
+
+/// A polygon soup as a reader collects it, before scaling (shared by every mesh reader).
+struct Soup {
+  std::vector<double> xyz;       ///< 3 per vertex, file units
+  std::vector<int> vertex_line;  ///< per vertex: its 1-based line, 0 when binary
+  std::vector<int> tri;          ///< 3 per triangle, 0-based
+  std::vector<int> tri_line;     ///< per triangle: its record's 1-based line, 0 when binary
+};
+
+/// The soup scaled by mm_per_unit into a MeshFile; a coordinate that is not finite once scaled
+/// is a UserError at FILE:LINE of its vertex (FILE alone for a binary one).
+MeshFile to_mesh_file(const std::string& path, const Soup& soup, double mm_per_unit);
 
 /// Reads a Wavefront OBJ (`v X Y Z` and `f I J K ...` lines; other records ignored) or an OFF file
 /// in one pass over the file's bytes, numbers through std::from_chars. V is scaled by mm_per_unit,
@@ -14,5 +27,7 @@ namespace weave::geom::detail {
 /// face) throws lang::UserError at FILE:LINE with the offending line shown; the slow path that
 /// words the message runs only then. `obj` selects the format. Complexity O(file size).
 MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit);
+/// The same for the file's bytes already read (`text`).
+MeshFile read_text_mesh(const std::string& path, std::string text, bool obj, double mm_per_unit);
 
 }  // namespace weave::geom::detail

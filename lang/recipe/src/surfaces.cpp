@@ -2,7 +2,9 @@
 #include "weave/lang/surfaces.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "weave/diag/diagnostics.hpp"
 
@@ -65,6 +67,30 @@ std::vector<std::string> surface_names() {
   std::vector<std::string> out;
   for (const auto& s : surface_catalogue()) out.emplace_back(s.name);
   return out;
+}
+
+std::string mesh_extension(const std::string& path) {
+  const std::string name = std::filesystem::path(path).filename().string();
+  const auto dot = name.find_last_of('.');
+  if (dot == std::string::npos || dot == 0) return "";
+  std::string e = name.substr(dot + 1);
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+std::string mesh_file_problem(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) return "the file does not exist";
+  if (fs::is_directory(st)) return "it is a folder, not a mesh file";
+  if (!fs::is_regular_file(st)) return "it is not a regular file (a device or a pipe?); give a mesh file";
+  const std::string ext = mesh_extension(path);
+  if (ext.empty()) return "the file name has no extension; name it .obj, .off, .ply or .stl after its format";
+  if (ext != "obj" && ext != "off" && ext != "ply" && ext != "stl")
+    return "unknown mesh format `." + ext + "`; use .obj, .off, .ply or .stl";
+  if (fs::file_size(path, ec) == 0 && !ec) return "the file is empty (0 bytes)";
+  return "";
 }
 
 }  // namespace weave::lang

@@ -16,13 +16,14 @@ struct MeshFile {
   std::vector<int> face_line;   ///< #F: 1-based line of the face's record (OBJ, OFF); 0 when unknown
 };
 
-/// Reads `path` as a polygon soup, the format chosen by extension (.obj .off .ply .stl, any case):
-/// OBJ and OFF in one pass over the bytes (std::from_chars; a malformed record is reported as
-/// FILE:LINE: bad number, face index out of range, face with fewer than 3 vertices), PLY and STL
-/// through CGAL's plain readers (never `read_polygon_mesh`, which repairs). Nothing is merged, oriented or dropped here: checking
-/// is `check_surface`'s job.
-/// Throws diag::UserError: unreadable file or unknown extension (at `where`), parse error (at FILE:LINE).
-/// Complexity O(file size).
+/// Reads `path` as a polygon soup, the format chosen by extension (.obj .off .ply .stl, any case),
+/// all through weave's own readers (no CGAL, nothing printed): OBJ and OFF in one pass over the
+/// bytes (std::from_chars; a malformed record is reported at FILE:LINE, with a note at `where`),
+/// PLY (ascii, binary little or big endian) and STL (ascii, binary; identical corners merged)
+/// with errors at `where` naming the file, the problem and, for ascii records, the line. Nothing
+/// is merged (beyond STL's corners), oriented or dropped here: checking is `check_surface`'s job.
+/// Throws diag::UserError: a missing file, a folder, a device, an empty file, no or an unknown
+/// extension (lang::mesh_file_problem, at `where`), a parse error. Complexity O(file size).
 MeshFile read_mesh_file(const std::string& path, double mm_per_unit, const diag::Location& where);
 
 }  // namespace weave::geom

@@ -5,6 +5,8 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "json_summary.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/geom/pass_runner.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
@@ -18,7 +20,40 @@ struct CompileCliOptions {
   lang::LoadOptions load;
   pipeline::CompileOptions compile;
   bool quiet = false;
+  bool json = false;
 };
+
+// --json: one document on stdout (format weave-compile-1, docs/language.md), whether the
+// compile succeeds or not; diagnostics still go to stderr.
+int compile_json(const CompileCliOptions& o) {
+  nlohmann::ordered_json j;
+  j["format"] = "weave-compile-1";
+  j["recipe"] = o.recipe;
+  j["output_dir"] = o.compile.output_dir;
+  try {
+    pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, o.load), o.compile);
+    r.warnings.print(stderr);
+    j["ok"] = true;
+    nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+    for (const auto& p : r.pieces)
+      pieces.push_back({{"piece", p.piece},
+                        {"warps", p.warp_threads},
+                        {"rows", p.weft_rows},
+                        {"estimated_minutes", p.weaving_minutes},
+                        {"files", p.files}});
+    j["pieces"] = pieces;
+    j["diagnostics"] = diagnostics_json(r.warnings);
+    print_json(j);
+    return ok;
+  } catch (const diag::UserError& e) {
+    e.diagnostics().print(stderr);
+    j["ok"] = false;
+    j["pieces"] = nlohmann::ordered_json::array();
+    j["diagnostics"] = diagnostics_json(e.diagnostics());
+    print_json(j);
+    return bad_input;
+  }
+}
 
 int run_compile(const CompileCliOptions& o) {
   // A dump request is judged before anything is read or run: the same for every pass.
@@ -34,12 +69,13 @@ int run_compile(const CompileCliOptions& o) {
       return bad_usage;
     }
   }
+  if (o.json) return compile_json(o);
   pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, o.load), o.compile);
   r.warnings.print(stderr);
   if (!o.quiet)
     for (const auto& p : r.pieces)
-      fmt::print("{}: {} warps x {} rows, about {:.0f} min on the machine -> {}\n", p.piece, p.warp_threads, p.weft_rows,
-                 p.weaving_minutes, p.files.front());
+      fmt::print("{}: {} x {}, about {} min on the machine -> {}\n", p.piece, diag::count(p.warp_threads, "warp"),
+                 diag::count(p.weft_rows, "row"), diag::number(p.weaving_minutes, 0), p.files.front());
   return ok;
 }
 
@@ -59,6 +95,8 @@ void register_compile(Registry& r) {
   app->add_option("--debug-dir", o->compile.debug_dir, "write the geometry passes' intermediate meshes here");
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");
   app->add_flag("-q,--quiet", o->quiet, "print only diagnostics");
+  app->add_flag("--json", o->json,
+                "print one JSON summary on stdout (format weave-compile-1, docs/language.md); diagnostics still go to stderr");
 }
 
 }  // namespace weave::cli

@@ -81,25 +81,39 @@ std::size_t utf8_length(std::string_view s, std::size_t i) {
   return n;
 }
 
-// Control bytes and invalid UTF-8 (binary garbage) are shown as '?', one per byte so the
-// caret (a byte column) still lines up; tabs are kept.
-std::string printable(std::string_view s) {
-  std::string out;
+// The snippet as shown, and the caret line under byte column `column` (0: none). Control
+// bytes, C1 controls and invalid UTF-8 are shown escaped (`\x1b`), never raw, so a binary file
+// cannot drive the terminal; tabs are kept. A line that is mostly such bytes is not text: it
+// is summarised instead of echoed. At most 200 bytes are shown.
+std::pair<std::string, std::string> render_snippet(std::string_view s, int column) {
   const std::size_t limit = std::min<std::size_t>(s.size(), 200);
+  std::string out, caret;
+  std::size_t escaped = 0;
+  const std::size_t col = column > 0 ? static_cast<std::size_t>(column) - 1 : std::string_view::npos;
   for (std::size_t i = 0; i < limit;) {
-    auto u = static_cast<unsigned char>(s[i]);
+    const auto u = static_cast<unsigned char>(s[i]);
     std::size_t n = utf8_length(s, i);
-    if (n == 1 && ((u < 0x20 && s[i] != '\t') || u == 0x7f)) n = 0;
-    if (n == 0) {
-      out.push_back('?');
-      ++i;
+    const bool control = n == 1 && ((u < 0x20 && s[i] != '\t') || u == 0x7f);
+    const bool c1 = n == 2 && u == 0xc2 && static_cast<unsigned char>(s[i + 1]) < 0xa0;
+    if (n == 0 || control || c1) {
+      const std::size_t bytes = n == 0 ? 1 : n;
+      for (std::size_t k = 0; k < bytes; ++k) {
+        out += fmt::format("\\x{:02x}", static_cast<unsigned char>(s[i + k]));
+        if (i + k < col) caret += "    ";
+      }
+      escaped += bytes;
+      i += bytes;
     } else {
       out.append(s.substr(i, n));
+      if (i < col) caret.push_back(s[i] == '\t' ? '\t' : ' ');
       i += n;
     }
   }
   if (s.size() > limit) out += "...";
-  return out;
+  if (escaped * 4 > limit && limit >= 8)
+    return {fmt::format("({} bytes of binary data, not shown: this is not a text file)", s.size()), std::string()};
+  if (column <= 0) return {out, std::string()};
+  return {out, caret + "^"};
 }
 }  // namespace
 
@@ -111,20 +125,9 @@ std::string format(const Diagnostic& d) {
   }
   std::string out = fmt::format("{}: {}: {}\n", head, severity_name(d.severity), d.message);
   if (!d.snippet.empty()) {
-    std::string line = printable(d.snippet);
+    const auto [line, caret] = render_snippet(d.snippet, d.where.column);
     out += "  " + line + "\n";
-    if (d.where.column > 0) {
-      std::string caret;
-      // One caret cell per shown character before the (byte) column.
-      std::string_view raw(d.snippet);
-      std::size_t col = std::min<std::size_t>(static_cast<std::size_t>(d.where.column) - 1, raw.size());
-      for (std::size_t i = 0; i < col;) {
-        std::size_t n = std::max<std::size_t>(utf8_length(raw, i), 1);
-        caret.push_back(raw[i] == '\t' ? '\t' : ' ');
-        i += n;
-      }
-      out += "  " + caret + "^\n";
-    }
+    if (!caret.empty()) out += "  " + caret + "\n";
   }
   return out;
 }

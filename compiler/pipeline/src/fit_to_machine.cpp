@@ -1,7 +1,11 @@
 // The warps and rows limits of the machine, checked in one place for surfaces and charts alike.
 #include "weave/pipeline/fit_to_machine.hpp"
 
+#include <cmath>
+
 #include <fmt/core.h>
+
+#include "weave/diag/numbers.hpp"
 
 namespace weave::pipeline {
 
@@ -18,10 +22,17 @@ void fit_isocurves(const geom::SurfaceJob& job, const geom::WarpCurves& curves, 
   const int warps = static_cast<int>(curves.curves.size());
   if (warps == 0) return;  // "narrower than one stitch width" is the geometry's own error
   fit_warps(job.piece, warps, machine, job.surface.where,
-            fmt::format(" (distance {:.1f} to {:.1f} mm at {:.3g} mm stitch width)", curves.curves.front().distance_mm,
-                        curves.curves.back().distance_mm, job.stitch_width_mm),
-            fmt::format("; use a wider stitch, a smaller surface, or a machine with more warps (e.g. "
-                        "`machine wide : {} {{ warps = {} }}`)",
+            fmt::format(" (distance {} to {} at {} stitch width)", diag::number(curves.curves.front().distance_mm, 1),
+                        diag::mm(curves.curves.back().distance_mm), diag::mm(job.stitch_width_mm)),
+            // The reed fixes the stitch width: suggest only what the recipe can change.
+            fmt::format("; the reed fixes the stitch width at {}, so make the surface smaller (about {} % of its "
+                        "size{}), turn the source so that the warps run along the surface's longer side, or use a "
+                        "machine with more warps (e.g. `machine wide : {} {{ warps = {} }}`)",
+                        diag::mm(machine.reed_pitch_mm),
+                        diag::number(std::floor(100.0 * machine.warps / warps), 0),
+                        job.surface.kind == geom::SurfaceKind::mesh_file
+                            ? fmt::format(": `scale = {}` on the mesh", diag::number(std::floor(100.0 * machine.warps / warps) / 100, 2))
+                            : "",
                         machine.name, warps));
 }
 
@@ -40,9 +51,9 @@ void fit_mesh_extent(const lang::Piece& piece, double extent_mm, const lang::Mac
   if (!(rows > machine.max_rows)) return;
   throw diag::UserError(diag::Diagnostic::at(
       diag::Severity::error, piece.stitch_height_where,
-      fmt::format("stitch height {:g} mm would need about {:.0f} rows for this surface; machine `{}` weaves at most {} "
+      fmt::format("stitch height {} would need about {} for this surface; machine `{}` weaves at most {} "
                   "(use a larger stitch height)",
-                  piece.stitch_height_mm, rows, machine.name, machine.max_rows)));
+                  diag::mm(piece.stitch_height_mm), diag::count(std::llround(rows), "row"), machine.name, machine.max_rows)));
 }
 
 }  // namespace weave::pipeline

@@ -1,1 +1,4 @@
 # tests/cli: end-to-end tests of the weave executable.
+weave_test(test_cli_values
+  SOURCES values_cli_test.cpp
+  LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)

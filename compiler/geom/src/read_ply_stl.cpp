@@ -35,11 +35,15 @@ struct Tokens {
   std::size_t i = 0;
   int line = 1;
   int token_line = 1;  ///< line of the last token returned
-  std::string_view next() {
+  /// Skips to the next token; `line` is then its line.
+  void skip() {
     while (i < s.size() && blank(s[i])) {
       if (s[i] == '\n') ++line;
       ++i;
     }
+  }
+  std::string_view next() {
+    skip();
     const std::size_t b = i;
     while (i < s.size() && !blank(s[i])) ++i;
     token_line = line;
@@ -181,6 +185,18 @@ MeshFile read_ply(const std::string& path, const std::string& bytes, double mm_p
   }
   if (format == Format::none) bad("the PLY header has no `format` line");
 
+  // Counts the file cannot hold are refused before anything is allocated: every record takes
+  // at least one byte per fixed property (binary) or two characters per value (ascii).
+  const std::size_t left = bytes.size() - pos;
+  for (const Element& e : elements) {
+    std::uint64_t least = 0;
+    for (const Property& pr : e.props) least += format == Format::ascii ? 2 : size_of(pr.list ? pr.count : pr.type);
+    if (least > 0 && e.count > left / least)
+      bad(fmt::format("the header declares {} {} records (header line {}), more than the file's {} bytes after the "
+                      "header can hold",
+                      e.count, e.name, e.line, left));
+  }
+
   const Element* vertex = nullptr;
   const Element* face = nullptr;
   for (const Element& e : elements) {
@@ -200,18 +216,6 @@ MeshFile read_ply(const std::string& path, const std::string& bytes, double mm_p
     if (face->props[k].list && (face->props[k].name == "vertex_indices" || face->props[k].name == "vertex_index"))
       indices = static_cast<int>(k);
   if (indices < 0) bad("the face element needs a list property `vertex_indices`");
-
-  // Counts the file cannot hold are refused before anything is allocated: every record takes
-  // at least one byte per fixed property (binary) or two characters per value (ascii).
-  const std::size_t left = bytes.size() - pos;
-  for (const Element& e : elements) {
-    std::uint64_t least = 0;
-    for (const Property& pr : e.props) least += format == Format::ascii ? 2 : size_of(pr.list ? pr.count : pr.type);
-    if (least > 0 && e.count > left / least)
-      bad(fmt::format("the header declares {} {} records (header line {}), more than the file's {} bytes after the "
-                      "header can hold",
-                      e.count, e.name, e.line, left));
-  }
 
   Soup s;
   std::vector<std::vector<std::int64_t>> polys;
@@ -237,6 +241,7 @@ MeshFile read_ply(const std::string& path, const std::string& bytes, double mm_p
     const bool is_vertex = &e == vertex;
     const bool is_face = &e == face;
     for (std::uint64_t r = 0; r < e.count; ++r) {
+      if (ascii) text.skip();
       const int record_line = ascii ? text.line : 0;
       double coord[3] = {0, 0, 0};
       for (std::size_t k = 0; k < e.props.size(); ++k) {

@@ -82,13 +82,14 @@ std::string mesh_file_problem(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) return "the file does not exist";
-  if (fs::is_directory(st)) return "it is a folder, not a mesh file";
-  if (!fs::is_regular_file(st)) return "it is not a regular file (a device or a pipe?); give a mesh file";
+  const bool exists = !ec && fs::exists(st);
+  if (exists && fs::is_directory(st)) return "it is a folder, not a mesh file";
+  if (exists && !fs::is_regular_file(st)) return "it is not a regular file (a device or a pipe?); give a mesh file";
   const std::string ext = mesh_extension(path);
   if (ext.empty()) return "the file name has no extension; name it .obj, .off, .ply or .stl after its format";
   if (ext != "obj" && ext != "off" && ext != "ply" && ext != "stl")
     return "unknown mesh format `." + ext + "`; use .obj, .off, .ply or .stl";
+  if (!exists) return "the file does not exist";
   if (fs::file_size(path, ec) == 0 && !ec) return "the file is empty (0 bytes)";
   return "";
 }

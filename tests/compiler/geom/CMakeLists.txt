@@ -1,6 +1,6 @@
 # tests/compiler/geom: tests of compiler/geom (analytic surfaces, exact-geodesic oracle, bad meshes).
 weave_test(test_geom
-  SOURCES test_surface_input.cpp test_field.cpp test_warp_curves.cpp
+  SOURCES test_surface_input.cpp test_field.cpp test_warp_curves.cpp mesh_readers_test.cpp
   LIBS weave::geom weave::diag fmt::fmt)
 
 # Measurement tool for docs/geometry.md (not part of the test run).

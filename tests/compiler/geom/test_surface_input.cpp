@@ -89,7 +89,7 @@ TEST_CASE("read_mesh_file: unknown format and missing file are refused at the re
   std::string e = user_error([] { read_mesh_file(data_path("geom/square.xyz"), 1.0, recipe); });
   CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: cannot read") && Catch::Contains("unknown mesh format `.xyz`"));
   e = user_error([] { read_mesh_file(data_path("geom/missing.obj"), 1.0, recipe); });
-  CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: cannot open mesh file"));
+  CHECK_THAT(e, Catch::StartsWith("piece.weave:4:11: error: cannot read mesh") && Catch::Contains("the file does not exist"));
   e = user_error([] { read_mesh_file(data_path("geom/square.obj"), 0.0, recipe); });
   CHECK_THAT(e, Catch::Contains("mesh scale must be positive"));
 }

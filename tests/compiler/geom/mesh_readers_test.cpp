@@ -1,0 +1,198 @@
+// weave's own PLY and STL readers and the mesh path checks (issue 15 item 11): good files in every encoding, bad ones located, nothing on stderr.
+#include <catch2/catch.hpp>
+
+#include <bit>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "user_error.hpp"
+#include "weave/geom/check_surface.hpp"
+#include "weave/geom/read_mesh_file.hpp"
+
+using namespace weave::geom;
+using weave::test::user_error;
+namespace fs = std::filesystem;
+
+namespace {
+
+const weave::diag::Location recipe{"piece.weave", 4, 11};
+
+struct Scratch {
+  fs::path dir = fs::temp_directory_path() / ("weave_mesh_readers_" + std::to_string(::getpid()));
+  Scratch() { fs::create_directories(dir); }
+  ~Scratch() { fs::remove_all(dir); }
+  std::string write(const std::string& name, const std::string& bytes) const {
+    const std::string p = (dir / name).string();
+    std::ofstream(p, std::ios::binary) << bytes;
+    return p;
+  }
+};
+
+// The unit square as two triangles, corners (0,0,0) (1,0,0) (1,1,0) (0,1,0).
+const float kSquare[4][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+const int kFaces[2][3] = {{0, 1, 2}, {0, 2, 3}};
+
+template <class T>
+void put(std::string& out, T v, bool big) {
+  unsigned char b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  if (big != (std::endian::native == std::endian::big)) std::reverse(b, b + sizeof(T));
+  out.append(reinterpret_cast<const char*>(b), sizeof(T));
+}
+
+// A binary PLY with an extra vertex property (a double), an extra element and a uchar/int list.
+std::string binary_ply(bool big) {
+  std::string s = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                  " 1.0\ncomment test\nelement vertex 4\nproperty float x\nproperty float y\nproperty double "
+                  "quality\nproperty float z\nelement face 2\nproperty list uchar int vertex_indices\n"
+                  "element edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n";
+  for (const auto& v : kSquare) {
+    put(s, v[0], big);
+    put(s, v[1], big);
+    put(s, 0.5, big);
+    put(s, v[2], big);
+  }
+  for (const auto& f : kFaces) {
+    put(s, static_cast<std::uint8_t>(3), big);
+    for (int i : f) put(s, static_cast<std::int32_t>(i), big);
+  }
+  put(s, std::int32_t{0}, big);
+  put(s, std::int32_t{1}, big);
+  return s;
+}
+
+std::string binary_stl() {
+  std::string s(80, ' ');
+  put(s, std::uint32_t{2}, false);
+  for (const auto& f : kFaces) {
+    for (float n : {0.f, 0.f, 1.f}) put(s, n, false);
+    for (int i : f)
+      for (float c : kSquare[i]) put(s, c, false);
+    put(s, std::uint16_t{0}, false);
+  }
+  return s;
+}
+
+// Runs `fn` with stderr redirected; returns what was written to it.
+template <class Fn>
+std::string stderr_of(Fn&& fn) {
+  std::fflush(stderr);
+  const std::string path = (fs::temp_directory_path() / ("weave_stderr_" + std::to_string(::getpid()))).string();
+  const int saved = ::dup(2);
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  ::dup2(::fileno(f), 2);
+  fn();
+  std::fflush(stderr);
+  ::dup2(saved, 2);
+  ::close(saved);
+  std::fclose(f);
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  fs::remove(path);
+  return text;
+}
+
+}  // namespace
+
+TEST_CASE("mesh readers: PLY ascii, binary little and big endian, STL ascii and binary give the same square", "[geom][input][ply][stl]") {
+  Scratch s;
+  const std::string ascii_ply =
+      "ply\r\nformat ascii 1.0\r\nelement vertex 4\r\nproperty float x\r\nproperty float y\r\nproperty float z\r\n"
+      "element face 1\r\nproperty list uchar int vertex_indices\r\nend_header\r\n0 0 0\r\n1 0 0\r\n1 1 0\r\n0 1 0\r\n"
+      "4 0 1 2 3\r\n";
+  const std::string ascii_stl =
+      "solid sq\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n   vertex 1 1 0\n  endloop\n"
+      " endfacet\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n   vertex 0 1 0\n  endloop\n"
+      " endfacet\nendsolid sq\n";
+  // A binary STL whose 80-byte header starts with "solid" is still binary (its size says so).
+  std::string solid_header = binary_stl();
+  solid_header.replace(0, 5, "solid");
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"le.ply", binary_ply(false)}, {"be.PLY", binary_ply(true)}, {"ascii.ply", ascii_ply},
+      {"bin.stl", binary_stl()},     {"ascii.stl", ascii_stl},     {"solid_header.stl", solid_header}};
+  for (const auto& [name, bytes] : files) {
+    INFO(name);
+    const std::string path = s.write(name, bytes);
+    MeshFile f;
+    const std::string err = stderr_of([&] { f = read_mesh_file(path, 6.5, recipe); });
+    CHECK(err.empty());
+    CHECK(f.mesh.vertices() == 4);
+    CHECK(f.mesh.faces() == 2);
+    CHECK(f.mesh.V.colwise().maxCoeff().isApprox(Eigen::RowVector3d(6.5, 6.5, 0)));
+    const SurfaceStats st = check_surface(f.mesh, recipe, &f);
+    CHECK(st.euler == 1);
+    CHECK(st.boundary_loops == 1);
+  }
+  // Ascii records keep their lines (diagnostics point at them).
+  MeshFile a = read_mesh_file(s.write("lines.ply", ascii_ply), 1, recipe);
+  CHECK(a.face_line == std::vector<int>{14, 14});
+  MeshFile b = read_mesh_file(s.write("lines.stl", ascii_stl), 1, recipe);
+  CHECK(b.face_line == std::vector<int>{2, 9});
+}
+
+TEST_CASE("mesh readers: a bad PLY or STL is a located error naming the file, with nothing on stderr", "[geom][input][ply][stl]") {
+  Scratch s;
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string faces = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string truncated = binary_ply(false);
+  truncated.resize(truncated.size() - 20);
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"garbage.ply", "garbage\n", "a PLY file starts with the line `ply`"},
+      {"noend.ply", head, "the PLY header has no `end_header` line"},
+      {"format.ply", "ply\nformat binary_middle_endian 1.0\nend_header\n", "unknown format `binary_middle_endian`"},
+      {"type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n", "unknown property type `quad`"},
+      {"huge.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\nproperty float x\nproperty float "
+                   "y\nproperty float z\nend_header\n" + std::string(12, '\0'),
+       "declares 4000000000 vertex records"},
+      {"cloud.ply", head + "end_header\n0 0 0\n1 0 0\n0 1 0\n", "but no face: a point cloud is not a surface"},
+      {"nan.ply", head + faces + "0 0 0\n1 zz 0\n0 1 0\n3 0 1 2\n", "line 11: `zz` is not a number"},
+      {"index.ply", head + faces + "0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "line 13: face 1 refers to vertex 7; vertices are numbered 0 to 2"},
+      {"two.ply", head + faces + "0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "line 13: face 1 has 2 vertices"},
+      {"short.ply", truncated, "the file ends in face record"},
+      {"garbage.stl", std::string(300, '\x07'), "not an STL file: a binary STL of"},
+      {"tiny.stl", "abc", "3 bytes: too short for a binary STL"},
+      {"cut.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0\n", "line 6: the file ends where a vertex coordinate should be"},
+      {"word.stl", "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 1 1 0\nendloop\nend\n",
+       "line 8: expected `endfacet` after `endloop`, found `end`"},
+      {"empty_solid.stl", "solid x\nendsolid x\n", "the ascii STL file has no facet"},
+      {"zero.stl", std::string(80, ' ') + std::string(4, '\0'), "the binary STL file has no triangle"},
+  };
+  for (const auto& [name, bytes, expect] : cases) {
+    INFO(name);
+    const std::string path = s.write(name, bytes);
+    std::string err;
+    const std::string printed = stderr_of([&] { err = user_error([&] { read_mesh_file(path, 1, recipe); }); });
+    CHECK(printed.empty());
+    CHECK_THAT(err, Catch::StartsWith("piece.weave:4:11: error: cannot read mesh `" + path + "`: ") && Catch::Contains(expect));
+  }
+}
+
+TEST_CASE("mesh readers: folders, devices, empty files and missing or unknown extensions are refused by name", "[geom][input]") {
+  Scratch s;
+  fs::create_directories(s.dir / "folder.obj");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {(s.dir / "folder.obj").string(), "it is a folder, not a mesh file"},
+      {"/dev/null", "it is not a regular file"},
+      {s.write("empty.stl", ""), "the file is empty (0 bytes)"},
+      {s.write("hostname", "box\n"), "the file name has no extension; name it .obj, .off, .ply or .stl"},
+      {s.write("mesh.", "x"), "the file name has no extension"},
+      {s.write("mesh.3ds", "x"), "unknown mesh format `.3ds`"},
+      {(s.dir / "missing.obj").string(), "the file does not exist"},
+  };
+  for (const auto& [path, expect] : cases) {
+    INFO(path);
+    const std::string err = user_error([&] { read_mesh_file(path, 1, recipe); });
+    CHECK_THAT(err, Catch::StartsWith("piece.weave:4:11: error: cannot read mesh `" + path + "`: " + expect));
+  }
+  // A text mesh's own error stays at FILE:LINE, with a note at the recipe's mesh.
+  const std::string bad = s.write("bad.obj", "v 0 0 0\nv 1 0\n");
+  const std::string err = user_error([&] { read_mesh_file(bad, 1, recipe); });
+  CHECK_THAT(err, Catch::Contains(bad + ":2:1: error: vertex needs three numbers") &&
+                      Catch::Contains("piece.weave:4:11: note: while reading the mesh `" + bad + "` named here"));
+}

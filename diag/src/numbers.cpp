@@ -12,6 +12,9 @@ std::string number(double x, int decimals) {
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   if (std::fabs(x) >= 1e15) return fmt::format("{:.6g}", x);
   if (decimals < 0) decimals = 0;
+  // A small value that would round to 0 keeps 3 significant digits (0.002 mm, not 0 mm).
+  if (x != 0 && std::fabs(x) < 0.5 * std::pow(10.0, -decimals))
+    decimals = 2 - static_cast<int>(std::floor(std::log10(std::fabs(x))));
   std::string s = fmt::format("{:.{}f}", x, decimals);
   if (s.find('.') != std::string::npos) {
     while (s.back() == '0') s.pop_back();
@@ -32,8 +35,8 @@ std::string count(long long n, std::string_view noun, std::string_view plural) {
 std::string range(double lo, double hi, std::string_view unit, int decimals) {
   const std::string a = number(lo, decimals);
   const std::string b = number(hi, decimals);
-  const std::string tail = unit.empty() ? std::string() : " " + std::string(unit);
-  return (a == b ? a : a + ".." + b) + tail;
+  const std::string values = a == b ? a : fmt::format("{}..{}", a, b);
+  return unit.empty() ? values : fmt::format("{} {}", values, unit);
 }
 
 double tidy(double x) {

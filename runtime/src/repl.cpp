@@ -11,6 +11,8 @@
 
 #include "weave/hal/backends.hpp"
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/numbers.hpp"
+#include "weave/runtime/report.hpp"
 
 namespace weave::runtime {
 
@@ -275,9 +277,17 @@ void Repl::status() {
              s.clamp_pressing ? "pressing" : "lifted", hal::name(s.shuttle));
   double warp_total = 0;
   for (double v : s.paid_out_mm) warp_total += v;
-  fmt::print(out_, "  machine time {:.1f} min  warp paid out {:g} mm  weft {:g} mm  beat-ups {}\n", s.clock_s / 60,
-             warp_total, s.weft_mm, s.beatups);
+  fmt::print(out_, "  machine time {} min  warp paid out {}  weft {}  beat-ups {}\n", diag::number(s.clock_s / 60, 1),
+             diag::mm(warp_total), diag::mm(s.weft_mm), s.beatups);
   if (job_) {
+    // The job's time as compile, check and run count it (runtime::estimated_minutes, in-lays included).
+    std::string of_total;
+    try {
+      of_total = " of " + diag::number(dry_run(*job_, machine_.profile()).estimated_minutes, 1);
+    } catch (const diag::UserError&) {
+      // A job the dry run refuses has no total; the job time so far is still shown.
+    }
+    fmt::print(out_, "  job time {}{} min (in-lays included)\n", diag::number(estimated_minutes(*ex_, machine_), 1), of_total);
     if (ex_->finished())
       fmt::print(out_, "  next: nothing (job complete)\n");
     else

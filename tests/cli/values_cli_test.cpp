@@ -261,3 +261,16 @@ TEST_CASE("values cli: knit2wcode --png of a 500000-column chart writes a downsc
   CHECK(be32(16) <= 8192 + 64);  // IHDR width: within the picture limit
   CHECK(be32(20) >= 1);
 }
+
+TEST_CASE("values cli: the REPL's status shows the same job estimate as check", "[cli][values][estimate]") {
+  TempDir dir("repl");
+  const std::string job = compiled(dir, "inlay", "dome_inlay");
+  const ProcessResult k = cli(dir, {"check", "--json", job});
+  REQUIRE(k.exit_code == 0);
+  const double checked = nlohmann::json::parse(k.out)["dry_run"]["estimated_minutes"].get<double>();
+  const ProcessResult r = test::run({test::weave_exe(), "repl", job}, dir.path().string(), "status\nquit\n");
+  CHECK(r.exit_code == 0);
+  char expect[64];
+  std::snprintf(expect, sizeof expect, "job time 0 of %.1f min (in-lays included)", checked);
+  CHECK_THAT(r.out, Catch::Contains(expect));
+}

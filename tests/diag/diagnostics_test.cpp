@@ -16,7 +16,7 @@ TEST_CASE("diagnostics: file:line:col, source line and caret", "[diag]") {
 TEST_CASE("diagnostics: line without column and binary bytes", "[diag]") {
   SourceFile src("x.wcode", std::string("A\n\x01\x02Z\n", 6));
   auto d = Diagnostic::at(Severity::error, src, 2, 0, "unknown command");
-  CHECK(format(d) == "x.wcode:2: error: unknown command\n  ??Z\n");
+  CHECK(format(d) == "x.wcode:2: error: unknown command\n  \\x01\\x02Z\n");
   Diagnostics ds;
   ds.error(src, 1, 1, "one");
   ds.warning(src, 2, 1, "two");
@@ -34,10 +34,10 @@ TEST_CASE("diagnostics: positions from offsets", "[diag]") {
   CHECK(src.line(5).empty());
 }
 
-TEST_CASE("diagnostics: invalid UTF-8 shown as '?', caret counts characters", "[diag]") {
+TEST_CASE("diagnostics: invalid UTF-8 shown escaped, caret counts characters", "[diag]") {
   SourceFile src("g.wcode", std::string("A\xff\xfe" "B\n"));
   auto d = Diagnostic::at(Severity::error, src, 1, 4, "bad");
-  CHECK(format(d) == "g.wcode:1:4: error: bad\n  A??B\n     ^\n");
+  CHECK(format(d) == "g.wcode:1:4: error: bad\n  A\\xff\\xfeB\n           ^\n");
   SourceFile utf("u.weave", "x = \"\xc3\xa9t\xc3\xa9\" !\n");
   auto e = Diagnostic::at(Severity::error, utf, 1, 13, "here");
   CHECK(format(e) == "u.weave:1:13: error: here\n  x = \"\xc3\xa9t\xc3\xa9\" !\n            ^\n");

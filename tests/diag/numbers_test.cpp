@@ -17,7 +17,9 @@ TEST_CASE("numbers: integers as integers, fixed-point decimals, never 300 digits
   CHECK(diag::number(10.399999999999999) == "10.4");
   CHECK(diag::number(1.0 / 3) == "0.333");
   CHECK(diag::number(1.0 / 3, 1) == "0.3");
-  CHECK(diag::number(-0.0001) == "0");
+  CHECK(diag::number(-0.0001) == "-0.0001");
+  CHECK(diag::number(0) == "0");
+  CHECK(diag::mm(0.002) == "0.002 mm");
   CHECK(diag::number(std::numeric_limits<double>::max()) == "1.79769e+308");
   CHECK(diag::number(std::numeric_limits<double>::infinity()) == "inf");
   CHECK(diag::number(std::numeric_limits<double>::quiet_NaN()) == "nan");

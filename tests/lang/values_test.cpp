@@ -2,11 +2,11 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <regex>
 #include <sstream>
 
 #include "data_path.hpp"
+#include "weave/diag/atomic_file.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
 
@@ -16,10 +16,9 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::string text;
+  diag::read_file_if_exists(path, text);
+  return text;
 }
 
 // The recipe's diagnostics when it is refused by the front end or the compiler ("" = compiled).
@@ -169,4 +168,17 @@ TEST_CASE("values: example comments state the real row and warp counts", "[lang]
       ++checked;
     }
   CHECK(checked >= 14);
+}
+
+// The reed fixes the stitch width: the hint names what the recipe can change instead.
+TEST_CASE("values: a piece too wide for the machine gets a hint the user can act on", "[lang][values]") {
+  const std::string err = refusal(test::source_path("examples/wide.weave"),
+                                  "import \"materials\"\npiece w {\n  surface = plate(width = 300 mm, height = 20 mm)\n"
+                                  "  source = plane(normal = [1, 0, 0], point = [0, 0, 0])\n  stitch = 2 mm by 1 mm\n"
+                                  "  warp = cotton\n  weft = cotton\n}\n");
+  CHECK_THAT(err, Catch::Contains("piece `w` needs 149 warp threads (distance -148 to 148 mm at 2 mm stitch width) but "
+                                  "machine `prototype` has 100; the reed fixes the stitch width at 2 mm, so make the "
+                                  "surface smaller (about 67 % of its size), turn the source"));
+  CHECK_THAT(err, Catch::Contains("`machine wide : prototype { warps = 149 }`"));
+  CHECK(err.find("wider stitch") == std::string::npos);
 }

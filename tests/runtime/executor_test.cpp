@@ -122,8 +122,10 @@ TEST_CASE("executor: too wide or inconsistent W-code is refused by the plan, bef
                     Catch::Contains("reed pitch of 2 mm"));
   CHECK_THROWS_WITH(runtime::plan(ProgramBuilder().directive("stitch", {{"height_mm", "-1"}}).A().E().program(), p),
                     Catch::Contains("positive number"));
-  CHECK_THROWS_WITH(runtime::plan(ProgramBuilder().directive("machine", {{"warps", "120"}}).A().E().program(), p),
-                    Catch::Contains("120 warps"));
+  // A job compiled for a wider machine runs when its own width fits (the other warps are held).
+  CHECK_NOTHROW(runtime::plan(ProgramBuilder().directive("machine", {{"warps", "120"}}).A().E().program(), p));
+  CHECK_THROWS_WITH(runtime::plan(ProgramBuilder().directive("stitch", {{"height_mm", "4.5"}}).A().E().program(), p),
+                    Catch::Contains("@stitch height_mm=4.5 is outside machine") && Catch::Contains("0.5..4 mm"));
 }
 
 TEST_CASE("executor: the timing estimate matches Table 2 (138-row hemisphere, about 140 min)", "[runtime][timing]") {

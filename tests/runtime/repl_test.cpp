@@ -178,15 +178,15 @@ TEST_CASE("repl: home keeps the thread and time accounting; raw bits must have t
   CHECK_THAT(narrow.run("lift 010101"), Catch::Contains("lifted 010101"));
 }
 
-TEST_CASE("weave run/repl: --speed must be a finite number > 0", "[runtime][cli][polish]") {
+TEST_CASE("weave run/repl: --speed must be 0 or from 0.001 to 1000000", "[runtime][cli][polish]") {
   TempDir dir("speed");
-  for (const char* bad : {"-1", "0", "inf", "nan", "fast", "1e999"}) {
+  for (const char* bad : {"-1", "1e-300", "inf", "nan", "fast", "1e999"}) {
     for (const char* cmd : {"run", "repl"}) {
       const auto r = test::run({test::weave_exe(), cmd, test::data_path("acceptance/knit/sample1.wcode"), "--speed", bad},
                                dir.path().string(), "quit\n");
       INFO(cmd << " --speed " << bad << ": " << r.err);
       CHECK(r.exit_code == 2);
-      CHECK_THAT(r.err, Catch::Contains("--speed must be a finite number greater than 0"));
+      CHECK_THAT(r.err, Catch::Contains("--speed: must be 0 (as fast as possible) or from 0.001 to 1000000"));
       CHECK(r.err.size() < 400);  // no 300-digit DBL_MAX
     }
   }

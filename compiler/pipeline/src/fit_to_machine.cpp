@@ -31,7 +31,8 @@ void fit_isocurves(const geom::SurfaceJob& job, const geom::WarpCurves& curves, 
                         diag::mm(machine.reed_pitch_mm),
                         diag::number(std::floor(100.0 * machine.warps / warps), 0),
                         job.surface.kind == geom::SurfaceKind::mesh_file
-                            ? fmt::format(": `scale = {}` on the mesh", diag::number(std::floor(100.0 * machine.warps / warps) / 100, 2))
+                            ? fmt::format(": multiply the mesh's `scale` by {}",
+                                          diag::number(std::floor(100.0 * machine.warps / warps) / 100, 2))
                             : "",
                         machine.name, warps));
 }

@@ -226,7 +226,7 @@ TEST_CASE("wcode: each directive lists its own keys", "[wcode][isa]") {
   CHECK(find_directive_key("row", "stitches")->kind == ValueKind::natural);
   CHECK(find_directive_key("row", "colour") == nullptr);
   CHECK(find_directive_key("nope", "index") == nullptr);
-  CHECK(directive_key_list("machine", " ") == "name warps pitch_mm");
+  CHECK(directive_key_list("machine", " ") == "name warps pitch_mm height_min_mm height_max_mm");
   CHECK(directive_key_list("timing", " ") ==
         "init_ms lift_ms release_ms_per_mm shuttle_ms beat_ms end_ms inlay_ms");
   CHECK(directive_key_list("wcode", " ") == "version");

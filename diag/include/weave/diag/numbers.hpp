@@ -10,7 +10,8 @@ namespace weave::diag {
 
 /// `x` for a human: an integral value as an integer ("100", never "1e+02" or 300 digits),
 /// else fixed-point with at most `decimals` decimals, trailing zeros dropped ("2.5", "7.28",
-/// "2391990"); "inf", "-inf" and "nan" as such. Magnitudes of 1e15 and more use 6 significant
+/// "2391990"), a value that would round to 0 with 3 significant digits ("0.002"); "inf",
+/// "-inf" and "nan" as such. Magnitudes of 1e15 and more use 6 significant
 /// digits with an exponent ("1e+308").
 std::string number(double x, int decimals = 3);
 

@@ -11,6 +11,7 @@
 #include "command.hpp"
 #include "weave/hal/backends.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/runtime/console.hpp"
 #include "weave/runtime/load.hpp"
 #include "weave/runtime/report.hpp"
@@ -115,9 +116,9 @@ int run_job(const RunOptions& o) {
   }
   if (!o.quiet)
     fmt::print("{}: {} of {} rows woven on `{}` in {:.1f} min of machine time (the job's estimate, in-lays "
-               "included: {:.1f} min), weft {:g} mm{}\n",
+               "included: {:.1f} min), weft {}{}\n",
                o.file, ex.rows_woven(), job.rows, o.backend, (s.clock_s - ex.interruption_seconds()) / 60,
-               runtime::estimated_minutes(ex, *machine), s.weft_mm, o.report.empty() ? "" : "; report " + o.report);
+               runtime::estimated_minutes(ex, *machine), diag::mm(s.weft_mm), o.report.empty() ? "" : "; report " + o.report);
   if (log) log->write(fmt::format("finished: {} rows", ex.rows_woven()));
   return ok;
 }

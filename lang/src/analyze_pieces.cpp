@@ -1,6 +1,9 @@
 // Analyzer: pieces (shape, stitch, machine, materials, warps, in-lays, darts) and their checks.
 #include "analyzer.hpp"
+
 #include <map>
+
+#include "weave/diag/numbers.hpp"
 
 namespace weave::lang::analysis {
 
@@ -104,17 +107,18 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     p.stitch_width_mm = w;
     p.stitch_height_mm = h;
     if (machine && std::fabs(w - machine->reed_pitch_mm) > 1e-6)
-      error(u, v.items[0].pos, fmt::format("stitch width {:g} mm must equal the reed pitch of machine `{}` ({:g} mm): the reed "
-                                           "fixes it; write `{:g} mm by ...`",
-                                           w, machine->name, machine->reed_pitch_mm, machine->reed_pitch_mm));
+      error(u, v.items[0].pos, fmt::format("stitch width {} must equal the reed pitch of machine `{}` ({}): the reed "
+                                           "fixes it; write `{} by ...`",
+                                           diag::mm(w), machine->name, diag::mm(machine->reed_pitch_mm),
+                                           diag::mm(machine->reed_pitch_mm)));
     if (!(h > 0)) fail(u, v.items[1].pos, fmt::format("stitch height must be greater than 0 (found {})", show(v.items[1])));
     if (machine) {
       if (h < machine->stitch_height_min_mm)
-        fail(u, v.items[1].pos, fmt::format("stitch height {:g} mm is below machine `{}`'s smallest, {:g} mm", h,
-                                            machine->name, machine->stitch_height_min_mm));
+        fail(u, v.items[1].pos, fmt::format("stitch height {} is below machine `{}`'s smallest, {}", diag::mm(h),
+                                            machine->name, diag::mm(machine->stitch_height_min_mm)));
       if (h > machine->stitch_height_max_mm)
-        fail(u, v.items[1].pos, fmt::format("stitch height {:g} mm is above machine `{}`'s largest, {:g} mm", h,
-                                            machine->name, machine->stitch_height_max_mm));
+        fail(u, v.items[1].pos, fmt::format("stitch height {} is above machine `{}`'s largest, {}", diag::mm(h),
+                                            machine->name, diag::mm(machine->stitch_height_max_mm)));
     }
   });
 
@@ -138,9 +142,10 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     double rows = estimated_rows(*p.surface, p.stitch_height_mm);
     if (rows > machine->max_rows)
       error(u, set["stitch"]->value.items[1].pos,
-            fmt::format("stitch height {:g} mm would need about {:.0f} rows for this surface; machine `{}` weaves at most {} "
+            fmt::format("stitch height {} would need about {} for this surface; machine `{}` weaves at most {} "
                         "(use a larger stitch height)",
-                        p.stitch_height_mm, rows, machine->name, machine->max_rows));
+                        diag::mm(p.stitch_height_mm), diag::count(std::llround(rows), "row"), machine->name,
+                        machine->max_rows));
   }
 
   // Repeatable statements.

@@ -5,6 +5,7 @@
 
 #include <fmt/core.h>
 
+#include "weave/diag/numbers.hpp"
 #include "weave/hal/fault.hpp"
 #include "weave/hal/motion.hpp"
 
@@ -23,7 +24,7 @@ std::optional<std::string> divergence(const hal::MachineState& host, const hal::
   if (host.shuttle != m.shuttle) return fmt::format("shuttle on the {} (expected {})", hal::name(m.shuttle), hal::name(host.shuttle));
   for (std::size_t i = 0; i < host.paid_out_mm.size() && i < m.paid_out_mm.size(); ++i)
     if (std::fabs(host.paid_out_mm[i] - m.paid_out_mm[i]) > 1e-6)
-      return fmt::format("warp {} paid out {:g} mm (expected {:g})", i + 1, m.paid_out_mm[i], host.paid_out_mm[i]);
+      return fmt::format("warp {} paid out {} (expected {})", i + 1, diag::mm(m.paid_out_mm[i]), diag::mm(host.paid_out_mm[i]));
   return std::nullopt;
 }
 
@@ -247,13 +248,14 @@ void Executor::resume(const JournalContents& c) {
   if (pos > 0) {
     for (std::size_t w = 0; w < replay.paid_out_mm.size() && w < reported.paid_out_mm.size(); ++w)
       if (std::fabs(replay.paid_out_mm[w] - reported.paid_out_mm[w]) > 1e-6)
-        throw refuse(fmt::format("the machine has paid out {:g} mm of warp {} but the journal implies {:g} mm: the "
+        throw refuse(fmt::format("the machine has paid out {} of warp {} but the journal implies {}: the "
                                  "machine state does not belong to this job",
-                                 reported.paid_out_mm[w], w + 1, replay.paid_out_mm[w]));
+                                 diag::mm(reported.paid_out_mm[w]), w + 1, diag::mm(replay.paid_out_mm[w])));
     if (std::fabs(replay.weft_mm - reported.weft_mm) > 1e-6 || replay.beatups != reported.beatups)
-      throw refuse(fmt::format("the machine has paid out {:g} mm of weft in {} beat-ups but the journal implies {:g} mm "
+      throw refuse(fmt::format("the machine has paid out {} of weft in {} but the journal implies {} "
                                "in {}: the machine state does not belong to this job",
-                               reported.weft_mm, reported.beatups, replay.weft_mm, replay.beatups));
+                               diag::mm(reported.weft_mm), diag::count(reported.beatups, "beat-up"),
+                               diag::mm(replay.weft_mm), replay.beatups));
   }
   interruption_s_ = c.interruption_s;
   model_ = reported;

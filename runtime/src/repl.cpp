@@ -213,7 +213,7 @@ bool Repl::dispatch(const std::vector<std::string>& w) {
     const auto bits = parse_bits(w[1]);
     const double sh = job_ ? job_->stitch_height_mm : machine_.profile().stitch_height_mm;
     ex_->operator_motions({hal::Motion::make_release(bits, sh)}, "release " + w[1]);
-    fmt::print(out_, "released {} warps by {:g} mm\n", hal::count_selected(bits), sh);
+    fmt::print(out_, "released {} by {}\n", diag::count(hal::count_selected(bits), "warp"), diag::mm(sh));
   } else if (cmd == "shuttle") {
     arity(1, 1, "shuttle left|right");
     if (w[1] != "left" && w[1] != "right") throw diag::UserError("usage: shuttle left|right");

@@ -227,16 +227,31 @@ TEST_CASE("values cli: check --json and compile --json print one documented docu
   CHECK(cbj["diagnostics"][0]["severity"] == "error");
 }
 
+// Every float of a JSON document is the shortest text of at most 12 significant digits, and no
+// float is integral (those are written as integers).
+static void check_tidy(const nlohmann::json& j, const std::string& where) {
+  if (j.is_object() || j.is_array()) {
+    for (const auto& v : j) check_tidy(v, where);
+  } else if (j.is_number_float()) {
+    const double x = j.get<double>();
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.12g", x);
+    INFO(where << ": " << j.dump());
+    CHECK(std::strtod(buf, nullptr) == x);
+    CHECK(x != std::floor(x));
+  }
+}
+
 TEST_CASE("values cli: reports carry integers as integers and no float noise", "[cli][values][json]") {
   TempDir dir("noise");
   const std::string job = compiled(dir, "hemisphere", "dome");
   const std::string report = slurp(dir.file("out/dome.report.json"));
-  CHECK_FALSE(std::regex_search(report, std::regex(R"(\d\.\d*(0000000|9999999)\d*[,\n\]])")));
   CHECK_FALSE(std::regex_search(report, std::regex(R"(: -?\d+\.0[,\n])")));
+  check_tidy(nlohmann::json::parse(report), "report.json");
   REQUIRE(cli(dir, {"run", job, "-y", "-q", "--report", dir.file("run.json")}).exit_code == 0);
   const std::string run = slurp(dir.file("run.json"));
-  CHECK_FALSE(std::regex_search(run, std::regex(R"(\d\.\d*(0000000|9999999)\d*[,\n\]])")));
   CHECK_FALSE(std::regex_search(run, std::regex(R"(: -?\d+\.0[,\n])")));
+  check_tidy(nlohmann::json::parse(run), "run.json");
   // The dry-run line: a range only when the ends differ, lengths fixed-point.
   const ProcessResult k = cli(dir, {"check", job});
   CHECK_THAT(k.out, Catch::Contains("warp 7.28..144.56 mm per thread, weft 13132 mm"));

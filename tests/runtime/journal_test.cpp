@@ -1,6 +1,7 @@
 // Tests of the journal format and of resuming after a crash at every motion (in process).
 #include <catch2/catch.hpp>
 
+#include <filesystem>
 #include <fstream>
 
 #include "job_builder.hpp"
@@ -38,7 +39,7 @@ TEST_CASE("digest: SHA-256 and CRC-32 known answers", "[runtime][journal]") {
   CHECK(runtime::crc32("123456789") == 0xCBF43926u);
 }
 
-TEST_CASE("journal: records round-trip; torn tail tolerated; corruption and foreign files refused", "[runtime][journal]") {
+TEST_CASE("journal: records round-trip, torn tail tolerated, corruption and foreign files refused", "[runtime][journal]") {
   TempDir dir("journal");
   const std::string path = dir.file("job.journal");
   {
@@ -91,7 +92,32 @@ TEST_CASE("journal: records round-trip; torn tail tolerated; corruption and fore
   }
 }
 
-TEST_CASE("resume: a crash before any motion of the job resumes to the uninterrupted state", "[runtime][resume]") {
+TEST_CASE("journal: every contradiction between records is refused, naming the record", "[runtime][journal]") {
+  TempDir dir("journal-contradictions");
+  const std::string path = dir.file("job.journal");
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"begin 0", "done 0", "begin 0"}, "corrupt at record 5: begin 0 after it was done"},
+      {{"ack 1", "begin 1"}, "corrupt at record 4: begin 1 after it was done"},
+      {{"begin 0", "begin 1"}, "corrupt at record 4: begin 1 while 0 is in flight"},
+      {{"done 0"}, "corrupt at record 3: done 0 without its begin"},
+      {{"begin 0", "done 1"}, "corrupt at record 4: done 1 without its begin"},
+      {{"begin 0", "ack 1"}, "corrupt at record 4: ack 1 while 0 is in flight"},
+      {{"begin 0", "interruption 5"}, "corrupt at record 4: interruption while 0 is in flight"},
+      {{"launch 0"}, "corrupt at record 3: unknown record"},
+      {{"begin x"}, "corrupt at record 3: unknown record"},
+  };
+  for (const auto& [records, expect] : cases) {
+    INFO(expect);
+    std::filesystem::remove(path);
+    { runtime::Journal::create(path, "abc", 5).start(); }
+    for (const auto& r : records) append_raw(path, runtime::Journal::record(r));
+    append_raw(path, runtime::Journal::record("start"));  // so that the last bad record is not a torn tail
+    CHECK_THROWS_WITH(runtime::Journal::read(path, "abc"), Catch::Contains(expect));
+  }
+}
+
+TEST_CASE("resume: a crash before any motion, or between any motion and its commit, resumes to the uninterrupted state",
+          "[runtime][resume]") {
   const hal::Profile p = [] {
     hal::Profile x = hal::Profile::prototype();
     x.warps = 6;
@@ -111,33 +137,37 @@ TEST_CASE("resume: a crash before any motion of the job resumes to the uninterru
   ref_ex.run();
   const auto total = static_cast<long>(ref.log.size());
   const std::string ref_state = hal::to_json(ref.state());
+  REQUIRE(ref.state().last.stmt >= 0);  // the comparison below checks the committed tag too
 
-  // Crash before every motion in turn (the motion did not happen), then resume.
-  for (long crash = 0; crash < total; ++crash) {
-    TempDir dir("resume");
-    const std::string state = dir.file("state.json");
-    const std::string jpath = dir.file("job.journal");
-    {
+  // Crash before every motion in turn (the motion did not happen), and after every motion
+  // before its commit (it happened; the reset and the home are already saved), then resume:
+  // each motion is done exactly once, so the end state, counters, clock and tag are the same.
+  for (const bool before_commit : {false, true}) {
+    for (long crash = 0; crash < total; ++crash) {
+      INFO((before_commit ? "crash between motion " : "crash before motion ") << crash << " (" << ref.log[crash]
+                                                                              << ")" << (before_commit ? " and its commit" : ""));
+      TempDir dir("resume");
+      const std::string state = dir.file("state.json");
+      const std::string jpath = dir.file("job.journal");
+      {
+        RecordingMachine m(p, state);
+        (before_commit ? m.crash_before_commit : m.crash_at) = crash;
+        auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
+        journal.start();
+        runtime::Executor ex(job, m, &journal, &yes);
+        CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
+      }
       RecordingMachine m(p, state);
-      m.crash_at = crash;
-      auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
+      const auto contents = runtime::Journal::read(jpath, job.sha256);
+      auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
       journal.start();
       runtime::Executor ex(job, m, &journal, &yes);
-      CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
+      ex.resume(contents);
+      REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
+      CHECK(hal::to_json(m.state()) == ref_state);
+      CHECK(ex.rows_woven() == 3);
+      CHECK(runtime::Journal::read(jpath, job.sha256).done.size() == job.steps.size());
     }
-    RecordingMachine m(p, state);
-    const auto contents = runtime::Journal::read(jpath, job.sha256);
-    auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
-    journal.start();
-    runtime::Executor ex(job, m, &journal, &yes);
-    ex.resume(contents);
-    REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
-    INFO("crash before motion " << crash);
-    auto got = m.state();
-    got.last = ref.state().last;
-    CHECK(hal::to_json(got) == ref_state);
-    CHECK(ex.rows_woven() == 3);
-    CHECK(runtime::Journal::read(jpath, job.sha256).done.size() == job.steps.size());
   }
 }
 

@@ -289,3 +289,26 @@ TEST_CASE("values cli: the REPL's status shows the same job estimate as check", 
   std::snprintf(expect, sizeof expect, "job time 0 of %.1f min (in-lays included)", checked);
   CHECK_THAT(r.out, Catch::Contains(expect));
 }
+
+TEST_CASE("values cli: after a stop and --resume the progress never passes its total", "[cli][values][estimate]") {
+  TempDir dir("resume");
+  const std::string job = compiled(dir, "inlay", "dome_inlay");
+  const std::vector<std::string> common{"run", job, "--journal", dir.file("j"), "--state", dir.file("s.json")};
+  // Without --yes and without a terminal the run stops (and parks) at the first in-lay pause.
+  const ProcessResult first = cli(dir, common);
+  CHECK(first.exit_code == 1);
+  CHECK_THAT(first.err, Catch::Contains("continue with --resume"));
+  std::vector<std::string> resume = common;
+  resume.insert(resume.end(), {"--resume", "-y", "--report", dir.file("r.json")});
+  const ProcessResult second = cli(dir, resume);
+  REQUIRE(second.exit_code == 0);
+  const double estimate = nlohmann::json::parse(slurp(dir.file("r.json")))["estimated_minutes"].get<double>();
+  const std::regex line(R"(machine time ([0-9.]+) of ([0-9.]+) min)");
+  int lines = 0;
+  for (auto it = std::sregex_iterator(second.err.begin(), second.err.end(), line); it != std::sregex_iterator(); ++it) {
+    CHECK(std::stod((*it)[1].str()) <= std::stod((*it)[2].str()));
+    CHECK(std::stod((*it)[2].str()) == Approx(estimate).margin(0.06));
+    ++lines;
+  }
+  CHECK(lines >= 1);
+}

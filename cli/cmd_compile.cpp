@@ -6,6 +6,8 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "json_summary.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/geom/pass_runner.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
@@ -19,6 +21,7 @@ struct CompileCliOptions {
   lang::LoadOptions load;
   pipeline::CompileOptions compile;
   bool quiet = false;
+  bool json = false;
 };
 
 // --debug-dir: created when missing (with its parents), before any work.
@@ -31,6 +34,45 @@ void make_debug_dir(const std::string& dir) {
                                       ec == std::errc::not_a_directory || ec == std::errc::file_exists
                                           ? " (a file is in the way; choose another folder)"
                                           : ""));
+}
+
+// The front end's options: with --piece, another piece's missing chart does not stop this one.
+lang::LoadOptions load_options(const CompileCliOptions& o) {
+  lang::LoadOptions load = o.load;
+  load.piece = o.compile.piece;
+  return load;
+}
+
+// --json: one document on stdout (format weave-compile-1, docs/language.md), whether the
+// compile succeeds or not; diagnostics still go to stderr.
+int compile_json(const CompileCliOptions& o) {
+  nlohmann::ordered_json j;
+  j["format"] = "weave-compile-1";
+  j["recipe"] = o.recipe;
+  j["output_dir"] = o.compile.output_dir;
+  try {
+    pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), o.compile);
+    (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
+    j["ok"] = true;
+    nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+    for (const auto& p : r.pieces)
+      pieces.push_back({{"piece", p.piece},
+                        {"warps", p.warp_threads},
+                        {"rows", p.weft_rows},
+                        {"estimated_minutes", p.weaving_minutes},
+                        {"files", p.files}});
+    j["pieces"] = pieces;
+    j["diagnostics"] = diagnostics_json(r.warnings);
+    print_json(j);
+    return ok;
+  } catch (const diag::UserError& e) {
+    e.diagnostics().print(stderr);
+    j["ok"] = false;
+    j["pieces"] = nlohmann::ordered_json::array();
+    j["diagnostics"] = diagnostics_json(e.diagnostics());
+    print_json(j);
+    return bad_input;
+  }
 }
 
 int run_compile(const CompileCliOptions& o) {
@@ -48,14 +90,13 @@ int run_compile(const CompileCliOptions& o) {
     }
   }
   if (!o.compile.debug_dir.empty()) make_debug_dir(o.compile.debug_dir);
-  lang::LoadOptions load = o.load;
-  load.piece = o.compile.piece;  // another piece's missing chart does not stop this one
-  pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load), o.compile);
+  if (o.json) return compile_json(o);
+  pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), o.compile);
   (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
   if (!o.quiet)
     for (const auto& p : r.pieces)
-      fmt::print("{}: {} warps x {} rows, about {:.0f} min on the machine -> {}\n", p.piece, p.warp_threads, p.weft_rows,
-                 p.weaving_minutes, p.files.front());
+      fmt::print("{}: {} x {}, about {} min on the machine -> {}\n", p.piece, diag::count(p.warp_threads, "warp"),
+                 diag::count(p.weft_rows, "row"), diag::number(p.weaving_minutes, 0), p.files.front());
   return ok;
 }
 
@@ -76,6 +117,8 @@ void register_compile(Registry& r) {
                   "write the geometry passes' intermediate meshes here (created when missing)");
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");
   app->add_flag("-q,--quiet", o->quiet, "print only errors and warnings: no notes, no summary lines");
+  app->add_flag("--json", o->json,
+                "print one JSON summary on stdout (format weave-compile-1, docs/language.md); diagnostics still go to stderr");
 }
 
 }  // namespace weave::cli

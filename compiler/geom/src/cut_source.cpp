@@ -2,6 +2,7 @@
 #include "weave/geom/cut_source.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 
@@ -21,12 +22,43 @@ using diag::UserError;
 
 Eigen::Vector3d vec(const Point3& p) { return {p[0], p[1], p[2]}; }
 
+// How far a source point may lie from the surface and still be snapped to it: 1 % of the
+// bounding box's diagonal, or twice the mean edge length on a coarse mesh.
+double on_surface_tolerance(const Mesh& m) {
+  if (m.vertices() == 0) return 0;
+  Eigen::Vector3d lo = m.vertex(0), hi = lo;
+  for (int v = 1; v < m.vertices(); ++v) {
+    lo = lo.cwiseMin(m.vertex(v));
+    hi = hi.cwiseMax(m.vertex(v));
+  }
+  double edges = 0;
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) edges += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm();
+  const double mean_edge = m.faces() > 0 ? edges / (3.0 * m.faces()) : 0;
+  return std::max(0.01 * (hi - lo).norm(), 2 * mean_edge);
+}
+
+// `p` snaps to vertex `v`; a point farther than the tolerance from it is a located error
+// naming the distance and the nearest point, never a silent snap.
+void require_near(const Mesh& m, const Point3& p, int v, const SourceSpec& s, const char* what,
+                  const char* nearest = "surface point") {
+  const double d = (m.vertex(v) - vec(p)).norm();
+  const double tol = on_surface_tolerance(m);
+  if (d <= tol) return;
+  throw UserError(Diagnostic::at(
+      Severity::error, s.where,
+      fmt::format("{} {} mm is {} mm from the surface (the nearest {} is {} mm); a source point must lie on the "
+                  "surface, within {} mm",
+                  what, detail::at(p), detail::mm(d), nearest, detail::at(m.vertex(v)), detail::mm(tol))));
+}
+
 // Splits `m` along the zero set of the per-vertex linear function f (exact crossings on edges),
 // returns the refined mesh and f on it (0 on inserted vertices).
 std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) {
   const auto shared = detail::shared_topology(m);
   const detail::Topology& t = *shared;
   std::vector<Eigen::Vector3d> V;
+  V.reserve(static_cast<std::size_t>(m.vertices()) + t.edges.size() / 8);
   for (int v = 0; v < m.vertices(); ++v) V.push_back(m.vertex(v));
   std::vector<double> fv(f.data(), f.data() + f.size());
   std::vector<int> edge_vertex(t.edges.size(), -1);
@@ -41,7 +73,17 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     }
   }
   std::vector<Eigen::Vector3i> F;
-  auto tri = [&](const std::vector<int>& poly) {
+  F.reserve(static_cast<std::size_t>(m.faces()) + static_cast<std::size_t>(m.faces()) / 8);
+  // A face with its crossings is a polygon of at most 5 corners, kept on the stack (no allocation
+  // per face); its two sides have at most 4.
+  struct Poly {
+    std::array<int, 5> v{};
+    std::size_t n = 0;
+    std::size_t size() const { return n; }
+    int operator[](std::size_t i) const { return v[i]; }
+    void push_back(int x) { v[n++] = x; }
+  };
+  auto tri = [&](const Poly& poly) {
     if (poly.size() == 3) {
       F.emplace_back(poly[0], poly[1], poly[2]);
     } else if (poly.size() == 4) {  // shorter diagonal
@@ -59,7 +101,7 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     }
   };
   for (int fc = 0; fc < m.faces(); ++fc) {
-    std::vector<int> poly;
+    Poly poly;
     for (int i = 0; i < 3; ++i) {
       poly.push_back(m.F(fc, i));
       int e = t.face_edges(fc, (i + 2) % 3);  // edge from corner i to corner i+1
@@ -69,14 +111,17 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
       tri(poly);
       continue;
     }
-    std::vector<int> zeros;
+    std::array<std::size_t, 5> zeros{};
+    std::size_t nz = 0;
     for (std::size_t i = 0; i < poly.size(); ++i)
-      if (fv[static_cast<std::size_t>(poly[i])] == 0.0) zeros.push_back(static_cast<int>(i));
-    WEAVE_ASSERT(zeros.size() == 2, "a face crossed by a plane has two points on it");
-    std::size_t i = static_cast<std::size_t>(zeros[0]), j = static_cast<std::size_t>(zeros[1]);
-    std::vector<int> p1(poly.begin() + static_cast<std::ptrdiff_t>(i), poly.begin() + static_cast<std::ptrdiff_t>(j) + 1);
-    std::vector<int> p2(poly.begin() + static_cast<std::ptrdiff_t>(j), poly.end());
-    p2.insert(p2.end(), poly.begin(), poly.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      if (fv[static_cast<std::size_t>(poly[i])] == 0.0 && nz < zeros.size()) zeros[nz++] = i;
+    WEAVE_ASSERT(nz == 2, "a face crossed by a plane has two points on it");
+    const std::size_t i = zeros[0], j = zeros[1];
+    Poly p1, p2;  // poly[i..j] and poly[j..end) + poly[0..i]
+    for (std::size_t k = i; k <= j; ++k) p1.push_back(poly[k]);
+    for (std::size_t k = j; k < poly.size(); ++k) p2.push_back(poly[k]);
+    for (std::size_t k = 0; k <= i; ++k) p2.push_back(poly[k]);
+    WEAVE_ASSERT(p1.size() <= 4 && p2.size() <= 4, "plane cut produced a polygon with more than 4 corners");
     tri(p1);
     tri(p2);
   }
@@ -203,6 +248,7 @@ SourceCut polyline_source(const Mesh& m, const SourceSpec& s) {
   std::vector<int> curve;
   for (std::size_t i = 0; i < s.points.size(); ++i) {
     int v = detail::nearest_vertex(cur, vec(s.points[i]));
+    require_near(cur, s.points[i], v, s, "source polyline point");
     if (curve.empty() || v == curve.back()) {
       if (curve.empty()) curve.push_back(v);
       continue;
@@ -275,6 +321,8 @@ SourceCut boundary_source(const Mesh& m, const SourceSpec& s) {
     return best;
   };
   std::size_t a = nearest(s.points[0]), b = nearest(s.points[1]);
+  require_near(m, s.points[0], loop[a], s, "source boundary point `from`", "boundary point");
+  require_near(m, s.points[1], loop[b], s, "source boundary point `to`", "boundary point");
   // Of the two arcs between a and b, the shorter one.
   auto arc_length = [&](std::size_t from, std::size_t to) {
     double len = 0;
@@ -306,6 +354,7 @@ SourceCut cut_source(const Mesh& m, const SourceSpec& s) {
       out.mesh = m;
       out.side.assign(static_cast<std::size_t>(m.vertices()), 1);
       int v = detail::nearest_vertex(m, vec(s.points[0]));
+      require_near(m, s.points[0], v, s, "source point");
       out.source = {v};
       out.side[static_cast<std::size_t>(v)] = 0;
       return out;

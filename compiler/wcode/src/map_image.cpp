@@ -107,7 +107,7 @@ std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt) {
   return encode_png(r);
 }
 
-int map_cell_px(int rows, int cols, const ImageOptions& opt) { return cell_size(rows, cols, opt); }
+int map_cell_px(int rows, int cols, const ImageOptions& opt) { return scale_for(rows, cols, opt).cell; }
 
 std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt) {
   const Scale s = scale_for(w.rows(), k.cols() + w.cols() + 2, opt);

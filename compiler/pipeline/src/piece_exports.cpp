@@ -23,7 +23,7 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
   // The page's weaving map is usually the compile's, drawn at the same cell size.
   const wcode::WeavingMap page = in.draft.weaving_map();
   const bool same = made.weaving && !made.weaving_png.empty() && page == *made.weaving &&
-                    wcode::map_cell_px(page.rows(), page.cols(), exports::kPagePictures) == wcode::map_cell_px(page.rows(), page.cols());
+                    wcode::same_map_picture(page.rows(), page.cols(), exports::kPagePictures);
   in.weaving_map_png = same ? made.weaving_png : wcode::weaving_map_png(page, exports::kPagePictures);
   in.provenance = "Written by weave compile.";
   exports::add_report(in, report, report_path);

@@ -107,7 +107,10 @@ std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt) {
   return encode_png(r);
 }
 
-int map_cell_px(int rows, int cols, const ImageOptions& opt) { return cell_size(rows, cols, opt); }
+bool same_map_picture(int rows, int cols, const ImageOptions& a, const ImageOptions& b) {
+  const Scale x = scale_for(rows, cols, a), y = scale_for(rows, cols, b);
+  return x.cell == y.cell && x.step == y.step;
+}
 
 std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt) {
   const Scale s = scale_for(w.rows(), k.cols() + w.cols() + 2, opt);

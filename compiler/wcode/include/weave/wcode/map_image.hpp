@@ -52,9 +52,9 @@ std::string knit_map_png(const KnitMap& k, const ImageOptions& opt = {});
 /// PNG bytes of W, drawn the same way.
 std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt = {});
 
-/// The cell side (pixels) of the picture of a rows x cols map drawn with `opt`: two option sets
-/// with the same cell side draw the same map into the same picture.
-int map_cell_px(int rows, int cols, const ImageOptions& opt = {});
+/// True when a rows x cols map drawn with `a` and with `b` gives the same picture (the same cell
+/// side and the same downscaling step), so one encoded PNG serves both.
+bool same_map_picture(int rows, int cols, const ImageOptions& a, const ImageOptions& b = {});
 
 /// PNG bytes of K (left) and W (right) side by side, bottoms aligned, on a white background.
 std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& opt = {});

@@ -1,7 +1,10 @@
 // The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <iostream>
 #include <string>
 
 #include <fmt/core.h>
@@ -69,6 +72,7 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
 
 OpenedMachine open_machine(const MachineOptions& m, const std::string& file, const std::function<void()>& before_open) {
   OpenedMachine out;
+  if (!m.state.empty()) diag::check_output_path(m.state);  // rewritten on every motion: judged first
   out.profile = m.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(m.profile);
   runtime::MachineChoice choice;
   if (m.machine_warps > 0) choice.warps = m.machine_warps;
@@ -93,7 +97,33 @@ OpenedMachine open_machine(const MachineOptions& m, const std::string& file, con
 
 }  // namespace weave::cli
 
+namespace {
+
+int run_main(int argc, char** argv);
+
+}  // namespace
+
+// Output that could not be written is an error, whatever the command: stdout is flushed and
+// checked here, in one place, for every exit path (`weave check X > /dev/full` exits 1).
 int main(int argc, char** argv) {
+  const int code = run_main(argc, argv);
+  errno = 0;
+  std::cout.flush();  // CLI11's help goes through std::cout (synced with stdout: this flushes it)
+  int err = errno;
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  if (!err) err = errno;
+  if (!flushed || std::ferror(stdout) || !std::cout.good()) {
+    std::fprintf(stderr, "weave: cannot write to standard output: %s\n",
+                 err ? std::strerror(err) : "an earlier write failed");
+    return code == weave::cli::ok ? weave::cli::bad_input : code;
+  }
+  return code;
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
   using namespace weave;
   CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
   app.set_version_flag("--version", "weave 0.1.0");
@@ -159,3 +189,5 @@ int main(int argc, char** argv) {
     return cli::internal;
   }
 }
+
+}  // namespace

@@ -1,13 +1,17 @@
 // The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <iostream>
 #include <string>
 
 #include <fmt/core.h>
 
 #include "command.hpp"
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/hal/backends.hpp"
 #include "weave/runtime/load.hpp"
 
@@ -25,38 +29,34 @@ const Action* Registry::selected() const {
   return nullptr;
 }
 
-namespace {
-
-/// --speed X: a finite number > 0.
 CLI::Validator speed_validator() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
-        double x = 0;
+        double x = -1;
         std::size_t used = 0;
         try {
           x = std::stod(v, &used);
         } catch (const std::exception&) {
           used = 0;
         }
-        if (used != v.size() || !(x > 0) || !std::isfinite(x))
-          return "--speed must be a finite number greater than 0 (X times faster than the real machine; omit it to "
-                 "run instantly), got `" + v + "`";
+        if (used != v.size() || !(x == 0 || (x >= kMinSpeed && x <= kMaxSpeed)))
+          return fmt::format("must be 0 (as fast as possible) or from {} to {} (X times faster than the real "
+                             "machine), got `{}`",
+                             diag::number(kMinSpeed), diag::number(kMaxSpeed), v);
         return "";
       },
-      "X > 0");
+      fmt::format("0 or {}..{}", diag::number(kMinSpeed), diag::number(kMaxSpeed)));
 }
-
-}  // namespace
 
 void add_machine_options(CLI::App* app, MachineOptions& m) {
   app->add_option("--backend", m.backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
   app->add_option("--profile", m.profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
-  app->add_option("--speed", m.speed, "sim, gpio virtual chip: play X times faster than the real machine (default: instantly)")
+  app->add_option("--speed", m.speed, "sim, gpio virtual chip: play X times faster than the real machine, 0.001..1000000 (default 0: instantly)")
       ->check(speed_validator())
       ->type_name("X");
   app->add_option("--machine-warps", m.machine_warps,
-                  "the machine's width in warps (default: the file's @machine warps=N, else --profile's, else 100)")
-      ->check(CLI::PositiveNumber)
+                  "the machine's width in warps, 1..1000000 (wins over everything; default: --profile's `warps`, else the backend's own width (gpio, mcu), else the file's @machine warps=N, else 100); a job narrower than the machine runs with the other warps held")
+      ->check(CLI::Range(1, 1'000'000))
       ->type_name("N");
   app->add_option("--state", m.state, "simulator: keep the machine's physical state in this file")->type_name("FILE");
   app->add_option("--device", m.device,
@@ -64,7 +64,7 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
                   "virtual:TRACE.vcd (virtual chip, VCD trace)")
       ->type_name("DEV");
   app->add_option("--baud", m.baud, "mcu: serial rate of a /dev/tty device (default 115200)")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(50, 10'000'000))
       ->type_name("N");
   app->add_option("--pins", m.pins, "gpio: the rig's pin map (JSON, docs/gpio.md; default: the documented wiring)")
       ->type_name("PINS.json");
@@ -72,6 +72,7 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
 
 OpenedMachine open_machine(const MachineOptions& m, const std::string& file, const std::function<void()>& before_open) {
   OpenedMachine out;
+  if (!m.state.empty()) diag::check_output_path(m.state);  // rewritten on every motion: judged first
   out.profile = m.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(m.profile);
   runtime::MachineChoice choice;
   if (m.machine_warps > 0) choice.warps = m.machine_warps;
@@ -96,7 +97,33 @@ OpenedMachine open_machine(const MachineOptions& m, const std::string& file, con
 
 }  // namespace weave::cli
 
+namespace {
+
+int run_main(int argc, char** argv);
+
+}  // namespace
+
+// Output that could not be written is an error, whatever the command: stdout is flushed and
+// checked here, in one place, for every exit path (`weave check X > /dev/full` exits 1).
 int main(int argc, char** argv) {
+  const int code = run_main(argc, argv);
+  errno = 0;
+  std::cout.flush();  // CLI11's help goes through std::cout (synced with stdout: this flushes it)
+  int err = errno;
+  errno = 0;
+  const bool flushed = std::fflush(stdout) == 0;
+  if (!err) err = errno;
+  if (!flushed || std::ferror(stdout) || !std::cout.good()) {
+    std::fprintf(stderr, "weave: cannot write to standard output: %s\n",
+                 err ? std::strerror(err) : "an earlier write failed");
+    return code == weave::cli::ok ? weave::cli::bad_input : code;
+  }
+  return code;
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
   using namespace weave;
   CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
   app.set_version_flag("--version", "weave 0.1.0");
@@ -162,3 +189,5 @@ int main(int argc, char** argv) {
     return cli::internal;
   }
 }
+
+}  // namespace

@@ -13,12 +13,12 @@ set(fuzz_libs_journal weave::runtime)
 set(fuzz_libs_link_host weave::protocol)
 set(fuzz_libs_link_firmware weave::firmware_core)
 if(WEAVE_FUZZ)
-  # The mesh readers only (two TUs), not the whole geometry library: a fuzz build stays small.
+  # The mesh readers only (three TUs), not the whole geometry library: a fuzz build stays small.
   find_package(CGAL REQUIRED)
   set(fuzz_sources_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_mesh_file.cpp
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_text_mesh.cpp
-                        ${PROJECT_SOURCE_DIR}/compiler/geom/src/ply_header.cpp)
-  set(fuzz_libs_mesh weave::diag Eigen3::Eigen CGAL::CGAL fmt::fmt)
+                        ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_ply_stl.cpp)
+  set(fuzz_libs_mesh weave::diag weave::recipe Eigen3::Eigen fmt::fmt)
   set(fuzz_include_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/include)
 else()
   set(fuzz_libs_mesh weave::geom)

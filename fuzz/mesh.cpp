@@ -1,4 +1,4 @@
-// Fuzz target `mesh`: the mesh reader (OBJ and OFF through read_text_mesh, PLY and STL through CGAL's readers).
+// Fuzz target `mesh`: the mesh reader (OBJ and OFF through read_text_mesh, PLY and STL through read_ply_stl).
 // Every input is read as each of the four formats (so that tests/data's meshes seed it as they are).
 #include <cstdint>
 

@@ -1,6 +1,10 @@
 // Analyzer: pieces (shape, stitch, machine, materials, warps, in-lays, darts) and their checks.
 #include "analyzer.hpp"
 
+#include <map>
+
+#include "weave/diag/numbers.hpp"
+
 namespace weave::lang::analysis {
 
 const Material& Analyzer::material_ref(const Unit& u, const std::string& name, Pos pos, Role role) {
@@ -66,7 +70,8 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     std::string path = string_value(u, st.value, "a knitting chart path");
     fs::path resolved = fs::path(u.src->path()).parent_path() / path;
     p.knitmap_where = loc(u, st.value.pos);
-    if (path.empty() || !fs::is_regular_file(resolved))
+    const bool wanted = options.piece.empty() || options.piece == d.name;
+    if (path.empty() || (wanted && !fs::is_regular_file(resolved)))
       fail(u, st.value.pos, fmt::format("cannot find chart `{}` (looked for {}): chart paths are relative to the recipe",
                                         path, resolved.lexically_normal().string()));
     p.knitmap = resolved.lexically_normal().string();
@@ -103,17 +108,18 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     p.stitch_width_mm = w;
     p.stitch_height_mm = h;
     if (machine && std::fabs(w - machine->reed_pitch_mm) > 1e-6)
-      error(u, v.items[0].pos, fmt::format("stitch width {:g} mm must equal the reed pitch of machine `{}` ({:g} mm): the reed "
-                                           "fixes it; write `{:g} mm by ...`",
-                                           w, machine->name, machine->reed_pitch_mm, machine->reed_pitch_mm));
+      error(u, v.items[0].pos, fmt::format("stitch width {} must equal the reed pitch of machine `{}` ({}): the reed "
+                                           "fixes it; write `{} by ...`",
+                                           diag::mm(w), machine->name, diag::mm(machine->reed_pitch_mm),
+                                           diag::mm(machine->reed_pitch_mm)));
     if (!(h > 0)) fail(u, v.items[1].pos, fmt::format("stitch height must be greater than 0 (found {})", show(v.items[1])));
     if (machine) {
       if (h < machine->stitch_height_min_mm)
-        fail(u, v.items[1].pos, fmt::format("stitch height {:g} mm is below machine `{}`'s smallest, {:g} mm", h,
-                                            machine->name, machine->stitch_height_min_mm));
+        fail(u, v.items[1].pos, fmt::format("stitch height {} is below machine `{}`'s smallest, {}", diag::mm(h),
+                                            machine->name, diag::mm(machine->stitch_height_min_mm)));
       if (h > machine->stitch_height_max_mm)
-        fail(u, v.items[1].pos, fmt::format("stitch height {:g} mm is above machine `{}`'s largest, {:g} mm", h,
-                                            machine->name, machine->stitch_height_max_mm));
+        fail(u, v.items[1].pos, fmt::format("stitch height {} is above machine `{}`'s largest, {}", diag::mm(h),
+                                            machine->name, diag::mm(machine->stitch_height_max_mm)));
     }
   });
 
@@ -137,12 +143,14 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     double rows = estimated_rows(*p.surface, p.stitch_height_mm);
     if (rows > machine->max_rows)
       error(u, set["stitch"]->value.items[1].pos,
-            fmt::format("stitch height {:g} mm would need about {:.0f} rows for this surface; machine `{}` weaves at most {} "
+            fmt::format("stitch height {} would need about {} for this surface; machine `{}` weaves at most {} "
                         "(use a larger stitch height)",
-                        p.stitch_height_mm, rows, machine->name, machine->max_rows));
+                        diag::mm(p.stitch_height_mm), diag::count(std::llround(rows), "row"), machine->name,
+                        machine->max_rows));
   }
 
   // Repeatable statements.
+  std::map<std::pair<std::string, int>, Pos> inlay_rows;  // (material, row) -> where first given
   for (const auto& st : d.body) {
     try {
       if (st.kind == ast::Statement::Kind::warp_select) {
@@ -190,8 +198,17 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
           if (machine && it.last > machine->max_rows)
             fail(u, it.pos, fmt::format("row {} is beyond machine `{}`'s {} rows", it.last, machine->name, machine->max_rows));
           for (long long r = it.first; r <= it.last; ++r) {
+            const Pos at = r > it.first && it.last_pos.line ? it.last_pos : it.pos;
+            // The same thread twice after one row would be two @inlay pauses for one in-lay.
+            const auto [first, fresh] = inlay_rows.emplace(std::make_pair(st.key, static_cast<int>(r)), at);
+            if (!fresh) {
+              error(u, at, fmt::format("in-lay `{}` after row {} is already given at line {}, column {}: list each row "
+                                       "once",
+                                       st.key, r, first->second.line, first->second.column));
+              continue;
+            }
             in.after_rows.push_back(static_cast<int>(r));
-            in.row_where.push_back(loc(u, r > it.first && it.last_pos.line ? it.last_pos : it.pos));
+            in.row_where.push_back(loc(u, at));
           }
         }
         p.inlays.push_back(in);

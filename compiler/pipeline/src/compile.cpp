@@ -9,10 +9,13 @@
 #include <set>
 
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 #include "weave/compiler/length_control.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/diag/suggest.hpp"
+#include "weave/exports/page.hpp"
 #include "weave/pipeline/fit_to_machine.hpp"
 #include "piece_exports.hpp"
 #include "weave/pipeline/job_info.hpp"
@@ -84,7 +87,12 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   timings.push_back({"wcode", ms_since(t0)});
   t0 = Clock::now();
   made.knit = wcode::write_knit(shape.map, fmt::format("piece {} from {}", p.name, r.path));
-  made.png = wcode::weaving_map_png(weaving);
+  // The weaving map's picture and the page's knitting map picture are independent: one core each.
+  MadePictures pictures;
+  pictures.weaving = &weaving;
+  tbb::parallel_invoke([&] { made.png = wcode::weaving_map_png(weaving); },
+                       [&] { pictures.page_knit_png = wcode::knit_map_png(shape.map, exports::kPagePictures); });
+  pictures.weaving_png = made.png;
   made.lengths_png = std::move(shape.lengths_png);
   timings.push_back({"outputs", ms_since(t0)});
 
@@ -155,10 +163,26 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.weft_rows = rows;
   made.out.weaving_minutes = rep.estimated_weaving_min;
   made.out.report = to_json(rep);
-  made.report = made.out.report.dump(2) + "\n";
+  diag::tidy_numbers(made.out.report);
+  made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, shape.stitch_mesh ? &*shape.stitch_mesh : nullptr, made.out.report,
-                               p.name + ".report.json");
+                               p.name + ".report.json", pictures);
   return made;
+}
+
+// The files of one piece, in PieceOutput::files order, each with its bytes in `m` (null
+// when judging the paths before compiling). Charts have no lengths plot.
+std::vector<std::pair<std::string, const std::string*>> piece_files(const std::string& output_dir, const Piece& p,
+                                                                     const Made* m) {
+  const std::string base = (fs::path(output_dir) / p.name).string();
+  const exports::Paths ex = exports::paths_beside(base);
+  std::vector<std::pair<std::string, const std::string*>> out{
+      {base + ".wcode", m ? &m->wcode : nullptr},         {base + ".knit", m ? &m->knit : nullptr},
+      {base + ".report.json", m ? &m->report : nullptr},  {base + ".png", m ? &m->png : nullptr},
+      {base + ".lengths.png", m ? &m->lengths_png : nullptr}, {ex.wif, m ? &m->exports.wif : nullptr},
+      {ex.jacquard_png, m ? &m->exports.jacquard_png : nullptr}, {ex.html, m ? &m->exports.html : nullptr}};
+  if (!p.knitmap.empty()) out.erase(out.begin() + 4);
+  return out;
 }
 
 }  // namespace
@@ -194,6 +218,11 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
   // The geometry and compiler layers locate their diagnostics (a Location into the recipe
   // or an imported file) but never hold its text: give every such diagnostic its source
   // line and caret here, in one place, from the files the front end loaded.
+  // Every output path is judged before the geometry runs: a folder in the way fails now.
+  if (write)
+    for (const Piece* p : todo)
+      for (const auto& [path, bytes] : piece_files(options.output_dir, *p, nullptr)) diag::check_output_path(path, true);
+
   std::vector<Made> made;
   try {
     for (const Piece* p : todo) made.push_back(compile_piece(recipe, *p, options, result.warnings));
@@ -207,19 +236,10 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
   // All or nothing: every file of every piece is staged beside its target (creating the
   // output folder when missing), and only then renamed into place.
   diag::OutputFiles files(/*create_folders=*/true);
-  for (auto& m : made) {
-    const fs::path base = fs::path(options.output_dir) / m.out.piece;
-    const exports::Paths ex = exports::paths_beside(base.string());
-    const std::pair<std::string, const std::string*> outputs[8] = {{base.string() + ".wcode", &m.wcode},
-                                                                   {base.string() + ".knit", &m.knit},
-                                                                   {base.string() + ".report.json", &m.report},
-                                                                   {base.string() + ".png", &m.png},
-                                                                   {base.string() + ".lengths.png", &m.lengths_png},
-                                                                   {ex.wif, &m.exports.wif},
-                                                                   {ex.jacquard_png, &m.exports.jacquard_png},
-                                                                   {ex.html, &m.exports.html}};
-    for (const auto& [path, bytes] : outputs) {
-      if (bytes->empty()) continue;  // charts have no lengths plot
+  for (std::size_t k = 0; k < made.size(); ++k) {
+    Made& m = made[k];
+    for (const auto& [path, bytes] : piece_files(options.output_dir, *todo[k], &m)) {
+      if (bytes->empty()) continue;
       if (write) files.stage(path, *bytes);
       m.out.files.push_back(path);
     }

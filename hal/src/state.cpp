@@ -102,6 +102,8 @@ MachineState state_from_json(const std::string& text, const std::string& what) {
       j = json::parse(text);
     } catch (const json::parse_error& e) {
       throw std::invalid_argument(diag::json_syntax_problem(text, e.byte));
+    } catch (const json::out_of_range&) {  // a number beyond double (found by fuzz.state)
+      throw std::invalid_argument("it holds a number too large for a machine state");
     }
     if (!j.is_object()) throw std::invalid_argument("it must be a JSON object");
     if (str(j, "format") != "weave-machine-state-1")

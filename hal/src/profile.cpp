@@ -47,6 +47,8 @@ Profile Profile::load(const std::string& path) {
     j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw diag::UserError(fmt::format("{}: machine profile: {}", path, diag::json_syntax_problem(text, e.byte)));
+  } catch (const nlohmann::json::out_of_range&) {  // a number beyond double (found by fuzz.profile)
+    throw diag::UserError(fmt::format("{}: machine profile: it holds a number too large to read; every value has a range (docs/runtime.md)", path));
   }
   if (!j.is_object()) throw diag::UserError(fmt::format("{}: machine profile must be a JSON object", path));
   Profile p;

@@ -120,6 +120,8 @@ PinMap PinMap::load(const std::string& path) {
     j = json::parse(text);
   } catch (const json::parse_error& e) {
     throw diag::UserError(fmt::format("{}: pin map: {}", path, diag::json_syntax_problem(text, e.byte)));
+  } catch (const json::out_of_range&) {  // a number beyond double, as fuzz.profile found in profiles
+    throw diag::UserError(fmt::format("{}: pin map: it holds a number too large to read", path));
   }
   PinMap p = defaults();
   check_keys(j, path, "", {"lines", "platform", "reed", "shuttle", "beams", "weft", "timing_us", "virtual"});

@@ -84,3 +84,11 @@ TEST_CASE("profile: the slowest machine a profile can describe still has a finit
   CHECK(std::isfinite(s));
   CHECK(s > 1e9);
 }
+
+TEST_CASE("profile: a number beyond double is a user error naming the file, not a crash", "[hal][profile]") {
+  // Found by fuzz.profile (fuzz/regress/profile/number-overflow.json): nlohmann's out_of_range escaped.
+  const std::string e = load_error(R"({"timings_s": {"clamp": 1e400}})");
+  CHECK(e.find("machine profile: it holds a number too large to read") != std::string::npos);
+  CHECK(e.find("json.exception") == std::string::npos);
+  CHECK(load_error(R"({"warps": 99999999999999999999999})").find("`warps`") != std::string::npos);
+}

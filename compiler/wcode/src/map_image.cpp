@@ -1,4 +1,4 @@
-// Map pictures: an RGB raster of coloured cells, encoded with libpng into memory.
+// Map pictures: a raster of coloured cells, encoded with libpng into memory.
 #include "weave/wcode/map_image.hpp"
 
 #include <algorithm>
@@ -45,7 +45,9 @@ Scale scale_for(int rows, int cols, const ImageOptions& opt) {
 
 int extent(int n, const Scale& s) { return (n + s.step - 1) / s.step * s.cell + (s.cell >= 3 ? 1 : 0); }
 
-// Draws a rows x cols grid of cells with its bottom-left corner at (x0, bottom y).
+// Draws a rows x cols grid of cells with its bottom-left corner at (x0, bottom y). A downscaled
+// pixel shows the last of its cells (highest row, then highest column). Each row of cells is
+// drawn one pixel high and then repeated down the cell: the picture's rows come in runs.
 template <typename At>
 void draw(Raster& r, int x0, int y_bottom, int rows, int cols, const Scale& s, At at) {
   const int cell = s.cell;
@@ -57,12 +59,13 @@ void draw(Raster& r, int x0, int y_bottom, int rows, int cols, const Scale& s, A
   const int inner = grid ? cell - 1 : cell;
   const int off = grid ? 1 : 0;
   const int drawn_rows = (rows + s.step - 1) / s.step;
-  for (int i = 1; i <= rows; ++i)
-    for (int j = 1; j <= cols; ++j) {
-      int x = x0 + (j - 1) / s.step * cell + off;
-      int y = y0 + (drawn_rows - 1 - (i - 1) / s.step) * cell + off;  // row 1 at the bottom
-      r.fill(x, y, inner, inner, at(i, j));
-    }
+  const int drawn_cols = (cols + s.step - 1) / s.step;
+  for (int b = 0; b < drawn_rows; ++b) {
+    const int i = std::min(rows, (b + 1) * s.step);
+    const int y = y0 + (drawn_rows - 1 - b) * cell + off;  // row 1 at the bottom
+    for (int c = 0; c < drawn_cols; ++c) r.fill(x0 + c * cell + off, y, inner, 1, at(i, std::min(cols, (c + 1) * s.step)));
+    r.repeat_row(x0, w, y, inner - 1);
+  }
 }
 
 auto knit_at(const KnitMap& k) {
@@ -96,14 +99,14 @@ Rgb colour(Weave w) {
 std::string knit_map_png(const KnitMap& k, const ImageOptions& opt) {
   const Scale s = scale_for(k.rows(), k.cols(), opt);
   Raster r(extent(k.cols(), s), extent(k.rows(), s));
-  draw(r, 0, r.height, k.rows(), k.cols(), s, knit_at(k));
+  draw(r, 0, r.height(), k.rows(), k.cols(), s, knit_at(k));
   return encode_png(r);
 }
 
 std::string weaving_map_png(const WeavingMap& w, const ImageOptions& opt) {
   const Scale s = scale_for(w.rows(), w.cols(), opt);
   Raster r(extent(w.cols(), s), extent(w.rows(), s));
-  draw(r, 0, r.height, w.rows(), w.cols(), s, weave_at(w));
+  draw(r, 0, r.height(), w.rows(), w.cols(), s, weave_at(w));
   return encode_png(r);
 }
 
@@ -120,7 +123,7 @@ std::string maps_png(const KnitMap& k, const WeavingMap& w, const ImageOptions& 
   const int ww = extent(w.cols(), s);
   const int h = extent(w.rows(), s);
   Raster r(margin + wk + gap + ww + margin, margin + h + margin);
-  r.fill(0, 0, r.width, r.height, kBackground);
+  r.fill(0, 0, r.width(), r.height(), kBackground);
   draw(r, margin, margin + h, k.rows(), k.cols(), s, knit_at(k));
   draw(r, margin + wk + gap, margin + h, w.rows(), w.cols(), s, weave_at(w));
   return encode_png(r);

@@ -1,7 +1,6 @@
-// An RGB raster in memory and its PNG encoding (libpng), shared by the map pictures and the lengths plot.
+// A raster in memory and its PNG encoding (libpng), shared by the map pictures and the lengths plot.
 #pragma once
 
-#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -10,31 +9,43 @@
 
 namespace weave::wcode {
 
-/// width x height RGB pixels, row 0 at the top, initially white.
-struct Raster {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> px;
-  Raster(int w, int h) : width(w), height(h), px(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 255) {}
+/// width x height pixels, row 0 at the top, initially white. The pictures are drawn from a few
+/// named colours, so a pixel is one byte, an index into `palette` (the colours in the order they
+/// were first drawn); a 257th colour turns the raster into 3 bytes of RGB per pixel.
+class Raster {
+ public:
+  Raster(int w, int h);
+  int width() const { return width_; }
+  int height() const { return height_; }
   /// Fills the rectangle [x0, x0 + w) x [y0, y0 + h), clipped to the raster.
-  void fill(int x0, int y0, int w, int h, Rgb c) {
-    for (int y = std::max(0, y0); y < std::min(height, y0 + h); ++y)
-      for (int x = std::max(0, x0); x < std::min(width, x0 + w); ++x) {
-        std::size_t o =
-            (static_cast<std::size_t>(y) * static_cast<std::size_t>(width) + static_cast<std::size_t>(x)) * 3;
-        px[o] = c.r;
-        px[o + 1] = c.g;
-        px[o + 2] = c.b;
-      }
-  }
+  void fill(int x0, int y0, int w, int h, Rgb c);
+  /// Copies the pixels [x0, x0 + w) of row `from` to rows from + 1 .. from + n, clipped to the raster.
+  void repeat_row(int x0, int w, int from, int n);
+  /// The colour of pixel (x, y), inside the raster.
+  Rgb at(int x, int y) const;
+
+  /// The palette (at most 256 colours) while the pixels are indices; empty once they are RGB.
+  const std::vector<Rgb>& palette() const { return palette_; }
+  /// Row y: width() indices into palette(), or 3 * width() bytes of RGB when palette() is empty.
+  const std::uint8_t* row(int y) const { return px_.data() + static_cast<std::size_t>(y) * stride(); }
+
+ private:
+  std::size_t stride() const { return static_cast<std::size_t>(width_) * (palette_.empty() ? 3 : 1); }
+  /// The index of `c`, added to the palette when new; -1 when the raster has become RGB.
+  int slot(Rgb c);
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<Rgb> palette_;
+  std::vector<std::uint8_t> px_;
 };
 
 /// The widest and tallest picture written (libpng's own default user limit): a larger one is
 /// refused with a UserError that names it.
 inline constexpr int kMaxPngSide = 1'000'000;
 
-/// PNG bytes of `r` (8-bit RGB). A picture libpng refuses is a diag::UserError with its reason
-/// (libpng's messages never reach stderr).
+/// PNG bytes of `r`: indexed colour (PLTE, 1, 2, 4 or 8 bits per pixel, the fewest that hold
+/// its palette), or 8-bit RGB past 256 colours. A picture libpng refuses is a diag::UserError
+/// with its reason (libpng's messages never reach stderr).
 std::string encode_png(const Raster& r);
 
 }  // namespace weave::wcode

@@ -11,3 +11,5 @@ weave_test(test_wcode
     weaving_map_test.cpp
   LIBS weave::wcode PNG::PNG
 )
+# The raster behind the pictures is internal to weave::wcode: its encoding is tested directly.
+target_include_directories(test_wcode PRIVATE ${PROJECT_SOURCE_DIR}/compiler/wcode/src)

@@ -6,6 +6,8 @@
 
 #include <filesystem>
 
+#include "png_raster.hpp"
+#include "random_map.hpp"
 #include "test_files.hpp"
 #include "weave/diag/atomic_file.hpp"
 #include "weave/wcode/knit_text.hpp"
@@ -25,6 +27,12 @@ struct Image {
     return {px[o], px[o + 1], px[o + 2]};
   }
 };
+
+// The stored colour type and bit depth, from the header.
+std::pair<int, int> png_format(const std::string& bytes) {
+  REQUIRE(bytes.size() > 26);
+  return {static_cast<unsigned char>(bytes[25]), static_cast<unsigned char>(bytes[24])};
+}
 
 Image decode(const std::string& bytes) {
   png_image img{};
@@ -95,6 +103,85 @@ TEST_CASE("map image: large maps shrink their cells", "[png]") {
   Image im = decode(knit_map_png(k, opt));
   CHECK(im.width <= 4000);
   CHECK(im.width >= 3000);
+}
+
+TEST_CASE("map image: every pixel of a map picture, grid and cells", "[png]") {
+  KnitMap k = knit("<<.>\n>#.<\n.<>#\n");
+  const std::string png = knit_map_png(k);
+  CHECK(png_format(png) == std::pair{PNG_COLOR_TYPE_PALETTE, 4});  // five colours: 4 bits a pixel
+  Image im = decode(png);
+  REQUIRE(im.width == 4 * 8 + 1);
+  REQUIRE(im.height == 3 * 8 + 1);
+  int wrong = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const Rgb want = x % 8 == 0 || y % 8 == 0 ? kGridColour : colour(k.at(3 - y / 8, x / 8 + 1));
+      if (!(im.at(x, y) == want)) ++wrong;
+    }
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("map image: a downscaled pixel shows the last of its cells", "[png]") {
+  std::mt19937 rng(7);
+  KnitMap k = weave::test::random_valid_map(rng, 40, 2100);
+  ImageOptions opt;
+  opt.max_side = 1000;  // over 2000 columns: 3 per pixel, 1 pixel per cell, no grid
+  const WeavingMap w = build_weaving_map(k);
+  Image im = decode(weaving_map_png(w, opt));
+  REQUIRE(w.cols() > 2000);
+  REQUIRE(w.cols() <= 3000);
+  REQUIRE(im.width == (w.cols() + 2) / 3);
+  REQUIRE(im.height == (w.rows() + 2) / 3);
+  int wrong = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const int i = std::min(w.rows(), (im.height - y) * 3);
+      if (!(im.at(x, y) == colour(w.at(i, std::min(w.cols(), (x + 1) * 3))))) ++wrong;
+    }
+  CHECK(wrong == 0);
+}
+
+// A raster of `colours` colours in stripes and rectangles, encoded and decoded again.
+void check_raster(int colours, int type, int depth) {
+  CAPTURE(colours);
+  const int w = 37, h = 23;  // rows that end inside a byte at 1, 2 and 4 bits
+  Raster r(w, h);
+  std::vector<Rgb> want(static_cast<std::size_t>(w * h), Rgb{255, 255, 255});
+  auto paint = [&](int x0, int y0, int pw, int ph, Rgb c) {
+    r.fill(x0, y0, pw, ph, c);
+    for (int y = std::max(0, y0); y < std::min(h, y0 + ph); ++y)
+      for (int x = std::max(0, x0); x < std::min(w, x0 + pw); ++x) want[static_cast<std::size_t>(y * w + x)] = c;
+  };
+  // White is the first colour, black the last; the others are distinct.
+  for (int c = 1; c + 1 < colours; ++c)
+    paint(c % w, c / w % h, 1 + c % 5, 1 + c % 3,
+          Rgb{static_cast<std::uint8_t>(c % 251), static_cast<std::uint8_t>(c / 251), 7});
+  paint(-3, 20, 9, 9, Rgb{0, 0, 0});  // clipped at the left and the bottom
+  if (colours == 2) {  // white and black only: repeat a row into the next ones
+    r.repeat_row(0, w, 20, 5);
+    for (int y = 21; y < h; ++y)
+      for (int x = 0; x < w; ++x) want[static_cast<std::size_t>(y * w + x)] = want[static_cast<std::size_t>(20 * w + x)];
+  }
+  const std::string png = encode_png(r);
+  CHECK(png_format(png) == std::pair{type, depth});
+  Image im = decode(png);
+  REQUIRE(im.width == w);
+  REQUIRE(im.height == h);
+  int wrong = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (!(im.at(x, y) == want[static_cast<std::size_t>(y * w + x)]) || !(r.at(x, y) == im.at(x, y))) ++wrong;
+  CHECK(wrong == 0);
+}
+
+TEST_CASE("map image: a raster is encoded with the fewest bits its colours need", "[png]") {
+  check_raster(2, PNG_COLOR_TYPE_PALETTE, 1);
+  check_raster(4, PNG_COLOR_TYPE_PALETTE, 2);
+  check_raster(16, PNG_COLOR_TYPE_PALETTE, 4);
+  check_raster(17, PNG_COLOR_TYPE_PALETTE, 8);
+  check_raster(256, PNG_COLOR_TYPE_PALETTE, 8);
+  check_raster(257, PNG_COLOR_TYPE_RGB, 8);  // past a palette: RGB, every pixel kept
+  check_raster(600, PNG_COLOR_TYPE_RGB, 8);
 }
 
 TEST_CASE("atomic file: writes, replaces, keeps modes and links, and never leaves a temp file", "[atomic]") {

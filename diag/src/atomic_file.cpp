@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdlib>
@@ -53,9 +54,22 @@ void write_in_place(const std::string& path, std::string_view bytes) {
   if (::close(fd) != 0) fail(path, errno);
 }
 
-// Writes `bytes` to a fresh temporary beside `path` (flushed to disk) and returns its name.
+// Waits until `fd`'s data is on disk and closes it; false (errno set, fd closed) on failure.
+bool sync_and_close(int fd) {
+  if (::fsync(fd) != 0) {
+    const int err = errno;
+    ::close(fd);
+    errno = err;
+    return false;
+  }
+  return ::close(fd) == 0;
+}
+
+// Writes `bytes` to a fresh temporary beside `path` and returns its name. With `keep_open`
+// the disk write is only started (sync_file_range) and *fd is left open for sync_and_close,
+// so that the flushes of a set of files overlap; else the file is flushed and closed here.
 std::string write_temporary(const std::string& given, const std::string& dir, const std::string& base,
-                            std::string_view bytes, const struct stat* keep_mode) {
+                            std::string_view bytes, const struct stat* keep_mode, int* keep_open) {
   static std::atomic<unsigned> counter{0};
   std::string tmp;
   int fd = -1;
@@ -75,14 +89,14 @@ std::string write_temporary(const std::string& given, const std::string& dir, co
     }
   }
   write_all(fd, bytes, given, tmp);
-  if (::fsync(fd) != 0) {
-    int err = errno;
-    ::close(fd);
-    ::unlink(tmp.c_str());
-    fail(given, err);
+  if (keep_open) {
+    // Errors of the write-out started here are reported by the fsync on this same descriptor.
+    (void)::sync_file_range(fd, 0, 0, SYNC_FILE_RANGE_WRITE);
+    *keep_open = fd;
+    return tmp;
   }
-  if (::close(fd) != 0) {
-    int err = errno;
+  if (!sync_and_close(fd)) {
+    const int err = errno;
     ::unlink(tmp.c_str());
     fail(given, err);
   }
@@ -206,16 +220,16 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
     auto c = std::filesystem::weakly_canonical(std::filesystem::absolute(p, ec), ec);
     return ec ? p : c.lexically_normal().string();
   };
-  const std::string key = canonical(path);
+  std::string key = canonical(path);
   for (const Staged& s : staged_) {
-    if (canonical(s.target) == key)
+    if (s.key == key)
       throw UserError(Diagnostic::at(
           Severity::error, Location{given, 0, 0},
           fmt::format("this file is also the output {}; give each output its own name", s.given)));
   }
 
   if (exists && !S_ISREG(st.st_mode)) {
-    staged_.push_back({given, path, {}, std::string(bytes)});
+    staged_.push_back({given, path, std::move(key), {}, std::string(bytes), -1});
     return;
   }
   if (create_folders_ && !dir.empty()) {
@@ -242,8 +256,11 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
     }
   }
   std::string tmp;
+  int fd = -1;
+  std::size_t unsynced = 0;
+  for (const Staged& s : staged_) unsynced += s.fd >= 0;
   try {
-    tmp = write_temporary(given, dir, base, bytes, exists ? &st : nullptr);
+    tmp = write_temporary(given, dir, base, bytes, exists ? &st : nullptr, unsynced < kMaxUnsynced ? &fd : nullptr);
   } catch (const UserError& e) {
     struct stat ds {};
     if (dir.empty() || ::stat(dir.c_str(), &ds) == 0) throw;
@@ -257,12 +274,29 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
              fmt::format("a part of {} is a file, not a folder; choose another path", folder));
     throw UserError(std::move(d));
   }
-  staged_.push_back({given, path, tmp, {}});
+  staged_.push_back({given, path, std::move(key), tmp, {}, fd});
 }
 
 void OutputFiles::commit() {
   WEAVE_ASSERT(!committed_, "OutputFiles::commit twice");
   committed_ = true;
+  // Every temporary on disk before any is renamed: a failed flush leaves all targets as they were.
+  for (Staged& s : staged_) {
+    if (s.fd < 0) continue;
+    const int fd = s.fd;
+    s.fd = -1;
+    if (!sync_and_close(fd)) {
+      const int err = errno;
+      const std::string given = s.given;
+      rollback();
+      fail(given, err);
+    }
+  }
+  // Then the renames, and each folder flushed once, after its last rename.
+  std::vector<std::string> folders;
+  auto sync_folders = [&folders] {
+    for (const std::string& f : folders) sync_folder(f);
+  };
   for (std::size_t k = 0; k < staged_.size(); ++k) {
     Staged& s = staged_[k];
     try {
@@ -271,23 +305,28 @@ void OutputFiles::commit() {
       } else if (::rename(s.tmp.c_str(), s.target.c_str()) != 0) {
         fail(s.given, errno);
       } else {
-        sync_folder(s.target);
+        const std::string folder = folder_of(s.target);
+        if (std::find(folders.begin(), folders.end(), folder) == folders.end()) folders.push_back(folder);
       }
       s.tmp.clear();
     } catch (...) {
+      sync_folders();
       for (std::size_t r = k; r < staged_.size(); ++r)
         if (!staged_[r].tmp.empty()) ::unlink(staged_[r].tmp.c_str());
       staged_.clear();
       throw;
     }
   }
+  sync_folders();
   staged_.clear();
   created_folders_.clear();
 }
 
 void OutputFiles::rollback() {
-  for (const Staged& s : staged_)
+  for (const Staged& s : staged_) {
+    if (s.fd >= 0) ::close(s.fd);
     if (!s.tmp.empty()) ::unlink(s.tmp.c_str());
+  }
   staged_.clear();
   // rmdir removes only empty folders: nothing the user put there meanwhile is lost.
   for (auto it = created_folders_.rbegin(); it != created_folders_.rend(); ++it) ::rmdir(it->c_str());

@@ -119,6 +119,38 @@ TEST_CASE("OutputFiles: a full disk on the last file leaves every old file and n
   CHECK(names_in(s.dir) == std::vector<std::string>{"a.wcode", "b.knit"});  // no temporaries, the new folder gone
 }
 
+namespace {
+std::size_t open_descriptors() {
+  return static_cast<std::size_t>(std::distance(fs::directory_iterator("/proc/self/fd"), fs::directory_iterator()));
+}
+}  // namespace
+
+TEST_CASE("OutputFiles: a large set is written whole, and an abandoned one leaves no temporary or descriptor",
+          "[diag][files]") {
+  Scratch s("large-set");
+  const std::size_t before = open_descriptors();
+  {
+    // More files than wait open for their flush at commit: the later ones are flushed when staged.
+    diag::OutputFiles files(true);
+    for (int k = 0; k < 150; ++k) files.stage(s.file("sub/f" + std::to_string(k)), std::string(k * 37, 'a' + k % 26));
+    CHECK(open_descriptors() > before);  // the first temporaries wait open for commit
+    files.commit();
+  }
+  CHECK(open_descriptors() == before);
+  std::vector<std::string> names = names_in(s.dir / "sub");
+  CHECK(names.size() == 150);
+  for (int k = 0; k < 150; ++k) CHECK(slurp(s.file("sub/f" + std::to_string(k))) == std::string(k * 37, 'a' + k % 26));
+  {
+    diag::OutputFiles files(true);
+    for (int k = 0; k < 100; ++k) files.stage(s.file("sub/f" + std::to_string(k)), "NEW");
+    files.stage(s.file("new/g"), "NEW");
+  }  // destroyed without commit
+  CHECK(open_descriptors() == before);
+  CHECK(names_in(s.dir / "sub") == names);  // no temporary left
+  CHECK(names_in(s.dir) == std::vector<std::string>{"sub"});  // the folder it created removed
+  CHECK(slurp(s.file("sub/f3")) == std::string(3 * 37, 'd'));
+}
+
 TEST_CASE("FileLock: the lock file is removed when let go, kept while held, and taken over after a kill",
           "[diag][files]") {
   Scratch s("lock");

@@ -1,6 +1,9 @@
 // Tests of weave::exports: the WIF and the jacquard image against the W-code's rows, the draft, the page's form.
 #include <catch2/catch.hpp>
 
+#include <charconv>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <regex>
 
@@ -234,6 +237,35 @@ TEST_CASE("page: one self-contained file with its data, pictures and plot", "[ex
   // The inlined libraries.
   CHECK(html.find("OrbitControls") != std::string::npos);
   CHECK(html.find("REVISION=\"111\"") != std::string::npos);
+}
+
+TEST_CASE("page: coordinates with three decimals, as std::to_chars writes them", "[exports][page]") {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-3000, 3000);
+  std::vector<double> xs{0.0, -0.0, 0.0005, 0.0015, -0.0005, 2.5e-4, -1e-9, 999999.9995, 1e6, 1e6 + 0.0005, 1e12,
+                         -1e300, 1e308, 5e-324, std::numeric_limits<double>::infinity(),
+                         -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()};
+  for (int k = 0; k < 100000; ++k) xs.push_back(u(rng));
+  for (int k = -100000; k < 100000; ++k) xs.push_back(k * 0.0005);  // halfway between two outputs, in decimal
+  for (int k = 0; k < 20000; ++k) {
+    const double tie = (k + 0.5) / 1000;  // the doubles on both sides of a decimal tie
+    for (double x : {tie, std::nextafter(tie, 0.0), std::nextafter(tie, 1e9), -tie}) xs.push_back(x);
+  }
+  int differ = 0;
+  for (double x : xs) {
+    char a[400], b[400];
+    const std::string ours(a, exports::fixed3(a, a + sizeof a, x));
+    const std::string theirs(b, std::to_chars(b, b + sizeof b, x, std::chars_format::fixed, 3).ptr);
+    if (ours != theirs) {
+      if (++differ <= 5) {
+        CAPTURE(x, ours, theirs);
+        FAIL_CHECK("fixed3 and to_chars differ");
+      }
+    }
+  }
+  CHECK(differ == 0);
+  char small[8];  // too short for the text: like to_chars, the end is returned
+  CHECK(exports::fixed3(small, small + sizeof small, 123456.789) == small + sizeof small);
 }
 
 TEST_CASE("add_report: materials, lengths and time from a compile report, refused for another job", "[exports][page]") {

@@ -23,8 +23,9 @@ namespace weave::diag {
 void write_file_atomic(const std::string& path, std::string_view bytes);
 
 /// The outputs of one run, written all or nothing. stage() writes each file to a temporary
-/// beside its target, flushed to disk (creating missing folders when `create_folders`);
-/// commit() then renames them all into place. When a stage() fails (UserError as above, or
+/// beside its target and starts its write to disk (creating missing folders when `create_folders`);
+/// commit() waits until every temporary is on disk (the flushes overlap), then renames them
+/// all into place and flushes each folder once. When a stage() fails (UserError as above, or
 /// "cannot create the folder DIR: reason"), or the set is destroyed without commit(), every
 /// temporary and every folder the set created is removed again: a failed run leaves the disk
 /// as it was. Naming one file twice is refused. Devices (/dev/null) are written at commit().
@@ -36,17 +37,23 @@ public:
   OutputFiles& operator=(const OutputFiles&) = delete;
 
   void stage(const std::string& path, std::string_view bytes);
-  /// Renames every staged file into place. A rename can only fail when the disk changes
-  /// under us (e.g. a folder removed); the remaining temporaries are then removed and UserError thrown.
+  /// Flushes every staged file, then renames each into place. A failed flush (a disk error)
+  /// removes every temporary and throws UserError before anything is renamed. A rename can
+  /// only fail when the disk changes under us (e.g. a folder removed); the remaining
+  /// temporaries are then removed and UserError thrown.
   void commit();
 
 private:
   struct Staged {
     std::string given;   // as the user wrote it, for messages
     std::string target;  // where it goes (a symlink resolved)
+    std::string key;     // target made canonical: one file named twice is refused
     std::string tmp;     // empty: written in place at commit (a device)
     std::string bytes;   // for in-place writes only
+    int fd = -1;         // the temporary, open until commit() has flushed it
   };
+  // At most this many temporaries wait open for their flush; later ones are flushed at once.
+  static constexpr std::size_t kMaxUnsynced = 64;
   void rollback();
   bool create_folders_;
   bool committed_ = false;

@@ -74,4 +74,9 @@ struct PageInput {
 /// data-viewport="x,y,w,h" (the canvas in CSS pixels); on any script error data-status="error".
 std::string write_page(const PageInput& in);
 
+/// Writes `x` with three decimals at `p` (the page's coordinates): the same characters as
+/// std::to_chars(p, end, x, std::chars_format::fixed, 3), quicker. Returns the end of the text,
+/// or `end` when it does not fit (as to_chars).
+char* fixed3(char* p, char* end, double x);
+
 }  // namespace weave::exports

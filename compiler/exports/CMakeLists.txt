@@ -6,6 +6,7 @@ find_file(WEAVE_ORBIT_CONTROLS_JS OrbitControls.js PATHS /usr/share/javascript/t
 get_filename_component(WEAVE_THREE_JS_REAL "${WEAVE_THREE_JS}" REALPATH)
 set(WEAVE_PAGE_JS ${CMAKE_CURRENT_SOURCE_DIR}/src/page.js)
 
+find_package(TBB REQUIRED)
 add_library(weave_exports
   src/draft.cpp
   src/exports.cpp
@@ -16,7 +17,7 @@ add_library(weave_exports
 )
 add_library(weave::exports ALIAS weave_exports)
 target_include_directories(weave_exports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_exports PUBLIC weave::wcode nlohmann_json::nlohmann_json PRIVATE fmt::fmt)
+target_link_libraries(weave_exports PUBLIC weave::wcode nlohmann_json::nlohmann_json PRIVATE fmt::fmt TBB::tbb)
 target_compile_definitions(weave_exports PRIVATE WEAVE_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(src/scripts.cpp PROPERTIES
   OBJECT_DEPENDS "${WEAVE_THREE_JS_REAL};${WEAVE_ORBIT_CONTROLS_JS};${WEAVE_PAGE_JS}"

@@ -2,6 +2,7 @@
 #include "weave/exports/exports.hpp"
 
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 #include "weave/exports/jacquard.hpp"
 #include "weave/diag/diagnostics.hpp"
@@ -53,7 +54,16 @@ void add_report(PageInput& in, const nlohmann::ordered_json& report, const std::
   }
 }
 
-Files make_files(const PageInput& in) { return {write_wif(in.draft, in.materials), jacquard_png(in.draft), write_page(in)}; }
+Files make_files(const PageInput& in) {
+  // Three independent files: the page (the longest) on one core, the WIF and the image on the other.
+  Files f;
+  tbb::parallel_invoke([&] { f.html = write_page(in); },
+                       [&] {
+                         f.wif = write_wif(in.draft, in.materials);
+                         f.jacquard_png = jacquard_png(in.draft);
+                       });
+  return f;
+}
 
 Paths paths_beside(const std::string& base) { return {base + ".wif", base + ".jacquard.png", base + ".html"}; }
 

@@ -86,12 +86,17 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.wcode = wcode::write_wcode(program);
   timings.push_back({"wcode", ms_since(t0)});
   t0 = Clock::now();
-  made.knit = wcode::write_knit(shape.map, fmt::format("piece {} from {}", p.name, r.path));
-  // The weaving map's picture and the page's knitting map picture are independent: one core each.
+  // The chart text and the pictures (the piece's, and the page's when drawn at another cell
+  // size) are independent: on both cores.
   MadePictures pictures;
   pictures.weaving = &weaving;
+  const bool page_redraws = !wcode::same_map_picture(rows, warps, exports::kPagePictures);
   tbb::parallel_invoke([&] { made.png = wcode::weaving_map_png(weaving); },
-                       [&] { pictures.page_knit_png = wcode::knit_map_png(shape.map, exports::kPagePictures); });
+                       [&] { pictures.page_knit_png = wcode::knit_map_png(shape.map, exports::kPagePictures); },
+                       [&] {
+                         if (page_redraws) pictures.page_weaving_png = wcode::weaving_map_png(weaving, exports::kPagePictures);
+                       },
+                       [&] { made.knit = wcode::write_knit(shape.map, fmt::format("piece {} from {}", p.name, r.path)); });
   pictures.weaving_png = made.png;
   made.lengths_png = std::move(shape.lengths_png);
   timings.push_back({"outputs", ms_since(t0)});
@@ -165,7 +170,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.report = to_json(rep);
   diag::tidy_numbers(made.out.report);
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
-  made.exports = piece_exports(program, shape.map, shape.stitch_mesh ? &*shape.stitch_mesh : nullptr, made.out.report,
+  made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
                                p.name + ".report.json", pictures);
   return made;
 }

@@ -1,6 +1,8 @@
 // The compile driver's exports of one piece: WIF, jacquard image and page from what compiling it made.
 #pragma once
 
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "weave/compiler/stitch_output.hpp"
@@ -12,17 +14,18 @@
 namespace weave::pipeline {
 
 /// The exports of a compiled piece: its program, knitting map, the stitch mesh as knitted
-/// (null for a chart: the page then lays the W-code out flat) and its report (materials,
-/// warp lengths, time). The report's name `report_path` locates its errors (none expected).
-/// `made` holds the pictures the compile has already encoded, reused by the page when they are
-/// the ones it shows (not encoded twice).
+/// (none for a chart: the page then lays the W-code out flat; moved into the page's mesh) and
+/// its report (materials, warp lengths, time). The report's name `report_path` locates its
+/// errors (none expected). `made` holds the pictures the compile has already encoded, reused
+/// by the page when they are the ones it shows (not encoded twice).
 struct MadePictures {
   const wcode::WeavingMap* weaving = nullptr;  ///< the compile's weaving map
   std::string weaving_png;                     ///< weaving_map_png(*weaving) (default options)
   std::string page_knit_png;                   ///< knit_map_png(knit, exports::kPagePictures), or empty
+  std::string page_weaving_png;                ///< weaving_map_png(*weaving, exports::kPagePictures), or empty
 };
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
-                             const compiler::KnittedMesh* mesh, const nlohmann::ordered_json& report,
+                             std::optional<compiler::KnittedMesh> mesh, const nlohmann::ordered_json& report,
                              const std::string& report_path, const MadePictures& made = {});
 
 }  // namespace weave::pipeline

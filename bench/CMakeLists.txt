@@ -15,3 +15,8 @@ target_link_libraries(weave_bench_source PRIVATE weave::compiler weave::geom fmt
 target_include_directories(weave_bench_source PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(weave_bench_source PRIVATE WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 weave_warnings(weave_bench_source)
+# The geodesic field passes alone, in process (A/B work on the march).
+add_executable(weave_bench_field field.cpp)
+target_link_libraries(weave_bench_field PRIVATE weave::geom fmt::fmt)
+target_compile_definitions(weave_bench_field PRIVATE WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+weave_warnings(weave_bench_field)

@@ -77,7 +77,7 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, GeodesicField& field, const Surface
           fmt::format("darts = auto: cut a dart from the interior {} at {} ({:.1f} mm) to the boundary at {}",
                       e.maximum ? "maximum" : "minimum", detail::at(e.position), e.distance_mm, detail::at(m.vertex(path.back())))));
     }
-    // The cut surface is re-solved in full, h/4 beside h/2 when the last field needed it.
+    // The cut surface is re-solved in full; when the last field needed h/4, that decision stands.
     field = GeodesicField(m, src.source, src.side, field.refined());
     field.finish();
   }

@@ -12,6 +12,8 @@
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_group.h>
 
@@ -54,6 +56,66 @@ struct Corner {
   int virt = -1;      // obtuse corner: the unfolded vertex inside the cone, or -1
   Vector2d d = Vector2d::Zero();  // its unfolded position
 };
+
+// The geometry of every face of a base mesh that the march needs, computed once and shared by
+// its Richardson levels: the squared and plain lengths of the edge opposite each corner, the
+// inverse squared doubled area 1 / det of the Gram matrix of two edges at a corner (the same at
+// all three), and per corner det / |AB|^2 (the inverse of qa = 1' G^-1 1 of planar_update), 0 when
+// the corner has no planar update (a degenerate face). The 1-to-4 subdivision makes every child
+// face similar to its parent with corner i mapped to corner i at half the size (the corner
+// children by a homothety, the centre child by a point reflection), so face f of the level
+// subdivided `shift` times is base face f >> 2 shift scaled by s = 2^-shift, and its updates are
+// the base face's on distances divided by s, times s (exact: powers of two). The march then reads
+// no vertex position and takes one square root (the planar front's) and no division per corner;
+// the values differ from geometry recomputed from the rounded midpoint coordinates only in
+// rounding.
+struct FaceFrame {
+  std::array<double, 3> e2{}, e{}, icq{};
+  double idet = 0;
+};
+using FaceFrames = std::vector<FaceFrame>;
+
+FaceFrames face_frames(const Mesh& m) {
+  FaceFrames out(static_cast<std::size_t>(m.faces()));
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.faces(), 4096), [&](const tbb::blocked_range<int>& r) {
+    for (int f = r.begin(); f < r.end(); ++f) {
+      FaceFrame& fr = out[static_cast<std::size_t>(f)];
+      for (int i = 0; i < 3; ++i) {
+        fr.e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
+        fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
+      }
+      for (int i = 0; i < 3; ++i) {
+        const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
+                     cc = fr.e2[static_cast<std::size_t>(i)];
+        const double ab = 0.5 * (aa + bb - cc), det = aa * bb - ab * ab;
+        if (det > 1e-14 * aa * bb && cc > 0) {
+          fr.icq[static_cast<std::size_t>(i)] = det / cc;
+          if (fr.idet == 0) fr.idet = 1 / det;
+        }
+      }
+    }
+  });
+  return out;
+}
+
+// The planar front of planar_update at corner i of a base face, from its frame.
+double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
+  const double icq = fr.icq[static_cast<std::size_t>(i)];
+  if (icq == 0) return inf;
+  const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
+               cc = fr.e2[static_cast<std::size_t>(i)];
+  const double ab = 0.5 * (aa + bb - cc);
+  const double g11 = bb * fr.idet, g12 = -ab * fr.idet, g22 = aa * fr.idet, qa = cc * fr.idet;
+  const double gx = g11 * dA + g12 * dB, gy = g12 * dA + g22 * dB;
+  const double qb = gx + gy;
+  const double qc = dA * gx + dB * gy - 1.0;
+  const double disc = qb * qb - qa * qc;
+  if (disc < 0) return inf;
+  const double p = (qb + std::sqrt(disc)) * icq;
+  // alpha = G^-1 (d - p 1) <= 0: the front arrives from inside the angle.
+  if (gx - p * (g11 + g12) > 0 || gy - p * (g12 + g22) > 0 || p < std::max(dA, dB)) return inf;
+  return p;
+}
 
 // For an obtuse corner (C; A, B) of face f: unfold faces across AB, then across the edge the cone
 // still crosses, until a vertex falls inside the cone. Returns the vertex and its position.
@@ -204,15 +266,17 @@ std::vector<signed char> split_labels(const Mesh& m, const std::vector<int>& sou
 // One fast-marching solve from (vertex, initial distance) seeds, on m with its topology t. With
 // `label` (split_labels; every seed at distance 0) the two sides are marched apart, one core each.
 // When `cancel` becomes true the solve stops early and returns an empty vector.
+// `frames` are the corner frames of the base mesh that m is `shift` times subdivided from.
 Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const std::atomic<bool>* cancel = nullptr);
+                      const std::vector<signed char>* label, const FaceFrames& frames, int shift,
+                      const std::atomic<bool>* cancel = nullptr);
 
-Eigen::VectorXd solve(const Level& level, const detail::Topology& t, bool point, int rings,
-                      const std::atomic<bool>* cancel = nullptr) {
+Eigen::VectorXd solve(const Level& level, const detail::Topology& t, bool point, int rings, const FaceFrames& frames,
+                      int shift, const std::atomic<bool>* cancel = nullptr) {
   std::vector<std::pair<int, double>> seeds;
   if (point) seeds = point_seeds(*level.mesh, t, level.sources[0], rings);
   else for (int v : level.sources) seeds.emplace_back(v, 0.0);
-  return march(*level.mesh, t, seeds, level.label.empty() ? nullptr : &level.label, cancel);
+  return march(*level.mesh, t, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, cancel);
 }
 
 }  // namespace
@@ -225,6 +289,7 @@ struct GeodesicField::State {
   Eigen::VectorXd coarse, half, quarter, values;
   Level fine;
   std::optional<detail::Topology> tf;
+  FaceFrames frames;  // of the coarse mesh, for every level
 
   // The field from unsigned level solves: 0 on the sources, >= 0, negated on side < 0.
   void set_values(Eigen::VectorXd D) {
@@ -236,7 +301,7 @@ struct GeodesicField::State {
   }
 };
 
-GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool expect_refine)
+GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool refine_known)
     : s_(std::make_unique<State>()) {
   WEAVE_ASSERT(!sources.empty(), "the field needs a source");
   WEAVE_ASSERT(side.empty() || side.size() == static_cast<std::size_t>(m.vertices()), "one side per vertex");
@@ -251,30 +316,37 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
   const auto shared = detail::shared_topology(m);
   const detail::Topology& tm = *shared;
+  st.frames = face_frames(m);
   if (4L * m.faces() > richardson_face_limit) {
-    st.set_values(solve(base, tm, st.point, 2));
+    st.set_values(solve(base, tm, st.point, 2, st.frames, 0));
+    st.frames = {};
     st.complete = true;
     return;
   }
   const bool may_refine = 16L * m.faces() <= richardson_face_limit;
+  if (refine_known && may_refine) {
+    // A dart round on a surface whose field needed h/4: the slit does not change how steep the
+    // surface is, so its decision stands and the h level (used only to make it) is not solved.
+    // h/2 and h/4 (each marched one side per core when the source splits the surface) run at once.
+    st.fine = subdivide(base, tm);
+    st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
+    st.refine = true;
+    tbb::parallel_invoke([&] { st.half = solve(st.fine, *st.tf, st.point, 4, st.frames, 1); },
+                         [&] {
+                           const Level finer = subdivide(st.fine, *st.tf);
+                           const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
+                           st.quarter = solve(finer, tq, st.point, 8, st.frames, 2);
+                         });
+    finish();
+    return;
+  }
   // The h solve and the subdivision (mesh and adjacency, as costly as a solve) are independent:
-  // one core each. h/2 then needs both. When h/4 is expected (a dart round re-solving a surface
-  // that needed it), its subdivision and solve start as soon as h/2's mesh exists and are
-  // cancelled if the correction does not ask for them. The result is the same either way.
-  std::atomic<bool> not_needed{false};
-  tbb::task_group coarse_group, quarter_group;
-  coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2); });
+  // one core each. h/2 then needs both.
+  tbb::task_group coarse_group;
+  coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2, st.frames, 0); });
   st.fine = subdivide(base, tm);
   st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
-  if (expect_refine && may_refine)
-    quarter_group.run([&] {
-      Level finer = subdivide(st.fine, *st.tf);
-      if (not_needed) return;
-      const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
-      if (not_needed) return;
-      st.quarter = solve(finer, tq, st.point, 8, &not_needed);
-    });
-  st.half = solve(st.fine, *st.tf, st.point, 4);
+  st.half = solve(st.fine, *st.tf, st.point, 4, st.frames, 1);
   coarse_group.wait();
   // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
   // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
@@ -285,8 +357,6 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     if (st.half[v] > skip) corr += std::abs(st.half[v] - st.coarse[v]) / st.half[v], ++n;
   corr = n ? corr / n : 0;
   st.refine = corr > refine_above && may_refine;
-  if (!st.refine) not_needed = true;
-  quarter_group.wait();
   // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term. While
   // h/4 is pending this is the estimate that finds the interior extrema.
   st.set_values(2.0 * st.half.head(st.nv) - st.coarse);
@@ -294,8 +364,7 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     st.complete = true;
     st.fine = {};
     st.tf.reset();
-  } else if (st.quarter.size() > st.nv) {
-    finish();
+    st.frames = {};
   }
 }
 
@@ -313,12 +382,13 @@ void GeodesicField::finish() {
   if (st.quarter.size() <= st.nv) {
     const Level finer = subdivide(st.fine, *st.tf);
     const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
-    st.quarter = solve(finer, tq, st.point, 8);
+    st.quarter = solve(finer, tq, st.point, 8, st.frames, 2);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));
   st.complete = true;
   st.fine = {};
   st.tf.reset();
+  st.frames = {};
   st.quarter.resize(0);
 }
 
@@ -331,80 +401,132 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
   std::vector<std::pair<int, double>> seeds;
   for (int s : sources) seeds.emplace_back(s, 0.0);
-  return march(m, detail::Topology(m), seeds, nullptr);
+  return march(m, detail::Topology(m), seeds, nullptr, face_frames(m), 0);
 }
 
 namespace {
 
 Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const std::atomic<bool>* cancel) {
+                      const std::vector<signed char>* label, const FaceFrames& frames, int shift,
+                      const std::atomic<bool>* cancel) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
+  WEAVE_ASSERT(shift >= 0 && shift <= 8 && (static_cast<long>(frames.size()) << (2 * shift)) == nf,
+               "the face frames are those of the mesh the level was subdivided from");
   auto side_of = [&](int v) { return label ? static_cast<int>((*label)[static_cast<std::size_t>(v)]) : 1; };
+  const double sc = std::ldexp(1.0, -shift), is = 1 / sc;  // powers of two: exact
+  auto frame = [&](int f) -> const FaceFrame& { return frames[static_cast<std::size_t>(f >> (2 * shift))]; };
 
-  // Corner geometry is recomputed on the fly (cheaper than storing it for 3 F corners); only
-  // the obtuse corners' unfolded vertices are stored, with the reverse links that make an
-  // unfolded vertex update the corner when it settles. Positions and faces are read from
-  // row-major copies: a corner then touches one cache line per vertex instead of three (the
-  // arithmetic, and so the field, is unchanged).
-  std::vector<Eigen::Vector3d> P(static_cast<std::size_t>(nv));
-  for (int v = 0; v < nv; ++v) P[static_cast<std::size_t>(v)] = m.vertex(v);
-  std::vector<std::array<int, 3>> T(static_cast<std::size_t>(nf));
-  for (int f = 0; f < nf; ++f) T[static_cast<std::size_t>(f)] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
-  auto tri = [&](int f, int i) { return T[static_cast<std::size_t>(f)][static_cast<std::size_t>(i)]; };
-  auto pos3 = [&](int v) -> const Eigen::Vector3d& { return P[static_cast<std::size_t>(v)]; };
+  // Only the obtuse corners' unfolded vertices are stored, with the reverse links that make an
+  // unfolded vertex update the corner when it settles.
+  auto tri = [&](int f, int i) { return m.F(f, i); };
+  // Corner i of face f in its own plane, C at the origin (for unfolding and the virtual updates).
   auto corner_at = [&](int f, int i) {
+    const FaceFrame& fr = frame(f);
     Corner c;
-    const int vc = tri(f, i);
     c.va = tri(f, (i + 1) % 3), c.vb = tri(f, (i + 2) % 3);
-    Eigen::Vector3d a = pos3(c.va) - pos3(vc), b = pos3(c.vb) - pos3(vc);
-    const double la = a.norm(), bx = a.dot(b) / la;
-    c.a = Vector2d(la, 0);
-    c.b = Vector2d(bx, std::sqrt(std::max(0.0, b.squaredNorm() - bx * bx)));
+    const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)];
+    const double la = fr.e[static_cast<std::size_t>((i + 2) % 3)];
+    const double bx = la > 0 ? 0.5 * (aa + bb - fr.e2[static_cast<std::size_t>(i)]) / la : 0;
+    c.a = Vector2d(sc * la, 0);
+    c.b = sc * Vector2d(bx, std::sqrt(std::max(0.0, bb - bx * bx)));
     return c;
   };
   // A vertex seeded at distance 0 is never updated: its corners need no unfolding.
   std::vector<char> zero_seed(static_cast<std::size_t>(nv), 0);
-  for (auto [s, d0] : seeds) {
-    WEAVE_ASSERT(s >= 0 && s < nv, "source vertex out of range");
-    if (d0 == 0) zero_seed[static_cast<std::size_t>(s)] = 1;
+  for (auto [sv, d0] : seeds) {
+    WEAVE_ASSERT(sv >= 0 && sv < nv, "source vertex out of range");
+    if (d0 == 0) zero_seed[static_cast<std::size_t>(sv)] = 1;
   }
-  std::vector<int> obtuse(static_cast<std::size_t>(nf) * 3, -1);  // corner id -> index in virts
-  std::vector<std::pair<int, Vector2d>> virts;
-  std::vector<std::pair<int, int>> dep_pairs;  // (unfolded vertex, corner id)
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) {
-      const int vc = tri(f, i);
-      if (zero_seed[static_cast<std::size_t>(vc)]) continue;
-      Eigen::Vector3d a = pos3(tri(f, (i + 1) % 3)) - pos3(vc), b = pos3(tri(f, (i + 2) % 3)) - pos3(vc);
-      if (a.dot(b) >= 0) continue;  // not obtuse
-      auto [vd, pos] = unfold(m, t, f, corner_at(f, i), label, side_of(vc));
-      if (vd < 0) continue;
-      obtuse[static_cast<std::size_t>(3 * f + i)] = static_cast<int>(virts.size());
-      virts.emplace_back(vd, pos);
-      dep_pairs.emplace_back(vd, 3 * f + i);
+  // The obtuse corners that unfold to a vertex, in corner order (3 f + i), found over chunks of
+  // faces on both cores; a face's byte says which of its corners unfold.
+  struct Virtual {
+    int corner, v;
+    double len;
+    Vector2d pos;
+  };
+  const int chunks = std::clamp(nf / 4096, 1, 64);
+  std::vector<std::vector<Virtual>> found(static_cast<std::size_t>(chunks));
+  std::vector<unsigned char> unf(static_cast<std::size_t>(nf), 0);
+  tbb::parallel_for(0, chunks, [&](int ch) {
+    const int f0 = static_cast<int>(static_cast<long>(nf) * ch / chunks), f1 = static_cast<int>(static_cast<long>(nf) * (ch + 1) / chunks);
+    for (int f = f0; f < f1; ++f) {
+      const FaceFrame& fr = frame(f);
+      for (int i = 0; i < 3; ++i) {
+        // Obtuse at C: CA . CB = (|CA|^2 + |CB|^2 - |AB|^2) / 2 < 0 (tested first: it reads only
+        // the frames, in order).
+        if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] >= 0) continue;
+        const int vc = tri(f, i);
+        if (zero_seed[static_cast<std::size_t>(vc)]) continue;
+        auto [vd, p] = unfold(m, t, f, corner_at(f, i), label, side_of(vc));
+        if (vd < 0) continue;
+        found[static_cast<std::size_t>(ch)].push_back({3 * f + i, vd, p.norm(), p});
+        unf[static_cast<std::size_t>(f)] |= static_cast<unsigned char>(1 << i);
+      }
     }
+  });
+  std::vector<Virtual> virts;
+  for (auto& part : found) virts.insert(virts.end(), part.begin(), part.end());
+  std::vector<std::pair<int, int>> dep_pairs;  // (unfolded vertex, corner id)
+  dep_pairs.reserve(virts.size());
+  for (const Virtual& vt : virts) dep_pairs.emplace_back(vt.v, vt.corner);
   const detail::Csr dependents = detail::Csr::from_pairs(static_cast<std::size_t>(nv), dep_pairs);
+  auto virtual_of = [&](int cid) -> const Virtual& {
+    return *std::lower_bound(virts.begin(), virts.end(), cid, [](const Virtual& x, int c) { return x.corner < c; });
+  };
 
+  // Settling v relaxes the corners of its faces at their two other vertices. Each vertex's faces
+  // are kept as records next to one another, in vertex_faces order: the face with v's corner
+  // index and whether the two other corners unfold (in the top bits), and those two vertices in
+  // face order after v. The march then touches one or two cache lines per settled vertex instead
+  // of a face list and a face table at scattered addresses (it is bound by memory latency, not
+  // arithmetic).
+  struct Ring {
+    int fj;      // f | j << 28 | unfold bits << 30 (bit k: corner j + 1 + k unfolds)
+    int u1, u2;  // F(f, j + 1), F(f, j + 2) (mod 3)
+  };
+  WEAVE_ASSERT(nf < (1 << 28), "too many faces for the march's face records");
+  // Filled face by face (reading F in order) into each vertex's row, which lists its faces in
+  // increasing order as vertex_faces does; the two halves of the vertex range on one core each.
+  std::vector<Ring> ring(t.vertex_faces.items.size());
+  std::vector<int> fill(t.vertex_faces.start.begin(), t.vertex_faces.start.end() - 1);
+  auto fill_rows = [&](int v0, int v1) {
+    for (int f = 0; f < nf; ++f) {
+      const std::array<int, 3> c{tri(f, 0), tri(f, 1), tri(f, 2)};
+      const unsigned u = unf[static_cast<std::size_t>(f)];
+      for (int j = 0; j < 3; ++j) {
+        const int v = c[static_cast<std::size_t>(j)];
+        if (v < v0 || v >= v1) continue;
+        const int i1 = (j + 1) % 3, i2 = (j + 2) % 3;
+        const unsigned bits = ((u >> i1) & 1u) | (((u >> i2) & 1u) << 1);
+        ring[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = {
+            static_cast<int>(static_cast<unsigned>(f) | static_cast<unsigned>(j) << 28 | bits << 30),
+            c[static_cast<std::size_t>(i1)], c[static_cast<std::size_t>(i2)]};
+      }
+    }
+  };
+  if (nf >= 20000) tbb::parallel_invoke([&] { fill_rows(0, nv / 2); }, [&] { fill_rows(nv / 2, nv); });
+  else fill_rows(0, nv);
   Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
-  auto corner_update = [&](int cid) {
-    Corner c = corner_at(cid / 3, cid % 3);
-    if (int o = obtuse[static_cast<std::size_t>(cid)]; o >= 0) c.virt = virts[static_cast<std::size_t>(o)].first, c.d = virts[static_cast<std::size_t>(o)].second;
-    const bool ka = alive[static_cast<std::size_t>(c.va)], kb = alive[static_cast<std::size_t>(c.vb)];
-    const double da = D[c.va], db = D[c.vb];
+  // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex.
+  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds) {
+    const FaceFrame& fr = frame(f);
+    const bool ka = alive[static_cast<std::size_t>(va)], kb = alive[static_cast<std::size_t>(vb)];
+    const double da = D[va], db = D[vb];
     double best = inf;
-    if (ka) best = std::min(best, da + c.a.norm());
-    if (kb) best = std::min(best, db + c.b.norm());
-    if (c.virt < 0) {
-      if (ka && kb) best = std::min(best, planar_update(c.a, c.b, da, db));
-    } else if (alive[static_cast<std::size_t>(c.virt)]) {
-      const double dd = D[c.virt];
-      best = std::min(best, dd + c.d.norm());
-      if (ka) best = std::min(best, planar_update(c.a, c.d, da, dd));
-      if (kb) best = std::min(best, planar_update(c.d, c.b, dd, db));
+    if (ka) best = std::min(best, da + sc * fr.e[static_cast<std::size_t>((i + 2) % 3)]);
+    if (kb) best = std::min(best, db + sc * fr.e[static_cast<std::size_t>((i + 1) % 3)]);
+    const Virtual* vp = unfolds ? &virtual_of(3 * f + i) : nullptr;
+    if (vp && alive[static_cast<std::size_t>(vp->v)]) {
+      const Virtual& vt = *vp;
+      const Corner c = corner_at(f, i);
+      const double dd = D[vt.v];
+      best = std::min(best, dd + vt.len);
+      if (ka) best = std::min(best, planar_update(c.a, vt.pos, da, dd));
+      if (kb) best = std::min(best, planar_update(vt.pos, c.b, dd, db));
     } else if (ka && kb) {
-      best = std::min(best, planar_update(c.a, c.b, da, db));
+      best = std::min(best, sc * planar_update(fr, i, da * is, db * is));
     }
     return best;
   };
@@ -451,20 +573,28 @@ Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vecto
         sift_up(static_cast<std::size_t>(pos[static_cast<std::size_t>(v)]));
       }
     };
-    auto relax = [&](int vc, int cid) {
+    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) {
       if (alive[static_cast<std::size_t>(vc)]) return;
-      double d = corner_update(cid);
+      double d = corner_update(f, i, va, vb, unfolds);
       if (d < D[vc]) {
         D[vc] = d;
         push_or_decrease(vc);
       }
     };
     auto relax_around = [&](int v) {
-      for (int f : t.vertex_faces[static_cast<std::size_t>(v)])
-        for (int i = 0; i < 3; ++i)
-          if (tri(f, i) != v && (part == 0 || side_of(tri(f, i)) == part)) relax(tri(f, i), f * 3 + i);
-      for (int cid : dependents[static_cast<std::size_t>(v)])
-        if (part == 0 || side_of(tri(cid / 3, cid % 3)) == part) relax(tri(cid / 3, cid % 3), cid);
+      const int k1 = t.vertex_faces.start[static_cast<std::size_t>(v) + 1];
+      for (int k = t.vertex_faces.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
+        const Ring& r = ring[static_cast<std::size_t>(k)];
+        const auto fj = static_cast<unsigned>(r.fj);
+        const int f = static_cast<int>(fj & 0x0FFFFFFFu), j = static_cast<int>((fj >> 28) & 3u);
+        // The corner at u1 has next corners u2, v; the one at u2 has v, u1.
+        if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, (j + 1) % 3, r.u2, v, (fj >> 30) & 1u);
+        if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, (j + 2) % 3, v, r.u1, (fj >> 31) & 1u);
+      }
+      for (int cid : dependents[static_cast<std::size_t>(v)]) {
+        const int f = cid / 3, i = cid % 3;
+        if (part == 0 || side_of(tri(f, i)) == part) relax(tri(f, i), f, i, tri(f, (i + 1) % 3), tri(f, (i + 2) % 3), true);
+      }
     };
     if (part == 0) {
       for (auto [s, d0] : seeds)

@@ -30,12 +30,13 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 /// adds the h/4 level. With `side` (#V, from cut_source: +1, -1, 0 on the source; empty =
 /// unsigned) the values are negated where side < 0, and a source that splits the surface into two
 /// sides (no face touching both) is marched one side per core; unfolding an obtuse corner then
-/// stops at a vertex on the other side (a geodesic does not cross its source). `expect_refine`
-/// (the last field of this surface needed h/4) starts h/4 beside h/2, cancelled if not needed:
-/// a schedule only, the values are the same.
+/// stops at a vertex on the other side (a geodesic does not cross its source). `refine_known`
+/// (a dart round: the field of the same surface before the cut needed h/4) keeps that decision:
+/// h/2 and h/4 are solved at once and the field is complete on return (the h level, which only
+/// serves the decision, is not solved).
 class GeodesicField {
  public:
-  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool expect_refine = false);
+  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool refine_known = false);
   ~GeodesicField();
   GeodesicField(GeodesicField&&) noexcept;
   GeodesicField& operator=(GeodesicField&&) noexcept;

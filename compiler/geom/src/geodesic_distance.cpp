@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -75,25 +76,28 @@ struct FaceFrame {
 };
 using FaceFrames = std::vector<FaceFrame>;
 
+FaceFrame face_frame(const Mesh& m, int f) {
+  FaceFrame fr;
+  for (int i = 0; i < 3; ++i) {
+    fr.e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
+    fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
+                 cc = fr.e2[static_cast<std::size_t>(i)];
+    const double ab = 0.5 * (aa + bb - cc), det = aa * bb - ab * ab;
+    if (det > 1e-14 * aa * bb && cc > 0) {
+      fr.icq[static_cast<std::size_t>(i)] = det / cc;
+      if (fr.idet == 0) fr.idet = 1 / det;
+    }
+  }
+  return fr;
+}
+
 FaceFrames face_frames(const Mesh& m) {
   FaceFrames out(static_cast<std::size_t>(m.faces()));
   tbb::parallel_for(tbb::blocked_range<int>(0, m.faces(), 4096), [&](const tbb::blocked_range<int>& r) {
-    for (int f = r.begin(); f < r.end(); ++f) {
-      FaceFrame& fr = out[static_cast<std::size_t>(f)];
-      for (int i = 0; i < 3; ++i) {
-        fr.e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
-        fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
-      }
-      for (int i = 0; i < 3; ++i) {
-        const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
-                     cc = fr.e2[static_cast<std::size_t>(i)];
-        const double ab = 0.5 * (aa + bb - cc), det = aa * bb - ab * ab;
-        if (det > 1e-14 * aa * bb && cc > 0) {
-          fr.icq[static_cast<std::size_t>(i)] = det / cc;
-          if (fr.idet == 0) fr.idet = 1 / det;
-        }
-      }
-    }
+    for (int f = r.begin(); f < r.end(); ++f) out[static_cast<std::size_t>(f)] = face_frame(m, f);
   });
   return out;
 }
@@ -266,12 +270,13 @@ std::vector<signed char> split_labels(const Mesh& m, const std::vector<int>& sou
 // One fast-marching solve from (vertex, initial distance) seeds, on m with its topology t. With
 // `label` (split_labels; every seed at distance 0) the two sides are marched apart, one core each.
 // When `cancel` becomes true the solve stops early and returns an empty vector.
-// `frames` are the corner frames of the base mesh that m is `shift` times subdivided from.
+// `frames` are the face frames of the base mesh that m is `shift` times subdivided from; null: m's
+// own, computed where they are needed (a single level: a table would be read about once per face).
 Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames& frames, int shift,
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift,
                       const std::atomic<bool>* cancel = nullptr);
 
-Eigen::VectorXd solve(const Level& level, const detail::Topology& t, bool point, int rings, const FaceFrames& frames,
+Eigen::VectorXd solve(const Level& level, const detail::Topology& t, bool point, int rings, const FaceFrames* frames,
                       int shift, const std::atomic<bool>* cancel = nullptr) {
   std::vector<std::pair<int, double>> seeds;
   if (point) seeds = point_seeds(*level.mesh, t, level.sources[0], rings);
@@ -316,13 +321,12 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
   const auto shared = detail::shared_topology(m);
   const detail::Topology& tm = *shared;
-  st.frames = face_frames(m);
   if (4L * m.faces() > richardson_face_limit) {
-    st.set_values(solve(base, tm, st.point, 2, st.frames, 0));
-    st.frames = {};
+    st.set_values(solve(base, tm, st.point, 2, nullptr, 0));
     st.complete = true;
     return;
   }
+  st.frames = face_frames(m);
   const bool may_refine = 16L * m.faces() <= richardson_face_limit;
   if (refine_known && may_refine) {
     // A dart round on a surface whose field needed h/4: the slit does not change how steep the
@@ -331,11 +335,11 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     st.fine = subdivide(base, tm);
     st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
     st.refine = true;
-    tbb::parallel_invoke([&] { st.half = solve(st.fine, *st.tf, st.point, 4, st.frames, 1); },
+    tbb::parallel_invoke([&] { st.half = solve(st.fine, *st.tf, st.point, 4, &st.frames, 1); },
                          [&] {
                            const Level finer = subdivide(st.fine, *st.tf);
                            const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
-                           st.quarter = solve(finer, tq, st.point, 8, st.frames, 2);
+                           st.quarter = solve(finer, tq, st.point, 8, &st.frames, 2);
                          });
     finish();
     return;
@@ -343,10 +347,10 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   // The h solve and the subdivision (mesh and adjacency, as costly as a solve) are independent:
   // one core each. h/2 then needs both.
   tbb::task_group coarse_group;
-  coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2, st.frames, 0); });
+  coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2, &st.frames, 0); });
   st.fine = subdivide(base, tm);
   st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
-  st.half = solve(st.fine, *st.tf, st.point, 4, st.frames, 1);
+  st.half = solve(st.fine, *st.tf, st.point, 4, &st.frames, 1);
   coarse_group.wait();
   // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
   // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
@@ -382,7 +386,7 @@ void GeodesicField::finish() {
   if (st.quarter.size() <= st.nv) {
     const Level finer = subdivide(st.fine, *st.tf);
     const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
-    st.quarter = solve(finer, tq, st.point, 8, st.frames, 2);
+    st.quarter = solve(finer, tq, st.point, 8, &st.frames, 2);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));
   st.complete = true;
@@ -401,28 +405,32 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
   std::vector<std::pair<int, double>> seeds;
   for (int s : sources) seeds.emplace_back(s, 0.0);
-  return march(m, detail::Topology(m), seeds, nullptr, face_frames(m), 0);
+  return march(m, detail::Topology(m), seeds, nullptr, nullptr, 0);
 }
 
 namespace {
 
-Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames& frames, int shift,
-                      const std::atomic<bool>* cancel) {
+template <bool kTable>
+Eigen::VectorXd march_impl(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
+                           const std::vector<signed char>* label, const FaceFrames* frames, int shift,
+                           const std::atomic<bool>* cancel) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
-  WEAVE_ASSERT(shift >= 0 && shift <= 8 && (static_cast<long>(frames.size()) << (2 * shift)) == nf,
+  WEAVE_ASSERT(shift >= 0 && shift <= 8 && (kTable ? (static_cast<long>(frames->size()) << (2 * shift)) == nf : shift == 0),
                "the face frames are those of the mesh the level was subdivided from");
   auto side_of = [&](int v) { return label ? static_cast<int>((*label)[static_cast<std::size_t>(v)]) : 1; };
   const double sc = std::ldexp(1.0, -shift), is = 1 / sc;  // powers of two: exact
-  auto frame = [&](int f) -> const FaceFrame& { return frames[static_cast<std::size_t>(f >> (2 * shift))]; };
+  auto frame = [&](int f) -> std::conditional_t<kTable, const FaceFrame&, FaceFrame> {
+    if constexpr (kTable) return (*frames)[static_cast<std::size_t>(f >> (2 * shift))];
+    else return face_frame(m, f);
+  };
 
   // Only the obtuse corners' unfolded vertices are stored, with the reverse links that make an
   // unfolded vertex update the corner when it settles.
   auto tri = [&](int f, int i) { return m.F(f, i); };
   // Corner i of face f in its own plane, C at the origin (for unfolding and the virtual updates).
   auto corner_at = [&](int f, int i) {
-    const FaceFrame& fr = frame(f);
+    decltype(auto) fr = frame(f);
     Corner c;
     c.va = tri(f, (i + 1) % 3), c.vb = tri(f, (i + 2) % 3);
     const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)];
@@ -451,7 +459,7 @@ Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vecto
   tbb::parallel_for(0, chunks, [&](int ch) {
     const int f0 = static_cast<int>(static_cast<long>(nf) * ch / chunks), f1 = static_cast<int>(static_cast<long>(nf) * (ch + 1) / chunks);
     for (int f = f0; f < f1; ++f) {
-      const FaceFrame& fr = frame(f);
+      decltype(auto) fr = frame(f);
       for (int i = 0; i < 3; ++i) {
         // Obtuse at C: CA . CB = (|CA|^2 + |CB|^2 - |AB|^2) / 2 < 0 (tested first: it reads only
         // the frames, in order).
@@ -511,7 +519,7 @@ Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vecto
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex.
   auto corner_update = [&](int f, int i, int va, int vb, bool unfolds) {
-    const FaceFrame& fr = frame(f);
+    decltype(auto) fr = frame(f);
     const bool ka = alive[static_cast<std::size_t>(va)], kb = alive[static_cast<std::size_t>(vb)];
     const double da = D[va], db = D[vb];
     double best = inf;
@@ -640,6 +648,13 @@ Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vecto
     if (!std::isfinite(D[v]) || D[v] < 0)
       diag::internal_error(__FILE__, __LINE__, fmt::format("geodesic distance not finite at vertex {} of {}", v, nv));
   return D;
+}
+
+Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift,
+                      const std::atomic<bool>* cancel) {
+  return frames ? march_impl<true>(m, t, seeds, label, frames, shift, cancel)
+                : march_impl<false>(m, t, seeds, label, frames, shift, cancel);
 }
 
 }  // namespace

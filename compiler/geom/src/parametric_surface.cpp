@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <string_view>
 #include <vector>
 
@@ -134,6 +135,23 @@ Mesh height_field(double w, double hgt, double h, const std::function<double(dou
 }
 
 }  // namespace
+
+double stdlib_edge_mm(const SurfaceSpec& s, double stitch_width_mm, double stitch_height_mm) {
+  const double fine = std::min(stitch_width_mm, stitch_height_mm);
+  double radius = 0;  // the smallest radius of curvature; 0: varies over the surface
+  switch (s.kind) {
+    case SurfaceKind::hemisphere:
+    case SurfaceKind::cap:
+    case SurfaceKind::cylinder: radius = param(s, "radius"); break;
+    case SurfaceKind::plate: radius = std::numeric_limits<double>::infinity(); break;
+    case SurfaceKind::saddle:
+    case SurfaceKind::triple_peak:
+    case SurfaceKind::mesh_file: break;
+  }
+  // A chord of length e on a circle of radius R lies e^2 / (8 R) inside it.
+  const double chord = radius > 0 ? std::sqrt(8 * radius * kStdlibSagittaMm) : 0;
+  return std::min(stitch_width_mm, std::max(fine, chord));
+}
 
 Mesh parametric_surface(const SurfaceSpec& s, double h) {
   WEAVE_ASSERT(h > 0, "edge length must be positive");

@@ -53,7 +53,7 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
         job.after_mesh_read((file->mesh.V.colwise().maxCoeff() - file->mesh.V.colwise().minCoeff()).maxCoeff());
       return file->mesh;
     }
-    return parametric_surface(job.surface, edge);
+    return parametric_surface(job.surface, stdlib_edge_mm(job.surface, job.stitch_width_mm, job.stitch_height_mm));
   });
   dump(timer, "surface", m, nullptr, nullptr);
 

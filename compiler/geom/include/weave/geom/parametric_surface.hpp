@@ -22,4 +22,16 @@ namespace weave::geom {
 /// Complexity O(area / edge_mm^2).
 Mesh parametric_surface(const SurfaceSpec& spec, double edge_mm);
 
+/// The largest distance (mm) between a chord of the meshes of stdlib_edge_mm and their surface.
+inline constexpr double kStdlibSagittaMm = 0.0025;
+
+/// The edge length (mm) the pipeline meshes `spec` at: min(s_w, s_h), lengthened up to the stitch
+/// width s_w where the surface is flat enough that a chord stays within kStdlibSagittaMm of it:
+/// on the spheres and cylinders of radius R up to sqrt(8 R kStdlibSagittaMm) (R = 50 mm: 1 mm,
+/// R = 92 mm: 1.36 mm), on the plate s_w. The saddle and the triple peak, whose curvature varies,
+/// keep min(s_w, s_h). A larger sphere is flatter: it needs fewer triangles per area for the same
+/// fidelity, and the field, isocurves and stitch mesh scale with the triangle count. Throws like
+/// parametric_surface for a missing or out-of-range radius.
+double stdlib_edge_mm(const SurfaceSpec& spec, double stitch_width_mm, double stitch_height_mm);
+
 }  // namespace weave::geom

@@ -118,12 +118,19 @@ char* fixed3(char* p, char* end, double x) {
 
 namespace {
 
-// Text written through a cursor into a string grown ahead of it, so that each of the scene's
+// Text appended through a cursor to a string grown ahead of it, so that each of the scene's
 // hundreds of thousands of numbers is formatted in place (fixed3 and std::to_chars, the text
 // fmt's "{:.3f}" and "{}" give) without a call to append it.
 class SceneText {
  public:
-  explicit SceneText(std::size_t expected) : s_(expected + kRoom, '\0') {}
+  /// `expected` bytes of text to come, and `then` more that the caller appends afterwards.
+  SceneText(std::string& s, std::size_t expected, std::size_t then) : s_(s), n_(s.size()) {
+    s_.reserve(n_ + expected + kRoom + then);
+    s_.resize(n_ + expected + kRoom);
+  }
+  SceneText(const SceneText&) = delete;
+  SceneText& operator=(const SceneText&) = delete;
+  ~SceneText() { s_.resize(n_); }
   void text(std::string_view t) { n_ = static_cast<std::size_t>(std::copy(t.begin(), t.end(), room(t.size())) - s_.data()); }
   void text(char c) { *room(1) = c, ++n_; }
   template <typename T>
@@ -135,10 +142,6 @@ class SceneText {
     else p = std::to_chars(p, end, x).ptr;
     n_ = static_cast<std::size_t>(p - s_.data());
   }
-  std::string take() && {
-    s_.resize(n_);
-    return std::move(s_);
-  }
 
  private:
   static constexpr std::size_t kRoom = 400;  // a comma and any double (1e308 has 309 digits)
@@ -146,14 +149,18 @@ class SceneText {
     if (s_.size() - n_ < k) s_.resize(std::max(2 * s_.size(), n_ + k));
     return s_.data() + n_;
   }
-  std::string s_;
-  std::size_t n_ = 0;
+  std::string& s_;
+  std::size_t n_;
 };
 
-// The scene as JSON text. The big arrays are written directly (a DOM of millions of numbers is slow).
-std::string scene_json(const PageInput& in) {
+// Appends the scene as JSON text to `out`, with room for `then` more bytes after it. The big
+// arrays are written directly (a DOM of millions of numbers is slow).
+void scene_json(const PageInput& in, std::string& out, std::size_t then) {
   const Draft& d = in.draft;
-  SceneText o(in.mesh.positions.size() * 9 + in.mesh.faces.size() * 40 + static_cast<std::size_t>(d.pick_count()) * 8);
+  std::size_t expected = in.mesh.positions.size() * 9 + in.mesh.faces.size() * 40 +
+                         static_cast<std::size_t>(d.pick_count()) * 8 + d.warp_materials.size() * 16 + 4096;
+  for (const auto& l : in.mesh.warp_lines) expected += l.vertices.size() * 8 + 16;
+  SceneText o(out, expected, then);
   auto ints = [&](const std::vector<int>& v) {
     o.text('[');
     for (std::size_t i = 0; i < v.size(); ++i) o.num(v[i], i > 0);
@@ -198,7 +205,6 @@ std::string scene_json(const PageInput& in) {
   json rest = {{"piece", d.piece}, {"surface", in.mesh.on_surface}, {"step", in.mesh.step}, {"picks", d.pick_count()},
                {"warp_material", d.warp_materials}, {"materials", materials}};
   o.text(std::string_view(script_json(rest)).substr(1));  // without its opening brace
-  return std::move(o).take();
 }
 
 // The plot of every warp's surface length and woven length against its index, as inline SVG.
@@ -455,13 +461,11 @@ std::string write_page(const PageInput& in) {
   if (!any_surface)
     h += "<p class=\"missing\">The surface lengths are not known for this W-code: only the woven (released) lengths are plotted.</p>\n";
   h += length_plot(lengths);
-  const std::string scene = scene_json(in);
   const std::string_view scripts[] = {checked_script(three_js(), "three.min.js"),
                                       checked_script(orbit_controls_js(), "OrbitControls.js"),
                                       checked_script(page_js(), "page.js")};
-  h.reserve(h.size() + scene.size() + scripts[0].size() + scripts[1].size() + scripts[2].size() + 256);
   h += "<script type=\"application/json\" id=\"weave-data\">";
-  h += scene;
+  scene_json(in, h, scripts[0].size() + scripts[1].size() + scripts[2].size() + 256);
   h += "</script>\n";
   h += "<script>\n";
   h += scripts[0];

@@ -1,7 +1,9 @@
 // The WIF 1.1 writer: a liftplan draft with one shaft per warp, and private sections for holds and in-lays.
 #include "weave/exports/wif.hpp"
 
-#include <fmt/core.h>
+#include <iterator>
+
+#include <fmt/format.h>
 
 #include "weave/diag/diagnostics.hpp"
 
@@ -22,7 +24,7 @@ template <typename Pred>
 std::string warp_list(const std::vector<std::uint8_t>& bits, Pred pick) {
   std::string out;
   for (std::size_t j = 0; j < bits.size(); ++j)
-    if (pick(bits[j])) out += fmt::format("{}{}", out.empty() ? "" : ",", j + 1);
+    if (pick(bits[j])) fmt::format_to(std::back_inserter(out), "{}{}", out.empty() ? "" : ",", j + 1);
   return out;
 }
 
@@ -64,7 +66,10 @@ std::string write_wif(const Draft& d, const Materials& materials) {
   const double spacing_w = d.stitch_width_mm.value_or(d.pitch_mm.value_or(wcode::kPrototypePitchMm));
 
   std::string o;
-  auto line = [&o](const std::string& s) { o += s + "\n"; };
+  auto line = [&o](const std::string& s) {
+    o += s;
+    o += '\n';
+  };
   line("[WIF]");
   line("Version=1.1");
   line("Date=April 20, 1997");

@@ -55,6 +55,7 @@ int run_knit2wcode(const Knit2WcodeOptions& o) {
   diag::OutputFiles files(true);
   if (o.output != "-") files.stage(o.output, text);
   for (const wcode::Picture& p : pictures) files.stage(p.path, p.png);
+  files.flush();  // on disk before the W-code goes to stdout
   if (o.output == "-") {
     if (std::fwrite(text.data(), 1, text.size(), stdout) != text.size() || std::fflush(stdout) != 0) {
       const int err = errno;

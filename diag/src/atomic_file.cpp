@@ -277,10 +277,8 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
   staged_.push_back({given, path, std::move(key), tmp, {}, fd});
 }
 
-void OutputFiles::commit() {
-  WEAVE_ASSERT(!committed_, "OutputFiles::commit twice");
-  committed_ = true;
-  // Every temporary on disk before any is renamed: a failed flush leaves all targets as they were.
+void OutputFiles::flush() {
+  WEAVE_ASSERT(!committed_, "OutputFiles::flush after commit");
   for (Staged& s : staged_) {
     if (s.fd < 0) continue;
     const int fd = s.fd;
@@ -292,6 +290,13 @@ void OutputFiles::commit() {
       fail(given, err);
     }
   }
+}
+
+void OutputFiles::commit() {
+  WEAVE_ASSERT(!committed_, "OutputFiles::commit twice");
+  // Every temporary on disk before any is renamed: a failed flush leaves all targets as they were.
+  flush();
+  committed_ = true;
   // Then the renames, and each folder flushed once, after its last rename.
   std::vector<std::string> folders;
   auto sync_folders = [&folders] {

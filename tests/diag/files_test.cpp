@@ -133,7 +133,11 @@ TEST_CASE("OutputFiles: a large set is written whole, and an abandoned one leave
     // More files than wait open for their flush at commit: the later ones are flushed when staged.
     diag::OutputFiles files(true);
     for (int k = 0; k < 150; ++k) files.stage(s.file("sub/f" + std::to_string(k)), std::string(k * 37, 'a' + k % 26));
-    CHECK(open_descriptors() > before);  // the first temporaries wait open for commit
+    CHECK(open_descriptors() > before);  // the first temporaries wait open for their flush
+    files.flush();
+    CHECK(open_descriptors() == before);
+    CHECK(names_in(s.dir / "sub").size() == 150);  // flushed, not yet renamed: the temporaries
+    CHECK(!fs::exists(s.file("sub/f0")));
     files.commit();
   }
   CHECK(open_descriptors() == before);

@@ -37,8 +37,11 @@ public:
   OutputFiles& operator=(const OutputFiles&) = delete;
 
   void stage(const std::string& path, std::string_view bytes);
-  /// Flushes every staged file, then renames each into place. A failed flush (a disk error)
-  /// removes every temporary and throws UserError before anything is renamed. A rename can
+  /// Waits until every temporary staged so far is on disk. A failed flush (a disk error)
+  /// removes every temporary and throws UserError. commit() flushes first.
+  void flush();
+  /// flush(), then renames every staged file into place (nothing is renamed when the flush
+  /// fails) and flushes each folder once. A rename can
   /// only fail when the disk changes under us (e.g. a folder removed); the remaining
   /// temporaries are then removed and UserError thrown.
   void commit();

@@ -1,4 +1,6 @@
 // The `weave` executable: parses the command line and runs one subcommand; all work lives in the libraries.
+#include <malloc.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -106,6 +108,13 @@ int run_main(int argc, char** argv);
 // Output that could not be written is an error, whatever the command: stdout is flushed and
 // checked here, in one place, for every exit path (`weave check X > /dev/full` exits 1).
 int main(int argc, char** argv) {
+  // Freed memory is kept for reuse rather than handed back to the system and faulted in again
+  // (the compile's passes allocate and free arrays of like sizes one after another). Measured
+  // on `weave compile` (alternating runs): up to 22 % fewer page faults, 0-4 % less wall time
+  // on the Table 1 rows and 9 % at a million faces; peak memory +1..6 MB, -2 MB at a million.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  mallopt(M_TOP_PAD, 16 << 20);
   const int code = run_main(argc, argv);
   errno = 0;
   std::cout.flush();  // CLI11's help goes through std::cout (synced with stdout: this flushes it)

@@ -126,13 +126,12 @@ double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
 // With `label` (a signed field marched one side at a time), a vertex on the other side of the
 // source is never taken: a geodesic does not cross its source, and each side's march then reads
 // only its own side's distances.
-std::pair<int, Vector2d> unfold(const Mesh& m, const detail::Topology& t, int f, const Corner& c,
+std::pair<int, Vector2d> unfold(const Mesh& m, const detail::Csr& vertex_faces, int f, const Corner& c,
                                 const std::vector<signed char>* label, int side_c) {
   Vector2d A = c.a, B = c.b;
   int ia = c.va, ib = c.vb, face = f;
   for (int depth = 0; depth < 16; ++depth) {
-    int e = t.find_edge(std::min(ia, ib), std::max(ia, ib));
-    int g = t.opposite_face(e, face);
+    int g = detail::face_across(m, vertex_faces, face, ia, ib);
     if (g < 0) return {-1, Vector2d::Zero()};
     int vd = -1;
     for (int i = 0; i < 3; ++i)
@@ -217,7 +216,7 @@ Level subdivide(const Level& in, const detail::Topology& t) {
 // A point source: the vertices within `rings` edge rings get their straight-line distance
 // (exact to O(d^3 K) on a smooth surface), so that the front starts as a circle instead of
 // fast marching's poor first rings around a point.
-std::vector<std::pair<int, double>> point_seeds(const Mesh& m, const detail::Topology& t, int source, int rings) {
+std::vector<std::pair<int, double>> point_seeds(const Mesh& m, const detail::Csr& vertex_faces, int source, int rings) {
   std::vector<std::pair<int, double>> seeds{{source, 0.0}};
   std::vector<char> seen(static_cast<std::size_t>(m.vertices()), 0);
   seen[static_cast<std::size_t>(source)] = 1;
@@ -225,7 +224,7 @@ std::vector<std::pair<int, double>> point_seeds(const Mesh& m, const detail::Top
   for (int r = 0; r < rings; ++r) {
     std::vector<int> next;
     for (int v : front)
-      for (int f : t.vertex_faces[static_cast<std::size_t>(v)])
+      for (int f : vertex_faces[static_cast<std::size_t>(v)])
         for (int i = 0; i < 3; ++i) {
           int u = m.F(f, i);
           if (seen[static_cast<std::size_t>(u)]) continue;
@@ -267,21 +266,21 @@ std::vector<signed char> split_labels(const Mesh& m, const std::vector<int>& sou
   return label;
 }
 
-// One fast-marching solve from (vertex, initial distance) seeds, on m with its topology t. With
+// One fast-marching solve from (vertex, initial distance) seeds, on m with its faces per vertex. With
 // `label` (split_labels; every seed at distance 0) the two sides are marched apart, one core each.
 // When `cancel` becomes true the solve stops early and returns an empty vector.
 // `frames` are the face frames of the base mesh that m is `shift` times subdivided from; null: m's
 // own, computed where they are needed (a single level: a table would be read about once per face).
-Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
+Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
                       const std::vector<signed char>* label, const FaceFrames* frames, int shift,
                       const std::atomic<bool>* cancel = nullptr);
 
-Eigen::VectorXd solve(const Level& level, const detail::Topology& t, bool point, int rings, const FaceFrames* frames,
+Eigen::VectorXd solve(const Level& level, const detail::Csr& vertex_faces, bool point, int rings, const FaceFrames* frames,
                       int shift, const std::atomic<bool>* cancel = nullptr) {
   std::vector<std::pair<int, double>> seeds;
-  if (point) seeds = point_seeds(*level.mesh, t, level.sources[0], rings);
+  if (point) seeds = point_seeds(*level.mesh, vertex_faces, level.sources[0], rings);
   else for (int v : level.sources) seeds.emplace_back(v, 0.0);
-  return march(*level.mesh, t, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, cancel);
+  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, cancel);
 }
 
 }  // namespace
@@ -293,7 +292,9 @@ struct GeodesicField::State {
   bool complete = false, refine = false;
   Eigen::VectorXd coarse, half, quarter, values;
   Level fine;
-  std::optional<detail::Topology> tf;
+  std::optional<detail::Topology> tf;          // h/2's adjacency, derived when h/4 is solved
+  const Mesh* base = nullptr;                  // the coarse mesh (the caller's) and its adjacency,
+  std::shared_ptr<const detail::Topology> tb;  // for deriving tf
   FaceFrames frames;  // of the coarse mesh, for every level
 
   // The field from unsigned level solves: 0 on the sources, >= 0, negated on side < 0.
@@ -321,8 +322,10 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
   const auto shared = detail::shared_topology(m);
   const detail::Topology& tm = *shared;
+  st.base = &m;
+  st.tb = shared;
   if (4L * m.faces() > richardson_face_limit) {
-    st.set_values(solve(base, tm, st.point, 2, nullptr, 0));
+    st.set_values(solve(base, tm.vertex_faces, st.point, 2, nullptr, 0));
     st.complete = true;
     return;
   }
@@ -333,13 +336,14 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     // surface is, so its decision stands and the h level (used only to make it) is not solved.
     // h/2 and h/4 (each marched one side per core when the source splits the surface) run at once.
     st.fine = subdivide(base, tm);
-    st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
     st.refine = true;
-    tbb::parallel_invoke([&] { st.half = solve(st.fine, *st.tf, st.point, 4, &st.frames, 1); },
+    // h/2 marches on its faces per vertex while its full adjacency (which the next subdivision
+    // needs) is derived; h/4, the last level, needs only its faces per vertex.
+    tbb::parallel_invoke([&] { st.half = solve(st.fine, detail::vertex_face_rows(*st.fine.mesh), st.point, 4, &st.frames, 1); },
                          [&] {
+                           st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
                            const Level finer = subdivide(st.fine, *st.tf);
-                           const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
-                           st.quarter = solve(finer, tq, st.point, 8, &st.frames, 2);
+                           st.quarter = solve(finer, detail::vertex_face_rows(*finer.mesh), st.point, 8, &st.frames, 2);
                          });
     finish();
     return;
@@ -347,10 +351,10 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   // The h solve and the subdivision (mesh and adjacency, as costly as a solve) are independent:
   // one core each. h/2 then needs both.
   tbb::task_group coarse_group;
-  coarse_group.run([&] { st.coarse = solve(base, tm, st.point, 2, &st.frames, 0); });
+  coarse_group.run([&] { st.coarse = solve(base, tm.vertex_faces, st.point, 2, &st.frames, 0); });
   st.fine = subdivide(base, tm);
-  st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
-  st.half = solve(st.fine, *st.tf, st.point, 4, &st.frames, 1);
+  // h/2 marches on its faces per vertex; its full adjacency is derived only if h/4 follows.
+  st.half = solve(st.fine, detail::vertex_face_rows(*st.fine.mesh), st.point, 4, &st.frames, 1);
   coarse_group.wait();
   // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
   // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
@@ -368,6 +372,7 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     st.complete = true;
     st.fine = {};
     st.tf.reset();
+    st.tb.reset();
     st.frames = {};
   }
 }
@@ -384,14 +389,15 @@ void GeodesicField::finish() {
   State& st = *s_;
   if (st.complete) return;
   if (st.quarter.size() <= st.nv) {
+    st.tf.emplace(detail::Topology::of_subdivision(*st.base, *st.tb, *st.fine.mesh));
     const Level finer = subdivide(st.fine, *st.tf);
-    const auto tq = detail::Topology::of_subdivision(*st.fine.mesh, *st.tf, *finer.mesh);
-    st.quarter = solve(finer, tq, st.point, 8, &st.frames, 2);
+    st.quarter = solve(finer, detail::vertex_face_rows(*finer.mesh), st.point, 8, &st.frames, 2);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));
   st.complete = true;
   st.fine = {};
   st.tf.reset();
+  st.tb.reset();
   st.frames = {};
   st.quarter.resize(0);
 }
@@ -405,13 +411,13 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
   std::vector<std::pair<int, double>> seeds;
   for (int s : sources) seeds.emplace_back(s, 0.0);
-  return march(m, detail::Topology(m), seeds, nullptr, nullptr, 0);
+  return march(m, detail::vertex_face_rows(m), seeds, nullptr, nullptr, 0);
 }
 
 namespace {
 
 template <bool kTable>
-Eigen::VectorXd march_impl(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
+Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vector<std::pair<int, double>>& seeds,
                            const std::vector<signed char>* label, const FaceFrames* frames, int shift,
                            const std::atomic<bool>* cancel) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
@@ -466,7 +472,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Topology& t, const std::
         if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] >= 0) continue;
         const int vc = tri(f, i);
         if (zero_seed[static_cast<std::size_t>(vc)]) continue;
-        auto [vd, p] = unfold(m, t, f, corner_at(f, i), label, side_of(vc));
+        auto [vd, p] = unfold(m, vf, f, corner_at(f, i), label, side_of(vc));
         if (vd < 0) continue;
         found[static_cast<std::size_t>(ch)].push_back({3 * f + i, vd, p.norm(), p});
         unf[static_cast<std::size_t>(f)] |= static_cast<unsigned char>(1 << i);
@@ -496,8 +502,8 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Topology& t, const std::
   WEAVE_ASSERT(nf < (1 << 28), "too many faces for the march's face records");
   // Filled face by face (reading F in order) into each vertex's row, which lists its faces in
   // increasing order as vertex_faces does; the two halves of the vertex range on one core each.
-  std::vector<Ring> ring(t.vertex_faces.items.size());
-  std::vector<int> fill(t.vertex_faces.start.begin(), t.vertex_faces.start.end() - 1);
+  std::vector<Ring> ring(vf.items.size());
+  std::vector<int> fill(vf.start.begin(), vf.start.end() - 1);
   auto fill_rows = [&](int v0, int v1) {
     for (int f = 0; f < nf; ++f) {
       const std::array<int, 3> c{tri(f, 0), tri(f, 1), tri(f, 2)};
@@ -590,8 +596,8 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Topology& t, const std::
       }
     };
     auto relax_around = [&](int v) {
-      const int k1 = t.vertex_faces.start[static_cast<std::size_t>(v) + 1];
-      for (int k = t.vertex_faces.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
+      const int k1 = vf.start[static_cast<std::size_t>(v) + 1];
+      for (int k = vf.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
         const Ring& r = ring[static_cast<std::size_t>(k)];
         const auto fj = static_cast<unsigned>(r.fj);
         const int f = static_cast<int>(fj & 0x0FFFFFFFu), j = static_cast<int>((fj >> 28) & 3u);
@@ -650,11 +656,11 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Topology& t, const std::
   return D;
 }
 
-Eigen::VectorXd march(const Mesh& m, const detail::Topology& t, const std::vector<std::pair<int, double>>& seeds,
+Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
                       const std::vector<signed char>* label, const FaceFrames* frames, int shift,
                       const std::atomic<bool>* cancel) {
-  return frames ? march_impl<true>(m, t, seeds, label, frames, shift, cancel)
-                : march_impl<false>(m, t, seeds, label, frames, shift, cancel);
+  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift, cancel)
+                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift, cancel);
 }
 
 }  // namespace

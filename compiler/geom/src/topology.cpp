@@ -79,23 +79,27 @@ Topology::Topology(const Mesh& m) {
   vertex_rows(m);
 }
 
-void Topology::vertex_rows(const Mesh& m) {
+Csr vertex_face_rows(const Mesh& m) {
   const int nf = m.faces();
   const auto snv = static_cast<std::size_t>(m.vertices());
+  Csr out;
+  out.start.assign(snv + 1, 0);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) ++out.start[static_cast<std::size_t>(m.F(f, i)) + 1];
+  for (std::size_t v = 0; v < snv; ++v) out.start[v + 1] += out.start[v];
+  out.items.resize(static_cast<std::size_t>(nf) * 3);
+  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
+  for (int f = 0; f < nf; ++f)
+    for (int i = 0; i < 3; ++i) out.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
+  return out;
+}
+
+void Topology::vertex_rows(const Mesh& m) {
+  const auto snv = static_cast<std::size_t>(m.vertices());
+  const int nf = m.faces();
   // Vertex -> faces and vertex -> edges rows, counted then filled in place (no pair arrays);
   // independent, so one core each on a large mesh.
-  auto faces_rows = [&] {
-    vertex_faces.start.assign(snv + 1, 0);
-    for (int f = 0; f < nf; ++f)
-      for (int i = 0; i < 3; ++i) ++vertex_faces.start[static_cast<std::size_t>(m.F(f, i)) + 1];
-    for (std::size_t v = 0; v < snv; ++v) vertex_faces.start[v + 1] += vertex_faces.start[v];
-    vertex_faces.items.resize(static_cast<std::size_t>(nf) * 3);
-    {
-      std::vector<int> fill(vertex_faces.start.begin(), vertex_faces.start.end() - 1);
-      for (int f = 0; f < nf; ++f)
-        for (int i = 0; i < 3; ++i) vertex_faces.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
-    }
-  };
+  auto faces_rows = [&] { vertex_faces = vertex_face_rows(m); };
   auto edges_rows = [&] {
     vertex_edges.start.assign(snv + 1, 0);
     for (const auto& ed : edges) ++vertex_edges.start[static_cast<std::size_t>(ed[0]) + 1], ++vertex_edges.start[static_cast<std::size_t>(ed[1]) + 1];
@@ -196,6 +200,13 @@ int Topology::opposite_face(int e, int f) const {
   auto fs = edge_faces[static_cast<std::size_t>(e)];
   if (fs.size() != 2) return -1;
   return fs[0] == f ? fs[1] : fs[0];
+}
+
+int face_across(const Mesh& m, const Csr& vertex_faces, int f, int a, int b) {
+  int across = -1, n = 0;
+  for (int g : vertex_faces[static_cast<std::size_t>(a)])
+    if (g != f && (m.F(g, 0) == b || m.F(g, 1) == b || m.F(g, 2) == b)) across = g, ++n;
+  return n == 1 ? across : -1;
 }
 
 std::vector<char> boundary_vertices(const Mesh& m, const Topology& t) {

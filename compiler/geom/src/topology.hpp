@@ -31,6 +31,14 @@ class Csr {
   static Csr from_pairs(std::size_t rows, const std::vector<std::pair<int, int>>& pairs);
 };
 
+/// Faces per vertex of m, each row in increasing face order (Topology::vertex_faces without the
+/// rest of the adjacency), O(F).
+Csr vertex_face_rows(const Mesh& m);
+
+/// The face other than f that holds both a and b (the face across edge ab), or -1: a search of a's
+/// row of `vertex_faces` (a manifold edge has at most one such face).
+int face_across(const Mesh& m, const Csr& vertex_faces, int f, int a, int b);
+
 /// Undirected edges of F with the faces on each side. Built in O(F) (bucket sort by lower vertex).
 /// edge_faces[e] holds every face using edge e (more than 2 = non-manifold edge).
 /// face_edges(f, i) is the edge opposite corner i, i.e. from F(f,(i+1)%3) to F(f,(i+2)%3).

@@ -46,7 +46,8 @@ class GeodesicField {
   bool complete() const;
   /// The correction asked for the h/4 level.
   bool refined() const;
-  /// Solves the pending h/4 level (nothing when complete()).
+  /// Solves the pending h/4 level (nothing when complete()). The mesh given to the constructor
+  /// must still be alive and unchanged.
   void finish();
 
  private:

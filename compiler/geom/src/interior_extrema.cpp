@@ -14,6 +14,18 @@ namespace {
 void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& on_boundary, const Eigen::VectorXd& F,
             double tol, bool is_max, const Eigen::VectorXd& D, std::vector<Extremum>& out) {
   const auto nv = static_cast<std::size_t>(m.vertices());
+  // A region is born at a vertex no neighbour precedes in the sweep (decreasing F, ties by id).
+  // When every such vertex is on the boundary, every region touches the boundary from its birth
+  // and none can die as an interior extremum: the sweep (a sort and a union-find) is skipped.
+  auto precedes = [&](int u, int v) { return F[u] > F[v] || (F[u] == F[v] && u < v); };
+  bool interior_birth = false;
+  for (std::size_t v = 0; v < nv && !interior_birth; ++v) {
+    if (on_boundary[v]) continue;
+    bool first = true;
+    t.for_each_neighbour(static_cast<int>(v), [&](int u) { first = first && !precedes(u, static_cast<int>(v)); });
+    interior_birth = first;
+  }
+  if (!interior_birth) return;
   // Decreasing F, ties by vertex id: sorted as (-F, id) pairs, which keeps the keys next to each
   // other in memory instead of gathering them through F at every comparison (the same order).
   std::vector<std::pair<double, int>> keyed(nv);

@@ -65,7 +65,9 @@ Eigen::Vector3d canonical(Eigen::Vector3d n) {
   return n[i] < 0 ? Eigen::Vector3d(-n) : n;
 }
 
-/// Uniform grid over the vertices for nearest-vertex queries within a radius.
+/// Uniform grid over the vertices for nearest-vertex queries within a radius (fastest with cells
+/// as large as the radius: the query then scans the 27 cells around the point; the answer does
+/// not depend on the cell size).
 class Grid {
  public:
   Grid(const Mesh& m, double cell) : m_(m), cell_(cell) {
@@ -114,7 +116,7 @@ Eigen::Vector3d reflect(const Eigen::Vector3d& p, const Eigen::Vector3d& n, cons
 /// For every vertex, the vertex nearest its mirror image (-1 when the image is off the surface).
 std::vector<int> mirror_map(const Mesh& m, const MirrorPlane& mp) {
   const double edge = detail::mean_edge_length(m);
-  Grid grid(m, edge);
+  Grid grid(m, 1.5 * edge);  // cells as large as the search radius: 27 cells a query instead of 125
   std::vector<int> out(static_cast<std::size_t>(m.vertices()));
   for (int v = 0; v < m.vertices(); ++v)
     out[static_cast<std::size_t>(v)] = grid.nearest(reflect(m.vertex(v), mp.normal, mp.point), 1.5 * edge);
@@ -438,7 +440,7 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
   if (m.vertices() < 4) return std::nullopt;
   const Moments mo = moments(m);
   const double edge = detail::mean_edge_length(m);
-  Grid grid(m, edge);
+  Grid grid(m, 3 * edge);  // cells as large as the search radius
   std::optional<MirrorPlane> best;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d n = canonical(mo.axes.col(i));
@@ -455,8 +457,10 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
   return best;
 }
 
-double field_asymmetry(const Mesh& m, const Eigen::VectorXd& D, const MirrorPlane& mirror) {
-  return asymmetry(D.head(m.vertices()), mirror_map(m, mirror));
+std::vector<int> mirror_partners(const Mesh& m, const MirrorPlane& mirror) { return mirror_map(m, mirror); }
+
+double field_asymmetry(const Eigen::VectorXd& D, const std::vector<int>& partners) {
+  return asymmetry(D.head(static_cast<Eigen::Index>(partners.size())), partners);
 }
 
 Screening screen_sources(const Mesh& m, const SurfaceJob& job) { return screen(m, job, nullptr); }

@@ -411,7 +411,8 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
   std::vector<std::pair<int, double>> seeds;
   for (int s : sources) seeds.emplace_back(s, 0.0);
-  return march(m, detail::vertex_face_rows(m), seeds, nullptr, nullptr, 0);
+  const FaceFrames frames = face_frames(m);
+  return march(m, detail::vertex_face_rows(m), seeds, nullptr, &frames, 0);
 }
 
 namespace {

@@ -206,8 +206,9 @@ std::string first_message(const diag::UserError& e) {
 }
 
 /// The exact score of a finished candidate; `bounds` are the machine's (job.source.bounds of the `source = auto` job).
+/// `partners`: the prepared surface's mirror partners (geom::mirror_partners), empty without a mirror plane.
 geom::SourceScore score_of(const geom::MachineBounds& bounds, const SurfaceResult& r, const geom::WarpCurves& g,
-                           const std::optional<geom::MirrorPlane>& mirror, const geom::Mesh& prepared) {
+                           const std::vector<int>& partners) {
   geom::SourceScore s;
   s.exact = true;
   auto stat = [&](const char* k) { auto it = r.stats.find(k); return it == r.stats.end() ? 0.0 : it->second; };
@@ -218,12 +219,8 @@ geom::SourceScore score_of(const geom::MachineBounds& bounds, const SurfaceResul
   for (const auto& c : g.curves) s.splits += static_cast<int>(c.piece_begin.size()) - 1;
   s.short_rows = stat("stitch_triangles");
   s.fidelity = stat("worst_warp_error_stitches");
-  if (mirror && g.D.size() >= prepared.vertices()) {
-    geom::Mesh head;
-    head.V = g.V.topRows(prepared.vertices());
-    head.F = prepared.F;
-    s.asymmetry = geom::field_asymmetry(head, g.D.head(prepared.vertices()), *mirror);
-  }
+  if (!partners.empty() && g.D.size() >= static_cast<Eigen::Index>(partners.size()))
+    s.asymmetry = geom::field_asymmetry(g.D, partners);
   if (bounds.warps && s.warps > bounds.warps) s.fits = false, s.why_not = fmt::format("{} warps > {}", s.warps, bounds.warps);
   else if (bounds.rows && s.rows > bounds.rows) s.fits = false, s.why_not = fmt::format("{} rows > {}", s.rows, bounds.rows);
   geom::total_score(s);
@@ -294,6 +291,8 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     geom::SourceCandidate cand;
     std::optional<SurfaceResult> result;
   };
+  // The surface's mirror partners, once for all finalists (the cut only appends vertices).
+  const std::vector<int> partners = screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{};
   auto run_one = [&](geom::SourceCandidate cand) {
     SurfaceJob one = job;
     one.source = cand.spec;
@@ -303,7 +302,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     Finished f;
     try {
       SurfaceResult r = finish(one, prepared, fit, g);
-      cand.score = score_of(job.source.bounds, r, g, screen.mirror, prepared.mesh);
+      cand.score = score_of(job.source.bounds, r, g, partners);
       f.result = std::move(r);
     } catch (const diag::UserError& e) {
       cand.score.fits = false;
@@ -392,7 +391,7 @@ geom::SourceScore exact_score(const SurfaceJob& job, const geom::PreparedSurface
   geom::WarpCurves g;
   try {
     SurfaceResult r = finish(one, prepared, {}, g);
-    return score_of(job.source.bounds, r, g, mirror, prepared.mesh);
+    return score_of(job.source.bounds, r, g, mirror ? geom::mirror_partners(prepared.mesh, *mirror) : std::vector<int>{});
   } catch (const diag::UserError& e) {
     geom::SourceScore s;
     s.exact = true;

@@ -74,9 +74,14 @@ Screening screen_sources(const Mesh& m, const SurfaceJob& job);
 /// comparisons such as an exhaustive sweep of planes.
 Screening screen_candidates(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate> list);
 
-/// Mirror asymmetry of a field D on m: RMS of D(v) - s D(mirror(v)) over the vertices whose
-/// mirror image lies on the surface (s = +1 or -1, the smaller), over the range of D.
-double field_asymmetry(const Mesh& m, const Eigen::VectorXd& D, const MirrorPlane& mirror);
+/// For every vertex of m, the vertex nearest its mirror image across `mirror` (-1 when the image
+/// lies off the surface): computed once per surface and shared by its candidates' asymmetry.
+std::vector<int> mirror_partners(const Mesh& m, const MirrorPlane& mirror);
+
+/// Mirror asymmetry of a field D (its first partners.size() values: the surface's vertices, those
+/// a source cut adds come after them): RMS of D(v) + D(mirror(v)) over the vertices whose mirror
+/// image lies on the surface, over the range of D. `partners` from mirror_partners.
+double field_asymmetry(const Eigen::VectorXd& D, const std::vector<int>& partners);
 
 /// The recipe text that pins a source: `plane(normal = [...], point = [...])` etc. (mm).
 std::string recipe_text(const SourceSpec& s);

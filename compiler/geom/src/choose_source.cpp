@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <fmt/core.h>
+#include <tbb/parallel_for.h>
 
 #include "topology.hpp"
 #include "weave/geom/cut_source.hpp"
@@ -345,7 +346,7 @@ SourceScore screen_one(const Coarse& c, const SourceSpec& spec, const SurfaceJob
   s.rows = static_cast<int>(std::ceil(longest / s_h));
   s.short_rows = turns;
   s.distortion = lv.length.size() > 1 ? std::sqrt(shear / static_cast<double>(lv.length.size() - 1)) : 0.0;
-  s.darts = static_cast<int>(interior_extrema(cut.mesh, D, std::max(0.02 * s_w, 0.5 * c.edge)).size());
+  s.darts = static_cast<int>(interior_extrema(cut.mesh, t, D, std::max(0.02 * s_w, 0.5 * c.edge)).size());
   if (!c.partner.empty()) s.asymmetry = asymmetry(D.head(c.mesh.vertices()), c.partner);
   // Hard constraints (the coarse field is a first-order overestimate: 3 % of slack on the warps).
   if (s.warps < 2) s.fits = false, s.why_not = fmt::format("{} warp", s.warps);
@@ -486,16 +487,21 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   auto list = given ? std::move(*given) : candidates(c.mesh, mo, out.mirror, job.source.families);
   for (auto& cand : list) pinnable(cand.spec);
   out.candidates = static_cast<int>(list.size());
+  // The candidates are independent: screened on both cores, kept in list order.
   auto score_all = [&](std::vector<SourceCandidate>& cands) {
-    for (auto& cand : cands) {
+    std::vector<char> met(cands.size(), 0);
+    tbb::parallel_for(std::size_t{0}, cands.size(), [&](std::size_t i) {
+      SourceCandidate& cand = cands[i];
       cand.spec.where = job.source.where;
       try {
         cand.score = screen_one(c, cand.spec, job);
+        met[i] = 1;
       } catch (const diag::UserError&) {
-        continue;  // the candidate misses the surface (a plane beside it)
+        // the candidate misses the surface (a plane beside it)
       }
-      out.ranked.push_back(std::move(cand));
-    }
+    });
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      if (met[i]) out.ranked.push_back(std::move(cands[i]));
   };
   score_all(list);
   if (!given) {

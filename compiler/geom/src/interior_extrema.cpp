@@ -75,7 +75,10 @@ void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& o
 
 std::vector<Extremum> interior_extrema(const Mesh& m, const Eigen::VectorXd& D, double tolerance_mm) {
   const auto shared = detail::shared_topology(m);
-  const detail::Topology& t = *shared;
+  return interior_extrema(m, *shared, D, tolerance_mm);
+}
+
+std::vector<Extremum> interior_extrema(const Mesh& m, const detail::Topology& t, const Eigen::VectorXd& D, double tolerance_mm) {
   auto on_boundary = detail::boundary_vertices(m, t);
   // Maxima and minima are independent sweeps: one core each.
   std::vector<Extremum> out, low;

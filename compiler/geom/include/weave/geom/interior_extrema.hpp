@@ -25,4 +25,11 @@ struct Extremum {
 /// Sorted by decreasing prominence. Complexity O(V log V).
 std::vector<Extremum> interior_extrema(const Mesh& m, const Eigen::VectorXd& D, double tolerance_mm);
 
+namespace detail {
+struct Topology;
+}
+/// The same with m's adjacency given (callers inside weave::geom that already hold it, such as
+/// the source screening, whose candidates run on several threads at once).
+std::vector<Extremum> interior_extrema(const Mesh& m, const detail::Topology& t, const Eigen::VectorXd& D, double tolerance_mm);
+
 }  // namespace weave::geom

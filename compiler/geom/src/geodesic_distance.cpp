@@ -633,6 +633,9 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
         sift_down(0);
       }
       alive[static_cast<std::size_t>(v)] = 1;
+      // The next vertex to settle is known now (unless v's updates overtake it): fetch its face
+      // records while v's are processed (the march waits on memory more than it computes).
+      if (!heap.empty()) __builtin_prefetch(ring.data() + vf.start[static_cast<std::size_t>(heap.front())]);
       relax_around(v);
     }
     return true;

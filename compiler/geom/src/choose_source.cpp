@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <fmt/core.h>
+#include <tbb/parallel_for.h>
 
 #include "topology.hpp"
 #include "weave/geom/cut_source.hpp"
@@ -65,7 +66,9 @@ Eigen::Vector3d canonical(Eigen::Vector3d n) {
   return n[i] < 0 ? Eigen::Vector3d(-n) : n;
 }
 
-/// Uniform grid over the vertices for nearest-vertex queries within a radius.
+/// Uniform grid over the vertices for nearest-vertex queries within a radius (fastest with cells
+/// as large as the radius: the query then scans the 27 cells around the point; the answer does
+/// not depend on the cell size).
 class Grid {
  public:
   Grid(const Mesh& m, double cell) : m_(m), cell_(cell) {
@@ -114,7 +117,7 @@ Eigen::Vector3d reflect(const Eigen::Vector3d& p, const Eigen::Vector3d& n, cons
 /// For every vertex, the vertex nearest its mirror image (-1 when the image is off the surface).
 std::vector<int> mirror_map(const Mesh& m, const MirrorPlane& mp) {
   const double edge = detail::mean_edge_length(m);
-  Grid grid(m, edge);
+  Grid grid(m, 1.5 * edge);  // cells as large as the search radius: 27 cells a query instead of 125
   std::vector<int> out(static_cast<std::size_t>(m.vertices()));
   for (int v = 0; v < m.vertices(); ++v)
     out[static_cast<std::size_t>(v)] = grid.nearest(reflect(m.vertex(v), mp.normal, mp.point), 1.5 * edge);
@@ -343,7 +346,7 @@ SourceScore screen_one(const Coarse& c, const SourceSpec& spec, const SurfaceJob
   s.rows = static_cast<int>(std::ceil(longest / s_h));
   s.short_rows = turns;
   s.distortion = lv.length.size() > 1 ? std::sqrt(shear / static_cast<double>(lv.length.size() - 1)) : 0.0;
-  s.darts = static_cast<int>(interior_extrema(cut.mesh, D, std::max(0.02 * s_w, 0.5 * c.edge)).size());
+  s.darts = static_cast<int>(interior_extrema(cut.mesh, t, D, std::max(0.02 * s_w, 0.5 * c.edge)).size());
   if (!c.partner.empty()) s.asymmetry = asymmetry(D.head(c.mesh.vertices()), c.partner);
   // Hard constraints (the coarse field is a first-order overestimate: 3 % of slack on the warps).
   if (s.warps < 2) s.fits = false, s.why_not = fmt::format("{} warp", s.warps);
@@ -438,7 +441,7 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
   if (m.vertices() < 4) return std::nullopt;
   const Moments mo = moments(m);
   const double edge = detail::mean_edge_length(m);
-  Grid grid(m, edge);
+  Grid grid(m, 3 * edge);  // cells as large as the search radius
   std::optional<MirrorPlane> best;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d n = canonical(mo.axes.col(i));
@@ -455,8 +458,10 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
   return best;
 }
 
-double field_asymmetry(const Mesh& m, const Eigen::VectorXd& D, const MirrorPlane& mirror) {
-  return asymmetry(D.head(m.vertices()), mirror_map(m, mirror));
+std::vector<int> mirror_partners(const Mesh& m, const MirrorPlane& mirror) { return mirror_map(m, mirror); }
+
+double field_asymmetry(const Eigen::VectorXd& D, const std::vector<int>& partners) {
+  return asymmetry(D.head(static_cast<Eigen::Index>(partners.size())), partners);
 }
 
 Screening screen_sources(const Mesh& m, const SurfaceJob& job) { return screen(m, job, nullptr); }
@@ -482,16 +487,21 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   auto list = given ? std::move(*given) : candidates(c.mesh, mo, out.mirror, job.source.families);
   for (auto& cand : list) pinnable(cand.spec);
   out.candidates = static_cast<int>(list.size());
+  // The candidates are independent: screened on both cores, kept in list order.
   auto score_all = [&](std::vector<SourceCandidate>& cands) {
-    for (auto& cand : cands) {
+    std::vector<char> met(cands.size(), 0);
+    tbb::parallel_for(std::size_t{0}, cands.size(), [&](std::size_t i) {
+      SourceCandidate& cand = cands[i];
       cand.spec.where = job.source.where;
       try {
         cand.score = screen_one(c, cand.spec, job);
+        met[i] = 1;
       } catch (const diag::UserError&) {
-        continue;  // the candidate misses the surface (a plane beside it)
+        // the candidate misses the surface (a plane beside it)
       }
-      out.ranked.push_back(std::move(cand));
-    }
+    });
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      if (met[i]) out.ranked.push_back(std::move(cands[i]));
   };
   score_all(list);
   if (!given) {

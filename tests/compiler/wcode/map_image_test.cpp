@@ -175,6 +175,14 @@ void check_raster(int colours, int type, int depth) {
 }
 
 TEST_CASE("map image: a raster is encoded with the fewest bits its colours need", "[png]") {
+  {
+    const Raster blank(3, 2);  // white only: a palette of one colour
+    const std::string png = encode_png(blank);
+    CHECK(png_format(png) == std::pair{PNG_COLOR_TYPE_PALETTE, 1});
+    Image im = decode(png);
+    CHECK(im.at(0, 0) == Rgb{255, 255, 255});
+    CHECK(im.at(2, 1) == Rgb{255, 255, 255});
+  }
   check_raster(2, PNG_COLOR_TYPE_PALETTE, 1);
   check_raster(4, PNG_COLOR_TYPE_PALETTE, 2);
   check_raster(16, PNG_COLOR_TYPE_PALETTE, 4);

@@ -17,6 +17,6 @@ target_compile_definitions(weave_bench_source PRIVATE WEAVE_SOURCE_ROOT="${PROJE
 weave_warnings(weave_bench_source)
 # The geodesic field passes alone, in process (A/B work on the march).
 add_executable(weave_bench_field field.cpp)
-target_link_libraries(weave_bench_field PRIVATE weave::geom fmt::fmt)
+target_link_libraries(weave_bench_field PRIVATE weave::pipeline weave::lang weave::geom fmt::fmt)
 target_compile_definitions(weave_bench_field PRIVATE WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 weave_warnings(weave_bench_field)

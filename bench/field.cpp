@@ -1,4 +1,4 @@
-// The geodesic field alone, in process: `weave_bench_field [--reps N]` prints, per Table 1 surface,
+// The geodesic field alone, in process: `weave_bench_field [--reps N]` prints, per Table 1 recipe,
 // the median over N runs of the field passes' times (warp_curves' own pass timings: source,
 // field, auto_darts, isocurves), of the whole warp_curves call and of its CPU time (all threads). For A/B work on the march,
 // where the CLI's wall time is too noisy on a shared machine.
@@ -7,11 +7,16 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 #include <fmt/core.h>
+
+#include "weave/diag/diagnostics.hpp"
+#include "weave/lang/front_end.hpp"
+#include "weave/pipeline/shape.hpp"
 
 #include "weave/geom/warp_curves.hpp"
 
@@ -19,37 +24,22 @@ using namespace weave::geom;
 
 namespace {
 
-struct Row {
-  std::string name;
-  SurfaceJob job;
-};
+namespace fs = std::filesystem;
 
-SurfaceJob plane_job(double sw, double sh) {
-  SurfaceJob job;
-  job.piece = "bench";
-  job.source.kind = SourceKind::plane;
-  job.source.normal = {1, 0, 0};
-  job.source.point = {0, 0, 0};
-  job.stitch_width_mm = sw;
-  job.stitch_height_mm = sh;
-  return job;
-}
-
-Row mesh_row(const std::string& name, const std::string& file, double scale, double sh, bool darts) {
-  Row r{name, plane_job(2.0, sh)};
-  r.job.surface.kind = SurfaceKind::mesh_file;
-  r.job.surface.path = std::string(WEAVE_SOURCE_ROOT) + "/examples/meshes/" + file;
-  r.job.surface.mm_per_unit = scale;
-  r.job.auto_darts = darts;
-  return r;
-}
-
-Row hemisphere_row(const std::string& name, double radius, double sh) {
-  Row r{name, plane_job(2.0, sh)};
-  r.job.surface.kind = SurfaceKind::hemisphere;
-  r.job.surface.params = {{"radius", radius}};
-  r.job.source.point = {1, 0, 0};
-  return r;
+// The surface pieces of examples/table1, in file name order: each recipe's own job (surface,
+// scale, source, darts, stitch) as `weave compile` builds it.
+std::vector<std::pair<std::string, SurfaceJob>> table1_jobs() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(fs::path(WEAVE_SOURCE_ROOT) / "examples" / "table1"))
+    if (e.path().extension() == ".weave") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::string, SurfaceJob>> out;
+  for (const auto& f : files) {
+    const weave::lang::Recipe recipe = weave::lang::load_recipe(f.string());
+    for (const auto& piece : recipe.pieces)
+      if (piece.surface) out.emplace_back(f.stem().string(), weave::pipeline::surface_job(piece));
+  }
+  return out;
 }
 
 // CPU time of every thread of the process so far, ms (steadier than wall time on a loaded machine).
@@ -71,19 +61,21 @@ int main(int argc, char** argv) {
   int reps = 9;
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "--reps" && i + 1 < argc) reps = std::max(1, std::atoi(argv[++i]));
-  // The stitches of examples/table1 (the hemispheres' radii and the vests' scales as there).
-  const std::vector<Row> rows = {hemisphere_row("Hemisphere", 46, 1.05), hemisphere_row("Hemisphere x2", 92, 1.05),
-                                 mesh_row("Vest-Front", "mannequin_front.obj", 6.5, 1.16, false),
-                                 mesh_row("Vest-Back", "mannequin_back.obj", 6.5, 1.15, false),
-                                 mesh_row("Triple-Peak", "triple_peak.obj", 6.5, 1.21, true)};
-  fmt::print("| surface | faces | source (ms) | field (ms) | auto_darts (ms) | isocurves (ms) | warp_curves (ms) | its CPU time (ms) |\n");
+  std::vector<std::pair<std::string, SurfaceJob>> rows;
+  try {
+    rows = table1_jobs();
+  } catch (const weave::diag::UserError& e) {
+    std::fprintf(stderr, "weave_bench_field: %s\n", e.what());
+    return 1;
+  }
+  fmt::print("| recipe | faces | source (ms) | field (ms) | auto_darts (ms) | isocurves (ms) | warp_curves (ms) | its CPU time (ms) |\n");
   fmt::print("|---|---|---|---|---|---|---|---|\n");
-  for (const Row& row : rows) {
+  for (const auto& [name, job] : rows) {
     std::map<std::string, std::vector<double>> t;
     long faces = 0;
     for (int k = 0; k < reps; ++k) {
       const double c0 = cpu_ms();
-      const WarpCurves w = warp_curves(row.job);
+      const WarpCurves w = warp_curves(job);
       t["cpu"].push_back(cpu_ms() - c0);
       faces = w.F.rows();
       double total = 0;
@@ -93,7 +85,7 @@ int main(int argc, char** argv) {
       }
       t["total"].push_back(total);
     }
-    fmt::print("| {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", row.name, faces, median(t["source"]),
+    fmt::print("| {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", name, faces, median(t["source"]),
                median(t["field"]), median(t["auto_darts"]), median(t["isocurves"]), median(t["total"]), median(t["cpu"]));
     std::fflush(stdout);
   }

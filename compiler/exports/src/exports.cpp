@@ -52,6 +52,29 @@ void add_report(PageInput& in, const nlohmann::ordered_json& report, const std::
     in.minutes = *m;
     in.minutes_source = "the compiler's estimate from the machine's timings";
   }
+  // `source = auto`: the screened planes and the chosen source (report `source`).
+  auto vec3 = [](const nlohmann::ordered_json& j) -> std::optional<std::array<double, 3>> {
+    if (!j.is_array() || j.size() != 3) return std::nullopt;
+    std::array<double, 3> v{};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!j[i].is_number()) return std::nullopt;
+      v[i] = j[i].get<double>();
+    }
+    return v;
+  };
+  if (auto src = report.find("source"); src != report.end() && src->is_object())
+    if (auto planes = src->find("screened_planes"); planes != src->end()) {
+      if (!planes->is_array()) bad_report(path, "`source.screened_planes` is not a list");
+      in.source_planes.clear();
+      for (const auto& p : *planes) {
+        const auto n = p.is_object() && p.contains("normal") ? vec3(p.at("normal")) : std::nullopt;
+        if (!n) bad_report(path, fmt::format("screened plane {} has no normal of three numbers", in.source_planes.size() + 1));
+        in.source_planes.push_back({*n, number_at(p, "total").value_or(0), !p.contains("fits") || p.at("fits") != false});
+      }
+      if (auto k = src->find("kind"); k != src->end() && *k == "plane" && src->contains("normal"))
+        in.chosen_normal = vec3(src->at("normal"));
+      if (auto r = src->find("recipe"); r != src->end() && r->is_string()) in.chosen_source = r->get<std::string>();
+    }
 }
 
 Files make_files(const PageInput& in) {

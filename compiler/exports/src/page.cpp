@@ -207,6 +207,60 @@ void scene_json(const PageInput& in, std::string& out, std::size_t then) {
   o.text(std::string_view(script_json(rest)).substr(1));  // without its opening brace
 }
 
+// `source = auto`'s screened planes over the sphere of directions, as inline SVG: each normal,
+// turned to z >= 0 (a plane's two normals cut the same warps), on Lambert's equal-area disk seen
+// from +z (the rim is z = 0), coloured by its score's rank among the planes that fit (green best,
+// red worst), grey when it does not fit; the chosen plane ringed.
+std::string source_plot(const PageInput& in) {
+  const double S = 360, C = S / 2, R = S / 2 - 24;
+  auto xy = [&](std::array<double, 3> n) {
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    for (double& c : n) c /= len > 0 ? len : 1;
+    if (n[2] < 0)
+      for (double& c : n) c = -c;
+    const double k = std::sqrt(2 / (1 + n[2])) / std::sqrt(2.0);  // the rim at radius 1
+    return std::pair{C + R * k * n[0], C - R * k * n[1]};
+  };
+  std::vector<double> fit_scores;
+  for (const auto& p : in.source_planes)
+    if (p.fits) fit_scores.push_back(p.total);
+  std::sort(fit_scores.begin(), fit_scores.end());
+  auto colour = [&](const SourcePlane& p) -> std::string {
+    if (!p.fits) return "#bbbbbb";
+    const auto rank = std::lower_bound(fit_scores.begin(), fit_scores.end(), p.total) - fit_scores.begin();
+    const double t = fit_scores.size() > 1 ? static_cast<double>(rank) / static_cast<double>(fit_scores.size() - 1) : 0;
+    // green (26,152,80) -> yellow (254,224,139) -> red (215,48,39)
+    auto mix = [](double a, double b, double u) { return static_cast<int>(std::lround(a + (b - a) * u)); };
+    const double u = t < 0.5 ? 2 * t : 2 * t - 1;
+    return t < 0.5 ? fmt::format("#{:02x}{:02x}{:02x}", mix(26, 254, u), mix(152, 224, u), mix(80, 139, u))
+                   : fmt::format("#{:02x}{:02x}{:02x}", mix(254, 215, u), mix(224, 48, u), mix(139, 39, u));
+  };
+  std::string s = fmt::format(
+      "<svg id=\"source-plot\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {0} {0}\" width=\"{0}\" height=\"{0}\" "
+      "role=\"img\" aria-label=\"source candidates over the sphere of directions\">\n"
+      "<circle cx=\"{1}\" cy=\"{1}\" r=\"{2}\" fill=\"#fff\" stroke=\"#999\"/>\n"
+      "<line x1=\"{3}\" x2=\"{4}\" y1=\"{1}\" y2=\"{1}\" stroke=\"#e3e3e3\"/><line y1=\"{3}\" y2=\"{4}\" x1=\"{1}\" "
+      "x2=\"{1}\" stroke=\"#e3e3e3\"/>\n"
+      "<text x=\"{5}\" y=\"{6}\" font-size=\"12\">+x</text><text x=\"{7}\" y=\"16\" font-size=\"12\">+y</text>"
+      "<text x=\"{8}\" y=\"{9}\" font-size=\"11\">+z</text>\n",
+      S, C, R, C - R, C + R, C + R + 4, C + 4, C + 4, C + 4, C - 4);
+  for (const auto& p : in.source_planes) {
+    const auto [x, y] = xy(p.normal);
+    s += fmt::format("<circle class=\"plane\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"4\" fill=\"{}\"><title>normal [{:.3f}, {:.3f}, {:.3f}]: "
+                     "{}</title></circle>\n",
+                     x, y, colour(p), p.normal[0], p.normal[1], p.normal[2],
+                     p.fits ? fmt::format("score {:.3f}", p.total) : std::string("does not fit"));
+  }
+  if (in.chosen_normal) {
+    const auto [x, y] = xy(*in.chosen_normal);
+    s += fmt::format("<circle id=\"chosen-source\" cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"9\" fill=\"none\" stroke=\"#000\" "
+                     "stroke-width=\"2\"><title>chosen: {}</title></circle>\n",
+                     x, y, html_escape(in.chosen_source));
+  }
+  s += "</svg>\n";
+  return s;
+}
+
 // The plot of every warp's surface length and woven length against its index, as inline SVG.
 std::string length_plot(const std::vector<WarpLength>& ls) {
   const double W = 900, H = 320, left = 60, right = 20, top = 20, bottom = 45;
@@ -449,6 +503,15 @@ std::string write_page(const PageInput& in) {
        legend_materials + "</p>\n";
   h += "<p id=\"status\" data-status=\"loading\">loading the 3D view...</p>\n";
   h += "<h2>Summary</h2>\n" + summary(in);
+  if (!in.source_planes.empty()) {
+    h += fmt::format(
+        "<h2>Source candidates</h2>\n<p class=\"note\"><code>source = auto</code> screened {} planes: each dot a plane's "
+        "normal, seen from +z on an equal-area disk (a plane's two normals cut the same warps, so each is drawn with z "
+        "&ge; 0); green the best screening score, red the worst, grey does not fit the machine or the recipe; ringed, "
+        "the source chosen after the best were finished exactly: <code>{}</code>.</p>\n",
+        in.source_planes.size(), html_escape(in.chosen_source));
+    h += source_plot(in);
+  }
   h += "<h2>Knitting map and weaving map</h2>\n<div id=\"maps\">\n";
   h += picture(in.knit_map_png, "knitting map (white/gray/yellow/cyan), row 1 at the bottom", "knit-map");
   h += picture(in.weaving_map_png, "weaving map (green/magenta/blue), pick 1 at the bottom", "weaving-map");

@@ -53,9 +53,7 @@ double planar_update(const Vector2d& a, const Vector2d& b, double dA, double dB)
 
 struct Corner {
   Vector2d a = Vector2d::Zero(), b = Vector2d::Zero();  // the other two corners, C at the origin
-  int va, vb;         // their vertex ids
-  int virt = -1;      // obtuse corner: the unfolded vertex inside the cone, or -1
-  Vector2d d = Vector2d::Zero();  // its unfolded position
+  int va = -1, vb = -1;                                 // their vertex ids
 };
 
 // The geometry of every face of a base mesh that the march needs, computed once and shared by

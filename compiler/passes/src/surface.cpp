@@ -352,6 +352,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   choice.recipe = geom::recipe_text(best_cand->spec);
   choice.mirror = screen.mirror;
   choice.candidates = screen.candidates;
+  choice.screened = screen.ranked;
   choice.coarse_faces = screen.coarse_faces;
   choice.finished = static_cast<int>(finished.size());
   std::vector<geom::SourceCandidate> pool = finished;

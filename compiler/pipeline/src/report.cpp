@@ -53,6 +53,12 @@ json source_json(const geom::SourceSpec& source, const std::optional<compiler::S
   if (choice->mirror)
     j["mirror"] = {{"normal", vec_json(choice->mirror->normal)}, {"point", vec_json(choice->mirror->point)},
                    {"rms_mm", choice->mirror->rms_mm}};
+  // Every screened plane with its screening score: the page draws them over the sphere of directions.
+  json planes = json::array();
+  for (const auto& c : choice->screened)
+    if (c.spec.kind == geom::SourceKind::plane)
+      planes.push_back({{"normal", point_json(c.spec.normal)}, {"total", c.score.total}, {"fits", c.score.fits}});
+  j["screened_planes"] = planes;
   return j;
 }
 

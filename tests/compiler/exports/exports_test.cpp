@@ -291,3 +291,41 @@ TEST_CASE("add_report: materials, lengths and time from a compile report, refuse
   CHECK_THAT(test::user_error([&] { exports::add_report(in, nlohmann::ordered_json::array(), "r.json"); }),
              Catch::Contains("not a JSON object"));
 }
+
+TEST_CASE("page: with source = auto, its screened planes over the sphere of directions, the chosen one ringed",
+          "[exports][page]") {
+  const wcode::Program p = read("@stitch width_mm=2 height_mm=1\nA\nB01\nC11\nD1\nE\n");
+  exports::PageInput in;
+  in.draft = exports::draft_of(p);
+  in.mesh = exports::woven_layout(in.draft);
+  CHECK(exports::write_page(in).find("Source candidates") == std::string::npos);  // a given source: no such section
+  nlohmann::ordered_json report = {
+      {"source",
+       {{"kind", "plane"}, {"recipe", "plane(normal = [1, 0, 0], point = [0, 0, 0] mm)"}, {"normal", {1, 0, 0}},
+        {"screened_planes",
+         {{{"normal", {1, 0, 0}}, {"total", 2.0}, {"fits", true}},
+          {{"normal", {0, 0, -1}}, {"total", 9.0}, {"fits", true}},  // drawn as +z: the disk's centre
+          {{"normal", {0, 1, 0}}, {"total", 0.0}, {"fits", false}}}}}}};
+  exports::add_report(in, report, "r.json");
+  REQUIRE(in.source_planes.size() == 3);
+  CHECK(in.chosen_normal == std::array<double, 3>{1, 0, 0});
+  CHECK_FALSE(in.source_planes[2].fits);
+  const std::string html = exports::write_page(in);
+  CHECK(html.find("<h2>Source candidates</h2>") != std::string::npos);
+  CHECK(html.find("screened 3 planes") != std::string::npos);
+  CHECK(occurrences(html, "<circle class=\"plane\"") == 3);
+  // The best that fits green, the worst red, one that does not fit grey; +x on the rim's right,
+  // -z at the centre (360 px square, rim radius 156), the chosen plane ringed where +x is.
+  CHECK(html.find("cx=\"336.0\" cy=\"180.0\" r=\"4\" fill=\"#1a9850\"") != std::string::npos);
+  CHECK(html.find("cx=\"180.0\" cy=\"180.0\" r=\"4\" fill=\"#d73027\"") != std::string::npos);
+  CHECK(html.find("cx=\"180.0\" cy=\"24.0\" r=\"4\" fill=\"#bbbbbb\"") != std::string::npos);
+  CHECK(html.find("<circle id=\"chosen-source\" cx=\"336.0\" cy=\"180.0\"") != std::string::npos);
+  CHECK(html.find("<code>plane(normal = [1, 0, 0], point = [0, 0, 0] mm)</code>") != std::string::npos);
+  // A report whose planes are not a list of normals is refused.
+  report["source"]["screened_planes"].push_back({{"normal", {1, 2}}});
+  CHECK_THAT(test::user_error([&] { exports::add_report(in, report, "r.json"); }),
+             Catch::Contains("screened plane 4 has no normal of three numbers"));
+  report["source"]["screened_planes"] = "many";
+  CHECK_THAT(test::user_error([&] { exports::add_report(in, report, "r.json"); }),
+             Catch::Contains("`source.screened_planes` is not a list"));
+}

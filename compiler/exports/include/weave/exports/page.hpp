@@ -1,6 +1,8 @@
 // The piece's page: one self-contained HTML file with a 3D view of the stitch mesh, the maps, the warp lengths and a summary.
 #pragma once
 
+#include <array>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,6 +54,14 @@ struct WarpLength {
 /// so that a picture stays within 2400 px.
 inline constexpr wcode::ImageOptions kPagePictures{8, 2400};
 
+/// A plane source candidate that `source = auto` screened: its normal (any length, either sign:
+/// n and -n cut the same warps) and screening score (lower is better; meaningless unless `fits`).
+struct SourcePlane {
+  std::array<double, 3> normal{};
+  double total = 0;
+  bool fits = true;
+};
+
 /// What the page shows. Empty pictures and lengths are said to be missing on the page
 /// (lengths then default to releases x s_h per warp).
 struct PageInput {
@@ -64,11 +74,18 @@ struct PageInput {
   std::optional<double> minutes;  ///< estimated weaving time
   std::string minutes_source;     ///< where the estimate comes from ("the compile report", "a dry run ...")
   std::string provenance;         ///< one line: what made the page
+  /// `source = auto`: every plane it screened, and the normal and recipe text of the source it
+  /// chose (a plane) — drawn over the sphere of directions. Empty: no such section.
+  std::vector<SourcePlane> source_planes;
+  std::optional<std::array<double, 3>> chosen_normal;
+  std::string chosen_source;
 };
 
 /// The HTML page: UTF-8, no external resource (a Content-Security-Policy forbids any),
 /// three.js r111 and its OrbitControls from Debian's libjs-three inlined, the maps as
-/// base64 PNG, the length plot as inline SVG. The 3D view colours rows from cool (full) to
+/// base64 PNG, the length plot as inline SVG, and with `source = auto` the screened planes over
+/// the sphere of directions as inline SVG (an equal-area disk: each normal as a dot coloured by
+/// its score, grey when it does not fit, the chosen plane ringed). The 3D view colours rows from cool (full) to
 /// warm (short: Pick::shortness), alternating light and dark, in-lay rows magenta), warps by material, and draws
 /// stiff (fibre) warps as tubes. Once drawn, the page sets #status data-status="ok" and
 /// data-viewport="x,y,w,h" (the canvas in CSS pixels); on any script error data-status="error".

@@ -14,6 +14,7 @@ struct SourceChoice {
   geom::SourceCandidate chosen;               ///< its score finished with the exact pipeline
   std::string recipe;                         ///< the text that pins it: `source = <recipe>`
   std::vector<geom::SourceCandidate> best;    ///< the five best candidates (finished ones exact), best first
+  std::vector<geom::SourceCandidate> screened;  ///< every candidate that met the surface, with its screening score, best first
   std::optional<geom::MirrorPlane> mirror;    ///< the surface's mirror plane, when it has one
   int candidates = 0;                         ///< screened
   int coarse_faces = 0;                       ///< faces of the screening mesh

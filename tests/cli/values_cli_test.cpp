@@ -16,6 +16,7 @@
 #include "weave/runtime/console.hpp"
 #include "weave/runtime/report.hpp"
 #include "weave/runtime/load.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 using test::ProcessResult;
@@ -28,11 +29,7 @@ ProcessResult cli(const TempDir& dir, std::vector<std::string> args) {
   return test::run(args, dir.path().string());
 }
 
-std::string slurp(const std::string& path) {
-  std::string s;
-  diag::read_file_if_exists(path, s);
-  return s;
-}
+using weave::test::slurp;
 
 // Compiles examples/<name>.weave into dir/out; returns the first piece's W-code path.
 std::string compiled(const TempDir& dir, const std::string& name, const std::string& piece) {

@@ -10,6 +10,7 @@
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/file_text.hpp"
 #include "weave/diag/terminal.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 namespace fs = std::filesystem;
@@ -30,11 +31,7 @@ struct Scratch {
   std::string file(const std::string& n) const { return (dir / n).string(); }
 };
 
-std::string slurp(const std::string& path) {
-  std::string t;
-  diag::read_file_if_exists(path, t);
-  return t;
-}
+using weave::test::slurp;
 
 std::string error_of(const std::function<void()>& f) {
   try {

@@ -20,17 +20,13 @@
 #include "weave/wcode/make_program.hpp"
 #include "weave/wcode/wcode_writer.hpp"
 #include "weave/wcode/weaving_map.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 namespace fs = std::filesystem;
 
 namespace {
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using weave::test::slurp;
 
 std::string strict_lines(const std::string& wcode) {
   std::istringstream in(wcode);

@@ -9,6 +9,7 @@
 #include "data_path.hpp"
 #include "weave/lang/grammar.hpp"
 #include "weave/lang/parse.hpp"
+#include "slurp.hpp"
 
 using namespace weave::lang;
 using namespace weave::diag;
@@ -45,12 +46,7 @@ int match_rule(const std::string& text) {
   }
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using weave::test::slurp;
 }  // namespace
 
 TEST_CASE("grammar: has no rule that can loop without consuming input", "[grammar]") {

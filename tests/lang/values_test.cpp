@@ -9,17 +9,14 @@
 #include "weave/diag/atomic_file.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::string text;
-  diag::read_file_if_exists(path, text);
-  return text;
-}
+using weave::test::slurp;
 
 // The recipe's diagnostics when it is refused by the front end or the compiler ("" = compiled).
 std::string refusal(const std::string& name, const std::string& text, lang::LoadOptions load = {}) {

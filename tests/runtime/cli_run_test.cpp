@@ -14,6 +14,7 @@
 #include "temp_dir.hpp"
 #include "tmux.hpp"
 #include "weave/wcode/wcode_reader.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 using weave::test::TempDir;
@@ -24,11 +25,7 @@ const std::vector<std::string> kExamples{"sample1", "sample2", "sample3"};
 
 std::string example(const std::string& name) { return test::data_path("acceptance/knit/" + name + ".wcode"); }
 
-std::string slurp(const std::string& path) {
-  std::string t;
-  diag::read_file_if_exists(path, t);
-  return t;
-}
+using weave::test::slurp;
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
 

@@ -16,6 +16,7 @@
 #include "weave/diag/diagnostics.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 using weave::test::TempDir;
@@ -23,11 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::string t;
-  diag::read_file_if_exists(path, t);
-  return t;
-}
+using weave::test::slurp;
 
 /// `weave ARGS...` run in `dir` (the capture files live there too).
 test::ProcessResult weave_run(const TempDir& dir, std::vector<std::string> args) {

@@ -175,22 +175,7 @@ Level subdivide(const Level& in, const detail::Topology& t) {
   const Mesh& m = *in.mesh;
   const int nv = m.vertices(), ne = static_cast<int>(t.edges.size());
   Level out;
-  auto made = std::make_unique<Mesh>();
-  Mesh& s = *made;
-  s.V.resize(nv + ne, 3);
-  s.V.topRows(nv) = m.V;
-  for (int e = 0; e < ne; ++e)
-    s.V.row(nv + e) = 0.5 * (m.V.row(t.edges[static_cast<std::size_t>(e)][0]) + m.V.row(t.edges[static_cast<std::size_t>(e)][1]));
-  s.F.resize(4 * m.faces(), 3);
-  for (int f = 0; f < m.faces(); ++f) {
-    // face_edges(f, i) is opposite corner i.
-    int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    int ea = nv + t.face_edges(f, 0), eb = nv + t.face_edges(f, 1), ec = nv + t.face_edges(f, 2);
-    s.F.row(4 * f + 0) << a, ec, eb;
-    s.F.row(4 * f + 1) << ec, b, ea;
-    s.F.row(4 * f + 2) << eb, ea, c;
-    s.F.row(4 * f + 3) << ea, eb, ec;
-  }
+  auto made = std::make_unique<Mesh>(detail::midpoint_subdivision(m, t));
   out.mesh = made.get();
   out.own = std::move(made);
   std::vector<char> is_src(static_cast<std::size_t>(nv), 0);

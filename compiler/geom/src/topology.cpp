@@ -79,6 +79,26 @@ Topology::Topology(const Mesh& m) {
   vertex_rows(m);
 }
 
+Mesh midpoint_subdivision(const Mesh& m, const Topology& t) {
+  const int nv = m.vertices(), ne = static_cast<int>(t.edges.size());
+  Mesh s;
+  s.V.resize(nv + ne, 3);
+  s.V.topRows(nv) = m.V;
+  for (int e = 0; e < ne; ++e)
+    s.V.row(nv + e) = 0.5 * (m.V.row(t.edges[static_cast<std::size_t>(e)][0]) + m.V.row(t.edges[static_cast<std::size_t>(e)][1]));
+  s.F.resize(4 * m.faces(), 3);
+  for (int f = 0; f < m.faces(); ++f) {
+    // face_edges(f, i) is opposite corner i.
+    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
+    const int ea = nv + t.face_edges(f, 0), eb = nv + t.face_edges(f, 1), ec = nv + t.face_edges(f, 2);
+    s.F.row(4 * f + 0) << a, ec, eb;
+    s.F.row(4 * f + 1) << ec, b, ea;
+    s.F.row(4 * f + 2) << eb, ea, c;
+    s.F.row(4 * f + 3) << ea, eb, ec;
+  }
+  return s;
+}
+
 Csr vertex_face_rows(const Mesh& m) {
   const int nf = m.faces();
   const auto snv = static_cast<std::size_t>(m.vertices());

@@ -78,6 +78,12 @@ struct Topology {
 /// comparison against an O(F log F) build). Thread-safe; the pointer stays valid after a later call.
 std::shared_ptr<const Topology> shared_topology(const Mesh& m);
 
+/// The 1-to-4 midpoint subdivision of m (the same polyhedral surface, edges halved) as the
+/// field's Richardson levels number it: m's vertices keep their ids, the midpoint of edge e of
+/// t (m's adjacency) is vertex #V + e, face f becomes 4f (corner a: a, mid ab, mid ca),
+/// 4f + 1 (corner b), 4f + 2 (corner c) and 4f + 3 (the centre: mid bc, mid ca, mid ab). O(F).
+Mesh midpoint_subdivision(const Mesh& m, const Topology& t);
+
 /// Per-vertex flag: the vertex lies on a boundary edge.
 std::vector<char> boundary_vertices(const Mesh& m, const Topology& t);
 

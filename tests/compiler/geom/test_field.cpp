@@ -47,27 +47,6 @@ std::pair<double, double> rel_error(const Eigen::VectorXd& D, const Eigen::Vecto
   return {sum / n, mx};
 }
 
-// The midpoint subdivision as geodesic_distance numbers it: the midpoint of edge e is vertex
-// #V + e; face f becomes 4f (corner a), 4f + 1 (b), 4f + 2 (c), 4f + 3 (centre).
-Mesh midpoint_subdivision(const Mesh& m, const detail::Topology& t) {
-  const int nv = m.vertices(), ne = static_cast<int>(t.edges.size());
-  Mesh s;
-  s.V.resize(nv + ne, 3);
-  s.V.topRows(nv) = m.V;
-  for (int e = 0; e < ne; ++e)
-    s.V.row(nv + e) = 0.5 * (m.V.row(t.edges[static_cast<std::size_t>(e)][0]) + m.V.row(t.edges[static_cast<std::size_t>(e)][1]));
-  s.F.resize(4 * m.faces(), 3);
-  for (int f = 0; f < m.faces(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const int ea = nv + t.face_edges(f, 0), eb = nv + t.face_edges(f, 1), ec = nv + t.face_edges(f, 2);
-    s.F.row(4 * f + 0) << a, ec, eb;
-    s.F.row(4 * f + 1) << ec, b, ea;
-    s.F.row(4 * f + 2) << eb, ea, c;
-    s.F.row(4 * f + 3) << ea, eb, ec;
-  }
-  return s;
-}
-
 void same_topology(const detail::Topology& a, const detail::Topology& b) {
   CHECK(a.edges == b.edges);
   CHECK(a.edge_faces.start == b.edge_faces.start);
@@ -185,12 +164,12 @@ TEST_CASE("topology: the subdivision's topology derived from the coarse one is t
   meshes.push_back(read_mesh_file(weave::test::source_path("examples/meshes/triple_peak.obj"), 6.5, {}).mesh);
   for (const Mesh& m : meshes) {
     const detail::Topology t(m);
-    const Mesh fine = midpoint_subdivision(m, t);
+    const Mesh fine = detail::midpoint_subdivision(m, t);
     INFO(m.faces() << " coarse faces");
     same_topology(detail::Topology::of_subdivision(m, t, fine), detail::Topology(fine));
     // Twice, as the h/4 level is made from the h/2 one.
     const detail::Topology tf = detail::Topology::of_subdivision(m, t, fine);
-    const Mesh finer = midpoint_subdivision(fine, tf);
+    const Mesh finer = detail::midpoint_subdivision(fine, tf);
     same_topology(detail::Topology::of_subdivision(fine, tf, finer), detail::Topology(finer));
   }
 }

@@ -8,6 +8,7 @@
 
 #include "analytic_warps.hpp"
 #include "weave/compiler/surface.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 namespace fs = std::filesystem;
@@ -31,12 +32,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using weave::test::slurp;
 
 }  // namespace
 

@@ -13,17 +13,14 @@
 #include "../../runtime/temp_dir.hpp"
 #include "data_path.hpp"
 #include "vcd.hpp"
+#include "slurp.hpp"
 
 using namespace weave;
 using weave::test::TempDir;
 
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::string t;
-  diag::read_file_if_exists(path, t);
-  return t;
-}
+using weave::test::slurp;
 
 /// The report without the backend's name: everything else must equal the simulator's.
 nlohmann::json report(const std::string& path) {

@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <array>
 #include <memory>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -251,19 +250,17 @@ std::vector<signed char> split_labels(const Mesh& m, const std::vector<int>& sou
 
 // One fast-marching solve from (vertex, initial distance) seeds, on m with its faces per vertex. With
 // `label` (split_labels; every seed at distance 0) the two sides are marched apart, one core each.
-// When `cancel` becomes true the solve stops early and returns an empty vector.
 // `frames` are the face frames of the base mesh that m is `shift` times subdivided from; null: m's
 // own, computed where they are needed (a single level: a table would be read about once per face).
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames* frames, int shift,
-                      const std::atomic<bool>* cancel = nullptr);
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift);
 
 Eigen::VectorXd solve(const Level& level, const detail::Csr& vertex_faces, bool point, int rings, const FaceFrames* frames,
-                      int shift, const std::atomic<bool>* cancel = nullptr) {
+                      int shift) {
   std::vector<std::pair<int, double>> seeds;
   if (point) seeds = point_seeds(*level.mesh, vertex_faces, level.sources[0], rings);
   else for (int v : level.sources) seeds.emplace_back(v, 0.0);
-  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, cancel);
+  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift);
 }
 
 }  // namespace
@@ -402,8 +399,7 @@ namespace {
 
 template <bool kTable>
 Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vector<std::pair<int, double>>& seeds,
-                           const std::vector<signed char>* label, const FaceFrames* frames, int shift,
-                           const std::atomic<bool>* cancel) {
+                           const std::vector<signed char>* label, const FaceFrames* frames, int shift) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
   WEAVE_ASSERT(shift >= 0 && shift <= 8 && (kTable ? (static_cast<long>(frames->size()) << (2 * shift)) == nf : shift == 0),
@@ -605,8 +601,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       // gives the same values as one by one (every later corner update sees all of them).
       for (auto [s, d0] : seeds) relax_around(s);
     }
-    for (std::size_t settled = 0; !heap.empty(); ++settled) {
-      if (cancel && (settled & 4095) == 0 && cancel->load(std::memory_order_relaxed)) return false;
+    while (!heap.empty()) {
       const int v = heap.front();
       pos[static_cast<std::size_t>(v)] = -1;
       const int last = heap.back();
@@ -621,22 +616,17 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       if (!heap.empty()) __builtin_prefetch(ring.data() + vf.start[static_cast<std::size_t>(heap.front())]);
       relax_around(v);
     }
-    return true;
   };
-  bool done = true;
   if (label) {
     for (auto [s, d0] : seeds) {
       WEAVE_ASSERT(d0 == 0 && (*label)[static_cast<std::size_t>(s)] == 0, "a split march starts from its zero seeds");
       D[s] = 0;
       alive[static_cast<std::size_t>(s)] = 1;
     }
-    bool pos_done = true, neg_done = true;
-    tbb::parallel_invoke([&] { pos_done = run(1); }, [&] { neg_done = run(-1); });
-    done = pos_done && neg_done;
+    tbb::parallel_invoke([&] { run(1); }, [&] { run(-1); });
   } else {
-    done = run(0);
+    run(0);
   }
-  if (!done) return {};
   for (int v = 0; v < nv; ++v)
     if (!std::isfinite(D[v]) || D[v] < 0)
       diag::internal_error(__FILE__, __LINE__, fmt::format("geodesic distance not finite at vertex {} of {}", v, nv));
@@ -644,10 +634,9 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
 }
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames* frames, int shift,
-                      const std::atomic<bool>* cancel) {
-  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift, cancel)
-                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift, cancel);
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift) {
+  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift)
+                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift);
 }
 
 }  // namespace

@@ -319,11 +319,11 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     st.refine = true;
     // h/2 marches on its faces per vertex while its full adjacency (which the next subdivision
     // needs) is derived; h/4, the last level, needs only its faces per vertex.
-    tbb::parallel_invoke([&] { st.half = solve(st.fine, detail::vertex_face_rows(*st.fine.mesh), st.point, 4, &st.frames, 1); },
+    tbb::parallel_invoke([&] { st.half = solve(st.fine, detail::vertex_face_rows_of_subdivision(m, tm), st.point, 4, &st.frames, 1); },
                          [&] {
                            st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
                            const Level finer = subdivide(st.fine, *st.tf);
-                           st.quarter = solve(finer, detail::vertex_face_rows(*finer.mesh), st.point, 8, &st.frames, 2);
+                           st.quarter = solve(finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), st.point, 8, &st.frames, 2);
                          });
     finish();
     return;
@@ -334,7 +334,7 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   coarse_group.run([&] { st.coarse = solve(base, tm.vertex_faces, st.point, 2, &st.frames, 0); });
   st.fine = subdivide(base, tm);
   // h/2 marches on its faces per vertex; its full adjacency is derived only if h/4 follows.
-  st.half = solve(st.fine, detail::vertex_face_rows(*st.fine.mesh), st.point, 4, &st.frames, 1);
+  st.half = solve(st.fine, detail::vertex_face_rows_of_subdivision(m, tm), st.point, 4, &st.frames, 1);
   coarse_group.wait();
   // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
   // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
@@ -371,7 +371,7 @@ void GeodesicField::finish() {
   if (st.quarter.size() <= st.nv) {
     st.tf.emplace(detail::Topology::of_subdivision(*st.base, *st.tb, *st.fine.mesh));
     const Level finer = subdivide(st.fine, *st.tf);
-    st.quarter = solve(finer, detail::vertex_face_rows(*finer.mesh), st.point, 8, &st.frames, 2);
+    st.quarter = solve(finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), st.point, 8, &st.frames, 2);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));
   st.complete = true;

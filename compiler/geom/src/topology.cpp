@@ -114,6 +114,39 @@ Csr vertex_face_rows(const Mesh& m) {
   return out;
 }
 
+Csr vertex_face_rows_of_subdivision(const Mesh& m, const Topology& t) {
+  const int nv = m.vertices(), ne = static_cast<int>(t.edges.size());
+  Csr out;
+  out.start.assign(static_cast<std::size_t>(nv + ne) + 1, 0);
+  for (int v = 0; v < nv; ++v)
+    out.start[static_cast<std::size_t>(v) + 1] = out.start[static_cast<std::size_t>(v)] + static_cast<int>(t.vertex_faces[static_cast<std::size_t>(v)].size());
+  for (int e = 0; e < ne; ++e)
+    out.start[static_cast<std::size_t>(nv + e) + 1] =
+        out.start[static_cast<std::size_t>(nv + e)] + 3 * static_cast<int>(t.edge_faces[static_cast<std::size_t>(e)].size());
+  out.items.resize(static_cast<std::size_t>(out.start.back()));
+  auto corner = [&](int f, int v) { return m.F(f, 0) == v ? 0 : m.F(f, 1) == v ? 1 : 2; };
+  tbb::parallel_invoke(
+      [&] {
+        for (int v = 0; v < nv; ++v) {
+          auto k = static_cast<std::size_t>(out.start[static_cast<std::size_t>(v)]);
+          for (int f : t.vertex_faces[static_cast<std::size_t>(v)]) out.items[k++] = 4 * f + corner(f, v);
+        }
+      },
+      [&] {
+        for (int e = 0; e < ne; ++e) {
+          auto k = static_cast<std::size_t>(out.start[static_cast<std::size_t>(nv + e)]);
+          for (int f : t.edge_faces[static_cast<std::size_t>(e)]) {
+            const int i = t.face_edges(f, 0) == e ? 0 : t.face_edges(f, 1) == e ? 1 : 2;  // e is opposite corner i
+            const int a = (i + 1) % 3, b = (i + 2) % 3;
+            out.items[k++] = 4 * f + std::min(a, b);
+            out.items[k++] = 4 * f + std::max(a, b);
+            out.items[k++] = 4 * f + 3;
+          }
+        }
+      });
+  return out;
+}
+
 void Topology::vertex_rows(const Mesh& m) {
   const auto snv = static_cast<std::size_t>(m.vertices());
   const int nf = m.faces();

@@ -84,6 +84,12 @@ std::shared_ptr<const Topology> shared_topology(const Mesh& m);
 /// 4f + 1 (corner b), 4f + 2 (corner c) and 4f + 3 (the centre: mid bc, mid ca, mid ab). O(F).
 Mesh midpoint_subdivision(const Mesh& m, const Topology& t);
 
+/// vertex_face_rows(midpoint_subdivision(m, t)), derived from t without a counting pass over the
+/// fine faces, on both cores: a vertex of m keeps its faces' corner children (4f + its corner),
+/// the midpoint of edge e has, per face on e, the two corner children at e's ends and the centre.
+/// The same rows in the same order. O(F).
+Csr vertex_face_rows_of_subdivision(const Mesh& m, const Topology& t);
+
 /// Per-vertex flag: the vertex lies on a boundary edge.
 std::vector<char> boundary_vertices(const Mesh& m, const Topology& t);
 

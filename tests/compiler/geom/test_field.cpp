@@ -2,8 +2,10 @@
 // signed field (GeodesicField) and the subdivision's derived topology.
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <Eigen/Geometry>
+
 #include <catch2/catch.hpp>
 
 #include "../../../compiler/geom/src/topology.hpp"  // internal: the derived topology is checked against the built one
@@ -171,6 +173,12 @@ TEST_CASE("topology: the subdivision's topology derived from the coarse one is t
     const detail::Topology tf = detail::Topology::of_subdivision(m, t, fine);
     const Mesh finer = detail::midpoint_subdivision(fine, tf);
     same_topology(detail::Topology::of_subdivision(fine, tf, finer), detail::Topology(finer));
+    // The faces per vertex the march uses, derived the same way.
+    for (const auto& [coarse, ct, sub] : {std::tuple{&m, &t, &fine}, std::tuple{&fine, &tf, &finer}}) {
+      const detail::Csr derived = detail::vertex_face_rows_of_subdivision(*coarse, *ct), counted = detail::vertex_face_rows(*sub);
+      CHECK(derived.start == counted.start);
+      CHECK(derived.items == counted.items);
+    }
   }
 }
 

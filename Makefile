@@ -8,6 +8,9 @@ JOBS ?= 2
 OUT ?= out/demo
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS ?=
+# ccache (when bootstrap has installed it) shares its cache between clones and worktrees: paths
+# below the checkout are hashed relative to it.
+export CCACHE_BASEDIR ?= $(CURDIR)
 
 .PHONY: all bootstrap build demo test build-sanitized test-sanitized build-fuzz fuzz bench clean
 

@@ -2,6 +2,9 @@
 #include "weave/runtime/executor.hpp"
 
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
 
 #include <fmt/core.h>
 
@@ -30,9 +33,30 @@ std::optional<std::string> divergence(const hal::MachineState& host, const hal::
 
 }  // namespace
 
+Executor::KillPoint Executor::KillPoint::from_environment() {
+  KillPoint k;
+  const char* v = std::getenv("WEAVE_TEST_KILL");
+  if (!v) return k;
+  const char* colon = std::strchr(v, ':');
+  if (!colon) return k;
+  const std::string where(v, colon);
+  char* end = nullptr;
+  const long n = std::strtol(colon + 1, &end, 10);
+  if (*end != '\0' || n < 1) return k;
+  if (where == "perform") k.at = At::perform;
+  else if (where == "commit") k.at = At::commit;
+  else return k;
+  k.motion = n;
+  return k;
+}
+
+void Executor::KillPoint::reached(At point, long motion_count) const {
+  if (point == at && motion_count == motion) ::raise(SIGKILL);
+}
+
 Executor::Executor(const Job& job, hal::Machine& machine, Journal* journal, Operator* op, Observer observer)
     : job_(job), machine_(machine), journal_(journal), operator_(op), observer_(std::move(observer)),
-      model_(machine.state()) {}
+      model_(machine.state()), kill_(KillPoint::from_environment()) {}
 
 void Executor::emit(Event::Kind kind, const Step* step, std::string text) {
   if (observer_) observer_(Event{kind, step, std::move(text)});
@@ -63,6 +87,8 @@ void Executor::move(const Step* step, const hal::Motion& m, const hal::MotionTag
     if (step) throw job_error(job_, *step, msg);
     throw diag::UserError(where + ": " + msg);
   }
+  ++motions_;
+  kill_.reached(KillPoint::At::perform, motions_);
   model_ = hal::apply(std::move(model_), m);
   const hal::MachineState reported = machine_.state();
   if (auto d = divergence(model_, reported)) {
@@ -77,6 +103,7 @@ void Executor::move(const Step* step, const hal::Motion& m, const hal::MotionTag
   model_ = reported;
   machine_.commit(tag);
   model_.last = tag;
+  kill_.reached(KillPoint::At::commit, motions_);
 }
 
 void Executor::execute(const Step& step, std::size_t from_motion) {

@@ -214,3 +214,35 @@ TEST_CASE("firmware core: fuzzed frames with valid CRCs never crash it or break 
     REQUIRE(s.pose.warps == 100);
   }
 }
+
+TEST_CASE("firmware core: sequence numbers wrap from 0xFFFE to 0, never onto the out-of-band 0xFFFF", "[firmware]") {
+  // The arithmetic itself, with literal expectations (not next_seq against itself).
+  CHECK(next_seq(0) == 1);
+  CHECK(next_seq(0xFFFD) == 0xFFFE);
+  CHECK(next_seq(0xFFFE) == 0);
+  for (uint32_t s = 0; s <= 0xFFFE; ++s) {
+    const uint16_t n = next_seq(static_cast<uint16_t>(s));
+    if (n == kOutOfBand || n != (s + 1) % 0xFFFF) FAIL("next_seq(" << s << ") = " << n);
+  }
+  // The MCU follows a host across the wrap, as a job of about 4000 rows reaches it: each
+  // status request at the literal next number is answered, none is refused as out of order.
+  Rig r;
+  r.seq = 0xFFFB;
+  r.configure();  // 0xFFFB
+  r.request(r.motion(hal::MotionKind::home));  // 0xFFFC
+  for (const uint16_t seq : {0xFFFD, 0xFFFE, 0x0000, 0x0001, 0x0002}) {
+    INFO("seq " << seq);
+    Frame f;
+    f.type = Type::status;
+    f.seq = seq;
+    const auto replies = r.send(f);
+    REQUIRE(replies.size() == 1);
+    CHECK(replies[0].type == Type::status_reply);
+    CHECK(replies[0].seq == seq);
+  }
+  // A release at the wrapped number executes once.
+  Frame rel = r.motion(hal::MotionKind::release, 0, 1000, 1);
+  rel.seq = 0x0003;
+  REQUIRE(r.send(rel).size() == 1);
+  CHECK(r.core.counter(0) == 1000);
+}

@@ -38,7 +38,7 @@ public:
     if (!faults.empty()) options_.faults = firmware::parse_faults(faults);
     log_ = std::tmpfile();
     thread_ = std::thread([this] { firmware::run_emulator(options_, signals_, log_); });
-    for (int i = 0; i < 500; ++i) {  // up to 5 s for "listening"
+    for (int i = 0; i < 6000; ++i) {  // up to 60 s for "listening"
       std::fflush(log_);
       std::rewind(log_);
       char buf[512] = {};
@@ -53,7 +53,12 @@ public:
     thread_.join();
     std::fclose(log_);
   }
-  void reset_mcu() { signals_.reset.store(true); }
+  /// Resets the MCU and returns once the emulator has done it (it clears the flag), at any speed.
+  void reset_mcu() {
+    signals_.reset.store(true);
+    for (int i = 0; i < 6000 && signals_.reset.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    REQUIRE_FALSE(signals_.reset.load());
+  }
   std::string device() const { return "unix:" + options_.socket; }
 
 private:
@@ -129,7 +134,6 @@ TEST_CASE("mcu backend: e-stop latches on the MCU and an MCU reset is reported, 
   m.reset();
   m.home(hal::Side::left);
   emu.reset_mcu();
-  std::this_thread::sleep_for(std::chrono::milliseconds(50));
   CHECK_THROWS_WITH(m.jacquard().move_platform(hal::Platform::down), Catch::Contains("the MCU was reset"));
   CHECK(m.faulted());
   // reset() starts a new session with the rebooted MCU.

@@ -55,14 +55,14 @@ public:
     std::vector<std::string> args{test::weave_exe(), "mcu-emulator", "--socket", socket_};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = test::spawn(args, dir.file("emulator.out"), log_);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (read(log_).find("listening on") == std::string::npos) {
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
         FAIL("mcu-emulator exited: " << read(log_));
       }
-      if (std::chrono::steady_clock::now() > until) FAIL("mcu-emulator did not listen within 15 s: " << read(log_));
+      if (std::chrono::steady_clock::now() > until) FAIL("mcu-emulator did not listen within 60 s: " << read(log_));
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
@@ -163,29 +163,41 @@ TEST_CASE("qemu: the host SIGKILLed at random moments and resumed finishes exact
   const std::string job = test::data_path("acceptance/knit/sample3.wcode");
   const std::string journal = dir.file("job.journal");
   const std::string report = dir.file("mcu.json");
+  // Three kills at points the host reaches (WEAVE_TEST_KILL, docs/testing.md): after a committed
+  // motion, between a motion the MCU performed and its commit, after a committed motion; then one
+  // asynchronous kill once the host has begun its journal (it may instead finish: at any speed of
+  // host or QEMU either is right); then sessions that finish. A session resumes only when a
+  // journal exists (a kill before it leaves nothing to resume: the operator starts again).
   std::mt19937 rng(2024);
-  std::uniform_int_distribution<int> ms(5, 150);
+  std::uniform_int_distribution<int> delay_us(0, 20000);
+  std::uniform_int_distribution<int> motion(1, 60);
   int kills = 0;
   bool done = false;
-  for (int session = 0; session < 30 && !done; ++session) {
+  for (int session = 0; session < 6 && !done; ++session) {
     std::vector<std::string> extra{"--journal", journal};
-    if (session > 0) extra.push_back("--resume");
-    const pid_t pid = test::spawn(mcu_run(emu, job, report, extra), dir.file("out.txt"), dir.file("err.txt"));
-    if (kills < 4) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(ms(rng)));
+    if (std::filesystem::exists(journal)) extra.push_back("--resume");
+    std::vector<std::string> env;
+    if (session <= 2)
+      env.push_back(fmt::format("WEAVE_TEST_KILL={}:{}", session == 1 ? "perform" : "commit", motion(rng)));
+    const pid_t pid = test::spawn(mcu_run(emu, job, report, extra), dir.file("out.txt"), dir.file("err.txt"), "", env);
+    if (session == 3) {
+      while (!std::filesystem::exists(journal) && !test::has_exited(pid))
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
       ::kill(pid, SIGKILL);
     }
     const int code = test::wait_exit(pid);
+    INFO("session " << session << ": " << read(dir.file("err.txt")));
     if (code == -SIGKILL) {
       ++kills;
       continue;
     }
-    INFO(read(dir.file("err.txt")));
     REQUIRE(code == 0);
+    REQUIRE(session >= 3);  // the hooked kills lie within the job (60 motions each, of several hundred)
     done = true;
   }
   REQUIRE(done);
-  CHECK(kills >= 1);
+  CHECK(kills >= 3);
   test::check_same_weaving(sim_report(dir, job), read(report));
 }
 

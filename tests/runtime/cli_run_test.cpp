@@ -174,8 +174,8 @@ TEST_CASE("weave run: a journal for another W-code file, or a corrupt one, is re
 
 TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly like an uninterrupted run",
           "[runtime][cli][kill]") {
-  const std::string job = example("sample3");  // 32 rows: ~2000 s of machine time
-  const std::string speed = "40000";           // ~50 ms of wall time per run
+  const std::string job = example("sample3");  // 32 rows, several hundred motions
+  const std::string speed = "40000";           // ~50 ms of wall time per run on a quick machine
   TempDir ref_dir("kill-ref");
   const auto ref = test::run({test::weave_exe(), "run", job, "--state", ref_dir.file("s.json"), "--journal",
                               ref_dir.file("j"), "--report", ref_dir.file("r.json"), "--speed", speed, "-q"},
@@ -184,9 +184,16 @@ TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly lik
   const std::string ref_state = slurp(ref_dir.file("s.json"));
   const auto ref_report = essentials(read_json(ref_dir.file("r.json")));
 
+  // Each trial kills three sessions, then lets the fourth finish. The verdict holds at any
+  // machine speed: the first kill is asynchronous but only once the run has begun writing its
+  // journal (or it has finished, which is allowed); the second and third are at points the
+  // program reaches (WEAVE_TEST_KILL, docs/testing.md): after a motion is committed, and after a
+  // motion was performed but before its commit, which always leaves a command in flight.
   std::mt19937 rng(20261212);
-  std::uniform_int_distribution<int> delay_us(0, 70000);
+  std::uniform_int_distribution<int> delay_us(0, 20000);
+  std::uniform_int_distribution<int> motion(1, 80);
   int kills = 0;
+  int hook_kills = 0;
   int resumed_in_flight = 0;
   for (int trial = 0; trial < 30; ++trial) {
     TempDir dir("kill");
@@ -195,19 +202,28 @@ TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly lik
     const std::string report = dir.file("r.json");
     bool started = false;
     int code = -1;
-    // Up to three kills per trial, then let it finish.
+    bool last_killed_in_flight = false;
     for (int attempt = 0; attempt < 4; ++attempt) {
       std::vector<std::string> args{test::weave_exe(), "run",    job,   "--state", state,   "--journal",
                                     journal,           "--report", report, "--speed", speed, "-q"};
       if (started) args.push_back("--resume");
-      const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"));
-      if (attempt < 3) {
+      std::vector<std::string> env;
+      if (attempt == 1) env.push_back("WEAVE_TEST_KILL=commit:" + std::to_string(motion(rng)));
+      if (attempt == 2) env.push_back("WEAVE_TEST_KILL=perform:" + std::to_string(motion(rng)));
+      const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"), "", env);
+      if (attempt == 0) {
+        // Bounded by the run itself: it either writes its journal or exits.
+        while (!std::filesystem::exists(journal) && !test::has_exited(pid))
+          std::this_thread::sleep_for(std::chrono::microseconds(200));
         std::this_thread::sleep_for(std::chrono::microseconds(delay_us(rng)));
         ::kill(pid, SIGKILL);
       }
       code = test::wait_exit(pid);
-      if (code == -SIGKILL) ++kills;
-      // Killed before the journal existed: nothing moved; the operator simply starts again.
+      if (code == -SIGKILL) {
+        ++kills;
+        if (attempt > 0) ++hook_kills;
+      }
+      last_killed_in_flight = attempt == 2 && code == -SIGKILL;
       started = std::filesystem::exists(journal);
       if (code == 0) break;
       INFO("trial " << trial << " attempt " << attempt << ": " << slurp(dir.file("err.txt")));
@@ -218,10 +234,14 @@ TEST_CASE("weave run: SIGKILL at random moments, then --resume, ends exactly lik
     CHECK(slurp(state) == ref_state);
     const auto rep = read_json(report);
     CHECK(essentials(rep) == ref_report);
-    if (!rep["resumed"].is_null() && !rep["resumed"]["in_flight"].is_null()) ++resumed_in_flight;
+    const bool in_flight = !rep["resumed"].is_null() && !rep["resumed"]["in_flight"].is_null();
+    if (in_flight) ++resumed_in_flight;
+    // A kill between a performed motion and its commit always leaves that command in flight.
+    if (last_killed_in_flight) CHECK(in_flight);
   }
-  CHECK(kills >= 30);
-  CHECK(resumed_in_flight > 0);  // some kills landed mid-command and were finished or redone
+  CHECK(hook_kills == 60);  // every hooked kill point lies within the job (80 < its motions / 3)
+  CHECK(kills >= 60);
+  CHECK(resumed_in_flight == 30);
 }
 
 TEST_CASE("weave run: Ctrl-C without a terminal stops at a row boundary and parks, --resume finishes the job",

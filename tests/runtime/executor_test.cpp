@@ -168,6 +168,30 @@ TEST_CASE("executor: @row length_mm sets the row's weft", "[runtime][accounting]
   CHECK(report["weft_consumption_mm"].get<double>() == 5.5);
 }
 
+TEST_CASE("executor: each row's weft is its own @row length_mm, or the full width where it has none",
+          "[runtime][accounting]") {
+  const hal::Profile p = profile(4);  // 4 warps of 2 mm: a full-width row lays 8 mm
+  const auto prog = ProgramBuilder()
+                        .A()
+                        .directive("row", {{"index", "1"}, {"length_mm", "5.5"}})
+                        .B("0101").C("1111").D(0)
+                        .B("1010").C("1111").D(1)  // no @row: full width, not row 1's 5.5 mm
+                        .directive("row", {{"index", "3"}, {"length_mm", "3.25"}})
+                        .B("0101").C("1111").D(0)
+                        .B("1010").C("1111").D(1)
+                        .E()
+                        .program();
+  const auto job = runtime::plan(prog, p);
+  std::vector<double> wefts;
+  for (const auto& step : job.steps)
+    for (const auto& m : step.motions)
+      if (m.kind == hal::MotionKind::shuttle) wefts.push_back(m.mm);
+  CHECK(wefts == std::vector<double>{5.5, 8.0, 3.25, 8.0});
+  CHECK(job.expected_weft_mm == Approx(5.5 + 8.0 + 3.25 + 8.0));
+  const auto report = nlohmann::json::parse(runtime::dry_run(job, p).report);
+  CHECK(report["weft_consumption_mm"].get<double>() == Approx(24.75));
+}
+
 TEST_CASE("executor: @pause and @inlay wait for the operator before the next row", "[runtime][pause]") {
   const hal::Profile p = profile(4);
   const auto prog = ProgramBuilder()

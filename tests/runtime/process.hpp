@@ -20,12 +20,14 @@ struct ProcessResult {
 
 /// Starts `args` (args[0] is the program) with stdin from `stdin_path` ("" = /dev/null),
 /// stdout/stderr into the given files, in a new session so that it has no controlling
-/// terminal (prompts cannot reach the developer's terminal). Returns the pid.
+/// terminal (prompts cannot reach the developer's terminal). `env` entries ("NAME=value") are
+/// added to the child's environment. Returns the pid.
 inline pid_t spawn(const std::vector<std::string>& args, const std::string& out_path, const std::string& err_path,
-                   const std::string& stdin_path = "") {
+                   const std::string& stdin_path = "", const std::vector<std::string>& env = {}) {
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::setsid();
+    for (const auto& e : env) ::putenv(const_cast<char*>(e.c_str()));
     const int in = ::open(stdin_path.empty() ? "/dev/null" : stdin_path.c_str(), O_RDONLY);
     const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -48,6 +50,14 @@ inline int wait_exit(pid_t pid) {
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   if (WIFSIGNALED(status)) return -WTERMSIG(status);
   return -1;
+}
+
+/// Whether `pid` (a child) has exited, without reaping it (wait_exit still returns its status).
+inline bool has_exited(pid_t pid) {
+  siginfo_t info{};
+  info.si_pid = 0;
+  if (::waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) != 0) return true;
+  return info.si_pid == pid;
 }
 
 /// Runs to completion and returns exit code and output. `dir` holds the capture files.

@@ -105,6 +105,18 @@ public:
   std::function<void()> at_safe_point;
 
 private:
+  /// A test hook (docs/testing.md): the environment variable WEAVE_TEST_KILL=perform:N or
+  /// commit:N makes the process SIGKILL itself right after this session's N-th motion was
+  /// performed (before its commit) or committed, so that kill tests stop at points the
+  /// program reaches whatever the machine's speed. Unset (the normal case): never fires.
+  struct KillPoint {
+    enum class At { never, perform, commit };
+    At at = At::never;
+    long motion = 0;
+    static KillPoint from_environment();
+    void reached(At point, long motion_count) const;
+  };
+
   void execute(const Step& step, std::size_t from_motion);
   void check(const Step* step, const hal::Motion& m, const std::string& where);
   void move(const Step* step, const hal::Motion& m, const hal::MotionTag& tag, const std::string& where);
@@ -125,6 +137,8 @@ private:
   ResumeInfo resume_;
   std::string stop_reason_;
   double interruption_s_ = 0;
+  long motions_ = 0;               ///< motions performed by this session
+  KillPoint kill_;
 };
 
 }  // namespace weave::runtime

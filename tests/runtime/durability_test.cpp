@@ -1,0 +1,95 @@
+// The durable-write protocol seen from outside with strace: data flushed before the rename that publishes it, the folder flushed after.
+#include <catch2/catch.hpp>
+
+#include <regex>
+#include <sstream>
+
+#include "data_path.hpp"
+#include "process.hpp"
+#include "temp_dir.hpp"
+#include "slurp.hpp"
+
+using namespace weave;
+using weave::test::TempDir;
+using weave::test::slurp;
+
+namespace {
+
+struct Call {
+  std::string name;  ///< system call
+  std::string args;  ///< its arguments as strace prints them (up to an "<unfinished" cut)
+  std::string ret;   ///< its result, "" when strace split the line
+};
+
+/// The calls of an `strace -f -o LOG` log in order; a call split by another thread keeps its
+/// place at the line where it started (its arguments are complete there).
+std::vector<Call> read_trace(const std::string& text) {
+  std::vector<Call> calls;
+  std::istringstream in(text);
+  std::string line;
+  const std::regex call(R"(^\d+\s+([a-z0-9_]+)\((.*?)(?:\) += (.*)| <unfinished \.\.\.>)$)");
+  std::smatch m;
+  while (std::getline(in, line))
+    if (std::regex_match(line, m, call)) calls.push_back({m[1], m[2], m[3]});
+  return calls;
+}
+
+std::string first_arg(const std::string& args) { return args.substr(0, args.find(',')); }
+
+}  // namespace
+
+TEST_CASE("outputs: a file is flushed before the rename that publishes it, and its folder after", "[outputs][durability]") {
+  TempDir dir("durable");
+  const std::string out = dir.file("job.wcode");
+  const std::string log = dir.file("strace.log");
+  const auto r = test::run({"/usr/bin/strace", "-f", "-qq", "-o", log, "-e",
+                            "trace=openat,fsync,fdatasync,rename,renameat,renameat2,linkat", test::weave_exe(),
+                            "knit2wcode", test::data_path("acceptance/knit/sample1.knit"), "--strict", "-o", out},
+                           dir.path().string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto calls = read_trace(slurp(log));
+  REQUIRE(!calls.empty());
+
+  // The rename onto the output names a temporary in the same folder.
+  std::size_t publish = calls.size();
+  std::string tmp;
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    const auto& c = calls[i];
+    if ((c.name == "rename" || c.name == "renameat" || c.name == "renameat2") &&
+        c.args.find("\"" + out + "\"") != std::string::npos) {
+      publish = i;
+      const auto q = c.args.find('"');
+      tmp = c.args.substr(q + 1, c.args.find('"', q + 1) - q - 1);
+    }
+  }
+  INFO(slurp(log));
+  REQUIRE(publish < calls.size());
+  REQUIRE(tmp.rfind(dir.path().string() + "/", 0) == 0);
+
+  // The temporary was opened, and fsynced on that descriptor before the rename.
+  std::string fd;
+  std::size_t opened = calls.size();
+  for (std::size_t i = 0; i < publish; ++i)
+    if (calls[i].name == "openat" && calls[i].args.find("\"" + tmp + "\"") != std::string::npos) {
+      opened = i;
+      fd = calls[i].ret;
+    }
+  REQUIRE(opened < publish);
+  REQUIRE(!fd.empty());
+  bool synced = false;
+  for (std::size_t i = opened + 1; i < publish; ++i)
+    if ((calls[i].name == "fsync" || calls[i].name == "fdatasync") && first_arg(calls[i].args) == fd) synced = true;
+  CHECK(synced);
+
+  // After the rename, the folder itself is opened and fsynced (so the new name survives a crash).
+  bool folder_synced = false;
+  for (std::size_t i = publish + 1; i < calls.size() && !folder_synced; ++i) {
+    if (calls[i].name != "openat" || calls[i].args.find("O_DIRECTORY") == std::string::npos ||
+        calls[i].args.find("\"" + dir.path().string() + "\"") == std::string::npos)
+      continue;
+    for (std::size_t j = i + 1; j < calls.size(); ++j)
+      if (calls[j].name == "fsync" && first_arg(calls[j].args) == calls[i].ret) folder_synced = true;
+  }
+  CHECK(folder_synced);
+}

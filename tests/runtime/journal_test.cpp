@@ -85,6 +85,13 @@ TEST_CASE("journal: records round-trip, torn tail tolerated, corruption and fore
     diag::write_file_atomic(path, text);
     CHECK_THROWS_WITH(runtime::Journal::read(path, "abc"), Catch::Contains("corrupt at record 4"));
   }
+  SECTION("a record changed into another valid record is refused by its checksum alone") {
+    std::string text = slurp(path);
+    const auto at = text.find("ack 1|");
+    text[at + 4] = '3';  // "ack 3": consistent with the others, only the CRC tells
+    diag::write_file_atomic(path, text);
+    CHECK_THROWS_WITH(runtime::Journal::read(path, "abc"), Catch::Contains("corrupt at record 5"));
+  }
   SECTION("records that contradict each other are refused") {
     append_raw(path, runtime::Journal::record("begin 3"));
     append_raw(path, runtime::Journal::record("done 3"));

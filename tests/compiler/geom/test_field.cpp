@@ -153,7 +153,7 @@ TEST_CASE("geodesic_distance: matches CGAL's exact geodesics on small meshes", "
     Eigen::VectorXd E = exact_geodesic_distance(cut.mesh, cut.source);
     auto [mean, mx] = rel_error(D, E, 2.0);
     INFO("mean relative error " << mean << ", max " << mx);
-    CHECK(mean < 0.005);
+    CHECK(mean < 0.001);  // measured 0.016-0.049 % (docs/geometry.md)
     CHECK(mx < 0.05);
   }
 }
@@ -206,7 +206,7 @@ TEST_CASE("GeodesicField: the signed field, its sides marched apart, matches CGA
     const Eigen::VectorXd E = exact_geodesic_distance(cut.mesh, cut.source);
     auto [mean, mx] = rel_error(D.cwiseAbs(), E, 2.0);
     INFO("mean relative error " << mean << ", max " << mx);
-    CHECK(mean < 0.005);
+    CHECK(mean < 0.001);  // measured 0.016-0.049 % (docs/geometry.md)
     CHECK(mx < 0.05);
     // Not worse than the one-march unsigned field by more than round-off.
     auto [mean1, mx1] = rel_error(geodesic_distance(cut.mesh, cut.source), E, 2.0);

@@ -65,3 +65,39 @@ TEST_CASE("samples: a warp in pieces shares its pairs by largest remainder", "[p
   CHECK(out[0].length_mm == Approx(9.0));
   CHECK(std::abs(on_surface - out[0].length_mm / 1.0) <= 1.0);
 }
+
+TEST_CASE("samples: the extra pairs go to the pieces with the largest remainders, in that order",
+          "[passes][samples]") {
+  // Pieces of 2.2, 3.8 and 2.6 s_h: 1.1, 1.9 and 1.3 pairs, floors 1 + 1 + 1 = 3; the warp wants
+  // round(8.6 / 2) = 4, so one extra pair, and it goes to the 3.8 piece (remainder 0.9), not to
+  // the 2.6 (0.3) or the 2.2 (0.1). With 2.2, 3.8, 3.6 (want 5, two extra) the 3.8 and 3.6 pieces get them.
+  auto pieces = [](std::vector<double> lengths) {
+    compiler::WarpPolyline w;
+    double y = 0;
+    for (double l : lengths) {
+      w.piece_begin.push_back(static_cast<int>(w.points.size()));
+      w.points.push_back({0, y, 0});
+      w.points.push_back({0, y + l, 0});
+      y += l + 10.0;
+    }
+    w.piece_begin.erase(w.piece_begin.begin());  // piece_begin starts with {0}
+    return w;
+  };
+  auto segments_per_piece = [](const compiler::SampledWarp& s) {
+    std::vector<int> runs{0};  // segments on the surface between bridges (a bridge may take several)
+    bool bridging = false;
+    for (char g : s.gap) {
+      if (g && !bridging) runs.push_back(0);
+      if (!g) ++runs.back();
+      bridging = g;
+    }
+    return runs;
+  };
+  CHECK(segments_per_piece(compiler::sample_warps({pieces({2.2, 3.8, 2.6})}, 1.0)[0]) == std::vector<int>{2, 4, 2});
+  CHECK(segments_per_piece(compiler::sample_warps({pieces({2.6, 3.8, 2.2})}, 1.0)[0]) == std::vector<int>{2, 4, 2});
+  CHECK(segments_per_piece(compiler::sample_warps({pieces({2.2, 3.8, 3.6})}, 1.0)[0]) == std::vector<int>{2, 4, 4});
+  // Surplus taken back from the smallest remainders: five pieces of 0.4 s_h get one pair each
+  // (want max(5, round(1)) = 5).
+  CHECK(segments_per_piece(compiler::sample_warps({pieces({0.4, 0.4, 0.4, 0.4, 0.4})}, 1.0)[0]) ==
+        std::vector<int>{2, 2, 2, 2, 2});
+}

@@ -1,4 +1,4 @@
-// The paper's Table 1 through `weave compile examples/table1/*.weave`: thread counts within 3 %, valid maps.
+// The paper's Table 1 through `weave compile examples/table1/*.weave`: thread counts within one thread or 1 %, valid maps.
 #include <unistd.h>
 #include <catch2/catch.hpp>
 
@@ -63,8 +63,9 @@ wcode::KnitMap compile(const std::string& recipe, const std::string& piece) {
 
 void check_counts(const wcode::KnitMap& K, int weft, int warp) {
   INFO("weft rows " << K.rows() + 1 << " (paper " << weft << "), warps " << K.cols() + 1 << " (paper " << warp << ")");
-  CHECK(std::abs(K.rows() + 1 - weft) <= 0.03 * weft);
-  CHECK(std::abs(K.cols() + 1 - warp) <= 0.03 * warp);
+  // Within one thread or 1 % of the paper's count (measured: every row and warp count within one).
+  CHECK(std::abs(K.rows() + 1 - weft) <= std::max(1.0, 0.01 * weft));
+  CHECK(std::abs(K.cols() + 1 - warp) <= std::max(1.0, 0.01 * warp));
   CHECK(wcode::check_knit(K).ok());
 }
 

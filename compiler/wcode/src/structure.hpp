@@ -23,12 +23,15 @@ inline bool parse_int(std::string_view v, long long& out) {
 }
 
 /// What the structural pass needs from a reading: the statements, the lines whose A-E
-/// payload was malformed (their rows keep their place but are not judged again), and
-/// every `@machine warps=N` as (line, N).
+/// payload was malformed (their rows keep their place but are not judged again),
+/// every `@machine warps=N` as (line, N), and the lines that could not be read as any
+/// statement (an unknown command: whatever it was meant to be, the row structure around it
+/// is not judged, so that one slip gives one error).
 struct ReadLines {
   const Program& program;
   const std::set<int>& malformed;
   const std::vector<std::pair<int, int>>& machine_lines;
+  const std::set<int>& unreadable;
 };
 
 /// The cross-line rules: A first, rows of B C D, E last, one width, alternating D, no lift

@@ -55,6 +55,7 @@ public:
   // the structural pass keeps their place in the row but does not judge their bits.
   Program program;
   std::set<int> malformed;
+  std::set<int> unreadable;                         // lines of unknown commands
   std::vector<std::pair<int, int>> machine_lines;  // (line, warps) of @machine warps=N
 
   void line(int no, std::string_view l) {
@@ -73,11 +74,14 @@ public:
       hint = "; commands start in column 1, without blanks before them";
     else if (!detail::bom_hint(src_, no, 0).empty())
       hint = "; " + detail::bom_hint(src_, no, 0);
-    else if (c >= 'a' && c <= 'z' && find_op(static_cast<char>(c - 'a' + 'A')))
-      hint = fmt::format("; commands are upper case: '{}'", static_cast<char>(c - 'a' + 'A'));
+    const OpSpec* upper = c >= 'a' && c <= 'z' ? find_op(static_cast<char>(c - 'a' + 'A')) : nullptr;
+    if (upper) hint = fmt::format("; commands are upper case: '{}'", upper->letter);
     diags_.error(src_, no, 1,
                  fmt::format("unknown command {}: a W-code line is one of A-E, a '; comment' or an '@directive'{}",
                              show_byte(c), hint));
+    // Whatever it was meant to be (a B or C in the wrong case, an extra line), the row around it
+    // is not judged (no follow-on "C without a B", no shifted @row indices): one slip, one error.
+    unreadable.insert(no);
   }
 
 private:
@@ -307,7 +311,7 @@ CheckResult check_wcode(const diag::SourceFile& src, const CheckOptions& options
     return true;
   });
   diags.next_phase();
-  out.summary = detail::check_structure(src, diags, {reader.program, reader.malformed, reader.machine_lines}, options);
+  out.summary = detail::check_structure(src, diags, {reader.program, reader.malformed, reader.machine_lines, reader.unreadable}, options);
   out.program = std::move(reader.program);
   out.diagnostics = diags.finish();
   return out;
@@ -327,13 +331,13 @@ CheckResult check_program(const Program& p, const CheckOptions& options, const s
   // The structural rules on the statements themselves (no text written and read back).
   const diag::SourceFile src(name, "");
   BoundedDiagnostics diags(name, options.max_errors);
-  const std::set<int> malformed;
+  const std::set<int> malformed, unreadable;
   std::vector<std::pair<int, int>> machine_lines;
   for (const auto& s : p.statements)
     if (const auto* d = std::get_if<Directive>(&s); d && d->name == "machine")
       if (auto w = d->number("warps")) machine_lines.emplace_back(d->line, static_cast<int>(*w));
   CheckResult out;
-  out.summary = detail::check_structure(src, diags, {p, malformed, machine_lines}, options);
+  out.summary = detail::check_structure(src, diags, {p, malformed, machine_lines, unreadable}, options);
   out.program = p;
   out.diagnostics = diags.finish();
   return out;

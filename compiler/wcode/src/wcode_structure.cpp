@@ -83,14 +83,48 @@ private:
       const int next = rows_ + 1;
       if (state_ == State::need_c || state_ == State::need_d)
         diags_.warning(src_, d.line, 1, "@row inside a row (between its B and D); it annotates the next row");
-      else if (index != next)
+      else if (index != next && index != next + row_shift_) {
         diags_.warning(src_, d.line, 0,
                        fmt::format("@row index={} stands before row {}; the index should be {}", index, next, next));
+        // One warning per slip: later indices may follow this one's numbering (or the rows').
+        row_shift_ = index - next;
+      }
     }
   }
 
   void instruction(const Instruction& in) {
     const char letter = spec(in.op).letter;
+    // After a line that could not be read at all, the row it belonged to is not judged: it
+    // may have been the missing B or C. Judging resumes with the next row.
+    const auto unread = r_.unreadable.upper_bound(prev_line_);
+    if (unread != r_.unreadable.end() && *unread < in.line) quiet_until_row_ = true;
+    prev_line_ = in.line;
+    if (quiet_until_row_ && state_ != State::before_a && state_ != State::after_e && in.op != Op::init &&
+        in.op != Op::end) {
+      if (in.op == Op::lift) {
+        b_ = &in;
+        c_ = nullptr;
+        state_ = State::need_c;
+        quiet_until_row_ = false;
+        bits(in);
+        return;
+      }
+      if (in.op == Op::release) {
+        c_ = &in;
+        state_ = State::need_d;
+        bits(in);
+        return;
+      }
+      if (in.op == Op::shuttle) {
+        if (!malformed(in)) last_d_ = &in;
+        ++rows_;  // the unreadable line stood for this row's B or C: the rows after keep their numbers
+        b_ = c_ = nullptr;
+        state_ = State::row_or_e;
+        quiet_until_row_ = false;
+        return;
+      }
+    }
+    quiet_until_row_ = false;
     if (state_ == State::after_e) {
       diags_.error(src_, in.line, 1,
                    fmt::format("{} after E (line {}): only comments and blank lines may follow E", letter, e_line_));
@@ -232,6 +266,9 @@ private:
   int a_line_ = 0;
   int e_line_ = 0;
   int rows_ = 0;
+  long long row_shift_ = 0;        ///< @row indices minus row numbers, after a warned slip
+  int prev_line_ = 0;              ///< line of the previous instruction
+  bool quiet_until_row_ = false;   ///< an unreadable line stands in this row: its structure is not judged
   bool any_row_ = false;
   int width_ = 0;
   int width_line_ = 0;

@@ -285,3 +285,38 @@ TEST_CASE("wcode: a job without machine or metadata writes only the version, siz
         "@wcode version=1\n; weaving map: 2 rows x 2 warps (knitting map 1 x 1)\nA\n@row index=1 stitches=1\nB01\nC11\nD1\n"
         "@row index=2 stitches=1\nB10\nC11\nD0\nE\n");
 }
+
+TEST_CASE("wcode check: one slip, one diagnostic (no follow-on errors or shifted @row warnings)", "[wcode][check]") {
+  // Twelve rows with their @row indices; each case damages one line of row 3.
+  std::string good = "A\n";
+  for (int r = 1; r <= 12; ++r)
+    good += "@row index=" + std::to_string(r) + "\n" + (r % 2 ? "B01\nC11\nD0\n" : "B10\nC11\nD1\n");
+  good += "E\n";
+  REQUIRE(check(good).diagnostics.items().empty());
+  const std::size_t row3_b = good.find("B01", good.find("@row index=3"));
+  const std::size_t row3_c = good.find("C11", row3_b);
+  struct Case {
+    std::size_t at;
+    char letter;
+    const char* says;
+  };
+  for (const Case& c : {Case{row3_b, 'b', "commands are upper case: 'B'"}, Case{row3_b, 'X', "unknown command 'X'"},
+                        Case{row3_c, 'c', "commands are upper case: 'C'"}, Case{row3_c, 'Q', "unknown command 'Q'"}}) {
+    std::string text = good;
+    text[c.at] = c.letter;
+    const CheckResult r = check(text);
+    INFO(text);
+    CHECK_FALSE(r.ok());
+    REQUIRE(r.diagnostics.items().size() == 1);
+    CHECK(r.diagnostics.items()[0].where.line == 11 + (c.at == row3_c ? 1 : 0));
+    CHECK_THAT(r.diagnostics.items()[0].message, Catch::Contains(c.says));
+  }
+  // Two rows cut out keep the rows' structure but shift the indices: one warning, not one per row.
+  std::string missing = good;
+  const std::size_t row3 = missing.find("@row index=3");
+  missing.erase(row3, missing.find("@row index=5") - row3);
+  const CheckResult m = check(missing);
+  CHECK(m.ok());
+  REQUIRE(m.diagnostics.items().size() == 1);
+  CHECK_THAT(m.diagnostics.items()[0].message, Catch::Contains("@row index=5 stands before row 3"));
+}

@@ -60,7 +60,7 @@ void add_knit(exports::PageInput& in, const std::string& path, bool given, diag:
   const std::string msg = fmt::format("this knitting map ({} x {}) is not the W-code's ({} rows x {} warps){}", knit.map.rows(),
                                       knit.map.cols(), d.pick_count(), d.warps,
                                       w.rows() == d.pick_count() && w.cols() == d.warps ? ": its rows run other ways" : "");
-  if (given) throw diag::UserError(fmt::format("{}: error: {}", path, msg));
+  if (given) throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, diag::Location{path, 0, 0}, msg));
   warnings.warning(diag::Location{path, 0, 0}, msg + "; the page shows no knitting map (name one with --knit)");
 }
 
@@ -68,7 +68,9 @@ void add_report_file(exports::PageInput& in, const std::string& path, bool given
   auto src = diag::load_source(path);
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(src->text(), nullptr, false);
   try {
-    if (j.is_discarded()) throw diag::UserError(fmt::format("{}: error: not a compile report: it is not valid JSON", path));
+    if (j.is_discarded())
+      throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, diag::Location{path, 0, 0},
+                                                 "not a compile report: it is not valid JSON"));
     exports::PageInput trial = in;
     exports::add_report(trial, j, path);
     in = std::move(trial);
@@ -91,7 +93,9 @@ int run_export(const ExportCliOptions& o) {
   // Without a named output, all three go beside the W-code; else only those named.
   exports::Paths paths{o.wif, o.jacquard, o.html};
   if (o.wif.empty() && o.jacquard.empty() && o.html.empty()) {
-    if (o.file == "-") throw diag::UserError("<stdin>: error: name the outputs (--wif, --jacquard, --html) when reading stdin");
+    if (o.file == "-")
+      throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, diag::Location{"<stdin>", 0, 0},
+                                                 "name the outputs (--wif, --jacquard, --html) when reading stdin"));
     paths = exports::paths_beside((fs::path(o.file).parent_path() / stem).string());
   }
 

@@ -24,6 +24,13 @@ std::string did_you_mean(const std::string& word, const std::vector<std::string>
   const int limit = std::max(1, static_cast<int>(word.size()) / 3);
   std::string best;
   int best_d = limit + 1;
+  auto lower = [](std::string s) {
+    for (char& ch : s) ch = static_cast<char>(ch >= 'A' && ch <= 'Z' ? ch - 'A' + 'a' : ch);
+    return s;
+  };
+  // The same word in another case (`STEP` for `step`) is the nearest of all.
+  for (const auto& c : candidates)
+    if (c != word && lower(c) == lower(word)) return c;
   for (const auto& c : candidates) {
     if (c == word) continue;
     const int dist = edit_distance(word, c);

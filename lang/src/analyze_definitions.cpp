@@ -3,6 +3,26 @@
 
 namespace weave::lang::analysis {
 
+std::string Analyzer::unknown_key(const std::string& key, const std::vector<std::string>& known, const char* where_kind) {
+  std::string hint = suggestion(key, known);
+  if (hint.empty()) {
+    // A key of another kind of block (a colour in a piece): say where it belongs.
+    const std::string kind = where_kind;
+    const std::string material_key = key == "color" || key == "colour" || did_you_mean(key, {"color"}) == "color"
+                                         ? std::string("color")
+                                         : std::string();
+    if (kind != "material" && !material_key.empty())
+      hint = "; a colour belongs to a material (`material red : cotton { color = \"#c0392b\" }`), which the piece "
+             "names with `material = red`";
+  }
+  if (hint.empty()) {
+    std::string list;
+    for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+    hint = fmt::format("; the keys of a {} are {}", where_kind, list);
+  }
+  return fmt::format("unknown key `{}` in a {}{}", key, where_kind, hint);
+}
+
 int Analyzer::each_assignment(const Unit& u, const ast::Decl& d, const std::vector<std::string>& known,
                     const std::function<void(const ast::Statement&)>& apply, const char* where_kind) {
   std::map<std::string, Pos> seen;
@@ -20,7 +40,7 @@ int Analyzer::each_assignment(const Unit& u, const ast::Decl& d, const std::vect
         continue;
       }
       if (std::find(known.begin(), known.end(), st.key) == known.end() && ++unknown)
-        fail(u, st.key_pos, fmt::format("unknown key `{}` in a {}{}", st.key, where_kind, suggestion(st.key, known)));
+        fail(u, st.key_pos, unknown_key(st.key, known, where_kind));
       if (auto it = seen.find(st.key); it != seen.end()) {
         error(u, st.key_pos, fmt::format("`{}` is set twice in {} `{}`", st.key, where_kind, d.name));
         note(u, it->second, "first set here");

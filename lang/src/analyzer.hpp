@@ -144,6 +144,8 @@ struct Analyzer {
     error(u, p, std::move(msg));
     throw Reported{};
   }
+  /// "unknown key `K` in a KIND" with a near name, where the key belongs, or the keys there are.
+  static std::string unknown_key(const std::string& key, const std::vector<std::string>& known, const char* where_kind);
   static std::string suggestion(const std::string& word, const std::vector<std::string>& names) {
     auto s = did_you_mean(word, names);
     return s.empty() ? std::string() : fmt::format("; did you mean `{}`?", s);

@@ -250,6 +250,14 @@ struct errors : pegtl::normal<Rule> {
         msg = "unexpected non-ASCII byte: names and keywords are ASCII (this may not be a text recipe)";
       }
       throw pegtl::parse_error(msg, in);
+    } else if constexpr (std::is_same_v<Rule, g::end_of_statement>) {
+      // The usual slips after a value: `2 mm x 1.04 mm` or `2 mm * 1.04 mm` for a stitch.
+      std::string msg = message<Rule>;
+      const char* at = in.current();
+      const bool times = !in.empty() && (*at == '*' || ((*at == 'x' || *at == 'X') && at + 1 < in.end() &&
+                                                        (at[1] == ' ' || at[1] == '\t' || (at[1] >= '0' && at[1] <= '9'))));
+      if (times) msg = fmt::format("unexpected `{}` after the value: a stitch is written `2 mm by 1.04 mm` (width by height)", *at);
+      throw pegtl::parse_error(msg, in);
     } else {
       throw pegtl::parse_error(message<Rule>, in);
     }

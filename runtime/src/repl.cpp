@@ -1,6 +1,8 @@
 // REPL commands: parsing a command line, stepping the job, status and the coloured weaving map, raw motions.
 #include "weave/runtime/repl.hpp"
 
+#include "weave/diag/suggest.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <poll.h>
@@ -241,8 +243,14 @@ bool Repl::dispatch(const std::vector<std::string>& w) {
     fmt::print(out_, "emergency stop: the machine refuses motion until `home`\n");
   } else {
     std::string known;
-    for (auto c : commands()) known += fmt::format("{}{}", known.empty() ? "" : " ", c);
-    throw diag::UserError(fmt::format("unknown command `{}` (commands: {}; `help` explains them)", cmd, known));
+    std::vector<std::string> names;
+    for (auto c : commands()) {
+      known += fmt::format("{}{}", known.empty() ? "" : " ", c);
+      names.emplace_back(c);
+    }
+    const std::string near = diag::did_you_mean(cmd, names);
+    throw diag::UserError(fmt::format("unknown command `{}`{} (commands: {}; `help` explains them)", cmd,
+                                      near.empty() ? std::string() : fmt::format(": did you mean `{}`?", near), known));
   }
   std::fflush(out_);
   return true;

@@ -309,3 +309,17 @@ TEST_CASE("values cli: after a stop and --resume the progress never passes its t
   }
   CHECK(lines >= 1);
 }
+
+TEST_CASE("values cli: export's located errors carry one prefix, not two", "[cli][values]") {
+  TempDir dir("export-prefix");
+  const auto r = test::run({test::weave_exe(), "export", "-"}, dir.path().string(), "A\nB01\nC11\nD0\nE\n");
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("<stdin>: error: name the outputs (--wif, --jacquard, --html) when reading stdin"));
+  CHECK_THAT(r.err, !Catch::Contains("weave: error: <stdin>: error:"));
+  diag::write_file_atomic(dir.file("r.json"), "not json");
+  diag::write_file_atomic(dir.file("j.wcode"), "A\nB01\nC11\nD0\nE\n");
+  const auto j = cli(dir, {"export", dir.file("j.wcode"), "--report", dir.file("r.json"), "--wif", dir.file("j.wif")});
+  CHECK(j.exit_code == 1);
+  CHECK_THAT(j.err, Catch::Contains(dir.file("r.json") + ": error: not a compile report"));
+  CHECK_THAT(j.err, !Catch::Contains(": error: " + dir.file("r.json") + ": error:"));
+}

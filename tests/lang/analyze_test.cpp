@@ -289,3 +289,27 @@ TEST_CASE("analyze: every unit converts by its own factor", "[analyze][units]") 
   CHECK(p.pieces[0].surface->params.at("radius") == Approx(46));
   CHECK(p.pieces[0].source.points == std::vector<Vec3>{Vec3{1, 0, 2}});
 }
+
+TEST_CASE("analyze: the common slips get the fix in the message", "[analyze][hints]") {
+  // `x` or `*` for `by` in a stitch.
+  for (const char* times : {"x", "X", "*"}) {
+    const auto e = errors(std::string("piece p {\n  surface = hemisphere(radius = 30 mm)\n  stitch = 2 mm ") + times +
+                          " 1.04 mm\n}\n");
+    INFO(times);
+    REQUIRE(e.size() == 1);
+    CHECK_THAT(e[0], Catch::StartsWith("4:17: ") && Catch::Contains("`2 mm by 1.04 mm`"));
+  }
+  // A colour in a piece: where it belongs.
+  auto e = errors("piece p {\n  surface = hemisphere(radius = 30 mm)\n  colour = red\n}\n");
+  REQUIRE(e.size() == 1);
+  CHECK_THAT(e[0], Catch::StartsWith("4:3: unknown key `colour` in a piece") && Catch::Contains("belongs to a material"));
+  // A key with no near name: the keys there are listed.
+  e = errors("piece p {\n  surface = hemisphere(radius = 30 mm)\n  zzzzzz = 1\n}\n");
+  REQUIRE(e.size() == 1);
+  CHECK_THAT(e[0], Catch::Contains("unknown key `zzzzzz` in a piece; the keys of a piece are ") &&
+                       Catch::Contains("surface") && Catch::Contains("stitch"));
+  // Near names still win.
+  e = errors("material m : cotton { colour = \"#c0392b\" }\n");
+  REQUIRE(e.size() == 1);
+  CHECK_THAT(e[0], Catch::EndsWith("did you mean `color`?"));
+}

@@ -188,3 +188,10 @@ TEST_CASE("weave run/repl: --speed must be 0 or from 0.001 to 1000000", "[runtim
     }
   }
 }
+
+TEST_CASE("repl: an unknown command in the wrong case or misspelt gets a did-you-mean", "[runtime][repl][polish]") {
+  Session s(std::nullopt);
+  CHECK_THAT(s.run("STEP"), Catch::Contains("unknown command `STEP`: did you mean `step`?"));
+  CHECK_THAT(s.run("stauts"), Catch::Contains("did you mean `status`?"));
+  CHECK_THAT(s.run("frobnicate"), !Catch::Contains("did you mean") && Catch::Contains("commands: step"));
+}

@@ -85,6 +85,15 @@ public:
   }
 
 private:
+  // A whole number too large says so (it is not "not a whole number").
+  static std::string whole_number_message(const std::string& directive, std::string_view key, std::string_view value,
+                                          int least) {
+    const bool digits = !value.empty() && std::all_of(value.begin(), value.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (digits && value.find_first_not_of('0') != std::string_view::npos && (value.size() > 10 || std::stoll(std::string(value)) > 1'000'000'000))
+      return fmt::format("@{} {} = {} is too large: at most 1000000000", directive, key, value);
+    return fmt::format("@{} {} must be a whole number >= {}, not \"{}\"", directive, key, least, value);
+  }
+
   void instruction(int no, std::string_view l, const OpSpec& op) {
     Instruction in;
     in.op = op.op;
@@ -254,15 +263,13 @@ private:
         case ValueKind::text: break;
         case ValueKind::positive:
           if (!parse_int(value, n) || n < 1 || n > 1'000'000'000) {
-            diags_.error(src_, no, vcol,
-                         fmt::format("@{} {} must be a whole number >= 1, not \"{}\"", d.name, key, value));
+            diags_.error(src_, no, vcol, whole_number_message(d.name, key, value, 1));
             ok = false;
           }
           break;
         case ValueKind::natural:
           if (!parse_int(value, n) || n > 1'000'000'000) {
-            diags_.error(src_, no, vcol,
-                         fmt::format("@{} {} must be a whole number >= 0, not \"{}\"", d.name, key, value));
+            diags_.error(src_, no, vcol, whole_number_message(d.name, key, value, 0));
             ok = false;
           }
           break;

@@ -320,3 +320,12 @@ TEST_CASE("wcode check: one slip, one diagnostic (no follow-on errors or shifted
   REQUIRE(m.diagnostics.items().size() == 1);
   CHECK_THAT(m.diagnostics.items()[0].message, Catch::Contains("@row index=5 stands before row 3"));
 }
+
+TEST_CASE("wcode check: a whole number too large says so", "[wcode][check]") {
+  const CheckResult r = check("@timing shuttle_ms=99999999999999\nA\nB01\nC11\nD0\nE\n");
+  REQUIRE(r.diagnostics.items().size() == 1);
+  CHECK_THAT(r.diagnostics.items()[0].message, Catch::Contains("shuttle_ms = 99999999999999 is too large: at most 1000000000"));
+  const CheckResult s = check("@timing shuttle_ms=12a\nA\nB01\nC11\nD0\nE\n");
+  REQUIRE(s.diagnostics.items().size() == 1);
+  CHECK_THAT(s.diagnostics.items()[0].message, Catch::Contains("must be a whole number >= 0, not \"12a\""));
+}

@@ -105,7 +105,9 @@ int run_compile(const CompileCliOptions& o) {
 void register_compile(Registry& r) {
   auto o = std::make_shared<CompileCliOptions>();
   CLI::App* app = r.add("compile",
-                        "Compile a .weave recipe: for each piece write DIR/<piece>.wcode, .knit, .report.json and .png",
+                        "Compile a .weave recipe: for each piece write DIR/<piece>.wcode (the W-code), .knit (the knitting map), "
+                        ".report.json, .png (the weaving map), .lengths.png (warp lengths), .wif (WIF 1.1 draft), "
+                        ".jacquard.png and .html (the piece's page)",
                         [o] { return run_compile(*o); });
   app->add_option("RECIPE", o->recipe, "the recipe (.weave)")->required();
   app->add_option("-o,--output", o->compile.output_dir, "folder for the outputs (created when missing)")

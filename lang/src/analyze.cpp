@@ -21,7 +21,7 @@ void Analyzer::analyse() {
     if (up->main) main = up.get();
   WEAVE_ASSERT(main, "the main file is loaded");
   Pos selected_at{};
-  for (const auto& d : main->file.decls) {
+  for (const auto& d : main->file->decls) {
     if (d.kind != ast::Decl::Kind::machine || d.has_body) continue;
     if (selected_at.line) {
       error(*main, d.name_pos, "a recipe selects one machine: this is the second `machine NAME` line");
@@ -36,12 +36,12 @@ void Analyzer::analyse() {
     }
     recipe.selected_machine = d.name;
   }
-  if (!selected_at.line && !recipe.machines.count("prototype") && main->file.decls.size() > 0) {
-    bool has_pieces = std::any_of(main->file.decls.begin(), main->file.decls.end(),
+  if (!selected_at.line && !recipe.machines.count("prototype") && main->file->decls.size() > 0) {
+    bool has_pieces = std::any_of(main->file->decls.begin(), main->file->decls.end(),
                                   [](const ast::Decl& d) { return d.kind == ast::Decl::Kind::piece; });
     if (has_pieces) error(*main, Pos{1, 1}, "no machine is selected and the standard `prototype` is not loaded: add `machine NAME`");
   }
-  for (const auto& d : main->file.decls)
+  for (const auto& d : main->file->decls)
     if (d.kind == ast::Decl::Kind::piece) piece(*main, d);
   // Unused materials (the user's own, not the library's); not worth saying next to errors.
   if (!diags.has_errors())

@@ -58,7 +58,7 @@ void Analyzer::collect() {
   std::map<std::string, std::pair<const ast::Decl*, const Unit*>> pieces;
   for (const auto& up : units) {
     const Unit& u = *up;
-    for (const auto& d : u.file.decls) {
+    for (const auto& d : u.file->decls) {
       auto declare = [&](auto& table, const char* what) {
         auto [it, fresh] = table.emplace(d.name, std::make_pair(&d, &u));
         if (!fresh) {

@@ -8,14 +8,14 @@ Unit* Analyzer::load(const std::string& display, const std::string& canonical, s
   auto unit = std::make_unique<Unit>();
   unit->src = std::move(src);
   unit->stdlib = is_stdlib;
-  unit->file = parse(unit->src, diags);
+  unit->file = parse_shared(unit->src, diags, is_stdlib);
   Unit* raw = unit.get();
   units.push_back(std::move(unit));
   by_path[canonical] = raw;
   recipe.files.push_back(display);
   recipe.sources.push_back(raw->src);
   stack.push_back(canonical);
-  for (const auto& d : raw->file.decls)
+  for (const auto& d : raw->file->decls)
     if (d.kind == ast::Decl::Kind::import) import(*raw, d, stack);
   stack.pop_back();
   return raw;

@@ -30,7 +30,7 @@ using VK = ast::Value::Kind;
 
 struct Unit {
   SourcePtr src;
-  ast::File file;
+  std::shared_ptr<const ast::File> file;  ///< shared: the stdlib's trees are parsed once a process
   bool stdlib = false;
   bool main = false;
 };

@@ -1,6 +1,9 @@
 // The parser: grammar actions (each calls the SyntaxBuilder), error messages per must<> target, and recovery.
 #include "weave/lang/parse.hpp"
 
+#include <map>
+#include <mutex>
+
 #include <string_view>
 #include <type_traits>
 
@@ -341,6 +344,27 @@ ast::File parse(const SourcePtr& src, Diagnostics& diags) {
     diags.error(*src, static_cast<int>(p.line), static_cast<int>(p.column), std::string(e.message()));
   }
   return builder.take();
+}
+
+std::shared_ptr<const ast::File> parse_shared(const SourcePtr& src, Diagnostics& diags, bool reuse) {
+  struct Entry {
+    std::string text;
+    std::shared_ptr<const ast::File> file;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Entry> cache;
+  if (reuse) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (auto it = cache.find(src->path()); it != cache.end() && it->second.text == src->text()) return it->second.file;
+  }
+  const std::size_t before = diags.items().size();
+  auto file = std::make_shared<const ast::File>(parse(src, diags));
+  if (reuse && diags.items().size() == before) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (cache.size() >= 64) cache.clear();
+    cache[src->path()] = Entry{src->text(), file};
+  }
+  return file;
 }
 
 }  // namespace weave::lang

@@ -215,3 +215,29 @@ TEST_CASE("grammar: recovery skips a whole multi-line statement, but not past th
   for (const auto& d : unclosed.diags.items()) got.push_back(std::to_string(d.where.line) + ":" + std::to_string(d.where.column));
   CHECK(got == std::vector<std::string>{"3:8", "4:17"});
 }
+
+TEST_CASE("parse_shared: a clean file is parsed once per text, a file with diagnostics every time", "[grammar][cache]") {
+  using weave::diag::Diagnostics;
+  using weave::diag::SourceFile;
+  const std::string path = "/nonexistent/parse-shared-test.weave";
+  const std::string text = "material m : cotton { color = \"#c0392b\" }\n";
+  Diagnostics d;
+  const auto a = weave::lang::parse_shared(std::make_shared<const SourceFile>(path, text), d, true);
+  const auto b = weave::lang::parse_shared(std::make_shared<const SourceFile>(path, text), d, true);
+  CHECK(d.empty());
+  CHECK(a == b);  // the same tree
+  REQUIRE(a->decls.size() == 1);
+  // Another text under the same name is parsed anew (an edited file), and replaces the entry.
+  const auto c = weave::lang::parse_shared(std::make_shared<const SourceFile>(path, text + "material n : m {}\n"), d, true);
+  CHECK(c != a);
+  CHECK(c->decls.size() == 2);
+  // Without reuse, always a new parse; a file with diagnostics is never kept.
+  CHECK(weave::lang::parse_shared(std::make_shared<const SourceFile>(path, text), d, false) != a);
+  const std::string bad = "material m : cotton { color = }\n";
+  Diagnostics e1, e2;
+  const auto x = weave::lang::parse_shared(std::make_shared<const SourceFile>(path, bad), e1, true);
+  const auto y = weave::lang::parse_shared(std::make_shared<const SourceFile>(path, bad), e2, true);
+  CHECK(x != y);
+  CHECK(!e1.empty());
+  CHECK(e1.items().size() == e2.items().size());  // its diagnostics are reported every time
+}

@@ -1,6 +1,8 @@
 // Parsing one .weave file into its syntax tree, with every syntax error located and reported.
 #pragma once
 
+#include <memory>
+
 #include "weave/lang/ast.hpp"
 #include "weave/diag/diagnostics.hpp"
 
@@ -16,5 +18,11 @@ inline constexpr int kLongFloatDigits = 6;       ///< more decimals than this dr
 /// statement or declaration); warnings (long numbers) too. Declarations that failed
 /// to parse are left out of the result. Never throws for bad input.
 ast::File parse(const diag::SourcePtr& src, diag::Diagnostics& diags);
+
+/// The same, shared: with `reuse`, a file whose path and text equal one parsed before in this
+/// process without any diagnostic gets that tree again instead of a new parse (the standard
+/// library's modules, read by every recipe: the fuzzer, a watch or a language server parse
+/// them once). Thread-safe; the cache holds at most 64 files.
+std::shared_ptr<const ast::File> parse_shared(const diag::SourcePtr& src, diag::Diagnostics& diags, bool reuse);
 
 }  // namespace weave::lang

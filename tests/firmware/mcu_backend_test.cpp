@@ -39,11 +39,7 @@ public:
     log_ = std::tmpfile();
     thread_ = std::thread([this] { firmware::run_emulator(options_, signals_, log_); });
     for (int i = 0; i < 6000; ++i) {  // up to 60 s for "listening"
-      std::fflush(log_);
-      std::rewind(log_);
-      char buf[512] = {};
-      const std::size_t n = std::fread(buf, 1, sizeof buf - 1, log_);
-      if (std::string(buf, n).find("listening") != std::string::npos) return;
+      if (log_text().find("listening") != std::string::npos) return;
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     FAIL("the native emulator did not start");
@@ -53,15 +49,36 @@ public:
     thread_.join();
     std::fclose(log_);
   }
-  /// Resets the MCU and returns once the emulator has done it (it clears the flag), at any speed.
+  /// Resets the MCU and returns once the emulator has done it (it logs each reset), at any speed.
   void reset_mcu() {
+    const auto count = [this] {
+      const std::string t = log_text();
+      int n = 0;
+      for (std::size_t at = t.find("MCU reset"); at != std::string::npos; at = t.find("MCU reset", at + 1)) ++n;
+      return n;
+    };
+    const int before = count();
     signals_.reset.store(true);
-    for (int i = 0; i < 6000 && signals_.reset.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    REQUIRE_FALSE(signals_.reset.load());
+    for (int i = 0; i < 6000 && count() == before; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    REQUIRE(count() == before + 1);
   }
   std::string device() const { return "unix:" + options_.socket; }
 
 private:
+  /// What the emulator has logged so far, read without moving the writer's file position.
+  std::string log_text() const {
+    std::fflush(log_);
+    std::string text;
+    char buf[4096];
+    for (off_t at = 0;;) {
+      const ssize_t n = ::pread(::fileno(log_), buf, sizeof buf, at);
+      if (n <= 0) break;
+      text.append(buf, static_cast<std::size_t>(n));
+      at += n;
+    }
+    return text;
+  }
+
   firmware::EmulatorOptions options_;
   firmware::EmulatorSignals signals_;
   std::FILE* log_ = nullptr;

@@ -62,6 +62,7 @@ void NativeMcu::serve(int fd, const std::atomic<bool>& stop) {
       const BoardInfo info = impl_->info;
       impl_ = std::make_unique<Impl>(info);
       impl_->fd = fd;
+      resets_done_.fetch_add(1);
     }
     pollfd p{fd, POLLIN, 0};
     const int r = ::poll(&p, 1, 1);

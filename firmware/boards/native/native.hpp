@@ -17,13 +17,15 @@ public:
   /// `stop` becomes true; the machine state survives into the next serve(). Honours reset().
   void serve(int fd, const std::atomic<bool>& stop);
   /// Asks for an MCU reset (power-on state, new boot nonce) at the next loop turn;
-  /// callable from another thread.
+  /// callable from another thread. resets_done() counts the resets that have happened.
   void reset() { reset_requested_.store(true); }
+  unsigned resets_done() const { return resets_done_.load(); }
 
 private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::atomic<bool> reset_requested_{false};
+  std::atomic<unsigned> resets_done_{0};
 };
 
 }  // namespace weave::firmware

@@ -257,7 +257,13 @@ public:
   int fd() const { return fd_; }
   void reset() {
     if (native_) {
+      // Done when it returns (the log's "MCU reset" then means it happened): the firmware's
+      // loop turns every millisecond.
+      const unsigned before = native_->resets_done();
       native_->reset();
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (native_->resets_done() == before && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
       return;
     }
     const char cmd[] = "system_reset\n";

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <string>
 #include <memory>
+#include <vector>
 #include <unistd.h>
 
 #include <fmt/core.h>
@@ -26,13 +27,46 @@ struct RunOptions : MachineOptions {
   std::string report;
   std::string journal;
   bool resume = false;
+  bool after_reset = false;
   bool yes = false;
   std::string log;
   bool quiet = false;
   bool verbose = false;
 };
 
+/// The whole command that continues this job with --resume (and --after-reset), every option
+/// that was given included, quoted for the shell: typed as printed, it works.
+std::string continue_command(const RunOptions& o, bool after_reset) {
+  std::vector<std::string> w{program_path(), "run", o.file, "--backend", o.backend};
+  auto opt = [&](const char* name, const std::string& value) {
+    if (!value.empty()) w.insert(w.end(), {name, value});
+  };
+  opt("--device", o.device);
+  if (o.baud != 115200) opt("--baud", std::to_string(o.baud));
+  opt("--pins", o.pins);
+  opt("--profile", o.profile);
+  if (o.machine_warps > 0) opt("--machine-warps", std::to_string(o.machine_warps));
+  if (o.speed != 0) opt("--speed", fmt::format("{}", o.speed));
+  opt("--state", o.state);
+  opt("--journal", o.journal);
+  w.push_back("--resume");
+  if (after_reset) w.push_back("--after-reset");
+  if (o.yes) w.push_back("--yes");
+  opt("--report", o.report);
+  opt("--log", o.log);
+  if (o.quiet) w.push_back("-q");
+  if (o.verbose) w.push_back("-v");
+  std::string line;
+  for (const auto& x : w) line += (line.empty() ? "" : " ") + shell_quote(x);
+  return line;
+}
+
 int run_job(const RunOptions& o) {
+  if (o.after_reset && !o.resume) {
+    fmt::print(stderr, "weave run: --after-reset continues a job after the machine's controller was reset: it needs "
+                       "--resume --journal FILE\n");
+    return bad_usage;
+  }
   if (o.resume && o.journal.empty()) {
     fmt::print(stderr, "weave run: --resume needs --journal FILE (the journal of the job to continue)\n");
     return bad_usage;
@@ -94,8 +128,16 @@ int run_job(const RunOptions& o) {
   ex.interrupts = &interrupts;
   if (log) log->write(fmt::format("{} {} on backend {} (machine `{}`, {} rows, {} warps)",
                                   o.resume ? "resume" : "start", o.file, o.backend, profile.name, job.rows, job.warps));
-  if (contents) ex.resume(*contents);
-  if (journal) journal->start();
+  if (contents) {
+    runtime::ResumeOptions ro;
+    ro.after_reset = o.after_reset;
+    ro.after_reset_command = continue_command(o, true);
+    ex.resume(*contents, ro);
+  }
+  if (journal) {
+    journal->start();
+    if (const std::string id = machine->boot_id(); !id.empty()) journal->machine(id);
+  }
 
   auto write_report = [&](const std::string& error) {
     if (!o.report.empty()) diag::write_file_atomic(o.report, runtime::report_json(ex, *machine, error));
@@ -107,7 +149,19 @@ int run_job(const RunOptions& o) {
     progress.finish();
     write_report(e.diagnostics().str());
     if (log) log->write("stopped on error: " + e.diagnostics().str());
-    throw;
+    if (!machine->was_reset()) throw;
+    // The controller lost the machine's state mid-job: say what happened and what to type.
+    e.diagnostics().print(stderr);
+    if (journal)
+      fmt::print(stderr,
+                 "weave run: the machine's controller was reset during the job: {} of {} rows are recorded in journal "
+                 "{}. Check the machine (the warps threaded and tensioned, the fabric held in the clamp, the "
+                 "shuttle's weft, nothing in the reed's way), then continue with:\n  {}\n",
+                 ex.rows_woven(), job.rows, o.journal, continue_command(o, true));
+    else
+      fmt::print(stderr, "weave run: the machine's controller was reset during the job; without --journal it cannot "
+                         "be continued: check the machine and run the job again from the start\n");
+    return bad_input;
   }
   progress.finish();
   write_report("");
@@ -116,7 +170,7 @@ int run_job(const RunOptions& o) {
     std::string why = ex.stop_reason();
     if (!op.refusal().empty()) why += ": " + op.refusal();
     fmt::print(stderr, "weave run: {}; {} of {} rows woven{}\n", why, ex.rows_woven(), job.rows,
-               journal ? fmt::format("; continue with --resume --journal {}", o.journal) : std::string());
+               journal ? fmt::format("; continue with:\n  {}", continue_command(o, false)) : std::string());
     if (log) log->write(why);
     if (log && !log->error().empty()) fmt::print(stderr, "weave run: {}\n", log->error());
     return bad_input;
@@ -145,6 +199,9 @@ void register_run(Registry& r) {
   app->add_option("--report", o->report, "write the run report (JSON) here")->type_name("R.json");
   app->add_option("--journal", o->journal, "record every command durably here (for --resume)")->type_name("FILE");
   app->add_flag("--resume", o->resume, "continue the job recorded in --journal after a crash or stop");
+  app->add_flag("--after-reset", o->after_reset,
+                "with --resume: the machine's controller was reset and the machine checked; reset and home it, give "
+                "it the journal's counts and go on (docs/runtime.md)");
   app->add_flag("-y,--yes", o->yes, "confirm W-code pauses automatically (logged); for unattended runs");
   app->add_option("--log", o->log, "append a timestamped line per command to this file")->type_name("FILE");
   CLI::Option* quiet = app->add_flag("-q,--quiet", o->quiet,

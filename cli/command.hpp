@@ -19,6 +19,12 @@ namespace weave::cli {
 /// Exit codes of every subcommand.
 enum Exit : int { ok = 0, bad_input = 1, bad_usage = 2, internal = 3 };
 
+/// The program as it was invoked (argv[0]), so that a printed command can be typed as is.
+std::string& program_path();
+
+/// `word` quoted for a POSIX shell when it needs to be (`it's` -> `'it'\''s'`).
+std::string shell_quote(const std::string& word);
+
 /// What a subcommand runs once its arguments are parsed; returns an exit code.
 /// It may throw diag::UserError (printed, exit 1) or diag::InternalError (exit 3).
 using Action = std::function<int()>;

@@ -31,6 +31,20 @@ const Action* Registry::selected() const {
   return nullptr;
 }
 
+std::string& program_path() {
+  static std::string path = "weave";
+  return path;
+}
+
+std::string shell_quote(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789_-+=.,/:@%^") == std::string::npos;
+  if (plain) return word;
+  std::string q = "'";
+  for (const char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 CLI::Validator speed_validator() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
@@ -78,7 +92,10 @@ OpenedMachine open_machine(const MachineOptions& m, const std::string& file, con
   out.profile = m.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(m.profile);
   runtime::MachineChoice choice;
   if (m.machine_warps > 0) choice.warps = m.machine_warps;
-  else if (m.profile.empty() && hal::default_warps(m.backend) > 0) choice.warps = hal::default_warps(m.backend);
+  else if (m.profile.empty() && hal::default_warps(m.backend) > 0) {
+    choice.warps = hal::default_warps(m.backend);
+    choice.source = fmt::format("the `{}` backend's own width", m.backend);
+  }
   choice.profile_fixed = !m.profile.empty();
   if (!file.empty())
     out.job = runtime::load_job_for_machine(file, out.profile, choice);
@@ -135,6 +152,7 @@ namespace {
 int run_main(int argc, char** argv) {
   using namespace weave;
   CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
+  if (argc > 0 && argv[0] && *argv[0]) cli::program_path() = argv[0];
   app.set_version_flag("--version", "weave 0.1.0");
   app.require_subcommand(1);
   cli::Registry registry(app);

@@ -16,6 +16,10 @@ void Machine::restore(const MachineState&) {
   throw diag::UserError(fmt::format("the `{}` backend cannot have its state set; use the simulator", backend_name()));
 }
 
+void Machine::adopt_counts(const MachineState&) {
+  throw diag::UserError(fmt::format("the `{}` backend cannot take over a job's counts after a reset", backend_name()));
+}
+
 const std::vector<BackendInfo>& backends() {
   static const std::vector<BackendInfo> list{
       {"sim", "simulator: full state model, timing and thread accounting (dry run)", true},

@@ -174,7 +174,94 @@ void Executor::seek(std::size_t step_index) {
   model_ = machine_.state();
 }
 
-void Executor::resume(const JournalContents& c) {
+hal::MachineState Executor::replay_done(std::size_t pos, int& rows, int& shed) const {
+  hal::MachineState s = hal::MachineState::power_up(machine_.state().warps);
+  rows = 0;
+  shed = -1;
+  for (std::size_t i = 0; i < pos && i < job_.steps.size(); ++i) {
+    const Step& st = job_.steps[i];
+    if (st.kind != Step::Kind::command) continue;
+    for (const auto& m : st.motions) {
+      const double dt = hal::clock_advance_s(s, m, machine_.profile());
+      s = hal::apply(std::move(s), m);
+      s.clock_s += dt;
+    }
+    if (st.op == wcode::Op::shuttle) {
+      ++rows;
+      shed = -1;
+    }
+    if (st.op == wcode::Op::lift) shed = st.row;
+  }
+  return s;
+}
+
+bool Executor::recover_after_reset(const JournalContents& c, const ResumeOptions& options, std::size_t pos, int rows,
+                                   const hal::MachineState& done, std::int64_t last_done_cmd,
+                                   hal::MachineState& reported) {
+  auto refuse = [&](const std::string& why) {
+    return diag::UserError(fmt::format("cannot resume from journal {}: {}",
+                                       journal_ ? journal_->path() : std::string("?"), why));
+  };
+  const std::string boot = machine_.boot_id();
+  const bool was_reset = pos > 0 && !c.boot_id.empty() && !boot.empty() && boot != c.boot_id;
+  const std::string next = pos < job_.steps.size() ? job_.steps[pos].where() : std::string("the end of the job");
+  if (!was_reset) {
+    if (options.after_reset)
+      throw refuse(boot.empty() || c.boot_id.empty()
+                       ? fmt::format("--after-reset is for a machine whose controller was reset, and the `{}` "
+                                     "backend has no controller session to compare; resume without --after-reset",
+                                     machine_.backend_name())
+                       : fmt::format("--after-reset: the machine was not reset since the job last ran on it (boot id "
+                                     "{} in both); resume without --after-reset",
+                                     boot));
+    return false;
+  }
+  if (!options.after_reset) {
+    const std::string command = options.after_reset_command.empty()
+                                    ? std::string("weave run ... --resume --after-reset")
+                                    : options.after_reset_command;
+    throw refuse(fmt::format(
+        "the machine's controller was reset since the job last ran on it (boot id {}, the journal's {}): it lost the "
+        "machine's position and its thread counts. {} of {} rows are woven{}. Check the machine: the warps threaded "
+        "and tensioned, the woven fabric held in the clamp, the shuttle's weft, nothing in the reed's way; then "
+        "continue with\n  {}\nwhich resets and homes the machine, gives it the journal's counts and goes on with "
+        "{}{}",
+        boot, c.boot_id, rows, job_.rows, c.in_flight ? fmt::format(" ({} was in flight)", job_.steps[pos].where()) : "",
+        command, next, c.in_flight ? " (done again from its first motion)" : ""));
+  }
+  // Re-home: the clock the machine counts for it is interruption time, as a stop's park is.
+  model_ = reported;
+  const hal::Side side = done.homed ? done.shuttle : hal::Side::left;
+  move(nullptr, hal::Motion::make_reset(), hal::MotionTag{}, "recovery after a reset");
+  move(nullptr, hal::Motion::make_home(side), hal::MotionTag{}, "recovery after a reset");
+  const double rehome_s = machine_.state().clock_s;
+  hal::MachineState counts = done;
+  counts.clock_s = done.clock_s + c.interruption_s + rehome_s;
+  counts.last = hal::MotionTag{};
+  if (last_done_cmd >= 0)
+    for (const Step& s : job_.steps)
+      if (static_cast<std::int64_t>(s.stmt) == last_done_cmd && !s.motions.empty())
+        counts.last = hal::MotionTag{last_done_cmd, static_cast<int>(s.motions.size()) - 1};
+  try {
+    machine_.adopt_counts(counts);
+  } catch (const hal::Fault& f) {
+    throw refuse(fmt::format("the machine did not take over the journal's counts: {}", f.what()));
+  }
+  if (journal_) {
+    if (c.in_flight) journal_->lost(*c.in_flight);
+    journal_->interruption(rehome_s);
+  }
+  reported = machine_.state();
+  model_ = reported;
+  if (reported.travels != done.travels || std::fabs(reported.clock_s - counts.clock_s) > 1e-5)
+    throw refuse(fmt::format("the machine reports {} and {:.6f} s after taking over the journal's {} and {:.6f} s",
+                             diag::count(reported.travels, "shuttle travel"), reported.clock_s,
+                             diag::count(done.travels, "shuttle travel"), counts.clock_s));
+  rehome_s_ = rehome_s;
+  return true;
+}
+
+void Executor::resume(const JournalContents& c, const ResumeOptions& options) {
   auto refuse = [&](const std::string& why) {
     return diag::UserError(fmt::format("cannot resume from journal {}: {}",
                                        journal_ ? journal_->path() : std::string("?"), why));
@@ -198,7 +285,7 @@ void Executor::resume(const JournalContents& c) {
   if (c.in_flight && (pos >= job_.steps.size() || job_.steps[pos].stmt != *c.in_flight))
     throw refuse(fmt::format("statement {} is in flight but the next step is another", *c.in_flight));
 
-  const hal::MachineState reported = machine_.state();
+  hal::MachineState reported = machine_.state();
   std::size_t from = 0;
   resume_ = ResumeInfo{};
   resume_.resumed = true;
@@ -208,7 +295,16 @@ void Executor::resume(const JournalContents& c) {
   std::int64_t last_done_cmd = -1;
   for (std::size_t i = 0; i < pos; ++i)
     if (job_.steps[i].kind == Step::Kind::command) last_done_cmd = static_cast<std::int64_t>(job_.steps[i].stmt);
-  if (c.in_flight) {
+  int rows = 0;
+  int shed = -1;
+  const hal::MachineState done_replay = replay_done(pos, rows, shed);
+  const bool recovered = recover_after_reset(c, options, pos, rows, done_replay, last_done_cmd, reported);
+  std::optional<std::size_t> in_flight = c.in_flight;
+  if (recovered && in_flight) {
+    resume_.in_flight = pos;
+    resume_.in_flight_action = "redone";
+    in_flight.reset();  // `lost` is journaled: the command begins again
+  } else if (in_flight) {
     const Step& s = job_.steps[pos];
     const auto k = static_cast<std::int64_t>(*c.in_flight);
     if (reported.last.stmt == k) {
@@ -230,20 +326,11 @@ void Executor::resume(const JournalContents& c) {
 
   // Replay what the journal says happened and compare the thread accounting with the
   // machine's: a state file from another run must not be silently continued.
-  hal::MachineState replay = hal::MachineState::power_up(reported.warps);
-  int rows = 0;
-  int shed = -1;
-  for (std::size_t i = 0; i <= pos && i < job_.steps.size(); ++i) {
-    const Step& s = job_.steps[i];
-    if (s.kind != Step::Kind::command) continue;
-    const std::size_t n = i < pos ? s.motions.size() : from;
-    for (std::size_t k = 0; k < n; ++k) replay = hal::apply(std::move(replay), s.motions[k]);
-    if (i < pos && s.op == wcode::Op::shuttle) {
-      ++rows;
-      shed = -1;
-    }
-    if (i < pos && s.op == wcode::Op::lift) shed = s.row;
-    if (i == pos && s.op == wcode::Op::lift && from == s.motions.size()) shed = s.row;
+  hal::MachineState replay = done_replay;
+  if (pos < job_.steps.size() && job_.steps[pos].kind == Step::Kind::command) {
+    const Step& s = job_.steps[pos];
+    for (std::size_t k = 0; k < from; ++k) replay = hal::apply(std::move(replay), s.motions[k]);
+    if (s.op == wcode::Op::lift && from == s.motions.size()) shed = s.row;
   }
   if (pos > 0) {
     for (std::size_t w = 0; w < replay.paid_out_mm.size() && w < reported.paid_out_mm.size(); ++w)
@@ -257,9 +344,9 @@ void Executor::resume(const JournalContents& c) {
                                diag::mm(reported.weft_mm), diag::count(reported.beatups, "beat-up"),
                                diag::mm(replay.weft_mm), replay.beatups));
   }
-  interruption_s_ = c.interruption_s;
+  interruption_s_ = c.interruption_s + rehome_s_;
   model_ = reported;
-  if (!c.in_flight && pos > 0 && reported.homed && !machine_.faulted() &&
+  if (!in_flight && pos > 0 && reported.homed && !machine_.faulted() &&
       (reported.platform != replay.platform || reported.solenoids != replay.solenoids)) {
     // Stopped at a safe point and parked: put the machine back in the pose the job left it
     // in (solenoids, platform), so the rest of the job takes exactly the machine time it
@@ -277,15 +364,25 @@ void Executor::resume(const JournalContents& c) {
     interruption_s_ += dt;
     if (journal_ && dt > 0) journal_->interruption(dt);
   }
+  if (recovered) {
+    if (auto d = divergence(replay, machine_.state()))
+      throw refuse(fmt::format("after homing it again the machine reports {}: it cannot be put back in the pose "
+                               "the job left it in",
+                               *d));
+    resume_.after_reset = true;
+  }
   pos_ = pos;
   resume_motion_ = from;
-  resume_begun_ = c.in_flight.has_value();
+  resume_begun_ = in_flight.has_value();
   rows_ = rows;
   shed_row_ = shed;
   resume_.rows_already_woven = rows;
   model_ = reported;
   std::string text = fmt::format("resumed after {} of {} steps ({} rows woven)", pos, job_.steps.size(), rows);
-  if (c.in_flight)
+  if (recovered)
+    text += fmt::format("; the machine was reset, homed again and given the journal's counts{}",
+                        c.in_flight ? fmt::format(": {} is done again", job_.steps[pos].where()) : std::string());
+  else if (c.in_flight)
     text += fmt::format("; {} was in flight with {} of {} motions done: {}", job_.steps[pos].where(), from,
                         job_.steps[pos].motions.size(), resume_.in_flight_action);
   emit(Event::Kind::resume, pos < job_.steps.size() ? &job_.steps[pos] : nullptr, text);

@@ -158,6 +158,13 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
       ++c.starts;
       continue;
     }
+    if (kind == "machine") {
+      const std::string_view id = sp == std::string_view::npos ? std::string_view() : b.substr(sp + 1);
+      if (id.empty() || id.size() > 64 || id.find_first_not_of("0123456789abcdef") != std::string_view::npos)
+        throw corrupt(i, "a `machine` record without a boot id in hex");
+      c.boot_id = std::string(id);
+      continue;
+    }
     auto idx = sp == std::string_view::npos ? std::nullopt : parse_index(b.substr(sp + 1));
     if (!idx) throw corrupt(i, "unknown record");
     if (kind == "interruption") {
@@ -173,6 +180,9 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
       if (c.in_flight != idx) throw corrupt(i, fmt::format("done {} without its begin", *idx));
       c.in_flight.reset();
       c.done.insert(*idx);
+    } else if (kind == "lost") {
+      if (c.in_flight != idx) throw corrupt(i, fmt::format("lost {} without its begin", *idx));
+      c.in_flight.reset();
     } else if (kind == "ack") {
       if (c.in_flight) throw corrupt(i, fmt::format("ack {} while {} is in flight", *idx, *c.in_flight));
       c.done.insert(*idx);

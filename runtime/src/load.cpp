@@ -45,8 +45,10 @@ Job load_job_for_machine(const std::string& path, hal::Profile& profile, const M
   wcode::CheckOptions opt;
   // A fixed profile is judged by plan() against its own width (with its own message);
   // otherwise the reader applies --machine-warps, or @machine, or the prototype's default.
-  if (choice.warps)
+  if (choice.warps) {
     opt.machine_warps = *choice.warps;
+    opt.machine_source = choice.source;
+  }
   else if (choice.profile_fixed)
     opt.check_width = false;
   wcode::CheckResult r = wcode::check_wcode(*src, opt);

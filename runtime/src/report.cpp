@@ -82,6 +82,7 @@ std::string report_json(const Executor& ex, const hal::Machine& machine, const s
     rj["steps_already_done"] = r.steps_already_done;
     rj["rows_already_woven"] = r.rows_already_woven;
     rj["torn_record_dropped"] = r.torn_tail;
+    rj["after_reset"] = r.after_reset;
     if (r.in_flight) {
       const Step& st = job.steps[*r.in_flight];
       rj["in_flight"] = {{"command", st.text}, {"line", st.line},           {"row", st.row},

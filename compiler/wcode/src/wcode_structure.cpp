@@ -22,7 +22,7 @@ public:
     WcodeSummary sum;
     if (options.machine_warps) {
       sum.machine_warps = *options.machine_warps;
-      sum.machine_source = "--machine-warps";
+      sum.machine_source = options.machine_source;
     } else if (!r_.machine_lines.empty()) {
       sum.machine_warps = r_.machine_lines.front().second;
       sum.machine_source = fmt::format("@machine at line {}", r_.machine_lines.front().first);

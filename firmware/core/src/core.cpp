@@ -150,6 +150,7 @@ void Core::handle(const Frame& f, uint64_t now_us) {
     case Type::status:
     case Type::counters:
     case Type::commit:
+    case Type::adopt:
       if (has_last_ && f.seq == last_seq_) {
         board_.send(last_reply_, last_reply_n_);  // a duplicate: re-ack, never re-execute
         return;
@@ -197,6 +198,26 @@ void Core::sequenced(const Frame& f, uint64_t now_us, Frame& reply) {
       if (!st_.configured) return nak(reply, Nak::not_configured);
       if (busy_) return nak(reply, Nak::busy);
       st_.last = t;
+      return put_ack(reply, st_.boot_nonce);
+    }
+    case Type::adopt: {
+      // Bookkeeping after a reset: only at rest, homed, with values a job can have.
+      Adopt a;
+      if (!get(f, a) || a.first + a.count > st_.pose.warps || a.weft_um < 0) return nak(reply, Nak::malformed);
+      for (int i = 0; i < a.count; ++i)
+        if (a.steps[i] < 0) return nak(reply, Nak::malformed);
+      if (!st_.configured) return nak(reply, Nak::not_configured);
+      if (busy_) return nak(reply, Nak::busy);
+      if (st_.pose.faulted) return nak(reply, Nak::faulted);
+      if (!st_.pose.homed) return nak(reply, Nak::refused, uint8_t(il::Refusal::not_homed));
+      for (int i = 0; i < a.count; ++i) paid_[a.first + i] = a.steps[i];
+      ++st_.counters_gen;
+      st_.last = a.last;
+      st_.motions = a.motions;
+      st_.clock_us = a.clock_us;
+      st_.weft_um = a.weft_um;
+      st_.travels = a.travels;
+      st_.beatups = a.beatups;
       return put_ack(reply, st_.boot_nonce);
     }
     case Type::motion: return motion(f, now_us, reply);

@@ -12,6 +12,7 @@
 #include <poll.h>
 #include <random>
 #include <sstream>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -210,9 +211,14 @@ public:
                                         "-serial", "chardev:mcu",
                                         "-monitor", "unix:" + monitor_path_ + ",server=on,wait=off",
                                         "-kernel", image_};
+    // QEMU dies with the emulator, even a SIGKILLed one (which runs no destructor): the kernel
+    // signals the child when this thread ends, and a parent gone before prctl() is caught by
+    // the getppid() check. Forked from the thread that lives as long as the process.
+    const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ < 0) throw sys_error("fork");
     if (pid_ == 0) {
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
       std::vector<char*> argv;
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);

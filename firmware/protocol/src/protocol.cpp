@@ -265,6 +265,34 @@ bool get(const Frame& f, CountersReq& m) {
   return f.type == Type::counters && r.done() && m.count <= kCountersPerFrame;
 }
 
+void put(Frame& f, const Adopt& m) {
+  Writer w = writer(f, Type::adopt);
+  put_tag(w, m.last);
+  w.u32(m.motions);
+  w.u64(m.clock_us);
+  w.i64(m.weft_um);
+  w.u32(m.travels);
+  w.u32(m.beatups);
+  w.u16(m.first);
+  w.u8(m.count);
+  for (int i = 0; i < m.count && i < kAdoptPerFrame; ++i) w.i32(m.steps[i]);
+  finish(f, w);
+}
+bool get(const Frame& f, Adopt& m) {
+  Reader r = reader(f);
+  m.last = get_tag(r);
+  m.motions = r.u32();
+  m.clock_us = r.u64();
+  m.weft_um = r.i64();
+  m.travels = r.u32();
+  m.beatups = r.u32();
+  m.first = r.u16();
+  m.count = r.u8();
+  if (!r.ok || m.count > kAdoptPerFrame) return false;
+  for (int i = 0; i < m.count; ++i) m.steps[i] = r.i32();
+  return f.type == Type::adopt && r.done();
+}
+
 void put(Frame& f, uint32_t nonce, const CountersReply& m) {
   Writer w = writer(f, Type::counters_reply);
   w.u32(nonce);

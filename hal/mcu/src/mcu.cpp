@@ -109,10 +109,12 @@ McuMachine::Reply McuMachine::transact(std::uint8_t type, const std::uint8_t* pa
                            0.125 * std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
               Reply reply{f};
               if (nonce_ != 0 && type != static_cast<std::uint8_t>(proto::Type::hello) && proto::reply_nonce(f, nonce) &&
-                  nonce != nonce_)
-                fail(fmt::format("the MCU was reset (boot nonce {:08x}, was {:08x}): it lost the machine's motion "
-                                 "state; check the machine, then reset and home it (W-code A)",
+                  nonce != nonce_) {
+                reset_seen_ = true;
+                fail(fmt::format("the MCU was reset (boot nonce {:08x}, was {:08x}): it lost the machine's position "
+                                 "and its thread counts",
                                  nonce, nonce_));
+              }
               return reply;
             }
             // Anything else is a stale duplicate of an earlier reply: ignore it.
@@ -230,10 +232,12 @@ void McuMachine::refresh() {
   Reply r = transact(static_cast<std::uint8_t>(proto::Type::status), nullptr, 0, true);
   proto::Status s;
   if (!proto::get(r.frame, s)) fail("malformed status reply from the MCU");
-  if (configured_ && !s.configured)
-    fail(fmt::format("the MCU was reset (it lost its configuration, boot nonce {:08x}): it lost the machine's motion "
-                     "state; check the machine, then reset and home it (W-code A)",
+  if (configured_ && !s.configured) {
+    reset_seen_ = true;
+    fail(fmt::format("the MCU was reset (it lost its configuration, boot nonce {:08x}): it lost the machine's "
+                     "position and its thread counts",
                      s.boot_nonce));
+  }
   absorb_status(&s);
 }
 
@@ -358,6 +362,44 @@ void McuMachine::reset() {
 void McuMachine::home(Side shuttle_side) { run(Motion::make_home(shuttle_side)); }
 
 void McuMachine::park() { run(Motion::make_park()); }
+
+std::string McuMachine::boot_id() const { return fmt::format("{:08x}", nonce_); }
+
+void McuMachine::adopt_counts(const MachineState& counts) {
+  if (!host_fault_.empty()) throw Fault(host_fault_);
+  // The counters are integers on the MCU: the host's record must be whole units of them.
+  auto units = [](double v, double per, const char* what) {
+    const double u = v * per;
+    if (!std::isfinite(u) || u < 0 || u > 9e15 || std::fabs(u - std::round(u)) > 1e-6 * std::max(1.0, std::fabs(u)))
+      throw diag::UserError(fmt::format("cannot give the MCU {} {:g}: not a whole number of its units", what, v));
+    return std::llround(u);
+  };
+  proto::Adopt a;
+  a.last = proto::Tag{static_cast<std::int32_t>(counts.last.stmt), static_cast<std::int16_t>(counts.last.motion)};
+  a.motions = static_cast<std::uint32_t>(counts.motions);
+  a.clock_us = static_cast<std::uint64_t>(std::llround(std::max(0.0, counts.clock_s) * 1e6));
+  a.weft_um = units(counts.weft_mm, 1000.0, "a weft length of mm");
+  a.travels = static_cast<std::uint32_t>(std::max(0, counts.travels));
+  a.beatups = static_cast<std::uint32_t>(std::max(0, counts.beatups));
+  const int n = state_.warps;
+  for (int first = 0; first < n; first += proto::kAdoptPerFrame) {
+    a.first = static_cast<std::uint16_t>(first);
+    a.count = static_cast<std::uint8_t>(std::min(proto::kAdoptPerFrame, n - first));
+    for (int i = 0; i < a.count; ++i) {
+      const auto w = static_cast<std::size_t>(first + i);
+      const double mm = w < counts.paid_out_mm.size() ? counts.paid_out_mm[w] : 0.0;
+      a.steps[i] = static_cast<std::int32_t>(units(mm, static_cast<double>(steps_per_mm_), "a paid-out length of mm"));
+    }
+    proto::Frame f;
+    proto::put(f, a);
+    Reply r = transact(static_cast<std::uint8_t>(proto::Type::adopt), f.payload, f.len, true);
+    std::uint32_t nonce = 0;
+    if (!proto::get_ack(r.frame, nonce))
+      fail("the MCU did not take over the job's counts (its firmware may predate protocol message `adopt`: update it)");
+  }
+  counters_known_ = false;
+  refresh();
+}
 
 void McuMachine::commit(const MotionTag& tag) {
   // The motion carried its tag, so the MCU normally has it already; otherwise record it.

@@ -60,6 +60,18 @@ public:
   /// state so that after a host crash the host can ask how far a command got. Blocks until
   /// durable (simulator: the --state file is replaced atomically and fsync'ed).
   virtual void commit(const MotionTag& tag) = 0;
+  /// Identifies the controller's power-on session (the MCU's boot nonce, in hex): it changes
+  /// when the controller is reset and so loses the machine's position and counts. Empty when
+  /// the backend has no such controller (the simulator keeps its state in its --state file).
+  virtual std::string boot_id() const { return {}; }
+  /// Whether the controller was reset during this session (the MCU's boot nonce changed, or
+  /// it reported itself unconfigured): the fault that follows cannot be resumed plainly.
+  virtual bool was_reset() const { return false; }
+  /// After a controller reset, once homed again: takes over the host's record of the job's
+  /// accounting (`paid_out_mm`, `weft_mm`, `travels`, `beatups`, `clock_s`, `motions`,
+  /// `last`; the pose is left alone), so the job continues with its counts. Not a motion;
+  /// blocks until the machine has it. Throws diag::UserError where the backend cannot.
+  virtual void adopt_counts(const MachineState& counts);
   /// Whether restore() can set this machine's whole state (a model can; real hardware cannot).
   virtual bool can_restore() const { return false; }
   /// Replaces the whole physical state (the REPL's `goto`); not a motion. Only when

@@ -52,6 +52,16 @@ struct ResumeInfo {
   int in_flight_motions_done = 0;         ///< motions of it the machine had completed
   std::string in_flight_action;           ///< "finished" (continued), "redone" (none had happened), "completed" (all had)
   bool torn_tail = false;
+  bool after_reset = false;               ///< the machine's controller had been reset: re-homed, counts carried over
+};
+
+/// How to resume.
+struct ResumeOptions {
+  /// The operator confirmed that the machine was checked after its controller was reset:
+  /// reset and home it, give it the journal's counts, continue (docs/runtime.md).
+  bool after_reset = false;
+  /// The command that continues after a reset, quoted in the refusal that asks for it.
+  std::string after_reset_command;
 };
 
 /// Executes `job` on `machine`, one step at a time, in order. Before every motion the
@@ -69,8 +79,13 @@ public:
 
   /// Positions the executor after what `contents` records, asking the machine how far an
   /// in-flight command got (its committed tag) and checking the machine's thread
-  /// accounting against the journal. Throws diag::UserError when they disagree.
-  void resume(const JournalContents& contents);
+  /// accounting against the journal. Throws diag::UserError when they disagree. A machine
+  /// whose controller was reset since the journal's last session (Machine::boot_id differs
+  /// from the journal's) is refused with what to check and `options.after_reset_command`;
+  /// with `options.after_reset` it is reset, homed on the job's shuttle side and given the
+  /// journal's counts (Machine::adopt_counts), its pose is restored, and the job goes on with
+  /// the first command not recorded done (the one in flight is done again).
+  void resume(const JournalContents& contents, const ResumeOptions& options = {});
 
   enum class Outcome { finished, rows_reached, paused, stopped };
   /// Runs until the job ends, `max_rows` more rows are woven (< 0: no limit), or the
@@ -109,6 +124,14 @@ private:
   void check(const Step* step, const hal::Motion& m, const std::string& where);
   void move(const Step* step, const hal::Motion& m, const hal::MotionTag& tag, const std::string& where);
   void stop_and_park(const std::string& why);
+  /// The machine as the journal's first `pos` steps leave it (clock included), and the rows
+  /// they weave and the row whose shed stands.
+  hal::MachineState replay_done(std::size_t pos, int& rows, int& shed) const;
+  /// The controller-reset check of resume(): refuses a reset machine unless the operator
+  /// confirmed; then resets, homes and gives it `done` (the journal's counts). Returns
+  /// whether it recovered; `reported` is then the machine's state after it.
+  bool recover_after_reset(const JournalContents& c, const ResumeOptions& options, std::size_t pos, int rows,
+                           const hal::MachineState& done, std::int64_t last_done_cmd, hal::MachineState& reported);
   void emit(Event::Kind kind, const Step* step, std::string text);
 
   const Job& job_;
@@ -125,6 +148,7 @@ private:
   ResumeInfo resume_;
   std::string stop_reason_;
   double interruption_s_ = 0;
+  double rehome_s_ = 0;  ///< machine time of re-homing after a controller reset (this resume)
 };
 
 }  // namespace weave::runtime

@@ -16,6 +16,8 @@ namespace weave::runtime {
 ///   done <stmt>                                                   (after its last motion)
 ///   ack <stmt>                                                    (an operator pause was confirmed)
 ///   interruption <us>                                             (machine time of a stop's park / a resume's restoring)
+///   machine <boot id>                                             (the controller's boot id in this session, e.g. the MCU's nonce)
+///   lost <stmt>                                                   (the in-flight command was lost in a controller reset: begun again)
 /// A torn last record (no newline, or a bad checksum on the last line) is a crash while
 /// appending and is dropped; a bad record followed by good ones is corruption: refused.
 /// create() writes the header atomically, so weave never leaves an empty journal: an empty
@@ -32,6 +34,7 @@ struct JournalContents {
   std::size_t good_bytes = 0;          ///< length of the valid prefix
   bool unstarted = false;              ///< no complete header: the job never started
   double interruption_s = 0;           ///< machine time of earlier interruptions (`interruption <us>` records)
+  std::string boot_id;                 ///< the last `machine` record: the controller the job last ran on ("" = none)
 };
 
 class Journal {
@@ -60,6 +63,10 @@ public:
   /// Machine time spent on an interruption (the park of a stop, the restoring on resume),
   /// in microseconds: not job time.
   void interruption(double seconds) { append("interruption " + std::to_string(static_cast<long long>(seconds * 1e6 + 0.5))); }
+  /// The controller's boot id for this session (Machine::boot_id), when it has one.
+  void machine(const std::string& boot_id) { append("machine " + boot_id); }
+  /// After a controller reset: the in-flight command `stmt` is void and will begin again.
+  void lost(std::size_t stmt) { append("lost " + std::to_string(stmt)); }
   const std::string& path() const { return path_; }
 
   /// The line `body|crc32=...\n` (exposed for tests that forge journals).

@@ -21,6 +21,7 @@ Job load_job(const std::string& path, const hal::Profile& profile, std::FILE* wa
 /// How `weave run`/`weave repl` choose the machine's width.
 struct MachineChoice {
   std::optional<int> warps;    ///< --machine-warps N: the machine has N warps (wins over everything)
+  std::string source = "--machine-warps";  ///< where `warps` came from (--machine-warps or the backend's own width)
   bool profile_fixed = false;  ///< --profile given: its `warps` is the machine's (a real machine's width)
 };
 

@@ -13,6 +13,8 @@ namespace weave::wcode {
 struct CheckOptions {
   /// Machine width in warps. Unset: `@machine warps=N` in the file, else the prototype's 100.
   std::optional<int> machine_warps;
+  /// Where `machine_warps` came from, for the message of a too wide file.
+  std::string machine_source = "--machine-warps";
   /// false: the caller judges the width against its own machine (runtime::plan with a
   /// fixed --profile), so the reader applies no width limit.
   bool check_width = true;

@@ -9,7 +9,7 @@
 
 namespace weave::firmware {
 
-inline constexpr uint8_t kFirmwareMajor = 1, kFirmwareMinor = 0, kFirmwarePatch = 0;
+inline constexpr uint8_t kFirmwareMajor = 1, kFirmwareMinor = 1, kFirmwarePatch = 0;
 
 struct BoardInfo {
   protocol::Board board = protocol::Board::native;

@@ -19,6 +19,7 @@ inline constexpr size_t kMaxFrame = 2 + 3 + kMaxPayload + 2;
 inline constexpr int kMaxWarps = 128;                ///< solenoid/shed bitmaps are 16 bytes
 inline constexpr int kBitmapBytes = kMaxWarps / 8;
 inline constexpr int kCountersPerFrame = 60;         ///< int32 beam counters per COUNTERS reply
+inline constexpr int kAdoptPerFrame = 50;            ///< int32 beam counters per ADOPT request
 
 /// Sequence numbers of sequenced frames run 0..0xFFFE and wrap; 0xFFFF marks out-of-band
 /// frames (hello, estop, emu_config) and their replies.
@@ -36,6 +37,7 @@ enum class Type : uint8_t {
   status = 0x04,     ///< sequenced: report the machine state (also the heartbeat)
   counters = 0x05,   ///< sequenced: read beam counters
   commit = 0x06,     ///< sequenced: record a MotionTag
+  adopt = 0x08,      ///< sequenced: after a reset and home, take over the host's job accounting
   estop = 0x07,      ///< out of band: stop every axis now and latch a fault
   emu_config = 0x20, ///< out of band, emulated boards only: speed factor
   hello_reply = 0x81,
@@ -206,6 +208,20 @@ struct CountersReply {
   int32_t steps[kCountersPerFrame] = {};
 };
 
+/// After an MCU reset and a new home, the job's accounting as the host recorded it: the
+/// counters, clock and last tag are set (not a motion); beams first..first+count-1 get
+/// `steps`. Sent in chunks of kAdoptPerFrame beams, each carrying the same totals.
+struct Adopt {
+  Tag last;
+  uint32_t motions = 0;
+  uint64_t clock_us = 0;
+  int64_t weft_um = 0;
+  uint32_t travels = 0, beatups = 0;
+  uint16_t first = 0;
+  uint8_t count = 0;
+  int32_t steps[kAdoptPerFrame] = {};
+};
+
 struct NakInfo {
   Nak why = Nak::bad_crc;
   uint16_t expected_seq = 0;
@@ -222,6 +238,7 @@ void put(Frame& f, const MotionCmd& m);
 void put(Frame& f, const Status& m);
 void put(Frame& f, const Tag& m);
 void put(Frame& f, const CountersReq& m);
+void put(Frame& f, const Adopt& m);
 void put(Frame& f, uint32_t nonce, const CountersReply& m);
 void put(Frame& f, uint32_t nonce, const NakInfo& m);
 void put_ack(Frame& f, uint32_t nonce);
@@ -233,6 +250,7 @@ bool get(const Frame& f, MotionCmd& m);
 bool get(const Frame& f, Status& m);
 bool get(const Frame& f, Tag& m);
 bool get(const Frame& f, CountersReq& m);
+bool get(const Frame& f, Adopt& m);
 bool get(const Frame& f, uint32_t& nonce, CountersReply& m);
 bool get(const Frame& f, uint32_t& nonce, NakInfo& m);
 bool get_ack(const Frame& f, uint32_t& nonce);

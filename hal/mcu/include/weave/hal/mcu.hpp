@@ -77,6 +77,10 @@ public:
   MachineState state() const override;
   void tag_next(const MotionTag& tag) override { next_tag_ = tag; }
   void commit(const MotionTag& tag) override;
+  std::string boot_id() const override;
+  bool was_reset() const override { return reset_seen_; }
+  /// The `adopt` frames (docs/protocol.md); the counts must be whole MCU units.
+  void adopt_counts(const MachineState& counts) override;
 
   /// Runs one motion on the MCU (used by the capability views).
   void run(const Motion& m);
@@ -108,6 +112,7 @@ private:
   bool counters_known_ = false;
   bool configured_ = false;  ///< this session configured the MCU (an unconfigured report = it was reset)
   std::string identity_;
+  bool reset_seen_ = false;  ///< the MCU was reset under this host
   std::string host_fault_;  ///< a fault seen by the host (link, reset), latched until reset()
   MachineState state_;
   bool state_busy_ = false;

@@ -6,6 +6,8 @@
 #include <memory>
 #include <unistd.h>
 
+#include <fmt/core.h>
+
 #include "command.hpp"
 #include "weave/hal/backends.hpp"
 #include "weave/diag/atomic_file.hpp"
@@ -22,6 +24,10 @@ struct ReplOptions : MachineOptions {
 };
 
 int run_repl_command(const ReplOptions& o) {
+  if (const std::string why = unused_option(o); !why.empty()) {
+    fmt::print(stderr, "weave repl: {}\n", why);
+    return bad_usage;
+  }
   OpenedMachine opened = open_machine(o, o.file);
   auto& machine = opened.machine;
   std::optional<runtime::Job> job = std::move(opened.job);

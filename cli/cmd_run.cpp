@@ -62,6 +62,10 @@ std::string continue_command(const RunOptions& o, bool after_reset) {
 }
 
 int run_job(const RunOptions& o) {
+  if (const std::string why = unused_option(o); !why.empty()) {
+    fmt::print(stderr, "weave run: {}\n", why);
+    return bad_usage;
+  }
   if (o.after_reset && !o.resume) {
     fmt::print(stderr, "weave run: --after-reset continues a job after the machine's controller was reset: it needs "
                        "--resume --journal FILE\n");
@@ -128,11 +132,30 @@ int run_job(const RunOptions& o) {
   ex.interrupts = &interrupts;
   if (log) log->write(fmt::format("{} {} on backend {} (machine `{}`, {} rows, {} warps)",
                                   o.resume ? "resume" : "start", o.file, o.backend, profile.name, job.rows, job.warps));
+  // The controller lost the machine's state mid-job: say what happened and what to type.
+  auto controller_reset = [&](const diag::UserError& e) {
+    e.diagnostics().print(stderr);
+    if (journal)
+      fmt::print(stderr,
+                 "weave run: the machine's controller was reset during the job: {} of {} rows are recorded in journal "
+                 "{}. Check the machine (the warps threaded and tensioned, the fabric held in the clamp, the "
+                 "shuttle's weft, nothing in the reed's way), then continue with:\n  {}\n",
+                 ex.rows_woven(), job.rows, o.journal, continue_command(o, true));
+    else
+      fmt::print(stderr, "weave run: the machine's controller was reset during the job; without --journal it cannot "
+                         "be continued: check the machine and run the job again from the start\n");
+    return bad_input;
+  };
   if (contents) {
     runtime::ResumeOptions ro;
     ro.after_reset = o.after_reset;
     ro.after_reset_command = continue_command(o, true);
-    ex.resume(*contents, ro);
+    try {
+      ex.resume(*contents, ro);
+    } catch (const diag::UserError& e) {
+      if (!machine->was_reset()) throw;
+      return controller_reset(e);
+    }
   }
   if (journal) {
     journal->start();
@@ -150,18 +173,7 @@ int run_job(const RunOptions& o) {
     write_report(e.diagnostics().str());
     if (log) log->write("stopped on error: " + e.diagnostics().str());
     if (!machine->was_reset()) throw;
-    // The controller lost the machine's state mid-job: say what happened and what to type.
-    e.diagnostics().print(stderr);
-    if (journal)
-      fmt::print(stderr,
-                 "weave run: the machine's controller was reset during the job: {} of {} rows are recorded in journal "
-                 "{}. Check the machine (the warps threaded and tensioned, the fabric held in the clamp, the "
-                 "shuttle's weft, nothing in the reed's way), then continue with:\n  {}\n",
-                 ex.rows_woven(), job.rows, o.journal, continue_command(o, true));
-    else
-      fmt::print(stderr, "weave run: the machine's controller was reset during the job; without --journal it cannot "
-                         "be continued: check the machine and run the job again from the start\n");
-    return bad_input;
+    return controller_reset(e);
   }
   progress.finish();
   write_report("");

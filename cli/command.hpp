@@ -53,7 +53,12 @@ struct MachineOptions {
   std::string device;      ///< mcu: unix:PATH or /dev/ttyXXX; gpio: gpiochip0 or virtual:TRACE.vcd
   int baud = 115200;       ///< mcu: serial rate
   std::string pins;        ///< gpio: pin map JSON
+  const CLI::App* app = nullptr;  ///< the subcommand the options were parsed by (which were given)
 };
+
+/// Why an option given on the command line is not used by the chosen backend (`--speed` on
+/// `mcu`, `--device` on `sim`, ...), or "" when every one is. The caller exits 2 with it.
+std::string unused_option(const MachineOptions& m);
 
 /// --speed X: 0 (as fast as possible) or kMinSpeed..kMaxSpeed times the real machine; the
 /// message names the range. Shared by run, repl and mcu-emulator.

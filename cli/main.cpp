@@ -65,7 +65,19 @@ CLI::Validator speed_validator() {
 }
 
 void add_machine_options(CLI::App* app, MachineOptions& m) {
-  app->add_option("--backend", m.backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
+  m.app = app;
+  std::string names;
+  for (const auto& b : hal::backends())
+    if (b.listed) names += fmt::format("{}{}", names.empty() ? "" : ", ", b.name);
+  app->add_option("--backend", m.backend, fmt::format("machine backend: {} (default sim)", names))
+      ->type_name("NAME")
+      ->check(CLI::Validator(
+          [names](std::string& v) -> std::string {
+            for (const auto& b : hal::backends())
+              if (b.listed && b.name == v) return "";
+            return fmt::format("unknown backend `{}`; the backends are {}", v, names);
+          },
+          "NAME"));
   app->add_option("--profile", m.profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
   app->add_option("--speed", m.speed, "sim, gpio virtual chip: play X times faster than the real machine, 0.001..1000000 (default 0: instantly)")
       ->check(speed_validator())
@@ -84,6 +96,33 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
       ->type_name("N");
   app->add_option("--pins", m.pins, "gpio: the rig's pin map (JSON, docs/gpio.md; default: the documented wiring)")
       ->type_name("PINS.json");
+}
+
+std::string unused_option(const MachineOptions& m) {
+  if (!m.app) return "";
+  const std::string& b = m.backend;
+  const bool socket = m.device.rfind("unix:", 0) == 0;
+  const bool virtual_chip = m.device.rfind("virtual:", 0) == 0;
+  struct Rule {
+    const char* flag;
+    bool unused;
+    const char* why;
+  };
+  const Rule rules[] = {
+      {"--speed", b == "mcu", "the machine sets its own pace (for the emulator: `weave mcu-emulator --speed X`)"},
+      {"--speed", b == "gpio" && !virtual_chip && !m.device.empty(),
+       "a GPIO chip moves at its pin map's step rates; --speed is for the simulator and the virtual chip"},
+      {"--state", b == "mcu", "the MCU keeps the machine's state itself; --state is the simulator's"},
+      {"--state", b == "gpio", "the GPIO bench rig keeps no state between runs; --state is the simulator's"},
+      {"--device", b == "sim", "the simulator drives no device; --device is for --backend mcu or gpio"},
+      {"--baud", b != "mcu", "it is the serial rate of --backend mcu --device /dev/ttyXXX"},
+      {"--baud", b == "mcu" && socket, "a unix: socket has no serial rate; --baud is for --device /dev/ttyXXX"},
+      {"--pins", b != "gpio", "it is the GPIO rig's pin map (--backend gpio)"},
+  };
+  for (const Rule& r : rules)
+    if (r.unused && m.app->count(r.flag) > 0)
+      return fmt::format("{} is not used by --backend {}: {}; leave it out", r.flag, b, r.why);
+  return "";
 }
 
 OpenedMachine open_machine(const MachineOptions& m, const std::string& file, const std::function<void()>& before_open) {

@@ -8,6 +8,7 @@ set(WEAVE_DIAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_text.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/terminal.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/numbers.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/crc32.cpp
 )
 # Exported so that tests/lang can build a sanitized copy of the front end (with its diagnostics).
 set(WEAVE_DIAG_SOURCES ${WEAVE_DIAG_SOURCES} CACHE INTERNAL "sources of weave::diag")

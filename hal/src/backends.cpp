@@ -58,7 +58,8 @@ std::unique_ptr<Machine> open_backend(std::string_view name, const Profile& prof
         "backend `{}` ({}) is not available in this build/stage of weave; use --backend sim", name, b.summary));
   }
   std::string known;
-  for (const auto& b : backends()) known += fmt::format("{}{}", known.empty() ? "" : ", ", b.name);
+  for (const auto& b : backends())
+    if (b.listed) known += fmt::format("{}{}", known.empty() ? "" : ", ", b.name);
   throw diag::UserError(fmt::format("unknown backend `{}` (known: {})", name, known));
 }
 

@@ -5,8 +5,10 @@
 
 #include <fmt/core.h>
 
+#include "weave/diag/crc32.hpp"
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/file_text.hpp"
+#include "weave/diag/numbers.hpp"
 
 namespace weave::hal {
 
@@ -47,6 +49,14 @@ WarpBits bits_from(const std::string& v, int warps) {
   return b;
 }
 
+constexpr double kMaxLengthMm = 1e9;  ///< a kilometre of thread, and more
+constexpr double kMaxClockS = 1e10;   ///< three centuries of machine time
+
+/// The checksum of a state's JSON text without its `checksum` key.
+std::string checksum_of(const nlohmann::ordered_json& body) {
+  return fmt::format("crc32:{:08x}", diag::crc32(body.dump(1)));
+}
+
 }  // namespace
 
 std::string to_json(const MachineState& s) {
@@ -71,11 +81,13 @@ std::string to_json(const MachineState& s) {
   j["clock_s"] = s.clock_s;
   j["motions"] = s.motions;
   j["last_tag"] = {{"stmt", s.last.stmt}, {"motion", s.last.motion}};
+  j["checksum"] = checksum_of(j);
   return j.dump(1) + "\n";
 }
 
 MachineState state_from_json(const std::string& text, const std::string& what) {
-  using nlohmann::json;
+  // Ordered, so that the checksum is taken over the keys in the order they were written.
+  using json = nlohmann::ordered_json;
   // Each key read by name, so that a problem names the key (never the JSON library's words).
   const auto field = [](const json& obj, const char* key, json::value_t type, const char* kind) -> const json& {
     const auto it = obj.find(key);
@@ -89,7 +101,13 @@ MachineState state_from_json(const std::string& text, const std::string& what) {
   };
   const auto str = [&](const json& o, const char* k) { return field(o, k, json::value_t::string, "a string").get<std::string>(); };
   const auto flag = [&](const json& o, const char* k) { return field(o, k, json::value_t::boolean, "true or false").get<bool>(); };
-  const auto real = [&](const json& o, const char* k) { return field(o, k, json::value_t::number_float, "a number").get<double>(); };
+  const auto real = [&](const json& o, const char* k, double lo, double hi, const char* unit) {
+    const double v = field(o, k, json::value_t::number_float, "a number").get<double>();
+    if (!(v >= lo && v <= hi))
+      throw std::invalid_argument(fmt::format("key `{}` must be a number {}..{} {}, not {}", k, diag::number(lo),
+                                              diag::number(hi), unit, diag::number(v)));
+    return v;
+  };
   const auto integer = [&](const json& o, const char* k, long long lo, long long hi) {
     const json& v = field(o, k, json::value_t::number_integer, "an integer");
     const long long n = v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(hi) ? hi + 1 : v.get<long long>();
@@ -124,17 +142,43 @@ MachineState state_from_json(const std::string& text, const std::string& what) {
     const json& paid = field(j, "paid_out_mm", json::value_t::array, "an array of numbers");
     for (const json& v : paid) {
       if (!v.is_number()) throw std::invalid_argument("key `paid_out_mm` must be an array of numbers");
-      s.paid_out_mm.push_back(v.get<double>());
+      const double mm = v.get<double>();
+      // A beam cannot pull back more than it paid out.
+      if (!(mm >= 0 && mm <= kMaxLengthMm))
+        throw std::invalid_argument(fmt::format("key `paid_out_mm` entry {} (warp {}) must be a number 0..{} mm, not {}",
+                                                s.paid_out_mm.size(), s.paid_out_mm.size() + 1,
+                                                diag::number(kMaxLengthMm), diag::number(mm)));
+      s.paid_out_mm.push_back(mm);
     }
     if (static_cast<int>(s.paid_out_mm.size()) != s.warps) throw std::invalid_argument("paid_out_mm needs one entry per warp");
-    s.weft_mm = real(j, "weft_mm");
+    s.weft_mm = real(j, "weft_mm", 0, kMaxLengthMm, "mm");
     s.travels = static_cast<int>(integer(j, "travels", 0, 2147483647));
     s.beatups = static_cast<int>(integer(j, "beatups", 0, 2147483647));
-    s.clock_s = real(j, "clock_s");
+    s.clock_s = real(j, "clock_s", 0, kMaxClockS, "s");
     s.motions = static_cast<std::uint64_t>(integer(j, "motions", 0, 9223372036854775807LL));
     const json& tag = field(j, "last_tag", json::value_t::object, "an object {\"stmt\": N, \"motion\": N}");
-    s.last.stmt = integer(tag, "stmt", -9223372036854775807LL, 9223372036854775807LL);
-    s.last.motion = static_cast<int>(integer(tag, "motion", -2147483647, 2147483647));
+    s.last.stmt = integer(tag, "stmt", -1, 9223372036854775807LL);
+    s.last.motion = static_cast<int>(integer(tag, "motion", -1, 2147483647));
+    if ((s.last.stmt < 0) != (s.last.motion < 0))
+      throw std::invalid_argument("key `last_tag` must have both `stmt` and `motion` -1 (no job motion) or both >= 0");
+    // What the motions allow together: the shed is the energised hooks with the platform up,
+    // none with it down; every travel and beat-up is a motion.
+    for (std::size_t i = 0; i < s.lifted.size(); ++i)
+      if (s.lifted[i] != (s.platform == Platform::up ? s.solenoids[i] : 0))
+        throw std::invalid_argument(fmt::format(
+            "key `lifted` must be {} with the platform {} (warp {} differs)",
+            s.platform == Platform::up ? "the energised `solenoids`" : "all 0", name(s.platform), i + 1));
+    if (static_cast<std::uint64_t>(s.travels) > s.motions || static_cast<std::uint64_t>(s.beatups) > s.motions)
+      throw std::invalid_argument(fmt::format("keys `travels` ({}) and `beatups` ({}) cannot exceed `motions` ({})",
+                                              s.travels, s.beatups, s.motions));
+    // Last: a value in range that was changed by hand is caught by the checksum.
+    const std::string sum = str(j, "checksum");
+    json body = j;
+    body.erase("checksum");
+    if (sum != checksum_of(body))
+      throw std::invalid_argument(fmt::format("key `checksum` ({}) does not match its contents ({}): the file was changed "
+                                              "after weave wrote it",
+                                              sum, checksum_of(body)));
     return s;
   } catch (const std::invalid_argument& e) {
     throw diag::UserError(what + ": not a valid machine state file: " + e.what() +

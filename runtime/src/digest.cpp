@@ -1,4 +1,4 @@
-// SHA-256 and CRC-32, written out because the journal must not depend on a crypto library.
+// SHA-256, written out because the journal must not depend on a crypto library (CRC-32 lives in diag).
 #include "weave/runtime/digest.hpp"
 
 #include <array>
@@ -72,21 +72,6 @@ std::string sha256_hex(std::string_view data) {
   std::string out;
   for (auto v : h) out += fmt::format("{:08x}", v);
   return out;
-}
-
-std::uint32_t crc32(std::string_view data) {
-  static const auto table = [] {
-    std::array<std::uint32_t, 256> t{};
-    for (std::uint32_t i = 0; i < 256; ++i) {
-      std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-      t[i] = c;
-    }
-    return t;
-  }();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (unsigned char ch : data) c = table[(c ^ ch) & 0xFF] ^ (c >> 8);
-  return c ^ 0xFFFFFFFFu;
 }
 
 }  // namespace weave::runtime

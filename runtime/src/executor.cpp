@@ -224,7 +224,7 @@ bool Executor::recover_after_reset(const JournalContents& c, const ResumeOptions
         "the machine's controller was reset since the job last ran on it (boot id {}, the journal's {}): it lost the "
         "machine's position and its thread counts. {} of {} rows are woven{}. Check the machine: the warps threaded "
         "and tensioned, the woven fabric held in the clamp, the shuttle's weft, nothing in the reed's way; then "
-        "continue with\n  {}\nwhich resets and homes the machine, gives it the journal's counts and goes on with "
+        "continue with:\n  {}\nwhich resets and homes the machine, gives it the journal's counts and goes on with "
         "{}{}",
         boot, c.boot_id, rows, job_.rows, c.in_flight ? fmt::format(" ({} was in flight)", job_.steps[pos].where()) : "",
         command, next, c.in_flight ? " (done again from its first motion)" : ""));
@@ -377,7 +377,7 @@ void Executor::resume(const JournalContents& c, const ResumeOptions& options) {
   rows_ = rows;
   shed_row_ = shed;
   resume_.rows_already_woven = rows;
-  model_ = reported;
+  model_ = machine_.state();  // after the restoring, if there was one
   std::string text = fmt::format("resumed after {} of {} steps ({} rows woven)", pos, job_.steps.size(), rows);
   if (recovered)
     text += fmt::format("; the machine was reset, homed again and given the journal's counts{}",

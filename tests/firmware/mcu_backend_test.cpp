@@ -12,6 +12,7 @@
 
 #include "data_path.hpp"
 #include "native.hpp"
+#include "native_emulator.hpp"
 #include "report_compare.hpp"
 #include "temp_dir.hpp"
 #include "weave/firmware/emulator.hpp"
@@ -28,40 +29,7 @@ using namespace weave;
 
 namespace {
 
-/// The emulator with the native firmware on a thread, for one test.
-class NativeEmulator {
-public:
-  explicit NativeEmulator(const std::string& socket, const std::string& faults = "", double speed = 0) {
-    options_.socket = socket;
-    options_.native = true;
-    options_.speed = speed;
-    if (!faults.empty()) options_.faults = firmware::parse_faults(faults);
-    log_ = std::tmpfile();
-    thread_ = std::thread([this] { firmware::run_emulator(options_, signals_, log_); });
-    for (int i = 0; i < 500; ++i) {  // up to 5 s for "listening"
-      std::fflush(log_);
-      std::rewind(log_);
-      char buf[512] = {};
-      const std::size_t n = std::fread(buf, 1, sizeof buf - 1, log_);
-      if (std::string(buf, n).find("listening") != std::string::npos) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    FAIL("the native emulator did not start");
-  }
-  ~NativeEmulator() {
-    signals_.stop.store(true);
-    thread_.join();
-    std::fclose(log_);
-  }
-  void reset_mcu() { signals_.reset.store(true); }
-  std::string device() const { return "unix:" + options_.socket; }
-
-private:
-  firmware::EmulatorOptions options_;
-  firmware::EmulatorSignals signals_;
-  std::FILE* log_ = nullptr;
-  std::thread thread_;
-};
+using test::NativeEmulator;
 
 class Yes final : public runtime::Operator {
 public:

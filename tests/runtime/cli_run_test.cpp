@@ -111,7 +111,7 @@ TEST_CASE("weave run: backends are chosen by name, mcu and gpio need --device", 
     CHECK_THAT(r.err, Catch::Contains("needs --device"));
   }
   const auto r = test::run({test::weave_exe(), "run", example("sample1"), "--backend", "tcp"}, dir.path().string());
-  CHECK(r.exit_code == 1);
+  CHECK(r.exit_code == 2);  // a usage error, refused before anything is read
   CHECK_THAT(r.err, Catch::Contains("unknown backend"));
 }
 

@@ -324,6 +324,7 @@ int run_emulator(const EmulatorOptions& o, EmulatorSignals& signals, std::FILE* 
   auto next_config = Clock::now();
   const auto give_up = Clock::now() + std::chrono::seconds(10);
   bool announced = false;
+  bool reset_pending = false;  ///< the MCU was reset and has not answered since
   int client = -1;
   while (!signals.stop.load()) {
     const auto now = Clock::now();
@@ -343,6 +344,7 @@ int run_emulator(const EmulatorOptions& o, EmulatorSignals& signals, std::FILE* 
       std::fprintf(log, "mcu-emulator: MCU reset\n");
       std::fflush(log);
       configured = false;
+      reset_pending = true;
       next_config = Clock::now() + std::chrono::milliseconds(50);
     }
     if (!mcu.alive()) throw std::runtime_error("the firmware (" + mcu.what() + ") exited");
@@ -364,6 +366,11 @@ int run_emulator(const EmulatorOptions& o, EmulatorSignals& signals, std::FILE* 
       for (ssize_t i = 0; i < n; ++i)
         if (to_host.feed(buf[i], client >= 0 ? o.faults : FaultSpec{}, rng, true)) configured = true;
       if (client < 0) to_host.queue.clear();
+      if (configured && reset_pending) {
+        std::fprintf(log, "mcu-emulator: MCU answers again after its reset\n");
+        std::fflush(log);
+        reset_pending = false;
+      }
     }
     if (r > 0 && (p[1].revents & POLLIN)) {
       const int c = ::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);

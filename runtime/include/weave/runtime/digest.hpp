@@ -5,11 +5,13 @@
 #include <string>
 #include <string_view>
 
+#include "weave/diag/crc32.hpp"
+
 namespace weave::runtime {
 
 /// Lower-case hex SHA-256 (FIPS 180-4) of `data`.
 std::string sha256_hex(std::string_view data);
-/// CRC-32 (IEEE 802.3, reflected, as zlib's crc32) of `data`.
-std::uint32_t crc32(std::string_view data);
+/// CRC-32 of each record (the one in diag, shared with the machine state file).
+using diag::crc32;
 
 }  // namespace weave::runtime

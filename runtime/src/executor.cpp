@@ -343,6 +343,15 @@ void Executor::resume(const JournalContents& c, const ResumeOptions& options) {
                                "in {}: the machine state does not belong to this job",
                                diag::mm(reported.weft_mm), diag::count(reported.beatups, "beat-up"),
                                diag::mm(replay.weft_mm), replay.beatups));
+    if (replay.travels != reported.travels)
+      throw refuse(fmt::format("the machine counts {} but the journal implies {}: the machine state does not belong "
+                               "to this job",
+                               diag::count(reported.travels, "shuttle travel"), replay.travels));
+    // The machine's clock only runs forward: it holds at least the job time the journal's steps took.
+    if (reported.clock_s + 1e-3 < done_replay.clock_s)
+      throw refuse(fmt::format("the machine's clock says {} s of machine time, less than the {} s the journal's "
+                               "steps take: the machine state does not belong to this job",
+                               diag::number(reported.clock_s), diag::number(done_replay.clock_s)));
   }
   interruption_s_ = c.interruption_s + rehome_s_;
   model_ = reported;

@@ -19,6 +19,8 @@ namespace weave::runtime {
 
 namespace {
 
+constexpr std::size_t kMaxInterruptionUs = 86400ull * 1000000;  ///< a day of machine time
+
 [[noreturn]] void os_fail(const std::string& what, const std::string& path) {
   throw diag::UserError(fmt::format("cannot {} journal {}: {}", what, path, std::strerror(errno)));
 }
@@ -126,6 +128,7 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
     c.torn_tail = true;
     return c;
   }
+  std::optional<std::size_t> last_done;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     auto body = checked_body(lines[i].second);
     if (!body) {
@@ -169,9 +172,17 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
     if (!idx) throw corrupt(i, "unknown record");
     if (kind == "interruption") {
       if (c.in_flight) throw corrupt(i, fmt::format("interruption while {} is in flight", *c.in_flight));
+      // One park, restoring or re-homing: seconds to minutes of machine time, never days.
+      if (*idx > kMaxInterruptionUs)
+        throw corrupt(i, fmt::format("interruption of {} s (one park or restoring takes at most {} s)",
+                                     static_cast<double>(*idx) / 1e6, kMaxInterruptionUs / 1000000));
       c.interruption_s += static_cast<double>(*idx) / 1e6;
       continue;
     }
+    // The job's commands run in order: every statement begun or acknowledged is past the last
+    // one done (resume() checks that they are steps of this job).
+    if (last_done && *idx <= *last_done && kind != "done" && kind != "lost" && !c.done.count(*idx))
+      throw corrupt(i, fmt::format("{} {} after statement {} was done: the job runs in order", kind, *idx, *last_done));
     if (kind == "begin") {
       if (c.in_flight) throw corrupt(i, fmt::format("begin {} while {} is in flight", *idx, *c.in_flight));
       if (c.done.count(*idx)) throw corrupt(i, fmt::format("begin {} after it was done", *idx));
@@ -180,12 +191,14 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
       if (c.in_flight != idx) throw corrupt(i, fmt::format("done {} without its begin", *idx));
       c.in_flight.reset();
       c.done.insert(*idx);
+      last_done = *idx;
     } else if (kind == "lost") {
       if (c.in_flight != idx) throw corrupt(i, fmt::format("lost {} without its begin", *idx));
       c.in_flight.reset();
     } else if (kind == "ack") {
       if (c.in_flight) throw corrupt(i, fmt::format("ack {} while {} is in flight", *idx, *c.in_flight));
       c.done.insert(*idx);
+      last_done = *idx;
     } else {
       throw corrupt(i, "unknown record");
     }

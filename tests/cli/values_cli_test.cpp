@@ -294,7 +294,7 @@ TEST_CASE("values cli: after a stop and --resume the progress never passes its t
   // Without --yes and without a terminal the run stops (and parks) at the first in-lay pause.
   const ProcessResult first = cli(dir, common);
   CHECK(first.exit_code == 1);
-  CHECK_THAT(first.err, Catch::Contains("continue with --resume"));
+  CHECK_THAT(first.err, Catch::Contains("continue with:\n  ") && Catch::Contains(" --resume"));
   std::vector<std::string> resume = common;
   resume.insert(resume.end(), {"--resume", "-y", "--report", dir.file("r.json")});
   const ProcessResult second = cli(dir, resume);

@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 #include <fmt/core.h>
 
+#include "command_line.hpp"
 #include "data_path.hpp"
 #include "process.hpp"
 #include "temp_dir.hpp"
@@ -99,38 +100,6 @@ inline std::string even_profile(const TempDir& dir, double s) {
     t += fmt::format("{}\"{}\": {}", t.empty() ? "" : ", ", k, k == std::string("beam_per_mm") ? s / 2 : s);
   diag::write_file_atomic(p, "{\"timings_s\": {" + t + "}}\n");
   return p;
-}
-
-/// The words of a command line as weave prints it (words separated by spaces, '...' quoted).
-inline std::vector<std::string> shell_words(const std::string& line) {
-  std::vector<std::string> words;
-  std::string w;
-  bool in_word = false, quoted = false;
-  for (const char c : line) {
-    if (quoted) {
-      if (c == '\'') quoted = false;
-      else w += c;
-    } else if (c == '\'') {
-      quoted = in_word = true;
-    } else if (c == ' ') {
-      if (in_word) words.push_back(w);
-      w.clear();
-      in_word = false;
-    } else {
-      w += c;
-      in_word = true;
-    }
-  }
-  if (in_word) words.push_back(w);
-  return words;
-}
-
-/// The command weave printed after "continue with:" (on the next line, indented), or "".
-inline std::string printed_command(const std::string& err) {
-  const std::size_t at = err.rfind("continue with:\n  ");
-  if (at == std::string::npos) return "";
-  const std::size_t from = at + std::string("continue with:\n  ").size();
-  return err.substr(from, err.find('\n', from) - from);
 }
 
 }  // namespace weave::test

@@ -373,7 +373,7 @@ TEST_CASE("outputs: SIGTERM and SIGHUP stop a run like Ctrl-C (parked, journaled
     CHECK(test::wait_exit(pid) == 1);
     const std::string err = slurp(dir.file("err" + tag));
     CHECK_THAT(err, Catch::Contains("weave run: stopped by the operator before row") &&
-                        Catch::Contains("continue with --resume --journal"));
+                        Catch::Contains("continue with:\n  ") && Catch::Contains(" --resume"));
     const std::string message = err.substr(err.find("weave run: stopped"));
     const std::string words = message.substr(0, message.find(" before"));
     if (sig == SIGINT) ctrl_c_message = words;

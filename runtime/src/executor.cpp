@@ -203,17 +203,19 @@ bool Executor::recover_after_reset(const JournalContents& c, const ResumeOptions
                                        journal_ ? journal_->path() : std::string("?"), why));
   };
   const std::string boot = machine_.boot_id();
-  const bool was_reset = pos > 0 && !c.boot_id.empty() && !boot.empty() && boot != c.boot_id;
+  // A journal from before boot ids were recorded: a controller that lost its home has been reset.
+  const bool was_reset =
+      pos > 0 && !boot.empty() && (c.boot_id.empty() ? !reported.homed && reported.motions == 0 : boot != c.boot_id);
   const std::string next = pos < job_.steps.size() ? job_.steps[pos].where() : std::string("the end of the job");
   if (!was_reset) {
     if (options.after_reset)
-      throw refuse(boot.empty() || c.boot_id.empty()
+      throw refuse(boot.empty()
                        ? fmt::format("--after-reset is for a machine whose controller was reset, and the `{}` "
                                      "backend has no controller session to compare; resume without --after-reset",
                                      machine_.backend_name())
                        : fmt::format("--after-reset: the machine was not reset since the job last ran on it (boot id "
-                                     "{} in both); resume without --after-reset",
-                                     boot));
+                                     "{}, the journal's {}); resume without --after-reset",
+                                     boot, c.boot_id.empty() ? std::string("none") : c.boot_id));
     return false;
   }
   if (!options.after_reset) {
@@ -226,7 +228,7 @@ bool Executor::recover_after_reset(const JournalContents& c, const ResumeOptions
         "and tensioned, the woven fabric held in the clamp, the shuttle's weft, nothing in the reed's way; then "
         "continue with:\n  {}\nwhich resets and homes the machine, gives it the journal's counts and goes on with "
         "{}{}",
-        boot, c.boot_id, rows, job_.rows, c.in_flight ? fmt::format(" ({} was in flight)", job_.steps[pos].where()) : "",
+        boot, c.boot_id.empty() ? std::string("none recorded") : c.boot_id, rows, job_.rows, c.in_flight ? fmt::format(" ({} was in flight)", job_.steps[pos].where()) : "",
         command, next, c.in_flight ? " (done again from its first motion)" : ""));
   }
   // Re-home: the clock the machine counts for it is interruption time, as a stop's park is.

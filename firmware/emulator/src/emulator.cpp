@@ -212,8 +212,9 @@ public:
                                         "-monitor", "unix:" + monitor_path_ + ",server=on,wait=off",
                                         "-kernel", image_};
     // QEMU dies with the emulator, even a SIGKILLed one (which runs no destructor): the kernel
-    // signals the child when this thread ends, and a parent gone before prctl() is caught by
-    // the getppid() check. Forked from the thread that lives as long as the process.
+    // signals the child when the forking thread ends (the one that owns this Mcu, so never
+    // earlier than the destructor would stop it), and a parent gone before prctl() is caught by
+    // the getppid() check.
     const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ < 0) throw sys_error("fork");

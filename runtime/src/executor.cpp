@@ -202,10 +202,12 @@ bool Executor::recover_after_reset(const JournalContents& c, const ResumeOptions
     return diag::UserError(fmt::format("cannot resume from journal {}: {}",
                                        journal_ ? journal_->path() : std::string("?"), why));
   };
+  // Nothing done yet (the reset came during A): A resets and homes the machine anyway.
+  if (pos == 0) return false;
   const std::string boot = machine_.boot_id();
   // A journal from before boot ids were recorded: a controller that lost its home has been reset.
   const bool was_reset =
-      pos > 0 && !boot.empty() && (c.boot_id.empty() ? !reported.homed && reported.motions == 0 : boot != c.boot_id);
+      !boot.empty() && (c.boot_id.empty() ? !reported.homed && reported.motions == 0 : boot != c.boot_id);
   const std::string next = pos < job_.steps.size() ? job_.steps[pos].where() : std::string("the end of the job");
   if (!was_reset) {
     if (options.after_reset)

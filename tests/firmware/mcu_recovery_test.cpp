@@ -159,3 +159,30 @@ TEST_CASE("mcu recovery: --after-reset on a machine that was not reset is refuse
   CHECK(plain.run() == runtime::Executor::Outcome::finished);
   CHECK(plain.rows_woven() == job.rows);
 }
+
+TEST_CASE("mcu recovery: a reset during A, continued as printed (--after-reset), weaves the whole job", "[mcu][reset]") {
+  test::TempDir dir("mcu-reset-a");
+  test::NativeEmulator emu(dir.file("s"));
+  hal::Profile profile = hal::Profile::prototype();
+  const runtime::Job job = runtime::load_job(test::data_path("acceptance/knit/sample1.wcode"), profile);
+  const std::string path = dir.file("job.journal");
+  Yes op;
+  {
+    hal::McuMachine mcu(profile, emu.device());
+    ResetBefore m(mcu, emu, hal::MotionTag{static_cast<std::int64_t>(job.steps.front().stmt), 1});  // before the home
+    auto journal = runtime::Journal::create(path, job.sha256, job.steps.size());
+    runtime::Executor ex(job, m, &journal, &op);
+    journal.start();
+    journal.machine(m.boot_id());
+    CHECK_THROWS_WITH(ex.run(), Catch::Contains("the MCU was reset"));
+  }
+  const auto contents = runtime::Journal::read(path, job.sha256, job.steps.size());
+  hal::McuMachine m(profile, emu.device());
+  auto journal = runtime::Journal::reopen(path, contents, job.sha256, job.steps.size());
+  runtime::ResumeOptions confirmed;
+  confirmed.after_reset = true;
+  runtime::Executor ex(job, m, &journal, &op);
+  ex.resume(contents, confirmed);  // nothing to carry over: A resets and homes anyway
+  REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
+  test::check_same_weaving(runtime::dry_run(job, profile).report, runtime::report_json(ex, m));
+}

@@ -19,6 +19,12 @@ namespace weave::cli {
 /// Exit codes of every subcommand.
 enum Exit : int { ok = 0, bad_input = 1, bad_usage = 2, internal = 3 };
 
+/// The program as it was invoked (argv[0]), so that a printed command can be typed as is.
+std::string& program_path();
+
+/// `word` quoted for a POSIX shell when it needs to be (`it's` -> `'it'\''s'`).
+std::string shell_quote(const std::string& word);
+
 /// What a subcommand runs once its arguments are parsed; returns an exit code.
 /// It may throw diag::UserError (printed, exit 1) or diag::InternalError (exit 3).
 using Action = std::function<int()>;
@@ -47,7 +53,12 @@ struct MachineOptions {
   std::string device;      ///< mcu: unix:PATH or /dev/ttyXXX; gpio: gpiochip0 or virtual:TRACE.vcd
   int baud = 115200;       ///< mcu: serial rate
   std::string pins;        ///< gpio: pin map JSON
+  const CLI::App* app = nullptr;  ///< the subcommand the options were parsed by (which were given)
 };
+
+/// Why an option given on the command line is not used by the chosen backend (`--speed` on
+/// `mcu`, `--device` on `sim`, ...), or "" when every one is. The caller exits 2 with it.
+std::string unused_option(const MachineOptions& m);
 
 /// --speed X: 0 (as fast as possible) or kMinSpeed..kMaxSpeed times the real machine; the
 /// message names the range. Shared by run, repl and mcu-emulator.

@@ -31,6 +31,20 @@ const Action* Registry::selected() const {
   return nullptr;
 }
 
+std::string& program_path() {
+  static std::string path = "weave";
+  return path;
+}
+
+std::string shell_quote(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                             "0123456789_-+=.,/:@%^") == std::string::npos;
+  if (plain) return word;
+  std::string q = "'";
+  for (const char c : word) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
 CLI::Validator speed_validator() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
@@ -51,7 +65,19 @@ CLI::Validator speed_validator() {
 }
 
 void add_machine_options(CLI::App* app, MachineOptions& m) {
-  app->add_option("--backend", m.backend, "machine backend: sim, mcu or gpio (default sim)")->type_name("NAME");
+  m.app = app;
+  std::string names;
+  for (const auto& b : hal::backends())
+    if (b.listed) names += fmt::format("{}{}", names.empty() ? "" : ", ", b.name);
+  app->add_option("--backend", m.backend, fmt::format("machine backend: {} (default sim)", names))
+      ->type_name("NAME")
+      ->check(CLI::Validator(
+          [names](std::string& v) -> std::string {
+            for (const auto& b : hal::backends())
+              if (b.listed && b.name == v) return "";
+            return fmt::format("unknown backend `{}`; the backends are {}", v, names);
+          },
+          "NAME"));
   app->add_option("--profile", m.profile, "machine profile JSON (default: the paper's prototype)")->type_name("FILE");
   app->add_option("--speed", m.speed, "sim, gpio virtual chip: play X times faster than the real machine, 0.001..1000000 (default 0: instantly)")
       ->check(speed_validator())
@@ -72,13 +98,43 @@ void add_machine_options(CLI::App* app, MachineOptions& m) {
       ->type_name("PINS.json");
 }
 
+std::string unused_option(const MachineOptions& m) {
+  if (!m.app) return "";
+  const std::string& b = m.backend;
+  const bool socket = m.device.rfind("unix:", 0) == 0;
+  const bool virtual_chip = m.device.rfind("virtual:", 0) == 0;
+  struct Rule {
+    const char* flag;
+    bool unused;
+    const char* why;
+  };
+  const Rule rules[] = {
+      {"--speed", b == "mcu", "the machine sets its own pace (for the emulator: `weave mcu-emulator --speed X`)"},
+      {"--speed", b == "gpio" && !virtual_chip && !m.device.empty(),
+       "a GPIO chip moves at its pin map's step rates; --speed is for the simulator and the virtual chip"},
+      {"--state", b == "mcu", "the MCU keeps the machine's state itself; --state is the simulator's"},
+      {"--state", b == "gpio", "the GPIO bench rig keeps no state between runs; --state is the simulator's"},
+      {"--device", b == "sim", "the simulator drives no device; --device is for --backend mcu or gpio"},
+      {"--baud", b != "mcu", "it is the serial rate of --backend mcu --device /dev/ttyXXX"},
+      {"--baud", b == "mcu" && socket, "a unix: socket has no serial rate; --baud is for --device /dev/ttyXXX"},
+      {"--pins", b != "gpio", "it is the GPIO rig's pin map (--backend gpio)"},
+  };
+  for (const Rule& r : rules)
+    if (r.unused && m.app->count(r.flag) > 0)
+      return fmt::format("{} is not used by --backend {}: {}; leave it out", r.flag, b, r.why);
+  return "";
+}
+
 OpenedMachine open_machine(const MachineOptions& m, const std::string& file, const std::function<void()>& before_open) {
   OpenedMachine out;
   if (!m.state.empty()) diag::check_output_path(m.state);  // rewritten on every motion: judged first
   out.profile = m.profile.empty() ? hal::Profile::prototype() : hal::Profile::load(m.profile);
   runtime::MachineChoice choice;
   if (m.machine_warps > 0) choice.warps = m.machine_warps;
-  else if (m.profile.empty() && hal::default_warps(m.backend) > 0) choice.warps = hal::default_warps(m.backend);
+  else if (m.profile.empty() && hal::default_warps(m.backend) > 0) {
+    choice.warps = hal::default_warps(m.backend);
+    choice.source = fmt::format("the `{}` backend's own width", m.backend);
+  }
   choice.profile_fixed = !m.profile.empty();
   if (!file.empty())
     out.job = runtime::load_job_for_machine(file, out.profile, choice);
@@ -135,6 +191,7 @@ namespace {
 int run_main(int argc, char** argv) {
   using namespace weave;
   CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
+  if (argc > 0 && argv[0] && *argv[0]) cli::program_path() = argv[0];
   app.set_version_flag("--version", "weave 0.1.0");
   app.require_subcommand(1);
   cli::Registry registry(app);

@@ -16,6 +16,10 @@ void Machine::restore(const MachineState&) {
   throw diag::UserError(fmt::format("the `{}` backend cannot have its state set; use the simulator", backend_name()));
 }
 
+void Machine::adopt_counts(const MachineState&) {
+  throw diag::UserError(fmt::format("the `{}` backend cannot take over a job's counts after a reset", backend_name()));
+}
+
 const std::vector<BackendInfo>& backends() {
   static const std::vector<BackendInfo> list{
       {"sim", "simulator: full state model, timing and thread accounting (dry run)", true},
@@ -54,7 +58,8 @@ std::unique_ptr<Machine> open_backend(std::string_view name, const Profile& prof
         "backend `{}` ({}) is not available in this build/stage of weave; use --backend sim", name, b.summary));
   }
   std::string known;
-  for (const auto& b : backends()) known += fmt::format("{}{}", known.empty() ? "" : ", ", b.name);
+  for (const auto& b : backends())
+    if (b.listed) known += fmt::format("{}{}", known.empty() ? "" : ", ", b.name);
   throw diag::UserError(fmt::format("unknown backend `{}` (known: {})", name, known));
 }
 

@@ -12,6 +12,7 @@
 
 #include "data_path.hpp"
 #include "native.hpp"
+#include "native_emulator.hpp"
 #include "report_compare.hpp"
 #include "temp_dir.hpp"
 #include "weave/firmware/emulator.hpp"
@@ -28,62 +29,7 @@ using namespace weave;
 
 namespace {
 
-/// The emulator with the native firmware on a thread, for one test.
-class NativeEmulator {
-public:
-  explicit NativeEmulator(const std::string& socket, const std::string& faults = "", double speed = 0) {
-    options_.socket = socket;
-    options_.native = true;
-    options_.speed = speed;
-    if (!faults.empty()) options_.faults = firmware::parse_faults(faults);
-    log_ = std::tmpfile();
-    thread_ = std::thread([this] { firmware::run_emulator(options_, signals_, log_); });
-    for (int i = 0; i < 6000; ++i) {  // up to 60 s for "listening"
-      if (log_text().find("listening") != std::string::npos) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    FAIL("the native emulator did not start");
-  }
-  ~NativeEmulator() {
-    signals_.stop.store(true);
-    thread_.join();
-    std::fclose(log_);
-  }
-  /// Resets the MCU and returns once the emulator has done it (it logs each reset), at any speed.
-  void reset_mcu() {
-    const auto count = [this] {
-      const std::string t = log_text();
-      int n = 0;
-      for (std::size_t at = t.find("MCU reset"); at != std::string::npos; at = t.find("MCU reset", at + 1)) ++n;
-      return n;
-    };
-    const int before = count();
-    signals_.reset.store(true);
-    for (int i = 0; i < 6000 && count() == before; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    REQUIRE(count() == before + 1);
-  }
-  std::string device() const { return "unix:" + options_.socket; }
-
-private:
-  /// What the emulator has logged so far, read without moving the writer's file position.
-  std::string log_text() const {
-    std::fflush(log_);
-    std::string text;
-    char buf[4096];
-    for (off_t at = 0;;) {
-      const ssize_t n = ::pread(::fileno(log_), buf, sizeof buf, at);
-      if (n <= 0) break;
-      text.append(buf, static_cast<std::size_t>(n));
-      at += n;
-    }
-    return text;
-  }
-
-  firmware::EmulatorOptions options_;
-  firmware::EmulatorSignals signals_;
-  std::FILE* log_ = nullptr;
-  std::thread thread_;
-};
+using test::NativeEmulator;
 
 class Yes final : public runtime::Operator {
 public:
@@ -150,7 +96,7 @@ TEST_CASE("mcu backend: e-stop latches on the MCU and an MCU reset is reported, 
   CHECK_THROWS_WITH(m.jacquard().move_platform(hal::Platform::down), Catch::Contains("emergency stop"));
   m.reset();
   m.home(hal::Side::left);
-  emu.reset_mcu();
+  emu.reset_mcu_and_wait();  // the next frame reaches the rebooted firmware, at any speed
   CHECK_THROWS_WITH(m.jacquard().move_platform(hal::Platform::down), Catch::Contains("the MCU was reset"));
   CHECK(m.faulted());
   // reset() starts a new session with the rebooted MCU.

@@ -11,6 +11,7 @@
 
 #include "data_path.hpp"
 #include "process.hpp"
+#include "qemu_support.hpp"
 #include "report_compare.hpp"
 #include "temp_dir.hpp"
 
@@ -18,69 +19,11 @@ using namespace weave;
 
 namespace {
 
-bool have_qemu() {
-  const char* path = std::getenv("PATH");
-  std::string p = path ? path : "";
-  std::size_t start = 0;
-  while (start <= p.size()) {
-    const std::size_t end = p.find(':', start);
-    const std::string dir = p.substr(start, end == std::string::npos ? std::string::npos : end - start);
-    if (!dir.empty() && ::access((dir + "/qemu-system-arm").c_str(), X_OK) == 0) return true;
-    if (end == std::string::npos) break;
-    start = end + 1;
-  }
-  return false;
-}
+using Emulator = test::QemuEmulator;
+using test::even_profile;
+using test::require_qemu;
 
-/// Fails the test case where qemu-system-arm is absent or the image was not built.
-void require_qemu() {
-  if (!have_qemu()) FAIL("qemu-system-arm is not installed: run scripts/bootstrap (the end-to-end tests under QEMU need it)");
-#ifndef WEAVE_QEMU_IMAGE
-  FAIL("qemu-system-arm is installed but the qemu board's image was not built (arm-none-eabi-gcc missing: run "
-       "scripts/bootstrap and reconfigure)");
-#endif
-}
-
-std::string read(const std::string& path) {
-  std::string s;
-  diag::read_file_if_exists(path, s);
-  return s;
-}
-
-/// `weave mcu-emulator` under QEMU as a child process, stopped with SIGTERM.
-class Emulator {
-public:
-  Emulator(const test::TempDir& dir, std::vector<std::string> extra = {}) : log_(dir.file("emulator.err")) {
-    socket_ = dir.file("mcu.sock");
-    std::vector<std::string> args{test::weave_exe(), "mcu-emulator", "--socket", socket_};
-    args.insert(args.end(), extra.begin(), extra.end());
-    pid_ = test::spawn(args, dir.file("emulator.out"), log_);
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-    while (read(log_).find("listening on") == std::string::npos) {
-      int status = 0;
-      if (::waitpid(pid_, &status, WNOHANG) == pid_) {
-        pid_ = -1;
-        FAIL("mcu-emulator exited: " << read(log_));
-      }
-      if (std::chrono::steady_clock::now() > until) FAIL("mcu-emulator did not listen within 60 s: " << read(log_));
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-  }
-  ~Emulator() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGTERM);
-      test::wait_exit(pid_);
-    }
-  }
-  std::string device() const { return "unix:" + socket_; }
-  void reset_mcu() const { ::kill(pid_, SIGUSR1); }
-  std::string log() const { return read(log_); }
-
-private:
-  std::string log_;
-  std::string socket_;
-  pid_t pid_ = -1;
-};
+std::string read(const std::string& path) { return test::read_text(path); }
 
 std::string sim_report(const test::TempDir& dir, const std::string& job) {
   const std::string r = dir.file("sim.json");
@@ -95,17 +38,6 @@ std::vector<std::string> mcu_run(const Emulator& emu, const std::string& job, co
                              "--report", report};
   a.insert(a.end(), extra.begin(), extra.end());
   return a;
-}
-
-/// A profile whose every motion takes `s` seconds (so that a paced run is always moving).
-std::string even_profile(const test::TempDir& dir, double s) {
-  const std::string p = dir.file("profile.json");
-  std::string t;
-  for (const char* k : {"reset", "home", "park", "platform", "solenoids", "beam_per_mm", "reed_to_middle",
-                        "reed_under_clamp", "reed_back", "blade", "limiters", "clamp", "shuttle_travel"})
-    t += fmt::format("{}\"{}\": {}", t.empty() ? "" : ", ", k, k == std::string("beam_per_mm") ? s / 2 : s);
-  diag::write_file_atomic(p, "{\"timings_s\": {" + t + "}}\n");
-  return p;
 }
 
 std::string repl_status(const test::TempDir& dir, const Emulator& emu) {

@@ -12,6 +12,7 @@
 #include <poll.h>
 #include <random>
 #include <sstream>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -210,9 +211,15 @@ public:
                                         "-serial", "chardev:mcu",
                                         "-monitor", "unix:" + monitor_path_ + ",server=on,wait=off",
                                         "-kernel", image_};
+    // QEMU dies with the emulator, even a SIGKILLed one (which runs no destructor): the kernel
+    // signals the child when the forking thread ends (the one that owns this Mcu, so never
+    // earlier than the destructor would stop it), and a parent gone before prctl() is caught by
+    // the getppid() check.
+    const pid_t parent = ::getpid();
     pid_ = ::fork();
     if (pid_ < 0) throw sys_error("fork");
     if (pid_ == 0) {
+      if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) ::_exit(127);
       std::vector<char*> argv;
       for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
       argv.push_back(nullptr);
@@ -324,6 +331,7 @@ int run_emulator(const EmulatorOptions& o, EmulatorSignals& signals, std::FILE* 
   auto next_config = Clock::now();
   const auto give_up = Clock::now() + std::chrono::seconds(10);
   bool announced = false;
+  bool reset_pending = false;  ///< the MCU was reset and has not answered since
   int client = -1;
   while (!signals.stop.load()) {
     const auto now = Clock::now();
@@ -343,6 +351,7 @@ int run_emulator(const EmulatorOptions& o, EmulatorSignals& signals, std::FILE* 
       std::fprintf(log, "mcu-emulator: MCU reset\n");
       std::fflush(log);
       configured = false;
+      reset_pending = true;
       next_config = Clock::now() + std::chrono::milliseconds(50);
     }
     if (!mcu.alive()) throw std::runtime_error("the firmware (" + mcu.what() + ") exited");
@@ -364,6 +373,11 @@ int run_emulator(const EmulatorOptions& o, EmulatorSignals& signals, std::FILE* 
       for (ssize_t i = 0; i < n; ++i)
         if (to_host.feed(buf[i], client >= 0 ? o.faults : FaultSpec{}, rng, true)) configured = true;
       if (client < 0) to_host.queue.clear();
+      if (configured && reset_pending) {
+        std::fprintf(log, "mcu-emulator: MCU answers again after its reset\n");
+        std::fflush(log);
+        reset_pending = false;
+      }
     }
     if (r > 0 && (p[1].revents & POLLIN)) {
       const int c = ::accept4(listen_fd, nullptr, nullptr, SOCK_CLOEXEC);

@@ -89,11 +89,13 @@ TEST_CASE("qemu: 20 MCU resets at random rows, each followed by the command weav
                              dir.path());
   REQUIRE(sim.exit_code == 0);
   // The resets land once the journal records these many commands done: 20 distinct points
-  // drawn from the job's rows (3 commands a row), the last a few commands before the end.
+  // drawn from the job's rows (3 commands a row), the last 10 rows before the end, so that the
+  // host (20 ms or more for each motion that moves, a dozen a row) is still weaving when it is frozen, however
+  // late this test's poll comes round.
   const std::size_t commands = 2 + 3 * 32;
   std::mt19937 rng(2512);
   std::set<std::size_t> points;
-  std::uniform_int_distribution<std::size_t> pick(2, commands - 6);
+  std::uniform_int_distribution<std::size_t> pick(2, commands - 30);
   while (points.size() < 20) points.insert(pick(rng));
 
   std::vector<std::string> command{test::weave_exe(), "run", job, "--backend", "mcu", "--device", emu.device(),

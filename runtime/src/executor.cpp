@@ -230,8 +230,9 @@ bool Executor::recover_after_reset(const JournalContents& c, const ResumeOptions
         "and tensioned, the woven fabric held in the clamp, the shuttle's weft, nothing in the reed's way; then "
         "continue with:\n  {}\nwhich resets and homes the machine, gives it the journal's counts and goes on with "
         "{}{}",
-        boot, c.boot_id.empty() ? std::string("none recorded") : c.boot_id, rows, job_.rows, c.in_flight ? fmt::format(" ({} was in flight)", job_.steps[pos].where()) : "",
-        command, next, c.in_flight ? " (done again from its first motion)" : ""));
+        boot, c.boot_id.empty() ? std::string("none recorded") : c.boot_id, rows, job_.rows,
+        c.in_flight ? fmt::format(" ({} was in flight)", job_.steps[pos].where()) : std::string(), command, next,
+        c.in_flight ? " (done again from its first motion)" : ""));
   }
   // Re-home: the clock the machine counts for it is interruption time, as a stop's park is.
   model_ = reported;

@@ -223,3 +223,88 @@ TEST_CASE("mcu backend: an e-stop frame lost on the wire is sent again until the
     m.home(hal::Side::left);
   }
 }
+
+TEST_CASE("mcu backend: an MCU that comes back from a reset already configured is caught by its boot nonce", "[mcu]") {
+  // The real firmware behind a relay that sees the host's frames. After the MCU's reset the
+  // relay replays the host's own configuration to it (as a controller that restores its
+  // configuration after a brown-out would be), so the MCU answers the next motion normally:
+  // only the new boot nonce in the reply tells the host that the machine's state was lost.
+  test::TempDir dir("mcu-nonce");
+  const std::string path = dir.file("s");
+  const int srv = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+  REQUIRE(::bind(srv, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  REQUIRE(::listen(srv, 1) == 0);
+  int sv[2];
+  REQUIRE(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv) == 0);
+  firmware::NativeMcu mcu;
+  std::atomic<bool> stop{false};
+  std::thread board([&] { mcu.serve(sv[1], stop); });
+  std::atomic<bool> inject{false}, injected{false};
+  std::thread relay([&] {
+    pollfd l{srv, POLLIN, 0};
+    while (!stop.load() && ::poll(&l, 1, 20) <= 0) {
+    }
+    if (stop.load()) return;
+    const int host = ::accept(srv, nullptr, nullptr);
+    protocol::Parser from_host;
+    protocol::Frame config;
+    bool have_config = false;
+    uint16_t last_seq = 0;
+    uint8_t buf[512];
+    while (!stop.load()) {
+      if (inject.exchange(false) && have_config) {
+        // The host's configuration again, under the number of its last frame: the MCU (which
+        // after a reset takes any number) then expects the host's next one.
+        config.seq = last_seq;
+        uint8_t out[protocol::kMaxFrame];
+        const size_t n = protocol::encode(config, out);
+        REQUIRE(::write(sv[0], out, n) == static_cast<ssize_t>(n));
+        injected.store(true);
+      }
+      pollfd p[2] = {{host, POLLIN, 0}, {sv[0], POLLIN, 0}};
+      if (::poll(p, 2, 5) <= 0) continue;
+      if (p[0].revents & POLLIN) {
+        const ssize_t n = ::read(host, buf, sizeof buf);
+        if (n <= 0) break;
+        for (ssize_t i = 0; i < n; ++i)
+          if (from_host.feed(buf[i]) == protocol::Parser::Result::frame) {
+            const protocol::Frame& f = from_host.frame();
+            if (f.seq != protocol::kOutOfBand) last_seq = f.seq;
+            if (f.type == protocol::Type::config) config = f, have_config = true;
+          }
+        REQUIRE(::write(sv[0], buf, static_cast<size_t>(n)) == n);
+      }
+      if (p[1].revents & POLLIN) {
+        const ssize_t n = ::read(sv[0], buf, sizeof buf);
+        if (n <= 0) break;
+        REQUIRE(::write(host, buf, static_cast<size_t>(n)) == n);  // a duplicate reply the host ignores as stale
+      }
+    }
+    ::close(host);
+  });
+  {
+    hal::McuMachine m(hal::Profile::prototype(), "unix:" + path);
+    m.reset();
+    m.home(hal::Side::left);
+    const unsigned before = mcu.resets_done();
+    mcu.reset();
+    for (int i = 0; i < 10000 && mcu.resets_done() == before; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    REQUIRE(mcu.resets_done() == before + 1);
+    inject.store(true);
+    for (int i = 0; i < 10000 && !injected.load(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    REQUIRE(injected.load());
+    // Its ack reaches the host as a stale duplicate, ignored; the config precedes the motion on the wire.
+    CHECK_THROWS_WITH(m.jacquard().move_platform(hal::Platform::down),
+                      Catch::Contains("the MCU was reset") && Catch::Contains("boot nonce"));
+    CHECK(m.faulted());
+  }
+  stop.store(true);
+  relay.join();
+  board.join();
+  ::close(sv[0]);
+  ::close(sv[1]);
+  ::close(srv);
+}

@@ -8,6 +8,8 @@ add_executable(weave
   cmd_repl.cpp
   cmd_mcu_emulator.cpp
   cmd_export.cpp
+  cmd_fmt.cpp
+  unified_diff.cpp
   json_summary.cpp
 )
 target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@ add_subdirectory(recipe)
 set(WEAVE_LANG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/builder.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/parse.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/format.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze_imports.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze_units.cpp

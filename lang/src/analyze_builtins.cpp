@@ -1,6 +1,9 @@
 // Analyzer: calls to the stdlib's built-in surfaces and sources, bound to their declared parameters.
 #include "analyzer.hpp"
 
+#include <algorithm>
+#include <string_view>
+
 namespace weave::lang::analysis {
 
 std::map<std::string, const Value*> Analyzer::bind(const Unit& u, const Value& call, const Builtin& b) {
@@ -54,6 +57,13 @@ const Builtin& Analyzer::builtin(const Unit& u, const Value& v, const char* kind
     fail(u, v.pos, fmt::format("unknown {} `{}`{}{}", kind, v.text, suggestion(v.text, names),
                                list.empty() ? "" : " (the " + std::string(kind) + "s are " + list + ")"));
   }
+  // A declaration the compiler cannot make is refused where it is declared; its uses stop here.
+  const bool makeable = std::string_view(kind) == "surface"
+                            ? find_surface(v.text) != nullptr
+                            : std::find(source_names().begin(), source_names().end(), v.text) != source_names().end();
+  if (!makeable)
+    fail(u, v.pos, fmt::format("the compiler has no built-in {} `{}`: its `builtin {}` declaration is refused", kind,
+                               v.text, kind));
   return it->second;
 }
 
@@ -64,7 +74,7 @@ Surface Analyzer::surface(const Unit& u, const Value& v) {
   s.function = v.text;
   s.where = loc(u, v.pos);
   const SurfaceInfo* info = find_surface(v.text);
-  WEAVE_ASSERT(info, "built-in surface missing from the catalogue (checked at its declaration)");
+  WEAVE_ASSERT(info, "built-in surface missing from the catalogue (checked in builtin())");
   s.kind = info->kind;
   double scale = 1, unit_mm = 1;
   for (const auto& p : b.decl->params) {

@@ -225,12 +225,17 @@ void Analyzer::check_surface_declaration(const std::string& name, const Builtin&
                                           b.unit->src->path(), name, declared, name, known));
 }
 
+const std::vector<std::string>& source_names() {
+  static const std::vector<std::string> names{"plane", "polyline", "boundary", "point"};
+  return names;
+}
+
 void Analyzer::resolve_definitions() {
   for (const auto& [name, d] : material_decls) resolve_material(name);
   for (const auto& [name, d] : machine_decls) resolve_machine(name);
   // Built-in declarations must name something the compiler can make.
   static const std::vector<std::string> surfaces = surface_names();
-  static const std::vector<std::string> sources{"plane", "polyline", "boundary", "point"};
+  const std::vector<std::string>& sources = source_names();
   static const std::vector<std::string> types{"length", "angle", "number", "direction", "position", "positions", "string",
                                               "unit"};
   for (const auto& [name, b] : builtins) {

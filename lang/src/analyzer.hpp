@@ -121,6 +121,9 @@ struct Builtin {
   const Unit* unit = nullptr;
 };
 
+/// The geodesic sources the compiler can make (a `builtin source` must name one).
+const std::vector<std::string>& source_names();
+
 struct Analyzer {
   LoadOptions options;
   std::string stdlib;

@@ -2,3 +2,6 @@
 weave_test(test_cli_values
   SOURCES values_cli_test.cpp
   LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)
+weave_test(test_cli_fmt
+  SOURCES fmt_cli_test.cpp
+  LIBS weave::diag)

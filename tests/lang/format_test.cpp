@@ -228,3 +228,17 @@ TEST_CASE("format: a file with a syntax error is refused at the error's place, n
   CHECK(lang::format_recipe(source("empty.weave", "")) == "");
   CHECK(lang::format_recipe(source("c.weave", "\xEF\xBB\xBF  # only a comment  \r\n\r\n")) == "# only a comment\n");
 }
+
+TEST_CASE("format: the examples in docs/language.md's Style section are laid out as weave fmt lays them out", "[format][docs]") {
+  const std::string doc = test::slurp(test::source_path("docs/language.md"));
+  const std::size_t from = doc.find("\n## Style\n");
+  REQUIRE(from != std::string::npos);
+  const std::string section = doc.substr(from, doc.find("\n## ", from + 1) - from);
+  int examples = 0;
+  for (std::size_t at = 0; (at = section.find("```weave\n", at)) != std::string::npos; ++examples) {
+    at += 9;
+    const std::string text = section.substr(at, section.find("```\n", at) - at);
+    CHECK(lang::format_recipe(source("docs/language.md", text)) == text);
+  }
+  CHECK(examples >= 1);
+}

@@ -1,6 +1,6 @@
 # Tests of weave::lang: grammar, analysis, the corpus of broken recipes, docs examples, `weave compile` and the formatter.
 weave_test(test_lang
-  SOURCES grammar_test.cpp analyze_test.cpp corpus_test.cpp compile_test.cpp docs_test.cpp values_test.cpp format_test.cpp
+  SOURCES grammar_test.cpp analyze_test.cpp corpus_test.cpp compile_test.cpp docs_test.cpp values_test.cpp format_test.cpp editors_test.cpp
   LIBS weave::lang weave::pipeline taocpp::pegtl)
 
 # The corpus again, through a copy of the front end built with AddressSanitizer and

@@ -192,6 +192,7 @@ struct Doc {
   std::string text;     // text; line: what it is when flat (" " or "")
   bool comment = false; // text that does not count for fitting (a trailing comment)
   bool must_break = false;
+  int fill = -1;        // line in a filled group: the width of what follows up to the next line
   std::vector<Doc> kids;
 };
 
@@ -286,10 +287,22 @@ Doc group_doc(const Node& g) {
   if (!cur.nodes.empty()) settle(true);
   else for (auto& c : cur.leading) closing.push_back(std::move(c));
 
+  // A broken list of plain numbers and ranges (warp numbers, coordinates) is filled: as many
+  // a line as fit, rather than one a line.
+  const bool numbers = !any_comment && std::all_of(elems.begin(), elems.end(), [](const Elem& e) {
+    return !e.nodes.empty() && std::all_of(e.nodes.begin(), e.nodes.end(), [](const Node& n) {
+      return n.tok.kind == Token::Kind::number || n.tok.is("..");
+    });
+  });
   Doc body;
   body.kind = Doc::Kind::nest;
   for (std::size_t e = 0; e < elems.size(); ++e) {
     body.kids.push_back(line(e == 0 ? "" : " "));
+    if (numbers && e > 0) {
+      std::string next;
+      for (const Node& n : elems[e].nodes) next += n.tok.text;
+      body.kids.back().fill = static_cast<int>(next.size()) + (e + 1 < elems.size() ? 1 : 0);
+    }
     for (const auto& c : elems[e].leading) {
       body.kids.push_back(text(c));
       body.kids.push_back(line(""));
@@ -339,7 +352,10 @@ public:
           col_ += static_cast<int>(x.text.size());
           break;
         case Doc::Kind::line:
-          if (c.broken) {
+          if (c.broken && x.fill >= 0 && col_ + 1 + x.fill <= kFormatWidth) {
+            out_ += ' ';
+            ++col_;
+          } else if (c.broken) {
             out_ += '\n';
             out_.append(static_cast<std::size_t>(c.indent), ' ');
             col_ = c.indent;

@@ -196,6 +196,9 @@ TEST_CASE("format: long calls and lists break one element a line, inner ones onl
   }
   CHECK_THAT(got, Catch::Contains("  source = plane(\n    normal = [1, 0, 0],\n"));
   CHECK_THAT(got, Catch::Contains("  stitch = [2 mm, 1 mm] by [3 mm, 4 mm]\n"));
+  // Plain numbers fill their lines.
+  CHECK_THAT(got, Catch::Contains("  warp[\n    1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12,"));
+  CHECK_THAT(got, Catch::Contains("      [1000.5, 2000.5, 3000.5],\n      [4000.5, 5000.5, 6000.5],\n"));
 }
 
 TEST_CASE("format: trailing comments line up within a run of one-line statements", "[format]") {

@@ -137,7 +137,10 @@ public:
         ++i_;
         continue;
       }
+      const std::size_t before = i_;
       out.push_back(unit());
+      // Only text the parser accepted gets here, so every unit consumes a token.
+      if (i_ == before) throw diag::InternalError(fmt::format("weave fmt: no statement at `{}` (a bug)", tok.text));
     }
     return out;
   }

@@ -58,7 +58,7 @@ void register_fmt(Registry& r) {
                         [o] { return run_fmt(*o); });
   app->add_option("FILE", o->files, "recipes to format ('-' = stdin, formatted to stdout)")
       ->required()
-      ->type_name("FILE...");
+      ->type_name("FILE");
   app->add_flag("--check", o->check,
                 "change nothing; list the files that would change and exit 1 if there is one");
   app->add_flag("--diff", o->diff, "change nothing; print what would change as a unified diff (exit 0 unless --check)");

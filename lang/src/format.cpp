@@ -228,18 +228,37 @@ std::string gap(const Node& a, const Node& b, bool in_group, bool first) {
 
 Doc group_doc(const Node& g);
 
-// Nodes of one element (no commas, no comments) side by side.
-void append_run(std::vector<Doc>& out, const std::vector<Node>& nodes, bool in_group) {
-  for (std::size_t k = 0; k < nodes.size(); ++k) {
-    if (k > 0) {
+std::string trailing(const std::string& comment) { return "  " + comment; }
+
+// Nodes of one element (no commas) side by side, from `from` on. A comment among them (only
+// possible after an argument's `=`) ends its line, and the rest of the element continues on
+// the next line, indented.
+void append_run(std::vector<Doc>& out, const std::vector<Node>& nodes, bool in_group, std::size_t from = 0) {
+  for (std::size_t k = from; k < nodes.size(); ++k) {
+    if (nodes[k].tok.comment()) {
+      Doc rest;
+      rest.kind = Doc::Kind::nest;
+      std::size_t j = k;
+      for (; j < nodes.size() && nodes[j].tok.comment(); ++j) {
+        if (j == k && !nodes[j].tok.own_line()) {
+          rest.kids.push_back(text(trailing(nodes[j].tok.text), true));
+        } else {
+          rest.kids.push_back(line(""));
+          rest.kids.push_back(text(nodes[j].tok.text));
+        }
+      }
+      rest.kids.push_back(line(""));
+      append_run(rest.kids, nodes, in_group, j);
+      out.push_back(std::move(rest));
+      return;
+    }
+    if (k > from) {
       const std::string g = gap(nodes[k - 1], nodes[k], in_group, k == 1);
       if (!g.empty()) out.push_back(text(g));
     }
     out.push_back(nodes[k].group ? group_doc(nodes[k]) : text(nodes[k].tok.text));
   }
 }
-
-std::string trailing(const std::string& comment) { return "  " + comment; }
 
 Doc group_doc(const Node& g) {
   struct Elem {
@@ -281,8 +300,8 @@ Doc group_doc(const Node& g) {
     } else if (k.tok.is(",")) {
       settle(false);
     } else {
-      // A comment inside an element (after `key =`) goes on its own line above the element.
-      for (const Token* p : pending) cur.leading.push_back(p->text);
+      // A comment inside an element (after `key =`) stays there.
+      for (const Token* p : pending) cur.nodes.push_back(Node{*p, false, "", {}});
       pending.clear();
       cur.nodes.push_back(k);
     }

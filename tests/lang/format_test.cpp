@@ -52,6 +52,7 @@ std::string tree(const diag::SourcePtr& src) {
 struct Comment {
   std::string text;
   bool own_line;
+  bool after_comma;  // the line holds only a `,` before it
 };
 
 // The comments of a file in order, and whether each is alone on its line (a `#` in a string is text).
@@ -70,8 +71,9 @@ std::vector<Comment> comments(const std::string& text) {
       const std::size_t end = text.find('\n', i);
       std::string body = text.substr(i, end == std::string::npos ? std::string::npos : end - i);
       while (!body.empty() && (body.back() == ' ' || body.back() == '\r' || body.back() == '\t')) body.pop_back();
-      const bool alone = text.find_first_not_of(" \t\xEF\xBB\xBF", line_start) == i;
-      out.push_back({body, alone});
+      const std::size_t code = text.find_first_not_of(" \t\xEF\xBB\xBF", line_start);
+      const bool comma = text[code] == ',' && text.find_first_not_of(" \t", code + 1) == i;
+      out.push_back({body, code == i, comma});
       i = end == std::string::npos ? text.size() : end - 1;
     }
   }
@@ -133,8 +135,12 @@ TEST_CASE("format: every .weave file in the repository formats once, to the same
     const auto before = comments(src->text()), after = comments(once);
     REQUIRE(after.size() == before.size());
     for (std::size_t k = 0; k < before.size(); ++k) {
+      INFO(before[k].text);
       CHECK(after[k].text == before[k].text);
-      if (before[k].own_line) CHECK(after[k].own_line);  // a comment alone on its line stays alone
+      // Alone on its line or after code, as written; a comment after a comma that begins a
+      // line is alone once the comma has moved up to its element.
+      if (!before[k].after_comma) CHECK(after[k].own_line == before[k].own_line);
+      else CHECK(after[k].own_line);
     }
     ++formatted;
   }
@@ -184,6 +190,10 @@ TEST_CASE("format: comments in every place they may stand are kept where they we
   CHECK_THAT(got, Catch::Contains("  reed_pitch = 2 mm\n  description ="));
   CHECK_THAT(got, Catch::Contains("  inlay red after rows 40, 80..90\n"));
   CHECK_THAT(got, Catch::Contains("piece empty {}\n"));
+  // Between an argument's `=` and its value: the value continues on the next line.
+  CHECK_THAT(got, Catch::Contains("    radius =  # between key and value\n      46 mm\n"));
+  CHECK_THAT(got, Catch::Contains("    radius =\n      # own line between key and value\n      46 mm\n"));
+  CHECK_THAT(got, Catch::Contains("    normal = [1, 0, 0],  # after a value\n    # after a comma that begins a line\n"));
 }
 
 TEST_CASE("format: long calls and lists break one element a line, inner ones only when they must", "[format]") {

@@ -16,7 +16,8 @@ inline constexpr int kFormatWidth = 100;
 /// statement per line, single spaces around `=` and `by`, `2 mm`, calls and lists on one
 /// line when they fit and one element a line when not, trailing comments aligned within a
 /// run of lines, one blank line around every block. Every comment is kept, on its own line
-/// or at the end of its line as written. The result parses to the same syntax tree (checked:
+/// or at the end of its line as written (a comment after a `,` that begins a line is then
+/// alone on its line: the comma moves up). The result parses to the same syntax tree (checked:
 /// a difference is an InternalError) and formatting it again gives it back unchanged.
 /// Throws diag::UserError with the parser's located diagnostics when the file has a
 /// syntax error; the file's text is never touched.

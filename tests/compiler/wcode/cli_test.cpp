@@ -221,8 +221,9 @@ TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
 
 TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 2", "[cli]") {
   Scratch s;
-  const std::string want =
-      "weave: unknown command `bogus`; commands: knit2wcode, check, compile, run, repl, mcu-emulator, export (see weave --help)\n";
+  // Every subcommand, in the order weave registers them.
+  const std::string commands = "knit2wcode, check, compile, run, repl, mcu-emulator, export, fmt";
+  const std::string want = "weave: unknown command `bogus`; commands: " + commands + " (see weave --help)\n";
   Run r = run_weave(s, "bogus");
   CHECK(r.code == 2);
   CHECK(r.out.empty());
@@ -234,8 +235,7 @@ TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 
   // No subcommand at all: the list of commands, exit 2; real commands still work.
   Run none = run_weave(s, "");
   CHECK(none.code == 2);
-  CHECK(none.err ==
-        "weave: a command is required; commands: knit2wcode, check, compile, run, repl, mcu-emulator, export (see weave --help)\n");
+  CHECK(none.err == "weave: a command is required; commands: " + commands + " (see weave --help)\n");
   CHECK(run_weave(s, "check --help").code == 0);
   CHECK(run_weave(s, "--version").code == 0);
 }

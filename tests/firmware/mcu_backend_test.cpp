@@ -31,6 +31,17 @@ namespace {
 
 using test::NativeEmulator;
 
+/// A listening unix socket at `path`, for a stand-in MCU that the host connects to.
+int listen_unix(const std::string& path) {
+  const int srv = ::socket(AF_UNIX, SOCK_STREAM, 0);
+  sockaddr_un a{};
+  a.sun_family = AF_UNIX;
+  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
+  REQUIRE(::bind(srv, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  REQUIRE(::listen(srv, 4) == 0);
+  return srv;
+}
+
 class Yes final : public runtime::Operator {
 public:
   Decision confirm_pause(const runtime::Step&) override { return Decision::resume; }
@@ -153,12 +164,7 @@ TEST_CASE("mcu backend: a serial device in raw mode (a pseudo-terminal to the na
 TEST_CASE("mcu backend: an MCU answering random frames is refused, never trusted", "[mcu][fuzz]") {
   test::TempDir dir("mcu-fuzz");
   const std::string path = dir.file("s");
-  const int srv = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  sockaddr_un a{};
-  a.sun_family = AF_UNIX;
-  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
-  REQUIRE(::bind(srv, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  REQUIRE(::listen(srv, 4) == 0);
+  const int srv = listen_unix(path);
   std::atomic<bool> stop{false};
   std::thread fake([&] {
     std::mt19937 rng(5);
@@ -231,12 +237,7 @@ TEST_CASE("mcu backend: an MCU that comes back from a reset already configured i
   // only the new boot nonce in the reply tells the host that the machine's state was lost.
   test::TempDir dir("mcu-nonce");
   const std::string path = dir.file("s");
-  const int srv = ::socket(AF_UNIX, SOCK_STREAM, 0);
-  sockaddr_un a{};
-  a.sun_family = AF_UNIX;
-  std::snprintf(a.sun_path, sizeof a.sun_path, "%s", path.c_str());
-  REQUIRE(::bind(srv, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
-  REQUIRE(::listen(srv, 1) == 0);
+  const int srv = listen_unix(path);
   int sv[2];
   REQUIRE(::socketpair(AF_UNIX, SOCK_STREAM, 0, sv) == 0);
   firmware::NativeMcu mcu;

@@ -6,10 +6,10 @@
 
 #include "command.hpp"
 #include "json_summary.hpp"
+#include "weave/diag/diagnostics.hpp"
 #include "weave/diag/numbers.hpp"
 #include "weave/runtime/report.hpp"
 #include "weave/runtime/load.hpp"
-#include "weave/diag/load_source.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
 namespace weave::cli {
@@ -46,7 +46,7 @@ nlohmann::ordered_json check_json(const std::string& file, bool ok, const wcode:
 }
 
 int run_check(const CheckCliOptions& o) {
-  auto src = diag::load_source(o.file);
+  auto src = diag::SourceFile::load(o.file, diag::InputKind::wcode);
   wcode::CheckOptions opt;
   if (o.machine_warps > 0) opt.machine_warps = o.machine_warps;
   wcode::CheckResult r = wcode::check_wcode(*src, opt);

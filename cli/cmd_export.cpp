@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "weave/diag/diagnostics.hpp"
 #include "weave/exports/exports.hpp"
 #include "weave/exports/jacquard.hpp"
 #include "weave/runtime/plan.hpp"
@@ -14,7 +15,6 @@
 #include "weave/diag/atomic_file.hpp"
 #include "weave/wcode/knit_rules.hpp"
 #include "weave/wcode/knit_text.hpp"
-#include "weave/diag/load_source.hpp"
 #include "weave/wcode/map_image.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 #include "weave/wcode/weaving_map.hpp"
@@ -65,7 +65,7 @@ void add_knit(exports::PageInput& in, const std::string& path, bool given, diag:
 }
 
 void add_report_file(exports::PageInput& in, const std::string& path, bool given, diag::Diagnostics& warnings) {
-  auto src = diag::load_source(path);
+  auto src = diag::SourceFile::load(path, diag::InputKind::report);
   nlohmann::ordered_json j = nlohmann::ordered_json::parse(src->text(), nullptr, false);
   try {
     if (j.is_discarded()) throw diag::UserError(fmt::format("{}: error: not a compile report: it is not valid JSON", path));
@@ -80,7 +80,7 @@ void add_report_file(exports::PageInput& in, const std::string& path, bool given
 }
 
 int run_export(const ExportCliOptions& o) {
-  auto src = diag::load_source(o.file);
+  auto src = diag::SourceFile::load(o.file, diag::InputKind::wcode);
   wcode::CheckOptions check;
   if (o.machine_warps > 0) check.machine_warps = o.machine_warps;
   wcode::CheckResult checked = wcode::check_wcode(*src, check);

@@ -2,10 +2,10 @@
 set(WEAVE_DIAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/diagnostics.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/suggest.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/src/load_source.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/atomic_file.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_lock.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_text.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/read_input.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/terminal.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/numbers.cpp
 )

@@ -130,6 +130,12 @@ std::string parent_of(std::string path) {
   return path;
 }
 
+// Whether `path` itself is a symbolic link (dangling or not).
+bool is_link(const std::string& path) {
+  struct stat st {};
+  return ::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
+}
+
 }  // namespace
 
 std::string resolve_links(const std::string& given) {
@@ -163,6 +169,8 @@ std::string resolve_links(const std::string& given) {
 void check_output_path(const std::string& given, bool create_folders, bool append) {
   if (given.empty()) fail(given, ENOENT);
   const std::string path = resolve_links(given);
+  // Folders are created along the path as given, never where a link points.
+  if (path != given && is_link(given)) create_folders = false;
   const auto refuse = [&](const std::string& why) {
     throw UserError(Diagnostic::at(Severity::error, Location{given, 0, 0}, "cannot write file: " + why));
   };
@@ -188,7 +196,13 @@ void check_output_path(const std::string& given, bool create_folders, bool appen
     }
     if (errno == ENOTDIR) refuse(fmt::format("a part of {} is a file, not a folder; choose another path", dir));
     if (errno != ENOENT) refuse(fmt::format("{}: {}", dir, std::strerror(errno)));
-    if (!create_folders) refuse(fmt::format("the folder {} does not exist; create it first", dir));
+    if (!create_folders) {
+      if (path != given && is_link(given))
+        refuse(fmt::format("it is a symbolic link to {}, and the folder {} does not exist; weave creates no folder "
+                           "where a link points: create it, or remove the link",
+                           path, dir));
+      refuse(fmt::format("the folder {} does not exist; create it first", dir));
+    }
     // Created at write time: the first folder up that exists must take it.
     dir = parent_of(dir);
   }
@@ -232,7 +246,7 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
     staged_.push_back({given, path, std::move(key), {}, std::string(bytes), -1});
     return;
   }
-  if (create_folders_ && !dir.empty()) {
+  if (create_folders_ && !dir.empty() && !(path != given && is_link(given))) {
     // Create the missing folders outermost first, remembering them for a rollback.
     std::vector<std::string> missing;
     for (std::string d = dir; !d.empty() && d != "/";) {
@@ -267,7 +281,11 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
     const int why = errno;
     const std::string folder = dir.substr(0, dir.size() - 1);
     Diagnostics d = e.diagnostics();
-    if (why == ENOENT)
+    if (why == ENOENT && path != given && is_link(given))
+      d.note(Location{given, 0, 0}, fmt::format("it is a symbolic link to {}, and the folder {} does not exist; weave "
+                                                "creates no folder where a link points: create it, or remove the link",
+                                                path, folder));
+    else if (why == ENOENT)
       d.note(Location{given, 0, 0}, fmt::format("the folder {} does not exist; create it first", folder));
     else if (why == ENOTDIR)
       d.note(Location{given, 0, 0},
@@ -340,6 +358,62 @@ void OutputFiles::rollback() {
 
 OutputFiles::~OutputFiles() {
   if (!committed_) rollback();
+}
+
+OutputStream::OutputStream(const std::string& given) : given_(given) {
+  check_output_path(given);
+  target_ = resolve_links(given);
+  struct stat st {};
+  const bool device = ::stat(target_.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
+  int fd = -1;
+  if (device) {
+    fd = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
+  } else {
+    tmp_ = target_ + ".tmp";
+    // O_NOFOLLOW: a link planted at the temporary's name is not written through.
+    fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0666);
+  }
+  if (fd < 0) {
+    const int err = errno;
+    tmp_.clear();
+    fail(given_, err);
+  }
+  f_ = ::fdopen(fd, "w");
+  if (!f_) {
+    const int err = errno;
+    ::close(fd);
+    if (!tmp_.empty()) ::unlink(tmp_.c_str());
+    tmp_.clear();
+    fail(given_, err);
+  }
+}
+
+void OutputStream::flush() {
+  WEAVE_ASSERT(f_, "OutputStream::flush after commit");
+  if (std::fflush(f_) != 0) fail(given_, errno);
+}
+
+void OutputStream::commit() {
+  WEAVE_ASSERT(f_, "OutputStream::commit twice");
+  std::FILE* f = f_;
+  f_ = nullptr;
+  int err = std::fflush(f) == 0 ? 0 : errno;
+  if (!err && !tmp_.empty() && ::fsync(::fileno(f)) != 0) err = errno;
+  if (std::fclose(f) != 0 && !err) err = errno;
+  if (!err && !tmp_.empty() && ::rename(tmp_.c_str(), target_.c_str()) != 0) err = errno;
+  if (err) {
+    if (!tmp_.empty()) ::unlink(tmp_.c_str());
+    tmp_.clear();
+    fail(given_, err);
+  }
+  if (!tmp_.empty()) sync_folder(target_);
+  tmp_.clear();
+}
+
+OutputStream::~OutputStream() {
+  if (!f_) return;
+  std::fclose(f_);
+  if (!tmp_.empty()) ::unlink(tmp_.c_str());
 }
 
 }  // namespace weave::diag

@@ -2,10 +2,6 @@
 #include "weave/diag/diagnostics.hpp"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/core.h>
 
@@ -18,14 +14,9 @@ SourceFile::SourceFile(std::string path, std::string text) : path_(std::move(pat
   if (text_.empty()) starts_.clear();
 }
 
-SourcePtr SourceFile::load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw UserError(Diagnostic::at(Severity::error, Location{path, 0, 0},
-                                          fmt::format("cannot read file: {}", std::strerror(errno))));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw UserError(Diagnostic::at(Severity::error, Location{path, 0, 0}, "read error"));
-  return std::make_shared<const SourceFile>(path, ss.str());
+SourcePtr SourceFile::load(const std::string& path, InputKind kind) {
+  std::string text = read_input(path, kind);
+  return std::make_shared<const SourceFile>(path == "-" ? "<stdin>" : path, std::move(text));
 }
 
 std::string_view SourceFile::line(int line) const {

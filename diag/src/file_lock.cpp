@@ -1,4 +1,4 @@
-// Reading a file that may be missing, and the advisory lock beside a state file (POSIX).
+// A file that may be missing read through read_input, and the advisory lock beside a state file (POSIX).
 #include "weave/diag/atomic_file.hpp"
 
 #include <cerrno>
@@ -22,26 +22,8 @@ namespace {
 
 }  // namespace
 
-bool read_file_if_exists(const std::string& path, std::string& text) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    if (errno == ENOENT) return false;
-    fail("read", path);
-  }
-  text.clear();
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      ::close(fd);
-      fail("read", path);
-    }
-    if (n == 0) break;
-    text.append(buf, static_cast<std::size_t>(n));
-  }
-  ::close(fd);
-  return true;
+bool read_file_if_exists(const std::string& path, std::string& text, InputKind kind) {
+  return read_input_if_exists(path, kind, text);
 }
 
 FileLock::FileLock(const std::string& path, const std::string& what) {

@@ -1,25 +1,11 @@
-// Reading input files with plain-word errors, and describing bad JSON without the parser's internals.
+// Describing bad input text without the parser's internals: escaped excerpts, JSON syntax problems.
 #include "weave/diag/file_text.hpp"
-
-#include <sys/stat.h>
 
 #include <algorithm>
 
 #include <fmt/core.h>
 
-#include "weave/diag/atomic_file.hpp"
-#include "weave/diag/diagnostics.hpp"
-
 namespace weave::diag {
-
-std::string read_input_file(const std::string& path, const std::string& what) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
-    throw UserError(fmt::format("cannot read {} {}: it is a folder, not a file", what, path));
-  std::string text;
-  if (!read_file_if_exists(path, text)) throw UserError(fmt::format("cannot read {} {}: it does not exist", what, path));
-  return text;
-}
 
 std::string escaped_excerpt(std::string_view text, std::size_t at, std::size_t max) {
   at = std::min(at, text.size());

@@ -41,7 +41,7 @@ std::span<const ProfileKey> Profile::keys() {
 }
 
 Profile Profile::load(const std::string& path) {
-  const std::string text = diag::read_input_file(path, "machine profile");
+  const std::string text = diag::read_input(path, diag::InputKind::profile);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);

@@ -89,7 +89,7 @@ Surface Analyzer::surface(const Unit& u, const Value& v) {
     } else if (p.type == "string" && p.name == "path") {
       std::string path = string_value(au, *a, "a mesh path");
       fs::path resolved = fs::path(u.src->path()).parent_path() / path;
-      if (path.empty() || !fs::exists(resolved))
+      if (path.empty() || diag::input_problem(resolved.string()).missing)
         fail(au, a->pos, fmt::format("cannot find mesh `{}` (looked for {}): mesh paths are relative to the recipe", path,
                                      resolved.lexically_normal().string()));
       if (const std::string why = mesh_file_problem(resolved.string()); !why.empty())

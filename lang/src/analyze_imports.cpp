@@ -33,7 +33,7 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
   if (!is_file) {
     display = (fs::path(stdlib) / (what + ".weave")).string();
     is_stdlib = true;
-    if (!fs::is_regular_file(display)) {
+    if (const diag::InputProblem problem = diag::input_problem(display); problem) {
       std::vector<std::string> modules;
       std::error_code ec;
       for (const auto& e : fs::directory_iterator(stdlib, ec))
@@ -45,15 +45,19 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
             fmt::format("no standard module `{}` in {}{}{}", what, stdlib,
                         list.empty() ? std::string(" (is --stdlib right?)") : "; the modules are " + list,
                         suggestion(what, modules)));
+      if (!problem.missing) note(from, d.name_pos, problem.why);
       return;
     }
   } else {
     fs::path base = fs::path(from.src->path()).parent_path();
     display = (base / what).lexically_normal().string();
     is_stdlib = from.stdlib;
-    if (!fs::is_regular_file(display)) {
+    if (const diag::InputProblem problem = diag::input_problem(display); problem.missing) {
       error(from, d.name_pos, fmt::format("cannot find `{}` (looked for {}): imports are relative to the importing file",
                                           what, display));
+      return;
+    } else if (!problem.why.empty()) {
+      error(from, d.name_pos, fmt::format("cannot read `{}` ({}): {}", what, display, problem.why));
       return;
     }
   }
@@ -75,9 +79,9 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
   }
   std::shared_ptr<const SourceFile> src;
   try {
-    src = SourceFile::load(display);
+    src = SourceFile::load(display, diag::InputKind::recipe);
   } catch (const UserError& e) {
-    error(from, d.name_pos, fmt::format("cannot read `{}`", display));
+    error(from, d.name_pos, fmt::format("cannot read `{}`: {}", display, e.diagnostics().items().front().message));
     return;
   }
   load(display, canonical, src, is_stdlib, stack);
@@ -87,7 +91,7 @@ void Analyzer::load_all(const std::string& name, std::shared_ptr<const SourceFil
   std::vector<std::string> stack;
   if (options.prelude) {
     std::string prelude = (fs::path(stdlib) / "prelude.weave").string();
-    if (!fs::is_regular_file(prelude))
+    if (diag::input_problem(prelude))
       throw UserError(fmt::format("cannot find the standard library: {} is missing (use --stdlib DIR or set WEAVE_STDLIB)",
                                   prelude));
     std::error_code ec;

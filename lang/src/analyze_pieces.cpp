@@ -71,9 +71,13 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
     fs::path resolved = fs::path(u.src->path()).parent_path() / path;
     p.knitmap_where = loc(u, st.value.pos);
     const bool wanted = options.piece.empty() || options.piece == d.name;
-    if (path.empty() || (wanted && !fs::is_regular_file(resolved)))
+    const diag::InputProblem problem = wanted ? diag::input_problem(resolved.string()) : diag::InputProblem{};
+    if (path.empty() || problem.missing)
       fail(u, st.value.pos, fmt::format("cannot find chart `{}` (looked for {}): chart paths are relative to the recipe",
                                         path, resolved.lexically_normal().string()));
+    if (!problem.why.empty())
+      fail(u, st.value.pos, fmt::format("cannot read chart `{}` ({}): {}", path, resolved.lexically_normal().string(),
+                                        problem.why));
     p.knitmap = resolved.lexically_normal().string();
   });
   if (has_surface && has_chart) {

@@ -87,7 +87,7 @@ JournalContents Journal::read(const std::string& path, const std::string& sha256
   struct stat st {};
   if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode))
     throw diag::UserError(fmt::format("journal {} is a folder, not a journal file: pass the journal file itself", path));
-  if (!diag::read_file_if_exists(path, text))
+  if (!diag::read_input_if_exists(path, diag::InputKind::journal, text))
     throw diag::UserError(fmt::format("nothing to resume: journal {} does not exist (run without --resume to start)", path));
   JournalContents c;
   std::vector<std::pair<std::size_t, std::string_view>> lines;  // (end offset incl. newline, line)

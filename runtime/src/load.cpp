@@ -1,9 +1,9 @@
 // From a W-code file to a Job: one read through the shared reader/validator, one lowering.
+#include "weave/diag/diagnostics.hpp"
 #include "weave/runtime/load.hpp"
 
 #include "weave/runtime/digest.hpp"
 #include "weave/runtime/report.hpp"
-#include "weave/diag/load_source.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
 namespace weave::runtime {
@@ -30,7 +30,7 @@ void read_machine(const wcode::Program& program, hal::Profile& profile) {
 }
 
 Job load_job(const std::string& path, const hal::Profile& profile, std::FILE* warnings) {
-  auto src = diag::load_source(path);
+  auto src = diag::SourceFile::load(path, diag::InputKind::wcode);
   wcode::CheckOptions opt;
   opt.machine_warps = profile.warps;
   wcode::CheckResult r = wcode::check_wcode(*src, opt);
@@ -41,7 +41,7 @@ Job load_job(const std::string& path, const hal::Profile& profile, std::FILE* wa
 
 Job load_job_for_machine(const std::string& path, hal::Profile& profile, const MachineChoice& choice,
                          std::FILE* warnings) {
-  auto src = diag::load_source(path);
+  auto src = diag::SourceFile::load(path, diag::InputKind::wcode);
   wcode::CheckOptions opt;
   // A fixed profile is judged by plan() against its own width (with its own message);
   // otherwise the reader applies --machine-warps, or @machine, or the prototype's default.

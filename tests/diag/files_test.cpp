@@ -4,11 +4,14 @@
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
+#include <sys/stat.h>
+#include <thread>
 #include <unistd.h>
 
 #include "weave/diag/atomic_file.hpp"
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/file_text.hpp"
+#include "weave/diag/read_input.hpp"
 #include "weave/diag/terminal.hpp"
 #include "slurp.hpp"
 
@@ -177,7 +180,7 @@ TEST_CASE("FileLock: the lock file is removed when let go, kept while held, and 
   CHECK_FALSE(fs::exists("/dev/null.lock"));
 }
 
-TEST_CASE("json_syntax_problem and read_input_file: plain words and escaped excerpts", "[diag][files]") {
+TEST_CASE("json_syntax_problem: plain words and escaped excerpts", "[diag][files]") {
   CHECK(diag::json_syntax_problem("", 1) == "the file is empty");
   CHECK(diag::json_syntax_problem("{\"a\": tru}", 10) == "not valid JSON at line 1, column 10, near \"}\"");
   CHECK(diag::json_syntax_problem("{\n  \"a\": 1,\n  ]", 15) == "not valid JSON at line 3, column 3, near \"]\"");
@@ -186,10 +189,54 @@ TEST_CASE("json_syntax_problem and read_input_file: plain words and escaped exce
   CHECK(binary == "it holds binary data, not JSON text (it begins \"\\x7fELF\\x00\\x00\\x00\\x00\\x01\\x02\")");
   CHECK(diag::escaped_excerpt("ab\ncd\"\\", 0) == "\"ab\\ncd\\\"\\\\\"");
   CHECK(diag::escaped_excerpt(std::string(100, 'x'), 0, 4) == "\"xxxx\"...");
+}
+
+TEST_CASE("read_input: folders, devices, bad names and oversize files refused before reading", "[diag][files]") {
   Scratch s("read");
-  CHECK_THAT(error_of([&] { diag::read_input_file(s.dir.string(), "machine profile"); }),
-             Catch::Contains("cannot read machine profile") && Catch::Contains("it is a folder, not a file"));
-  CHECK_THAT(error_of([&] { diag::read_input_file(s.file("none"), "pin map"); }), Catch::Contains("it does not exist"));
+  using diag::InputKind;
+  CHECK_THAT(error_of([&] { diag::read_input(s.dir.string(), InputKind::profile); }),
+             Catch::Contains(s.dir.string() + ": error: cannot read machine profile: it is a folder, not a file"));
+  CHECK_THAT(error_of([&] { diag::read_input(s.file("none"), InputKind::pin_map); }),
+             Catch::Contains("none: error: cannot read pin map: it does not exist"));
+  std::string text = "kept";
+  CHECK_FALSE(diag::read_input_if_exists(s.file("none"), InputKind::state, text));
+  CHECK(text == "kept");
+  // An endless device is refused by its type, before a byte is read (else this would not end).
+  for (const InputKind kind : {InputKind::recipe, InputKind::mesh, InputKind::chart, InputKind::wcode, InputKind::report,
+                               InputKind::profile, InputKind::pin_map, InputKind::state, InputKind::journal})
+    CHECK_THAT(error_of([&] { diag::read_input("/dev/zero", kind); }),
+               Catch::Contains("/dev/zero: error: cannot read " + std::string(diag::input_name(kind)) +
+                               ": it is a device, not a file"));
+  CHECK_THAT(error_of([&] { diag::SourceFile::load("/dev/zero"); }), Catch::Contains("it is a device, not a file"));
+  // Names no system call can take: each a located error, never an exception of another type.
+  CHECK_THAT(error_of([&] { diag::read_input(s.file(std::string(400, 'a')), InputKind::recipe); }),
+             Catch::Contains("cannot read recipe: the name is too long"));
+  CHECK_THAT(error_of([&] { diag::read_input(std::string("a\0b", 3), InputKind::recipe); }),
+             Catch::Contains("the name contains a NUL byte"));
+  CHECK_THAT(error_of([&] { diag::read_input("", InputKind::recipe); }), Catch::Contains("the name is empty"));
+  CHECK(diag::input_problem(s.file("none")).missing);
+  CHECK(diag::input_problem(s.dir.string()).why == "it is a folder, not a file");
+  CHECK(diag::input_problem(s.file("none/x")).missing);
+  diag::write_file_atomic(s.file("plain"), "0123456789");
+  CHECK(diag::input_problem(s.file("plain/x")).why == "a part of the path is a file, not a folder");
+  CHECK_FALSE(diag::input_problem(s.file("plain")));
+  // The size limit: a regular file by its size, a stream (a FIFO) by what it delivers.
+  diag::testing::input_limit_override = 8;
+  CHECK_THAT(error_of([&] { diag::read_input(s.file("plain"), InputKind::recipe); }),
+             Catch::Contains("cannot read recipe: it is 10 bytes, more than the 8 bytes a recipe may be"));
+  REQUIRE(::mkfifo(s.file("fifo").c_str(), 0600) == 0);
+  std::thread writer([&] {
+    const int fd = ::open(s.file("fifo").c_str(), O_WRONLY);
+    if (fd < 0) return;
+    (void)::write(fd, "0123456789", 10);
+    ::close(fd);
+  });
+  const std::string stream = error_of([&] { diag::read_input(s.file("fifo"), InputKind::state); });
+  writer.join();
+  diag::testing::input_limit_override = 0;
+  CHECK_THAT(stream, Catch::Contains("cannot read state file: it goes on past the 8 bytes a state file may be"));
+  CHECK(diag::read_input(s.file("plain"), InputKind::recipe) == "0123456789");
+  CHECK(diag::input_limit(InputKind::recipe) == 16u << 20);
 }
 
 TEST_CASE("colour_allowed: never under TERM=dumb, with NO_COLOR set or off a terminal", "[diag][terminal]") {

@@ -181,7 +181,7 @@ TEST_CASE("compile: bad usage and unreadable recipes", "[compile][cli]") {
   CHECK(run_weave("compile").code == 2);
   Run r = run_weave("compile /nonexistent/x.weave");
   CHECK(r.code == 1);
-  CHECK(r.err.find("/nonexistent/x.weave: error: cannot read file") == 0);
+  CHECK(r.err.find("/nonexistent/x.weave: error: cannot read recipe: it does not exist") == 0);
   r = run_weave("compile " + test::source_path("examples"));
   CHECK(r.code == 1);
   CHECK(r.err.find("examples: error: this is a folder, not a .weave recipe") != std::string::npos);

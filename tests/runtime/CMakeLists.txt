@@ -7,5 +7,5 @@ weave_test(test_runtime
   LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)
 # Issue 15's output and console behaviour, end to end (devices, links, all or nothing, messages, signals, locks, colour).
 weave_test(test_outputs
-  SOURCES outputs_test.cpp
+  SOURCES outputs_test.cpp inputs_test.cpp
   LIBS weave::runtime weave::hal weave::pipeline weave::lang nlohmann_json::nlohmann_json)

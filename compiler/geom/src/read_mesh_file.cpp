@@ -1,11 +1,6 @@
 // Mesh file input: OBJ and OFF through our one-pass reader, PLY and STL through our own readers (no CGAL text on stderr).
 #include "weave/geom/read_mesh_file.hpp"
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-
 #include <fmt/core.h>
 
 #include "weave/lang/surfaces.hpp"
@@ -27,14 +22,12 @@ MeshFile read_mesh_file(const std::string& path, double mm_per_unit, const diag:
   if (!(mm_per_unit > 0))
     throw UserError(Diagnostic::at(Severity::error, where, fmt::format("mesh scale must be positive (got {} mm per unit)", mm_per_unit)));
   std::string bytes;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in)
-      throw UserError(Diagnostic::at(Severity::error, where,
-                                     fmt::format("cannot read mesh `{}`: {}", path, std::strerror(errno))));
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    bytes = std::move(buf).str();
+  try {
+    bytes = diag::read_input(path, diag::InputKind::mesh);
+  } catch (const UserError& e) {
+    diag::Diagnostics d = e.diagnostics();
+    d.note(where, fmt::format("while reading the mesh `{}` named here", path));
+    throw UserError(d);
   }
   const std::string ext = lang::mesh_extension(path);
   if (ext == "ply") return detail::read_ply(path, bytes, mm_per_unit, where);

@@ -22,16 +22,6 @@ using diag::UserError;
 
 bool space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-std::string read_bytes(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) return diag::SourceFile::load(path)->text();  // words the error
-  std::string text;
-  char buf[1 << 16];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f.get())) > 0;) text.append(buf, n);
-  if (std::ferror(f.get())) return diag::SourceFile::load(path)->text();
-  return text;
-}
-
 [[noreturn]] void fail_at(const diag::SourceFile& src, int line, const std::string& msg) {
   throw UserError(Diagnostic::at(Severity::error, src, line, 1, msg));
 }
@@ -93,7 +83,7 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
 
 // The OBJ line `l` was refused by the fast path: word why (nv = vertices defined before it).
 [[noreturn]] void obj_line_error(const std::string& path, int l, long nv) {
-  const auto src = diag::SourceFile::load(path);
+  const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
   auto tk = tokens(src->line(l));
   if (tk[0] == "v") {
     vertex_of(*src, l, tk, 1, "vertex needs three numbers: `v X Y Z`");
@@ -164,7 +154,7 @@ Soup scan_obj(const std::string& path, const std::string& text) {
     p = next;
   }
   if (s.vertex_line.empty() || s.tri.empty()) {
-    const auto src = diag::SourceFile::load(path);
+    const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
     if (s.vertex_line.empty())
       fail_at(*src, 1, "no vertex line (`v X Y Z`) in this file: it is not a text OBJ mesh (empty, binary or another format?)");
     fail_at(*src, std::max(1, src->line_count()), fmt::format("the file has {} vertices but no face line (`f I J K`): a "
@@ -255,7 +245,7 @@ MeshFile to_mesh_file(const std::string& path, const Soup& s, double mm_per_unit
 }
 
 MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
-  std::string text = read_bytes(path);
+  std::string text = diag::read_input(path, diag::InputKind::mesh);
   return read_text_mesh(path, std::move(text), obj, mm_per_unit);
 }
 

@@ -1,4 +1,5 @@
 // The `.knit` reader and writer.
+#include "weave/diag/diagnostics.hpp"
 #include "weave/wcode/knit_text.hpp"
 
 #include <algorithm>
@@ -6,7 +7,6 @@
 #include <fmt/core.h>
 
 #include "bounded.hpp"
-#include "weave/diag/load_source.hpp"
 
 namespace weave::wcode {
 
@@ -95,7 +95,7 @@ KnitFile parse_knit(diag::SourcePtr source, std::size_t max_errors) {
 }
 
 KnitFile load_knit(const std::string& path, std::size_t max_errors) {
-  return parse_knit(diag::load_source(path), max_errors);
+  return parse_knit(diag::SourceFile::load(path, diag::InputKind::chart), max_errors);
 }
 
 std::string write_knit(const KnitMap& map, std::string_view comment) {

@@ -1,4 +1,5 @@
 // The W-code reader: line syntax here; the cross-line structure (wcode_structure.cpp) runs on what it read.
+#include "weave/diag/diagnostics.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include "structure.hpp"
 #include "wording.hpp"
 #include "weave/wcode/isa.hpp"
-#include "weave/diag/load_source.hpp"
 
 namespace weave::wcode {
 
@@ -320,7 +320,7 @@ Program read_wcode(const diag::SourceFile& src, const CheckOptions& options) {
 }
 
 Program load_wcode(const std::string& path, const CheckOptions& options) {
-  return read_wcode(*diag::load_source(path), options);
+  return read_wcode(*diag::SourceFile::load(path, diag::InputKind::wcode), options);
 }
 
 CheckResult check_program(const Program& p, const CheckOptions& options, const std::string& name) {

@@ -114,7 +114,7 @@ std::vector<LineRequest> PinMap::requests() const {
 }
 
 PinMap PinMap::load(const std::string& path) {
-  const std::string text = diag::read_input_file(path, "pin map");
+  const std::string text = diag::read_input(path, diag::InputKind::pin_map);
   json j;
   try {
     j = json::parse(text);

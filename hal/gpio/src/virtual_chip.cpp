@@ -2,14 +2,12 @@
 #include "weave/hal/gpio/virtual_chip.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
-#include <cstring>
 #include <thread>
-#include <unistd.h>
 
 #include <fmt/core.h>
 
+#include "weave/diag/atomic_file.hpp"
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::hal::gpio {
@@ -40,9 +38,8 @@ void VirtualChip::request(const std::vector<LineRequest>& lines) {
   lines_ = lines;
   values_.assign(lines.size(), 0);
   for (std::size_t i = 0; i < lines.size(); ++i) values_[i] = lines[i].output ? lines[i].initial : 0;
-  const std::string tmp = path_ + ".tmp";
-  vcd_ = std::fopen(tmp.c_str(), "w");
-  if (!vcd_) throw diag::UserError(fmt::format("virtual chip: cannot write the trace {}: {}", tmp, std::strerror(errno)));
+  trace_ = std::make_unique<diag::OutputStream>(path_);
+  vcd_ = trace_->file();
   fmt::print(vcd_, "$comment weave GPIO bench rig, {} warps; electrical levels $end\n", warps_);
   fmt::print(vcd_, "$version weave 0.1.0 virtual chip $end\n$timescale 1us $end\n$scope module rig $end\n");
   for (std::size_t i = 0; i < lines.size(); ++i)
@@ -53,6 +50,13 @@ void VirtualChip::request(const std::vector<LineRequest>& lines) {
   for (std::size_t i = 0; i < lines.size(); ++i)
     fmt::print(vcd_, "{}{}\n", values_[i] ^ (lines[i].active_low ? 1 : 0), vcd_id(static_cast<int>(i)));
   fmt::print(vcd_, "$end\n");
+  try {
+    trace_->flush();  // a device that refuses the trace (/dev/full) fails here, before any motion
+  } catch (const diag::UserError&) {
+    vcd_ = nullptr;
+    trace_.reset();  // nothing to finish: release() has no trace to commit
+    throw;
+  }
   stamped_us_ = 0;
   real_start_ = std::chrono::steady_clock::now();
 }
@@ -160,12 +164,13 @@ void VirtualChip::release() noexcept {
   if (!vcd_) return;
   t_us_ += 1;
   stamp();
-  const bool ok = std::fflush(vcd_) == 0 && ::fsync(::fileno(vcd_)) == 0;
-  std::fclose(vcd_);
   vcd_ = nullptr;
-  const std::string tmp = path_ + ".tmp";
-  if (!ok || std::rename(tmp.c_str(), path_.c_str()) != 0)
-    fmt::print(stderr, "weave: virtual chip: could not finish the trace {}: {}\n", path_, std::strerror(errno));
+  try {
+    trace_->commit();
+  } catch (const diag::UserError& e) {
+    fmt::print(stderr, "weave: virtual chip: could not finish the trace: {}\n", e.diagnostics().str());
+  }
+  trace_.reset();
 }
 
 }  // namespace weave::hal::gpio

@@ -23,7 +23,7 @@ SimMachine::SimMachine(Profile profile, double speed, std::string state_path)
     : profile_(std::move(profile)), speed_(speed), state_path_(std::move(state_path)),
       state_(MachineState::power_up(profile_.warps)), views_(std::make_unique<Views>(*this)) {
   std::string text;
-  if (!state_path_.empty() && diag::read_file_if_exists(state_path_, text)) {
+  if (!state_path_.empty() && diag::read_input_if_exists(state_path_, diag::InputKind::state, text)) {
     MachineState loaded = state_from_json(text, state_path_);
     if (loaded.warps != profile_.warps)
       throw diag::UserError(fmt::format("{}: the state file is of a machine with {} warps, the profile `{}` has {}",

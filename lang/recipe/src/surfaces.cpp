@@ -79,18 +79,15 @@ std::string mesh_extension(const std::string& path) {
 }
 
 std::string mesh_file_problem(const std::string& path) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  const bool exists = !ec && fs::exists(st);
-  if (exists && fs::is_directory(st)) return "it is a folder, not a mesh file";
-  if (exists && !fs::is_regular_file(st)) return "it is not a regular file (a device or a pipe?); give a mesh file";
+  const diag::InputProblem problem = diag::input_problem(path);
+  if (!problem.why.empty()) return problem.why;
   const std::string ext = mesh_extension(path);
   if (ext.empty()) return "the file name has no extension; name it .obj, .off, .ply or .stl after its format";
   if (ext != "obj" && ext != "off" && ext != "ply" && ext != "stl")
     return "unknown mesh format `." + ext + "`; use .obj, .off, .ply or .stl";
-  if (!exists) return "the file does not exist";
-  if (fs::file_size(path, ec) == 0 && !ec) return "the file is empty (0 bytes)";
+  if (problem.missing) return "the file does not exist";
+  std::error_code ec;
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) return "the file is empty (0 bytes)";
   return "";
 }
 

@@ -177,8 +177,10 @@ TEST_CASE("mesh readers: folders, devices, empty files and missing or unknown ex
   Scratch s;
   fs::create_directories(s.dir / "folder.obj");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {(s.dir / "folder.obj").string(), "it is a folder, not a mesh file"},
-      {"/dev/null", "it is not a regular file"},
+      {(s.dir / "folder.obj").string(), "it is a folder, not a file"},
+      {"/dev/null", "it is a device, not a file"},
+      {"/dev/zero", "it is a device, not a file"},
+      {(s.dir / (std::string(300, 'm') + ".obj")).string(), "the name is too long"},
       {s.write("empty.stl", ""), "the file is empty (0 bytes)"},
       {s.write("hostname", "box\n"), "the file name has no extension; name it .obj, .off, .ply or .stl"},
       {s.write("mesh.", "x"), "the file name has no extension"},

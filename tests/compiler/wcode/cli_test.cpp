@@ -96,7 +96,7 @@ TEST_CASE("cli knit2wcode: an invalid map exits 1 with located rule errors and w
   CHECK_THAT(g.err, Catch::StartsWith("garbage.knit:1:1: error: not a text file"));
   Run missing = run_weave(s, "knit2wcode nowhere.knit");
   CHECK(missing.code == 1);
-  CHECK_THAT(missing.err, Catch::StartsWith("nowhere.knit: error: cannot read file"));
+  CHECK_THAT(missing.err, Catch::StartsWith("nowhere.knit: error: cannot read knitting chart: it does not exist"));
 }
 
 TEST_CASE("cli knit2wcode: --png writes one picture, or two into a folder", "[cli][png]") {
@@ -245,7 +245,7 @@ TEST_CASE("cli: a directory given as input is refused", "[cli]") {
   fs::create_directory(s / "d");
   Run c = run_weave(s, "check d");
   CHECK(c.code == 1);
-  CHECK(c.err == "d: error: is a directory, not a file\n");
+  CHECK(c.err == "d: error: cannot read W-code: it is a folder, not a file\n");
   CHECK(run_weave(s, "knit2wcode d").code == 1);
 }
 

@@ -1,10 +1,13 @@
 // Durable files: atomic replacement (readers see the old file or the whole new one), all-or-nothing output sets, locks.
 #pragma once
 
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "weave/diag/read_input.hpp"
 
 namespace weave::diag {
 
@@ -64,6 +67,40 @@ private:
   std::vector<std::string> created_folders_;  // in creation order (outermost first)
 };
 
+/// One output written while a job runs (the GPIO virtual chip's trace), with the rules of
+/// write_file_atomic: opened only after check_output_path(path) (a folder, a missing folder
+/// or an unwritable one refused before the job); a device or FIFO (/dev/null, /dev/full) is
+/// opened and written in place, never replaced; else the text goes to TARGET.tmp beside the
+/// file the path resolves to (a symlink followed, the link kept) and commit() flushes it to
+/// disk and renames it over TARGET. One writer per target (the caller holds the job's
+/// lock); a TARGET.tmp left by a killed run is overwritten. Destroyed without commit(): the
+/// temporary is removed and TARGET left as it was. Errors are UserError("PATH: error:
+/// cannot write file: reason") naming `path` as given.
+class OutputStream {
+public:
+  explicit OutputStream(const std::string& path);
+  ~OutputStream();
+  OutputStream(const OutputStream&) = delete;
+  OutputStream& operator=(const OutputStream&) = delete;
+
+  /// The stream to print to (buffered); null after commit().
+  std::FILE* file() const { return f_; }
+  /// Writes out what is buffered; throws UserError when the device or disk refuses it
+  /// (a write to /dev/full fails here, at the first flush, before any motion).
+  void flush();
+  /// flush(), then the temporary to disk and renamed into place (a device: nothing more).
+  /// Throws UserError; the temporary is then removed.
+  void commit();
+  /// "PATH.tmp" while a temporary is open, else "".
+  const std::string& temporary() const { return tmp_; }
+
+private:
+  std::string given_;
+  std::string target_;
+  std::string tmp_;
+  std::FILE* f_ = nullptr;
+};
+
 /// The path a write to `path` lands on: every symlink followed, dangling ones too (a
 /// relative link is relative to its own folder). `path` itself when it is no link.
 std::string resolve_links(const std::string& path);
@@ -82,9 +119,10 @@ namespace testing {
 extern std::function<int(const std::string&)> write_fault;
 }
 
-/// Reads the whole file into `text`; returns false when `path` does not exist.
-/// Throws UserError when it exists but cannot be read.
-bool read_file_if_exists(const std::string& path, std::string& text);
+/// read_input_if_exists(path, kind, text): the whole file into `text`, false when `path`
+/// does not exist; throws UserError when it exists but cannot be read (a folder, a device,
+/// larger than the kind's limit, the system's reason).
+bool read_file_if_exists(const std::string& path, std::string& text, InputKind kind = InputKind::journal);
 
 /// An exclusive advisory lock (flock) on `path`, held for the object's lifetime (and
 /// released by the kernel when the process dies). The lock is taken on the companion file

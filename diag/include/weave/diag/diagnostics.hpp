@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "weave/diag/read_input.hpp"
+
 namespace weave::diag {
 
 /// A text file held in memory, with line lookup for carets.
@@ -15,8 +17,9 @@ namespace weave::diag {
 class SourceFile {
 public:
   SourceFile(std::string path, std::string text);
-  /// Reads a file; throws UserError("cannot read FILE: reason") when it cannot.
-  static std::shared_ptr<const SourceFile> load(const std::string& path);
+  /// Reads a file through read_input() (type check, `kind`'s size limit); throws UserError
+  /// located at the file ("FILE: error: cannot read recipe: reason") when it cannot.
+  static std::shared_ptr<const SourceFile> load(const std::string& path, InputKind kind = InputKind::recipe);
 
   const std::string& path() const { return path_; }
   const std::string& text() const { return text_; }

@@ -1,4 +1,4 @@
-// Input files read for their text (profiles, state files, pin maps), and plain words for what is wrong in them.
+// Plain words for what is wrong in an input file's text: escaped excerpts, JSON syntax problems.
 #pragma once
 
 #include <cstddef>
@@ -6,10 +6,6 @@
 #include <string_view>
 
 namespace weave::diag {
-
-/// The whole file at `path`. Throws UserError in plain words: "cannot read <what> PATH: it is
-/// a folder, not a file", "... it does not exist", or the system's reason.
-std::string read_input_file(const std::string& path, const std::string& what);
 
 /// At most `max` bytes of `text` from byte `at`, in double quotes, with control and non-ASCII
 /// bytes escaped (\n, \t, \x7f) and "..." when cut: safe to print whatever the file holds.

@@ -46,9 +46,9 @@ std::vector<std::string> surface_names();
 
 /// The extension of a mesh path, lower case, without the dot ("" when the file name has none).
 std::string mesh_extension(const std::string& path);
-/// Why `path` cannot be a mesh file, before it is parsed ("" when it may be one): it does not
-/// exist, is a folder, is not a regular file (/dev/null), has no or an unknown extension (not
-/// .obj .off .ply .stl), or is empty. The front end (at the recipe's `mesh(...)` argument) and
+/// Why `path` cannot be a mesh file, before it is parsed ("" when it may be one): what
+/// diag::input_problem says (a folder, a device such as /dev/null, a name too long), no or an
+/// unknown extension (not .obj .off .ply .stl), it does not exist, or it is empty. The front end (at the recipe's `mesh(...)` argument) and
 /// geom's read_mesh_file both ask it, so both say the same.
 std::string mesh_file_problem(const std::string& path);
 

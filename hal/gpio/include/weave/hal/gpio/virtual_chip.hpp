@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "weave/diag/atomic_file.hpp"
 #include "weave/hal/gpio/lines.hpp"
 #include "weave/hal/gpio/pin_map.hpp"
 
@@ -24,7 +25,9 @@ struct RigModel {
 
 /// A chip of `warps` warps wired as `pins` says. Every output change and every sensor change
 /// goes to `vcd_path` (IEEE 1364 VCD, timescale 1 us, one wire per role named after it,
-/// electrical levels), written to `vcd_path.tmp` and renamed over `vcd_path` on release().
+/// electrical levels), through diag::OutputStream: judged when the lines are requested (a
+/// folder refused, a device written in place, and one that refuses the header, such as
+/// /dev/full, refused then), written to `vcd_path.tmp` and renamed over `vcd_path` on release().
 /// Mechanics: a STEP rising edge with the drivers enabled moves its axis one step in
 /// motor_dir's direction (beams: the ones the beam chain gates), up to the axis' end stops;
 /// the position sensors answer from the positions (limiters and clamp from their valve
@@ -66,7 +69,8 @@ private:
   std::vector<std::uint8_t> sol_shift_, beam_shift_, beam_gate_;
   std::vector<bool> stuck_;
   RigModel model_;
-  std::FILE* vcd_ = nullptr;
+  std::unique_ptr<diag::OutputStream> trace_;  // the VCD; written through diag's atomic writer
+  std::FILE* vcd_ = nullptr;                    // trace_'s stream while the lines are held
   std::int64_t t_us_ = 0;
   std::int64_t stamped_us_ = -1;
   std::chrono::steady_clock::time_point real_start_ = std::chrono::steady_clock::now();

@@ -1,0 +1,167 @@
+// Input files through one reader: judged by type before reading, read up to a size limit per kind.
+#include "weave/diag/read_input.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstring>
+
+#include <fmt/core.h>
+
+#include "weave/diag/diagnostics.hpp"
+
+namespace weave::diag {
+
+namespace testing {
+std::uint64_t input_limit_override = 0;
+}  // namespace testing
+
+namespace {
+
+constexpr std::uint64_t kMiB = std::uint64_t{1} << 20;
+
+// Why the kernel refused to look at `path` (errno `err`), in plain words.
+std::string os_reason(int err) {
+  switch (err) {
+    case ENAMETOOLONG: return "the name is too long";
+    case ENOTDIR: return "a part of the path is a file, not a folder";
+    case ELOOP: return "its symbolic links go round in a loop";
+    default: return std::strerror(err);
+  }
+}
+
+// The type check shared by input_problem() and the open descriptor: "" when `st` may be read.
+std::string type_problem(const struct stat& st) {
+  if (S_ISREG(st.st_mode) || S_ISFIFO(st.st_mode)) return "";
+  if (S_ISDIR(st.st_mode)) return "it is a folder, not a file";
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) return "it is a device, not a file; give a file";
+  return "it is not a regular file (a socket?); give a file";
+}
+
+std::string size_words(std::uint64_t bytes) {
+  if (bytes >= kMiB) return fmt::format("{} MiB", bytes / kMiB);
+  return fmt::format("{} bytes", bytes);
+}
+
+[[noreturn]] void refuse(const std::string& path, InputKind kind, const std::string& why) {
+  throw UserError(Diagnostic::at(Severity::error, Location{path == "-" ? "<stdin>" : path, 0, 0},
+                                 fmt::format("cannot read {}: {}", input_name(kind), why)));
+}
+
+// Reads `fd` to its end, refusing more than `limit` bytes.
+void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t limit, std::string& text) {
+  char buf[65536];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      refuse(path, kind, std::strerror(errno));
+    }
+    if (n == 0) return;
+    if (text.size() + static_cast<std::size_t>(n) > limit)
+      refuse(path, kind, fmt::format("it goes on past the {} a {} may be", size_words(limit), input_name(kind)));
+    text.append(buf, static_cast<std::size_t>(n));
+  }
+}
+
+}  // namespace
+
+std::string_view input_name(InputKind kind) {
+  switch (kind) {
+    case InputKind::recipe: return "recipe";
+    case InputKind::mesh: return "mesh";
+    case InputKind::chart: return "knitting chart";
+    case InputKind::wcode: return "W-code";
+    case InputKind::report: return "compile report";
+    case InputKind::profile: return "machine profile";
+    case InputKind::pin_map: return "pin map";
+    case InputKind::state: return "state file";
+    case InputKind::journal: return "journal";
+  }
+  return "input";
+}
+
+std::uint64_t input_limit(InputKind kind) {
+  if (testing::input_limit_override) return testing::input_limit_override;
+  switch (kind) {
+    case InputKind::recipe: return 16 * kMiB;
+    case InputKind::mesh: return 2048 * kMiB;
+    case InputKind::chart:
+    case InputKind::wcode:
+    case InputKind::journal: return 1024 * kMiB;
+    case InputKind::report:
+    case InputKind::profile:
+    case InputKind::pin_map:
+    case InputKind::state: return 64 * kMiB;
+  }
+  return 16 * kMiB;
+}
+
+InputProblem input_problem(const std::string& path) {
+  InputProblem p;
+  if (path == "-") return p;
+  if (path.empty()) {
+    p.why = "the name is empty";
+  } else if (path.find('\0') != std::string::npos) {
+    p.why = "the name contains a NUL byte";
+  } else if (path.size() >= PATH_MAX) {
+    p.why = fmt::format("the name is too long ({} characters)", path.size());
+  } else {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) {
+      if (errno == ENOENT) p.missing = true;
+      else p.why = os_reason(errno);
+    } else {
+      p.why = type_problem(st);
+    }
+  }
+  return p;
+}
+
+bool read_input_if_exists(const std::string& path, InputKind kind, std::string& text) {
+  const std::uint64_t limit = input_limit(kind);
+  std::string out;
+  if (path == "-") {
+    read_bounded(STDIN_FILENO, path, kind, limit, out);
+    text = std::move(out);
+    return true;
+  }
+  if (const InputProblem p = input_problem(path)) {
+    if (p.missing) return false;
+    refuse(path, kind, p.why);
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return false;
+    refuse(path, kind, os_reason(errno));
+  }
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  // Judged again on what was opened: the path may have changed since input_problem().
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) refuse(path, kind, std::strerror(errno));
+  if (const std::string why = type_problem(st); !why.empty()) refuse(path, kind, why);
+  if (S_ISREG(st.st_mode)) {
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    if (size > limit)
+      refuse(path, kind, fmt::format("it is {}, more than the {} a {} may be", size_words(size), size_words(limit),
+                                     input_name(kind)));
+    out.reserve(static_cast<std::size_t>(size));
+  }
+  read_bounded(fd, path, kind, limit, out);
+  text = std::move(out);
+  return true;
+}
+
+std::string read_input(const std::string& path, InputKind kind) {
+  std::string text;
+  if (!read_input_if_exists(path, kind, text)) refuse(path, kind, "it does not exist");
+  return text;
+}
+
+}  // namespace weave::diag

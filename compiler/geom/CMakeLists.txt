@@ -7,6 +7,7 @@ add_library(weave_geom
   src/read_text_mesh.cpp
   src/read_ply_stl.cpp
   src/parametric_surface.cpp
+  src/repair_mesh.cpp
   src/check_surface.cpp
   src/remesh_surface.cpp
   src/cut_source.cpp

@@ -86,6 +86,7 @@ Surface Analyzer::surface(const Unit& u, const Value& v) {
       if (!spec || spec->dim != Dim::length)
         fail(au, a->pos, fmt::format("unknown length unit `{}`: use mm, cm or m{}", n, suggestion(n, unit_names(Dim::length))));
       unit_mm = spec->factor;
+      s.units = n;
     } else if (p.type == "string" && p.name == "path") {
       std::string path = string_value(au, *a, "a mesh path");
       fs::path resolved = fs::path(u.src->path()).parent_path() / path;
@@ -100,6 +101,7 @@ Surface Analyzer::surface(const Unit& u, const Value& v) {
     }
   }
   s.mm_per_unit = unit_mm * scale;
+  s.scale = scale;
   return s;
 }
 

@@ -1,13 +1,20 @@
 // End-to-end tests of issue 25's inputs and output paths: endless devices refused by type, bad paths located, outputs never replacing a device or creating folders where a link points.
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <sstream>
 #include <sys/stat.h>
+
+#include <fmt/core.h>
 
 #include "data_path.hpp"
 #include "process.hpp"
 #include "temp_dir.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/diag/read_input.hpp"
 
 using namespace weave;
 using weave::test::TempDir;
@@ -142,4 +149,145 @@ TEST_CASE("outputs: a dangling link in the output folder creates no folder at it
   CHECK(ok.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "out/dome.knit"));
   CHECK(fs::file_size(target) > 0);
+}
+
+namespace {
+
+/// A recipe for one mesh piece, the mesh beside it.
+std::string mesh_recipe(const TempDir& dir, const std::string& name, const std::string& mesh_args,
+                        const std::string& extra = "") {
+  const std::string path = dir.file(name + ".weave");
+  diag::write_file_atomic(path, "import \"materials\"\npiece " + name + " {\n  surface = mesh(" + mesh_args +
+                                    ")\n  source = plane(normal = [1, 0, 0], point = [0, 0, 0] mm)\n"
+                                    "  stitch = 2 mm by 1 mm\n" + extra + "  warp = cotton\n  weft = cotton\n}\n");
+  return path;
+}
+
+/// The 60 x 60 mm plate of tests/data/geom (441 vertices, 800 faces), `keep` choosing faces by
+/// their centre, then `tail` appended.
+std::string plate_obj(const TempDir& dir, const std::string& name, const std::function<bool(double, double)>& keep,
+                      const std::string& tail = "") {
+  std::istringstream in(diag::read_input(test::data_path("geom/plate60.obj"), diag::InputKind::mesh));
+  std::vector<std::array<double, 2>> v;
+  std::string out, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("v ", 0) == 0) {
+      double x = 0, y = 0;
+      std::sscanf(line.c_str(), "v %lf %lf", &x, &y);
+      v.push_back({x, y});
+      out += line + "\n";
+    } else if (line.rfind("f ", 0) == 0) {
+      int a = 0, b = 0, c = 0;
+      std::sscanf(line.c_str(), "f %d %d %d", &a, &b, &c);
+      const double cx = (v[a - 1][0] + v[b - 1][0] + v[c - 1][0]) / 3, cy = (v[a - 1][1] + v[b - 1][1] + v[c - 1][1]) / 3;
+      if (keep(cx, cy)) out += line + "\n";
+    }
+  }
+  diag::write_file_atomic(dir.file(name), out + tail);
+  return name;
+}
+
+}  // namespace
+
+TEST_CASE("inputs: a mesh with unused vertices is repaired with one note, not an internal error", "[inputs][mesh]") {
+  TempDir dir("unused");
+  const auto all = [](double, double) { return true; };
+  for (const char* stray : {"v 500 0 0\n", "v 1e5 0 0\n", "v 1e300 0 0\n"}) {
+    INFO(stray);
+    const std::string recipe = mesh_recipe(dir, "p", "path = \"" + plate_obj(dir, "p.obj", all, stray) + "\"");
+    const auto r = weave_run(dir, {"compile", recipe, "-o", dir.file("out")});
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.err, Catch::Contains("p.weave:3:13: note: mesh `" + dir.file("p.obj") +
+                                      "` repaired as it was read: dropped 1 unused vertex"));
+    CHECK_THAT(r.err, Catch::Contains("is 60 x 60 x 0 mm at `units = mm`"));
+    CHECK_THAT(r.out, Catch::Contains("29 warps x 61 rows"));  // the stray vertex changes nothing
+  }
+}
+
+TEST_CASE("inputs: a plate with a hole made by deleting faces compiles with the dart the compiler suggests", "[inputs][mesh]") {
+  TempDir dir("hole");
+  // Faces deleted over [3, 12] x [0, 9] mm: an inner boundary, and four vertices left unused.
+  const std::string obj = plate_obj(dir, "hole.obj", [](double x, double y) { return !(x > 3 && x < 12 && y > 0 && y < 9); });
+  auto r = weave_run(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\""), "-o", dir.file("o1")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("it has 2 boundary loops") && Catch::Contains("dart from"));
+  for (const char* dart : {"  dart from [12, 3, 0] to [30, 3, 0] mm\n", "  dart from [3, 3, 0] to [-30, 3, 0] mm\n"}) {
+    INFO(dart);
+    r = weave_run(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\"", dart), "-o", dir.file("o2")});
+    INFO(r.err);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(r.err, Catch::Contains("dropped 4 unused vertices"));
+  }
+}
+
+TEST_CASE("inputs: a mesh modelled in cm is reported with its size and `units = cm` suggested", "[inputs][mesh]") {
+  TempDir dir("units");
+  // The plate at a tenth of its size: a 6 x 6 mm piece, 3 warps across at 2 mm.
+  std::string small;
+  std::istringstream in(diag::read_input(test::data_path("geom/plate60.obj"), diag::InputKind::mesh));
+  for (std::string line; std::getline(in, line);) {
+    double x = 0, y = 0, z = 0;
+    if (std::sscanf(line.c_str(), "v %lf %lf %lf", &x, &y, &z) == 3) line = fmt::format("v {} {} {}", x / 10, y / 10, z / 10);
+    small += line + "\n";
+  }
+  diag::write_file_atomic(dir.file("cm.obj"), small);
+  auto r = weave_run(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\""), "-o", dir.file("o"), "-q"});
+  CHECK_THAT(r.err, Catch::Contains("warning: mesh `" + dir.file("cm.obj") + "` is 6 x 6 x 0 mm at `units = mm`: about 3 "
+                                    "warps across, small for machine `prototype` (100 warps at 2 mm); if it was "
+                                    "modelled in cm, write `units = cm` (60 x 60 x 0 mm)"));
+  // Written so, it is the 60 mm plate.
+  r = weave_run(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\", units = cm"), "-o", dir.file("o")});
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("is 60 x 60 x 0 mm at `units = cm`"));
+  CHECK(r.err.find("warning: mesh") == std::string::npos);
+  CHECK_THAT(r.out, Catch::Contains("29 warps x 61 rows"));
+  // A mesh in metres read as cm is too large: `units = m` is not what helps, mm is.
+  r = weave_run(dir, {"compile", mesh_recipe(dir, "m", "path = \"" + plate_obj(dir, "p.obj", [](double, double) { return true; }) +
+                                                          "\", units = m"),
+                      "-o", dir.file("o")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("is 60000 x 60000 x 0 mm at `units = m`: larger than machine `prototype` weaves") &&
+                        Catch::Contains("if it was modelled in mm, write `units = mm` (60 x 60 x 0 mm)"));
+}
+
+namespace {
+
+/// A hemisphere piece on a machine of 10,000 fine warps (the issue's example of a job too big).
+std::string fine_recipe(const TempDir& dir, const std::string& radius, const std::string& stitch) {
+  const std::string path = dir.file("fine.weave");
+  diag::write_file_atomic(path, "import \"materials\"\nmachine fine : prototype {\n  warps = 10000\n  reed_pitch = " +
+                                    stitch.substr(0, stitch.find(' ')) + " mm\n  stitch_height_min = 0.01 mm\n"
+                                    "  max_rows = 100000\n}\npiece big {\n  machine = fine\n  surface = hemisphere(radius = " +
+                                    radius + " mm)\n  source = plane(normal = [1, 0, 0], point = [0, 0, 0])\n  stitch = " +
+                                    stitch + "\n  warp = cotton\n  weft = cotton\n}\n");
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("inputs: a job too big for memory is refused before the geometry, with the estimate", "[inputs][size]") {
+  TempDir dir("huge");
+  const std::string recipe = fine_recipe(dir, "100", "0.05 mm by 0.01 mm");
+  auto r = weave_run(dir, {"compile", recipe, "-o", dir.file("o")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("fine.weave:12:23: error: this piece is too large to compile in memory: at 0.05 mm "
+                                    "by 0.01 mm its 62800 mm2 make about 4188 warps x 29991 rows (125599423 stitches) "
+                                    "and a geodesic field on 58011888 triangles, about 53198 MB") &&
+                        Catch::Contains("use a larger stitch"));
+  CHECK_FALSE(fs::exists(dir.file("o")));
+  // --json still prints its result object.
+  r = weave_run(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out, Catch::Contains("\"ok\": false") && Catch::Contains("too large to compile in memory"));
+}
+
+TEST_CASE("outputs: the page of a large piece thins its 3D mesh and stays a few MB", "[outputs][size]") {
+  TempDir dir("page");
+  // 124 000 field triangles, a 288 x 578 knitting map: about 110 000 stitch faces.
+  const auto r = weave_run(dir, {"compile", fine_recipe(dir, "46", "0.5 mm by 0.25 mm"), "-o", dir.file("o"), "-q"});
+  REQUIRE(r.exit_code == 0);
+  const std::string page = diag::read_input(dir.file("o/big.html"), diag::InputKind::report);
+  CHECK(page.size() < 5u << 20);  // 43 MB before it was thinned
+  CHECK_THAT(page, Catch::Contains("A large piece: the stitches of one pick in 3 and one warp in 3 drawn."));
 }

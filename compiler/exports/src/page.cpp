@@ -451,6 +451,38 @@ Mesh3d woven_layout(const Draft& d, const wcode::KnitMap* knit, int max_cells) {
   return m;
 }
 
+Mesh3d thin_for_page(Mesh3d m, int max_faces) {
+  const auto faces = static_cast<long long>(m.faces.size());
+  if (faces <= std::max(1, max_faces)) return m;
+  // The kept share is about 1 / step of the picks' faces, and 1 / step of the warp lines.
+  const int step = static_cast<int>((faces + max_faces - 1) / max_faces);
+  Mesh3d out;
+  out.on_surface = m.on_surface;
+  out.step = step;
+  std::vector<int> number(static_cast<std::size_t>(m.vertex_count()), -1);
+  const auto keep = [&](int v) {
+    int& n = number[static_cast<std::size_t>(v)];
+    if (n < 0) {
+      n = out.vertex_count();
+      out.positions.insert(out.positions.end(), m.positions.begin() + 3 * v, m.positions.begin() + 3 * v + 3);
+    }
+    return n;
+  };
+  for (Mesh3d::Face& f : m.faces) {
+    if (f.pick % step != 0) continue;
+    for (int& v : f.vertices) v = keep(v);
+    out.faces.push_back(std::move(f));
+  }
+  for (const Mesh3d::WarpLine& l : m.warp_lines) {
+    if (l.warp % step != 0 || l.vertices.empty()) continue;
+    Mesh3d::WarpLine t{l.warp, {}};
+    for (std::size_t i = 0; i < l.vertices.size(); i += static_cast<std::size_t>(step)) t.vertices.push_back(keep(l.vertices[i]));
+    if ((l.vertices.size() - 1) % static_cast<std::size_t>(step) != 0) t.vertices.push_back(keep(l.vertices.back()));
+    out.warp_lines.push_back(std::move(t));
+  }
+  return out;
+}
+
 std::string write_page(const PageInput& in) {
   const Draft& d = in.draft;
   WEAVE_ASSERT(d.warps >= 1 && !d.picks.empty(), "a page needs a draft with warps and picks");
@@ -490,7 +522,11 @@ std::string write_page(const PageInput& in) {
   h += "<h2>The piece in 3D</h2>\n";
   h += fmt::format("<p class=\"note\">{}</p>\n",
                    in.mesh.on_surface
-                       ? "The stitch mesh on the surface, one face per stitch. Drag to turn, scroll to zoom, right-drag to pan."
+                       ? "The stitch mesh on the surface, one face per stitch. Drag to turn, scroll to zoom, right-drag to pan." +
+                             (in.mesh.step > 1 ? fmt::format(" A large piece: the stitches of one pick in {} and one warp "
+                                                             "in {} drawn.",
+                                                             in.mesh.step, in.mesh.step)
+                                               : std::string())
                        : "No surface is known for this W-code: the cloth as the machine weaves it, laid flat (each warp "
                          "advanced by its releases, so short rows show as wedges). Drag to turn, scroll to zoom." +
                              (in.mesh.step > 1 ? fmt::format(" A large job: one warp and one pick in {} drawn.", in.mesh.step)

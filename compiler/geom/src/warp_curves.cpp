@@ -1,8 +1,10 @@
 // The geometry pipeline: surface -> checks -> remesh -> darts (prepare_surface), then source -> field -> auto darts -> isocurves.
 #include "weave/geom/warp_curves.hpp"
 
+#include <cmath>
 #include <optional>
 
+#include <Eigen/Geometry>
 #include <fmt/core.h>
 
 #include "format_mm.hpp"
@@ -16,6 +18,7 @@
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/geom/remesh_surface.hpp"
+#include "weave/geom/repair_mesh.hpp"
 #include "weave/geom/write_debug.hpp"
 
 namespace weave::geom {
@@ -33,6 +36,32 @@ void dump(const PassRunner& runner, const char* pass, const Mesh& m, const Eigen
   if (curves) write_isocurves_obj(base + ".obj", *curves);
 }
 
+// The bounding box and area of `m`, and the triangles of edge `field_edge` (0: m's own) it holds.
+SurfaceMeasure measure(const Mesh& m, double field_edge, bool mesh_file) {
+  SurfaceMeasure s;
+  s.mesh_file = mesh_file;
+  const Eigen::RowVector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
+  s.size_mm = {size.x(), size.y(), size.z()};
+  double edge_sum = 0;
+  for (int f = 0; f < m.faces(); ++f) {
+    const Eigen::Vector3d a = m.vertex(m.F(f, 0)), b = m.vertex(m.F(f, 1)), c = m.vertex(m.F(f, 2));
+    s.area_mm2 += 0.5 * (b - a).cross(c - a).norm();
+    edge_sum += (b - a).norm() + (c - b).norm() + (a - c).norm();
+  }
+  s.edge_mm = field_edge > 0 ? field_edge : edge_sum / (3.0 * std::max(1, m.faces()));
+  s.field_faces = field_edge > 0 ? s.area_mm2 / (std::sqrt(3.0) / 4 * s.edge_mm * s.edge_mm) : m.faces();
+  return s;
+}
+
+// A parametric surface meshed coarsely (about 64 edges along its longest path, the catalogue's
+// extent), to measure it before it is meshed at the stitch scale: a few thousand triangles
+// whatever the stitch.
+Mesh coarse_parametric_surface(const SurfaceSpec& spec) {
+  const auto& info = lang::surface_info(spec.kind);
+  const double extent = info.extent ? info.extent(spec.params) : 0.0;
+  return parametric_surface(spec, std::max(extent, 1e-3) / 64);
+}
+
 }  // namespace
 
 PreparedSurface prepare_surface(const SurfaceJob& job) {
@@ -48,12 +77,20 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
   std::optional<MeshFile> file;
   Mesh m = timer.run("surface", [&] {
     if (job.surface.kind == SurfaceKind::mesh_file) {
-      file = read_mesh_file(job.surface.path, job.surface.mm_per_unit, where);
-      if (job.after_mesh_read && file->mesh.vertices() > 0)
-        job.after_mesh_read((file->mesh.V.colwise().maxCoeff() - file->mesh.V.colwise().minCoeff()).maxCoeff());
+      RepairedMesh read = repair_mesh(read_mesh_file(job.surface.path, job.surface.mm_per_unit, where));
+      if (read.repairs.any())
+        out.warnings.push_back(Diagnostic::at(Severity::note, where,
+            fmt::format("mesh `{}` repaired as it was read: {}", job.surface.path, read.repairs.describe())));
+      file = std::move(read.file);
+      if (job.before_geometry && file->mesh.faces() > 0) {
+        const double field_edge = needs_remesh(file->mesh, job.stitch_width_mm) ? std::max(edge, job.stitch_width_mm / 2) : 0;
+        job.before_geometry(measure(file->mesh, field_edge, true), out.warnings);
+      }
       return file->mesh;
     }
-    return parametric_surface(job.surface, stdlib_edge_mm(job.surface, job.stitch_width_mm, job.stitch_height_mm));
+    const double field_edge = stdlib_edge_mm(job.surface, job.stitch_width_mm, job.stitch_height_mm);
+    if (job.before_geometry) job.before_geometry(measure(coarse_parametric_surface(job.surface), field_edge, false), out.warnings);
+    return parametric_surface(job.surface, field_edge);
   });
   dump(timer, "surface", m, nullptr, nullptr);
 

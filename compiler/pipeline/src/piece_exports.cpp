@@ -23,6 +23,7 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
           in.mesh.warp_lines.reserve(mesh->warps.size());
           for (auto& w : mesh->warps) in.mesh.warp_lines.push_back({w.warp, std::move(w.v)});
           in.mesh.on_surface = true;
+          in.mesh = exports::thin_for_page(std::move(in.mesh));
         }
       },
       [&] {

@@ -78,7 +78,9 @@ Shape make_shape(const lang::Piece& p, const lang::Machine& machine, const std::
   shape.where = p.surface->where;
   const auto t0 = Clock::now();
   geom::SurfaceJob job = surface_job(p, debug_dir, dump_after, &machine);
-  job.after_mesh_read = [&](double extent_mm) { fit_mesh_extent(p, extent_mm, machine); };
+  job.before_geometry = [&](const geom::SurfaceMeasure& m, std::vector<diag::Diagnostic>& notes) {
+    fit_surface(p, m, machine, notes);
+  };
   compiler::SurfaceResult res =
       compiler::compile_surface(job, [&](const geom::WarpCurves& curves) { fit_isocurves(job, curves, machine); });
   for (const auto& w : res.warnings) warnings.add(w);

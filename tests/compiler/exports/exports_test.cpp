@@ -1,6 +1,7 @@
 // Tests of weave::exports: the WIF and the jacquard image against the W-code's rows, the draft, the page's form.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <limits>
@@ -193,6 +194,44 @@ TEST_CASE("woven_layout: a large job is drawn with every step-th warp and pick, 
     CHECK(f.pick >= 1);
     CHECK(f.pick <= d.pick_count());
   }
+}
+
+TEST_CASE("thin_for_page: a large stitch mesh keeps every step-th pick and warp, and only the vertices they use", "[exports][page]") {
+  // A 100 x 60 grid of quads: warp j (1..100) and pick p (1..60), vertex (p, j) at index p * 101 + j.
+  exports::Mesh3d m;
+  m.on_surface = true;
+  for (int p = 0; p <= 60; ++p)
+    for (int j = 0; j <= 100; ++j) m.positions.insert(m.positions.end(), {1.0 * j, 1.0 * p, 0.0});
+  const auto id = [](int p, int j) { return p * 101 + j; };
+  for (int p = 1; p <= 60; ++p)
+    for (int j = 1; j <= 100; ++j) m.faces.push_back({{id(p - 1, j - 1), id(p - 1, j), id(p, j), id(p, j - 1)}, p});
+  for (int j = 1; j <= 100; ++j) {
+    exports::Mesh3d::WarpLine l{j, {}};
+    for (int p = 0; p <= 60; ++p) l.vertices.push_back(id(p, j));
+    m.warp_lines.push_back(l);
+  }
+  CHECK(exports::thin_for_page(m, 6000).faces.size() == 6000);  // fits: unchanged
+  const exports::Mesh3d t = exports::thin_for_page(m, 1000);
+  CHECK(t.step == 6);
+  CHECK(t.faces.size() == 1000);  // picks 6, 12, ..., 60
+  for (const auto& f : t.faces) CHECK(f.pick % 6 == 0);
+  CHECK(t.warp_lines.size() == 16);  // warps 6, 12, ..., 96
+  for (const auto& l : t.warp_lines) {
+    CHECK(l.warp % 6 == 0);
+    CHECK(l.vertices.size() == 11);  // p = 0, 6, ..., 60
+    CHECK(t.positions[static_cast<std::size_t>(3 * l.vertices.back() + 1)] == 60.0);  // the warp's end kept
+  }
+  // Every vertex kept is used, and each keeps its position.
+  std::vector<int> uses(static_cast<std::size_t>(t.vertex_count()), 0);
+  for (const auto& f : t.faces)
+    for (int v : f.vertices) ++uses[static_cast<std::size_t>(v)];
+  for (const auto& l : t.warp_lines)
+    for (int v : l.vertices) ++uses[static_cast<std::size_t>(v)];
+  CHECK(std::count(uses.begin(), uses.end(), 0) == 0);
+  CHECK(t.vertex_count() == 20 * 101 + 16);  // the kept picks' two rows, and the warp lines' (p = 0) vertices
+  const auto& f0 = t.faces.front();
+  CHECK(t.positions[static_cast<std::size_t>(3 * f0.vertices[2])] == 1.0);      // (p 6, warp 1): x = 1
+  CHECK(t.positions[static_cast<std::size_t>(3 * f0.vertices[2] + 1)] == 6.0);  // y = 6
 }
 
 TEST_CASE("page: one self-contained file with its data, pictures and plot", "[exports][page]") {

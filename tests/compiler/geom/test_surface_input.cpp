@@ -7,6 +7,7 @@
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/geom/remesh_surface.hpp"
+#include "weave/geom/repair_mesh.hpp"
 
 using namespace weave::geom;
 using weave::test::data_path;
@@ -210,4 +211,51 @@ TEST_CASE("remesh_surface: isotropic to the target, boundary vertices kept", "[g
     CHECK((r.V.row(best) - f.mesh.V.row(v)).norm() < 1e-9);
   }
   CHECK(!needs_remesh(r, 1.0));
+}
+
+TEST_CASE("repair_mesh: unused vertices dropped, coincident ones welded, zero-area faces dropped", "[geom][input]") {
+  // The 3 x 3 square plus a vertex no face uses, a copy of vertex 5 (1e-9 mm off) used by two
+  // faces, and a face that the weld makes degenerate.
+  MeshFile f = read_mesh_file(data_path("geom/square.obj"), 1.0, recipe);
+  REQUIRE(f.mesh.vertices() == 9);
+  REQUIRE(f.mesh.faces() == 8);
+  const RepairedMesh plain = repair_mesh(f);
+  CHECK_FALSE(plain.repairs.any());
+  CHECK(plain.file.mesh.V == f.mesh.V);
+  CHECK(plain.file.mesh.F == f.mesh.F);
+
+  MeshFile g = f;
+  g.mesh.V.conservativeResize(11, 3);
+  g.mesh.V.row(9) << 500, 0, 0;                              // unused
+  g.mesh.V.row(10) = f.mesh.V.row(4) + Eigen::RowVector3d(1e-9, 0, 0);  // a copy of the centre
+  for (int r = 0; r < 8; ++r)
+    for (int c = 0; c < 3; ++c)
+      if (g.mesh.F(r, c) == 4 && r >= 4) g.mesh.F(r, c) = 10;  // the second half of the faces use the copy
+  g.mesh.F.conservativeResize(9, 3);
+  g.mesh.F.row(8) << 4, 10, 0;  // a sliver between the centre and its copy
+  g.face_line.push_back(99);
+  const RepairedMesh r = repair_mesh(g);
+  CHECK(r.repairs.unused_vertices == 1);
+  CHECK(r.repairs.welded_vertices == 1);
+  CHECK(r.repairs.zero_area_faces == 1);
+  CHECK(r.repairs.describe() == "dropped 1 unused vertex, welded 1 coincident vertex (within 2.83e-06 mm), dropped 1 "
+                                "zero-area face");
+  CHECK(r.file.mesh.V == f.mesh.V);  // the copy and the stray vertex gone, the rest in file order
+  CHECK(r.file.mesh.F == f.mesh.F);
+  CHECK(r.file.face_line == f.face_line);
+  const SurfaceStats st = check_surface(r.file.mesh, recipe, &r.file);
+  CHECK(st.euler == 1);
+  // Without the weld, the sliver and the copy make edges of three faces: refused.
+  CHECK_THAT(user_error([&] { check_surface(g.mesh, recipe, &g); }), Catch::Contains("is not manifold"));
+}
+
+TEST_CASE("repair_mesh: far-away and huge coordinates do not overflow the weld grid", "[geom][input]") {
+  MeshFile f = read_mesh_file(data_path("geom/square.obj"), 1.0, recipe);
+  f.mesh.V.col(0).array() += 1e15;  // a mesh far from the origin: cells are counted from its corner
+  f.mesh.V.conservativeResize(10, 3);
+  f.mesh.V.row(9) << 1e300, 0, 0;   // unused
+  const RepairedMesh r = repair_mesh(f);
+  CHECK(r.repairs.unused_vertices == 1);
+  CHECK(r.repairs.welded_vertices == 0);
+  CHECK(r.file.mesh.vertices() == 9);
 }

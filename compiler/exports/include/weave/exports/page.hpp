@@ -28,7 +28,7 @@ struct Mesh3d {
   };
   std::vector<WarpLine> warp_lines;  ///< a warp may have several pieces (gaps off the surface)
   bool on_surface = false;           ///< the surface pipeline's mesh (else woven_layout)
-  int step = 1;                      ///< woven_layout: every step-th warp and pick drawn
+  int step = 1;                      ///< every step-th warp and pick (row) drawn (woven_layout, thin_for_page)
   int vertex_count() const { return static_cast<int>(positions.size() / 3); }
 };
 
@@ -42,6 +42,16 @@ struct Mesh3d {
 /// `max_cells` warps x picks is drawn with every step-th warp and pick (and the last ones),
 /// step the smallest that fits (Mesh3d::step). O(warps x picks).
 Mesh3d woven_layout(const Draft& d, const wcode::KnitMap* knit = nullptr, int max_cells = 250000);
+
+/// The most faces a page's surface mesh shows: about 4 MB of page data (a stitch face costs
+/// about 90 bytes of JSON with its share of vertices and warp lines).
+inline constexpr int kPageMaxFaces = 40000;
+
+/// `m` (a surface's stitch mesh) with at most about `max_faces` faces, so that the page stays a
+/// few MB and opens in seconds: the faces of every step-th pick, the warp lines of every
+/// step-th warp (each with every step-th vertex and its last), vertices no longer used
+/// dropped; step (Mesh3d::step) the smallest that fits. `m` itself when it fits. O(size of m).
+Mesh3d thin_for_page(Mesh3d m, int max_faces = kPageMaxFaces);
 
 /// One warp for the length plot, in mm.
 struct WarpLength {

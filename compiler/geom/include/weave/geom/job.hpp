@@ -64,6 +64,15 @@ struct DartSpec {
   diag::Location where;
 };
 
+/// A surface measured before the geometry runs: what the job will cost.
+struct SurfaceMeasure {
+  Point3 size_mm{};          ///< the bounding box's sides
+  double area_mm2 = 0;
+  double edge_mm = 0;        ///< the triangle edge the field will be solved at
+  double field_faces = 0;    ///< about how many triangles that is (area over an equilateral triangle's)
+  bool mesh_file = false;    ///< measured on the file's mesh (after repair), else on a coarse parametric mesh
+};
+
 struct SurfaceJob {
   std::string piece;
   SurfaceSpec surface;
@@ -74,10 +83,11 @@ struct SurfaceJob {
   double stitch_height_mm = 1.0;  ///< s_h
   std::string debug_dir;          ///< when set: field PLY, isocurves OBJ, stitch mesh PLY go here
   std::string dump_after;         ///< pass name whose result is dumped to debug_dir ("" = none)
-  /// When set: called right after a mesh file is read, before any other pass, with the largest
-  /// side of its bounding box in mm. The compile pipeline's "fit to the machine" stage refuses a
-  /// map too large to make there (it may throw diag::UserError).
-  std::function<void(double extent_mm)> after_mesh_read;
+  /// When set: called before the surface is meshed at the stitch scale (a parametric surface,
+  /// measured on a coarse mesh) or right after a mesh file is read and repaired, before any other
+  /// pass. The compile pipeline's "fit to the machine" stage refuses there a job too large to
+  /// make or to hold in memory (it may throw diag::UserError) and adds notes (a mesh's size).
+  std::function<void(const SurfaceMeasure&, std::vector<diag::Diagnostic>& notes)> before_geometry;
 };
 
 struct PassTiming {

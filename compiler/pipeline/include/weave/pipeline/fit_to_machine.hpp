@@ -24,10 +24,28 @@ void fit_isocurves(const geom::SurfaceJob& job, const geom::WarpCurves& curves, 
 /// Throws diag::UserError at `where` when `rows` weft rows exceed machine.max_rows.
 void fit_rows(const std::string& piece, int rows, const lang::Machine& machine, const diag::Location& where);
 
-/// The map-size guard for a mesh surface, called right after the mesh is read (before the
-/// geodesic field): throws diag::UserError at the stitch height when a mesh whose bounding box's
-/// largest side is `extent_mm` would need more weft rows than the machine weaves. Parametric
-/// surfaces get the same check in the analyzer, from the surface catalogue's extent.
-void fit_mesh_extent(const lang::Piece& piece, double extent_mm, const lang::Machine& machine);
+/// What a surface job will cost, estimated from its measure before the geometry runs.
+struct JobEstimate {
+  double rows = 0;          ///< weft rows: 1.5 x the largest side / s_h (a geodesic across the piece)
+  double warps = 0;         ///< warp threads: the stitches over the rows
+  double cells = 0;         ///< stitches: the area over s_w x s_h
+  double field_faces = 0;   ///< triangles the geodesic field is solved on
+  double bytes = 0;         ///< peak memory of the compile (measured per triangle and per cell)
+};
+JobEstimate estimate_job(const lang::Piece& piece, const geom::SurfaceMeasure& m);
+
+/// The most memory a compile may plan to use: half the machine's memory, at most 8 GiB, and
+/// at most half the address-space limit (ulimit -v) when one is set.
+double memory_budget_bytes();
+
+/// The size guard, called before the surface is meshed at the stitch scale (a mesh file right
+/// after it is read): throws diag::UserError at the piece's `stitch` when the estimate needs
+/// more memory than memory_budget_bytes() (with the numbers and what to change), or, for a
+/// mesh, more weft rows than the machine weaves (parametric surfaces get that check in the
+/// analyzer). For a mesh file it adds to `notes` the piece's size with its unit, and a warning
+/// suggesting `units = cm`/`m` (or `scale = 25.4` for inches) when the size is implausible for
+/// the machine: fewer than 16 warps across, or larger than twice what it can weave either way.
+void fit_surface(const lang::Piece& piece, const geom::SurfaceMeasure& m, const lang::Machine& machine,
+                 std::vector<diag::Diagnostic>& notes);
 
 }  // namespace weave::pipeline

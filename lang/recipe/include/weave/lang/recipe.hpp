@@ -92,6 +92,8 @@ struct Surface {
   std::string function;      ///< as written (`hemisphere`, `mesh`)
   std::string path;          ///< mesh_file: resolved against the recipe's folder
   double mm_per_unit = 1.0;  ///< mesh_file: units x scale
+  std::string units = "mm";  ///< mesh_file: the `units` as written (for messages)
+  double scale = 1.0;        ///< mesh_file: the `scale` as written
   std::map<std::string, double> params;  ///< mm or degrees
   diag::Location where;
 };

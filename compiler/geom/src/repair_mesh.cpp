@@ -1,0 +1,143 @@
+// Mesh repair on import: weld by a hash grid, drop faces without area, drop and renumber unused vertices.
+#include "weave/geom/repair_mesh.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Geometry>
+#include <fmt/core.h>
+
+namespace weave::geom {
+namespace {
+
+std::string count(int n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); }
+
+struct CellHash {
+  std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
+    const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
+                   static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^ static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
+    return static_cast<std::size_t>(h ^ (h >> 29));
+  }
+};
+
+// For each vertex, the vertex it is welded into (itself when none is within `tol`): the
+// first in file order among those within `tol`, found in the 27 grid cells around it. Cells
+// are counted from `lo`, the corner of the used vertices' box, so that they stay small integers.
+std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
+  const int n = static_cast<int>(V.rows());
+  std::vector<int> into(static_cast<std::size_t>(n));
+  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, CellHash> grid;
+  grid.reserve(static_cast<std::size_t>(n));
+  const double tol2 = tol * tol;
+  for (int v = 0; v < n; ++v) {
+    into[static_cast<std::size_t>(v)] = v;
+    if (!used[static_cast<std::size_t>(v)]) continue;
+    std::array<std::int64_t, 3> cell{};
+    for (int c = 0; c < 3; ++c) cell[static_cast<std::size_t>(c)] = static_cast<std::int64_t>(std::floor((V(v, c) - lo[c]) / tol));
+    int best = v;
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy)
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+          const auto it = grid.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
+          if (it == grid.end()) continue;
+          for (const int w : it->second)
+            if (w < best && (V.row(v) - V.row(w)).squaredNorm() <= tol2) best = w;
+        }
+    if (best != v) {
+      into[static_cast<std::size_t>(v)] = best;  // `best` is its own representative: only those enter the grid
+      continue;
+    }
+    grid[cell].push_back(v);
+  }
+  return into;
+}
+
+}  // namespace
+
+std::string MeshRepairs::describe() const {
+  std::vector<std::string> parts;
+  if (unused_vertices) parts.push_back("dropped " + count(unused_vertices, "unused vertex", "unused vertices"));
+  if (welded_vertices)
+    parts.push_back(fmt::format("welded {} (within {:.3g} mm)",
+                                count(welded_vertices, "coincident vertex", "coincident vertices"), weld_tolerance_mm));
+  if (zero_area_faces) parts.push_back("dropped " + count(zero_area_faces, "zero-area face", "zero-area faces"));
+  std::string out;
+  for (std::size_t i = 0; i < parts.size(); ++i) out += (i ? ", " : "") + parts[i];
+  return out;
+}
+
+RepairedMesh repair_mesh(MeshFile file) {
+  RepairedMesh out;
+  Mesh& m = file.mesh;
+  const int nv = m.vertices(), nf = m.faces();
+  std::vector<bool> used(static_cast<std::size_t>(nv), false);
+  for (int f = 0; f < nf; ++f)
+    for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(m.F(f, c))] = true;
+
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = Eigen::Vector3d::Constant(-HUGE_VAL);
+  for (int v = 0; v < nv; ++v)
+    if (used[static_cast<std::size_t>(v)]) {
+      lo = lo.cwiseMin(m.vertex(v));
+      hi = hi.cwiseMax(m.vertex(v));
+    }
+  const double diagonal = nf > 0 ? (hi - lo).norm() : 0.0;
+  const double tol = std::max(1e-6 * diagonal, 1e-9);
+  out.repairs.weld_tolerance_mm = tol;
+  const std::vector<int> into = weld_map(m.V, used, lo, tol);
+  for (int v = 0; v < nv; ++v) out.repairs.welded_vertices += used[static_cast<std::size_t>(v)] && into[static_cast<std::size_t>(v)] != v;
+
+  // Faces: welded, then those without area dropped (check_surface's degeneracy test).
+  std::vector<int> kept;
+  kept.reserve(static_cast<std::size_t>(nf));
+  for (int f = 0; f < nf; ++f) {
+    const int a = into[static_cast<std::size_t>(m.F(f, 0))], b = into[static_cast<std::size_t>(m.F(f, 1))],
+              c = into[static_cast<std::size_t>(m.F(f, 2))];
+    bool flat = a == b || b == c || a == c;
+    if (!flat) {
+      const Eigen::Vector3d pa = m.vertex(a), pb = m.vertex(b), pc = m.vertex(c);
+      const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+      flat = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
+    }
+    if (flat) {
+      ++out.repairs.zero_area_faces;
+      continue;
+    }
+    m.F.row(f) << a, b, c;
+    kept.push_back(f);
+  }
+
+  // Vertices: those the kept faces use, renumbered in file order.
+  std::vector<int> number(static_cast<std::size_t>(nv), -1);
+  for (const int f : kept)
+    for (int c = 0; c < 3; ++c) number[static_cast<std::size_t>(m.F(f, c))] = 0;
+  int next = 0;
+  for (int v = 0; v < nv; ++v)
+    if (number[static_cast<std::size_t>(v)] == 0) number[static_cast<std::size_t>(v)] = next++;
+  // Dropped and not welded: unused in the file, or used only by dropped faces.
+  out.repairs.unused_vertices = nv - next - out.repairs.welded_vertices;
+
+  if (out.repairs.any()) {
+    Mesh r;
+    r.V.resize(next, 3);
+    for (int v = 0; v < nv; ++v)
+      if (number[static_cast<std::size_t>(v)] >= 0) r.V.row(number[static_cast<std::size_t>(v)]) = m.V.row(v);
+    r.F.resize(static_cast<Eigen::Index>(kept.size()), 3);
+    std::vector<int> lines;
+    lines.reserve(kept.size());
+    for (std::size_t k = 0; k < kept.size(); ++k) {
+      const int f = kept[k];
+      for (int c = 0; c < 3; ++c) r.F(static_cast<Eigen::Index>(k), c) = number[static_cast<std::size_t>(m.F(f, c))];
+      if (static_cast<std::size_t>(f) < file.face_line.size()) lines.push_back(file.face_line[static_cast<std::size_t>(f)]);
+    }
+    file.mesh = std::move(r);
+    if (!file.face_line.empty()) file.face_line = std::move(lines);
+  }
+  out.file = std::move(file);
+  return out;
+}
+
+}  // namespace weave::geom

@@ -72,6 +72,14 @@ int compile_json(const CompileCliOptions& o) {
     j["diagnostics"] = diagnostics_json(e.diagnostics());
     print_json(j);
     return bad_input;
+  } catch (const std::exception& e) {
+    // An internal error (a bug, or out of memory) still answers with one document; main()
+    // then reports it and exits 3.
+    j["ok"] = false;
+    j["pieces"] = nlohmann::ordered_json::array();
+    j["diagnostics"] = nlohmann::ordered_json::array({{{"severity", "internal error"}, {"message", e.what()}}});
+    print_json(j);
+    throw;
   }
 }
 

@@ -291,3 +291,27 @@ TEST_CASE("outputs: the page of a large piece thins its 3D mesh and stays a few 
   CHECK(page.size() < 5u << 20);  // 43 MB before it was thinned
   CHECK_THAT(page, Catch::Contains("A large piece: the stitches of one pick in 3 and one warp in 3 drawn."));
 }
+
+TEST_CASE("inputs: a polyline source from corner to corner of a plate compiles", "[inputs][geometry]") {
+  // Its level d = 2 mm passes exactly through mesh vertices (d = 2.0000000000000004): the
+  // isocurve enters and leaves a face at one vertex, which broke the orientation check (exit 3).
+  TempDir dir("corner");
+  const std::string recipe = dir.file("c.weave");
+  diag::write_file_atomic(recipe, "import \"materials\"\npiece p {\n  surface = plate(width = 80 mm, height = 60 mm)\n"
+                                  "  source = polyline(points = [[-40, -30, 0], [40, 30, 0]])\n"
+                                  "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  auto r = weave_run(dir, {"compile", recipe, "-o", dir.file("o"), "-q"});
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  r = weave_run(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"ok\": true"));
+  // The same from the corner to the centre is a user error (folded levels), with the fix.
+  diag::write_file_atomic(recipe, "import \"materials\"\npiece p {\n  surface = plate(width = 80 mm, height = 60 mm)\n"
+                                  "  source = polyline(points = [[-40, -30, 0], [0, 0, 0]])\n"
+                                  "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  r = weave_run(dir, {"compile", recipe, "-o", dir.file("o2"), "--json"});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("c.weave:3:13: error:") && Catch::Contains("cut a dart there"));
+  CHECK_THAT(r.out, Catch::Contains("\"ok\": false"));
+}

@@ -88,11 +88,13 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
         used[static_cast<std::size_t>(f)] = k;
         int e = exit[static_cast<std::size_t>(f)];
         Eigen::Vector3d q = point(e);
-        {  // postcondition: the orientation contract of warp_curves.hpp, (g x t) . n >= 0
+        if ((q - p.pts.back()).norm() > 1e-12 * spacing) {
+          // Postcondition: the orientation contract of warp_curves.hpp, (g x t) . n >= 0. Checked
+          // on the segments kept: a level through a vertex (a plate's diagonal source puts
+          // vertices at d = 2.0000000000000004 on the level d = 2) enters and leaves the face at
+          // that vertex, and the round-off segment between has no direction.
           Eigen::Vector3d g = detail::face_gradient(m, D, f), n = detail::face_normal(m, f), tt = q - p.pts.back();
           WEAVE_ASSERT(g.cross(tt).dot(n) >= -1e-9 * (g.norm() * tt.norm() + 1e-300), "isocurve segment runs against the orientation contract");
-        }
-        if ((q - p.pts.back()).norm() > 1e-12 * spacing) {
           p.length += (q - p.pts.back()).norm();
           p.pts.push_back(q);
         }

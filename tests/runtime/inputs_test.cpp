@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <array>
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <functional>
@@ -15,6 +16,8 @@
 #include "temp_dir.hpp"
 #include "weave/diag/atomic_file.hpp"
 #include "weave/diag/read_input.hpp"
+#include "weave/lang/front_end.hpp"
+#include "weave/pipeline/compile.hpp"
 
 using namespace weave;
 using weave::test::TempDir;
@@ -314,4 +317,37 @@ TEST_CASE("inputs: a polyline source from corner to corner of a plate compiles",
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("c.weave:3:13: error:") && Catch::Contains("cut a dart there"));
   CHECK_THAT(r.out, Catch::Contains("\"ok\": false"));
+}
+
+TEST_CASE("outputs: debug dumps go through the atomic writer, so a failed write leaves the old file", "[outputs][debug]") {
+  TempDir dir("debug");
+  fs::create_directories(dir.path() / "dbg");
+  const std::string field = dir.file("dbg/dome.field.ply");
+  diag::write_file_atomic(field, "OLD\n");
+  const lang::Recipe recipe = lang::load_recipe(test::source_path("examples/hemisphere.weave"));
+  pipeline::CompileOptions options;
+  options.output_dir = dir.file("out");
+  options.debug_dir = dir.file("dbg");
+  options.piece = "dome";
+  diag::testing::write_fault = [](const std::string& path) {
+    return path.size() > 15 && path.substr(path.size() - 15) == "/dome.field.ply" ? ENOSPC : 0;
+  };
+  std::string err;
+  try {
+    pipeline::compile(recipe, options);
+  } catch (const diag::UserError& e) {
+    err = e.diagnostics().str();
+  }
+  diag::testing::write_fault = nullptr;
+  CHECK_THAT(err, Catch::Contains(field + ": error: cannot write file: No space left on device"));
+  CHECK(diag::read_input(field, diag::InputKind::mesh) == "OLD\n");
+  // Without the fault every dump is written, the link to it followed.
+  fs::remove(field);
+  fs::create_directories(dir.path() / "elsewhere");
+  fs::create_symlink(dir.file("elsewhere/f.ply"), field);
+  pipeline::compile(recipe, options);
+  CHECK(fs::is_symlink(field));
+  CHECK(fs::file_size(dir.file("elsewhere/f.ply")) > 1000);
+  CHECK(fs::file_size(dir.file("dbg/dome.isocurves.obj")) > 1000);
+  CHECK(fs::file_size(dir.file("dbg/dome.stitches.ply")) > 1000);
 }

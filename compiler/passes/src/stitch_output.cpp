@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
+#include <iterator>
 #include <limits>
 #include <memory>
+#include <string_view>
 
 #include <fmt/format.h>
 
+#include "weave/diag/atomic_file.hpp"
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::compiler {
@@ -135,22 +137,22 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
   st["rule4_repairs"] = build.repaired_turns;
 
   if (!ply_path.empty()) {
-    std::unique_ptr<std::FILE, int (*)(std::FILE*)> out(std::fopen(ply_path.c_str(), "wb"), &std::fclose);
-    if (!out) throw diag::UserError("cannot write " + ply_path + ": check that the debug folder exists and is writable");
-    fmt::print(out.get(),
+    fmt::memory_buffer text;  // written through diag's atomic writer, like every output
+    const auto out = std::back_inserter(text);
+    fmt::format_to(out,
                "ply\nformat ascii 1.0\ncomment weave stitch mesh: one face per knitting-map stitch, coloured by row\n"
                "element vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\n"
                "property list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
                "end_header\n",
                V.size(), faces.size());
-    for (const auto& p : V) fmt::print(out.get(), "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+    for (const auto& p : V) fmt::format_to(out, "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
     for (const Face& f : faces) {
       const auto c = row_colour(f.row);
-      fmt::print(out.get(), "{}", f.v.size());
-      for (int v : f.v) fmt::print(out.get(), " {}", v);
-      fmt::print(out.get(), " {} {} {}\n", c[0], c[1], c[2]);
+      fmt::format_to(out, "{}", f.v.size());
+      for (int v : f.v) fmt::format_to(out, " {}", v);
+      fmt::format_to(out, " {} {} {}\n", c[0], c[1], c[2]);
     }
-    if (std::ferror(out.get())) throw diag::UserError("cannot write " + ply_path + ": write error");
+    diag::write_file_atomic(ply_path, std::string_view(text.data(), text.size()));
   }
   std::vector<KnittedMesh::WarpPiece> warps;
   for (std::size_t w = 0; w < mesh.warps.size(); ++w) {

@@ -1,14 +1,16 @@
 // The surface pipeline as a list of passes, each timed, with --dump-after support.
 #include "weave/compiler/surface.hpp"
 
-#include <cstdio>
 #include <functional>
 #include <future>
+#include <iterator>
 #include <memory>
+#include <string_view>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "weave/diag/atomic_file.hpp"
 #include "weave/compiler/build_knit_map.hpp"
 #include "weave/compiler/length_control.hpp"
 #include "weave/compiler/link_strips.hpp"
@@ -23,64 +25,67 @@
 namespace weave::compiler {
 namespace {
 
-std::unique_ptr<std::FILE, int (*)(std::FILE*)> open_out(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f) throw diag::UserError("cannot write " + path + ": check that the folder exists and is writable");
-  return f;
+// Debug dumps go through diag's atomic writer like every output (a device written in place, a
+// link followed, a folder refused).
+void write_out(const std::string& path, const fmt::memory_buffer& text) {
+  diag::write_file_atomic(path, std::string_view(text.data(), text.size()));
 }
 
 void dump_samples(const std::vector<SampledWarp>& warps, const std::string& path) {
-  auto f = open_out(path);
-  fmt::print(f.get(), "# weave: warp samples, one polyline per warp, left to right\n");
+  fmt::memory_buffer text;
+  const auto f = std::back_inserter(text);
+  fmt::format_to(f, "# weave: warp samples, one polyline per warp, left to right\n");
   std::size_t base = 1;
   for (const auto& w : warps) {
-    for (const auto& p : w.points) fmt::print(f.get(), "v {:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
-    fmt::print(f.get(), "l");
-    for (std::size_t i = 0; i < w.points.size(); ++i) fmt::print(f.get(), " {}", base + i);
-    fmt::print(f.get(), "\n");
+    for (const auto& p : w.points) fmt::format_to(f, "v {:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+    fmt::format_to(f, "l");
+    for (std::size_t i = 0; i < w.points.size(); ++i) fmt::format_to(f, " {}", base + i);
+    fmt::format_to(f, "\n");
     base += w.points.size();
   }
+  write_out(path, text);
 }
 
 void dump_strips(const StitchMesh& mesh, const std::string& path) {
-  auto f = open_out(path);
+  fmt::memory_buffer text;
+  const auto f = std::back_inserter(text);
   std::size_t nv = 0;
   for (const auto& w : mesh.warps) nv += w.points.size();
-  fmt::print(f.get(),
+  fmt::format_to(f,
              "ply\nformat ascii 1.0\ncomment weave: raw strips (quads grey, right-ending turns red, left-ending blue)\n"
              "element vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\n"
              "property list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
              "end_header\n",
              nv, mesh.faces.size());
   for (const auto& w : mesh.warps)
-    for (const auto& p : w.points) fmt::print(f.get(), "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+    for (const auto& p : w.points) fmt::format_to(f, "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
   for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
     const auto v = mesh.face_vertices(static_cast<int>(i));
-    fmt::print(f.get(), "{}", v.size());
-    for (int x : v) fmt::print(f.get(), " {}", x);
+    fmt::format_to(f, "{}", v.size());
+    for (int x : v) fmt::format_to(f, " {}", x);
     const FaceKind k = mesh.faces[i].kind;
-    fmt::print(f.get(), "{}\n", k == FaceKind::quad ? " 200 200 200" : k == FaceKind::tri_left ? " 220 60 60" : " 60 60 220");
+    fmt::format_to(f, "{}\n", k == FaceKind::quad ? " 200 200 200" : k == FaceKind::tri_left ? " 220 60 60" : " 60 60 220");
   }
+  write_out(path, text);
 }
 
 void dump_knit(const wcode::KnitMap& K, const std::string& piece, const std::string& path) {
-  auto f = open_out(path);
-  const std::string text =
-      wcode::write_knit(K, fmt::format("weave: knitting map of piece {} ({} rows x {} columns)", piece, K.rows(), K.cols()));
-  std::fwrite(text.data(), 1, text.size(), f.get());
+  diag::write_file_atomic(
+      path, wcode::write_knit(K, fmt::format("weave: knitting map of piece {} ({} rows x {} columns)", piece, K.rows(), K.cols())));
 }
 
 void dump_lengths(const LengthReport& r, const std::string& path) {
-  auto f = open_out(path);
-  fmt::print(f.get(), "warp,distance_mm,length_mm,mapped_length_mm,stitches\n");
+  fmt::memory_buffer text;
+  const auto f = std::back_inserter(text);
+  fmt::format_to(f, "warp,distance_mm,length_mm,mapped_length_mm,stitches\n");
   for (const auto& w : r.warps)
-    fmt::print(f.get(), "{},{:.4f},{:.4f},{:.4f},{}\n", w.index, w.distance_mm, w.length_mm, w.mapped_length_mm,
+    fmt::format_to(f, "{},{:.4f},{:.4f},{:.4f},{}\n", w.index, w.distance_mm, w.length_mm, w.mapped_length_mm,
                w.stitches);
+  write_out(path, text);
 }
 
 void dump_bytes(const std::string& bytes, const std::string& path) {
-  auto f = open_out(path);
-  std::fwrite(bytes.data(), 1, bytes.size(), f.get());
+  diag::write_file_atomic(path, bytes);
 }
 
 /// Where on warp j its length went missing: the segments no kept stitch uses.

@@ -351,3 +351,23 @@ TEST_CASE("outputs: debug dumps go through the atomic writer, so a failed write 
   CHECK(fs::file_size(dir.file("dbg/dome.isocurves.obj")) > 1000);
   CHECK(fs::file_size(dir.file("dbg/dome.stitches.ply")) > 1000);
 }
+
+TEST_CASE("inputs: source = auto says when no direction fits the machine, and prefers an axis when it gives the same job", "[inputs][auto]") {
+  TempDir dir("auto");
+  const auto plate = [&](const std::string& size) {
+    const std::string path = dir.file("a.weave");
+    diag::write_file_atomic(path, "import \"materials\"\npiece p {\n  surface = plate(" + size +
+                                      ")\n  source = auto\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+    return path;
+  };
+  auto r = weave_run(dir, {"compile", plate("width = 300 mm, height = 300 mm"), "-o", dir.file("o")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.err, Catch::Contains("a.weave:4:12: error: source = auto: no candidate source makes a weavable piece "
+                                    "(every candidate needs at least 151 warps across, in every direction, and the "
+                                    "machine has 100: make the surface smaller or use a machine with more warps)"));
+  CHECK(r.err.find("darts = auto") == std::string::npos);  // darts would not help
+  r = weave_run(dir, {"compile", plate("width = 300 mm, height = 150 mm"), "-o", dir.file("o")});
+  CHECK(r.exit_code == 0);
+  CHECK_THAT(r.err, Catch::Contains("source = auto chose plane(normal = [0, 1, 0], point = [0, 0, 0] mm)") &&
+                        Catch::Contains("75 warps"));
+}

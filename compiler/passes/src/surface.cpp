@@ -1,10 +1,12 @@
 // The surface pipeline as a list of passes, each timed, with --dump-after support.
 #include "weave/compiler/surface.hpp"
 
+#include <cmath>
 #include <functional>
 #include <future>
 #include <iterator>
 #include <memory>
+#include <numbers>
 #include <string_view>
 #include <utility>
 
@@ -290,6 +292,37 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         if (!seen) queue.push_back(&c);
         break;
       }
+  // A finalist plane a few degrees off a coordinate axis brings that axis' plane along (the
+  // principal axes are candidates): when both make the same job, the round normal is chosen.
+  const auto axis_alignment = [](const geom::SourceCandidate& c) {
+    if (c.spec.kind != geom::SourceKind::plane) return 0.0;
+    const Eigen::Vector3d n = Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
+    return n.cwiseAbs().maxCoeff();
+  };
+  for (std::size_t i = 0, finalists = queue.size(); i < finalists; ++i) {
+    const geom::SourceCandidate& f = *queue[i];
+    if (f.spec.kind != geom::SourceKind::plane || axis_alignment(f) > 1 - 1e-9) continue;
+    const Eigen::Vector3d nf = Eigen::Vector3d(f.spec.normal[0], f.spec.normal[1], f.spec.normal[2]).normalized();
+    for (const auto& c : screen.ranked) {
+      if (!c.score.fits || axis_alignment(c) < 1 - 1e-9) continue;
+      const Eigen::Vector3d nc = Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
+      if (std::abs(nc.dot(nf)) < std::cos(30 * std::numbers::pi / 180)) continue;
+      bool seen = false;
+      for (const auto* q : queue) seen = seen || q == &c;
+      if (!seen) queue.push_back(&c);
+      break;
+    }
+  }
+  // Of two finished candidates that make the same job (warps and rows equal, totals within 2 %),
+  // the one whose normal is nearer a coordinate axis.
+  const auto preferred = [&](const geom::SourceCandidate& a, const geom::SourceCandidate& b) {
+    const geom::SourceScore &x = a.score, &y = b.score;
+    if (x.fits && y.fits && x.warps == y.warps && x.rows == y.rows &&
+        std::abs(x.total - y.total) <= 0.02 * std::max(std::abs(x.total), std::abs(y.total)) &&
+        std::abs(axis_alignment(a) - axis_alignment(b)) > 1e-6)
+      return axis_alignment(a) > axis_alignment(b);
+    return geom::better(x, y);
+  };
   // The finalists are independent: each runs on its own thread (the machine's cores), and the results
   // are taken in queue order, so the choice does not depend on which finishes first.
   struct Finished {
@@ -327,7 +360,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         continue;
       }
       finished.push_back(f.cand);
-      if (!best_cand || geom::better(f.cand.score, best_cand->score)) {
+      if (!best_cand || preferred(f.cand, *best_cand)) {
         best_cand = f.cand;
         best = std::move(f.result);
       }
@@ -335,14 +368,38 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     return 0;
   });
   if (!best_cand) {
-    std::string why = screen.ranked.empty() ? std::string("no candidate meets the surface")
-                      : failures.empty()    ? fmt::format("the best screened candidate breaks a hard constraint: {}",
-                                                          screen.ranked.front().score.why_not)
-                                            : std::string("every finished candidate failed:") + failures;
+    // Say the cause that holds for every candidate (too wide or too long for the machine in
+    // every direction) rather than the first one's; suggest darts only when they would help.
+    const geom::MachineBounds& bounds = job.source.bounds;
+    int fewest_warps = 0, fewest_rows = 0;
+    bool darts_help = false;
+    for (const geom::SourceCandidate& c : screen.ranked) {
+      if (c.score.warps >= 2 && (!fewest_warps || c.score.warps < fewest_warps)) fewest_warps = c.score.warps;
+      if (c.score.warps >= 2 && (!fewest_rows || c.score.rows < fewest_rows)) fewest_rows = c.score.rows;
+      darts_help = darts_help || (c.score.darts > 0 && !job.auto_darts && (!bounds.warps || c.score.warps <= bounds.warps * 1.03) &&
+                                  (!bounds.rows || c.score.rows <= bounds.rows));
+    }
+    std::string why, fix = "; give the source by hand, e.g. `source = plane(normal = [1, 0, 0])`";
+    if (darts_help) fix += ", or allow darts with `darts = auto`";
+    if (screen.ranked.empty()) {
+      why = "no candidate meets the surface";
+    } else if (bounds.warps && fewest_warps > bounds.warps * 1.03) {
+      why = fmt::format("every candidate needs at least {} warps across, in every direction, and the machine has {}: "
+                        "make the surface smaller or use a machine with more warps",
+                        fewest_warps, bounds.warps);
+      fix.clear();
+    } else if (bounds.rows && fewest_rows > bounds.rows) {
+      why = fmt::format("every candidate needs at least {} rows and the machine weaves at most {}: use a larger "
+                        "stitch height or a smaller surface",
+                        fewest_rows, bounds.rows);
+      fix.clear();
+    } else {
+      why = failures.empty() ? fmt::format("the best screened candidate breaks a hard constraint: {}",
+                                           screen.ranked.front().score.why_not)
+                             : std::string("every finished candidate failed:") + failures;
+    }
     throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, job.source.where,
-        fmt::format("source = auto: no candidate source makes a weavable piece ({}); give the source by hand, "
-                    "e.g. `source = plane(normal = [1, 0, 0])`, or allow darts with `darts = auto`",
-                    why)));
+        fmt::format("source = auto: no candidate source makes a weavable piece ({}){}", why, fix)));
   }
   // With debug files or a dump asked for, the chosen one runs again with them (its files are the ones written).
   SurfaceResult out = std::move(*best);

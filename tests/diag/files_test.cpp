@@ -282,3 +282,21 @@ TEST_CASE("Diagnostics::without_notes keeps errors, warnings and their notes", "
   CHECK(q.items()[1].message == "about the warning");
   CHECK(q.items()[2].message == "an error");
 }
+
+TEST_CASE("OutputFiles: a dangling link into a missing folder is refused, the folder not made", "[diag][files]") {
+  Scratch s("link-folders");
+  fs::create_directories(s.dir / "out");
+  fs::create_symlink(s.file("nonexist/x"), s.dir / "out/dome.knit");
+  const std::string judged = error_of([&] { diag::check_output_path(s.file("out/dome.knit"), /*create_folders=*/true); });
+  CHECK_THAT(judged, Catch::Contains("it is a symbolic link to " + s.file("nonexist/x")) &&
+                         Catch::Contains("weave creates no folder where a link points"));
+  {
+    diag::OutputFiles out(/*create_folders=*/true);
+    CHECK_THAT(error_of([&] { out.stage(s.file("out/dome.knit"), "x"); }),
+               Catch::Contains("weave creates no folder where a link points"));
+    out.stage(s.file("out/new/dome.wcode"), "y");  // along the path as given, folders are still made
+    out.commit();
+  }
+  CHECK_FALSE(fs::exists(s.dir / "nonexist"));
+  CHECK(slurp(s.file("out/new/dome.wcode")) == "y");
+}

@@ -18,7 +18,8 @@ namespace weave::diag {
 /// On any failure the temporary is removed, `path` is left as it was, and
 /// UserError("PATH: error: cannot write file: reason") is thrown.
 /// A symlink is followed (its target is replaced in the target's own folder, the link kept;
-/// a dangling link's target is created). An existing path that is not a regular file
+/// a dangling link's target is created when its folder exists: no folder is ever created
+/// where a link points, by OutputFiles or check_output_path either). An existing path that is not a regular file
 /// (/dev/null, /dev/full, /dev/stdout, a FIFO) cannot be replaced by a rename and is opened
 /// and written in place instead, and a write error there is an error like any other; a
 /// directory is refused. Errors name `path` as given, never the temporary.

@@ -1,14 +1,18 @@
 // The surface pipeline as a list of passes, each timed, with --dump-after support.
 #include "weave/compiler/surface.hpp"
 
-#include <cstdio>
+#include <cmath>
 #include <functional>
 #include <future>
+#include <iterator>
 #include <memory>
+#include <numbers>
+#include <string_view>
 #include <utility>
 
 #include <fmt/format.h>
 
+#include "weave/diag/atomic_file.hpp"
 #include "weave/compiler/build_knit_map.hpp"
 #include "weave/compiler/length_control.hpp"
 #include "weave/compiler/link_strips.hpp"
@@ -23,64 +27,67 @@
 namespace weave::compiler {
 namespace {
 
-std::unique_ptr<std::FILE, int (*)(std::FILE*)> open_out(const std::string& path) {
-  std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f) throw diag::UserError("cannot write " + path + ": check that the folder exists and is writable");
-  return f;
+// Debug dumps go through diag's atomic writer like every output (a device written in place, a
+// link followed, a folder refused).
+void write_out(const std::string& path, const fmt::memory_buffer& text) {
+  diag::write_file_atomic(path, std::string_view(text.data(), text.size()));
 }
 
 void dump_samples(const std::vector<SampledWarp>& warps, const std::string& path) {
-  auto f = open_out(path);
-  fmt::print(f.get(), "# weave: warp samples, one polyline per warp, left to right\n");
+  fmt::memory_buffer text;
+  const auto f = std::back_inserter(text);
+  fmt::format_to(f, "# weave: warp samples, one polyline per warp, left to right\n");
   std::size_t base = 1;
   for (const auto& w : warps) {
-    for (const auto& p : w.points) fmt::print(f.get(), "v {:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
-    fmt::print(f.get(), "l");
-    for (std::size_t i = 0; i < w.points.size(); ++i) fmt::print(f.get(), " {}", base + i);
-    fmt::print(f.get(), "\n");
+    for (const auto& p : w.points) fmt::format_to(f, "v {:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+    fmt::format_to(f, "l");
+    for (std::size_t i = 0; i < w.points.size(); ++i) fmt::format_to(f, " {}", base + i);
+    fmt::format_to(f, "\n");
     base += w.points.size();
   }
+  write_out(path, text);
 }
 
 void dump_strips(const StitchMesh& mesh, const std::string& path) {
-  auto f = open_out(path);
+  fmt::memory_buffer text;
+  const auto f = std::back_inserter(text);
   std::size_t nv = 0;
   for (const auto& w : mesh.warps) nv += w.points.size();
-  fmt::print(f.get(),
+  fmt::format_to(f,
              "ply\nformat ascii 1.0\ncomment weave: raw strips (quads grey, right-ending turns red, left-ending blue)\n"
              "element vertex {}\nproperty float x\nproperty float y\nproperty float z\nelement face {}\n"
              "property list uchar int vertex_indices\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
              "end_header\n",
              nv, mesh.faces.size());
   for (const auto& w : mesh.warps)
-    for (const auto& p : w.points) fmt::print(f.get(), "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
+    for (const auto& p : w.points) fmt::format_to(f, "{:.4f} {:.4f} {:.4f}\n", p.x(), p.y(), p.z());
   for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
     const auto v = mesh.face_vertices(static_cast<int>(i));
-    fmt::print(f.get(), "{}", v.size());
-    for (int x : v) fmt::print(f.get(), " {}", x);
+    fmt::format_to(f, "{}", v.size());
+    for (int x : v) fmt::format_to(f, " {}", x);
     const FaceKind k = mesh.faces[i].kind;
-    fmt::print(f.get(), "{}\n", k == FaceKind::quad ? " 200 200 200" : k == FaceKind::tri_left ? " 220 60 60" : " 60 60 220");
+    fmt::format_to(f, "{}\n", k == FaceKind::quad ? " 200 200 200" : k == FaceKind::tri_left ? " 220 60 60" : " 60 60 220");
   }
+  write_out(path, text);
 }
 
 void dump_knit(const wcode::KnitMap& K, const std::string& piece, const std::string& path) {
-  auto f = open_out(path);
-  const std::string text =
-      wcode::write_knit(K, fmt::format("weave: knitting map of piece {} ({} rows x {} columns)", piece, K.rows(), K.cols()));
-  std::fwrite(text.data(), 1, text.size(), f.get());
+  diag::write_file_atomic(
+      path, wcode::write_knit(K, fmt::format("weave: knitting map of piece {} ({} rows x {} columns)", piece, K.rows(), K.cols())));
 }
 
 void dump_lengths(const LengthReport& r, const std::string& path) {
-  auto f = open_out(path);
-  fmt::print(f.get(), "warp,distance_mm,length_mm,mapped_length_mm,stitches\n");
+  fmt::memory_buffer text;
+  const auto f = std::back_inserter(text);
+  fmt::format_to(f, "warp,distance_mm,length_mm,mapped_length_mm,stitches\n");
   for (const auto& w : r.warps)
-    fmt::print(f.get(), "{},{:.4f},{:.4f},{:.4f},{}\n", w.index, w.distance_mm, w.length_mm, w.mapped_length_mm,
+    fmt::format_to(f, "{},{:.4f},{:.4f},{:.4f},{}\n", w.index, w.distance_mm, w.length_mm, w.mapped_length_mm,
                w.stitches);
+  write_out(path, text);
 }
 
 void dump_bytes(const std::string& bytes, const std::string& path) {
-  auto f = open_out(path);
-  std::fwrite(bytes.data(), 1, bytes.size(), f.get());
+  diag::write_file_atomic(path, bytes);
 }
 
 /// Where on warp j its length went missing: the segments no kept stitch uses.
@@ -285,6 +292,37 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         if (!seen) queue.push_back(&c);
         break;
       }
+  // A finalist plane a few degrees off a coordinate axis brings that axis' plane along (the
+  // principal axes are candidates): when both make the same job, the round normal is chosen.
+  const auto axis_alignment = [](const geom::SourceCandidate& c) {
+    if (c.spec.kind != geom::SourceKind::plane) return 0.0;
+    const Eigen::Vector3d n = Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
+    return n.cwiseAbs().maxCoeff();
+  };
+  for (std::size_t i = 0, finalists = queue.size(); i < finalists; ++i) {
+    const geom::SourceCandidate& f = *queue[i];
+    if (f.spec.kind != geom::SourceKind::plane || axis_alignment(f) > 1 - 1e-9) continue;
+    const Eigen::Vector3d nf = Eigen::Vector3d(f.spec.normal[0], f.spec.normal[1], f.spec.normal[2]).normalized();
+    for (const auto& c : screen.ranked) {
+      if (!c.score.fits || axis_alignment(c) < 1 - 1e-9) continue;
+      const Eigen::Vector3d nc = Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
+      if (std::abs(nc.dot(nf)) < std::cos(30 * std::numbers::pi / 180)) continue;
+      bool seen = false;
+      for (const auto* q : queue) seen = seen || q == &c;
+      if (!seen) queue.push_back(&c);
+      break;
+    }
+  }
+  // Of two finished candidates that make the same job (warps and rows equal, totals within 2 %),
+  // the one whose normal is nearer a coordinate axis.
+  const auto preferred = [&](const geom::SourceCandidate& a, const geom::SourceCandidate& b) {
+    const geom::SourceScore &x = a.score, &y = b.score;
+    if (x.fits && y.fits && x.warps == y.warps && x.rows == y.rows &&
+        std::abs(x.total - y.total) <= 0.02 * std::max(std::abs(x.total), std::abs(y.total)) &&
+        std::abs(axis_alignment(a) - axis_alignment(b)) > 1e-6)
+      return axis_alignment(a) > axis_alignment(b);
+    return geom::better(x, y);
+  };
   // The finalists are independent: each runs on its own thread (the machine's cores), and the results
   // are taken in queue order, so the choice does not depend on which finishes first.
   struct Finished {
@@ -322,7 +360,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         continue;
       }
       finished.push_back(f.cand);
-      if (!best_cand || geom::better(f.cand.score, best_cand->score)) {
+      if (!best_cand || preferred(f.cand, *best_cand)) {
         best_cand = f.cand;
         best = std::move(f.result);
       }
@@ -330,14 +368,38 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     return 0;
   });
   if (!best_cand) {
-    std::string why = screen.ranked.empty() ? std::string("no candidate meets the surface")
-                      : failures.empty()    ? fmt::format("the best screened candidate breaks a hard constraint: {}",
-                                                          screen.ranked.front().score.why_not)
-                                            : std::string("every finished candidate failed:") + failures;
+    // Say the cause that holds for every candidate (too wide or too long for the machine in
+    // every direction) rather than the first one's; suggest darts only when they would help.
+    const geom::MachineBounds& bounds = job.source.bounds;
+    int fewest_warps = 0, fewest_rows = 0;
+    bool darts_help = false;
+    for (const geom::SourceCandidate& c : screen.ranked) {
+      if (c.score.warps >= 2 && (!fewest_warps || c.score.warps < fewest_warps)) fewest_warps = c.score.warps;
+      if (c.score.warps >= 2 && (!fewest_rows || c.score.rows < fewest_rows)) fewest_rows = c.score.rows;
+      darts_help = darts_help || (c.score.darts > 0 && !job.auto_darts && (!bounds.warps || c.score.warps <= bounds.warps * 1.03) &&
+                                  (!bounds.rows || c.score.rows <= bounds.rows));
+    }
+    std::string why, fix = "; give the source by hand, e.g. `source = plane(normal = [1, 0, 0])`";
+    if (darts_help) fix += ", or allow darts with `darts = auto`";
+    if (screen.ranked.empty()) {
+      why = "no candidate meets the surface";
+    } else if (bounds.warps && fewest_warps > bounds.warps * 1.03) {
+      why = fmt::format("every candidate needs at least {} warps across, in every direction, and the machine has {}: "
+                        "make the surface smaller or use a machine with more warps",
+                        fewest_warps, bounds.warps);
+      fix.clear();
+    } else if (bounds.rows && fewest_rows > bounds.rows) {
+      why = fmt::format("every candidate needs at least {} rows and the machine weaves at most {}: use a larger "
+                        "stitch height or a smaller surface",
+                        fewest_rows, bounds.rows);
+      fix.clear();
+    } else {
+      why = failures.empty() ? fmt::format("the best screened candidate breaks a hard constraint: {}",
+                                           screen.ranked.front().score.why_not)
+                             : std::string("every finished candidate failed:") + failures;
+    }
     throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, job.source.where,
-        fmt::format("source = auto: no candidate source makes a weavable piece ({}); give the source by hand, "
-                    "e.g. `source = plane(normal = [1, 0, 0])`, or allow darts with `darts = auto`",
-                    why)));
+        fmt::format("source = auto: no candidate source makes a weavable piece ({}){}", why, fix)));
   }
   // With debug files or a dump asked for, the chosen one runs again with them (its files are the ones written).
   SurfaceResult out = std::move(*best);

@@ -9,7 +9,7 @@
 #include "command.hpp"
 #include "unified_diff.hpp"
 #include "weave/diag/atomic_file.hpp"
-#include "weave/diag/load_source.hpp"
+#include "weave/diag/read_input.hpp"
 #include "weave/lang/format.hpp"
 
 namespace weave::cli {
@@ -28,7 +28,7 @@ int run_fmt(const FmtOptions& o) {
     std::string formatted;
     diag::SourcePtr src;
     try {
-      src = diag::load_source(file);
+      src = diag::SourceFile::load(file, diag::InputKind::recipe);
       formatted = lang::format_recipe(src);
     } catch (const diag::UserError& e) {
       // A file that does not parse is reported and left as it is; the others are still done.

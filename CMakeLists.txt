@@ -27,6 +27,8 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(WeaveWarnings)
+include(GNUInstallDirs)
+include(WeavePackage)
 
 find_package(fmt REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -60,6 +62,15 @@ add_subdirectory(firmware)
 add_subdirectory(hal)
 add_subdirectory(runtime)
 add_subdirectory(cli)
+
+# What `cmake --install` adds beside bin/weave (cli/) and the firmware images (firmware/arm/):
+# the standard library, the docs and examples (docs/install.md).
+install(DIRECTORY stdlib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/weave/stdlib FILES_MATCHING PATTERN "*.weave")
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY examples DESTINATION ${CMAKE_INSTALL_DOCDIR})
+weave_install_package()
+include(WeavePackaging)  # `make package`: the .deb
 
 if(WEAVE_BUILD_TESTS)
   enable_testing()

@@ -114,7 +114,7 @@ void register_compile(Registry& r) {
       ->capture_default_str();
   app->add_option("--piece", o->compile.piece, "compile only this piece");
   app->add_option("--stdlib", o->load.stdlib_dir,
-                  "folder of the standard library modules (default: $WEAVE_STDLIB, else the installed one)");
+                  "folder of the standard library modules (default: $WEAVE_STDLIB, else ../share/weave/stdlib beside the executable, else the build tree's)");
   app->add_option("--debug-dir", o->compile.debug_dir,
                   "write the geometry passes' intermediate meshes here (created when missing)");
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");

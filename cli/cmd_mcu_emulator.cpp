@@ -67,7 +67,7 @@ void register_mcu_emulator(Registry& r) {
       ->type_name("X");
   app->add_option("--faults", c->faults, "inject faults on the wire: drop=P,corrupt=P,dup=P,delay=MS,seed=N")
       ->type_name("SPEC");
-  app->add_option("--image", c->o.image, "the qemu board's firmware ELF (default: the one this build made)")
+  app->add_option("--image", c->o.image, "the qemu board's firmware ELF (default: weave-fw-qemu.elf in $WEAVE_FIRMWARE, else in ../share/weave/firmware beside the executable, else the one this build made)")
       ->type_name("FILE");
 }
 

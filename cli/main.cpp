@@ -6,12 +6,16 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "generate_docs.hpp"
+#include "version.hpp"
+#include "weave/diag/atomic_file.hpp"
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/numbers.hpp"
 #include "weave/hal/backends.hpp"
@@ -103,6 +107,37 @@ namespace {
 
 int run_main(int argc, char** argv);
 
+/// --version: the project's version, and the checkout's `git describe` when built from one.
+std::string version_text() {
+  const std::string git = WEAVE_GIT_DESCRIBE;
+  return std::string("weave ") + WEAVE_VERSION + (git.empty() ? "" : " (git " + git + ")");
+}
+
+/// The build-time modes cli/CMakeLists.txt runs: `--generate-man DIR` writes weave.1 and one page
+/// per subcommand, `--generate-completion FILE` the bash completion, both from `app`'s tables.
+/// Returns -1 when `argv` asks for neither.
+int generate_docs(const CLI::App& app, int argc, char** argv) {
+  if (argc != 3) return -1;
+  const std::string mode = argv[1], target = argv[2];
+  if (mode != "--generate-man" && mode != "--generate-completion") return -1;
+  try {
+    if (mode == "--generate-completion") {
+      weave::diag::write_file_atomic(target, weave::cli::bash_completion(app));
+    } else {
+      std::filesystem::create_directories(target);
+      for (const auto& [name, text] : weave::cli::man_pages(app, WEAVE_VERSION))
+        weave::diag::write_file_atomic((std::filesystem::path(target) / name).string(), text);
+    }
+  } catch (const weave::diag::UserError& e) {
+    e.diagnostics().print(stderr);
+    return weave::cli::bad_input;
+  } catch (const std::filesystem::filesystem_error& e) {
+    fmt::print(stderr, "weave: {}\n", e.what());
+    return weave::cli::bad_input;
+  }
+  return weave::cli::ok;
+}
+
 }  // namespace
 
 // Output that could not be written is an error, whatever the command: stdout is flushed and
@@ -135,7 +170,7 @@ namespace {
 int run_main(int argc, char** argv) {
   using namespace weave;
   CLI::App app{"weave: compile 3D surfaces into W-code and run it on a weaving machine"};
-  app.set_version_flag("--version", "weave 0.1.0");
+  app.set_version_flag("--version", version_text());
   app.require_subcommand(1);
   cli::Registry registry(app);
   cli::register_knit2wcode(registry);
@@ -145,6 +180,7 @@ int run_main(int argc, char** argv) {
   cli::register_repl(registry);
   cli::register_mcu_emulator(registry);
   cli::register_export(registry);
+  if (const int code = generate_docs(app, argc, argv); code >= 0) return code;
 
   // The top level has only flags (--help, --version), so its first other word names the subcommand.
   // CLI11 would report an unknown one as "A subcommand is required"; name it instead.

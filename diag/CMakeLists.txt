@@ -8,12 +8,13 @@ set(WEAVE_DIAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_text.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/terminal.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/numbers.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/data_dir.cpp
 )
 # Exported so that tests/lang can build a sanitized copy of the front end (with its diagnostics).
 set(WEAVE_DIAG_SOURCES ${WEAVE_DIAG_SOURCES} CACHE INTERNAL "sources of weave::diag")
 
 add_library(weave_diag ${WEAVE_DIAG_SOURCES})
 add_library(weave::diag ALIAS weave_diag)
-target_include_directories(weave_diag PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_diag ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_diag PUBLIC fmt::fmt)
 weave_warnings(weave_diag)

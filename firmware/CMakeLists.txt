@@ -4,7 +4,8 @@
 add_library(weave_protocol protocol/src/protocol.cpp)
 add_library(weave::protocol ALIAS weave_protocol)
 # The status frame carries the interlocks' Pose: the one freestanding header of hal/ (no link to weave::hal).
-target_include_directories(weave_protocol PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/protocol/include ${PROJECT_SOURCE_DIR}/hal/include)
+weave_public_headers(weave_protocol ${CMAKE_CURRENT_SOURCE_DIR}/protocol/include)
+target_include_directories(weave_protocol PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/hal/include>)  # installed by weave::hal
 weave_warnings(weave_protocol)
 
 # The core compiles the interlocks header of hal/ (one definition of the safety rules).

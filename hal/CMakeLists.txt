@@ -8,7 +8,7 @@ add_library(weave_hal
   src/sim/sim.cpp
 )
 add_library(weave::hal ALIAS weave_hal)
-target_include_directories(weave_hal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_hal ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_hal PUBLIC weave::diag fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
 weave_warnings(weave_hal)
 

@@ -17,7 +17,7 @@ set(WEAVE_STDLIB_DIR "${PROJECT_SOURCE_DIR}/stdlib" CACHE PATH "Where weave find
 
 add_library(weave_lang ${WEAVE_LANG_SOURCES})
 add_library(weave::lang ALIAS weave_lang)
-target_include_directories(weave_lang PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_lang ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(weave_lang PRIVATE WEAVE_STDLIB_DIR="${WEAVE_STDLIB_DIR}")
 target_link_libraries(weave_lang PUBLIC weave::recipe weave::diag fmt::fmt PRIVATE taocpp::pegtl)
 weave_warnings(weave_lang)

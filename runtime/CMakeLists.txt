@@ -11,7 +11,7 @@ add_library(weave_runtime
   src/repl_input.cpp
 )
 add_library(weave::runtime ALIAS weave_runtime)
-target_include_directories(weave_runtime PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_runtime ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_runtime PUBLIC weave::wcode weave::hal weave::diag fmt::fmt PRIVATE nlohmann_json::nlohmann_json)
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(weave_runtime PRIVATE PkgConfig::LIBEDIT)

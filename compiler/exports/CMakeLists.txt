@@ -16,7 +16,7 @@ add_library(weave_exports
   src/wif.cpp
 )
 add_library(weave::exports ALIAS weave_exports)
-target_include_directories(weave_exports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_exports ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_exports PUBLIC weave::wcode nlohmann_json::nlohmann_json PRIVATE fmt::fmt TBB::tbb)
 target_compile_definitions(weave_exports PRIVATE WEAVE_VERSION="${PROJECT_VERSION}")
 set_source_files_properties(src/scripts.cpp PROPERTIES

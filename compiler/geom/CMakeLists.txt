@@ -22,6 +22,6 @@ add_library(weave_geom
   src/warp_curves.cpp
   src/choose_source.cpp)
 add_library(weave::geom ALIAS weave_geom)
-target_include_directories(weave_geom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_geom ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_geom PUBLIC weave::diag weave::recipe Eigen3::Eigen PRIVATE CGAL::CGAL TBB::tbb fmt::fmt)
 weave_warnings(weave_geom)

@@ -8,6 +8,6 @@ add_library(weave_compiler
   src/stitch_output.cpp
   src/surface.cpp)
 add_library(weave::compiler ALIAS weave_compiler)
-target_include_directories(weave_compiler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_compiler ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_compiler PUBLIC weave::wcode weave::geom weave::diag Eigen3::Eigen PRIVATE fmt::fmt)
 weave_warnings(weave_compiler)

@@ -8,7 +8,7 @@ add_library(weave_pipeline
   src/compile.cpp
   src/piece_exports.cpp)
 add_library(weave::pipeline ALIAS weave_pipeline)
-target_include_directories(weave_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom nlohmann_json::nlohmann_json
                       PRIVATE weave::exports fmt::fmt TBB::tbb)
 weave_warnings(weave_pipeline)

@@ -13,6 +13,6 @@ add_library(weave_wcode
   src/weaving_map.cpp
 )
 add_library(weave::wcode ALIAS weave_wcode)
-target_include_directories(weave_wcode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_wcode ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_wcode PUBLIC weave::diag fmt::fmt PRIVATE PNG::PNG)
 weave_warnings(weave_wcode)

@@ -19,5 +19,7 @@ ExternalProject_Add(firmware_images
   INSTALL_COMMAND ""
   BUILD_BYPRODUCTS ${WEAVE_FIRMWARE_DIR}/weave-fw-qemu.elf ${WEAVE_FIRMWARE_DIR}/weave-fw-f103.elf)
 add_dependencies(weave_mcu_emulator firmware_images)
-target_compile_definitions(weave_mcu_emulator PRIVATE WEAVE_QEMU_IMAGE="${WEAVE_FIRMWARE_DIR}/weave-fw-qemu.elf")
+target_compile_definitions(weave_mcu_emulator PRIVATE WEAVE_FIRMWARE_BUILD_DIR="${WEAVE_FIRMWARE_DIR}")
 set(WEAVE_QEMU_IMAGE ${WEAVE_FIRMWARE_DIR}/weave-fw-qemu.elf CACHE INTERNAL "the qemu board image")
+install(FILES ${WEAVE_FIRMWARE_DIR}/weave-fw-qemu.elf ${WEAVE_FIRMWARE_DIR}/weave-fw-f103.elf
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/weave/firmware)

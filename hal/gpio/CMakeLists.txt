@@ -7,7 +7,7 @@ add_library(weave_hal_gpio
   src/rig.cpp
 )
 add_library(weave::hal_gpio ALIAS weave_hal_gpio)
-target_include_directories(weave_hal_gpio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_hal_gpio ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The backend implements weave::hal's interfaces; weave::hal's registry (backends.cpp) opens it,
 # so the two static libraries reference each other (CMake repeats them on the link line).
 target_link_libraries(weave_hal_gpio PUBLIC weave::hal PRIVATE PkgConfig::LIBGPIODCXX fmt::fmt nlohmann_json::nlohmann_json Threads::Threads)

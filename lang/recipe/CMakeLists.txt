@@ -9,6 +9,6 @@ set(WEAVE_RECIPE_SOURCES ${WEAVE_RECIPE_SOURCES} CACHE INTERNAL "sources of weav
 
 add_library(weave_recipe ${WEAVE_RECIPE_SOURCES})
 add_library(weave::recipe ALIAS weave_recipe)
-target_include_directories(weave_recipe PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+weave_public_headers(weave_recipe ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_recipe PUBLIC weave::diag PRIVATE fmt::fmt)
 weave_warnings(weave_recipe)

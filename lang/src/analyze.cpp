@@ -1,12 +1,13 @@
 // Semantic analysis: imports, name resolution, units, ranges and material rules -> Recipe.
 #include "analyzer.hpp"
 
+#include "weave/diag/data_dir.hpp"
+
 namespace weave::lang {
 
 std::string stdlib_dir(const LoadOptions& options) {
   if (!options.stdlib_dir.empty()) return options.stdlib_dir;
-  if (const char* env = std::getenv("WEAVE_STDLIB"); env && *env) return env;
-  return WEAVE_STDLIB_DIR;
+  return diag::data_dir("stdlib", "WEAVE_STDLIB", WEAVE_STDLIB_DIR);
 }
 
 namespace analysis {

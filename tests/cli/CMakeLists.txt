@@ -2,3 +2,7 @@
 weave_test(test_cli_values
   SOURCES values_cli_test.cpp
   LIBS weave::runtime weave::hal nlohmann_json::nlohmann_json)
+weave_test(test_cli_docs
+  SOURCES docs_cli_test.cpp
+  LIBS weave::diag)
+target_compile_definitions(test_cli_docs PRIVATE WEAVE_MAN_DIR="${WEAVE_MAN_DIR}" WEAVE_COMPLETION="${WEAVE_COMPLETION}")

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "native.hpp"
+#include "weave/diag/data_dir.hpp"
 #include "weave/protocol/protocol.hpp"
 
 namespace weave::firmware {
@@ -62,11 +63,15 @@ FaultSpec parse_faults(const std::string& text) {
 }
 
 std::string default_qemu_image() {
-#ifdef WEAVE_QEMU_IMAGE
-  return WEAVE_QEMU_IMAGE;
+#ifdef WEAVE_FIRMWARE_BUILD_DIR
+  const std::string build_tree = WEAVE_FIRMWARE_BUILD_DIR;
 #else
-  return "";
+  const std::string build_tree;  // this build made no images; an installed or $WEAVE_FIRMWARE one may exist
 #endif
+  const std::string dir = diag::data_dir("firmware", "WEAVE_FIRMWARE", build_tree);
+  if (dir.empty()) return "";
+  const std::string image = dir + "/weave-fw-qemu.elf";
+  return ::access(image.c_str(), F_OK) == 0 || !build_tree.empty() ? image : "";
 }
 
 namespace {

@@ -8,8 +8,8 @@
 namespace weave::lang {
 
 struct LoadOptions {
-  /// Folder of the standard library modules; "" = $WEAVE_STDLIB, else the folder
-  /// compiled in (WEAVE_STDLIB_DIR).
+  /// Folder of the standard library modules; "" = $WEAVE_STDLIB, else the installed
+  /// <bin>/../share/weave/stdlib beside the executable, else the build tree's (diag::data_dir).
   std::string stdlib_dir;
   /// Load stdlib/prelude.weave (machines and built-in surfaces) before the recipe.
   bool prelude = true;

@@ -32,7 +32,9 @@ struct EmulatorOptions {
   std::string qemu = "qemu-system-arm";
 };
 
-/// Where the build put the qemu board's image ("" when the ARM toolchain was absent).
+/// The qemu board's image: weave-fw-qemu.elf in $WEAVE_FIRMWARE, else in the installed
+/// <bin>/../share/weave/firmware, else where this build put it (diag::data_dir); "" when none is
+/// found and this build made none (the ARM toolchain was absent).
 std::string default_qemu_image();
 
 /// Requests from a signal handler: stop the emulator, or reset the MCU.

@@ -1,0 +1,12 @@
+# tests/install: weave run from an installed prefix and from the extracted .deb, away from the build tree.
+set(have_firmware OFF)
+find_program(WEAVE_QEMU_SYSTEM_ARM qemu-system-arm)
+if(WEAVE_QEMU_IMAGE AND WEAVE_QEMU_SYSTEM_ARM)
+  set(have_firmware ON)
+endif()
+add_test(NAME "install: an installed prefix, moved, runs from an unrelated folder without the build tree"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_tree.sh install ${PROJECT_BINARY_DIR} ${have_firmware})
+add_test(NAME "install: a CMake project finds the installed package and compiles a recipe in-process as the CLI does"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/consumer.sh ${PROJECT_BINARY_DIR})
+add_test(NAME "install: the .deb, extracted with dpkg-deb -x, runs from an unrelated folder without the build tree"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/installed_tree.sh deb ${PROJECT_BINARY_DIR} ${have_firmware})

@@ -63,6 +63,9 @@ add_subdirectory(hal)
 add_subdirectory(runtime)
 add_subdirectory(cli)
 
+# `make install` and cpack install what is built, never build (`make package` still builds all first):
+# the .deb test runs cpack inside ctest, after the build.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
 # What `cmake --install` adds beside bin/weave (cli/) and the firmware images (firmware/arm/):
 # the standard library, the docs and examples (docs/install.md).
 install(DIRECTORY stdlib/ DESTINATION ${CMAKE_INSTALL_DATADIR}/weave/stdlib FILES_MATCHING PATTERN "*.weave")

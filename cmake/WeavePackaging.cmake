@@ -15,10 +15,11 @@ set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME weave)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "compiler, runtime and machine interface for 3D surface weaving")
-set(CPACK_PACKAGE_DESCRIPTION "weave compiles .weave recipes and knitting charts into W-code for a computer-controlled
- 3D surface weaving machine (Chen et al.), dry-runs it on a simulator and drives the machine over its MCU link
- or a GPIO bench rig. Includes the standard library, the firmware images, man pages, bash completion and the
- static libraries with their CMake package (find_package(weave)).")
+string(CONCAT CPACK_PACKAGE_DESCRIPTION
+  "weave compiles .weave recipes and knitting charts into W-code for a computer-controlled 3D surface weaving\n"
+  "machine (Chen et al.), dry-runs it on a simulator and drives the machine over its MCU link or a GPIO bench\n"
+  "rig. With the standard library, the firmware images, man pages, bash completion, and the static libraries\n"
+  "with their CMake package (find_package(weave); building against it needs the Suggests).\n")
 set(CPACK_PACKAGE_CONTACT "weave maintainers <weave@invalid>")
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # weave_<version>_<arch>.deb
@@ -26,4 +27,6 @@ set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "man-db, bash-completion, qemu-system-arm")
+# What a program built against the CMake package needs (weaveConfig.cmake finds them).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfmt-dev, libeigen3-dev, libcgal-dev, libtbb-dev, tao-pegtl-dev, nlohmann-json3-dev, libpng-dev, libedit-dev, libgpiod-dev, pkg-config")
 include(CPack)

@@ -5,4 +5,5 @@ weave_test(test_cli_values
 weave_test(test_cli_docs
   SOURCES docs_cli_test.cpp
   LIBS weave::diag)
-target_compile_definitions(test_cli_docs PRIVATE WEAVE_MAN_DIR="${WEAVE_MAN_DIR}" WEAVE_COMPLETION="${WEAVE_COMPLETION}")
+target_compile_definitions(test_cli_docs PRIVATE WEAVE_MAN_DIR="${WEAVE_MAN_DIR}" WEAVE_COMPLETION="${WEAVE_COMPLETION}"
+  WEAVE_PROJECT_VERSION="${PROJECT_VERSION}")

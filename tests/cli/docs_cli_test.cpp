@@ -149,3 +149,12 @@ TEST_CASE("docs cli: the built pages and completion are what the binary generate
   REQUIRE(comp.exit_code == 0);
   CHECK(slurp(dir.file("c")) == slurp(WEAVE_COMPLETION));
 }
+
+TEST_CASE("docs cli: --version prints project(VERSION), with the checkout's git description when there is one", "[cli][docs]") {
+  TempDir dir("docs-version");
+  const ProcessResult r = test::run({test::weave_exe(), "--version"}, dir.path().string());
+  CHECK(r.exit_code == 0);
+  CHECK(std::regex_match(r.out, std::regex("weave " + std::regex_replace(std::string(WEAVE_PROJECT_VERSION), std::regex(R"(\.)"), R"(\.)") +
+                                           "( \\(git [0-9A-Za-z._-]+\\))?\n")));
+  CHECK_THAT(slurp(fs::path(WEAVE_MAN_DIR) / "weave.1"), Catch::Contains("\"weave " WEAVE_PROJECT_VERSION "\""));
+}

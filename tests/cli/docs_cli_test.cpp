@@ -44,13 +44,17 @@ std::vector<std::string> section(const std::string& text, const std::string& tit
   return lines;
 }
 
+/// The first word of each line of a section that matches `word` (its group 1).
+std::set<std::string> first_words(const std::string& text, const std::string& title, const std::regex& word) {
+  std::set<std::string> out;
+  for (const auto& line : section(text, title))
+    if (std::smatch m; std::regex_search(line, m, word)) out.insert(m[1]);
+  return out;
+}
+
 /// What --help shows: the subcommands' names, or one command's option names (-o, --output, ...) and positionals.
 std::set<std::string> subcommand_names(const std::string& text) {
-  std::set<std::string> out;
-  static const std::regex first_word(R"(^  ([a-z][a-z0-9-]*))");
-  for (const auto& line : section(text, "Subcommands:"))
-    if (std::smatch m; std::regex_search(line, m, first_word)) out.insert(m[1]);
-  return out;
+  return first_words(text, "Subcommands:", std::regex(R"(^  ([a-z][a-z0-9-]*))"));
 }
 
 std::set<std::string> option_names(const std::string& text) {
@@ -63,11 +67,7 @@ std::set<std::string> option_names(const std::string& text) {
 }
 
 std::set<std::string> positional_names(const std::string& text) {
-  std::set<std::string> out;
-  static const std::regex first_word(R"(^  ([A-Za-z][A-Za-z0-9_.-]*))");
-  for (const auto& line : section(text, "Positionals:"))
-    if (std::smatch m; std::regex_search(line, m, first_word)) out.insert(m[1]);
-  return out;
+  return first_words(text, "Positionals:", std::regex(R"(^  ([A-Za-z][A-Za-z0-9_.-]*))"));
 }
 
 /// How roff writes a word: hyphens as \-.

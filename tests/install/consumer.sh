@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The CMake package from outside: install into a temporary prefix, check which headers it holds, configure and
-# build tests/install/consumer against it, compile a recipe in-process and compare with the CLI's W-code.
+# build tests/install/consumer against it, compile a recipe in-process (nothing written) and compare with the CLI's W-code.
 # usage: consumer.sh BUILD_DIR
 set -euo pipefail
 build=$1
@@ -25,8 +25,8 @@ cmake --build "$tmp/consumer" > "$tmp/build.log" 2>&1 || { cat "$tmp/build.log";
 mkdir "$tmp/run"
 cd "$tmp/run"
 cp "$prefix/share/doc/weave/examples/chart.weave" "$prefix/share/doc/weave/examples/chart.knit" .
-WEAVE_NO_BUILD_TREE=1 "$tmp/consumer/consumer" chart.weave in-process || fail "the consumer's compile"
+WEAVE_NO_BUILD_TREE=1 "$tmp/consumer/consumer" chart.weave chart > in-process.wcode || fail "the consumer's compile"
+[ -z "$(ls -A | grep -v '^chart\.\(weave\|knit\)$\|^in-process\.wcode$')" ] || fail "the in-process compile wrote files: $(ls)"
 "$build/weave" compile chart.weave -o cli > /dev/null
-cmp in-process/chart.wcode cli/chart.wcode || fail "the in-process W-code differs from the CLI's"
-cmp in-process/chart.knit cli/chart.knit || fail "the in-process chart differs from the CLI's"
+cmp in-process.wcode cli/chart.wcode || fail "the in-process W-code differs from the CLI's"
 echo "ok: consumer built against $prefix"

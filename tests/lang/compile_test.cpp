@@ -89,6 +89,25 @@ TEST_CASE("compile: a chart piece's W-code equals knit2wcode of its chart", "[co
   fs::remove_all(out);
 }
 
+TEST_CASE("compile: contents holds each file's bytes, as written, and without writing", "[compile]") {
+  fs::path out = scratch("contents");
+  pipeline::CompileOptions o;
+  o.output_dir = out.string();
+  const lang::Recipe recipe = lang::load_recipe(test::source_path("examples/chart.weave"));
+  const auto written = pipeline::compile(recipe, o).pieces.at(0);
+  REQUIRE(written.contents.size() == written.files.size());
+  for (std::size_t k = 0; k < written.files.size(); ++k) {
+    INFO(written.files[k]);
+    CHECK(written.contents[k] == slurp(written.files[k]));
+  }
+  fs::remove_all(out);
+  const auto in_memory = pipeline::compile(recipe, o, /*write=*/false).pieces.at(0);
+  CHECK(!fs::exists(out));
+  REQUIRE(in_memory.contents.size() == written.contents.size());
+  CHECK(in_memory.contents[0] == written.contents[0]);  // .wcode (the report and page carry timings)
+  CHECK(in_memory.contents[1] == written.contents[1]);  // .knit
+}
+
 TEST_CASE("compile: the report lists warps, materials, weft and in-lays", "[compile][report]") {
   lang::Recipe recipe = lang::load_recipe(test::source_path("examples/chart.weave"));
   auto r = pipeline::compile(recipe, {}, /*write=*/false);

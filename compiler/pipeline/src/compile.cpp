@@ -247,6 +247,7 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
       if (bytes->empty()) continue;
       if (write) files.stage(path, *bytes);
       m.out.files.push_back(path);
+      m.out.contents.push_back(*bytes);
     }
     result.pieces.push_back(std::move(m.out));
   }

@@ -28,6 +28,7 @@ struct CompileOptions {
 struct PieceOutput {
   std::string piece;
   std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html (in that order)
+  std::vector<std::string> contents;  ///< the bytes of each of `files`, same order: what was (write = false: would be) written
   int warp_threads = 0;            ///< M + 1
   int weft_rows = 0;               ///< N + 1
   double weaving_minutes = 0;      ///< the machine's estimate
@@ -46,6 +47,8 @@ struct CompileResult {
 /// DIR/<piece>.jacquard.png and DIR/<piece>.html (the piece's page, docs/exports.md), all or
 /// nothing (diag::OutputFiles): only once every piece compiled, and a failed write leaves DIR as it
 /// was. Throws UserError for bad input: a chart (located in the .knit), a mesh, an unknown `--piece`.
+/// With `write` unset nothing is written; each piece's `contents` still holds the files' bytes
+/// (a program embedding the compiler reads the W-code from there).
 CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool write = true);
 
 }  // namespace weave::pipeline

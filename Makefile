@@ -1,5 +1,5 @@
 # The README's two commands: `make demo` (set up, build, run the main job on the simulator) and `make test`.
-# Also (docs/testing.md): `make test-sanitized` (the whole suite under ASan+UBSan) and
+# Also `make package` (the .deb, docs/install.md), and (docs/testing.md): `make test-sanitized` (the whole suite under ASan+UBSan) and
 # `make fuzz [FUZZ_SECONDS=N]` (every libFuzzer target for N seconds).
 BUILD ?= build
 ASAN_BUILD ?= build-asan
@@ -12,7 +12,7 @@ FUZZ_TARGETS ?=
 # below the checkout are hashed relative to it.
 export CCACHE_BASEDIR ?= $(CURDIR)
 
-.PHONY: all bootstrap build demo test build-sanitized test-sanitized build-fuzz fuzz bench clean
+.PHONY: all bootstrap build demo test package build-sanitized test-sanitized build-fuzz fuzz bench clean
 
 all: build
 
@@ -30,6 +30,10 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The .deb (CPack, docs/install.md): $(BUILD)/weave_<version>_amd64.deb.
+package: build
+	cd $(BUILD) && cpack -G DEB
 
 # The whole suite (geometry, CLI, QEMU firmware tests included) built with gcc's AddressSanitizer
 # and UndefinedBehaviorSanitizer; any report fails its test. The ARM firmware images are built

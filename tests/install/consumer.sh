@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The CMake package from outside: install into a temporary prefix, check which headers it holds, configure and
 # build tests/install/consumer against it, compile a recipe in-process (nothing written) and compare with the CLI's W-code.
-# usage: consumer.sh BUILD_DIR
+# usage: consumer.sh BUILD_DIR [CXX_FLAGS] (CXX_FLAGS: the sanitizers of a sanitized build, for compile and link)
 set -euo pipefail
-build=$1
+build=$1 flags=${2:-}
 here=$(cd "$(dirname "$0")" && pwd)
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/weave-consumer.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
@@ -18,7 +18,8 @@ done
 if find "$prefix/include" -name analyzer.hpp -o -name scripts.hpp | grep -q .; then fail "a private header is installed"; fi
 [ -f "$prefix/lib/cmake/weave/weaveConfigVersion.cmake" ] || ls "$prefix"/lib*/cmake/weave/weaveConfigVersion.cmake > /dev/null || fail "no version file"
 
-cmake -S "$here/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$tmp/configure.log" 2>&1 ||
+cmake -S "$here/consumer" -B "$tmp/consumer" -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="$flags" > "$tmp/configure.log" 2>&1 ||
   { cat "$tmp/configure.log"; fail "configuring the consumer"; }
 cmake --build "$tmp/consumer" > "$tmp/build.log" 2>&1 || { cat "$tmp/build.log"; fail "building the consumer"; }
 

@@ -39,6 +39,28 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 
+# The Python module (python/, `import weave`) needs every library built position-independent. Not in the
+# sanitized or fuzz builds: an instrumented module cannot load into an uninstrumented interpreter.
+set(WEAVE_PYTHON_DEFAULT ${WEAVE_TOP_LEVEL})
+if(WEAVE_SANITIZE OR WEAVE_FUZZ)
+  set(WEAVE_PYTHON_DEFAULT OFF)
+endif()
+option(WEAVE_PYTHON "Build the Python module (pybind11, NumPy)" ${WEAVE_PYTHON_DEFAULT})
+if(WEAVE_PYTHON)
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)  # Debian's, where python3-numpy and python3-pytest install
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3 COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 CONFIG)
+  if(NOT pybind11_FOUND OR NOT Python_NumPy_FOUND)
+    message(STATUS "pybind11 or NumPy not found: the Python module is not built (scripts/bootstrap installs pybind11-dev, python3-numpy)")
+    set(WEAVE_PYTHON OFF)
+  else()
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  endif()
+endif()
+
 if(WEAVE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -62,6 +84,9 @@ add_subdirectory(firmware)
 add_subdirectory(hal)
 add_subdirectory(runtime)
 add_subdirectory(cli)
+if(WEAVE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # `make install` and cpack install what is built, never build (`make package` still builds all first):
 # the .deb test runs cpack inside ctest, after the build.

@@ -26,7 +26,7 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # weave_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "man-db, bash-completion, qemu-system-arm")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "man-db, bash-completion, qemu-system-arm, python3, python3-numpy")
 # What a program built against the CMake package needs (weaveConfig.cmake finds them).
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfmt-dev, libeigen3-dev, libcgal-dev, libtbb-dev, tao-pegtl-dev, nlohmann-json3-dev, libpng-dev, libedit-dev, libgpiod-dev, pkg-config")
 include(CPack)

@@ -2,9 +2,9 @@
 # Runs weave from an installed tree that the build tree cannot help: `cmake --install` into a temporary
 # prefix (mode install) or the .deb that CPack builds, extracted with dpkg-deb -x (mode deb); the tree is
 # moved elsewhere, and every command runs from an unrelated folder with WEAVE_NO_BUILD_TREE=1.
-# usage: installed_tree.sh install|deb BUILD_DIR HAVE_FIRMWARE(ON|OFF)
+# usage: installed_tree.sh install|deb BUILD_DIR HAVE_FIRMWARE(ON|OFF) [PYTHON (when the module is built)]
 set -euo pipefail
-mode=$1 build=$2 have_firmware=$3
+mode=$1 build=$2 have_firmware=$3 python=${4:-}
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/weave-installed-$mode.XXXXXX")
 emulator=""
@@ -49,6 +49,13 @@ cp "$prefix/share/doc/weave/examples/chart.weave" "$prefix/share/doc/weave/examp
 [ -s out/chart.wcode ] || fail "no out/chart.wcode"
 WEAVE_NO_BUILD_TREE= "$build/weave" compile chart.weave -o expected > /dev/null
 cmp out/chart.wcode expected/chart.wcode || fail "the installed weave's W-code differs from the build tree's"
+
+# The Python module, installed under dist-packages, finds the stdlib installed beside it.
+if [ -n "$python" ]; then
+  PYTHONPATH="$prefix/lib/python3/dist-packages" "$python" -c \
+    "import weave; [j] = weave.compile('chart.weave'); open('py.wcode', 'w').write(j.wcode)" || fail "python compile"
+  cmp py.wcode out/chart.wcode || fail "the installed module's W-code differs from the CLI's"
+fi
 
 # The control: the same binary without its share/ finds no stdlib (so the one above came from share/).
 mkdir -p "$tmp/lonely/bin"

@@ -172,6 +172,8 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
                                p.name + ".report.json", pictures);
+  made.out.knit_map = std::move(shape.map);
+  made.out.weaving_map = std::move(weaving);
   return made;
 }
 

@@ -29,6 +29,8 @@ struct PieceOutput {
   std::string piece;
   std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html (in that order)
   std::vector<std::string> contents;  ///< the bytes of each of `files`, same order: what was (write = false: would be) written
+  wcode::KnitMap knit_map;        ///< K, N rows x M columns: what .knit holds
+  wcode::WeavingMap weaving_map;  ///< W, N + 1 rows x M + 1 warps: what the W-code weaves
   int warp_threads = 0;            ///< M + 1
   int weft_rows = 0;               ///< N + 1
   double weaving_minutes = 0;      ///< the machine's estimate

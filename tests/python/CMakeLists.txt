@@ -1,0 +1,5 @@
+# tests/python: the Python module (python/) under pytest, against the CLI.
+add_test(NAME "python: the module compiles, checks and runs as the CLI does (pytest)"
+         COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties("python: the module compiles, checks and runs as the CLI does (pytest)" PROPERTIES
+  ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;WEAVE_EXE=$<TARGET_FILE:weave>;WEAVE_SOURCE_ROOT=${PROJECT_SOURCE_DIR}")

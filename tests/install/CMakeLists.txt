@@ -1,8 +1,11 @@
 # tests/install: weave run from an installed prefix and from the extracted .deb, away from the build tree.
+# The firmware part runs unless the images were turned off; a missing toolchain or QEMU fails it (MISSING).
 set(have_firmware OFF)
 find_program(WEAVE_QEMU_SYSTEM_ARM qemu-system-arm)
 if(WEAVE_QEMU_IMAGE AND WEAVE_QEMU_SYSTEM_ARM)
   set(have_firmware ON)
+elseif(WEAVE_FIRMWARE_IMAGES)
+  set(have_firmware MISSING)
 endif()
 set(python "")
 if(WEAVE_PYTHON)

@@ -2,7 +2,7 @@
 # Runs weave from an installed tree that the build tree cannot help: `cmake --install` into a temporary
 # prefix (mode install) or the .deb that CPack builds, extracted with dpkg-deb -x (mode deb); the tree is
 # moved elsewhere, and every command runs from an unrelated folder with WEAVE_NO_BUILD_TREE=1.
-# usage: installed_tree.sh install|deb BUILD_DIR HAVE_FIRMWARE(ON|OFF) [PYTHON (when the module is built)]
+# usage: installed_tree.sh install|deb BUILD_DIR HAVE_FIRMWARE(ON|OFF|MISSING) [PYTHON (when the module is built)]
 set -euo pipefail
 mode=$1 build=$2 have_firmware=$3 python=${4:-}
 
@@ -14,6 +14,7 @@ cleanup() {
 }
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
+[ "$have_firmware" != MISSING ] || fail "arm-none-eabi-gcc or qemu-system-arm is not installed: run scripts/bootstrap"
 
 # 1. The tree, made in one place and then moved: nothing may remember where it was made.
 if [ "$mode" = install ]; then

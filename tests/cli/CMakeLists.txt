@@ -5,3 +5,8 @@ weave_test(test_cli_values
 weave_test(test_cli_fmt
   SOURCES fmt_cli_test.cpp
   LIBS weave::diag)
+weave_test(test_cli_docs
+  SOURCES docs_cli_test.cpp
+  LIBS weave::diag)
+target_compile_definitions(test_cli_docs PRIVATE WEAVE_MAN_DIR="${WEAVE_MAN_DIR}" WEAVE_COMPLETION="${WEAVE_COMPLETION}"
+  WEAVE_PROJECT_VERSION="${PROJECT_VERSION}")

@@ -116,6 +116,8 @@ void register_compile(Registry& r) {
   app->add_option("--debug-dir", o->compile.debug_dir,
                   "write the geometry passes' intermediate meshes here (created when missing)");
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");
+  app->add_flag("!--no-predict", o->compile.predict,
+                "skip the shape prediction (the report's `prediction`, <piece>.predicted.ply; docs/predict.md)");
   app->add_flag("-q,--quiet", o->quiet, "print only errors and warnings: no notes, no summary lines");
   app->add_flag("--json", o->json,
                 "print one JSON summary on stdout (format weave-compile-1, docs/language.md); diagnostics still go to stderr");

@@ -82,5 +82,6 @@ void register_run(Registry& r);
 void register_repl(Registry& r);
 void register_mcu_emulator(Registry& r);
 void register_export(Registry& r);
+void register_predict(Registry& r);
 
 }  // namespace weave::cli

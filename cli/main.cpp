@@ -145,6 +145,7 @@ int run_main(int argc, char** argv) {
   cli::register_repl(registry);
   cli::register_mcu_emulator(registry);
   cli::register_export(registry);
+  cli::register_predict(registry);
 
   // The top level has only flags (--help, --version), so its first other word names the subcommand.
   // CLI11 would report an unknown one as "A subcommand is required"; name it instead.

@@ -6,9 +6,10 @@ add_library(weave_pipeline
   src/job_info.cpp
   src/report.cpp
   src/compile.cpp
-  src/piece_exports.cpp)
+  src/piece_exports.cpp
+  src/prediction.cpp)
 add_library(weave::pipeline ALIAS weave_pipeline)
 target_include_directories(weave_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom nlohmann_json::nlohmann_json
+target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom weave::predict nlohmann_json::nlohmann_json
                       PRIVATE weave::exports fmt::fmt TBB::tbb)
 weave_warnings(weave_pipeline)

@@ -19,6 +19,7 @@
 #include "weave/pipeline/fit_to_machine.hpp"
 #include "piece_exports.hpp"
 #include "weave/pipeline/job_info.hpp"
+#include "weave/pipeline/prediction.hpp"
 #include "weave/pipeline/report.hpp"
 #include "weave/pipeline/shape.hpp"
 #include "weave/wcode/knit_text.hpp"
@@ -46,7 +47,7 @@ double ms_since(Clock::time_point t0) {
 
 struct Made {
   PieceOutput out;
-  std::string wcode, knit, report, png, lengths_png;
+  std::string wcode, knit, report, png, lengths_png, predicted_ply;
   exports::Files exports;  // .wif, .jacquard.png, .html
 };
 
@@ -100,6 +101,27 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   pictures.weaving_png = made.png;
   made.lengths_png = std::move(shape.lengths_png);
   timings.push_back({"outputs", ms_since(t0)});
+
+  // The prediction: this W-code's fabric laid on the piece's own surface, from the stitch
+  // mesh's positions, and the same piece woven flat as the control.
+  std::optional<nlohmann::ordered_json> prediction;
+  if (o.predict && p.surface && shape.stitch_mesh) {
+    t0 = Clock::now();
+    PiecePrediction pp = predict_program(program, p.name + ".wcode", target_form(p), stitch_samples(*shape.stitch_mesh),
+                                         /*flat_control=*/true);
+    timings.push_back({"predict", ms_since(t0)});
+    constexpr std::size_t kShown = 8;
+    for (std::size_t k = 0; k < pp.prediction.warnings.size() && k < kShown; ++k)
+      warnings.add(Diagnostic::at(Severity::warning, shape.where,
+                                  fmt::format("piece {}: prediction: {}", p.name, pp.prediction.warnings[k].message)));
+    if (pp.prediction.warnings.size() > kShown)
+      warnings.add(Diagnostic::at(Severity::note, shape.where,
+                                  fmt::format("piece {}: the prediction named {} warps and row runs in all; every one is "
+                                              "under `prediction.warnings` in {}.report.json",
+                                              p.name, pp.prediction.warnings.size(), p.name)));
+    made.predicted_ply = std::move(pp.ply);
+    prediction = std::move(pp.json);
+  }
 
   // Woven stitches per warp: for surfaces what the weaving map above weaves (the pipeline's
   // length control counts it); for charts releases while the warp bounds a stitch.
@@ -168,6 +190,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.weft_rows = rows;
   made.out.weaving_minutes = rep.estimated_weaving_min;
   made.out.report = to_json(rep);
+  if (prediction) made.out.report["prediction"] = std::move(*prediction);
   diag::tidy_numbers(made.out.report);
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
@@ -185,8 +208,12 @@ std::vector<std::pair<std::string, const std::string*>> piece_files(const std::s
       {base + ".wcode", m ? &m->wcode : nullptr},         {base + ".knit", m ? &m->knit : nullptr},
       {base + ".report.json", m ? &m->report : nullptr},  {base + ".png", m ? &m->png : nullptr},
       {base + ".lengths.png", m ? &m->lengths_png : nullptr}, {ex.wif, m ? &m->exports.wif : nullptr},
-      {ex.jacquard_png, m ? &m->exports.jacquard_png : nullptr}, {ex.html, m ? &m->exports.html : nullptr}};
-  if (!p.knitmap.empty()) out.erase(out.begin() + 4);
+      {ex.jacquard_png, m ? &m->exports.jacquard_png : nullptr}, {ex.html, m ? &m->exports.html : nullptr},
+      {base + ".predicted.ply", m ? &m->predicted_ply : nullptr}};
+  if (!p.knitmap.empty()) {
+    out.pop_back();
+    out.erase(out.begin() + 4);
+  }
   return out;
 }
 

@@ -22,12 +22,13 @@ struct CompileOptions {
   std::string piece;             ///< compile only this piece ("" = every piece)
   std::string debug_dir;         ///< handed to the surface pipeline (SurfaceJob::debug_dir)
   std::string dump_after;        ///< SurfaceJob::dump_after
+  bool predict = true;           ///< surfaces: predict the fabric on its form (report `prediction`, <piece>.predicted.ply)
 };
 
 /// What was made for one piece.
 struct PieceOutput {
   std::string piece;
-  std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html (in that order)
+  std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html, [.predicted.ply] (in that order)
   int warp_threads = 0;            ///< M + 1
   int weft_rows = 0;               ///< N + 1
   double weaving_minutes = 0;      ///< the machine's estimate
@@ -43,7 +44,8 @@ struct CompileResult {
 /// CLI loads it) or only `options.piece`. When `write` is set, writes DIR/<piece>.wcode (extended
 /// W-code), DIR/<piece>.knit, DIR/<piece>.report.json, DIR/<piece>.png (the weaving map),
 /// DIR/<piece>.lengths.png (surfaces) and the exports DIR/<piece>.wif (WIF 1.1),
-/// DIR/<piece>.jacquard.png and DIR/<piece>.html (the piece's page, docs/exports.md), all or
+/// DIR/<piece>.jacquard.png, DIR/<piece>.html (the piece's page, docs/exports.md) and, for a surface
+/// with options.predict, DIR/<piece>.predicted.ply (docs/predict.md; the report's `prediction`), all or
 /// nothing (diag::OutputFiles): only once every piece compiled, and a failed write leaves DIR as it
 /// was. Throws UserError for bad input: a chart (located in the .knit), a mesh, an unknown `--piece`.
 CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool write = true);

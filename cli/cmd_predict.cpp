@@ -1,0 +1,131 @@
+// `weave predict`: the fabric a W-code weaves, laid on a target form (a mesh or a recipe's piece), with strain and coverage.
+#include <cstdio>
+#include <memory>
+
+#include <fmt/core.h>
+
+#include "command.hpp"
+#include "json_summary.hpp"
+#include "weave/diag/atomic_file.hpp"
+#include "weave/diag/load_source.hpp"
+#include "weave/geom/read_mesh_file.hpp"
+#include "weave/lang/front_end.hpp"
+#include "weave/pipeline/prediction.hpp"
+#include "weave/pipeline/shape.hpp"
+#include "weave/wcode/wcode_reader.hpp"
+
+namespace weave::cli {
+
+namespace {
+
+struct PredictCliOptions {
+  std::string file;
+  std::string target;
+  std::string output;
+  std::string stdlib;
+  double warn_pct = 8.0;
+  bool json = false;
+};
+
+bool is_recipe(const std::string& path) { return path.size() > 6 && path.compare(path.size() - 6, 6, ".weave") == 0; }
+
+struct Target {
+  geom::Mesh mesh;
+  std::vector<predict::NodeSample> samples;  ///< the compiler's stitch positions (recipes only)
+};
+
+// --target RECIPE[:PIECE]: the piece's surface, and the compiler's stitches as initial positions.
+Target recipe_target(const std::string& path, std::string piece, const PredictCliOptions& o, const wcode::Program& program) {
+  lang::LoadOptions load;
+  load.stdlib_dir = o.stdlib;
+  load.piece = piece;
+  const lang::Recipe recipe = lang::load_recipe(path, load);
+  if (piece.empty()) {
+    if (const wcode::Directive* job = wcode::header_directive(program, "job"); job && job->text("piece") &&
+                                                                              recipe.find_piece(*job->text("piece")))
+      piece = *job->text("piece");
+    else if (recipe.pieces.size() == 1)
+      piece = recipe.pieces.front().name;
+  }
+  const lang::Piece* p = piece.empty() ? nullptr : recipe.find_piece(piece);
+  if (!p)
+    throw diag::UserError(diag::Diagnostic::at(
+        diag::Severity::error, diag::Location{path, 0, 0},
+        piece.empty() ? "--target: this recipe has several pieces and the W-code names none of them: write RECIPE:PIECE"
+                      : fmt::format("--target: no piece `{}` in this recipe", piece)));
+  if (!p->surface)
+    throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, p->knitmap_where,
+                                               fmt::format("--target: piece `{}` is a chart: it has no surface to lay "
+                                                           "the fabric on (give a mesh, or a surface piece)",
+                                                           p->name)));
+  Target t;
+  t.mesh = pipeline::target_form(*p);
+  diag::Diagnostics warnings;
+  pipeline::Shape shape = pipeline::make_shape(*p, recipe.machine_of(*p), "", "", warnings);
+  if (shape.stitch_mesh) t.samples = pipeline::stitch_samples(*shape.stitch_mesh);
+  return t;
+}
+
+Target load_target(const PredictCliOptions& o, const wcode::Program& program) {
+  std::string path = o.target, piece;
+  if (const auto colon = path.rfind(':'); colon != std::string::npos && is_recipe(path.substr(0, colon))) {
+    piece = path.substr(colon + 1);
+    path = path.substr(0, colon);
+  }
+  if (is_recipe(path)) return recipe_target(path, piece, o, program);
+  Target t;
+  t.mesh = geom::read_mesh_file(path, 1.0, diag::Location{path, 0, 0}).mesh;
+  if (t.mesh.faces() == 0)
+    throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, diag::Location{path, 0, 0},
+                                               "--target: the mesh has no faces to lay the fabric on"));
+  return t;
+}
+
+int run_predict(const PredictCliOptions& o) {
+  auto src = diag::load_source(o.file);
+  wcode::CheckResult r = wcode::check_wcode(*src);
+  r.diagnostics.print(stderr);
+  if (!r.ok()) return bad_input;
+  if (!o.output.empty()) diag::check_output_path(o.output, false);
+  const Target target = load_target(o, r.program);
+  predict::PredictOptions options;
+  options.warn_strain_pct = o.warn_pct;
+  pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
+                                                          /*flat_control=*/false, options);
+  if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
+  for (const predict::Warning& w : p.prediction.warnings) fmt::print(stderr, "{}: warning: {}\n", src->path(), w.message);
+  if (o.json) {
+    print_json(p.json);
+    return ok;
+  }
+  const predict::Prediction& x = p.prediction;
+  fmt::print("{}: strain mean {:.2f} %, p95 {:.2f} %, max {:.1f} %; coverage mean {:.2f} mm, p95 {:.2f} mm, max {:.2f} mm, "
+             "{:.1f} % within 1 mm; free shape p95 {:.2f} mm; {} warnings ({} ms)\n",
+             src->path(), x.strain_pct.mean, x.strain_pct.p95, x.strain_pct.max, x.coverage_mm.mean, x.coverage_mm.p95,
+             x.coverage_mm.max, 100 * x.within_1mm, x.free_mm.p95, x.warnings.size(), static_cast<int>(p.ms));
+  return ok;
+}
+
+}  // namespace
+
+void register_predict(Registry& r) {
+  auto o = std::make_shared<PredictCliOptions>();
+  CLI::App* app = r.add("predict",
+                        "Predict the fabric a W-code weaves on its target form: strain of warp and weft, coverage, free "
+                        "shape, warnings naming warps and rows (docs/predict.md)",
+                        [o] { return run_predict(*o); });
+  app->add_option("FILE", o->file, "the W-code (.wcode; '-' = stdin)")->required()->type_name("JOB.wcode");
+  app->add_option("--target", o->target,
+                  "the form: a mesh in mm (.obj .off .ply .stl), or a recipe RECIPE.weave[:PIECE] (its piece's surface; "
+                  "the compiler's stitches give the initial positions)")
+      ->required()
+      ->type_name("MESH|RECIPE[:PIECE]");
+  app->add_option("-o,--output", o->output, "write the laid fabric as PLY, coloured by strain")->type_name("PRED.ply");
+  app->add_option("--warn-strain", o->warn_pct, "name warps and rows whose mean strain exceeds this (%)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
+  app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");
+}
+
+}  // namespace weave::cli

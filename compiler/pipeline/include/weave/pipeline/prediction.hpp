@@ -1,0 +1,42 @@
+// Stage "predict": the fabric a piece's W-code weaves, laid on the piece's own surface, and the flat-woven control.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "weave/compiler/stitch_output.hpp"
+#include "weave/geom/mesh.hpp"
+#include "weave/lang/recipe.hpp"
+#include "weave/predict/predict.hpp"
+#include "weave/wcode/program.hpp"
+
+namespace weave::pipeline {
+
+/// The form a surface piece is woven for: its mesh file as read (mm), or its stdlib surface
+/// meshed as the pipeline meshes it. Throws diag::UserError like the surface input pass.
+/// Precondition: piece.surface is set.
+geom::Mesh target_form(const lang::Piece& piece);
+
+/// The picks' positions in the compiler's stitch mesh (initial positions only): per face of
+/// knitting row i, each corner on warp j is a sample of weaving row i + 1, warp j.
+std::vector<predict::NodeSample> stitch_samples(const compiler::KnittedMesh& mesh);
+
+struct PiecePrediction {
+  predict::Fabric fabric;
+  predict::Prediction prediction;
+  predict::Prediction flat;  ///< the same piece woven flat (predict::flat_woven)
+  std::string ply;           ///< `<piece>.predicted.ply`
+  double ms = 0;             ///< the prediction's wall time (the flat control excluded)
+  nlohmann::ordered_json json;  ///< the report's `prediction` (docs/predict.md)
+};
+
+/// Predicts `program` (a checked W-code; `file` names it in errors) on `target`, starting from
+/// `samples` (empty: predict::initial_on_form), and the flat-woven control when `flat_control`.
+/// Throws diag::UserError for a W-code without @stitch or @row length_mm.
+PiecePrediction predict_program(const wcode::Program& program, const std::string& file, const geom::Mesh& target,
+                                const std::vector<predict::NodeSample>& samples, bool flat_control,
+                                const predict::PredictOptions& options = {});
+
+}  // namespace weave::pipeline

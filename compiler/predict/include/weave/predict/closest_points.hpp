@@ -1,0 +1,38 @@
+// Closest points on a triangle mesh (CGAL's AABB tree behind a plain interface; CGAL stays in closest_points.cpp).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "weave/geom/mesh.hpp"
+
+namespace weave::predict {
+
+/// A triangle mesh prepared for closest-point queries. V: #V x 3 in mm; F: #F x 3 (0-based).
+/// Degenerate triangles are skipped. Construction O(F log F); a query about O(log F).
+class ClosestPoints {
+public:
+  explicit ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
+  ~ClosestPoints();
+  ClosestPoints(const ClosestPoints&) = delete;
+  ClosestPoints& operator=(const ClosestPoints&) = delete;
+
+  bool empty() const;
+  /// The point of the mesh nearest to p (mm). Precondition: !empty().
+  Eigen::Vector3d closest(const Eigen::Vector3d& p) const;
+  /// The same, searching from `hint` (a point of the mesh near the answer, such as the last
+  /// answer for a point that moved a little): the same point, found faster.
+  Eigen::Vector3d closest(const Eigen::Vector3d& p, const Eigen::Vector3d& hint) const;
+  /// The nearest point of the mesh to each row of P (#P x 3), as #P x 3; on every core.
+  Eigen::MatrixXd closest(const Eigen::MatrixXd& P) const;
+  /// The same with one hint per row (H: #P x 3, points of the mesh); on every core.
+  Eigen::MatrixXd closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H) const;
+
+private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace weave::predict

@@ -1,0 +1,74 @@
+// The solver laying a fabric onto its form (or leaving it free): projective dynamics, precompute then solve.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+
+#include "weave/predict/closest_points.hpp"
+#include "weave/predict/fabric.hpp"
+
+namespace weave::predict {
+
+/// The energy's weights (docs/predict.md). Each term is w/2 |A x - p|^2 with p its projection.
+/// A thread segment of rest L weighs stretch x 1 mm / max(L, 0.25 mm) (a uniform yarn: energy
+/// per mm of thread ~ strain^2; a sewn pair of picks, L = 0, weighs as a 0.25 mm segment).
+struct Weights {
+  double stretch = 1.0;   ///< warp and weft segments: |x_a - x_b| -> rest
+  double shear = 0.01;    ///< each cell's two diagonals -> sqrt(width^2 + height^2) of its rest
+  double bending = 0.001; ///< x_a - 2 x_b + x_c -> 0 along every thread (three consecutive picks)
+  double pull = 0.1;      ///< every node -> its closest point on the form
+};
+
+struct LayOptions {
+  Weights weights;
+  int max_iterations = 120;  ///< the fixed cap: same input, same bits
+  int anderson = 5;          ///< Anderson window (0: plain local-global)
+  double tolerance_mm = 1e-4;  ///< stop when no node moved more than this in an iteration
+  double stall = 5e-3;         ///< or when the energy fell by at most this share over the last 10 iterations
+};
+
+struct Laid {
+  Eigen::MatrixXd X;  ///< #nodes x 3, mm
+  int iterations = 0;
+  double energy = 0;
+};
+
+/// Precompute: the constraints of `fabric` and the one sparse factorisation of the global
+/// step's matrix sum(w A^T A) (plus a proximal 1e-6 I for a free fabric, whose energy is
+/// translation-invariant). `form` may be null: the free shape. `form` must outlive the solver.
+class FabricSolver {
+public:
+  FabricSolver(const Fabric& fabric, const ClosestPoints* form, const LayOptions& options = {});
+
+  /// Solve: from X0 (#nodes x 3), local-global iterations with Anderson acceleration and an
+  /// energy check (an accelerated step that raises the energy is replaced by the plain step),
+  /// until the stopping rule or max_iterations. Deterministic.
+  Laid solve(Eigen::MatrixXd X0) const;
+
+  /// The energy at X (projections taken at X).
+  double energy(const Eigen::MatrixXd& X) const;
+
+private:
+  struct Spring {
+    int a, b;
+    double rest, w;
+  };
+  /// The local step at X: every projection, summed into the global step's right-hand side;
+  /// the energy at X into *energy; `feet` (in: hints, out: the closest points on the form).
+  Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
+                              Eigen::MatrixXd* feet = nullptr) const;
+
+  const ClosestPoints* form_;
+  LayOptions options_;
+  int n_ = 0;
+  struct Bend {
+    int a, b, c;
+    double w;
+  };
+  std::vector<Spring> springs_;
+  std::vector<Bend> bends_;
+  double prox_ = 0;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+};
+
+}  // namespace weave::predict

@@ -1,0 +1,88 @@
+// Shape prediction: the fabric a W-code weaves, laid on its target form, with its strain, coverage and free shape.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "weave/geom/mesh.hpp"
+#include "weave/predict/fabric.hpp"
+#include "weave/predict/lay_fabric.hpp"
+
+namespace weave::predict {
+
+struct Figures {
+  double mean = 0, p95 = 0, max = 0;
+};
+
+/// A warp (1-based) or a run of rows [first, last] whose mean strain exceeds the threshold.
+struct Warning {
+  std::optional<int> warp;
+  std::optional<std::pair<int, int>> rows;
+  double strain_pct = 0;
+  std::string message;
+};
+
+struct PredictOptions {
+  LayOptions lay;
+  double warn_strain_pct = 8.0;  ///< a warp's or row's mean |strain| above this is named
+  bool free_shape = true;        ///< also solve without the form (the coarse free-shape figure)
+  int free_max_iterations = 40;  ///< the free shape's cap (it relaxes slowly: a coarse figure)
+};
+
+struct Prediction {
+  Figures strain_pct;         ///< |strain| of every warp and weft segment with rest > 0, in %
+  Figures warp_strain_pct, weft_strain_pct;
+  Figures shear_deg;          ///< per cell: |90 deg - angle between its warp and weft sides|, mean of its corners
+  Figures coverage_mm;        ///< target samples (mesh vertices) to the laid fabric
+  double within_1mm = 0;      ///< share of the target's area within 1 mm of the fabric (0..1)
+  Figures free_mm;            ///< free shape's nodes to the form after a rigid alignment (reflections allowed)
+  double target_area_mm2 = 0, rest_area_mm2 = 0, laid_area_mm2 = 0;
+  double missing_area_mm2 = 0;  ///< target area farther than one stitch width from the fabric
+  double off_form_area_mm2 = 0; ///< laid area of the cells whose centre is more than 1 mm off the form
+  double compressed_area_mm2 = 0;  ///< sum over the other cells of max(0, rest - laid area)
+  double overlap_area_mm2 = 0;  ///< laid area on the form beyond the target area it covers (fabric folded over itself)
+  double excess_area_mm2 = 0;   ///< fabric the form has no room for: off_form + overlap + compressed
+  double sewn_gap_max_mm = 0;   ///< the longest distance between two picks the W-code sews together (held)
+  std::vector<double> warp_strain;  ///< per warp (index warp - 1): mean |strain| of its segments, %
+  std::vector<double> row_strain;   ///< per row (index row - 1): mean |weft strain|, %
+  std::vector<Warning> warnings;
+  int nodes = 0, segments = 0, iterations = 0, free_iterations = 0;
+  Eigen::MatrixXd laid;          ///< #nodes x 3, mm
+  std::vector<double> node_strain;  ///< per node: largest |strain| of its segments, % (for colours)
+};
+
+/// A known position of a pick (the compiler's stitch mesh): initial positions only.
+struct NodeSample {
+  int row = 0, warp = 0;
+  Eigen::Vector3d p;
+};
+
+/// Initial positions from samples: each node the mean of its samples; nodes without one are
+/// interpolated along their warp (linearly in the row), extrapolated past its ends, and a warp
+/// without any sample takes its nearest sampled neighbour's in the same row shifted by s_w.
+/// Precondition: samples is not empty.
+Eigen::MatrixXd initial_from_samples(const Fabric& fabric, const std::vector<NodeSample>& samples);
+
+/// Initial positions without the compiler: the knitting-map grid (warp j at (j - 1) s_w, row
+/// r at (r - 1) s_h), its longer side along the form's longest principal axis, centred on the
+/// form's centroid and moved onto it by closest points. Coarse.
+Eigen::MatrixXd initial_on_form(const Fabric& fabric, const geom::Mesh& target);
+
+/// Lays `fabric` onto `target` from X0 (FabricSolver), measures it, solves the free shape
+/// when asked, and names the warps and rows over the threshold. Precondition: target has faces.
+Prediction predict(const Fabric& fabric, const geom::Mesh& target, const Eigen::MatrixXd& X0,
+                   const PredictOptions& options = {});
+
+/// `{"strain_pct": {...}, "coverage_mm": {...}, "free_mm": {...}, "warnings": [...], ...}` (docs/predict.md).
+nlohmann::ordered_json to_json(const Prediction& p);
+
+/// The laid fabric as ASCII PLY: its nodes, one quad per cell, vertices coloured by strain
+/// (blue 0 % .. red >= 2 x threshold).
+std::string predicted_ply(const Fabric& fabric, const Prediction& p, double warn_strain_pct = 8.0);
+
+}  // namespace weave::predict

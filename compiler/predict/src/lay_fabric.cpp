@@ -1,0 +1,174 @@
+// Projective dynamics for a woven fabric: springs, shear diagonals, bending and a pull onto the form; one LDLT, Anderson.
+#include "weave/predict/lay_fabric.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <cstdio>
+#include <cstdlib>
+
+#include <Eigen/QR>
+#include <Eigen/SparseCore>
+
+#include "weave/diag/diagnostics.hpp"
+
+namespace weave::predict {
+
+FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, const LayOptions& options)
+    : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
+  if (const char* e = std::getenv("WEAVE_SHEAR")) options_.weights.shear = std::atof(e);
+  if (const char* e = std::getenv("WEAVE_PULL")) options_.weights.pull = std::atof(e);
+  if (const char* e = std::getenv("WEAVE_ITERS")) options_.max_iterations = std::atoi(e);
+  if (const char* e = std::getenv("WEAVE_BEND")) options_.weights.bending = std::atof(e);
+  const Weights& w = options_.weights;
+  auto spring_weight = [&](double rest) { return w.stretch * 1.0 / std::max(rest, 0.25); };
+  for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, spring_weight(s.rest_mm)});
+  for (const Cell& c : fabric.cells) {
+    const double d = std::hypot(c.rest_width_mm, c.rest_height_mm);
+    springs_.push_back({c.v[0], c.v[2], d, w.shear});
+    springs_.push_back({c.v[1], c.v[3], d, w.shear});
+  }
+  // Bending along each warp (consecutive picks) and each row (consecutive warps).
+  std::vector<int> prev(static_cast<std::size_t>(fabric.warps), -1), prev2(static_cast<std::size_t>(fabric.warps), -1);
+  for (int r = 1; r <= fabric.rows; ++r) {
+    const auto i = static_cast<std::size_t>(r - 1);
+    for (int j = fabric.first_warp[i]; j && j <= fabric.last_warp[i]; ++j) {
+      const int n = fabric.node(r, j);
+      const auto k = static_cast<std::size_t>(j - 1);
+      if (prev2[k] >= 0) bends_.push_back({prev2[k], prev[k], n, w.bending});
+      prev2[k] = prev[k];
+      prev[k] = n;
+      if (j >= fabric.first_warp[i] + 2) bends_.push_back({fabric.node(r, j - 2), fabric.node(r, j - 1), n, w.bending});
+    }
+  }
+  prox_ = form_ ? 0.0 : 1e-6;
+
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(springs_.size() * 4 + bends_.size() * 9 + static_cast<std::size_t>(n_));
+  for (const Spring& s : springs_) {
+    t.emplace_back(s.a, s.a, s.w);
+    t.emplace_back(s.b, s.b, s.w);
+    t.emplace_back(s.a, s.b, -s.w);
+    t.emplace_back(s.b, s.a, -s.w);
+  }
+  for (const Bend& b : bends_) {
+    const int v[3] = {b.a, b.b, b.c};
+    const double c[3] = {1, -2, 1};
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) t.emplace_back(v[p], v[q], b.w * c[p] * c[q]);
+  }
+  for (int i = 0; i < n_; ++i) t.emplace_back(i, i, (form_ ? w.pull : 0.0) + prox_);
+  Eigen::SparseMatrix<double> L(n_, n_);
+  L.setFromTriplets(t.begin(), t.end());
+  ldlt_.compute(L);
+  WEAVE_ASSERT(ldlt_.info() == Eigen::Success, "the fabric's global matrix is positive definite");
+}
+
+Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
+                                          Eigen::MatrixXd* feet) const {
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
+  double e = 0;
+  for (const Spring& s : springs_) {
+    const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
+    const double len = d.norm();
+    const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (s.rest / len)) : Eigen::Vector3d(s.rest, 0, 0);
+    e += 0.5 * s.w * (len - s.rest) * (len - s.rest);
+    rhs.row(s.a) += s.w * p.transpose();
+    rhs.row(s.b) -= s.w * p.transpose();
+  }
+  for (const Bend& b : bends_) e += 0.5 * b.w * (X.row(b.a) - 2 * X.row(b.b) + X.row(b.c)).squaredNorm();
+  if (form_) {
+    const double w = options_.weights.pull;
+    Eigen::MatrixXd C = feet && feet->rows() == n_ ? form_->closest(X, *feet) : form_->closest(X);
+    e += 0.5 * w * (X - C).squaredNorm();
+    rhs += w * C;
+    if (feet) *feet = std::move(C);
+  }
+  if (prox_ > 0) rhs += prox_ * prox;
+  if (energy) *energy = e;
+  return rhs;
+}
+
+double FabricSolver::energy(const Eigen::MatrixXd& X) const {
+  double e = 0;
+  project_rhs(X, X, &e);
+  return e;
+}
+
+Laid FabricSolver::solve(Eigen::MatrixXd X) const {
+  WEAVE_ASSERT(X.rows() == n_ && X.cols() == 3, "one initial position per node");
+  Laid out;
+  if (n_ == 0) return out;
+  const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
+  auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
+  auto global = [&](const Eigen::MatrixXd& rhs) {
+    Eigen::MatrixXd G(n_, 3);
+    for (int c = 0; c < 3; ++c) G.col(c) = ldlt_.solve(rhs.col(c));
+    return G;
+  };
+  double e = 0;
+  Eigen::MatrixXd feet;  // the last closest points: hints for the next queries
+  Eigen::MatrixXd G = global(project_rhs(X, X, &e, &feet));
+  // Anderson acceleration (type II) on the fixed-point map X -> G(X), with the energy check
+  // of Peng et al. 2018: an accelerated iterate whose energy is higher falls back to G.
+  std::deque<Eigen::VectorXd> dF, dG;
+  Eigen::VectorXd f_prev, g_prev;
+  // Stopping rule: no node moved more than tolerance_mm, or the energy fell by no more than
+  // `stall` (relative) over the last kWindow iterations; else max_iterations.
+  constexpr std::size_t kWindow = 10;
+  std::vector<double> history{e};
+  int it = 0;
+  for (; it < options_.max_iterations; ++it) {
+    const Eigen::VectorXd g = flat(G);
+    const Eigen::VectorXd f = g - flat(X);
+    if (f_prev.size()) {
+      dF.push_back(f - f_prev);
+      dG.push_back(g - g_prev);
+      if (static_cast<int>(dF.size()) > options_.anderson) {
+        dF.pop_front();
+        dG.pop_front();
+      }
+    }
+    f_prev = f;
+    g_prev = g;
+    Eigen::MatrixXd next = G;
+    if (options_.anderson > 0 && !dF.empty()) {
+      Eigen::MatrixXd A(size, static_cast<Eigen::Index>(dF.size()));
+      for (std::size_t k = 0; k < dF.size(); ++k) A.col(static_cast<Eigen::Index>(k)) = dF[k];
+      const Eigen::VectorXd theta = A.colPivHouseholderQr().solve(f);
+      Eigen::VectorXd x = g;
+      for (std::size_t k = 0; k < dG.size(); ++k) x -= theta(static_cast<Eigen::Index>(k)) * dG[k];
+      if (x.allFinite()) next = Eigen::Map<const Eigen::MatrixXd>(x.data(), n_, 3);
+    }
+    double e_next = 0;
+    Eigen::MatrixXd trial_feet = feet;
+    Eigen::MatrixXd rhs = project_rhs(next, next, &e_next, &trial_feet);
+    if (!(e_next <= e) && next != G) {  // the accelerated step went uphill: take the plain one
+      next = G;
+      trial_feet = feet;
+      rhs = project_rhs(next, next, &e_next, &trial_feet);
+      dF.clear();
+      dG.clear();
+      f_prev.resize(0);
+    }
+    const double moved = (next - X).rowwise().norm().maxCoeff();
+    X = std::move(next);
+    feet = std::move(trial_feet);
+    e = e_next;
+    G = global(rhs);
+    if (std::getenv("WEAVE_PREDICT_TRACE")) std::fprintf(stderr, "it %d e %.9g moved %.3g\n", it, e, moved);
+    history.push_back(e);
+    const std::size_t h = history.size();
+    const bool stalled = h > kWindow && history[h - 1 - kWindow] - e <= options_.stall * e;
+    if (moved < options_.tolerance_mm || stalled) {
+      ++it;
+      break;
+    }
+  }
+  out.X = std::move(X);
+  out.iterations = it;
+  out.energy = e;
+  return out;
+}
+
+}  // namespace weave::predict

@@ -1,0 +1,358 @@
+// Shape prediction: initial positions, the solve on the form and free, and the figures and warnings that come out.
+#include "weave/predict/predict.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <array>
+#include <numeric>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <fmt/core.h>
+
+#include "weave/diag/diagnostics.hpp"
+#include "weave/predict/closest_points.hpp"
+
+namespace weave::predict {
+namespace {
+
+using json = nlohmann::ordered_json;
+
+Figures figures_of(std::vector<double> v) {
+  Figures f;
+  if (v.empty()) return f;
+  std::sort(v.begin(), v.end());
+  f.mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+  f.p95 = v[std::min(v.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(v.size()))) - 1)];
+  f.max = v.back();
+  return f;
+}
+
+json figures_json(const Figures& f) { return {{"mean", f.mean}, {"p95", f.p95}, {"max", f.max}}; }
+
+double triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  return 0.5 * (b - a).cross(c - a).norm();
+}
+
+// The laid fabric's triangles: two per cell.
+Eigen::MatrixXi fabric_triangles(const Fabric& f) {
+  Eigen::MatrixXi F(2 * static_cast<Eigen::Index>(f.cells.size()), 3);
+  for (std::size_t k = 0; k < f.cells.size(); ++k) {
+    const Cell& c = f.cells[k];
+    F.row(2 * static_cast<Eigen::Index>(k)) << c.v[0], c.v[1], c.v[2];
+    F.row(2 * static_cast<Eigen::Index>(k) + 1) << c.v[0], c.v[2], c.v[3];
+  }
+  return F;
+}
+
+// The rigid motion (rotation or reflection, and translation) best mapping X onto the form,
+// by a fixed number (8) of closest-point rounds (ICP with orthogonal Procrustes, no det fix).
+Eigen::MatrixXd align_to(const Eigen::MatrixXd& X, const ClosestPoints& form) {
+  Eigen::MatrixXd Y = X, C;
+  for (int round = 0; round < 8; ++round) {
+    C = round ? form.closest(Y, C) : form.closest(Y);
+    const Eigen::RowVector3d my = Y.colwise().mean(), mc = C.colwise().mean();
+    const Eigen::Matrix3d H = (Y.rowwise() - my).transpose() * (C.rowwise() - mc);
+    Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const Eigen::Matrix3d R = svd.matrixV() * svd.matrixU().transpose();  // orthogonal: reflections allowed
+    Y = ((Y.rowwise() - my) * R.transpose()).rowwise() + mc;
+  }
+  return Y;
+}
+
+std::string where(const Eigen::Vector3d& p) { return fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", p.x(), p.y(), p.z()); }
+
+}  // namespace
+
+Eigen::MatrixXd initial_from_samples(const Fabric& f, const std::vector<NodeSample>& samples) {
+  WEAVE_ASSERT(!samples.empty(), "initial positions need at least one sample");
+  const auto n = static_cast<Eigen::Index>(f.nodes.size());
+  Eigen::MatrixXd X = Eigen::MatrixXd::Zero(n, 3);
+  std::vector<int> count(f.nodes.size(), 0);
+  for (const NodeSample& s : samples) {
+    if (s.row < 1 || s.row > f.rows || s.warp < 1 || s.warp > f.warps) continue;
+    const int id = f.node(s.row, s.warp);
+    if (id < 0) continue;
+    X.row(id) += s.p.transpose();
+    ++count[static_cast<std::size_t>(id)];
+  }
+  for (Eigen::Index i = 0; i < n; ++i)
+    if (count[static_cast<std::size_t>(i)]) X.row(i) /= count[static_cast<std::size_t>(i)];
+  std::vector<char> known(f.nodes.size());
+  for (std::size_t i = 0; i < known.size(); ++i) known[i] = count[i] > 0;
+  std::vector<char> warp_known(static_cast<std::size_t>(f.warps), 0);
+  // Along each warp: interpolate between sampled picks, extrapolate past the ends.
+  for (int j = 1; j <= f.warps; ++j) {
+    std::vector<int> picks, sampled;
+    for (int r = 1; r <= f.rows; ++r)
+      if (const int id = f.node(r, j); id >= 0) {
+        picks.push_back(r);
+        if (known[static_cast<std::size_t>(id)]) sampled.push_back(r);
+      }
+    if (sampled.empty()) continue;
+    warp_known[static_cast<std::size_t>(j - 1)] = 1;
+    auto P = [&](int r) { return Eigen::RowVector3d(X.row(f.node(r, j))); };
+    for (int r : picks) {
+      const int id = f.node(r, j);
+      if (known[static_cast<std::size_t>(id)]) continue;
+      const auto hi = std::lower_bound(sampled.begin(), sampled.end(), r);
+      int r0, r1;
+      if (hi == sampled.begin()) {
+        r0 = sampled.front();
+        r1 = sampled.size() > 1 ? sampled[1] : r0;
+      } else if (hi == sampled.end()) {
+        r1 = sampled.back();
+        r0 = sampled.size() > 1 ? sampled[sampled.size() - 2] : r1;
+      } else {
+        r0 = *std::prev(hi);
+        r1 = *hi;
+      }
+      const double t = r1 == r0 ? 0.0 : double(r - r0) / double(r1 - r0);
+      X.row(id) = (1 - t) * P(r0) + t * P(r1);
+    }
+    for (int r : picks) known[static_cast<std::size_t>(f.node(r, j))] = 1;
+  }
+  // Warps without a sample: the nearest sampled warp's pick in the same row, s_w over.
+  for (const Node& nd : f.nodes) {
+    const int id = f.node(nd.row, nd.warp);
+    if (warp_known[static_cast<std::size_t>(nd.warp - 1)]) continue;
+    for (int d = 1; d <= f.warps; ++d) {
+      for (int j : {nd.warp - d, nd.warp + d}) {
+        if (j < 1 || j > f.warps || !warp_known[static_cast<std::size_t>(j - 1)]) continue;
+        int r = nd.row, other = -1;
+        for (int k = 0; k < f.rows && other < 0; ++k)
+          for (int rr : {r - k, r + k})
+            if (rr >= 1 && rr <= f.rows && f.node(rr, j) >= 0 && other < 0) other = f.node(rr, j);
+        if (other < 0) continue;
+        X.row(id) = X.row(other) + Eigen::RowVector3d((nd.warp - j) * f.stitch_width_mm, 0, 0);
+        d = f.warps + 1;
+        break;
+      }
+    }
+  }
+  return X;
+}
+
+Eigen::MatrixXd initial_on_form(const Fabric& f, const geom::Mesh& target) {
+  const auto n = static_cast<Eigen::Index>(f.nodes.size());
+  Eigen::MatrixXd G(n, 2);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Node& nd = f.nodes[static_cast<std::size_t>(i)];
+    G(i, 0) = (nd.warp - 1) * f.stitch_width_mm;
+    G(i, 1) = (nd.row - 1) * f.stitch_height_mm;
+  }
+  const Eigen::RowVector2d gc = G.colwise().mean();
+  G.rowwise() -= gc;
+  const Eigen::RowVector3d c = target.V.colwise().mean();
+  const Eigen::MatrixXd D = target.V.rowwise() - c;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(D.transpose() * D);  // ascending eigenvalues
+  const Eigen::Vector3d e1 = eig.eigenvectors().col(2), e2 = eig.eigenvectors().col(1);
+  const bool rows_longer = G.col(1).cwiseAbs().maxCoeff() >= G.col(0).cwiseAbs().maxCoeff();
+  Eigen::MatrixXd X(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double u = rows_longer ? G(i, 0) : G(i, 1), v = rows_longer ? G(i, 1) : G(i, 0);
+    X.row(i) = c + (u * e2 + v * e1).transpose();
+  }
+  ClosestPoints form(target.V, target.F);
+  return form.empty() ? X : form.closest(X);
+}
+
+Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::MatrixXd& X0, const PredictOptions& o) {
+  WEAVE_ASSERT(target.faces() > 0, "the prediction needs a target with faces");
+  Prediction p;
+  p.nodes = static_cast<int>(f.nodes.size());
+  p.segments = static_cast<int>(f.segments.size());
+  ClosestPoints form(target.V, target.F);
+  Laid laid = FabricSolver(f, &form, o.lay).solve(X0);
+  p.iterations = laid.iterations;
+  p.laid = std::move(laid.X);
+  const Eigen::MatrixXd& X = p.laid;
+
+  // Strain of every segment with a rest length; sewn picks measured as a gap.
+  std::vector<double> all, warp, weft;
+  std::vector<double> warp_sum(static_cast<std::size_t>(f.warps), 0), row_sum(static_cast<std::size_t>(f.rows), 0);
+  std::vector<int> warp_n(static_cast<std::size_t>(f.warps), 0), row_n(static_cast<std::size_t>(f.rows), 0);
+  // Per warp, the row of its worst segment (for "where").
+  std::vector<double> warp_worst(static_cast<std::size_t>(f.warps), -1);
+  std::vector<int> warp_worst_node(static_cast<std::size_t>(f.warps), -1);
+  p.node_strain.assign(f.nodes.size(), 0.0);
+  for (const Segment& s : f.segments) {
+    const double len = (X.row(s.a) - X.row(s.b)).norm();
+    if (s.rest_mm <= 0) {
+      p.sewn_gap_max_mm = std::max(p.sewn_gap_max_mm, len);
+      continue;
+    }
+    const double e = 100.0 * std::fabs(len / s.rest_mm - 1.0);
+    all.push_back(e);
+    for (int v : {s.a, s.b}) p.node_strain[static_cast<std::size_t>(v)] = std::max(p.node_strain[static_cast<std::size_t>(v)], e);
+    if (s.thread == Thread::warp) {
+      warp.push_back(e);
+      const auto k = static_cast<std::size_t>(s.warp - 1);
+      warp_sum[k] += e;
+      ++warp_n[k];
+      if (e > warp_worst[k]) {
+        warp_worst[k] = e;
+        warp_worst_node[k] = s.b;
+      }
+    } else {
+      weft.push_back(e);
+      const auto k = static_cast<std::size_t>(s.row - 1);
+      row_sum[k] += e;
+      ++row_n[k];
+    }
+  }
+  p.strain_pct = figures_of(all);
+  p.warp_strain_pct = figures_of(warp);
+  p.weft_strain_pct = figures_of(weft);
+  p.warp_strain.resize(static_cast<std::size_t>(f.warps));
+  p.row_strain.resize(static_cast<std::size_t>(f.rows));
+  for (std::size_t k = 0; k < p.warp_strain.size(); ++k) p.warp_strain[k] = warp_n[k] ? warp_sum[k] / warp_n[k] : 0.0;
+  for (std::size_t k = 0; k < p.row_strain.size(); ++k) p.row_strain[k] = row_n[k] ? row_sum[k] / row_n[k] : 0.0;
+
+  // Coverage: every target vertex to the laid fabric, with its share (a third) of its faces' area.
+  const Eigen::MatrixXi FT = fabric_triangles(f);
+  std::vector<double> vertex_area(static_cast<std::size_t>(target.vertices()), 0.0);
+  for (int t = 0; t < target.faces(); ++t) {
+    const double a = triangle_area(target.vertex(target.F(t, 0)), target.vertex(target.F(t, 1)), target.vertex(target.F(t, 2)));
+    p.target_area_mm2 += a;
+    for (int k = 0; k < 3; ++k) vertex_area[static_cast<std::size_t>(target.F(t, k))] += a / 3;
+  }
+  ClosestPoints fabric(X, FT);
+  if (!fabric.empty()) {
+    std::vector<double> d;
+    double within = 0;
+    for (int v = 0; v < target.vertices(); ++v) {
+      if (vertex_area[static_cast<std::size_t>(v)] <= 0) continue;
+      const Eigen::Vector3d q = target.vertex(v);
+      const double dist = (fabric.closest(q) - q).norm();
+      d.push_back(dist);
+      if (dist <= 1.0) within += vertex_area[static_cast<std::size_t>(v)];
+      if (dist > f.stitch_width_mm) p.missing_area_mm2 += vertex_area[static_cast<std::size_t>(v)];
+    }
+    p.coverage_mm = figures_of(d);
+    p.within_1mm = p.target_area_mm2 > 0 ? within / p.target_area_mm2 : 0.0;
+  } else {
+    p.missing_area_mm2 = p.target_area_mm2;
+  }
+  std::vector<double> shear;
+  for (const Cell& c : f.cells) {
+    const double rest = c.rest_width_mm * c.rest_height_mm;
+    const auto P = [&](int k) { return Eigen::Vector3d(X.row(c.v[k]).transpose()); };
+    const double area = triangle_area(P(0), P(1), P(2)) + triangle_area(P(0), P(2), P(3));
+    p.rest_area_mm2 += rest;
+    p.laid_area_mm2 += area;
+    const Eigen::Vector3d centre = 0.25 * (P(0) + P(1) + P(2) + P(3));
+    if ((form.closest(centre) - centre).norm() > 1.0)
+      p.off_form_area_mm2 += area;
+    else
+      p.compressed_area_mm2 += std::max(0.0, rest - area);
+    // Shear: the angle between weft (0-1, 3-2) and warp (0-3, 1-2) sides at the corners.
+    double sum = 0;
+    int n = 0;
+    for (const auto& [o, a, b] : {std::array{0, 1, 3}, std::array{1, 0, 2}, std::array{2, 3, 1}, std::array{3, 2, 0}}) {
+      const Eigen::Vector3d u = P(a) - P(o), v = P(b) - P(o);
+      if (u.norm() < 1e-9 || v.norm() < 1e-9) continue;
+      const double cosine = std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0);
+      sum += std::fabs(90.0 - std::acos(cosine) * 180.0 / M_PI);
+      ++n;
+    }
+    if (n) shear.push_back(sum / n);
+  }
+  const double on_form = p.laid_area_mm2 - p.off_form_area_mm2;
+  p.overlap_area_mm2 = std::max(0.0, on_form - (p.target_area_mm2 - p.missing_area_mm2));
+  p.excess_area_mm2 = p.off_form_area_mm2 + p.overlap_area_mm2 + p.compressed_area_mm2;
+  p.shear_deg = figures_of(std::move(shear));
+
+  if (o.free_shape && p.nodes > 0) {
+    LayOptions lay = o.lay;
+    lay.max_iterations = o.free_max_iterations;
+    Laid free = FabricSolver(f, nullptr, lay).solve(X0);
+    p.free_iterations = free.iterations;
+    const Eigen::MatrixXd Y = align_to(free.X, form);
+    const Eigen::MatrixXd C = form.closest(Y);
+    std::vector<double> d(static_cast<std::size_t>(Y.rows()));
+    for (Eigen::Index i = 0; i < Y.rows(); ++i) d[static_cast<std::size_t>(i)] = (Y.row(i) - C.row(i)).norm();
+    p.free_mm = figures_of(std::move(d));
+  }
+
+  // Warnings: warps, then runs of rows, over the threshold, with where they are.
+  for (int j = 1; j <= f.warps; ++j) {
+    const auto k = static_cast<std::size_t>(j - 1);
+    if (p.warp_strain[k] <= o.warn_strain_pct) continue;
+    const int at = warp_worst_node[k];
+    const Node& nd = f.nodes[static_cast<std::size_t>(at)];
+    p.warnings.push_back({j, std::nullopt, p.warp_strain[k],
+                          fmt::format("warp {} is strained {:.1f} % on average (worst {:.1f} % at row {}, near {}): its "
+                                      "releases do not match its length on the form",
+                                      j, p.warp_strain[k], warp_worst[k], nd.row, where(X.row(at).transpose()))});
+  }
+  for (int r = 1; r <= f.rows;) {
+    if (p.row_strain[static_cast<std::size_t>(r - 1)] <= o.warn_strain_pct) {
+      ++r;
+      continue;
+    }
+    int last = r, worst = r;
+    while (last + 1 <= f.rows && p.row_strain[static_cast<std::size_t>(last)] > o.warn_strain_pct) {
+      ++last;
+      if (p.row_strain[static_cast<std::size_t>(last - 1)] > p.row_strain[static_cast<std::size_t>(worst - 1)]) worst = last;
+    }
+    const auto wi = static_cast<std::size_t>(worst - 1);
+    const int mid = f.node(worst, (f.first_warp[wi] + f.last_warp[wi]) / 2);
+    p.warnings.push_back(
+        {std::nullopt, std::pair{r, last}, p.row_strain[wi],
+         fmt::format("{} weft strained {:.1f} % on average at worst (row {}, warps {}-{}, near {}): the rows' "
+                     "@row length_mm or their woven columns do not match the form",
+                     r == last ? fmt::format("row {}:", r) : fmt::format("rows {}-{}:", r, last), p.row_strain[wi], worst,
+                     f.first_warp[wi], f.last_warp[wi], where(X.row(mid).transpose()))});
+    r = last + 1;
+  }
+  return p;
+}
+
+nlohmann::ordered_json to_json(const Prediction& p) {
+  json warnings = json::array();
+  for (const Warning& w : p.warnings)
+    warnings.push_back({{"warp", w.warp ? json(*w.warp) : json(nullptr)},
+                        {"rows", w.rows ? json::array({w.rows->first, w.rows->second}) : json(nullptr)},
+                        {"strain_pct", w.strain_pct},
+                        {"message", w.message}});
+  return {{"strain_pct", figures_json(p.strain_pct)},
+          {"warp_strain_pct", figures_json(p.warp_strain_pct)},
+          {"weft_strain_pct", figures_json(p.weft_strain_pct)},
+          {"coverage_mm",
+           {{"mean", p.coverage_mm.mean}, {"p95", p.coverage_mm.p95}, {"max", p.coverage_mm.max}, {"within_1mm", p.within_1mm}}},
+          {"shear_deg", figures_json(p.shear_deg)},
+          {"free_mm", figures_json(p.free_mm)},
+          {"area_mm2",
+           {{"target", p.target_area_mm2},
+            {"fabric_rest", p.rest_area_mm2},
+            {"fabric_laid", p.laid_area_mm2},
+            {"excess", p.excess_area_mm2},
+            {"off_form", p.off_form_area_mm2},
+            {"overlap", p.overlap_area_mm2},
+            {"compressed", p.compressed_area_mm2},
+            {"missing", p.missing_area_mm2}}},
+          {"sewn_gap_max_mm", p.sewn_gap_max_mm},
+          {"per_warp_strain_pct", p.warp_strain},
+          {"per_row_strain_pct", p.row_strain},
+          {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"free_iterations", p.free_iterations}}},
+          {"warnings", warnings}};
+}
+
+std::string predicted_ply(const Fabric& f, const Prediction& p, double warn_strain_pct) {
+  std::string out = fmt::format(
+      "ply\nformat ascii 1.0\ncomment weave predicted fabric on the form, vertices coloured by strain (blue 0 %, red >= {} %)\n"
+      "element vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty uchar red\nproperty uchar green\n"
+      "property uchar blue\nelement face {}\nproperty list uchar int vertex_indices\nend_header\n",
+      2 * warn_strain_pct, p.laid.rows(), f.cells.size());
+  for (Eigen::Index i = 0; i < p.laid.rows(); ++i) {
+    const double t = std::clamp(p.node_strain[static_cast<std::size_t>(i)] / (2 * warn_strain_pct), 0.0, 1.0);
+    out += fmt::format("{:.4f} {:.4f} {:.4f} {} {} {}\n", p.laid(i, 0), p.laid(i, 1), p.laid(i, 2),
+                       static_cast<int>(255 * t), static_cast<int>(255 * (1 - std::fabs(2 * t - 1))),
+                       static_cast<int>(255 * (1 - t)));
+  }
+  for (const Cell& c : f.cells) out += fmt::format("4 {} {} {} {}\n", c.v[0], c.v[1], c.v[2], c.v[3]);
+  return out;
+}
+
+}  // namespace weave::predict

@@ -23,7 +23,7 @@ struct PredictCliOptions {
   std::string target;
   std::string output;
   std::string stdlib;
-  double warn_pct = 8.0;
+  double warn_pct = 4.0;
   bool json = false;
 };
 

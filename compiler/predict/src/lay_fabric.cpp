@@ -4,8 +4,6 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
-#include <cstdio>
-#include <cstdlib>
 
 #include <Eigen/QR>
 #include <Eigen/SparseCore>
@@ -16,10 +14,6 @@ namespace weave::predict {
 
 FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, const LayOptions& options)
     : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
-  if (const char* e = std::getenv("WEAVE_SHEAR")) options_.weights.shear = std::atof(e);
-  if (const char* e = std::getenv("WEAVE_PULL")) options_.weights.pull = std::atof(e);
-  if (const char* e = std::getenv("WEAVE_ITERS")) options_.max_iterations = std::atoi(e);
-  if (const char* e = std::getenv("WEAVE_BEND")) options_.weights.bending = std::atof(e);
   const Weights& w = options_.weights;
   auto spring_weight = [&](double rest) { return w.stretch * 1.0 / std::max(rest, 0.25); };
   for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, spring_weight(s.rest_mm)});
@@ -156,7 +150,6 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     feet = std::move(trial_feet);
     e = e_next;
     G = global(rhs);
-    if (std::getenv("WEAVE_PREDICT_TRACE")) std::fprintf(stderr, "it %d e %.9g moved %.3g\n", it, e, moved);
     history.push_back(e);
     const std::size_t h = history.size();
     const bool stalled = h > kWindow && history[h - 1 - kWindow] - e <= options_.stall * e;

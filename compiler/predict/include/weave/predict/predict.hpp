@@ -29,7 +29,7 @@ struct Warning {
 
 struct PredictOptions {
   LayOptions lay;
-  double warn_strain_pct = 8.0;  ///< a warp's or row's mean |strain| above this is named
+  double warn_strain_pct = 4.0;  ///< a warp's or row's mean |strain| above this is named
   bool free_shape = true;        ///< also solve without the form (the coarse free-shape figure)
   int free_max_iterations = 40;  ///< the free shape's cap (it relaxes slowly: a coarse figure)
 };
@@ -83,6 +83,6 @@ nlohmann::ordered_json to_json(const Prediction& p);
 
 /// The laid fabric as ASCII PLY: its nodes, one quad per cell, vertices coloured by strain
 /// (blue 0 % .. red >= 2 x threshold).
-std::string predicted_ply(const Fabric& fabric, const Prediction& p, double warn_strain_pct = 8.0);
+std::string predicted_ply(const Fabric& fabric, const Prediction& p, double warn_strain_pct = 4.0);
 
 }  // namespace weave::predict

@@ -1,0 +1,91 @@
+// End-to-end tests of `weave predict` and of `weave compile`'s prediction: outputs and exit codes.
+#include <fstream>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "../../runtime/process.hpp"
+#include "../../runtime/temp_dir.hpp"
+#include "data_path.hpp"
+#include "slurp.hpp"
+
+using namespace weave;
+using test::ProcessResult;
+using test::TempDir;
+
+namespace {
+
+ProcessResult cli(const TempDir& dir, std::vector<std::string> args) {
+  args.insert(args.begin(), test::weave_exe());
+  return test::run(args, dir.path().string());
+}
+
+// A small dome recipe compiled into `dir` (with the prediction unless told not to).
+void compile_dome(const TempDir& dir, bool predict = true) {
+  std::ofstream(dir.file("dome.weave")) << "import \"materials\"\nmachine prototype\npiece dome {\n"
+                                           "  surface = hemisphere(radius = 16 mm)\n"
+                                           "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
+                                           "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n";
+  std::vector<std::string> args{"compile", dir.file("dome.weave"), "-o", dir.file("out"), "-q"};
+  if (!predict) args.push_back("--no-predict");
+  const ProcessResult r = cli(dir, args);
+  INFO(r.out + r.err);
+  REQUIRE(r.exit_code == 0);
+}
+
+}  // namespace
+
+TEST_CASE("weave predict: a recipe target prints the figures, --json the document, -o the PLY", "[predict][cli]") {
+  TempDir dir("predict");
+  compile_dome(dir);
+  const ProcessResult r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json",
+                                    "-o", dir.file("pred.ply")});
+  INFO(r.out + r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"strain_pct", "coverage_mm", "free_mm", "warnings"}) CHECK(j.contains(key));
+  for (const char* key : {"mean", "p95", "max", "within_1mm"}) CHECK(j["coverage_mm"].contains(key));
+  CHECK(j["coverage_mm"]["p95"].get<double>() < 1.0);
+  CHECK(test::slurp(dir.file("pred.ply")).rfind("ply\nformat ascii 1.0\n", 0) == 0);
+}
+
+TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located message", "[predict][cli]") {
+  TempDir dir("predict");
+  compile_dome(dir, /*predict=*/false);
+  ProcessResult r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("nope.obj")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out + r.err, Catch::Contains(dir.file("nope.obj")) && Catch::Contains("error:"));
+  std::ofstream(dir.file("bad.obj")) << "v 0 0 0\nv 1 0 0\nf 1 2 7\n";
+  r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("bad.obj")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out + r.err, Catch::Contains("bad.obj:3:"));
+  r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave") + ":cap"});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out + r.err, Catch::Contains("no piece `cap`"));
+  std::ofstream(dir.file("strict.wcode")) << "A\nB01\nC11\nD0\nE\n";
+  r = cli(dir, {"predict", dir.file("strict.wcode"), "--target", dir.file("dome.weave")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out + r.err, Catch::Contains("strict.wcode:1:") && Catch::Contains("@stitch"));
+}
+
+TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][cli]") {
+  TempDir dir("predict");
+  const ProcessResult r = cli(dir, {"predict", dir.file("x.wcode")});
+  CHECK(r.exit_code == 2);
+  CHECK_THAT(r.out + r.err, Catch::Contains("--target"));
+}
+
+TEST_CASE("weave compile: the report holds the prediction and the .predicted.ply is written, --no-predict skips both",
+          "[predict][cli]") {
+  TempDir dir("predict");
+  compile_dome(dir);
+  const auto report = nlohmann::json::parse(test::slurp(dir.file("out/dome.report.json")));
+  REQUIRE(report.contains("prediction"));
+  CHECK(report["prediction"]["fits_better_than_flat"] == true);
+  CHECK(report["timings_ms"].contains("predict"));
+  CHECK(std::ifstream(dir.file("out/dome.predicted.ply")).good());
+  TempDir skip("no-predict");
+  compile_dome(skip, /*predict=*/false);
+  CHECK_FALSE(nlohmann::json::parse(test::slurp(skip.file("out/dome.report.json"))).contains("prediction"));
+  CHECK_FALSE(std::ifstream(skip.file("out/dome.predicted.ply")).good());
+}

@@ -1,0 +1,248 @@
+// Tests of weave::predict: the fabric read from the W-code, the solve on the form, and what corrupts its figures.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "data_path.hpp"
+#include "user_error.hpp"
+#include "weave/lang/front_end.hpp"
+#include "weave/pipeline/job_info.hpp"
+#include "weave/pipeline/prediction.hpp"
+#include "weave/pipeline/shape.hpp"
+#include "weave/predict/predict.hpp"
+#include "weave/wcode/make_program.hpp"
+#include "weave/wcode/wcode_reader.hpp"
+
+using namespace weave;
+
+namespace {
+
+wcode::Program read(const std::string& text) {
+  wcode::CheckResult r = wcode::check_wcode(diag::SourceFile("t.wcode", text));
+  INFO(r.diagnostics.str());
+  REQUIRE(r.ok());
+  return r.program;
+}
+
+// A small dome compiled as `weave compile` does: its W-code, its form and the stitch mesh's picks.
+struct Dome {
+  wcode::Program program;
+  geom::Mesh form;
+  std::vector<predict::NodeSample> samples;
+};
+
+const Dome& dome() {
+  static const Dome d = [] {
+    const lang::Recipe r = lang::analyze_text(test::source_path("examples/predict_dome.weave"),
+                                              "import \"materials\"\nmachine prototype\npiece dome {\n"
+                                              "  surface = hemisphere(radius = 24 mm)\n"
+                                              "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
+                                              "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n");
+    const lang::Piece& p = r.pieces.front();
+    diag::Diagnostics warnings;
+    pipeline::Shape shape = pipeline::make_shape(p, r.machine_of(p), "", "", warnings);
+    const int warps = shape.weaving.cols();
+    const wcode::JobInfo job = pipeline::job_info(r, p, r.machine_of(p), shape.weaving,
+                                                  std::vector<std::string>(static_cast<std::size_t>(warps), "cotton"));
+    Dome out;
+    out.program = wcode::make_program(shape.weaving, job);
+    out.form = pipeline::target_form(p);
+    out.samples = pipeline::stitch_samples(*shape.stitch_mesh);
+    return out;
+  }();
+  return d;
+}
+
+predict::Prediction run(const wcode::Program& program, const std::vector<predict::NodeSample>& samples) {
+  const predict::Fabric f = predict::fabric_of(program);
+  return predict::predict(f, dome().form, predict::initial_from_samples(f, samples));
+}
+
+const predict::Prediction& baseline() {
+  static const predict::Prediction p = run(dome().program, dome().samples);
+  return p;
+}
+
+// The B and C instructions of every row, in order.
+std::vector<std::pair<wcode::Instruction*, wcode::Instruction*>> rows(wcode::Program& p) {
+  std::vector<std::pair<wcode::Instruction*, wcode::Instruction*>> out;
+  wcode::Instruction* b = nullptr;
+  for (auto& s : p.statements)
+    if (auto* in = std::get_if<wcode::Instruction>(&s)) {
+      if (in->op == wcode::Op::lift) b = in;
+      if (in->op == wcode::Op::release) out.push_back({b, in});
+    }
+  return out;
+}
+
+// Warp j's releases cut by a fifth (every fifth release held, and lowered: a held warp is down).
+wcode::Program cut_releases(wcode::Program p, int j) {
+  int n = 0;
+  for (auto [b, c] : rows(p))
+    if (c->bits[static_cast<std::size_t>(j - 1)] && ++n % 5 == 0) {
+      c->bits[static_cast<std::size_t>(j - 1)] = 0;
+      b->bits[static_cast<std::size_t>(j - 1)] = 0;
+    }
+  return p;
+}
+
+bool warns_warp(const predict::Prediction& p, int j) {
+  return std::any_of(p.warnings.begin(), p.warnings.end(), [&](const predict::Warning& w) { return w.warp == j; });
+}
+
+bool warns_row(const predict::Prediction& p, int r) {
+  return std::any_of(p.warnings.begin(), p.warnings.end(),
+                     [&](const predict::Warning& w) { return w.rows && w.rows->first <= r && r <= w.rows->second; });
+}
+
+double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-12); }
+
+}  // namespace
+
+TEST_CASE("fabric: picks, releases, held warps and row lengths become nodes and rest lengths", "[predict][fabric]") {
+  // Row 1 releases warps 1-3; row 2 holds warp 2 (sewn); row 3 weaves warps 1-2 while warp 3 is
+  // released outside the row (a float); row 4 weaves warps 2-3 while warp 1 is held.
+  const wcode::Program p = read(
+      "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=4\nB010\nC111\nD1\n@row index=2 length_mm=5\nB101\nC101\nD0\n"
+      "@row index=3 length_mm=3\nB010\nC110\nD1\n@row index=4 length_mm=2\nB010\nC011\nD0\nE\n");
+  const predict::Fabric f = predict::fabric_of(p);
+  CHECK(f.rows == 4);
+  CHECK(f.warps == 3);
+  CHECK(f.nodes.size() == 3 + 3 + 2 + 2);
+  CHECK(f.node(3, 3) == -1);
+  CHECK(f.node(4, 1) == -1);
+  auto segment = [&](predict::Thread t, int warp, int row) {
+    for (const auto& s : f.segments)
+      if (s.thread == t && s.warp == warp && s.row == row) return s.rest_mm;
+    return -1.0;
+  };
+  CHECK(segment(predict::Thread::weft, 1, 1) == Approx(2.0));  // 4 mm over 2 columns
+  CHECK(segment(predict::Thread::weft, 2, 2) == Approx(2.5));
+  CHECK(segment(predict::Thread::weft, 1, 3) == Approx(3.0));  // 3 mm over 1 column
+  CHECK(segment(predict::Thread::warp, 2, 2) == Approx(0.0));  // held: sewn
+  CHECK(segment(predict::Thread::warp, 1, 2) == Approx(1.0));
+  CHECK(segment(predict::Thread::warp, 2, 3) == Approx(1.0));
+  CHECK(segment(predict::Thread::warp, 2, 4) == Approx(1.0));
+  // Warp 3 has no pick in row 3 but is released there (a float) and in row 4.
+  CHECK(segment(predict::Thread::warp, 3, 4) == Approx(2.0));
+  CHECK(segment(predict::Thread::warp, 3, 2) == Approx(1.0));
+  CHECK(f.cells.size() == 2 + 1 + 1);
+}
+
+TEST_CASE("fabric: a W-code without @stitch or @row length_mm is refused, located", "[predict][fabric]") {
+  CHECK_THAT(test::user_error([] { predict::fabric_of(read("A\n@row index=1 length_mm=2\nB01\nC11\nD0\nE\n"), "j.wcode"); }),
+             Catch::StartsWith("j.wcode:1:") && Catch::Contains("@stitch width_mm=W height_mm=H"));
+  CHECK_THAT(test::user_error([] {
+               predict::fabric_of(read("@stitch width_mm=2 height_mm=1\nA\n@row index=1 stitches=1\nB01\nC11\nD0\nE\n"), "j.wcode");
+             }),
+             Catch::StartsWith("j.wcode:4:") && Catch::Contains("row 1 has no `@row length_mm=`"));
+}
+
+TEST_CASE("predict: the dome's W-code lies on its form, the same input gives the same bits", "[predict][solve]") {
+  const predict::Prediction& p = baseline();
+  CHECK(p.nodes > 500);
+  CHECK(p.strain_pct.p95 < 8.0);
+  CHECK(p.coverage_mm.p95 < 1.0);
+  CHECK(p.within_1mm > 0.95);
+  CHECK(p.iterations > 1);
+  const predict::Prediction again = run(dome().program, dome().samples);
+  CHECK(again.laid == p.laid);
+  CHECK(again.strain_pct.p95 == p.strain_pct.p95);
+}
+
+TEST_CASE("predict: one warp's releases cut by 20 % get a warning naming that warp", "[predict][warnings]") {
+  const int j = static_cast<int>(predict::fabric_of(dome().program).warps) / 2 + 3;
+  REQUIRE_FALSE(warns_warp(baseline(), j));
+  const predict::Prediction p = run(cut_releases(dome().program, j), dome().samples);
+  CHECK(warns_warp(p, j));
+  CHECK(p.warp_strain[static_cast<std::size_t>(j - 1)] > 2 * baseline().warp_strain[static_cast<std::size_t>(j - 1)]);
+  for (const auto& w : p.warnings)
+    if (w.warp == j) CHECK_THAT(w.message, Catch::StartsWith("warp " + std::to_string(j) + " is strained"));
+}
+
+TEST_CASE("predict: 10 % of rows with shuffled C bits get warnings naming rows", "[predict][warnings]") {
+  wcode::Program p = dome().program;
+  auto all = rows(p);
+  std::mt19937 rng(7);
+  std::vector<int> picked;
+  for (int k = 2; k <= static_cast<int>(all.size()); k += 10) picked.push_back(k);
+  std::vector<int> changed;  // a row that releases every warp stays as it was
+  for (int r : picked) {
+    auto [b, c] = all[static_cast<std::size_t>(r - 1)];
+    const std::vector<std::uint8_t> before = c->bits;
+    std::shuffle(c->bits.begin(), c->bits.end(), rng);
+    if (c->bits != before) changed.push_back(r);
+    for (std::size_t j = 0; j < c->bits.size(); ++j)
+      if (!c->bits[j]) b->bits[j] = 0;  // a held warp is down
+  }
+  const predict::Prediction q = run(p, dome().samples);
+  int named = 0;
+  for (int r : changed) {
+    CHECK_FALSE(warns_row(baseline(), r));
+    named += warns_row(q, r);
+  }
+  INFO(changed.size() << " rows changed");
+  CHECK(named * 4 >= static_cast<int>(changed.size()) * 3);
+}
+
+TEST_CASE("predict: 0.5 mm of jitter in the initial positions moves the figures by less than 5 %", "[predict][initial]") {
+  std::vector<predict::NodeSample> jittered = dome().samples;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& s : jittered) {
+    Eigen::Vector3d d(u(rng), u(rng), u(rng));
+    s.p += 0.5 * d.normalized();
+  }
+  const predict::Prediction q = run(dome().program, jittered);
+  const predict::Prediction& p = baseline();
+  CHECK(rel(q.strain_pct.mean, p.strain_pct.mean) < 0.05);
+  CHECK(rel(q.strain_pct.p95, p.strain_pct.p95) < 0.05);
+  CHECK(rel(q.warp_strain_pct.mean, p.warp_strain_pct.mean) < 0.05);
+  CHECK(rel(q.weft_strain_pct.mean, p.weft_strain_pct.mean) < 0.05);
+  CHECK(rel(q.within_1mm, p.within_1mm) < 0.05);
+  CHECK(rel(q.laid_area_mm2, p.laid_area_mm2) < 0.05);
+}
+
+TEST_CASE("predict: a warp's releases, a row's @row length_mm and @stitch move the figures", "[predict][inputs]") {
+  const predict::Prediction& p = baseline();
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  SECTION("a warp's releases") {
+    const int j = f.warps / 2 - 2;
+    const predict::Prediction q = run(cut_releases(dome().program, j), dome().samples);
+    CHECK(q.warp_strain[static_cast<std::size_t>(j - 1)] > p.warp_strain[static_cast<std::size_t>(j - 1)] + 2.0);
+  }
+  SECTION("a row's @row length_mm") {
+    const int r = f.rows / 2;
+    wcode::Program changed = dome().program;
+    for (auto& s : changed.statements)
+      if (auto* d = std::get_if<wcode::Directive>(&s); d && d->name == "row" && d->get("index", "") == std::to_string(r))
+        for (auto& [k, v] : d->args)
+          if (k == "length_mm") v = std::to_string(1.3 * *d->number("length_mm"));
+    const predict::Prediction q = run(changed, dome().samples);
+    CHECK(q.row_strain[static_cast<std::size_t>(r - 1)] > p.row_strain[static_cast<std::size_t>(r - 1)] + 5.0);
+  }
+  SECTION("@stitch") {
+    wcode::Program changed = dome().program;
+    for (auto& s : changed.statements)
+      if (auto* d = std::get_if<wcode::Directive>(&s); d && d->name == "stitch")
+        for (auto& [k, v] : d->args)
+          if (k == "height_mm") v = "1.2";
+    const predict::Prediction q = run(changed, dome().samples);
+    CHECK(q.warp_strain_pct.mean > p.warp_strain_pct.mean + 0.5);
+  }
+}
+
+TEST_CASE("predict: the same piece woven flat is clearly worse, and the report says so", "[predict][flat]") {
+  const pipeline::PiecePrediction pp =
+      pipeline::predict_program(dome().program, "dome.wcode", dome().form, dome().samples, /*flat_control=*/true);
+  const double shaped = pp.prediction.excess_area_mm2 / pp.prediction.target_area_mm2;
+  const double flat = pp.flat.excess_area_mm2 / pp.flat.target_area_mm2;
+  CHECK(flat > 3 * shaped);
+  CHECK(flat > 0.2);
+  CHECK(pp.json["fits_better_than_flat"] == true);
+  CHECK_THAT(pp.json["verdict"].get<std::string>(), Catch::StartsWith("the 3D-woven piece fits its form better than flat weaving"));
+  for (const char* key : {"strain_pct", "coverage_mm", "free_mm", "warnings"}) CHECK(pp.json.contains(key));
+  CHECK(pp.json["coverage_mm"].contains("within_1mm"));
+}

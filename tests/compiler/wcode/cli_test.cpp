@@ -222,7 +222,7 @@ TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
 TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 2", "[cli]") {
   Scratch s;
   const std::string want =
-      "weave: unknown command `bogus`; commands: knit2wcode, check, compile, run, repl, mcu-emulator, export (see weave --help)\n";
+      "weave: unknown command `bogus`; commands: knit2wcode, check, compile, run, repl, mcu-emulator, export, predict (see weave --help)\n";
   Run r = run_weave(s, "bogus");
   CHECK(r.code == 2);
   CHECK(r.out.empty());
@@ -235,7 +235,7 @@ TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 
   Run none = run_weave(s, "");
   CHECK(none.code == 2);
   CHECK(none.err ==
-        "weave: a command is required; commands: knit2wcode, check, compile, run, repl, mcu-emulator, export (see weave --help)\n");
+        "weave: a command is required; commands: knit2wcode, check, compile, run, repl, mcu-emulator, export, predict (see weave --help)\n");
   CHECK(run_weave(s, "check --help").code == 0);
   CHECK(run_weave(s, "--version").code == 0);
 }

@@ -24,6 +24,7 @@ struct PredictCliOptions {
   std::string output;
   std::string stdlib;
   double warn_pct = 4.0;
+  int iterations = predict::LayOptions{}.max_iterations;
   bool json = false;
 };
 
@@ -90,6 +91,7 @@ int run_predict(const PredictCliOptions& o) {
   const Target target = load_target(o, r.program);
   predict::PredictOptions options;
   options.warn_strain_pct = o.warn_pct;
+  options.lay.max_iterations = o.iterations;
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
   if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
@@ -124,6 +126,9 @@ void register_predict(Registry& r) {
   app->add_option("--warn-strain", o->warn_pct, "name warps and rows whose mean strain exceeds this (%)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app->add_option("--iterations", o->iterations, "the solver's iteration cap on the form")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
   app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");
 }

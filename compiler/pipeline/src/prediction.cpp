@@ -1,6 +1,7 @@
 // The predict stage: target form, initial positions from the stitch mesh, the prediction and its flat-woven control.
 #include "weave/pipeline/prediction.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 
@@ -11,6 +12,11 @@
 #include "weave/pipeline/shape.hpp"
 
 namespace weave::pipeline {
+
+namespace {
+// The flat control only has to show how much fabric has no room on the form: a short solve.
+constexpr int kFlatIterations = 40;
+}  // namespace
 
 geom::Mesh target_form(const lang::Piece& piece) {
   const geom::SurfaceJob job = surface_job(piece);
@@ -51,6 +57,7 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
     const predict::Fabric flat = predict::fabric_of(predict::flat_woven(program), file);
     predict::PredictOptions o = options;
     o.free_shape = false;
+    o.lay.max_iterations = std::min(o.lay.max_iterations, kFlatIterations);
     out.flat = predict::predict(flat, target, initial(flat), o);
     const predict::Prediction& a = out.prediction;
     const predict::Prediction& b = out.flat;

@@ -61,11 +61,24 @@ Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P) const {
   return C;
 }
 
-Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H) const {
+Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::MatrixXd* normals) const {
   Eigen::MatrixXd C(P.rows(), 3);
+  if (normals) normals->resize(P.rows(), 3);
   tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index i = r.begin(); i != r.end(); ++i)
-      C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose()), Eigen::Vector3d(H.row(i).transpose())).transpose();
+    for (Eigen::Index i = r.begin(); i != r.end(); ++i) {
+      const K::Point_3 p(P(i, 0), P(i, 1), P(i, 2));
+      if (!normals) {
+        C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose()), Eigen::Vector3d(H.row(i).transpose())).transpose();
+        continue;
+      }
+      // The hinted query takes the hint's primitive too: start from the KD tree's instead.
+      const auto [c, id] = impl_->tree.closest_point_and_primitive(p);
+      C.row(i) << c.x(), c.y(), c.z();
+      {
+        const K::Vector_3 n = id->supporting_plane().orthogonal_vector();
+        normals->row(i) = Eigen::RowVector3d(n.x(), n.y(), n.z()).normalized();
+      }
+    }
   });
   return C;
 }

@@ -59,7 +59,7 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
 }
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
-                                          Eigen::MatrixXd* feet) const {
+                                          Feet* feet, bool query) const {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
   double e = 0;
   for (const Spring& s : springs_) {
@@ -73,10 +73,19 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   for (const Bend& b : bends_) e += 0.5 * b.w * (X.row(b.a) - 2 * X.row(b.b) + X.row(b.c)).squaredNorm();
   if (form_) {
     const double w = options_.weights.pull;
-    Eigen::MatrixXd C = feet && feet->rows() == n_ ? form_->closest(X, *feet) : form_->closest(X);
+    Eigen::MatrixXd C;
+    if (feet && feet->points.rows() == n_ && !query) {
+      // Between queries the form near each foot is its tangent plane: x - ((x - foot) . n) n.
+      const Eigen::VectorXd d = ((X - feet->points).cwiseProduct(feet->normals)).rowwise().sum();
+      C = X - feet->normals.cwiseProduct(d.replicate(1, 3));
+    } else if (feet) {
+      C = form_->closest(X, feet->points.rows() == n_ ? feet->points : form_->closest(X), &feet->normals);
+      feet->points = C;
+    } else {
+      C = form_->closest(X);
+    }
     e += 0.5 * w * (X - C).squaredNorm();
     rhs += w * C;
-    if (feet) *feet = std::move(C);
   }
   if (prox_ > 0) rhs += prox_ * prox;
   if (energy) *energy = e;
@@ -95,13 +104,9 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   if (n_ == 0) return out;
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
-  auto global = [&](const Eigen::MatrixXd& rhs) {
-    Eigen::MatrixXd G(n_, 3);
-    for (int c = 0; c < 3; ++c) G.col(c) = ldlt_.solve(rhs.col(c));
-    return G;
-  };
+  auto global = [&](const Eigen::MatrixXd& rhs) { return Eigen::MatrixXd(ldlt_.solve(rhs)); };
   double e = 0;
-  Eigen::MatrixXd feet;  // the last closest points: hints for the next queries
+  Feet feet;  // the last closest points: hints for the next queries, tangent planes between them
   Eigen::MatrixXd G = global(project_rhs(X, X, &e, &feet));
   // Anderson acceleration (type II) on the fixed-point map X -> G(X), with the energy check
   // of Peng et al. 2018: an accelerated iterate whose energy is higher falls back to G.
@@ -135,12 +140,13 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       if (x.allFinite()) next = Eigen::Map<const Eigen::MatrixXd>(x.data(), n_, 3);
     }
     double e_next = 0;
-    Eigen::MatrixXd trial_feet = feet;
-    Eigen::MatrixXd rhs = project_rhs(next, next, &e_next, &trial_feet);
+    const bool query = (it + 1) % std::max(1, options_.query_every) == 0;
+    Feet trial_feet = feet;
+    Eigen::MatrixXd rhs = project_rhs(next, next, &e_next, &trial_feet, query);
     if (!(e_next <= e) && next != G) {  // the accelerated step went uphill: take the plain one
       next = G;
       trial_feet = feet;
-      rhs = project_rhs(next, next, &e_next, &trial_feet);
+      rhs = project_rhs(next, next, &e_next, &trial_feet, query);
       dF.clear();
       dG.clear();
       f_prev.resize(0);

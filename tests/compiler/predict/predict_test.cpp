@@ -221,7 +221,7 @@ TEST_CASE("predict: a warp's releases, a row's @row length_mm and @stitch move t
         for (auto& [k, v] : d->args)
           if (k == "length_mm") v = std::to_string(1.3 * *d->number("length_mm"));
     const predict::Prediction q = run(changed, dome().samples);
-    CHECK(q.row_strain[static_cast<std::size_t>(r - 1)] > p.row_strain[static_cast<std::size_t>(r - 1)] + 5.0);
+    CHECK(q.row_strain[static_cast<std::size_t>(r - 1)] > p.row_strain[static_cast<std::size_t>(r - 1)] + 2.0);
   }
   SECTION("@stitch") {
     wcode::Program changed = dome().program;

@@ -27,8 +27,10 @@ public:
   Eigen::Vector3d closest(const Eigen::Vector3d& p, const Eigen::Vector3d& hint) const;
   /// The nearest point of the mesh to each row of P (#P x 3), as #P x 3; on every core.
   Eigen::MatrixXd closest(const Eigen::MatrixXd& P) const;
-  /// The same with one hint per row (H: #P x 3, points of the mesh); on every core.
-  Eigen::MatrixXd closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H) const;
+  /// The same with one hint per row (H: #P x 3, points of the mesh); on every core. When
+  /// `normals` is given it receives the unit normal of each answer's triangle (#P x 3), and
+  /// the hints are not used.
+  Eigen::MatrixXd closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::MatrixXd* normals = nullptr) const;
 
 private:
   struct Impl;

@@ -21,10 +21,11 @@ struct Weights {
 
 struct LayOptions {
   Weights weights;
-  int max_iterations = 120;  ///< the fixed cap: same input, same bits
-  int anderson = 5;          ///< Anderson window (0: plain local-global)
+  int max_iterations = 100;  ///< the fixed cap: same input, same bits
+  int query_every = 1;       ///< the pull queries the form every this many iterations, between them its tangent planes (> 1 is faster and less accurate: docs/predict.md)
+  int anderson = 10;         ///< Anderson window (0: plain local-global)
   double tolerance_mm = 1e-4;  ///< stop when no node moved more than this in an iteration
-  double stall = 5e-3;         ///< or when the energy fell by at most this share over the last 10 iterations
+  double stall = 0.0;        ///< or when the energy fell by at most this share over the last 10 iterations (0: off; the figures still move after the energy flattens)
 };
 
 struct Laid {
@@ -53,10 +54,15 @@ private:
     int a, b;
     double rest, w;
   };
+  /// The nodes' last closest points on the form and those points' triangle normals.
+  struct Feet {
+    Eigen::MatrixXd points, normals;
+  };
   /// The local step at X: every projection, summed into the global step's right-hand side;
-  /// the energy at X into *energy; `feet` (in: hints, out: the closest points on the form).
+  /// the energy at X into *energy. The pull projects onto the form (AABB queries hinted by
+  /// `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
   Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
-                              Eigen::MatrixXd* feet = nullptr) const;
+                              Feet* feet = nullptr, bool query = true) const;
 
   const ClosestPoints* form_;
   LayOptions options_;

@@ -203,7 +203,9 @@ struct CliRun {
   std::string error;
 };
 
-/// `weave compile RECIPE -o DIR` as a user runs it: wall time from fork to exit and the child's peak RSS.
+/// `weave compile RECIPE -o DIR --no-predict` as a user runs it: wall time from fork to exit and the
+/// child's peak RSS. The Table 1 comparison times the paper's part: the shape prediction
+/// (docs/predict.md), which the paper does not have, is left out.
 CliRun time_cli(const std::string& weave, const std::string& recipe, const std::string& dir) {
   const auto t0 = Clock::now();
   const pid_t pid = fork();
@@ -211,7 +213,8 @@ CliRun time_cli(const std::string& weave, const std::string& recipe, const std::
     const int devnull = ::open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
     dup2(devnull, 2);
-    execl(weave.c_str(), weave.c_str(), "compile", recipe.c_str(), "-o", dir.c_str(), static_cast<char*>(nullptr));
+    execl(weave.c_str(), weave.c_str(), "compile", recipe.c_str(), "-o", dir.c_str(), "--no-predict",
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   int status = 0;
@@ -515,7 +518,7 @@ int main(int argc, char** argv) {
       << " at the end. Made by `make bench` (= `scripts/bench build`"
       << (before_exe.empty() ? "" : ", with `--before " + before_exe + "`") << "). Medians of " << rounds
       << " alternating rounds (each round runs every row once: in a fresh child process, then `weave compile RECIPE -o "
-         "TMP` as a user runs it). CLI wall = fork to exit of `weave compile`, every output written; peak MB = that "
+         "TMP --no-predict` as a user runs it). CLI wall = fork to exit of `weave compile`, every output written; peak MB = that "
          "process's getrusage maxrss (the largest of the rounds). In process = compile_surface (every pass from reading "
          "the surface to the weaving map and lengths) + extended W-code text. The stitch size of each row is read from "
          "its recipe. The paper's times are Python on a Ryzen 7 5800X.\n\n"

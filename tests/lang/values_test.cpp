@@ -158,7 +158,9 @@ TEST_CASE("values: example comments state the real row and warp counts", "[lang]
         continue;
       }
       INFO(e.path().string());
-      const pipeline::CompileResult r = pipeline::compile(lang::load_recipe(e.path().string()), {}, false);
+      pipeline::CompileOptions counts_only;
+      counts_only.predict = false;  // the counts come before the prediction, which would only slow this down
+      const pipeline::CompileResult r = pipeline::compile(lang::load_recipe(e.path().string()), counts_only, false);
       REQUIRE_FALSE(r.pieces.empty());
       CHECK(r.pieces.front().weft_rows == rows);
       CHECK(r.pieces.front().warp_threads == warps);

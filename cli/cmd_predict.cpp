@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <memory>
 
+#include <Eigen/Geometry>
 #include <fmt/core.h>
 
 #include "command.hpp"
@@ -76,9 +77,14 @@ Target load_target(const PredictCliOptions& o, const wcode::Program& program) {
   if (is_recipe(path)) return recipe_target(path, piece, o, program);
   Target t;
   t.mesh = geom::read_mesh_file(path, 1.0, diag::Location{path, 0, 0}).mesh;
-  if (t.mesh.faces() == 0)
+  double area = 0;
+  for (int f = 0; f < t.mesh.faces(); ++f)
+    area += (t.mesh.vertex(t.mesh.F(f, 1)) - t.mesh.vertex(t.mesh.F(f, 0)))
+                .cross(t.mesh.vertex(t.mesh.F(f, 2)) - t.mesh.vertex(t.mesh.F(f, 0)))
+                .norm();
+  if (!(area > 0))
     throw diag::UserError(diag::Diagnostic::at(diag::Severity::error, diag::Location{path, 0, 0},
-                                               "--target: the mesh has no faces to lay the fabric on"));
+                                               "--target: the mesh has no triangle of positive area to lay the fabric on"));
   return t;
 }
 

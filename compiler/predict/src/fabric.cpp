@@ -67,6 +67,11 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file) {
       f.segments.push_back({f.node(r, j), f.node(r, j + 1), *length / columns, Thread::weft, j, r});
   }
 
+  if (f.nodes.empty())
+    throw UserError(Diagnostic::at(Severity::error, Location{file, rows.front().lift->line, 0},
+                                   "no row of this W-code releases a warp (every C bit is 0): it weaves no fabric to "
+                                   "predict"));
+
   // Warp segments: consecutive picks of each warp, rest = s_h x releases after the lower pick.
   std::vector<int> last_pick(static_cast<std::size_t>(f.warps), 0);
   std::vector<int> releases(static_cast<std::size_t>(f.warps), 0);

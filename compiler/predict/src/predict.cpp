@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <fmt/core.h>
 
@@ -163,6 +164,8 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   p.nodes = static_cast<int>(f.nodes.size());
   p.segments = static_cast<int>(f.segments.size());
   ClosestPoints form(target.V, target.F);
+  if (form.empty())
+    throw diag::UserError("the target form has no triangle of positive area: there is nothing to lay the fabric on");
   Laid laid = FabricSolver(f, &form, o.lay).solve(X0);
   p.iterations = laid.iterations;
   p.laid = std::move(laid.X);

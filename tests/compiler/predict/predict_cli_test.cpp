@@ -59,6 +59,10 @@ TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located 
   r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("bad.obj")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("bad.obj:3:"));
+  std::ofstream(dir.file("flat.obj")) << "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n";
+  r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("flat.obj")});
+  CHECK(r.exit_code == 1);
+  CHECK_THAT(r.out + r.err, Catch::Contains("flat.obj: error: --target: the mesh has no triangle of positive area"));
   r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave") + ":cap"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("no piece `cap`"));

@@ -138,6 +138,21 @@ TEST_CASE("fabric: a W-code without @stitch or @row length_mm is refused, locate
                predict::fabric_of(read("@stitch width_mm=2 height_mm=1\nA\n@row index=1 stitches=1\nB01\nC11\nD0\nE\n"), "j.wcode");
              }),
              Catch::StartsWith("j.wcode:4:") && Catch::Contains("row 1 has no `@row length_mm=`"));
+  CHECK_THAT(test::user_error([] {
+               predict::fabric_of(read("@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=0\nB00\nC00\nD0\nE\n"),
+                                  "j.wcode");
+             }),
+             Catch::StartsWith("j.wcode:4:") && Catch::Contains("weaves no fabric"));
+}
+
+TEST_CASE("predict: a target without a triangle of positive area is refused", "[predict][solve]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  geom::Mesh flat;
+  flat.V = Eigen::MatrixXd::Zero(3, 3);
+  flat.F = Eigen::MatrixXi(1, 3);
+  flat.F << 0, 1, 2;
+  CHECK_THAT(test::user_error([&] { predict::predict(f, flat, Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(f.nodes.size()), 3)); }),
+             Catch::Contains("no triangle of positive area"));
 }
 
 TEST_CASE("predict: the dome's W-code lies on its form, the same input gives the same bits", "[predict][solve]") {

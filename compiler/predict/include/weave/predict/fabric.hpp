@@ -60,7 +60,8 @@ struct Fabric {
 /// before pick r; picks of one warp are joined in row order by warp segments whose rest is s_h
 /// times the releases from the row after the lower pick to the upper pick (held = 0 = sewn).
 /// Throws diag::UserError (located at the directive, or the file) when the program has no
-/// `@stitch width_mm= height_mm=`, or a row lacks `@row length_mm`. Complexity O(rows x warps).
+/// `@stitch width_mm= height_mm=`, a row lacks `@row length_mm`, or no row releases a warp.
+/// Complexity O(rows x warps).
 Fabric fabric_of(const wcode::Program& program, const std::string& file = "<wcode>");
 
 /// The same piece woven flat, the paper's 2D control: every C bit 1 (every warp released every

@@ -74,7 +74,8 @@ Eigen::MatrixXd initial_from_samples(const Fabric& fabric, const std::vector<Nod
 Eigen::MatrixXd initial_on_form(const Fabric& fabric, const geom::Mesh& target);
 
 /// Lays `fabric` onto `target` from X0 (FabricSolver), measures it, solves the free shape
-/// when asked, and names the warps and rows over the threshold. Precondition: target has faces.
+/// when asked, and names the warps and rows over the threshold. Precondition: target has faces;
+/// throws diag::UserError when none of them has a positive area.
 Prediction predict(const Fabric& fabric, const geom::Mesh& target, const Eigen::MatrixXd& X0,
                    const PredictOptions& options = {});
 

@@ -252,8 +252,8 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
     // Shear: the angle between weft (0-1, 3-2) and warp (0-3, 1-2) sides at the corners.
     double sum = 0;
     int n = 0;
-    for (const auto& [o, a, b] : {std::array{0, 1, 3}, std::array{1, 0, 2}, std::array{2, 3, 1}, std::array{3, 2, 0}}) {
-      const Eigen::Vector3d u = P(a) - P(o), v = P(b) - P(o);
+    for (const auto& [corner, a, b] : {std::array{0, 1, 3}, std::array{1, 0, 2}, std::array{2, 3, 1}, std::array{3, 2, 0}}) {
+      const Eigen::Vector3d u = P(a) - P(corner), v = P(b) - P(corner);
       if (u.norm() < 1e-9 || v.norm() < 1e-9) continue;
       const double cosine = std::clamp(u.dot(v) / (u.norm() * v.norm()), -1.0, 1.0);
       sum += std::fabs(90.0 - std::acos(cosine) * 180.0 / M_PI);

@@ -115,7 +115,7 @@ void register_compile(Registry& r) {
   CLI::App* app = r.add("compile",
                         "Compile a .weave recipe: for each piece write DIR/<piece>.wcode (the W-code), .knit (the knitting map), "
                         ".report.json, .png (the weaving map), .lengths.png (warp lengths), .wif (WIF 1.1 draft), "
-                        ".jacquard.png and .html (the piece's page)",
+                        ".jacquard.png and .html (the piece's page); with --predict also .predicted.ply",
                         [o] { return run_compile(*o); });
   app->add_option("RECIPE", o->recipe, "the recipe (.weave)")->required();
   app->add_option("-o,--output", o->compile.output_dir, "folder for the outputs (created when missing)")
@@ -126,6 +126,9 @@ void register_compile(Registry& r) {
   app->add_option("--debug-dir", o->compile.debug_dir,
                   "write the geometry passes' intermediate meshes here (created when missing)");
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");
+  app->add_flag("--predict,!--no-predict", o->compile.predict,
+                "also predict the fabric on its form (the report's `prediction`, <piece>.predicted.ply; docs/predict.md); "
+                "off by default until it takes under 1 s a piece");
   app->add_flag("-q,--quiet", o->quiet, "print only errors and warnings: no notes, no summary lines");
   app->add_flag("--json", o->json,
                 "print one JSON summary on stdout (format weave-compile-1, docs/language.md); diagnostics still go to stderr");

@@ -94,5 +94,6 @@ void register_repl(Registry& r);
 void register_mcu_emulator(Registry& r);
 void register_export(Registry& r);
 void register_fmt(Registry& r);
+void register_predict(Registry& r);
 
 }  // namespace weave::cli

@@ -15,7 +15,7 @@ endfunction()
 
 # Installs the libraries a program needs to compile a recipe and run a job in-process, and the package files.
 function(weave_install_package)
-  set(libs weave_diag weave_recipe weave_lang weave_wcode weave_geom weave_compiler weave_exports weave_pipeline
+  set(libs weave_diag weave_recipe weave_lang weave_wcode weave_geom weave_predict weave_compiler weave_exports weave_pipeline
            weave_protocol weave_hal weave_hal_mcu weave_runtime)
   if(TARGET weave_hal_gpio)
     list(APPEND libs weave_hal_gpio)

@@ -22,12 +22,14 @@ struct CompileOptions {
   std::string piece;             ///< compile only this piece ("" = every piece)
   std::string debug_dir;         ///< handed to the surface pipeline (SurfaceJob::debug_dir)
   std::string dump_after;        ///< SurfaceJob::dump_after
+  bool predict = false;          ///< surfaces: predict the fabric on its form (report `prediction`, <piece>.predicted.ply);
+                                 ///< off by default while it takes seconds a piece (docs/predict.md)
 };
 
 /// What was made for one piece.
 struct PieceOutput {
   std::string piece;
-  std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html (in that order)
+  std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html, [.predicted.ply] (in that order)
   std::vector<std::string> contents;  ///< the bytes of each of `files`, same order: what was (write = false: would be) written
   wcode::KnitMap knit_map;        ///< K, N rows x M columns: what .knit holds
   wcode::WeavingMap weaving_map;  ///< W, N + 1 rows x M + 1 warps: what the W-code weaves
@@ -46,7 +48,8 @@ struct CompileResult {
 /// CLI loads it) or only `options.piece`. When `write` is set, writes DIR/<piece>.wcode (extended
 /// W-code), DIR/<piece>.knit, DIR/<piece>.report.json, DIR/<piece>.png (the weaving map),
 /// DIR/<piece>.lengths.png (surfaces) and the exports DIR/<piece>.wif (WIF 1.1),
-/// DIR/<piece>.jacquard.png and DIR/<piece>.html (the piece's page, docs/exports.md), all or
+/// DIR/<piece>.jacquard.png, DIR/<piece>.html (the piece's page, docs/exports.md) and, for a surface
+/// with options.predict, DIR/<piece>.predicted.ply (docs/predict.md; the report's `prediction`), all or
 /// nothing (diag::OutputFiles): only once every piece compiled, and a failed write leaves DIR as it
 /// was. Throws UserError for bad input: a chart (located in the .knit), a mesh, an unknown `--piece`.
 /// With `write` unset nothing is written; each piece's `contents` still holds the files' bytes

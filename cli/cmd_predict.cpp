@@ -8,7 +8,7 @@
 #include "command.hpp"
 #include "json_summary.hpp"
 #include "weave/diag/atomic_file.hpp"
-#include "weave/diag/load_source.hpp"
+#include "weave/diag/read_input.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/prediction.hpp"
@@ -89,7 +89,7 @@ Target load_target(const PredictCliOptions& o, const wcode::Program& program) {
 }
 
 int run_predict(const PredictCliOptions& o) {
-  auto src = diag::load_source(o.file);
+  auto src = diag::SourceFile::load(o.file, diag::InputKind::wcode);
   wcode::CheckResult r = wcode::check_wcode(*src);
   r.diagnostics.print(stderr);
   if (!r.ok()) return bad_input;

@@ -102,8 +102,8 @@ double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b)
 }  // namespace
 
 TEST_CASE("fabric: picks, releases, held warps and row lengths become nodes and rest lengths", "[predict][fabric]") {
-  // Row 1 releases warps 1-3; row 2 holds warp 2 (sewn); row 3 weaves warps 1-2 while warp 3 is
-  // released outside the row (a float); row 4 weaves warps 2-3 while warp 1 is held.
+  // Row 1 releases warps 1-3; row 2 holds warp 2 (sewn); row 3 weaves warps 1-2 and holds warp 3;
+  // row 4 weaves warps 2-3 while warp 1 is held.
   const wcode::Program p = read(
       "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=4\nB010\nC111\nD1\n@row index=2 length_mm=5\nB101\nC101\nD0\n"
       "@row index=3 length_mm=3\nB010\nC110\nD1\n@row index=4 length_mm=2\nB010\nC011\nD0\nE\n");
@@ -125,8 +125,9 @@ TEST_CASE("fabric: picks, releases, held warps and row lengths become nodes and 
   CHECK(segment(predict::Thread::warp, 1, 2) == Approx(1.0));
   CHECK(segment(predict::Thread::warp, 2, 3) == Approx(1.0));
   CHECK(segment(predict::Thread::warp, 2, 4) == Approx(1.0));
-  // Warp 3 has no pick in row 3 but is released there (a float) and in row 4.
-  CHECK(segment(predict::Thread::warp, 3, 4) == Approx(2.0));
+  // Warp 3 is held in row 3 (no pick there: the row's weft turns at warp 2) and released in row 4:
+  // one release since its pick in row 2.
+  CHECK(segment(predict::Thread::warp, 3, 4) == Approx(1.0));
   CHECK(segment(predict::Thread::warp, 3, 2) == Approx(1.0));
   CHECK(f.cells.size() == 2 + 1 + 1);
 }

@@ -42,7 +42,9 @@ TEST_CASE("outputs: a file is flushed before the rename that publishes it, and i
   TempDir dir("durable");
   const std::string out = dir.file("job.wcode");
   const std::string log = dir.file("strace.log");
-  const auto r = test::run({"/usr/bin/strace", "-f", "-qq", "-o", log, "-e",
+  // LeakSanitizer cannot run under ptrace: the traced weave of a sanitized build runs without it.
+  const auto r = test::run({"/usr/bin/strace", "-f", "-qq", "-o", log, "-E",
+                            "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1", "-e",
                             "trace=openat,fsync,fdatasync,rename,renameat,renameat2,linkat", test::weave_exe(),
                             "knit2wcode", test::data_path("acceptance/knit/sample1.knit"), "--strict", "-o", out},
                            dir.path().string());

@@ -12,6 +12,8 @@ if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
     set(WEAVE_GIT_DESCRIBE "")
   endif()
 endif()
+add_subdirectory(watch)
+
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
 
 add_executable(weave
@@ -26,11 +28,12 @@ add_executable(weave
   cmd_export.cpp
   cmd_fmt.cpp
   cmd_predict.cpp
+  cmd_watch.cpp
   unified_diff.cpp
   json_summary.cpp
 )
 target_include_directories(weave PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::predict weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::predict weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator weave::watch CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 set_target_properties(weave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 weave_warnings(weave)
 

@@ -10,3 +10,7 @@ weave_test(test_cli_docs
   LIBS weave::diag)
 target_compile_definitions(test_cli_docs PRIVATE WEAVE_MAN_DIR="${WEAVE_MAN_DIR}" WEAVE_COMPLETION="${WEAVE_COMPLETION}"
   WEAVE_PROJECT_VERSION="${PROJECT_VERSION}")
+weave_test(test_cli_watch
+  SOURCES watch_test.cpp watch_cli_test.cpp
+  LIBS weave::watch weave::diag nlohmann_json::nlohmann_json Threads::Threads)
+target_include_directories(test_cli_watch PRIVATE ${PROJECT_SOURCE_DIR}/tests/compiler/wcode)

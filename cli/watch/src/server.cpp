@@ -135,8 +135,13 @@ std::string inject_reload(const std::string& html, int generation) {
   std::string script = kReloadScript;
   const std::string key = "%GENERATION%";
   script.replace(script.find(key), key.size(), std::to_string(generation));
-  const std::size_t body = html.rfind("</body>");
   std::string out = html;
+  // The page loads nothing (its policy is default-src 'none'): as served, it may also open
+  // the event stream of the server it came from.
+  const std::string policy = "http-equiv=\"Content-Security-Policy\" content=\"";
+  if (const std::size_t at = out.find(policy); at != std::string::npos)
+    out.insert(at + policy.size(), "connect-src 'self'; ");
+  const std::size_t body = out.rfind("</body>");
   out.insert(body == std::string::npos ? out.size() : body, script);
   return out;
 }

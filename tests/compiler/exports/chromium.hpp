@@ -41,19 +41,27 @@ struct RawRun {
   std::string dom, err, png;
 };
 
-/// Opens `html` in `chromium --headless=new` with SwiftShader WebGL in a 1000 x `height`
-/// window, bounded to 90 s, with its profile, DOM, log and screenshot in `dir`. As root (CI)
-/// it needs --no-sandbox.
+/// The flags every headless run shares: SwiftShader WebGL, a 1000 x `height` window, its
+/// profile in `dir`. As root (CI) it needs --no-sandbox.
+inline std::vector<std::string> chromium_flags(const std::filesystem::path& dir, int height) {
+  std::vector<std::string> f{"--headless=new", "--use-angle=swiftshader", "--enable-unsafe-swiftshader"};
+  if (::geteuid() == 0) f.push_back("--no-sandbox");
+  for (const char* flag : {"--hide-scrollbars", "--force-device-scale-factor=1", "--no-first-run", "--disable-extensions",
+                           "--disable-background-networking", "--disable-sync", "--enable-logging=stderr", "--v=0"})
+    f.push_back(flag);
+  f.push_back("--window-size=1000," + std::to_string(height));
+  f.push_back("--user-data-dir=" + (dir / "profile").string());
+  return f;
+}
+
+/// Opens `html` in `chromium --headless=new` (chromium_flags), bounded to 90 s, with its
+/// DOM, log and screenshot in `dir`.
 inline RawRun run_chromium(const std::filesystem::path& html, const std::filesystem::path& dir, int height) {
   RawRun r;
   std::filesystem::create_directories(dir);
   const auto shot = dir / "screenshot.png", dom = dir / "dom.html", err = dir / "chromium.err";
-  std::string cmd = "timeout -k 5 90 chromium --headless=new --use-angle=swiftshader --enable-unsafe-swiftshader ";
-  if (::geteuid() == 0) cmd += "--no-sandbox ";
-  cmd += "--window-size=1000," + std::to_string(height) +
-         " --hide-scrollbars --force-device-scale-factor=1 --no-first-run --disable-extensions "
-         "--disable-background-networking --disable-sync --enable-logging=stderr --v=0 ";
-  cmd += "--user-data-dir=" + shell_quote((dir / "profile").string()) + " ";
+  std::string cmd = "timeout -k 5 90 chromium ";
+  for (const auto& f : chromium_flags(dir, height)) cmd += shell_quote(f) + " ";
   cmd += "--screenshot=" + shell_quote(shot.string()) + " --dump-dom ";
   cmd += shell_quote("file://" + std::filesystem::absolute(html).string());
   cmd += " >" + shell_quote(dom.string()) + " 2>" + shell_quote(err.string());

@@ -30,7 +30,9 @@ Resolved resolve_target(const std::string& root, const std::string& target);
 
 /// `html` with the reload script put before its last `</body>` (or at its end): it listens
 /// to /events, reloads the page when a round newer than `generation` wrote the outputs, and
-/// shows a banner while the last round failed. The file on disk is not changed.
+/// shows a banner while the last round failed. A Content-Security-Policy meta tag (the
+/// piece's page has `default-src 'none'`) gets `connect-src 'self'` so that the script may
+/// open the stream. The file on disk is not changed.
 std::string inject_reload(const std::string& html, int generation);
 
 /// Serves `root` on host:port (port 0: a free one) from a thread of its own, until destroyed.

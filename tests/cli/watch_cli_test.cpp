@@ -45,6 +45,15 @@ struct Watching {
     return test::eventually([&] { return out().find(text) != std::string::npos || test::has_exited(pid); }) &&
            out().find(text) != std::string::npos;
   }
+  // Once it watches: the port of the URL it printed (0 when it printed none).
+  int served_port() const {
+    if (!says("weave watch: watching ")) return 0;
+    std::smatch m;
+    const std::string printed = out();
+    return std::regex_search(printed, m, std::regex("weave watch: serving .* at http://127\\.0\\.0\\.1:([0-9]+)/\n"))
+               ? std::stoi(m[1])
+               : 0;
+  }
   int stop() {
     ::kill(pid, SIGTERM);
     const int code = test::wait_exit(pid);
@@ -122,13 +131,11 @@ TEST_CASE("watch cli: a served page reloads itself after an edit, and shows a fa
   TempDir dir("watch-live");
   test::write_two_pieces(dir.path().string());
   Watching w(dir, {"--serve", "0"});
-  REQUIRE(w.says("weave watch: watching "));
-  std::smatch url;
-  const std::string out = w.out();
-  REQUIRE(std::regex_search(out, url, std::regex("serving .* at (http://127\\.0\\.0\\.1:[0-9]+/)")));
+  const int port = w.served_port();
+  REQUIRE(port > 0);
 
   test::Scratch scratch;
-  test::LiveChromium page(url[1].str() + "chart.html", scratch.dir / "chromium");
+  test::LiveChromium page("http://127.0.0.1:" + std::to_string(port) + "/chart.html", scratch.dir / "chromium");
   INFO(test::slurp(scratch.dir / "chromium" / "chromium.err"));
   REQUIRE(page.attached());
   const auto has = [&](const std::string& expression) {
@@ -156,11 +163,8 @@ TEST_CASE("watch cli: the served folder refuses requests that leave it", "[watch
   TempDir dir("watch-traversal");
   test::write_two_pieces(dir.path().string());
   Watching w(dir, {"--serve", "127.0.0.1:0"});
-  REQUIRE(w.says("weave watch: watching "));
-  std::smatch port;
-  const std::string out = w.out();
-  REQUIRE(std::regex_search(out, port, std::regex("http://127\\.0\\.0\\.1:([0-9]+)/")));
-  const int p = std::stoi(port[1]);
+  const int p = w.served_port();
+  REQUIRE(p > 0);
   CHECK(test::http_status(test::http_get(p, "/chart.wcode")) == 200);
   for (const char* target : {"/../two.weave", "/..%2ftwo.weave", "/..%2Ftwo.weave", "/..%5ctwo.weave", "//etc/passwd"}) {
     INFO(target);

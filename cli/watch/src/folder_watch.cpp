@@ -79,10 +79,11 @@ bool FolderWatch::read_events(std::set<std::string>& changed) {
       const auto folder = folders_.find(ev->wd);
       if (folder == folders_.end()) continue;
       if (ev->mask & (IN_DELETE_SELF | IN_MOVE_SELF | IN_IGNORED)) {
-        // The folder itself went away: every file in it changed (set_files watches it again
-        // once it is back).
+        // The folder itself went away: every file in it changed, and the next set_files()
+        // watches it again if it is back by then.
         for (const auto& f : files_)
           if (fs::path(f).parent_path() == folder->second) changed.insert(f);
+        if (ev->mask & IN_IGNORED) folders_.erase(folder);
         continue;
       }
       if (ev->len == 0) continue;

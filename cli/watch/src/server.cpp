@@ -1,14 +1,10 @@
 // The HTTP side of `weave watch --serve`: a table of routes over cpp-httplib; path checks and the reload script.
 #include "weave/watch/server.hpp"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <cstdlib>
 #include <filesystem>
-#include <functional>
 #include <vector>
 
 #include <fmt/core.h>
@@ -160,14 +156,16 @@ struct Server::Impl {
     return status;
   }
 
-  // GET /events: the current status at once, then one event per round; a comment every
-  // 15 s keeps proxies from closing an idle stream. Ends when the server stops.
+  // GET /events: the current status at once, then one event per round. A comment every 2 s
+  // keeps proxies from closing an idle stream and finds a stream whose page has gone (its
+  // write fails), so that it does not hold one of the server's threads for long. Ends when
+  // the server stops.
   void events(const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     res.set_chunked_content_provider("text/event-stream", [this, sent = -1](std::size_t, httplib::DataSink& sink) mutable {
       std::unique_lock lock(mutex);
       const auto fresh = [&] { return stopping || announcements != sent; };
-      if (!changed.wait_for(lock, std::chrono::seconds(15), fresh)) {
+      if (!changed.wait_for(lock, std::chrono::seconds(2), fresh)) {
         lock.unlock();
         return sink.write(": idle\n\n", 8);
       }

@@ -22,8 +22,8 @@ public:
   FolderWatch& operator=(const FolderWatch&) = delete;
 
   /// Watches exactly `files` from now on (folders no longer needed are dropped). A folder
-  /// that cannot be watched (missing) is skipped; its files are then seen again once a later
-  /// set_files() finds it.
+  /// that cannot be watched (missing, removed) is skipped: its files are seen again only once
+  /// a later set_files() (after a round started by another save) finds it.
   void set_files(const std::vector<std::string>& files);
 
   /// Blocks until a watched file changes, then goes on reading events until none has come

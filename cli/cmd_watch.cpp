@@ -99,19 +99,20 @@ int run_watch(const WatchCliOptions& o) {
 
   const int stop = signal_fd();
   watch::FolderWatch files;
+  // The address is taken before the first compile, so that a port in use fails at once.
+  std::unique_ptr<watch::Server> server;
+  if (listen) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.compile.output_dir, ec);
+    if (ec) throw diag::UserError(fmt::format("{}: cannot create the folder: {}", o.compile.output_dir, ec.message()));
+    server = std::make_unique<watch::Server>(o.compile.output_dir, listen->host, listen->port);
+  }
   watch::IncrementalCompiler compiler(o.recipe, o.load, o.compile);
   watch::Round round = compiler.run();
   print_round(o, round);
   files.set_files(round.inputs);
-
-  std::unique_ptr<watch::Server> server;
   const auto status = [](const watch::Round& r) { return watch::Status{r.generation, r.ok, r.diagnostics.str()}; };
-  if (listen) {
-    std::error_code ec;
-    std::filesystem::create_directories(o.compile.output_dir, ec);
-    if (ec)
-      throw diag::UserError(fmt::format("weave watch: {}: cannot create the folder: {}", o.compile.output_dir, ec.message()));
-    server = std::make_unique<watch::Server>(o.compile.output_dir, listen->host, listen->port);
+  if (server) {
     server->announce(status(round));
     fmt::print("weave watch: serving {} at {}\n", o.compile.output_dir, server->url());
   }

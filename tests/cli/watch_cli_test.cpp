@@ -115,12 +115,30 @@ TEST_CASE("watch cli: a failing edit keeps the last good outputs and says so", "
   CHECK(w.stop() == 0);
 }
 
-TEST_CASE("watch cli: bad usage exits 2, a missing recipe 1", "[watch][cli]") {
+TEST_CASE("watch cli: bad usage exits 2, a missing recipe or a port in use 1", "[watch][cli]") {
   TempDir dir("watch-usage");
   const test::ProcessResult bad_port =
       test::run({test::weave_exe(), "watch", dir.file("two.weave"), "--serve", "localhost:99999"}, dir.path().string());
   CHECK(bad_port.exit_code == 2);
   CHECK_THAT(bad_port.err, Catch::Contains("--serve localhost:99999: expected [ADDR:]PORT with PORT 0..65535"));
+  const int taken = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof a;
+  REQUIRE(::bind(taken, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+  REQUIRE(::listen(taken, 1) == 0);
+  REQUIRE(::getsockname(taken, reinterpret_cast<sockaddr*>(&a), &len) == 0);
+  test::write_two_pieces(dir.path().string());
+  const std::string in_use = "127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+  const test::ProcessResult busy =
+      test::run({test::weave_exe(), "watch", dir.file("two.weave"), "-o", dir.file("out"), "--serve", in_use},
+                dir.path().string());
+  ::close(taken);
+  CHECK(busy.exit_code == 1);
+  CHECK(busy.err == "weave: error: --serve: cannot listen on " + in_use +
+                        ": Address already in use; choose another port, or 0 for a free one\n");
+  CHECK(busy.out.empty());  // refused before the first compile
   const test::ProcessResult missing = test::run({test::weave_exe(), "watch", dir.file("none.weave")}, dir.path().string());
   CHECK(missing.exit_code == 1);
   CHECK_THAT(missing.err, Catch::Contains(dir.file("none.weave") + ": error: cannot read recipe"));

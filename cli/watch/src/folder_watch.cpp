@@ -34,7 +34,7 @@ std::string watch_name(const std::string& path) {
 
 FolderWatch::FolderWatch() : fd_(::inotify_init1(IN_NONBLOCK | IN_CLOEXEC)) {
   if (fd_ < 0)
-    throw diag::UserError(fmt::format("weave watch: cannot watch files (inotify): {}{}", std::strerror(errno),
+    throw diag::UserError(fmt::format("cannot watch the recipe's files (inotify): {}{}", std::strerror(errno),
                                       errno == EMFILE ? "; raise fs.inotify.max_user_instances or stop another watcher"
                                                       : ""));
 }

@@ -236,7 +236,7 @@ Server::Server(std::string root, std::string host, int port) : impl_(std::make_u
   const std::string where = fmt::format("{}:{}", bracketed(host_), port);
   port_ = port == 0 ? http.bind_to_any_port(host_) : (http.bind_to_port(host_, port) ? port : -1);
   if (port_ <= 0)
-    throw diag::UserError(fmt::format("weave watch: --serve: cannot listen on {}: {}; choose another port, or 0 for a free one",
+    throw diag::UserError(fmt::format("--serve: cannot listen on {}: {}; choose another port, or 0 for a free one",
                                       where, errno ? std::strerror(errno) : "the address is in use or not this machine's"));
   thread_ = std::thread([&http] { http.listen_after_bind(); });
 }

@@ -1,6 +1,9 @@
 // weave::watch as a library: which pieces a round compiles, what a failed round leaves, and what the server refuses.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <filesystem>
 #include <string>
 
@@ -9,6 +12,7 @@
 #include "slurp.hpp"
 #include "watch_support.hpp"
 #include "weave/diag/atomic_file.hpp"
+#include "weave/watch/folder_watch.hpp"
 #include "weave/watch/incremental.hpp"
 #include "weave/watch/server.hpp"
 
@@ -176,4 +180,39 @@ TEST_CASE("watch server: /events sends the status on connect and after every ann
   REQUIRE(events.read_until("data: {\"generation\":1,\"message\":\"two.weave:3:1: error: bad\",\"ok\":false}\n\n"));
   server.announce({2, true, ""});
   CHECK(events.read_until("data: {\"generation\":2,\"message\":\"\",\"ok\":true}\n\n"));
+}
+
+TEST_CASE("folder watch: saves in place, by rename and in another folder are seen, other files and a stop are not changes", "[watch]") {
+  TempDir dir("watch-folders");
+  std::filesystem::create_directories(dir.file("meshes"));
+  const std::string recipe = dir.file("r.weave"), mesh = dir.file("meshes/m.obj");
+  diag::write_file_atomic(recipe, "a\n");
+  diag::write_file_atomic(mesh, "v 0 0 0\n");
+  watch::FolderWatch w;
+  w.set_files({recipe, mesh});
+
+  // The kernel queues the events: wait() finds them however late it is called.
+  diag::write_file_atomic(dir.file("r.weave.swp"), "junk\n");  // another file of the folder
+  diag::write_file_atomic(recipe, "b\n");                      // a new file renamed over it
+  CHECK(w.wait(-1) == Names{watch::watch_name(recipe)});
+  std::FILE* f = std::fopen(mesh.c_str(), "a");  // written in place
+  REQUIRE(f);
+  std::fputs("v 1 0 0\n", f);
+  std::fclose(f);
+  CHECK(w.wait(-1) == Names{watch::watch_name(mesh)});
+  diag::write_file_atomic(recipe, "c\n");
+  diag::write_file_atomic(mesh, "v 2 0 0\n");
+  CHECK(w.wait(-1) == Names{watch::watch_name(mesh), watch::watch_name(recipe)});  // one burst, one change
+
+  int stop[2];
+  REQUIRE(::pipe(stop) == 0);
+  REQUIRE(::write(stop[1], "x", 1) == 1);
+  CHECK(w.wait(stop[0]).empty());
+  ::close(stop[0]);
+  ::close(stop[1]);
+
+  w.set_files({recipe});  // the mesh's folder is no longer watched
+  diag::write_file_atomic(mesh, "v 3 0 0\n");
+  diag::write_file_atomic(recipe, "d\n");
+  CHECK(w.wait(-1) == Names{watch::watch_name(recipe)});
 }

@@ -94,7 +94,7 @@ TEST_CASE("watch rounds: only the pieces whose inputs changed are compiled again
     CHECK(bad.generation == 1);
     CHECK_THAT(bad.diagnostics.str(), Catch::Contains("two.weave:14:13: error: unknown material `linen`"));
     CHECK(slurp(dir.file("out/chart.wcode")) == chart_wcode);
-    CHECK(bad.inputs == first.inputs);
+    CHECK(bad.inputs == first.inputs);  // the error is in the recipe, already an input
     edit(dir.file("two.weave"), "  weft    = linen\n", "  weft    = steel_wire\n");
     const watch::Round good = c.run();
     REQUIRE(good.ok);
@@ -215,4 +215,18 @@ TEST_CASE("folder watch: saves in place, by rename and in another folder are see
   diag::write_file_atomic(mesh, "v 3 0 0\n");
   diag::write_file_atomic(recipe, "d\n");
   CHECK(w.wait(-1) == Names{watch::watch_name(recipe)});
+}
+
+TEST_CASE("watch rounds: a new import with a mistake in it is watched, so that its fix starts a round", "[watch]") {
+  TempDir dir("watch-new-import");
+  test::write_two_pieces(dir.path().string());
+  watch::IncrementalCompiler c = compiler_for(dir);
+  REQUIRE(c.run().ok);
+  diag::write_file_atomic(dir.file("mine.weave"), "material mine : cotton {\n  colour = \"#ff0000\"\n}\n");
+  edit(dir.file("two.weave"), "import \"materials\"\n", "import \"materials\"\nimport \"mine.weave\"\n");
+  const watch::Round bad = c.run();
+  INFO(bad.diagnostics.str());
+  CHECK_FALSE(bad.ok);
+  CHECK_THAT(bad.diagnostics.str(), Catch::StartsWith(dir.file("mine.weave") + ":2:3: error: "));
+  CHECK(std::find(bad.inputs.begin(), bad.inputs.end(), dir.file("mine.weave")) != bad.inputs.end());
 }

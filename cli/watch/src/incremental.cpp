@@ -133,6 +133,11 @@ Round IncrementalCompiler::run() {
   } catch (const diag::UserError& e) {
     round.ok = false;
     round.diagnostics = e.diagnostics();
+    // A file the errors point into (an import added since, with a mistake in it) is an input
+    // too: saving the fix must start the next round.
+    for (const auto& d : round.diagnostics.items())
+      if (!d.where.file.empty() && std::find(round.inputs.begin(), round.inputs.end(), d.where.file) == round.inputs.end())
+        round.inputs.push_back(d.where.file);
     round.compiled.clear();
     round.reused.clear();
     round.pieces.clear();

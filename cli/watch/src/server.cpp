@@ -2,6 +2,8 @@
 #include "weave/watch/server.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -150,6 +152,7 @@ struct Server::Impl {
   Status status;
   int announcements = 0;  // announce() calls so far: each stream sends every one it has not sent
   bool stopping = false;
+  std::atomic<bool> listened{false};  // listen_after_bind() returned
 
   Status current() {
     std::lock_guard lock(mutex);
@@ -234,11 +237,15 @@ Server::Server(std::string root, std::string host, int port) : impl_(std::make_u
   for (const Route& r : kRoutes)
     http.Get(r.pattern, [&s, h = r.handler](const httplib::Request& req, httplib::Response& res) { (s.*h)(req, res); });
   const std::string where = fmt::format("{}:{}", bracketed(host_), port);
+  errno = 0;
   port_ = port == 0 ? http.bind_to_any_port(host_) : (http.bind_to_port(host_, port) ? port : -1);
   if (port_ <= 0)
     throw diag::UserError(fmt::format("--serve: cannot listen on {}: {}; choose another port, or 0 for a free one",
                                       where, errno ? std::strerror(errno) : "the address is in use or not this machine's"));
-  thread_ = std::thread([&http] { http.listen_after_bind(); });
+  thread_ = std::thread([&s] {
+    s.http.listen_after_bind();
+    s.listened = true;
+  });
 }
 
 Server::~Server() {
@@ -247,6 +254,9 @@ Server::~Server() {
     impl_->stopping = true;
   }
   impl_->changed.notify_all();
+  // stop() does nothing to a server that has not started listening yet: wait until it has
+  // (or has given up) so that the thread cannot start listening after the stop.
+  while (!impl_->http.is_running() && !impl_->listened) std::this_thread::yield();
   impl_->http.stop();
   if (thread_.joinable()) thread_.join();
 }

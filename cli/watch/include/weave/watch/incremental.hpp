@@ -21,7 +21,8 @@ struct Round {
   std::vector<std::string> reused;     ///< pieces whose inputs had not changed: their outputs were kept
   std::vector<pipeline::PieceOutput> pieces;  ///< what `compiled` made (files and bytes), same order
   std::vector<std::string> inputs;     ///< every file the recipe read (recipe, imports, meshes, charts); on a
-                                       ///< failed load, the last good round's list with the recipe
+                                       ///< failed round, the last good round's list (at least the recipe) and
+                                       ///< every file its errors point into
 };
 
 /// A piece's inputs, as one string: every file the front end loaded (the main file with the

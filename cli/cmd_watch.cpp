@@ -11,6 +11,7 @@
 #include <fmt/core.h>
 
 #include "command.hpp"
+#include "weave/diag/read_input.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/watch/folder_watch.hpp"
 #include "weave/watch/incremental.hpp"

@@ -4,6 +4,7 @@ find_package(TBB REQUIRED)
 add_library(weave_predict
   src/fabric.cpp
   src/closest_points.cpp
+  src/triangle_walk.cpp
   src/lay_fabric.cpp
   src/predict.cpp)
 add_library(weave::predict ALIAS weave_predict)

@@ -8,6 +8,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <Eigen/Geometry>
+
+#include "triangle_walk.hpp"
+
 namespace weave::predict {
 namespace {
 
@@ -19,21 +23,37 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 }  // namespace
 
 struct ClosestPoints::Impl {
-  std::vector<Triangle> triangles;
+  Eigen::MatrixXd V;
+  std::vector<Eigen::Vector3i> faces;     ///< the non-degenerate triangles, as vertex indices
+  std::vector<Triangle> triangles;        ///< the same, for the tree (index = triangle id)
+  std::vector<Eigen::Vector3d> normals;   ///< their unit normals
   Tree tree;
+  std::unique_ptr<TriangleWalk> walk;
+  double fallback_mm = 0;  ///< a walked answer farther than this is checked by the tree
 };
 
 ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_(std::make_unique<Impl>()) {
+  impl_->V = V;
   impl_->triangles.reserve(static_cast<std::size_t>(F.rows()));
   auto P = [&](int i) { return K::Point_3(V(i, 0), V(i, 1), V(i, 2)); };
+  double edges = 0;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
     Triangle t(P(F(f, 0)), P(F(f, 1)), P(F(f, 2)));
-    if (!t.is_degenerate()) impl_->triangles.push_back(t);
+    if (t.is_degenerate()) continue;
+    impl_->triangles.push_back(t);
+    impl_->faces.emplace_back(F(f, 0), F(f, 1), F(f, 2));
+    const Eigen::Vector3d a = V.row(F(f, 0)).transpose(), b = V.row(F(f, 1)).transpose(), c = V.row(F(f, 2)).transpose();
+    impl_->normals.push_back((b - a).cross(c - a).normalized());
+    edges += (b - a).norm() + (c - b).norm() + (a - c).norm();
   }
   if (impl_->triangles.empty()) return;
   impl_->tree.insert(impl_->triangles.cbegin(), impl_->triangles.cend());
   impl_->tree.build();
   impl_->tree.accelerate_distance_queries();
+  impl_->walk = std::make_unique<TriangleWalk>(impl_->V, impl_->faces);
+  // Two mean edge lengths: nearer than that the walk's local minimum is the tree's answer on
+  // any form whose radius of curvature and sheet distance are a few edges or more.
+  impl_->fallback_mm = 2 * edges / (3.0 * static_cast<double>(impl_->faces.size()));
 }
 
 ClosestPoints::~ClosestPoints() = default;
@@ -61,23 +81,35 @@ Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P) const {
   return C;
 }
 
-Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::MatrixXd* normals) const {
+Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H) const {
+  Eigen::MatrixXd C(P.rows(), 3);
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
+    for (Eigen::Index i = r.begin(); i != r.end(); ++i)
+      C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose()), Eigen::Vector3d(H.row(i).transpose())).transpose();
+  });
+  return C;
+}
+
+Eigen::MatrixXd ClosestPoints::closest_walk(const Eigen::MatrixXd& P, std::vector<int>& triangles,
+                                            Eigen::MatrixXd* normals) const {
+  const auto n = static_cast<std::size_t>(P.rows());
+  if (triangles.size() != n) triangles.assign(n, -1);
   Eigen::MatrixXd C(P.rows(), 3);
   if (normals) normals->resize(P.rows(), 3);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
+  const double fallback2 = impl_->fallback_mm * impl_->fallback_mm;
+  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 512), [&](const tbb::blocked_range<Eigen::Index>& r) {
     for (Eigen::Index i = r.begin(); i != r.end(); ++i) {
-      const K::Point_3 p(P(i, 0), P(i, 1), P(i, 2));
-      if (!normals) {
-        C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose()), Eigen::Vector3d(H.row(i).transpose())).transpose();
-        continue;
+      const Eigen::Vector3d p = P.row(i).transpose();
+      int& t = triangles[static_cast<std::size_t>(i)];
+      TriangleWalk::Result w;
+      if (t >= 0 && t < static_cast<int>(impl_->faces.size())) w = impl_->walk->walk(p, t);
+      if (w.triangle < 0 || (w.point - p).squaredNorm() > fallback2) {
+        const auto [c, id] = impl_->tree.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+        w = {Eigen::Vector3d(c.x(), c.y(), c.z()), static_cast<int>(id - impl_->triangles.cbegin())};
       }
-      // The hinted query takes the hint's primitive too: start from the KD tree's instead.
-      const auto [c, id] = impl_->tree.closest_point_and_primitive(p);
-      C.row(i) << c.x(), c.y(), c.z();
-      {
-        const K::Vector_3 n = id->supporting_plane().orthogonal_vector();
-        normals->row(i) = Eigen::RowVector3d(n.x(), n.y(), n.z()).normalized();
-      }
+      t = w.triangle;
+      C.row(i) = w.point.transpose();
+      if (normals) normals->row(i) = impl_->normals[static_cast<std::size_t>(t)].transpose();
     }
   });
   return C;

@@ -79,7 +79,7 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       const Eigen::VectorXd d = ((X - feet->points).cwiseProduct(feet->normals)).rowwise().sum();
       C = X - feet->normals.cwiseProduct(d.replicate(1, 3));
     } else if (feet) {
-      C = form_->closest(X, feet->points.rows() == n_ ? feet->points : form_->closest(X), &feet->normals);
+      C = form_->closest_walk(X, feet->triangles, &feet->normals);
       feet->points = C;
     } else {
       C = form_->closest(X);

@@ -27,10 +27,17 @@ public:
   Eigen::Vector3d closest(const Eigen::Vector3d& p, const Eigen::Vector3d& hint) const;
   /// The nearest point of the mesh to each row of P (#P x 3), as #P x 3; on every core.
   Eigen::MatrixXd closest(const Eigen::MatrixXd& P) const;
-  /// The same with one hint per row (H: #P x 3, points of the mesh); on every core. When
-  /// `normals` is given it receives the unit normal of each answer's triangle (#P x 3), and
-  /// the hints are not used.
-  Eigen::MatrixXd closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H, Eigen::MatrixXd* normals = nullptr) const;
+  /// The same with one hint per row (H: #P x 3, points of the mesh); on every core.
+  Eigen::MatrixXd closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H) const;
+
+  /// The nearest point of the mesh to each row of P, walked from the triangle of that row's last
+  /// answer, `triangles[i]` (an id from an earlier call; -1 or a wrong size: none), over the
+  /// mesh's adjacency; the tree answers when there is no start, when the walk does not settle
+  /// in 32 moves or when its answer is farther than two mean edge lengths (where a local
+  /// minimum might not be the global one). `triangles` receives each answer's triangle,
+  /// `normals` (if given) its unit normal. For points that moved a little since their last
+  /// query: a few triangle tests each instead of a tree search. Deterministic, on every core.
+  Eigen::MatrixXd closest_walk(const Eigen::MatrixXd& P, std::vector<int>& triangles, Eigen::MatrixXd* normals = nullptr) const;
 
 private:
   struct Impl;

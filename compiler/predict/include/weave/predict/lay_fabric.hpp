@@ -54,13 +54,15 @@ private:
     int a, b;
     double rest, w;
   };
-  /// The nodes' last closest points on the form and those points' triangle normals.
+  /// The nodes' last closest points on the form, their triangles (where the next query's walk
+  /// starts) and those triangles' normals.
   struct Feet {
     Eigen::MatrixXd points, normals;
+    std::vector<int> triangles;
   };
   /// The local step at X: every projection, summed into the global step's right-hand side;
   /// the energy at X into *energy. The pull projects onto the form (AABB queries hinted by
-  /// `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
+  /// walks from `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
   Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
                               Feet* feet = nullptr, bool query = true) const;
 

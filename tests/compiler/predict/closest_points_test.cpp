@@ -1,0 +1,85 @@
+// Tests of weave::predict::ClosestPoints: the walked queries give the tree's answers.
+#include <cmath>
+#include <random>
+
+#include <catch2/catch.hpp>
+
+#include "weave/geom/mesh.hpp"
+#include "weave/predict/closest_points.hpp"
+
+using namespace weave;
+
+namespace {
+
+// A closed sphere of radius 20 mm (curved everywhere, so a wrong local minimum would show).
+geom::Mesh sphere() {
+  const int nu = 48, nv = 24;
+  geom::Mesh m;
+  m.V.resize(2 + nu * (nv - 1), 3);
+  m.V.row(0) << 0, 0, 20;
+  m.V.row(1) << 0, 0, -20;
+  for (int j = 1; j < nv; ++j)
+    for (int i = 0; i < nu; ++i) {
+      const double th = M_PI * j / nv, ph = 2 * M_PI * i / nu;
+      m.V.row(2 + (j - 1) * nu + i) << 20 * std::sin(th) * std::cos(ph), 20 * std::sin(th) * std::sin(ph), 20 * std::cos(th);
+    }
+  auto at = [&](int j, int i) { return 2 + (j - 1) * nu + (i % nu); };
+  std::vector<Eigen::Vector3i> f;
+  for (int i = 0; i < nu; ++i) {
+    f.emplace_back(0, at(1, i), at(1, i + 1));
+    f.emplace_back(1, at(nv - 1, i + 1), at(nv - 1, i));
+    for (int j = 1; j + 1 < nv; ++j) {
+      f.emplace_back(at(j, i), at(j + 1, i), at(j + 1, i + 1));
+      f.emplace_back(at(j, i), at(j + 1, i + 1), at(j, i + 1));
+    }
+  }
+  m.F.resize(static_cast<Eigen::Index>(f.size()), 3);
+  for (std::size_t k = 0; k < f.size(); ++k) m.F.row(static_cast<Eigen::Index>(k)) = f[k].transpose();
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("closest points: walking from the last answer's triangle finds the tree's nearest point", "[predict][closest]") {
+  const geom::Mesh m = sphere();
+  const predict::ClosestPoints form(m.V, m.F);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  // 500 points within 1.5 mm of the sphere, each moved up to 3 mm (several triangles) between two queries.
+  Eigen::MatrixXd P(500, 3), Q(500, 3);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    Eigen::Vector3d d(u(rng), u(rng), u(rng));
+    d.normalize();
+    P.row(i) = (d * (20 + 1.5 * u(rng))).transpose();
+    Eigen::Vector3d step(u(rng), u(rng), u(rng));
+    Q.row(i) = P.row(i) + 3 * step.normalized().transpose();
+  }
+  std::vector<int> triangles;
+  Eigen::MatrixXd normals;
+  const Eigen::MatrixXd first = form.closest_walk(P, triangles, &normals);  // no start: the tree
+  CHECK((first - form.closest(P)).cwiseAbs().maxCoeff() < 1e-9);
+  const std::vector<int> from = triangles;
+  const Eigen::MatrixXd walked = form.closest_walk(Q, triangles, &normals);
+  const Eigen::MatrixXd tree = form.closest(Q);
+  int moved = 0;
+  for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+    INFO("point " << i);
+    CHECK((walked.row(i) - Q.row(i)).norm() == Approx((tree.row(i) - Q.row(i)).norm()).margin(1e-9));
+    CHECK(std::fabs(normals.row(i).norm() - 1) < 1e-9);
+    moved += triangles[static_cast<std::size_t>(i)] != from[static_cast<std::size_t>(i)];
+  }
+  CHECK(moved > 400);  // the walks did go somewhere
+}
+
+TEST_CASE("closest points: a start on the far side of the form falls back to the tree", "[predict][closest]") {
+  const geom::Mesh m = sphere();
+  const predict::ClosestPoints form(m.V, m.F);
+  Eigen::MatrixXd P(2, 3);
+  P << 0, 0, 20.5, 0, 0, -20.5;
+  std::vector<int> triangles;
+  form.closest_walk(P, triangles);
+  std::swap(triangles[0], triangles[1]);  // each point starts at the other pole
+  const Eigen::MatrixXd C = form.closest_walk(P, triangles);
+  CHECK(C(0, 2) == Approx(20).margin(1e-9));
+  CHECK(C(1, 2) == Approx(-20).margin(1e-9));
+}

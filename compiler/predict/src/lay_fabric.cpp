@@ -5,8 +5,10 @@
 #include <cmath>
 #include <deque>
 
-#include <Eigen/QR>
+#include <Eigen/Cholesky>
 #include <Eigen/SparseCore>
+
+#include <tbb/parallel_for.h>
 
 #include "weave/diag/diagnostics.hpp"
 
@@ -104,7 +106,12 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   if (n_ == 0) return out;
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
-  auto global = [&](const Eigen::MatrixXd& rhs) { return Eigen::MatrixXd(ldlt_.solve(rhs)); };
+  // The global step: x, y and z are independent back-substitutions with the one factor, one per core.
+  auto global = [&](const Eigen::MatrixXd& rhs) {
+    Eigen::MatrixXd x(rhs.rows(), 3);
+    tbb::parallel_for(0, 3, [&](int k) { x.col(k) = ldlt_.solve(rhs.col(k)); });
+    return x;
+  };
   double e = 0;
   Feet feet;  // the last closest points: hints for the next queries, tangent planes between them
   Eigen::MatrixXd G = global(project_rhs(X, X, &e, &feet));
@@ -132,9 +139,19 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     g_prev = g;
     Eigen::MatrixXd next = G;
     if (options_.anderson > 0 && !dF.empty()) {
-      Eigen::MatrixXd A(size, static_cast<Eigen::Index>(dF.size()));
-      for (std::size_t k = 0; k < dF.size(); ++k) A.col(static_cast<Eigen::Index>(k)) = dF[k];
-      const Eigen::VectorXd theta = A.colPivHouseholderQr().solve(f);
+      // The least-squares theta = argmin |f - dF theta| by its normal equations (m x m, m <= the
+      // window), with a relative 1e-10 ridge for nearly parallel columns: a QR of the 3n x m
+      // matrix costs as much as a back-substitution.
+      const auto m = static_cast<Eigen::Index>(dF.size());
+      Eigen::MatrixXd gram(m, m);
+      Eigen::VectorXd rhs_theta(m);
+      for (Eigen::Index a = 0; a < m; ++a) {
+        rhs_theta(a) = dF[static_cast<std::size_t>(a)].dot(f);
+        for (Eigen::Index b = 0; b <= a; ++b)
+          gram(a, b) = gram(b, a) = dF[static_cast<std::size_t>(a)].dot(dF[static_cast<std::size_t>(b)]);
+      }
+      gram.diagonal().array() += 1e-10 * std::max(gram.trace(), 1e-300);
+      const Eigen::VectorXd theta = gram.ldlt().solve(rhs_theta);
       Eigen::VectorXd x = g;
       for (std::size_t k = 0; k < dG.size(); ++k) x -= theta(static_cast<Eigen::Index>(k)) * dG[k];
       if (x.allFinite()) next = Eigen::Map<const Eigen::MatrixXd>(x.data(), n_, 3);
@@ -165,6 +182,7 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     }
   }
   out.X = std::move(X);
+  out.triangles = std::move(feet.triangles);
   out.iterations = it;
   out.energy = e;
   return out;

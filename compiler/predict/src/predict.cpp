@@ -50,8 +50,9 @@ Eigen::MatrixXi fabric_triangles(const Fabric& f) {
 // by a fixed number (8) of closest-point rounds (ICP with orthogonal Procrustes, no det fix).
 Eigen::MatrixXd align_to(const Eigen::MatrixXd& X, const ClosestPoints& form) {
   Eigen::MatrixXd Y = X, C;
+  std::vector<int> triangles;  // each round's walks start from the last round's answers
   for (int round = 0; round < 8; ++round) {
-    C = round ? form.closest(Y, C) : form.closest(Y);
+    C = form.closest_walk(Y, triangles);
     const Eigen::RowVector3d my = Y.colwise().mean(), mc = C.colwise().mean();
     const Eigen::Matrix3d H = (Y.rowwise() - my).transpose() * (C.rowwise() - mc);
     Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
@@ -169,6 +170,7 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   Laid laid = FabricSolver(f, &form, o.lay).solve(X0);
   p.iterations = laid.iterations;
   p.laid = std::move(laid.X);
+  const std::vector<int> laid_triangles = std::move(laid.triangles);
   const Eigen::MatrixXd& X = p.laid;
 
   // Strain of every segment with a rest length; sewn picks measured as a gap.
@@ -237,15 +239,25 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   } else {
     p.missing_area_mm2 = p.target_area_mm2;
   }
+  // The cells' centres on the form, each walked from its first corner's foot.
+  Eigen::MatrixXd centres(static_cast<Eigen::Index>(f.cells.size()), 3);
+  std::vector<int> centre_triangles(f.cells.size());
+  for (std::size_t k = 0; k < f.cells.size(); ++k) {
+    const Cell& c = f.cells[k];
+    centres.row(static_cast<Eigen::Index>(k)) = 0.25 * (X.row(c.v[0]) + X.row(c.v[1]) + X.row(c.v[2]) + X.row(c.v[3]));
+    centre_triangles[k] = laid_triangles.empty() ? -1 : laid_triangles[static_cast<std::size_t>(c.v[0])];
+  }
+  centres = form.closest_walk(centres, centre_triangles);
   std::vector<double> shear;
-  for (const Cell& c : f.cells) {
+  for (std::size_t cell = 0; cell < f.cells.size(); ++cell) {
+    const Cell& c = f.cells[cell];
     const double rest = c.rest_width_mm * c.rest_height_mm;
     const auto P = [&](int k) { return Eigen::Vector3d(X.row(c.v[k]).transpose()); };
     const double area = triangle_area(P(0), P(1), P(2)) + triangle_area(P(0), P(2), P(3));
     p.rest_area_mm2 += rest;
     p.laid_area_mm2 += area;
     const Eigen::Vector3d centre = 0.25 * (P(0) + P(1) + P(2) + P(3));
-    if ((form.closest(centre) - centre).norm() > 1.0)
+    if ((centres.row(static_cast<Eigen::Index>(cell)) - centre.transpose()).norm() > 1.0)
       p.off_form_area_mm2 += area;
     else
       p.compressed_area_mm2 += std::max(0.0, rest - area);

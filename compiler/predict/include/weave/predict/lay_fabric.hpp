@@ -30,6 +30,7 @@ struct LayOptions {
 
 struct Laid {
   Eigen::MatrixXd X;  ///< #nodes x 3, mm
+  std::vector<int> triangles;  ///< on the form: each node's last closest point's triangle (ClosestPoints::closest_walk), else empty
   int iterations = 0;
   double energy = 0;
 };

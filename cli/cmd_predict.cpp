@@ -26,6 +26,7 @@ struct PredictCliOptions {
   std::string stdlib;
   double warn_pct = 4.0;
   int iterations = predict::LayOptions{}.max_iterations;
+  double lock_deg = predict::Weights{}.lock_deg;
   bool json = false;
 };
 
@@ -98,6 +99,7 @@ int run_predict(const PredictCliOptions& o) {
   predict::PredictOptions options;
   options.warn_strain_pct = o.warn_pct;
   options.lay.max_iterations = o.iterations;
+  options.lay.weights.lock_deg = o.lock_deg;
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
   if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
@@ -135,6 +137,10 @@ void register_predict(Registry& r) {
   app->add_option("--iterations", o->iterations, "the solver's iteration cap on the form")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
+  app->add_option("--shear-lock", o->lock_deg,
+                  "the weave's shear locking angle in degrees from square (90: shears freely; docs/predict.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 90.0));
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
   app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");
 }

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <utility>
 
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCore>
@@ -18,11 +19,18 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
   const Weights& w = options_.weights;
   auto spring_weight = [&](double rest) { return w.stretch * 1.0 / std::max(rest, 0.25); };
-  for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, spring_weight(s.rest_mm)});
+  for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, s.rest_mm, spring_weight(s.rest_mm)});
+  // A cell with rest sides u, v at an angle 90 +- t has diagonals sqrt(u^2 + v^2 -+ 2 u v sin t).
+  const double lock = std::sin(std::clamp(w.lock_deg, 0.0, 90.0) * M_PI / 180.0);
   for (const Cell& c : fabric.cells) {
-    const double d = std::hypot(c.rest_width_mm, c.rest_height_mm);
-    springs_.push_back({c.v[0], c.v[2], d, w.shear});
-    springs_.push_back({c.v[1], c.v[3], d, w.shear});
+    const double u = c.rest_width_mm, v = c.rest_height_mm;
+    const double d = std::hypot(u, v);
+    for (const auto& [a, b] : {std::pair{c.v[0], c.v[2]}, std::pair{c.v[1], c.v[3]}}) {
+      springs_.push_back({a, b, d, d, w.shear});
+      if (w.lock_deg < 90.0)
+        springs_.push_back({a, b, std::sqrt(std::max(0.0, d * d - 2 * u * v * lock)), std::sqrt(d * d + 2 * u * v * lock),
+                            spring_weight(d)});
+    }
   }
   // Bending along each warp (consecutive picks) and each row (consecutive warps).
   std::vector<int> prev(static_cast<std::size_t>(fabric.warps), -1), prev2(static_cast<std::size_t>(fabric.warps), -1);
@@ -67,8 +75,9 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   for (const Spring& s : springs_) {
     const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
     const double len = d.norm();
-    const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (s.rest / len)) : Eigen::Vector3d(s.rest, 0, 0);
-    e += 0.5 * s.w * (len - s.rest) * (len - s.rest);
+    const double target = std::clamp(len, s.lo, s.hi);
+    const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (target / len)) : Eigen::Vector3d(target, 0, 0);
+    e += 0.5 * s.w * (len - target) * (len - target);
     rhs.row(s.a) += s.w * p.transpose();
     rhs.row(s.b) -= s.w * p.transpose();
   }

@@ -262,3 +262,22 @@ TEST_CASE("predict: the same piece woven flat is clearly worse, and the report s
   for (const char* key : {"strain_pct", "coverage_mm", "free_mm", "warnings"}) CHECK(pp.json.contains(key));
   CHECK(pp.json["coverage_mm"].contains("within_1mm"));
 }
+
+TEST_CASE("predict: shear locks at the weave's locking angle, and what it cannot shear shows as strain", "[predict][shear]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const Eigen::MatrixXd X0 = predict::initial_from_samples(f, dome().samples);
+  predict::PredictOptions free_shear;
+  free_shear.free_shape = false;
+  free_shear.lay.weights.lock_deg = 90;
+  predict::PredictOptions locked = free_shear;
+  locked.lay.weights.lock_deg = 20;
+  const predict::Prediction a = predict::predict(f, dome().form, X0, free_shear);
+  const predict::Prediction b = predict::predict(f, dome().form, X0, locked);
+  INFO("shear p95 " << a.shear_deg.p95 << " -> " << b.shear_deg.p95 << ", strain p95 " << a.strain_pct.p95 << " -> "
+                    << b.strain_pct.p95);
+  CHECK(a.shear_deg.p95 > 35);
+  // The lock weighs as much as stretch (a soft constraint), and the figure averages a cell's corners.
+  CHECK(b.shear_deg.p95 < 20 + 6);
+  CHECK(b.shear_deg.p95 < a.shear_deg.p95 - 10);
+  CHECK(b.strain_pct.p95 > a.strain_pct.p95 + 0.5);
+}

@@ -15,6 +15,11 @@ namespace weave::predict {
 struct Weights {
   double stretch = 1.0;   ///< warp and weft segments: |x_a - x_b| -> rest
   double shear = 0.01;    ///< each cell's two diagonals -> sqrt(width^2 + height^2) of its rest
+  /// Shear locking: a plain weave shears freely only up to its locking angle, then its yarns jam
+  /// (picture-frame tests; docs/predict.md). Each cell's diagonals are held, at the stretch
+  /// weight, within the lengths of its rest sides at 90 +- lock_deg, so the weft a cell lacks
+  /// beyond the lock shows as strain, not as shear. 90: no lock.
+  double lock_deg = 35.0;
   double bending = 0.001; ///< x_a - 2 x_b + x_c -> 0 along every thread (three consecutive picks)
   double pull = 0.1;      ///< every node -> its closest point on the form
 };
@@ -51,9 +56,11 @@ public:
   double energy(const Eigen::MatrixXd& X) const;
 
 private:
+  /// |x_a - x_b| -> [lo, hi] (a thread segment or the weak shear: lo = hi = its rest; the
+  /// shear lock: the range of a cell's diagonal).
   struct Spring {
     int a, b;
-    double rest, w;
+    double lo, hi, w;
   };
   /// The nodes' last closest points on the form, their triangles (where the next query's walk
   /// starts) and those triangles' normals.

@@ -15,7 +15,10 @@ namespace weave::pipeline {
 
 namespace {
 // The flat control only has to show how much fabric has no room on the form: a short solve.
-constexpr int kFlatIterations = 40;
+// Its excess area is settled by then (hemisphere_72: 55.2 % after 15 iterations, 54.9 % after
+// 40; triple_peak_58: 168 %, 170 %), its strain and shear are not (they fall from about 20 % and
+// 50 deg to 3-6 % and 33-37 deg by 40), so the verdict compares areas only.
+constexpr int kFlatIterations = 15;
 }  // namespace
 
 geom::Mesh target_form(const lang::Piece& piece) {
@@ -72,16 +75,15 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
                                {{"mean", b.coverage_mm.mean}, {"p95", b.coverage_mm.p95}, {"max", b.coverage_mm.max},
                                 {"within_1mm", b.within_1mm}}},
                               {"excess_area_mm2", b.excess_area_mm2},
-                              {"overlap_area_mm2", b.overlap_area_mm2}};
+                              {"overlap_area_mm2", b.overlap_area_mm2},
+                              {"iterations", b.iterations}};
     out.json["fits_better_than_flat"] = better;
     out.json["verdict"] = fmt::format(
         "{}: excess fabric {:.1f} % of the form's area against {:.1f} % for the same piece woven flat (every warp "
-        "released every row; overlap {:.0f} mm2 against {:.0f} mm2), shear p95 {:.1f} deg against {:.1f} deg, strain p95 "
-        "{:.1f} % against {:.1f} %",
+        "released every row; overlap {:.0f} mm2 against {:.0f} mm2)",
         better ? "the 3D-woven piece fits its form better than flat weaving"
                : "flat weaving fits this form no worse than this W-code",
-        100 * share_a, 100 * share_b, a.overlap_area_mm2, b.overlap_area_mm2, a.shear_deg.p95, b.shear_deg.p95,
-        a.strain_pct.p95, b.strain_pct.p95);
+        100 * share_a, 100 * share_b, a.overlap_area_mm2, b.overlap_area_mm2);
   }
   return out;
 }

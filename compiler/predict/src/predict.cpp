@@ -47,9 +47,15 @@ Eigen::MatrixXi fabric_triangles(const Fabric& f) {
 }
 
 // The rigid motion (rotation or reflection, and translation) best mapping X onto the form,
-// by a fixed number (8) of closest-point rounds (ICP with orthogonal Procrustes, no det fix).
+// by a fixed number (8) of closest-point rounds (ICP with orthogonal Procrustes, no det fix) on
+// every 4th node (a rigid motion has 6 degrees of freedom; a thousand nodes fix it), then
+// applied to all of them.
 Eigen::MatrixXd align_to(const Eigen::MatrixXd& X, const ClosestPoints& form) {
-  Eigen::MatrixXd Y = X, C;
+  constexpr Eigen::Index kEvery = 4;
+  Eigen::MatrixXd Y((X.rows() + kEvery - 1) / kEvery, 3), C;
+  for (Eigen::Index i = 0; i < Y.rows(); ++i) Y.row(i) = X.row(i * kEvery);
+  Eigen::Matrix3d total_R = Eigen::Matrix3d::Identity();
+  Eigen::RowVector3d total_t = Eigen::RowVector3d::Zero();
   std::vector<int> triangles;  // each round's walks start from the last round's answers
   for (int round = 0; round < 8; ++round) {
     C = form.closest_walk(Y, triangles);
@@ -58,8 +64,11 @@ Eigen::MatrixXd align_to(const Eigen::MatrixXd& X, const ClosestPoints& form) {
     Eigen::JacobiSVD<Eigen::Matrix3d> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Eigen::Matrix3d R = svd.matrixV() * svd.matrixU().transpose();  // orthogonal: reflections allowed
     Y = ((Y.rowwise() - my) * R.transpose()).rowwise() + mc;
+    // y -> R (y - my) + mc composed after the motion so far (rows: y R^T + t).
+    total_R = R * total_R;
+    total_t = (total_t - my) * R.transpose() + mc;
   }
-  return Y;
+  return (X * total_R.transpose()).rowwise() + total_t;
 }
 
 std::string where(const Eigen::Vector3d& p) { return fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", p.x(), p.y(), p.z()); }

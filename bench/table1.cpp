@@ -205,15 +205,15 @@ struct CliRun {
 
 /// `weave compile RECIPE -o DIR --no-predict` as a user runs it: wall time from fork to exit and the
 /// child's peak RSS. The Table 1 comparison times the paper's part: the shape prediction
-/// (docs/predict.md), which the paper does not have, is left out.
-CliRun time_cli(const std::string& weave, const std::string& recipe, const std::string& dir) {
+/// (docs/predict.md), which the paper does not have, is left out; `predict` times it too (its own column).
+CliRun time_cli(const std::string& weave, const std::string& recipe, const std::string& dir, bool predict = false) {
   const auto t0 = Clock::now();
   const pid_t pid = fork();
   if (pid == 0) {
     const int devnull = ::open("/dev/null", O_WRONLY);
     dup2(devnull, 1);
     dup2(devnull, 2);
-    execl(weave.c_str(), weave.c_str(), "compile", recipe.c_str(), "-o", dir.c_str(), "--no-predict",
+    execl(weave.c_str(), weave.c_str(), "compile", recipe.c_str(), "-o", dir.c_str(), predict ? "--predict" : "--no-predict",
           static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -328,7 +328,7 @@ double median(std::vector<double> v) {
 struct Runs {
   std::string error;
   std::vector<Measure> in;
-  std::vector<CliRun> cli, before;
+  std::vector<CliRun> cli, before, predicted;  ///< predicted: `weave compile --predict`
   double in_s() const {
     std::vector<double> v;
     for (const auto& m : in) v.push_back(m.total_ms / 1000);
@@ -386,6 +386,7 @@ void run_once(Runs& runs, const compiler::SurfaceJob& job, const std::string& we
     if (!c.ok && out == &runs.cli) runs.error = "`weave compile " + recipe + "` " + c.error;
     out->push_back(c);
   }
+  if (runs.error.empty()) runs.predicted.push_back(time_cli(weave, recipe, dir.string(), /*predict=*/true));
 }
 
 }  // namespace
@@ -452,9 +453,9 @@ int main(int argc, char** argv) {
 
   std::string md =
       "| Row | weft x warp (ours) | paper | off | paper Knit Map + W-Code (s) | CLI wall (s) | speed-up (CLI) | "
-      "in process (s) | speed-up (in process) | peak MB (CLI) |" +
+      "in process (s) | speed-up (in process) | peak MB (CLI) | CLI wall with --predict (s) |" +
       std::string(before_exe.empty() ? "" : " CLI before (s) | before / after |") +
-      " warps >= 20 mm within one stitch | worst warp (stitches) | per pass, in process (ms) |\n|---|---|---|---|---|---|---|---|---|---|" +
+      " warps >= 20 mm within one stitch | worst warp (stitches) | per pass, in process (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|" +
       std::string(before_exe.empty() ? "" : "---|---|") + "---|---|---|\n";
   int rows_run = 0, rows_20x = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -476,6 +477,8 @@ int main(int argc, char** argv) {
                       m.warp, r.paper_weft, r.paper_warp, off, paper, cli > 0 ? fmt::format("{:.3f}", cli) : "-",
                       cli > 0 ? fmt::format("{:.1f}x", paper / cli) : "-", R.in_s(), paper / R.in_s(),
                       R.cli.empty() ? "-" : fmt::format("{:.0f}", Runs::peak(R.cli) / 1024.0));
+    const bool predicted = !R.predicted.empty() && std::all_of(R.predicted.begin(), R.predicted.end(), [](const CliRun& c) { return c.ok; });
+    md += predicted ? fmt::format(" {:.3f} |", Runs::med(R.predicted)) : std::string(" fails |");
     if (!before_exe.empty()) {
       const double b = Runs::med(R.before);
       md += fmt::format(" {:.3f} | {:.2f} |", b, cli > 0 ? b / cli : 0.0);
@@ -518,7 +521,8 @@ int main(int argc, char** argv) {
       << " at the end. Made by `make bench` (= `scripts/bench build`"
       << (before_exe.empty() ? "" : ", with `--before " + before_exe + "`") << "). Medians of " << rounds
       << " alternating rounds (each round runs every row once: in a fresh child process, then `weave compile RECIPE -o "
-         "TMP --no-predict` as a user runs it). CLI wall = fork to exit of `weave compile`, every output written; peak MB = that "
+         "TMP --no-predict` as a user runs it, then with `--predict`: the shape prediction, docs/predict.md, which the paper "
+         "does not have). CLI wall = fork to exit of `weave compile`, every output written; peak MB = that "
          "process's getrusage maxrss (the largest of the rounds). In process = compile_surface (every pass from reading "
          "the surface to the weaving map and lengths) + extended W-code text. The stitch size of each row is read from "
          "its recipe. The paper's times are Python on a Ryzen 7 5800X.\n\n"

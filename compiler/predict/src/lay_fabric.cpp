@@ -9,8 +9,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SparseCore>
 
-#include <tbb/parallel_for.h>
-
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::predict {
@@ -103,6 +101,30 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   return rhs;
 }
 
+// The global step for x, y and z at once: P^T L D L^T P x = b in one pass over L per triangle
+// (Eigen's solve takes the three columns one after another: three passes over a factor that is
+// larger than the caches). L is SimplicialLDLT's, unit lower, its diagonal not stored.
+Eigen::MatrixXd FabricSolver::back_substitute(const Eigen::MatrixXd& rhs) const {
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  Rows y = ldlt_.permutationP() * rhs;
+  const auto& L = ldlt_.matrixL().nestedExpression();
+  const int* outer = L.outerIndexPtr();
+  const int* inner = L.innerIndexPtr();
+  const double* value = L.valuePtr();
+  const Eigen::VectorXd& d = ldlt_.vectorD();
+  for (int j = 0; j < n_; ++j) {
+    const Eigen::RowVector3d yj = y.row(j);
+    for (int p = outer[j]; p < outer[j + 1]; ++p) y.row(inner[p]) -= value[p] * yj;
+  }
+  for (int j = 0; j < n_; ++j) y.row(j) /= d(j);
+  for (int j = n_ - 1; j >= 0; --j) {
+    Eigen::RowVector3d yj = y.row(j);
+    for (int p = outer[j]; p < outer[j + 1]; ++p) yj -= value[p] * y.row(inner[p]);
+    y.row(j) = yj;
+  }
+  return ldlt_.permutationPinv() * y;
+}
+
 double FabricSolver::energy(const Eigen::MatrixXd& X) const {
   double e = 0;
   project_rhs(X, X, &e);
@@ -115,12 +137,7 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   if (n_ == 0) return out;
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
-  // The global step: x, y and z are independent back-substitutions with the one factor, one per core.
-  auto global = [&](const Eigen::MatrixXd& rhs) {
-    Eigen::MatrixXd x(rhs.rows(), 3);
-    tbb::parallel_for(0, 3, [&](int k) { x.col(k) = ldlt_.solve(rhs.col(k)); });
-    return x;
-  };
+  auto global = [&](const Eigen::MatrixXd& rhs) { return back_substitute(rhs); };
   double e = 0;
   Feet feet;  // the last closest points: hints for the next queries, tangent planes between them
   Eigen::MatrixXd G = global(project_rhs(X, X, &e, &feet));

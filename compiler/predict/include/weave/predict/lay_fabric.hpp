@@ -74,6 +74,8 @@ private:
   Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
                               Feet* feet = nullptr, bool query = true) const;
 
+  /// The global step: the factored matrix's solve for the three columns of rhs (#nodes x 3).
+  Eigen::MatrixXd back_substitute(const Eigen::MatrixXd& rhs) const;
   const ClosestPoints* form_;
   LayOptions options_;
   int n_ = 0;

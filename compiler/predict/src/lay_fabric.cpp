@@ -64,6 +64,12 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
   L.setFromTriplets(t.begin(), t.end());
   ldlt_.compute(L);
   WEAVE_ASSERT(ldlt_.info() == Eigen::Success, "the fabric's global matrix is positive definite");
+  // back_substitute reads the factor directly: strictly lower columns, compressed.
+  const auto& factor = ldlt_.matrixL().nestedExpression();
+  WEAVE_ASSERT(factor.isCompressed(), "SimplicialLDLT's factor is compressed");
+  for (int j = 0; j < n_; ++j)
+    WEAVE_ASSERT(factor.outerIndexPtr()[j] == factor.outerIndexPtr()[j + 1] || factor.innerIndexPtr()[factor.outerIndexPtr()[j]] > j,
+                 "SimplicialLDLT's L stores no diagonal");
 }
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,

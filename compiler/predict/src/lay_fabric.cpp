@@ -4,8 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <utility>
 
-#include <Eigen/QR>
+#include <Eigen/Cholesky>
 #include <Eigen/SparseCore>
 
 #include "weave/diag/diagnostics.hpp"
@@ -16,11 +17,18 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
   const Weights& w = options_.weights;
   auto spring_weight = [&](double rest) { return w.stretch * 1.0 / std::max(rest, 0.25); };
-  for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, spring_weight(s.rest_mm)});
+  for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, s.rest_mm, spring_weight(s.rest_mm)});
+  // A cell with rest sides u, v at an angle 90 +- t has diagonals sqrt(u^2 + v^2 -+ 2 u v sin t).
+  const double lock = std::sin(std::clamp(w.lock_deg, 0.0, 90.0) * M_PI / 180.0);
   for (const Cell& c : fabric.cells) {
-    const double d = std::hypot(c.rest_width_mm, c.rest_height_mm);
-    springs_.push_back({c.v[0], c.v[2], d, w.shear});
-    springs_.push_back({c.v[1], c.v[3], d, w.shear});
+    const double u = c.rest_width_mm, v = c.rest_height_mm;
+    const double d = std::hypot(u, v);
+    for (const auto& [a, b] : {std::pair{c.v[0], c.v[2]}, std::pair{c.v[1], c.v[3]}}) {
+      springs_.push_back({a, b, d, d, w.shear});
+      if (w.lock_deg < 90.0)
+        springs_.push_back({a, b, std::sqrt(std::max(0.0, d * d - 2 * u * v * lock)), std::sqrt(d * d + 2 * u * v * lock),
+                            spring_weight(d)});
+    }
   }
   // Bending along each warp (consecutive picks) and each row (consecutive warps).
   std::vector<int> prev(static_cast<std::size_t>(fabric.warps), -1), prev2(static_cast<std::size_t>(fabric.warps), -1);
@@ -56,6 +64,12 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
   L.setFromTriplets(t.begin(), t.end());
   ldlt_.compute(L);
   WEAVE_ASSERT(ldlt_.info() == Eigen::Success, "the fabric's global matrix is positive definite");
+  // back_substitute reads the factor directly: strictly lower columns, compressed.
+  const auto& factor = ldlt_.matrixL().nestedExpression();
+  WEAVE_ASSERT(factor.isCompressed(), "SimplicialLDLT's factor is compressed");
+  for (int j = 0; j < n_; ++j)
+    WEAVE_ASSERT(factor.outerIndexPtr()[j] == factor.outerIndexPtr()[j + 1] || factor.innerIndexPtr()[factor.outerIndexPtr()[j]] > j,
+                 "SimplicialLDLT's L stores no diagonal");
 }
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
@@ -65,8 +79,9 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   for (const Spring& s : springs_) {
     const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
     const double len = d.norm();
-    const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (s.rest / len)) : Eigen::Vector3d(s.rest, 0, 0);
-    e += 0.5 * s.w * (len - s.rest) * (len - s.rest);
+    const double target = std::clamp(len, s.lo, s.hi);
+    const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (target / len)) : Eigen::Vector3d(target, 0, 0);
+    e += 0.5 * s.w * (len - target) * (len - target);
     rhs.row(s.a) += s.w * p.transpose();
     rhs.row(s.b) -= s.w * p.transpose();
   }
@@ -79,7 +94,7 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       const Eigen::VectorXd d = ((X - feet->points).cwiseProduct(feet->normals)).rowwise().sum();
       C = X - feet->normals.cwiseProduct(d.replicate(1, 3));
     } else if (feet) {
-      C = form_->closest(X, feet->points.rows() == n_ ? feet->points : form_->closest(X), &feet->normals);
+      C = form_->closest_walk(X, feet->triangles, &feet->normals);
       feet->points = C;
     } else {
       C = form_->closest(X);
@@ -90,6 +105,30 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   if (prox_ > 0) rhs += prox_ * prox;
   if (energy) *energy = e;
   return rhs;
+}
+
+// The global step for x, y and z at once: P^T L D L^T P x = b in one pass over L per triangle
+// (Eigen's solve takes the three columns one after another: three passes over a factor that is
+// larger than the caches). L is SimplicialLDLT's, unit lower, its diagonal not stored.
+Eigen::MatrixXd FabricSolver::back_substitute(const Eigen::MatrixXd& rhs) const {
+  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
+  Rows y = ldlt_.permutationP() * rhs;
+  const auto& L = ldlt_.matrixL().nestedExpression();
+  const int* outer = L.outerIndexPtr();
+  const int* inner = L.innerIndexPtr();
+  const double* value = L.valuePtr();
+  const Eigen::VectorXd& d = ldlt_.vectorD();
+  for (int j = 0; j < n_; ++j) {
+    const Eigen::RowVector3d yj = y.row(j);
+    for (int p = outer[j]; p < outer[j + 1]; ++p) y.row(inner[p]) -= value[p] * yj;
+  }
+  for (int j = 0; j < n_; ++j) y.row(j) /= d(j);
+  for (int j = n_ - 1; j >= 0; --j) {
+    Eigen::RowVector3d yj = y.row(j);
+    for (int p = outer[j]; p < outer[j + 1]; ++p) yj -= value[p] * y.row(inner[p]);
+    y.row(j) = yj;
+  }
+  return ldlt_.permutationPinv() * y;
 }
 
 double FabricSolver::energy(const Eigen::MatrixXd& X) const {
@@ -104,7 +143,7 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   if (n_ == 0) return out;
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
-  auto global = [&](const Eigen::MatrixXd& rhs) { return Eigen::MatrixXd(ldlt_.solve(rhs)); };
+  auto global = [&](const Eigen::MatrixXd& rhs) { return back_substitute(rhs); };
   double e = 0;
   Feet feet;  // the last closest points: hints for the next queries, tangent planes between them
   Eigen::MatrixXd G = global(project_rhs(X, X, &e, &feet));
@@ -132,9 +171,19 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     g_prev = g;
     Eigen::MatrixXd next = G;
     if (options_.anderson > 0 && !dF.empty()) {
-      Eigen::MatrixXd A(size, static_cast<Eigen::Index>(dF.size()));
-      for (std::size_t k = 0; k < dF.size(); ++k) A.col(static_cast<Eigen::Index>(k)) = dF[k];
-      const Eigen::VectorXd theta = A.colPivHouseholderQr().solve(f);
+      // The least-squares theta = argmin |f - dF theta| by its normal equations (m x m, m <= the
+      // window), with a relative 1e-10 ridge for nearly parallel columns: a QR of the 3n x m
+      // matrix costs as much as a back-substitution.
+      const auto m = static_cast<Eigen::Index>(dF.size());
+      Eigen::MatrixXd gram(m, m);
+      Eigen::VectorXd rhs_theta(m);
+      for (Eigen::Index a = 0; a < m; ++a) {
+        rhs_theta(a) = dF[static_cast<std::size_t>(a)].dot(f);
+        for (Eigen::Index b = 0; b <= a; ++b)
+          gram(a, b) = gram(b, a) = dF[static_cast<std::size_t>(a)].dot(dF[static_cast<std::size_t>(b)]);
+      }
+      gram.diagonal().array() += 1e-10 * std::max(gram.trace(), 1e-300);
+      const Eigen::VectorXd theta = gram.ldlt().solve(rhs_theta);
       Eigen::VectorXd x = g;
       for (std::size_t k = 0; k < dG.size(); ++k) x -= theta(static_cast<Eigen::Index>(k)) * dG[k];
       if (x.allFinite()) next = Eigen::Map<const Eigen::MatrixXd>(x.data(), n_, 3);
@@ -165,6 +214,7 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     }
   }
   out.X = std::move(X);
+  out.triangles = std::move(feet.triangles);
   out.iterations = it;
   out.energy = e;
   return out;

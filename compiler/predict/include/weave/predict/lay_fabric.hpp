@@ -15,6 +15,11 @@ namespace weave::predict {
 struct Weights {
   double stretch = 1.0;   ///< warp and weft segments: |x_a - x_b| -> rest
   double shear = 0.01;    ///< each cell's two diagonals -> sqrt(width^2 + height^2) of its rest
+  /// Shear locking: a plain weave shears freely only up to its locking angle, then its yarns jam
+  /// (picture-frame tests; docs/predict.md). Each cell's diagonals are held, at the stretch
+  /// weight, within the lengths of its rest sides at 90 +- lock_deg, so the weft a cell lacks
+  /// beyond the lock shows as strain, not as shear. 90: no lock.
+  double lock_deg = 35.0;
   double bending = 0.001; ///< x_a - 2 x_b + x_c -> 0 along every thread (three consecutive picks)
   double pull = 0.1;      ///< every node -> its closest point on the form
 };
@@ -30,6 +35,7 @@ struct LayOptions {
 
 struct Laid {
   Eigen::MatrixXd X;  ///< #nodes x 3, mm
+  std::vector<int> triangles;  ///< on the form: each node's last closest point's triangle (ClosestPoints::closest_walk), else empty
   int iterations = 0;
   double energy = 0;
 };
@@ -50,20 +56,26 @@ public:
   double energy(const Eigen::MatrixXd& X) const;
 
 private:
+  /// |x_a - x_b| -> [lo, hi] (a thread segment or the weak shear: lo = hi = its rest; the
+  /// shear lock: the range of a cell's diagonal).
   struct Spring {
     int a, b;
-    double rest, w;
+    double lo, hi, w;
   };
-  /// The nodes' last closest points on the form and those points' triangle normals.
+  /// The nodes' last closest points on the form, their triangles (where the next query's walk
+  /// starts) and those triangles' normals.
   struct Feet {
     Eigen::MatrixXd points, normals;
+    std::vector<int> triangles;
   };
   /// The local step at X: every projection, summed into the global step's right-hand side;
   /// the energy at X into *energy. The pull projects onto the form (AABB queries hinted by
-  /// `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
+  /// walks from `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
   Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
                               Feet* feet = nullptr, bool query = true) const;
 
+  /// The global step: the factored matrix's solve for the three columns of rhs (#nodes x 3).
+  Eigen::MatrixXd back_substitute(const Eigen::MatrixXd& rhs) const;
   const ClosestPoints* form_;
   LayOptions options_;
   int n_ = 0;

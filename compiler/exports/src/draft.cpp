@@ -73,7 +73,13 @@ Draft draft_of(const wcode::Program& program, const std::string& fallback_piece)
       if (dir->name == "weft") {
         if (const auto* m = value(*dir, "material")) weft = *m;
       } else if (dir->name == "inlay") {
-        if (const auto* m = value(*dir, "material")) pending_inlays.push_back(*m);
+        if (const auto* m = value(*dir, "material")) {
+          pending_inlays.push_back(*m);
+          p.pauses_before.push_back("lay in " + *m);
+        }
+      } else if (dir->name == "pause") {
+        const auto* m = value(*dir, "message");
+        p.pauses_before.push_back(m ? *m : std::string("pause"));
       } else if (dir->name == "row") {
         if (const auto* s = value(*dir, "stitches")) p.stitches = static_cast<int>(number(*s));
         if (const auto* l = value(*dir, "length_mm")) p.length_mm = number(*l);

@@ -75,6 +75,18 @@ void add_report(PageInput& in, const nlohmann::ordered_json& report, const std::
         in.chosen_normal = vec3(src->at("normal"));
       if (auto r = src->find("recipe"); r != src->end() && r->is_string()) in.chosen_source = r->get<std::string>();
     }
+  // The darts cut into the surface (report `darts.cuts`), drawn on the 3D view.
+  if (auto darts = report.find("darts"); darts != report.end() && darts->is_object())
+    if (auto cuts = darts->find("cuts"); cuts != darts->end()) {
+      if (!cuts->is_array()) bad_report(path, "`darts.cuts` is not a list");
+      in.darts.clear();
+      for (const auto& c : *cuts) {
+        const auto from = c.is_object() && c.contains("from") ? vec3(c.at("from")) : std::nullopt;
+        const auto to = c.is_object() && c.contains("to") ? vec3(c.at("to")) : std::nullopt;
+        if (!from || !to) bad_report(path, fmt::format("dart {} has no `from` and `to` of three numbers", in.darts.size() + 1));
+        in.darts.push_back({*from, *to, c.value("automatic", false)});
+      }
+    }
 }
 
 Files make_files(const PageInput& in) {

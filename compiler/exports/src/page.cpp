@@ -153,6 +153,93 @@ class SceneText {
   std::size_t n_;
 };
 
+// The colours of the 3D view, written into the page's data for its script and used by its
+// legend: one table, so that the legend shows what is drawn.
+struct ViewColours {
+  const char* full = "#7d8fa8";  // a full row (and its dark neighbour)
+  const char* full_dark = "#5f7089";
+  const char* short_row = "#f28c28";  // the shortest row (and its dark neighbour)
+  const char* short_dark = "#cf6a12";
+  const char* inlay = "#e0338a";      // the row before an in-lay
+  const char* first_row = "#2ca25f";  // row 1, woven first
+  const char* dart_cut = "#ff2d2d";
+  const char* dart_sew = "#ffffff";
+  const char* direction = "#ffd400";  // the weaving direction's arrow
+};
+constexpr ViewColours kColours;
+
+json colours_json() {
+  return {{"full", kColours.full},         {"full_dark", kColours.full_dark}, {"short", kColours.short_row},
+          {"short_dark", kColours.short_dark}, {"inlay", kColours.inlay},     {"first_row", kColours.first_row},
+          {"dart_cut", kColours.dart_cut}, {"dart_sew", kColours.dart_sew},   {"direction", kColours.direction}};
+}
+
+// Warp numbers as the operator reads them: runs "3-9", every other warp "1, 3, ..., 41" (a plain
+// weave's lifts), else single numbers; "none" for none. `bits` per warp, warp j at j - 1.
+std::string warp_list(const std::vector<std::uint8_t>& bits) {
+  std::vector<int> on;
+  for (std::size_t j = 0; j < bits.size(); ++j)
+    if (bits[j]) on.push_back(static_cast<int>(j) + 1);
+  if (on.empty()) return "none";
+  std::string s;
+  for (std::size_t i = 0; i < on.size();) {
+    std::size_t k = i;
+    while (k + 1 < on.size() && on[k + 1] == on[k] + 1) ++k;
+    std::size_t e = i;
+    while (e + 1 < on.size() && on[e + 1] == on[e] + 2) ++e;
+    if (!s.empty()) s += ", ";
+    if (k > i) {
+      s += fmt::format("{}-{}", on[i], on[k]);
+      i = k + 1;
+    } else if (e >= i + 3) {
+      s += fmt::format("{}, {}, ..., {}", on[i], on[i + 1], on[e]);
+      i = e + 1;
+    } else {
+      s += fmt::format("{}", on[i]);
+      ++i;
+    }
+  }
+  return s;
+}
+
+// The in-lays: after which row each goes in, and its material.
+std::string inlay_table(const PageInput& in) {
+  const Draft& d = in.draft;
+  std::string rows;
+  auto row = [&](const std::string& when, const std::string& material) {
+    const Material m = material_of(in.materials, material);
+    rows += fmt::format("<tr><td>{}</td><td><span class=\"swatch\" style=\"background:{}\"></span>{}</td></tr>\n", when,
+                        hex(m.colour), html_escape(material));
+  };
+  for (const auto& m : d.inlays_before_first) row("before row 1", m);
+  for (int p = 1; p <= d.pick_count(); ++p)
+    for (const auto& m : d.pick(p).inlays_after) row(fmt::format("after row {}", p), m);
+  if (rows.empty()) return "<p class=\"note\" id=\"inlay-table\">No in-lays in this job.</p>\n";
+  return "<table id=\"inlay-table\">\n<tr><th>when</th><th>material laid in</th></tr>\n" + rows + "</table>\n";
+}
+
+// The operator's sheet: per row (W-code row = pick) a box to tick, the shuttle's way, the warps
+// lifted (B) and released (C; the others are held), the weft paid out and where the machine
+// stops before it. Shown in print only.
+std::string pick_list(const PageInput& in) {
+  const Draft& d = in.draft;
+  std::string s =
+      "<section id=\"pick-list\">\n<h2>Pick list</h2>\n<p class=\"note\">One line per W-code row, woven top to "
+      "bottom; tick each when it is woven. Warps 1-based; a warp not released is held by its beam.</p>\n"
+      "<table id=\"pick-table\">\n<thead><tr><th>&#10003;</th><th>row</th><th>shuttle</th><th>lifted warps</th>"
+      "<th>released warps</th><th>weft (mm)</th><th>pause before</th></tr></thead>\n<tbody>\n";
+  for (int p = 1; p <= d.pick_count(); ++p) {
+    const Pick& k = d.pick(p);
+    std::string pauses;
+    for (const auto& x : k.pauses_before) pauses += (pauses.empty() ? "" : "; ") + html_escape(x);
+    s += fmt::format("<tr><td class=\"tick\">&#9744;</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                     p, k.shuttle ? "right to left" : "left to right", warp_list(k.lift), warp_list(k.release),
+                     k.length_mm ? fmt::format("{:.1f}", *k.length_mm) : std::string("-"), pauses);
+  }
+  s += "</tbody>\n</table>\n</section>\n";
+  return s;
+}
+
 // Appends the scene as JSON text to `out`, with room for `then` more bytes after it. The big
 // arrays are written directly (a DOM of millions of numbers is slow).
 void scene_json(const PageInput& in, std::string& out, std::size_t then) {
@@ -190,7 +277,9 @@ void scene_json(const PageInput& in, std::string& out, std::size_t then) {
     ints(in.mesh.warp_lines[i].vertices);
     o.text('}');
   }
-  o.text("],\"short\":[");
+  o.text("],\"vertex_warp\":");
+  ints(in.mesh.vertex_warp);
+  o.text(",\"short\":[");
   for (int p = 1; p <= d.pick_count(); ++p) o.num(d.pick(p).shortness(), p > 1);
   o.text("],\"inlay\":[");
   for (int p = 1; p <= d.pick_count(); ++p) o.num(d.pick(p).inlays_after.empty() ? 0 : 1, p > 1);
@@ -202,8 +291,11 @@ void scene_json(const PageInput& in, std::string& out, std::size_t then) {
       const Material mat = material_of(in.materials, m);
       materials[m] = {{"color", m.empty() ? std::string("#c8c8c8") : hex(mat.colour)}, {"stiff", mat.stiff}};
     }
+  json darts = json::array();
+  for (const DartCut& c : in.darts) darts.push_back({{"from", c.from}, {"to", c.to}, {"automatic", c.automatic}});
   json rest = {{"piece", d.piece}, {"surface", in.mesh.on_surface}, {"step", in.mesh.step}, {"picks", d.pick_count()},
-               {"warp_material", d.warp_materials}, {"materials", materials}};
+               {"warp_material", d.warp_materials}, {"materials", materials}, {"darts", darts},
+               {"colours", colours_json()}};
   o.text(std::string_view(script_json(rest)).substr(1));  // without its opening brace
 }
 
@@ -387,6 +479,19 @@ figure { flex: 1 1 0; margin: 8px 0; min-width: 0; }
 figure img { image-rendering: pixelated; max-width: 100%; max-height: 600px; border: 1px solid #999; }
 .missing { color: #777; font-style: italic; }
 .note { font-size: 13px; color: #555; }
+#view { position: relative; width: 960px; }
+#hover { position: absolute; margin: 0; padding: 2px 6px; background: #fffbe0; border: 1px solid #886; font-size: 12px; pointer-events: none; white-space: nowrap; }
+#legend span.mark { margin: 0 4px 0 12px; font-weight: bold; text-shadow: 0 0 1px #000; }
+#pick-list { display: none; }
+@media print {
+  body { margin: 0; max-width: none; background: #fff; }
+  #view, #legend, #status, .screen-only { display: none; }
+  #pick-list { display: block; }
+  #pick-table { font-size: 9pt; width: 100%; }
+  #pick-table tr { break-inside: avoid; }
+  #pick-table thead { display: table-header-group; }
+  #pick-table td.tick { font-size: 12pt; text-align: center; }
+}
 )";
 
 }  // namespace
@@ -414,6 +519,7 @@ Mesh3d woven_layout(const Draft& d, const wcode::KnitMap* knit, int max_cells) {
     for (; done < p; ++done)
       for (int j = 0; j < W; ++j) released[static_cast<std::size_t>(j)] += d.pick(done + 1).release[static_cast<std::size_t>(j)];
     for (int j : warps) {
+      m.vertex_warp.push_back(j);
       m.positions.push_back((j - 1) * sw);
       m.positions.push_back(released[static_cast<std::size_t>(j - 1)] * sh);
       m.positions.push_back(0.0);
@@ -465,6 +571,7 @@ Mesh3d thin_for_page(Mesh3d m, int max_faces) {
     if (n < 0) {
       n = out.vertex_count();
       out.positions.insert(out.positions.end(), m.positions.begin() + 3 * v, m.positions.begin() + 3 * v + 3);
+      if (!m.vertex_warp.empty()) out.vertex_warp.push_back(m.vertex_warp[static_cast<std::size_t>(v)]);
     }
     return n;
   };
@@ -492,6 +599,8 @@ std::string write_page(const PageInput& in) {
   }
   for (const auto& l : in.mesh.warp_lines)
     for (int v : l.vertices) WEAVE_ASSERT(v >= 0 && v < in.mesh.vertex_count(), "a warp line's vertex exists");
+  WEAVE_ASSERT(in.mesh.vertex_warp.empty() || static_cast<int>(in.mesh.vertex_warp.size()) == in.mesh.vertex_count(),
+               "a mesh's vertex warps are one per vertex");
 
   std::string legend_materials;
   {
@@ -531,14 +640,30 @@ std::string write_page(const PageInput& in) {
                          "advanced by its releases, so short rows show as wedges). Drag to turn, scroll to zoom." +
                              (in.mesh.step > 1 ? fmt::format(" A large job: one warp and one pick in {} drawn.", in.mesh.step)
                                                : std::string()));
-  h += "<canvas id=\"viewport\" width=\"960\" height=\"540\"></canvas>\n";
-  h += "<p id=\"legend\"><span class=\"swatch\" style=\"background:#7d8fa8\"></span>full row"
-       "<span class=\"swatch\" style=\"background:linear-gradient(90deg,#7d8fa8,#f28c28)\"></span>"
-       "shorter rows: warmer (the share of live warps held)"
-       "<span class=\"swatch\" style=\"background:#e0338a\"></span>row before an in-lay<br>" +
-       legend_materials + "</p>\n";
+  h += "<div id=\"view\"><canvas id=\"viewport\" width=\"960\" height=\"540\"></canvas><p id=\"hover\" hidden></p></div>\n";
+  int first_row = d.pick_count();
+  for (const auto& f : in.mesh.faces) first_row = std::min(first_row, f.pick);
+  auto swatch = [](const std::string& background) {
+    return fmt::format("<span class=\"swatch\" style=\"background:{}\"></span>", background);
+  };
+  h += "<p id=\"legend\">" + swatch(kColours.full) + "full row" +
+       swatch(fmt::format("linear-gradient(90deg,{},{})", kColours.full, kColours.short_row)) +
+       "shorter rows: warmer (the share of live warps held)" + swatch(kColours.inlay) + "row before an in-lay" +
+       swatch(kColours.first_row) + fmt::format("row {} (the first woven)", first_row) +
+       fmt::format("<span class=\"mark\" style=\"color:{}\">&#8593;</span>the weaving direction (the rows follow each other "
+                   "along the warps)",
+                   kColours.direction) +
+       (in.darts.empty() ? std::string()
+                         : fmt::format("<span class=\"mark\" style=\"color:{}\">&#9473;</span>dart: cut<span "
+                                       "class=\"mark\" style=\"color:#888\">&#9547;</span>and sewn across",
+                                       kColours.dart_cut)) +
+       "<br>" + legend_materials + "</p>\n";
   h += "<p id=\"status\" data-status=\"loading\">loading the 3D view...</p>\n";
+  h += "<p class=\"note screen-only\">Point at a stitch for its row and warp. Print the page for the pick list.</p>\n";
   h += "<h2>Summary</h2>\n" + summary(in);
+  h += "<h2>In-lays</h2>\n" + inlay_table(in);
+  h += pick_list(in);
+  h += "<div class=\"screen-only\">\n";
   if (!in.source_planes.empty()) {
     h += fmt::format(
         "<h2>Source candidates</h2>\n<p class=\"note\"><code>source = auto</code> screened {} planes: each dot a plane's "
@@ -560,6 +685,7 @@ std::string write_page(const PageInput& in) {
   if (!any_surface)
     h += "<p class=\"missing\">The surface lengths are not known for this W-code: only the woven (released) lengths are plotted.</p>\n";
   h += length_plot(lengths);
+  h += "</div>\n";
   const std::string_view scripts[] = {checked_script(three_js(), "three.min.js"),
                                       checked_script(orbit_controls_js(), "OrbitControls.js"),
                                       checked_script(page_js(), "page.js")};

@@ -21,6 +21,9 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
           in.mesh.faces.reserve(mesh->faces.size());
           for (auto& f : mesh->faces) in.mesh.faces.push_back({std::move(f.v), f.row + 1});
           in.mesh.warp_lines.reserve(mesh->warps.size());
+          in.mesh.vertex_warp.assign(mesh->vertices.size(), 0);
+          for (const auto& w : mesh->warps)
+            for (int v : w.v) in.mesh.vertex_warp[static_cast<std::size_t>(v)] = w.warp;
           for (auto& w : mesh->warps) in.mesh.warp_lines.push_back({w.warp, std::move(w.v)});
           in.mesh.on_surface = true;
           in.mesh = exports::thin_for_page(std::move(in.mesh));

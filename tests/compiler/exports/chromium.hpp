@@ -26,6 +26,8 @@ struct PageRun {
   std::string status;                ///< #status data-status
   std::string status_text;
   int vx = 0, vy = 0, vw = 0, vh = 0;  ///< #status data-viewport: the canvas in CSS px
+  std::string status_attributes;       ///< #status's other attributes (data-darts, data-camera)
+  std::string test_out;                ///< what a script added by open_with_script left in <pre id="test-out">
 };
 
 inline std::string shell_quote(const std::string& s) {
@@ -85,10 +87,12 @@ inline PageRun page_run(const RawRun& raw) {
     if (line.find(":CONSOLE") != std::string::npos) r.console.push_back(line);
   r.screenshot = decode_png(raw.png, true);
   std::smatch m;
-  static const std::regex status_re("<p id=\"status\" data-status=\"([a-z]+)\"(?: data-viewport=\"(\\d+),(\\d+),(\\d+),(\\d+)\")?>([^<]*)");
+  static const std::regex status_re(
+      "<p id=\"status\" data-status=\"([a-z]+)\"(?: data-viewport=\"(\\d+),(\\d+),(\\d+),(\\d+)\")?([^>]*)>([^<]*)");
   if (std::regex_search(r.dom, m, status_re)) {
     r.status = m[1];
-    r.status_text = m[6];
+    r.status_attributes = m[6];
+    r.status_text = m[7];
     if (m[2].matched) {
       r.vx = std::stoi(m[2]);
       r.vy = std::stoi(m[3]);
@@ -99,10 +103,54 @@ inline PageRun page_run(const RawRun& raw) {
   return r;
 }
 
+/// The text of <pre id="test-out"> in a dumped DOM, its entities decoded; "" when there is none.
+inline std::string test_out_of(const std::string& dom) {
+  const std::string open = "<pre id=\"test-out\">";
+  const auto a = dom.find(open);
+  if (a == std::string::npos) return "";
+  const auto b = dom.find("</pre>", a);
+  std::string t = dom.substr(a + open.size(), b == std::string::npos ? std::string::npos : b - a - open.size());
+  std::string o;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] != '&') {
+      o += t[i];
+      continue;
+    }
+    const auto e = t.find(';', i);
+    const std::string ent = t.substr(i, e == std::string::npos ? 1 : e - i + 1);
+    o += ent == "&amp;" ? "&" : ent == "&lt;" ? "<" : ent == "&gt;" ? ">" : ent == "&quot;" ? "\"" : ent == "&nbsp;" ? " " : ent;
+    i += ent.size() - 1;
+  }
+  return o;
+}
+
+/// A named attribute's value in PageRun::status_attributes ("" when absent).
+inline std::string status_attribute(const PageRun& r, const std::string& name) {
+  std::smatch m;
+  if (std::regex_search(r.status_attributes, m, std::regex(" " + name + "=\"([^\"]*)\""))) return m[1];
+  return "";
+}
+
 /// Opens one page (fails the test when chromium is missing: bootstrap installs it).
 inline PageRun open_in_chromium(const std::filesystem::path& html, const Scratch& s, int height = 900) {
   REQUIRE(std::system("command -v chromium >/dev/null 2>&1") == 0);
   return page_run(run_chromium(html, s.dir / "chromium", height));
+}
+
+/// Opens a copy of `html` with `script` run after the page's own scripts (inserted before
+/// </body>, as an inline script the page's policy allows); the script reports by writing into
+/// a <pre id="test-out"> (PageRun::test_out).
+inline PageRun open_with_script(const std::filesystem::path& html, const std::string& script, const Scratch& s,
+                                int height = 900) {
+  std::string page = slurp(html);
+  const auto at = page.rfind("</body>");
+  REQUIRE(at != std::string::npos);
+  page.insert(at, "<pre id=\"test-out\"></pre>\n<script>\n" + script + "\n</script>\n");
+  const auto copy = s.dir / ("scripted-" + html.filename().string());
+  spit(copy, page);
+  PageRun r = open_in_chromium(copy, s, height);
+  r.test_out = test_out_of(r.dom);
+  return r;
 }
 
 /// Inside the viewport of `r`'s screenshot: the standard deviation of the luminance and the

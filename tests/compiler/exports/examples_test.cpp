@@ -12,6 +12,7 @@
 #include "chromium.hpp"
 #include "data_path.hpp"
 #include "expect.hpp"
+#include "run_weave.hpp"
 #include "test_files.hpp"
 #include "weave/wcode/wcode_reader.hpp"
 
@@ -19,24 +20,10 @@ namespace fs = std::filesystem;
 using weave::test::Scratch;
 using weave::test::shell_quote;
 using weave::test::slurp;
+using weave::test::run_weave;
+using weave::test::Run;
 
 namespace {
-
-struct Run {
-  int code = -1;
-  std::string out, err;
-};
-
-Run run_weave(const Scratch& s, const std::string& args) {
-  const std::string cmd = "cd " + shell_quote(s.dir.string()) + " && " + shell_quote(weave::test::weave_exe()) + " " + args +
-                          " >" + shell_quote((s / ".out").string()) + " 2>" + shell_quote((s / ".err").string());
-  const int status = std::system(cmd.c_str());
-  Run r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(s / ".out");
-  r.err = slurp(s / ".err");
-  return r;
-}
 
 // The page rendered its 3D view: the script said so, the console is silent, and the canvas is not blank.
 void check_renders(const weave::test::PageRun& r, const std::string& what) {

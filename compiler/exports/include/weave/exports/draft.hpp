@@ -22,6 +22,9 @@ struct Pick {
   std::optional<int> stitches;        ///< @row stitches=
   std::optional<double> length_mm;    ///< @row length_mm= (weft paid out)
   std::vector<std::string> inlays_after;  ///< materials laid in after this pick (@inlay before the next row)
+  /// Where the machine stops before this pick, in file order: "lay in MATERIAL" per @inlay,
+  /// the message of each @pause (the operator's list on the printed page).
+  std::vector<std::string> pauses_before;
   bool short_row() const;             ///< some warp is held (a C bit is 0)
   /// How short the row is: held warps / (held warps + stitches) in [0, 1], 0 for a full row.
   /// Stitches from @row stitches=, else every warp not held counts.

@@ -12,7 +12,7 @@ namespace weave::exports {
 
 /// What a compile report (<piece>.report.json, see docs/language.md) adds to a page: the
 /// materials (colour, stiffness, diameter), each warp's surface and woven length
-/// (length_mm, mapped_length_mm) and the time estimate (estimated_weaving_min). Keys it
+/// (length_mm, mapped_length_mm), the time estimate (estimated_weaving_min) and the darts (darts.cuts). Keys it
 /// does not have are left as they were. Throws diag::UserError("PATH: error: ...") when
 /// it is not a report of this job: not an object, or a warp list of another size.
 void add_report(PageInput& in, const nlohmann::ordered_json& report, const std::string& path);

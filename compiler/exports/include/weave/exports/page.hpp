@@ -27,6 +27,9 @@ struct Mesh3d {
     std::vector<int> vertices;
   };
   std::vector<WarpLine> warp_lines;  ///< a warp may have several pieces (gaps off the surface)
+  /// Per vertex: the warp (1-based) it lies on, 0 when none; empty = unknown. The page's hover
+  /// names the row and the warp of the stitch under the pointer from it.
+  std::vector<int> vertex_warp;
   bool on_surface = false;           ///< the surface pipeline's mesh (else woven_layout)
   int step = 1;                      ///< every step-th warp and pick (row) drawn (woven_layout, thin_for_page)
   int vertex_count() const { return static_cast<int>(positions.size() / 3); }
@@ -72,6 +75,13 @@ struct SourcePlane {
   bool fits = true;
 };
 
+/// A dart's cut on the surface, in mm (the report's `darts.cuts`): drawn from its interior end
+/// to the boundary along the stitch mesh, as a cut line with the sewing's stitches across it.
+struct DartCut {
+  std::array<double, 3> from{}, to{};
+  bool automatic = false;
+};
+
 /// What the page shows. Empty pictures and lengths are said to be missing on the page
 /// (lengths then default to releases x s_h per warp).
 struct PageInput {
@@ -89,6 +99,7 @@ struct PageInput {
   std::vector<SourcePlane> source_planes;
   std::optional<std::array<double, 3>> chosen_normal;
   std::string chosen_source;
+  std::vector<DartCut> darts;
 };
 
 /// The HTML page: UTF-8, no external resource (a Content-Security-Policy forbids any),

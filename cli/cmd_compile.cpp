@@ -115,7 +115,7 @@ void register_compile(Registry& r) {
   CLI::App* app = r.add("compile",
                         "Compile a .weave recipe: for each piece write DIR/<piece>.wcode (the W-code), .knit (the knitting map), "
                         ".report.json, .png (the weaving map), .lengths.png (warp lengths), .wif (WIF 1.1 draft), "
-                        ".jacquard.png and .html (the piece's page); with --predict also .predicted.ply",
+                        ".jacquard.png and .html (the piece's page); with --predict also .predicted.ply and .strain.png",
                         [o] { return run_compile(*o); });
   app->add_option("RECIPE", o->recipe, "the recipe (.weave)")->required();
   app->add_option("-o,--output", o->compile.output_dir, "folder for the outputs (created when missing)")

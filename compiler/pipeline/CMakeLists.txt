@@ -10,6 +10,6 @@ add_library(weave_pipeline
   src/prediction.cpp)
 add_library(weave::pipeline ALIAS weave_pipeline)
 weave_public_headers(weave_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom weave::predict nlohmann_json::nlohmann_json
-                      PRIVATE weave::exports fmt::fmt TBB::tbb)
+target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom weave::predict weave::exports nlohmann_json::nlohmann_json
+                      PRIVATE fmt::fmt TBB::tbb)
 weave_warnings(weave_pipeline)

@@ -7,6 +7,8 @@ add_library(weave_wcode
   src/map_image.cpp
   src/lengths_plot.cpp
   src/png_raster.cpp
+  src/raster_text.cpp
+  src/strain_plot.cpp
   src/wcode_reader.cpp
   src/wcode_structure.cpp
   src/wcode_writer.cpp

@@ -293,9 +293,23 @@ void scene_json(const PageInput& in, std::string& out, std::size_t then) {
     }
   json darts = json::array();
   for (const DartCut& c : in.darts) darts.push_back({{"from", c.from}, {"to", c.to}, {"automatic", c.automatic}});
+  json prediction;  // null without one
+  if (in.prediction) {
+    auto fabric = [](const LaidFabric& f) {
+      auto mm = [](double x) { return std::round(x * 1000) / 1000; };
+      json pos = json::array(), strain = json::array();
+      for (double x : f.positions) pos.push_back(mm(x));
+      for (double x : f.strain_pct) strain.push_back(std::round(x * 100) / 100);
+      return json{{"positions", pos}, {"quads", f.quads}, {"strain", strain}, {"step", f.step}};
+    };
+    const auto& sc = in.prediction->scale;
+    prediction = {{"woven", fabric(in.prediction->woven)},
+                  {"flat", fabric(in.prediction->flat)},
+                  {"scale", {{"top_pct", sc.top_pct}, {"low", sc.low}, {"mid", sc.mid}, {"high", sc.high}}}};
+  }
   json rest = {{"piece", d.piece}, {"surface", in.mesh.on_surface}, {"step", in.mesh.step}, {"picks", d.pick_count()},
                {"warp_material", d.warp_materials}, {"materials", materials}, {"darts", darts},
-               {"colours", colours_json()}};
+               {"colours", colours_json()}, {"prediction", prediction}};
   o.text(std::string_view(script_json(rest)).substr(1));  // without its opening brace
 }
 
@@ -350,6 +364,74 @@ std::string source_plot(const PageInput& in) {
                      x, y, html_escape(in.chosen_source));
   }
   s += "</svg>\n";
+  return s;
+}
+
+// The coverage histogram in the style of the paper's figure: per distance bin, the share of the
+// form's area that far from the fabric, the piece's bar beside the flat-woven one's.
+std::string coverage_plot(const PredictionView& p) {
+  const double W = 900, H = 300, left = 60, right = 20, top = 20, bottom = 50;
+  const int n = static_cast<int>(p.coverage.size());
+  double hi = 0;
+  for (const auto& b : p.coverage) hi = std::max({hi, b.woven_share, b.flat_share});
+  hi = std::max(10.0, std::ceil(hi * 100 / 10) * 10);  // %
+  const double slot = (W - left - right) / std::max(1, n);
+  auto Y = [&](double pct) { return top + (1 - pct / hi) * (H - top - bottom); };
+  std::string s = fmt::format(
+      "<svg id=\"coverage-plot\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {0} {1}\" width=\"{0}\" height=\"{1}\" "
+      "role=\"img\" aria-label=\"coverage: share of the form's area by distance to the fabric\">\n"
+      "<rect x=\"{2}\" y=\"{3}\" width=\"{4}\" height=\"{5}\" fill=\"#fff\" stroke=\"#999\"/>\n",
+      W, H, left, top, W - left - right, H - top - bottom);
+  for (double v = 0; v <= hi + 1e-9; v += hi / 5)
+    s += fmt::format("<line x1=\"{0}\" x2=\"{1}\" y1=\"{2:.1f}\" y2=\"{2:.1f}\" stroke=\"#e3e3e3\"/><text x=\"{3}\" y=\"{4:.1f}\" "
+                     "text-anchor=\"end\" font-size=\"11\">{5:g}</text>\n",
+                     left, W - right, Y(v), left - 6, Y(v) + 4, v);
+  for (int k = 0; k < n; ++k) {
+    const auto& b = p.coverage[static_cast<std::size_t>(k)];
+    const double x = left + k * slot;
+    const std::string label = std::isfinite(b.to_mm) ? fmt::format("{:g}-{:g}", b.from_mm, b.to_mm) : fmt::format("&gt; {:g}", b.from_mm);
+    s += fmt::format("<rect class=\"woven\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#2f6fb5\"><title>3D-woven: "
+                     "{:.1f} % of the form at {} mm</title></rect>\n",
+                     x + slot * 0.15, Y(100 * b.woven_share), slot * 0.33, Y(0) - Y(100 * b.woven_share), 100 * b.woven_share, label);
+    s += fmt::format("<rect class=\"flat\" x=\"{:.1f}\" y=\"{:.1f}\" width=\"{:.1f}\" height=\"{:.1f}\" fill=\"#bbbbbb\"><title>woven flat: "
+                     "{:.1f} % of the form at {} mm</title></rect>\n",
+                     x + slot * 0.52, Y(100 * b.flat_share), slot * 0.33, Y(0) - Y(100 * b.flat_share), 100 * b.flat_share, label);
+    s += fmt::format("<text x=\"{:.1f}\" y=\"{}\" text-anchor=\"middle\" font-size=\"11\">{}</text>\n", x + slot / 2, H - bottom + 16, label);
+  }
+  s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\" font-size=\"12\">distance from the form to the fabric (mm)</text>\n",
+                   (W + left) / 2, H - 12);
+  s += fmt::format("<text x=\"14\" y=\"{0}\" font-size=\"12\" transform=\"rotate(-90 14 {0})\" text-anchor=\"middle\">share of "
+                   "the form's area (%)</text>\n",
+                   (H - bottom + top) / 2);
+  s += "</svg>\n";
+  return s;
+}
+
+std::string prediction_section(const PredictionView& p) {
+  const auto& sc = p.scale;
+  std::string s = "<section id=\"prediction\" class=\"screen-only\">\n<h2>Shape prediction</h2>\n";
+  s += "<p class=\"note\">The fabric this W-code weaves, laid on the piece's own form (<code>weave predict</code>, "
+       "docs/predict.md), and beside it the same piece woven flat (every warp released every row), laid on the same form: "
+       "the paper's 3D against 2D weaving. Coloured by strain: how much each thread must stretch or shrink to lie there.</p>\n";
+  if (!p.verdict.empty()) s += "<p id=\"prediction-verdict\">" + html_escape(p.verdict) + ".</p>\n";
+  auto caption = [](const LaidFabric& f, const char* what) {
+    return f.step > 1 ? fmt::format("{} (a large piece: the cells of one row in {} drawn)", what, f.step) : std::string(what);
+  };
+  s += "<div id=\"prediction-views\">\n<figure><canvas id=\"predicted-view\" width=\"470\" height=\"360\"></canvas><figcaption>" +
+       caption(p.woven, "3D-woven: this W-code's fabric on the form") +
+       "</figcaption></figure>\n<figure><canvas id=\"flat-view\" width=\"470\" height=\"360\"></canvas><figcaption>" +
+       caption(p.flat, "woven flat, on the same form") + "</figcaption></figure>\n</div>\n";
+  s += fmt::format("<p id=\"strain-legend\">strain <span class=\"bar\" style=\"background:linear-gradient(90deg,{},{},{})\"></span> 0 % "
+                   "&ndash; {:g} % &ndash; {:g} % and more</p>\n",
+                   sc.low, sc.mid, sc.high, sc.top_pct / 2, sc.top_pct);
+  s += "<h3>Coverage</h3>\n<p class=\"note\"><span style=\"color:#2f6fb5\">&#9632;</span> 3D-woven "
+       "<span style=\"color:#bbbbbb\">&#9632;</span> woven flat: the share of the form's area by its distance to the "
+       "fabric.</p>\n";
+  s += coverage_plot(p);
+  s += "<table id=\"prediction-table\">\n<tr><th></th><th>3D-woven</th><th>woven flat</th></tr>\n";
+  for (const auto& f : p.figures)
+    s += fmt::format("<tr><th>{}</th><td>{}</td><td>{}</td></tr>\n", html_escape(f[0]), html_escape(f[1]), html_escape(f[2]));
+  s += "</table>\n</section>\n";
   return s;
 }
 
@@ -483,6 +565,9 @@ figure img { image-rendering: pixelated; max-width: 100%; max-height: 600px; bor
 #hover { position: absolute; margin: 0; padding: 2px 6px; background: #fffbe0; border: 1px solid #886; font-size: 12px; pointer-events: none; white-space: nowrap; }
 #legend span.mark { margin: 0 4px 0 12px; font-weight: bold; text-shadow: 0 0 1px #000; }
 #pick-list { display: none; }
+#prediction-views { display: flex; gap: 16px; }
+#prediction-views canvas { display: block; width: 470px; height: 360px; background: #20242b; }
+#strain-legend span.bar { display: inline-block; width: 160px; height: 12px; vertical-align: middle; border: 1px solid #555; margin: 0 6px; }
 @media print {
   body { margin: 0; max-width: none; background: #fff; }
   #view, #legend, #status, .screen-only { display: none; }
@@ -673,6 +758,7 @@ std::string write_page(const PageInput& in) {
         in.source_planes.size(), html_escape(in.chosen_source));
     h += source_plot(in);
   }
+  if (in.prediction) h += prediction_section(*in.prediction);
   h += "<h2>Knitting map and weaving map</h2>\n<div id=\"maps\">\n";
   h += picture(in.knit_map_png, "knitting map (white/gray/yellow/cyan), row 1 at the bottom", "knit-map");
   h += picture(in.weaving_map_png, "weaving map (green/magenta/blue), pick 1 at the bottom", "weaving-map");

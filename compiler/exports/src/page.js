@@ -200,7 +200,7 @@
       if (pts.length < 2) return;
       if (m.stiff) {
         ++fibres;
-        var tube = new THREE.TubeGeometry(new THREE.CatmullRomCurve3(pts), Math.min(4 * pts.length, 2000), 0.6, 12, false);
+        var tube = new THREE.TubeGeometry(new THREE.CatmullRomCurve3(pts), Math.min(4 * pts.length, 2000), 0.6, 8, false);
         // Unlit like the thin warps: drawn in the material's colour from every side, as its legend
         // swatch shows it (a lit tube seen along its length is darker than its colour).
         var mesh = new THREE.Mesh(tube, new THREE.MeshBasicMaterial({ color: m.color }));

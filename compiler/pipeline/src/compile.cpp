@@ -47,7 +47,7 @@ double ms_since(Clock::time_point t0) {
 
 struct Made {
   PieceOutput out;
-  std::string wcode, knit, report, png, lengths_png, predicted_ply;
+  std::string wcode, knit, report, png, lengths_png, predicted_ply, strain_png;
   exports::Files exports;  // .wif, .jacquard.png, .html
 };
 
@@ -105,9 +105,11 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   // The prediction: this W-code's fabric laid on the piece's own surface, from the stitch
   // mesh's positions, and the same piece woven flat as the control.
   std::optional<nlohmann::ordered_json> prediction;
+  std::optional<exports::PredictionView> page_view;
   if (o.predict && p.surface && shape.stitch_mesh) {
     t0 = Clock::now();
-    PiecePrediction pp = predict_program(program, p.name + ".wcode", target_form(p), stitch_samples(*shape.stitch_mesh),
+    const geom::Mesh form = target_form(p);
+    PiecePrediction pp = predict_program(program, p.name + ".wcode", form, stitch_samples(*shape.stitch_mesh),
                                          /*flat_control=*/true);
     timings.push_back({"predict", ms_since(t0)});
     constexpr std::size_t kShown = 8;
@@ -120,6 +122,11 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
                                               "under `prediction.warnings` in {}.report.json",
                                               p.name, pp.prediction.warnings.size(), p.name)));
     made.predicted_ply = std::move(pp.ply);
+    t0 = Clock::now();
+    made.strain_png = strain_map_png(pp);
+    // Two fabrics on the page: half the page's faces each.
+    page_view = page_prediction(pp, form, exports::kPageMaxFaces / 2);
+    timings.push_back({"predict_outputs", ms_since(t0)});
     prediction = std::move(pp.json);
   }
 
@@ -194,7 +201,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   diag::tidy_numbers(made.out.report);
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
-                               p.name + ".report.json", pictures);
+                               p.name + ".report.json", pictures, std::move(page_view));
   made.out.knit_map = std::move(shape.map);
   made.out.weaving_map = std::move(weaving);
   return made;
@@ -211,8 +218,9 @@ std::vector<std::pair<std::string, const std::string*>> piece_files(const std::s
       {base + ".report.json", m ? &m->report : nullptr},  {base + ".png", m ? &m->png : nullptr},
       {base + ".lengths.png", m ? &m->lengths_png : nullptr}, {ex.wif, m ? &m->exports.wif : nullptr},
       {ex.jacquard_png, m ? &m->exports.jacquard_png : nullptr}, {ex.html, m ? &m->exports.html : nullptr},
-      {base + ".predicted.ply", m ? &m->predicted_ply : nullptr}};
+      {base + ".predicted.ply", m ? &m->predicted_ply : nullptr}, {base + ".strain.png", m ? &m->strain_png : nullptr}};
   if (!p.knitmap.empty()) {
+    out.pop_back();
     out.pop_back();
     out.erase(out.begin() + 4);
   }

@@ -10,8 +10,10 @@ namespace weave::pipeline {
 
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              std::optional<compiler::KnittedMesh> mesh, const nlohmann::ordered_json& report,
-                             const std::string& report_path, const MadePictures& made) {
+                             const std::string& report_path, const MadePictures& made,
+                             std::optional<exports::PredictionView> prediction) {
   exports::PageInput in;
+  in.prediction = std::move(prediction);
   // The page's mesh and the draft with its pictures are independent: one core each.
   tbb::parallel_invoke(
       [&] {

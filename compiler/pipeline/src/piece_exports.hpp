@@ -17,7 +17,8 @@ namespace weave::pipeline {
 /// (none for a chart: the page then lays the W-code out flat; moved into the page's mesh) and
 /// its report (materials, warp lengths, time). The report's name `report_path` locates its
 /// errors (none expected). `made` holds the pictures the compile has already encoded, reused
-/// by the page when they are the ones it shows (not encoded twice).
+/// by the page when they are the ones it shows (not encoded twice). `prediction`: what the page
+/// shows of the shape prediction, when the compile ran it.
 struct MadePictures {
   const wcode::WeavingMap* weaving = nullptr;  ///< the compile's weaving map
   std::string weaving_png;                     ///< weaving_map_png(*weaving) (default options)
@@ -26,6 +27,7 @@ struct MadePictures {
 };
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              std::optional<compiler::KnittedMesh> mesh, const nlohmann::ordered_json& report,
-                             const std::string& report_path, const MadePictures& made = {});
+                             const std::string& report_path, const MadePictures& made = {},
+                             std::optional<exports::PredictionView> prediction = std::nullopt);
 
 }  // namespace weave::pipeline

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <map>
 
 #include <fmt/core.h>
@@ -10,6 +12,10 @@
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/pipeline/shape.hpp"
+#include <Eigen/Geometry>
+
+#include "weave/predict/closest_points.hpp"
+#include "weave/wcode/strain_plot.hpp"
 
 namespace weave::pipeline {
 
@@ -45,6 +51,7 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
   const auto t0 = Clock::now();
   PiecePrediction out;
   out.fabric = predict::fabric_of(program, file);
+  out.warn_strain_pct = options.warn_strain_pct;
   auto initial = [&](const predict::Fabric& f) {
     return samples.empty() ? predict::initial_on_form(f, target) : predict::initial_from_samples(f, samples);
   };
@@ -54,7 +61,8 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
   out.json = predict::to_json(out.prediction);
   out.json["ms"] = out.ms;
   if (flat_control) {
-    const predict::Fabric flat = predict::fabric_of(predict::flat_woven(program), file);
+    out.flat_fabric = predict::fabric_of(predict::flat_woven(program), file);
+    const predict::Fabric& flat = out.flat_fabric;
     predict::PredictOptions o = options;
     o.free_shape = false;
     o.lay.max_iterations = std::min(o.lay.max_iterations, kFlatIterations);
@@ -84,6 +92,112 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
         a.strain_pct.p95, b.strain_pct.p95);
   }
   return out;
+}
+
+namespace {
+
+wcode::StrainScale scale_of(const PiecePrediction& pp) {
+  wcode::StrainScale s;
+  if (pp.warn_strain_pct > 0) s.top_pct = 2 * pp.warn_strain_pct;
+  return s;
+}
+
+// The cells of every step-th row (step the smallest that keeps at most max_cells), their nodes
+// renumbered, with each node's strain.
+exports::LaidFabric laid_fabric(const predict::Fabric& f, const predict::Prediction& p, int max_cells) {
+  exports::LaidFabric out;
+  const auto cells = static_cast<long long>(f.cells.size());
+  out.step = cells > max_cells ? static_cast<int>((cells + max_cells - 1) / std::max(1, max_cells)) : 1;
+  std::vector<int> number(f.nodes.size(), -1);
+  for (const predict::Cell& c : f.cells) {
+    if (c.row % out.step != 0) continue;
+    for (int v : c.v) {
+      int& n = number[static_cast<std::size_t>(v)];
+      if (n < 0) {
+        n = static_cast<int>(out.strain_pct.size());
+        for (int k = 0; k < 3; ++k) out.positions.push_back(p.laid(v, k));
+        out.strain_pct.push_back(static_cast<std::size_t>(v) < p.node_strain.size() ? p.node_strain[static_cast<std::size_t>(v)] : 0.0);
+      }
+      out.quads.push_back(n);
+    }
+  }
+  return out;
+}
+
+// Per target vertex its share of the target's area (a third of each face's).
+std::vector<double> vertex_areas(const geom::Mesh& m) {
+  std::vector<double> a(static_cast<std::size_t>(m.vertices()), 0.0);
+  for (int t = 0; t < m.faces(); ++t) {
+    const Eigen::Vector3d p = m.vertex(m.F(t, 0)), q = m.vertex(m.F(t, 1)), r = m.vertex(m.F(t, 2));
+    const double area = 0.5 * (q - p).cross(r - p).norm();
+    for (int k = 0; k < 3; ++k) a[static_cast<std::size_t>(m.F(t, k))] += area / 3;
+  }
+  return a;
+}
+
+// The target's area share in each bin of distance to the laid fabric `f` (its cells as two triangles each).
+std::vector<double> coverage_shares(const predict::Fabric& f, const Eigen::MatrixXd& X, const geom::Mesh& target,
+                                    const std::vector<double>& area, const std::vector<double>& edges) {
+  std::vector<double> share(edges.size(), 0.0);
+  Eigen::MatrixXi T(2 * static_cast<Eigen::Index>(f.cells.size()), 3);
+  for (std::size_t k = 0; k < f.cells.size(); ++k) {
+    const auto& v = f.cells[k].v;
+    T.row(static_cast<Eigen::Index>(2 * k)) << v[0], v[1], v[2];
+    T.row(static_cast<Eigen::Index>(2 * k + 1)) << v[0], v[2], v[3];
+  }
+  double total = 0;
+  for (double a : area) total += a;
+  const predict::ClosestPoints fabric(X, T);
+  if (fabric.empty() || total <= 0) {
+    share.back() = 1;  // no fabric: all of the form is far from it
+    return share;
+  }
+  const Eigen::MatrixXd near = fabric.closest(target.V);
+  for (int v = 0; v < target.vertices(); ++v) {
+    const double d = (near.row(v) - target.V.row(v)).norm();
+    std::size_t b = 0;
+    while (b + 1 < edges.size() && d >= edges[b + 1]) ++b;
+    share[b] += area[static_cast<std::size_t>(v)] / total;
+  }
+  return share;
+}
+
+std::string fmt_figures(const predict::Figures& f, const char* unit) {
+  return fmt::format("mean {:.2f}, p95 {:.2f}, max {:.2f} {}", f.mean, f.p95, f.max, unit);
+}
+
+}  // namespace
+
+std::string strain_map_png(const PiecePrediction& pp) {
+  const predict::Fabric& f = pp.fabric;
+  std::vector<double> grid(static_cast<std::size_t>(f.rows) * static_cast<std::size_t>(f.warps), -1.0);
+  for (std::size_t i = 0; i < f.nodes.size() && i < pp.prediction.node_strain.size(); ++i)
+    grid[static_cast<std::size_t>(f.nodes[i].row - 1) * static_cast<std::size_t>(f.warps) +
+         static_cast<std::size_t>(f.nodes[i].warp - 1)] = pp.prediction.node_strain[i];
+  return wcode::strain_png(f.rows, f.warps, grid, scale_of(pp));
+}
+
+exports::PredictionView page_prediction(const PiecePrediction& pp, const geom::Mesh& target, int max_cells) {
+  exports::PredictionView v;
+  v.scale = scale_of(pp);
+  v.woven = laid_fabric(pp.fabric, pp.prediction, max_cells);
+  v.flat = laid_fabric(pp.flat_fabric, pp.flat, max_cells);
+  const std::vector<double> edges{0, 0.5, 1, 2, 3, 5};
+  const std::vector<double> area = vertex_areas(target);
+  const auto woven = coverage_shares(pp.fabric, pp.prediction.laid, target, area, edges);
+  const auto flat = pp.flat_fabric.cells.empty() ? std::vector<double>(edges.size(), 0.0)
+                                                 : coverage_shares(pp.flat_fabric, pp.flat.laid, target, area, edges);
+  for (std::size_t b = 0; b < edges.size(); ++b)
+    v.coverage.push_back({edges[b], b + 1 < edges.size() ? edges[b + 1] : std::numeric_limits<double>::infinity(), woven[b], flat[b]});
+  const predict::Prediction& a = pp.prediction;
+  const predict::Prediction& f = pp.flat;
+  v.figures = {{"strain (%)", fmt_figures(a.strain_pct, "%"), fmt_figures(f.strain_pct, "%")},
+               {"shear (deg)", fmt_figures(a.shear_deg, "deg"), fmt_figures(f.shear_deg, "deg")},
+               {"coverage (mm)", fmt_figures(a.coverage_mm, "mm"), fmt_figures(f.coverage_mm, "mm")},
+               {"form within 1 mm", fmt::format("{:.1f} %", 100 * a.within_1mm), fmt::format("{:.1f} %", 100 * f.within_1mm)},
+               {"excess fabric (mm2)", fmt::format("{:.0f}", a.excess_area_mm2), fmt::format("{:.0f}", f.excess_area_mm2)}};
+  if (auto it = pp.json.find("verdict"); it != pp.json.end() && it->is_string()) v.verdict = it->get<std::string>();
+  return v;
 }
 
 }  // namespace weave::pipeline

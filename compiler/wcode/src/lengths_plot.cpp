@@ -1,4 +1,4 @@
-// The per-warp lengths plot, drawn into a raster with a 3x5 digit font and encoded as PNG.
+// The per-warp lengths plot, drawn into a raster with the plots' 3 x 5 font and encoded as PNG.
 #include "weave/wcode/lengths_plot.hpp"
 
 #include <algorithm>
@@ -9,6 +9,7 @@
 #include <fmt/core.h>
 
 #include "png_raster.hpp"
+#include "raster_text.hpp"
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::wcode {
@@ -20,28 +21,6 @@ constexpr Rgb kBand{200, 200, 200};
 constexpr Rgb kSurface{30, 60, 160};
 constexpr Rgb kGood{20, 150, 40};
 constexpr Rgb kBad{220, 30, 30};
-
-// 3 x 5 glyphs for "0123456789-+", one row per 3-bit number, top first.
-constexpr std::array<std::array<int, 5>, 12> kGlyphs{{{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7},
-                                                      {7, 1, 7, 1, 7}, {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7},
-                                                      {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1}, {7, 5, 7, 5, 7},
-                                                      {7, 5, 7, 1, 7}, {0, 0, 7, 0, 0}, {0, 2, 7, 2, 0}}};
-constexpr int kScale = 2;  // pixels per font dot
-
-int text_width(const std::string& s) { return static_cast<int>(s.size()) * 4 * kScale - kScale; }
-
-/// Draws `s` (digits, '-' and '+') with its top-left corner at (x, y).
-void text(Raster& r, int x, int y, const std::string& s, Rgb c) {
-  for (char ch : s) {
-    const int g = ch == '-' ? 10 : ch == '+' ? 11 : ch - '0';
-    if (g >= 0 && g < 12)
-      for (int row = 0; row < 5; ++row)
-        for (int col = 0; col < 3; ++col)
-          if (kGlyphs[static_cast<std::size_t>(g)][static_cast<std::size_t>(row)] & (4 >> col))
-            r.fill(x + col * kScale, y + row * kScale, kScale, kScale, c);
-    x += 4 * kScale;
-  }
-}
 
 void line(Raster& r, int x0, int y0, int x1, int y1, Rgb c) {
   const int n = std::max({std::abs(x1 - x0), std::abs(y1 - y0), 1});
@@ -64,7 +43,7 @@ std::string lengths_png(const std::vector<WarpLength>& warps, double s_h) {
   WEAVE_ASSERT(!warps.empty() && s_h > 0, "a lengths plot needs warps and a positive stitch height");
   const int n = static_cast<int>(warps.size());
   const int px = std::max(4, 900 / n);  // per warp
-  const int left = 60, right = 20, top = 20, gap = 30, bottom = 40;
+  const int left = 60, right = 20, top = 30, gap = 36, bottom = 46;
   const int plot_w = px * n, top_h = 360, low_h = 160;
   Raster r(left + plot_w + right, top + top_h + gap + low_h + bottom);
 
@@ -85,20 +64,20 @@ std::string lengths_png(const std::vector<WarpLength>& warps, double s_h) {
   for (double v = 0; v <= hi + 1e-9; v += step) {
     r.fill(left, Y(v), plot_w, 1, kGrid);
     const std::string s = fmt::format("{:.0f}", v);
-    text(r, left - 6 - text_width(s), Y(v) - 5, s, kAxis);
+    draw_text(r, left - 6 - text_width(s), Y(v) - 5, s, kAxis);
   }
   for (int st = -4; st <= 4; st += 1) {
     r.fill(left, Yd(st), plot_w, 1, st == 0 ? kAxis : std::abs(st) == 1 ? kBand : kGrid);
     if (st % 2 == 0 || std::abs(st) == 1) {
       const std::string s = st > 0 ? fmt::format("+{}", st) : fmt::format("{}", st);
-      text(r, left - 6 - text_width(s), Yd(st) - 5, s, kAxis);
+      draw_text(r, left - 6 - text_width(s), Yd(st) - 5, s, kAxis);
     }
   }
   for (int j = 0; j < n; ++j)
     if ((j + 1) % 10 == 0 || j == 0) {
       const std::string s = fmt::format("{}", j + 1);
       r.fill(X(j), low_top + low_h, 1, 6, kAxis);
-      text(r, X(j) - text_width(s) / 2, low_top + low_h + 10, s, kAxis);
+      draw_text(r, X(j) - text_width(s) / 2, low_top + low_h + 10, s, kAxis);
     }
 
   // The +-1 stitch band, the surface length, the woven length.
@@ -119,6 +98,14 @@ std::string lengths_png(const std::vector<WarpLength>& warps, double s_h) {
     const int y = Yd(diff);
     r.fill(X(j) - dot / 2, std::min(y, Yd(0)), dot, std::abs(y - Yd(0)) + 1, c);
   }
+
+  // Axis labels and units: the warps along the bottom, mm up the top panel, stitch heights up the
+  // lower one, and each panel's title above it.
+  draw_text(r, left + (plot_w - text_width("warp")) / 2, low_top + low_h + 28, "warp", kAxis);
+  draw_text_up(r, 6, top + (top_h + text_width("length (mm)")) / 2, "length (mm)", kAxis);
+  draw_text_up(r, 6, low_top + (low_h + text_width("stitches")) / 2, "stitches", kAxis);
+  draw_text(r, left, top - 16, "length on the surface (line, band +-1 stitch) and woven (dots), mm", kAxis);
+  draw_text(r, left, low_top - 16, fmt::format("woven - surface, in stitch heights of {:g} mm", s_h), kAxis);
 
   // Axes.
   r.fill(left - 1, top, 1, top_h + 1, kAxis);

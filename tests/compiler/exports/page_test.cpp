@@ -275,3 +275,52 @@ TEST_CASE("page: printed, the page is the operator's pick list, equal to the W-c
     CHECK(table[k + 1][1] == inlays[k].second);
   }
 }
+
+TEST_CASE("page: with the prediction, the fabric on the form by strain beside the piece woven flat, and the coverage histogram",
+          "[exports][page][chromium][predict]") {
+  Scratch s;
+  const auto c = run_weave(s, "compile -q --predict " + shell_quote(weave::test::source_path("examples/hemisphere.weave")) + " -o out");
+  INFO(c.err);
+  REQUIRE(c.code == 0);
+  // <piece>.strain.png beside the other outputs: a PNG at least as wide and tall as the grid.
+  const std::string png = slurp(s / "out/dome.strain.png");
+  const auto decoded = weave::test::decode_png(png, true);
+  const auto report = nlohmann::json::parse(slurp(s / "out/dome.report.json"));
+  CHECK(decoded.width >= report.at("warp_threads").get<int>());
+  CHECK(decoded.height >= report.at("weft_rows").get<int>());
+
+  const fs::path html = s / "out/dome.html";
+  const std::string page = slurp(html);
+  // The histogram: each series' shares add up to the whole form.
+  for (const char* series : {"3D-woven", "woven flat"}) {
+    INFO(series);
+    const std::regex bar(std::string("<title>") + series + ": ([0-9.]+) % of the form at");
+    double sum = 0;
+    int bins = 0;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), bar); it != std::sregex_iterator(); ++it, ++bins)
+      sum += std::stod((*it)[1]);
+    CHECK(bins == 6);
+    CHECK(sum == Approx(100).margin(0.5));
+  }
+  std::string verdict = report.at("prediction").at("verdict").get<std::string>();
+  for (std::size_t at; (at = verdict.find('\'')) != std::string::npos;) verdict.replace(at, 1, "&#39;");  // as the page escapes it
+  CHECK_THAT(page, Catch::Contains("<p id=\"prediction-verdict\">" + verdict));
+
+  const auto r = open_with_script(html, R"(
+    var views = window.weavePrediction || [], drawn = [];
+    views.forEach(function (v) {
+      var rect = v.canvas.getBoundingClientRect(), n = 0;
+      for (var i = 1; i < 10; ++i) {
+        var p = v.pixel(rect.left + rect.width * i / 10, rect.top + rect.height / 2);
+        n += Math.abs(p[0] - 0x20) + Math.abs(p[1] - 0x24) + Math.abs(p[2] - 0x2b) > 24 ? 1 : 0;
+      }
+      drawn.push({ id: v.canvas.id, drawn: n });
+    });
+    document.getElementById('test-out').textContent = JSON.stringify(drawn);)",
+                                  s, 2600);
+  const auto j = out_json(r);
+  REQUIRE(j.size() == 2);
+  CHECK(j[0].at("id") == "predicted-view");
+  CHECK(j[1].at("id") == "flat-view");
+  for (const auto& v : j) CHECK(v.at("drawn").get<int>() >= 3);  // the fabric across the middle of each view
+}

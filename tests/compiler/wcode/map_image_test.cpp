@@ -11,7 +11,9 @@
 #include "test_files.hpp"
 #include "weave/diag/atomic_file.hpp"
 #include "weave/wcode/knit_text.hpp"
+#include "weave/wcode/lengths_plot.hpp"
 #include "weave/wcode/map_image.hpp"
+#include "weave/wcode/strain_plot.hpp"
 
 using namespace weave::wcode;
 using namespace weave::diag;
@@ -256,4 +258,56 @@ TEST_CASE("atomic file: a set of outputs is all or nothing", "[atomic]") {
     CHECK_THROWS_AS(out.stage((s.dir / "none" / "c.txt").string(), "c"), weave::diag::UserError);
   }
   CHECK(!fs::exists(s.dir / "none"));
+}
+
+namespace {
+// Pixels darker than mid grey in the rectangle [x0, x1) x [y0, y1): the plots' black text.
+int dark(const Image& im, int x0, int y0, int x1, int y1) {
+  int n = 0;
+  for (int y = std::max(0, y0); y < std::min(im.height, y1); ++y)
+    for (int x = std::max(0, x0); x < std::min(im.width, x1); ++x) {
+      const Rgb c = im.at(x, y);
+      n += c.r + c.g + c.b < 3 * 100;
+    }
+  return n;
+}
+}  // namespace
+
+TEST_CASE("lengths plot: axis labels with their units beside the ticks", "[png]") {
+  std::vector<WarpLength> warps;
+  for (int j = 0; j < 30; ++j) warps.push_back({40.0 + j, 40.0 + j + (j % 3 - 1) * 1.0});
+  const Image im = decode(lengths_png(warps, 1.0));
+  // The layout of lengths_plot.cpp: top 30, panels of 360 and 160 px 36 apart, 46 px below; left margin 60.
+  const int low_top = 30 + 360 + 36, below = low_top + 160;
+  REQUIRE(im.height == below + 46);
+  CHECK(dark(im, 0, 30, 18, 30 + 360) > 40);          // "length (mm)" up the top panel's left edge
+  CHECK(dark(im, 0, low_top, 18, below) > 30);        // "stitches" up the lower panel's
+  CHECK(dark(im, 60, below + 26, im.width, below + 40) > 20);  // "warp" under the warp numbers
+  CHECK(dark(im, 60, 10, im.width, 26) > 100);        // the top panel's title
+  CHECK(dark(im, 60, low_top - 18, im.width, low_top - 4) > 100);  // the lower panel's
+}
+
+TEST_CASE("strain map: picks coloured on the strain scale, row 1 at the bottom, a colour bar and labelled axes", "[png]") {
+  const int rows = 10, warps = 20;
+  std::vector<double> s(static_cast<std::size_t>(rows * warps));
+  for (int r = 1; r <= rows; ++r)
+    for (int w = 1; w <= warps; ++w) s[static_cast<std::size_t>((r - 1) * warps + w - 1)] = r <= 5 ? 0.0 : r == 6 ? 4.0 : 30.0;
+  s[0] = -1;  // row 1, warp 1: no pick there
+  const StrainScale scale;  // top 8 %
+  const Image im = decode(strain_png(rows, warps, s, scale));
+  // The layout of strain_plot.cpp: cells of 8 px (1000 / 20, at most 8) from (56, 30).
+  auto at = [&](int row, int w) { return im.at(56 + (w - 1) * 8 + 4, 30 + (rows - row) * 8 + 4); };
+  CHECK(at(1, 1) == Rgb{215, 215, 215});
+  CHECK(at(1, 2) == Rgb{0x2b, 0x6c, 0xb0});  // 0 %: the scale's low end
+  CHECK(at(3, 17) == Rgb{0x2b, 0x6c, 0xb0});
+  CHECK(at(6, 9) == Rgb{255, 255, 255});     // half the top
+  CHECK(at(8, 20) == Rgb{0xd6, 0x2a, 0x21});  // at and above the top
+  // The colour bar: red at its top, blue at its bottom (160 px: the grid is shorter).
+  const int bx = 56 + 8 * warps + 24 + 8;
+  CHECK(im.at(bx, 30) == Rgb{0xd6, 0x2a, 0x21});
+  CHECK(im.at(bx, 30 + 159) == Rgb{0x2b, 0x6c, 0xb0});
+  // "row" up the left edge, "warp" under the warp numbers, the % labels right of the bar.
+  CHECK(dark(im, 0, 30, 14, 30 + 80) > 15);
+  CHECK(dark(im, 56, 30 + 80 + 24, 56 + 8 * warps, 30 + 80 + 38) > 15);
+  CHECK(dark(im, bx + 14, 30, im.width, 30 + 160) > 40);
 }

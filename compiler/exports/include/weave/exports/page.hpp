@@ -10,6 +10,7 @@
 #include "weave/exports/draft.hpp"
 #include "weave/wcode/knit_map.hpp"
 #include "weave/wcode/map_image.hpp"
+#include "weave/wcode/strain_plot.hpp"
 
 namespace weave::exports {
 
@@ -82,6 +83,29 @@ struct DartCut {
   bool automatic = false;
 };
 
+/// A fabric the shape prediction laid on the form (docs/predict.md), as the page draws it, in mm.
+struct LaidFabric {
+  std::vector<double> positions;   ///< x, y, z per node
+  std::vector<int> quads;          ///< four node ids per cell
+  std::vector<double> strain_pct;  ///< per node: the largest strain of its segments
+  int step = 1;                    ///< the cells of every step-th row drawn (a large piece)
+};
+
+/// What the page shows of the prediction: the piece's fabric and the same piece woven flat, each
+/// laid on the form and coloured by strain, the coverage histogram (the share of the form's
+/// area by its distance to each fabric, as the paper's figure) and the figures side by side.
+struct PredictionView {
+  LaidFabric woven, flat;
+  struct Bin {
+    double from_mm = 0, to_mm = 0;  ///< the last bin's to_mm is infinite
+    double woven_share = 0, flat_share = 0;
+  };
+  std::vector<Bin> coverage;
+  std::vector<std::array<std::string, 3>> figures;  ///< what, the piece's, woven flat
+  std::string verdict;
+  wcode::StrainScale scale;
+};
+
 /// What the page shows. Empty pictures and lengths are said to be missing on the page
 /// (lengths then default to releases x s_h per warp).
 struct PageInput {
@@ -100,6 +124,7 @@ struct PageInput {
   std::optional<std::array<double, 3>> chosen_normal;
   std::string chosen_source;
   std::vector<DartCut> darts;
+  std::optional<PredictionView> prediction;  ///< when the compile ran the prediction
 };
 
 /// The HTML page: UTF-8, no external resource (a Content-Security-Policy forbids any),

@@ -29,7 +29,7 @@ struct CompileOptions {
 /// What was made for one piece.
 struct PieceOutput {
   std::string piece;
-  std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html, [.predicted.ply] (in that order)
+  std::vector<std::string> files;  ///< .wcode, .knit, .report.json, .png, [.lengths.png], .wif, .jacquard.png, .html, [.predicted.ply, .strain.png] (in that order)
   std::vector<std::string> contents;  ///< the bytes of each of `files`, same order: what was (write = false: would be) written
   wcode::KnitMap knit_map;        ///< K, N rows x M columns: what .knit holds
   wcode::WeavingMap weaving_map;  ///< W, N + 1 rows x M + 1 warps: what the W-code weaves

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "weave/compiler/stitch_output.hpp"
+#include "weave/exports/page.hpp"
 #include "weave/geom/mesh.hpp"
 #include "weave/lang/recipe.hpp"
 #include "weave/predict/predict.hpp"
@@ -27,6 +28,8 @@ struct PiecePrediction {
   predict::Fabric fabric;
   predict::Prediction prediction;
   predict::Prediction flat;  ///< the same piece woven flat (predict::flat_woven)
+  predict::Fabric flat_fabric;  ///< its fabric (empty without the flat control)
+  double warn_strain_pct = 0;   ///< the options' threshold (the strain colours' top is twice it)
   std::string ply;           ///< `<piece>.predicted.ply`
   double ms = 0;             ///< the prediction's wall time (the flat control excluded)
   nlohmann::ordered_json json;  ///< the report's `prediction` (docs/predict.md)
@@ -38,5 +41,16 @@ struct PiecePrediction {
 PiecePrediction predict_program(const wcode::Program& program, const std::string& file, const geom::Mesh& target,
                                 const std::vector<predict::NodeSample>& samples, bool flat_control,
                                 const predict::PredictOptions& options = {});
+
+/// `<piece>.strain.png`: the knitting-map grid of `pp`'s fabric, each pick (node) coloured by its
+/// strain (Prediction::node_strain) on a scale whose top is twice the warning threshold.
+std::string strain_map_png(const PiecePrediction& pp);
+
+/// What the page shows of `pp` (with its flat control) laid on `target`: both fabrics, each
+/// thinned to at most `max_cells` cells (the cells of every step-th row) with their nodes' strain,
+/// the coverage histogram (the share of the target's area, a third of each face's area to each of
+/// its vertices, by the vertex's distance to each fabric: bins 0-0.5, 0.5-1, 1-2, 2-3, 3-5, > 5 mm),
+/// the figures side by side and the verdict. O(target vertices x log cells + cells).
+exports::PredictionView page_prediction(const PiecePrediction& pp, const geom::Mesh& target, int max_cells);
 
 }  // namespace weave::pipeline

@@ -55,12 +55,28 @@
     }
     var c = [(lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2];
     var tanV = Math.tan(camera.fov * Math.PI / 360) * 0.96, tanH = tanV * camera.aspect;
+    // The distance for the aim c, then the aim moved to the middle of the model's extent as the
+    // perspective view shows it (nearer points look larger), a few times: it settles quickly.
     var d = 1e-3;
-    for (i = 0; i < n; ++i) {
-      x = pts[3 * i] * right.x + pts[3 * i + 1] * right.y + pts[3 * i + 2] * right.z - c[0];
-      y = pts[3 * i] * u.x + pts[3 * i + 1] * u.y + pts[3 * i + 2] * u.z - c[1];
-      z = pts[3 * i] * dir.x + pts[3 * i + 1] * dir.y + pts[3 * i + 2] * dir.z - c[2];
-      d = Math.max(d, z + Math.abs(x) / tanH, z + Math.abs(y) / tanV);
+    for (var round = 0; round < 4; ++round) {
+      d = 1e-3;
+      var ax = [Infinity, -Infinity], ay = [Infinity, -Infinity];
+      for (i = 0; i < n; ++i) {
+        x = pts[3 * i] * right.x + pts[3 * i + 1] * right.y + pts[3 * i + 2] * right.z - c[0];
+        y = pts[3 * i] * u.x + pts[3 * i + 1] * u.y + pts[3 * i + 2] * u.z - c[1];
+        z = pts[3 * i] * dir.x + pts[3 * i + 1] * dir.y + pts[3 * i + 2] * dir.z - c[2];
+        d = Math.max(d, z + Math.abs(x) / tanH, z + Math.abs(y) / tanV);
+      }
+      if (round === 3) break;  // the distance for the last aim
+      for (i = 0; i < n; ++i) {
+        x = pts[3 * i] * right.x + pts[3 * i + 1] * right.y + pts[3 * i + 2] * right.z - c[0];
+        y = pts[3 * i] * u.x + pts[3 * i + 1] * u.y + pts[3 * i + 2] * u.z - c[1];
+        z = d - (pts[3 * i] * dir.x + pts[3 * i + 1] * dir.y + pts[3 * i + 2] * dir.z - c[2]);
+        ax = [Math.min(ax[0], x / z), Math.max(ax[1], x / z)];
+        ay = [Math.min(ay[0], y / z), Math.max(ay[1], y / z)];
+      }
+      c[0] += (ax[0] + ax[1]) / 2 * d;
+      c[1] += (ay[0] + ay[1]) / 2 * d;
     }
     var target = right.clone().multiplyScalar(c[0]).add(u.clone().multiplyScalar(c[1])).add(dir.clone().multiplyScalar(c[2]));
     camera.up.copy(u);

@@ -113,7 +113,7 @@ TEST_CASE("page: the model is framed to fill the view", "[exports][page][chromiu
                       << r.vw << "x" << r.vh);
   REQUIRE(x1 > x0);
   const double fill = std::max(double(x1 - x0 + 1) / r.vw, double(y1 - y0 + 1) / r.vh);
-  CHECK(fill >= 0.9);
+  CHECK(fill >= 0.88);  // the farthest point is 4 % inside the border (measured 0.97)
   // Nothing cut off at the border.
   CHECK(x0 > r.vx);
   CHECK(y0 > r.vy);

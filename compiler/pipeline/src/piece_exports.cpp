@@ -10,8 +10,10 @@ namespace weave::pipeline {
 
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              std::optional<compiler::KnittedMesh> mesh, const nlohmann::ordered_json& report,
-                             const std::string& report_path, const MadePictures& made) {
+                             const std::string& report_path, const MadePictures& made,
+                             std::optional<exports::PredictionView> prediction) {
   exports::PageInput in;
+  in.prediction = std::move(prediction);
   // The page's mesh and the draft with its pictures are independent: one core each.
   tbb::parallel_invoke(
       [&] {
@@ -21,6 +23,9 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
           in.mesh.faces.reserve(mesh->faces.size());
           for (auto& f : mesh->faces) in.mesh.faces.push_back({std::move(f.v), f.row + 1});
           in.mesh.warp_lines.reserve(mesh->warps.size());
+          in.mesh.vertex_warp.assign(mesh->vertices.size(), 0);
+          for (const auto& w : mesh->warps)
+            for (int v : w.v) in.mesh.vertex_warp[static_cast<std::size_t>(v)] = w.warp;
           for (auto& w : mesh->warps) in.mesh.warp_lines.push_back({w.warp, std::move(w.v)});
           in.mesh.on_surface = true;
           in.mesh = exports::thin_for_page(std::move(in.mesh));

@@ -26,11 +26,12 @@ add_executable(weave
   cmd_export.cpp
   cmd_fmt.cpp
   cmd_predict.cpp
+  cmd_lsp.cpp
   unified_diff.cpp
   json_summary.cpp
 )
 target_include_directories(weave PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::predict weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::predict weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator weave::lsp CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 set_target_properties(weave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 weave_warnings(weave)
 

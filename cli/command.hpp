@@ -95,5 +95,6 @@ void register_mcu_emulator(Registry& r);
 void register_export(Registry& r);
 void register_fmt(Registry& r);
 void register_predict(Registry& r);
+void register_lsp(Registry& r);
 
 }  // namespace weave::cli

@@ -239,6 +239,7 @@ int run_main(int argc, char** argv) {
   cli::register_export(registry);
   cli::register_fmt(registry);
   cli::register_predict(registry);
+  cli::register_lsp(registry);
   if (const int code = generate_docs(app, argc, argv); code >= 0) return code;
 
   // The top level has only flags (--help, --version), so its first other word names the subcommand.

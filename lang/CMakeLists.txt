@@ -11,6 +11,7 @@ set(WEAVE_LANG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze_definitions.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze_builtins.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/analyze_pieces.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/vocabulary.cpp
 )
 # Exported so that tests/lang can build a sanitized copy of the front end.
 set(WEAVE_LANG_SOURCES ${WEAVE_LANG_SOURCES} CACHE INTERNAL "sources of weave::lang")
@@ -22,3 +23,4 @@ weave_public_headers(weave_lang ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(weave_lang PRIVATE WEAVE_STDLIB_DIR="${WEAVE_STDLIB_DIR}")
 target_link_libraries(weave_lang PUBLIC weave::recipe weave::diag fmt::fmt PRIVATE taocpp::pegtl)
 weave_warnings(weave_lang)
+add_subdirectory(lsp)

@@ -110,7 +110,7 @@ void Analyzer::evaluate_material(const std::string& name) {
   m.base = d->base;
   m.where = loc(*u, d->name_pos);
   m.from_stdlib = u->stdlib;
-  static const std::vector<std::string> keys{"description", "diameter", "color", "stiff", "tolerates_uturn", "resistance", "uses"};
+  const std::vector<std::string>& keys = material_keys();
   each_assignment(*u, *d, keys, [&](const ast::Statement& st) {
     const Value& v = st.value;
     if (st.key == "description") m.description = string_value(*u, v, "a description");
@@ -158,9 +158,7 @@ void Analyzer::evaluate_machine(const std::string& name) {
   m.name = name;
   m.base = d->base;
   m.where = loc(*u, d->name_pos);
-  static const std::vector<std::string> keys{
-      "description", "warps", "reed_pitch", "stitch_height_min", "stitch_height_max", "max_rows", "time_init", "time_lift",
-      "time_release_per_mm", "time_shuttle", "time_beat", "time_end", "time_inlay"};
+  const std::vector<std::string>& keys = machine_keys();
   std::map<std::string, Pos> where;
   each_assignment(*u, *d, keys, [&](const ast::Statement& st) {
     const Value& v = st.value;

@@ -29,9 +29,8 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
     error(from, d.name_pos, "empty import: give a standard module (`\"materials\"`) or a file (`\"parts/common.weave\"`)");
     return;
   }
-  const bool is_file = what.find('/') != std::string::npos || (what.size() > 6 && what.ends_with(".weave"));
-  if (!is_file) {
-    display = (fs::path(stdlib) / (what + ".weave")).string();
+  if (is_standard_module(what)) {
+    display = import_file(from.src->path(), what, stdlib);
     is_stdlib = true;
     if (const diag::InputProblem problem = diag::input_problem(display); problem) {
       std::vector<std::string> modules;
@@ -49,8 +48,7 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
       return;
     }
   } else {
-    fs::path base = fs::path(from.src->path()).parent_path();
-    display = (base / what).lexically_normal().string();
+    display = import_file(from.src->path(), what, stdlib);
     is_stdlib = from.stdlib;
     if (const diag::InputProblem problem = diag::input_problem(display); problem.missing) {
       error(from, d.name_pos, fmt::format("cannot find `{}` (looked for {}): imports are relative to the importing file",

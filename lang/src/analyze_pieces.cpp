@@ -39,7 +39,7 @@ void Analyzer::piece(const Unit& u, const ast::Decl& d) {
   p.where = loc(u, d.name_pos);
   p.machine = recipe.selected_machine;
   std::map<std::string, const ast::Statement*> set;
-  static const std::vector<std::string> keys{"surface", "knitmap", "source", "stitch", "darts", "warp", "weft", "machine"};
+  const std::vector<std::string>& keys = piece_keys();
   // A misspelt key would also read as a missing one: then say only the first.
   const bool misspelt = each_assignment(u, d, keys, [&](const ast::Statement& st) {
     if (st.kind == ast::Statement::Kind::assign) set[st.key] = &st;

@@ -14,6 +14,7 @@
 #include "diag_names.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/lang/parse.hpp"
+#include "weave/lang/vocabulary.hpp"
 #include "weave/diag/suggest.hpp"
 
 namespace weave::lang {

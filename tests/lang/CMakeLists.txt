@@ -22,3 +22,4 @@ target_link_options(test_lang_sanitized PRIVATE -fsanitize=address,undefined)
 weave_warnings(test_lang_sanitized)
 catch_discover_tests(test_lang_sanitized TEST_PREFIX "asan+ubsan: " DISCOVERY_MODE PRE_TEST
                      PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
+add_subdirectory(lsp)

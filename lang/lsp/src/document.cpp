@@ -179,6 +179,10 @@ json lsp_diagnostics(const Document& doc) {
   std::size_t more = 0;
   auto add = [&](const std::vector<diag::Diagnostic>& items, const char* source) {
     for (const diag::Diagnostic& d : items) {
+      if (out.size() >= kMaxPublished && (d.severity != diag::Severity::note || more)) {
+        more += d.severity != diag::Severity::note;
+        continue;
+      }
       const bool here = d.where.file == doc.path;
       const Range range = here ? range_at(doc, lines, d.where.line, d.where.column) : Range{};
       json related = {{"location", {{"uri", path_to_uri(d.where.file)},
@@ -189,10 +193,7 @@ json lsp_diagnostics(const Document& doc) {
         out.back()["relatedInformation"].push_back(related);
         continue;
       }
-      if (out.size() >= kMaxPublished) {
-        ++more;
-        continue;
-      }
+      if (out.size() >= kMaxPublished) continue;  // a note on its own past the limit
       json j = {{"range", to_json(range)}, {"severity", severity_code(d.severity)}, {"source", source},
                 {"message", d.message}, {"relatedInformation", json::array()}};
       if (!here) {

@@ -198,8 +198,11 @@ json hover(const Document& doc, const Library& lib, Position at) {
     if (auto it = doc.recipe->materials.find(w); it != doc.recipe->materials.end()) return markdown(material_text(it->second), lines, *t);
     if (auto it = doc.recipe->machines.find(w); it != doc.recipe->machines.end()) return markdown(machine_text(it->second), lines, *t);
   }
+  // `boundary` is a keyword (`to boundary`) and a source (`boundary(...)`): a call is the function.
+  const bool called = i + 1 < tokens.size() && word_of(doc, tokens[i + 1]) == "(";
+  const Keyword* k = find_keyword(w);
+  if (k && !called) return markdown(fmt::format("**{}** (keyword)\n\n{}", k->word, k->doc), lines, *t);
   if (const Decl* f = lib.function(w)) return markdown(function_text(*f), lines, *t);
-  if (const Keyword* k = find_keyword(w)) return markdown(fmt::format("**{}** (keyword)\n\n{}", k->word, k->doc), lines, *t);
   return nullptr;
 }
 

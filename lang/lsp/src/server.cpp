@@ -130,6 +130,9 @@ void Server::handle(const json& message, const std::vector<json>& cancelled, std
     }
     return;
   }
+  // A request sees the documents as the notifications before it left them: their diagnostics go first.
+  for (auto& [uri, doc] : docs_)
+    if (doc->dirty && initialized_ && !shutdown_) publish(*doc, out);
   auto reply = [&](json result) { out.push_back({{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}}); };
   if (std::find(cancelled.begin(), cancelled.end(), id) != cancelled.end())
     return out.push_back(error_response(id, request_cancelled, "cancelled"));

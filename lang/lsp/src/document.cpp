@@ -158,6 +158,15 @@ std::vector<Token> lex(std::string_view text) {
 
 void analyse(Document& doc, const Library& lib) {
   doc.front.clear();
+  doc.dirty = false;
+  if (doc.text.size() > kMaxAnalysedBytes) {
+    doc.front = {diag::Diagnostic::at(
+        diag::Severity::warning, diag::Location{doc.path, 1, 0},
+        fmt::format("this document is {:.1f} MiB: the language server analyses recipes up to {} MiB as you type; run "
+                    "`weave compile` for its diagnostics",
+                    static_cast<double>(doc.text.size()) / (1 << 20), kMaxAnalysedBytes >> 20))};
+    return;
+  }
   try {
     lang::Recipe r = lang::analyze_text(doc.path, doc.text, lib.load);
     doc.front = r.warnings.items();
@@ -169,7 +178,6 @@ void analyse(Document& doc, const Library& lib) {
     doc.front = {diag::Diagnostic::at(diag::Severity::error, diag::Location{doc.path, 1, 0},
                                       std::string("internal error (a bug in weave, please report it): ") + e.what())};
   }
-  doc.dirty = false;
 }
 
 json lsp_diagnostics(const Document& doc) {

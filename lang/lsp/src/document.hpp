@@ -17,6 +17,11 @@ namespace weave::lsp {
 /// At most this many diagnostics are published for a document (then one saying how many more).
 inline constexpr std::size_t kMaxPublished = 100;
 
+/// Documents longer than this are not analysed as you type (the front end takes seconds on
+/// megabytes of errors, and the server must stay responsive); they get one diagnostic saying so.
+/// Real recipes are a few kilobytes.
+inline constexpr std::size_t kMaxAnalysedBytes = 1u << 20;
+
 /// What the standard library offers, read once: the prelude's built-in surfaces and sources
 /// (their declared parameters), the module names, and a recipe of the prelude alone (its
 /// materials and machines) for documents that never analysed cleanly.

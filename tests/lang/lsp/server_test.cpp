@@ -179,6 +179,17 @@ TEST_CASE("lsp server: hover explains keywords, materials, machines, surfaces an
   CHECK(hover(0, 5).empty());  // a comment
 }
 
+TEST_CASE("lsp server: at most 100 diagnostics are published, then how many more", "[lsp]") {
+  Client c;
+  const std::string uri = "file:///tmp/weave-lsp-test/many.weave";
+  std::string text = "import \"materials\"\n";
+  for (int i = 0; i < 300; ++i) text += "piece p" + std::to_string(i) + " {\n  surface = hemisphre(radius = 1 cm)\n}\n";
+  open(c, uri, text);
+  const json d = c.last_diagnostics(uri)["diagnostics"];
+  REQUIRE(d.size() == 101);
+  CHECK_THAT(d[100]["message"].get<std::string>(), Catch::EndsWith("more diagnostics not shown"));
+}
+
 TEST_CASE("lsp server: hover on a quantity gives its millimetres", "[lsp]") {
   Client c;
   const std::string uri = "file:///tmp/weave-lsp-test/q.weave";

@@ -153,8 +153,9 @@ TEST_CASE("lsp session: a 10 MB document and one of binary junk are analysed, bo
     if (f.value("method", "") == "textDocument/publishDiagnostics") {
       ++published;
       const auto& d = f["params"]["diagnostics"];
-      CHECK(!d.empty());
+      REQUIRE(!d.empty());
       CHECK(d.size() <= 101);
+      if (f["params"]["uri"] == big_uri) CHECK_THAT(d[0]["message"].get<std::string>(), Catch::Contains("analyses recipes up to 1 MiB"));
     }
   CHECK(published == 2);
 }

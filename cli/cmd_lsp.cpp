@@ -33,7 +33,8 @@ void register_lsp(Registry& r) {
                         "editor to start: diagnostics, quick fixes, hover, completion, definition, references, "
                         "symbols and formatting",
                         [o] { return run_lsp(*o); });
-  app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (default: the installed one)");
+  app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (default: the installed one)")
+      ->type_name("DIR");
   app->add_flag("--compile-on-save,!--no-compile-on-save", o->compile_on_save,
                 "on save, compile the recipe in the background and show its geometry warnings (default: on)");
   app->footer(

@@ -222,7 +222,7 @@ TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
 TEST_CASE("cli: an unknown subcommand is named, with the list of commands, exit 2", "[cli]") {
   Scratch s;
   // Every subcommand, in the order weave registers them.
-  const std::string commands = "knit2wcode, check, compile, run, repl, mcu-emulator, export, fmt, predict";
+  const std::string commands = "knit2wcode, check, compile, run, repl, mcu-emulator, export, fmt, predict, lsp";
   const std::string want = "weave: unknown command `bogus`; commands: " + commands + " (see weave --help)\n";
   Run r = run_weave(s, "bogus");
   CHECK(r.code == 2);

@@ -6,6 +6,7 @@ set(WEAVE_FUZZ_TEST_SECONDS 2 CACHE STRING "Seconds of mutations each fuzz targe
 
 set(fuzz_libs_recipe weave::lang)
 set(fuzz_libs_format weave::lang)
+set(fuzz_libs_lsp weave::lsp)
 set(fuzz_libs_knit weave::wcode)
 set(fuzz_libs_wcode weave::wcode)
 set(fuzz_libs_profile weave::hal)

@@ -20,3 +20,8 @@ add_executable(weave_bench_field field.cpp)
 target_link_libraries(weave_bench_field PRIVATE weave::pipeline weave::lang weave::geom fmt::fmt)
 target_compile_definitions(weave_bench_field PRIVATE WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 weave_warnings(weave_bench_field)
+# `weave lsp`: diagnostics latency after an edit, p50 and p95 over 100 edits (issue 24).
+add_executable(weave_bench_lsp lsp.cpp)
+target_link_libraries(weave_bench_lsp PRIVATE fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(weave_bench_lsp PRIVATE WEAVE_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+weave_warnings(weave_bench_lsp)

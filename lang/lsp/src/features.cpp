@@ -171,17 +171,29 @@ json item(std::string label, int kind, std::string detail, std::string insert = 
   return j;
 }
 
+// The text around a position: its lines, its tokens and the token under it (nullptr when none).
+struct Cursor {
+  Cursor(const Document& doc, Position at) : lines(doc.text), tokens(lex(doc.text)), token(token_at(tokens, lines.offset_of(at))) {}
+  Cursor(const Cursor&) = delete;
+  Cursor& operator=(const Cursor&) = delete;
+  std::size_t index() const { return static_cast<std::size_t>(token - tokens.data()); }
+  const Lines lines;
+  const std::vector<Token> tokens;
+  const Token* const token;
+};
+
 // LSP CompletionItemKind values.
 enum : int { k_function = 3, k_field = 5, k_variable = 6, k_class = 7, k_module = 9, k_unit = 11, k_value = 12, k_keyword = 14, k_constant = 21 };
 
 }  // namespace
 
 json hover(const Document& doc, const Library& lib, Position at) {
-  const Lines lines(doc.text);
-  const std::vector<Token> tokens = lex(doc.text);
-  const Token* t = token_at(tokens, lines.offset_of(at));
+  const Cursor cur(doc, at);
+  const Lines& lines = cur.lines;
+  const std::vector<Token>& tokens = cur.tokens;
+  const Token* t = cur.token;
   if (!t) return nullptr;
-  const std::size_t i = static_cast<std::size_t>(t - tokens.data());
+  const std::size_t i = cur.index();
   const auto same_line = [&](const Token& a, const Token& b) {
     return doc.text.find('\n', a.end) >= b.begin;
   };
@@ -294,12 +306,10 @@ json completion(const Document& doc, const Library& lib, Position at) {
 }
 
 json definition(const Document& doc, const Library& lib, Position at) {
-  const Lines lines(doc.text);
-  const std::vector<Token> tokens = lex(doc.text);
-  const Token* t = token_at(tokens, lines.offset_of(at));
+  const Cursor cur(doc, at);
+  const Token* t = cur.token;
   if (!t) return nullptr;
-  const std::size_t i = static_cast<std::size_t>(t - tokens.data());
-  if (t->kind == Token::Kind::string && i > 0 && word_of(doc, tokens[i - 1]) == "import") {
+  if (t->kind == Token::Kind::string && cur.index() > 0 && word_of(doc, cur.tokens[cur.index() - 1]) == "import") {
     std::string what(word_of(doc, *t).substr(1));
     if (!what.empty() && what.back() == '"') what.pop_back();
     return location({lang::import_file(doc.path, what, lib.stdlib), 1, 1});
@@ -310,9 +320,9 @@ json definition(const Document& doc, const Library& lib, Position at) {
 }
 
 json references(const Document& doc, const Library& lib, Position at, bool include_declaration) {
-  const Lines lines(doc.text);
-  const std::vector<Token> tokens = lex(doc.text);
-  const Token* t = token_at(tokens, lines.offset_of(at));
+  const Cursor cur(doc, at);
+  const Lines& lines = cur.lines;
+  const Token* t = cur.token;
   json out = json::array();
   if (!t || t->kind != Token::Kind::ident) return out;
   const std::string name(word_of(doc, *t));
@@ -322,7 +332,7 @@ json references(const Document& doc, const Library& lib, Position at, bool inclu
   const bool decl_here = (*decl)["uri"] == uri;
   const Position decl_at = position_from((*decl)["range"]["start"]);
   if (include_declaration && !decl_here) out.push_back(*decl);
-  for (const Token& k : tokens) {
+  for (const Token& k : cur.tokens) {
     if (k.kind != Token::Kind::ident || word_of(doc, k) != name) continue;
     const Range r{lines.position_of(k.begin), lines.position_of(k.end)};
     if (!include_declaration && decl_here && r.start == decl_at) continue;

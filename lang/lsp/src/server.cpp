@@ -33,6 +33,12 @@ const std::string& string_at(const json& j, const char* key) {
   return v.get_ref<const std::string&>();
 }
 
+// A line or column of the compile's summary: a small non-negative integer, else 0.
+int int_value(const json& j, const char* key) {
+  const json v = j.value(key, json());
+  return v.is_number_unsigned() && v.get<std::uint64_t>() < (1u << 30) ? static_cast<int>(v.get<std::uint64_t>()) : 0;
+}
+
 }  // namespace
 
 struct Server::Method {
@@ -198,7 +204,7 @@ json Server::did_open(const json& params) {
   doc->uri = string_at(td, "uri");
   doc->path = uri_to_path(doc->uri);
   doc->text = string_at(td, "text");
-  doc->version = td.value("version", 0LL);
+  if (td.contains("version") && td["version"].is_number_integer()) doc->version = td["version"].get<long long>();
   docs_[doc->uri] = std::move(doc);
   return nullptr;
 }
@@ -264,7 +270,7 @@ std::vector<json> Server::on_compile_output() {
         const std::string sev = d.value("severity", "");
         diag::Diagnostic diag = diag::Diagnostic::at(
             sev == "error" ? diag::Severity::error : sev == "warning" ? diag::Severity::warning : diag::Severity::note,
-            diag::Location{doc.path, d.value("line", 0), d.value("column", 0)}, d.value("message", ""));
+            diag::Location{doc.path, int_value(d, "line"), int_value(d, "column")}, d.value("message", ""));
         const bool known = std::any_of(doc.front.begin(), doc.front.end(), [&](const diag::Diagnostic& f) {
           return f.message == diag.message && f.where.line == diag.where.line;
         });

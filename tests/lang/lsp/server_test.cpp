@@ -68,6 +68,13 @@ std::set<std::string> labels(const json& reply) {
 
 const std::string kRecipe = weave::test::data_path("lsp/mistake.weave");
 
+// Opens tests/data/lsp/mistake.weave; returns its URI.
+std::string open_mistake(Client& c) {
+  const std::string uri = uri_of(kRecipe);
+  open(c, uri, weave::test::slurp(kRecipe));
+  return uri;
+}
+
 }  // namespace
 
 TEST_CASE("lsp server: requests before initialize and after shutdown are refused, exit says whether shutdown came", "[lsp]") {
@@ -94,8 +101,7 @@ TEST_CASE("lsp server: requests before initialize and after shutdown are refused
 
 TEST_CASE("lsp server: the capabilities advertise exactly the methods it answers", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   const std::map<std::string, std::string> provider{{"hoverProvider", "textDocument/hover"},
                                                     {"completionProvider", "textDocument/completion"},
                                                     {"definitionProvider", "textDocument/definition"},
@@ -143,8 +149,7 @@ TEST_CASE("lsp server: diagnostics carry the front end's message, range, notes a
 
 TEST_CASE("lsp server: an incremental change is analysed and published once per batch", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   REQUIRE(c.last_diagnostics(uri)["diagnostics"].size() == 1);
   const std::size_t before = c.notes.size();
   auto change = [&](int version, int ch, const std::string& text) {
@@ -164,8 +169,7 @@ TEST_CASE("lsp server: an incremental change is analysed and published once per 
 
 TEST_CASE("lsp server: hover explains keywords, materials, machines, surfaces and quantities", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   auto hover = [&](int line, int ch) {
     const json r = c.request("textDocument/hover", at(uri, line, ch));
     return r["result"].is_null() ? std::string() : r["result"]["contents"]["value"].get<std::string>();
@@ -224,8 +228,7 @@ TEST_CASE("lsp server: completion offers what fits where the cursor is", "[lsp]"
 
 TEST_CASE("lsp server: definition and references follow materials, parents and imports", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   const json parent = c.request("textDocument/definition", at(uri, 4, 17))["result"];
   CHECK_THAT(parent["uri"].get<std::string>(), Catch::EndsWith("stdlib/materials.weave"));
   CHECK(parent["range"]["start"]["line"] == 4);  // `material cotton {`: line 5 of stdlib/materials.weave
@@ -242,8 +245,7 @@ TEST_CASE("lsp server: definition and references follow materials, parents and i
 
 TEST_CASE("lsp server: document symbols list machines, materials and pieces with their blocks", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   const json syms = c.request("textDocument/documentSymbol", {{"textDocument", {{"uri", uri}}}})["result"];
   REQUIRE(syms.size() == 3);
   CHECK(syms[0]["name"] == "prototype");
@@ -255,8 +257,7 @@ TEST_CASE("lsp server: document symbols list machines, materials and pieces with
 
 TEST_CASE("lsp server: formatting is weave fmt's, and nothing for a file that does not parse", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   const json edits = c.request("textDocument/formatting", {{"textDocument", {{"uri", uri}}}})["result"];
   REQUIRE(edits.size() == 1);
   CHECK_THAT(edits[0]["newText"].get<std::string>(), Catch::Contains("  weft = red\n"));
@@ -266,8 +267,7 @@ TEST_CASE("lsp server: formatting is weave fmt's, and nothing for a file that do
 
 TEST_CASE("lsp server: params of the wrong type are invalid params, never a crash", "[lsp]") {
   Client c;
-  const std::string uri = uri_of(kRecipe);
-  open(c, uri, weave::test::slurp(kRecipe));
+  const std::string uri = open_mistake(c);
   CHECK(c.request("textDocument/hover", {{"textDocument", {{"uri", 7}}}})["error"]["code"] == weave::lsp::invalid_params);
   CHECK(c.request("textDocument/hover", {{"textDocument", {{"uri", uri}}}, {"position", {{"line", "x"}, {"character", 0}}}})["error"]["code"] ==
         weave::lsp::invalid_params);

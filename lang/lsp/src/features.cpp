@@ -396,11 +396,13 @@ json code_actions(const Document& doc, Range range) {
     const std::string replacement = d["data"]["replacement"];
     const Lines lines(doc.text);
     const std::string old = doc.text.substr(lines.offset_of(r.start), lines.offset_of(r.end) - lines.offset_of(r.start));
-    out.push_back({{"title", fmt::format("Replace `{}` with `{}`", old, replacement)},
+    // A misspelt string (an import's module) keeps its quotes.
+    const std::string text = old.size() >= 2 && old.front() == '"' && old.back() == '"' ? "\"" + replacement + "\"" : replacement;
+    out.push_back({{"title", fmt::format("Replace `{}` with `{}`", old, text)},
                    {"kind", "quickfix"},
                    {"isPreferred", true},
                    {"diagnostics", json::array({d})},
-                   {"edit", {{"changes", {{doc.uri, json::array({{{"range", d["range"]}, {"newText", replacement}}})}}}}}});
+                   {"edit", {{"changes", {{doc.uri, json::array({{{"range", d["range"]}, {"newText", text}}})}}}}}});
   }
   return out;
 }

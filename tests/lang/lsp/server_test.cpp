@@ -147,6 +147,19 @@ TEST_CASE("lsp server: diagnostics carry the front end's message, range, notes a
   CHECK(actions[0]["edit"]["changes"][uri][0]["range"] == (*fix)["range"]);
 }
 
+TEST_CASE("lsp server: the quick fix of a misspelt module keeps its quotes", "[lsp]") {
+  Client c;
+  const std::string uri = "file:///tmp/weave-lsp-test/imp.weave";
+  open(c, uri, "import \"materils\"\n");
+  json params = at(uri, 0, 0);
+  params["range"] = {{"start", {{"line", 0}, {"character", 0}}}, {"end", {{"line", 0}, {"character", 0}}}};
+  const json actions = c.request("textDocument/codeAction", params)["result"];
+  REQUIRE(actions.size() == 1);
+  const json edit = actions[0]["edit"]["changes"][uri][0];
+  CHECK(edit["newText"] == "\"materials\"");
+  CHECK(edit["range"] == json{{"start", {{"line", 0}, {"character", 7}}}, {"end", {{"line", 0}, {"character", 17}}}});
+}
+
 TEST_CASE("lsp server: an incremental change is analysed and published once per batch", "[lsp]") {
   Client c;
   const std::string uri = open_mistake(c);

@@ -19,7 +19,7 @@ std::string framed(const std::string& body) { return "Content-Length: " + std::t
 
 }  // namespace
 
-TEST_CASE("transport: frames arrive whole whatever the pieces they are read in", "[lsp]") {
+TEST_CASE("lsp transport: frames arrive whole whatever the pieces they are read in", "[lsp]") {
   const std::string bytes = framed(R"({"a":1})") + framed(R"({"b":"\u00e9"})");
   FrameReader r;
   std::vector<Frame> got;
@@ -33,7 +33,7 @@ TEST_CASE("transport: frames arrive whole whatever the pieces they are read in",
   CHECK(r.buffered() == 0);
 }
 
-TEST_CASE("transport: a bad header is refused and the next frame still read", "[lsp]") {
+TEST_CASE("lsp transport: a bad header is refused and the next frame still read", "[lsp]") {
   FrameReader r;
   r.feed("Content-Length: abc\r\n\r\n" + framed("{}") + "Content-Type: x\r\n\r\n" + framed("[1]") + "junk line\r\n\r\n" +
          "content-length: 2\r\n\r\n{}");
@@ -49,7 +49,7 @@ TEST_CASE("transport: a bad header is refused and the next frame still read", "[
   CHECK(r.buffered() == 0);
 }
 
-TEST_CASE("transport: a body that is not JSON is a parse error", "[lsp]") {
+TEST_CASE("lsp transport: a body that is not JSON is a parse error", "[lsp]") {
   FrameReader r;
   r.feed(framed("{\"a\": ") + framed("\xFF\xFE") + framed("{}"));
   const auto got = drain(r);
@@ -59,7 +59,7 @@ TEST_CASE("transport: a body that is not JSON is a parse error", "[lsp]") {
   CHECK(got[2].error == 0);
 }
 
-TEST_CASE("transport: an oversized Content-Length is refused and its body skipped unstored", "[lsp]") {
+TEST_CASE("lsp transport: an oversized Content-Length is refused and its body skipped unstored", "[lsp]") {
   FrameReader r;
   const std::size_t huge = weave::lsp::kMaxFrameBytes + 10;
   r.feed("Content-Length: " + std::to_string(huge) + "\r\n\r\n");
@@ -82,7 +82,7 @@ TEST_CASE("transport: an oversized Content-Length is refused and its body skippe
   CHECK(got[0].error == weave::lsp::parse_error);
 }
 
-TEST_CASE("transport: a header block without its end is bounded", "[lsp]") {
+TEST_CASE("lsp transport: a header block without its end is bounded", "[lsp]") {
   FrameReader r;
   r.feed(std::string(weave::lsp::kMaxHeaderBytes + 1, 'h'));
   const auto got = drain(r);
@@ -91,7 +91,7 @@ TEST_CASE("transport: a header block without its end is bounded", "[lsp]") {
   CHECK(r.buffered() == 0);
 }
 
-TEST_CASE("transport: frame() writes a length in bytes and replaces invalid UTF-8", "[lsp]") {
+TEST_CASE("lsp transport: frame() writes a length in bytes and replaces invalid UTF-8", "[lsp]") {
   const std::string f = weave::lsp::frame(json{{"s", std::string("\xC3\xA9\xFF")}});
   FrameReader r;
   r.feed(f);

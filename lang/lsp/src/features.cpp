@@ -262,8 +262,9 @@ json completion(const Document& doc, const Library& lib, Position at) {
   while (word_begin > 0 && (std::isalnum(static_cast<unsigned char>(line[word_begin - 1])) || line[word_begin - 1] == '_')) --word_begin;
   std::string before(line.substr(0, word_begin));
   while (!before.empty() && (before.back() == ' ' || before.back() == '\t')) before.pop_back();
-  const bool typed_number = std::regex_search(before, std::regex("(^|[^\\w.])-?\\d+(\\.\\d+)?([eE][+-]?\\d+)?$")) &&
-                            word_begin < line.size() + 1 && word_begin > before.size();
+  // A number, a space, then the cursor (or a word begun): a unit comes next.
+  const bool typed_number = word_begin > before.size() &&
+                            std::regex_search(before, std::regex("(^|[^\\w.])-?\\d+(\\.\\d+)?([eE][+-]?\\d+)?$"));
   if (typed_number) {
     for (const auto& u : lang::units())
       items.push_back(item(std::string(u.name), k_unit, fmt::format("{}: 1 {} = {} {}", u.quantity, u.name, diag::tidy(u.factor), u.base)));

@@ -96,5 +96,6 @@ void register_export(Registry& r);
 void register_fmt(Registry& r);
 void register_predict(Registry& r);
 void register_watch(Registry& r);
+void register_lsp(Registry& r);
 
 }  // namespace weave::cli

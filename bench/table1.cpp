@@ -27,6 +27,7 @@
 #include "weave/wcode/make_program.hpp"
 #include "weave/wcode/wcode_writer.hpp"
 #include "weave/wcode/weaving_map.hpp"
+#include "machine.hpp"
 
 namespace fs = std::filesystem;
 using namespace weave;
@@ -61,6 +62,7 @@ const std::vector<Row> kRows = {
 };
 
 std::string g_root;  // repository root
+constexpr double kGoal = 50;  // issue 23: every row at least 50x the paper in CLI wall time
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path);
@@ -409,6 +411,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const bench::Machine machine = bench::this_machine();
+  const double load_before = bench::load_now();
   const fs::path tmp = fs::temp_directory_path() / fmt::format("weave_bench_{}", getpid());
   fs::create_directories(tmp);
 
@@ -442,7 +446,11 @@ int main(int argc, char** argv) {
   }
   // Alternating rounds: every row once per round, so that a burst of load on the shared machine
   // spreads over all rows instead of spoiling one.
+  // The reference workload runs once per round too, so that it sees the same load as the rows.
+  std::vector<double> reference;
+  double checksum = 0;
   for (int k = 0; k < rounds; ++k) {
+    reference.push_back(bench::reference_seconds(&checksum));
     for (std::size_t i = 0; i < rows.size(); ++i)
       run_once(runs[i], jobs[i], weave_exe, before_exe, g_root + "/examples/table1/" + rows[i]->recipe + ".weave",
                tmp / rows[i]->recipe);
@@ -450,13 +458,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "weave_bench: round %d of %d done\n", k + 1, rounds);
   }
 
+  const double ref = median(reference);
+  const double load_after = bench::load_now();
   std::string md =
-      "| Row | weft x warp (ours) | paper | off | paper Knit Map + W-Code (s) | CLI wall (s) | speed-up (CLI) | "
+      "| Row | weft x warp (ours) | paper | off | paper Knit Map + W-Code (s) | CLI wall (s) | CLI / reference | speed-up (CLI) | "
       "in process (s) | speed-up (in process) | peak MB (CLI) |" +
       std::string(before_exe.empty() ? "" : " CLI before (s) | before / after |") +
-      " warps >= 20 mm within one stitch | worst warp (stitches) | per pass, in process (ms) |\n|---|---|---|---|---|---|---|---|---|---|" +
+      " warps >= 20 mm within one stitch | worst warp (stitches) | per pass, in process (ms) |\n|---|---|---|---|---|---|---|---|---|---|---|" +
       std::string(before_exe.empty() ? "" : "---|---|") + "---|---|---|\n";
-  int rows_run = 0, rows_20x = 0;
+  int rows_run = 0, rows_met = 0;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = *rows[i];
     const Runs& R = runs[i];
@@ -471,10 +481,10 @@ int main(int argc, char** argv) {
                                 std::abs(m.warp - r.paper_warp) / double(r.paper_warp)) * 100;
     const double cli = R.cli.empty() ? 0 : Runs::med(R.cli);
     ++rows_run;
-    if (cli > 0 && paper / cli >= 20) ++rows_20x;
-    md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.2f} | {} | {} | {:.3f} | {:.1f}x | {} |", r.name, m.weft,
+    if (cli > 0 && paper / cli >= kGoal) ++rows_met;
+    md += fmt::format("| {} | {} x {} | {} x {} | {:.1f} % | {:.2f} | {} | {} | {} | {:.3f} | {:.1f}x | {} |", r.name, m.weft,
                       m.warp, r.paper_weft, r.paper_warp, off, paper, cli > 0 ? fmt::format("{:.3f}", cli) : "-",
-                      cli > 0 ? fmt::format("{:.1f}x", paper / cli) : "-", R.in_s(), paper / R.in_s(),
+                      cli > 0 ? fmt::format("{:.2f}", cli / ref) : "-", cli > 0 ? fmt::format("{:.1f}x", paper / cli) : "-", R.in_s(), paper / R.in_s(),
                       R.cli.empty() ? "-" : fmt::format("{:.0f}", Runs::peak(R.cli) / 1024.0));
     if (!before_exe.empty()) {
       const double b = Runs::med(R.before);
@@ -490,9 +500,10 @@ int main(int argc, char** argv) {
       const Measure& m = big_runs.in.front();
       big_line = fmt::format(
           "Vest-Front refined to {} (6 x 6 per triangle, `vest_front_71.weave` pointed at it): {} x {} threads; "
-          "CLI wall {}, peak {} (goal < 1.5 s, < 500 MB){}; in process {:.3f} s, peak {:.0f} MB; per pass, in process "
+          "CLI wall {} ({} references), peak {} (goal < 0.5 s, < 300 MB){}; in process {:.3f} s, peak {:.0f} MB; per pass, in process "
           "(ms): {}\n",
           made, m.weft, m.warp, big_runs.cli.empty() ? "-" : fmt::format("{:.3f} s", Runs::med(big_runs.cli)),
+          big_runs.cli.empty() ? "-" : fmt::format("{:.2f}", Runs::med(big_runs.cli) / ref),
           big_runs.cli.empty() ? "-" : fmt::format("{:.0f} MB", Runs::peak(big_runs.cli) / 1024.0),
           big_runs.before.empty() ? "" : fmt::format(" (before: {:.3f} s, {:.0f} MB)", Runs::med(big_runs.before),
                                                      Runs::peak(big_runs.before) / 1024.0),
@@ -504,18 +515,21 @@ int main(int argc, char** argv) {
     std::fputs(big_line.c_str(), stdout);
   }
   fs::remove_all(tmp);
-  const std::string verdict = fmt::format("Goal >= 20x faster than the paper per row in CLI wall time: met on {} of {} rows.\n",
-                                          rows_20x, rows_run);
+  const std::string verdict = fmt::format("Goal >= {:.0f}x faster than the paper per row in CLI wall time (at load < 1.5): met on {} of {} rows.\n",
+                                          kGoal, rows_met, rows_run);
+  const std::string machine_text = fmt::format(
+      "Machine: {}. Reference workload (bench/machine.hpp: Dijkstra over a fixed 512 x 512 grid, one core, no weave "
+      "code; median of one run per round): {:.1f} ms. \"CLI / reference\" is the CLI wall divided by it, comparable "
+      "across machines and loads.\n",
+      bench::machine_line(machine, load_before, load_after), ref * 1000);
+  std::fputs(machine_text.c_str(), stdout);
   std::fputs(verdict.c_str(), stdout);
   if (!out_path.empty()) {
     std::ofstream o(out_path);
-    double load[3] = {0, 0, 0};
-    if (getloadavg(load, 3) < 0) load[0] = -1;
     const std::time_t now = std::time(nullptr);
     char when[64];
     std::strftime(when, sizeof when, "%Y-%m-%d %H:%M UTC", std::gmtime(&now));
-    o << "# Benchmark results\n\n" << when << ", load average " << fmt::format("{:.1f}", load[0])
-      << " at the end. Made by `make bench` (= `scripts/bench build`"
+    o << "# Benchmark results\n\n" << when << ". " << machine_text << "\nMade by `make bench` (= `scripts/bench build`"
       << (before_exe.empty() ? "" : ", with `--before " + before_exe + "`") << "). Medians of " << rounds
       << " alternating rounds (each round runs every row once: in a fresh child process, then `weave compile RECIPE -o "
          "TMP --no-predict` as a user runs it). CLI wall = fork to exit of `weave compile`, every output written; peak MB = that "

@@ -1,6 +1,7 @@
 // Automatic darts: from every interior extremum of the field to the boundary on its side, until none is left.
 #include "weave/geom/auto_darts.hpp"
 
+#include <numeric>
 #include <string>
 
 #include <fmt/core.h>
@@ -50,6 +51,9 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, GeodesicField& field, const Surface
                       ext.size(), max_dart_rounds, detail::at(ext.front().position))));
     int cuts = 0;
     darted = true;
+    // Each vertex's vertex before this round's darts, for the field's re-solve.
+    std::vector<int> original(static_cast<std::size_t>(m.vertices()));
+    std::iota(original.begin(), original.end(), 0);
     for (const auto& e : ext) {
       // Shared with cut_dart below and, for the first dart, with the field: one build per cut.
       const auto shared = detail::shared_topology(m);
@@ -71,14 +75,17 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, GeodesicField& field, const Surface
       DartRecord record = dart_record(m, path, true);
       record.from = e.position;
       cut.push_back(record);
-      apply_dart(m, &src.side, path);
+      const std::vector<int> copied = apply_dart(m, &src.side, path);
+      for (std::size_t v = original.size(); v < copied.size(); ++v)
+        original.push_back(original[static_cast<std::size_t>(copied[v])]);
       ++cuts;
       notes.push_back(Diagnostic::at(Severity::note, where,
           fmt::format("darts = auto: cut a dart from the interior {} at {} ({:.1f} mm) to the boundary at {}",
                       e.maximum ? "maximum" : "minimum", detail::at(e.position), e.distance_mm, detail::at(m.vertex(path.back())))));
     }
-    // The cut surface is re-solved in full; when the last field needed h/4, that decision stands.
-    field = GeodesicField(m, src.source, src.side, field.refined());
+    // The field is re-solved only where the cuts change it; when the last field needed h/4, that
+    // decision stands.
+    field = GeodesicField(m, src.source, src.side, std::move(field), original);
     field.finish();
   }
   return darted;

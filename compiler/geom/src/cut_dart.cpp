@@ -88,12 +88,13 @@ DartRecord dart_record(const Mesh& m, const std::vector<int>& path, bool automat
   return {m.vertex(path.front()), m.vertex(path.back()), len, automatic};
 }
 
-void apply_dart(Mesh& m, std::vector<int>* side, const std::vector<int>& path) {
+std::vector<int> apply_dart(Mesh& m, std::vector<int>* side, const std::vector<int>& path) {
   DartCut cut = cut_dart(m, path);
   if (side)
     for (std::size_t v = side->size(); v < cut.original.size(); ++v)
       side->push_back((*side)[static_cast<std::size_t>(cut.original[v])]);
   m = std::move(cut.mesh);
+  return std::move(cut.original);
 }
 
 }  // namespace weave::geom

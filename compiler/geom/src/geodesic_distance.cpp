@@ -122,14 +122,18 @@ double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
 // still crosses, until a vertex falls inside the cone. Returns the vertex and its position.
 // With `label` (a signed field marched one side at a time), a vertex on the other side of the
 // source is never taken: a geodesic does not cross its source, and each side's march then reads
-// only its own side's distances.
+// only its own side's distances. With `stop`, the edge where the walk left the mesh (a boundary
+// edge) is written there.
 std::pair<int, Vector2d> unfold(const Mesh& m, const detail::Csr& vertex_faces, int f, const Corner& c,
-                                const std::vector<signed char>* label, int side_c) {
+                                const std::vector<signed char>* label, int side_c, std::array<int, 2>* stop = nullptr) {
   Vector2d A = c.a, B = c.b;
   int ia = c.va, ib = c.vb, face = f;
   for (int depth = 0; depth < 16; ++depth) {
     int g = detail::face_across(m, vertex_faces, face, ia, ib);
-    if (g < 0) return {-1, Vector2d::Zero()};
+    if (g < 0) {
+      if (stop) *stop = {ia, ib};
+      return {-1, Vector2d::Zero()};
+    }
     int vd = -1;
     for (int i = 0; i < 3; ++i)
       if (m.F(g, i) != ia && m.F(g, i) != ib) vd = m.F(g, i);
@@ -252,30 +256,134 @@ std::vector<signed char> split_labels(const Mesh& m, const std::vector<int>& sou
 // `label` (split_labels; every seed at distance 0) the two sides are marched apart, one core each.
 // `frames` are the face frames of the base mesh that m is `shift` times subdivided from; null: m's
 // own, computed where they are needed (a single level: a table would be read about once per face).
+// A level re-solved after a cut (GeodesicField's dart round): the level's values before the cut
+// on this level's vertex ids (a copy takes its original's value) and the vertices whose faces
+// changed (the cut's vertices and their neighbours). The march then settles only the vertices whose
+// values can change; `resolved` receives how many it settled anew.
+struct Prior {
+  const Eigen::VectorXd& before;
+  const std::vector<char>& changed;
+  int* resolved = nullptr;
+};
+
+// Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once (no
+// stale entries), and the settle order is the same as a heap of (distance, vertex) pairs. `pos`
+// (#V, -1 outside the heap) is shared by the heaps of the two sides (disjoint vertex sets).
+class FrontHeap {
+ public:
+  FrontHeap(const Eigen::VectorXd& D, std::vector<int>& pos) : D_(D), pos_(pos) { heap_.reserve(1024); }
+  bool empty() const { return heap_.empty(); }
+  int top() const { return heap_.front(); }
+  bool contains(int v) const { return pos_[static_cast<std::size_t>(v)] >= 0; }
+  void push_or_decrease(int v) {
+    if (pos_[static_cast<std::size_t>(v)] < 0) {
+      heap_.push_back(v);
+      sift_up(heap_.size() - 1);
+    } else {
+      sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]));
+    }
+  }
+  int pop() {
+    const int v = heap_.front();
+    pos_[static_cast<std::size_t>(v)] = -1;
+    const int last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) {
+      heap_.front() = last;
+      sift_down(0);
+    }
+    return v;
+  }
+
+ private:
+  bool less(int a, int b) const { return D_[a] < D_[b] || (D_[a] == D_[b] && a < b); }
+  void place(std::size_t i, int v) { heap_[i] = v, pos_[static_cast<std::size_t>(v)] = static_cast<int>(i); }
+  void sift_up(std::size_t i) {
+    const int v = heap_[i];
+    while (i > 0) {
+      const std::size_t p = (i - 1) / 2;
+      if (!less(v, heap_[p])) break;
+      place(i, heap_[p]);
+      i = p;
+    }
+    place(i, v);
+  }
+  void sift_down(std::size_t i) {
+    const int v = heap_[i];
+    const std::size_t n = heap_.size();
+    for (;;) {
+      std::size_t c = 2 * i + 1;
+      if (c >= n) break;
+      if (c + 1 < n && less(heap_[c + 1], heap_[c])) ++c;
+      if (!less(heap_[c], v)) break;
+      place(i, heap_[c]);
+      i = c;
+    }
+    place(i, v);
+  }
+  const Eigen::VectorXd& D_;
+  std::vector<int>& pos_;
+  std::vector<int> heap_;
+};
+
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames* frames, int shift);
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior = nullptr);
 
 Eigen::VectorXd solve(const Level& level, const detail::Csr& vertex_faces, bool point, int rings, const FaceFrames* frames,
-                      int shift) {
+                      int shift, const Prior* prior = nullptr) {
   std::vector<std::pair<int, double>> seeds;
   if (point) seeds = point_seeds(*level.mesh, vertex_faces, level.sources[0], rings);
   else for (int v : level.sources) seeds.emplace_back(v, 0.0);
-  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift);
+  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, prior);
+}
+
+}  // namespace
+
+namespace {
+
+// Each vertex of the subdivision of a cut mesh (adjacency t, nv vertices; `orig`: each vertex's
+// vertex before the cut) -> its vertex in the subdivision of the mesh before the cut (adjacency
+// `before`, nv_before vertices): a midpoint is that of the edge between its edge's originals.
+std::vector<int> subdivision_origin(const detail::Topology& t, int nv, const std::vector<int>& orig,
+                                    const detail::Topology& before, int nv_before) {
+  std::vector<int> out(orig.begin(), orig.end());
+  out.resize(static_cast<std::size_t>(nv) + t.edges.size());
+  for (std::size_t e = 0; e < t.edges.size(); ++e) {
+    const int eb = before.find_edge(orig[static_cast<std::size_t>(t.edges[e][0])], orig[static_cast<std::size_t>(t.edges[e][1])]);
+    WEAVE_ASSERT(eb >= 0, "a cut mesh's edges are edges of the mesh before the cut");
+    out[static_cast<std::size_t>(nv) + e] = nv_before + eb;
+  }
+  return out;
+}
+
+// The vertices whose faces a cut changed on one level: the vertices that share their original with
+// another (the cut's two lips) and every vertex of their faces.
+std::vector<char> cut_neighbourhood(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<int>& orig, int nv_before) {
+  std::vector<int> copies(static_cast<std::size_t>(nv_before), 0);
+  for (int o : orig) ++copies[static_cast<std::size_t>(o)];
+  std::vector<char> changed(static_cast<std::size_t>(m.vertices()), 0);
+  for (int v = 0; v < m.vertices(); ++v)
+    if (copies[static_cast<std::size_t>(orig[static_cast<std::size_t>(v)])] > 1)
+      for (int f : vertex_faces[static_cast<std::size_t>(v)])
+        for (int i = 0; i < 3; ++i) changed[static_cast<std::size_t>(m.F(f, i))] = 1;
+  return changed;
 }
 
 }  // namespace
 
 struct GeodesicField::State {
-  int nv = 0;
+  int nv = 0, nv_half = 0, nv_quarter = 0;  // the levels' vertex counts
   bool point = false;
+  bool keep = false;  // the levels stay for a re-solve after a cut
   std::vector<int> sources, side;
   bool complete = false, refine = false;
-  Eigen::VectorXd coarse, half, quarter, values;
+  Eigen::VectorXd coarse, half, quarter, values;  // the levels' unsigned values (empty: not solved)
   Level fine;
   std::optional<detail::Topology> tf;          // h/2's adjacency, derived when h/4 is solved
   const Mesh* base = nullptr;                  // the coarse mesh (the caller's) and its adjacency,
   std::shared_ptr<const detail::Topology> tb;  // for deriving tf
   FaceFrames frames;  // of the coarse mesh, for every level
+  std::array<int, 3> resolved{-1, -1, -1};
 
   // The field from unsigned level solves: 0 on the sources, >= 0, negated on side < 0.
   void set_values(Eigen::VectorXd D) {
@@ -285,15 +393,62 @@ struct GeodesicField::State {
       for (int v = 0; v < nv; ++v) D[v] *= side[static_cast<std::size_t>(v)] < 0 ? -1.0 : 1.0;
     values = std::move(D);
   }
+  // Complete: what only the pending level needed goes, unless a re-solve after a cut will read it.
+  void done() {
+    complete = true;
+    fine = {};
+    frames = {};
+    if (keep) return;
+    tf.reset();
+    tb.reset();
+    quarter.resize(0);
+  }
+  // After h and h/2: the Richardson correction |D_{h/2} - D_h| estimates fast marching's own
+  // error. Where it is large (steep, strongly curved surfaces such as the triple peak), go one
+  // level finer. First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h
+  // term. While h/4 is pending this is the estimate that finds the interior extrema.
+  void decide(const Mesh& m, bool may_refine) {
+    const double skip = 2 * detail::mean_edge_length(m);
+    double corr = 0;
+    int n = 0;
+    for (int v = 0; v < nv; ++v)
+      if (half[v] > skip) corr += std::abs(half[v] - coarse[v]) / half[v], ++n;
+    corr = n ? corr / n : 0;
+    refine = corr > refine_above && may_refine;
+    set_values(2.0 * half.head(nv) - coarse);
+    if (!refine) done();
+  }
+  // One level of the field on a cut mesh: only the region the cut changes is re-solved when the
+  // level was solved before the cut (`old`, on `nv_old` vertices; `orig` maps the level's vertices
+  // to those before the cut), else the level is solved in full.
+  Eigen::VectorXd level_after_cut(int k, const Level& level, const detail::Csr& rows, int rings, const Eigen::VectorXd& old,
+                                  const std::vector<int>& orig, int nv_old) {
+    if (orig.empty() || old.size() != nv_old) return solve(level, rows, point, rings, &frames, k);
+    Eigen::VectorXd before(static_cast<Eigen::Index>(orig.size()));
+    for (std::size_t v = 0; v < orig.size(); ++v) before[static_cast<Eigen::Index>(v)] = old[orig[v]];
+    const std::vector<char> changed = cut_neighbourhood(*level.mesh, rows, orig, nv_old);
+    const Prior prior{before, changed, &resolved[static_cast<std::size_t>(k)]};
+    return solve(level, rows, point, rings, &frames, k, &prior);
+  }
 };
 
-GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool refine_known)
+GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool keep_levels)
+    : GeodesicField(m, sources, side, nullptr, {}, keep_levels) {}
+
+GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side,
+                             GeodesicField&& before, const std::vector<int>& original)
+    : GeodesicField(m, sources, side, before.s_.get(), original, true) {}
+
+GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, State* old,
+                             const std::vector<int>& original, bool keep_levels)
     : s_(std::make_unique<State>()) {
   WEAVE_ASSERT(!sources.empty(), "the field needs a source");
   WEAVE_ASSERT(side.empty() || side.size() == static_cast<std::size_t>(m.vertices()), "one side per vertex");
+  WEAVE_ASSERT(!old || original.size() == static_cast<std::size_t>(m.vertices()), "each vertex's vertex before the cut");
   State& st = *s_;
   st.nv = m.vertices();
   st.point = sources.size() == 1;
+  st.keep = keep_levels;
   st.sources = sources;
   st.side = side;
   Level base;
@@ -304,14 +459,25 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   const detail::Topology& tm = *shared;
   st.base = &m;
   st.tb = shared;
+  st.nv_half = st.nv + static_cast<int>(tm.edges.size());
+  // After a cut, each level's vertices before the cut (empty: the level is solved in full).
+  const std::vector<int> none;
+  const std::vector<int>& orig0 = old ? original : none;
   if (4L * m.faces() > richardson_face_limit) {
-    st.set_values(solve(base, tm.vertex_faces, st.point, 2, nullptr, 0));
-    st.complete = true;
+    st.coarse = st.level_after_cut(0, base, tm.vertex_faces, 2, old ? old->coarse : Eigen::VectorXd(), orig0, old ? old->nv : 0);
+    st.set_values(st.coarse);
+    st.done();
+    if (!st.keep) st.coarse.resize(0);
     return;
   }
   st.frames = face_frames(m);
   const bool may_refine = 16L * m.faces() <= richardson_face_limit;
-  if (refine_known && may_refine) {
+  const std::vector<int> orig1 = old && old->tb ? subdivision_origin(tm, st.nv, original, *old->tb, old->nv) : none;
+  auto half_level = [&] {
+    return st.level_after_cut(1, st.fine, detail::vertex_face_rows_of_subdivision(m, tm), 4, old ? old->half : Eigen::VectorXd(),
+                              orig1, old ? old->nv_half : 0);
+  };
+  if (old && old->refine && may_refine) {
     // A dart round on a surface whose field needed h/4: the slit does not change how steep the
     // surface is, so its decision stands and the h level (used only to make it) is not solved.
     // h/2 and h/4 (each marched one side per core when the source splits the surface) run at once.
@@ -319,11 +485,15 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     st.refine = true;
     // h/2 marches on its faces per vertex while its full adjacency (which the next subdivision
     // needs) is derived; h/4, the last level, needs only its faces per vertex.
-    tbb::parallel_invoke([&] { st.half = solve(st.fine, detail::vertex_face_rows_of_subdivision(m, tm), st.point, 4, &st.frames, 1); },
+    tbb::parallel_invoke([&] { st.half = half_level(); },
                          [&] {
                            st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
+                           st.nv_quarter = st.nv_half + static_cast<int>(st.tf->edges.size());
                            const Level finer = subdivide(st.fine, *st.tf);
-                           st.quarter = solve(finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), st.point, 8, &st.frames, 2);
+                           const std::vector<int> orig2 =
+                               old->tf && !orig1.empty() ? subdivision_origin(*st.tf, st.nv_half, orig1, *old->tf, old->nv_half) : none;
+                           st.quarter = st.level_after_cut(2, finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), 8,
+                                                           old->quarter, orig2, old->nv_quarter);
                          });
     finish();
     return;
@@ -331,30 +501,14 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   // The h solve and the subdivision (mesh and adjacency, as costly as a solve) are independent:
   // one core each. h/2 then needs both.
   tbb::task_group coarse_group;
-  coarse_group.run([&] { st.coarse = solve(base, tm.vertex_faces, st.point, 2, &st.frames, 0); });
+  coarse_group.run([&] {
+    st.coarse = st.level_after_cut(0, base, tm.vertex_faces, 2, old ? old->coarse : Eigen::VectorXd(), orig0, old ? old->nv : 0);
+  });
   st.fine = subdivide(base, tm);
   // h/2 marches on its faces per vertex; its full adjacency is derived only if h/4 follows.
-  st.half = solve(st.fine, detail::vertex_face_rows_of_subdivision(m, tm), st.point, 4, &st.frames, 1);
+  st.half = half_level();
   coarse_group.wait();
-  // The Richardson correction |D_{h/2} - D_h| estimates fast marching's own error. Where it is
-  // large (steep, strongly curved surfaces such as the triple peak), go one level finer.
-  const double skip = 2 * detail::mean_edge_length(m);
-  double corr = 0;
-  int n = 0;
-  for (int v = 0; v < st.nv; ++v)
-    if (st.half[v] > skip) corr += std::abs(st.half[v] - st.coarse[v]) / st.half[v], ++n;
-  corr = n ? corr / n : 0;
-  st.refine = corr > refine_above && may_refine;
-  // First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h term. While
-  // h/4 is pending this is the estimate that finds the interior extrema.
-  st.set_values(2.0 * st.half.head(st.nv) - st.coarse);
-  if (!st.refine) {
-    st.complete = true;
-    st.fine = {};
-    st.tf.reset();
-    st.tb.reset();
-    st.frames = {};
-  }
+  st.decide(m, may_refine);
 }
 
 GeodesicField::~GeodesicField() = default;
@@ -364,22 +518,19 @@ GeodesicField& GeodesicField::operator=(GeodesicField&&) noexcept = default;
 bool GeodesicField::complete() const { return s_->complete; }
 bool GeodesicField::refined() const { return s_->refine; }
 const Eigen::VectorXd& GeodesicField::values() const { return s_->values; }
+const std::array<int, 3>& GeodesicField::resolved() const { return s_->resolved; }
 
 void GeodesicField::finish() {
   State& st = *s_;
   if (st.complete) return;
   if (st.quarter.size() <= st.nv) {
     st.tf.emplace(detail::Topology::of_subdivision(*st.base, *st.tb, *st.fine.mesh));
+    st.nv_quarter = st.nv_half + static_cast<int>(st.tf->edges.size());
     const Level finer = subdivide(st.fine, *st.tf);
     st.quarter = solve(finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), st.point, 8, &st.frames, 2);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));
-  st.complete = true;
-  st.fine = {};
-  st.tf.reset();
-  st.tb.reset();
-  st.frames = {};
-  st.quarter.resize(0);
+  st.done();
 }
 
 Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources) {
@@ -399,7 +550,7 @@ namespace {
 
 template <bool kTable>
 Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vector<std::pair<int, double>>& seeds,
-                           const std::vector<signed char>* label, const FaceFrames* frames, int shift) {
+                           const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
   WEAVE_ASSERT(shift >= 0 && shift <= 8 && (kTable ? (static_cast<long>(frames->size()) << (2 * shift)) == nf : shift == 0),
@@ -441,6 +592,9 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   };
   const int chunks = std::clamp(nf / 4096, 1, 64);
   std::vector<std::vector<Virtual>> found(static_cast<std::size_t>(chunks));
+  // A re-solve after a cut: a corner whose unfolding now leaves the mesh across an edge between two
+  // changed vertices (the cut's lips) unfolded across the cut before: its vertex changed too.
+  std::vector<std::vector<int>> stopped(static_cast<std::size_t>(prior ? chunks : 0));
   std::vector<unsigned char> unf(static_cast<std::size_t>(nf), 0);
   tbb::parallel_for(0, chunks, [&](int ch) {
     const int f0 = static_cast<int>(static_cast<long>(nf) * ch / chunks), f1 = static_cast<int>(static_cast<long>(nf) * (ch + 1) / chunks);
@@ -452,8 +606,14 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
         if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] >= 0) continue;
         const int vc = tri(f, i);
         if (zero_seed[static_cast<std::size_t>(vc)]) continue;
-        auto [vd, p] = unfold(m, vf, f, corner_at(f, i), label, side_of(vc));
-        if (vd < 0) continue;
+        std::array<int, 2> stop{-1, -1};
+        auto [vd, p] = unfold(m, vf, f, corner_at(f, i), label, side_of(vc), prior ? &stop : nullptr);
+        if (vd < 0) {
+          if (prior && stop[0] >= 0 && prior->changed[static_cast<std::size_t>(stop[0])] &&
+              prior->changed[static_cast<std::size_t>(stop[1])])
+            stopped[static_cast<std::size_t>(ch)].push_back(vc);
+          continue;
+        }
         found[static_cast<std::size_t>(ch)].push_back({3 * f + i, vd, p.norm(), p});
         unf[static_cast<std::size_t>(f)] |= static_cast<unsigned char>(1 << i);
       }
@@ -503,16 +663,17 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   else fill_rows(0, nv);
   Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
-  // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex.
-  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds) {
+  // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;
+  // `is_alive(v)`: v is settled.
+  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive) {
     decltype(auto) fr = frame(f);
-    const bool ka = alive[static_cast<std::size_t>(va)], kb = alive[static_cast<std::size_t>(vb)];
+    const bool ka = is_alive(va), kb = is_alive(vb);
     const double da = D[va], db = D[vb];
     double best = inf;
     if (ka) best = std::min(best, da + sc * fr.e[static_cast<std::size_t>((i + 2) % 3)]);
     if (kb) best = std::min(best, db + sc * fr.e[static_cast<std::size_t>((i + 1) % 3)]);
     const Virtual* vp = unfolds ? &virtual_of(3 * f + i) : nullptr;
-    if (vp && alive[static_cast<std::size_t>(vp->v)]) {
+    if (vp && is_alive(vp->v)) {
       const Virtual& vt = *vp;
       const Corner c = corner_at(f, i);
       const double dd = D[vt.v];
@@ -529,72 +690,41 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   // mesh (part = 0). Each side writes only its own vertices' D, alive and pos, and reads only its
   // own and the seeds' (split_labels, unfold): the two sides run at once without sharing a write.
   std::vector<int> pos(static_cast<std::size_t>(nv), -1);
+  auto alive_now = [&](int v) { return alive[static_cast<std::size_t>(v)] != 0; };
+  // The corners that settling v relaxes, on side `part` (0: all): relax(vertex, face, corner, next
+  // two vertices, unfolds) for the corners of v's faces at their two other vertices, and the
+  // corners that unfold to v.
+  auto around = [&](int v, int part, auto&& relax) {
+    const int k1 = vf.start[static_cast<std::size_t>(v) + 1];
+    for (int k = vf.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
+      const Ring& r = ring[static_cast<std::size_t>(k)];
+      const auto fj = static_cast<unsigned>(r.fj);
+      const int f = static_cast<int>(fj & 0x0FFFFFFFu), j = static_cast<int>((fj >> 28) & 3u);
+      // The corner at u1 has next corners u2, v; the one at u2 has v, u1.
+      if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, (j + 1) % 3, r.u2, v, (fj >> 30) & 1u);
+      if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, (j + 2) % 3, v, r.u1, (fj >> 31) & 1u);
+    }
+    for (int cid : dependents[static_cast<std::size_t>(v)]) {
+      const int f = cid / 3, i = cid % 3;
+      if (part == 0 || side_of(tri(f, i)) == part) relax(tri(f, i), f, i, tri(f, (i + 1) % 3), tri(f, (i + 2) % 3), true);
+    }
+  };
   auto run = [&](int part) {
-    // Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once
-    // (no stale entries), and the settle order is the same as a heap of (distance, vertex) pairs.
-    std::vector<int> heap;
-    heap.reserve(1024);
-    auto less = [&](int a, int b) { return D[a] < D[b] || (D[a] == D[b] && a < b); };
-    auto place = [&](std::size_t i, int v) { heap[i] = v, pos[static_cast<std::size_t>(v)] = static_cast<int>(i); };
-    auto sift_up = [&](std::size_t i) {
-      const int v = heap[i];
-      while (i > 0) {
-        const std::size_t p = (i - 1) / 2;
-        if (!less(v, heap[p])) break;
-        place(i, heap[p]);
-        i = p;
-      }
-      place(i, v);
-    };
-    auto sift_down = [&](std::size_t i) {
-      const int v = heap[i];
-      const std::size_t n = heap.size();
-      for (;;) {
-        std::size_t c = 2 * i + 1;
-        if (c >= n) break;
-        if (c + 1 < n && less(heap[c + 1], heap[c])) ++c;
-        if (!less(heap[c], v)) break;
-        place(i, heap[c]);
-        i = c;
-      }
-      place(i, v);
-    };
-    auto push_or_decrease = [&](int v) {
-      if (pos[static_cast<std::size_t>(v)] < 0) {
-        heap.push_back(v);
-        sift_up(heap.size() - 1);
-      } else {
-        sift_up(static_cast<std::size_t>(pos[static_cast<std::size_t>(v)]));
-      }
-    };
+    FrontHeap heap(D, pos);
     auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) {
       if (alive[static_cast<std::size_t>(vc)]) return;
-      double d = corner_update(f, i, va, vb, unfolds);
+      double d = corner_update(f, i, va, vb, unfolds, alive_now);
       if (d < D[vc]) {
         D[vc] = d;
-        push_or_decrease(vc);
+        heap.push_or_decrease(vc);
       }
     };
-    auto relax_around = [&](int v) {
-      const int k1 = vf.start[static_cast<std::size_t>(v) + 1];
-      for (int k = vf.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
-        const Ring& r = ring[static_cast<std::size_t>(k)];
-        const auto fj = static_cast<unsigned>(r.fj);
-        const int f = static_cast<int>(fj & 0x0FFFFFFFu), j = static_cast<int>((fj >> 28) & 3u);
-        // The corner at u1 has next corners u2, v; the one at u2 has v, u1.
-        if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, (j + 1) % 3, r.u2, v, (fj >> 30) & 1u);
-        if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, (j + 2) % 3, v, r.u1, (fj >> 31) & 1u);
-      }
-      for (int cid : dependents[static_cast<std::size_t>(v)]) {
-        const int f = cid / 3, i = cid % 3;
-        if (part == 0 || side_of(tri(f, i)) == part) relax(tri(f, i), f, i, tri(f, (i + 1) % 3), tri(f, (i + 2) % 3), true);
-      }
-    };
+    auto relax_around = [&](int v) { around(v, part, relax); };
     if (part == 0) {
       for (auto [s, d0] : seeds)
         if (d0 < D[s]) {
           D[s] = d0;
-          push_or_decrease(s);
+          heap.push_or_decrease(s);
         }
     } else {
       // The seeds, all at distance 0, settle before any other vertex; settling them all at once
@@ -602,22 +732,135 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       for (auto [s, d0] : seeds) relax_around(s);
     }
     while (!heap.empty()) {
-      const int v = heap.front();
-      pos[static_cast<std::size_t>(v)] = -1;
-      const int last = heap.back();
-      heap.pop_back();
-      if (!heap.empty()) {
-        heap.front() = last;
-        sift_down(0);
-      }
+      const int v = heap.pop();
       alive[static_cast<std::size_t>(v)] = 1;
       // The next vertex to settle is known now (unless v's updates overtake it): fetch its face
       // records while v's are processed (the march waits on memory more than it computes).
-      if (!heap.empty()) __builtin_prefetch(ring.data() + vf.start[static_cast<std::size_t>(heap.front())]);
+      if (!heap.empty()) __builtin_prefetch(ring.data() + vf.start[static_cast<std::size_t>(heap.top())]);
       relax_around(v);
     }
   };
-  if (label) {
+
+  // A re-solve after a cut (`prior`): a vertex that did not change keeps its value from before the
+  // cut and is never settled; the changed ones start open. A frozen vertex next to an open one joins
+  // the front at its old value and, when its turn comes, is checked: if the updates the full march
+  // gives it (its corners relaxed as their vertices settled, replayed in settle order) still make
+  // its old value, it stays and relaxes its open neighbours, else it opens with the new value; an
+  // update that gives a frozen vertex less than its old value opens it too. The front stops where
+  // the new values stop changing the old ones: each vertex it did not reach has the value the full
+  // march gives it, since every value it reads is one the full march reads.
+  enum : unsigned char { frozen, open, settled, confirmed };
+  std::vector<unsigned char> state;
+  std::vector<double> seed_at;  // a seed's starting distance, inf elsewhere
+  int resolved[2] = {0, 0};
+  auto run_local = [&](int part) {
+    FrontHeap heap(D, pos);
+    const bool split = part != 0;
+    // The settle key (D, id); a split march's zero seeds settle at once, before every other vertex.
+    auto id_of = [&](int x) { return split && zero_seed[static_cast<std::size_t>(x)] ? -1 : x; };
+    double now_d = split ? 0.0 : -inf;
+    int now_v = split ? -1 : -2;
+    auto key_le = [&](int x, double d, int v) { return D[x] < d || (D[x] == d && id_of(x) <= v); };
+    auto known_by = [&](int x, double d, int v) { return state[static_cast<std::size_t>(x)] != open && key_le(x, d, v); };
+    auto is_alive = [&](int x) { return known_by(x, now_d, now_v); };
+    auto mine = [&](int x) { return part == 0 || side_of(x) == part; };
+    auto unfolds_at = [&](int f, int j) { return ((unf[static_cast<std::size_t>(f)] >> j) & 1u) != 0; };
+    auto row = [&](int t, auto&& fn) {  // fn(face, corner of t, next two vertices)
+      for (int k = vf.start[static_cast<std::size_t>(t)]; k < vf.start[static_cast<std::size_t>(t) + 1]; ++k) {
+        const Ring& r = ring[static_cast<std::size_t>(k)];
+        const auto fj = static_cast<unsigned>(r.fj);
+        fn(static_cast<int>(fj & 0x0FFFFFFFu), static_cast<int>((fj >> 28) & 3u), r.u1, r.u2);
+      }
+    };
+    // The value the full march gives t from its neighbours settled by now.
+    std::vector<int> ws;
+    auto replay = [&](int t) {
+      ws.clear();
+      row(t, [&](int f, int j, int u1, int u2) {
+        ws.push_back(u1), ws.push_back(u2);
+        if (unfolds_at(f, j)) ws.push_back(virtual_of(3 * f + j).v);
+      });
+      ws.erase(std::remove_if(ws.begin(), ws.end(), [&](int w) { return !is_alive(w); }), ws.end());
+      std::sort(ws.begin(), ws.end(), [&](int a, int b) { return D[a] < D[b] || (D[a] == D[b] && id_of(a) < id_of(b)); });
+      ws.erase(std::unique(ws.begin(), ws.end()), ws.end());
+      double best = seed_at[static_cast<std::size_t>(t)];
+      for (int w : ws) {
+        const double wd = D[w];
+        const int wv = id_of(w);
+        auto alive_then = [&](int x) { return known_by(x, wd, wv); };
+        row(t, [&](int f, int j, int u1, int u2) {
+          const bool u = unfolds_at(f, j);
+          if (w == u1 || w == u2 || (u && virtual_of(3 * f + j).v == w))
+            best = std::min(best, corner_update(f, j, u1, u2, u, alive_then));
+        });
+      }
+      return best;
+    };
+    // x, a frozen vertex that settles after now, joins the front to be checked.
+    auto watch = [&](int x) {
+      if (mine(x) && state[static_cast<std::size_t>(x)] == frozen && !heap.contains(x) && !key_le(x, now_d, now_v))
+        heap.push_or_decrease(x);
+    };
+    auto watch_around = [&](int t) { around(t, part, [&](int x, int, int, int, int, bool) { watch(x); }); };
+    auto open_up = [&](int t, double d) {
+      state[static_cast<std::size_t>(t)] = open;
+      D[t] = d;
+      if (d < inf) heap.push_or_decrease(t);
+      watch_around(t);
+    };
+    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) {
+      const unsigned char st = state[static_cast<std::size_t>(vc)];
+      if (st == settled || st == confirmed || (st == frozen && key_le(vc, now_d, now_v))) return;
+      const double d = corner_update(f, i, va, vb, unfolds, is_alive);
+      if (d >= D[vc]) return;
+      if (st == open) {
+        D[vc] = d;
+        heap.push_or_decrease(vc);
+      } else {
+        open_up(vc, replay(vc));  // less than before: it changed
+      }
+    };
+    for (int v = 0; v < nv; ++v)
+      if (state[static_cast<std::size_t>(v)] == open && mine(v)) {
+        if (D[v] < inf) heap.push_or_decrease(v);
+        watch_around(v);
+      }
+    if (split)
+      for (auto [s, d0] : seeds) around(s, part, relax);
+    while (!heap.empty()) {
+      const int v = heap.pop();
+      now_d = D[v], now_v = id_of(v);
+      if (state[static_cast<std::size_t>(v)] == open) {
+        state[static_cast<std::size_t>(v)] = settled;
+        ++resolved[part < 0 ? 1 : 0];
+        around(v, part, relax);
+      } else if (const double d = replay(v); d == D[v]) {
+        state[static_cast<std::size_t>(v)] = confirmed;
+        around(v, part, relax);
+      } else {
+        open_up(v, d);
+      }
+    }
+  };
+  if (prior) {
+    WEAVE_ASSERT(prior->before.size() == nv && prior->changed.size() == static_cast<std::size_t>(nv),
+                 "the values before the cut are on this level's vertices");
+    D = prior->before;
+    state.assign(static_cast<std::size_t>(nv), frozen);
+    seed_at.assign(static_cast<std::size_t>(nv), inf);
+    for (auto [sv, d0] : seeds) seed_at[static_cast<std::size_t>(sv)] = std::min(seed_at[static_cast<std::size_t>(sv)], d0);
+    std::vector<char> changed = prior->changed;
+    for (const auto& part : stopped)
+      for (int v : part) changed[static_cast<std::size_t>(v)] = 1;
+    for (int v = 0; v < nv; ++v)
+      if (changed[static_cast<std::size_t>(v)] && !(label && zero_seed[static_cast<std::size_t>(v)])) {
+        state[static_cast<std::size_t>(v)] = open;
+        D[v] = seed_at[static_cast<std::size_t>(v)];
+      }
+    if (label) tbb::parallel_invoke([&] { run_local(1); }, [&] { run_local(-1); });
+    else run_local(0);
+    if (prior->resolved) *prior->resolved = resolved[0] + resolved[1];
+  } else if (label) {
     for (auto [s, d0] : seeds) {
       WEAVE_ASSERT(d0 == 0 && (*label)[static_cast<std::size_t>(s)] == 0, "a split march starts from its zero seeds");
       D[s] = 0;
@@ -634,9 +877,9 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
 }
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames* frames, int shift) {
-  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift)
-                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift);
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior) {
+  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift, prior)
+                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift, prior);
 }
 
 }  // namespace

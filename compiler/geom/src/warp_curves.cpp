@@ -142,7 +142,7 @@ WarpCurves warp_curves(const SurfaceJob& job, const PreparedSurface& prepared) {
   // With darts = auto, a field that asks for h/4 first finds its extrema on the h/2 estimate: the
   // darts they give are cut before the h/4 level is solved (on the cut surface only).
   GeodesicField field = timer.run("field", [&] {
-    GeodesicField f(m, src.source, src.side);
+    GeodesicField f(m, src.source, src.side, job.auto_darts);
     if (!job.auto_darts) f.finish();
     return f;
   });

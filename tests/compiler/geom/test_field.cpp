@@ -2,6 +2,7 @@
 // signed field (GeodesicField) and the subdivision's derived topology.
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <tuple>
 
 #include <Eigen/Geometry>
@@ -11,6 +12,7 @@
 #include "../../../compiler/geom/src/topology.hpp"  // internal: the derived topology is checked against the built one
 #include "data_path.hpp"
 #include "weave/geom/check_surface.hpp"
+#include "weave/geom/cut_dart.hpp"
 #include "weave/geom/cut_source.hpp"
 #include "weave/geom/exact_geodesic_distance.hpp"
 #include "weave/geom/geodesic_distance.hpp"
@@ -231,5 +233,119 @@ TEST_CASE("GeodesicField: the triple peak's extrema are the same vertices on the
     CHECK(early.size() == 2);
     CHECK(vertices_of(early) == vertices_of(final));
     CHECK(field.values() == signed_geodesic_distance(cut.mesh, cut.source, cut.side));
+  }
+}
+
+namespace {
+
+// A dart as darts = auto cuts it: the shortest edge path from interior vertex `from` to the boundary
+// on its side of the source, opened with apply_dart. Returns each vertex's vertex before the cut.
+std::vector<int> cut_dart_from(Mesh& m, std::vector<int>& side, int from) {
+  const auto t = detail::shared_topology(m);
+  const auto on_boundary = detail::boundary_vertices(m, *t);
+  std::vector<char> allowed(on_boundary.size()), target(on_boundary.size());
+  for (std::size_t v = 0; v < allowed.size(); ++v) {
+    allowed[v] = side[v] == side[static_cast<std::size_t>(from)];
+    target[v] = allowed[v] && on_boundary[v];
+  }
+  const auto path = detail::shortest_edge_path(m, *t, from, target, allowed);
+  REQUIRE(path.size() >= 2);
+  return apply_dart(m, &side, path);
+}
+
+// The largest difference between the field after a cut and the field solved in full on the cut mesh.
+double after_cut_error(const Mesh& m, const SourceCut& src, const std::vector<int>& side, GeodesicField& after) {
+  GeodesicField full(m, src.source, side);
+  REQUIRE(full.refined() == after.refined());
+  full.finish();
+  REQUIRE(after.complete());
+  return (after.values() - full.values()).cwiseAbs().maxCoeff();
+}
+
+// Interior vertices at least `margin` mm from the source, on one side, a fixed pseudo-random pick.
+std::vector<int> random_interior(const Mesh& m, const std::vector<int>& side, const Eigen::VectorXd& D, int count, unsigned seed) {
+  const auto t = detail::shared_topology(m);
+  const auto on_boundary = detail::boundary_vertices(m, *t);
+  std::vector<int> out;
+  unsigned x = seed;
+  for (int tries = 0; static_cast<int>(out.size()) < count && tries < 100000; ++tries) {
+    x = x * 1664525u + 1013904223u;
+    const int v = static_cast<int>((x >> 8) % static_cast<unsigned>(m.vertices()));
+    if (!on_boundary[static_cast<std::size_t>(v)] && side[static_cast<std::size_t>(v)] != 0 && std::abs(D[v]) > 4.0) out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("GeodesicField: after the triple peak's darts, the re-solve near the cuts equals a full solve", "[geom][field][darts]") {
+  for (double scale : {6.5, 13.0}) {
+    INFO("scale " << scale);
+    const Mesh m0 = read_mesh_file(weave::test::source_path("examples/meshes/triple_peak.obj"), scale, {}).mesh;
+    SourceCut src = cut_source(m0, plane_x0());
+    Mesh m = src.mesh;
+    std::vector<int> side = src.side;
+    GeodesicField field(m, src.source, side, true);
+    REQUIRE(field.refined());
+    const auto ext = interior_extrema(m, field.values(), 0.02 * 2.0);
+    REQUIRE(ext.size() == 2);
+    // Both darts in one round, as darts = auto cuts them.
+    std::vector<int> original(static_cast<std::size_t>(m.vertices()));
+    std::iota(original.begin(), original.end(), 0);
+    for (const auto& e : ext) {
+      const auto copied = cut_dart_from(m, side, e.vertex);
+      for (std::size_t v = original.size(); v < copied.size(); ++v) original.push_back(original[static_cast<std::size_t>(copied[v])]);
+    }
+    const int nv_half_before = static_cast<int>(m0.vertices());  // a lower bound of h/2's vertices
+    GeodesicField after(m, src.source, side, std::move(field), original);
+    CHECK(after_cut_error(m, src, side, after) <= 1e-9);
+    // h/2 was re-solved near the cuts only; h/4, not solved before the cut, in full.
+    CHECK(after.resolved()[1] > 0);
+    CHECK(after.resolved()[1] < nv_half_before);
+    CHECK(after.resolved()[2] == -1);
+    // A second round (a random dart after the first): h/4 now re-solved near the cut too.
+    const auto picks = random_interior(m, side, after.values(), 1, 7u);
+    REQUIRE(picks.size() == 1);
+    const auto copied = cut_dart_from(m, side, picks[0]);
+    GeodesicField again(m, src.source, side, std::move(after), copied);
+    CHECK(after_cut_error(m, src, side, again) <= 1e-9);
+    CHECK(again.resolved()[2] > 0);
+    CHECK(again.resolved()[2] < 4 * nv_half_before);
+  }
+}
+
+TEST_CASE("GeodesicField: after random darts, the re-solve near the cuts equals a full solve", "[geom][field][darts]") {
+  struct Case {
+    const char* name;
+    Mesh mesh;
+  };
+  std::vector<Case> cases;
+  cases.push_back({"hemisphere", surface(SurfaceKind::hemisphere, {{"radius", 30}}, 1.5)});
+  cases.push_back({"saddle", surface(SurfaceKind::saddle, {{"width", 60}, {"height", 40}, {"depth", 8}}, 1.5)});
+  cases.push_back({"vest front", read_mesh_file(weave::test::source_path("examples/meshes/mannequin_front.obj"), 6.5, {}).mesh});
+  for (auto& c : cases) {
+    for (unsigned seed : {1u, 2u, 3u, 4u}) {
+      INFO(c.name << ", seed " << seed);
+      SourceCut src = cut_source(c.mesh, plane_x0());
+      Mesh m = src.mesh;
+      std::vector<int> side = src.side;
+      GeodesicField field(m, src.source, side, true);
+      field.finish();
+      // One or two darts from random interior vertices (the second on the mesh the first cut).
+      const int darts = 1 + static_cast<int>(seed % 2);
+      std::vector<int> original(static_cast<std::size_t>(m.vertices()));
+      std::iota(original.begin(), original.end(), 0);
+      for (int v : random_interior(m, side, field.values(), darts, seed)) {
+        if (detail::boundary_vertices(m, *detail::shared_topology(m))[static_cast<std::size_t>(v)]) continue;
+        const auto copied = cut_dart_from(m, side, v);
+        for (std::size_t u = original.size(); u < copied.size(); ++u) original.push_back(original[static_cast<std::size_t>(copied[u])]);
+      }
+      const bool refined = field.refined();
+      GeodesicField after(m, src.source, side, std::move(field), original);
+      if (after.refined() != refined) continue;  // the decision was made anew: nothing to compare
+      CHECK(after_cut_error(m, src, side, after) <= 1e-9);
+      CHECK(after.resolved()[1] > 0);
+      CHECK(after.resolved()[1] < m.vertices());  // fewer than the coarse level's vertices: local
+    }
   }
 }

@@ -35,7 +35,8 @@ struct DartRecord {
 /// The record of a dart along `path` (mesh vertex ids, interior end first) on `m`, before it is cut.
 DartRecord dart_record(const Mesh& m, const std::vector<int>& path, bool automatic);
 
-/// cut_dart applied in place; `side` (per vertex, may be null) is carried to the copies.
-void apply_dart(Mesh& m, std::vector<int>* side, const std::vector<int>& path);
+/// cut_dart applied in place; `side` (per vertex, may be null) is carried to the copies. Returns
+/// DartCut::original (#V after the cut: each vertex's vertex before it).
+std::vector<int> apply_dart(Mesh& m, std::vector<int>* side, const std::vector<int>& path);
 
 }  // namespace weave::geom

@@ -1,6 +1,7 @@
 // Pass "field": geodesic distance from the source vertices over the mesh (fast marching).
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -30,13 +31,21 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 /// adds the h/4 level. With `side` (#V, from cut_source: +1, -1, 0 on the source; empty =
 /// unsigned) the values are negated where side < 0, and a source that splits the surface into two
 /// sides (no face touching both) is marched one side per core; unfolding an obtuse corner then
-/// stops at a vertex on the other side (a geodesic does not cross its source). `refine_known`
-/// (a dart round: the field of the same surface before the cut needed h/4) keeps that decision:
-/// h/2 and h/4 are solved at once and the field is complete on return (the h level, which only
-/// serves the decision, is not solved).
+/// stops at a vertex on the other side (a geodesic does not cross its source). `keep_levels`: the
+/// levels' values and adjacency stay, for the field after a cut below.
 class GeodesicField {
  public:
-  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool refine_known = false);
+  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool keep_levels = false);
+  /// The field on `m`, the mesh `before` was solved on with darts cut (cut_dart; `original`, #V:
+  /// each vertex's vertex before the cut, identity on the old ones; same sources), equal to
+  /// GeodesicField(m, sources, side) finished, within 1e-9 mm (tested). Each level solved before
+  /// the cut is re-solved only where the cut changes it: a front from the cut's lips, stopped where
+  /// the new distances stop differing from the old ones (see resolved()); a level not solved before
+  /// is solved in full. When `before` needed h/4, that decision stands (a slit does not change how
+  /// steep the surface is): h/2 and h/4 are solved at once, the h level (which only serves the
+  /// decision) is not, and the field is complete on return. Keeps its levels (a later cut).
+  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, GeodesicField&& before,
+                const std::vector<int>& original);
   ~GeodesicField();
   GeodesicField(GeodesicField&&) noexcept;
   GeodesicField& operator=(GeodesicField&&) noexcept;
@@ -49,9 +58,14 @@ class GeodesicField {
   /// Solves the pending h/4 level (nothing when complete()). The mesh given to the constructor
   /// must still be alive and unchanged.
   void finish();
+  /// Per level (h, h/2, h/4): how many vertices the field after a cut settled anew; -1 where the
+  /// level was solved in full or not at all.
+  const std::array<int, 3>& resolved() const;
 
  private:
   struct State;
+  GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, State* before,
+                const std::vector<int>& original, bool keep_levels);
   std::unique_ptr<State> s_;
 };
 

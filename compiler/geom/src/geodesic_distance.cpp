@@ -268,14 +268,16 @@ struct Prior {
 
 // Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once (no
 // stale entries), and the settle order is the same as a heap of (distance, vertex) pairs. `pos`
-// (#V, -1 outside the heap) is shared by the heaps of the two sides (disjoint vertex sets).
+// (#V, -1 outside the heap) is shared by the heaps of the two sides (disjoint vertex sets). Inlined
+// into the march, as are its corner updates (forced: otherwise GCC outlines them, measured 1-5 % more
+// instructions for a whole hemisphere x2 compile).
 class FrontHeap {
  public:
   FrontHeap(const Eigen::VectorXd& D, std::vector<int>& pos) : D_(D), pos_(pos) { heap_.reserve(1024); }
   bool empty() const { return heap_.empty(); }
   int top() const { return heap_.front(); }
   bool contains(int v) const { return pos_[static_cast<std::size_t>(v)] >= 0; }
-  void push_or_decrease(int v) {
+  [[gnu::always_inline]] void push_or_decrease(int v) {
     if (pos_[static_cast<std::size_t>(v)] < 0) {
       heap_.push_back(v);
       sift_up(heap_.size() - 1);
@@ -283,7 +285,7 @@ class FrontHeap {
       sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]));
     }
   }
-  int pop() {
+  [[gnu::always_inline]] int pop() {
     const int v = heap_.front();
     pos_[static_cast<std::size_t>(v)] = -1;
     const int last = heap_.back();
@@ -296,9 +298,9 @@ class FrontHeap {
   }
 
  private:
-  bool less(int a, int b) const { return D_[a] < D_[b] || (D_[a] == D_[b] && a < b); }
-  void place(std::size_t i, int v) { heap_[i] = v, pos_[static_cast<std::size_t>(v)] = static_cast<int>(i); }
-  void sift_up(std::size_t i) {
+  [[gnu::always_inline]] bool less(int a, int b) const { return D_[a] < D_[b] || (D_[a] == D_[b] && a < b); }
+  [[gnu::always_inline]] void place(std::size_t i, int v) { heap_[i] = v, pos_[static_cast<std::size_t>(v)] = static_cast<int>(i); }
+  [[gnu::always_inline]] void sift_up(std::size_t i) {
     const int v = heap_[i];
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
@@ -308,7 +310,7 @@ class FrontHeap {
     }
     place(i, v);
   }
-  void sift_down(std::size_t i) {
+  [[gnu::always_inline]] void sift_down(std::size_t i) {
     const int v = heap_[i];
     const std::size_t n = heap_.size();
     for (;;) {
@@ -665,7 +667,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;
   // `is_alive(v)`: v is settled.
-  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive) {
+  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive) __attribute__((always_inline)) {
     decltype(auto) fr = frame(f);
     const bool ka = is_alive(va), kb = is_alive(vb);
     const double da = D[va], db = D[vb];
@@ -694,7 +696,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   // The corners that settling v relaxes, on side `part` (0: all): relax(vertex, face, corner, next
   // two vertices, unfolds) for the corners of v's faces at their two other vertices, and the
   // corners that unfold to v.
-  auto around = [&](int v, int part, auto&& relax) {
+  auto around = [&](int v, int part, auto&& relax) __attribute__((always_inline)) {
     const int k1 = vf.start[static_cast<std::size_t>(v) + 1];
     for (int k = vf.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
       const Ring& r = ring[static_cast<std::size_t>(k)];
@@ -711,7 +713,8 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   };
   auto run = [&](int part) {
     FrontHeap heap(D, pos);
-    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) {
+    // Inlined into `around` (the march's inner loop; it is not by itself).
+    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) __attribute__((always_inline)) {
       if (alive[static_cast<std::size_t>(vc)]) return;
       double d = corner_update(f, i, va, vb, unfolds, alive_now);
       if (d < D[vc]) {

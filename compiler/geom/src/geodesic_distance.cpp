@@ -425,12 +425,14 @@ struct GeodesicField::State {
   // to those before the cut), else the level is solved in full.
   Eigen::VectorXd level_after_cut(int k, const Level& level, const detail::Csr& rows, int rings, const Eigen::VectorXd& old,
                                   const std::vector<int>& orig, int nv_old) {
-    if (orig.empty() || old.size() != nv_old) return solve(level, rows, point, rings, &frames, k);
+    // A mesh too large to subdivide has no face frames: its one level computes each face's.
+    const FaceFrames* fr = frames.empty() ? nullptr : &frames;
+    if (orig.empty() || old.size() != nv_old) return solve(level, rows, point, rings, fr, k);
     Eigen::VectorXd before(static_cast<Eigen::Index>(orig.size()));
     for (std::size_t v = 0; v < orig.size(); ++v) before[static_cast<Eigen::Index>(v)] = old[orig[v]];
     const std::vector<char> changed = cut_neighbourhood(*level.mesh, rows, orig, nv_old);
     const Prior prior{before, changed, &resolved[static_cast<std::size_t>(k)]};
-    return solve(level, rows, point, rings, &frames, k, &prior);
+    return solve(level, rows, point, rings, fr, k, &prior);
   }
 };
 

@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -16,42 +15,82 @@ namespace {
 
 std::string count(int n, const char* one, const char* many) { return fmt::format("{} {}", n, n == 1 ? one : many); }
 
-struct CellHash {
-  std::size_t operator()(const std::array<std::int64_t, 3>& c) const {
-    const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
-                   static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^ static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
-    return static_cast<std::size_t>(h ^ (h >> 29));
+using Cell = std::array<std::int64_t, 3>;
+
+std::size_t cell_hash(const Cell& c) {
+  const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
+                 static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^ static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+// The grid's occupied cells in one open-addressing table (a power of two, at least twice the
+// vertices), each the head of a list of its vertices through `next`: no allocation per cell or per
+// vertex (a hash map of vectors was 5.8 s of a 957k-face import at load 14).
+class CellTable {
+ public:
+  explicit CellTable(std::size_t n) : next_(n, -1) {
+    std::size_t size = 16;
+    while (size < 2 * n) size *= 2;
+    slots_.resize(size);
+    mask_ = size - 1;
   }
+  /// The first vertex of cell c's list (-1 when empty); next(v) follows it.
+  int head(const Cell& c) const { return slots_[find(c)].head; }
+  int next(int v) const { return next_[static_cast<std::size_t>(v)]; }
+  void add(const Cell& c, int v) {
+    Slot& s = slots_[find(c)];
+    if (s.head < 0) s.cell = c;
+    next_[static_cast<std::size_t>(v)] = s.head;
+    s.head = v;
+  }
+
+ private:
+  struct Slot {
+    Cell cell{};
+    int head = -1;
+  };
+  std::size_t find(const Cell& c) const {
+    std::size_t i = cell_hash(c) & mask_;
+    while (slots_[i].head >= 0 && slots_[i].cell != c) i = (i + 1) & mask_;
+    return i;
+  }
+  std::vector<Slot> slots_;
+  std::vector<int> next_;
+  std::size_t mask_ = 0;
 };
 
-// For each vertex, the vertex it is welded into (itself when none is within `tol`): the
-// first in file order among those within `tol`, found in the 27 grid cells around it. Cells
-// are counted from `lo`, the corner of the used vertices' box, so that they stay small integers.
+// For each vertex, the vertex it is welded into (itself when none is within `tol`): the first in
+// file order among the vertices within `tol` that are their own representatives (only those enter
+// the grid). The grid's cells are 2 tol wide, counted from `lo`, the corner of the used vertices'
+// box, so that they stay small integers; the cells a vertex looks in are those meeting its box of
+// half-width 1.01 tol (2 per axis, 8 cells, but for a vertex near a cell's middle plane).
 std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> into(static_cast<std::size_t>(n));
-  std::unordered_map<std::array<std::int64_t, 3>, std::vector<int>, CellHash> grid;
-  grid.reserve(static_cast<std::size_t>(n));
-  const double tol2 = tol * tol;
+  CellTable grid(static_cast<std::size_t>(n));
+  const double tol2 = tol * tol, cell = 2 * tol, reach = 1.01 * tol;
+  auto index = [&](double x, int c) { return static_cast<std::int64_t>(std::floor((x - lo[c]) / cell)); };
   for (int v = 0; v < n; ++v) {
     into[static_cast<std::size_t>(v)] = v;
     if (!used[static_cast<std::size_t>(v)]) continue;
-    std::array<std::int64_t, 3> cell{};
-    for (int c = 0; c < 3; ++c) cell[static_cast<std::size_t>(c)] = static_cast<std::int64_t>(std::floor((V(v, c) - lo[c]) / tol));
+    Cell own{}, from{}, to{};
+    for (int c = 0; c < 3; ++c) {
+      const double x = V(v, c);
+      own[static_cast<std::size_t>(c)] = index(x, c);
+      from[static_cast<std::size_t>(c)] = index(x - reach, c);
+      to[static_cast<std::size_t>(c)] = index(x + reach, c);
+    }
     int best = v;
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dz = -1; dz <= 1; ++dz) {
-          const auto it = grid.find({cell[0] + dx, cell[1] + dy, cell[2] + dz});
-          if (it == grid.end()) continue;
-          for (const int w : it->second)
+    for (std::int64_t x = from[0]; x <= to[0]; ++x)
+      for (std::int64_t y = from[1]; y <= to[1]; ++y)
+        for (std::int64_t z = from[2]; z <= to[2]; ++z)
+          for (int w = grid.head({x, y, z}); w >= 0; w = grid.next(w))
             if (w < best && (V.row(v) - V.row(w)).squaredNorm() <= tol2) best = w;
-        }
     if (best != v) {
-      into[static_cast<std::size_t>(v)] = best;  // `best` is its own representative: only those enter the grid
+      into[static_cast<std::size_t>(v)] = best;  // `best` is its own representative
       continue;
     }
-    grid[cell].push_back(v);
+    grid.add(own, v);
   }
   return into;
 }

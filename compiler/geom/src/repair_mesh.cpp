@@ -61,14 +61,15 @@ class CellTable {
 
 // For each vertex, the vertex it is welded into (itself when none is within `tol`): the first in
 // file order among the vertices within `tol` that are their own representatives (only those enter
-// the grid). The grid's cells are 2 tol wide, counted from `lo`, the corner of the used vertices'
+// the grid). The grid's cells are 8 tol wide, counted from `lo`, the corner of the used vertices'
 // box, so that they stay small integers; the cells a vertex looks in are those meeting its box of
-// half-width 1.01 tol (2 per axis, 8 cells, but for a vertex near a cell's middle plane).
+// half-width 1.01 tol: its own, and a neighbour on each axis where it lies within 1.01 tol of a
+// cell's side (about 2 cells a vertex on average instead of 27 cells of tol).
 std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> into(static_cast<std::size_t>(n));
   CellTable grid(static_cast<std::size_t>(n));
-  const double tol2 = tol * tol, cell = 2 * tol, reach = 1.01 * tol;
+  const double tol2 = tol * tol, cell = 8 * tol, reach = 1.01 * tol;
   auto index = [&](double x, int c) { return static_cast<std::int64_t>(std::floor((x - lo[c]) / cell)); };
   for (int v = 0; v < n; ++v) {
     into[static_cast<std::size_t>(v)] = v;

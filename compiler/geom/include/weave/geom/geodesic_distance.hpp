@@ -38,7 +38,8 @@ class GeodesicField {
   GeodesicField(const Mesh& m, const std::vector<int>& sources, const std::vector<int>& side, bool keep_levels = false);
   /// The field on `m`, the mesh `before` was solved on with darts cut (cut_dart; `original`, #V:
   /// each vertex's vertex before the cut, identity on the old ones; same sources), equal to
-  /// GeodesicField(m, sources, side) finished, within 1e-9 mm (tested). Each level solved before
+  /// GeodesicField(m, sources, side) finished when that makes the same h/4 decision, within 1e-9 mm
+  /// (tested; measured: identical bits). Each level solved before
   /// the cut is re-solved only where the cut changes it: a front from the cut's lips, stopped where
   /// the new distances stop differing from the old ones (see resolved()); a level not solved before
   /// is solved in full. When `before` needed h/4, that decision stands (a slit does not change how

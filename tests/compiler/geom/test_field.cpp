@@ -349,3 +349,21 @@ TEST_CASE("GeodesicField: after random darts, the re-solve near the cuts equals 
     }
   }
 }
+
+TEST_CASE("GeodesicField: a mesh too large to subdivide re-solves its one level after a cut", "[geom][field][darts]") {
+  // Above 600k faces the field is one fast-marching level without face frames (the 957k-face row).
+  Mesh plate = surface(SurfaceKind::plate, {{"width", 620}, {"height", 500}}, 1.0);
+  REQUIRE(plate.faces() > 600000);
+  SourceCut src = cut_source(plate, plane_x0());
+  Mesh m = src.mesh;
+  std::vector<int> side = src.side;
+  GeodesicField field(m, src.source, side, true);
+  REQUIRE(field.complete());
+  const auto picks = random_interior(m, side, field.values(), 1, 11u);
+  REQUIRE(picks.size() == 1);
+  const auto original = cut_dart_from(m, side, picks[0]);
+  GeodesicField after(m, src.source, side, std::move(field), original);
+  CHECK(after_cut_error(m, src, side, after) <= 1e-9);
+  CHECK(after.resolved()[0] > 0);
+  CHECK(after.resolved()[0] < m.vertices() / 2);
+}

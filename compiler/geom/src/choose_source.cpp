@@ -207,37 +207,45 @@ Mesh decimate(const Mesh& m, int target) {
     return (V[static_cast<std::size_t>(f[1])] - V[static_cast<std::size_t>(f[0])])
         .cross(V[static_cast<std::size_t>(f[2])] - V[static_cast<std::size_t>(f[0])]);
   };
-  auto neighbours = [&](int v) {
-    std::vector<int> out;
+  // The sorted, distinct neighbours of v, into a buffer reused across calls (no allocation per edge).
+  auto neighbours = [&](int v, std::vector<int>& out) {
+    out.clear();
     for (int f : vf[static_cast<std::size_t>(v)])
       if (alive[static_cast<std::size_t>(f)])
         for (int w : F[static_cast<std::size_t>(f)])
           if (w != v) out.push_back(w);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
-    return out;
   };
+  // A pass's candidates: every edge of the live faces once, as (squared length, {low end, high end}),
+  // an edge joining two boundary vertices from either side. `only` (when given) keeps the edges
+  // with an end it marks.
+  using Edge = std::pair<double, std::array<int, 2>>;
+  auto emit = [&](std::size_t f, std::vector<Edge>& out, const std::vector<char>* only) {
+    for (int i = 0; i < 3; ++i) {
+      const int a = F[f][static_cast<std::size_t>(i)], b = F[f][static_cast<std::size_t>((i + 1) % 3)];
+      if (only && !(*only)[static_cast<std::size_t>(a)] && !(*only)[static_cast<std::size_t>(b)]) continue;
+      const double len = (V[static_cast<std::size_t>(a)] - V[static_cast<std::size_t>(b)]).squaredNorm();
+      if (a < b) out.push_back({len, {a, b}});
+      else if (boundary[static_cast<std::size_t>(a)] && boundary[static_cast<std::size_t>(b)]) out.push_back({len, {b, a}});
+    }
+  };
+  std::vector<Edge> edges, fresh, next;
+  for (std::size_t f = 0; f < F.size(); ++f) emit(f, edges, nullptr);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  std::vector<int> na, nb, shared, moved;
+  std::vector<char> locked(V.size(), 0), touched(V.size(), 0);
   int faces = m.faces();
   for (int pass = 0; pass < 64 && faces > target; ++pass) {
-    std::vector<std::pair<double, std::array<int, 2>>> edges;
-    for (std::size_t f = 0; f < F.size(); ++f) {
-      if (!alive[f]) continue;
-      for (int i = 0; i < 3; ++i) {
-        const int a = F[f][static_cast<std::size_t>(i)], b = F[f][static_cast<std::size_t>((i + 1) % 3)];
-        if (a < b) edges.push_back({(V[static_cast<std::size_t>(a)] - V[static_cast<std::size_t>(b)]).squaredNorm(), {a, b}});
-        else if (boundary[static_cast<std::size_t>(a)] && boundary[static_cast<std::size_t>(b)])
-          edges.push_back({(V[static_cast<std::size_t>(a)] - V[static_cast<std::size_t>(b)]).squaredNorm(), {b, a}});
-      }
-    }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    std::vector<char> locked(V.size(), 0);
+    std::fill(locked.begin(), locked.end(), 0);
+    moved.clear();
     int collapsed = 0;
     for (const auto& [len, e] : edges) {
       if (faces <= target) break;
       int a = e[0], b = e[1];
       if (locked[static_cast<std::size_t>(a)] || locked[static_cast<std::size_t>(b)]) continue;
-      std::vector<int> shared;
+      shared.clear();
       for (int f : vf[static_cast<std::size_t>(a)]) {
         if (!alive[static_cast<std::size_t>(f)]) continue;
         const auto& t = F[static_cast<std::size_t>(f)];
@@ -248,10 +256,15 @@ Mesh decimate(const Mesh& m, int target) {
       if (shared.size() == 2 && ba && bb) continue;  // would pinch the disk
       if (shared.size() == 1 && !(ba && bb)) continue;
       // Link condition: a and b share exactly the opposite corners of their common faces.
-      const auto na = neighbours(a), nb = neighbours(b);
-      std::vector<int> common;
-      std::set_intersection(na.begin(), na.end(), nb.begin(), nb.end(), std::back_inserter(common));
-      if (common.size() != shared.size()) continue;
+      neighbours(a, na);
+      neighbours(b, nb);
+      std::size_t common = 0;
+      for (std::size_t i = 0, j = 0; i < na.size() && j < nb.size();) {
+        if (na[i] < nb[j]) ++i;
+        else if (nb[j] < na[i]) ++j;
+        else ++common, ++i, ++j;
+      }
+      if (common != shared.size()) continue;
       if (shared.size() == 1 && (na.size() <= 2 || nb.size() <= 2)) continue;  // an ear: keep it
       if (bb && !ba) std::swap(a, b);  // keep the boundary end in place
       const Eigen::Vector3d p = (ba == bb) ? Eigen::Vector3d(0.5 * (V[static_cast<std::size_t>(a)] + V[static_cast<std::size_t>(b)]))
@@ -274,18 +287,43 @@ Mesh decimate(const Mesh& m, int target) {
       V[static_cast<std::size_t>(a)] = p;
       for (int f : shared) alive[static_cast<std::size_t>(f)] = 0;
       faces -= static_cast<int>(shared.size());
+      // a's faces: its live ones, then b's (dropping the dead keeps the lists short; their order matters nowhere).
+      auto& fa = vf[static_cast<std::size_t>(a)];
+      fa.erase(std::remove_if(fa.begin(), fa.end(), [&](int f) { return !alive[static_cast<std::size_t>(f)]; }), fa.end());
       for (int f : vf[static_cast<std::size_t>(b)]) {
         if (!alive[static_cast<std::size_t>(f)]) continue;
         for (int& w : F[static_cast<std::size_t>(f)])
           if (w == b) w = a;
-        vf[static_cast<std::size_t>(a)].push_back(f);
+        fa.push_back(f);
       }
       vf[static_cast<std::size_t>(b)].clear();
       locked[static_cast<std::size_t>(a)] = locked[static_cast<std::size_t>(b)] = 1;
-      for (int w : neighbours(a)) locked[static_cast<std::size_t>(w)] = 1;
+      neighbours(a, na);
+      for (int w : na) locked[static_cast<std::size_t>(w)] = 1;
+      touched[static_cast<std::size_t>(a)] = touched[static_cast<std::size_t>(b)] = 1;
+      moved.push_back(a);
+      moved.push_back(b);
       ++collapsed;
     }
     if (collapsed == 0) break;
+    // The next pass's edges, as sorting every live face's edges would give them: an edge with no end
+    // a collapse moved keeps its faces and length, so the sorted list keeps it; the edges at the moved
+    // ends (all on a's live faces: b has none left) are listed anew and merged in.
+    fresh.clear();
+    for (int v : moved)
+      for (int f : vf[static_cast<std::size_t>(v)])
+        if (alive[static_cast<std::size_t>(f)]) emit(static_cast<std::size_t>(f), fresh, &touched);
+    std::sort(fresh.begin(), fresh.end());
+    fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
+    edges.erase(std::remove_if(edges.begin(), edges.end(),
+                               [&](const Edge& x) {
+                                 return touched[static_cast<std::size_t>(x.second[0])] || touched[static_cast<std::size_t>(x.second[1])];
+                               }),
+                edges.end());
+    next.clear();
+    std::merge(edges.begin(), edges.end(), fresh.begin(), fresh.end(), std::back_inserter(next));
+    std::swap(edges, next);
+    for (int v : moved) touched[static_cast<std::size_t>(v)] = 0;
   }
   std::vector<int> id(V.size(), -1);
   int n = 0;

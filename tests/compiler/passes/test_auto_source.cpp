@@ -71,6 +71,30 @@ TEST_CASE("auto source: a turned vest gets a plane within 20 degrees of the pape
   }
 }
 
+TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the screening's speed-ups", "[source][auto]") {
+  // The choices `weave_bench_source` recorded on 2026-12-24 before issue 23's screening levers
+  // (those levers must not move a plane: the same coarse mesh, the same scores, the same finalists).
+  struct Row {
+    const char* file;
+    double s_h;
+    bool darts;
+    const char* recipe;
+    int coarse_faces;
+  };
+  const Row rows[] = {
+      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000},
+      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999},
+      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000},
+  };
+  for (const Row& row : rows) {
+    INFO(row.file);
+    const compiler::SurfaceResult r = compiler::compile_surface(mesh_job(test::source_path(std::string("examples/meshes/") + row.file), row.s_h, row.darts));
+    REQUIRE(r.choice);
+    CHECK(r.choice->recipe == row.recipe);
+    CHECK(r.choice->coarse_faces == row.coarse_faces);
+  }
+}
+
 TEST_CASE("auto source: the triple peak needs no more darts than the paper's plane x = 0", "[source][auto]") {
   compiler::SurfaceJob job = mesh_job(test::source_path("examples/meshes/triple_peak.obj"), 1.24, true);
   const compiler::SurfaceResult chosen = compiler::compile_surface(job);

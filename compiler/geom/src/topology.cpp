@@ -23,19 +23,34 @@ Csr Csr::from_pairs(std::size_t rows, const std::vector<std::pair<int, int>>& pa
 }
 
 std::shared_ptr<const Topology> shared_topology(const Mesh& m) {
+  // A few meshes, not one: `source = auto` finishes its finalists on parallel threads, each on its
+  // own cut mesh, and with one entry they evicted each other's topology between passes (each
+  // finalist built its cut mesh's up to three times).
+  struct Entry {
+    Eigen::MatrixXi F;
+    int nv = -1;
+    std::shared_ptr<const Topology> topology;
+  };
+  constexpr std::size_t kept = 4;
+  constexpr Eigen::Index kept_faces = 400000;  // older entries only while all together stay this small (the 957k-face row keeps one)
   static std::mutex lock;
-  static Eigen::MatrixXi last_F;
-  static int last_nv = -1;
-  static std::shared_ptr<const Topology> last;
+  static std::vector<Entry> entries;  // most recently used first
   const std::lock_guard<std::mutex> hold(lock);
-  const bool same = last && last_nv == m.vertices() && last_F.rows() == m.F.rows() && last_F.cols() == m.F.cols() &&
-                    std::equal(last_F.data(), last_F.data() + last_F.size(), m.F.data());
-  if (!same) {
-    last = std::make_shared<const Topology>(m);
-    last_F = m.F;
-    last_nv = m.vertices();
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const Entry& e = entries[i];
+    if (e.nv == m.vertices() && e.F.rows() == m.F.rows() && e.F.cols() == m.F.cols() &&
+        std::equal(e.F.data(), e.F.data() + e.F.size(), m.F.data())) {
+      std::rotate(entries.begin(), entries.begin() + static_cast<std::ptrdiff_t>(i), entries.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+      return entries.front().topology;
+    }
   }
-  return last;
+  entries.insert(entries.begin(), Entry{m.F, m.vertices(), std::make_shared<const Topology>(m)});
+  Eigen::Index faces = 0;
+  std::size_t keep = 0;
+  while (keep < entries.size() && keep < kept && (keep == 0 || faces + entries[keep].F.rows() <= kept_faces))
+    faces += entries[keep++].F.rows();
+  entries.resize(keep);
+  return entries.front().topology;
 }
 
 Topology::Topology(const Mesh& m) {

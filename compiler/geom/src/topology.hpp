@@ -73,9 +73,11 @@ struct Topology {
 };
 
 /// The topology of m, shared: the passes that follow one another on the same mesh (check, the
-/// source's plane cut, field, extrema, isocurves) build it once. The last mesh's topology is kept
-/// (with a copy of its F) and returned again while the vertex count and F are unchanged (an O(F)
-/// comparison against an O(F log F) build). Thread-safe; the pointer stays valid after a later call.
+/// source's plane cut, field, extrema, isocurves) build it once. The last four meshes' topologies are
+/// kept (with a copy of their F; the older ones only while the four have at most 400k faces together)
+/// and returned again while a mesh's vertex count and F are unchanged (an O(F) comparison against an
+/// O(F log F) build): `source = auto`'s finalists, on parallel threads, each keep theirs.
+/// Thread-safe; the pointer stays valid after a later call.
 std::shared_ptr<const Topology> shared_topology(const Mesh& m);
 
 /// The 1-to-4 midpoint subdivision of m (the same polyhedral surface, edges halved) as the

@@ -107,9 +107,17 @@ std::string missing_place(const SampledWarp& w, const std::vector<int>& unused) 
                      unused.size(), best_len, p.x(), p.y(), p.z(), q.x(), q.y(), q.z());
 }
 
-}  // namespace
+/// The lengths plot (`<piece>.lengths.png`) of a compiled surface's warps.
+std::string lengths_picture(const std::vector<WarpResult>& warps, double s_h) {
+  std::vector<wcode::WarpLength> plot;
+  for (const auto& w : warps) plot.push_back({w.length_mm, w.mapped_length_mm});
+  return wcode::lengths_png(plot, s_h);
+}
 
-SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings) {
+/// compile_warps; without `picture` the lengths plot is left empty (a `source = auto` finalist
+/// needs only its score: the chosen one draws its plot afterwards, from the same warps).
+SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings,
+                               bool picture) {
   const double s_w = job.stitch_width_mm, s_h = job.stitch_height_mm;
   WEAVE_ASSERT(s_w > 0 && s_h > 0, "stitch size must be positive (the front end checks it)");
   if (warps.size() < 2)
@@ -177,12 +185,16 @@ SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> war
   out.map = std::move(build.map);
   out.weaving = std::move(woven.weaving);
   out.warps = lens.warps;
-  std::vector<wcode::WarpLength> plot;
-  for (const auto& w : lens.warps) plot.push_back({w.length_mm, w.mapped_length_mm});
-  out.lengths_png = wcode::lengths_png(plot, s_h);
+  if (picture) out.lengths_png = lengths_picture(lens.warps, s_h);
   out.warnings = lens.warnings;
   out.timings = std::move(timings);
   return out;
+}
+
+}  // namespace
+
+SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings) {
+  return compile_warps_as(job, std::move(warps), std::move(timings), true);
 }
 
 namespace {
@@ -190,15 +202,16 @@ namespace {
 using FitHook = std::function<void(const geom::WarpCurves&)>;
 
 /// The passes from the source on, on a prepared surface; `geometry` keeps the field and curves' pieces.
+/// `picture`: draw the lengths plot (compile_warps_as).
 SurfaceResult finish(const SurfaceJob& job, const geom::PreparedSurface& prepared, const FitHook& fit,
-                     geom::WarpCurves& geometry) {
+                     geom::WarpCurves& geometry, bool picture = true) {
   // The geometry passes (source -> ... -> isocurves) time and dump themselves.
   geometry = geom::warp_curves(job, prepared);
   if (fit) fit(geometry);
   std::vector<WarpPolyline> warps;
   warps.reserve(geometry.curves.size());
   for (const auto& c : geometry.curves) warps.push_back({c.distance_mm, c.points, c.piece_begin});
-  SurfaceResult out = compile_warps(job, std::move(warps), geometry.timings);
+  SurfaceResult out = compile_warps_as(job, std::move(warps), geometry.timings, picture);
   out.warnings.insert(out.warnings.begin(), geometry.warnings.begin(), geometry.warnings.end());
   out.stats["mesh_vertices"] = static_cast<double>(geometry.V.rows());
   out.stats["mesh_faces"] = static_cast<double>(geometry.F.rows());
@@ -339,7 +352,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     geom::WarpCurves g;
     Finished f;
     try {
-      SurfaceResult r = finish(one, prepared, fit, g);
+      SurfaceResult r = finish(one, prepared, fit, g, false);
       cand.score = score_of(job.source.bounds, r, g, partners);
       f.result = std::move(r);
     } catch (const diag::UserError& e) {
@@ -408,6 +421,8 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     chosen.source = best_cand->spec;
     geom::WarpCurves g;
     out = finish(chosen, prepared, fit, g);
+  } else {
+    out.lengths_png = lengths_picture(out.warps, job.stitch_height_mm);
   }
   SourceChoice choice;
   choice.chosen = *best_cand;
@@ -453,7 +468,7 @@ geom::SourceScore exact_score(const SurfaceJob& job, const geom::PreparedSurface
   one.debug_dir.clear();
   geom::WarpCurves g;
   try {
-    SurfaceResult r = finish(one, prepared, {}, g);
+    SurfaceResult r = finish(one, prepared, {}, g, false);
     return score_of(job.source.bounds, r, g, mirror ? geom::mirror_partners(prepared.mesh, *mirror) : std::vector<int>{});
   } catch (const diag::UserError& e) {
     geom::SourceScore s;

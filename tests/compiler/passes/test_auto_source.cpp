@@ -92,6 +92,14 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     REQUIRE(r.choice);
     CHECK(r.choice->recipe == row.recipe);
     CHECK(r.choice->coarse_faces == row.coarse_faces);
+    // The finalists draw no lengths plot; the chosen one's is drawn afterwards, the plot of its pinned compile.
+    if (std::string(row.file) == "mannequin_back.obj") {
+      compiler::SurfaceJob pinned = mesh_job(test::source_path(std::string("examples/meshes/") + row.file), row.s_h, row.darts);
+      pinned.source = r.choice->chosen.spec;
+      const compiler::SurfaceResult p = compiler::compile_surface(pinned);
+      CHECK(!r.lengths_png.empty());
+      CHECK(r.lengths_png == p.lengths_png);
+    }
   }
 }
 

@@ -1,4 +1,5 @@
-// `weave check`: read and validate a W-code file (strict or extended), printing every problem found.
+// `weave check`: read and validate a W-code file (strict or extended), printing every problem found;
+// given a recipe (.weave), run the front end on it (parse, imports, units, names) without the geometry.
 #include <cstdio>
 #include <memory>
 
@@ -8,6 +9,7 @@
 #include "json_summary.hpp"
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/numbers.hpp"
+#include "weave/lang/front_end.hpp"
 #include "weave/runtime/report.hpp"
 #include "weave/runtime/load.hpp"
 #include "weave/wcode/wcode_reader.hpp"
@@ -18,6 +20,7 @@ namespace {
 
 struct CheckCliOptions {
   std::string file;
+  std::string stdlib;
   int machine_warps = 0;
   bool quiet = false;
   bool json = false;
@@ -45,7 +48,61 @@ nlohmann::ordered_json check_json(const std::string& file, bool ok, const wcode:
   return j;
 }
 
+bool is_recipe(const std::string& file) {
+  return file.size() > 6 && file.compare(file.size() - 6, 6, ".weave") == 0;
+}
+
+// A recipe: the front end's checks only (what `weave compile` would refuse before any geometry).
+int run_check_recipe(const CheckCliOptions& o) {
+  if (o.machine_warps > 0) {
+    fmt::print(stderr, "weave check: --machine-warps applies to W-code; a recipe names its machine (`machine NAME`)\n");
+    return bad_usage;
+  }
+  lang::LoadOptions load;
+  load.stdlib_dir = o.stdlib;
+  nlohmann::ordered_json j;
+  j["format"] = "weave-check-1";
+  j["file"] = o.file;
+  try {
+    lang::Recipe recipe = lang::load_recipe(o.file, load);
+    (o.quiet ? recipe.warnings.without_notes() : recipe.warnings).print(stderr);
+    if (o.json) {
+      j["ok"] = true;
+      j["kind"] = "recipe";
+      nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+      for (const auto& piece : recipe.pieces) pieces.push_back(piece.name);
+      j["pieces"] = pieces;
+      j["machine"] = recipe.selected_machine;
+      j["diagnostics"] = diagnostics_json(recipe.warnings);
+      print_json(j);
+    } else if (!o.quiet) {
+      fmt::print("{}: ok: recipe, {} ({}), machine {}; the geometry is checked by `weave compile`\n", o.file,
+                 diag::count(static_cast<long>(recipe.pieces.size()), "piece"),
+                 [&] {
+                   std::string names;
+                   for (const auto& piece : recipe.pieces) names += (names.empty() ? "" : ", ") + piece.name;
+                   return names;
+                 }(),
+                 recipe.selected_machine);
+    }
+    return ok;
+  } catch (const diag::UserError& e) {
+    if (!o.json) throw;
+    e.diagnostics().print(stderr);
+    j["ok"] = false;
+    j["kind"] = "recipe";
+    j["diagnostics"] = diagnostics_json(e.diagnostics());
+    print_json(j);
+    return bad_input;
+  }
+}
+
 int run_check(const CheckCliOptions& o) {
+  if (is_recipe(o.file)) return run_check_recipe(o);
+  if (!o.stdlib.empty()) {
+    fmt::print(stderr, "weave check: --stdlib applies to a recipe (.weave), not to W-code\n");
+    return bad_usage;
+  }
   auto src = diag::SourceFile::load(o.file, diag::InputKind::wcode);
   wcode::CheckOptions opt;
   if (o.machine_warps > 0) opt.machine_warps = o.machine_warps;
@@ -83,9 +140,11 @@ int run_check(const CheckCliOptions& o) {
 
 void register_check(Registry& r) {
   auto o = std::make_shared<CheckCliOptions>();
-  CLI::App* app = r.add("check", "Validate a W-code file (strict or extended); exit 1 with located errors if bad",
+  CLI::App* app = r.add("check", "Validate a W-code file (strict or extended), or a recipe's language (.weave, no geometry); exit 1 with located errors if bad",
                         [o] { return run_check(*o); });
-  app->add_option("FILE", o->file, "the W-code file (.wcode; '-' = stdin)")->required()->type_name("FILE");
+  app->add_option("FILE", o->file, "the W-code file (.wcode; '-' = stdin), or a recipe (.weave)")->required()->type_name("FILE");
+  app->add_option("--stdlib", o->stdlib, "a recipe's standard library folder (default: the installed one)")
+      ->type_name("DIR");
   app->add_option("--machine-warps", o->machine_warps,
                   "machine width in warps (default: the file's @machine warps=N, else the prototype's 100)")
       ->check(CLI::Range(1, 1'000'000))

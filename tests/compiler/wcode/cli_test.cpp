@@ -207,6 +207,33 @@ TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and 
   CHECK(run_weave(s, "check crlf.wcode").code == 0);
 }
 
+TEST_CASE("cli check: a recipe is checked by the front end, located errors exit 1", "[cli]") {
+  Scratch s;
+  spit(s / "ok.weave",
+       "import \"materials\"\npiece dome {\n  surface = hemisphere(radius = 40 mm)\n  stitch = 2 mm by 1 mm\n"
+       "  warp = cotton\n  weft = cotton\n}\n");
+  Run ok = run_weave(s, "check ok.weave");
+  CHECK(ok.code == 0);
+  CHECK_THAT(ok.out, Catch::StartsWith("ok.weave: ok: recipe, 1 piece (dome), machine prototype;"));
+  // A W-code check would call this "a W-code line is one of A-E"; the recipe gets the front end's own error.
+  spit(s / "typo.weave",
+       "import \"materials\"\npiece dome {\n  surface = hemisphere(radius = 40 mm)\n  stich = 2 mm by 1 mm\n"
+       "  warp = cotton\n  weft = cotton\n}\n");
+  Run typo = run_weave(s, "check typo.weave");
+  CHECK(typo.code == 1);
+  CHECK(typo.out.empty());
+  CHECK_THAT(typo.err, Catch::StartsWith("typo.weave:4:3: error:"));
+  CHECK_THAT(typo.err, Catch::Contains("stitch"));
+  CHECK_THAT(typo.err, !Catch::Contains("A-E"));
+  Run json = run_weave(s, "check typo.weave --json");
+  CHECK(json.code == 1);
+  CHECK_THAT(json.out, Catch::Contains("\"kind\": \"recipe\""));
+  // Options of the other kind of file are usage errors.
+  CHECK(run_weave(s, "check ok.weave --machine-warps 10").code == 2);
+  spit(s / "one.wcode", "A\nB1\nC1\nD0\nE\n");
+  CHECK(run_weave(s, "check one.wcode --stdlib .").code == 2);
+}
+
 TEST_CASE("cli: bad usage exits 2, --help exits 0", "[cli]") {
   Scratch s;
   CHECK(run_weave(s, "check").code == 2);

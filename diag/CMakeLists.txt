@@ -6,6 +6,7 @@ set(WEAVE_DIAG_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_lock.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/file_text.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/read_input.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/source_cache.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/terminal.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/numbers.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/crc32.cpp

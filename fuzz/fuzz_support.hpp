@@ -15,10 +15,15 @@ inline std::string text_of(const std::uint8_t* data, std::size_t size) {
 }
 
 /// A scratch folder of this process (removed at exit), for readers that only take a path.
+/// In memory (/dev/shm) when the machine has it: on a disk, rewriting a file for every input
+/// made ext4 start a write-back at each close (its replace-by-truncate heuristic), and the
+/// mesh target spent most of its time waiting for the disk. Else $TMPDIR or /tmp.
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
     const char* tmp = std::getenv("TMPDIR");
-    std::filesystem::path d = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
+    std::error_code shm_ec;
+    const bool shm = std::filesystem::is_directory("/dev/shm", shm_ec) && ::access("/dev/shm", W_OK) == 0;
+    std::filesystem::path d = std::filesystem::path(shm ? "/dev/shm" : tmp && *tmp ? tmp : "/tmp") /
                               ("weave-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     static const std::filesystem::path keep = d;

@@ -1,6 +1,8 @@
 // Analyzer: diagnostics helpers, loading files and resolving imports (stdlib and relative, cycles).
 #include "analyzer.hpp"
 
+#include "weave/diag/source_cache.hpp"
+
 namespace weave::lang::analysis {
 
 Unit* Analyzer::load(const std::string& display, const std::string& canonical, std::shared_ptr<const SourceFile> src, bool is_stdlib,
@@ -79,7 +81,8 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
   }
   std::shared_ptr<const SourceFile> src;
   try {
-    src = SourceFile::load(display, diag::InputKind::recipe);
+    // The standard library does not change under a long-lived process: read it once.
+    src = is_stdlib ? diag::load_source_cached(display, diag::InputKind::recipe) : SourceFile::load(display, diag::InputKind::recipe);
   } catch (const UserError& e) {
     error(from, d.name_pos, fmt::format("cannot read `{}`: {}", display, e.diagnostics().items().front().message));
     return;
@@ -96,7 +99,7 @@ void Analyzer::load_all(const std::string& name, std::shared_ptr<const SourceFil
                                   prelude));
     std::error_code ec;
     std::string canonical = fs::weakly_canonical(prelude, ec).string();
-    load(prelude, canonical, SourceFile::load(prelude), true, stack);
+    load(prelude, canonical, diag::load_source_cached(prelude), true, stack);
   }
   std::error_code ec;
   std::string canonical = fs::weakly_canonical(name, ec).string();

@@ -360,14 +360,18 @@ OutputFiles::~OutputFiles() {
   if (!committed_) rollback();
 }
 
-OutputStream::OutputStream(const std::string& given) : given_(given) {
-  check_output_path(given);
+OutputStream::OutputStream(const std::string& given, Mode mode) : given_(given) {
+  check_output_path(given, false, mode == Mode::append);
   target_ = resolve_links(given);
   struct stat st {};
   const bool device = ::stat(target_.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
   int fd = -1;
   if (device) {
     fd = ::open(target_.c_str(), O_WRONLY | O_CLOEXEC);
+  } else if (mode == Mode::append) {
+    // The resolved target itself, grown in place; O_NOFOLLOW: a link planted since is not followed.
+    fd = ::open(target_.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+    appending_ = true;
   } else {
     tmp_ = target_ + ".tmp";
     // O_NOFOLLOW: a link planted at the temporary's name is not written through.
@@ -398,7 +402,7 @@ void OutputStream::commit() {
   std::FILE* f = f_;
   f_ = nullptr;
   int err = std::fflush(f) == 0 ? 0 : errno;
-  if (!err && !tmp_.empty() && ::fsync(::fileno(f)) != 0) err = errno;
+  if (!err && (!tmp_.empty() || appending_) && ::fsync(::fileno(f)) != 0) err = errno;
   if (std::fclose(f) != 0 && !err) err = errno;
   if (!err && !tmp_.empty() && ::rename(tmp_.c_str(), target_.c_str()) != 0) err = errno;
   if (err) {

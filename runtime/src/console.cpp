@@ -82,21 +82,25 @@ std::string utc_timestamp() {
                      tm.tm_hour, tm.tm_min, tm.tm_sec, ms);
 }
 
-CommandLog::CommandLog(const std::string& path) : f_(std::fopen(path.c_str(), "a")), path_(path) {
-  if (!f_) throw diag::UserError(fmt::format("cannot open log {}: {}", path, std::strerror(errno)));
-}
+CommandLog::CommandLog(const std::string& path) : out_(path, diag::OutputStream::Mode::append), path_(path) {}
 
 CommandLog::~CommandLog() {
-  if (f_) std::fclose(f_);
+  if (!out_.file()) return;
+  try {
+    out_.commit();
+  } catch (const diag::UserError&) {
+    // Every line was flushed as written, and a failed write is already in error().
+  }
 }
 
 void CommandLog::write(const std::string& text) {
   if (!error_.empty()) return;
   const std::string line = fmt::format("{} {}\n", utc_timestamp(), text);
-  if (std::fwrite(line.data(), 1, line.size(), f_) != line.size() || std::fflush(f_) != 0) {
+  std::FILE* f = out_.file();
+  if (std::fwrite(line.data(), 1, line.size(), f) != line.size() || std::fflush(f) != 0) {
     error_ = fmt::format("cannot write the log {}: {}; its lines from {} on are missing", path_, std::strerror(errno),
                          line.substr(0, line.find(' ')));
-    std::clearerr(f_);
+    std::clearerr(f);
   }
 }
 

@@ -1,6 +1,7 @@
 // Durable files and input text: links followed, devices written through, up-front path checks, all-or-nothing sets under a failing disk, locks removed, plain JSON messages, colour rules.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
@@ -12,6 +13,7 @@
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/file_text.hpp"
 #include "weave/diag/read_input.hpp"
+#include "weave/diag/source_cache.hpp"
 #include "weave/diag/terminal.hpp"
 #include "slurp.hpp"
 
@@ -299,4 +301,66 @@ TEST_CASE("OutputFiles: a dangling link into a missing folder is refused, the fo
   }
   CHECK_FALSE(fs::exists(s.dir / "nonexist"));
   CHECK(slurp(s.file("out/new/dome.wcode")) == "y");
+}
+
+TEST_CASE("OutputStream: append mode grows the file a link names in place, and refuses what replace refuses",
+          "[diag][files]") {
+  Scratch s("append");
+  fs::create_directories(s.dir / "real");
+  diag::write_file_atomic(s.file("real/log"), "old line\n");
+  fs::create_symlink("real/log", s.dir / "link");
+  {
+    diag::OutputStream out(s.file("link"), diag::OutputStream::Mode::append);
+    CHECK(out.temporary().empty());  // in place: no temporary beside it
+    std::fputs("new line\n", out.file());
+    out.flush();
+    CHECK(slurp(s.file("real/log")) == "old line\nnew line\n");  // visible before commit
+    out.commit();
+  }
+  CHECK(fs::is_symlink(s.dir / "link"));
+  CHECK(names_in(s.dir / "real") == std::vector<std::string>{"log"});
+  {
+    // Destroyed without commit: what was flushed stays (a log of a killed run keeps its lines).
+    diag::OutputStream out(s.file("real/log"), diag::OutputStream::Mode::append);
+    std::fputs("third\n", out.file());
+    out.flush();
+  }
+  CHECK(slurp(s.file("real/log")) == "old line\nnew line\nthird\n");
+  // A new file in an existing folder is created; a missing folder, a folder and a dangling link
+  // into a missing folder are refused before anything is written.
+  { diag::OutputStream(s.file("fresh"), diag::OutputStream::Mode::append).commit(); }
+  CHECK(fs::is_regular_file(s.dir / "fresh"));
+  const auto append_error = [](const std::string& path) {
+    return error_of([&] { diag::OutputStream out(path, diag::OutputStream::Mode::append); });
+  };
+  CHECK_THAT(append_error(s.file("nodir/log")), Catch::Contains("the folder") && Catch::Contains("does not exist"));
+  CHECK_THAT(append_error(s.dir.string()), Catch::Contains("it is a folder, not a file"));
+  fs::create_symlink(s.file("nonexist/x"), s.dir / "dangling");
+  CHECK_THAT(append_error(s.file("dangling")), Catch::Contains("weave creates no folder where a link points"));
+  CHECK_FALSE(fs::exists(s.dir / "nonexist"));
+  // A device is written in place and stays a device; its write error comes at the flush.
+  diag::OutputStream full("/dev/full", diag::OutputStream::Mode::append);
+  std::fputs("x\n", full.file());
+  CHECK_THAT(error_of([&] { full.flush(); }), Catch::Contains("/dev/full: error: cannot write file: No space left"));
+  CHECK(fs::is_character_file("/dev/full"));
+}
+
+TEST_CASE("load_source_cached: one read while the file is unchanged, a new read when it changes",
+          "[diag][files]") {
+  Scratch s("cached");
+  diag::write_file_atomic(s.file("a.weave"), "piece a {}\n");
+  const auto first = diag::load_source_cached(s.file("a.weave"));
+  const auto again = diag::load_source_cached(s.file("a.weave"));
+  CHECK(first == again);  // the same object: not read again
+  CHECK(first->text() == "piece a {}\n");
+  // Replaced (a new inode, another size): read again.
+  diag::write_file_atomic(s.file("a.weave"), "piece b {}\n// more\n");
+  const auto changed = diag::load_source_cached(s.file("a.weave"));
+  CHECK(changed != first);
+  CHECK(changed->text() == "piece b {}\n// more\n");
+  CHECK(changed->line_count() == 2);
+  // Errors are load()'s: a missing file, a device.
+  CHECK_THAT(error_of([&] { diag::load_source_cached(s.file("missing.weave")); }),
+             Catch::Contains("it does not exist"));
+  CHECK_THAT(error_of([] { diag::load_source_cached("/dev/zero"); }), Catch::Contains("it is a device, not a file"));
 }

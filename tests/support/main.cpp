@@ -1,4 +1,4 @@
-// The one Catch2 main shared by every test executable: a run that matches no test case fails, and so do a case that checks nothing and a case ctest cannot register or never runs.
+// The one Catch2 main shared by every test executable: a run that matches no test case fails, and so do a case that checks nothing, a case ctest cannot register or never runs, and a run that damaged the machine's files.
 #define CATCH_CONFIG_RUNNER
 #include <catch2/catch.hpp>
 
@@ -6,7 +6,19 @@
 #include <cstdio>
 #include <string>
 
+#include <sys/stat.h>
+
 namespace {
+
+/// What a test run left broken outside its own folders, or "" (issue 25: an output path
+/// that replaced /dev/full with a regular file, a dangling link that made /nonexist): each
+/// test executable checks after its run, so the suite cannot pass having done either.
+std::string machine_damage(bool nonexist_before) {
+  struct stat st {};
+  if (::lstat("/dev/full", &st) != 0 || !S_ISCHR(st.st_mode)) return "/dev/full is no longer a character device";
+  if (!nonexist_before && ::lstat("/nonexist", &st) == 0) return "/nonexist was created";
+  return "";
+}
 
 /// Why ctest (through catch_discover_tests) would not run the test case `name` as one
 /// entry that selects exactly it, or "" when it would. `;` splits a CMake list into
@@ -53,5 +65,12 @@ int main(int argc, char* argv[]) {
     }
     if (bad > 0) return 1;
   }
-  return session.run();
+  struct stat st {};
+  const bool nonexist_before = ::lstat("/nonexist", &st) == 0;
+  const int rc = session.run();
+  if (const std::string damage = machine_damage(nonexist_before); !listing && !damage.empty()) {
+    std::fprintf(stderr, "%s: the tests damaged the machine: %s\n", argv[0], damage.c_str());
+    return 1;
+  }
+  return rc;
 }

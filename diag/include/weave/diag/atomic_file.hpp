@@ -77,9 +77,13 @@ private:
 /// lock); a TARGET.tmp left by a killed run is overwritten. Destroyed without commit(): the
 /// temporary is removed and TARGET left as it was. Errors are UserError("PATH: error:
 /// cannot write file: reason") naming `path` as given.
+/// Mode::append (the run's --log): the file the path resolves to is grown in place (created
+/// when missing, in a folder that must exist; an existing one must itself be writable), so
+/// what was written before commit() stays; commit() flushes it to disk.
 class OutputStream {
 public:
-  explicit OutputStream(const std::string& path);
+  enum class Mode { replace, append };
+  explicit OutputStream(const std::string& path, Mode mode = Mode::replace);
   ~OutputStream();
   OutputStream(const OutputStream&) = delete;
   OutputStream& operator=(const OutputStream&) = delete;
@@ -100,6 +104,7 @@ private:
   std::string target_;
   std::string tmp_;
   std::FILE* f_ = nullptr;
+  bool appending_ = false;
 };
 
 /// The path a write to `path` lands on: every symlink followed, dangling ones too (a

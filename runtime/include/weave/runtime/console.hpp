@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "weave/diag/atomic_file.hpp"
 #include "weave/runtime/executor.hpp"
 
 namespace weave::runtime {
@@ -26,7 +27,9 @@ std::atomic<int>& install_stop_handlers();
 /// Lines are flushed as written (the log is for people; the journal is the durable record).
 class CommandLog {
 public:
-  /// Opens `path` for appending; throws diag::UserError when it cannot.
+  /// Opens `path` for appending through diag::OutputStream (Mode::append: checked before the
+  /// job, symlinks followed, devices written in place, a folder refused); throws
+  /// diag::UserError ("PATH: error: cannot write file: why") when it cannot.
   explicit CommandLog(const std::string& path);
   ~CommandLog();
   CommandLog(const CommandLog&) = delete;
@@ -39,7 +42,7 @@ public:
   const std::string& error() const { return error_; }
 
 private:
-  std::FILE* f_ = nullptr;
+  diag::OutputStream out_;
   std::string path_;
   std::string error_;
 };

@@ -7,7 +7,10 @@
 #include <filesystem>
 #include <functional>
 #include <sstream>
+#include <sys/resource.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <fmt/core.h>
 
@@ -17,7 +20,10 @@
 #include "weave/diag/atomic_file.hpp"
 #include "weave/diag/read_input.hpp"
 #include "weave/lang/front_end.hpp"
+#include "weave/compiler/surface.hpp"
 #include "weave/pipeline/compile.hpp"
+#include "weave/pipeline/fit_to_machine.hpp"
+#include "weave/pipeline/shape.hpp"
 
 using namespace weave;
 using weave::test::TempDir;
@@ -370,4 +376,166 @@ TEST_CASE("inputs: source = auto says when no direction fits the machine, and pr
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("source = auto chose plane(normal = [0, 1, 0], point = [0, 0, 0] mm)") &&
                         Catch::Contains("75 warps"));
+}
+
+namespace {
+
+/// Runs `weave args` with `stdin_text`; a run still going after `hang_s` is killed and reported
+/// as exit_code = -SIGKILL (a guard against hangs, far above any of these commands' time).
+test::ProcessResult weave_run_guarded(const TempDir& dir, std::vector<std::string> args, const std::string& stdin_text,
+                                      int hang_s = 600) {
+  args.insert(args.begin(), test::weave_exe());
+  std::string in_path;
+  if (!stdin_text.empty()) {
+    in_path = dir.file("stdin.txt");
+    diag::write_file_atomic(in_path, stdin_text);
+  }
+  const pid_t pid = test::spawn(args, dir.file("out.txt"), dir.file("err.txt"), in_path);
+  for (int waited_ms = 0; !test::has_exited(pid) && waited_ms < hang_s * 1000; waited_ms += 20)
+    ::usleep(20'000);
+  if (!test::has_exited(pid)) ::kill(pid, SIGKILL);
+  test::ProcessResult r;
+  r.exit_code = test::wait_exit(pid);
+  diag::read_file_if_exists(dir.file("out.txt"), r.out);
+  diag::read_file_if_exists(dir.file("err.txt"), r.err);
+  return r;
+}
+
+std::string piece_recipe(const TempDir& dir, const std::string& name, const std::string& body) {
+  diag::write_file_atomic(dir.file(name), "import \"materials\"\npiece p {\n" + body + "  warp = cotton\n  weft = cotton\n}\n");
+  return dir.file(name);
+}
+
+}  // namespace
+
+TEST_CASE("inputs: every example command of issue 25 ends with exit 0, 1 or 2, never 3, a signal or a hang",
+          "[inputs][cli][issue25]") {
+  TempDir dir("issue25");
+  const bool nonexist_before = fs::exists("/nonexist");
+  REQUIRE(is_device("/dev/full"));
+  const std::string S = small_job(dir);
+  // J: the hemisphere example's 71-warp dome, compiled.
+  REQUIRE(weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ok"), "-q"}).exit_code == 0);
+  const std::string J = dir.file("ok/dome.wcode");
+  fs::create_directories(dir.path() / "D");
+  fs::create_directories(dir.path() / "out");
+  fs::create_symlink("/nonexist/x", dir.path() / "out/dome.knit");  // the issue's own dangling link
+  const auto all = [](double, double) { return true; };
+  // A state file with its clock tampered with.
+  REQUIRE(weave_run(dir, {"run", S, "-q", "-y", "--state", dir.file("s1.json")}).exit_code == 0);
+  std::string state = diag::read_input(dir.file("s1.json"), diag::InputKind::state);
+  const auto clock = state.find("\"clock_s\":");
+  REQUIRE(clock != std::string::npos);
+  state.replace(clock, state.find_first_of(",}", clock) - clock, "\"clock_s\": -1e6");
+  diag::write_file_atomic(dir.file("tampered.json"), state);
+  diag::write_file_atomic(dir.file("lower.wcode"), "@machine warps=4\nA\nb0101\nC1111\nD0\nE\n");
+  diag::write_file_atomic(dir.file("timing.wcode"), "@timing shuttle_ms=99999999999999\nA\nB01\nC11\nD0\nE\n");
+  diag::write_file_atomic(dir.file("bad.wcode"), "A\nB01\nQ\n");
+  diag::write_file_atomic(dir.file("import.weave"), "import \"" + std::string(400, 'a') + "\"\n");
+  diag::write_file_atomic(dir.file("zero.weave"), "machine m {\n  warps = 40\n}\npiece p {\n  machine = m\n  knitmap = "
+                                                  "\"/dev/zero\"\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  const std::string plate = "  surface = plate(width = 80 mm, height = 60 mm)\n";
+  struct Example {
+    std::string what;
+    std::vector<std::string> args;
+    std::string stdin_text;
+  };
+  const std::vector<Example> examples{
+      {"1 trace on /dev/full", {"run", S, "--backend", "gpio", "--device", "virtual:/dev/full", "--yes", "-q"}, ""},
+      {"1 trace on a folder", {"run", S, "--backend", "gpio", "--device", "virtual:" + dir.file("D"), "--yes", "-q"}, ""},
+      {"2 dangling link", {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"}, ""},
+      {"3 v 500", {"compile", mesh_recipe(dir, "u1", "path = \"" + plate_obj(dir, "u1.obj", all, "v 500 0 0\n") + "\""), "-o", dir.file("o3a"), "-q"}, ""},
+      {"3 v 1e5", {"compile", mesh_recipe(dir, "u2", "path = \"" + plate_obj(dir, "u2.obj", all, "v 1e5 0 0\n") + "\""), "-o", dir.file("o3b"), "-q"}, ""},
+      {"3 v 1e300", {"compile", mesh_recipe(dir, "u3", "path = \"" + plate_obj(dir, "u3.obj", all, "v 1e300 0 0\n") + "\""), "-o", dir.file("o3c"), "-q"}, ""},
+      {"3 hole with the suggested dart",
+       {"compile", mesh_recipe(dir, "hole", "path = \"" + plate_obj(dir, "hole.obj", [](double x, double y) { return !(x > 3 && x < 12 && y > 0 && y < 9); }) + "\"",
+                               "  dart from [12, 3, 0] to [30, 3, 0] mm\n"),
+        "-o", dir.file("o3d"), "-q"}, ""},
+      {"4 polyline corner to corner", {"compile", piece_recipe(dir, "c.weave", plate + "  source = polyline(points = [[-40, -30, 0], [40, 30, 0]])\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o4"), "--json"}, ""},
+      {"5 a 10000-warp job", {"compile", fine_recipe(dir, "100", "0.05 mm by 0.01 mm"), "-o", dir.file("o5"), "-q"}, ""},
+      {"6 run --state /dev/zero", {"run", S, "-q", "-y", "--state", "/dev/zero"}, ""},
+      {"6 run --profile /dev/zero", {"run", S, "-q", "-y", "--profile", "/dev/zero"}, ""},
+      {"6 run --pins /dev/zero", {"run", S, "-q", "-y", "--backend", "gpio", "--device", "virtual:" + dir.file("t.vcd"), "--pins", "/dev/zero"}, ""},
+      {"6 check /dev/zero", {"check", "/dev/zero"}, ""},
+      {"6 export /dev/zero", {"export", "/dev/zero", "--wif", dir.file("x.wif")}, ""},
+      {"6 knit2wcode /dev/zero", {"knit2wcode", "/dev/zero", "-o", dir.file("k.wcode")}, ""},
+      {"6 compile /dev/zero", {"compile", "/dev/zero", "-o", dir.file("o6")}, ""},
+      {"6 knitmap = /dev/zero", {"compile", dir.file("zero.weave"), "-o", dir.file("o6b")}, ""},
+      {"10 tampered clock", {"run", S, "-q", "-y", "--state", dir.file("tampered.json"), "--resume"}, ""},
+      {"11 a wide job on the rig", {"run", J, "--backend", "gpio", "--device", "virtual:" + dir.file("t.vcd"), "-y", "-q"}, ""},
+      {"12 auto on 300 x 300", {"compile", piece_recipe(dir, "a1.weave", "  surface = plate(width = 300 mm, height = 300 mm)\n  source = auto\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o12a"), "-q"}, ""},
+      {"12 auto on 300 x 150", {"compile", piece_recipe(dir, "a2.weave", "  surface = plate(width = 300 mm, height = 150 mm)\n  source = auto\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o12b"), "-q"}, ""},
+      {"13 --speed on mcu", {"run", S, "--backend", "mcu", "--device", dir.file("no.sock"), "--speed", "2", "-y"}, ""},
+      {"13 --state on mcu", {"run", S, "--backend", "mcu", "--device", dir.file("no.sock"), "--state", dir.file("m.json"), "-y"}, ""},
+      {"13 --device on sim", {"run", S, "--backend", "sim", "--device", "x", "-y", "-q"}, ""},
+      {"13 --backend foo", {"run", S, "--backend", "foo"}, ""},
+      {"14 lower-case b", {"check", dir.file("lower.wcode")}, ""},
+      {"14 2 mm x 1.04 mm", {"compile", piece_recipe(dir, "x.weave", "  surface = hemisphere(radius = 30 mm)\n  stitch = 2 mm x 1.04 mm\n"), "-o", dir.file("o14a")}, ""},
+      {"14 colour", {"compile", piece_recipe(dir, "col.weave", "  surface = hemisphere(radius = 30 mm)\n  colour = red\n"), "-o", dir.file("o14b")}, ""},
+      {"14 STEP in the REPL", {"repl", S}, "STEP\nquit\n"},
+      {"14 export of bad W-code", {"export", dir.file("bad.wcode"), "--wif", dir.file("bad.wif")}, ""},
+      {"14 shuttle_ms=99999999999999", {"check", dir.file("timing.wcode")}, ""},
+      {"15 a mesh in cm", {"compile", mesh_recipe(dir, "cm", "path = \"" + plate_obj(dir, "cm.obj", all) + "\", units = m"), "-o", dir.file("o15"), "-q"}, ""},
+      {"16 compile --help", {"compile", "--help"}, ""},
+      {"23 a 400-character import", {"compile", dir.file("import.weave"), "-o", dir.file("o23")}, ""},
+  };
+  for (const Example& e : examples) {
+    INFO(e.what);
+    const auto r = weave_run_guarded(dir, e.args, e.stdin_text);
+    INFO(r.err);
+    CHECK(r.exit_code >= 0);  // no signal (and no hang: that would be SIGKILL)
+    CHECK(r.exit_code <= 2);  // 3 is an internal error
+    CHECK(r.err.find("internal error") == std::string::npos);
+  }
+  CHECK(is_device("/dev/full"));
+  CHECK(fs::is_empty(dir.path() / "D"));
+  if (!nonexist_before) {
+    CHECK_FALSE(fs::exists("/nonexist"));
+  }
+}
+
+TEST_CASE("inputs: the biggest job the default machine allows compiles in under 2 GB, near its estimate",
+          "[inputs][size]") {
+  // Machine `prototype` (stdlib/machines.weave): 100 warps at 2 mm, at most 4000 rows, at least
+  // 0.5 mm a row. A 198 x 1990 mm plate across the warps is 99 warps x 3981 rows: the widest and
+  // longest piece it weaves (200 mm gives 101 warps, 1999.5 mm 4017 rows).
+  TempDir dir("biggest");
+  const std::string path = piece_recipe(dir, "big.weave", "  surface = plate(width = 198 mm, height = 1990 mm)\n"
+                                                          "  source = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
+                                                          "  stitch = 2 mm by 0.5 mm\n");
+  // The estimate the size guard judges, taken where the guard runs (before the geometry).
+  const lang::Recipe recipe = lang::load_recipe(path);
+  REQUIRE(recipe.pieces.size() == 1);
+  const lang::Piece& piece = recipe.pieces.front();
+  geom::SurfaceJob job = pipeline::surface_job(piece);
+  struct Measured {};
+  pipeline::JobEstimate estimate;
+  job.before_geometry = [&](const geom::SurfaceMeasure& m, std::vector<diag::Diagnostic>&) {
+    estimate = pipeline::estimate_job(piece, m);
+    throw Measured{};
+  };
+  CHECK_THROWS_AS(compiler::compile_surface(job), Measured);
+  CHECK(estimate.bytes < 2e9);
+  // The compile itself, its peak resident memory from the kernel (not a time: any speed).
+  const pid_t pid = test::spawn({test::weave_exe(), "compile", path, "-o", dir.file("o")}, dir.file("out.txt"),
+                                dir.file("err.txt"));
+  int status = 0;
+  struct rusage usage {};
+  REQUIRE(::wait4(pid, &status, 0, &usage) == pid);
+  std::string out, err;
+  diag::read_file_if_exists(dir.file("out.txt"), out);
+  diag::read_file_if_exists(dir.file("err.txt"), err);
+  INFO(err);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 0);
+  CHECK_THAT(out, Catch::Contains("99 warps x 3981 rows"));
+  const double peak = static_cast<double>(usage.ru_maxrss) * 1024;
+  INFO("peak RSS " << peak / 1e6 << " MB, estimate " << estimate.bytes / 1e6 << " MB");
+  CHECK(peak < 2e9);
+#if !defined(__SANITIZE_ADDRESS__)
+  // The estimate stays above the measure (it is what refuses a job), and not by more than 4x.
+  // (Under AddressSanitizer the shadow memory and redzones inflate the measure: only the 2 GB holds.)
+  CHECK(estimate.bytes >= peak);
+  CHECK(estimate.bytes <= 4 * peak);
+#endif
 }

@@ -173,6 +173,20 @@ TEST_CASE("format: every recipe in the repository compiles to the same bytes bef
   CHECK(outputs >= 20);  // the examples, the good corpus: real W-code compared, not only refusals
 }
 
+TEST_CASE("format: the examples and the standard library are in weave fmt's layout", "[format]") {
+  // What users copy from is what `weave fmt` would write (test data elsewhere keeps its own layouts on purpose).
+  int checked = 0;
+  for (const std::string& path : repository_recipes()) {
+    const std::string rel = fs::relative(path, test::source_path("")).generic_string();
+    if (rel.rfind("examples/", 0) != 0 && rel.rfind("stdlib/", 0) != 0) continue;
+    INFO(rel << ": run `weave fmt " << rel << "`");
+    const auto src = diag::SourceFile::load(path);
+    CHECK(lang::format_recipe(src) == src->text());
+    ++checked;
+  }
+  CHECK(checked >= 20);
+}
+
 TEST_CASE("format: comments in every place they may stand are kept where they were", "[format][comments]") {
   const std::string in = test::data_path("lang/format/comments.weave");
   const std::string expected = test::slurp(test::data_path("lang/format/comments.formatted.weave"));

@@ -204,7 +204,9 @@ TEST_CASE("values cli: check --json and compile --json print one documented docu
   CHECK(kj["rows"] == 139);
   CHECK(kj["warps"] == 71);
   CHECK(kj["machine_warps"] == 100);
-  CHECK(kj["dry_run"]["weft_mm"].is_number_integer());
+  // The weft per row is each row's length on the surface (to 0.01 mm), no longer whole s_w steps.
+  CHECK(kj["dry_run"]["weft_mm"].is_number());
+  CHECK(kj["dry_run"]["weft_mm"].get<double>() > 0);
   CHECK(kj["dry_run"]["warp_max_mm"] == 144.56);
 
   // A refused file: exit 1, ok false, the located errors in the document and on stderr.
@@ -251,7 +253,7 @@ TEST_CASE("values cli: reports carry integers as integers and no float noise", "
   check_tidy(nlohmann::json::parse(run), "run.json");
   // The dry-run line: a range only when the ends differ, lengths fixed-point.
   const ProcessResult k = cli(dir, {"check", job});
-  CHECK_THAT(k.out, Catch::Contains("warp 7.28..144.56 mm per thread, weft 13132 mm"));
+  CHECK_THAT(k.out, Catch::Contains("warp 7.28..144.56 mm per thread, weft 14177.73 mm"));
   CHECK_FALSE(std::regex_search(k.out, std::regex(R"(\de\+\d)")));
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace weave::compiler {
 
@@ -44,12 +45,15 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<double>& 
 
 LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& woven, const std::vector<double>& L,
                             const std::vector<double>& D, double s_h, const diag::Location& where,
-                            const std::vector<std::string>& places, const std::vector<int>& held) {
+                            const std::vector<std::string>& places, const std::vector<int>& held,
+                            const std::vector<double>& float_mm, const std::vector<int>& float_stitches) {
   const int N = K.rows(), M = K.cols();
   WEAVE_ASSERT(static_cast<int>(L.size()) == M + 1 && D.size() == L.size() && woven.size() == L.size(),
                "one length and one stitch count per warp");
   WEAVE_ASSERT(places.empty() || places.size() == L.size(), "one place per warp, or none");
   WEAVE_ASSERT(held.empty() || static_cast<int>(held.size()) == M, "one held count per column, or none");
+  WEAVE_ASSERT(float_mm.size() == float_stitches.size() && (float_mm.empty() || float_mm.size() == L.size()),
+               "one float length and count per warp, or none");
   LengthReport rep;
   rep.column_stitches.assign(static_cast<std::size_t>(M), 0);
   for (int i = 1; i <= N; ++i)
@@ -76,15 +80,23 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
     }
   }
   constexpr double kLongWarpMm = 20.0;
+  std::vector<std::string> short_floats;
   for (int j = 1; j <= M + 1; ++j) {
     const auto k = static_cast<std::size_t>(j) - 1;
     WarpResult w;
     w.index = j;
     w.distance_mm = D[k];
     w.length_mm = L[k];
+    w.float_mm = float_mm.empty() ? 0.0 : float_mm[k];
+    w.float_stitches = float_stitches.empty() ? 0 : float_stitches[k];
     w.stitches = woven[k];
     w.mapped_length_mm = w.stitches * s_h;
-    const double err = std::abs(w.mapped_length_mm - w.length_mm);
+    const double on_surface = (w.stitches - w.float_stitches) * s_h;
+    const double err = std::abs(on_surface - w.length_mm);
+    if (w.float_stitches * s_h < w.float_mm - s_h * (1 + 1e-9)) {
+      ++rep.floats_short;
+      short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm)", j, w.float_stitches * s_h, w.float_mm));
+    }
     const bool within = err <= s_h * (1 + 1e-9);
     rep.warps_within_one_stitch += within;
     if (w.length_mm >= kLongWarpMm) {
@@ -103,12 +115,23 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
     if (!within && !places.empty())
       rep.warnings.push_back(diag::Diagnostic::at(
           diag::Severity::warning, where,
-          fmt::format("warp {} of {} ({:+.1f} mm from the source) is woven {} stitches = {:.1f} mm but its isocurve is "
+          fmt::format("warp {} of {} ({:+.1f} mm from the source) is woven {} stitches = {:.1f} mm{} but its isocurve is "
                       "{:.1f} mm long ({:.1f} stitches {}){}{}",
-                      j, M + 1, w.distance_mm, w.stitches, w.mapped_length_mm, w.length_mm, err / s_h,
-                      w.mapped_length_mm < w.length_mm ? "short" : "too long", place.empty() ? "" : ": ", place)));
+                      j, M + 1, w.distance_mm, w.stitches - w.float_stitches, on_surface,
+                      w.float_stitches > 0 ? fmt::format(" on the surface (and {} float releases across its gaps)", w.float_stitches)
+                                           : std::string(),
+                      w.length_mm, err / s_h, on_surface < w.length_mm ? "short" : "too long", place.empty() ? "" : ": ",
+                      place)));
     rep.warps.push_back(w);
   }
+  if (!short_floats.empty())
+    rep.warnings.push_back(diag::Diagnostic::at(
+        diag::Severity::warning, where,
+        fmt::format("{} float shorter than the gap it crosses by more than one stitch height (warp: float of gap): {}; "
+                    "fewer rows lie between the gap's lips than the gap needs (a warp releases s_h a row at most), "
+                    "so the fabric is held short across it; a smaller stitch height gives more rows",
+                    short_floats.size() == 1 ? "a warp's" : fmt::format("{} warps'", short_floats.size()),
+                    fmt::format("{}", fmt::join(short_floats, ", ")))));
   return rep;
 }
 

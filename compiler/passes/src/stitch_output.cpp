@@ -48,6 +48,16 @@ std::array<int, 3> row_colour(int row) {
 
 using Face = KnittedMesh::Face;
 
+/// A stitch's width across its column, the weft's length through it: between its two sides'
+/// midpoints (quads), from its side's midpoint to its apex (turn triangles).
+double stitch_width(const StitchFace& sf, const std::vector<Eigen::Vector3d>& V, const std::vector<int>& fv) {
+  auto P = [&](int k) -> const Eigen::Vector3d& { return V[static_cast<std::size_t>(fv[static_cast<std::size_t>(k)])]; };
+  if (sf.kind == FaceKind::quad) return 0.5 * ((P(0) + P(3)) - (P(1) + P(2))).norm();
+  // tri_left: (A s, B apex, A s+1); tri_right: (A apex, B u, B u+1)
+  const Eigen::Vector3d side = sf.kind == FaceKind::tri_left ? Eigen::Vector3d(0.5 * (P(0) + P(2))) : Eigen::Vector3d(0.5 * (P(1) + P(2)));
+  return (side - (sf.kind == FaceKind::tri_left ? P(1) : P(0))).norm();
+}
+
 }  // namespace
 
 StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, double s_w, double s_h,
@@ -58,6 +68,7 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
   const auto& K = build.map;
 
   Summary width, height;
+  std::vector<double> row_weft(static_cast<std::size_t>(K.rows()), 0.0);
   double distortion = 0;  // sum over quads of ((w - s_w) / s_w)^2 + ((h - s_h) / s_h)^2
   int quads = 0, tris = 0;
   std::vector<Face> faces;
@@ -71,19 +82,17 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
     std::vector<int> fv = mesh.face_vertices(static_cast<int>(f));
     by_col[static_cast<std::size_t>(sf.column)].push_back({row, static_cast<int>(f)});
     auto P = [&](int k) -> const Eigen::Vector3d& { return V[static_cast<std::size_t>(fv[static_cast<std::size_t>(k)])]; };
+    const double w = stitch_width(sf, V, fv);
+    row_weft[static_cast<std::size_t>(row) - 1] += w;
+    width.add(w);
     if (sf.kind == FaceKind::quad) {
       ++quads;
-      const double w = 0.5 * ((P(0) + P(3)) - (P(1) + P(2))).norm();
       const double h = 0.5 * ((P(3) - P(0)).norm() + (P(2) - P(1)).norm());
-      width.add(w);
       height.add(h);
       distortion += (w / s_w - 1) * (w / s_w - 1) + (h / s_h - 1) * (h / s_h - 1);
     } else {
       ++tris;
-      // tri_left: (A s, B apex, A s+1); tri_right: (A apex, B u, B u+1)
-      const Eigen::Vector3d side = sf.kind == FaceKind::tri_left ? Eigen::Vector3d(0.5 * (P(0) + P(2))) : Eigen::Vector3d(0.5 * (P(1) + P(2)));
       const Eigen::Vector3d apex = sf.kind == FaceKind::tri_left ? P(1) : P(0);
-      width.add((side - apex).norm());
       // At the piece's edge (the row ends against white), knit it as a quad: split the apex.
       const int col = sf.column + 1;
       const int beyond = sf.kind == FaceKind::tri_left ? col + 1 : col - 1;
@@ -107,6 +116,8 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
     auto it = std::lower_bound(col.begin(), col.end(), std::pair<int, int>{a.row, -1});
     if (it == col.end() || (it != col.begin() && a.row - std::prev(it)->first < it->first - a.row)) it = std::prev(it);
     const std::vector<int> fv = mesh.face_vertices(it->second);
+    // A half-row stitch is its column's nearest stitch moved by s_h: the weft crosses it as wide.
+    row_weft[static_cast<std::size_t>(a.row) - 1] += stitch_width(mesh.faces[static_cast<std::size_t>(it->second)], V, fv);
     const Eigen::Vector3d p0 = V[static_cast<std::size_t>(fv.front())];
     const Eigen::Vector3d p3 = V[static_cast<std::size_t>(fv.back())];
     const Eigen::Vector3d shift = (a.row > it->first ? 1.0 : -1.0) * (p3 - p0).normalized() * s_h;
@@ -166,7 +177,7 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
     }
     if (piece.v.size() > 1) warps.push_back(std::move(piece));
   }
-  return {std::move(st), {std::move(V), std::move(faces), std::move(warps)}};
+  return {std::move(st), {std::move(V), std::move(faces), std::move(warps)}, std::move(row_weft)};
 }
 
 }  // namespace weave::compiler

@@ -109,7 +109,8 @@ std::string missing_place(const SampledWarp& w, const std::vector<int>& unused) 
 
 }  // namespace
 
-SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings) {
+SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings,
+                            const std::vector<geom::DartRecord>& darts) {
   const double s_w = job.stitch_width_mm, s_h = job.stitch_height_mm;
   WEAVE_ASSERT(s_w > 0 && s_h > 0, "stitch size must be positive (the front end checks it)");
   if (warps.size() < 2)
@@ -143,7 +144,12 @@ SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> war
       "knitmap", [&] { return build_knit_map(mesh, target); },
       [&](const auto& r, const std::string& p) { dump_knit(r.map, job.piece, p); });
   MeshWeaving woven = run.run(
-      "weaving", [&] { return weave_from_mesh(mesh, build); },
+      "weaving",
+      [&] {
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> cuts;
+        for (const auto& d : darts) cuts.emplace_back(d.from, d.to);
+        return weave_from_mesh(mesh, build, s_h, cuts);
+      },
       [](const auto& r, const std::string& p) { dump_bytes(wcode::weaving_map_png(r.weaving), p); });
   std::vector<std::string> places;
   for (std::size_t j = 0; j < mesh.warps.size(); ++j) places.push_back(missing_place(mesh.warps[j], woven.unused_segments[j]));
@@ -153,7 +159,7 @@ SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> war
         std::vector<int> held(static_cast<std::size_t>(build.map.cols()), 0);
         for (const AddedStitch& a : build.added) ++held[static_cast<std::size_t>(a.col) - 1];
         return length_control(build.map, wcode::woven_stitches(woven.weaving), lengths, distances, s_h,
-                              job.surface.where, places, held);
+                              job.surface.where, places, held, woven.float_mm, woven.float_stitches);
       },
       [](const auto& r, const std::string& p) { dump_lengths(r, p); });
   // The stitch mesh PLY is this pass's own output: written whenever there is a debug folder or a dump.
@@ -162,6 +168,7 @@ SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> war
       "stitches", [&] { return stitch_output(mesh, build, s_w, s_h, ply ? run.path("stitches") : std::string()); });
   out.stats = std::move(stitched.stats);
   out.stitch_mesh = std::move(stitched.mesh);
+  out.row_weft_mm = std::move(stitched.row_weft_mm);
 
   out.stats["warps"] = static_cast<double>(warps.size());
   out.stats["columns"] = build.map.cols();
@@ -174,6 +181,11 @@ SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> war
   out.stats["warps_20mm_within_one_stitch"] = lens.warps_20mm_within_one_stitch;
   out.stats["worst_column_excess"] = lens.worst_column_excess;
   out.stats["worst_column"] = lens.worst_column;
+  int float_releases = 0;
+  for (const GapFloat& g : woven.floats) float_releases += g.releases;
+  out.stats["gap_floats"] = static_cast<double>(woven.floats.size());
+  out.stats["gap_float_releases"] = float_releases;
+  out.stats["gap_floats_short"] = lens.floats_short;
   out.map = std::move(build.map);
   out.weaving = std::move(woven.weaving);
   out.warps = lens.warps;
@@ -198,7 +210,7 @@ SurfaceResult finish(const SurfaceJob& job, const geom::PreparedSurface& prepare
   std::vector<WarpPolyline> warps;
   warps.reserve(geometry.curves.size());
   for (const auto& c : geometry.curves) warps.push_back({c.distance_mm, c.points, c.piece_begin});
-  SurfaceResult out = compile_warps(job, std::move(warps), geometry.timings);
+  SurfaceResult out = compile_warps(job, std::move(warps), geometry.timings, geometry.darts);
   out.warnings.insert(out.warnings.begin(), geometry.warnings.begin(), geometry.warnings.end());
   out.stats["mesh_vertices"] = static_cast<double>(geometry.V.rows());
   out.stats["mesh_faces"] = static_cast<double>(geometry.F.rows());

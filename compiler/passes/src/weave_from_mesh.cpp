@@ -1,13 +1,76 @@
 // The weaving map from the stitch mesh's warp usage (pass "weaving").
 #include "weave/compiler/weave_from_mesh.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
 #include <string>
 
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::compiler {
+namespace {
 
-MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build) {
+/// The floats of warp j (0-based): its gaps between used pieces, each with the rows between its
+/// lips and its share of round(sum of gaps / s_h) releases (largest remainder).
+using Segments = std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
+
+double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+bool across_dart(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Segments& darts, double near) {
+  for (const auto& [a, b] : darts)
+    if (distance_to_segment(p, a, b) <= near && distance_to_segment(q, a, b) <= near) return true;
+  return false;
+}
+
+std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, double s_h,
+                                  const Segments& darts, double near) {
+  std::vector<GapFloat> out;
+  const int S = w.segments();
+  for (int s = 0; s < S;) {
+    if (!w.gap[static_cast<std::size_t>(s)]) {
+      ++s;
+      continue;
+    }
+    int e = s;
+    while (e + 1 < S && w.gap[static_cast<std::size_t>(e + 1)]) ++e;
+    GapFloat g;
+    g.warp = j + 1;
+    for (int t = 0; t < s; ++t) g.below = std::max(g.below, seg_row[static_cast<std::size_t>(t)]);
+    for (int t = e + 1; t < S; ++t)
+      if (const int r = seg_row[static_cast<std::size_t>(t)]; r > 0 && (g.above == 0 || r < g.above)) g.above = r;
+    const Eigen::Vector3d& lip_below = w.points[static_cast<std::size_t>(s)];
+    const Eigen::Vector3d& lip_above = w.points[static_cast<std::size_t>(e) + 1];
+    g.gap_mm = (lip_above - lip_below).norm();
+    if (g.below > 0 && g.above > g.below && !across_dart(lip_below, lip_above, darts, near)) {
+      g.rows_free = g.above - g.below - 1;
+      out.push_back(g);
+    }
+    s = e + 1;
+  }
+  double total = 0;
+  for (const auto& g : out) total += g.gap_mm / s_h;
+  int left = static_cast<int>(std::lround(total));
+  std::vector<double> rest;
+  for (auto& g : out) {
+    g.releases = static_cast<int>(std::floor(g.gap_mm / s_h));
+    left -= g.releases;
+    rest.push_back(g.gap_mm / s_h - g.releases);
+  }
+  std::vector<std::size_t> order(out.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rest[a] > rest[b]; });
+  for (std::size_t k = 0; k < order.size() && left > 0; ++k, --left) ++out[order[k]].releases;
+  return out;
+}
+
+}  // namespace
+
+MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h, const Segments& darts) {
   const int N = build.map.rows(), M = build.map.cols();
   WEAVE_ASSERT(M == mesh.columns_count() && build.face_row.size() == mesh.faces.size(),
                "the knitting map does not belong to this stitch mesh");
@@ -47,6 +110,28 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build) {
                                                       ": its used segments and the rows using it disagree");
   }
   out.weaving = wcode::build_weaving_map(build.map, out.usage);
+
+  out.float_mm.assign(static_cast<std::size_t>(M + 1), 0.0);
+  out.float_stitches.assign(static_cast<std::size_t>(M + 1), 0);
+  for (int j = 0; j <= M; ++j) {
+    std::vector<int> seg_row(mesh.warps[static_cast<std::size_t>(j)].gap.size(), 0);
+    for (int i = 1; i <= N; ++i)
+      if (const int s = seg[static_cast<std::size_t>(i - 1) * static_cast<std::size_t>(M + 1) + static_cast<std::size_t>(j)]; s >= 0)
+        seg_row[static_cast<std::size_t>(s)] = i;
+    const double near = 3 * (mesh.warps.size() > 1 ? std::abs(mesh.warps[1].distance_mm - mesh.warps[0].distance_mm) : s_h);
+    for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, s_h, darts, near)) {
+      out.float_mm[static_cast<std::size_t>(j)] += g.gap_mm;
+      g.releases = std::min(g.releases, g.rows_free);
+      out.float_stitches[static_cast<std::size_t>(j)] += g.releases;
+      // Evenly over the free rows: release t of n in row below + 1 + floor((t + 1/2) free / n).
+      for (int t = 0; t < g.releases; ++t) {
+        const int row = g.below + 1 + static_cast<int>(std::floor((t + 0.5) * g.rows_free / g.releases));
+        WEAVE_ASSERT(!out.usage.used(row, j + 1), "a row between a gap's lips weaves the warp");
+        out.weaving.set(row + 1, j + 1, wcode::Weave::green);
+      }
+      out.floats.push_back(g);
+    }
+  }
   return out;
 }
 

@@ -41,7 +41,8 @@ wcode::Directive timing_directive(const hal::Profile& profile) {
 }
 
 wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang::Machine& machine,
-                        const wcode::WeavingMap& weaving, const std::vector<std::string>& warp_materials) {
+                        const wcode::WeavingMap& weaving, const std::vector<std::string>& warp_materials,
+                        const std::vector<double>& row_weft_mm) {
   const int rows = weaving.rows();
   wcode::JobInfo job;
   job.piece = p.name;
@@ -60,7 +61,14 @@ wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang:
   job.stitch_height_mm = p.stitch_height_mm;
   job.warp_materials = warp_materials;
   job.weft_material = p.weft;
-  for (int i = 1; i <= rows; ++i) job.row_weft_length_mm.push_back(weaving.stitches(i) * p.stitch_width_mm);
+  // The machine's weft control lays `@row length_mm` (Sec. 3.5: the arms "pull its turning point
+  // to a demanded position"): on a surface that is the row's length there, which near turns,
+  // where the row crosses the warps at an angle, is longer than s_w a stitch. To 0.01 mm.
+  WEAVE_ASSERT(row_weft_mm.empty() || static_cast<int>(row_weft_mm.size()) == rows - 1,
+               fmt::format("{} row weft lengths for {} knitting rows", row_weft_mm.size(), rows - 1));
+  for (int i = 1; i <= rows; ++i)
+    job.row_weft_length_mm.push_back(row_weft_mm.empty() ? weaving.stitches(i) * p.stitch_width_mm
+                                                         : std::round(100 * row_weft_mm[static_cast<std::size_t>(std::max(i - 2, 0))]) / 100);
   // In-lay rows are weft rows (the weaving map's, `@row index=`): one goes in between row R
   // and row R + 1, so R runs from 1 to rows - 1; anything else is refused, never dropped.
   // Every impossible row is reported, not only the first; the rows of one range (one

@@ -70,6 +70,8 @@ nlohmann::ordered_json to_json(const PieceReport& r) {
     warps.push_back({{"index", w.warp.index},
                      {"distance_mm", w.warp.distance_mm},
                      {"length_mm", w.warp.length_mm},
+                     {"float_mm", w.warp.float_mm},
+                     {"float_stitches", w.warp.float_stitches},
                      {"mapped_length_mm", w.warp.mapped_length_mm},
                      {"material", w.material},
                      {"stitches", w.warp.stitches},

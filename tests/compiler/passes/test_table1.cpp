@@ -37,7 +37,8 @@ void check_warps(const fs::path& out, const std::string& piece) {
     CHECK(w["mapped_length_mm"].get<double>() == Approx(bits[j] * s_h));
     const double L = w["length_mm"].get<double>();
     if (L < 20) continue;
-    const double err = std::abs(bits[j] * s_h - L);
+    // Float releases across a gap (an armhole) bridge the gap, not the surface.
+    const double err = std::abs((bits[j] - w["float_stitches"].get<int>()) * s_h - L);
     CHECK(err <= 3 * s_h);
     ++long_warps;
     within += err <= s_h;

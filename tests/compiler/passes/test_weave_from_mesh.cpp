@@ -1,6 +1,8 @@
 // Tests of the weaving pass: warps released exactly where kept stitches use them; the W-code recounted.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <sstream>
 #include <utility>
@@ -62,7 +64,7 @@ compiler::SurfaceJob job(double s_w, double s_h) {
 TEST_CASE("weaving: a warp is released in a row exactly when a kept stitch of that row has it as a side",
           "[passes][weaving]") {
   const auto p = run(test::cap_warps(30.0, test::kPi / 2, 2.0, 1.0), 2.0, 1.0);
-  const auto w = compiler::weave_from_mesh(p.mesh, p.build);
+  const auto w = compiler::weave_from_mesh(p.mesh, p.build, 1.0);
   std::set<std::pair<int, int>> expect;  // (knitting row, 1-based warp)
   for (std::size_t f = 0; f < p.mesh.faces.size(); ++f) {
     const int row = p.build.face_row[f];
@@ -155,4 +157,85 @@ TEST_CASE("knitmap: on hemispheres a clean layout is kept and no repair drops a 
       CHECK(static_cast<int>(segs[j].size()) == on_surface);
     }
   }
+}
+
+TEST_CASE("weaving: a warp across a notch floats the gap's length in the rows between its lips, as far as they go",
+          "[passes][weaving][floats]") {
+  // A 40 x 60 mm plate with a notch cut in from its left side between y = 20 and y = 35: the warps
+  // left of x = 10 leave the surface there and come back, like the vest front's at its armholes.
+  const double s_h = 1.0, notch_lo = 20.0, notch_hi = 35.0, gap = notch_hi - notch_lo;
+  std::vector<compiler::WarpPolyline> warps;
+  for (int k = 0; k <= 20; ++k) {
+    compiler::WarpPolyline w;
+    const double x = 2.0 * k;
+    w.distance_mm = x;
+    auto piece = [&](double y0, double y1) {
+      const int n = static_cast<int>(std::ceil((y1 - y0) / 0.25));
+      for (int i = 0; i <= n; ++i) w.points.emplace_back(x, y0 + (y1 - y0) * i / n, 0.0);
+    };
+    piece(0.0, x < 10 ? notch_lo : 60.0);
+    if (x < 10) {
+      w.piece_begin.push_back(static_cast<int>(w.points.size()));
+      piece(notch_hi, 60.0);
+    }
+    warps.push_back(std::move(w));
+  }
+  const auto p = run(warps, 2.0, s_h);
+  const auto w = compiler::weave_from_mesh(p.mesh, p.build, s_h);
+  int floated = 0, short_floats = 0;
+  for (std::size_t j = 0; j < warps.size(); ++j) {
+    INFO("warp " << j + 1);
+    const int warp = static_cast<int>(j) + 1;
+    if (warps[j].piece_begin.size() == 1) {
+      CHECK(w.float_mm[j] == 0);
+      CHECK(w.float_stitches[j] == 0);
+      continue;
+    }
+    // The rows between the last pick below the gap and the first above it, from the kept faces.
+    const auto& gaps = p.mesh.warps[j].gap;
+    const int gap_at = static_cast<int>(std::find(gaps.begin(), gaps.end(), 1) - gaps.begin());
+    int below = 0, above = 0;
+    for (std::size_t f = 0; f < p.mesh.faces.size(); ++f) {
+      const auto& face = p.mesh.faces[f];
+      const int row = p.build.face_row[f];
+      const int seg = face.column == static_cast<int>(j) ? face.left_seg : face.column + 1 == static_cast<int>(j) ? face.right_seg : -1;
+      if (row == 0 || seg < 0) continue;
+      if (seg < gap_at) below = std::max(below, row);
+      if (seg > gap_at && (above == 0 || row < above)) above = row;
+    }
+    REQUIRE(below > 0);
+    REQUIRE(above > below + 1);
+    int releases = 0;
+    for (int i = 1; i <= p.build.map.rows(); ++i) {
+      const bool released = w.weaving.at(i + 1, warp) != wcode::Weave::blue;
+      if (i > below && i < above) {
+        releases += released;
+        // A float is released with the jacquard down, like the warps beside it outside the row.
+        CHECK(w.weaving.at(i + 1, warp) != wcode::Weave::magenta);
+      } else {
+        CHECK(released == w.usage.used(i, warp));
+      }
+    }
+    CHECK(w.float_mm[j] == Approx(gap).margin(0.01));
+    CHECK(w.float_stitches[j] == releases);
+    // round(gap / s_h) releases, or one in every row between the lips when they are fewer.
+    CHECK(releases == std::min(static_cast<int>(std::lround(gap / s_h)), above - below - 1));
+    CHECK(releases > 0);
+    short_floats += releases * s_h < gap - s_h;
+    ++floated;
+  }
+  CHECK(floated == 5);
+  // Length control counts the floats apart: on the surface every warp is within one stitch of its
+  // isocurve, and the floats left short by the rows between the lips are named.
+  const auto res = compiler::compile_warps(job(2.0, s_h), warps);
+  for (const auto& r : res.warps) {
+    INFO("warp " << r.index);
+    CHECK(r.mapped_length_mm == Approx(r.stitches * s_h));
+    CHECK(std::abs((r.stitches - r.float_stitches) * s_h - r.length_mm) <= s_h + 1e-9);
+  }
+  CHECK(res.stats.at("gap_floats") == 5);
+  CHECK(res.stats.at("gap_floats_short") == short_floats);
+  bool named = short_floats == 0;
+  for (const auto& d : res.warnings) named = named || d.message.find("float shorter than the gap") != std::string::npos;
+  CHECK(named);
 }

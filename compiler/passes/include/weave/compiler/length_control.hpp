@@ -33,6 +33,7 @@ struct LengthReport {
   int warps_within_one_stitch = 0;      ///< warps with |mapped - demanded| <= s_h
   int warps_20mm = 0;                   ///< warps demanding >= 20 mm
   int warps_20mm_within_one_stitch = 0; ///< of those, within one s_h
+  int floats_short = 0;                 ///< warps whose floats are more than one s_h shorter than their gaps
   std::vector<diag::Diagnostic> warnings;
 };
 
@@ -46,10 +47,16 @@ struct LengthReport {
 /// Complexity: O(N * M).
 /// `held[c-1]` (empty = none) is the number of column c's stitches whose warps are held (half-row
 /// stitches of rule-4 repairs: they add weft but no length), left out of the column's band count.
+/// `float_mm[j-1]` and `float_stitches[j-1]` (empty = none): what warp j's floats must bridge
+/// across its isocurve's gaps and the float releases `woven` counts for them. The per-warp check
+/// compares the releases on the surface (woven - float_stitches) with the isocurve's length; a
+/// float shorter than its gap by more than one s_h is reported on its own (one warning naming the
+/// warps). The columns' bands are those of the lengths on the surface.
 LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& woven,
                             const std::vector<double>& warp_lengths_mm, const std::vector<double>& warp_distances_mm,
                             double s_h, const diag::Location& where, const std::vector<std::string>& warp_places,
-                            const std::vector<int>& held = {});
+                            const std::vector<int>& held = {}, const std::vector<double>& float_mm = {},
+                            const std::vector<int>& float_stitches = {});
 
 /// The stitches a chart's literal weaving map (Steps 1-5) weaves on each warp, from K alone:
 /// see length_control(K, L, D, s_h, where) below.

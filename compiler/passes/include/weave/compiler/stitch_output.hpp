@@ -28,6 +28,9 @@ struct KnittedMesh {
 struct StitchOutput {
   std::map<std::string, double> stats;
   KnittedMesh mesh;
+  /// Per knitting row (index row - 1): the weft's length on the surface across the row, the sum
+  /// of its stitches' widths (as in stitch_width_*; a half-row stitch as wide as the stitch it copies), mm.
+  std::vector<double> row_weft_mm;
 };
 
 /// Statistics of the stitches that made it into K, against s_w and s_h (all mm unless said):
@@ -44,7 +47,7 @@ struct StitchOutput {
 /// per half-row stitch (the nearest stitch of its column moved by one stitch height), each
 /// face coloured by its K row (alternating light/dark hues). Throws diag::UserError when the
 /// file cannot be written.
-/// Returns the statistics and the knitted mesh. Complexity: O(F + added * N).
+/// Returns the statistics, the knitted mesh and each row's weft length on the surface. Complexity: O(F + added * N).
 StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, double s_w, double s_h,
                            const std::string& ply_path);
 

@@ -42,6 +42,7 @@ struct SurfaceResult {
   std::map<std::string, double> stats;  ///< e.g. stitch width/height mean/min/max, faces, vertices
   std::vector<diag::Diagnostic> warnings;
   KnittedMesh stitch_mesh;  ///< the stitch mesh as knitted (pass "stitches"), for the piece's page
+  std::vector<double> row_weft_mm;  ///< per knitting row: its weft's length on the surface (pass "stitches")
 };
 
 /// Runs the geometry passes in order (surface -> checks -> remesh -> source cut ->
@@ -70,9 +71,12 @@ geom::SourceScore exact_score(const SurfaceJob& job, const geom::PreparedSurface
 /// result.map always keeps the knitting-map rules (checked). stats holds the stitch
 /// statistics (see stitch_output.hpp) plus warps, columns, map_rows, worst_warp_error_mm,
 /// worst_warp_error_stitches, worst_warp, warps_within_one_stitch, warps_20mm,
-/// warps_20mm_within_one_stitch, worst_column_excess, worst_column. `warps` and the stats
-/// count what `weaving` weaves (wcode::woven_stitches).
+/// warps_20mm_within_one_stitch, worst_column_excess, worst_column, gap_floats (warp gaps bridged
+/// by floats), gap_float_releases, gap_floats_short (warps whose floats are more than one s_h
+/// shorter than their gaps: fewer rows between the lips than the gap needs). `warps` and the stats count what `weaving` weaves (wcode::woven_stitches),
+/// floats included.
+/// `darts` (the geometry's cuts): gaps across them are held, not floated (weave_from_mesh).
 SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps,
-                            std::vector<PassTiming> timings = {});
+                            std::vector<PassTiming> timings = {}, const std::vector<geom::DartRecord>& darts = {});
 
 }  // namespace weave::compiler

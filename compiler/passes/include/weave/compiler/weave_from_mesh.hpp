@@ -1,7 +1,10 @@
 // Pass "weaving": the weaving map from the stitch mesh (which warps each knitting row's stitches use).
 #pragma once
 
+#include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "weave/compiler/build_knit_map.hpp"
 #include "weave/compiler/link_strips.hpp"
@@ -10,9 +13,22 @@
 
 namespace weave::compiler {
 
+/// A warp's float across one gap (its isocurve leaves the surface and comes back, e.g. across
+/// an armhole): released, not woven, in rows between its last pick below and its first above.
+struct GapFloat {
+  int warp = 0;            ///< 1-based
+  int below = 0, above = 0;  ///< knitting rows of the picks on the gap's lips (the float lies in rows below+1..above-1)
+  double gap_mm = 0;       ///< 3D distance between the lips
+  int releases = 0;        ///< float releases of s_h placed in those rows
+  int rows_free = 0;       ///< rows between the lips (at most this many releases fit)
+};
+
 struct MeshWeaving {
   wcode::WarpUsage usage;     ///< N x (M+1): knitting row i uses a segment of warp j
-  wcode::WeavingMap weaving;  ///< wcode::build_weaving_map(K, usage)
+  wcode::WeavingMap weaving;  ///< wcode::build_weaving_map(K, usage), then the floats released (green)
+  std::vector<GapFloat> floats;  ///< one per gap between two used pieces of a warp, left to right
+  std::vector<double> float_mm;  ///< per warp (M+1): the length its floats must bridge (its gaps' lips), mm
+  std::vector<int> float_stitches;  ///< per warp (M+1): its float releases
   /// Per warp (M+1): its non-gap segments that no kept stitch uses (left unlinked by the
   /// strips, or dropped by a rule-4 repair), as sample indices [s, s+1]; for diagnostics.
   std::vector<std::vector<int>> unused_segments;
@@ -23,10 +39,21 @@ struct MeshWeaving {
 /// triangle the warp of its base (its apex warp is only a turning point and is held).
 /// Half-row stitches (build.added) have no face: their warps are held, so a rule-4 repair
 /// adds weft but never warp length.
+/// Floats (Sec. 4.2: a warp released where it is not woven "will become a floating thread"):
+/// where a warp's isocurve has a gap between two pieces that stitches use, the rows between
+/// the pick below the gap and the pick above it release the warp (green: C = 1, jacquard down,
+/// like the unused warps beside it) round(gap / s_h) times in all, the warp's gaps sharing the
+/// rounding by largest remainder, spread evenly over those rows, so the fabric has a float as
+/// long as the gap instead of the two lips sewn together. A gap with fewer rows between its lips
+/// than it needs gets one release per row (GapFloat::releases < the need; length control
+/// then names the warp as short).
 /// Postconditions (checked): a row uses at most one segment per warp (rows cross each warp
 /// once), so each warp's usage count is the number of its segments that kept faces use;
 /// every used segment is on the surface (no gap).
 /// Complexity: O(F + N M).
-MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build);
+/// `darts`: the darts' cuts as segments (interior end, boundary end; mm). A gap both of whose lips
+/// lie within 3 s_w of a dart's cut crosses the dart, whose edges are sewn: it is held, not floated.
+MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h,
+                            const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& darts = {});
 
 }  // namespace weave::compiler

@@ -23,7 +23,11 @@ wcode::Directive timing_directive(const hal::Profile& profile);
 /// @timing (a header directive), @stitch, @warp (warp_materials, one per warp), @weft,
 /// @row weft lengths, in-lays and a comment naming the recipe. Throws diag::UserError,
 /// located at the row, for an in-lay that does not lie between two weft rows.
+/// `row_weft_mm` (one per knitting row, or empty) is each row's weft length on the surface:
+/// weaving row i + 1 lays knitting row i's, the set-up row 1 lays row 2's. Empty (a chart, which
+/// has no surface): s_w x the row's stitches.
 wcode::JobInfo job_info(const lang::Recipe& recipe, const lang::Piece& p, const lang::Machine& machine,
-                        const wcode::WeavingMap& weaving, const std::vector<std::string>& warp_materials);
+                        const wcode::WeavingMap& weaving, const std::vector<std::string>& warp_materials,
+                        const std::vector<double>& row_weft_mm = {});
 
 }  // namespace weave::pipeline

@@ -11,8 +11,6 @@
 namespace weave::compiler {
 namespace {
 
-/// The floats of warp j (0-based): its gaps between used pieces, each with the rows between its
-/// lips and its share of round(sum of gaps / s_h) releases (largest remainder).
 using Segments = std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
 
 double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -27,6 +25,9 @@ bool across_dart(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Segme
   return false;
 }
 
+/// The floats of warp j (0-based): its gaps between used pieces, each with the rows between its
+/// lips and its share of round(sum of gaps / s_h) releases (largest remainder).
+/// Gaps whose lips both lie within `near` of a dart's cut are left out (held).
 std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, double s_h,
                                   const Segments& darts, double near) {
   std::vector<GapFloat> out;

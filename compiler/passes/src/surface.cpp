@@ -195,6 +195,7 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
   out.stats["gap_floats_short"] = lens.floats_short;
   out.map = std::move(build.map);
   out.weaving = std::move(woven.weaving);
+  out.row_turns = std::move(woven.row_turns);
   out.warps = lens.warps;
   if (picture) out.lengths_png = lengths_picture(lens.warps, s_h);
   out.warnings = lens.warnings;

@@ -111,6 +111,7 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
                                                       ": its used segments and the rows using it disagree");
   }
   out.weaving = wcode::build_weaving_map(build.map, out.usage);
+  out.row_turns = wcode::released_span(out.weaving);
 
   out.float_mm.assign(static_cast<std::size_t>(M + 1), 0.0);
   out.float_stitches.assign(static_cast<std::size_t>(M + 1), 0);

@@ -79,7 +79,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
 
   const int center = center_warp(shape, warps);
   std::vector<std::string> warp_materials = lang::assign_warp_materials(p, warps, center);
-  wcode::JobInfo job = job_info(r, p, machine, weaving, warp_materials, shape.row_weft_mm);
+  wcode::JobInfo job = job_info(r, p, machine, weaving, warp_materials, shape.row_weft_mm, shape.row_turns);
 
   t0 = Clock::now();
   const wcode::Program program = wcode::make_program(weaving, job);

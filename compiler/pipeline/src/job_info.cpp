@@ -42,7 +42,7 @@ wcode::Directive timing_directive(const hal::Profile& profile) {
 
 wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang::Machine& machine,
                         const wcode::WeavingMap& weaving, const std::vector<std::string>& warp_materials,
-                        const std::vector<double>& row_weft_mm) {
+                        const std::vector<double>& row_weft_mm, const std::vector<wcode::RowTurns>& row_turns) {
   const int rows = weaving.rows();
   wcode::JobInfo job;
   job.piece = p.name;
@@ -69,6 +69,10 @@ wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang:
   for (int i = 1; i <= rows; ++i)
     job.row_weft_length_mm.push_back(row_weft_mm.empty() ? weaving.stitches(i) * p.stitch_width_mm
                                                          : std::round(100 * row_weft_mm[static_cast<std::size_t>(std::max(i - 2, 0))]) / 100);
+  // Where each row's weft turns (the arms' turning points): releases outside are floats.
+  WEAVE_ASSERT(row_turns.empty() || static_cast<int>(row_turns.size()) == rows,
+               fmt::format("{} row turns for {} weaving rows", row_turns.size(), rows));
+  job.row_turns = row_turns;
   // In-lay rows are weft rows (the weaving map's, `@row index=`): one goes in between row R
   // and row R + 1, so R runs from 1 to rows - 1; anything else is refused, never dropped.
   // Every impossible row is reported, not only the first; the rows of one range (one

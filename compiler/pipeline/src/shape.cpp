@@ -91,6 +91,7 @@ Shape make_shape(const lang::Piece& p, const lang::Machine& machine, const std::
   shape.stats = std::move(res.stats);
   shape.stitch_mesh = std::move(res.stitch_mesh);
   shape.row_weft_mm = std::move(res.row_weft_mm);
+  shape.row_turns = std::move(res.row_turns);
   shape.timings = std::move(res.timings);
   shape.source = std::move(res.source);
   shape.choice = std::move(res.choice);

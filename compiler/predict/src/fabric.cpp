@@ -38,21 +38,39 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file) {
 
   for (int r = 1; r <= f.rows; ++r) {
     const wcode::RowView& row = rows[static_cast<std::size_t>(r - 1)];
-    std::optional<double> length;
+    std::optional<double> length, turn_first, turn_last;
+    const wcode::Directive* row_line = nullptr;
     for (const wcode::Directive* d : row.directives)
-      if (d->name == "row") length = d->number("length_mm");
+      if (d->name == "row") {
+        length = d->number("length_mm");
+        turn_first = d->number("first");
+        turn_last = d->number("last");
+        row_line = d;
+      }
     if (!length)
       throw UserError(Diagnostic::at(Severity::error, Location{file, row.lift->line, 0},
                                      fmt::format("row {} has no `@row length_mm=`: the prediction reads each row's weft "
                                                  "length from it (weave compile writes one before every row)",
                                                  r)));
     f.row_length_mm[static_cast<std::size_t>(r - 1)] = *length;
+    // The weft turns at @row first= / last= when the row says so (its releases outside are floats:
+    // no node, their length goes to the warp's next segment); else at its first and last release.
     int first = 0, last = 0;
-    for (int j = 1; j <= f.warps; ++j)
-      if (released(r, j)) {
-        if (!first) first = j;
-        last = j;
-      }
+    if (turn_first && turn_last) {
+      first = static_cast<int>(*turn_first);
+      last = static_cast<int>(*turn_last);
+      if (first < 1 || first > last || last > f.warps)
+        throw UserError(Diagnostic::at(Severity::error, Location{file, row_line->line, 0},
+                                       fmt::format("row {} turns at warps {}..{}, outside 1..{} or reversed: fix "
+                                                   "`@row first= last=` (weave check names the key)",
+                                                   r, first, last, f.warps)));
+    } else {
+      for (int j = 1; j <= f.warps; ++j)
+        if (released(r, j)) {
+          if (!first) first = j;
+          last = j;
+        }
+    }
     f.first_warp[static_cast<std::size_t>(r - 1)] = first;
     f.last_warp[static_cast<std::size_t>(r - 1)] = last;
     if (!first) continue;
@@ -135,8 +153,11 @@ wcode::Program flat_woven(const wcode::Program& program) {
     if (auto* in = std::get_if<wcode::Instruction>(&st); in && in->op == wcode::Op::release)
       std::fill(in->bits.begin(), in->bits.end(), std::uint8_t{1});
     if (auto* d = std::get_if<wcode::Directive>(&st); d && d->name == "row")
-      for (auto& [k, v] : d->args)
+      for (auto& [k, v] : d->args) {
         if (k == "length_mm") v = fmt::format("{}", sw * (warps - 1));
+        if (k == "first") v = "1";
+        if (k == "last") v = std::to_string(warps);
+      }
   }
   return out;
 }

@@ -38,6 +38,11 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
     WEAVE_ASSERT(in.after_row >= 0 && in.after_row < rows,
                  fmt::format("in-lay after row {} of {}", in.after_row, rows));
   for (double v : job.row_weft_length_mm) WEAVE_ASSERT(v >= 0, "weft lengths are >= 0");
+  WEAVE_ASSERT(job.row_turns.empty() || static_cast<int>(job.row_turns.size()) == rows,
+               fmt::format("row_turns has {} entries for {} rows", job.row_turns.size(), rows));
+  for (const RowTurns& t : job.row_turns)
+    WEAVE_ASSERT(t.first == 0 || (t.first <= t.last && t.last <= warps),
+                 fmt::format("row turns {}..{} outside 1..{}", t.first, t.last, warps));
 
   Program p;
   auto& out = p.statements;
@@ -81,6 +86,11 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
       if (!job.row_weft_length_mm.empty())
         a.emplace_back("length_mm", mm(job.row_weft_length_mm[static_cast<std::size_t>(i - 1)]));
       a.emplace_back("stitches", std::to_string(w.stitches(i)));
+      if (!job.row_turns.empty() && job.row_turns[static_cast<std::size_t>(i - 1)].first > 0) {
+        const RowTurns& t = job.row_turns[static_cast<std::size_t>(i - 1)];
+        a.emplace_back("first", std::to_string(t.first));
+        a.emplace_back("last", std::to_string(t.last));
+      }
       out.emplace_back(directive("row", std::move(a)));
     }
     Instruction b = op(Op::lift), c = op(Op::release), d = op(Op::shuttle);

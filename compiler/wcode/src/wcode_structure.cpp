@@ -46,7 +46,15 @@ public:
         directive(*d);
     }
     finish();
-    // Warp indices can only be judged once the width is known.
+    // Warp indices, and the warps a row turns at, can only be judged once the width is known.
+    for (const Directive* d : turn_directives_) {
+      long long last = 0;
+      if (width_ > 0 && parse_int(d->get("last", ""), last) && last > width_)
+        diags_.error(src_, d->line, key_column(*d, "last"),
+                     fmt::format("@row last={} names a warp beyond the {} this program drives; the weft turns at "
+                                 "a warp of the row (1..{})",
+                                 last, width_, width_));
+    }
     for (const Directive* d : warp_directives_) {
       long long j = 0;
       if (width_ > 0 && parse_int(d->get("index", ""), j) && j > width_)
@@ -77,6 +85,7 @@ private:
       return;
     }
     if (d.name == "warp") warp_directives_.push_back(&d);
+    if (d.name == "row") turns(d);
     // @row annotates the next row: its index must be that row's number.
     long long index = 0;
     if (d.name == "row" && parse_int(d.get("index", ""), index)) {
@@ -90,6 +99,38 @@ private:
         row_shift_ = index - next;
       }
     }
+  }
+
+  // @row first= last=: both or neither, first <= last (the width is judged at the end).
+  void turns(const Directive& d) {
+    const auto first = d.text("first"), last = d.text("last");
+    if (!first && !last) return;
+    if (!first || !last) {
+      diags_.error(src_, d.line, key_column(d, first ? "first" : "last"),
+                   fmt::format("@row gives {}= without {}=; the weft turns at two warps: give both (first <= last) "
+                               "or neither",
+                               first ? "first" : "last", first ? "last" : "first"));
+      return;
+    }
+    long long f = 0, l = 0;
+    if (!parse_int(*first, f) || !parse_int(*last, l)) return;  // the reader has reported the value
+    if (f > l) {
+      diags_.error(src_, d.line, key_column(d, "last"),
+                   fmt::format("@row last={} is left of first={}; first is the row's leftmost turning warp, last its "
+                               "rightmost (first <= last)",
+                               l, f));
+      return;
+    }
+    turn_directives_.push_back(&d);
+  }
+
+  // The 1-based column of ` key=` on the directive's line (0 when it cannot be found).
+  int key_column(const Directive& d, std::string_view key) const {
+    const std::string_view l = src_.line(d.line);
+    for (std::size_t at = l.find(key); at != std::string_view::npos; at = l.find(key, at + 1))
+      if (at > 0 && (l[at - 1] == ' ' || l[at - 1] == '\t') && at + key.size() < l.size() && l[at + key.size()] == '=')
+        return static_cast<int>(at) + 1;
+    return 0;
   }
 
   void instruction(const Instruction& in) {
@@ -263,6 +304,7 @@ private:
   const Instruction* c_ = nullptr;
   const Instruction* last_d_ = nullptr;
   std::vector<const Directive*> warp_directives_;
+  std::vector<const Directive*> turn_directives_;  ///< @row with a well-ordered first= last=
   int a_line_ = 0;
   int e_line_ = 0;
   int rows_ = 0;

@@ -92,6 +92,19 @@ WeavingMap build_weaving_map(const KnitMap& k, const WarpUsage& usage) {
   return w;
 }
 
+std::vector<RowTurns> released_span(const WeavingMap& w) {
+  std::vector<RowTurns> out(static_cast<std::size_t>(w.rows()));
+  for (int i = 1; i <= w.rows(); ++i) {
+    RowTurns& t = out[static_cast<std::size_t>(i - 1)];
+    for (int j = 1; j <= w.cols(); ++j)
+      if (w.at(i, j) != Weave::blue) {
+        if (!t.first) t.first = j;
+        t.last = j;
+      }
+  }
+  return out;
+}
+
 std::vector<int> woven_stitches(const WeavingMap& w) {
   std::vector<int> out(static_cast<std::size_t>(w.cols()), 0);
   for (int i = 2; i <= w.rows(); ++i)

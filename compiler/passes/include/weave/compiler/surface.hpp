@@ -43,6 +43,7 @@ struct SurfaceResult {
   std::vector<diag::Diagnostic> warnings;
   KnittedMesh stitch_mesh;  ///< the stitch mesh as knitted (pass "stitches"), for the piece's page
   std::vector<double> row_weft_mm;  ///< per knitting row: its weft's length on the surface (pass "stitches")
+  std::vector<wcode::RowTurns> row_turns;  ///< per weaving row: the warps its weft turns at (pass "weaving")
 };
 
 /// Runs the geometry passes in order (surface -> checks -> remesh -> source cut ->

@@ -26,6 +26,9 @@ struct GapFloat {
 struct MeshWeaving {
   wcode::WarpUsage usage;     ///< N x (M+1): knitting row i uses a segment of warp j
   wcode::WeavingMap weaving;  ///< wcode::build_weaving_map(K, usage), then the floats released (green)
+  /// Per weaving row (N+1): where its weft turns, the first and last warp it weaves (its
+  /// released span before the floats, which lie outside it, are added).
+  std::vector<wcode::RowTurns> row_turns;
   std::vector<GapFloat> floats;  ///< one per gap between two used pieces of a warp, left to right
   std::vector<double> float_mm;  ///< per warp (M+1): the length its floats must bridge (its gaps' lips), mm
   std::vector<int> float_stitches;  ///< per warp (M+1): its float releases

@@ -25,9 +25,11 @@ wcode::Directive timing_directive(const hal::Profile& profile);
 /// located at the row, for an in-lay that does not lie between two weft rows.
 /// `row_weft_mm` (one per knitting row, or empty) is each row's weft length on the surface:
 /// weaving row i + 1 lays knitting row i's, the set-up row 1 lays row 2's. Empty (a chart, which
-/// has no surface): s_w x the row's stitches.
+/// has no surface): s_w x the row's stitches. `row_turns` (one per weaving row, or empty) is
+/// where each row's weft turns (`@row first= last=`); empty (a chart) writes none.
 wcode::JobInfo job_info(const lang::Recipe& recipe, const lang::Piece& p, const lang::Machine& machine,
                         const wcode::WeavingMap& weaving, const std::vector<std::string>& warp_materials,
-                        const std::vector<double>& row_weft_mm = {});
+                        const std::vector<double>& row_weft_mm = {},
+                        const std::vector<wcode::RowTurns>& row_turns = {});
 
 }  // namespace weave::pipeline

@@ -29,6 +29,7 @@ struct Shape {
   diag::Location where;  ///< the piece's `surface =` or `knitmap =`
   std::optional<compiler::KnittedMesh> stitch_mesh;  ///< surfaces: the stitch mesh as knitted, for the piece's page
   std::vector<double> row_weft_mm;  ///< surfaces: per knitting row, its weft's length on the surface; charts: empty
+  std::vector<wcode::RowTurns> row_turns;  ///< surfaces: per weaving row, the warps its weft turns at; charts: empty
   std::optional<geom::SourceSpec> source;       ///< surfaces: the source the map was built from (never automatic)
   std::optional<compiler::SourceChoice> choice; ///< surfaces with `source = auto`: what was chosen and why
   std::vector<geom::DartRecord> darts;          ///< surfaces: every dart cut, explicit ones first

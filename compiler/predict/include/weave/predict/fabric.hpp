@@ -45,7 +45,8 @@ struct Fabric {
   std::vector<Cell> cells;
   /// node id of (row, warp), or -1: index (row - 1) * warps + (warp - 1).
   std::vector<int> node_at;
-  /// Per row: first and last released warp (0, 0 for a row that releases nothing), its @row length_mm.
+  /// Per row: the warps its weft turns at, `@row first= last=` when given, else its first and last
+  /// released warp (0, 0 for a row that releases nothing); its @row length_mm.
   std::vector<int> first_warp, last_warp;
   std::vector<double> row_length_mm;
 
@@ -55,8 +56,10 @@ struct Fabric {
 };
 
 /// The fabric of a checked program (wcode::check_wcode ok). Per weaving row r the weft runs
-/// from the first to the last warp whose C bit is 1; the columns between them are woven and
-/// each warp from the first to the last gets a node. A warp's C bit in row r releases s_h
+/// between the warps its `@row first= last=` names (where the weft turns), or, without them
+/// (older W-code), from the first to the last warp whose C bit is 1; the columns between them
+/// are woven and each warp from the first to the last gets a node. A release outside first..last
+/// is a float: no node, its s_h goes to the warp's segment to its next pick. A warp's C bit in row r releases s_h
 /// before pick r; picks of one warp are joined in row order by warp segments whose rest is s_h
 /// times the releases from the row after the lower pick to the upper pick (held = 0 = sewn).
 /// Throws diag::UserError (located at the directive, or the file) when the program has no
@@ -65,7 +68,8 @@ struct Fabric {
 Fabric fabric_of(const wcode::Program& program, const std::string& file = "<wcode>");
 
 /// The same piece woven flat, the paper's 2D control: every C bit 1 (every warp released every
-/// row) and every row's weft s_w x (warps - 1), across the whole width.
+/// row) and every row's weft s_w x (warps - 1), across the whole width (`@row first=1 last=warps`
+/// where the row names its turns).
 wcode::Program flat_woven(const wcode::Program& program);
 
 }  // namespace weave::predict

@@ -38,6 +38,11 @@ struct JobInfo {
   /// Weft length of weaving row i at [i-1] in mm; empty = none, else one per row (N+1).
   std::vector<double> row_weft_length_mm;
 
+  /// Where weaving row i's weft turns at [i-1] (`@row first= last=`); empty = none, else one
+  /// per row (N+1); a row with first 0 (it releases nothing) gets none. A row's releases
+  /// outside first..last are floats: released, not woven.
+  std::vector<RowTurns> row_turns;
+
   /// Pause for the operator to lay in `material` after weaving row `after_row`
   /// (0 = before row 1; at most N, since there is no row after N+1): an `@inlay`
   /// line right before the next row's lines.
@@ -55,7 +60,7 @@ struct JobInfo {
 
 /// The extended program for `w`:
 ///   @wcode version=1, comments, @job, @machine, header_directives, @stitch, @warp..., @weft, a comment with the sizes,
-///   A, then per weaving row i: @inlay (if any after row i-1), @row index=i [length_mm=] stitches=,
+///   A, then per weaving row i: @inlay (if any after row i-1), @row index=i [length_mm=] stitches= [first= last=],
 ///   B (1 = magenta), C (0 = blue, else 1), D (w.shuttle(i)); then E.
 /// lower_to_strict(make_program(w, job)) is the paper's strict W-code of w.
 /// Preconditions (InternalError when broken): vector sizes as documented, inlay rows in 0..N.

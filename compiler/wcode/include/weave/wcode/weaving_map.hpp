@@ -74,6 +74,18 @@ WeavingMap build_weaving_map(const KnitMap& k);
 /// non-blue iff U(i, j), alternating shuttle, no magenta at equal parity. O(N*M).
 WeavingMap build_weaving_map(const KnitMap& k, const WarpUsage& usage);
 
+/// Where a weaving row's weft turns: the warps at its two turning points (1-based, first <= last),
+/// which the robot arms pull (`@row first= last=`); {0, 0} for a row that releases no warp.
+struct RowTurns {
+  int first = 0;
+  int last = 0;
+  bool operator==(const RowTurns&) const = default;
+};
+
+/// Per weaving row i at [i-1]: its first and last non-blue (released) warp. On a map from
+/// build_weaving_map(K, U), before any float is released, that is the row's woven span. O(N*M).
+std::vector<RowTurns> released_span(const WeavingMap& w);
+
 /// Releases of warp j (1..M+1) in weaving rows 2..N+1 at [j-1]: the stitches W weaves on it
 /// (row 1 is the set-up shed). For a map from build_weaving_map(K, U) this is U's count.
 std::vector<int> woven_stitches(const WeavingMap& w);

@@ -132,6 +132,46 @@ TEST_CASE("fabric: picks, releases, held warps and row lengths become nodes and 
   CHECK(f.cells.size() == 2 + 1 + 1);
 }
 
+TEST_CASE("fabric: a release outside the row's @row first..last is a float, without them today's span",
+          "[predict][fabric][floats]") {
+  // Warp 4 floats in rows 2 and 3 (released, jacquard down, outside the weft's turns at warps 1 and 3).
+  const std::string rows =
+      "@stitch width_mm=2 height_mm=1.5\nA\n@row index=1 length_mm=6 first=1 last=4\nB0101\nC1111\nD1\n"
+      "@row index=2 length_mm=4 first=1 last=3\nB1010\nC1111\nD0\n@row index=3 length_mm=4 first=1 last=3\nB0100\n"
+      "C1111\nD1\n@row index=4 length_mm=6 first=1 last=4\nB1010\nC1111\nD0\nE\n";
+  auto segment = [](const predict::Fabric& f, predict::Thread t, int warp, int row) {
+    for (const auto& s : f.segments)
+      if (s.thread == t && s.warp == warp && s.row == row) return s.rest_mm;
+    return -1.0;
+  };
+  SECTION("with first/last: no node in the float column, the float's releases in the warp's next segment") {
+    const predict::Fabric f = predict::fabric_of(read(rows));
+    CHECK(f.nodes.size() == 4 + 3 + 3 + 4);
+    CHECK(f.node(2, 4) == -1);
+    CHECK(f.node(3, 4) == -1);
+    CHECK(f.last_warp[1] == 3);
+    CHECK(segment(f, predict::Thread::weft, 1, 2) == Approx(2.0));  // 4 mm over 2 columns
+    CHECK(segment(f, predict::Thread::weft, 3, 2) == -1.0);         // no weft where warp 4 floats
+    CHECK(segment(f, predict::Thread::warp, 4, 4) == Approx(3 * 1.5));  // rows 2, 3, 4 released
+    CHECK(segment(f, predict::Thread::warp, 4, 2) == -1.0);
+    CHECK(segment(f, predict::Thread::warp, 3, 2) == Approx(1.5));
+    // Columns 1-2 between each pair of rows; column 3 only from row 1 to row 4.
+    CHECK(f.cells.size() == 2 + 2 + 3);
+  }
+  SECTION("without them (older W-code): the row runs from its first to its last release") {
+    std::string old = rows;
+    for (const std::string key : {" first=1 last=4", " first=1 last=3"})
+      for (std::size_t at = old.find(key); at != std::string::npos; at = old.find(key)) old.erase(at, key.size());
+    const predict::Fabric f = predict::fabric_of(read(old));
+    CHECK(f.nodes.size() == 4 * 4);
+    CHECK(f.node(2, 4) >= 0);
+    CHECK(f.last_warp[1] == 4);
+    CHECK(segment(f, predict::Thread::weft, 1, 2) == Approx(4.0 / 3));
+    CHECK(segment(f, predict::Thread::warp, 4, 4) == Approx(1.5));
+    CHECK(f.cells.size() == 3 * 3);
+  }
+}
+
 TEST_CASE("fabric: a W-code without @stitch or @row length_mm is refused, located", "[predict][fabric]") {
   CHECK_THAT(test::user_error([] { predict::fabric_of(read("A\n@row index=1 length_mm=2\nB01\nC11\nD0\nE\n"), "j.wcode"); }),
              Catch::StartsWith("j.wcode:1:") && Catch::Contains("@stitch width_mm=W height_mm=H"));

@@ -173,6 +173,11 @@ TEST_CASE("wcode check: one refused example per rule", "[wcode][check]") {
   refuses("@wcode version=2\nA\nB01\nC11\nD0\nE\n", 1, 16, "version 2 is not supported");
   refuses("@machine warps=many\nA\nB01\nC11\nD0\nE\n", 1, 16, "whole number >= 1");
   refuses("@row length_mm=-1\nA\nB01\nC11\nD0\nE\n", 1, 16, "length in millimetres");
+  refuses("A\n@row index=1 first=3 last=2\nB0000\nC1111\nD0\nE\n", 2, 22, "last=2 is left of first=3");
+  refuses("A\n@row index=1 first=1 last=5\nB0000\nC1111\nD0\nE\n", 2, 22, "last=5 names a warp beyond the 4");
+  refuses("A\n@row index=1 first=2\nB0000\nC1111\nD0\nE\n", 2, 14, "gives first= without last=");
+  refuses("A\n@row index=1 last=2\nB0000\nC1111\nD0\nE\n", 2, 14, "gives last= without first=");
+  refuses("A\n@row index=1 first=0 last=2\nB0000\nC1111\nD0\nE\n", 2, 20, "whole number >= 1");
   refuses("@job piece=\"open\nA\nB01\nC11\nD0\nE\n", 1, 12, "unterminated");
   refuses("@job piece\nA\nB01\nC11\nD0\nE\n", 1, 11, "expected key=value");
   refuses("@job piece=a piece=b\nA\nB01\nC11\nD0\nE\n", 1, 14, "given twice");

@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -14,6 +16,7 @@
 #include "recount_wcode.hpp"
 #include "weave/wcode/knit_rules.hpp"
 #include "weave/wcode/knit_text.hpp"
+#include "weave/wcode/wcode_reader.hpp"
 
 using namespace weave;
 namespace fs = std::filesystem;
@@ -49,8 +52,41 @@ void check_warps(const fs::path& out, const std::string& piece) {
   CHECK(fs::exists(out / (piece + ".lengths.png")));
 }
 
-/// Compiles examples/table1/<recipe>.weave with the CLI; returns its knitting map.
-wcode::KnitMap compile(const std::string& recipe, const std::string& piece) {
+/// Every row of the W-code says where its weft turns (`@row first= last=`), lifts only warps
+/// between them, and releases outside them only floats (a warp the row does not weave); returns
+/// how many releases lie outside, at most the report's float releases (`float_releases`).
+int check_turns(const fs::path& out, const std::string& piece, int& float_releases) {
+  const wcode::Program p = wcode::load_wcode((out / (piece + ".wcode")).string());
+  std::ifstream in(out / (piece + ".report.json"));
+  const auto report = nlohmann::json::parse(in);
+  float_releases = 0;
+  for (const auto& w : report["warps"]) float_releases += w["float_stitches"].get<int>();
+  int outside = 0, rows = 0;
+  for (const wcode::RowView& row : wcode::rows_of(p)) {
+    ++rows;
+    INFO("row " << rows);
+    std::optional<double> first, last;
+    for (const wcode::Directive* d : row.directives)
+      if (d->name == "row") {
+        first = d->number("first");
+        last = d->number("last");
+      }
+    REQUIRE(first);
+    REQUIRE(last);
+    for (std::size_t j = 0; j < row.release->bits.size(); ++j) {
+      const double warp = static_cast<double>(j) + 1;
+      if (warp >= *first && warp <= *last) continue;
+      CHECK(row.lift->bits[j] == 0);
+      outside += row.release->bits[j];
+    }
+  }
+  CHECK(outside <= float_releases);
+  return outside;
+}
+
+/// Compiles examples/table1/<recipe>.weave with the CLI; returns its knitting map and (when
+/// `floats` is given) the releases outside the rows' turns and the report's float releases.
+wcode::KnitMap compile(const std::string& recipe, const std::string& piece, std::pair<int, int>* floats = nullptr) {
   const fs::path out = fs::temp_directory_path() / ("weave_table1_" + std::to_string(::getpid()) + "_" + recipe);
   fs::remove_all(out);
   const std::string cmd = test::weave_exe() + " compile -q " + test::source_path("examples/table1/" + recipe + ".weave") +
@@ -59,6 +95,9 @@ wcode::KnitMap compile(const std::string& recipe, const std::string& piece) {
   const auto knit = wcode::load_knit((out / (piece + ".knit")).string());
   REQUIRE(fs::exists(out / (piece + ".wcode")));
   check_warps(out, piece);
+  int float_releases = 0;
+  const int outside = check_turns(out, piece, float_releases);
+  if (floats) *floats = {outside, float_releases};
   return knit.map;
 }
 
@@ -73,7 +112,13 @@ void check_counts(const wcode::KnitMap& K, int weft, int warp) {
 }  // namespace
 
 TEST_CASE("table 1: hemisphere 138 x 72", "[passes][table1]") { check_counts(compile("hemisphere_72", "hemisphere"), 138, 72); }
-TEST_CASE("table 1: vest front 170 x 71", "[passes][table1]") { check_counts(compile("vest_front_71", "vest_front"), 170, 71); }
+TEST_CASE("table 1: vest front 170 x 71", "[passes][table1][floats]") {
+  std::pair<int, int> floats;
+  check_counts(compile("vest_front_71", "vest_front", &floats), 170, 71);
+  // Its armhole floats (at the piece's sides) all lie outside the rows' turns: the W-code says so row by row.
+  CHECK(floats.second > 0);
+  CHECK(floats.first == floats.second);
+}
 TEST_CASE("table 1: vest back 173 x 72", "[passes][table1]") { check_counts(compile("vest_back_72", "vest_back"), 173, 72); }
 TEST_CASE("table 1: hemisphere 276 x 144", "[passes][table1][slow]") { check_counts(compile("hemisphere_144", "hemisphere"), 276, 144); }
 TEST_CASE("table 1: vest front 340 x 142", "[passes][table1][slow]") { check_counts(compile("vest_front_142", "vest_front"), 340, 142); }

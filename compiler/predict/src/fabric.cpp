@@ -57,13 +57,14 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file) {
     // no node, their length goes to the warp's next segment); else at its first and last release.
     int first = 0, last = 0;
     if (turn_first && turn_last) {
-      first = static_cast<int>(*turn_first);
-      last = static_cast<int>(*turn_last);
-      if (first < 1 || first > last || last > f.warps)
+      // Compared as read, so that a value past int is refused rather than cast.
+      if (*turn_first < 1 || *turn_first > *turn_last || *turn_last > f.warps)
         throw UserError(Diagnostic::at(Severity::error, Location{file, row_line->line, 0},
                                        fmt::format("row {} turns at warps {}..{}, outside 1..{} or reversed: fix "
                                                    "`@row first= last=` (weave check names the key)",
-                                                   r, first, last, f.warps)));
+                                                   r, *turn_first, *turn_last, f.warps)));
+      first = static_cast<int>(*turn_first);
+      last = static_cast<int>(*turn_last);
     } else {
       for (int j = 1; j <= f.warps; ++j)
         if (released(r, j)) {

@@ -170,6 +170,15 @@ TEST_CASE("fabric: a release outside the row's @row first..last is a float, with
     CHECK(segment(f, predict::Thread::warp, 4, 4) == Approx(1.5));
     CHECK(f.cells.size() == 3 * 3);
   }
+  SECTION("turns beyond the width (a program built, not checked) are refused, located at the row") {
+    wcode::Program p = read(rows);
+    for (auto& st : p.statements)
+      if (auto* d = std::get_if<wcode::Directive>(&st); d && d->name == "row" && d->get("index", "") == "2")
+        for (auto& [k, v] : d->args)
+          if (k == "last") v = "99999999999";
+    CHECK_THAT(test::user_error([&] { predict::fabric_of(p, "j.wcode"); }),
+               Catch::StartsWith("j.wcode:7:") && Catch::Contains("row 2 turns at warps 1..99999999999, outside 1..4"));
+  }
 }
 
 TEST_CASE("fabric: a W-code without @stitch or @row length_mm is refused, located", "[predict][fabric]") {

@@ -63,7 +63,8 @@ struct Fabric {
 /// before pick r; picks of one warp are joined in row order by warp segments whose rest is s_h
 /// times the releases from the row after the lower pick to the upper pick (held = 0 = sewn).
 /// Throws diag::UserError (located at the directive, or the file) when the program has no
-/// `@stitch width_mm= height_mm=`, a row lacks `@row length_mm`, or no row releases a warp.
+/// `@stitch width_mm= height_mm=`, a row lacks `@row length_mm`, a row's `first`/`last` lie
+/// outside 1..warps or are reversed, or no row releases a warp.
 /// Complexity O(rows x warps).
 Fabric fabric_of(const wcode::Program& program, const std::string& file = "<wcode>");
 

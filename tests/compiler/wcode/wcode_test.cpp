@@ -59,6 +59,7 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
   job.warp_materials = {"cotton", ""};
   job.weft_material = "wool \"blue\"";
   job.row_weft_length_mm = {4, 4.25};
+  job.row_turns = {{1, 2}, {2, 2}};
   job.inlays = {{1, "copper wire"}};
   job.comments = {"compiled by a test"};
   job.header_directives = {Directive{"timing", {{"lift_ms", "120"}}, 0}};
@@ -75,10 +76,10 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
         "@weft material=\"wool \\\"blue\\\"\"\n"
         "; weaving map: 2 rows x 2 warps (knitting map 1 x 1)\n"
         "A\n"
-        "@row index=1 length_mm=4 stitches=1\n"
+        "@row index=1 length_mm=4 stitches=1 first=1 last=2\n"
         "B01\nC11\nD1\n"
         "@inlay material=\"copper wire\"\n"
-        "@row index=2 length_mm=4.25 stitches=1\n"
+        "@row index=2 length_mm=4.25 stitches=1 first=2 last=2\n"
         "B10\nC11\nD0\n"
         "E\n");
   // Dropping every line that does not start with A-E gives the strict form byte for byte.

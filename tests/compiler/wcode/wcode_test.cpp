@@ -59,6 +59,7 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
   job.warp_materials = {"cotton", ""};
   job.weft_material = "wool \"blue\"";
   job.row_weft_length_mm = {4, 4.25};
+  job.row_turns = {{1, 2}, {2, 2}};
   job.inlays = {{1, "copper wire"}};
   job.comments = {"compiled by a test"};
   job.header_directives = {Directive{"timing", {{"lift_ms", "120"}}, 0}};
@@ -75,10 +76,10 @@ TEST_CASE("wcode: the extended form with every directive, for a 1x1 map", "[wcod
         "@weft material=\"wool \\\"blue\\\"\"\n"
         "; weaving map: 2 rows x 2 warps (knitting map 1 x 1)\n"
         "A\n"
-        "@row index=1 length_mm=4 stitches=1\n"
+        "@row index=1 length_mm=4 stitches=1 first=1 last=2\n"
         "B01\nC11\nD1\n"
         "@inlay material=\"copper wire\"\n"
-        "@row index=2 length_mm=4.25 stitches=1\n"
+        "@row index=2 length_mm=4.25 stitches=1 first=2 last=2\n"
         "B10\nC11\nD0\n"
         "E\n");
   // Dropping every line that does not start with A-E gives the strict form byte for byte.
@@ -173,6 +174,11 @@ TEST_CASE("wcode check: one refused example per rule", "[wcode][check]") {
   refuses("@wcode version=2\nA\nB01\nC11\nD0\nE\n", 1, 16, "version 2 is not supported");
   refuses("@machine warps=many\nA\nB01\nC11\nD0\nE\n", 1, 16, "whole number >= 1");
   refuses("@row length_mm=-1\nA\nB01\nC11\nD0\nE\n", 1, 16, "length in millimetres");
+  refuses("A\n@row index=1 first=3 last=2\nB0000\nC1111\nD0\nE\n", 2, 22, "last=2 is left of first=3");
+  refuses("A\n@row index=1 first=1 last=5\nB0000\nC1111\nD0\nE\n", 2, 22, "last=5 names a warp beyond the 4");
+  refuses("A\n@row index=1 first=2\nB0000\nC1111\nD0\nE\n", 2, 14, "gives first= without last=");
+  refuses("A\n@row index=1 last=2\nB0000\nC1111\nD0\nE\n", 2, 14, "gives last= without first=");
+  refuses("A\n@row index=1 first=0 last=2\nB0000\nC1111\nD0\nE\n", 2, 20, "whole number >= 1");
   refuses("@job piece=\"open\nA\nB01\nC11\nD0\nE\n", 1, 12, "unterminated");
   refuses("@job piece\nA\nB01\nC11\nD0\nE\n", 1, 11, "expected key=value");
   refuses("@job piece=a piece=b\nA\nB01\nC11\nD0\nE\n", 1, 14, "given twice");

@@ -3,6 +3,7 @@ find_package(CGAL REQUIRED)
 find_package(TBB REQUIRED)
 add_library(weave_predict
   src/fabric.cpp
+  src/coarse.cpp
   src/closest_points.cpp
   src/triangle_walk.cpp
   src/lay_fabric.cpp

@@ -13,6 +13,7 @@
 
 #include "weave/diag/diagnostics.hpp"
 #include "weave/predict/closest_points.hpp"
+#include "weave/predict/coarse.hpp"
 
 namespace weave::predict {
 namespace {
@@ -288,9 +289,12 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   p.shear_deg = figures_of(std::move(shear));
 
   if (o.free_shape && p.nodes > 0) {
+    // A coarse figure, solved on every other row and warp (a quarter of the nodes).
     LayOptions lay = o.lay;
     lay.max_iterations = o.free_max_iterations;
-    Laid free = FabricSolver(f, nullptr, lay).solve(X0);
+    lay.weights = coarse_weights(lay.weights);
+    const CoarseFabric coarse = coarsened(f);
+    Laid free = FabricSolver(coarse.fabric, nullptr, lay).solve(restrict_to(coarse, X0));
     p.free_iterations = free.iterations;
     const Eigen::MatrixXd Y = align_to(free.X, form);
     const Eigen::MatrixXd C = form.closest(Y);

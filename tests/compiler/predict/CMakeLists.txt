@@ -1,4 +1,4 @@
 # tests/compiler/predict: the shape prediction (fabric model, solver, figures, warnings) and `weave predict`.
 weave_test(test_predict
-  SOURCES predict_test.cpp predict_cli_test.cpp closest_points_test.cpp
+  SOURCES predict_test.cpp coarse_test.cpp predict_cli_test.cpp closest_points_test.cpp
   LIBS weave::predict weave::pipeline weave::lang nlohmann_json::nlohmann_json)

@@ -1,0 +1,75 @@
+// Tests of weave::predict::coarsened: every other row and warp, rest lengths summed from the fine fabric.
+#include <catch2/catch.hpp>
+
+#include "weave/predict/coarse.hpp"
+#include "weave/wcode/wcode_reader.hpp"
+
+using namespace weave;
+
+namespace {
+
+wcode::Program read(const std::string& text) {
+  wcode::CheckResult r = wcode::check_wcode(diag::SourceFile("t.wcode", text));
+  INFO(r.diagnostics.str());
+  REQUIRE(r.ok());
+  return r.program;
+}
+
+double rest_of(const predict::Fabric& f, predict::Thread t, int warp, int row) {
+  for (const auto& s : f.segments)
+    if (s.thread == t && s.warp == warp && s.row == row) return s.rest_mm;
+  return -1.0;
+}
+
+}  // namespace
+
+TEST_CASE("coarse: every other row and warp, the rests they span summed, held warps and narrow rows kept", "[predict][coarse]") {
+  // 5 rows x 5 warps at s_h = 1 mm; row 2 holds warp 3 (sewn to row 1); row 5 weaves warps 1-4 only.
+  const wcode::Program p = read(
+      "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=8\nB01010\nC11111\nD1\n"
+      "@row index=2 length_mm=8\nB10001\nC11011\nD0\n@row index=3 length_mm=8\nB01010\nC11111\nD1\n"
+      "@row index=4 length_mm=8\nB10101\nC11111\nD0\n@row index=5 length_mm=6\nB01010\nC11110\nD1\nE\n");
+  const predict::Fabric fine = predict::fabric_of(p);
+  const predict::CoarseFabric c = predict::coarsened(fine);
+  const predict::Fabric& f = c.fabric;
+  CHECK(f.rows == 3);   // fine rows 1, 3, 5
+  CHECK(f.warps == 3);  // fine warps 1, 3, 5
+  CHECK(f.stitch_width_mm == fine.stitch_width_mm);
+  // Rows 1 and 3 across warps 1-5; row 5's range 1-4 shrinks to the kept warps 1 and 3.
+  CHECK(f.first_warp == std::vector<int>{1, 1, 1});
+  CHECK(f.last_warp == std::vector<int>{3, 3, 2});
+  REQUIRE(f.nodes.size() == 3 + 3 + 2);
+  REQUIRE(c.fine.size() == f.nodes.size());
+  CHECK(c.fine[static_cast<std::size_t>(f.node(2, 2))] == fine.node(3, 3));
+  CHECK(c.fine[static_cast<std::size_t>(f.node(3, 2))] == fine.node(5, 3));
+  CHECK(f.node(3, 3) == -1);
+  // Weft: two fine columns of 2 mm each; row 5: two of its three 2 mm columns.
+  CHECK(rest_of(f, predict::Thread::weft, 1, 1) == Approx(4.0));
+  CHECK(rest_of(f, predict::Thread::weft, 2, 2) == Approx(4.0));
+  CHECK(rest_of(f, predict::Thread::weft, 1, 3) == Approx(4.0));
+  CHECK(f.row_length_mm == std::vector<double>{8.0, 8.0, 4.0});
+  // Warp: two releases between fine rows 1 and 3, but warp 3 was held in row 2: one.
+  CHECK(rest_of(f, predict::Thread::warp, 1, 2) == Approx(2.0));
+  CHECK(rest_of(f, predict::Thread::warp, 2, 2) == Approx(1.0));
+  CHECK(rest_of(f, predict::Thread::warp, 3, 2) == Approx(2.0));
+  CHECK(rest_of(f, predict::Thread::warp, 3, 3) == -1.0);  // no pick of warp 5 in row 5
+  // Cells: two between coarse rows 1 and 2, one between 2 and 3 (row 3 weaves column 1 only).
+  REQUIRE(f.cells.size() == 3);
+  const predict::Cell& held = f.cells[1];
+  CHECK(held.column == 2);
+  CHECK(held.rest_width_mm == Approx(4.0));
+  CHECK(held.rest_height_mm == Approx(0.5 * (1.0 + 2.0)));
+}
+
+TEST_CASE("coarse: the weights keep the fine fabric's balance of stretch, shear, bending and pull", "[predict][coarse]") {
+  predict::Weights w;
+  w.shear = 0.02;
+  w.bending = 0.008;
+  w.pull = 0.3;
+  const predict::Weights c = predict::coarse_weights(w);
+  CHECK(c.stretch == w.stretch);
+  CHECK(c.lock_deg == w.lock_deg);
+  CHECK(c.shear == Approx(0.01));
+  CHECK(c.bending == Approx(0.001));
+  CHECK(c.pull == Approx(0.6));
+}

@@ -15,6 +15,7 @@
 #include <Eigen/Geometry>
 
 #include "weave/predict/closest_points.hpp"
+#include "weave/predict/coarse.hpp"
 #include "weave/wcode/strain_plot.hpp"
 
 namespace weave::pipeline {
@@ -64,12 +65,16 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
   out.json = predict::to_json(out.prediction);
   out.json["ms"] = out.ms;
   if (flat_control) {
-    out.flat_fabric = predict::fabric_of(predict::flat_woven(program), file);
+    // On every other row and warp: its excess area is what the verdict compares.
+    const predict::Fabric fine = predict::fabric_of(predict::flat_woven(program), file);
+    predict::CoarseFabric coarse = predict::coarsened(fine);
+    out.flat_fabric = std::move(coarse.fabric);
     const predict::Fabric& flat = out.flat_fabric;
     predict::PredictOptions o = options;
     o.free_shape = false;
     o.lay.max_iterations = std::min(o.lay.max_iterations, kFlatIterations);
-    out.flat = predict::predict(flat, target, initial(flat), o);
+    o.lay.weights = predict::coarse_weights(o.lay.weights);
+    out.flat = predict::predict(flat, target, predict::restrict_to(coarse, initial(fine)), o);
     const predict::Prediction& a = out.prediction;
     const predict::Prediction& b = out.flat;
     // The paper's 2D vs 3D: flat fabric has to fold over itself (overlap) or shear to lie on a

@@ -28,7 +28,7 @@ struct PiecePrediction {
   predict::Fabric fabric;
   predict::Prediction prediction;
   predict::Prediction flat;  ///< the same piece woven flat (predict::flat_woven)
-  predict::Fabric flat_fabric;  ///< its fabric (empty without the flat control)
+  predict::Fabric flat_fabric;  ///< its fabric on every other row and warp (predict::coarsened; empty without the flat control)
   double warn_strain_pct = 0;   ///< the options' threshold (the strain colours' top is twice it)
   std::string ply;           ///< `<piece>.predicted.ply`
   double ms = 0;             ///< the prediction's wall time (the flat control excluded)

@@ -88,18 +88,12 @@ CoarseFabric coarsened(const Fabric& f) {
     if (c.last_warp[i] - c.first_warp[i] < 1) continue;
     for (int J = c.first_warp[i]; J < c.last_warp[i]; ++J) {
       int& R0 = last_row[static_cast<std::size_t>(J - 1)];
-      if (R0) {
-        Cell cell;
-        cell.v[0] = c.node(R0, J);
-        cell.v[1] = c.node(R0, J + 1);
-        cell.v[2] = c.node(R, J + 1);
-        cell.v[3] = c.node(R, J);
-        cell.row = R0;
-        cell.column = J;
-        cell.rest_width_mm = 0.5 * (weft_rest(R0, J) + weft_rest(R, J));
-        cell.rest_height_mm = 0.5 * (warp_rest(R0, R, J) + warp_rest(R0, R, J + 1));
-        c.cells.push_back(cell);
-      }
+      if (R0)
+        c.cells.push_back({{c.node(R0, J), c.node(R0, J + 1), c.node(R, J + 1), c.node(R, J)},
+                           R0,
+                           J,
+                           0.5 * (weft_rest(R0, J) + weft_rest(R, J)),
+                           0.5 * (warp_rest(R0, R, J) + warp_rest(R0, R, J + 1))});
       R0 = R;
     }
   }

@@ -8,13 +8,6 @@ using namespace weave;
 
 namespace {
 
-wcode::Program read(const std::string& text) {
-  wcode::CheckResult r = wcode::check_wcode(diag::SourceFile("t.wcode", text));
-  INFO(r.diagnostics.str());
-  REQUIRE(r.ok());
-  return r.program;
-}
-
 double rest_of(const predict::Fabric& f, predict::Thread t, int warp, int row) {
   for (const auto& s : f.segments)
     if (s.thread == t && s.warp == warp && s.row == row) return s.rest_mm;
@@ -25,11 +18,14 @@ double rest_of(const predict::Fabric& f, predict::Thread t, int warp, int row) {
 
 TEST_CASE("coarse: every other row and warp, the rests they span summed, held warps and narrow rows kept", "[predict][coarse]") {
   // 5 rows x 5 warps at s_h = 1 mm; row 2 holds warp 3 (sewn to row 1); row 5 weaves warps 1-4 only.
-  const wcode::Program p = read(
+  const wcode::CheckResult checked = wcode::check_wcode(diag::SourceFile(
+      "t.wcode",
       "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=8\nB01010\nC11111\nD1\n"
       "@row index=2 length_mm=8\nB10001\nC11011\nD0\n@row index=3 length_mm=8\nB01010\nC11111\nD1\n"
-      "@row index=4 length_mm=8\nB10101\nC11111\nD0\n@row index=5 length_mm=6\nB01010\nC11110\nD1\nE\n");
-  const predict::Fabric fine = predict::fabric_of(p);
+      "@row index=4 length_mm=8\nB10101\nC11111\nD0\n@row index=5 length_mm=6\nB01010\nC11110\nD1\nE\n"));
+  INFO(checked.diagnostics.str());
+  REQUIRE(checked.ok());
+  const predict::Fabric fine = predict::fabric_of(checked.program);
   const predict::CoarseFabric c = predict::coarsened(fine);
   const predict::Fabric& f = c.fabric;
   CHECK(f.rows == 3);   // fine rows 1, 3, 5

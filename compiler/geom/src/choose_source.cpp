@@ -362,9 +362,9 @@ struct Coarse {
 
 SourceScore screen_one(const Coarse& c, const SourceSpec& spec, const SurfaceJob& job) {
   SourceCut cut = cut_source(c.mesh, spec);
-  Eigen::VectorXd D = fast_marching(cut.mesh, cut.source);
+  const detail::Topology t(cut.mesh);  // its faces per vertex serve the march too
+  Eigen::VectorXd D = detail::fast_marching(cut.mesh, t.vertex_faces, cut.source);
   for (int v = 0; v < cut.mesh.vertices(); ++v) D[v] *= cut.side[static_cast<std::size_t>(v)] < 0 ? -1.0 : 1.0;
-  detail::Topology t(cut.mesh);
   const double s_w = job.stitch_width_mm, s_h = job.stitch_height_mm;
   const MachineBounds& bounds = job.source.bounds;
   SourceScore s;

@@ -544,10 +544,14 @@ Eigen::VectorXd geodesic_distance(const Mesh& m, const std::vector<int>& sources
 }
 
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources) {
+  return detail::fast_marching(m, detail::vertex_face_rows(m), sources);
+}
+
+Eigen::VectorXd detail::fast_marching(const Mesh& m, const Csr& vertex_faces, const std::vector<int>& sources) {
   std::vector<std::pair<int, double>> seeds;
   for (int s : sources) seeds.emplace_back(s, 0.0);
   const FaceFrames frames = face_frames(m);
-  return march(m, detail::vertex_face_rows(m), seeds, nullptr, &frames, 0);
+  return march(m, vertex_faces, seeds, nullptr, &frames, 0);
 }
 
 namespace {

@@ -83,4 +83,11 @@ Eigen::VectorXd signed_geodesic_distance(const Mesh& m, const std::vector<int>& 
 /// Requires a connected mesh and at least one source. Complexity O(F log F).
 Eigen::VectorXd fast_marching(const Mesh& m, const std::vector<int>& sources);
 
+namespace detail {
+class Csr;
+/// fast_marching with m's faces per vertex given (`Topology::vertex_faces` or `vertex_face_rows(m)`),
+/// for a caller that has them already: the same distances.
+Eigen::VectorXd fast_marching(const Mesh& m, const Csr& vertex_faces, const std::vector<int>& sources);
+}  // namespace detail
+
 }  // namespace weave::geom

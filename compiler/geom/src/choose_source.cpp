@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <memory>
 #include <numbers>
 #include <unordered_map>
 
@@ -358,12 +359,13 @@ struct Coarse {
   Mesh mesh;
   std::vector<int> partner;  ///< mirror partner of each coarse vertex (empty: no mirror plane)
   double edge = 0;
+  std::unique_ptr<detail::BaseFaceGeometry> geometry;  ///< the march's face geometry of `mesh`, for every candidate's cut
 };
 
 SourceScore screen_one(const Coarse& c, const SourceSpec& spec, const SurfaceJob& job) {
   SourceCut cut = cut_source(c.mesh, spec);
   const detail::Topology t(cut.mesh);  // its faces per vertex serve the march too
-  Eigen::VectorXd D = detail::fast_marching(cut.mesh, t.vertex_faces, cut.source);
+  Eigen::VectorXd D = c.geometry->fast_marching(cut.mesh, t.vertex_faces, cut.source);
   for (int v = 0; v < cut.mesh.vertices(); ++v) D[v] *= cut.side[static_cast<std::size_t>(v)] < 0 ? -1.0 : 1.0;
   const double s_w = job.stitch_width_mm, s_h = job.stitch_height_mm;
   const MachineBounds& bounds = job.source.bounds;
@@ -519,6 +521,7 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     c.mesh = decimate(m, coarse_target_faces);
   }
   c.edge = detail::mean_edge_length(c.mesh);
+  c.geometry = std::make_unique<detail::BaseFaceGeometry>(c.mesh);
   out.coarse_faces = c.mesh.faces();
   out.mirror = find_mirror_plane(c.mesh);
   if (out.mirror) c.partner = mirror_map(c.mesh, *out.mirror);

@@ -5,6 +5,7 @@
 #include <array>
 #include <memory>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <type_traits>
@@ -552,6 +553,55 @@ Eigen::VectorXd detail::fast_marching(const Mesh& m, const Csr& vertex_faces, co
   for (int s : sources) seeds.emplace_back(s, 0.0);
   const FaceFrames frames = face_frames(m);
   return march(m, vertex_faces, seeds, nullptr, &frames, 0);
+}
+
+struct detail::BaseFaceGeometry::Frames {
+  FaceFrames of_base;
+};
+
+detail::BaseFaceGeometry::BaseFaceGeometry(const Mesh& base)
+    : base_(base), frames_(std::make_unique<Frames>(Frames{face_frames(base)})) {}
+
+detail::BaseFaceGeometry::~BaseFaceGeometry() = default;
+
+Eigen::VectorXd detail::BaseFaceGeometry::fast_marching(const Mesh& cut, const Csr& vertex_faces,
+                                                        const std::vector<int>& sources) const {
+  const int nv = std::min(base_.vertices(), cut.vertices()), nf = base_.faces();
+  // The base vertices the cut left in place, bit for bit (a plane cut snaps the ones near the plane onto it).
+  std::vector<char> kept(static_cast<std::size_t>(nv));
+  for (int v = 0; v < nv; ++v) {
+    bool same = true;
+    for (int k = 0; k < 3; ++k) {
+      const double a = base_.V(v, k), b = cut.V(v, k);
+      same = same && std::memcmp(&a, &b, sizeof a) == 0;
+    }
+    kept[static_cast<std::size_t>(v)] = same;
+  }
+  FaceFrames frames(static_cast<std::size_t>(cut.faces()));
+  int fb = 0;  // the base face to match next: the cut keeps the base's order
+  for (int f = 0; f < cut.faces(); ++f) {
+    const int a = cut.F(f, 0), b = cut.F(f, 1), c = cut.F(f, 2);
+    const bool old = a < nv && b < nv && c < nv && kept[static_cast<std::size_t>(a)] && kept[static_cast<std::size_t>(b)] &&
+                     kept[static_cast<std::size_t>(c)];
+    int match = -1;
+    if (old) {
+      for (int g = fb; g < nf; ++g)
+        if (base_.F(g, 0) == a && base_.F(g, 1) == b && base_.F(g, 2) == c) {
+          match = g;
+          break;
+        }
+    }
+    if (match >= 0) {
+      frames[static_cast<std::size_t>(f)] = frames_->of_base[static_cast<std::size_t>(match)];
+      fb = match + 1;
+    } else {
+      if (old) fb = nf;  // not in the base's order: compute the rest (O(F) in all)
+      frames[static_cast<std::size_t>(f)] = face_frame(cut, f);
+    }
+  }
+  std::vector<std::pair<int, double>> seeds;
+  for (int s : sources) seeds.emplace_back(s, 0.0);
+  return march(cut, vertex_faces, seeds, nullptr, &frames, 0);
 }
 
 namespace {

@@ -118,6 +118,40 @@ TEST_CASE("geodesic_distance: a plate's distance from x = 0 is |x|", "[geom][fie
   for (int v = 0; v < cut.mesh.vertices(); ++v) CHECK(D[v] == Approx(std::abs(cut.mesh.V(v, 0))).margin(1e-9));
 }
 
+TEST_CASE("fast_marching: on plane cuts, the base mesh's face geometry gives the same distances bit for bit", "[geom][field][source]") {
+  // The screening of `source = auto` marches every candidate's cut with the coarse mesh's face geometry.
+  const Mesh m = surface(SurfaceKind::hemisphere, {{"radius", 20}}, 2.0);
+  const detail::BaseFaceGeometry base(m);
+  const Eigen::Vector3d near = m.vertex(m.vertices() / 2);
+  // The last plane passes 1e-4 mm from a vertex: the cut snaps it onto the plane, so its faces' geometry is new.
+  const std::vector<std::pair<Point3, Point3>> planes = {
+      {{1, 0, 0}, {1.3, -0.7, 5}},
+      {{0.3, 0.9, 0.1}, {1.3, -0.7, 5}},
+      {{0.2, -0.4, 1}, {1.3, -0.7, 5}},
+      {{0.1, 0, 1}, {near.x(), near.y(), near.z() + 1e-4}}};
+  int split = 0, snapped = 0;
+  for (const auto& [n, p] : planes) {
+    SourceSpec s = plane_x0();
+    s.normal = n;
+    s.point = p;
+    const SourceCut cut = cut_source(m, s);
+    const Eigen::VectorXd want = fast_marching(cut.mesh, cut.source);
+    const Eigen::VectorXd got = base.fast_marching(cut.mesh, detail::vertex_face_rows(cut.mesh), cut.source);
+    REQUIRE(got.size() == want.size());
+    for (int v = 0; v < want.size(); ++v) REQUIRE(got[v] == want[v]);
+    // The faces in another order than the base's (no face matched after the first miss): the same too.
+    Mesh shuffled = cut.mesh;
+    shuffled.F = cut.mesh.F.colwise().reverse();
+    const Eigen::VectorXd again = base.fast_marching(shuffled, detail::vertex_face_rows(shuffled), cut.source);
+    const Eigen::VectorXd plain = fast_marching(shuffled, cut.source);
+    for (int v = 0; v < plain.size(); ++v) REQUIRE(again[v] == plain[v]);
+    split += cut.mesh.faces() > m.faces();
+    snapped += cut.mesh.V.topRows(m.vertices()) != m.V;
+  }
+  CHECK(split == 4);    // every plane split faces: not every face is the base's
+  CHECK(snapped == 1);  // the last plane moved a base vertex
+}
+
 TEST_CASE("geodesic_distance: hemisphere from x = 0 is R asin(|x| / R) to 0.05 %", "[geom][field]") {
   const double R = 30;
   Mesh m = surface(SurfaceKind::hemisphere, {{"radius", R}}, 1.0);

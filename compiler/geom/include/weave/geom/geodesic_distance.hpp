@@ -88,6 +88,27 @@ class Csr;
 /// fast_marching with m's faces per vertex given (`Topology::vertex_faces` or `vertex_face_rows(m)`),
 /// for a caller that has them already: the same distances.
 Eigen::VectorXd fast_marching(const Mesh& m, const Csr& vertex_faces, const std::vector<int>& sources);
+
+/// The march's geometry of every face of a base mesh (edge lengths, Gram inverses), computed once
+/// for many marches on cuts of it (`source = auto`'s screening cuts the coarse mesh by one plane a
+/// candidate and keeps most faces as they were). The base must outlive it.
+class BaseFaceGeometry {
+ public:
+  explicit BaseFaceGeometry(const Mesh& base);
+  ~BaseFaceGeometry();
+  BaseFaceGeometry(const BaseFaceGeometry&) = delete;
+  BaseFaceGeometry& operator=(const BaseFaceGeometry&) = delete;
+  /// fast_marching(cut, sources) with `cut`'s faces per vertex given: a face of `cut` whose corners
+  /// are a base face's, in the same order (the cut's faces in the base's order), at the base's
+  /// positions bit for bit, takes that face's geometry; any other face's is computed. A face's
+  /// geometry depends only on its corners' positions in order, so the distances are fast_marching's.
+  Eigen::VectorXd fast_marching(const Mesh& cut, const Csr& vertex_faces, const std::vector<int>& sources) const;
+
+ private:
+  struct Frames;
+  const Mesh& base_;
+  std::unique_ptr<Frames> frames_;
+};
 }  // namespace detail
 
 }  // namespace weave::geom

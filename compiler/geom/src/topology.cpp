@@ -78,14 +78,7 @@ Topology::Topology(const Mesh& m) {
   edge_faces.start.reserve(static_cast<std::size_t>(nf) * 3 / 2 + 16);
   for (int lo = 0; lo < nv; ++lo) {
     auto first = packed.begin() + start[static_cast<std::size_t>(lo)], last = packed.begin() + start[static_cast<std::size_t>(lo) + 1];
-    // Buckets hold about 3 records (6 at most on a regular mesh): insertion sort beats std::sort's
-    // set-up there. The keys are distinct (they hold the record), so the order is the same.
-    if (last - first <= 16) {
-      for (auto it = first + (first != last); it < last; ++it)
-        for (auto j = it; j != first && *(j - 1) > *j; --j) std::iter_swap(j - 1, j);
-    } else {
-      std::sort(first, last);
-    }
+    std::sort(first, last);
     for (auto it = first; it != last; ++it) {
       const int hi = static_cast<int>(*it >> 32), r = static_cast<int>(*it & 0xffffffffu);
       if (it == first || hi != static_cast<int>(*(it - 1) >> 32)) {

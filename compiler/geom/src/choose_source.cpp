@@ -363,7 +363,7 @@ struct Coarse {
 };
 
 SourceScore screen_one(const Coarse& c, const SourceSpec& spec, const SurfaceJob& job) {
-  SourceCut cut = cut_source(c.mesh, spec);
+  SourceCut cut = detail::cut_source(c.mesh, spec, c.edge);
   const detail::Topology t(cut.mesh);  // its faces per vertex serve the march too
   Eigen::VectorXd D = c.geometry->fast_marching(cut.mesh, t.vertex_faces, cut.source);
   for (int v = 0; v < cut.mesh.vertices(); ++v) D[v] *= cut.side[static_cast<std::size_t>(v)] < 0 ? -1.0 : 1.0;

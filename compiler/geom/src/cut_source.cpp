@@ -136,8 +136,8 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
 
 // Moves the vertices within 1e-3 of a mean edge of the plane (unit normal n through p) onto it
 // (no slivers) and returns the signed distances to the plane, exactly 0 for those.
-Eigen::VectorXd snap_to_plane(Mesh& m, const Eigen::Vector3d& n, const Eigen::Vector3d& p) {
-  const double eps = 1e-3 * detail::mean_edge_length(m);
+Eigen::VectorXd snap_to_plane(Mesh& m, const Eigen::Vector3d& n, const Eigen::Vector3d& p, double mean_edge) {
+  const double eps = 1e-3 * mean_edge;
   Eigen::VectorXd f(m.vertices());
   for (int v = 0; v < m.vertices(); ++v) {
     f[v] = n.dot(m.vertex(v) - p);
@@ -149,13 +149,13 @@ Eigen::VectorXd snap_to_plane(Mesh& m, const Eigen::Vector3d& n, const Eigen::Ve
   return f;
 }
 
-SourceCut plane_source(const Mesh& m, const SourceSpec& s) {
+SourceCut plane_source(const Mesh& m, const SourceSpec& s, double mean_edge) {
   Eigen::Vector3d n = vec(s.normal);
   if (!(n.norm() > 0))
     throw UserError(Diagnostic::at(Severity::error, s.where, "source plane: `normal` must not be the zero vector"));
   n.normalize();
   Mesh snapped = m;
-  Eigen::VectorXd f = snap_to_plane(snapped, n, vec(s.point));
+  Eigen::VectorXd f = snap_to_plane(snapped, n, vec(s.point), mean_edge);
   if (f.maxCoeff() < 0 || f.minCoeff() > 0)
     throw UserError(Diagnostic::at(Severity::error, s.where,
         fmt::format("source plane does not meet the surface: the surface lies {} mm to {} mm from it along the normal; "
@@ -262,7 +262,7 @@ SourceCut polyline_source(const Mesh& m, const SourceSpec& s) {
       if (pn.norm() > 1e-12 * (b - a).norm()) {
         pn.normalize();
         Mesh snapped = cur;
-        Eigen::VectorXd f = snap_to_plane(snapped, pn, a);
+        Eigen::VectorXd f = snap_to_plane(snapped, pn, a, detail::mean_edge_length(snapped));
         f[u] = f[v] = 0;
         auto [cut, fc] = cut_zero_set(snapped, f);
         detail::Topology tc(cut);
@@ -344,8 +344,12 @@ SourceCut boundary_source(const Mesh& m, const SourceSpec& s) {
 }  // namespace
 
 SourceCut cut_source(const Mesh& m, const SourceSpec& s) {
+  return detail::cut_source(m, s, s.kind == SourceKind::plane ? detail::mean_edge_length(m) : 0.0);
+}
+
+SourceCut detail::cut_source(const Mesh& m, const SourceSpec& s, double mean_edge) {
   switch (s.kind) {
-    case SourceKind::plane: return plane_source(m, s);
+    case SourceKind::plane: return plane_source(m, s, mean_edge);
     case SourceKind::polyline: return polyline_source(m, s);
     case SourceKind::boundary: return boundary_source(m, s);
     case SourceKind::point: {

@@ -35,4 +35,10 @@ struct SourceCut {
 /// Complexity O(F log F).
 SourceCut cut_source(const Mesh& m, const SourceSpec& spec);
 
+namespace detail {
+/// cut_source with m's `detail::mean_edge_length(m)` given (a plane cut snaps the vertices within 1e-3 of
+/// it onto the plane), for a caller that cuts one mesh many times (`source = auto`'s screening): the same cut.
+SourceCut cut_source(const Mesh& m, const SourceSpec& spec, double mean_edge);
+}  // namespace detail
+
 }  // namespace weave::geom

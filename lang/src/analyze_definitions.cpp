@@ -1,8 +1,6 @@
 // Analyzer: key = value blocks, collecting declarations, materials and machines (with inheritance).
 #include "analyzer.hpp"
 
-#include <mutex>
-
 namespace weave::lang::analysis {
 
 std::string Analyzer::unknown_key(const std::string& key, const std::vector<std::string>& known, const char* where_kind) {
@@ -92,49 +90,6 @@ void Analyzer::collect() {
   }
 }
 
-namespace {
-std::mutex stdlib_mutex;
-std::map<std::pair<const ast::Decl*, const ast::Decl*>, std::shared_ptr<const StdlibEvaluation>> stdlib_evaluations;
-}  // namespace
-
-std::shared_ptr<const StdlibEvaluation> stdlib_evaluation(const ast::Decl* decl, const ast::Decl* base) {
-  const std::lock_guard<std::mutex> lock(stdlib_mutex);
-  auto it = stdlib_evaluations.find({decl, base});
-  return it == stdlib_evaluations.end() ? nullptr : it->second;
-}
-
-void keep_stdlib_evaluation(const ast::Decl* decl, std::shared_ptr<const StdlibEvaluation> e) {
-  const std::lock_guard<std::mutex> lock(stdlib_mutex);
-  // A stdlib that fails to parse gives new trees each time: bound what they leave here.
-  if (stdlib_evaluations.size() >= 512) stdlib_evaluations.clear();
-  stdlib_evaluations[{decl, e->base}] = std::move(e);
-}
-
-bool Analyzer::stdlib_only(const ast::Decl& d, const Unit& u, const std::map<std::string, const ast::Decl*>& pure,
-                           const ast::Decl*& base) {
-  base = nullptr;
-  if (!u.stdlib) return false;
-  if (d.base.empty()) return true;
-  auto it = pure.find(d.base);
-  if (it == pure.end()) return false;
-  base = it->second;
-  return true;
-}
-
-std::shared_ptr<const StdlibEvaluation> Analyzer::replay(const ast::Decl& d, const ast::Decl* base) {
-  auto e = stdlib_evaluation(&d, base);
-  if (e)
-    for (const auto& item : e->diagnostics) diags.add(item);
-  return e;
-}
-
-void Analyzer::keep(const ast::Decl& d, const Unit& u, const ast::Decl* base, std::size_t first, StdlibEvaluation e) {
-  e.file = u.file;
-  e.base = base;
-  e.diagnostics.assign(diags.items().begin() + static_cast<std::ptrdiff_t>(first), diags.items().end());
-  keep_stdlib_evaluation(&d, std::make_shared<const StdlibEvaluation>(std::move(e)));
-}
-
 bool Analyzer::resolve_material(const std::string& name) {
   if (recipe.materials.count(name)) return true;
   auto chain = chain_of(material_decls, recipe.materials, failed_materials, name, "material", material_hint());
@@ -146,17 +101,6 @@ void Analyzer::evaluate_material(const std::string& name) {
   // Plain references, not a structured binding: the lambdas below capture them (clang 14, the fuzz build).
   const auto& d = material_decls.at(name).first;
   const auto& u = material_decls.at(name).second;
-  const ast::Decl* base_decl = nullptr;
-  const bool from_stdlib = stdlib_only(*d, *u, stdlib_materials, base_decl);
-  if (from_stdlib) {
-    if (auto e = replay(*d, base_decl)) {
-      if (!d->base.empty()) used_materials.insert(d->base);
-      recipe.materials[name] = e->material;
-      stdlib_materials[name] = d;
-      return;
-    }
-  }
-  const std::size_t first = diags.items().size();
   Material m;
   if (!d->base.empty()) {
     m = recipe.materials.at(d->base);
@@ -197,12 +141,6 @@ void Analyzer::evaluate_material(const std::string& name) {
     }
   }, "material");
   recipe.materials[name] = m;
-  if (from_stdlib) {
-    StdlibEvaluation e;
-    e.material = m;
-    keep(*d, *u, base_decl, first, std::move(e));
-    stdlib_materials[name] = d;
-  }
 }
 
 bool Analyzer::resolve_machine(const std::string& name) {
@@ -215,16 +153,6 @@ bool Analyzer::resolve_machine(const std::string& name) {
 void Analyzer::evaluate_machine(const std::string& name) {
   const auto& d = machine_decls.at(name).first;  // not a structured binding: captured below (clang 14)
   const auto& u = machine_decls.at(name).second;
-  const ast::Decl* base_decl = nullptr;
-  const bool from_stdlib = stdlib_only(*d, *u, stdlib_machines, base_decl);
-  if (from_stdlib) {
-    if (auto e = replay(*d, base_decl)) {
-      recipe.machines[name] = e->machine;
-      stdlib_machines[name] = d;
-      return;
-    }
-  }
-  const std::size_t first = diags.items().size();
   Machine m;
   if (!d->base.empty()) m = recipe.machines.at(d->base);
   m.name = name;
@@ -260,12 +188,6 @@ void Analyzer::evaluate_machine(const std::string& name) {
                              m.stitch_height_min_mm, m.stitch_height_max_mm));
   }
   recipe.machines[name] = m;
-  if (from_stdlib) {
-    StdlibEvaluation e;
-    e.machine = m;
-    keep(*d, *u, base_decl, first, std::move(e));
-    stdlib_machines[name] = d;
-  }
 }
 
 // A `builtin surface` declaration must match the compiler's catalogue (surfaces.hpp) parameter
@@ -315,9 +237,6 @@ void Analyzer::resolve_definitions() {
   static const std::vector<std::string> types{"length", "angle", "number", "direction", "position", "positions", "string",
                                               "unit"};
   for (const auto& [name, b] : builtins) {
-    // A stdlib declaration's checks depend on it alone: made once a process.
-    if (b.unit->stdlib && replay(*b.decl, nullptr)) continue;
-    const std::size_t first = diags.items().size();
     const auto& known = b.kind == "surface" ? surfaces : sources;
     if (std::find(known.begin(), known.end(), name) == known.end())
       error(*b.unit, b.decl->name_pos, fmt::format("the compiler has no built-in {} `{}`{}", b.kind, name,
@@ -329,7 +248,6 @@ void Analyzer::resolve_definitions() {
       if (!names.insert(p.name).second) error(*b.unit, p.pos, fmt::format("parameter `{}` is declared twice", p.name));
     }
     if (b.kind == "surface") check_surface_declaration(name, b);
-    if (b.unit->stdlib) keep(*b.decl, *b.unit, nullptr, first, {});
   }
 }
 

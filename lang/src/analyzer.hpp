@@ -122,24 +122,6 @@ struct Builtin {
   const Unit* unit = nullptr;
 };
 
-/// What evaluating one standard-library declaration gave (a material, a machine or a built-in's
-/// check), kept for the life of the process: the REPL, the language server, `watch` and the
-/// fuzzer analyse the same stdlib again for every text. Valid while its syntax tree is the one
-/// parse_shared() keeps (a changed stdlib file is parsed again, so its declarations are new
-/// ones), and, for a derived definition, while its base is the same stdlib declaration.
-struct StdlibEvaluation {
-  std::shared_ptr<const ast::File> file;  ///< keeps the declaration (the key) alive
-  const ast::Decl* base = nullptr;        ///< the base's declaration when evaluated
-  Material material;
-  Machine machine;
-  std::vector<Diagnostic> diagnostics;    ///< what the evaluation reported, replayed as they were
-};
-
-/// The evaluation of `decl` with base `base` made before, or null. Thread-safe.
-std::shared_ptr<const StdlibEvaluation> stdlib_evaluation(const ast::Decl* decl, const ast::Decl* base);
-/// Keeps `e` as the evaluation of `decl` (at most a few hundred are kept). Thread-safe.
-void keep_stdlib_evaluation(const ast::Decl* decl, std::shared_ptr<const StdlibEvaluation> e);
-
 /// The geodesic sources the compiler can make (a `builtin source` must name one).
 const std::vector<std::string>& source_names();
 
@@ -224,19 +206,6 @@ struct Analyzer {
   // and whatever derives from a failed definition fails silently.
   using DeclTable = std::map<std::string, std::pair<const ast::Decl*, const Unit*>>;
   std::set<std::string> failed_materials, failed_machines;
-  /// The materials and machines evaluated from the standard library alone (their declaration
-  /// and every base's in a stdlib file): their values are the same in every analysis.
-  std::map<std::string, const ast::Decl*> stdlib_materials, stdlib_machines;
-
-  /// Where `d` of `u` may reuse an evaluation from an earlier analysis: `d` is in the standard
-  /// library and so is its base's whole chain (`pure` holds those evaluated so far, by name).
-  /// Returns false otherwise; else sets `base` to the base's declaration (null at a root).
-  static bool stdlib_only(const ast::Decl& d, const Unit& u, const std::map<std::string, const ast::Decl*>& pure,
-                          const ast::Decl*& base);
-  /// The evaluation of `d` on `base` made before, its diagnostics added again as then; or null.
-  std::shared_ptr<const StdlibEvaluation> replay(const ast::Decl& d, const ast::Decl* base);
-  /// Keeps what evaluating `d` of `u` on `base` gave: `e` and the diagnostics from index `first` on.
-  void keep(const ast::Decl& d, const Unit& u, const ast::Decl* base, std::size_t first, StdlibEvaluation e);
 
   /// The names to evaluate for `name`, leaf first, down to a root or to a resolved base;
   /// empty when the chain cannot be resolved (after reporting why, once).

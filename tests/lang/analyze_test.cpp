@@ -2,11 +2,6 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
-#include <iterator>
-
-#include <unistd.h>
 
 #include "data_path.hpp"
 #include "weave/lang/front_end.hpp"
@@ -317,54 +312,4 @@ TEST_CASE("analyze: the common slips get the fix in the message", "[analyze][hin
   e = errors("material m : cotton { colour = \"#c0392b\" }\n");
   REQUIRE(e.size() == 1);
   CHECK_THAT(e[0], Catch::EndsWith("did you mean `color`?"));
-}
-
-TEST_CASE("analyze: the standard library is evaluated once a process, again when a file changes", "[analyze][stdlib]") {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("weave-stdlib-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  for (const char* f : {"prelude.weave", "machines.weave", "materials.weave"})
-    fs::copy_file(weave::test::source_path("stdlib/" + std::string(f)), dir / f);
-  auto append = [&](const char* f, const std::string& text) {
-    std::ofstream(dir / f, std::ios::app) << text;
-  };
-  auto read = [&](const char* f) {
-    std::ifstream in(dir / f);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  LoadOptions o;
-  o.stdlib_dir = dir.string();
-  // A stdlib material on a base the recipe defines is evaluated on that recipe's base, every time.
-  append("materials.weave", "\nmaterial waxed : user_thread {\n  stiff = true\n}\n");
-  auto with_base = [&](const std::string& diameter) {
-    return analyze_text(good("inline.weave"),
-                        "import \"materials\"\nmaterial user_thread {\n  diameter = " + diameter + "\n}\n", o);
-  };
-  for (int i = 0; i < 2; ++i) {
-    CHECK(with_base("0.5 mm").materials.at("waxed").diameter_mm == Approx(0.5));
-    CHECK(with_base("0.7 mm").materials.at("waxed").diameter_mm == Approx(0.7));
-    CHECK(with_base("0.7 mm").machines.at("prototype").warps == 100);
-  }
-  // A changed stdlib file is read and evaluated again.
-  std::string machines = read("machines.weave");
-  const auto at = machines.find("warps = 100");
-  REQUIRE(at != std::string::npos);
-  machines.replace(at, 11, "warps = 60");
-  std::ofstream(dir / "machines.weave", std::ios::trunc) << machines;
-  CHECK(with_base("0.5 mm").machines.at("prototype").warps == 60);
-  // The stdlib's own errors are reported on every analysis, the same each time.
-  append("materials.weave", "material broken {\n  diameter = 3\n}\n");
-  std::vector<std::string> reports;
-  for (int i = 0; i < 2; ++i) {
-    try {
-      with_base("0.5 mm");
-      FAIL("a stdlib material without a unit was accepted");
-    } catch (const UserError& e) {
-      reports.push_back(e.diagnostics().str());
-    }
-  }
-  CHECK_THAT(reports[0], Catch::Contains("materials.weave:") && Catch::Contains("diameter"));
-  CHECK(reports[1] == reports[0]);
-  fs::remove_all(dir);
 }

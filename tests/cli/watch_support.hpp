@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "data_path.hpp"
+#include "eventually.hpp"
 #include "weave/diag/atomic_file.hpp"
 
 namespace weave::test {
@@ -40,16 +41,6 @@ inline void write_two_pieces(const std::string& dir) {
   std::string chart;
   diag::read_file_if_exists(source_path("examples/chart.knit"), chart);
   diag::write_file_atomic(dir + "/chart.knit", chart);
-}
-
-/// Polls `done` until it holds; false after `bound` (only a hang gets there: no test relies on it).
-inline bool eventually(const std::function<bool()>& done, std::chrono::seconds bound = std::chrono::seconds(120)) {
-  const auto until = std::chrono::steady_clock::now() + bound;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
 }
 
 /// A TCP connection to 127.0.0.1:port whose reads give up after 60 s of silence; -1 when refused.

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "chromium.hpp"
+#include "eventually.hpp"
+#include "live_chromium.hpp"
 #include "data_path.hpp"
 #include "expect.hpp"
 #include "run_weave.hpp"
@@ -123,24 +125,31 @@ TEST_CASE("page: the model is framed to fill the view", "[exports][page][chromiu
 
 TEST_CASE("page: the camera is kept across a reload of the piece's page", "[exports][page][chromium]") {
   Scratch s;
-  // The first load moves the camera as a drag would (the controls' change) and reloads; the second reports.
-  const auto r = open_with_script(compiled_page(s, "hemisphere.weave", "dome"), R"(
-    var v = window.weaveView, out = document.getElementById('test-out');
-    if (!sessionStorage.getItem('test-reloaded')) {
-      sessionStorage.setItem('test-reloaded', '1');
-      v.camera.position.set(12, 34, 250);
-      v.controls.update();
-      setTimeout(function () { location.reload(); }, 0);
-    } else {
-      var p = v.camera.position;
-      out.textContent = JSON.stringify({ position: [p.x, p.y, p.z], camera: document.getElementById('status').dataset.camera });
-    })",
-                                  s);
-  const auto j = out_json(r);
-  CHECK(j.at("camera") == "restored");
-  CHECK(j.at("position")[0].get<double>() == Approx(12).margin(1e-6));
-  CHECK(j.at("position")[1].get<double>() == Approx(34).margin(1e-6));
-  CHECK(j.at("position")[2].get<double>() == Approx(250).margin(1e-6));
+  // The page stays open (DevTools pipe): the camera is moved as a drag moves it (the controls'
+  // change), the page reloads itself, and the new document is asked where its camera is.
+  const fs::path html = compiled_page(s, "hemisphere.weave", "dome");
+  weave::test::LiveChromium page("file://" + fs::absolute(html).string(), s / "chromium");
+  INFO(weave::test::slurp(s / "chromium" / "chromium.err"));
+  REQUIRE(page.attached());
+  const auto holds = [&](const std::string& expression) {
+    return weave::test::eventually([&] { return page.evaluate(expression) == true; });
+  };
+  const std::string ready = "document.readyState === 'complete' && !!window.weaveView && "
+                            "!!document.getElementById('status').dataset.camera";
+  REQUIRE(holds(ready));
+  CHECK(page.evaluate("document.getElementById('status').dataset.camera") == "framed");
+  REQUIRE(page.evaluate("window.weaveTestMark = 1; var v = window.weaveView; v.camera.position.set(12, 34, 250); "
+                        "v.controls.update(); 1") == 1);
+  page.evaluate("setTimeout(function () { location.reload(); }, 0); 1");
+  // Only the new document lacks the mark.
+  REQUIRE(holds("window.weaveTestMark === undefined && " + ready));
+  CHECK(page.evaluate("document.getElementById('status').dataset.camera") == "restored");
+  const auto p = page.evaluate("window.weaveView.camera.position.toArray()");
+  REQUIRE(p.is_array());
+  REQUIRE(p.size() == 3);
+  CHECK(p[0].get<double>() == Approx(12).margin(1e-6));
+  CHECK(p[1].get<double>() == Approx(34).margin(1e-6));
+  CHECK(p[2].get<double>() == Approx(250).margin(1e-6));
 }
 
 TEST_CASE("page: the hover text names a known stitch's row and warp, 1-based as in the W-code", "[exports][page][chromium]") {

@@ -24,24 +24,29 @@ namespace fs = std::filesystem;
 namespace {
 
 /// The report's per-warp stitches are the W-code's, and the warps of >= 20 mm are woven to
-/// their isocurve's length: >= 97 % within one stitch height, none beyond three.
+/// their isocurve's length: >= 97 % within one stitch height, none beyond three. Counted from
+/// the W-code text alone, as a woven-length check on the machine's bits would: every release of
+/// rows 2.. (row 1 is the set-up shed) inside its row's `@row first= last=` is woven on the
+/// surface; those outside are floats across a gap (an armhole), the report's float_stitches,
+/// never longer than the gap by more than a stitch.
 void check_warps(const fs::path& out, const std::string& piece) {
   std::ifstream in(out / (piece + ".report.json"));
   const auto report = nlohmann::json::parse(in);
   const double s_h = report["stitch"]["height_mm"].get<double>();
   std::ifstream wc(out / (piece + ".wcode"));
-  const auto bits = test::recount_c_bits(wc);
-  REQUIRE(bits.size() == report["warps"].size());
+  const test::SplitReleases bits = test::recount_c_bits_split(wc);
+  REQUIRE(bits.woven.size() == report["warps"].size());
   int long_warps = 0, within = 0;
-  for (std::size_t j = 0; j < bits.size(); ++j) {
+  for (std::size_t j = 0; j < bits.woven.size(); ++j) {
     const auto& w = report["warps"][j];
     INFO("warp " << j + 1);
-    CHECK(w["stitches"].get<int>() == bits[j]);
-    CHECK(w["mapped_length_mm"].get<double>() == Approx(bits[j] * s_h));
+    CHECK(w["stitches"].get<int>() == bits.woven[j] + bits.floats[j]);
+    CHECK(w["mapped_length_mm"].get<double>() == Approx((bits.woven[j] + bits.floats[j]) * s_h));
+    CHECK(w["float_stitches"].get<int>() == bits.floats[j]);
+    CHECK(bits.floats[j] * s_h <= w["float_mm"].get<double>() + s_h);
     const double L = w["length_mm"].get<double>();
     if (L < 20) continue;
-    // Float releases across a gap (an armhole) bridge the gap, not the surface.
-    const double err = std::abs((bits[j] - w["float_stitches"].get<int>()) * s_h - L);
+    const double err = std::abs(bits.woven[j] * s_h - L);
     CHECK(err <= 3 * s_h);
     ++long_warps;
     within += err <= s_h;
@@ -118,6 +123,30 @@ TEST_CASE("table 1: vest front 170 x 71", "[passes][table1][floats]") {
   // Its armhole floats (at the piece's sides) all lie outside the rows' turns: the W-code says so row by row.
   CHECK(floats.second > 0);
   CHECK(floats.first == floats.second);
+}
+// The vest front's armholes make floats; at every stitch height the prototype allows (its ends, a
+// geometric middle, an odd height), the W-code's woven releases meet the surface and its floats stay
+// within their gaps (check_warps, from the W-code text), and every row names its turns.
+TEST_CASE("table 1: the vest front at every stitch height the prototype allows, counted from its W-code",
+          "[passes][table1][floats][fidelity]") {
+  const fs::path dir = fs::temp_directory_path() / ("weave_table1_sweep_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  for (const char* s_h : {"0.5", "1.16", "1.37", "2", "4"}) {
+    INFO("stitch height " << s_h << " mm");
+    const fs::path recipe = dir / (std::string("vest_") + s_h + ".weave");
+    std::ofstream(recipe) << "import \"materials\"\nmachine prototype\npiece vest_front {\n  surface = mesh(\""
+                          << test::source_path("examples/meshes/mannequin_front.obj")
+                          << "\", units = mm, scale = 6.5)\n  source = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
+                          << "  stitch = 2 mm by " << s_h << " mm\n  warp = cotton\n  weft = cotton\n}\n";
+    const fs::path out = dir / (std::string("out_") + s_h);
+    const std::string cmd = test::weave_exe() + " compile -q --no-predict " + recipe.string() + " -o " + out.string();
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    check_warps(out, "vest_front");
+    int float_releases = 0;
+    CHECK(check_turns(out, "vest_front", float_releases) == float_releases);
+  }
+  fs::remove_all(dir);
 }
 TEST_CASE("table 1: vest back 173 x 72", "[passes][table1]") { check_counts(compile("vest_back_72", "vest_back"), 173, 72); }
 TEST_CASE("table 1: hemisphere 276 x 144", "[passes][table1][slow]") { check_counts(compile("hemisphere_144", "hemisphere"), 276, 144); }

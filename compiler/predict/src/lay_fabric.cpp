@@ -17,19 +17,43 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
   const Weights& w = options_.weights;
   auto spring_weight = [&](double rest) { return w.stretch * 1.0 / std::max(rest, 0.25); };
-  for (const Segment& s : fabric.segments) springs_.push_back({s.a, s.b, s.rest_mm, s.rest_mm, spring_weight(s.rest_mm)});
-  // A cell with rest sides u, v at an angle 90 +- t has diagonals sqrt(u^2 + v^2 -+ 2 u v sin t).
-  const double lock = std::sin(std::clamp(w.lock_deg, 0.0, 90.0) * M_PI / 180.0);
+  // fabric_of and coarsened list each row's weft segments together, in order: one rope each.
+  for (const Segment& s : fabric.segments) {
+    if (w.weft_rope && s.thread == Thread::weft) {
+      const Segment* prev = springs_.empty() ? nullptr : &fabric.segments[springs_.size() - 1];
+      if (!prev || prev->thread != Thread::weft || prev->row != s.row) ropes_.push_back({springs_.size(), springs_.size(), 0.0});
+      ropes_.back().end = springs_.size() + 1;
+      ropes_.back().rest += s.rest_mm;
+    }
+    springs_.push_back({s.a, s.b, s.rest_mm, s.rest_mm, spring_weight(s.rest_mm), -1, false});
+  }
+  if (w.weft_rope && w.weft_share > 0)
+    for (const Segment& s : fabric.segments)
+      if (s.thread == Thread::weft) springs_.push_back({s.a, s.b, s.rest_mm, s.rest_mm, w.weft_share * spring_weight(s.rest_mm), -1, false});
+  rope_of_.assign(springs_.size(), -1);
+  for (std::size_t r = 0; r < ropes_.size(); ++r)
+    for (std::size_t k = ropes_[r].begin; k < ropes_[r].end; ++k) {
+      rope_of_[k] = static_cast<int>(r);
+      ropes_[r].compliance += 1.0 / springs_[k].w;
+    }
+  // A cell with sides u, v at an angle 90 +- t has diagonals sqrt(u^2 + v^2 -+ 2 u v sin t). Without
+  // the rope u, v are the cell's rest sides; with it a column's weft slides, so they are the cell's
+  // current sides (means of its two weft and its two warp sides, taken in each local step): the
+  // shear terms then hold an angle, not a length the rope has let go.
+  lock_sin_ = std::sin(std::clamp(w.lock_deg, 0.0, 90.0) * M_PI / 180.0);
   for (const Cell& c : fabric.cells) {
     const double u = c.rest_width_mm, v = c.rest_height_mm;
     const double d = std::hypot(u, v);
+    const int cell = w.weft_rope ? static_cast<int>(cells_.size()) : -1;
+    cells_.push_back({c.v[0], c.v[1], c.v[2], c.v[3]});
     for (const auto& [a, b] : {std::pair{c.v[0], c.v[2]}, std::pair{c.v[1], c.v[3]}}) {
-      springs_.push_back({a, b, d, d, w.shear});
+      springs_.push_back({a, b, d, d, w.shear, cell, false});
       if (w.lock_deg < 90.0)
-        springs_.push_back({a, b, std::sqrt(std::max(0.0, d * d - 2 * u * v * lock)), std::sqrt(d * d + 2 * u * v * lock),
-                            spring_weight(d)});
+        springs_.push_back({a, b, std::sqrt(std::max(0.0, d * d - 2 * u * v * lock_sin_)), std::sqrt(d * d + 2 * u * v * lock_sin_),
+                            spring_weight(d), cell, true});
     }
   }
+  rope_of_.resize(springs_.size(), -1);  // the cells' diagonals belong to no rope
   // Bending along each warp (consecutive picks) and each row (consecutive warps).
   std::vector<int> prev(static_cast<std::size_t>(fabric.warps), -1), prev2(static_cast<std::size_t>(fabric.warps), -1);
   for (int r = 1; r <= fabric.rows; ++r) {
@@ -76,10 +100,37 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
                                           Feet* feet, bool query) const {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
   double e = 0;
-  for (const Spring& s : springs_) {
+  // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
+  // (1 / w_k) / sum (1 / w), the closest lengths in the springs' own metric (each spring keeps its direction).
+  std::vector<double> shortfall(ropes_.size());
+  for (std::size_t r = 0; r < ropes_.size(); ++r) {
+    double laid = 0;
+    for (std::size_t k = ropes_[r].begin; k < ropes_[r].end; ++k) laid += (X.row(springs_[k].a) - X.row(springs_[k].b)).norm();
+    shortfall[r] = (ropes_[r].rest - laid) / ropes_[r].compliance;
+  }
+  // Each cell's current sides (u: weft, v: warp), for the shear terms that follow them.
+  auto side = [&](int a, int b) { return (X.row(a) - X.row(b)).norm(); };
+  std::vector<std::pair<double, double>> sides(options_.weights.weft_rope ? cells_.size() : 0);
+  for (std::size_t c = 0; c < sides.size(); ++c) {
+    const auto& v = cells_[c];
+    sides[c] = {0.5 * (side(v[0], v[1]) + side(v[3], v[2])), 0.5 * (side(v[0], v[3]) + side(v[1], v[2]))};
+  }
+  for (std::size_t i = 0; i < springs_.size(); ++i) {
+    const Spring& s = springs_[i];
     const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
     const double len = d.norm();
-    const double target = std::clamp(len, s.lo, s.hi);
+    const int rope = rope_of_[i];
+    double lo = s.lo, hi = s.hi;
+    if (s.cell >= 0) {
+      const auto [u, v] = sides[static_cast<std::size_t>(s.cell)];
+      const double d2 = u * u + v * v;
+      lo = hi = std::sqrt(d2);
+      if (s.lock) {
+        lo = std::sqrt(std::max(0.0, d2 - 2 * u * v * lock_sin_));
+        hi = std::sqrt(d2 + 2 * u * v * lock_sin_);
+      }
+    }
+    const double target = rope >= 0 ? std::max(0.0, len + shortfall[static_cast<std::size_t>(rope)] / s.w) : std::clamp(len, lo, hi);
     const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (target / len)) : Eigen::Vector3d(target, 0, 0);
     e += 0.5 * s.w * (len - target) * (len - target);
     rhs.row(s.a) += s.w * p.transpose();

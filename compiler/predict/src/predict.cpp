@@ -191,13 +191,28 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   std::vector<double> warp_worst(static_cast<std::size_t>(f.warps), -1);
   std::vector<int> warp_worst_node(static_cast<std::size_t>(f.warps), -1);
   p.node_strain.assign(f.nodes.size(), 0.0);
+  // A row's weft is one rope (Weights::weft_rope): its strain is the row's, laid total / rest total - 1;
+  // how unevenly it divides between the columns is `weft_share_pct`, a slide, not a stretch.
+  std::vector<double> rope_laid(static_cast<std::size_t>(f.rows), 0), rope_rest(static_cast<std::size_t>(f.rows), 0);
+  for (const Segment& s : f.segments)
+    if (s.thread == Thread::weft) {
+      rope_laid[static_cast<std::size_t>(s.row - 1)] += (X.row(s.a) - X.row(s.b)).norm();
+      rope_rest[static_cast<std::size_t>(s.row - 1)] += s.rest_mm;
+    }
+  std::vector<double> share;
   for (const Segment& s : f.segments) {
     const double len = (X.row(s.a) - X.row(s.b)).norm();
     if (s.rest_mm <= 0) {
       p.sewn_gap_max_mm = std::max(p.sewn_gap_max_mm, len);
       continue;
     }
-    const double e = 100.0 * std::fabs(len / s.rest_mm - 1.0);
+    double e = 100.0 * std::fabs(len / s.rest_mm - 1.0);
+    if (s.thread == Thread::weft && o.lay.weights.weft_rope) {
+      const auto r = static_cast<std::size_t>(s.row - 1);
+      const double scale = rope_laid[r] / rope_rest[r];  // the rope's share of this column, laid
+      share.push_back(100.0 * std::fabs(len / (s.rest_mm * scale) - 1.0));
+      e = 100.0 * std::fabs(scale - 1.0);
+    }
     all.push_back(e);
     for (int v : {s.a, s.b}) p.node_strain[static_cast<std::size_t>(v)] = std::max(p.node_strain[static_cast<std::size_t>(v)], e);
     if (s.thread == Thread::warp) {
@@ -219,6 +234,7 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   p.strain_pct = figures_of(all);
   p.warp_strain_pct = figures_of(warp);
   p.weft_strain_pct = figures_of(weft);
+  p.weft_share_pct = figures_of(std::move(share));
   p.warp_strain.resize(static_cast<std::size_t>(f.warps));
   p.row_strain.resize(static_cast<std::size_t>(f.rows));
   for (std::size_t k = 0; k < p.warp_strain.size(); ++k) p.warp_strain[k] = warp_n[k] ? warp_sum[k] / warp_n[k] : 0.0;
@@ -347,6 +363,7 @@ nlohmann::ordered_json to_json(const Prediction& p) {
   return {{"strain_pct", figures_json(p.strain_pct)},
           {"warp_strain_pct", figures_json(p.warp_strain_pct)},
           {"weft_strain_pct", figures_json(p.weft_strain_pct)},
+          {"weft_share_pct", figures_json(p.weft_share_pct)},
           {"coverage_mm",
            {{"mean", p.coverage_mm.mean}, {"p95", p.coverage_mm.p95}, {"max", p.coverage_mm.max}, {"within_1mm", p.within_1mm}}},
           {"shear_deg", figures_json(p.shear_deg)},

@@ -286,7 +286,9 @@ TEST_CASE("predict: a warp's releases, a row's @row length_mm and @stitch move t
         for (auto& [k, v] : d->args)
           if (k == "length_mm") v = std::to_string(1.3 * *d->number("length_mm"));
     const predict::Prediction q = run(changed, dome().samples);
-    CHECK(q.row_strain[static_cast<std::size_t>(r - 1)] > p.row_strain[static_cast<std::size_t>(r - 1)] + 2.0);
+    // One rope 30 % too long: the row spreads past its neighbours' ends and shears, so its own strain
+    // rises by about a point (the per-column model, each segment held alone, by over 2).
+    CHECK(q.row_strain[static_cast<std::size_t>(r - 1)] > p.row_strain[static_cast<std::size_t>(r - 1)] + 0.5);
   }
   SECTION("@stitch") {
     wcode::Program changed = dome().program;
@@ -329,4 +331,34 @@ TEST_CASE("predict: shear locks at the weave's locking angle, and what it cannot
   CHECK(b.shear_deg.p95 < 20 + 6);
   CHECK(b.shear_deg.p95 < a.shear_deg.p95 - 10);
   CHECK(b.strain_pct.p95 > a.strain_pct.p95 + 0.5);
+}
+
+TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in total", "[predict][rope]") {
+  // Five warps, six rows on a plane, started on the knitting-map grid (s_w = 2 mm: 8 mm a row); each
+  // row lays 10 mm of weft over its 4 columns, so the fabric has to widen by a quarter.
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 6; ++r)
+    text += "@row index=" + std::to_string(r) + " length_mm=10 first=1 last=5\n" + (r % 2 ? "B01010\n" : "B10101\n") +
+            "C11111\nD" + (r % 2 ? "1" : "0") + "\n";
+  const wcode::Program program = read(text + "E\n");
+  const predict::Fabric f = predict::fabric_of(program);
+  geom::Mesh plane;
+  plane.V = Eigen::MatrixXd(4, 3);
+  plane.V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, 50, 0;
+  plane.F = Eigen::MatrixXi(2, 3);
+  plane.F << 0, 1, 2, 0, 2, 3;
+  predict::PredictOptions o;
+  o.free_shape = false;
+  o.lay.max_iterations = 400;
+  const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
+  REQUIRE(p.iterations < o.lay.max_iterations);  // converged: no node moved 1e-4 mm
+  for (int r = 1; r <= f.rows; ++r) {
+    double laid = 0;
+    for (const predict::Segment& s : f.segments)
+      if (s.thread == predict::Thread::weft && s.row == r) laid += (p.laid.row(s.a) - p.laid.row(s.b)).norm();
+    INFO("row " << r << " laid " << laid);
+    CHECK(std::fabs(laid - 10.0) < 0.01);
+    // The row's strain is its rope's.
+    CHECK(p.row_strain[static_cast<std::size_t>(r - 1)] == Approx(100 * std::fabs(laid / 10.0 - 1)).margin(1e-9));
+  }
 }

@@ -1,6 +1,8 @@
 // The solver laying a fabric onto its form (or leaving it free): projective dynamics, precompute then solve.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 
@@ -22,6 +24,15 @@ struct Weights {
   double lock_deg = 35.0;
   double bending = 0.001; ///< x_a - 2 x_b + x_c -> 0 along every thread (three consecutive picks)
   double pull = 0.1;      ///< every node -> its closest point on the form
+  /// The weft of a row as one rope (docs/predict.md, "The weft as one rope per row"): the machine
+  /// lays the row's `@row length_mm` through an open shed and the weft slides there before the
+  /// beat, so the row's total is fixed, not how it divides between columns. The row's weft
+  /// segments are projected together onto sum of lengths = the row's rest (each moved by the same
+  /// share of the shortfall); false: each onto its own rest L / c, as a separate yarn per column.
+  bool weft_rope = true;
+  /// With the rope: each weft segment is also held at its share of the row's rest (L / c), this
+  /// much weaker than stretch (the beat and the interlacing's friction fix the weft once beaten).
+  double weft_share = 0.1;
 };
 
 struct LayOptions {
@@ -61,6 +72,8 @@ private:
   struct Spring {
     int a, b;
     double lo, hi, w;
+    int cell;   ///< a shear term following its cell's current sides (with the rope), else -1: [lo, hi] as stored
+    bool lock;  ///< with cell >= 0: the lock's range, else the weak shear's right angle
   };
   /// The nodes' last closest points on the form, their triangles (where the next query's walk
   /// starts) and those triangles' normals.
@@ -83,7 +96,17 @@ private:
     int a, b, c;
     double w;
   };
+  /// One row's weft: springs_[begin, end) projected together onto sum |x_a - x_b| = rest.
+  struct Rope {
+    std::size_t begin, end;
+    double rest;
+    double compliance = 0;  ///< sum of its springs' 1 / w: the shortfall is shared in proportion to 1 / w (to the rests)
+  };
   std::vector<Spring> springs_;
+  std::vector<Rope> ropes_;
+  std::vector<int> rope_of_;  ///< per spring: its rope, or -1
+  std::vector<std::array<int, 4>> cells_;  ///< each cell's corners (Cell::v)
+  double lock_sin_ = 0;
   std::vector<Bend> bends_;
   double prox_ = 0;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;

@@ -36,7 +36,8 @@ struct PredictOptions {
 
 struct Prediction {
   Figures strain_pct;         ///< |strain| of every warp and weft segment with rest > 0, in %
-  Figures warp_strain_pct, weft_strain_pct;
+  Figures warp_strain_pct, weft_strain_pct;  ///< weft: with the rope (Weights::weft_rope), its row's |laid / rest - 1| for every segment
+  Figures weft_share_pct;     ///< with the rope: each weft segment against its share of the row's laid rope, |l / (rest x laid / L) - 1|, % (a slide: not in strain_pct)
   Figures shear_deg;          ///< per cell: |90 deg - angle between its warp and weft sides|, mean of its corners
   Figures coverage_mm;        ///< target samples (mesh vertices) to the laid fabric
   double within_1mm = 0;      ///< share of the target's area within 1 mm of the fabric (0..1)

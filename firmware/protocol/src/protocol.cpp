@@ -99,6 +99,42 @@ Tag get_tag(Reader& r) {
   return t;
 }
 
+// The job's accounting, as a Status reports it and an Adopt sets it: the same fields in the same order.
+template <class M>
+void put_accounting(Writer& w, const M& m) {
+  put_tag(w, m.last);
+  w.u32(m.motions);
+  w.u64(m.clock_us);
+  w.i64(m.weft_um);
+  w.u32(m.travels);
+  w.u32(m.beatups);
+}
+template <class M>
+void get_accounting(Reader& r, M& m) {
+  m.last = get_tag(r);
+  m.motions = r.u32();
+  m.clock_us = r.u64();
+  m.weft_um = r.i64();
+  m.travels = r.u32();
+  m.beatups = r.u32();
+}
+
+// A run of beam counters (CountersReply, Adopt): first beam, count, then `count` steps of at most N.
+template <size_t N>
+void put_steps(Writer& w, uint16_t first, uint8_t count, const int32_t (&steps)[N]) {
+  w.u16(first);
+  w.u8(count);
+  for (size_t i = 0; i < size_t(count) && i < N; ++i) w.i32(steps[i]);
+}
+template <size_t N>
+bool get_steps(Reader& r, uint16_t& first, uint8_t& count, int32_t (&steps)[N]) {
+  first = r.u16();
+  count = r.u8();
+  if (!r.ok || size_t(count) > N) return false;
+  for (size_t i = 0; i < size_t(count); ++i) steps[i] = r.i32();
+  return true;
+}
+
 }  // namespace
 
 void put(Frame& f, const Hello& m) {
@@ -194,12 +230,7 @@ void put(Frame& f, const Status& m) {
   w.u8(m.fault_refusal);
   w.u8(m.fault_motion);
   w.u16(uint16_t(m.fault_warp));
-  put_tag(w, m.last);
-  w.u32(m.motions);
-  w.u64(m.clock_us);
-  w.i64(m.weft_um);
-  w.u32(m.travels);
-  w.u32(m.beatups);
+  put_accounting(w, m);
   w.u16(uint16_t(p.warps));
   w.u32(m.counters_gen);
   w.bytes(m.solenoids, kBitmapBytes);
@@ -226,12 +257,7 @@ bool get(const Frame& f, Status& m) {
   m.fault_refusal = r.u8();
   m.fault_motion = r.u8();
   m.fault_warp = int16_t(r.u16());
-  m.last = get_tag(r);
-  m.motions = r.u32();
-  m.clock_us = r.u64();
-  m.weft_um = r.i64();
-  m.travels = r.u32();
-  m.beatups = r.u32();
+  get_accounting(r, m);
   const uint16_t warps = r.u16();
   p.warps = warps;
   m.counters_gen = r.u32();
@@ -267,48 +293,26 @@ bool get(const Frame& f, CountersReq& m) {
 
 void put(Frame& f, const Adopt& m) {
   Writer w = writer(f, Type::adopt);
-  put_tag(w, m.last);
-  w.u32(m.motions);
-  w.u64(m.clock_us);
-  w.i64(m.weft_um);
-  w.u32(m.travels);
-  w.u32(m.beatups);
-  w.u16(m.first);
-  w.u8(m.count);
-  for (int i = 0; i < m.count && i < kAdoptPerFrame; ++i) w.i32(m.steps[i]);
+  put_accounting(w, m);
+  put_steps(w, m.first, m.count, m.steps);
   finish(f, w);
 }
 bool get(const Frame& f, Adopt& m) {
   Reader r = reader(f);
-  m.last = get_tag(r);
-  m.motions = r.u32();
-  m.clock_us = r.u64();
-  m.weft_um = r.i64();
-  m.travels = r.u32();
-  m.beatups = r.u32();
-  m.first = r.u16();
-  m.count = r.u8();
-  if (!r.ok || m.count > kAdoptPerFrame) return false;
-  for (int i = 0; i < m.count; ++i) m.steps[i] = r.i32();
-  return f.type == Type::adopt && r.done();
+  get_accounting(r, m);
+  return get_steps(r, m.first, m.count, m.steps) && f.type == Type::adopt && r.done();
 }
 
 void put(Frame& f, uint32_t nonce, const CountersReply& m) {
   Writer w = writer(f, Type::counters_reply);
   w.u32(nonce);
-  w.u16(m.first);
-  w.u8(m.count);
-  for (int i = 0; i < m.count && i < kCountersPerFrame; ++i) w.i32(m.steps[i]);
+  put_steps(w, m.first, m.count, m.steps);
   finish(f, w);
 }
 bool get(const Frame& f, uint32_t& nonce, CountersReply& m) {
   Reader r = reader(f);
   nonce = r.u32();
-  m.first = r.u16();
-  m.count = r.u8();
-  if (!r.ok || m.count > kCountersPerFrame) return false;
-  for (int i = 0; i < m.count; ++i) m.steps[i] = r.i32();
-  return f.type == Type::counters_reply && r.done();
+  return get_steps(r, m.first, m.count, m.steps) && f.type == Type::counters_reply && r.done();
 }
 
 void put(Frame& f, uint32_t nonce, const NakInfo& m) {

@@ -13,19 +13,25 @@
 using namespace weave;
 using test::ProcessResult;
 using test::TempDir;
+using test::run_weave;
 using test::slurp;
 
 namespace {
-
-ProcessResult run_weave(const TempDir& dir, std::vector<std::string> args, const std::string& stdin_text = "") {
-  args.insert(args.begin(), test::weave_exe());
-  return test::run(args, dir.path().string(), stdin_text);
-}
 
 const char* const kMessy = "import \"materials\"\npiece p {surface=hemisphere(radius=46mm)\n  stitch = 2mm by 1mm # w by h\n"
                            "warp = cotton; weft = cotton}\n";
 const char* const kTidy = "import \"materials\"\n\npiece p {\n  surface = hemisphere(radius = 46 mm)\n"
                           "  stitch = 2 mm by 1 mm  # w by h\n  warp = cotton\n  weft = cotton\n}\n";
+
+/// `weave fmt FLAGS FILE` on a FILE that is already tidy: exit 0, nothing printed, FILE unchanged.
+void check_tidy_untouched(const TempDir& dir, std::vector<std::string> flags, const std::string& file) {
+  flags.insert(flags.begin(), "fmt");
+  flags.push_back(file);
+  const ProcessResult r = run_weave(dir, flags);
+  CHECK(r.exit_code == 0);
+  CHECK(r.out.empty());
+  CHECK(slurp(file) == kTidy);
+}
 
 }  // namespace
 
@@ -37,9 +43,7 @@ TEST_CASE("fmt cli: --check lists the files that would change and exits 1, chang
   CHECK(r.exit_code == 1);
   CHECK(r.out == dir.file("messy.weave") + "\n");
   CHECK(slurp(dir.file("messy.weave")) == kMessy);
-  const ProcessResult clean = run_weave(dir, {"fmt", "--check", dir.file("tidy.weave")});
-  CHECK(clean.exit_code == 0);
-  CHECK(clean.out.empty());
+  check_tidy_untouched(dir, {"--check"}, dir.file("tidy.weave"));
 }
 
 TEST_CASE("fmt cli: --diff prints a unified diff and changes nothing", "[cli][fmt]") {
@@ -64,9 +68,7 @@ TEST_CASE("fmt cli: --diff prints a unified diff and changes nothing", "[cli][fm
   // --check --diff: both, and exit 1; a tidy file prints no diff.
   CHECK(run_weave(dir, {"fmt", "--check", "--diff", dir.file("messy.weave")}).exit_code == 1);
   diag::write_file_atomic(dir.file("tidy.weave"), kTidy);
-  const ProcessResult none = run_weave(dir, {"fmt", "--diff", dir.file("tidy.weave")});
-  CHECK(none.exit_code == 0);
-  CHECK(none.out.empty());
+  check_tidy_untouched(dir, {"--diff"}, dir.file("tidy.weave"));
 }
 
 TEST_CASE("fmt cli: without flags the files are rewritten in place, and '-' formats stdin to stdout", "[cli][fmt]") {
@@ -76,7 +78,8 @@ TEST_CASE("fmt cli: without flags the files are rewritten in place, and '-' form
   CHECK(r.exit_code == 0);
   CHECK(r.out.empty());
   CHECK(slurp(dir.file("messy.weave")) == kTidy);
-  CHECK(run_weave(dir, {"fmt", "--check", dir.file("messy.weave")}).exit_code == 0);
+  check_tidy_untouched(dir, {"--check"}, dir.file("messy.weave"));
+  check_tidy_untouched(dir, {}, dir.file("messy.weave"));  // formatting a tidy file again changes nothing
   const ProcessResult in = run_weave(dir, {"fmt", "-"}, kMessy);
   CHECK(in.exit_code == 0);
   CHECK(in.out == kTidy);

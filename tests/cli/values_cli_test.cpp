@@ -21,19 +21,15 @@
 using namespace weave;
 using test::ProcessResult;
 using test::TempDir;
+using test::run_weave;
 
 namespace {
-
-ProcessResult cli(const TempDir& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), test::weave_exe());
-  return test::run(args, dir.path().string());
-}
 
 using weave::test::slurp;
 
 // Compiles examples/<name>.weave into dir/out; returns the first piece's W-code path.
 std::string compiled(const TempDir& dir, const std::string& name, const std::string& piece) {
-  const ProcessResult c = cli(dir, {"compile", "-q", test::source_path("examples/" + name + ".weave"), "-o", dir.file("out")});
+  const ProcessResult c = run_weave(dir, {"compile", "-q", test::source_path("examples/" + name + ".weave"), "-o", dir.file("out")});
   REQUIRE(c.exit_code == 0);
   return dir.file("out/" + piece + ".wcode");
 }
@@ -55,13 +51,13 @@ TEST_CASE("values cli: a profile value out of range is exit 1 naming the key and
   TempDir dir("profile");
   const std::string job = compiled(dir, "chart", "chart");
   diag::write_file_atomic(dir.file("big.json"), R"({"timings_s": {"shuttle_travel": 1e308}})");
-  const ProcessResult r = cli(dir, {"run", job, "--profile", dir.file("big.json"), "--report", dir.file("r.json"), "-q", "-y"});
+  const ProcessResult r = run_weave(dir, {"run", job, "--profile", dir.file("big.json"), "--report", dir.file("r.json"), "-q", "-y"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("profile key `timings_s.shuttle_travel` must be a number in 0.001..3600 s, not 1e+308"));
   // A W-code whose file name is not UTF-8 still gets its report (no serialisation error, exit 0).
   const std::string odd = dir.file("job\xff.wcode");
   diag::write_file_atomic(odd, slurp(job));
-  const ProcessResult ok = cli(dir, {"run", odd, "--report", dir.file("r.json"), "-q", "-y"});
+  const ProcessResult ok = run_weave(dir, {"run", odd, "--report", dir.file("r.json"), "-q", "-y"});
   CHECK(ok.exit_code == 0);
   const auto rep = nlohmann::json::parse(slurp(dir.file("r.json")));
   CHECK(rep["estimated_minutes"].is_number());
@@ -73,19 +69,19 @@ TEST_CASE("values cli: --speed is 0 or within 0.001..1000000, and numeric option
   const std::string job = compiled(dir, "chart", "chart");
   for (const char* bad : {"1e-300", "1e-12", "-1", "1e7", "nan", "fast"}) {
     INFO(bad);
-    const ProcessResult r = cli(dir, {"run", job, "--speed", bad, "-q"});
+    const ProcessResult r = run_weave(dir, {"run", job, "--speed", bad, "-q"});
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.err, Catch::Contains("must be 0 (as fast as possible) or from 0.001 to 1000000"));
   }
-  CHECK(cli(dir, {"run", job, "--speed", "0", "-q", "-y"}).exit_code == 0);
-  CHECK(cli(dir, {"run", job, "--speed", "1000000", "-q", "-y"}).exit_code == 0);
+  CHECK(run_weave(dir, {"run", job, "--speed", "0", "-q", "-y"}).exit_code == 0);
+  CHECK(run_weave(dir, {"run", job, "--speed", "1000000", "-q", "-y"}).exit_code == 0);
   for (const char* cmd : {"run", "check"}) {
-    const ProcessResult w = cli(dir, {cmd, job, "--machine-warps", "0"});
+    const ProcessResult w = run_weave(dir, {cmd, job, "--machine-warps", "0"});
     CHECK(w.exit_code == 2);
     CHECK_THAT(w.err, Catch::Contains("not in range 1 to 1000000"));
     CHECK(w.err.size() < 200);
   }
-  const ProcessResult help = cli(dir, {"run", "--help"});
+  const ProcessResult help = run_weave(dir, {"run", "--help"});
   CHECK_THAT(help.out, Catch::Contains("wins over everything; default: --profile's `warps`"));
 }
 
@@ -119,17 +115,17 @@ TEST_CASE("values cli: the progress ETA never goes negative or overflows", "[cli
 
 TEST_CASE("values cli: compile, check, run and the progress agree on one estimate for examples/inlay.weave", "[cli][values][estimate]") {
   TempDir dir("estimate");
-  const ProcessResult c = cli(dir, {"compile", "--json", test::source_path("examples/inlay.weave"), "-o", dir.file("out")});
+  const ProcessResult c = run_weave(dir, {"compile", "--json", test::source_path("examples/inlay.weave"), "-o", dir.file("out")});
   REQUIRE(c.exit_code == 0);
   const auto cj = nlohmann::json::parse(c.out);
   const double compiled_min = cj["pieces"][0]["estimated_minutes"].get<double>();
   const std::string job = dir.file("out/dome_inlay.wcode");
   const auto report = nlohmann::json::parse(slurp(dir.file("out/dome_inlay.report.json")));
   CHECK(report["estimated_weaving_min"].get<double>() == Approx(compiled_min).epsilon(1e-9));
-  const ProcessResult k = cli(dir, {"check", "--json", job});
+  const ProcessResult k = run_weave(dir, {"check", "--json", job});
   REQUIRE(k.exit_code == 0);
   const double checked_min = nlohmann::json::parse(k.out)["dry_run"]["estimated_minutes"].get<double>();
-  const ProcessResult r = cli(dir, {"run", job, "-y", "--report", dir.file("run.json")});
+  const ProcessResult r = run_weave(dir, {"run", job, "-y", "--report", dir.file("run.json")});
   REQUIRE(r.exit_code == 0);
   const double run_min = nlohmann::json::parse(slurp(dir.file("run.json")))["estimated_minutes"].get<double>();
   CHECK(checked_min == Approx(compiled_min).margin(0.01));
@@ -149,7 +145,7 @@ TEST_CASE("values cli: check prints its verdict only after every check", "[cli][
   TempDir dir("verdict");
   const std::string job = compiled(dir, "hemisphere", "dome");
   // A stitch width the reed cannot weave: exit 1 and no "ok" line.
-  const ProcessResult w = cli(dir, {"check", edited(dir, job, "@stitch width_mm=2", "@stitch width_mm=3")});
+  const ProcessResult w = run_weave(dir, {"check", edited(dir, job, "@stitch width_mm=2", "@stitch width_mm=3")});
   CHECK(w.exit_code == 1);
   CHECK(w.out.find("ok") == std::string::npos);
   CHECK_THAT(w.err, Catch::Contains("@stitch width_mm=3 but machine `prototype` has a fixed reed pitch of 2 mm"));
@@ -158,7 +154,7 @@ TEST_CASE("values cli: check prints its verdict only after every check", "[cli][
   for (const char* cmd : {"check", "run"}) {
     std::vector<std::string> args{cmd, tall, "-q"};
     if (std::string(cmd) == "run") args.push_back("-y");
-    const ProcessResult h = cli(dir, args);
+    const ProcessResult h = run_weave(dir, args);
     INFO(cmd);
     CHECK(h.exit_code == 1);
     CHECK_THAT(h.err, Catch::Contains("@stitch height_mm=100 is outside machine `prototype`'s stitch height range 0.5..4 mm"));
@@ -168,14 +164,14 @@ TEST_CASE("values cli: check prints its verdict only after every check", "[cli][
 TEST_CASE("values cli: a job narrower than the machine runs, a wider one is refused", "[cli][values][check]") {
   TempDir dir("narrow");
   const std::string job = compiled(dir, "hemisphere", "dome");  // 71 warps, compiled for 100
-  const ProcessResult c = cli(dir, {"check", job, "--machine-warps", "80"});
+  const ProcessResult c = run_weave(dir, {"check", job, "--machine-warps", "80"});
   CHECK(c.exit_code == 0);
   CHECK_THAT(c.out, Catch::Contains("ok: 139 rows x 71 warps (machine limit 80 warps, from --machine-warps)"));
-  CHECK(cli(dir, {"run", job, "--machine-warps", "80", "-y", "-q"}).exit_code == 0);
+  CHECK(run_weave(dir, {"run", job, "--machine-warps", "80", "-y", "-q"}).exit_code == 0);
   for (const char* cmd : {"check", "run"}) {
     std::vector<std::string> args{cmd, job, "--machine-warps", "60", "-q"};
     if (std::string(cmd) == "run") args.push_back("-y");
-    const ProcessResult r = cli(dir, args);
+    const ProcessResult r = run_weave(dir, args);
     INFO(cmd);
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("71 warps") && Catch::Contains("60"));
@@ -184,7 +180,7 @@ TEST_CASE("values cli: a job narrower than the machine runs, a wider one is refu
 
 TEST_CASE("values cli: check --json and compile --json print one documented document on stdout", "[cli][values][json]") {
   TempDir dir("json");
-  const ProcessResult c = cli(dir, {"compile", "--json", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out")});
+  const ProcessResult c = run_weave(dir, {"compile", "--json", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out")});
   REQUIRE(c.exit_code == 0);
   const auto cj = nlohmann::json::parse(c.out);  // stdout is only the JSON
   CHECK(cj["format"] == "weave-compile-1");
@@ -196,7 +192,7 @@ TEST_CASE("values cli: check --json and compile --json print one documented docu
   CHECK(cj["pieces"][0]["files"][0] == dir.file("out/dome.wcode"));
   CHECK(cj["diagnostics"].is_array());
 
-  const ProcessResult k = cli(dir, {"check", "--json", dir.file("out/dome.wcode")});
+  const ProcessResult k = run_weave(dir, {"check", "--json", dir.file("out/dome.wcode")});
   REQUIRE(k.exit_code == 0);
   const auto kj = nlohmann::json::parse(k.out);
   CHECK(kj["format"] == "weave-check-1");
@@ -210,7 +206,7 @@ TEST_CASE("values cli: check --json and compile --json print one documented docu
   CHECK(kj["dry_run"]["warp_max_mm"] == 144.56);
 
   // A refused file: exit 1, ok false, the located errors in the document and on stderr.
-  const ProcessResult bad = cli(dir, {"check", "--json", edited(dir, dir.file("out/dome.wcode"), "@stitch width_mm=2", "@stitch width_mm=3")});
+  const ProcessResult bad = run_weave(dir, {"check", "--json", edited(dir, dir.file("out/dome.wcode"), "@stitch width_mm=2", "@stitch width_mm=3")});
   CHECK(bad.exit_code == 1);
   const auto bj = nlohmann::json::parse(bad.out);
   CHECK(bj["ok"] == false);
@@ -219,7 +215,7 @@ TEST_CASE("values cli: check --json and compile --json print one documented docu
   CHECK_THAT(bj["diagnostics"][0]["message"].get<std::string>(), Catch::Contains("reed pitch"));
   CHECK_THAT(bad.err, Catch::Contains("reed pitch"));
   diag::write_file_atomic(dir.file("bad.weave"), "piece p {\n");
-  const ProcessResult cb = cli(dir, {"compile", "--json", dir.file("bad.weave"), "-o", dir.file("o2")});
+  const ProcessResult cb = run_weave(dir, {"compile", "--json", dir.file("bad.weave"), "-o", dir.file("o2")});
   CHECK(cb.exit_code == 1);
   const auto cbj = nlohmann::json::parse(cb.out);
   CHECK(cbj["ok"] == false);
@@ -247,12 +243,12 @@ TEST_CASE("values cli: reports carry integers as integers and no float noise", "
   const std::string report = slurp(dir.file("out/dome.report.json"));
   CHECK_FALSE(std::regex_search(report, std::regex(R"(: -?\d+\.0[,\n])")));
   check_tidy(nlohmann::json::parse(report), "report.json");
-  REQUIRE(cli(dir, {"run", job, "-y", "-q", "--report", dir.file("run.json")}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"run", job, "-y", "-q", "--report", dir.file("run.json")}).exit_code == 0);
   const std::string run = slurp(dir.file("run.json"));
   CHECK_FALSE(std::regex_search(run, std::regex(R"(: -?\d+\.0[,\n])")));
   check_tidy(nlohmann::json::parse(run), "run.json");
   // The dry-run line: a range only when the ends differ, lengths fixed-point.
-  const ProcessResult k = cli(dir, {"check", job});
+  const ProcessResult k = run_weave(dir, {"check", job});
   CHECK_THAT(k.out, Catch::Contains("warp 7.28..144.56 mm per thread, weft 14177.73 mm"));
   CHECK_FALSE(std::regex_search(k.out, std::regex(R"(\de\+\d)")));
 }
@@ -262,7 +258,7 @@ TEST_CASE("values cli: knit2wcode --png of a 500000-column chart writes a downsc
   std::string knit;
   for (char c : {'>', '<', '>'}) knit += std::string(500000, c) + "\n";
   diag::write_file_atomic(dir.file("wide.knit"), knit);
-  const ProcessResult r = cli(dir, {"knit2wcode", dir.file("wide.knit"), "--png", dir.file("wide.png"), "-o", dir.file("wide.wcode")});
+  const ProcessResult r = run_weave(dir, {"knit2wcode", dir.file("wide.knit"), "--png", dir.file("wide.png"), "-o", dir.file("wide.wcode")});
   CHECK(r.exit_code == 0);
   CHECK(r.err.find("libpng") == std::string::npos);
   const std::string png = slurp(dir.file("wide.png"));
@@ -279,7 +275,7 @@ TEST_CASE("values cli: knit2wcode --png of a 500000-column chart writes a downsc
 TEST_CASE("values cli: the REPL's status shows the same job estimate as check", "[cli][values][estimate]") {
   TempDir dir("repl");
   const std::string job = compiled(dir, "inlay", "dome_inlay");
-  const ProcessResult k = cli(dir, {"check", "--json", job});
+  const ProcessResult k = run_weave(dir, {"check", "--json", job});
   REQUIRE(k.exit_code == 0);
   const double checked = nlohmann::json::parse(k.out)["dry_run"]["estimated_minutes"].get<double>();
   const ProcessResult r = test::run({test::weave_exe(), "repl", job}, dir.path().string(), "status\nquit\n");
@@ -294,12 +290,12 @@ TEST_CASE("values cli: after a stop and --resume the progress never passes its t
   const std::string job = compiled(dir, "inlay", "dome_inlay");
   const std::vector<std::string> common{"run", job, "--journal", dir.file("j"), "--state", dir.file("s.json")};
   // Without --yes and without a terminal the run stops (and parks) at the first in-lay pause.
-  const ProcessResult first = cli(dir, common);
+  const ProcessResult first = run_weave(dir, common);
   CHECK(first.exit_code == 1);
   CHECK_THAT(first.err, Catch::Contains("continue with:\n  ") && Catch::Contains(" --resume"));
   std::vector<std::string> resume = common;
   resume.insert(resume.end(), {"--resume", "-y", "--report", dir.file("r.json")});
-  const ProcessResult second = cli(dir, resume);
+  const ProcessResult second = run_weave(dir, resume);
   REQUIRE(second.exit_code == 0);
   const double estimate = nlohmann::json::parse(slurp(dir.file("r.json")))["estimated_minutes"].get<double>();
   const std::regex line(R"(machine time ([0-9.]+) of ([0-9.]+) min)");
@@ -320,7 +316,7 @@ TEST_CASE("values cli: export's located errors carry one prefix, not two", "[cli
   CHECK_THAT(r.err, !Catch::Contains("weave: error: <stdin>: error:"));
   diag::write_file_atomic(dir.file("r.json"), "not json");
   diag::write_file_atomic(dir.file("j.wcode"), "A\nB01\nC11\nD0\nE\n");
-  const auto j = cli(dir, {"export", dir.file("j.wcode"), "--report", dir.file("r.json"), "--wif", dir.file("j.wif")});
+  const auto j = run_weave(dir, {"export", dir.file("j.wcode"), "--report", dir.file("r.json"), "--wif", dir.file("j.wif")});
   CHECK(j.exit_code == 1);
   CHECK_THAT(j.err, Catch::Contains(dir.file("r.json") + ": error: not a compile report"));
   CHECK_THAT(j.err, !Catch::Contains(": error: " + dir.file("r.json") + ": error:"));

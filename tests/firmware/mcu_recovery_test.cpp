@@ -63,6 +63,42 @@ private:
   hal::MotionTag at_;
 };
 
+/// What the operator confirms with --after-reset.
+runtime::ResumeOptions after_reset() {
+  runtime::ResumeOptions o;
+  o.after_reset = true;
+  return o;
+}
+
+/// sample1 on the native emulator, its journal in a scratch folder.
+struct Sample1 {
+  explicit Sample1(const std::string& name) : dir(name), emu(dir.file("s")) {}
+
+  /// The first session on `m` with a new journal, until `run` returns.
+  template <class Run>
+  void first_session(hal::Machine& m, Run run) {
+    auto journal = runtime::Journal::create(path, job.sha256, job.steps.size());
+    runtime::Executor ex(job, m, &journal, &op);
+    journal.start();
+    journal.machine(m.boot_id());
+    run(ex);
+  }
+  /// A later session: the journal read and reopened, then `run(contents, journal)`.
+  template <class Run>
+  void next_session(Run run) {
+    const auto contents = runtime::Journal::read(path, job.sha256, job.steps.size());
+    auto journal = runtime::Journal::reopen(path, contents, job.sha256, job.steps.size());
+    run(contents, journal);
+  }
+
+  test::TempDir dir;
+  test::NativeEmulator emu;
+  hal::Profile profile = hal::Profile::prototype();
+  runtime::Job job = runtime::load_job(test::data_path("acceptance/knit/sample1.wcode"), profile);
+  std::string path = dir.file("job.journal");
+  Yes op;
+};
+
 }  // namespace
 
 TEST_CASE("mcu recovery: MCU resets at random motions, each continued with --after-reset, weave what an "
@@ -110,9 +146,7 @@ TEST_CASE("mcu recovery: MCU resets at random motions, each continued with --aft
     }
     runtime::Executor ex(job, m, &*journal, &op);
     if (contents) {
-      runtime::ResumeOptions confirmed;
-      confirmed.after_reset = true;
-      ex.resume(*contents, confirmed);
+      ex.resume(*contents, after_reset());
       CHECK(ex.resume_info().after_reset);
     }
     journal->start();
@@ -133,56 +167,34 @@ TEST_CASE("mcu recovery: MCU resets at random motions, each continued with --aft
 }
 
 TEST_CASE("mcu recovery: --after-reset on a machine that was not reset is refused", "[mcu][reset]") {
-  test::TempDir dir("mcu-no-reset");
-  test::NativeEmulator emu(dir.file("s"));
-  hal::Profile profile = hal::Profile::prototype();
-  const runtime::Job job = runtime::load_job(test::data_path("acceptance/knit/sample1.wcode"), profile);
-  const std::string path = dir.file("job.journal");
-  Yes op;
+  Sample1 s("mcu-no-reset");
   {
-    hal::McuMachine m(profile, emu.device());
-    auto journal = runtime::Journal::create(path, job.sha256, job.steps.size());
-    runtime::Executor ex(job, m, &journal, &op);
-    journal.start();
-    journal.machine(m.boot_id());
-    REQUIRE(ex.run(3) == runtime::Executor::Outcome::rows_reached);
+    hal::McuMachine m(s.profile, s.emu.device());
+    s.first_session(m, [](runtime::Executor& ex) { REQUIRE(ex.run(3) == runtime::Executor::Outcome::rows_reached); });
   }
-  const auto contents = runtime::Journal::read(path, job.sha256, job.steps.size());
-  hal::McuMachine m(profile, emu.device());
-  auto journal = runtime::Journal::reopen(path, contents, job.sha256, job.steps.size());
-  runtime::ResumeOptions confirmed;
-  confirmed.after_reset = true;
-  runtime::Executor ex(job, m, &journal, &op);
-  CHECK_THROWS_WITH(ex.resume(contents, confirmed), Catch::Contains("was not reset"));
-  runtime::Executor plain(job, m, &journal, &op);
-  plain.resume(contents);
-  CHECK(plain.run() == runtime::Executor::Outcome::finished);
-  CHECK(plain.rows_woven() == job.rows);
+  hal::McuMachine m(s.profile, s.emu.device());
+  s.next_session([&](const runtime::JournalContents& contents, runtime::Journal& journal) {
+    runtime::Executor ex(s.job, m, &journal, &s.op);
+    CHECK_THROWS_WITH(ex.resume(contents, after_reset()), Catch::Contains("was not reset"));
+    runtime::Executor plain(s.job, m, &journal, &s.op);
+    plain.resume(contents);
+    CHECK(plain.run() == runtime::Executor::Outcome::finished);
+    CHECK(plain.rows_woven() == s.job.rows);
+  });
 }
 
 TEST_CASE("mcu recovery: a reset during A, continued as printed (--after-reset), weaves the whole job", "[mcu][reset]") {
-  test::TempDir dir("mcu-reset-a");
-  test::NativeEmulator emu(dir.file("s"));
-  hal::Profile profile = hal::Profile::prototype();
-  const runtime::Job job = runtime::load_job(test::data_path("acceptance/knit/sample1.wcode"), profile);
-  const std::string path = dir.file("job.journal");
-  Yes op;
+  Sample1 s("mcu-reset-a");
   {
-    hal::McuMachine mcu(profile, emu.device());
-    ResetBefore m(mcu, emu, hal::MotionTag{static_cast<std::int64_t>(job.steps.front().stmt), 1});  // before the home
-    auto journal = runtime::Journal::create(path, job.sha256, job.steps.size());
-    runtime::Executor ex(job, m, &journal, &op);
-    journal.start();
-    journal.machine(m.boot_id());
-    CHECK_THROWS_WITH(ex.run(), Catch::Contains("the MCU was reset"));
+    hal::McuMachine mcu(s.profile, s.emu.device());
+    ResetBefore m(mcu, s.emu, hal::MotionTag{static_cast<std::int64_t>(s.job.steps.front().stmt), 1});  // before the home
+    s.first_session(m, [](runtime::Executor& ex) { CHECK_THROWS_WITH(ex.run(), Catch::Contains("the MCU was reset")); });
   }
-  const auto contents = runtime::Journal::read(path, job.sha256, job.steps.size());
-  hal::McuMachine m(profile, emu.device());
-  auto journal = runtime::Journal::reopen(path, contents, job.sha256, job.steps.size());
-  runtime::ResumeOptions confirmed;
-  confirmed.after_reset = true;
-  runtime::Executor ex(job, m, &journal, &op);
-  ex.resume(contents, confirmed);  // nothing to carry over: A resets and homes anyway
-  REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
-  test::check_same_weaving(runtime::dry_run(job, profile).report, runtime::report_json(ex, m));
+  hal::McuMachine m(s.profile, s.emu.device());
+  s.next_session([&](const runtime::JournalContents& contents, runtime::Journal& journal) {
+    runtime::Executor ex(s.job, m, &journal, &s.op);
+    ex.resume(contents, after_reset());  // nothing to carry over: A resets and homes anyway
+    REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
+    test::check_same_weaving(runtime::dry_run(s.job, s.profile).report, runtime::report_json(ex, m));
+  });
 }

@@ -18,15 +18,11 @@
 using namespace weave;
 using weave::test::slurp;
 using weave::test::TempDir;
+using weave::test::run_weave;
 
 namespace {
 
 std::string example(const std::string& name) { return test::data_path("acceptance/knit/" + name + ".wcode"); }
-
-test::ProcessResult weave_cli(const TempDir& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), test::weave_exe());
-  return test::run(args, dir.path().string());
-}
 
 }  // namespace
 
@@ -50,7 +46,7 @@ TEST_CASE("weave run: an option the backend does not use is refused with exit 2 
   };
   for (const auto& [args, message] : cases) {
     INFO(args[0] << " " << args[2] << " ... " << args.back());
-    const auto r = weave_cli(dir, args);
+    const auto r = run_weave(dir, args);
     CHECK(r.exit_code == 2);
     CHECK_THAT(r.err, Catch::Contains(message));
     if (args[3] != "replay") CHECK_THAT(r.err, !Catch::Contains("replay"));  // the runtime's own backend is not offered
@@ -61,7 +57,7 @@ TEST_CASE("weave run: an option the backend does not use is refused with exit 2 
 
 TEST_CASE("weave run: a job too wide for the gpio rig names the rig's own width as the limit", "[runtime][cli]") {
   TempDir dir("gpio-width");
-  const auto r = weave_cli(dir, {"run", example("sample3"), "--backend", "gpio", "--device", "virtual:" + dir.file("t.vcd")});
+  const auto r = run_weave(dir, {"run", example("sample3"), "--backend", "gpio", "--device", "virtual:" + dir.file("t.vcd")});
   if (r.err.find("not available in this build") != std::string::npos) {
     WARN("weave was built without the gpio backend");
     return;
@@ -69,7 +65,7 @@ TEST_CASE("weave run: a job too wide for the gpio rig names the rig's own width 
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("drives 24 warps but the machine has 16 (limit from the `gpio` backend's own width)"));
   CHECK_THAT(r.err, !Catch::Contains("limit from --machine-warps"));
-  const auto given = weave_cli(dir, {"run", example("sample3"), "--backend", "gpio", "--device",
+  const auto given = run_weave(dir, {"run", example("sample3"), "--backend", "gpio", "--device",
                                      "virtual:" + dir.file("t.vcd"), "--machine-warps", "20"});
   CHECK_THAT(given.err, Catch::Contains("(limit from --machine-warps)"));
 }
@@ -104,14 +100,14 @@ TEST_CASE("weave run: after SIGTERM the command printed, typed as printed, finis
 TEST_CASE("weave run: a state file changed by hand is refused, naming the field", "[runtime][cli]") {
   TempDir dir("tampered-state");
   const std::string state = dir.file("s.json");
-  REQUIRE(weave_cli(dir, {"run", example("sample1"), "--state", state, "-q"}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"run", example("sample1"), "--state", state, "-q"}).exit_code == 0);
   const std::string good = slurp(state);
   const auto tampered = [&](const std::string& key, const std::string& value) {
     const std::regex field("\"" + key + "\": [^,\n]+");
     REQUIRE(std::regex_search(good, field));
     diag::write_file_atomic(state, std::regex_replace(good, field, "\"" + key + "\": " + value,
                                                       std::regex_constants::format_first_only));
-    return weave_cli(dir, {"run", example("sample1"), "--state", state, "-q"});
+    return run_weave(dir, {"run", example("sample1"), "--state", state, "-q"});
   };
   const std::vector<std::tuple<std::string, std::string, std::string>> cases{
       {"clock_s", "-1e6", "key `clock_s` must be a number 0..10000000000 s, not -1000000"},
@@ -134,19 +130,19 @@ TEST_CASE("weave run: a state file changed by hand is refused, naming the field"
   const std::regex first_beam("\"paid_out_mm\": \\[\n  [^,\n]+");
   REQUIRE(std::regex_search(good, first_beam));
   diag::write_file_atomic(state, std::regex_replace(good, first_beam, "\"paid_out_mm\": [\n  -2"));
-  const auto beam = weave_cli(dir, {"run", example("sample1"), "--state", state, "-q"});
+  const auto beam = run_weave(dir, {"run", example("sample1"), "--state", state, "-q"});
   CHECK(beam.exit_code == 1);
   CHECK_THAT(beam.err, Catch::Contains("key `paid_out_mm` entry 0 (warp 1) must be a number 0..1000000000 mm, not -2"));
   // What weave wrote reads back.
   diag::write_file_atomic(state, good);
-  CHECK(weave_cli(dir, {"run", example("sample1"), "--state", state, "-q"}).exit_code == 0);
+  CHECK(run_weave(dir, {"run", example("sample1"), "--state", state, "-q"}).exit_code == 0);
 }
 
 TEST_CASE("weave run: a journal whose records run backwards or claim days of interruption is refused",
           "[runtime][cli][journal]") {
   TempDir dir("tampered-journal");
   const std::string state = dir.file("s.json"), journal = dir.file("j");
-  REQUIRE(weave_cli(dir, {"run", example("sample1"), "--state", state, "--journal", journal, "-q"}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"run", example("sample1"), "--state", state, "--journal", journal, "-q"}).exit_code == 0);
   const std::string good = slurp(journal);
   const std::string header = good.substr(0, good.find('\n') + 1);
   using runtime::Journal;
@@ -156,7 +152,7 @@ TEST_CASE("weave run: a journal whose records run backwards or claim days of int
   for (const char* record : {"begin 1", "ack 1"}) {
     INFO(record);
     diag::write_file_atomic(journal, skipped + Journal::record(record));
-    const auto r = weave_cli(dir, {"run", example("sample1"), "--state", state, "--journal", journal, "--resume", "-q"});
+    const auto r = run_weave(dir, {"run", example("sample1"), "--state", state, "--journal", journal, "--resume", "-q"});
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains(std::string(record) + " after statement 2 was done: the job runs in order"));
   }
@@ -168,7 +164,7 @@ TEST_CASE("weave run: a journal whose records run backwards or claim days of int
   for (const auto& [record, message] : cases) {
     INFO(record);
     diag::write_file_atomic(journal, good + runtime::Journal::record(record) + runtime::Journal::record("start"));
-    const auto r = weave_cli(dir, {"run", example("sample1"), "--state", state, "--journal", journal, "--resume", "-q"});
+    const auto r = run_weave(dir, {"run", example("sample1"), "--state", state, "--journal", journal, "--resume", "-q"});
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains(message));
   }

@@ -27,14 +27,10 @@
 
 using namespace weave;
 using weave::test::TempDir;
+using weave::test::run_weave;
 namespace fs = std::filesystem;
 
 namespace {
-
-test::ProcessResult weave_run(const TempDir& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), test::weave_exe());
-  return test::run(args, dir.path().string());
-}
 
 /// A 16-warp, 4-row job for the simulator and the GPIO rig's virtual chip.
 std::string small_job(const TempDir& dir) {
@@ -67,14 +63,14 @@ TEST_CASE("inputs: /dev/zero as any input is refused by its type, located, exit 
   };
   for (const auto& [args, what] : cases) {
     INFO(args[0] << " " << args.back());
-    const auto r = weave_run(dir, args);
+    const auto r = run_weave(dir, args);
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("/dev/zero: error: " + what + ": it is a device, not a file"));
   }
   // A chart named in a recipe: the reason, at the recipe's line.
   diag::write_file_atomic(dir.file("z.weave"), "machine m {\n  warps = 40\n}\npiece p {\n  machine = m\n  knitmap = \"/dev/zero\"\n"
                                                "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
-  const auto r = weave_run(dir, {"compile", dir.file("z.weave"), "-o", dir.file("zo")});
+  const auto r = run_weave(dir, {"compile", dir.file("z.weave"), "-o", dir.file("zo")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("z.weave:6:") && Catch::Contains("cannot read chart `/dev/zero`") &&
                         Catch::Contains("it is a device, not a file"));
@@ -87,25 +83,25 @@ TEST_CASE("inputs: paths too long, with a NUL or unreadable are located errors, 
   for (const std::string& import : {long_name, "parts/" + long_name + ".weave", long_name + ".weave"}) {
     INFO(import.size());
     diag::write_file_atomic(dir.file("i.weave"), "import \"" + import + "\"\n");
-    const auto r = weave_run(dir, {"compile", dir.file("i.weave"), "-o", dir.file("io")});
+    const auto r = run_weave(dir, {"compile", dir.file("i.weave"), "-o", dir.file("io")});
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("i.weave:1:8: error:"));
     CHECK(r.err.find("internal error") == std::string::npos);
   }
   diag::write_file_atomic(dir.file("m.weave"), "piece p {\n  surface = mesh(path = \"" + long_name + ".obj\")\n}\n");
-  auto r = weave_run(dir, {"compile", dir.file("m.weave"), "-o", dir.file("mo")});
+  auto r = run_weave(dir, {"compile", dir.file("m.weave"), "-o", dir.file("mo")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("m.weave:2:"));
   CHECK(r.err.find("internal error") == std::string::npos);
   diag::write_file_atomic(dir.file("c.weave"), "piece p {\n  knitmap = \"" + long_name + ".knit\"\n}\n");
-  r = weave_run(dir, {"compile", dir.file("c.weave"), "-o", dir.file("co")});
+  r = run_weave(dir, {"compile", dir.file("c.weave"), "-o", dir.file("co")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("c.weave:2:"));
   CHECK(r.err.find("internal error") == std::string::npos);
-  r = weave_run(dir, {"compile", dir.file(long_name + ".weave"), "-o", dir.file("lo")});
+  r = run_weave(dir, {"compile", dir.file(long_name + ".weave"), "-o", dir.file("lo")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot read recipe: the name is too long"));
-  r = weave_run(dir, {"run", small_job(dir), "-q", "-y", "--report", dir.file(long_name + ".json")});
+  r = run_weave(dir, {"run", small_job(dir), "-q", "-y", "--report", dir.file(long_name + ".json")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot write file"));
   CHECK(r.err.find("internal error") == std::string::npos);
@@ -115,14 +111,14 @@ TEST_CASE("outputs: the GPIO trace never replaces a device and a folder is refus
   TempDir dir("trace");
   const std::string job = small_job(dir);
   REQUIRE(is_device("/dev/full"));
-  auto r = weave_run(dir, {"run", job, "--backend", "gpio", "--device", "virtual:/dev/full", "--yes", "-q", "--report",
+  auto r = run_weave(dir, {"run", job, "--backend", "gpio", "--device", "virtual:/dev/full", "--yes", "-q", "--report",
                            dir.file("r.json")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("/dev/full: error: cannot write file: No space left on device"));
   CHECK(is_device("/dev/full"));
   CHECK(r.err.find("could not finish") == std::string::npos);
   fs::create_directories(dir.path() / "D");
-  r = weave_run(dir, {"run", job, "--backend", "gpio", "--device", "virtual:" + dir.file("D"), "--yes", "-q", "--report",
+  r = run_weave(dir, {"run", job, "--backend", "gpio", "--device", "virtual:" + dir.file("D"), "--yes", "-q", "--report",
                       dir.file("r2.json")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("D: error: cannot write file: it is a folder, not a file"));
@@ -130,13 +126,13 @@ TEST_CASE("outputs: the GPIO trace never replaces a device and a folder is refus
   CHECK(fs::is_empty(dir.path() / "D"));
   // A link is followed (the link kept), a FIFO written through.
   fs::create_symlink("real.vcd", dir.path() / "link.vcd");
-  r = weave_run(dir, {"run", job, "--backend", "gpio", "--device", "virtual:" + dir.file("link.vcd"), "--yes", "-q"});
+  r = run_weave(dir, {"run", job, "--backend", "gpio", "--device", "virtual:" + dir.file("link.vcd"), "--yes", "-q"});
   CHECK(r.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "link.vcd"));
   CHECK(fs::file_size(dir.path() / "real.vcd") > 100);
   // A dangling link into a missing folder: refused, the folder not made.
   fs::create_symlink(dir.file("nonexist/x.vcd"), dir.path() / "dangling.vcd");
-  r = weave_run(dir, {"run", job, "--backend", "gpio", "--device", "virtual:" + dir.file("dangling.vcd"), "--yes", "-q"});
+  r = run_weave(dir, {"run", job, "--backend", "gpio", "--device", "virtual:" + dir.file("dangling.vcd"), "--yes", "-q"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("weave creates no folder where a link points"));
   CHECK_FALSE(fs::exists(dir.path() / "nonexist"));
@@ -147,14 +143,14 @@ TEST_CASE("outputs: a dangling link in the output folder creates no folder at it
   fs::create_directories(dir.path() / "out");
   const std::string target = dir.file("nonexist/x");
   fs::create_symlink(target, dir.path() / "out/dome.knit");
-  const auto r = weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"});
+  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("out/dome.knit: error: cannot write file: it is a symbolic link to " + target));
   CHECK_FALSE(fs::exists(dir.path() / "nonexist"));
   CHECK_FALSE(fs::exists(dir.file("out/dome.wcode")));  // refused before the job: nothing written
   // With the folder there, the link is followed and kept.
   fs::create_directories(dir.path() / "nonexist");
-  const auto ok = weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"});
+  const auto ok = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"});
   CHECK(ok.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "out/dome.knit"));
   CHECK(fs::file_size(target) > 0);
@@ -204,7 +200,7 @@ TEST_CASE("inputs: a mesh with unused vertices is repaired with one note, not an
   for (const char* stray : {"v 500 0 0\n", "v 1e5 0 0\n", "v 1e300 0 0\n"}) {
     INFO(stray);
     const std::string recipe = mesh_recipe(dir, "p", "path = \"" + plate_obj(dir, "p.obj", all, stray) + "\"");
-    const auto r = weave_run(dir, {"compile", recipe, "-o", dir.file("out")});
+    const auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("out")});
     INFO(r.err);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.err, Catch::Contains("p.weave:3:13: note: mesh `" + dir.file("p.obj") +
@@ -218,12 +214,12 @@ TEST_CASE("inputs: a plate with a hole made by deleting faces compiles with the 
   TempDir dir("hole");
   // Faces deleted over [3, 12] x [0, 9] mm: an inner boundary, and four vertices left unused.
   const std::string obj = plate_obj(dir, "hole.obj", [](double x, double y) { return !(x > 3 && x < 12 && y > 0 && y < 9); });
-  auto r = weave_run(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\""), "-o", dir.file("o1")});
+  auto r = run_weave(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\""), "-o", dir.file("o1")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("it has 2 boundary loops") && Catch::Contains("dart from"));
   for (const char* dart : {"  dart from [12, 3, 0] to [30, 3, 0] mm\n", "  dart from [3, 3, 0] to [-30, 3, 0] mm\n"}) {
     INFO(dart);
-    r = weave_run(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\"", dart), "-o", dir.file("o2")});
+    r = run_weave(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\"", dart), "-o", dir.file("o2")});
     INFO(r.err);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.err, Catch::Contains("dropped 4 unused vertices"));
@@ -241,18 +237,18 @@ TEST_CASE("inputs: a mesh modelled in cm is reported with its size and `units = 
     small += line + "\n";
   }
   diag::write_file_atomic(dir.file("cm.obj"), small);
-  auto r = weave_run(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\""), "-o", dir.file("o"), "-q"});
+  auto r = run_weave(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\""), "-o", dir.file("o"), "-q"});
   CHECK_THAT(r.err, Catch::Contains("warning: mesh `" + dir.file("cm.obj") + "` is 6 x 6 x 0 mm at `units = mm`: about 3 "
                                     "warps across, small for machine `prototype` (100 warps at 2 mm); if it was "
                                     "modelled in cm, write `units = cm` (60 x 60 x 0 mm)"));
   // Written so, it is the 60 mm plate.
-  r = weave_run(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\", units = cm"), "-o", dir.file("o")});
+  r = run_weave(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\", units = cm"), "-o", dir.file("o")});
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("is 60 x 60 x 0 mm at `units = cm`"));
   CHECK(r.err.find("warning: mesh") == std::string::npos);
   CHECK_THAT(r.out, Catch::Contains("29 warps x 61 rows"));
   // A mesh in metres read as cm is too large: `units = m` is not what helps, mm is.
-  r = weave_run(dir, {"compile", mesh_recipe(dir, "m", "path = \"" + plate_obj(dir, "p.obj", [](double, double) { return true; }) +
+  r = run_weave(dir, {"compile", mesh_recipe(dir, "m", "path = \"" + plate_obj(dir, "p.obj", [](double, double) { return true; }) +
                                                           "\", units = m"),
                       "-o", dir.file("o")});
   CHECK(r.exit_code == 1);
@@ -278,7 +274,7 @@ std::string fine_recipe(const TempDir& dir, const std::string& radius, const std
 TEST_CASE("inputs: a job too big for memory is refused before the geometry, with the estimate", "[inputs][size]") {
   TempDir dir("huge");
   const std::string recipe = fine_recipe(dir, "100", "0.05 mm by 0.01 mm");
-  auto r = weave_run(dir, {"compile", recipe, "-o", dir.file("o")});
+  auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("o")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("fine.weave:12:23: error: this piece is too large to compile in memory: at 0.05 mm "
                                     "by 0.01 mm its 62800 mm2 make about 4188 warps x 29991 rows (125599423 stitches) "
@@ -286,7 +282,7 @@ TEST_CASE("inputs: a job too big for memory is refused before the geometry, with
                         Catch::Contains("use a larger stitch"));
   CHECK_FALSE(fs::exists(dir.file("o")));
   // --json still prints its result object.
-  r = weave_run(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
+  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("\"ok\": false") && Catch::Contains("too large to compile in memory"));
 }
@@ -294,7 +290,7 @@ TEST_CASE("inputs: a job too big for memory is refused before the geometry, with
 TEST_CASE("outputs: the page of a large piece thins its 3D mesh and stays a few MB", "[outputs][size]") {
   TempDir dir("page");
   // 124 000 field triangles, a 288 x 578 knitting map: about 110 000 stitch faces.
-  const auto r = weave_run(dir, {"compile", fine_recipe(dir, "46", "0.5 mm by 0.25 mm"), "-o", dir.file("o"), "-q"});
+  const auto r = run_weave(dir, {"compile", fine_recipe(dir, "46", "0.5 mm by 0.25 mm"), "-o", dir.file("o"), "-q"});
   REQUIRE(r.exit_code == 0);
   const std::string page = diag::read_input(dir.file("o/big.html"), diag::InputKind::report);
   CHECK(page.size() < 5u << 20);  // 43 MB before it was thinned
@@ -309,17 +305,17 @@ TEST_CASE("inputs: a polyline source from corner to corner of a plate compiles",
   diag::write_file_atomic(recipe, "import \"materials\"\npiece p {\n  surface = plate(width = 80 mm, height = 60 mm)\n"
                                   "  source = polyline(points = [[-40, -30, 0], [40, 30, 0]])\n"
                                   "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
-  auto r = weave_run(dir, {"compile", recipe, "-o", dir.file("o"), "-q"});
+  auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "-q"});
   INFO(r.err);
   CHECK(r.exit_code == 0);
-  r = weave_run(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
+  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("\"ok\": true"));
   // The same from the corner to the centre is a user error (folded levels), with the fix.
   diag::write_file_atomic(recipe, "import \"materials\"\npiece p {\n  surface = plate(width = 80 mm, height = 60 mm)\n"
                                   "  source = polyline(points = [[-40, -30, 0], [0, 0, 0]])\n"
                                   "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
-  r = weave_run(dir, {"compile", recipe, "-o", dir.file("o2"), "--json"});
+  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o2"), "--json"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("c.weave:3:13: error:") && Catch::Contains("cut a dart there"));
   CHECK_THAT(r.out, Catch::Contains("\"ok\": false"));
@@ -366,13 +362,13 @@ TEST_CASE("inputs: source = auto says when no direction fits the machine, and pr
                                       ")\n  source = auto\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
     return path;
   };
-  auto r = weave_run(dir, {"compile", plate("width = 300 mm, height = 300 mm"), "-o", dir.file("o")});
+  auto r = run_weave(dir, {"compile", plate("width = 300 mm, height = 300 mm"), "-o", dir.file("o")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("a.weave:4:12: error: source = auto: no candidate source makes a weavable piece "
                                     "(every candidate needs at least 151 warps across, in every direction, and the "
                                     "machine has 100: make the surface smaller or use a machine with more warps)"));
   CHECK(r.err.find("darts = auto") == std::string::npos);  // darts would not help
-  r = weave_run(dir, {"compile", plate("width = 300 mm, height = 150 mm"), "-o", dir.file("o")});
+  r = run_weave(dir, {"compile", plate("width = 300 mm, height = 150 mm"), "-o", dir.file("o")});
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("source = auto chose plane(normal = [0, 1, 0], point = [0, 0, 0] mm)") &&
                         Catch::Contains("75 warps"));
@@ -415,14 +411,14 @@ TEST_CASE("inputs: every example command of issue 25 ends with exit 0, 1 or 2, n
   REQUIRE(is_device("/dev/full"));
   const std::string S = small_job(dir);
   // J: the hemisphere example's 71-warp dome, compiled.
-  REQUIRE(weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ok"), "-q"}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ok"), "-q"}).exit_code == 0);
   const std::string J = dir.file("ok/dome.wcode");
   fs::create_directories(dir.path() / "D");
   fs::create_directories(dir.path() / "out");
   fs::create_symlink("/nonexist/x", dir.path() / "out/dome.knit");  // the issue's own dangling link
   const auto all = [](double, double) { return true; };
   // A state file with its clock tampered with.
-  REQUIRE(weave_run(dir, {"run", S, "-q", "-y", "--state", dir.file("s1.json")}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"run", S, "-q", "-y", "--state", dir.file("s1.json")}).exit_code == 0);
   std::string state = diag::read_input(dir.file("s1.json"), diag::InputKind::state);
   const auto clock = state.find("\"clock_s\":");
   REQUIRE(clock != std::string::npos);

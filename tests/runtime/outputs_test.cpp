@@ -20,21 +20,16 @@
 
 using namespace weave;
 using weave::test::TempDir;
+using weave::test::run_weave;
 namespace fs = std::filesystem;
 
 namespace {
 
 using weave::test::slurp;
 
-/// `weave ARGS...` run in `dir` (the capture files live there too).
-test::ProcessResult weave_run(const TempDir& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), test::weave_exe());
-  return test::run(args, dir.path().string());
-}
-
 /// The hemisphere example compiled into `dir`/ob: a 139-row job with two in-lay pauses.
 std::string dome_job(const TempDir& dir) {
-  const auto r = weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob"), "-q"});
+  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob"), "-q"});
   REQUIRE(r.exit_code == 0);
   return dir.file("ob/dome.wcode");
 }
@@ -65,17 +60,17 @@ int count_lines_starting(const std::string& text, const std::string& prefix) {
 TEST_CASE("outputs: --report onto a device is written through, a write error there is exit 1", "[outputs][cli]") {
   TempDir dir("report-device");
   const std::string job = dome_job(dir);
-  auto r = weave_run(dir, {"run", job, "-q", "-y", "--report", "/dev/full"});
+  auto r = run_weave(dir, {"run", job, "-q", "-y", "--report", "/dev/full"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("/dev/full: error: cannot write file: No space left on device"));
   CHECK(fs::is_character_file("/dev/full"));  // not replaced by a regular file
   CHECK_FALSE(fs::exists("/dev/full.lock"));
   // /dev/stdout: the report lands on standard output.
-  r = weave_run(dir, {"run", job, "-q", "-y", "--report", "/dev/stdout"});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--report", "/dev/stdout"});
   CHECK(r.exit_code == 0);
   CHECK(nlohmann::json::parse(r.out).at("format") == "weave-run-report-1");
   // The same writer serves compile: an output that is a device is written through.
-  r = weave_run(dir, {"export", job, "--wif", "/dev/full"});
+  r = run_weave(dir, {"export", job, "--wif", "/dev/full"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("/dev/full: error: cannot write file: No space left on device"));
 }
@@ -87,18 +82,18 @@ TEST_CASE("outputs: a symlinked output replaces its target and keeps the link, f
   fs::create_directories(dir.path() / "real");
   // A dangling relative link: its target is created, in the target's folder.
   fs::create_symlink("real/r.json", dir.path() / "link.json");
-  auto r = weave_run(dir, {"run", job, "-q", "-y", "--report", dir.file("link.json")});
+  auto r = run_weave(dir, {"run", job, "-q", "-y", "--report", dir.file("link.json")});
   REQUIRE(r.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "link.json"));
   CHECK(nlohmann::json::parse(slurp(dir.file("real/r.json"))).at("completed") == true);
   CHECK(files_named(dir.path() / "real", ".tmp").empty());
   // An existing target, through the link again.
-  r = weave_run(dir, {"run", job, "-q", "-y", "--report", dir.file("link.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--report", dir.file("link.json")});
   REQUIRE(r.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "link.json"));
   // A journal through a link: the link is kept, the journal is its target.
   fs::create_symlink("real/j", dir.path() / "jlink");
-  r = weave_run(dir, {"run", job, "-q", "-y", "--journal", dir.file("jlink")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--journal", dir.file("jlink")});
   REQUIRE(r.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "jlink"));
   CHECK(slurp(dir.file("real/j")).rfind("weave-journal 1", 0) == 0);
@@ -106,7 +101,7 @@ TEST_CASE("outputs: a symlinked output replaces its target and keeps the link, f
   fs::create_directories(dir.path() / "ob2");
   diag::write_file_atomic(dir.file("real/dome.wcode"), "OLD\n");
   fs::create_symlink(dir.file("real/dome.wcode"), dir.path() / "ob2/dome.wcode");
-  r = weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob2"), "-q"});
+  r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob2"), "-q"});
   REQUIRE(r.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "ob2/dome.wcode"));
   CHECK(slurp(dir.file("real/dome.wcode")) == slurp(job));
@@ -116,7 +111,7 @@ TEST_CASE("outputs: compile is all or nothing when a folder is in the way", "[ou
   TempDir dir("compile-in-the-way");
   fs::create_directories(dir.path() / "ob/dome.png");
   diag::write_file_atomic(dir.file("ob/dome.wcode"), "OLD\n");
-  const auto r = weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob")});
+  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("ob/dome.png: error: cannot write file: it is a folder"));
   CHECK(r.err.find(".tmp") == std::string::npos);
@@ -166,7 +161,7 @@ TEST_CASE("outputs: output paths are judged before the job runs, and no message 
     INFO(option);
     std::vector<std::string> args{"run", job, "-y", option, dir.file("nodir/out")};
     if (option != std::string("--report")) args.insert(args.end(), {"--report", dir.file("r.json")});
-    const auto r = weave_run(dir, args);
+    const auto r = run_weave(dir, args);
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("nodir/out: error: cannot write file: the folder") &&
                           Catch::Contains("nodir does not exist; create it first"));
@@ -176,17 +171,17 @@ TEST_CASE("outputs: output paths are judged before the job runs, and no message 
     CHECK(files_named(dir.path(), ".lock").empty());
   }
   // The REPL's state file too.
-  const auto repl = weave_run(dir, {"repl", job, "--state", dir.file("nodir/s.json")});
+  const auto repl = run_weave(dir, {"repl", job, "--state", dir.file("nodir/s.json")});
   CHECK(repl.exit_code == 1);
   CHECK_THAT(repl.err, Catch::Contains("nodir/s.json: error: cannot write file: the folder"));
   // A folder where a file is expected.
   fs::create_directories(dir.path() / "a-folder");
-  auto r = weave_run(dir, {"run", job, "-q", "-y", "--report", dir.file("a-folder")});
+  auto r = run_weave(dir, {"run", job, "-q", "-y", "--report", dir.file("a-folder")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("a-folder: error: cannot write file: it is a folder, not a file"));
   // compile: a file where the output folder should be, refused before the geometry runs.
   diag::write_file_atomic(dir.file("afile"), "x");
-  r = weave_run(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("afile/sub")});
+  r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("afile/sub")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("a part of") && Catch::Contains("is a file, not a folder"));
 }
@@ -200,47 +195,47 @@ TEST_CASE("outputs: bad state, profile and journal paths are told in plain words
     CHECK(err.find("type_error") == std::string::npos);
   };
   diag::write_file_atomic(dir.file("s1.json"), "{}");
-  auto r = weave_run(dir, {"run", job, "-q", "-y", "--state", dir.file("s1.json")});
+  auto r = run_weave(dir, {"run", job, "-q", "-y", "--state", dir.file("s1.json")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("not a valid machine state file: key `format` is missing"));
   no_internals(r.err);
   diag::write_file_atomic(dir.file("s2.json"), "{\"format\": 3}");
-  r = weave_run(dir, {"run", job, "-q", "-y", "--state", dir.file("s2.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--state", dir.file("s2.json")});
   CHECK_THAT(r.err, Catch::Contains("key `format` must be a string"));
   no_internals(r.err);
   // A real state file with one value of the wrong type.
-  REQUIRE(weave_run(dir, {"run", job, "-q", "-y", "--state", dir.file("s3.json")}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"run", job, "-q", "-y", "--state", dir.file("s3.json")}).exit_code == 0);
   auto state = nlohmann::json::parse(slurp(dir.file("s3.json")));
   state["travels"] = "many";
   diag::write_file_atomic(dir.file("s3.json"), state.dump());
-  r = weave_run(dir, {"run", job, "-q", "-y", "--state", dir.file("s3.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--state", dir.file("s3.json")});
   CHECK_THAT(r.err, Catch::Contains("key `travels` must be an integer"));
   no_internals(r.err);
   // Binary content: a short escaped excerpt, never the raw bytes.
   std::string binary = "\x7f" "ELF\x02\x01\x01";
   binary += std::string(200, '\0');
   diag::write_file_atomic(dir.file("s4.json"), binary);
-  r = weave_run(dir, {"run", job, "-q", "-y", "--state", dir.file("s4.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--state", dir.file("s4.json")});
   CHECK_THAT(r.err, Catch::Contains("it holds binary data, not JSON text (it begins \"\\x7fELF\\x02"));
   CHECK(r.err.find('\0') == std::string::npos);
   CHECK(r.err.find('\x7f') == std::string::npos);
   CHECK(r.err.size() < 400);
   // --profile DIR, and a profile with a syntax error.
-  r = weave_run(dir, {"run", job, "-q", "-y", "--profile", dir.path().string()});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--profile", dir.path().string()});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot read machine profile") && Catch::Contains("it is a folder, not a file"));
   no_internals(r.err);
   diag::write_file_atomic(dir.file("p.json"), "{\"name\": tru}");
-  r = weave_run(dir, {"run", job, "-q", "-y", "--profile", dir.file("p.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--profile", dir.file("p.json")});
   CHECK_THAT(r.err, Catch::Contains("p.json: machine profile: not valid JSON at line 1, column 13, near \"}\""));
   no_internals(r.err);
   // A journal path that is a folder: "a folder", not "already exists: pass --resume".
   fs::create_directories(dir.path() / "JD");
-  r = weave_run(dir, {"run", job, "-q", "-y", "--journal", dir.file("JD")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--journal", dir.file("JD")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("it is a folder, not a file"));
   CHECK(r.err.find("already exists") == std::string::npos);
-  r = weave_run(dir, {"run", job, "-q", "-y", "--journal", dir.file("JD"), "--resume", "--state", dir.file("s9.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--journal", dir.file("JD"), "--resume", "--state", dir.file("s9.json")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("is a folder, not a"));
   CHECK(files_named(dir.path(), ".lock").empty());
@@ -264,7 +259,7 @@ TEST_CASE("outputs: write errors on stdout and on --log are exit 1 with a messag
   CHECK(r.exit_code == 1);
   r = to_full({"check", job, "-q"});  // nothing written: nothing failed
   CHECK(r.exit_code == 0);
-  const auto log = weave_run(dir, {"run", job, "-q", "-y", "--log", "/dev/full"});
+  const auto log = run_weave(dir, {"run", job, "-q", "-y", "--log", "/dev/full"});
   CHECK(log.exit_code == 1);
   CHECK_THAT(log.err, Catch::Contains("the job finished, but cannot write the log /dev/full: No space left on device"));
 }
@@ -272,18 +267,18 @@ TEST_CASE("outputs: write errors on stdout and on --log are exit 1 with a messag
 TEST_CASE("outputs: off a terminal progress is throttled to a few lines, -v gives every row", "[outputs][cli]") {
   TempDir dir("progress");
   const std::string job = dome_job(dir);
-  auto r = weave_run(dir, {"run", job, "-y"});
+  auto r = run_weave(dir, {"run", job, "-y"});
   REQUIRE(r.exit_code == 0);
   const int lines = count_lines_starting(r.err, "row ");
   CHECK(lines >= 2);  // the first row and the last
   CHECK(lines <= 4);  // not one per row (139)
   CHECK_THAT(r.err, Catch::Contains("row 139/139 100.0%"));
   CHECK(r.err.find('\033') == std::string::npos);
-  r = weave_run(dir, {"run", job, "-y", "-v"});
+  r = run_weave(dir, {"run", job, "-y", "-v"});
   REQUIRE(r.exit_code == 0);
   CHECK(count_lines_starting(r.err, "row ") == 139);
   // Stopped early (a pause without --yes): the last row woven is the last line.
-  r = weave_run(dir, {"run", job});
+  r = run_weave(dir, {"run", job});
   CHECK(r.exit_code == 1);
   CHECK(count_lines_starting(r.err, "row ") <= 3);
   CHECK_THAT(r.err, Catch::Contains("row 40/139"));
@@ -292,26 +287,26 @@ TEST_CASE("outputs: off a terminal progress is throttled to a few lines, -v give
 TEST_CASE("outputs: -q prints errors only, the default adds notes and progress", "[outputs][cli]") {
   TempDir dir("quiet");
   const std::string job = dome_job(dir);
-  auto r = weave_run(dir, {"run", job, "-y", "-q"});
+  auto r = run_weave(dir, {"run", job, "-y", "-q"});
   CHECK(r.exit_code == 0);
   CHECK(r.err.empty());
   CHECK(r.out.empty());
-  r = weave_run(dir, {"run", job, "-y"});
+  r = run_weave(dir, {"run", job, "-y"});
   CHECK_THAT(r.err, Catch::Contains("auto-continued (--yes)"));
   CHECK_THAT(r.out, Catch::Contains("139 of 139 rows woven"));
   // A stop is an error: -q still says why.
-  r = weave_run(dir, {"run", job, "-q"});
+  r = run_weave(dir, {"run", job, "-q"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("needs the operator"));
   CHECK(r.err.find("row ") != 0);
   // -q and -v together are a usage error.
-  CHECK(weave_run(dir, {"run", job, "-q", "-v"}).exit_code == 2);
+  CHECK(run_weave(dir, {"run", job, "-q", "-v"}).exit_code == 2);
   // compile -q: no "dropped an open ... piece" notes, no summary.
   const std::string sensor = test::source_path("examples/touch_sensor.weave");
-  r = weave_run(dir, {"compile", sensor, "-o", dir.file("ts")});
+  r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts")});
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("note: warp isocurve") && Catch::Contains("dropped an open"));
-  r = weave_run(dir, {"compile", sensor, "-o", dir.file("ts"), "-q"});
+  r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts"), "-q"});
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("note:") == std::string::npos);
   CHECK(r.out.empty());
@@ -321,16 +316,16 @@ TEST_CASE("outputs: --debug-dir is created, --dump-after bogus is refused up fro
           "[outputs][cli]") {
   TempDir dir("debug");
   const std::string dome = test::source_path("examples/hemisphere.weave");
-  auto r = weave_run(dir, {"compile", dome, "-o", dir.file("ob"), "-q", "--piece", "dome", "--debug-dir",
+  auto r = run_weave(dir, {"compile", dome, "-o", dir.file("ob"), "-q", "--piece", "dome", "--debug-dir",
                            dir.file("dbg/deeper")});
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir.file("dbg/deeper/dome.field.ply")));
   diag::write_file_atomic(dir.file("afile"), "x");
-  r = weave_run(dir, {"compile", dome, "-o", dir.file("ob2"), "--debug-dir", dir.file("afile")});
+  r = run_weave(dir, {"compile", dome, "-o", dir.file("ob2"), "--debug-dir", dir.file("afile")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("--debug-dir") && Catch::Contains("a file is in the way"));
   CHECK_FALSE(fs::exists(dir.file("ob2")));
-  r = weave_run(dir, {"compile", dome, "-o", dir.file("ob3"), "--debug-dir", dir.file("dbg3"), "--dump-after", "bogus"});
+  r = run_weave(dir, {"compile", dome, "-o", dir.file("ob3"), "--debug-dir", dir.file("dbg3"), "--dump-after", "bogus"});
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("there is no pass `bogus`"));
   CHECK_FALSE(fs::exists(dir.file("ob3")));
@@ -341,14 +336,14 @@ TEST_CASE("outputs: --debug-dir is created, --dump-after bogus is refused up fro
                                                      "\"\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n"
                                                      "piece bad {\n  knitmap = \"missing.knit\"\n  stitch = 2 mm by 1 mm\n"
                                                      "  warp = cotton\n  weft = cotton\n}\n");
-  r = weave_run(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob4"), "--piece", "good", "-q"});
+  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob4"), "--piece", "good", "-q"});
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir.file("ob4/good.wcode")));
   CHECK_FALSE(fs::exists(dir.file("ob4/bad.wcode")));
-  r = weave_run(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5")});
+  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("two.weave:9:") && Catch::Contains("cannot find chart `missing.knit`"));
-  r = weave_run(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5"), "--piece", "bad"});
+  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5"), "--piece", "bad"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot find chart `missing.knit`"));
 }
@@ -384,7 +379,7 @@ TEST_CASE("outputs: SIGTERM and SIGHUP stop a run like Ctrl-C (parked, journaled
     CHECK(rep.at("interruption_seconds").get<double>() > 0);  // parked: the park is interruption time
     CHECK_THAT(slurp(journal), Catch::Contains("\ninterruption "));  // and journaled
     CHECK(files_named(dir.path(), ".lock").empty());
-    const auto resumed = weave_run(dir, {"run", job, "-q", "-y", "--state", state, "--journal", journal, "--resume"});
+    const auto resumed = run_weave(dir, {"run", job, "-q", "-y", "--state", state, "--journal", journal, "--resume"});
     CHECK(resumed.exit_code == 0);
   }
 }
@@ -393,27 +388,27 @@ TEST_CASE("outputs: lock files are removed after refused and finished runs, and 
   TempDir dir("locks");
   const std::string job = dome_job(dir);
   const std::string journal = dir.file("j"), state = dir.file("s.json");
-  REQUIRE(weave_run(dir, {"run", job, "-q", "-y", "--journal", journal, "--state", state}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"run", job, "-q", "-y", "--journal", journal, "--state", state}).exit_code == 0);
   CHECK(files_named(dir.path(), ".lock").empty());
   // Refused: the journal exists.
-  auto r = weave_run(dir, {"run", job, "-q", "-y", "--journal", journal, "--state", state});
+  auto r = run_weave(dir, {"run", job, "-q", "-y", "--journal", journal, "--state", state});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("already exists"));
   CHECK(files_named(dir.path(), ".lock").empty());
   // Refused after both locks were taken: the simulator cannot read its state file.
   diag::write_file_atomic(dir.file("bad-state.json"), "{}");
-  r = weave_run(dir, {"run", job, "-q", "-y", "--journal", dir.file("j2"), "--state", dir.file("bad-state.json")});
+  r = run_weave(dir, {"run", job, "-q", "-y", "--journal", dir.file("j2"), "--state", dir.file("bad-state.json")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("not a valid machine state file"));
   CHECK(files_named(dir.path(), ".lock").empty());
   // Refused by a usage error in the middle of the checks.
-  r = weave_run(dir, {"run", job, "-q", "--resume", "--journal", dir.file("j3")});
+  r = run_weave(dir, {"run", job, "-q", "--resume", "--journal", dir.file("j3")});
   CHECK(r.exit_code == 2);
   CHECK(files_named(dir.path(), ".lock").empty());
   // Held by another process: refused, and the holder's lock stays.
   {
     diag::FileLock held(state, "machine state file");
-    r = weave_run(dir, {"run", job, "-q", "-y", "--state", state});
+    r = run_weave(dir, {"run", job, "-q", "-y", "--state", state});
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("is in use by another weave process (pid " + std::to_string(::getpid()) + ")"));
     CHECK(fs::exists(state + ".lock"));

@@ -8,6 +8,8 @@
 #include <unistd.h>
 #include <vector>
 
+#include "data_path.hpp"
+#include "temp_dir.hpp"
 #include "weave/diag/atomic_file.hpp"
 
 namespace weave::test {
@@ -73,6 +75,12 @@ inline ProcessResult run(const std::vector<std::string>& args, const std::string
   diag::read_file_if_exists(dir + "/out.txt", r.out);
   diag::read_file_if_exists(dir + "/err.txt", r.err);
   return r;
+}
+
+/// `weave ARGS` run to completion in `dir` (which also holds the capture files), `stdin_text` on its stdin.
+inline ProcessResult run_weave(const TempDir& dir, std::vector<std::string> args, const std::string& stdin_text = "") {
+  args.insert(args.begin(), weave_exe());
+  return run(args, dir.path().string(), stdin_text);
 }
 
 }  // namespace weave::test

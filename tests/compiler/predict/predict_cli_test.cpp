@@ -12,13 +12,9 @@
 using namespace weave;
 using test::ProcessResult;
 using test::TempDir;
+using test::run_weave;
 
 namespace {
-
-ProcessResult cli(const TempDir& dir, std::vector<std::string> args) {
-  args.insert(args.begin(), test::weave_exe());
-  return test::run(args, dir.path().string());
-}
 
 // A small dome recipe compiled into `dir` (with the prediction unless told not to).
 void compile_dome(const TempDir& dir, bool predict = true) {
@@ -28,7 +24,7 @@ void compile_dome(const TempDir& dir, bool predict = true) {
                                            "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n";
   std::vector<std::string> args{"compile", dir.file("dome.weave"), "-o", dir.file("out"), "-q"};
   args.push_back(predict ? "--predict" : "--no-predict");
-  const ProcessResult r = cli(dir, args);
+  const ProcessResult r = run_weave(dir, args);
   INFO(r.out + r.err);
   REQUIRE(r.exit_code == 0);
 }
@@ -38,8 +34,8 @@ void compile_dome(const TempDir& dir, bool predict = true) {
 TEST_CASE("weave predict: a recipe target prints the figures, --json the document, -o the PLY", "[predict][cli]") {
   TempDir dir("predict");
   compile_dome(dir);
-  const ProcessResult r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json",
-                                    "-o", dir.file("pred.ply")});
+  const ProcessResult r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json",
+                                          "-o", dir.file("pred.ply")});
   INFO(r.out + r.err);
   REQUIRE(r.exit_code == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -52,29 +48,29 @@ TEST_CASE("weave predict: a recipe target prints the figures, --json the documen
 TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located message", "[predict][cli]") {
   TempDir dir("predict");
   compile_dome(dir, /*predict=*/false);
-  ProcessResult r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("nope.obj")});
+  ProcessResult r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("nope.obj")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains(dir.file("nope.obj")) && Catch::Contains("error:"));
   std::ofstream(dir.file("bad.obj")) << "v 0 0 0\nv 1 0 0\nf 1 2 7\n";
-  r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("bad.obj")});
+  r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("bad.obj")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("bad.obj:3:"));
   std::ofstream(dir.file("flat.obj")) << "v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n";
-  r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("flat.obj")});
+  r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("flat.obj")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("flat.obj: error: --target: the mesh has no triangle of positive area"));
-  r = cli(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave") + ":cap"});
+  r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave") + ":cap"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("no piece `cap`"));
   std::ofstream(dir.file("strict.wcode")) << "A\nB01\nC11\nD0\nE\n";
-  r = cli(dir, {"predict", dir.file("strict.wcode"), "--target", dir.file("dome.weave")});
+  r = run_weave(dir, {"predict", dir.file("strict.wcode"), "--target", dir.file("dome.weave")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("strict.wcode:1:") && Catch::Contains("@stitch"));
 }
 
 TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][cli]") {
   TempDir dir("predict");
-  const ProcessResult r = cli(dir, {"predict", dir.file("x.wcode")});
+  const ProcessResult r = run_weave(dir, {"predict", dir.file("x.wcode")});
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.out + r.err, Catch::Contains("--target"));
 }

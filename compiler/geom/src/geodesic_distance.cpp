@@ -268,65 +268,69 @@ struct Prior {
 };
 
 // Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once (no
-// stale entries), and the settle order is the same as a heap of (distance, vertex) pairs. `pos`
-// (#V, -1 outside the heap) is shared by the heaps of the two sides (disjoint vertex sets). Inlined
-// into the march, as are its corner updates (forced: otherwise GCC outlines them, measured 1-5 % more
-// instructions for a whole hemisphere x2 compile).
+// stale entries), and the settle order is the same as a heap of (distance, vertex) pairs (the keys
+// are distinct, so every exact priority queue pops them in one order). Each entry holds its key, so
+// the sifts compare without reading D at scattered vertices; push_or_decrease(v) takes D[v] as it
+// is then (the caller writes D[v] first). `pos` (#V, -1 outside the heap) is shared by the heaps of
+// the two sides (disjoint vertex sets). Inlined into the march, as are its corner updates (forced:
+// otherwise GCC outlines them, measured 1-5 % more instructions for a whole hemisphere x2 compile).
 class FrontHeap {
  public:
   FrontHeap(const Eigen::VectorXd& D, std::vector<int>& pos) : D_(D), pos_(pos) { heap_.reserve(1024); }
   bool empty() const { return heap_.empty(); }
-  int top() const { return heap_.front(); }
+  int top() const { return heap_.front().v; }
   bool contains(int v) const { return pos_[static_cast<std::size_t>(v)] >= 0; }
   [[gnu::always_inline]] void push_or_decrease(int v) {
+    const Entry e{D_[v], v};
     if (pos_[static_cast<std::size_t>(v)] < 0) {
-      heap_.push_back(v);
-      sift_up(heap_.size() - 1);
+      heap_.push_back(e);
+      sift_up(heap_.size() - 1, e);
     } else {
-      sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]));
+      sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]), e);
     }
   }
   [[gnu::always_inline]] int pop() {
-    const int v = heap_.front();
+    const int v = heap_.front().v;
     pos_[static_cast<std::size_t>(v)] = -1;
-    const int last = heap_.back();
+    const Entry last = heap_.back();
     heap_.pop_back();
-    if (!heap_.empty()) {
-      heap_.front() = last;
-      sift_down(0);
-    }
+    if (!heap_.empty()) sift_down(0, last);
     return v;
   }
 
  private:
-  [[gnu::always_inline]] bool less(int a, int b) const { return D_[a] < D_[b] || (D_[a] == D_[b] && a < b); }
-  [[gnu::always_inline]] void place(std::size_t i, int v) { heap_[i] = v, pos_[static_cast<std::size_t>(v)] = static_cast<int>(i); }
-  [[gnu::always_inline]] void sift_up(std::size_t i) {
-    const int v = heap_[i];
+  struct Entry {
+    double d;
+    int v;
+  };
+  [[gnu::always_inline]] static bool less(const Entry& a, const Entry& b) { return a.d < b.d || (a.d == b.d && a.v < b.v); }
+  [[gnu::always_inline]] void place(std::size_t i, const Entry& e) { heap_[i] = e, pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i); }
+  // e into slot i or above (its key is at most the one slot i held).
+  [[gnu::always_inline]] void sift_up(std::size_t i, const Entry& e) {
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
-      if (!less(v, heap_[p])) break;
+      if (!less(e, heap_[p])) break;
       place(i, heap_[p]);
       i = p;
     }
-    place(i, v);
+    place(i, e);
   }
-  [[gnu::always_inline]] void sift_down(std::size_t i) {
-    const int v = heap_[i];
+  // e into slot i or below.
+  [[gnu::always_inline]] void sift_down(std::size_t i, const Entry& e) {
     const std::size_t n = heap_.size();
     for (;;) {
       std::size_t c = 2 * i + 1;
       if (c >= n) break;
       if (c + 1 < n && less(heap_[c + 1], heap_[c])) ++c;
-      if (!less(heap_[c], v)) break;
+      if (!less(heap_[c], e)) break;
       place(i, heap_[c]);
       i = c;
     }
-    place(i, v);
+    place(i, e);
   }
   const Eigen::VectorXd& D_;
   std::vector<int>& pos_;
-  std::vector<int> heap_;
+  std::vector<Entry> heap_;
 };
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
@@ -654,14 +658,35 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   // changed vertices (the cut's lips) unfolded across the cut before: its vertex changed too.
   std::vector<std::vector<int>> stopped(static_cast<std::size_t>(prior ? chunks : 0));
   std::vector<unsigned char> unf(static_cast<std::size_t>(nf), 0);
+  // Obtuse at C: CA . CB = (|CA|^2 + |CB|^2 - |AB|^2) / 2 < 0, a test on the frame alone. With a
+  // table, face f's frame is its base face's (f >> 2 shift), so the test is made once per base face
+  // (bit i: corner i) and the faces of a base face without an obtuse corner are skipped.
+  std::vector<unsigned char> obtuse(kTable ? frames->size() : 0);
+  auto obtuse_corners = [](const FaceFrame& fr) {
+    unsigned bits = 0;
+    for (int i = 0; i < 3; ++i)
+      if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] < 0)
+        bits |= 1u << i;
+    return static_cast<unsigned char>(bits);
+  };
+  if constexpr (kTable)
+    for (std::size_t b = 0; b < obtuse.size(); ++b) obtuse[b] = obtuse_corners((*frames)[b]);
   tbb::parallel_for(0, chunks, [&](int ch) {
     const int f0 = static_cast<int>(static_cast<long>(nf) * ch / chunks), f1 = static_cast<int>(static_cast<long>(nf) * (ch + 1) / chunks);
     for (int f = f0; f < f1; ++f) {
-      decltype(auto) fr = frame(f);
+      unsigned bits;
+      if constexpr (kTable) {
+        bits = obtuse[static_cast<std::size_t>(f >> (2 * shift))];
+        if (bits == 0) {  // the rest of this base face's children too
+          f = std::min(f1, ((f >> (2 * shift)) + 1) << (2 * shift)) - 1;
+          continue;
+        }
+      } else {
+        bits = obtuse_corners(frame(f));
+        if (bits == 0) continue;
+      }
       for (int i = 0; i < 3; ++i) {
-        // Obtuse at C: CA . CB = (|CA|^2 + |CB|^2 - |AB|^2) / 2 < 0 (tested first: it reads only
-        // the frames, in order).
-        if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] >= 0) continue;
+        if (!((bits >> i) & 1u)) continue;
         const int vc = tri(f, i);
         if (zero_seed[static_cast<std::size_t>(vc)]) continue;
         std::array<int, 2> stop{-1, -1};
@@ -778,7 +803,6 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
         heap.push_or_decrease(vc);
       }
     };
-    auto relax_around = [&](int v) { around(v, part, relax); };
     if (part == 0) {
       for (auto [s, d0] : seeds)
         if (d0 < D[s]) {
@@ -788,8 +812,12 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
     } else {
       // The seeds, all at distance 0, settle before any other vertex; settling them all at once
       // gives the same values as one by one (every later corner update sees all of them).
-      for (auto [s, d0] : seeds) relax_around(s);
+      for (auto [s, d0] : seeds) around(s, part, relax);
     }
+    // Only a seed has faces on both sides: every vertex the heap settles has its faces, and the
+    // corners unfolded to it, on its own side and the seeds' (settled), so its corners are relaxed
+    // without asking each one's side.
+    auto relax_around = [&](int v) { around(v, 0, relax); };
     while (!heap.empty()) {
       const int v = heap.pop();
       alive[static_cast<std::size_t>(v)] = 1;

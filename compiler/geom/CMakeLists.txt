@@ -26,3 +26,6 @@ add_library(weave::geom ALIAS weave_geom)
 weave_public_headers(weave_geom ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_geom PUBLIC weave::diag weave::recipe Eigen3::Eigen PRIVATE CGAL::CGAL TBB::tbb fmt::fmt)
 weave_warnings(weave_geom)
+# The march uses no CGAL: compiled without CGAL's -frounding-math (which forbids only what the default
+# rounding mode allows: the same bits) and with sqrt inlined without its errno fallback (errno unread).
+set_source_files_properties(src/geodesic_distance.cpp PROPERTIES COMPILE_OPTIONS "-fno-rounding-math;-fno-math-errno")

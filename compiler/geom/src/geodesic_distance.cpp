@@ -100,8 +100,9 @@ FaceFrames face_frames(const Mesh& m) {
   return out;
 }
 
-// The planar front of planar_update at corner i of a base face, from its frame.
-double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
+// The planar front of planar_update at corner i of a base face, from its frame. Inlined into the
+// march's corner update (its one caller in the inner loop).
+[[gnu::always_inline]] inline double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
   const double icq = fr.icq[static_cast<std::size_t>(i)];
   if (icq == 0) return inf;
   const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],

@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -68,14 +69,35 @@ struct Corner {
 // no vertex position and takes one square root (the planar front's) and no division per corner;
 // the values differ from geometry recomputed from the rounded midpoint coordinates only in
 // rounding.
-struct FaceFrame {
-  std::array<double, 3> e2{}, e{}, icq{};
-  double idet = 0;
+// An allocator that default-initializes what a vector value-initializes: a table of plain records
+// sized once and then filled in full (the face frames, the march's face records) is not zeroed first.
+template <typename T>
+struct FilledLater : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = FilledLater<U>;
+  };
+  FilledLater() = default;
+  template <typename U>
+  FilledLater(const FilledLater<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
 };
-using FaceFrames = std::vector<FaceFrame>;
+
+struct FaceFrame {  // plain: face_frame() sets every member
+  std::array<double, 3> e2, e, icq;
+  double idet;
+};
+using FaceFrames = std::vector<FaceFrame, FilledLater<FaceFrame>>;
 
 FaceFrame face_frame(const Mesh& m, int f) {
-  FaceFrame fr;
+  FaceFrame fr{};
   for (int i = 0; i < 3; ++i) {
     fr.e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
     fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
@@ -726,7 +748,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   WEAVE_ASSERT(nf < (1 << 28), "too many faces for the march's face records");
   // Filled face by face (reading F in order) into each vertex's row, which lists its faces in
   // increasing order as vertex_faces does; the two halves of the vertex range on one core each.
-  std::vector<Ring> ring(vf.items.size());
+  std::vector<Ring, FilledLater<Ring>> ring(vf.items.size());
   std::vector<int> fill(vf.start.begin(), vf.start.end() - 1);
   auto fill_rows = [&](int v0, int v1) {
     for (int f = 0; f < nf; ++f) {

@@ -747,26 +747,39 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   };
   WEAVE_ASSERT(nf < (1 << 28), "too many faces for the march's face records");
   // Filled face by face (reading F in order) into each vertex's row, which lists its faces in
-  // increasing order as vertex_faces does; the two halves of the vertex range on one core each.
+  // increasing order as vertex_faces does; on a large mesh the two halves of the faces on one core
+  // each, the second half's records of a vertex after its faces in the first half (found in its row).
   std::vector<Ring, FilledLater<Ring>> ring(vf.items.size());
-  std::vector<int> fill(vf.start.begin(), vf.start.end() - 1);
-  auto fill_rows = [&](int v0, int v1) {
-    for (int f = 0; f < nf; ++f) {
+  auto fill_rows = [&](int f0, int f1, int* at) {
+    for (int f = f0; f < f1; ++f) {
       const std::array<int, 3> c{tri(f, 0), tri(f, 1), tri(f, 2)};
       const unsigned u = unf[static_cast<std::size_t>(f)];
       for (int j = 0; j < 3; ++j) {
         const int v = c[static_cast<std::size_t>(j)];
-        if (v < v0 || v >= v1) continue;
         const int i1 = (j + 1) % 3, i2 = (j + 2) % 3;
         const unsigned bits = ((u >> i1) & 1u) | (((u >> i2) & 1u) << 1);
-        ring[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = {
+        ring[static_cast<std::size_t>(at[v]++)] = {
             static_cast<int>(static_cast<unsigned>(f) | static_cast<unsigned>(j) << 28 | bits << 30),
             c[static_cast<std::size_t>(i1)], c[static_cast<std::size_t>(i2)]};
       }
     }
   };
-  if (nf >= 20000) tbb::parallel_invoke([&] { fill_rows(0, nv / 2); }, [&] { fill_rows(nv / 2, nv); });
-  else fill_rows(0, nv);
+  std::vector<int, FilledLater<int>> fill(vf.start.begin(), vf.start.end() - 1);
+  if (nf >= 20000) {
+    const int half = nf / 2;
+    std::vector<int, FilledLater<int>> fill2(static_cast<std::size_t>(nv));
+    tbb::parallel_invoke([&] { fill_rows(0, half, fill.data()); },
+                         [&] {
+                           for (int v = 0; v < nv; ++v)
+                             fill2[static_cast<std::size_t>(v)] = static_cast<int>(
+                                 std::lower_bound(vf.items.begin() + vf.start[static_cast<std::size_t>(v)],
+                                                  vf.items.begin() + vf.start[static_cast<std::size_t>(v) + 1], half) -
+                                 vf.items.begin());
+                           fill_rows(half, nf, fill2.data());
+                         });
+  } else {
+    fill_rows(0, nf, fill.data());
+  }
   Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;

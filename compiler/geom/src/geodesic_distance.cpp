@@ -9,6 +9,7 @@
 #include <limits>
 #include <optional>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -68,14 +69,35 @@ struct Corner {
 // no vertex position and takes one square root (the planar front's) and no division per corner;
 // the values differ from geometry recomputed from the rounded midpoint coordinates only in
 // rounding.
-struct FaceFrame {
-  std::array<double, 3> e2{}, e{}, icq{};
-  double idet = 0;
+// An allocator that default-initializes what a vector value-initializes: a table of plain records
+// sized once and then filled in full (the face frames, the march's face records) is not zeroed first.
+template <typename T>
+struct FilledLater : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = FilledLater<U>;
+  };
+  FilledLater() = default;
+  template <typename U>
+  FilledLater(const FilledLater<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
 };
-using FaceFrames = std::vector<FaceFrame>;
+
+struct FaceFrame {  // plain: face_frame() sets every member
+  std::array<double, 3> e2, e, icq;
+  double idet;
+};
+using FaceFrames = std::vector<FaceFrame, FilledLater<FaceFrame>>;
 
 FaceFrame face_frame(const Mesh& m, int f) {
-  FaceFrame fr;
+  FaceFrame fr{};
   for (int i = 0; i < 3; ++i) {
     fr.e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
     fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
@@ -100,8 +122,9 @@ FaceFrames face_frames(const Mesh& m) {
   return out;
 }
 
-// The planar front of planar_update at corner i of a base face, from its frame.
-double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
+// The planar front of planar_update at corner i of a base face, from its frame. Inlined into the
+// march's corner update (its one caller in the inner loop).
+[[gnu::always_inline]] inline double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
   const double icq = fr.icq[static_cast<std::size_t>(i)];
   if (icq == 0) return inf;
   const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
@@ -268,65 +291,69 @@ struct Prior {
 };
 
 // Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once (no
-// stale entries), and the settle order is the same as a heap of (distance, vertex) pairs. `pos`
-// (#V, -1 outside the heap) is shared by the heaps of the two sides (disjoint vertex sets). Inlined
-// into the march, as are its corner updates (forced: otherwise GCC outlines them, measured 1-5 % more
-// instructions for a whole hemisphere x2 compile).
+// stale entries), and the settle order is the same as a heap of (distance, vertex) pairs (the keys
+// are distinct, so every exact priority queue pops them in one order). Each entry holds its key, so
+// the sifts compare without reading D at scattered vertices; push_or_decrease(v) takes D[v] as it
+// is then (the caller writes D[v] first). `pos` (#V, -1 outside the heap) is shared by the heaps of
+// the two sides (disjoint vertex sets). Inlined into the march, as are its corner updates (forced:
+// otherwise GCC outlines them, measured 1-5 % more instructions for a whole hemisphere x2 compile).
 class FrontHeap {
  public:
   FrontHeap(const Eigen::VectorXd& D, std::vector<int>& pos) : D_(D), pos_(pos) { heap_.reserve(1024); }
   bool empty() const { return heap_.empty(); }
-  int top() const { return heap_.front(); }
+  int top() const { return heap_.front().v; }
   bool contains(int v) const { return pos_[static_cast<std::size_t>(v)] >= 0; }
   [[gnu::always_inline]] void push_or_decrease(int v) {
+    const Entry e{D_[v], v};
     if (pos_[static_cast<std::size_t>(v)] < 0) {
-      heap_.push_back(v);
-      sift_up(heap_.size() - 1);
+      heap_.push_back(e);
+      sift_up(heap_.size() - 1, e);
     } else {
-      sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]));
+      sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]), e);
     }
   }
   [[gnu::always_inline]] int pop() {
-    const int v = heap_.front();
+    const int v = heap_.front().v;
     pos_[static_cast<std::size_t>(v)] = -1;
-    const int last = heap_.back();
+    const Entry last = heap_.back();
     heap_.pop_back();
-    if (!heap_.empty()) {
-      heap_.front() = last;
-      sift_down(0);
-    }
+    if (!heap_.empty()) sift_down(0, last);
     return v;
   }
 
  private:
-  [[gnu::always_inline]] bool less(int a, int b) const { return D_[a] < D_[b] || (D_[a] == D_[b] && a < b); }
-  [[gnu::always_inline]] void place(std::size_t i, int v) { heap_[i] = v, pos_[static_cast<std::size_t>(v)] = static_cast<int>(i); }
-  [[gnu::always_inline]] void sift_up(std::size_t i) {
-    const int v = heap_[i];
+  struct Entry {
+    double d;
+    int v;
+  };
+  [[gnu::always_inline]] static bool less(const Entry& a, const Entry& b) { return a.d < b.d || (a.d == b.d && a.v < b.v); }
+  [[gnu::always_inline]] void place(std::size_t i, const Entry& e) { heap_[i] = e, pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i); }
+  // e into slot i or above (its key is at most the one slot i held).
+  [[gnu::always_inline]] void sift_up(std::size_t i, const Entry& e) {
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
-      if (!less(v, heap_[p])) break;
+      if (!less(e, heap_[p])) break;
       place(i, heap_[p]);
       i = p;
     }
-    place(i, v);
+    place(i, e);
   }
-  [[gnu::always_inline]] void sift_down(std::size_t i) {
-    const int v = heap_[i];
+  // e into slot i or below.
+  [[gnu::always_inline]] void sift_down(std::size_t i, const Entry& e) {
     const std::size_t n = heap_.size();
     for (;;) {
       std::size_t c = 2 * i + 1;
       if (c >= n) break;
       if (c + 1 < n && less(heap_[c + 1], heap_[c])) ++c;
-      if (!less(heap_[c], v)) break;
+      if (!less(heap_[c], e)) break;
       place(i, heap_[c]);
       i = c;
     }
-    place(i, v);
+    place(i, e);
   }
   const Eigen::VectorXd& D_;
   std::vector<int>& pos_;
-  std::vector<int> heap_;
+  std::vector<Entry> heap_;
 };
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
@@ -654,14 +681,35 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   // changed vertices (the cut's lips) unfolded across the cut before: its vertex changed too.
   std::vector<std::vector<int>> stopped(static_cast<std::size_t>(prior ? chunks : 0));
   std::vector<unsigned char> unf(static_cast<std::size_t>(nf), 0);
+  // Obtuse at C: CA . CB = (|CA|^2 + |CB|^2 - |AB|^2) / 2 < 0, a test on the frame alone. With a
+  // table, face f's frame is its base face's (f >> 2 shift), so the test is made once per base face
+  // (bit i: corner i) and the faces of a base face without an obtuse corner are skipped.
+  std::vector<unsigned char> obtuse(kTable ? frames->size() : 0);
+  auto obtuse_corners = [](const FaceFrame& fr) {
+    unsigned bits = 0;
+    for (int i = 0; i < 3; ++i)
+      if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] < 0)
+        bits |= 1u << i;
+    return static_cast<unsigned char>(bits);
+  };
+  if constexpr (kTable)
+    for (std::size_t b = 0; b < obtuse.size(); ++b) obtuse[b] = obtuse_corners((*frames)[b]);
   tbb::parallel_for(0, chunks, [&](int ch) {
     const int f0 = static_cast<int>(static_cast<long>(nf) * ch / chunks), f1 = static_cast<int>(static_cast<long>(nf) * (ch + 1) / chunks);
     for (int f = f0; f < f1; ++f) {
-      decltype(auto) fr = frame(f);
+      unsigned bits;
+      if constexpr (kTable) {
+        bits = obtuse[static_cast<std::size_t>(f >> (2 * shift))];
+        if (bits == 0) {  // the rest of this base face's children too
+          f = std::min(f1, ((f >> (2 * shift)) + 1) << (2 * shift)) - 1;
+          continue;
+        }
+      } else {
+        bits = obtuse_corners(frame(f));
+        if (bits == 0) continue;
+      }
       for (int i = 0; i < 3; ++i) {
-        // Obtuse at C: CA . CB = (|CA|^2 + |CB|^2 - |AB|^2) / 2 < 0 (tested first: it reads only
-        // the frames, in order).
-        if (fr.e2[static_cast<std::size_t>((i + 2) % 3)] + fr.e2[static_cast<std::size_t>((i + 1) % 3)] - fr.e2[static_cast<std::size_t>(i)] >= 0) continue;
+        if (!((bits >> i) & 1u)) continue;
         const int vc = tri(f, i);
         if (zero_seed[static_cast<std::size_t>(vc)]) continue;
         std::array<int, 2> stop{-1, -1};
@@ -699,26 +747,39 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   };
   WEAVE_ASSERT(nf < (1 << 28), "too many faces for the march's face records");
   // Filled face by face (reading F in order) into each vertex's row, which lists its faces in
-  // increasing order as vertex_faces does; the two halves of the vertex range on one core each.
-  std::vector<Ring> ring(vf.items.size());
-  std::vector<int> fill(vf.start.begin(), vf.start.end() - 1);
-  auto fill_rows = [&](int v0, int v1) {
-    for (int f = 0; f < nf; ++f) {
+  // increasing order as vertex_faces does; on a large mesh the two halves of the faces on one core
+  // each, the second half's records of a vertex after its faces in the first half (found in its row).
+  std::vector<Ring, FilledLater<Ring>> ring(vf.items.size());
+  auto fill_rows = [&](int f0, int f1, int* at) {
+    for (int f = f0; f < f1; ++f) {
       const std::array<int, 3> c{tri(f, 0), tri(f, 1), tri(f, 2)};
       const unsigned u = unf[static_cast<std::size_t>(f)];
       for (int j = 0; j < 3; ++j) {
         const int v = c[static_cast<std::size_t>(j)];
-        if (v < v0 || v >= v1) continue;
         const int i1 = (j + 1) % 3, i2 = (j + 2) % 3;
         const unsigned bits = ((u >> i1) & 1u) | (((u >> i2) & 1u) << 1);
-        ring[static_cast<std::size_t>(fill[static_cast<std::size_t>(v)]++)] = {
+        ring[static_cast<std::size_t>(at[v]++)] = {
             static_cast<int>(static_cast<unsigned>(f) | static_cast<unsigned>(j) << 28 | bits << 30),
             c[static_cast<std::size_t>(i1)], c[static_cast<std::size_t>(i2)]};
       }
     }
   };
-  if (nf >= 20000) tbb::parallel_invoke([&] { fill_rows(0, nv / 2); }, [&] { fill_rows(nv / 2, nv); });
-  else fill_rows(0, nv);
+  std::vector<int, FilledLater<int>> fill(vf.start.begin(), vf.start.end() - 1);
+  if (nf >= 20000) {
+    const int half = nf / 2;
+    std::vector<int, FilledLater<int>> fill2(static_cast<std::size_t>(nv));
+    tbb::parallel_invoke([&] { fill_rows(0, half, fill.data()); },
+                         [&] {
+                           for (int v = 0; v < nv; ++v)
+                             fill2[static_cast<std::size_t>(v)] = static_cast<int>(
+                                 std::lower_bound(vf.items.begin() + vf.start[static_cast<std::size_t>(v)],
+                                                  vf.items.begin() + vf.start[static_cast<std::size_t>(v) + 1], half) -
+                                 vf.items.begin());
+                           fill_rows(half, nf, fill2.data());
+                         });
+  } else {
+    fill_rows(0, nf, fill.data());
+  }
   Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;
@@ -778,7 +839,6 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
         heap.push_or_decrease(vc);
       }
     };
-    auto relax_around = [&](int v) { around(v, part, relax); };
     if (part == 0) {
       for (auto [s, d0] : seeds)
         if (d0 < D[s]) {
@@ -788,8 +848,12 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
     } else {
       // The seeds, all at distance 0, settle before any other vertex; settling them all at once
       // gives the same values as one by one (every later corner update sees all of them).
-      for (auto [s, d0] : seeds) relax_around(s);
+      for (auto [s, d0] : seeds) around(s, part, relax);
     }
+    // Only a seed has faces on both sides: every vertex the heap settles has its faces, and the
+    // corners unfolded to it, on its own side and the seeds' (settled), so its corners are relaxed
+    // without asking each one's side.
+    auto relax_around = [&](int v) { around(v, 0, relax); };
     while (!heap.empty()) {
       const int v = heap.pop();
       alive[static_cast<std::size_t>(v)] = 1;

@@ -2,12 +2,10 @@
 #include "weave/geom/check_surface.hpp"
 
 #include <algorithm>
-#include <map>
 #include <numeric>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
-#include <tbb/parallel_sort.h>
 
 #include "topology.hpp"
 
@@ -52,32 +50,33 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
     pr.raise_if_any();
   }
 
-  // Degenerate and duplicate faces.
+  // Degenerate and duplicate faces. A duplicate (the same three vertices as an earlier face that
+  // has area) shares the edge opposite its first corner with that face: the topology's faces on
+  // that edge find it, without sorting the faces.
   int degenerate = 0, first_deg = -1, duplicate = 0, first_dup = -1;
-  std::vector<std::pair<std::array<int, 3>, int>> keys;
-  keys.reserve(static_cast<std::size_t>(nf));
+  std::vector<char> deg(static_cast<std::size_t>(nf), 0);
   for (int f = 0; f < nf; ++f) {
     int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    bool deg = a == b || b == c || a == c;
-    if (!deg) {
+    bool flat = a == b || b == c || a == c;
+    if (!flat) {
       Eigen::Vector3d pa = m.vertex(a), pb = m.vertex(b), pc = m.vertex(c);
       double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
-      deg = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
+      flat = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
     }
-    if (deg) {
-      if (!degenerate++) first_deg = f;
-      continue;
-    }
-    std::array<int, 3> key{a, b, c};
-    std::sort(key.begin(), key.end());
-    keys.emplace_back(key, f);
+    if (flat && !degenerate++) first_deg = f;
+    deg[static_cast<std::size_t>(f)] = flat;
   }
-  tbb::parallel_sort(keys.begin(), keys.end());  // the (key, face) pairs are unique: the same order as std::sort
-  for (std::size_t i = 1; i < keys.size(); ++i)
-    if (keys[i].first == keys[i - 1].first) {
-      int f = std::max(keys[i].second, keys[i - 1].second);
-      if (!duplicate++ || f < first_dup) first_dup = f;
-    }
+  const auto shared = detail::shared_topology(m);
+  const detail::Topology& topo = *shared;
+  for (int f = 0; f < nf; ++f) {
+    if (deg[static_cast<std::size_t>(f)]) continue;
+    const int a = m.F(f, 0);
+    for (int g : topo.edge_faces[static_cast<std::size_t>(topo.face_edges(f, 0))])
+      if (g < f && !deg[static_cast<std::size_t>(g)] && (m.F(g, 0) == a || m.F(g, 1) == a || m.F(g, 2) == a)) {
+        if (!duplicate++) first_dup = f;  // faces in increasing order: the first is the least
+        break;
+      }
+  }
   if (degenerate)
     pr.add(fmt::format("{} has {} degenerate face{} (repeated vertex or zero area) among {} faces; "
                        "remove them or collapse their short edges before weaving", name, degenerate,
@@ -87,8 +86,6 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
                        name, duplicate, duplicate == 1 ? "" : "s"), first_dup, "duplicate face");
   pr.raise_if_any();
 
-  const auto shared = detail::shared_topology(m);
-  const detail::Topology& topo = *shared;
   SurfaceStats st;
   st.faces = nf;
   st.edges = static_cast<int>(topo.edges.size());
@@ -179,12 +176,12 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   std::iota(parent.begin(), parent.end(), 0);
   for (const auto& ef : topo.edge_faces)
     if (ef.size() == 2) parent[static_cast<std::size_t>(find_root(parent, ef[0]))] = find_root(parent, ef[1]);
-  std::map<int, int> comp_size;
-  for (int f = 0; f < nf; ++f) ++comp_size[find_root(parent, f)];
-  st.components = static_cast<int>(comp_size.size());
+  std::vector<int> comp_size(static_cast<std::size_t>(nf), 0);  // per root
+  for (int f = 0; f < nf; ++f) st.components += !comp_size[static_cast<std::size_t>(find_root(parent, f))]++;
   if (st.components > 1) {
     std::vector<int> sizes;
-    for (auto [r, s] : comp_size) sizes.push_back(s);
+    for (int s : comp_size)
+      if (s) sizes.push_back(s);
     std::sort(sizes.rbegin(), sizes.rend());
     std::string list;
     for (std::size_t i = 0; i < std::min<std::size_t>(sizes.size(), 5); ++i) list += (i ? ", " : "") + std::to_string(sizes[i]);

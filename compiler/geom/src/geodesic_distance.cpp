@@ -74,12 +74,20 @@ struct FaceFrame {
 };
 using FaceFrames = std::vector<FaceFrame>;
 
-FaceFrame face_frame(const Mesh& m, int f) {
+// The squared lengths of the edges opposite the corners of face f.
+using EdgeSquares = std::array<double, 3>;
+EdgeSquares edge_squares(const Mesh& m, int f) {
+  EdgeSquares e2;
+  for (int i = 0; i < 3; ++i)
+    e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
+  return e2;
+}
+
+// The frame of a face from its squared edge lengths (all it depends on).
+FaceFrame frame_of(const EdgeSquares& e2) {
   FaceFrame fr;
-  for (int i = 0; i < 3; ++i) {
-    fr.e2[static_cast<std::size_t>(i)] = (m.vertex(m.F(f, (i + 1) % 3)) - m.vertex(m.F(f, (i + 2) % 3))).squaredNorm();
-    fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
-  }
+  fr.e2 = e2;
+  for (int i = 0; i < 3; ++i) fr.e[static_cast<std::size_t>(i)] = std::sqrt(fr.e2[static_cast<std::size_t>(i)]);
   for (int i = 0; i < 3; ++i) {
     const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
                  cc = fr.e2[static_cast<std::size_t>(i)];
@@ -90,6 +98,18 @@ FaceFrame face_frame(const Mesh& m, int f) {
     }
   }
   return fr;
+}
+
+FaceFrame face_frame(const Mesh& m, int f) { return frame_of(edge_squares(m, f)); }
+
+// Every face's squared edge lengths (a third of a frame's memory, 23 MB at 957k faces), on both
+// cores: the one level of a mesh too large to subdivide reads them instead of its vertices.
+std::vector<EdgeSquares> all_edge_squares(const Mesh& m) {
+  std::vector<EdgeSquares> out(static_cast<std::size_t>(m.faces()));
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.faces(), 4096), [&](const tbb::blocked_range<int>& r) {
+    for (int f = r.begin(); f < r.end(); ++f) out[static_cast<std::size_t>(f)] = edge_squares(m, f);
+  });
+  return out;
 }
 
 FaceFrames face_frames(const Mesh& m) {
@@ -330,14 +350,15 @@ class FrontHeap {
 };
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior = nullptr);
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior = nullptr,
+                      const std::vector<EdgeSquares>* squares = nullptr);
 
 Eigen::VectorXd solve(const Level& level, const detail::Csr& vertex_faces, bool point, int rings, const FaceFrames* frames,
-                      int shift, const Prior* prior = nullptr) {
+                      int shift, const Prior* prior = nullptr, const std::vector<EdgeSquares>* squares = nullptr) {
   std::vector<std::pair<int, double>> seeds;
   if (point) seeds = point_seeds(*level.mesh, vertex_faces, level.sources[0], rings);
   else for (int v : level.sources) seeds.emplace_back(v, 0.0);
-  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, prior);
+  return march(*level.mesh, vertex_faces, seeds, level.label.empty() ? nullptr : &level.label, frames, shift, prior, squares);
 }
 
 }  // namespace
@@ -386,6 +407,7 @@ struct GeodesicField::State {
   const Mesh* base = nullptr;                  // the coarse mesh (the caller's) and its adjacency,
   std::shared_ptr<const detail::Topology> tb;  // for deriving tf
   FaceFrames frames;  // of the coarse mesh, for every level
+  std::vector<EdgeSquares> squares;  // of the one level of a mesh too large to subdivide (no frames)
   std::array<int, 3> resolved{-1, -1, -1};
 
   // The field from unsigned level solves: 0 on the sources, >= 0, negated on side < 0.
@@ -401,6 +423,7 @@ struct GeodesicField::State {
     complete = true;
     fine = {};
     frames = {};
+    squares = {};
     if (keep) return;
     tf.reset();
     tb.reset();
@@ -426,14 +449,16 @@ struct GeodesicField::State {
   // to those before the cut), else the level is solved in full.
   Eigen::VectorXd level_after_cut(int k, const Level& level, const detail::Csr& rows, int rings, const Eigen::VectorXd& old,
                                   const std::vector<int>& orig, int nv_old) {
-    // A mesh too large to subdivide has no face frames: its one level computes each face's.
+    // Without face frames (a mesh too large to subdivide) the march computes each face's as it
+    // reads it, from the squared edge lengths when they were kept.
     const FaceFrames* fr = frames.empty() ? nullptr : &frames;
-    if (orig.empty() || old.size() != nv_old) return solve(level, rows, point, rings, fr, k);
+    const std::vector<EdgeSquares>* sq = squares.empty() ? nullptr : &squares;
+    if (orig.empty() || old.size() != nv_old) return solve(level, rows, point, rings, fr, k, nullptr, sq);
     Eigen::VectorXd before(static_cast<Eigen::Index>(orig.size()));
     for (std::size_t v = 0; v < orig.size(); ++v) before[static_cast<Eigen::Index>(v)] = old[orig[v]];
     const std::vector<char> changed = cut_neighbourhood(*level.mesh, rows, orig, nv_old);
     const Prior prior{before, changed, &resolved[static_cast<std::size_t>(k)]};
-    return solve(level, rows, point, rings, fr, k, &prior);
+    return solve(level, rows, point, rings, fr, k, &prior, sq);
   }
 };
 
@@ -469,6 +494,10 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   const std::vector<int> none;
   const std::vector<int>& orig0 = old ? original : none;
   if (4L * m.faces() > richardson_face_limit) {
+    // One level: its faces' squared edge lengths (what the march's per-update frames are made
+    // from, once a face, on both cores; full frames would take 77 MB at 957k faces) unless it
+    // re-solves only near a cut, which reads few faces.
+    if (!old) st.squares = all_edge_squares(m);
     st.coarse = st.level_after_cut(0, base, tm.vertex_faces, 2, old ? old->coarse : Eigen::VectorXd(), orig0, old ? old->nv : 0);
     st.set_values(st.coarse);
     st.done();
@@ -608,7 +637,8 @@ namespace {
 
 template <bool kTable>
 Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vector<std::pair<int, double>>& seeds,
-                           const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior) {
+                           const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior,
+                           const std::vector<EdgeSquares>* squares) {
   WEAVE_ASSERT(!seeds.empty(), "the field needs a source");
   const int nv = m.vertices(), nf = m.faces();
   WEAVE_ASSERT(shift >= 0 && shift <= 8 && (kTable ? (static_cast<long>(frames->size()) << (2 * shift)) == nf : shift == 0),
@@ -617,7 +647,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   const double sc = std::ldexp(1.0, -shift), is = 1 / sc;  // powers of two: exact
   auto frame = [&](int f) -> std::conditional_t<kTable, const FaceFrame&, FaceFrame> {
     if constexpr (kTable) return (*frames)[static_cast<std::size_t>(f >> (2 * shift))];
-    else return face_frame(m, f);
+    else return squares ? frame_of((*squares)[static_cast<std::size_t>(f)]) : face_frame(m, f);
   };
 
   // Only the obtuse corners' unfolded vertices are stored, with the reverse links that make an
@@ -936,9 +966,10 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
 }
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,
-                      const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior) {
-  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift, prior)
-                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift, prior);
+                      const std::vector<signed char>* label, const FaceFrames* frames, int shift, const Prior* prior,
+                      const std::vector<EdgeSquares>* squares) {
+  return frames ? march_impl<true>(m, vertex_faces, seeds, label, frames, shift, prior, nullptr)
+                : march_impl<false>(m, vertex_faces, seeds, label, frames, shift, prior, squares);
 }
 
 }  // namespace

@@ -43,6 +43,17 @@ bool to_double(std::string_view t, double& v) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
+// std::from_chars for a face's vertex number: up to nine plain digits read inline (a third of the
+// instructions of the library's general parse over a million faces), else the library's.
+std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
+  long x = 0;
+  const char* r = q;
+  while (r < e && r - q < 9 && static_cast<unsigned>(*r - '0') < 10u) x = 10 * x + (*r++ - '0');
+  if (r == q || (r < e && static_cast<unsigned>(*r - '0') < 10u)) return std::from_chars(q, e, v);
+  v = x;
+  return {r, std::errc()};
+}
+
 bool to_int(std::string_view t, long& v) {
   auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   return ec == std::errc() && p == t.data() + t.size();
@@ -136,7 +147,7 @@ Soup scan_obj(const std::string& path, const std::string& text) {
           while (q < e && space(*q)) ++q;
           if (q == e) break;
           long idx;
-          auto [r, ec] = std::from_chars(q, e, idx);
+          auto [r, ec] = index_from_chars(q, e, idx);
           if (ec != std::errc() || (r < e && !space(*r) && *r != '/') || idx == 0) obj_line_error(path, l, nv);
           const long abs = idx < 0 ? nv + idx + 1 : idx;
           if (abs < 1 || abs > nv) obj_line_error(path, l, nv);

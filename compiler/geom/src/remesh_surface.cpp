@@ -19,14 +19,16 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 }  // namespace
 
 bool needs_remesh(const Mesh& m, double stitch_width_mm) {
-  std::vector<double> len;
-  len.reserve(static_cast<std::size_t>(m.faces()) * 3);
+  // The 95th percentile (element k of the sorted corner edge lengths) is above the limit exactly when
+  // at most k lengths are at or below it: a count, without storing or selecting the lengths.
+  const std::size_t n = static_cast<std::size_t>(m.faces()) * 3;
+  if (n == 0) return false;
+  const std::size_t k = n * 95 / 100;
+  const double limit = 2.0 * stitch_width_mm;
+  std::size_t at_most = 0;
   for (int f = 0; f < m.faces(); ++f)
-    for (int i = 0; i < 3; ++i) len.push_back((m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm());
-  if (len.empty()) return false;
-  auto k = len.begin() + static_cast<std::ptrdiff_t>(len.size() * 95 / 100);
-  std::nth_element(len.begin(), k, len.end());
-  return *k > 2.0 * stitch_width_mm;
+    for (int i = 0; i < 3; ++i) at_most += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm() <= limit;
+  return at_most <= k;
 }
 
 Mesh remesh_surface(const Mesh& m, double target_edge_mm, int iterations) {

@@ -44,12 +44,14 @@ std::shared_ptr<const Topology> shared_topology(const Mesh& m) {
       return entries.front().topology;
     }
   }
-  entries.insert(entries.begin(), Entry{m.F, m.vertices(), std::make_shared<const Topology>(m)});
-  Eigen::Index faces = 0;
+  // The entries that stay beside the new one go before it is built, not after: on a large mesh
+  // the old topology and the new were both held while the new was built (the 957k-face row's peak).
+  Eigen::Index faces = m.F.rows();
   std::size_t keep = 0;
-  while (keep < entries.size() && keep < kept && (keep == 0 || faces + entries[keep].F.rows() <= kept_faces))
+  while (keep < entries.size() && keep + 1 < kept && faces + entries[keep].F.rows() <= kept_faces)
     faces += entries[keep++].F.rows();
   entries.resize(keep);
+  entries.insert(entries.begin(), Entry{m.F, m.vertices(), std::make_shared<const Topology>(m)});
   return entries.front().topology;
 }
 

@@ -75,6 +75,7 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
   const auto& where = job.surface.where;
 
   std::optional<MeshFile> file;
+  std::optional<bool> remesh;  // needs_remesh of the mesh read, when the surface pass asked it (the remesh pass's question)
   Mesh m = timer.run("surface", [&] {
     if (job.surface.kind == SurfaceKind::mesh_file) {
       RepairedMesh read = repair_mesh(read_mesh_file(job.surface.path, job.surface.mm_per_unit, where));
@@ -83,7 +84,8 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
             fmt::format("mesh `{}` repaired as it was read: {}", job.surface.path, read.repairs.describe())));
       file = std::move(read.file);
       if (job.before_geometry && file->mesh.faces() > 0) {
-        const double field_edge = needs_remesh(file->mesh, job.stitch_width_mm) ? std::max(edge, job.stitch_width_mm / 2) : 0;
+        remesh = needs_remesh(file->mesh, job.stitch_width_mm);
+        const double field_edge = *remesh ? std::max(edge, job.stitch_width_mm / 2) : 0;
         job.before_geometry(measure(file->mesh, field_edge, true), out.warnings);
       }
       return file->mesh;
@@ -97,7 +99,7 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
   timer.run("check", [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty()); });
 
   timer.run("remesh", [&] {
-    if (!needs_remesh(m, job.stitch_width_mm)) return 0;
+    if (!(remesh ? *remesh : needs_remesh(m, job.stitch_width_mm))) return 0;
     const int before = m.faces();
     const double target = std::max(edge, job.stitch_width_mm / 2);
     m = remesh_surface(m, target);
@@ -132,11 +134,11 @@ WarpCurves warp_curves(const SurfaceJob& job, const PreparedSurface& prepared) {
   check_dump_request(job);
   PassRunner timer(job, out.timings);
   const auto& where = job.surface.where;
-  Mesh m = prepared.mesh;
   bool darted = !job.darts.empty();
 
-  SourceCut src = timer.run("source", [&] { return cut_source(m, job.source); });
-  m = std::move(src.mesh);
+  // Cut from the prepared mesh itself (a copy of it was held, and kept by the move, to the end).
+  SourceCut src = timer.run("source", [&] { return cut_source(prepared.mesh, job.source); });
+  Mesh m = std::move(src.mesh);
   dump(timer, "source", m, nullptr, nullptr);
 
   // With darts = auto, a field that asks for h/4 first finds its extrema on the h/2 estimate: the

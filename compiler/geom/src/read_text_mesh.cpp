@@ -5,6 +5,7 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <memory>
@@ -51,6 +52,47 @@ std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
   while (r < e && r - q < 9 && static_cast<unsigned>(*r - '0') < 10u) x = 10 * x + (*r++ - '0');
   if (r == q || (r < e && static_cast<unsigned>(*r - '0') < 10u)) return std::from_chars(q, e, v);
   v = x;
+  return {r, std::errc()};
+}
+
+// std::from_chars for a coordinate: a plain decimal ([-]digits[.digits][e[+-]digits]) of at most 15
+// significant digits and a power of ten within 1e+-22 is the quotient or product of two doubles that
+// hold them exactly, so one rounded operation gives the correctly rounded value from_chars gives
+// (Clinger's fast path); anything else goes to the library.
+std::from_chars_result coordinate_from_chars(const char* q, const char* e, double& v) {
+  static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                    1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  auto digit = [&](const char* r) { return r < e && static_cast<unsigned>(*r - '0') < 10u; };
+  const char* r = q;
+  const bool minus = r < e && *r == '-';
+  if (minus) ++r;
+  if (!digit(r)) return std::from_chars(q, e, v);
+  std::uint64_t m = 0;
+  int digits = 0, exp10 = 0;
+  while (r < e && *r == '0') ++r;  // leading zeros are not significant
+  for (; digit(r); ++r, ++digits) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+  if (r < e && *r == '.') {
+    ++r;
+    if (!digit(r)) return std::from_chars(q, e, v);
+    if (digits == 0)
+      for (; r < e && *r == '0'; ++r) --exp10;
+    for (; digit(r); ++r, ++digits, --exp10) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+  }
+  if (r < e && (*r == 'e' || *r == 'E')) {
+    const char* x = r + 1;
+    const bool neg = x < e && *x == '-';
+    if (x < e && (*x == '-' || *x == '+')) ++x;
+    if (!digit(x)) return std::from_chars(q, e, v);
+    int n = 0;
+    for (; digit(x) && n < 1000; ++x) n = 10 * n + (*x - '0');
+    if (digit(x)) return std::from_chars(q, e, v);
+    exp10 += neg ? -n : n;
+    r = x;
+  }
+  if (digits > 15 || exp10 < -22 || exp10 > 22) return std::from_chars(q, e, v);
+  const double x = static_cast<double>(m);  // exact: m < 10^15 < 2^53
+  const double y = exp10 < 0 ? x / kTen[-exp10] : x * kTen[exp10];
+  v = minus ? -y : y;
   return {r, std::errc()};
 }
 
@@ -135,7 +177,7 @@ Soup scan_obj(const std::string& path, const std::string& text) {
         for (int k = 0; k < 3; ++k) {
           while (q < e && space(*q)) ++q;
           double x;
-          auto [r, ec] = std::from_chars(q, e, x);
+          auto [r, ec] = coordinate_from_chars(q, e, x);
           if (ec != std::errc() || (r < e && !space(*r)) || !std::isfinite(x)) obj_line_error(path, l, nv);
           s.xyz.push_back(x);
           q = r;

@@ -70,7 +70,13 @@ std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& use
   std::vector<int> into(static_cast<std::size_t>(n));
   CellTable grid(static_cast<std::size_t>(n));
   const double tol2 = tol * tol, cell = 8 * tol, reach = 1.01 * tol;
-  auto index = [&](double x, int c) { return static_cast<std::int64_t>(std::floor((x - lo[c]) / cell)); };
+  // std::floor's value, inline (the library call was most of the weld's instructions): the
+  // quotients are small (at most the box's diagonal over 8 tol, 1.25e5 cells, plus one).
+  auto index = [&](double x, int c) {
+    const double q = (x - lo[c]) / cell;
+    const auto i = static_cast<std::int64_t>(q);
+    return static_cast<double>(i) > q ? i - 1 : i;
+  };
   for (int v = 0; v < n; ++v) {
     into[static_cast<std::size_t>(v)] = v;
     if (!used[static_cast<std::size_t>(v)]) continue;

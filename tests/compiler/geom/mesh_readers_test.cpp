@@ -2,11 +2,14 @@
 #include <catch2/catch.hpp>
 
 #include <bit>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 #include <unistd.h>
 #include <vector>
@@ -197,4 +200,42 @@ TEST_CASE("mesh readers: folders, devices, empty files and missing or unknown ex
   const std::string err = user_error([&] { read_mesh_file(bad, 1, recipe); });
   CHECK_THAT(err, Catch::Contains(bad + ":2:1: error: vertex needs three numbers") &&
                       Catch::Contains("piece.weave:4:11: note: while reading the mesh `" + bad + "` named here"));
+}
+
+TEST_CASE("read_mesh_file: OBJ coordinates and vertex numbers are what std::from_chars reads, in every spelling", "[geom][input]") {
+  // Random doubles printed in the ways exporters print them (%.7g as the benchmark's refined mesh,
+  // %.17g, fixed, exponents, leading zeros, signs), and spellings at the edges of the reader's
+  // inline path (16+ significant digits, powers of ten beyond 1e22, -0, 1e+5): each read bit for
+  // bit as std::from_chars reads the same token.
+  std::vector<std::string> tokens = {"0",      "-0",     "0.0",        "00012.5000", "1e+5",   "1E-3",       "-1.5e0",
+                                     "123456789012345", "1234567890123456", "0.000000000000000000000001", "1e22", "1e23",
+                                     "9007199254740993", "4.9406564584124654e-324", "1.7976931348623157e308", "0.1", "-.5e1x"};
+  tokens.pop_back();  // a spelling std::from_chars stops inside is an error either way (tested elsewhere)
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> mag(-12, 12);
+  for (int k = 0; k < 3000; ++k) {
+    const double x = (rng() % 2 ? -1 : 1) * std::pow(10.0, mag(rng)) * std::uniform_real_distribution<double>(1, 10)(rng);
+    const char* formats[] = {"%.7g", "%.17g", "%.3f", "%.6e", "%.15g", "%.10f"};
+    char buf[64];
+    std::snprintf(buf, sizeof buf, formats[k % 6], x);
+    tokens.emplace_back(buf);
+  }
+  while (tokens.size() % 3) tokens.emplace_back("1");
+  std::string obj;
+  for (std::size_t i = 0; i < tokens.size(); i += 3) obj += "v " + tokens[i] + " " + tokens[i + 1] + "\t" + tokens[i + 2] + "\n";
+  obj += "f 1 2 3\nf 0000000001 3 0000000000004\n";  // vertex numbers past nine digits go to the library
+  Scratch s;
+  const MeshFile f = read_mesh_file(s.write("spellings.obj", obj), 1.0, recipe);
+  REQUIRE(f.mesh.vertices() == static_cast<int>(tokens.size() / 3));
+  for (std::size_t i = 0; i < tokens.size(); ++i) {
+    double want = 0;
+    const auto [p, ec] = std::from_chars(tokens[i].data(), tokens[i].data() + tokens[i].size(), want);
+    REQUIRE(ec == std::errc());
+    const double got = f.mesh.V(static_cast<Eigen::Index>(i / 3), static_cast<Eigen::Index>(i % 3));
+    INFO(tokens[i]);
+    CHECK(std::bit_cast<std::uint64_t>(got) == std::bit_cast<std::uint64_t>(want));
+  }
+  REQUIRE(f.mesh.faces() == 2);
+  CHECK(f.mesh.F(1, 0) == 0);
+  CHECK(f.mesh.F(1, 2) == 3);
 }

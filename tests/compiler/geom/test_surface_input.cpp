@@ -1,6 +1,13 @@
 // Tests of mesh input (CGAL plain readers, located parse errors) and the surface checks, one bad-mesh class each.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <array>
+#include <random>
+#include <vector>
+
+#include <fmt/core.h>
+
 #include "data_path.hpp"
 #include "user_error.hpp"
 #include "weave/geom/check_surface.hpp"
@@ -258,4 +265,58 @@ TEST_CASE("repair_mesh: far-away and huge coordinates do not overflow the weld g
   CHECK(r.repairs.unused_vertices == 1);
   CHECK(r.repairs.welded_vertices == 0);
   CHECK(r.file.mesh.vertices() == 9);
+}
+
+TEST_CASE("check_surface: duplicate faces are counted and the first pointed at as a sort of the faces finds them", "[geom][checks]") {
+  // A 6 x 6 grid (72 faces), then copies of random faces (any rotation or orientation, some several
+  // times) and zero-area faces on the same vertices, the whole shuffled: the count and the first
+  // duplicate (the least face with an earlier copy that has area) against sorting every face's vertices.
+  std::mt19937 rng(23);
+  for (int round = 0; round < 20; ++round) {
+    INFO("round " << round);
+    const int n = 6;
+    std::vector<std::array<int, 3>> F;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const int a = i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
+        F.push_back({a, b, d});
+        F.push_back({a, d, c});
+      }
+    const auto base = F.size();
+    const int copies = 1 + static_cast<int>(rng() % 6);
+    for (int k = 0; k < copies; ++k) {
+      std::array<int, 3> f = F[rng() % base];
+      std::rotate(f.begin(), f.begin() + rng() % 3, f.end());
+      if (rng() % 2) std::swap(f[1], f[2]);
+      F.push_back(f);
+    }
+    F.push_back({F[0][0], F[0][0], F[0][1]});  // a repeated vertex: degenerate, not a duplicate
+    std::shuffle(F.begin(), F.end(), rng);
+    Mesh m;
+    m.V.resize((n + 1) * (n + 1), 3);
+    for (int v = 0; v < m.V.rows(); ++v) m.V.row(v) << v % (n + 1), v / (n + 1), 0;
+    m.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+    for (std::size_t f = 0; f < F.size(); ++f) m.F.row(static_cast<Eigen::Index>(f)) << F[f][0], F[f][1], F[f][2];
+    MeshFile file{m, "grid.obj", {}};
+    for (std::size_t f = 0; f < F.size(); ++f) file.face_line.push_back(static_cast<int>(f) + 1);
+
+    std::vector<std::pair<std::array<int, 3>, int>> keys;
+    for (std::size_t f = 0; f < F.size(); ++f) {
+      std::array<int, 3> k = F[f];
+      std::sort(k.begin(), k.end());
+      if (k[0] != k[1] && k[1] != k[2]) keys.emplace_back(k, static_cast<int>(f));
+    }
+    std::sort(keys.begin(), keys.end());
+    int duplicates = 0, first = -1;
+    for (std::size_t i = 1; i < keys.size(); ++i)
+      if (keys[i].first == keys[i - 1].first) {
+        ++duplicates;
+        if (first < 0 || keys[i].second < first) first = keys[i].second;
+      }
+    REQUIRE(duplicates == copies);
+    const std::string e = user_error([&] { check_surface(file.mesh, recipe, &file); });
+    CHECK_THAT(e, Catch::Contains(fmt::format("has {} duplicate face{} (same three vertices", duplicates, duplicates == 1 ? "" : "s")));
+    CHECK_THAT(e, Catch::Contains(fmt::format("grid.obj:{}: note: first duplicate face is here", first + 1)));
+    CHECK_THAT(e, Catch::Contains("has 1 degenerate face"));
+  }
 }

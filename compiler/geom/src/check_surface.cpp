@@ -6,6 +6,8 @@
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
 
 #include "topology.hpp"
 
@@ -39,6 +41,22 @@ int find_root(std::vector<int>& p, int x) {
   return x;
 }
 
+// How many of 0 .. n-1 are bad(i) and the least of them (-1: none), on both cores: a sum and a
+// minimum, the same whatever the split.
+template <class Bad>
+std::pair<int, int> count_first(int n, const Bad& bad) {
+  using Found = std::pair<int, int>;
+  auto least = [](int a, int b) { return a < 0 ? b : b < 0 ? a : std::min(a, b); };
+  return tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, n, 16384), Found{0, -1},
+      [&](const tbb::blocked_range<int>& r, Found acc) {
+        for (int i = r.begin(); i < r.end(); ++i)
+          if (bad(i)) acc = {acc.first + 1, least(acc.second, i)};
+        return acc;
+      },
+      [&](const Found& a, const Found& b) { return Found{a.first + b.first, least(a.second, b.second)}; });
+}
+
 }  // namespace
 
 SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const MeshFile* file, bool require_disk) {
@@ -53,9 +71,8 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   // Degenerate and duplicate faces. A duplicate (the same three vertices as an earlier face that
   // has area) shares the edge opposite its first corner with that face: the topology's faces on
   // that edge find it, without sorting the faces.
-  int degenerate = 0, first_deg = -1, duplicate = 0, first_dup = -1;
   std::vector<char> deg(static_cast<std::size_t>(nf), 0);
-  for (int f = 0; f < nf; ++f) {
+  const auto [degenerate, first_deg] = count_first(nf, [&](int f) {
     int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
     bool flat = a == b || b == c || a == c;
     if (!flat) {
@@ -63,20 +80,17 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
       double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
       flat = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
     }
-    if (flat && !degenerate++) first_deg = f;
-    deg[static_cast<std::size_t>(f)] = flat;
-  }
+    return deg[static_cast<std::size_t>(f)] = flat;
+  });
   const auto shared = detail::shared_topology(m);
   const detail::Topology& topo = *shared;
-  for (int f = 0; f < nf; ++f) {
-    if (deg[static_cast<std::size_t>(f)]) continue;
+  const auto [duplicate, first_dup] = count_first(nf, [&](int f) {
+    if (deg[static_cast<std::size_t>(f)]) return false;
     const int a = m.F(f, 0);
     for (int g : topo.edge_faces[static_cast<std::size_t>(topo.face_edges(f, 0))])
-      if (g < f && !deg[static_cast<std::size_t>(g)] && (m.F(g, 0) == a || m.F(g, 1) == a || m.F(g, 2) == a)) {
-        if (!duplicate++) first_dup = f;  // faces in increasing order: the first is the least
-        break;
-      }
-  }
+      if (g < f && !deg[static_cast<std::size_t>(g)] && (m.F(g, 0) == a || m.F(g, 1) == a || m.F(g, 2) == a)) return true;
+    return false;
+  });
   if (degenerate)
     pr.add(fmt::format("{} has {} degenerate face{} (repeated vertex or zero area) among {} faces; "
                        "remove them or collapse their short edges before weaving", name, degenerate,
@@ -114,11 +128,10 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
            first_bad_edge_face, "face on a non-manifold edge");
   }
   pr.raise_if_any();
-  int bad_vertices = 0, first_bad_vertex_face = -1;
-  for (int v = 0; v < m.vertices(); ++v) {
+  // Each vertex's fan walked from its first face both ways through the edges at it: one fan visits all.
+  auto bow_tie = [&](int v) {
     const auto fs = topo.vertex_faces[static_cast<std::size_t>(v)];
-    if (fs.size() < 2) continue;
-    // Walk the fan from the first face both ways through the edges at v: one fan visits all.
+    if (fs.size() < 2) return false;
     auto edges_at = [&](int f, int out[2]) {
       int n = 0;
       for (int i = 0; i < 3; ++i)
@@ -144,8 +157,10 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
         f = g;
       }
     }
-    if (seen < fs.size() && !bad_vertices++) first_bad_vertex_face = fs[0];
-  }
+    return seen < fs.size();
+  };
+  const auto [bad_vertices, first_bad_vertex] = count_first(m.vertices(), bow_tie);
+  const int first_bad_vertex_face = bad_vertices ? topo.vertex_faces[static_cast<std::size_t>(first_bad_vertex)][0] : -1;
   if (bad_vertices)
     pr.add(fmt::format("{} is not manifold: {} vertex{} where separate sheets touch (bow-tie); "
                        "duplicate the vertex for each sheet or remove a sheet", name, bad_vertices,
@@ -154,17 +169,19 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   pr.raise_if_any();
 
   // Orientation: the two faces of an interior edge must use it in opposite directions.
-  int flipped = 0, first_flip = -1;
-  for (std::size_t e = 0; e < topo.edges.size(); ++e) {
-    const auto& ef = topo.edge_faces[e];
-    if (ef.size() != 2) continue;
+  auto same_direction = [&](int e) {
+    const auto ef = topo.edge_faces[static_cast<std::size_t>(e)];
+    if (ef.size() != 2) return false;
+    const auto& ed = topo.edges[static_cast<std::size_t>(e)];
     auto dir = [&](int f) {
       for (int i = 0; i < 3; ++i)
-        if (m.F(f, i) == topo.edges[e][0] && m.F(f, (i + 1) % 3) == topo.edges[e][1]) return 1;
+        if (m.F(f, i) == ed[0] && m.F(f, (i + 1) % 3) == ed[1]) return 1;
       return -1;
     };
-    if (dir(ef[0]) == dir(ef[1]) && !flipped++) first_flip = ef[1];
-  }
+    return dir(ef[0]) == dir(ef[1]);
+  };
+  const auto [flipped, first_flipped_edge] = count_first(static_cast<int>(topo.edges.size()), same_direction);
+  const int first_flip = flipped ? topo.edge_faces[static_cast<std::size_t>(first_flipped_edge)][1] : -1;
   if (flipped)
     pr.add(fmt::format("{} is not consistently oriented: {} edge{} between faces with opposite normals; "
                        "re-orient the faces coherently (every face counter-clockwise seen from the same side)",

@@ -100,6 +100,27 @@ FaceFrame frame_of(const EdgeSquares& e2) {
   return fr;
 }
 
+// The fields of frame_of(e2) that the updates of corner i read (the lengths of its two edges, its
+// icq, idet), the same values; the others stay 0. Half of frame_of's divisions and a square root
+// fewer, once per update.
+FaceFrame corner_frame_of(const EdgeSquares& e2, int i) {
+  FaceFrame fr;
+  fr.e2 = e2;
+  const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+  fr.e[static_cast<std::size_t>(i1)] = std::sqrt(e2[static_cast<std::size_t>(i1)]);
+  fr.e[static_cast<std::size_t>(i2)] = std::sqrt(e2[static_cast<std::size_t>(i2)]);
+  for (int k = 0; k < 3 && (fr.idet == 0 || k <= i); ++k) {
+    const double aa = e2[static_cast<std::size_t>((k + 2) % 3)], bb = e2[static_cast<std::size_t>((k + 1) % 3)],
+                 cc = e2[static_cast<std::size_t>(k)];
+    const double ab = 0.5 * (aa + bb - cc), det = aa * bb - ab * ab;
+    if (det > 1e-14 * aa * bb && cc > 0) {
+      if (k == i) fr.icq[static_cast<std::size_t>(i)] = det / cc;
+      if (fr.idet == 0) fr.idet = 1 / det;
+    }
+  }
+  return fr;
+}
+
 FaceFrame face_frame(const Mesh& m, int f) { return frame_of(edge_squares(m, f)); }
 
 // Every face's squared edge lengths (a third of a frame's memory, 23 MB at 957k faces), on both
@@ -753,8 +774,13 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;
   // `is_alive(v)`: v is settled.
+  // The frame fields corner i's update reads (from the kept squared edge lengths: only those).
+  auto corner_frame = [&](int f, int i) -> std::conditional_t<kTable, const FaceFrame&, FaceFrame> {
+    if constexpr (kTable) return frame(f);
+    else return squares ? corner_frame_of((*squares)[static_cast<std::size_t>(f)], i) : face_frame(m, f);
+  };
   auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive) __attribute__((always_inline)) {
-    decltype(auto) fr = frame(f);
+    decltype(auto) fr = corner_frame(f, i);
     const bool ka = is_alive(va), kb = is_alive(vb);
     const double da = D[va], db = D[vb];
     double best = inf;

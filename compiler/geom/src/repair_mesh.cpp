@@ -17,76 +17,96 @@ std::string count(int n, const char* one, const char* many) { return fmt::format
 
 using Cell = std::array<std::int64_t, 3>;
 
-std::size_t cell_hash(const Cell& c) {
-  const auto h = static_cast<std::uint64_t>(c[0]) * 0x9E3779B97F4A7C15ull ^
-                 static_cast<std::uint64_t>(c[1]) * 0xC2B2AE3D27D4EB4Full ^ static_cast<std::uint64_t>(c[2]) * 0x165667B19E3779F9ull;
-  return static_cast<std::size_t>(h ^ (h >> 29));
+// A cell's three indices (each -1 .. 2^21 - 2: the box's diagonal is at most 2^15 cells, see
+// weld_map) in one word.
+std::uint64_t cell_key(const Cell& c) {
+  return static_cast<std::uint64_t>(c[0] + 1) | static_cast<std::uint64_t>(c[1] + 1) << 21 | static_cast<std::uint64_t>(c[2] + 1) << 42;
 }
 
 // The grid's occupied cells in one open-addressing table (a power of two, at least twice the
-// vertices), each the head of a list of its vertices through `next`: no allocation per cell or per
-// vertex (a hash map of vectors was 5.8 s of a 957k-face import at load 14).
+// vertices; 16-byte slots, Fibonacci hashing of the cell's key), each the head of a list of its
+// vertices through `next`: no allocation per cell or per vertex (a hash map of vectors was 5.8 s
+// of a 957k-face import at load 14).
 class CellTable {
  public:
   explicit CellTable(std::size_t n) : next_(n, -1) {
     std::size_t size = 16;
-    while (size < 2 * n) size *= 2;
+    int bits = 4;
+    while (size < 2 * n) size *= 2, ++bits;
     slots_.resize(size);
-    mask_ = size - 1;
+    shift_ = 64 - bits;
   }
   /// The first vertex of cell c's list (-1 when empty); next(v) follows it.
-  int head(const Cell& c) const { return slots_[find(c)].head; }
+  int head(const Cell& c) const { return slots_[find(cell_key(c))].head; }
   int next(int v) const { return next_[static_cast<std::size_t>(v)]; }
+  /// Asks for cell c's slot ahead of its look-up (the table is larger than the caches: a look-up
+  /// is a miss).
+  void prefetch(const Cell& c) const { __builtin_prefetch(&slots_[home(cell_key(c))]); }
   void add(const Cell& c, int v) {
-    Slot& s = slots_[find(c)];
-    if (s.head < 0) s.cell = c;
+    const std::uint64_t key = cell_key(c);
+    Slot& s = slots_[find(key)];
+    s.key = key;
     next_[static_cast<std::size_t>(v)] = s.head;
     s.head = v;
   }
 
  private:
   struct Slot {
-    Cell cell{};
+    std::uint64_t key = 0;
     int head = -1;
   };
-  std::size_t find(const Cell& c) const {
-    std::size_t i = cell_hash(c) & mask_;
-    while (slots_[i].head >= 0 && slots_[i].cell != c) i = (i + 1) & mask_;
+  std::size_t home(std::uint64_t key) const { return static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> shift_); }
+  std::size_t find(std::uint64_t key) const {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = home(key);
+    while (slots_[i].head >= 0 && slots_[i].key != key) i = (i + 1) & mask;
     return i;
   }
   std::vector<Slot> slots_;
   std::vector<int> next_;
-  std::size_t mask_ = 0;
+  int shift_ = 60;
 };
 
 // For each vertex, the vertex it is welded into (itself when none is within `tol`): the first in
 // file order among the vertices within `tol` that are their own representatives (only those enter
-// the grid). The grid's cells are 8 tol wide, counted from `lo`, the corner of the used vertices'
-// box, so that they stay small integers; the cells a vertex looks in are those meeting its box of
-// half-width 1.01 tol: its own, and a neighbour on each axis where it lies within 1.01 tol of a
-// cell's side (about 2 cells a vertex on average instead of 27 cells of tol).
+// the grid). The grid's cells are 32 tol wide, counted from `lo`, the corner of the used vertices'
+// box, so that they stay small integers (tol is at least 1e-6 of the box's diagonal: at most
+// 31250 cells along it); the cells a vertex looks in are those meeting its box of half-width
+// 1.01 tol: its own, and a neighbour on each axis where it lies within 1.01 tol of a cell's side
+// (about 1.2 cells a vertex on average; 8 tol wide, about 2: each look-up is a cache miss).
 std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> into(static_cast<std::size_t>(n));
   CellTable grid(static_cast<std::size_t>(n));
-  const double tol2 = tol * tol, cell = 8 * tol, reach = 1.01 * tol;
-  // std::floor's value, inline (the library call was most of the weld's instructions): the
-  // quotients are small (at most the box's diagonal over 8 tol, 1.25e5 cells, plus one).
+  const double tol2 = tol * tol, cell = 32 * tol, reach = 1.01 * tol;
+  // std::floor's value, inline: the quotients are small (at most the box's diagonal over 32 tol,
+  // 31250 cells, plus one).
   auto index = [&](double x, int c) {
     const double q = (x - lo[c]) / cell;
     const auto i = static_cast<std::int64_t>(q);
     return static_cast<double>(i) > q ? i - 1 : i;
   };
-  for (int v = 0; v < n; ++v) {
-    into[static_cast<std::size_t>(v)] = v;
-    if (!used[static_cast<std::size_t>(v)]) continue;
-    Cell own{}, from{}, to{};
+  // The cells vertex v looks in: from .. to (own: its own).
+  auto cells = [&](int v, Cell& own, Cell& from, Cell& to) {
     for (int c = 0; c < 3; ++c) {
       const double x = V(v, c);
       own[static_cast<std::size_t>(c)] = index(x, c);
       from[static_cast<std::size_t>(c)] = index(x - reach, c);
       to[static_cast<std::size_t>(c)] = index(x + reach, c);
     }
+  };
+  constexpr int ahead = 16;  // vertices between a prefetch and its look-ups
+  for (int v = 0; v < n; ++v) {
+    into[static_cast<std::size_t>(v)] = v;
+    Cell own{}, from{}, to{};
+    if (v + ahead < n && used[static_cast<std::size_t>(v + ahead)]) {
+      cells(v + ahead, own, from, to);
+      for (std::int64_t x = from[0]; x <= to[0]; ++x)
+        for (std::int64_t y = from[1]; y <= to[1]; ++y)
+          for (std::int64_t z = from[2]; z <= to[2]; ++z) grid.prefetch({x, y, z});
+    }
+    if (!used[static_cast<std::size_t>(v)]) continue;
+    cells(v, own, from, to);
     int best = v;
     for (std::int64_t x = from[0]; x <= to[0]; ++x)
       for (std::int64_t y = from[1]; y <= to[1]; ++y)

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <fmt/core.h>
 
 #include "data_path.hpp"
@@ -318,5 +319,57 @@ TEST_CASE("check_surface: duplicate faces are counted and the first pointed at a
     CHECK_THAT(e, Catch::Contains(fmt::format("has {} duplicate face{} (same three vertices", duplicates, duplicates == 1 ? "" : "s")));
     CHECK_THAT(e, Catch::Contains(fmt::format("grid.obj:{}: note: first duplicate face is here", first + 1)));
     CHECK_THAT(e, Catch::Contains("has 1 degenerate face"));
+  }
+}
+
+TEST_CASE("repair_mesh: the weld grid finds what comparing every pair of vertices finds", "[geom][input]") {
+  // Clusters of vertices at 0.3 .. 1.5 weld tolerances from a centre, in every direction, among
+  // scattered ones, in a box 100 mm wide: each vertex's weld target (the first representative
+  // within tol in file order) against all pairs, as the number of welds and the faces kept.
+  std::mt19937 rng(957);
+  std::uniform_real_distribution<double> box(0, 100), unit(-1, 1), spread(0.3, 1.5);
+  for (int round = 0; round < 4; ++round) {
+    INFO("round " << round);
+    const int n = 1500;
+    Eigen::MatrixXd V(n, 3);
+    V.row(0) << 0, 0, 0;
+    V.row(1) << 100, 100, 100;  // the box's corners: tol = 1e-6 x its diagonal
+    const double tol = 1e-6 * std::sqrt(3.0) * 100;
+    for (int v = 2; v < n; ++v) {
+      if (v > 2 && rng() % 3 == 0) {
+        Eigen::RowVector3d d(unit(rng), unit(rng), unit(rng));
+        V.row(v) = V.row(static_cast<Eigen::Index>(2 + rng() % static_cast<unsigned>(v - 2))) + spread(rng) * tol * d.normalized();
+      } else {
+        V.row(v) << box(rng), box(rng), box(rng);
+      }
+    }
+    std::vector<int> rep(static_cast<std::size_t>(n));
+    int welds = 0;
+    for (int v = 0; v < n; ++v) {
+      rep[static_cast<std::size_t>(v)] = v;
+      for (int w = 0; w < v; ++w)
+        if (rep[static_cast<std::size_t>(w)] == w && (V.row(v) - V.row(w)).squaredNorm() <= tol * tol) {
+          rep[static_cast<std::size_t>(v)] = w;
+          ++welds;
+          break;
+        }
+    }
+    REQUIRE(welds > 50);
+    MeshFile f;
+    f.mesh.V = V;
+    f.mesh.F.resize(n - 2, 3);
+    for (int k = 0; k + 2 < n; ++k) f.mesh.F.row(k) << k, k + 1, k + 2;
+    int kept = 0;
+    for (int k = 0; k + 2 < n; ++k) {
+      const int a = rep[static_cast<std::size_t>(k)], b = rep[static_cast<std::size_t>(k + 1)], c = rep[static_cast<std::size_t>(k + 2)];
+      if (a == b || b == c || a == c) continue;
+      const Eigen::Vector3d pa = V.row(a), pb = V.row(b), pc = V.row(c);
+      const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+      kept += (pb - pa).cross(pc - pa).norm() > 1e-10 * lmax;
+    }
+    const RepairedMesh r = repair_mesh(f);
+    CHECK(r.repairs.weld_tolerance_mm == Approx(tol).epsilon(1e-12));
+    CHECK(r.repairs.welded_vertices == welds);
+    CHECK(r.file.mesh.faces() == kept);
   }
 }

@@ -75,23 +75,50 @@ Topology::Topology(const Mesh& m) {
             (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(a, b))) << 32) | static_cast<std::uint32_t>(3 * f + i);
       }
   }
-  edges.reserve(static_cast<std::size_t>(nf) * 3 / 2 + 16);
-  edge_faces.items.reserve(static_cast<std::size_t>(nf) * 3);
-  edge_faces.start.reserve(static_cast<std::size_t>(nf) * 3 / 2 + 16);
-  for (int lo = 0; lo < nv; ++lo) {
-    auto first = packed.begin() + start[static_cast<std::size_t>(lo)], last = packed.begin() + start[static_cast<std::size_t>(lo) + 1];
-    std::sort(first, last);
-    for (auto it = first; it != last; ++it) {
-      const int hi = static_cast<int>(*it >> 32), r = static_cast<int>(*it & 0xffffffffu);
-      if (it == first || hi != static_cast<int>(*(it - 1) >> 32)) {
-        edges.push_back({lo, hi});
-        if (edges.size() > 1) edge_faces.start.push_back(static_cast<int>(edge_faces.items.size()));
+  // Each bucket sorted (insertion sort: a few entries) and its distinct higher vertices counted,
+  // then the edges written in bucket order: every record is one item of edge_faces, at its place in
+  // `packed`. The vertex range in two halves, one core each on a large mesh: the second half's
+  // edges are numbered after the first's.
+  auto sort_and_count = [&](int v0, int v1) {
+    int n = 0;
+    for (int lo = v0; lo < v1; ++lo) {
+      std::uint64_t* first = packed.data() + start[static_cast<std::size_t>(lo)];
+      std::uint64_t* last = packed.data() + start[static_cast<std::size_t>(lo) + 1];
+      if (last - first > 16) {
+        std::sort(first, last);
+      } else {
+        for (std::uint64_t* i = first + 1; i < last; ++i)
+          for (std::uint64_t* j = i; j > first && *j < *(j - 1); --j) std::swap(*j, *(j - 1));
       }
-      face_edges(r / 3, r % 3) = static_cast<int>(edges.size()) - 1;
-      edge_faces.items.push_back(r / 3);
+      for (const std::uint64_t* it = first; it != last; ++it) n += it == first || (*it >> 32) != (*(it - 1) >> 32);
     }
-  }
-  edge_faces.start.push_back(static_cast<int>(edge_faces.items.size()));
+    return n;
+  };
+  edge_faces.items.resize(packed.size());
+  auto emit = [&](int v0, int v1, int e) {
+    for (int lo = v0; lo < v1; ++lo) {
+      const auto k0 = static_cast<std::size_t>(start[static_cast<std::size_t>(lo)]), k1 = static_cast<std::size_t>(start[static_cast<std::size_t>(lo) + 1]);
+      for (std::size_t k = k0; k < k1; ++k) {
+        const int hi = static_cast<int>(packed[k] >> 32), r = static_cast<int>(packed[k] & 0xffffffffu);
+        if (k == k0 || hi != static_cast<int>(packed[k - 1] >> 32)) {
+          edges[static_cast<std::size_t>(e)] = {lo, hi};
+          edge_faces.start[static_cast<std::size_t>(e)] = static_cast<int>(k);
+          ++e;
+        }
+        face_edges(r / 3, r % 3) = e - 1;
+        edge_faces.items[k] = r / 3;
+      }
+    }
+  };
+  const bool both = nf >= 20000;
+  const int mid = both ? nv / 2 : nv;
+  int n0 = 0, n1 = 0;
+  if (both) tbb::parallel_invoke([&] { n0 = sort_and_count(0, mid); }, [&] { n1 = sort_and_count(mid, nv); });
+  else n0 = sort_and_count(0, nv);
+  edges.resize(static_cast<std::size_t>(n0 + n1));
+  edge_faces.start.assign(edges.size() + 1, static_cast<int>(packed.size()));
+  if (both) tbb::parallel_invoke([&] { emit(0, mid, 0); }, [&] { emit(mid, nv, n0); });
+  else emit(0, nv, 0);
   if (edges.empty()) edge_faces.start = {0};
   vertex_rows(m);
 }

@@ -2,7 +2,9 @@
 // signed field (GeodesicField) and the subdivision's derived topology.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
+#include <random>
 #include <tuple>
 
 #include <Eigen/Geometry>
@@ -400,4 +402,42 @@ TEST_CASE("GeodesicField: a mesh too large to subdivide re-solves its one level 
   CHECK(after_cut_error(m, src, side, after) <= 1e-9);
   CHECK(after.resolved()[0] > 0);
   CHECK(after.resolved()[0] < m.vertices() / 2);
+}
+
+TEST_CASE("topology: a large mesh's edges, faces per edge and edges per face are those of a sorted edge list", "[geom][topology]") {
+  // Past 20000 faces the buckets are sorted and numbered on both cores: against the definition
+  // (edges in (lower, higher) order, each edge's faces in increasing order, face_edges(f, i) the
+  // edge opposite corner i), on a hemisphere with its faces shuffled so that vertex ids are not in
+  // face order.
+  Mesh m = surface(SurfaceKind::hemisphere, {{"radius", 60}}, 0.8);
+  REQUIRE(m.faces() > 20000);
+  std::vector<int> order(static_cast<std::size_t>(m.faces()));
+  std::iota(order.begin(), order.end(), 0);
+  std::mt19937 rng(5);
+  std::shuffle(order.begin(), order.end(), rng);
+  Eigen::MatrixXi F(m.F.rows(), 3);
+  for (int f = 0; f < m.faces(); ++f) F.row(f) = m.F.row(order[static_cast<std::size_t>(f)]);
+  m.F = F;
+  std::map<std::pair<int, int>, std::vector<int>> faces_of;
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const int a = m.F(f, (i + 1) % 3), b = m.F(f, (i + 2) % 3);
+      faces_of[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  const detail::Topology t(m);
+  REQUIRE(t.edges.size() == faces_of.size());
+  std::size_t e = 0, wrong_edges = 0, wrong_faces = 0;
+  for (const auto& [ends, faces] : faces_of) {
+    const auto row = t.edge_faces[e];
+    wrong_edges += t.edges[e][0] != ends.first || t.edges[e][1] != ends.second || std::vector<int>(row.begin(), row.end()) != faces;
+    ++e;
+  }
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) {
+      const auto& ed = t.edges[static_cast<std::size_t>(t.face_edges(f, i))];
+      const int a = m.F(f, (i + 1) % 3), b = m.F(f, (i + 2) % 3);
+      wrong_faces += ed[0] != std::min(a, b) || ed[1] != std::max(a, b);
+    }
+  CHECK(wrong_edges == 0);
+  CHECK(wrong_faces == 0);
 }

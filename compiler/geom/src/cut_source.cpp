@@ -57,20 +57,31 @@ void require_near(const Mesh& m, const Point3& p, int v, const SourceSpec& s, co
 std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) {
   const auto shared = detail::shared_topology(m);
   const detail::Topology& t = *shared;
-  std::vector<Eigen::Vector3d> V;
-  V.reserve(static_cast<std::size_t>(m.vertices()) + t.edges.size() / 8);
-  for (int v = 0; v < m.vertices(); ++v) V.push_back(m.vertex(v));
+  // The crossings counted first, so that the vertices go straight into the output (no second copy).
+  const int nv = m.vertices();
+  auto crosses = [&](std::size_t e) {
+    const double fa = f[t.edges[e][0]], fb = f[t.edges[e][1]];
+    return (fa < 0 && fb > 0) || (fa > 0 && fb < 0);
+  };
+  int crossings = 0;
+  for (std::size_t e = 0; e < t.edges.size(); ++e) crossings += crosses(e);
+  Mesh out;
+  out.V.resize(nv + crossings, 3);
+  out.V.topRows(nv) = m.V;
+  auto vertex = [&](int v) -> Eigen::Vector3d { return out.V.row(v).transpose(); };
   std::vector<double> fv(f.data(), f.data() + f.size());
+  fv.reserve(static_cast<std::size_t>(nv + crossings));
   std::vector<int> edge_vertex(t.edges.size(), -1);
+  int next = nv;
   for (std::size_t e = 0; e < t.edges.size(); ++e) {
-    int a = t.edges[e][0], b = t.edges[e][1];
-    double fa = fv[static_cast<std::size_t>(a)], fb = fv[static_cast<std::size_t>(b)];
-    if ((fa < 0 && fb > 0) || (fa > 0 && fb < 0)) {
-      double s = fa / (fa - fb);
-      V.push_back((1 - s) * V[static_cast<std::size_t>(a)] + s * V[static_cast<std::size_t>(b)]);
-      fv.push_back(0.0);
-      edge_vertex[e] = static_cast<int>(V.size()) - 1;
-    }
+    if (!crosses(e)) continue;
+    const int a = t.edges[e][0], b = t.edges[e][1];
+    const double fa = fv[static_cast<std::size_t>(a)], fb = fv[static_cast<std::size_t>(b)];
+    const double s = fa / (fa - fb);
+    const Eigen::Vector3d p = (1 - s) * vertex(a) + s * vertex(b);
+    out.V.row(next) = p.transpose();
+    fv.push_back(0.0);
+    edge_vertex[e] = next++;
   }
   std::vector<Eigen::Vector3i> F;
   F.reserve(static_cast<std::size_t>(m.faces()) + static_cast<std::size_t>(m.faces()) / 8);
@@ -87,8 +98,8 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     if (poly.size() == 3) {
       F.emplace_back(poly[0], poly[1], poly[2]);
     } else if (poly.size() == 4) {  // shorter diagonal
-      double d02 = (V[static_cast<std::size_t>(poly[0])] - V[static_cast<std::size_t>(poly[2])]).squaredNorm();
-      double d13 = (V[static_cast<std::size_t>(poly[1])] - V[static_cast<std::size_t>(poly[3])]).squaredNorm();
+      const double d02 = (vertex(poly[0]) - vertex(poly[2])).squaredNorm();
+      const double d13 = (vertex(poly[1]) - vertex(poly[3])).squaredNorm();
       if (d02 <= d13) {
         F.emplace_back(poly[0], poly[1], poly[2]);
         F.emplace_back(poly[0], poly[2], poly[3]);
@@ -125,13 +136,11 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     tri(p1);
     tri(p2);
   }
-  Mesh out;
-  out.V.resize(static_cast<Eigen::Index>(V.size()), 3);
-  for (std::size_t i = 0; i < V.size(); ++i) out.V.row(static_cast<Eigen::Index>(i)) = V[i].transpose();
+  std::vector<int>().swap(edge_vertex);
   out.F.resize(static_cast<Eigen::Index>(F.size()), 3);
   for (std::size_t i = 0; i < F.size(); ++i) out.F.row(static_cast<Eigen::Index>(i)) = F[i].transpose();
   Eigen::VectorXd fo = Eigen::Map<Eigen::VectorXd>(fv.data(), static_cast<Eigen::Index>(fv.size()));
-  return {out, fo};
+  return {std::move(out), std::move(fo)};
 }
 
 // Moves the vertices within 1e-3 of a mean edge of the plane (unit normal n through p) onto it

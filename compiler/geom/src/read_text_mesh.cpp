@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 namespace weave::geom::detail {
 namespace {
@@ -154,12 +155,22 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
   fail_at(*src, l, "this record could not be read; check the line's syntax");
 }
 
-Soup scan_obj(const std::string& path, const std::string& text) {
+// The records of OBJ bytes [p, end): what scan_obj collects, lines numbered from 1 at p. `known`:
+// the vertices before p are none (the start of the file), so each face's vertex numbers are checked
+// here; else (the second half of a file) only positive numbers are taken and `excess` keeps the
+// largest amount by which one exceeds the vertices defined before it in this part, for the caller to
+// check against the first part's vertex count. Returns 0, or the first line refused (the soup then
+// holds what came before it).
+struct ObjPart {
   Soup s;
-  s.xyz.reserve(text.size() / 12);
-  s.tri.reserve(text.size() / 6);
-  const char* p = text.data();
-  const char* const end = p + text.size();
+  int lines = 0;
+  long excess = 0;
+};
+int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out) {
+  Soup& s = out.s;
+  const auto bytes = static_cast<std::size_t>(end - p);
+  s.xyz.reserve(bytes / 12);
+  s.tri.reserve(bytes / 6);
   std::vector<int> poly;
   int l = 0;
   while (p < end) {
@@ -178,7 +189,7 @@ Soup scan_obj(const std::string& path, const std::string& text) {
           while (q < e && space(*q)) ++q;
           double x;
           auto [r, ec] = coordinate_from_chars(q, e, x);
-          if (ec != std::errc() || (r < e && !space(*r)) || !std::isfinite(x)) obj_line_error(path, l, nv);
+          if (ec != std::errc() || (r < e && !space(*r)) || !std::isfinite(x)) return l;
           s.xyz.push_back(x);
           q = r;
         }
@@ -190,14 +201,16 @@ Soup scan_obj(const std::string& path, const std::string& text) {
           if (q == e) break;
           long idx;
           auto [r, ec] = index_from_chars(q, e, idx);
-          if (ec != std::errc() || (r < e && !space(*r) && *r != '/') || idx == 0) obj_line_error(path, l, nv);
+          if (ec != std::errc() || (r < e && !space(*r) && *r != '/') || idx == 0) return l;
+          if (!known && idx < 0) return l;  // relative to a vertex count this part does not know
           const long abs = idx < 0 ? nv + idx + 1 : idx;
-          if (abs < 1 || abs > nv) obj_line_error(path, l, nv);
+          if (abs < 1 || (known && abs > nv)) return l;
+          if (!known) out.excess = std::max(out.excess, abs - nv);
           poly.push_back(static_cast<int>(abs - 1));
           q = r;
           while (q < e && !space(*q)) ++q;
         }
-        if (poly.size() < 3) obj_line_error(path, l, nv);
+        if (poly.size() < 3) return l;
         for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
           s.tri.insert(s.tri.end(), {poly[0], poly[k], poly[k + 1]});
           s.tri_line.push_back(l);
@@ -206,6 +219,42 @@ Soup scan_obj(const std::string& path, const std::string& text) {
     }
     p = next;
   }
+  out.lines = l;
+  return 0;
+}
+
+// The whole file as its parts in order; a large one in two halves (split after a line end), one
+// core each, kept when
+// both read cleanly and the second half's vertex numbers stay within the vertices before them;
+// anything else (a bad line, a relative vertex number in the second half) is read again in one
+// pass, which finds and words the first bad line as it always did.
+std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
+  const char* const begin = text.data();
+  const char* const end = begin + text.size();
+  constexpr std::size_t split_above = std::size_t{4} << 20;
+  if (text.size() >= split_above) {
+    const char* mid = static_cast<const char*>(std::memchr(begin + text.size() / 2, '\n', text.size() - text.size() / 2));
+    if (mid && mid + 1 < end) {
+      ObjPart first, second;
+      int bad_first = 0, bad_second = 0;
+      tbb::parallel_invoke([&] { bad_first = scan_obj_part(begin, mid + 1, true, first); },
+                           [&] { bad_second = scan_obj_part(mid + 1, end, false, second); });
+      const auto nv_first = static_cast<long>(first.s.vertex_line.size());
+      if (bad_first) obj_line_error(path, bad_first, nv_first);
+      if (!bad_second && second.excess <= nv_first && !first.s.vertex_line.empty() &&
+          !(first.s.tri.empty() && second.s.tri.empty())) {
+        for (int& l : second.s.vertex_line) l += first.lines;
+        for (int& l : second.s.tri_line) l += first.lines;
+        std::vector<Soup> parts;
+        parts.push_back(std::move(first.s));
+        parts.push_back(std::move(second.s));
+        return parts;
+      }
+    }
+  }
+  ObjPart whole;
+  if (const int bad = scan_obj_part(begin, end, true, whole)) obj_line_error(path, bad, static_cast<long>(whole.s.vertex_line.size()));
+  Soup& s = whole.s;
   if (s.vertex_line.empty() || s.tri.empty()) {
     const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
     if (s.vertex_line.empty())
@@ -214,7 +263,9 @@ Soup scan_obj(const std::string& path, const std::string& text) {
                                                               "point cloud is not a surface; export the faces too",
                                                               s.vertex_line.size()));
   }
-  return s;
+  std::vector<Soup> parts;
+  parts.push_back(std::move(s));
+  return parts;
 }
 
 // OFF: header, counts, vertices, faces (comments and blank lines skipped). Small files in practice:
@@ -274,26 +325,38 @@ Soup scan_off(const std::string& path, std::string text) {
 }  // namespace
 
 MeshFile to_mesh_file(const std::string& path, const Soup& s, double mm_per_unit) {
+  return to_mesh_file(path, std::span<const Soup>(&s, 1), mm_per_unit);
+}
+
+MeshFile to_mesh_file(const std::string& path, std::span<const Soup> parts, double mm_per_unit) {
   MeshFile out;
   out.path = path;
-  const auto nv = static_cast<Eigen::Index>(s.vertex_line.size());
+  Eigen::Index nv = 0, nt = 0;
+  for (const Soup& s : parts) nv += static_cast<Eigen::Index>(s.vertex_line.size()), nt += static_cast<Eigen::Index>(s.tri_line.size());
   out.mesh.V.resize(nv, 3);
-  for (Eigen::Index i = 0; i < nv; ++i)
-    for (int c = 0; c < 3; ++c) {
-      const double x = s.xyz[static_cast<std::size_t>(3 * i + c)];
-      out.mesh.V(i, c) = x * mm_per_unit;
-      if (!std::isfinite(x * mm_per_unit)) {
-        const double* p = &s.xyz[static_cast<std::size_t>(3 * i)];
-        throw UserError(Diagnostic::at(Severity::error, diag::Location{path, s.vertex_line[static_cast<std::size_t>(i)], 0},
-            fmt::format("vertex {} has a coordinate that is not a finite number ([{}, {}, {}] x {} mm per unit); fix or "
-                        "delete this vertex", i + 1, p[0], p[1], p[2], mm_per_unit)));
-      }
-    }
-  const auto nt = static_cast<Eigen::Index>(s.tri_line.size());
   out.mesh.F.resize(nt, 3);
-  for (Eigen::Index t = 0; t < nt; ++t)
-    for (int c = 0; c < 3; ++c) out.mesh.F(t, c) = s.tri[static_cast<std::size_t>(3 * t + c)];
-  out.face_line = s.tri_line;
+  out.face_line.reserve(static_cast<std::size_t>(nt));
+  Eigen::Index v0 = 0, t0 = 0;
+  for (const Soup& s : parts) {
+    const auto n = static_cast<Eigen::Index>(s.vertex_line.size());
+    for (Eigen::Index i = 0; i < n; ++i)
+      for (int c = 0; c < 3; ++c) {
+        const double x = s.xyz[static_cast<std::size_t>(3 * i + c)];
+        out.mesh.V(v0 + i, c) = x * mm_per_unit;
+        if (!std::isfinite(x * mm_per_unit)) {
+          const double* p = &s.xyz[static_cast<std::size_t>(3 * i)];
+          throw UserError(Diagnostic::at(Severity::error, diag::Location{path, s.vertex_line[static_cast<std::size_t>(i)], 0},
+              fmt::format("vertex {} has a coordinate that is not a finite number ([{}, {}, {}] x {} mm per unit); fix or "
+                          "delete this vertex", v0 + i + 1, p[0], p[1], p[2], mm_per_unit)));
+        }
+      }
+    const auto m = static_cast<Eigen::Index>(s.tri_line.size());
+    for (Eigen::Index t = 0; t < m; ++t)
+      for (int c = 0; c < 3; ++c) out.mesh.F(t0 + t, c) = s.tri[static_cast<std::size_t>(3 * t + c)];
+    out.face_line.insert(out.face_line.end(), s.tri_line.begin(), s.tri_line.end());
+    v0 += n;
+    t0 += m;
+  }
   return out;
 }
 
@@ -303,8 +366,10 @@ MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
 }
 
 MeshFile read_text_mesh(const std::string& path, std::string text, bool obj, double mm_per_unit) {
-  const Soup s = obj ? scan_obj(path, text) : scan_off(path, std::move(text));
-  return to_mesh_file(path, s, mm_per_unit);
+  if (!obj) return to_mesh_file(path, scan_off(path, std::move(text)), mm_per_unit);
+  const std::vector<Soup> parts = scan_obj(path, text);
+  std::string().swap(text);  // the bytes go before the mesh is made from the parts
+  return to_mesh_file(path, parts, mm_per_unit);
 }
 
 }  // namespace weave::geom::detail

@@ -1,6 +1,7 @@
 // weave's own PLY and STL readers and the mesh path checks (issue 15 item 11): good files in every encoding, bad ones located, nothing on stderr.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -13,6 +14,8 @@
 #include <string>
 #include <unistd.h>
 #include <vector>
+
+#include <fmt/core.h>
 
 #include "user_error.hpp"
 #include "weave/geom/check_surface.hpp"
@@ -238,4 +241,76 @@ TEST_CASE("read_mesh_file: OBJ coordinates and vertex numbers are what std::from
   REQUIRE(f.mesh.faces() == 2);
   CHECK(f.mesh.F(1, 0) == 0);
   CHECK(f.mesh.F(1, 2) == 3);
+}
+
+TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in order, errors at their lines", "[geom][input]") {
+  // A 12 MB grid (two cores above 4 MB): vertices and faces in two blocks, so that the second half
+  // of the bytes holds vertices and faces referring to the first half's. The mesh, the faces'
+  // lines and each error against what the file says line by line.
+  const int k = 400;
+  std::string head, tail;
+  std::vector<std::array<double, 3>> V;
+  std::vector<std::array<int, 3>> F;
+  std::vector<int> face_line;
+  int line = 0;
+  auto add_rows = [&](std::string& out, int r0, int r1) {
+    for (int r = r0; r < r1; ++r)
+      for (int c = 0; c < k; ++c) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "v %.6f %.6f %.7g\n", c * 0.37, r * 0.41, std::sin(r * 0.1) * std::cos(c * 0.07));
+        out += buf, ++line;
+        double x = 0;
+        std::array<double, 3> p{};
+        const char* q = buf + 2;
+        for (double& d : p) {
+          while (*q == ' ') ++q;
+          q = std::from_chars(q, q + std::strlen(q), x).ptr;
+          d = x;
+        }
+        V.push_back(p);
+      }
+    for (int r = std::max(r0, 1); r < r1; ++r)
+      for (int c = 1; c < k; ++c) {
+        const int a = (r - 1) * k + c, b = a + 1, d = a + k, e = d + 1;  // 1-based
+        out += fmt::format("f {} {} {}\nf {} {} {}\n", a, b, e, a, e, d);
+        F.push_back({a - 1, b - 1, e - 1}), face_line.push_back(++line);
+        F.push_back({a - 1, e - 1, d - 1}), face_line.push_back(++line);
+      }
+  };
+  add_rows(head, 0, k / 3);
+  add_rows(tail, k / 3, k);
+  const std::string text = head + tail;
+  REQUIRE(text.size() > (8u << 20));
+  REQUIRE(head.size() < text.size() / 2);
+  Scratch s;
+  const MeshFile m = read_mesh_file(s.write("grid.obj", text), 1.0, recipe);
+  REQUIRE(m.mesh.vertices() == static_cast<int>(V.size()));
+  REQUIRE(m.mesh.faces() == static_cast<int>(F.size()));
+  int wrong = 0;
+  for (std::size_t v = 0; v < V.size(); ++v)
+    for (int c = 0; c < 3; ++c) wrong += m.mesh.V(static_cast<Eigen::Index>(v), c) != V[v][static_cast<std::size_t>(c)];
+  for (std::size_t f = 0; f < F.size(); ++f)
+    for (int c = 0; c < 3; ++c) wrong += m.mesh.F(static_cast<Eigen::Index>(f), c) != F[f][static_cast<std::size_t>(c)];
+  CHECK(wrong == 0);
+  CHECK(m.face_line == face_line);
+
+  // Relative vertex numbers in the second half: the same mesh.
+  const std::string rel = text + "f -1 -2 -401\n";
+  const MeshFile r = read_mesh_file(s.write("relative.obj", rel), 1.0, recipe);
+  REQUIRE(r.mesh.faces() == m.mesh.faces() + 1);
+  CHECK(r.mesh.F.row(r.mesh.faces() - 1) == Eigen::RowVector3i(k * k - 1, k * k - 2, k * k - 401));
+  CHECK(r.face_line.back() == line + 1);
+
+  // A face naming a vertex defined only after it, near the end: the error the file's order gives.
+  const std::string forward = text + fmt::format("f 1 2 {}\nv 0 0 0\n", k * k + 1);
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("forward.obj", forward), 1.0, recipe); }),
+             Catch::Contains(fmt::format("forward.obj:{}:1: error: face refers to vertex {} but only {} vertices are defined before this line",
+                                         line + 1, k * k + 1, k * k)));
+  // A bad vertex in the second half, and one in the first: each at its line.
+  const std::string bad_tail = text + "v 1 2 x\n";
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("bad_tail.obj", bad_tail), 1.0, recipe); }),
+             Catch::Contains(fmt::format("bad_tail.obj:{}:1: error: vertex needs three numbers", line + 1)));
+  const std::string bad_head = "v 1 2 x\n" + text;
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("bad_head.obj", bad_head), 1.0, recipe); }),
+             Catch::Contains("bad_head.obj:1:1: error: vertex needs three numbers"));
 }

@@ -100,15 +100,11 @@ FaceFrame frame_of(const EdgeSquares& e2) {
   return fr;
 }
 
-// The fields of frame_of(e2) that the updates of corner i read (the lengths of its two edges, its
-// icq, idet), the same values; the others stay 0. Half of frame_of's divisions and a square root
-// fewer, once per update.
-FaceFrame corner_frame_of(const EdgeSquares& e2, int i) {
+// The fields of frame_of(e2) that corner i's planar update reads (e2, its icq, idet), the same
+// values; the others stay 0. Half of frame_of's divisions and no square root, once per update.
+FaceFrame planar_frame_of(const EdgeSquares& e2, int i) {
   FaceFrame fr;
   fr.e2 = e2;
-  const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-  fr.e[static_cast<std::size_t>(i1)] = std::sqrt(e2[static_cast<std::size_t>(i1)]);
-  fr.e[static_cast<std::size_t>(i2)] = std::sqrt(e2[static_cast<std::size_t>(i2)]);
   for (int k = 0; k < 3 && (fr.idet == 0 || k <= i); ++k) {
     const double aa = e2[static_cast<std::size_t>((k + 2) % 3)], bb = e2[static_cast<std::size_t>((k + 1) % 3)],
                  cc = e2[static_cast<std::size_t>(k)];
@@ -774,18 +770,27 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;
   // `is_alive(v)`: v is settled.
-  // The frame fields corner i's update reads (from the kept squared edge lengths: only those).
-  auto corner_frame = [&](int f, int i) -> std::conditional_t<kTable, const FaceFrame&, FaceFrame> {
-    if constexpr (kTable) return frame(f);
-    else return squares ? corner_frame_of((*squares)[static_cast<std::size_t>(f)], i) : face_frame(m, f);
-  };
+  // From kept squared edge lengths (the one level of a mesh too large to subdivide), corner i's
+  // update makes only what it reads: an edge's length when that neighbour is settled, the planar
+  // frame when both are (the same values as the whole frame).
   auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive) __attribute__((always_inline)) {
-    decltype(auto) fr = corner_frame(f, i);
     const bool ka = is_alive(va), kb = is_alive(vb);
     const double da = D[va], db = D[vb];
     double best = inf;
-    if (ka) best = std::min(best, da + sc * fr.e[static_cast<std::size_t>((i + 2) % 3)]);
-    if (kb) best = std::min(best, db + sc * fr.e[static_cast<std::size_t>((i + 1) % 3)]);
+    const EdgeSquares* e2 = nullptr;
+    if constexpr (!kTable) e2 = squares ? &(*squares)[static_cast<std::size_t>(f)] : nullptr;
+    if (e2) {
+      if (ka) best = std::min(best, da + sc * std::sqrt((*e2)[static_cast<std::size_t>((i + 2) % 3)]));
+      if (kb) best = std::min(best, db + sc * std::sqrt((*e2)[static_cast<std::size_t>((i + 1) % 3)]));
+    }
+    [[maybe_unused]] std::conditional_t<kTable, char, FaceFrame> own;  // the whole frame, made here without a table
+    const FaceFrame* fr = nullptr;
+    if (!e2) {
+      if constexpr (kTable) fr = &frame(f);
+      else fr = &(own = frame(f));
+      if (ka) best = std::min(best, da + sc * fr->e[static_cast<std::size_t>((i + 2) % 3)]);
+      if (kb) best = std::min(best, db + sc * fr->e[static_cast<std::size_t>((i + 1) % 3)]);
+    }
     const Virtual* vp = unfolds ? &virtual_of(3 * f + i) : nullptr;
     if (vp && is_alive(vp->v)) {
       const Virtual& vt = *vp;
@@ -795,7 +800,8 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       if (ka) best = std::min(best, planar_update(c.a, vt.pos, da, dd));
       if (kb) best = std::min(best, planar_update(vt.pos, c.b, dd, db));
     } else if (ka && kb) {
-      best = std::min(best, sc * planar_update(fr, i, da * is, db * is));
+      if (e2) best = std::min(best, sc * planar_update(planar_frame_of(*e2, i), i, da * is, db * is));
+      else best = std::min(best, sc * planar_update(*fr, i, da * is, db * is));
     }
     return best;
   };

@@ -35,24 +35,35 @@ std::shared_ptr<const Topology> shared_topology(const Mesh& m) {
   constexpr Eigen::Index kept_faces = 400000;  // older entries only while all together stay this small (the 957k-face row keeps one)
   static std::mutex lock;
   static std::vector<Entry> entries;  // most recently used first
-  const std::lock_guard<std::mutex> hold(lock);
-  for (std::size_t i = 0; i < entries.size(); ++i) {
-    const Entry& e = entries[i];
-    if (e.nv == m.vertices() && e.F.rows() == m.F.rows() && e.F.cols() == m.F.cols() &&
-        std::equal(e.F.data(), e.F.data() + e.F.size(), m.F.data())) {
-      std::rotate(entries.begin(), entries.begin() + static_cast<std::ptrdiff_t>(i), entries.begin() + static_cast<std::ptrdiff_t>(i) + 1);
-      return entries.front().topology;
+  // Keeps the entries that may stay beside `faces` faces more recently used: the first while all
+  // together stay within kept_faces, at most kept in all.
+  auto trim = [&](Eigen::Index faces, std::size_t first) {
+    std::size_t keep = first;
+    while (keep < entries.size() && keep < kept && faces + entries[keep].F.rows() <= kept_faces) faces += entries[keep++].F.rows();
+    entries.resize(keep);
+  };
+  {
+    const std::lock_guard<std::mutex> hold(lock);
+    for (std::size_t i = 0; i < entries.size(); ++i) {
+      const Entry& e = entries[i];
+      if (e.nv == m.vertices() && e.F.rows() == m.F.rows() && e.F.cols() == m.F.cols() &&
+          std::equal(e.F.data(), e.F.data() + e.F.size(), m.F.data())) {
+        std::rotate(entries.begin(), entries.begin() + static_cast<std::ptrdiff_t>(i), entries.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+        return entries.front().topology;
+      }
     }
+    // The entries that cannot stay beside the new one go before it is built, not after: on a large
+    // mesh the old topology and the new were both held while the new was built (the 957k-face row's peak).
+    if (entries.size() >= kept) entries.resize(kept - 1);
+    trim(m.F.rows(), 0);
   }
-  // The entries that stay beside the new one go before it is built, not after: on a large mesh
-  // the old topology and the new were both held while the new was built (the 957k-face row's peak).
-  Eigen::Index faces = m.F.rows();
-  std::size_t keep = 0;
-  while (keep < entries.size() && keep + 1 < kept && faces + entries[keep].F.rows() <= kept_faces)
-    faces += entries[keep++].F.rows();
-  entries.resize(keep);
-  entries.insert(entries.begin(), Entry{m.F, m.vertices(), std::make_shared<const Topology>(m)});
-  return entries.front().topology;
+  // Built outside the lock: the build runs on both cores, and a TBB thread that waits inside it may
+  // take another task that asks for a topology (auto's finalists): under the lock that deadlocks.
+  auto built = std::make_shared<const Topology>(m);
+  const std::lock_guard<std::mutex> hold(lock);
+  entries.insert(entries.begin(), Entry{m.F, m.vertices(), built});
+  trim(m.F.rows(), 1);
+  return built;
 }
 
 Topology::Topology(const Mesh& m) {

@@ -45,8 +45,8 @@ bool to_double(std::string_view t, double& v) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
-// std::from_chars for a face's vertex number: up to nine plain digits read inline (a third of the
-// instructions of the library's general parse over a million faces), else the library's.
+// std::from_chars for a face's vertex number: up to nine plain digits read inline (the library's
+// general parse took about 100 instructions a number on the 957k-face row), else the library's.
 std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
   long x = 0;
   const char* r = q;

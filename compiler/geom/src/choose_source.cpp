@@ -6,7 +6,7 @@
 #include <iterator>
 #include <memory>
 #include <numbers>
-#include <unordered_map>
+#include <array>
 
 #include <Eigen/Eigenvalues>
 
@@ -69,24 +69,55 @@ Eigen::Vector3d canonical(Eigen::Vector3d n) {
 
 /// Uniform grid over the vertices for nearest-vertex queries within a radius (fastest with cells
 /// as large as the radius: the query then scans the 27 cells around the point; the answer does
-/// not depend on the cell size).
+/// not depend on the cell size). The cells are a dense array over the vertices' bounding box, each
+/// cell's vertices side by side (counting sort); cells grow when the box would need more than
+/// 8 cells a vertex.
 class Grid {
  public:
   Grid(const Mesh& m, double cell) : m_(m), cell_(cell) {
-    for (int v = 0; v < m.vertices(); ++v) cells_[key(m.vertex(v))].push_back(v);
+    const int nv = m.vertices();
+    lo_ = nv ? Eigen::Vector3d(m.V.colwise().minCoeff().transpose()) : Eigen::Vector3d::Zero();
+    const Eigen::Vector3d hi = nv ? Eigen::Vector3d(m.V.colwise().maxCoeff().transpose()) : Eigen::Vector3d::Zero();
+    const double limit = 8.0 * nv + 64;
+    for (;;) {
+      double cells = 1;
+      for (int i = 0; i < 3; ++i) {
+        n_[i] = static_cast<long long>(std::floor((hi[i] - lo_[i]) / cell_)) + 1;
+        cells *= static_cast<double>(n_[i]);
+      }
+      if (cells <= limit) break;
+      cell_ *= 1.26;  // about twice the volume a cell
+    }
+    start_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 1, 0);
+    std::vector<long long> at(static_cast<std::size_t>(nv));
+    for (int v = 0; v < nv; ++v) {
+      const auto c = coords(m.vertex(v));
+      at[static_cast<std::size_t>(v)] = index(c[0], c[1], c[2]);
+      ++start_[static_cast<std::size_t>(at[static_cast<std::size_t>(v)]) + 1];
+    }
+    for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
+    items_.resize(static_cast<std::size_t>(nv));
+    std::vector<int> fill(start_.begin(), start_.end() - 1);
+    for (int v = 0; v < nv; ++v) items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(at[static_cast<std::size_t>(v)])]++)] = v;
   }
-  /// Nearest vertex within `radius` of p, or -1.
+  /// Nearest vertex within `radius` of p, or -1 (of equally near ones the lowest index).
   int nearest(const Eigen::Vector3d& p, double radius) const {
-    const int r = static_cast<int>(std::ceil(radius / cell_));
+    const long long r = static_cast<long long>(std::ceil(radius / cell_));
     const auto c = coords(p);
+    long long from[3], to[3];
+    for (int i = 0; i < 3; ++i) {
+      from[i] = std::max<long long>(0, c[static_cast<std::size_t>(i)] - r);
+      to[i] = std::min<long long>(n_[i] - 1, c[static_cast<std::size_t>(i)] + r);
+      if (from[i] > to[i]) return -1;
+    }
     int best = -1;
     double best_d = radius * radius;
-    for (int dx = -r; dx <= r; ++dx)
-      for (int dy = -r; dy <= r; ++dy)
-        for (int dz = -r; dz <= r; ++dz) {
-          auto it = cells_.find(pack(c[0] + dx, c[1] + dy, c[2] + dz));
-          if (it == cells_.end()) continue;
-          for (int v : it->second) {
+    for (long long x = from[0]; x <= to[0]; ++x)
+      for (long long y = from[1]; y <= to[1]; ++y)
+        for (long long z = from[2]; z <= to[2]; ++z) {
+          const auto k = static_cast<std::size_t>(index(x, y, z));
+          for (int i = start_[k]; i < start_[k + 1]; ++i) {
+            const int v = items_[static_cast<std::size_t>(i)];
             const double d = (m_.vertex(v) - p).squaredNorm();
             if (d < best_d || (d == best_d && v < best)) best_d = d, best = v;
           }
@@ -96,19 +127,19 @@ class Grid {
 
  private:
   std::array<long long, 3> coords(const Eigen::Vector3d& p) const {
-    return {static_cast<long long>(std::floor(p.x() / cell_)), static_cast<long long>(std::floor(p.y() / cell_)),
-            static_cast<long long>(std::floor(p.z() / cell_))};
+    // Clamped far outside the box (a point off the surface): its cells are then out of range.
+    auto axis = [&](int i) {
+      const double t = std::floor((p[i] - lo_[i]) / cell_);
+      return static_cast<long long>(std::clamp(t, -1e15, 1e15));
+    };
+    return {axis(0), axis(1), axis(2)};
   }
-  static long long pack(long long x, long long y, long long z) {
-    return ((x & 0x1fffff) << 42) | ((y & 0x1fffff) << 21) | (z & 0x1fffff);
-  }
-  long long key(const Eigen::Vector3d& p) const {
-    const auto c = coords(p);
-    return pack(c[0], c[1], c[2]);
-  }
+  long long index(long long x, long long y, long long z) const { return (x * n_[1] + y) * n_[2] + z; }
   const Mesh& m_;
   double cell_;
-  std::unordered_map<long long, std::vector<int>> cells_;
+  Eigen::Vector3d lo_;
+  long long n_[3] = {1, 1, 1};
+  std::vector<int> start_, items_;
 };
 
 Eigen::Vector3d reflect(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& o) {

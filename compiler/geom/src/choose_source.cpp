@@ -227,11 +227,8 @@ Mesh decimate(const Mesh& m, int target) {
   for (int v = 0; v < m.vertices(); ++v) V[static_cast<std::size_t>(v)] = m.vertex(v);
   std::vector<std::array<int, 3>> F(static_cast<std::size_t>(m.faces()));
   for (int f = 0; f < m.faces(); ++f) F[static_cast<std::size_t>(f)] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
-  std::vector<char> alive(F.size(), 1), boundary;
-  {
-    detail::Topology t(m);
-    boundary = detail::boundary_vertices(m, t);
-  }
+  std::vector<char> alive(F.size(), 1);
+  const std::vector<char> boundary = detail::boundary_vertices(m, *detail::shared_topology(m));  // the prepared mesh's is kept from its checks
   std::vector<std::vector<int>> vf(V.size());
   for (std::size_t f = 0; f < F.size(); ++f)
     for (int v : F[f]) vf[static_cast<std::size_t>(v)].push_back(static_cast<int>(f));

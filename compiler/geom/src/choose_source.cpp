@@ -230,6 +230,13 @@ Mesh decimate(const Mesh& m, int target) {
   std::vector<char> alive(F.size(), 1);
   const std::vector<char> boundary = detail::boundary_vertices(m, *detail::shared_topology(m));  // the prepared mesh's is kept from its checks
   std::vector<std::vector<int>> vf(V.size());
+  {
+    // Room for twice each vertex's faces: a collapse appends the other end's (one allocation a vertex, not four).
+    std::vector<int> count(V.size(), 0);
+    for (const auto& f : F)
+      for (int v : f) ++count[static_cast<std::size_t>(v)];
+    for (std::size_t v = 0; v < V.size(); ++v) vf[v].reserve(2 * static_cast<std::size_t>(count[v]));
+  }
   for (std::size_t f = 0; f < F.size(); ++f)
     for (int v : F[f]) vf[static_cast<std::size_t>(v)].push_back(static_cast<int>(f));
   auto normal = [&](const std::array<int, 3>& f) {

@@ -79,7 +79,8 @@ class Grid {
     lo_ = nv ? Eigen::Vector3d(m.V.colwise().minCoeff().transpose()) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d hi = nv ? Eigen::Vector3d(m.V.colwise().maxCoeff().transpose()) : Eigen::Vector3d::Zero();
     const double limit = 8.0 * nv + 64;
-    for (;;) {
+    if (!(cell_ > 0)) cell_ = 1.0;  // a degenerate mesh (no edge length): any cell size gives the same answer
+    for (int grow = 0; grow < 400; ++grow) {
       double cells = 1;
       for (int i = 0; i < 3; ++i) {
         n_[i] = static_cast<long long>(std::floor((hi[i] - lo_[i]) / cell_)) + 1;

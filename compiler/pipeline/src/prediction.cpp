@@ -8,13 +8,13 @@
 #include <map>
 
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/pipeline/shape.hpp"
 #include <Eigen/Geometry>
 
-#include "weave/predict/closest_points.hpp"
 #include "weave/predict/coarse.hpp"
 #include "weave/wcode/strain_plot.hpp"
 
@@ -59,22 +59,27 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
   auto initial = [&](const predict::Fabric& f) {
     return samples.empty() ? predict::initial_on_form(f, target) : predict::initial_from_samples(f, samples);
   };
-  out.prediction = predict::predict(out.fabric, target, initial(out.fabric), options);
+  // The flat control is independent of this W-code's fabric: it is solved on another core
+  // meanwhile (each solve is serial and deterministic: the same bits on any number of cores).
+  auto flat_solve = [&] {
+    if (!flat_control) return;
+    // On every other row and warp: its excess area is what the verdict compares.
+    const predict::Fabric fine = predict::fabric_of(predict::flat_woven(program), file);
+    predict::CoarseFabric coarse = predict::coarsened(fine);
+    out.flat_fabric = std::move(coarse.fabric);
+    predict::PredictOptions o = options;
+    o.free_shape = false;
+    o.lay.max_iterations = std::min(o.lay.max_iterations, kFlatIterations);
+    o.lay.weights = predict::coarse_weights(o.lay.weights);
+    out.flat = predict::predict(out.flat_fabric, target, predict::restrict_to(coarse, initial(fine)), o);
+  };
+  tbb::parallel_invoke([&] { out.prediction = predict::predict(out.fabric, target, initial(out.fabric), options); },
+                       flat_solve);
   out.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   out.ply = predict::predicted_ply(out.fabric, out.prediction, options.warn_strain_pct);
   out.json = predict::to_json(out.prediction);
   out.json["ms"] = out.ms;
   if (flat_control) {
-    // On every other row and warp: its excess area is what the verdict compares.
-    const predict::Fabric fine = predict::fabric_of(predict::flat_woven(program), file);
-    predict::CoarseFabric coarse = predict::coarsened(fine);
-    out.flat_fabric = std::move(coarse.fabric);
-    const predict::Fabric& flat = out.flat_fabric;
-    predict::PredictOptions o = options;
-    o.free_shape = false;
-    o.lay.max_iterations = std::min(o.lay.max_iterations, kFlatIterations);
-    o.lay.weights = predict::coarse_weights(o.lay.weights);
-    out.flat = predict::predict(flat, target, predict::restrict_to(coarse, initial(fine)), o);
     const predict::Prediction& a = out.prediction;
     const predict::Prediction& b = out.flat;
     // The paper's 2D vs 3D: flat fabric has to fold over itself (overlap) or shear to lie on a
@@ -142,29 +147,23 @@ std::vector<double> vertex_areas(const geom::Mesh& m) {
   return a;
 }
 
-// The target's area share in each bin of distance to the laid fabric `f` (its cells as two triangles each).
-std::vector<double> coverage_shares(const predict::Fabric& f, const Eigen::MatrixXd& X, const geom::Mesh& target,
-                                    const std::vector<double>& area, const std::vector<double>& edges) {
+// The target's area share in each bin of its vertices' distance to the laid fabric (the
+// prediction measured them for its coverage figures).
+std::vector<double> coverage_shares(const predict::Prediction& p, const std::vector<double>& area,
+                                    const std::vector<double>& edges) {
   std::vector<double> share(edges.size(), 0.0);
-  Eigen::MatrixXi T(2 * static_cast<Eigen::Index>(f.cells.size()), 3);
-  for (std::size_t k = 0; k < f.cells.size(); ++k) {
-    const auto& v = f.cells[k].v;
-    T.row(static_cast<Eigen::Index>(2 * k)) << v[0], v[1], v[2];
-    T.row(static_cast<Eigen::Index>(2 * k + 1)) << v[0], v[2], v[3];
-  }
   double total = 0;
   for (double a : area) total += a;
-  const predict::ClosestPoints fabric(X, T);
-  if (fabric.empty() || total <= 0) {
+  if (p.target_distance_mm.size() != area.size() || total <= 0) {
     share.back() = 1;  // no fabric: all of the form is far from it
     return share;
   }
-  const Eigen::MatrixXd near = fabric.closest(target.V);
-  for (int v = 0; v < target.vertices(); ++v) {
-    const double d = (near.row(v) - target.V.row(v)).norm();
+  for (std::size_t v = 0; v < area.size(); ++v) {
+    const double d = p.target_distance_mm[v];
+    if (d < 0) continue;  // a vertex without area
     std::size_t b = 0;
     while (b + 1 < edges.size() && d >= edges[b + 1]) ++b;
-    share[b] += area[static_cast<std::size_t>(v)] / total;
+    share[b] += area[v] / total;
   }
   return share;
 }
@@ -191,9 +190,9 @@ exports::PredictionView page_prediction(const PiecePrediction& pp, const geom::M
   v.flat = laid_fabric(pp.flat_fabric, pp.flat, max_cells);
   const std::vector<double> edges{0, 0.5, 1, 2, 3, 5};
   const std::vector<double> area = vertex_areas(target);
-  const auto woven = coverage_shares(pp.fabric, pp.prediction.laid, target, area, edges);
+  const auto woven = coverage_shares(pp.prediction, area, edges);
   const auto flat = pp.flat_fabric.cells.empty() ? std::vector<double>(edges.size(), 0.0)
-                                                 : coverage_shares(pp.flat_fabric, pp.flat.laid, target, area, edges);
+                                                 : coverage_shares(pp.flat, area, edges);
   for (std::size_t b = 0; b < edges.size(); ++b)
     v.coverage.push_back({edges[b], b + 1 < edges.size() ? edges[b + 1] : std::numeric_limits<double>::infinity(), woven[b], flat[b]});
   const predict::Prediction& a = pp.prediction;

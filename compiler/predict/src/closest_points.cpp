@@ -7,6 +7,7 @@
 #include <CGAL/Simple_cartesian.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <Eigen/Geometry>
 
@@ -72,20 +73,33 @@ Eigen::Vector3d ClosestPoints::closest(const Eigen::Vector3d& p, const Eigen::Ve
 }
 
 // Queries are independent (each row's answer depends on that row alone): the same bits on any
-// number of cores.
+// number of cores. Every batch runs isolated: a thread waiting for its batch's last rows takes no
+// other work meanwhile (the prediction solves its free shape and flat control beside the fabric
+// on the form; without isolation the thread laying the fabric could pick a whole solve up here).
+namespace {
+
+template <typename Body>
+void for_rows(Eigen::Index rows, Eigen::Index grain, const Body& body) {
+  tbb::this_task_arena::isolate([&] {
+    tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, rows, static_cast<std::size_t>(grain)),
+                      [&](const tbb::blocked_range<Eigen::Index>& r) {
+                        for (Eigen::Index i = r.begin(); i != r.end(); ++i) body(i);
+                      });
+  });
+}
+
+}  // namespace
+
 Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P) const {
   Eigen::MatrixXd C(P.rows(), 3);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index i = r.begin(); i != r.end(); ++i) C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose())).transpose();
-  });
+  for_rows(P.rows(), 256, [&](Eigen::Index i) { C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose())).transpose(); });
   return C;
 }
 
 Eigen::MatrixXd ClosestPoints::closest(const Eigen::MatrixXd& P, const Eigen::MatrixXd& H) const {
   Eigen::MatrixXd C(P.rows(), 3);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 256), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index i = r.begin(); i != r.end(); ++i)
-      C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose()), Eigen::Vector3d(H.row(i).transpose())).transpose();
+  for_rows(P.rows(), 256, [&](Eigen::Index i) {
+    C.row(i) = closest(Eigen::Vector3d(P.row(i).transpose()), Eigen::Vector3d(H.row(i).transpose())).transpose();
   });
   return C;
 }
@@ -97,20 +111,18 @@ Eigen::MatrixXd ClosestPoints::closest_walk(const Eigen::MatrixXd& P, std::vecto
   Eigen::MatrixXd C(P.rows(), 3);
   if (normals) normals->resize(P.rows(), 3);
   const double fallback2 = impl_->fallback_mm * impl_->fallback_mm;
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, P.rows(), 512), [&](const tbb::blocked_range<Eigen::Index>& r) {
-    for (Eigen::Index i = r.begin(); i != r.end(); ++i) {
-      const Eigen::Vector3d p = P.row(i).transpose();
-      int& t = triangles[static_cast<std::size_t>(i)];
-      TriangleWalk::Result w;
-      if (t >= 0 && t < static_cast<int>(impl_->faces.size())) w = impl_->walk->walk(p, t);
-      if (w.triangle < 0 || (w.point - p).squaredNorm() > fallback2) {
-        const auto [c, id] = impl_->tree.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
-        w = {Eigen::Vector3d(c.x(), c.y(), c.z()), static_cast<int>(id - impl_->triangles.cbegin())};
-      }
-      t = w.triangle;
-      C.row(i) = w.point.transpose();
-      if (normals) normals->row(i) = impl_->normals[static_cast<std::size_t>(t)].transpose();
+  for_rows(P.rows(), 512, [&](Eigen::Index i) {
+    const Eigen::Vector3d p = P.row(i).transpose();
+    int& t = triangles[static_cast<std::size_t>(i)];
+    TriangleWalk::Result w;
+    if (t >= 0 && t < static_cast<int>(impl_->faces.size())) w = impl_->walk->walk(p, t);
+    if (w.triangle < 0 || (w.point - p).squaredNorm() > fallback2) {
+      const auto [c, id] = impl_->tree.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+      w = {Eigen::Vector3d(c.x(), c.y(), c.z()), static_cast<int>(id - impl_->triangles.cbegin())};
     }
+    t = w.triangle;
+    C.row(i) = w.point.transpose();
+    if (normals) normals->row(i) = impl_->normals[static_cast<std::size_t>(t)].transpose();
   });
   return C;
 }

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <fmt/core.h>
+#include <tbb/task_group.h>
 
 #include "weave/diag/diagnostics.hpp"
 #include "weave/predict/closest_points.hpp"
@@ -73,6 +74,23 @@ Eigen::MatrixXd align_to(const Eigen::MatrixXd& X, const ClosestPoints& form) {
 }
 
 std::string where(const Eigen::Vector3d& p) { return fmt::format("({:.1f}, {:.1f}, {:.1f}) mm", p.x(), p.y(), p.z()); }
+
+// The free shape: a coarse figure, solved on every other row and warp (a quarter of the nodes),
+// aligned rigidly to the form; writes p.free_iterations and p.free_mm only.
+void solve_free_shape(const Fabric& f, const Eigen::MatrixXd& X0, const ClosestPoints& form, const PredictOptions& o,
+                      Prediction& p) {
+  LayOptions lay = o.lay;
+  lay.max_iterations = o.free_max_iterations;
+  lay.weights = coarse_weights(lay.weights);
+  const CoarseFabric coarse = coarsened(f);
+  Laid free = FabricSolver(coarse.fabric, nullptr, lay).solve(restrict_to(coarse, X0));
+  p.free_iterations = free.iterations;
+  const Eigen::MatrixXd Y = align_to(free.X, form);
+  const Eigen::MatrixXd C = form.closest(Y);
+  std::vector<double> d(static_cast<std::size_t>(Y.rows()));
+  for (Eigen::Index i = 0; i < Y.rows(); ++i) d[static_cast<std::size_t>(i)] = (Y.row(i) - C.row(i)).norm();
+  p.free_mm = figures_of(std::move(d));
+}
 
 }  // namespace
 
@@ -177,6 +195,11 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   ClosestPoints form(target.V, target.F);
   if (form.empty())
     throw diag::UserError("the target form has no triangle of positive area: there is nothing to lay the fabric on");
+  // The free shape needs only X0 and the form: it is solved on another core while the fabric is
+  // laid and measured (each solve is serial and deterministic, the closest-point queries are
+  // independent per node, so the bits do not depend on which core runs what).
+  tbb::task_group free_task;
+  if (o.free_shape && p.nodes > 0) free_task.run([&] { solve_free_shape(f, X0, form, o, p); });
   Laid laid = FabricSolver(f, &form, o.lay).solve(X0);
   p.iterations = laid.iterations;
   p.laid = std::move(laid.X);
@@ -236,10 +259,12 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   if (!fabric.empty()) {
     std::vector<double> d;
     double within = 0;
+    p.target_distance_mm.assign(vertex_area.size(), -1.0);
     for (int v = 0; v < target.vertices(); ++v) {
       if (vertex_area[static_cast<std::size_t>(v)] <= 0) continue;
       const Eigen::Vector3d q = target.vertex(v);
       const double dist = (fabric.closest(q) - q).norm();
+      p.target_distance_mm[static_cast<std::size_t>(v)] = dist;
       d.push_back(dist);
       if (dist <= 1.0) within += vertex_area[static_cast<std::size_t>(v)];
       if (dist > f.stitch_width_mm) p.missing_area_mm2 += vertex_area[static_cast<std::size_t>(v)];
@@ -288,20 +313,7 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   p.excess_area_mm2 = p.off_form_area_mm2 + p.overlap_area_mm2 + p.compressed_area_mm2;
   p.shear_deg = figures_of(std::move(shear));
 
-  if (o.free_shape && p.nodes > 0) {
-    // A coarse figure, solved on every other row and warp (a quarter of the nodes).
-    LayOptions lay = o.lay;
-    lay.max_iterations = o.free_max_iterations;
-    lay.weights = coarse_weights(lay.weights);
-    const CoarseFabric coarse = coarsened(f);
-    Laid free = FabricSolver(coarse.fabric, nullptr, lay).solve(restrict_to(coarse, X0));
-    p.free_iterations = free.iterations;
-    const Eigen::MatrixXd Y = align_to(free.X, form);
-    const Eigen::MatrixXd C = form.closest(Y);
-    std::vector<double> d(static_cast<std::size_t>(Y.rows()));
-    for (Eigen::Index i = 0; i < Y.rows(); ++i) d[static_cast<std::size_t>(i)] = (Y.row(i) - C.row(i)).norm();
-    p.free_mm = figures_of(std::move(d));
-  }
+  free_task.wait();
 
   // Warnings: warps, then runs of rows, over the threshold, with where they are.
   for (int j = 1; j <= f.warps; ++j) {

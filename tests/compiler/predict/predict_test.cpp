@@ -4,6 +4,7 @@
 #include <random>
 
 #include <catch2/catch.hpp>
+#include <tbb/task_arena.h>
 
 #include "data_path.hpp"
 #include "user_error.hpp"
@@ -310,6 +311,38 @@ TEST_CASE("predict: the same piece woven flat is clearly worse, and the report s
   CHECK_THAT(pp.json["verdict"].get<std::string>(), Catch::StartsWith("the 3D-woven piece fits its form better than flat weaving"));
   for (const char* key : {"strain_pct", "coverage_mm", "free_mm", "warnings"}) CHECK(pp.json.contains(key));
   CHECK(pp.json["coverage_mm"].contains("within_1mm"));
+}
+
+TEST_CASE("predict: the free shape and the flat control solved beside the fabric give the same bits on 1 or 4 threads",
+          "[predict][flat][threads]") {
+  // One thread runs the three solves one after another; four run them at once (the closest-point
+  // batches split between them): every figure, position and histogram must be the same.
+  auto on = [](int threads) {
+    tbb::task_arena arena(threads);
+    return arena.execute(
+        [] { return pipeline::predict_program(dome().program, "dome.wcode", dome().form, dome().samples, /*flat_control=*/true); });
+  };
+  const pipeline::PiecePrediction one = on(1), four = on(4);
+  CHECK(one.prediction.laid == four.prediction.laid);
+  CHECK(one.flat.laid == four.flat.laid);
+  CHECK(one.prediction.free_iterations > 0);
+  CHECK(one.prediction.free_mm.p95 == four.prediction.free_mm.p95);
+  CHECK(one.prediction.free_mm.max == four.prediction.free_mm.max);
+  CHECK(one.prediction.target_distance_mm == four.prediction.target_distance_mm);
+  nlohmann::ordered_json a = one.json, b = four.json;
+  a.erase("ms");
+  b.erase("ms");
+  CHECK(a == b);
+  const exports::PredictionView va = pipeline::page_prediction(one, dome().form, 20000),
+                                vb = pipeline::page_prediction(four, dome().form, 20000);
+  REQUIRE(va.coverage.size() == vb.coverage.size());
+  double woven = 0;
+  for (std::size_t k = 0; k < va.coverage.size(); ++k) {
+    CHECK(va.coverage[k].woven_share == vb.coverage[k].woven_share);
+    CHECK(va.coverage[k].flat_share == vb.coverage[k].flat_share);
+    woven += va.coverage[k].woven_share;
+  }
+  CHECK(woven == Approx(1.0));
 }
 
 TEST_CASE("predict: shear locks at the weave's locking angle, and what it cannot shear shows as strain", "[predict][shear]") {

@@ -54,6 +54,7 @@ struct Prediction {
   int nodes = 0, segments = 0, iterations = 0, free_iterations = 0;
   Eigen::MatrixXd laid;          ///< #nodes x 3, mm
   std::vector<double> node_strain;  ///< per node: largest |strain| of its segments, % (for colours)
+  std::vector<double> target_distance_mm;  ///< per target vertex: its distance to the laid fabric, mm (-1: no area; empty: no fabric)
 };
 
 /// A known position of a pick (the compiler's stitch mesh): initial positions only.

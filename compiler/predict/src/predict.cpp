@@ -260,10 +260,10 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
     std::vector<double> d;
     double within = 0;
     p.target_distance_mm.assign(vertex_area.size(), -1.0);
+    const Eigen::MatrixXd near = fabric.closest(target.V);  // one batch, on every core
     for (int v = 0; v < target.vertices(); ++v) {
       if (vertex_area[static_cast<std::size_t>(v)] <= 0) continue;
-      const Eigen::Vector3d q = target.vertex(v);
-      const double dist = (fabric.closest(q) - q).norm();
+      const double dist = (near.row(v) - target.V.row(v)).norm();
       p.target_distance_mm[static_cast<std::size_t>(v)] = dist;
       d.push_back(dist);
       if (dist <= 1.0) within += vertex_area[static_cast<std::size_t>(v)];

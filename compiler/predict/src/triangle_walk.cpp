@@ -2,8 +2,8 @@
 #include "triangle_walk.hpp"
 
 #include <algorithm>
-#include <map>
-#include <utility>
+#include <tuple>
+#include <vector>
 
 namespace weave::predict {
 
@@ -31,19 +31,31 @@ OnTriangle closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 TriangleWalk::TriangleWalk(const Eigen::MatrixXd& V, const std::vector<Eigen::Vector3i>& T) : V_(V), T_(T) {
   const auto nt = static_cast<int>(T.size());
   across_.assign(T.size(), Eigen::Vector3i::Constant(-1));
-  // Edges by their sorted vertex pair; an edge with more than two triangles is left unlinked
-  // (the walk then reaches the others through the vertex rings).
-  std::map<std::pair<int, int>, std::vector<std::pair<int, int>>> edges;
+  // Edges by their sorted vertex pair (one sort of the triangles' sides, not a map: the fabric's
+  // own coverage query builds this for 70 000 triangles); an edge with more than two triangles is
+  // left unlinked (the walk then reaches the others through the vertex rings).
+  struct Side {
+    int u, v, t, k;
+  };
+  std::vector<Side> sides;
+  sides.reserve(3 * T.size());
   for (int t = 0; t < nt; ++t)
     for (int k = 0; k < 3; ++k) {
-      const int u = T[static_cast<std::size_t>(t)][k], v = T[static_cast<std::size_t>(t)][(k + 1) % 3];
-      edges[{std::min(u, v), std::max(u, v)}].push_back({t, k});
+      const int a = T[static_cast<std::size_t>(t)][k], b = T[static_cast<std::size_t>(t)][(k + 1) % 3];
+      sides.push_back({std::min(a, b), std::max(a, b), t, k});
     }
-  for (const auto& [key, sides] : edges)
-    if (sides.size() == 2) {
-      across_[static_cast<std::size_t>(sides[0].first)][sides[0].second] = sides[1].first;
-      across_[static_cast<std::size_t>(sides[1].first)][sides[1].second] = sides[0].first;
+  std::sort(sides.begin(), sides.end(), [](const Side& x, const Side& y) {
+    return std::tie(x.u, x.v, x.t, x.k) < std::tie(y.u, y.v, y.t, y.k);
+  });
+  for (std::size_t i = 0; i < sides.size();) {
+    std::size_t end = i + 1;
+    while (end < sides.size() && sides[end].u == sides[i].u && sides[end].v == sides[i].v) ++end;
+    if (end - i == 2) {
+      across_[static_cast<std::size_t>(sides[i].t)][sides[i].k] = sides[i + 1].t;
+      across_[static_cast<std::size_t>(sides[i + 1].t)][sides[i + 1].k] = sides[i].t;
     }
+    i = end;
+  }
   ring_start_.assign(static_cast<std::size_t>(V.rows()) + 1, 0);
   for (const Eigen::Vector3i& t : T)
     for (int k = 0; k < 3; ++k) ++ring_start_[static_cast<std::size_t>(t[k]) + 1];

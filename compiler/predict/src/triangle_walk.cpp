@@ -5,6 +5,8 @@
 #include <tuple>
 #include <vector>
 
+#include <Eigen/Geometry>
+
 namespace weave::predict {
 
 OnTriangle closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
@@ -56,6 +58,12 @@ TriangleWalk::TriangleWalk(const Eigen::MatrixXd& V, const std::vector<Eigen::Ve
     }
     i = end;
   }
+  planes_.resize(T.size());
+  for (std::size_t t = 0; t < T.size(); ++t) {
+    const Eigen::Vector3d a = V.row(T[t][0]).transpose(), b = V.row(T[t][1]).transpose(), c = V.row(T[t][2]).transpose();
+    const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
+    planes_[t] << n, -n.dot(a);
+  }
   ring_start_.assign(static_cast<std::size_t>(V.rows()) + 1, 0);
   for (const Eigen::Vector3i& t : T)
     for (int k = 0; k < 3; ++k) ++ring_start_[static_cast<std::size_t>(t[k]) + 1];
@@ -80,6 +88,12 @@ TriangleWalk::Result TriangleWalk::walk(const Eigen::Vector3d& p, int start, int
     double next_d = d;
     auto consider = [&](int u) {
       if (u < 0 || u == t) return;
+      // A triangle is no nearer than its plane: when the plane is not nearer than the best so
+      // far, its nearest point cannot be strictly nearer (most neighbours of a point lying on
+      // the form are cut here, before the full test).
+      const Eigen::Vector4d& e = planes_[static_cast<std::size_t>(u)];
+      const double h = e.head<3>().dot(p) + e[3];
+      if (h * h >= next_d) return;
       const OnTriangle o = on(u);
       const double du = (o.point - p).squaredNorm();
       if (du < next_d) {  // strictly nearer: the walk cannot cycle

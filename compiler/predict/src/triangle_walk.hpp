@@ -42,6 +42,7 @@ private:
   const std::vector<Eigen::Vector3i>& T_;
   std::vector<Eigen::Vector3i> across_;  ///< per triangle, per edge k: the triangle across it, -1 on a boundary
   std::vector<int> ring_start_, ring_;   ///< CSR: the triangles around each vertex
+  std::vector<Eigen::Vector4d> planes_;  ///< per triangle: unit normal n and offset -n . a (a lower bound on its distance)
 };
 
 }  // namespace weave::predict

@@ -2,26 +2,34 @@
 #include <cstdint>
 #include <cstdlib>
 #include <string>
+#include <string_view>
+#include <vector>
 
-#include "fuzz_support.hpp"
 #include "weave/lsp/server.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace weave::lsp;
+  // What is the same for every input is made once a process (under libFuzzer and ASan each
+  // allocation costs a stack trace): the `initialize` frame, the batch's storage. The server
+  // is new for each input, so that no input's verdict depends on the one before.
+  static const std::string initialize =
+      frame({{"jsonrpc", "2.0"}, {"id", 0}, {"method", "initialize"}, {"params", json::object()}});
+  static std::vector<Frame> batch;
   // The input is what a client writes after `initialize`, read in pieces of varying size (the
   // first byte picks them), so that split headers and bodies and batches with cancellations occur.
   Server server(ServerOptions{});
   FrameReader reader;
-  reader.feed(frame({{"jsonrpc", "2.0"}, {"id", 0}, {"method", "initialize"}, {"params", json::object()}}));
-  const std::string text = weave::fuzz::text_of(data, size);
-  const std::size_t piece = size ? 1 + static_cast<unsigned char>(text[0]) * 8 : 1;
+  reader.feed(initialize);
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  const std::size_t piece = size ? 1 + static_cast<std::size_t>(data[0]) * 8 : 1;
   for (std::size_t at = 0; at < text.size() && !server.exit_code(); at += piece) {
-    reader.feed(std::string_view(text).substr(at, piece));
-    std::vector<Frame> batch;
+    reader.feed(text.substr(at, piece));
+    batch.clear();
     while (auto f = reader.next()) batch.push_back(std::move(*f));
     for (const json& out : server.receive(batch))
       if (!out.is_object() || out.value("jsonrpc", "") != "2.0") std::abort();  // every reply is JSON-RPC
     if (reader.buffered() > kMaxHeaderBytes + kMaxFrameBytes + piece) std::abort();  // the reader's bound
   }
+  batch.clear();
   return 0;
 }

@@ -21,9 +21,11 @@ if(WEAVE_FUZZ)
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_text_mesh.cpp
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_ply_stl.cpp)
   set(fuzz_libs_mesh weave::diag weave::recipe Eigen3::Eigen fmt::fmt)
-  set(fuzz_include_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/include)
+  set(fuzz_include_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/include ${PROJECT_SOURCE_DIR}/compiler/geom/src)
 else()
   set(fuzz_libs_mesh weave::geom)
+  # The readers' own headers (detail::read_text_mesh, read_ply, read_stl): the target reads from memory.
+  set(fuzz_include_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/src)
 endif()
 
 file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/targets.txt fuzz_lines REGEX "^[a-z]")

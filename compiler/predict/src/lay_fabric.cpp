@@ -71,11 +71,15 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
 
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(springs_.size() * 4 + bends_.size() * 9 + static_cast<std::size_t>(n_));
-  for (const Spring& s : springs_) {
-    t.emplace_back(s.a, s.a, s.w);
-    t.emplace_back(s.b, s.b, s.w);
-    t.emplace_back(s.a, s.b, -s.w);
-    t.emplace_back(s.b, s.a, -s.w);
+  // A rope's segments enter the matrix at rope_matrix x their weight (LayOptions::rope_matrix):
+  // project_rhs adds back what the matrix leaves out, so the fixed point (and the energy) is the same.
+  for (std::size_t i = 0; i < springs_.size(); ++i) {
+    const Spring& s = springs_[i];
+    const double wm = rope_of_[i] >= 0 ? options_.rope_matrix * s.w : s.w;
+    t.emplace_back(s.a, s.a, wm);
+    t.emplace_back(s.b, s.b, wm);
+    t.emplace_back(s.a, s.b, -wm);
+    t.emplace_back(s.b, s.a, -wm);
   }
   for (const Bend& b : bends_) {
     const int v[3] = {b.a, b.b, b.c};
@@ -133,8 +137,11 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     const double target = rope >= 0 ? std::max(0.0, len + shortfall[static_cast<std::size_t>(rope)] / s.w) : std::clamp(len, lo, hi);
     const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (target / len)) : Eigen::Vector3d(target, 0, 0);
     e += 0.5 * s.w * (len - target) * (len - target);
-    rhs.row(s.a) += s.w * p.transpose();
-    rhs.row(s.b) -= s.w * p.transpose();
+    // A rope's segment weighs w in the energy and a w in the matrix: its right-hand side is
+    // a w d + w (p - d), the step of the whole weight from the matrix's share.
+    const Eigen::Vector3d q = rope >= 0 ? Eigen::Vector3d(options_.rope_matrix * d + (p - d)) : p;
+    rhs.row(s.a) += s.w * q.transpose();
+    rhs.row(s.b) -= s.w * q.transpose();
   }
   for (const Bend& b : bends_) e += 0.5 * b.w * (X.row(b.a) - 2 * X.row(b.b) + X.row(b.c)).squaredNorm();
   if (form_) {

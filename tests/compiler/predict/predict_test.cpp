@@ -11,6 +11,7 @@
 #include "weave/pipeline/job_info.hpp"
 #include "weave/pipeline/prediction.hpp"
 #include "weave/pipeline/shape.hpp"
+#include "weave/predict/lay_fabric.hpp"
 #include "weave/predict/predict.hpp"
 #include "weave/wcode/make_program.hpp"
 #include "weave/wcode/wcode_reader.hpp"
@@ -361,4 +362,32 @@ TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in t
     // The row's strain is its rope's.
     CHECK(p.row_strain[static_cast<std::size_t>(r - 1)] == Approx(100 * std::fabs(laid / 10.0 - 1)).margin(1e-9));
   }
+}
+
+TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabric", "[predict][rope]") {
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 6; ++r)
+    text += "@row index=" + std::to_string(r) + " length_mm=10 first=1 last=5\n" + (r % 2 ? "B01010\n" : "B10101\n") +
+            "C11111\nD" + (r % 2 ? "1" : "0") + "\n";
+  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  geom::Mesh plane;
+  plane.V = Eigen::MatrixXd(4, 3);
+  plane.V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, 50, 0;
+  plane.F = Eigen::MatrixXi(2, 3);
+  plane.F << 0, 1, 2, 0, 2, 3;
+  const predict::ClosestPoints form(plane.V, plane.F);
+  predict::LayOptions o;
+  o.max_iterations = 2000;
+  o.tolerance_mm = 1e-7;
+  o.rope_matrix = 1.0;
+  const predict::Laid a = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  o.rope_matrix = 0.2;
+  const predict::Laid b = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  REQUIRE(a.iterations < o.max_iterations);
+  REQUIRE(b.iterations < o.max_iterations);
+  INFO("iterations: matrix 1 " << a.iterations << ", matrix 0.2 " << b.iterations);
+  CHECK((a.X - b.X).rowwise().norm().maxCoeff() < 1e-3);
+  CHECK(b.iterations < a.iterations);
+  // The energy is the same function for both matrices.
+  CHECK(predict::FabricSolver(f, &form, o).energy(a.X) == Approx(a.energy).epsilon(1e-6));
 }

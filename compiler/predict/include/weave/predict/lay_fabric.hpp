@@ -41,6 +41,12 @@ struct LayOptions {
   int query_every = 1;       ///< the pull queries the form every this many iterations, between them its tangent planes (> 1 is faster and less accurate: docs/predict.md)
   int anderson = 10;         ///< Anderson window (0: plain local-global)
   double tolerance_mm = 1e-4;  ///< stop when no node moved more than this in an iteration
+  /// The weft rope's segments enter the global matrix at this share of their weight (1: plain
+  /// projective dynamics). A rope slides freely (only Weights::weft_share holds a column), but
+  /// the matrix of one spring per segment makes that slide as stiff as stretch, so the plain step
+  /// crawls along it; with a lighter matrix the step is a preconditioned gradient step of the same
+  /// energy (Liu et al. 2017), the same fixed point, and its right-hand side adds back the rest.
+  double rope_matrix = 0.2;
   double stall = 0.0;        ///< or when the energy fell by at most this share over the last 10 iterations (0: off; the figures still move after the energy flattens)
 };
 

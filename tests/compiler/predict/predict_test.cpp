@@ -100,6 +100,25 @@ bool warns_row(const predict::Prediction& p, int r) {
 
 double rel(double a, double b) { return std::fabs(a - b) / std::max(std::fabs(b), 1e-12); }
 
+// Five warps, six rows, each row laying 10 mm of weft over its 4 columns (s_w = 2 mm: 8 mm a row on
+// the knitting-map grid, so the fabric has to widen by a quarter), and a plane to lay them on.
+wcode::Program wide_rows() {
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 6; ++r)
+    text += "@row index=" + std::to_string(r) + " length_mm=10 first=1 last=5\n" + (r % 2 ? "B01010\n" : "B10101\n") +
+            "C11111\nD" + (r % 2 ? "1" : "0") + "\n";
+  return read(text + "E\n");
+}
+
+geom::Mesh plane_100mm() {
+  geom::Mesh plane;
+  plane.V = Eigen::MatrixXd(4, 3);
+  plane.V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, 50, 0;
+  plane.F = Eigen::MatrixXi(2, 3);
+  plane.F << 0, 1, 2, 0, 2, 3;
+  return plane;
+}
+
 }  // namespace
 
 TEST_CASE("fabric: picks, releases, held warps and row lengths become nodes and rest lengths", "[predict][fabric]") {
@@ -335,19 +354,8 @@ TEST_CASE("predict: shear locks at the weave's locking angle, and what it cannot
 }
 
 TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in total", "[predict][rope]") {
-  // Five warps, six rows on a plane, started on the knitting-map grid (s_w = 2 mm: 8 mm a row); each
-  // row lays 10 mm of weft over its 4 columns, so the fabric has to widen by a quarter.
-  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
-  for (int r = 1; r <= 6; ++r)
-    text += "@row index=" + std::to_string(r) + " length_mm=10 first=1 last=5\n" + (r % 2 ? "B01010\n" : "B10101\n") +
-            "C11111\nD" + (r % 2 ? "1" : "0") + "\n";
-  const wcode::Program program = read(text + "E\n");
-  const predict::Fabric f = predict::fabric_of(program);
-  geom::Mesh plane;
-  plane.V = Eigen::MatrixXd(4, 3);
-  plane.V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, 50, 0;
-  plane.F = Eigen::MatrixXi(2, 3);
-  plane.F << 0, 1, 2, 0, 2, 3;
+  const predict::Fabric f = predict::fabric_of(wide_rows());
+  const geom::Mesh plane = plane_100mm();
   predict::PredictOptions o;
   o.free_shape = false;
   o.lay.max_iterations = 400;
@@ -365,16 +373,8 @@ TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in t
 }
 
 TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabric", "[predict][rope]") {
-  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
-  for (int r = 1; r <= 6; ++r)
-    text += "@row index=" + std::to_string(r) + " length_mm=10 first=1 last=5\n" + (r % 2 ? "B01010\n" : "B10101\n") +
-            "C11111\nD" + (r % 2 ? "1" : "0") + "\n";
-  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
-  geom::Mesh plane;
-  plane.V = Eigen::MatrixXd(4, 3);
-  plane.V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, 50, 0;
-  plane.F = Eigen::MatrixXi(2, 3);
-  plane.F << 0, 1, 2, 0, 2, 3;
+  const predict::Fabric f = predict::fabric_of(wide_rows());
+  const geom::Mesh plane = plane_100mm();
   const predict::ClosestPoints form(plane.V, plane.F);
   predict::LayOptions o;
   o.max_iterations = 2000;

@@ -1,20 +1,20 @@
-// The HTTP side of `weave watch --serve`: a table of routes over cpp-httplib; path checks and the reload script.
+// The HTTP side of `weave watch --serve`: what to answer (path checks, the index, the reload script); the
+// HTTP itself is libweave-watch-http.so's (http_module.hpp), loaded on the first Server.
 #include "weave/watch/server.hpp"
 
 #include <algorithm>
-#include <atomic>
-#include <cerrno>
-#include <chrono>
-#include <cstring>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
+#include <dlfcn.h>
+
 #include <fmt/core.h>
-#include <httplib.h>
 #include <nlohmann/json.hpp>
 
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/read_input.hpp"
+#include "http_module.hpp"
 
 namespace weave::watch {
 
@@ -144,44 +144,54 @@ std::string inject_reload(const std::string& html, int generation) {
   return out;
 }
 
+namespace {
+
+std::string event_of(const Status& s) {
+  return "event: compiled\ndata: " + status_json(s) + "\n\n";
+}
+
+// The module's entry point, loaded once: from next to the executable (the build folder), from
+// the installed LIBDIR/weave, or from where this build put it.
+http::StartFunction start_function() {
+  static const auto loaded = []() -> std::pair<http::StartFunction, std::string> {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec).parent_path();
+    const std::string candidates[] = {(exe / http::kModuleFile).string(),
+                                      (exe / ".." / WEAVE_WATCH_HTTP_INSTALL_DIR / http::kModuleFile).string(),
+                                      WEAVE_WATCH_HTTP_BUILD_FILE};
+    std::string why;
+    for (const std::string& file : candidates) {
+      if (void* module = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL | RTLD_NODELETE)) {
+        if (void* start = dlsym(module, http::kStartSymbol)) return {reinterpret_cast<http::StartFunction>(start), ""};
+        why = fmt::format("{} has no {}", file, http::kStartSymbol);
+      } else if (why.empty() || fs::exists(file, ec)) {
+        const char* error = dlerror();
+        why = error ? error : file;
+      }
+    }
+    return {nullptr, why};
+  }();
+  if (!loaded.first)
+    throw diag::UserError(fmt::format("--serve: cannot load weave's HTTP server ({}): {}; reinstall weave",
+                                      http::kModuleFile, loaded.second));
+  return loaded.first;
+}
+
+}  // namespace
+
 struct Server::Impl {
   std::string root;
-  httplib::Server http;
   std::mutex mutex;
-  std::condition_variable changed;
   Status status;
-  int announcements = 0;  // announce() calls so far: each stream sends every one it has not sent
-  bool stopping = false;
-  std::atomic<bool> listened{false};  // listen_after_bind() returned
+  std::unique_ptr<http::Listener> listener;
 
-  Status current() {
+  int generation() {
     std::lock_guard lock(mutex);
-    return status;
-  }
-
-  // GET /events: the current status at once, then one event per round. A comment every 2 s
-  // keeps proxies from closing an idle stream and finds a stream whose page has gone (its
-  // write fails), so that it does not hold one of the server's threads for long. Ends when
-  // the server stops.
-  void events(const httplib::Request&, httplib::Response& res) {
-    res.set_header("Cache-Control", "no-store");
-    res.set_chunked_content_provider("text/event-stream", [this, sent = -1](std::size_t, httplib::DataSink& sink) mutable {
-      std::unique_lock lock(mutex);
-      const auto fresh = [&] { return stopping || announcements != sent; };
-      if (!changed.wait_for(lock, std::chrono::seconds(2), fresh)) {
-        lock.unlock();
-        return sink.write(": idle\n\n", 8);
-      }
-      if (stopping) return false;
-      sent = announcements;
-      const std::string event = "event: compiled\ndata: " + status_json(status) + "\n\n";
-      lock.unlock();
-      return sink.write(event.data(), event.size());
-    });
+    return status.generation;
   }
 
   // GET /: the pages in the folder, each a link.
-  void index(const httplib::Request&, httplib::Response& res) {
+  http::Reply index() {
     std::vector<std::string> pages;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(root, ec))
@@ -195,83 +205,53 @@ struct Server::Impl {
       html += fmt::format("<li><a href=\"/{0}\">{0}</a></li>\n", escaped);
     }
     html += "</ul>\n</body></html>\n";
-    res.set_header("Cache-Control", "no-store");
-    res.set_content(inject_reload(html, current().generation), "text/html; charset=utf-8");
+    return {200, "text/html; charset=utf-8", inject_reload(html, generation())};
   }
 
-  void file(const httplib::Request& req, httplib::Response& res) {
-    const Resolved r = resolve_target(root, req.target);
-    if (r.status != 200) {
-      res.status = r.status;
-      res.set_content(r.status == 403 ? "403 forbidden: only files inside the served folder\n" : "404 not found\n",
-                      "text/plain; charset=utf-8");
-      return;
-    }
+  // GET /PATH: a file of the folder, as resolve_target says.
+  http::Reply file(const std::string& target) {
+    const Resolved r = resolve_target(root, target);
+    const http::Reply missing{404, "text/plain; charset=utf-8", "404 not found\n"};
+    if (r.status == 403) return {403, "text/plain; charset=utf-8", "403 forbidden: only files inside the served folder\n"};
+    if (r.status != 200) return missing;
     std::string bytes;
     try {
       bytes = diag::read_input(r.file, diag::InputKind::wcode);
     } catch (const diag::UserError&) {
-      res.status = 404;  // replaced or removed between the check and the read
-      res.set_content("404 not found\n", "text/plain; charset=utf-8");
-      return;
+      return missing;  // replaced or removed between the check and the read
     }
-    res.set_header("Cache-Control", "no-store");
     const std::string type = content_type(r.file);
-    if (type.rfind("text/html", 0) == 0) bytes = inject_reload(bytes, current().generation);
-    res.set_content(std::move(bytes), type);
+    if (type.rfind("text/html", 0) == 0) bytes = inject_reload(bytes, generation());
+    return {200, type, std::move(bytes)};
   }
 };
 
 Server::Server(std::string root, std::string host, int port) : impl_(std::make_unique<Impl>()), host_(std::move(host)) {
   impl_->root = std::move(root);
   Impl& s = *impl_;
-  httplib::Server& http = s.http;
-  http.new_task_queue = [] { return new httplib::ThreadPool(16); };
-  http.set_keep_alive_timeout(1);
-  struct Route {
-    const char* pattern;
-    void (Impl::*handler)(const httplib::Request&, httplib::Response&);
-  };
-  // The routes, in the order they are matched.
-  static const Route kRoutes[] = {{"/events", &Impl::events}, {"/", &Impl::index}, {"/.*", &Impl::file}};
-  for (const Route& r : kRoutes)
-    http.Get(r.pattern, [&s, h = r.handler](const httplib::Request& req, httplib::Response& res) { (s.*h)(req, res); });
-  const std::string where = fmt::format("{}:{}", bracketed(host_), port);
-  errno = 0;
-  port_ = port == 0 ? http.bind_to_any_port(host_) : (http.bind_to_port(host_, port) ? port : -1);
-  if (port_ <= 0)
-    throw diag::UserError(fmt::format("--serve: cannot listen on {}: {}; choose another port, or 0 for a free one",
-                                      where, errno ? std::strerror(errno) : "the address is in use or not this machine's"));
-  thread_ = std::thread([&s] {
-    s.http.listen_after_bind();
-    s.listened = true;
-  });
+  http::Start start;
+  start.host = host_;
+  start.port = port;
+  start.event = event_of(s.status);
+  start.index = [&s] { return s.index(); };
+  start.file = [&s](const std::string& target) { return s.file(target); };
+  s.listener.reset(start_function()(start));
+  if (!s.listener)
+    throw diag::UserError(fmt::format("--serve: cannot listen on {}:{}: {}; choose another port, or 0 for a free one",
+                                      bracketed(host_), port, start.error));
+  port_ = s.listener->port();
 }
 
-Server::~Server() {
-  {
-    std::lock_guard lock(impl_->mutex);
-    impl_->stopping = true;
-  }
-  impl_->changed.notify_all();
-  // stop() does nothing to a server that has not started listening yet: wait until it has
-  // (or has given up) so that the thread cannot start listening after the stop.
-  while (!impl_->http.is_running() && !impl_->listened) std::this_thread::yield();
-  impl_->http.stop();
-  if (thread_.joinable()) thread_.join();
-}
+Server::~Server() = default;
 
 std::string Server::url() const {
   return fmt::format("http://{}:{}/", bracketed(host_), port_);
 }
 
 void Server::announce(const Status& status) {
-  {
-    std::lock_guard lock(impl_->mutex);
-    impl_->status = status;
-    ++impl_->announcements;
-  }
-  impl_->changed.notify_all();
+  std::lock_guard lock(impl_->mutex);  // the streams get the rounds in the order of their statuses
+  impl_->status = status;
+  impl_->listener->publish(event_of(status));
 }
 
 }  // namespace weave::watch

@@ -1,11 +1,8 @@
 // Serving the output folder over HTTP (cpp-httplib): its files only, a server-sent events stream of the rounds, pages that reload themselves.
 #pragma once
 
-#include <condition_variable>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 
 namespace weave::watch {
 
@@ -35,13 +32,14 @@ Resolved resolve_target(const std::string& root, const std::string& target);
 /// open the stream. The file on disk is not changed.
 std::string inject_reload(const std::string& html, int generation);
 
-/// Serves `root` on host:port (port 0: a free one) from a thread of its own, until destroyed.
+/// Serves `root` on host:port (port 0: a free one) from threads of its own, until destroyed. The first
+/// Server loads libweave-watch-http.so (cpp-httplib, and with it OpenSSL), which no other command loads.
 /// Routes: GET /events (text/event-stream: a `compiled` event with the Status on connect and
 /// after every announce()), GET / (links to the pages), GET /PATH (a file of root, as
 /// resolve_target says; .html pages with inject_reload). Nothing but GET and HEAD.
 class Server {
 public:
-  /// Throws UserError when it cannot listen ("cannot listen on HOST:PORT: ...").
+  /// Throws UserError when it cannot listen ("cannot listen on HOST:PORT: ...") or load the module.
   Server(std::string root, std::string host, int port);
   ~Server();
   Server(const Server&) = delete;
@@ -58,7 +56,6 @@ private:
   std::unique_ptr<Impl> impl_;
   std::string host_;
   int port_ = 0;
-  std::thread thread_;
 };
 
 }  // namespace weave::watch

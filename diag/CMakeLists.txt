@@ -18,5 +18,5 @@ set(WEAVE_DIAG_SOURCES ${WEAVE_DIAG_SOURCES} CACHE INTERNAL "sources of weave::d
 add_library(weave_diag ${WEAVE_DIAG_SOURCES})
 add_library(weave::diag ALIAS weave_diag)
 weave_public_headers(weave_diag ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_diag PUBLIC fmt::fmt)
+target_link_libraries(weave_diag PUBLIC fmt::fmt PRIVATE Threads::Threads)
 weave_warnings(weave_diag)

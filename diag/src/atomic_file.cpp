@@ -12,6 +12,8 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <system_error>
+#include <thread>
 
 #include <fmt/core.h>
 
@@ -297,16 +299,35 @@ void OutputFiles::stage(const std::string& given, std::string_view bytes) {
 
 void OutputFiles::flush() {
   WEAVE_ASSERT(!committed_, "OutputFiles::flush after commit");
-  for (Staged& s : staged_) {
-    if (s.fd < 0) continue;
-    const int fd = s.fd;
-    s.fd = -1;
-    if (!sync_and_close(fd)) {
-      const int err = errno;
-      const std::string given = s.given;
-      rollback();
-      fail(given, err);
+  // Every open temporary fsynced at once, on up to kFlushThreads threads: the journal then commits
+  // them together instead of one after another (one compile's 8 outputs: 1.4x faster at load 14,
+  // bench/notes.md). Each file's own fsync still comes before any rename.
+  std::vector<std::size_t> open;
+  for (std::size_t k = 0; k < staged_.size(); ++k)
+    if (staged_[k].fd >= 0) open.push_back(k);
+  std::vector<int> errors(open.size(), 0);
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < open.size();) {
+      Staged& s = staged_[open[i]];
+      const int fd = s.fd;
+      s.fd = -1;
+      if (!sync_and_close(fd)) errors[i] = errno;
     }
+  };
+  std::vector<std::thread> threads;
+  try {
+    while (threads.size() + 1 < std::min(open.size(), kFlushThreads)) threads.emplace_back(work);
+  } catch (const std::system_error&) {
+    // No more threads to be had: the ones running and this one share the rest.
+  }
+  work();
+  for (std::thread& t : threads) t.join();
+  for (std::size_t i = 0; i < open.size(); ++i) {
+    if (errors[i] == 0) continue;
+    const std::string given = staged_[open[i]].given;
+    rollback();
+    fail(given, errors[i]);
   }
 }
 

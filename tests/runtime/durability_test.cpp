@@ -19,18 +19,32 @@ struct Call {
   std::string name;  ///< system call
   std::string args;  ///< its arguments as strace prints them (up to an "<unfinished" cut)
   std::string ret;   ///< its result, "" when strace split the line
+  std::size_t done = 0;  ///< the log line where it returned (its `resumed` line when split)
 };
 
 /// The calls of an `strace -f -o LOG` log in order; a call split by another thread keeps its
 /// place at the line where it started (its arguments are complete there).
 std::vector<Call> read_trace(const std::string& text) {
   std::vector<Call> calls;
+  std::vector<std::pair<std::string, std::size_t>> unfinished;  // thread and call, in order
   std::istringstream in(text);
   std::string line;
-  const std::regex call(R"(^\d+\s+([a-z0-9_]+)\((.*?)(?:\) += (.*)| <unfinished \.\.\.>)$)");
+  const std::regex call(R"(^(\d+)\s+([a-z0-9_]+)\((.*?)(?:\) += (.*)|( <unfinished \.\.\.>))$)");
+  const std::regex resumed(R"(^(\d+)\s+<\.\.\. ([a-z0-9_]+) resumed>.*)");
   std::smatch m;
-  while (std::getline(in, line))
-    if (std::regex_match(line, m, call)) calls.push_back({m[1], m[2], m[3]});
+  for (std::size_t n = 0; std::getline(in, line); ++n) {
+    if (std::regex_match(line, m, call)) {
+      calls.push_back({m[2], m[3], m[4], n});
+      if (m[5].matched) unfinished.emplace_back(m[1], calls.size() - 1);
+    } else if (std::regex_match(line, m, resumed)) {
+      for (auto u = unfinished.begin(); u != unfinished.end(); ++u)
+        if (u->first == m[1] && calls[u->second].name == m[2]) {
+          calls[u->second].done = n;
+          unfinished.erase(u);
+          break;
+        }
+    }
+  }
   return calls;
 }
 
@@ -89,6 +103,62 @@ TEST_CASE("outputs: a file is flushed before the rename that publishes it, and i
   for (std::size_t i = publish + 1; i < calls.size() && !folder_synced; ++i) {
     if (calls[i].name != "openat" || calls[i].args.find("O_DIRECTORY") == std::string::npos ||
         calls[i].args.find("\"" + dir.path().string() + "\"") == std::string::npos)
+      continue;
+    for (std::size_t j = i + 1; j < calls.size(); ++j)
+      if (calls[j].name == "fsync" && first_arg(calls[j].args) == calls[i].ret) folder_synced = true;
+  }
+  CHECK(folder_synced);
+}
+
+TEST_CASE("outputs: every output of a compile is flushed before any is renamed, their folder after", "[outputs][durability]") {
+  TempDir dir("durable-set");
+  const std::string out = dir.file("out"), log = dir.file("strace.log");
+  const auto r = test::run({"/usr/bin/strace", "-f", "-qq", "-o", log, "-E",
+                            "ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=1", "-e",
+                            "trace=openat,fsync,fdatasync,rename,renameat,renameat2,linkat", test::weave_exe(),
+                            "compile", test::source_path("examples/hemisphere.weave"), "-o", out, "-q", "--no-predict"},
+                           dir.path().string());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto calls = read_trace(slurp(log));
+  INFO(slurp(log));
+
+  // Each rename into out/ names a temporary; the first one's line bounds every flush.
+  std::vector<std::string> temporaries;
+  std::size_t first_rename = calls.size();
+  for (std::size_t i = 0; i < calls.size(); ++i) {
+    const auto& c = calls[i];
+    if ((c.name == "rename" || c.name == "renameat" || c.name == "renameat2") && c.args.find("\"" + out + "/") != std::string::npos) {
+      first_rename = std::min(first_rename, i);
+      const auto q = c.args.find('"');
+      temporaries.push_back(c.args.substr(q + 1, c.args.find('"', q + 1) - q - 1));
+    }
+  }
+  REQUIRE(temporaries.size() >= 7);  // .wcode .knit .wif .png .jacquard.png .html .report.json
+  for (const std::string& tmp : temporaries) {
+    INFO(tmp);
+    std::string fd;
+    std::size_t opened = calls.size();
+    for (std::size_t i = 0; i < first_rename; ++i)
+      if (calls[i].name == "openat" && calls[i].args.find("\"" + tmp + "\"") != std::string::npos) {
+        opened = i;
+        fd = calls[i].ret;
+      }
+    REQUIRE(opened < first_rename);
+    // An fsync of that descriptor that had returned (on whichever thread) before the first rename.
+    bool synced = false;
+    for (std::size_t i = opened + 1; i < first_rename; ++i)
+      if ((calls[i].name == "fsync" || calls[i].name == "fdatasync") && first_arg(calls[i].args) == fd &&
+          calls[i].done < calls[first_rename].done)
+        synced = true;
+    CHECK(synced);
+  }
+
+  // After the renames, the folder is opened and fsynced.
+  bool folder_synced = false;
+  for (std::size_t i = first_rename + 1; i < calls.size() && !folder_synced; ++i) {
+    if (calls[i].name != "openat" || calls[i].args.find("O_DIRECTORY") == std::string::npos ||
+        calls[i].args.find("\"" + out + "\"") == std::string::npos)
       continue;
     for (std::size_t j = i + 1; j < calls.size(); ++j)
       if (calls[j].name == "fsync" && first_arg(calls[j].args) == calls[i].ret) folder_synced = true;

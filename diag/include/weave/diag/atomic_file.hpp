@@ -28,7 +28,8 @@ void write_file_atomic(const std::string& path, std::string_view bytes);
 
 /// The outputs of one run, written all or nothing. stage() writes each file to a temporary
 /// beside its target and starts its write to disk (creating missing folders when `create_folders`);
-/// commit() waits until every temporary is on disk (the flushes overlap), then renames them
+/// commit() waits until every temporary is on disk (the flushes overlap, fsynced on up to 8 threads
+/// at once), then renames them
 /// all into place and flushes each folder once. When a stage() fails (UserError as above, or
 /// "cannot create the folder DIR: reason"), or the set is destroyed without commit(), every
 /// temporary and every folder the set created is removed again: a failed run leaves the disk
@@ -61,6 +62,8 @@ private:
   };
   // At most this many temporaries wait open for their flush; later ones are flushed at once.
   static constexpr std::size_t kMaxUnsynced = 64;
+  // flush() fsyncs the open temporaries on at most this many threads at once.
+  static constexpr std::size_t kFlushThreads = 8;
   void rollback();
   bool create_folders_;
   bool committed_ = false;

@@ -50,6 +50,18 @@ std::vector<Call> read_trace(const std::string& text) {
 
 std::string first_arg(const std::string& args) { return args.substr(0, args.find(',')); }
 
+/// Whether `folder` is opened and fsynced after calls[from].
+bool folder_flushed_after(const std::vector<Call>& calls, std::size_t from, const std::string& folder) {
+  for (std::size_t i = from + 1; i < calls.size(); ++i) {
+    if (calls[i].name != "openat" || calls[i].args.find("O_DIRECTORY") == std::string::npos ||
+        calls[i].args.find("\"" + folder + "\"") == std::string::npos)
+      continue;
+    for (std::size_t j = i + 1; j < calls.size(); ++j)
+      if (calls[j].name == "fsync" && first_arg(calls[j].args) == calls[i].ret) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 TEST_CASE("outputs: a file is flushed before the rename that publishes it, and its folder after", "[outputs][durability]") {
@@ -99,15 +111,7 @@ TEST_CASE("outputs: a file is flushed before the rename that publishes it, and i
   CHECK(synced);
 
   // After the rename, the folder itself is opened and fsynced (so the new name survives a crash).
-  bool folder_synced = false;
-  for (std::size_t i = publish + 1; i < calls.size() && !folder_synced; ++i) {
-    if (calls[i].name != "openat" || calls[i].args.find("O_DIRECTORY") == std::string::npos ||
-        calls[i].args.find("\"" + dir.path().string() + "\"") == std::string::npos)
-      continue;
-    for (std::size_t j = i + 1; j < calls.size(); ++j)
-      if (calls[j].name == "fsync" && first_arg(calls[j].args) == calls[i].ret) folder_synced = true;
-  }
-  CHECK(folder_synced);
+  CHECK(folder_flushed_after(calls, publish, dir.path().string()));
 }
 
 TEST_CASE("outputs: every output of a compile is flushed before any is renamed, their folder after", "[outputs][durability]") {
@@ -155,13 +159,5 @@ TEST_CASE("outputs: every output of a compile is flushed before any is renamed, 
   }
 
   // After the renames, the folder is opened and fsynced.
-  bool folder_synced = false;
-  for (std::size_t i = first_rename + 1; i < calls.size() && !folder_synced; ++i) {
-    if (calls[i].name != "openat" || calls[i].args.find("O_DIRECTORY") == std::string::npos ||
-        calls[i].args.find("\"" + out + "\"") == std::string::npos)
-      continue;
-    for (std::size_t j = i + 1; j < calls.size(); ++j)
-      if (calls[j].name == "fsync" && first_arg(calls[j].args) == calls[i].ret) folder_synced = true;
-  }
-  CHECK(folder_synced);
+  CHECK(folder_flushed_after(calls, first_rename, out));
 }

@@ -50,6 +50,24 @@ std::vector<Call> read_trace(const std::string& text) {
 
 std::string first_arg(const std::string& args) { return args.substr(0, args.find(',')); }
 
+/// Whether the temporary `tmp` was opened before calls[until] and an fsync (or fdatasync) of that
+/// descriptor, on whichever thread, had returned before calls[until] did.
+bool flushed_before(const std::vector<Call>& calls, const std::string& tmp, std::size_t until) {
+  std::string fd;
+  std::size_t opened = calls.size();
+  for (std::size_t i = 0; i < until; ++i)
+    if (calls[i].name == "openat" && calls[i].args.find("\"" + tmp + "\"") != std::string::npos) {
+      opened = i;
+      fd = calls[i].ret;
+    }
+  if (opened == calls.size() || fd.empty()) return false;
+  for (std::size_t i = opened + 1; i < until; ++i)
+    if ((calls[i].name == "fsync" || calls[i].name == "fdatasync") && first_arg(calls[i].args) == fd &&
+        calls[i].done < calls[until].done)
+      return true;
+  return false;
+}
+
 /// Whether `folder` is opened and fsynced after calls[from].
 bool folder_flushed_after(const std::vector<Call>& calls, std::size_t from, const std::string& folder) {
   for (std::size_t i = from + 1; i < calls.size(); ++i) {
@@ -96,19 +114,7 @@ TEST_CASE("outputs: a file is flushed before the rename that publishes it, and i
   REQUIRE(tmp.rfind(dir.path().string() + "/", 0) == 0);
 
   // The temporary was opened, and fsynced on that descriptor before the rename.
-  std::string fd;
-  std::size_t opened = calls.size();
-  for (std::size_t i = 0; i < publish; ++i)
-    if (calls[i].name == "openat" && calls[i].args.find("\"" + tmp + "\"") != std::string::npos) {
-      opened = i;
-      fd = calls[i].ret;
-    }
-  REQUIRE(opened < publish);
-  REQUIRE(!fd.empty());
-  bool synced = false;
-  for (std::size_t i = opened + 1; i < publish; ++i)
-    if ((calls[i].name == "fsync" || calls[i].name == "fdatasync") && first_arg(calls[i].args) == fd) synced = true;
-  CHECK(synced);
+  CHECK(flushed_before(calls, tmp, publish));
 
   // After the rename, the folder itself is opened and fsynced (so the new name survives a crash).
   CHECK(folder_flushed_after(calls, publish, dir.path().string()));
@@ -141,21 +147,8 @@ TEST_CASE("outputs: every output of a compile is flushed before any is renamed, 
   REQUIRE(temporaries.size() >= 7);  // .wcode .knit .wif .png .jacquard.png .html .report.json
   for (const std::string& tmp : temporaries) {
     INFO(tmp);
-    std::string fd;
-    std::size_t opened = calls.size();
-    for (std::size_t i = 0; i < first_rename; ++i)
-      if (calls[i].name == "openat" && calls[i].args.find("\"" + tmp + "\"") != std::string::npos) {
-        opened = i;
-        fd = calls[i].ret;
-      }
-    REQUIRE(opened < first_rename);
-    // An fsync of that descriptor that had returned (on whichever thread) before the first rename.
-    bool synced = false;
-    for (std::size_t i = opened + 1; i < first_rename; ++i)
-      if ((calls[i].name == "fsync" || calls[i].name == "fdatasync") && first_arg(calls[i].args) == fd &&
-          calls[i].done < calls[first_rename].done)
-        synced = true;
-    CHECK(synced);
+    // Each fsync may run on a thread of its own: it must have returned before the first rename.
+    CHECK(flushed_before(calls, tmp, first_rename));
   }
 
   // After the renames, the folder is opened and fsynced.

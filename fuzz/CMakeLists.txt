@@ -20,7 +20,7 @@ if(WEAVE_FUZZ)
   set(fuzz_sources_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_mesh_file.cpp
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_text_mesh.cpp
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_ply_stl.cpp)
-  set(fuzz_libs_mesh weave::diag weave::recipe Eigen3::Eigen fmt::fmt)
+  set(fuzz_libs_mesh weave::diag weave::recipe Eigen3::Eigen fmt::fmt TBB::tbb)
   set(fuzz_include_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/include ${PROJECT_SOURCE_DIR}/compiler/geom/src)
 else()
   set(fuzz_libs_mesh weave::geom)

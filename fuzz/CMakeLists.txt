@@ -17,6 +17,7 @@ set(fuzz_libs_link_firmware weave::firmware_core)
 if(WEAVE_FUZZ)
   # The mesh readers only (three TUs), not the whole geometry library: a fuzz build stays small.
   find_package(CGAL REQUIRED)
+  find_package(TBB REQUIRED)  # the OBJ reader reads a big file in two halves
   set(fuzz_sources_mesh ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_mesh_file.cpp
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_text_mesh.cpp
                         ${PROJECT_SOURCE_DIR}/compiler/geom/src/read_ply_stl.cpp)

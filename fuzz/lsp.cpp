@@ -10,14 +10,18 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace weave::lsp;
   // What is the same for every input is made once a process (under libFuzzer and ASan each
-  // allocation costs a stack trace): the `initialize` frame, the batch's storage. The server
-  // is new for each input, so that no input's verdict depends on the one before.
+  // allocation is dear): the `initialize` frame, the standard library as the server reads it
+  // (it never changes once read), the batch's storage. The server is new for each input, so
+  // that no input's verdict depends on the one before.
   static const std::string initialize =
       frame({{"jsonrpc", "2.0"}, {"id", 0}, {"method", "initialize"}, {"params", json::object()}});
+  static const std::shared_ptr<const Library> library = read_library(weave::lang::LoadOptions{});
   static std::vector<Frame> batch;
   // The input is what a client writes after `initialize`, read in pieces of varying size (the
   // first byte picks them), so that split headers and bodies and batches with cancellations occur.
-  Server server(ServerOptions{});
+  ServerOptions options;
+  options.library = library;
+  Server server(std::move(options));
   FrameReader reader;
   reader.feed(initialize);
   const std::string_view text(reinterpret_cast<const char*>(data), size);

@@ -62,10 +62,13 @@ using analysis::Analyzer;
 // Diagnostics grouped (an error or warning with the notes after it) and ordered by file
 // (in the order they were read), then line and column; stable otherwise.
 Diagnostics in_source_order(const Diagnostics& diags, const std::vector<std::string>& files) {
-  std::vector<std::vector<Diagnostic>> groups;
-  for (const auto& d : diags.items()) {
-    if (d.severity == Severity::note && !groups.empty()) groups.back().push_back(d);
-    else groups.push_back({d});
+  // Groups as [first, last) index ranges, sorted by their first diagnostic's place; each
+  // diagnostic is copied once, into the result.
+  const std::vector<Diagnostic>& items = diags.items();
+  std::vector<std::pair<std::size_t, std::size_t>> groups;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    if (items[i].severity == Severity::note && !groups.empty()) groups.back().second = i + 1;
+    else groups.emplace_back(i, i + 1);
   }
   auto rank = [&](const Diagnostic& d) {
     auto it = std::find(files.begin(), files.end(), d.where.file);
@@ -73,10 +76,10 @@ Diagnostics in_source_order(const Diagnostics& diags, const std::vector<std::str
                            d.where.column);
   };
   std::stable_sort(groups.begin(), groups.end(),
-                   [&](const auto& a, const auto& b) { return rank(a.front()) < rank(b.front()); });
+                   [&](const auto& a, const auto& b) { return rank(items[a.first]) < rank(items[b.first]); });
   Diagnostics out;
-  for (const auto& g : groups)
-    for (const auto& d : g) out.add(d);
+  for (const auto& [first, last] : groups)
+    for (std::size_t i = first; i < last; ++i) out.add(items[i]);
   return out;
 }
 

@@ -1,19 +1,48 @@
 // Analyzer: diagnostics helpers, loading files and resolving imports (stdlib and relative, cycles).
 #include "analyzer.hpp"
 
+#include <mutex>
+
 #include "weave/diag/source_cache.hpp"
 
 namespace weave::lang::analysis {
 
-Unit* Analyzer::load(const std::string& display, const std::string& canonical, std::shared_ptr<const SourceFile> src, bool is_stdlib,
+namespace {
+
+// The canonical name of a standard library file. The standard library does not change under a
+// long-lived process (the rule diag::load_source_cached follows), so each name is resolved once
+// (`weakly_canonical` asks the file system about every folder on the path).
+std::string stdlib_canonical(const std::string& path) {
+  static std::mutex mutex;
+  static std::map<std::string, std::string> cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = cache.find(path); it != cache.end()) return it->second;
+  std::error_code ec;
+  std::string canonical = fs::weakly_canonical(path, ec).string();
+  if (ec || canonical.empty()) canonical = path;
+  if (cache.size() < 256) cache.emplace(path, canonical);  // a few modules per stdlib folder
+  return canonical;
+}
+
+}  // namespace
+
+Unit* Analyzer::load(const std::string& display, std::string canonical, std::shared_ptr<const SourceFile> src, bool is_stdlib,
            std::vector<std::string>& stack) {
   auto unit = std::make_unique<Unit>();
   unit->src = std::move(src);
   unit->stdlib = is_stdlib;
   unit->file = parse_shared(unit->src, diags, is_stdlib);
+  // No canonical name given (the main file): it is asked of the file system only when the file
+  // imports something, since only an import can lead back to it.
+  if (canonical.empty() &&
+      std::any_of(unit->file->decls.begin(), unit->file->decls.end(), [](const ast::Decl& d) { return d.kind == ast::Decl::Kind::import; })) {
+    std::error_code ec;
+    canonical = fs::weakly_canonical(display, ec).string();
+    if (ec || canonical.empty()) canonical = display;
+  }
   Unit* raw = unit.get();
   units.push_back(std::move(unit));
-  by_path[canonical] = raw;
+  if (!canonical.empty()) by_path[canonical] = raw;
   recipe.files.push_back(display);
   recipe.sources.push_back(raw->src);
   stack.push_back(canonical);
@@ -61,9 +90,14 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
       return;
     }
   }
-  std::error_code ec;
-  std::string canonical = fs::weakly_canonical(display, ec).string();
-  if (ec) canonical = display;
+  std::string canonical;
+  if (is_stdlib) {
+    canonical = stdlib_canonical(display);
+  } else {
+    std::error_code ec;
+    canonical = fs::weakly_canonical(display, ec).string();
+    if (ec) canonical = display;
+  }
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     std::string chain;
     auto it = std::find(stack.begin(), stack.end(), canonical);
@@ -95,14 +129,9 @@ void Analyzer::load_all(const std::string& name, std::shared_ptr<const SourceFil
     if (diag::input_problem(prelude))
       throw UserError(fmt::format("cannot find the standard library: {} is missing (use --stdlib DIR or set WEAVE_STDLIB)",
                                   prelude));
-    std::error_code ec;
-    std::string canonical = fs::weakly_canonical(prelude, ec).string();
-    load(prelude, canonical, diag::load_source_cached(prelude), true, stack);
+    load(prelude, stdlib_canonical(prelude), diag::load_source_cached(prelude), true, stack);
   }
-  std::error_code ec;
-  std::string canonical = fs::weakly_canonical(name, ec).string();
-  if (ec || canonical.empty()) canonical = name;
-  Unit* m = load(name, canonical, std::move(main_src), false, stack);
+  Unit* m = load(name, "", std::move(main_src), false, stack);
   m->main = true;
   // The main file first in `files`.
   auto it = std::find(recipe.files.begin(), recipe.files.end(), name);

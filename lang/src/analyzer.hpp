@@ -166,7 +166,7 @@ struct Analyzer {
   }
 
   // ---- loading and imports ---------------------------------------------------
-  Unit* load(const std::string& display, const std::string& canonical, std::shared_ptr<const SourceFile> src, bool is_stdlib,
+  Unit* load(const std::string& display, std::string canonical, std::shared_ptr<const SourceFile> src, bool is_stdlib,
              std::vector<std::string>& stack);
 
   void import(const Unit& from, const ast::Decl& d, std::vector<std::string>& stack);

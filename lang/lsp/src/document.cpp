@@ -79,6 +79,7 @@ std::shared_ptr<const lang::Recipe> baseline(const Document& doc, const Library&
 }  // namespace
 
 Library::Library(const lang::LoadOptions& options) : stdlib(lang::stdlib_dir(options)), load(options) {
+  load.stdlib_dir = stdlib;  // found once, not at each analysis (it probes the file system)
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(stdlib, ec))
     if (e.path().extension() == ".weave" && e.path().stem() != "prelude") modules.push_back(e.path().stem().string());

@@ -23,8 +23,21 @@ struct RpcError {
   std::string message;
 };
 
+// Messages are built member by member: a braced list builds each pair as a two-element array
+// first and copies what it names (under the fuzzer that was a fifth of the time of an input).
+json response(const json& id, const char* key, json value) {
+  json out = json::object();
+  out["jsonrpc"] = "2.0";
+  out["id"] = id;
+  out[key] = std::move(value);
+  return out;
+}
+
 json error_response(const json& id, int code, const std::string& message) {
-  return {{"jsonrpc", "2.0"}, {"id", id}, {"error", {{"code", code}, {"message", message}}}};
+  json error = json::object();
+  error["code"] = code;
+  error["message"] = message;
+  return response(id, "error", std::move(error));
 }
 
 const std::string& string_at(const json& j, const char* key) {
@@ -69,7 +82,10 @@ const std::vector<Server::Method>& Server::methods() {
   return table;
 }
 
-Server::Server(ServerOptions options) : options_(std::move(options)), library_(std::make_unique<Library>(options_.load)) {}
+std::shared_ptr<const Library> read_library(const lang::LoadOptions& load) { return std::make_shared<const Library>(load); }
+
+Server::Server(ServerOptions options)
+    : options_(std::move(options)), library_(options_.library ? options_.library : read_library(options_.load)) {}
 
 Server::~Server() {
   job_.reset();
@@ -118,7 +134,8 @@ void Server::handle(const json& message, const std::vector<json>& cancelled, std
     return;
   }
   const std::string& name = message["method"].get_ref<const std::string&>();
-  const json params = message.contains("params") ? message["params"] : json::object();
+  static const json no_params = json::object();
+  const json& params = message.contains("params") ? message["params"] : no_params;
   const auto it = std::find_if(methods().begin(), methods().end(), [&](const Method& m) { return m.name == name; });
   const bool request = has_id;
   if (name == "exit") {
@@ -139,7 +156,7 @@ void Server::handle(const json& message, const std::vector<json>& cancelled, std
   // A request sees the documents as the notifications before it left them: their diagnostics go first.
   for (auto& [uri, doc] : docs_)
     if (doc->dirty && initialized_ && !shutdown_) publish(*doc, out);
-  auto reply = [&](json result) { out.push_back({{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}}); };
+  auto reply = [&](json result) { out.push_back(response(id, "result", std::move(result))); };
   if (std::find(cancelled.begin(), cancelled.end(), id) != cancelled.end())
     return out.push_back(error_response(id, request_cancelled, "cancelled"));
   if (it == methods().end() || !it->request) return out.push_back(error_response(id, method_not_found, "no method `" + name + "`"));
@@ -160,9 +177,15 @@ void Server::handle(const json& message, const std::vector<json>& cancelled, std
 void Server::publish(Document& doc, std::vector<json>& out) {
   if (doc.dirty) analyse(doc, *library_);
   doc.published = lsp_diagnostics(doc);
-  out.push_back({{"jsonrpc", "2.0"},
-                 {"method", "textDocument/publishDiagnostics"},
-                 {"params", {{"uri", doc.uri}, {"version", doc.version}, {"diagnostics", doc.published}}}});
+  json params = json::object();
+  params["uri"] = doc.uri;
+  params["version"] = doc.version;
+  params["diagnostics"] = doc.published;
+  json note = json::object();
+  note["jsonrpc"] = "2.0";
+  note["method"] = "textDocument/publishDiagnostics";
+  note["params"] = std::move(params);
+  out.push_back(std::move(note));
 }
 
 Document& Server::document(const json& params) {
@@ -175,7 +198,8 @@ Document& Server::document(const json& params) {
 
 json Server::initialize(const json&) {
   initialized_ = true;
-  return {{"capabilities",
+  // The same for every server: built once.
+  static const json result = {{"capabilities",
            {{"positionEncoding", "utf-16"},
             {"textDocumentSync", {{"openClose", true}, {"change", 2}, {"save", {{"includeText", false}}}}},
             {"hoverProvider", true},
@@ -186,6 +210,7 @@ json Server::initialize(const json&) {
             {"documentFormattingProvider", true},
             {"codeActionProvider", {{"codeActionKinds", {"quickfix"}}}}}},
           {"serverInfo", {{"name", "weave"}}}};
+  return result;
 }
 
 json Server::initialized(const json&) { return nullptr; }

@@ -12,16 +12,24 @@
 
 namespace weave::lsp {
 
+struct Document;
+class CompileJob;
+struct Library;
+
+/// The standard library as the server reads it (its folder resolved once, the prelude's
+/// declarations, the module names). Servers with the same load options may share one: it is
+/// never changed after it is read.
+std::shared_ptr<const Library> read_library(const lang::LoadOptions& load);
+
 struct ServerOptions {
   lang::LoadOptions load;  ///< the stdlib the recipes are analysed with
   /// The command that compiles a saved recipe in the background, as argv before `FILE -o DIR --json`
   /// (`weave lsp` passes `/proc/self/exe compile`); empty: no background compile.
   std::vector<std::string> compile_command;
+  /// `read_library(load)` read before (the fuzz target makes a server per input); null: the
+  /// server reads it.
+  std::shared_ptr<const Library> library;
 };
-
-struct Document;
-class CompileJob;
-struct Library;
 
 /// The server's state and its method table. Frames go in by batches (what the transport had
 /// read at once: a `$/cancelRequest` in a batch cancels the earlier requests of that batch it
@@ -69,7 +77,7 @@ private:
   json code_action(const json& params);
 
   ServerOptions options_;
-  std::unique_ptr<Library> library_;
+  std::shared_ptr<const Library> library_;
   std::map<std::string, std::unique_ptr<Document>> docs_;
   std::unique_ptr<CompileJob> job_;
   std::string scratch_;  ///< folder for the background compile's outputs

@@ -244,7 +244,7 @@ struct errors : pegtl::normal<Rule> {
       if (after < in.end() && static_cast<unsigned char>(*after) >= 0x80) {
         msg = "unexpected non-ASCII text: names and keywords are made of ASCII letters, digits and `_`";
       } else if (!w.empty()) {
-        std::vector<std::string> words(std::begin(kTopKeywords), std::end(kTopKeywords) - 1);
+        static const std::vector<std::string> words(std::begin(kTopKeywords), std::end(kTopKeywords) - 1);
         msg = fmt::format("unknown declaration `{}`: {}", w, msg);
         if (auto s = did_you_mean(std::string(w), words); !s.empty()) msg += fmt::format("; did you mean `{}`?", s);
       } else if (!in.empty() && (static_cast<unsigned char>(in.peek_char()) < 0x20 || in.peek_char() == 0x7f)) {

@@ -117,7 +117,7 @@ std::string lengths_picture(const std::vector<WarpResult>& warps, double s_h) {
 /// compile_warps; without `picture` the lengths plot is left empty (a `source = auto` finalist
 /// needs only its score: the chosen one draws its plot afterwards, from the same warps).
 SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings,
-                               const std::vector<geom::DartRecord>& darts, bool picture) {
+                               bool picture) {
   const double s_w = job.stitch_width_mm, s_h = job.stitch_height_mm;
   WEAVE_ASSERT(s_w > 0 && s_h > 0, "stitch size must be positive (the front end checks it)");
   if (warps.size() < 2)
@@ -152,11 +152,7 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
       [&](const auto& r, const std::string& p) { dump_knit(r.map, job.piece, p); });
   MeshWeaving woven = run.run(
       "weaving",
-      [&] {
-        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> cuts;
-        for (const auto& d : darts) cuts.emplace_back(d.from, d.to);
-        return weave_from_mesh(mesh, build, s_h, cuts);
-      },
+      [&] { return weave_from_mesh(mesh, build, s_h); },
       [](const auto& r, const std::string& p) { dump_bytes(wcode::weaving_map_png(r.weaving), p); });
   std::vector<std::string> places;
   for (std::size_t j = 0; j < mesh.warps.size(); ++j) places.push_back(missing_place(mesh.warps[j], woven.unused_segments[j]));
@@ -205,9 +201,8 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
 
 }  // namespace
 
-SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings,
-                            const std::vector<geom::DartRecord>& darts) {
-  return compile_warps_as(job, std::move(warps), std::move(timings), darts, true);
+SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps, std::vector<PassTiming> timings) {
+  return compile_warps_as(job, std::move(warps), std::move(timings), true);
 }
 
 namespace {
@@ -224,7 +219,7 @@ SurfaceResult finish(const SurfaceJob& job, const geom::PreparedSurface& prepare
   std::vector<WarpPolyline> warps;
   warps.reserve(geometry.curves.size());
   for (const auto& c : geometry.curves) warps.push_back({c.distance_mm, c.points, c.piece_begin});
-  SurfaceResult out = compile_warps_as(job, std::move(warps), geometry.timings, geometry.darts, picture);
+  SurfaceResult out = compile_warps_as(job, std::move(warps), geometry.timings, picture);
   out.warnings.insert(out.warnings.begin(), geometry.warnings.begin(), geometry.warnings.end());
   out.stats["mesh_vertices"] = static_cast<double>(geometry.V.rows());
   out.stats["mesh_faces"] = static_cast<double>(geometry.F.rows());

@@ -11,25 +11,11 @@
 namespace weave::compiler {
 namespace {
 
-using Segments = std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>;
-
-double distance_to_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  const Eigen::Vector3d ab = b - a;
-  const double t = ab.squaredNorm() > 0 ? std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
-  return (p - (a + t * ab)).norm();
-}
-
-bool across_dart(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Segments& darts, double near) {
-  for (const auto& [a, b] : darts)
-    if (distance_to_segment(p, a, b) <= near && distance_to_segment(q, a, b) <= near) return true;
-  return false;
-}
-
 /// The floats of warp j (0-based): its gaps between used pieces, each with the rows between its
-/// lips and its share of round(sum of gaps / s_h) releases (largest remainder).
-/// Gaps whose lips both lie within `near` of a dart's cut are left out (held).
-std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, double s_h,
-                                  const Segments& darts, double near) {
+/// lips and its share of round(sum of gaps / s_h) releases (largest remainder). A gap across a
+/// dart's cut is one too: its lips lie where the form has them, so a dart whose lips meet (gap
+/// under s_h / 2) gets no release and stays sewn, one whose lips lie apart floats.
+std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, double s_h) {
   std::vector<GapFloat> out;
   const int S = w.segments();
   for (int s = 0; s < S;) {
@@ -47,7 +33,7 @@ std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& 
     const Eigen::Vector3d& lip_below = w.points[static_cast<std::size_t>(s)];
     const Eigen::Vector3d& lip_above = w.points[static_cast<std::size_t>(e) + 1];
     g.gap_mm = (lip_above - lip_below).norm();
-    if (g.below > 0 && g.above > g.below && !across_dart(lip_below, lip_above, darts, near)) {
+    if (g.below > 0 && g.above > g.below) {
       g.rows_free = g.above - g.below - 1;
       out.push_back(g);
     }
@@ -71,7 +57,7 @@ std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& 
 
 }  // namespace
 
-MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h, const Segments& darts) {
+MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h) {
   const int N = build.map.rows(), M = build.map.cols();
   WEAVE_ASSERT(M == mesh.columns_count() && build.face_row.size() == mesh.faces.size(),
                "the knitting map does not belong to this stitch mesh");
@@ -120,8 +106,7 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
     for (int i = 1; i <= N; ++i)
       if (const int s = seg[static_cast<std::size_t>(i - 1) * static_cast<std::size_t>(M + 1) + static_cast<std::size_t>(j)]; s >= 0)
         seg_row[static_cast<std::size_t>(s)] = i;
-    const double near = 3 * (mesh.warps.size() > 1 ? std::abs(mesh.warps[1].distance_mm - mesh.warps[0].distance_mm) : s_h);
-    for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, s_h, darts, near)) {
+    for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, s_h)) {
       out.float_mm[static_cast<std::size_t>(j)] += g.gap_mm;
       g.releases = std::min(g.releases, g.rows_free);
       out.float_stitches[static_cast<std::size_t>(j)] += g.releases;

@@ -152,5 +152,12 @@ TEST_CASE("table 1: vest back 173 x 72", "[passes][table1]") { check_counts(comp
 TEST_CASE("table 1: hemisphere 276 x 144", "[passes][table1][slow]") { check_counts(compile("hemisphere_144", "hemisphere"), 276, 144); }
 TEST_CASE("table 1: vest front 340 x 142", "[passes][table1][slow]") { check_counts(compile("vest_front_142", "vest_front"), 340, 142); }
 TEST_CASE("table 1: vest back 346 x 144", "[passes][table1][slow]") { check_counts(compile("vest_back_144", "vest_back"), 346, 144); }
-TEST_CASE("table 1: triple peak 190 x 58", "[passes][table1][slow]") { check_counts(compile("triple_peak_58", "triple_peak"), 190, 58); }
+TEST_CASE("table 1: triple peak 190 x 58", "[passes][table1][floats][slow]") {
+  std::pair<int, int> floats;
+  check_counts(compile("triple_peak_58", "triple_peak", &floats), 190, 58);
+  // Warps 3 and 57 cross its darts' cuts where the form puts the two lips 32 mm apart: they float
+  // (outside the rows' turns, as the report counts), not sewn lips (issue 21 item 4).
+  CHECK(floats.second > 0);
+  CHECK(floats.first == floats.second);
+}
 TEST_CASE("table 1: triple peak 380 x 116", "[passes][table1][slow]") { check_counts(compile("triple_peak_116", "triple_peak"), 380, 116); }

@@ -76,8 +76,7 @@ geom::SourceScore exact_score(const SurfaceJob& job, const geom::PreparedSurface
 /// by floats), gap_float_releases, gap_floats_short (warps whose floats are more than one s_h
 /// shorter than their gaps: fewer rows between the lips than the gap needs). `warps` and the stats count what `weaving` weaves (wcode::woven_stitches),
 /// floats included.
-/// `darts` (the geometry's cuts): gaps across them are held, not floated (weave_from_mesh).
 SurfaceResult compile_warps(const SurfaceJob& job, std::vector<WarpPolyline> warps,
-                            std::vector<PassTiming> timings = {}, const std::vector<geom::DartRecord>& darts = {});
+                            std::vector<PassTiming> timings = {});
 
 }  // namespace weave::compiler

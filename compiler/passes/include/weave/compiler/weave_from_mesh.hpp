@@ -54,9 +54,9 @@ struct MeshWeaving {
 /// once), so each warp's usage count is the number of its segments that kept faces use;
 /// every used segment is on the surface (no gap).
 /// Complexity: O(F + N M).
-/// `darts`: the darts' cuts as segments (interior end, boundary end; mm). A gap both of whose lips
-/// lie within 3 s_w of a dart's cut crosses the dart, whose edges are sewn: it is held, not floated.
-MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h,
-                            const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& darts = {});
+/// A gap across a dart's cut is floated the same way (docs/predict.md, "The turns and the darts"):
+/// the lips' distance is where the form puts them, so lips that meet get no release (sewn) and
+/// lips that lie apart get a float as long as their distance, not a sewn seam that pulls them together.
+MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h);
 
 }  // namespace weave::compiler

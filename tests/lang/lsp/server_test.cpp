@@ -340,3 +340,30 @@ TEST_CASE("lsp server: on save the compile runs in the background and its notes 
   for (const json& x : d["diagnostics"])
     if (x["source"] == "weave compile") CHECK(x["range"]["start"]["line"] == 5);  // `surface = mesh(...)`, line 6
 }
+
+TEST_CASE("lsp server: servers may share one standard library, each keeps its own documents", "[lsp]") {
+  // The library given is the one analysed with: read from a folder without a prelude, every
+  // document says the stdlib is missing, though the server's own load options would find it.
+  weave::lang::LoadOptions nowhere;
+  nowhere.stdlib_dir = weave::test::data_path("lang/no_such_stdlib");
+  weave::lsp::ServerOptions missing;
+  missing.library = weave::lsp::read_library(nowhere);
+  Client lost(missing);
+  const std::string lost_uri = open_mistake(lost);
+  const json lost_d = lost.last_diagnostics(lost_uri);
+  REQUIRE(lost_d.is_object());
+  REQUIRE(!lost_d["diagnostics"].empty());
+  CHECK_THAT(lost_d["diagnostics"][0]["message"].get<std::string>(), Catch::Contains("cannot find the standard library"));
+  // Two servers on one library publish what a server reading its own publishes, byte for byte,
+  // and a document one of them opens is not the other's.
+  weave::lsp::ServerOptions shared;
+  shared.library = weave::lsp::read_library({});
+  Client own, a(shared), b(shared);
+  const std::string uri = open_mistake(own);
+  open_mistake(a);
+  CHECK(a.last_diagnostics(uri).dump() == own.last_diagnostics(uri).dump());
+  CHECK(b.last_diagnostics(uri).is_null());
+  open(b, uri, "material ok { }\n");
+  CHECK(a.last_diagnostics(uri).dump() == own.last_diagnostics(uri).dump());
+  CHECK(b.last_diagnostics(uri).dump() != a.last_diagnostics(uri).dump());
+}

@@ -14,7 +14,8 @@ namespace {
 /// The floats of warp j (0-based): its gaps between used pieces, each with the rows between its
 /// lips and its share of round(sum of gaps / s_h) releases (largest remainder). A gap across a
 /// dart's cut is one too: its lips lie where the form has them, so a dart whose lips meet (gap
-/// under s_h / 2) gets no release and stays sewn, one whose lips lie apart floats.
+/// near 0: the smallest remainder) gets no release and stays sewn, one whose lips lie apart floats
+/// (a gap under s_h / 2 still gets one when the other gaps' remainders round the warp's total up).
 std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, double s_h) {
   std::vector<GapFloat> out;
   const int S = w.segments();

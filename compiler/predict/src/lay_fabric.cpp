@@ -208,6 +208,8 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   // Anderson acceleration (type II) on the fixed-point map X -> G(X), with the energy check
   // of Peng et al. 2018: an accelerated iterate whose energy is higher falls back to G.
   std::deque<Eigen::VectorXd> dF, dG;
+  const Eigen::Index window = std::max(1, options_.anderson + 1);
+  Eigen::MatrixXd dFdF = Eigen::MatrixXd::Zero(window, window);  // dF's Gram matrix, kept across steps
   Eigen::VectorXd f_prev, g_prev;
   // Stopping rule: no node moved more than tolerance_mm, or the energy fell by no more than
   // `stall` (relative) over the last kWindow iterations; else max_iterations.
@@ -223,7 +225,15 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       if (static_cast<int>(dF.size()) > options_.anderson) {
         dF.pop_front();
         dG.pop_front();
+        // The Gram matrix of the window moves with it: drop its first row and column.
+        const auto m = static_cast<Eigen::Index>(dF.size());
+        dFdF.topLeftCorner(m, m) = dFdF.block(1, 1, m, m).eval();
       }
+      // Only the new difference's dot products are new (the same operands in the same order as
+      // a full recomputation: the same bits).
+      const auto last = static_cast<Eigen::Index>(dF.size()) - 1;
+      for (Eigen::Index b = 0; b <= last; ++b)
+        dFdF(last, b) = dFdF(b, last) = dF[static_cast<std::size_t>(last)].dot(dF[static_cast<std::size_t>(b)]);
     }
     f_prev = f;
     g_prev = g;
@@ -233,13 +243,9 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       // window), with a relative 1e-10 ridge for nearly parallel columns: a QR of the 3n x m
       // matrix costs as much as a back-substitution.
       const auto m = static_cast<Eigen::Index>(dF.size());
-      Eigen::MatrixXd gram(m, m);
+      Eigen::MatrixXd gram = dFdF.topLeftCorner(m, m);
       Eigen::VectorXd rhs_theta(m);
-      for (Eigen::Index a = 0; a < m; ++a) {
-        rhs_theta(a) = dF[static_cast<std::size_t>(a)].dot(f);
-        for (Eigen::Index b = 0; b <= a; ++b)
-          gram(a, b) = gram(b, a) = dF[static_cast<std::size_t>(a)].dot(dF[static_cast<std::size_t>(b)]);
-      }
+      for (Eigen::Index a = 0; a < m; ++a) rhs_theta(a) = dF[static_cast<std::size_t>(a)].dot(f);
       gram.diagonal().array() += 1e-10 * std::max(gram.trace(), 1e-300);
       const Eigen::VectorXd theta = gram.ldlt().solve(rhs_theta);
       Eigen::VectorXd x = g;

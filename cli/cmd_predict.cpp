@@ -26,6 +26,8 @@ struct PredictCliOptions {
   std::string stdlib;
   double warn_pct = 4.0;
   int iterations = predict::LayOptions{}.max_iterations;
+  int coarse_iterations = predict::PredictOptions{}.coarse_iterations;
+  double gradient_tol = predict::LayOptions{}.gradient_tol;
   double lock_deg = predict::Weights{}.lock_deg;
   bool json = false;
 };
@@ -99,6 +101,8 @@ int run_predict(const PredictCliOptions& o) {
   predict::PredictOptions options;
   options.warn_strain_pct = o.warn_pct;
   options.lay.max_iterations = o.iterations;
+  options.coarse_iterations = o.coarse_iterations;
+  options.lay.gradient_tol = o.gradient_tol;
   options.lay.weights.lock_deg = o.lock_deg;
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
@@ -137,6 +141,14 @@ void register_predict(Registry& r) {
   app->add_option("--iterations", o->iterations, "the solver's iteration cap on the form")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
+  app->add_option("--coarse-iterations", o->coarse_iterations,
+                  "lay the coarse fabric (every other row and warp) this many iterations first and start from it (0: off; docs/predict.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
+  app->add_option("--gradient-tol", o->gradient_tol,
+                  "stop when the energy's gradient falls to this share of the start's (0: off; docs/predict.md)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0));
   app->add_option("--shear-lock", o->lock_deg,
                   "the weave's shear locking angle in degrees from square (90: shears freely; docs/predict.md)")
       ->capture_default_str()

@@ -69,6 +69,7 @@ PiecePrediction predict_program(const wcode::Program& program, const std::string
     out.flat_fabric = std::move(coarse.fabric);
     predict::PredictOptions o = options;
     o.free_shape = false;
+    o.coarse_iterations = 0;  // already coarse
     o.lay.max_iterations = std::min(o.lay.max_iterations, kFlatIterations);
     o.lay.weights = predict::coarse_weights(o.lay.weights);
     out.flat = predict::predict(out.flat_fabric, target, predict::restrict_to(coarse, initial(fine)), o);

@@ -114,4 +114,64 @@ Eigen::MatrixXd restrict_to(const CoarseFabric& c, const Eigen::MatrixXd& X) {
   return out;
 }
 
+Eigen::MatrixXd prolongate(const CoarseFabric& c, const Fabric& f, const Eigen::MatrixXd& Xc, const Eigen::MatrixXd& X0) {
+  WEAVE_ASSERT(Xc.rows() == static_cast<Eigen::Index>(c.fine.size()) && X0.rows() == static_cast<Eigen::Index>(f.nodes.size()),
+               "one coarse position per coarse node, one start per fine node");
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(X0.rows(), X0.cols());
+  std::vector<char> known(f.nodes.size(), 0);
+  for (std::size_t i = 0; i < c.fine.size(); ++i) {
+    D.row(c.fine[i]) = Xc.row(static_cast<Eigen::Index>(i)) - X0.row(c.fine[i]);
+    known[static_cast<std::size_t>(c.fine[i])] = 1;
+  }
+  // One pass over a line of nodes (their ids in order, -1 where there is none): each unknown node
+  // between two known ones gets their displacements weighed by index, one beyond the last known
+  // node that node's. Newly filled nodes are marked known after the pass.
+  std::vector<int> filled;
+  auto fill_line = [&](const std::vector<int>& line) {
+    int before = -1;  // index in line of the last known node
+    for (int k = 0; k <= static_cast<int>(line.size()); ++k) {
+      const bool end = k == static_cast<int>(line.size());
+      if (!end && (line[static_cast<std::size_t>(k)] < 0 || !known[static_cast<std::size_t>(line[static_cast<std::size_t>(k)])])) continue;
+      const int from = before + 1, to = end ? static_cast<int>(line.size()) : k;
+      for (int m = from; m < to; ++m) {
+        const int n = line[static_cast<std::size_t>(m)];
+        if (n < 0) continue;
+        if (before >= 0 && !end) {
+          const double t = static_cast<double>(m - before) / (k - before);
+          D.row(n) = (1 - t) * D.row(line[static_cast<std::size_t>(before)]) + t * D.row(line[static_cast<std::size_t>(k)]);
+        } else if (before >= 0) {
+          D.row(n) = D.row(line[static_cast<std::size_t>(before)]);
+        } else if (!end) {
+          D.row(n) = D.row(line[static_cast<std::size_t>(k)]);
+        } else {
+          continue;
+        }
+        filled.push_back(n);
+      }
+      before = k;
+    }
+    for (int n : filled) known[static_cast<std::size_t>(n)] = 1;
+    filled.clear();
+  };
+  auto rows_pass = [&] {
+    std::vector<int> line;
+    for (int r = 1; r <= f.rows; ++r) {
+      const auto i = static_cast<std::size_t>(r - 1);
+      if (!f.first_warp[i]) continue;
+      line.clear();
+      for (int j = f.first_warp[i]; j <= f.last_warp[i]; ++j) line.push_back(f.node(r, j));
+      fill_line(line);
+    }
+  };
+  rows_pass();
+  std::vector<int> line;
+  for (int j = 1; j <= f.warps; ++j) {
+    line.clear();
+    for (int r = 1; r <= f.rows; ++r) line.push_back(f.node(r, j));
+    fill_line(line);
+  }
+  rows_pass();
+  return X0 + D;
+}
+
 }  // namespace weave::predict

@@ -88,9 +88,9 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
       for (int q = 0; q < 3; ++q) t.emplace_back(v[p], v[q], b.w * c[p] * c[q]);
   }
   for (int i = 0; i < n_; ++i) t.emplace_back(i, i, (form_ ? w.pull : 0.0) + prox_);
-  Eigen::SparseMatrix<double> L(n_, n_);
-  L.setFromTriplets(t.begin(), t.end());
-  ldlt_.compute(L);
+  matrix_.resize(n_, n_);
+  matrix_.setFromTriplets(t.begin(), t.end());
+  ldlt_.compute(matrix_);
   WEAVE_ASSERT(ldlt_.info() == Eigen::Success, "the fabric's global matrix is positive definite");
   // back_substitute reads the factor directly: strictly lower columns, compressed.
   const auto& factor = ldlt_.matrixL().nestedExpression();
@@ -211,12 +211,19 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   const Eigen::Index window = std::max(1, options_.anderson + 1);
   Eigen::MatrixXd dFdF = Eigen::MatrixXd::Zero(window, window);  // dF's Gram matrix, kept across steps
   Eigen::VectorXd f_prev, g_prev;
-  // Stopping rule: no node moved more than tolerance_mm, or the energy fell by no more than
-  // `stall` (relative) over the last kWindow iterations; else max_iterations.
+  // Stopping rule: the gradient fell to gradient_tol of the start's, no node moved more than
+  // tolerance_mm, or the energy fell by no more than `stall` (relative) over the last kWindow
+  // iterations; else max_iterations.
   constexpr std::size_t kWindow = 10;
   std::vector<double> history{e};
+  double gradient0 = -1;
   int it = 0;
   for (; it < options_.max_iterations; ++it) {
+    if (options_.gradient_tol > 0) {
+      const double gradient = (matrix_ * (G - X)).norm();
+      if (gradient0 < 0) gradient0 = gradient;
+      if (gradient <= options_.gradient_tol * gradient0) break;
+    }
     const Eigen::VectorXd g = flat(G);
     const Eigen::VectorXd f = g - flat(X);
     if (f_prev.size()) {

@@ -200,7 +200,18 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   // independent per node, so the bits do not depend on which core runs what).
   tbb::task_group free_task;
   if (o.free_shape && p.nodes > 0) free_task.run([&] { solve_free_shape(f, X0, form, o, p); });
-  Laid laid = FabricSolver(f, &form, o.lay).solve(X0);
+  Eigen::MatrixXd start = X0;
+  if (o.coarse_iterations > 0 && p.nodes > 0) {
+    // The slowest modes (the boundary's slide) are long ones: they settle on the coarse fabric
+    // at a quarter of the cost an iteration, the fine iterations then settle the short ones.
+    LayOptions lay = o.lay;
+    lay.max_iterations = o.coarse_iterations;
+    lay.weights = coarse_weights(lay.weights);
+    const CoarseFabric coarse = coarsened(f);
+    const Laid c = FabricSolver(coarse.fabric, &form, lay).solve(restrict_to(coarse, X0));
+    start = prolongate(coarse, f, c.X, X0);
+  }
+  Laid laid = FabricSolver(f, &form, o.lay).solve(std::move(start));
   p.iterations = laid.iterations;
   p.laid = std::move(laid.X);
   const std::vector<int> laid_triangles = std::move(laid.triangles);

@@ -424,3 +424,41 @@ TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabri
   // The energy is the same function for both matrices.
   CHECK(predict::FabricSolver(f, &form, o).energy(a.X) == Approx(a.energy).epsilon(1e-6));
 }
+
+TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser tolerance", "[predict][solve]") {
+  const predict::Fabric f = predict::fabric_of(wide_rows());
+  const geom::Mesh plane = plane_100mm();
+  const predict::ClosestPoints form(plane.V, plane.F);
+  predict::LayOptions o;
+  o.max_iterations = 2000;
+  o.tolerance_mm = 1e-7;
+  const predict::Laid reference = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  REQUIRE(reference.iterations < o.max_iterations);
+  o.tolerance_mm = 0;  // the node-moved rule off: only the gradient's stops
+  o.gradient_tol = 1e-8;
+  const predict::Laid tight = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  o.gradient_tol = 1e-2;
+  const predict::Laid loose = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  INFO("iterations: reference " << reference.iterations << ", 1e-8 " << tight.iterations << ", 1e-2 " << loose.iterations);
+  CHECK(tight.iterations < o.max_iterations);
+  CHECK(loose.iterations < tight.iterations);
+  CHECK((tight.X - reference.X).rowwise().norm().maxCoeff() < 1e-3);
+  CHECK(tight.energy <= loose.energy);
+}
+
+TEST_CASE("predict: the coarse-to-fine start lays the dome as well, the same bits twice", "[predict][solve][coarse]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  predict::PredictOptions o;
+  o.free_shape = false;
+  o.coarse_iterations = 40;
+  o.lay.max_iterations = 40;
+  const Eigen::MatrixXd X0 = predict::initial_from_samples(f, dome().samples);
+  const predict::Prediction a = predict::predict(f, dome().form, X0, o), b = predict::predict(f, dome().form, X0, o);
+  CHECK(a.laid == b.laid);
+  o.coarse_iterations = 0;
+  const predict::Prediction plain = predict::predict(f, dome().form, X0, o);
+  CHECK(a.laid != plain.laid);  // the start is the coarse solve's
+  INFO("strain p95 " << a.strain_pct.p95 << " (plain " << plain.strain_pct.p95 << "), coverage p95 " << a.coverage_mm.p95);
+  CHECK(a.strain_pct.p95 < 1.2 * plain.strain_pct.p95);
+  CHECK(a.coverage_mm.p95 < 1.0);
+}

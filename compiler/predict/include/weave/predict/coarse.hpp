@@ -30,4 +30,11 @@ Weights coarse_weights(const Weights& w);
 /// The rows of X (fine nodes x 3) at the coarse fabric's nodes.
 Eigen::MatrixXd restrict_to(const CoarseFabric& c, const Eigen::MatrixXd& X);
 
+/// The fine positions from coarse ones: X0 (fine nodes x 3) moved by the coarse nodes'
+/// displacements Xc - restrict_to(c, X0), each fine node's interpolated linearly from the nearest
+/// coarse-moved nodes along its row (kept rows), then along its warp, then along its row again;
+/// a node none reaches keeps X0. Moving X0 instead of interpolating Xc keeps the fine start's
+/// detail between the coarse nodes. Complexity O(rows x warps).
+Eigen::MatrixXd prolongate(const CoarseFabric& c, const Fabric& f, const Eigen::MatrixXd& Xc, const Eigen::MatrixXd& X0);
+
 }  // namespace weave::predict

@@ -47,6 +47,10 @@ struct LayOptions {
   /// crawls along it; with a lighter matrix the step is a preconditioned gradient step of the same
   /// energy (Liu et al. 2017), the same fixed point, and its right-hand side adds back the rest.
   double rope_matrix = 0.2;
+  /// or when the energy's gradient |M (G(X) - X)| (M the global matrix, G the global step: with
+  /// the right-hand side that adds back what M leaves out, -gradient E) fell to this share of the
+  /// start's (0: off; docs/predict.md)
+  double gradient_tol = 0.0;
   double stall = 0.0;        ///< or when the energy fell by at most this share over the last 10 iterations (0: off; the figures still move after the energy flattens)
 };
 
@@ -115,6 +119,7 @@ private:
   double lock_sin_ = 0;
   std::vector<Bend> bends_;
   double prox_ = 0;
+  Eigen::SparseMatrix<double> matrix_;  ///< the global matrix (for the gradient's norm)
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
 };
 

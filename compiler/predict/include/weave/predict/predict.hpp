@@ -32,6 +32,10 @@ struct PredictOptions {
   double warn_strain_pct = 4.0;  ///< a warp's or row's mean |strain| above this is named
   bool free_shape = true;        ///< also solve without the form (the coarse free-shape figure)
   int free_max_iterations = 40;  ///< the free shape's cap (it relaxes slowly: a coarse figure)
+  /// Coarse-to-fine start: lay the coarse fabric (coarsened, every other row and warp) on the form
+  /// for this many iterations first and start the fine solve from its positions (prolongate);
+  /// 0: the fine solve starts from X0 (docs/predict.md).
+  int coarse_iterations = 0;
 };
 
 struct Prediction {

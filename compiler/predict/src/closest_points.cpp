@@ -116,8 +116,17 @@ Eigen::MatrixXd ClosestPoints::closest_walk(const Eigen::MatrixXd& P, std::vecto
     int& t = triangles[static_cast<std::size_t>(i)];
     TriangleWalk::Result w;
     if (t >= 0 && t < static_cast<int>(impl_->faces.size())) w = impl_->walk->walk(p, t);
-    if (w.triangle < 0 || (w.point - p).squaredNorm() > fallback2) {
-      const auto [c, id] = impl_->tree.closest_point_and_primitive(K::Point_3(p.x(), p.y(), p.z()));
+    const K::Point_3 q(p.x(), p.y(), p.z());
+    if (w.triangle < 0) {
+      const auto [c, id] = impl_->tree.closest_point_and_primitive(q);
+      w = {Eigen::Vector3d(c.x(), c.y(), c.z()), static_cast<int>(id - impl_->triangles.cbegin())};
+    } else if ((w.point - p).squaredNorm() > fallback2) {
+      // The walk's answer is the tree's first bound (its traversal keeps only strictly nearer
+      // points: the same answer), instead of the nearest triangle corner its k-d tree would search
+      // for. Kept, it is projected again as the tree projects, so the bits are the tree's.
+      const auto hint = impl_->triangles.cbegin() + w.triangle;
+      auto [c, id] = impl_->tree.closest_point_and_primitive(q, {K::Point_3(w.point.x(), w.point.y(), w.point.z()), hint});
+      if (id == hint) c = K().construct_projected_point_3_object()(*hint, q);
       w = {Eigen::Vector3d(c.x(), c.y(), c.z()), static_cast<int>(id - impl_->triangles.cbegin())};
     }
     t = w.triangle;

@@ -83,3 +83,28 @@ TEST_CASE("closest points: a start on the far side of the form falls back to the
   CHECK(C(0, 2) == Approx(20).margin(1e-9));
   CHECK(C(1, 2) == Approx(-20).margin(1e-9));
 }
+
+TEST_CASE("closest points: a walked answer too far to trust is checked by the tree, from the walk's answer", "[predict][closest]") {
+  // Points 4-10 mm outside the sphere (farther than two mean edge lengths from it): each walk's
+  // answer goes to the tree as its first bound; the answer must be the tree's own.
+  const geom::Mesh m = sphere();
+  const predict::ClosestPoints form(m.V, m.F);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd P(300, 3), Q(300, 3);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    Eigen::Vector3d d(u(rng), u(rng), u(rng));
+    d.normalize();
+    P.row(i) = (d * 27).transpose();
+    Eigen::Vector3d step(u(rng), u(rng), u(rng));
+    Q.row(i) = (Eigen::Vector3d(P.row(i).transpose()) + 3 * step.normalized()).normalized().transpose() * (24 + 6 * std::fabs(u(rng)));
+  }
+  std::vector<int> triangles;
+  form.closest_walk(P, triangles);
+  const Eigen::MatrixXd walked = form.closest_walk(Q, triangles), tree = form.closest(Q);
+  for (Eigen::Index i = 0; i < Q.rows(); ++i) {
+    INFO("point " << i);
+    CHECK((walked.row(i) - Q.row(i)).norm() == Approx((tree.row(i) - Q.row(i)).norm()).margin(1e-12));
+    CHECK((walked.row(i) - tree.row(i)).norm() < 1e-9);
+  }
+}

@@ -38,22 +38,33 @@ geom::Mesh sphere() {
   return m;
 }
 
+// n points P at radius(t) in uniformly random directions, and Q: each moved 3 mm in a random
+// direction, then mapped by radius_q(q, t) (t uniform in [-1, 1]).
+struct Moves {
+  Eigen::MatrixXd P, Q;
+};
+template <typename Radius, typename RadiusQ>
+Moves random_moves(unsigned seed, Eigen::Index n, const Radius& radius, const RadiusQ& radius_q) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto direction = [&] { return Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(); };
+  Moves m{Eigen::MatrixXd(n, 3), Eigen::MatrixXd(n, 3)};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const Eigen::Vector3d p = direction() * radius(u(rng));
+    const Eigen::Vector3d q = p + 3 * direction();
+    m.P.row(i) = p.transpose();
+    m.Q.row(i) = radius_q(q, u(rng)).transpose();
+  }
+  return m;
+}
+
 }  // namespace
 
 TEST_CASE("closest points: walking from the last answer's triangle finds the tree's nearest point", "[predict][closest]") {
   const geom::Mesh m = sphere();
   const predict::ClosestPoints form(m.V, m.F);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1, 1);
-  // 500 points within 1.5 mm of the sphere, each moved up to 3 mm (several triangles) between two queries.
-  Eigen::MatrixXd P(500, 3), Q(500, 3);
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    Eigen::Vector3d d(u(rng), u(rng), u(rng));
-    d.normalize();
-    P.row(i) = (d * (20 + 1.5 * u(rng))).transpose();
-    Eigen::Vector3d step(u(rng), u(rng), u(rng));
-    Q.row(i) = P.row(i) + 3 * step.normalized().transpose();
-  }
+  // 500 points within 1.5 mm of the sphere, each moved 3 mm (several triangles) between two queries.
+  const auto [P, Q] = random_moves(7, 500, [](double t) { return 20 + 1.5 * t; }, [](const Eigen::Vector3d& q, double) { return q; });
   std::vector<int> triangles;
   Eigen::MatrixXd normals;
   const Eigen::MatrixXd first = form.closest_walk(P, triangles, &normals);  // no start: the tree
@@ -89,16 +100,9 @@ TEST_CASE("closest points: a walked answer too far to trust is checked by the tr
   // answer goes to the tree as its first bound; the answer must be the tree's own.
   const geom::Mesh m = sphere();
   const predict::ClosestPoints form(m.V, m.F);
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  Eigen::MatrixXd P(300, 3), Q(300, 3);
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    Eigen::Vector3d d(u(rng), u(rng), u(rng));
-    d.normalize();
-    P.row(i) = (d * 27).transpose();
-    Eigen::Vector3d step(u(rng), u(rng), u(rng));
-    Q.row(i) = (Eigen::Vector3d(P.row(i).transpose()) + 3 * step.normalized()).normalized().transpose() * (24 + 6 * std::fabs(u(rng)));
-  }
+  const auto [P, Q] = random_moves(11, 300, [](double) { return 27.0; }, [](const Eigen::Vector3d& q, double t) {
+    return Eigen::Vector3d(q.normalized() * (24 + 6 * std::fabs(t)));
+  });
   std::vector<int> triangles;
   form.closest_walk(P, triangles);
   const Eigen::MatrixXd walked = form.closest_walk(Q, triangles), tree = form.closest(Q);

@@ -405,17 +405,33 @@ TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in t
   }
 }
 
+namespace {
+
+// wide_rows() laid on plane_100mm() with a cap of 2000 iterations and the node-moved rule at 1e-7 mm.
+struct WideRowsOnPlane {
+  predict::Fabric f = predict::fabric_of(wide_rows());
+  geom::Mesh plane = plane_100mm();
+  predict::ClosestPoints form{plane.V, plane.F};
+  predict::LayOptions o = [] {
+    predict::LayOptions out;
+    out.max_iterations = 2000;
+    out.tolerance_mm = 1e-7;
+    return out;
+  }();
+  predict::Laid lay() const { return predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane)); }
+};
+
+}  // namespace
+
 TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabric", "[predict][rope]") {
-  const predict::Fabric f = predict::fabric_of(wide_rows());
-  const geom::Mesh plane = plane_100mm();
-  const predict::ClosestPoints form(plane.V, plane.F);
-  predict::LayOptions o;
-  o.max_iterations = 2000;
-  o.tolerance_mm = 1e-7;
+  WideRowsOnPlane w;
+  const predict::Fabric& f = w.f;
+  const predict::ClosestPoints& form = w.form;
+  predict::LayOptions& o = w.o;
   o.rope_matrix = 1.0;
-  const predict::Laid a = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  const predict::Laid a = w.lay();
   o.rope_matrix = 0.2;
-  const predict::Laid b = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  const predict::Laid b = w.lay();
   REQUIRE(a.iterations < o.max_iterations);
   REQUIRE(b.iterations < o.max_iterations);
   INFO("iterations: matrix 1 " << a.iterations << ", matrix 0.2 " << b.iterations);
@@ -426,19 +442,15 @@ TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabri
 }
 
 TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser tolerance", "[predict][solve]") {
-  const predict::Fabric f = predict::fabric_of(wide_rows());
-  const geom::Mesh plane = plane_100mm();
-  const predict::ClosestPoints form(plane.V, plane.F);
-  predict::LayOptions o;
-  o.max_iterations = 2000;
-  o.tolerance_mm = 1e-7;
-  const predict::Laid reference = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  WideRowsOnPlane w;
+  predict::LayOptions& o = w.o;
+  const predict::Laid reference = w.lay();
   REQUIRE(reference.iterations < o.max_iterations);
   o.tolerance_mm = 0;  // the node-moved rule off: only the gradient's stops
   o.gradient_tol = 1e-8;
-  const predict::Laid tight = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  const predict::Laid tight = w.lay();
   o.gradient_tol = 1e-2;
-  const predict::Laid loose = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  const predict::Laid loose = w.lay();
   INFO("iterations: reference " << reference.iterations << ", 1e-8 " << tight.iterations << ", 1e-2 " << loose.iterations);
   CHECK(tight.iterations < o.max_iterations);
   CHECK(loose.iterations < tight.iterations);

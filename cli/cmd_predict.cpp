@@ -1,5 +1,7 @@
 // `weave predict`: the fabric a W-code weaves, laid on a target form (a mesh or a recipe's piece), with strain and coverage.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 
 #include <Eigen/Geometry>
@@ -18,6 +20,19 @@
 namespace weave::cli {
 
 namespace {
+
+// CLI11's ranges let `nan` through (every comparison with it is false): the number options
+// must be finite too, or the solver runs on a NaN threshold (silently wrong figures).
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& v) -> std::string {
+        char* end = nullptr;
+        const double x = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0') return "";  // not a number: the conversion says so
+        return std::isfinite(x) ? "" : "must be a finite number, got `" + v + "`";
+      },
+      "");
+}
 
 struct PredictCliOptions {
   std::string file;
@@ -137,7 +152,8 @@ void register_predict(Registry& r) {
   app->add_option("-o,--output", o->output, "write the laid fabric as PLY, coloured by strain")->type_name("PRED.ply");
   app->add_option("--warn-strain", o->warn_pct, "name warps and rows whose mean strain exceeds this (%)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::PositiveNumber)
+      ->check(finite_number());
   app->add_option("--iterations", o->iterations, "the solver's iteration cap on the form")
       ->capture_default_str()
       ->check(CLI::Range(0, 100000));
@@ -148,11 +164,13 @@ void register_predict(Registry& r) {
   app->add_option("--gradient-tol", o->gradient_tol,
                   "stop when the energy's gradient falls to this share of the start's (0: off; docs/predict.md)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::Range(0.0, 1.0))
+      ->check(finite_number());
   app->add_option("--shear-lock", o->lock_deg,
                   "the weave's shear locking angle in degrees from square (90: shears freely; docs/predict.md)")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 90.0));
+      ->check(CLI::Range(0.0, 90.0))
+      ->check(finite_number());
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
   app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");
 }

@@ -75,6 +75,17 @@ TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][
   CHECK_THAT(r.out + r.err, Catch::Contains("--target"));
 }
 
+TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not a silent threshold", "[predict][cli]") {
+  // CLI11's ranges let `nan` through; before the check --warn-strain nan named every warp.
+  TempDir dir("predict");
+  for (const char* option : {"--warn-strain", "--gradient-tol", "--shear-lock"}) {
+    INFO(option);
+    const ProcessResult r = run_weave(dir, {"predict", dir.file("x.wcode"), "--target", dir.file("x.obj"), option, "nan"});
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.out + r.err, Catch::Contains(option) && Catch::Contains("must be a finite number, got `nan`"));
+  }
+}
+
 TEST_CASE("weave compile: the report holds the prediction and the .predicted.ply is written, --no-predict skips both",
           "[predict][cli]") {
   TempDir dir("predict");

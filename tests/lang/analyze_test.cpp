@@ -176,6 +176,24 @@ TEST_CASE("analyze: imports by module and by relative path, cycles are errors", 
   CHECK(errors("import \"materals\"\n").at(0).find("no standard module `materals`") != std::string::npos);
 }
 
+TEST_CASE("analyze: a main file that imports itself is a cycle, under any spelling of its name", "[analyze][imports]") {
+  // The main file's canonical name is asked of the file system only when it imports: an import of
+  // itself must still be caught, not load the file on disk a second time (its definitions twice).
+  for (const std::string& name : {good("core.weave"), good("common/../core.weave")}) {
+    INFO(name);
+    try {
+      analyze_text(name, "import \"core.weave\"\nmaterial mine { }\n");
+      FAIL("no error");
+    } catch (const UserError& e) {
+      std::vector<std::string> errs;
+      for (const auto& d : e.diagnostics().items())
+        if (d.severity == Severity::error) errs.push_back(d.message);
+      CHECK(errs == std::vector<std::string>{"import cycle: core.weave -> core.weave; remove one of these imports"});
+      CHECK(e.diagnostics().items().at(0).where.file == name);
+    }
+  }
+}
+
 TEST_CASE("analyze: the stdlib folder can be overridden", "[analyze][imports]") {
   LoadOptions o;
   o.stdlib_dir = weave::test::data_path("lang/no_such_stdlib");

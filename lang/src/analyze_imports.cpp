@@ -3,24 +3,38 @@
 
 #include <mutex>
 
+#include <sys/stat.h>
+
 #include "weave/diag/source_cache.hpp"
 
 namespace weave::lang::analysis {
 
 namespace {
 
-// The canonical name of a standard library file. The standard library does not change under a
-// long-lived process (the rule diag::load_source_cached follows), so each name is resolved once
-// (`weakly_canonical` asks the file system about every folder on the path).
+// The canonical name of a standard library file, kept once resolved (`weakly_canonical` asks
+// the file system about every folder on the path) while the path still leads to the same file
+// (device and inode, as diag::load_source_cached checks its copies): a module replaced or a
+// symlink retargeted under a long-lived process (the REPL, the language server, watch) is
+// resolved again.
 std::string stdlib_canonical(const std::string& path) {
+  using Id = std::pair<dev_t, ino_t>;
+  struct stat st{};
+  const bool found = path.find('\0') == std::string::npos && ::stat(path.c_str(), &st) == 0;
+  const Id id{st.st_dev, st.st_ino};
   static std::mutex mutex;
-  static std::map<std::string, std::string> cache;
-  const std::lock_guard<std::mutex> lock(mutex);
-  if (const auto it = cache.find(path); it != cache.end()) return it->second;
+  static std::map<std::string, std::pair<Id, std::string>> cache;
+  if (found) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (const auto it = cache.find(path); it != cache.end() && it->second.first == id) return it->second.second;
+  }
   std::error_code ec;
   std::string canonical = fs::weakly_canonical(path, ec).string();
   if (ec || canonical.empty()) canonical = path;
-  if (cache.size() < 256) cache.emplace(path, canonical);  // a few modules per stdlib folder
+  if (found) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (cache.size() >= 256) cache.clear();  // a few modules per stdlib folder
+    cache[path] = {id, canonical};
+  }
   return canonical;
 }
 

@@ -2,6 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "data_path.hpp"
 #include "weave/lang/front_end.hpp"
@@ -192,6 +194,37 @@ TEST_CASE("analyze: a main file that imports itself is a cycle, under any spelli
       CHECK(e.diagnostics().items().at(0).where.file == name);
     }
   }
+}
+
+TEST_CASE("analyze: a standard module whose symlink is retargeted in the same process is the new file", "[analyze][imports]") {
+  // The standard modules' canonical names are kept once resolved, as long as the file at the
+  // path is the same (a long-lived process: the REPL, the language server, watch). Module `m` is
+  // a symlink to other/one.weave, then to other/two.weave, which the recipe also imports by
+  // its relative path: the same file twice is one import, not two definitions of `two`.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::current_path() / "analyze-retargeted-module";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "stdlib");
+  fs::create_directories(dir / "other");
+  for (const char* f : {"prelude.weave", "machines.weave", "materials.weave"})
+    fs::copy_file(weave::test::source_path(std::string("stdlib/") + f), dir / "stdlib" / f);
+  std::ofstream(dir / "other" / "one.weave") << "material one { }\n";
+  std::ofstream(dir / "other" / "two.weave") << "material two { }\n";
+  LoadOptions o;
+  o.stdlib_dir = (dir / "stdlib").string();
+  const std::string recipe = (dir / "r.weave").string(), text = "import \"m\"\nimport \"other/two.weave\"\n";
+  fs::create_symlink(dir / "other" / "one.weave", dir / "stdlib" / "m.weave");
+  CHECK(analyze_text(recipe, text, o).materials.count("one") == 1);
+  fs::remove(dir / "stdlib" / "m.weave");
+  fs::create_symlink(dir / "other" / "two.weave", dir / "stdlib" / "m.weave");
+  try {
+    const Recipe r = analyze_text(recipe, text, o);
+    CHECK(r.materials.count("two") == 1);
+    CHECK(r.materials.count("one") == 0);
+  } catch (const UserError& e) {
+    FAIL("unexpected errors:\n" << e.diagnostics().str());
+  }
+  fs::remove_all(dir);
 }
 
 TEST_CASE("analyze: the stdlib folder can be overridden", "[analyze][imports]") {

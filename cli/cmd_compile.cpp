@@ -1,4 +1,6 @@
 // `weave compile`: recipe -> per piece W-code, chart, report and picture (the front end loads it, weave::pipeline compiles it).
+#include <malloc.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -43,6 +45,16 @@ lang::LoadOptions load_options(const CompileCliOptions& o) {
   return load;
 }
 
+// The compile's options as the CLI runs them: while the outputs are flushed to disk, the memory
+// the passes freed (kept by malloc for reuse, cli/main.cpp) is handed back on another thread, so
+// that the exit, which unmaps every page the process still holds, has less to do on the wall
+// clock (bench/notes.md, issue 23 stop 29: hemisphere_144's exit 13 -> 6 ms).
+pipeline::CompileOptions compile_options(const CompileCliOptions& o) {
+  pipeline::CompileOptions c = o.compile;
+  c.while_flushing = [] { malloc_trim(0); };
+  return c;
+}
+
 // --json: one document on stdout (format weave-compile-1, docs/language.md), whether the
 // compile succeeds or not; diagnostics still go to stderr.
 int compile_json(const CompileCliOptions& o) {
@@ -51,7 +63,7 @@ int compile_json(const CompileCliOptions& o) {
   j["recipe"] = o.recipe;
   j["output_dir"] = o.compile.output_dir;
   try {
-    pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), o.compile);
+    pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o));
     (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
     j["ok"] = true;
     nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
@@ -99,7 +111,7 @@ int run_compile(const CompileCliOptions& o) {
   }
   if (!o.compile.debug_dir.empty()) make_debug_dir(o.compile.debug_dir);
   if (o.json) return compile_json(o);
-  pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), o.compile);
+  pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o));
   (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
   if (!o.quiet)
     for (const auto& p : r.pieces)

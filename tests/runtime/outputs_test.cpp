@@ -1,6 +1,7 @@
 // End-to-end tests of how weave writes its outputs and talks to the user (issue 15): devices and symlinks written through, all-or-nothing compile outputs, paths judged up front, plain messages, write errors, throttled progress, -q, debug options, SIGTERM, locks, colour.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -151,6 +152,32 @@ TEST_CASE("outputs: compile is all or nothing on a full disk (a failing write of
   const pipeline::CompileResult ok = pipeline::compile(recipe, options);
   CHECK(ok.pieces.size() == 2);
   CHECK(slurp(dir.file("ob/dome.wcode")).rfind("OLD", 0) != 0);
+}
+
+TEST_CASE("outputs: the work beside the flush runs once for a compile that writes, never for one that does not",
+          "[outputs]") {
+  TempDir dir("compile-beside-flush");
+  const lang::Recipe recipe = lang::load_recipe(test::source_path("examples/hemisphere.weave"));
+  pipeline::CompileOptions options;
+  options.output_dir = dir.file("ob");
+  std::atomic<int> runs{0};
+  options.while_flushing = [&runs] { ++runs; };
+  // A staging failure: nothing is flushed, so nothing runs beside it.
+  diag::testing::write_fault = [](const std::string& path) {
+    return path.size() >= 10 && path.compare(path.size() - 10, 10, "chart.knit") == 0 ? ENOSPC : 0;
+  };
+  CHECK_THROWS_AS(pipeline::compile(recipe, options), diag::UserError);
+  diag::testing::write_fault = nullptr;
+  CHECK(runs == 0);
+  // Not writing: nothing to flush.
+  const pipeline::CompileResult dry = pipeline::compile(recipe, options, /*write=*/false);
+  CHECK(dry.pieces.size() == 2);
+  CHECK(runs == 0);
+  CHECK(!fs::exists(dir.file("ob/dome.wcode")));
+  // Writing two pieces: one flush, one run beside it, finished when compile returns.
+  const pipeline::CompileResult ok = pipeline::compile(recipe, options);
+  CHECK(runs == 1);
+  CHECK(slurp(dir.file("ob/dome.wcode")) == ok.pieces.front().contents.front());
 }
 
 TEST_CASE("outputs: output paths are judged before the job runs, and no message names a .tmp file",

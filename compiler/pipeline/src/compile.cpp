@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <system_error>
+#include <thread>
 
 #include <fmt/core.h>
 #include <tbb/parallel_invoke.h>
@@ -288,7 +290,19 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
     }
     result.pieces.push_back(std::move(m.out));
   }
-  if (write) files.commit();
+  std::thread beside;
+  if (write && options.while_flushing) try {
+      beside = std::thread(options.while_flushing);
+    } catch (const std::system_error&) {
+      // No thread to be had: the work beside the flush is left undone (it is never needed).
+    }
+  try {
+    if (write) files.commit();
+  } catch (...) {
+    if (beside.joinable()) beside.join();
+    throw;
+  }
+  if (beside.joinable()) beside.join();
   return result;
 }
 

@@ -1,6 +1,7 @@
 // `weave compile` as a library: typed recipe -> surface pipeline or chart -> W-code, chart, report, picture.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,10 @@ struct CompileOptions {
   std::string dump_after;        ///< SurfaceJob::dump_after
   bool predict = false;          ///< surfaces: predict the fabric on its form (report `prediction`, <piece>.predicted.ply);
                                  ///< off by default while it takes seconds a piece (docs/predict.md)
+  /// When set (and writing), run on a thread of its own while the outputs are flushed to disk
+  /// (a wait on the disk, not on a core); compile() returns after both. The CLI hands the freed
+  /// memory back here, so that the process's exit has less to unmap.
+  std::function<void()> while_flushing;
 };
 
 /// What was made for one piece.

@@ -211,11 +211,10 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
 
 // The files of one piece, in PieceOutput::files order, each with its bytes in `m` (null
 // when judging the paths before compiling). Charts have no lengths plot.
-std::vector<std::pair<std::string, const std::string*>> piece_files(const std::string& output_dir, const Piece& p,
-                                                                     const Made* m) {
+std::vector<std::pair<std::string, std::string*>> piece_files(const std::string& output_dir, const Piece& p, Made* m) {
   const std::string base = (fs::path(output_dir) / p.name).string();
   const exports::Paths ex = exports::paths_beside(base);
-  std::vector<std::pair<std::string, const std::string*>> out{
+  std::vector<std::pair<std::string, std::string*>> out{
       {base + ".wcode", m ? &m->wcode : nullptr},         {base + ".knit", m ? &m->knit : nullptr},
       {base + ".report.json", m ? &m->report : nullptr},  {base + ".png", m ? &m->png : nullptr},
       {base + ".lengths.png", m ? &m->lengths_png : nullptr}, {ex.wif, m ? &m->exports.wif : nullptr},
@@ -286,7 +285,7 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
       if (bytes->empty()) continue;
       if (write) files.stage(path, *bytes);
       m.out.files.push_back(path);
-      m.out.contents.push_back(*bytes);
+      m.out.contents.push_back(std::move(*bytes));  // staged already: the result keeps the bytes, no copy
     }
     result.pieces.push_back(std::move(m.out));
   }

@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <tbb/parallel_invoke.h>
 
 #include "scripts.hpp"
 #include "weave/diag/diagnostics.hpp"
@@ -675,18 +676,11 @@ Mesh3d thin_for_page(Mesh3d m, int max_faces) {
   return out;
 }
 
-std::string write_page(const PageInput& in) {
-  const Draft& d = in.draft;
-  WEAVE_ASSERT(d.warps >= 1 && !d.picks.empty(), "a page needs a draft with warps and picks");
-  for (const auto& f : in.mesh.faces) {
-    WEAVE_ASSERT(f.pick >= 1 && f.pick <= d.pick_count() && f.vertices.size() >= 3, "a mesh face has a pick and 3+ vertices");
-    for (int v : f.vertices) WEAVE_ASSERT(v >= 0 && v < in.mesh.vertex_count(), "a mesh face's vertex exists");
-  }
-  for (const auto& l : in.mesh.warp_lines)
-    for (int v : l.vertices) WEAVE_ASSERT(v >= 0 && v < in.mesh.vertex_count(), "a warp line's vertex exists");
-  WEAVE_ASSERT(in.mesh.vertex_warp.empty() || static_cast<int>(in.mesh.vertex_warp.size()) == in.mesh.vertex_count(),
-               "a mesh's vertex warps are one per vertex");
+namespace {
 
+// The page up to its scene's data: everything but the 3D view's numbers and the scripts.
+std::string page_text(const PageInput& in) {
+  const Draft& d = in.draft;
   std::string legend_materials;
   {
     std::vector<std::string> seen;
@@ -772,11 +766,33 @@ std::string write_page(const PageInput& in) {
     h += "<p class=\"missing\">The surface lengths are not known for this W-code: only the woven (released) lengths are plotted.</p>\n";
   h += length_plot(lengths);
   h += "</div>\n";
+  return h;
+}
+
+}  // namespace
+
+std::string write_page(const PageInput& in) {
+  const Draft& d = in.draft;
+  WEAVE_ASSERT(d.warps >= 1 && !d.picks.empty(), "a page needs a draft with warps and picks");
+  for (const auto& f : in.mesh.faces) {
+    WEAVE_ASSERT(f.pick >= 1 && f.pick <= d.pick_count() && f.vertices.size() >= 3, "a mesh face has a pick and 3+ vertices");
+    for (int v : f.vertices) WEAVE_ASSERT(v >= 0 && v < in.mesh.vertex_count(), "a mesh face's vertex exists");
+  }
+  for (const auto& l : in.mesh.warp_lines)
+    for (int v : l.vertices) WEAVE_ASSERT(v >= 0 && v < in.mesh.vertex_count(), "a warp line's vertex exists");
+  WEAVE_ASSERT(in.mesh.vertex_warp.empty() || static_cast<int>(in.mesh.vertex_warp.size()) == in.mesh.vertex_count(),
+               "a mesh's vertex warps are one per vertex");
+
+  // The scene's numbers (most of the page's work) and the rest of the page are independent: one
+  // core each, joined in the page's order.
+  std::string h, scene;
+  tbb::parallel_invoke([&] { h = page_text(in); }, [&] { scene_json(in, scene, 0); });
   const std::string_view scripts[] = {checked_script(three_js(), "three.min.js"),
                                       checked_script(orbit_controls_js(), "OrbitControls.js"),
                                       checked_script(page_js(), "page.js")};
+  h.reserve(h.size() + scene.size() + scripts[0].size() + scripts[1].size() + scripts[2].size() + 256);
   h += "<script type=\"application/json\" id=\"weave-data\">";
-  scene_json(in, h, scripts[0].size() + scripts[1].size() + scripts[2].size() + 256);
+  h += scene;
   h += "</script>\n";
   h += "<script>\n";
   h += scripts[0];

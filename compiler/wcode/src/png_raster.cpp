@@ -17,11 +17,14 @@ Raster::Raster(int w, int h)
 
 int Raster::slot(Rgb c) {
   if (palette_.empty()) return -1;
+  // A map is drawn cell by cell, tens of thousands of fills with a few colours: the last one's
+  // index first.
+  if (last_slot_ >= 0 && palette_[static_cast<std::size_t>(last_slot_)] == c) return last_slot_;
   for (std::size_t k = 0; k < palette_.size(); ++k)
-    if (palette_[k] == c) return static_cast<int>(k);
+    if (palette_[k] == c) return last_slot_ = static_cast<int>(k);
   if (palette_.size() < 256) {
     palette_.push_back(c);
-    return static_cast<int>(palette_.size() - 1);
+    return last_slot_ = static_cast<int>(palette_.size() - 1);
   }
   // A 257th colour: every pixel becomes its RGB.
   std::vector<std::uint8_t> rgb(px_.size() * 3);
@@ -33,6 +36,7 @@ int Raster::slot(Rgb c) {
   }
   px_ = std::move(rgb);
   palette_.clear();
+  last_slot_ = -1;
   return -1;
 }
 
@@ -42,17 +46,17 @@ void Raster::fill(int x0, int y0, int w, int h, Rgb c) {
   if (xa >= xb || ya >= yb) return;
   const int index = slot(c);
   const auto n = static_cast<std::size_t>(xb - xa);
+  if (index >= 0) {
+    std::uint8_t* p = px_.data() + static_cast<std::size_t>(ya) * static_cast<std::size_t>(width_) + static_cast<std::size_t>(xa);
+    for (int y = ya; y < yb; ++y, p += width_) std::memset(p, index, n);
+    return;
+  }
   for (int y = ya; y < yb; ++y) {
-    std::uint8_t* p = px_.data() + static_cast<std::size_t>(y) * stride();
-    if (index >= 0) {
-      std::memset(p + xa, index, n);
-    } else {
-      p += static_cast<std::size_t>(xa) * 3;
-      for (std::size_t k = 0; k < n; ++k, p += 3) {
-        p[0] = c.r;
-        p[1] = c.g;
-        p[2] = c.b;
-      }
+    std::uint8_t* p = px_.data() + static_cast<std::size_t>(y) * stride() + static_cast<std::size_t>(xa) * 3;
+    for (std::size_t k = 0; k < n; ++k, p += 3) {
+      p[0] = c.r;
+      p[1] = c.g;
+      p[2] = c.b;
     }
   }
 }

@@ -36,6 +36,7 @@ class Raster {
   int width_ = 0;
   int height_ = 0;
   std::vector<Rgb> palette_;
+  int last_slot_ = -1;  // the index slot() gave last, -1 for none
   std::vector<std::uint8_t> px_;
 };
 

@@ -10,6 +10,7 @@
 #include "command.hpp"
 #include "json_summary.hpp"
 #include "weave/diag/numbers.hpp"
+#include "weave/geom/caches.hpp"
 #include "weave/geom/pass_runner.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
@@ -45,13 +46,16 @@ lang::LoadOptions load_options(const CompileCliOptions& o) {
   return load;
 }
 
-// The compile's options as the CLI runs them: while the outputs are flushed to disk, the memory
-// the passes freed (kept by malloc for reuse, cli/main.cpp) is handed back on another thread, so
-// that the exit, which unmaps every page the process still holds, has less to do on the wall
-// clock (bench/notes.md, issue 23 stop 29: hemisphere_144's exit 13 -> 6 ms).
+// The compile's options as the CLI runs them: while the outputs are flushed to disk, the geometry's
+// caches are let go and the memory the passes freed (kept by malloc for reuse, cli/main.cpp) is
+// handed back on another thread, so that the exit, which unmaps every page the process still
+// holds, has less to do on the wall clock (bench/notes.md, issue 23 stop 29).
 pipeline::CompileOptions compile_options(const CompileCliOptions& o) {
   pipeline::CompileOptions c = o.compile;
-  c.while_flushing = [] { malloc_trim(0); };
+  c.while_flushing = [] {
+    geom::release_caches();
+    malloc_trim(0);
+  };
   return c;
 }
 

@@ -22,19 +22,25 @@ Csr Csr::from_pairs(std::size_t rows, const std::vector<std::pair<int, int>>& pa
   return c;
 }
 
+namespace {
+
+// The kept topologies, most recently used first, each with the mesh it belongs to.
+struct Entry {
+  Eigen::MatrixXi F;
+  int nv = -1;
+  std::shared_ptr<const Topology> topology;
+};
+std::mutex lock;
+std::vector<Entry> entries;
+
+}  // namespace
+
 std::shared_ptr<const Topology> shared_topology(const Mesh& m) {
   // A few meshes, not one: `source = auto` finishes its finalists on parallel threads, each on its
   // own cut mesh, and with one entry they evicted each other's topology between passes (each
   // finalist built its cut mesh's up to three times).
-  struct Entry {
-    Eigen::MatrixXi F;
-    int nv = -1;
-    std::shared_ptr<const Topology> topology;
-  };
   constexpr std::size_t kept = 4;
   constexpr Eigen::Index kept_faces = 400000;  // older entries only while all together stay this small (the 957k-face row keeps one)
-  static std::mutex lock;
-  static std::vector<Entry> entries;  // most recently used first
   // Keeps the entries that may stay beside `faces` faces more recently used: the first while all
   // together stay within kept_faces, at most kept in all.
   auto trim = [&](Eigen::Index faces, std::size_t first) {
@@ -64,6 +70,15 @@ std::shared_ptr<const Topology> shared_topology(const Mesh& m) {
   entries.insert(entries.begin(), Entry{m.F, m.vertices(), built});
   trim(m.F.rows(), 1);
   return built;
+}
+
+void forget_shared_topologies() {
+  std::vector<Entry> gone;
+  {
+    const std::lock_guard<std::mutex> hold(lock);
+    gone.swap(entries);
+  }
+  // Freed here, outside the lock.
 }
 
 Topology::Topology(const Mesh& m) {
@@ -443,3 +458,9 @@ std::vector<int> shortest_edge_path(const Mesh& m, const Topology& t, int from,
 }
 
 }  // namespace weave::geom::detail
+
+namespace weave::geom {
+
+void release_caches() { detail::forget_shared_topologies(); }
+
+}  // namespace weave::geom

@@ -80,6 +80,9 @@ struct Topology {
 /// Thread-safe; the pointer stays valid after a later call.
 std::shared_ptr<const Topology> shared_topology(const Mesh& m);
 
+/// Lets go of the topologies shared_topology keeps (the pointers it returned stay valid). Thread-safe.
+void forget_shared_topologies();
+
 /// The 1-to-4 midpoint subdivision of m (the same polyhedral surface, edges halved) as the
 /// field's Richardson levels number it: m's vertices keep their ids, the midpoint of edge e of
 /// t (m's adjacency) is vertex #V + e, face f becomes 4f (corner a: a, mid ab, mid ca),

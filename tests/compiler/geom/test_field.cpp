@@ -13,6 +13,7 @@
 
 #include "../../../compiler/geom/src/topology.hpp"  // internal: the derived topology is checked against the built one
 #include "data_path.hpp"
+#include "weave/geom/caches.hpp"
 #include "weave/geom/check_surface.hpp"
 #include "weave/geom/cut_dart.hpp"
 #include "weave/geom/cut_source.hpp"
@@ -402,6 +403,18 @@ TEST_CASE("GeodesicField: a mesh too large to subdivide re-solves its one level 
   CHECK(after_cut_error(m, src, side, after) <= 1e-9);
   CHECK(after.resolved()[0] > 0);
   CHECK(after.resolved()[0] < m.vertices() / 2);
+}
+
+TEST_CASE("topology: a mesh's shared topology is kept until release_caches, and what was returned stays valid", "[geom][topology]") {
+  const Mesh m = surface(SurfaceKind::hemisphere, {{"radius", 30}}, 3.0);
+  const auto first = detail::shared_topology(m);
+  CHECK(detail::shared_topology(m) == first);  // kept: the same one again
+  const auto edges = first->edges;
+  release_caches();
+  const auto again = detail::shared_topology(m);
+  CHECK(again != first);           // built anew after the release
+  CHECK(first->edges == edges);    // the one held is untouched
+  CHECK(again->edges == edges);
 }
 
 TEST_CASE("topology: a large mesh's edges, faces per edge and edges per face are those of a sorted edge list", "[geom][topology]") {

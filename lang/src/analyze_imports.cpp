@@ -11,6 +11,14 @@ namespace weave::lang::analysis {
 
 namespace {
 
+// `path` with its links and `..` resolved as far as it exists (what imports are told apart by);
+// the path as written when the file system cannot say.
+std::string canonical_name(const std::string& path) {
+  std::error_code ec;
+  std::string canonical = fs::weakly_canonical(path, ec).string();
+  return ec || canonical.empty() ? path : canonical;
+}
+
 // The canonical name of a standard library file, kept once resolved (`weakly_canonical` asks
 // the file system about every folder on the path) while the path still leads to the same file
 // (device and inode, as diag::load_source_cached checks its copies): a module replaced or a
@@ -27,9 +35,7 @@ std::string stdlib_canonical(const std::string& path) {
     const std::lock_guard<std::mutex> lock(mutex);
     if (const auto it = cache.find(path); it != cache.end() && it->second.first == id) return it->second.second;
   }
-  std::error_code ec;
-  std::string canonical = fs::weakly_canonical(path, ec).string();
-  if (ec || canonical.empty()) canonical = path;
+  const std::string canonical = canonical_name(path);
   if (found) {
     const std::lock_guard<std::mutex> lock(mutex);
     if (cache.size() >= 256) cache.clear();  // a few modules per stdlib folder
@@ -49,11 +55,8 @@ Unit* Analyzer::load(const std::string& display, std::string canonical, std::sha
   // No canonical name given (the main file): it is asked of the file system only when the file
   // imports something, since only an import can lead back to it.
   if (canonical.empty() &&
-      std::any_of(unit->file->decls.begin(), unit->file->decls.end(), [](const ast::Decl& d) { return d.kind == ast::Decl::Kind::import; })) {
-    std::error_code ec;
-    canonical = fs::weakly_canonical(display, ec).string();
-    if (ec || canonical.empty()) canonical = display;
-  }
+      std::any_of(unit->file->decls.begin(), unit->file->decls.end(), [](const ast::Decl& d) { return d.kind == ast::Decl::Kind::import; }))
+    canonical = canonical_name(display);
   Unit* raw = unit.get();
   units.push_back(std::move(unit));
   if (!canonical.empty()) by_path[canonical] = raw;
@@ -104,14 +107,7 @@ void Analyzer::import(const Unit& from, const ast::Decl& d, std::vector<std::str
       return;
     }
   }
-  std::string canonical;
-  if (is_stdlib) {
-    canonical = stdlib_canonical(display);
-  } else {
-    std::error_code ec;
-    canonical = fs::weakly_canonical(display, ec).string();
-    if (ec) canonical = display;
-  }
+  const std::string canonical = is_stdlib ? stdlib_canonical(display) : canonical_name(display);
   if (std::find(stack.begin(), stack.end(), canonical) != stack.end()) {
     std::string chain;
     auto it = std::find(stack.begin(), stack.end(), canonical);

@@ -267,7 +267,9 @@ json Server::did_save(const json& params) {
   }
   std::vector<std::string> argv = options_.compile_command;
   argv.insert(argv.end(), {doc.path, "-o", scratch_, "--json"});
-  if (!options_.load.stdlib_dir.empty()) argv.insert(argv.end(), {"--stdlib", options_.load.stdlib_dir});
+  // The stdlib the document was analysed with (the library's, resolved once), so that the
+  // compile's diagnostics describe the same recipe as the front end's.
+  if (!library_->load.stdlib_dir.empty()) argv.insert(argv.end(), {"--stdlib", library_->load.stdlib_dir});
   job_ = std::make_unique<CompileJob>(argv, doc.uri);
   return nullptr;
 }

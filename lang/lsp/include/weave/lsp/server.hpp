@@ -27,7 +27,7 @@ struct ServerOptions {
   /// (`weave lsp` passes `/proc/self/exe compile`); empty: no background compile.
   std::vector<std::string> compile_command;
   /// `read_library(load)` read before (the fuzz target makes a server per input); null: the
-  /// server reads it.
+  /// server reads it. Its stdlib folder is the one both the analysis and the background compile use.
   std::shared_ptr<const Library> library;
 };
 

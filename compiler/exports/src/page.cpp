@@ -734,7 +734,8 @@ std::string page_text(const PageInput& in) {
                    kColours.direction) +
        (in.darts.empty() ? std::string()
                          : fmt::format("<span class=\"mark\" style=\"color:{}\">&#9473;</span>dart: cut<span "
-                                       "class=\"mark\" style=\"color:#888\">&#9547;</span>and sewn across",
+                                       "class=\"mark\" style=\"color:#888\">&#9547;</span>the warps across it (sewn where its "
+                                       "lips meet, floated where the form puts them apart)",
                                        kColours.dart_cut)) +
        "<br>" + legend_materials + "</p>\n";
   h += "<p id=\"status\" data-status=\"loading\">loading the 3D view...</p>\n";

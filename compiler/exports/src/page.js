@@ -229,7 +229,8 @@
     });
 
     // Darts: the cut from its interior end to the boundary, along the stitch mesh (each sample of
-    // the straight segment moved to the nearest vertex), and the sewing's stitches across it.
+    // the straight segment moved to the nearest vertex), and marks across it where the warps cross it
+    // (sewn where its lips meet, floated where the form puts them apart: docs/knitmap.md).
     function nearest(p) {
       var best = 0, bd = Infinity;
       for (var v = 0; v < nv; ++v) {

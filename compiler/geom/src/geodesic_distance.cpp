@@ -488,6 +488,16 @@ struct GeodesicField::State {
     set_values(2.0 * half.head(nv) - coarse);
     if (!refine) done();
   }
+  // The h/4 level's mesh and faces per vertex, from h/2 (`fine`, subdivided from `base` with
+  // adjacency `tb`): h/2's adjacency first, then the two, which read only it, one core each.
+  std::pair<Level, detail::Csr> quarter_level() {
+    tf.emplace(detail::Topology::of_subdivision(*base, *tb, *fine.mesh));
+    nv_quarter = nv_half + static_cast<int>(tf->edges.size());
+    std::pair<Level, detail::Csr> out;
+    tbb::parallel_invoke([&] { out.first = subdivide(fine, *tf); },
+                         [&] { out.second = detail::vertex_face_rows_of_subdivision(*fine.mesh, *tf); });
+    return out;
+  }
   // One level of the field on a cut mesh: only the region the cut changes is re-solved when the
   // level was solved before the cut (`old`, on `nv_old` vertices; `orig` maps the level's vertices
   // to those before the cut), else the level is solved in full.
@@ -565,13 +575,10 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
     // needs) is derived; h/4, the last level, needs only its faces per vertex.
     tbb::parallel_invoke([&] { st.half = half_level(); },
                          [&] {
-                           st.tf.emplace(detail::Topology::of_subdivision(m, tm, *st.fine.mesh));
-                           st.nv_quarter = st.nv_half + static_cast<int>(st.tf->edges.size());
-                           const Level finer = subdivide(st.fine, *st.tf);
+                           const auto [finer, rows] = st.quarter_level();
                            const std::vector<int> orig2 =
                                old->tf && !orig1.empty() ? subdivision_origin(*st.tf, st.nv_half, orig1, *old->tf, old->nv_half) : none;
-                           st.quarter = st.level_after_cut(2, finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), 8,
-                                                           old->quarter, orig2, old->nv_quarter);
+                           st.quarter = st.level_after_cut(2, finer, rows, 8, old->quarter, orig2, old->nv_quarter);
                          });
     finish();
     return;
@@ -602,10 +609,8 @@ void GeodesicField::finish() {
   State& st = *s_;
   if (st.complete) return;
   if (st.quarter.size() <= st.nv) {
-    st.tf.emplace(detail::Topology::of_subdivision(*st.base, *st.tb, *st.fine.mesh));
-    st.nv_quarter = st.nv_half + static_cast<int>(st.tf->edges.size());
-    const Level finer = subdivide(st.fine, *st.tf);
-    st.quarter = solve(finer, detail::vertex_face_rows_of_subdivision(*st.fine.mesh, *st.tf), st.point, 8, &st.frames, 2);
+    const auto [finer, rows] = st.quarter_level();
+    st.quarter = solve(finer, rows, st.point, 8, &st.frames, 2);
   }
   st.set_values(2.0 * st.quarter.head(st.nv) - st.half.head(st.nv));
   st.done();

@@ -248,65 +248,96 @@ Topology Topology::of_subdivision(const Mesh& coarse, const Topology& t, const M
   const int nv = coarse.vertices(), nf = coarse.faces(), ne = static_cast<int>(t.edges.size());
   Topology s;
   s.face_edges.resize(4 * nf, 3);
-  s.edges.reserve(static_cast<std::size_t>(2 * ne + 3 * nf));
-  s.edge_faces.items.reserve(static_cast<std::size_t>(12 * nf));
-  s.edge_faces.start.reserve(static_cast<std::size_t>(2 * ne + 3 * nf) + 1);
   auto corner = [&](int f, int v) {
     for (int i = 0; i < 3; ++i)
       if (coarse.F(f, i) == v) return i;
     return -1;
   };
-  auto add_edge = [&](int lo, int hi) {
-    s.edges.push_back({lo, hi});
-    return static_cast<int>(s.edges.size()) - 1;
-  };
-  auto close_row = [&] { s.edge_faces.start.push_back(static_cast<int>(s.edge_faces.items.size())); };
   // Fine face 4f + k, corner i: the edge opposite it. Half edges first (lower vertex a coarse
   // vertex, higher the midpoint: by coarse vertex, then by coarse edge, as vertex_edges lists
-  // them), then the edges between two midpoints (by the lower midpoint, then the higher).
-  s.edge_faces.start.clear();
-  s.edge_faces.start.push_back(0);
-  for (int v = 0; v < nv; ++v)
-    for (int e : t.vertex_edges[static_cast<std::size_t>(v)]) {
-      const int id = add_edge(v, nv + e);
+  // them; 2 ne of them), then the edges between two midpoints (by the lower midpoint, then the
+  // higher). The two kinds fill their own rows and different entries of face_edges (a half edge is
+  // opposite a corner child's corner other than its own, a midpoint edge the corner child's own
+  // corner and the centre's), so on a large mesh they are made one core each and then joined.
+  struct Rows {
+    std::vector<std::array<int, 2>> edges;
+    std::vector<int> items, start{0};  // each row's end in items (its start, for the first)
+    int add_edge(int lo, int hi) {
+      edges.push_back({lo, hi});
+      return static_cast<int>(edges.size()) - 1;
+    }
+    void close_row() { start.push_back(static_cast<int>(items.size())); }
+  };
+  Rows half, mid;
+  auto half_edges = [&] {
+    // Room for the midpoint edges too, joined after these.
+    half.edges.reserve(static_cast<std::size_t>(2 * ne + 3 * nf));
+    half.items.reserve(2 * t.edge_faces.items.size() + static_cast<std::size_t>(6 * nf));
+    half.start.reserve(static_cast<std::size_t>(2 * ne + 3 * nf) + 1);
+    for (int v = 0; v < nv; ++v)
+      for (int e : t.vertex_edges[static_cast<std::size_t>(v)]) {
+        const int id = half.add_edge(v, nv + e);
+        for (int f : t.edge_faces[static_cast<std::size_t>(e)]) {
+          const int k = corner(f, v);  // the corner child of v in f holds this half edge
+          half.items.push_back(4 * f + k);
+          // e is opposite coarse corner i. Children 0 = (a, ec, eb), 1 = (ec, b, ea), 2 = (eb, ea, c)
+          // (ea the midpoint opposite a, ...): the half edge from corner k to the midpoint opposite
+          // corner i is opposite the child's corner i.
+          const int i = t.face_edges(f, (k + 1) % 3) == e ? (k + 1) % 3 : (k + 2) % 3;
+          s.face_edges(4 * f + k, i) = id;
+        }
+        half.close_row();
+      }
+  };
+  bool shared_pair = false;  // two faces share two edges: the derivation does not hold
+  auto midpoint_edges = [&] {
+    mid.edges.reserve(static_cast<std::size_t>(3 * nf));
+    mid.items.reserve(static_cast<std::size_t>(6 * nf));
+    mid.start.reserve(static_cast<std::size_t>(3 * nf) + 1);
+    for (int e = 0; e < ne; ++e) {
+      // Midpoints joined to the midpoint of e: the other two edges of each face on e.
+      std::array<std::array<int, 3>, 4> next{};  // (other edge, face, corner between them)
+      int n = 0;
       for (int f : t.edge_faces[static_cast<std::size_t>(e)]) {
-        const int k = corner(f, v);  // the corner child of v in f holds this half edge
-        s.edge_faces.items.push_back(4 * f + k);
-        // e is opposite coarse corner i. Children 0 = (a, ec, eb), 1 = (ec, b, ea), 2 = (eb, ea, c)
-        // (ea the midpoint opposite a, ...): the half edge from corner k to the midpoint opposite
-        // corner i is opposite the child's corner i.
-        const int i = t.face_edges(f, (k + 1) % 3) == e ? (k + 1) % 3 : (k + 2) % 3;
-        s.face_edges(4 * f + k, i) = id;
+        int i = 0;
+        while (i < 3 && t.face_edges(f, i) != e) ++i;
+        for (int j : {(i + 1) % 3, (i + 2) % 3}) {
+          const int o = t.face_edges(f, j);
+          if (o > e && n < 4) next[static_cast<std::size_t>(n++)] = {o, f, 3 - i - j};
+        }
       }
-      close_row();
-    }
-  for (int e = 0; e < ne; ++e) {
-    // Midpoints joined to the midpoint of e: the other two edges of each face on e.
-    std::array<std::array<int, 3>, 4> next{};  // (other edge, face, corner between them)
-    int n = 0;
-    for (int f : t.edge_faces[static_cast<std::size_t>(e)]) {
-      int i = 0;
-      while (i < 3 && t.face_edges(f, i) != e) ++i;
-      for (int j : {(i + 1) % 3, (i + 2) % 3}) {
-        const int o = t.face_edges(f, j);
-        if (o > e && n < 4) next[static_cast<std::size_t>(n++)] = {o, f, 3 - i - j};
+      for (int q = 1; q < n; ++q)  // at most four: insertion sort
+        for (int r = q; r > 0 && next[static_cast<std::size_t>(r)] < next[static_cast<std::size_t>(r - 1)]; --r)
+          std::swap(next[static_cast<std::size_t>(r)], next[static_cast<std::size_t>(r - 1)]);
+      for (int q = 0; q < n; ++q) {
+        const auto [o, f, k] = next[static_cast<std::size_t>(q)];
+        if (q > 0 && next[static_cast<std::size_t>(q - 1)][0] == o) {
+          shared_pair = true;
+          return;
+        }
+        const int id = 2 * ne + mid.add_edge(nv + e, nv + o);  // after the 2 ne half edges
+        mid.items.push_back(4 * f + k);  // the corner child of k, opposite its corner k
+        mid.items.push_back(4 * f + 3);  // the centre, opposite its corner k
+        mid.close_row();
+        s.face_edges(4 * f + k, k) = id;
+        s.face_edges(4 * f + 3, k) = id;
       }
     }
-    for (int q = 1; q < n; ++q)  // at most four: insertion sort
-      for (int r = q; r > 0 && next[static_cast<std::size_t>(r)] < next[static_cast<std::size_t>(r - 1)]; --r)
-        std::swap(next[static_cast<std::size_t>(r)], next[static_cast<std::size_t>(r - 1)]);
-    for (int q = 0; q < n; ++q) {
-      const auto [o, f, k] = next[static_cast<std::size_t>(q)];
-      if (q > 0 && next[static_cast<std::size_t>(q - 1)][0] == o) return Topology(fine);  // two faces share two edges
-      const int id = add_edge(nv + e, nv + o);
-      s.edge_faces.items.push_back(4 * f + k);  // the corner child of k, opposite its corner k
-      s.edge_faces.items.push_back(4 * f + 3);  // the centre, opposite its corner k
-      close_row();
-      s.face_edges(4 * f + k, k) = id;
-      s.face_edges(4 * f + 3, k) = id;
-    }
+  };
+  if (4L * nf >= 20000) {
+    tbb::parallel_invoke(half_edges, midpoint_edges);
+  } else {
+    half_edges();
+    midpoint_edges();
   }
-  if (s.edges.empty()) s.edge_faces.start = {0};
+  if (shared_pair) return Topology(fine);
+  s.edges = std::move(half.edges);
+  s.edges.insert(s.edges.end(), mid.edges.begin(), mid.edges.end());
+  s.edge_faces.items = std::move(half.items);
+  s.edge_faces.start = std::move(half.start);
+  const int base = static_cast<int>(s.edge_faces.items.size());
+  s.edge_faces.items.insert(s.edge_faces.items.end(), mid.items.begin(), mid.items.end());
+  for (std::size_t r = 1; r < mid.start.size(); ++r) s.edge_faces.start.push_back(base + mid.start[r]);
   s.vertex_rows(fine);
   return s;
 }

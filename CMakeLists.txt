@@ -35,7 +35,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(pegtl REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(PNG REQUIRED)
+find_package(PNG REQUIRED)  # the tests decode the pictures with libpng (weave writes them with libdeflate)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 

@@ -16,5 +16,7 @@ add_library(weave_wcode
 )
 add_library(weave::wcode ALIAS weave_wcode)
 weave_public_headers(weave_wcode ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(weave_wcode PUBLIC weave::diag fmt::fmt PRIVATE PNG::PNG)
+# The pictures' image data is compressed by libdeflate (Debian libdeflate-dev) in one call.
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+target_link_libraries(weave_wcode PUBLIC weave::diag fmt::fmt PRIVATE PkgConfig::LIBDEFLATE)
 weave_warnings(weave_wcode)

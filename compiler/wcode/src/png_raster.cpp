@@ -1,10 +1,11 @@
-// PNG encoding with libpng: the indexed rasters of the pictures, and raw gray or RGB images (the jacquard image).
+// PNG encoding: the indexed rasters of the pictures, and raw gray or RGB images (the jacquard image).
 #include "png_raster.hpp"
 
-#include <png.h>
+#include <libdeflate.h>
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 
 #include <fmt/core.h>
 
@@ -81,79 +82,113 @@ Rgb Raster::at(int x, int y) const {
 
 namespace {
 
-// libpng reports errors by longjmp; nothing with a destructor lives between setjmp and the calls.
-void write_bytes(png_structp p, png_bytep data, png_size_t n) {
-  static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<const char*>(data), n);
-}
-void flush_nothing(png_structp) {}
+// The container is written here: the signature, IHDR, PLTE for an indexed picture, the image
+// data as one zlib stream of unfiltered rows, IEND, each chunk with its CRC-32. libdeflate
+// compresses the whole stream in one call, two to three times quicker than zlib streaming it
+// row by row through libpng (the three pictures were 8 % of a compile's instructions).
+constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+constexpr int kColourGray = 0, kColourRgb = 2, kColourPalette = 3;
+// A chunk holds at most 2^31 - 1 bytes; longer image data goes in several IDAT chunks.
+constexpr std::size_t kMaxChunk = std::size_t{1} << 30;
+// Flat colour blocks, rows in runs: libdeflate's level 1 (greedy, short chains) is the quickest
+// and within a few per cent of zlib's level 3 on these pictures.
+constexpr int kDeflateLevel = 1;
 
-// libpng's own handlers print to stderr; ours keep the message for our error instead
-// (errors) or drop it (warnings: nothing the user can act on).
-struct PngMessages {
-  std::string error;
-};
-[[noreturn]] void on_png_error(png_structp p, png_const_charp msg) {
-  if (auto* m = static_cast<PngMessages*>(png_get_error_ptr(p))) m->error = msg ? msg : "unknown libpng error";
-  png_longjmp(p, 1);
+void put_u32(std::string& out, std::uint32_t v) {
+  const char b[4] = {static_cast<char>(v >> 24), static_cast<char>(v >> 16), static_cast<char>(v >> 8),
+                     static_cast<char>(v)};
+  out.append(b, 4);
 }
-void on_png_warning(png_structp, png_const_charp) {}
 
-// The picture as libpng takes it: the header's colour type and depth, the palette of an
-// indexed picture, and `row(y)` giving row y's bytes (top row first).
+// Appends the chunk `type` whose `n` data bytes are already at the end of `out`, after its
+// length and type: `at` is where its length goes.
+void close_chunk(std::string& out, std::size_t at) {
+  const std::size_t n = out.size() - at - 8;
+  for (int k = 0; k < 4; ++k) out[at + static_cast<std::size_t>(k)] = static_cast<char>(n >> (24 - 8 * k));
+  put_u32(out, libdeflate_crc32(0, out.data() + at + 4, n + 4));
+}
+
+void put_chunk(std::string& out, const char (&type)[5], const std::string& data) {
+  const std::size_t at = out.size();
+  out.append(4, '\0');
+  out.append(type, 4);
+  out += data;
+  close_chunk(out, at);
+}
+
+// The picture as the header describes it: colour type and depth, the palette of an indexed
+// picture; its rows (top row first, stride() bytes each) come from encode_or_throw's `put_row`.
 struct Layout {
   int width = 0;
   int height = 0;
-  int colour_type = PNG_COLOR_TYPE_RGB;
+  int colour_type = kColourRgb;
   int bit_depth = 8;
-  std::vector<png_color> palette;
+  std::vector<Rgb> palette;
+  std::size_t stride() const {
+    const int channels = colour_type == kColourRgb ? 3 : 1;
+    return (static_cast<std::size_t>(width) * static_cast<std::size_t>(channels * bit_depth) + 7) / 8;
+  }
 };
 
-template <typename Rows>
-bool encode_into(const Layout& l, Rows& row, std::string& out, PngMessages& messages) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &messages, on_png_error, on_png_warning);
-  if (!png) return false;
-  png_infop info = png_create_info_struct(png);
-  if (!info) {
-    png_destroy_write_struct(&png, nullptr);
-    return false;
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    return false;
-  }
-  png_set_write_fn(png, &out, write_bytes, flush_nothing);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(l.width), static_cast<png_uint_32>(l.height), l.bit_depth,
-               l.colour_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  if (!l.palette.empty()) {
-    png_set_PLTE(png, info, l.palette.data(), static_cast<int>(l.palette.size()));
-    // Every index is in the palette by construction: libpng's check would be one more pass
-    // over every pixel (a fifth of the encoding time).
-    png_set_check_for_invalid_index(png, 0);
-  }
-  // Flat colour blocks, rows in runs: unfiltered rows at zlib level 3 are as quick as level 1
-  // and a fifth smaller; libpng's default adaptive filters take longer for larger files.
-  png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
-  png_set_compression_level(png, 3);
-  png_write_info(png, info);
-  for (int y = 0; y < l.height; ++y) png_write_row(png, const_cast<std::uint8_t*>(row(y)));
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  return true;
-}
+struct Compressor {
+  libdeflate_compressor* c = libdeflate_alloc_compressor(kDeflateLevel);
+  Compressor() = default;
+  Compressor(const Compressor&) = delete;
+  Compressor& operator=(const Compressor&) = delete;
+  ~Compressor() { libdeflate_free_compressor(c); }
+};
 
-// A picture libpng refuses (in practice: too large) is the user's to change: an error that
-// says so, with libpng's reason and its limit, never an assertion.
-template <typename Rows>
-std::string encode_or_throw(const Layout& l, Rows row) {
+// A picture too large for a PNG is the user's to change: an error that says so, never an
+// assertion.
+// `put_row(y, dst, above)` writes row y's stride() bytes to dst; `above` holds row y - 1's
+// (nullptr for row 0), which a row like the one above can copy.
+template <typename PutRow>
+std::string encode_or_throw(const Layout& l, PutRow put_row) {
   if (l.width > kMaxPngSide || l.height > kMaxPngSide)
     throw diag::UserError(fmt::format("cannot write a {} x {} pixel picture: PNG pictures are limited to {} pixels a "
                                       "side; leave out the picture or draw a smaller part",
                                       l.width, l.height, kMaxPngSide));
-  std::string out;
-  PngMessages messages;
-  if (!encode_into(l, row, out, messages))
-    throw diag::UserError(fmt::format("cannot encode the {} x {} pixel picture: {}", l.width, l.height,
-                                      messages.error.empty() ? "libpng failed" : messages.error));
+  WEAVE_ASSERT(l.width >= 1 && l.height >= 1, "a picture has at least one pixel");
+  // The rows as the image data holds them: a filter byte (0: none), then the row's bytes.
+  const std::size_t stride = l.stride(), line = stride + 1;
+  // Buffers written in full before they are read: allocated, not zeroed.
+  const std::size_t raw_size = line * static_cast<std::size_t>(l.height);
+  std::unique_ptr<std::uint8_t[]> raw(new std::uint8_t[raw_size]);
+  for (int y = 0; y < l.height; ++y) {
+    std::uint8_t* p = raw.get() + line * static_cast<std::size_t>(y);
+    p[0] = 0;
+    put_row(y, p + 1, y > 0 ? p + 1 - line : nullptr);
+  }
+  const Compressor deflate;
+  if (!deflate.c)
+    throw diag::UserError(fmt::format("cannot encode the {} x {} pixel picture: out of memory", l.width, l.height));
+  const std::size_t bound = libdeflate_zlib_compress_bound(deflate.c, raw_size);
+  std::unique_ptr<char[]> z(new char[bound]);
+  const std::size_t zn = libdeflate_zlib_compress(deflate.c, raw.get(), raw_size, z.get(), bound);
+  WEAVE_ASSERT(zn > 0, "the compressed image data fits its bound");
+  raw.reset();
+
+  std::string out(reinterpret_cast<const char*>(kSignature), sizeof kSignature);
+  out.reserve(64 + 3 * l.palette.size() + zn + 12 * (zn / kMaxChunk + 1));
+  std::string ihdr;
+  put_u32(ihdr, static_cast<std::uint32_t>(l.width));
+  put_u32(ihdr, static_cast<std::uint32_t>(l.height));
+  ihdr += {static_cast<char>(l.bit_depth), static_cast<char>(l.colour_type), 0, 0, 0};  // deflate, no filter types, no interlace
+  put_chunk(out, "IHDR", ihdr);
+  if (!l.palette.empty()) {
+    std::string plte;
+    for (const Rgb& c : l.palette) plte += {static_cast<char>(c.r), static_cast<char>(c.g), static_cast<char>(c.b)};
+    put_chunk(out, "PLTE", plte);
+  }
+  for (std::size_t done = 0; done < zn;) {
+    const std::size_t n = std::min(kMaxChunk, zn - done), at = out.size();
+    out.append(4, '\0');
+    out.append("IDAT", 4);
+    out.append(z.get() + done, n);
+    close_chunk(out, at);
+    done += n;
+  }
+  put_chunk(out, "IEND", std::string());
   return out;
 }
 
@@ -181,24 +216,23 @@ std::string encode_png(const Raster& r) {
   Layout l;
   l.width = r.width();
   l.height = r.height();
-  if (r.palette().empty()) return encode_or_throw(l, [&r](int y) { return r.row(y); });
-  l.colour_type = PNG_COLOR_TYPE_PALETTE;
+  const auto copy = [&r](std::size_t n) {
+    return [&r, n](int y, std::uint8_t* dst, const std::uint8_t*) { std::memcpy(dst, r.row(y), n); };
+  };
+  if (r.palette().empty()) return encode_or_throw(l, copy(l.stride()));
+  l.colour_type = kColourPalette;
   const std::size_t colours = r.palette().size();
   l.bit_depth = colours <= 2 ? 1 : colours <= 4 ? 2 : colours <= 16 ? 4 : 8;
-  for (const Rgb& c : r.palette()) l.palette.push_back({c.r, c.g, c.b});
-  if (l.bit_depth == 8) return encode_or_throw(l, [&r](int y) { return r.row(y); });
-  // Packed rows, most significant bits first; a row like the one above is packed once.
-  std::vector<std::uint8_t> packed((static_cast<std::size_t>(l.width) * static_cast<std::size_t>(l.bit_depth) + 7) / 8);
-  int packed_row = -1;
-  return encode_or_throw(l, [&](int y) {
-    const std::uint8_t* src = r.row(y);
-    if (packed_row < 0 || std::memcmp(src, r.row(packed_row), static_cast<std::size_t>(l.width)) != 0) {
-      if (l.bit_depth == 4) pack<4>(src, l.width, packed.data());
-      else if (l.bit_depth == 2) pack<2>(src, l.width, packed.data());
-      else pack<1>(src, l.width, packed.data());
-      packed_row = y;
-    }
-    return packed.data();
+  l.palette = r.palette();
+  if (l.bit_depth == 8) return encode_or_throw(l, copy(l.stride()));
+  // Packed rows, most significant bits first; a row like the one above (a map's cells are
+  // several pixels tall) is copied, not packed again.
+  const auto width = static_cast<std::size_t>(l.width), stride = l.stride();
+  return encode_or_throw(l, [&r, &l, width, stride](int y, std::uint8_t* dst, const std::uint8_t* above) {
+    if (above && std::memcmp(r.row(y), r.row(y - 1), width) == 0) std::memcpy(dst, above, stride);
+    else if (l.bit_depth == 4) pack<4>(r.row(y), l.width, dst);
+    else if (l.bit_depth == 2) pack<2>(r.row(y), l.width, dst);
+    else pack<1>(r.row(y), l.width, dst);
   });
 }
 
@@ -213,10 +247,12 @@ std::string encode_png(const RawImage& image) {
   Layout l;
   l.width = image.width;
   l.height = image.height;
-  l.colour_type = image.rgb ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY;
+  l.colour_type = image.rgb ? kColourRgb : kColourGray;
   l.bit_depth = image.bit_depth;
   const std::size_t stride = image.stride();
-  return encode_or_throw(l, [&image, stride](int y) { return image.data.data() + static_cast<std::size_t>(y) * stride; });
+  return encode_or_throw(l, [&image, stride](int y, std::uint8_t* dst, const std::uint8_t*) {
+    std::memcpy(dst, image.data.data() + static_cast<std::size_t>(y) * stride, stride);
+  });
 }
 
 }  // namespace weave::wcode

@@ -1,4 +1,4 @@
-// A raster in memory and its PNG encoding (libpng), shared by the map pictures and the lengths plot.
+// A raster in memory and its PNG encoding (libdeflate), shared by the map pictures and the lengths plot.
 #pragma once
 
 #include <cstdint>
@@ -40,13 +40,13 @@ class Raster {
   std::vector<std::uint8_t> px_;
 };
 
-/// The widest and tallest picture written (libpng's own default user limit): a larger one is
-/// refused with a UserError that names it.
+/// The widest and tallest picture written (libpng's default user limit, so every reader built
+/// on it opens what weave writes): a larger one is refused with a UserError that names it.
 inline constexpr int kMaxPngSide = 1'000'000;
 
 /// PNG bytes of `r`: indexed colour (PLTE, 1, 2, 4 or 8 bits per pixel, the fewest that hold
-/// its palette), or 8-bit RGB past 256 colours. A picture libpng refuses is a diag::UserError
-/// with its reason (libpng's messages never reach stderr).
+/// its palette), or 8-bit RGB past 256 colours; rows unfiltered, the image data one zlib stream
+/// (libdeflate, level 1). A picture over kMaxPngSide is a diag::UserError that says so.
 std::string encode_png(const Raster& r);
 
 }  // namespace weave::wcode

@@ -194,6 +194,39 @@ TEST_CASE("map image: a raster is encoded with the fewest bits its colours need"
   check_raster(600, PNG_COLOR_TYPE_RGB, 8);
 }
 
+TEST_CASE("map image: rows like the one above and rows that differ only in their last pixel decode as drawn", "[png]") {
+  // Tall cells give runs of equal rows (copied when packed, not packed again); a row that differs
+  // from the one above only in its last pixel must be packed anew. Every bit depth and RGB.
+  for (int colours : {2, 4, 16, 200, 300}) {
+    CAPTURE(colours);
+    const int w = 45, h = 60;
+    Raster r(w, h);
+    std::vector<Rgb> want(static_cast<std::size_t>(w * h), Rgb{255, 255, 255});
+    auto paint = [&](int x0, int y0, int pw, int ph, Rgb c) {
+      r.fill(x0, y0, pw, ph, c);
+      for (int y = y0; y < y0 + ph; ++y)
+        for (int x = x0; x < x0 + pw; ++x) want[static_cast<std::size_t>(y * w + x)] = c;
+    };
+    for (int c = 1; c < colours; ++c)
+      paint((c * 7) % (w - 5), (c * 5) % (h - 8), 5, 8, Rgb{static_cast<std::uint8_t>(c % 256), static_cast<std::uint8_t>(c / 256), 3});
+    for (int y = 1; y < h; y += 3) paint(w - 1, y, 1, 1, Rgb{0, 0, 0});  // the last pixel of every third row
+    const std::string png = encode_png(r);
+    // One IDAT between the header (and palette) and IEND.
+    CHECK(png.compare(0, 8, "\x89PNG\r\n\x1a\n") == 0);
+    CHECK(png.find("IDAT") != std::string::npos);
+    CHECK(png.find("IDAT", png.find("IDAT") + 4) == std::string::npos);
+    CHECK(png.compare(png.size() - 8, 4, "IEND") == 0);
+    Image im = decode(png);  // libpng checks every chunk's CRC and the zlib stream's adler32
+    REQUIRE(im.width == w);
+    REQUIRE(im.height == h);
+    int wrong = 0;
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        if (!(im.at(x, y) == want[static_cast<std::size_t>(y * w + x)])) ++wrong;
+    CHECK(wrong == 0);
+  }
+}
+
 TEST_CASE("atomic file: writes, replaces, keeps modes and links, and never leaves a temp file", "[atomic]") {
   weave::test::Scratch s;
   using weave::test::slurp;

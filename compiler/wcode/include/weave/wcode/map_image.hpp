@@ -33,8 +33,8 @@ struct RawImage {
   std::size_t stride() const;
 };
 
-/// PNG bytes of `image` (libpng, in memory). Precondition: the sizes agree (InternalError otherwise).
-/// A picture wider or taller than 1000000 pixels, or one libpng refuses, is a diag::UserError.
+/// PNG bytes of `image` (in memory, the image data compressed by libdeflate). Precondition: the sizes
+/// agree (InternalError otherwise). A picture wider or taller than 1000000 pixels is a diag::UserError.
 std::string encode_png(const RawImage& image);
 
 struct ImageOptions {

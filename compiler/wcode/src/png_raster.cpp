@@ -84,14 +84,14 @@ namespace {
 
 // The container is written here: the signature, IHDR, PLTE for an indexed picture, the image
 // data as one zlib stream of unfiltered rows, IEND, each chunk with its CRC-32. libdeflate
-// compresses the whole stream in one call, two to three times quicker than zlib streaming it
-// row by row through libpng (the three pictures were 8 % of a compile's instructions).
+// compresses the whole stream in one call, 1.7-1.9 times quicker than zlib's level 3 streaming
+// it row by row through libpng (bench/notes.md, issue 23, stop 30).
 constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
 constexpr int kColourGray = 0, kColourRgb = 2, kColourPalette = 3;
 // A chunk holds at most 2^31 - 1 bytes; longer image data goes in several IDAT chunks.
 constexpr std::size_t kMaxChunk = std::size_t{1} << 30;
-// Flat colour blocks, rows in runs: libdeflate's level 1 (greedy, short chains) is the quickest
-// and within a few per cent of zlib's level 3 on these pictures.
+// Flat colour blocks, rows in runs: libdeflate's level 1 is its quickest, and its files are
+// smaller than zlib's level 3 on every picture of the Table 1 rows.
 constexpr int kDeflateLevel = 1;
 
 void put_u32(std::string& out, std::uint32_t v) {
@@ -100,8 +100,8 @@ void put_u32(std::string& out, std::uint32_t v) {
   out.append(b, 4);
 }
 
-// Appends the chunk `type` whose `n` data bytes are already at the end of `out`, after its
-// length and type: `at` is where its length goes.
+// Closes the chunk that starts at `at` (4 bytes for its length, then its type and data, up to
+// the end of `out`): writes its length and appends its CRC-32.
 void close_chunk(std::string& out, std::size_t at) {
   const std::size_t n = out.size() - at - 8;
   for (int k = 0; k < 4; ++k) out[at + static_cast<std::size_t>(k)] = static_cast<char>(n >> (24 - 8 * k));
@@ -138,17 +138,17 @@ struct Compressor {
   ~Compressor() { libdeflate_free_compressor(c); }
 };
 
-// A picture too large for a PNG is the user's to change: an error that says so, never an
-// assertion.
 // `put_row(y, dst, above)` writes row y's stride() bytes to dst; `above` holds row y - 1's
-// (nullptr for row 0), which a row like the one above can copy.
+// (nullptr for row 0), which a row like the one above can copy. A picture a PNG cannot hold is
+// the user's to change: an error that says so, never an assertion.
 template <typename PutRow>
 std::string encode_or_throw(const Layout& l, PutRow put_row) {
   if (l.width > kMaxPngSide || l.height > kMaxPngSide)
     throw diag::UserError(fmt::format("cannot write a {} x {} pixel picture: PNG pictures are limited to {} pixels a "
                                       "side; leave out the picture or draw a smaller part",
                                       l.width, l.height, kMaxPngSide));
-  WEAVE_ASSERT(l.width >= 1 && l.height >= 1, "a picture has at least one pixel");
+  if (l.width < 1 || l.height < 1)
+    throw diag::UserError(fmt::format("cannot encode the {} x {} pixel picture: a PNG has at least one pixel", l.width, l.height));
   // The rows as the image data holds them: a filter byte (0: none), then the row's bytes.
   const std::size_t stride = l.stride(), line = stride + 1;
   // Buffers written in full before they are read: allocated, not zeroed.

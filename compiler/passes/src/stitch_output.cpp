@@ -61,11 +61,20 @@ double stitch_width(const StitchFace& sf, const std::vector<Eigen::Vector3d>& V,
 }  // namespace
 
 StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, double s_w, double s_h,
-                           const std::string& ply_path) {
+                           const std::vector<wcode::RowTurns>& row_turns, const std::string& ply_path) {
   std::vector<Eigen::Vector3d> V;
   V.reserve(static_cast<std::size_t>(mesh.offset.back()));
   for (const auto& w : mesh.warps) V.insert(V.end(), w.points.begin(), w.points.end());
   const auto& K = build.map;
+  WEAVE_ASSERT(row_turns.empty() || static_cast<int>(row_turns.size()) == K.rows() + 1,
+               "one turn span per weaving row");
+  // The weft of knitting row i (weaving row i + 1) runs between the warps it turns at: a stitch
+  // whose column lies outside them (a turn triangle, its apex warp held) binds none of it.
+  auto weft_crosses = [&](int row, int col) {
+    if (row_turns.empty()) return true;
+    const wcode::RowTurns& t = row_turns[static_cast<std::size_t>(row)];
+    return col >= t.first && col + 1 <= t.last;
+  };
 
   Summary width, height;
   std::vector<double> row_weft(static_cast<std::size_t>(K.rows()), 0.0);
@@ -83,7 +92,7 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
     by_col[static_cast<std::size_t>(sf.column)].push_back({row, static_cast<int>(f)});
     auto P = [&](int k) -> const Eigen::Vector3d& { return V[static_cast<std::size_t>(fv[static_cast<std::size_t>(k)])]; };
     const double w = stitch_width(sf, V, fv);
-    row_weft[static_cast<std::size_t>(row) - 1] += w;
+    if (weft_crosses(row, sf.column + 1)) row_weft[static_cast<std::size_t>(row) - 1] += w;
     width.add(w);
     if (sf.kind == FaceKind::quad) {
       ++quads;
@@ -117,7 +126,8 @@ StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, do
     if (it == col.end() || (it != col.begin() && a.row - std::prev(it)->first < it->first - a.row)) it = std::prev(it);
     const std::vector<int> fv = mesh.face_vertices(it->second);
     // A half-row stitch is its column's nearest stitch moved by s_h: the weft crosses it as wide.
-    row_weft[static_cast<std::size_t>(a.row) - 1] += stitch_width(mesh.faces[static_cast<std::size_t>(it->second)], V, fv);
+    if (weft_crosses(a.row, a.col))
+      row_weft[static_cast<std::size_t>(a.row) - 1] += stitch_width(mesh.faces[static_cast<std::size_t>(it->second)], V, fv);
     const Eigen::Vector3d p0 = V[static_cast<std::size_t>(fv.front())];
     const Eigen::Vector3d p3 = V[static_cast<std::size_t>(fv.back())];
     const Eigen::Vector3d shift = (a.row > it->first ? 1.0 : -1.0) * (p3 - p0).normalized() * s_h;

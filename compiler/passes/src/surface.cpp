@@ -168,7 +168,7 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
   // The stitch mesh PLY is this pass's own output: written whenever there is a debug folder or a dump.
   const bool ply = !job.debug_dir.empty();
   StitchOutput stitched = run.run(
-      "stitches", [&] { return stitch_output(mesh, build, s_w, s_h, ply ? run.path("stitches") : std::string()); });
+      "stitches", [&] { return stitch_output(mesh, build, s_w, s_h, woven.row_turns, ply ? run.path("stitches") : std::string()); });
   out.stats = std::move(stitched.stats);
   out.stitch_mesh = std::move(stitched.mesh);
   out.row_weft_mm = std::move(stitched.row_weft_mm);

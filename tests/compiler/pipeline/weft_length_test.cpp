@@ -1,6 +1,7 @@
 // Tests of the W-code's weft per row: `@row length_mm` is the row's length on the surface, not s_w x stitches.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -38,68 +39,93 @@ Compiled compile_dome() {
   Compiled c{pipeline::make_shape(p, r.machine_of(p), "", "", warnings), {}};
   const auto warps = static_cast<std::size_t>(c.shape.weaving.cols());
   const wcode::JobInfo job = pipeline::job_info(r, p, r.machine_of(p), c.shape.weaving,
-                                                std::vector<std::string>(warps, "cotton"), c.shape.row_weft_mm);
+                                                std::vector<std::string>(warps, "cotton"), c.shape.row_weft_mm,
+                                                c.shape.row_turns);
   c.program = wcode::make_program(c.shape.weaving, job);
   return c;
 }
 
-/// Per knitting row, the weft's length through its stitches as the stitch mesh lays them: across
-/// a four-sided stitch between its two warp sides' midpoints, across a turn triangle from its warp
-/// side's midpoint to its apex (the corner on the other warp). Rows with a stitch it cannot read
-/// (a half-row stitch, which has no warp vertices) are left out.
-std::map<int, double> surface_rows(const compiler::KnittedMesh& m) {
+/// Per knitting row, the weft's length through its stitches as the stitch mesh lays them, across
+/// each four-sided stitch between its two warp sides' midpoints; a turn triangle (three corners,
+/// or a quad at the piece's edge whose split apex lies on no warp) binds none of it: its apex warp
+/// is held, so the weft turns at its base's warp. Each stitch's warps go in `warps` (a triangle's
+/// apex warp in `apexes`). Rows with a stitch it cannot read (a half-row stitch, which has no warp
+/// vertices) are left out.
+struct SurfaceRows {
+  std::map<int, double> length;
+  std::map<int, std::vector<int>> warps, apexes;
+};
+
+SurfaceRows surface_rows(const compiler::KnittedMesh& m) {
   std::vector<int> warp_of(m.vertices.size(), 0);
   for (const auto& w : m.warps)
     for (int v : w.v) warp_of[static_cast<std::size_t>(v)] = w.warp;
-  std::map<int, double> len;
+  SurfaceRows out;
   std::map<int, bool> unreadable;
   for (const auto& f : m.faces) {
     auto P = [&](std::size_t k) { return m.vertices[static_cast<std::size_t>(f.v[k])]; };
-    if (f.v.size() == 4) {
-      len[f.row] += 0.5 * ((P(0) + P(3)) - (P(1) + P(2))).norm();
+    auto W = [&](std::size_t k) { return warp_of[static_cast<std::size_t>(f.v[k])]; };
+    int on_warps = 0;
+    for (std::size_t k = 0; k < f.v.size(); ++k) on_warps += W(k) != 0;
+    if (f.v.size() == 4 && on_warps == 4) {
+      out.length[f.row] += 0.5 * ((P(0) + P(3)) - (P(1) + P(2))).norm();
+      for (std::size_t k = 0; k < 4; ++k) out.warps[f.row].push_back(W(k));
       continue;
     }
-    int apex = -1;
-    for (std::size_t k = 0; k < 3; ++k) {
-      const int a = warp_of[static_cast<std::size_t>(f.v[(k + 1) % 3])], b = warp_of[static_cast<std::size_t>(f.v[(k + 2) % 3])];
-      if (a != 0 && a == b && warp_of[static_cast<std::size_t>(f.v[k])] != 0) apex = static_cast<int>(k);
-    }
-    if (apex < 0) {
+    if (on_warps == 0) {
       unreadable[f.row] = true;
       continue;
     }
-    const auto k = static_cast<std::size_t>(apex);
-    len[f.row] += (0.5 * (P((k + 1) % 3) + P((k + 2) % 3)) - P(k)).norm();
+    // A turn triangle: the base's two corners share a warp, the apex is the other corner (or,
+    // at the piece's edge, the two split corners on no warp).
+    int base = 0;
+    for (std::size_t k = 0; k < f.v.size(); ++k)
+      for (std::size_t l = k + 1; l < f.v.size(); ++l)
+        if (W(k) != 0 && W(k) == W(l)) base = W(k);
+    out.warps[f.row].push_back(base);
+    for (std::size_t k = 0; k < f.v.size(); ++k)
+      if (W(k) != 0 && W(k) != base) out.apexes[f.row].push_back(W(k));
   }
-  for (const auto& [row, bad] : unreadable) len.erase(row);
-  return len;
+  for (const auto& [row, bad] : unreadable) out.length.erase(row);
+  return out;
 }
 
 }  // namespace
 
-TEST_CASE("weft: each row's @row length_mm is its weft's length on the surface within 1 %", "[pipeline][weft]") {
+TEST_CASE("weft: each row's @row length_mm is its weft's length on the surface within 1 %, between its turns",
+          "[pipeline][weft]") {
   const Compiled c = compile_dome();
   REQUIRE(c.shape.stitch_mesh);
-  const std::map<int, double> surface = surface_rows(*c.shape.stitch_mesh);
+  const SurfaceRows surface = surface_rows(*c.shape.stitch_mesh);
   std::map<int, double> laid;  // weaving row -> @row length_mm
-  std::map<int, int> stitches;
+  std::map<int, std::pair<int, int>> turns;
   for (const auto& s : c.program.statements)
     if (const auto* d = std::get_if<wcode::Directive>(&s); d && d->name == "row") {
       const int row = std::stoi(d->get("index", ""));
       laid[row] = *d->number("length_mm");
-      stitches[row] = std::stoi(d->get("stitches", ""));
+      turns[row] = {static_cast<int>(*d->number("first")), static_cast<int>(*d->number("last"))};
     }
   REQUIRE(static_cast<int>(laid.size()) == c.shape.weaving.rows());
   const int knit_rows = c.shape.weaving.rows() - 1;
-  REQUIRE(static_cast<int>(surface.size()) >= knit_rows * 9 / 10);
-  int longer_than_sw = 0;
-  for (const auto& [row, mm] : surface) {
+  REQUIRE(static_cast<int>(surface.length.size()) >= knit_rows * 9 / 10);
+  int longer_than_sw = 0, apexes = 0;
+  for (const auto& [row, mm] : surface.length) {
     INFO("knitting row " << row << " (weaving row " << row + 1 << ")");
+    const auto [first, last] = turns.at(row + 1);
     CHECK(laid.at(row + 1) == Approx(mm).epsilon(0.01));
-    if (mm > 1.01 * 2.0 * stitches.at(row + 1)) ++longer_than_sw;
+    // The stitches it counts lie between the row's turns, its triangles' apexes beyond them.
+    for (int j : surface.warps.at(row)) CHECK((j >= first && j <= last));
+    if (const auto a = surface.apexes.find(row); a != surface.apexes.end())
+      for (int j : a->second) {
+        CHECK((j < first || j > last));
+        ++apexes;
+      }
+    if (mm > 1.01 * 2.0 * (last - first)) ++longer_than_sw;
   }
+  // Most rows of the dome turn (short rows): the triangles the weft does not cross are many.
+  CHECK(apexes >= knit_rows / 2);
   // The set-up shed lays what the first woven row does.
   CHECK(laid.at(1) == laid.at(2));
-  // The rows cross the warps at an angle near the turns: s_w x stitches would be short there.
+  // The rows cross the warps at an angle near the turns: s_w x columns would be short there.
   CHECK(longer_than_sw >= knit_rows / 10);
 }

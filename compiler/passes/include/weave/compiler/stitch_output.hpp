@@ -6,6 +6,7 @@
 
 #include "weave/compiler/build_knit_map.hpp"
 #include "weave/compiler/link_strips.hpp"
+#include "weave/wcode/weaving_map.hpp"
 
 namespace weave::compiler {
 
@@ -29,7 +30,10 @@ struct StitchOutput {
   std::map<std::string, double> stats;
   KnittedMesh mesh;
   /// Per knitting row (index row - 1): the weft's length on the surface across the row, the sum
-  /// of its stitches' widths (as in stitch_width_*; a half-row stitch as wide as the stitch it copies), mm.
+  /// of the widths (as in stitch_width_*; a half-row stitch as wide as the stitch it copies) of its
+  /// stitches whose column lies between the warps its weft turns at (`row_turns`): a turn
+  /// triangle beyond them (its apex warp held, jacquard down in both rows of the turn) binds no
+  /// weft, the weft turns at the last released warp. mm.
   std::vector<double> row_weft_mm;
 };
 
@@ -47,8 +51,10 @@ struct StitchOutput {
 /// per half-row stitch (the nearest stitch of its column moved by one stitch height), each
 /// face coloured by its K row (alternating light/dark hues). Throws diag::UserError when the
 /// file cannot be written.
+/// `row_turns`: per weaving row (N + 1), the warps its weft turns at (the weaving pass's), or empty
+/// (every stitch counts in its row's weft).
 /// Returns the statistics, the knitted mesh and each row's weft length on the surface. Complexity: O(F + added * N).
 StitchOutput stitch_output(const StitchMesh& mesh, const KnitMapBuild& build, double s_w, double s_h,
-                           const std::string& ply_path);
+                           const std::vector<wcode::RowTurns>& row_turns, const std::string& ply_path);
 
 }  // namespace weave::compiler

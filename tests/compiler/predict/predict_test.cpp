@@ -28,6 +28,14 @@ wcode::Program read(const std::string& text) {
   return r.program;
 }
 
+lang::Recipe dome_recipe() {
+  return lang::analyze_text(test::source_path("examples/predict_dome.weave"),
+                            "import \"materials\"\nmachine prototype\npiece dome {\n"
+                            "  surface = hemisphere(radius = 24 mm)\n"
+                            "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
+                            "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n");
+}
+
 // A small dome compiled as `weave compile` does: its W-code, its form and the stitch mesh's picks.
 struct Dome {
   wcode::Program program;
@@ -37,11 +45,7 @@ struct Dome {
 
 const Dome& dome() {
   static const Dome d = [] {
-    const lang::Recipe r = lang::analyze_text(test::source_path("examples/predict_dome.weave"),
-                                              "import \"materials\"\nmachine prototype\npiece dome {\n"
-                                              "  surface = hemisphere(radius = 24 mm)\n"
-                                              "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
-                                              "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n");
+    const lang::Recipe r = dome_recipe();
     const lang::Piece& p = r.pieces.front();
     diag::Diagnostics warnings;
     pipeline::Shape shape = pipeline::make_shape(p, r.machine_of(p), "", "", warnings);
@@ -214,6 +218,35 @@ TEST_CASE("fabric: a W-code without @stitch or @row length_mm is refused, locate
                                   "j.wcode");
              }),
              Catch::StartsWith("j.wcode:4:") && Catch::Contains("weaves no fabric"));
+}
+
+TEST_CASE("predict: at the start every row's weft rope is its @row length_mm, turning rows too", "[predict][weft]") {
+  // The dome compiled as `weave compile` writes it, each row's weft from the surface and its
+  // turns: at the compiler's stitch positions (no iteration) the chain through a row's picks is its
+  // length (when the lengths still counted the turn triangles beyond the turns, 71 of its rows were
+  // more than 1 % off).
+  const lang::Recipe r = dome_recipe();
+  const lang::Piece& piece = r.pieces.front();
+  diag::Diagnostics warnings;
+  const pipeline::Shape shape = pipeline::make_shape(piece, r.machine_of(piece), "", "", warnings);
+  const wcode::JobInfo job = pipeline::job_info(
+      r, piece, r.machine_of(piece), shape.weaving,
+      std::vector<std::string>(static_cast<std::size_t>(shape.weaving.cols()), "cotton"), shape.row_weft_mm, shape.row_turns);
+  const predict::Fabric f = predict::fabric_of(wcode::make_program(shape.weaving, job));
+  predict::PredictOptions o;
+  o.lay.max_iterations = 0;
+  o.free_shape = false;
+  const predict::Prediction p =
+      predict::predict(f, dome().form, predict::initial_from_samples(f, pipeline::stitch_samples(*shape.stitch_mesh)), o);
+  REQUIRE(p.row_strain.size() == static_cast<std::size_t>(f.rows));
+  int turning = 0;
+  for (int row = 1; row <= f.rows; ++row) {
+    INFO("row " << row << " turns at " << f.first_warp[static_cast<std::size_t>(row - 1)] << ".."
+                << f.last_warp[static_cast<std::size_t>(row - 1)]);
+    CHECK(p.row_strain[static_cast<std::size_t>(row - 1)] <= 1.0);
+    if (row > 1 && f.first_warp[static_cast<std::size_t>(row - 1)] != f.first_warp[static_cast<std::size_t>(row - 2)]) ++turning;
+  }
+  CHECK(turning >= f.rows / 4);  // a dome's rows turn all the way up
 }
 
 TEST_CASE("predict: a target without a triangle of positive area is refused", "[predict][solve]") {

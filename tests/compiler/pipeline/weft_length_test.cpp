@@ -1,7 +1,6 @@
 // Tests of the W-code's weft per row: `@row length_mm` is the row's length on the surface, not s_w x stitches.
 #include <catch2/catch.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <map>
 

@@ -9,6 +9,9 @@
 #include <Eigen/Geometry>
 
 #include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "format_mm.hpp"
 #include "topology.hpp"
@@ -53,38 +56,54 @@ void require_near(const Mesh& m, const Point3& p, int v, const SourceSpec& s, co
 }
 
 // Splits `m` along the zero set of the per-vertex linear function f (exact crossings on edges),
-// returns the refined mesh and f on it (0 on inserted vertices).
-std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) {
+// returns the refined mesh and f on it (0 on inserted vertices). `moved` (vertex, position) replaces
+// those vertices' positions (a plane source's snapped vertices: no copy of the whole mesh to move
+// them in). Over fixed chunks of edges and faces on both cores, each chunk's vertices and faces
+// placed after the earlier chunks': the same mesh as one loop over them.
+std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f,
+                                              const std::vector<std::pair<int, Eigen::RowVector3d>>& moved = {}) {
   const auto shared = detail::shared_topology(m);
   const detail::Topology& t = *shared;
-  // The crossings counted first, so that the vertices go straight into the output (no second copy).
   const int nv = m.vertices();
+  const auto ne = t.edges.size();
   auto crosses = [&](std::size_t e) {
     const double fa = f[t.edges[e][0]], fb = f[t.edges[e][1]];
     return (fa < 0 && fb > 0) || (fa > 0 && fb < 0);
   };
-  int crossings = 0;
-  for (std::size_t e = 0; e < t.edges.size(); ++e) crossings += crosses(e);
+  const std::size_t chunks = std::clamp<std::size_t>(ne / 65536, 1, 32);
+  auto bounds = [&](std::size_t n, std::size_t ch) {
+    return std::pair{n * ch / chunks, n * (ch + 1) / chunks};
+  };
+  // The crossings counted first, so that the vertices go straight into the output (no second copy).
+  std::vector<int> first_vertex(chunks + 1, 0);
+  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
+    int n = 0;
+    for (auto [e0, e1] = bounds(ne, ch); e0 < e1; ++e0) n += crosses(e0);
+    first_vertex[ch + 1] = n;
+  });
+  first_vertex[0] = nv;
+  for (std::size_t ch = 0; ch < chunks; ++ch) first_vertex[ch + 1] += first_vertex[ch];
+  const int crossings = first_vertex[chunks] - nv;
   Mesh out;
   out.V.resize(nv + crossings, 3);
   out.V.topRows(nv) = m.V;
+  for (const auto& [v, p] : moved) out.V.row(v) = p;
   auto vertex = [&](int v) -> Eigen::Vector3d { return out.V.row(v).transpose(); };
-  std::vector<double> fv(f.data(), f.data() + f.size());
-  fv.reserve(static_cast<std::size_t>(nv + crossings));
-  std::vector<int> edge_vertex(t.edges.size(), -1);
-  int next = nv;
-  for (std::size_t e = 0; e < t.edges.size(); ++e) {
-    if (!crosses(e)) continue;
-    const int a = t.edges[e][0], b = t.edges[e][1];
-    const double fa = fv[static_cast<std::size_t>(a)], fb = fv[static_cast<std::size_t>(b)];
-    const double s = fa / (fa - fb);
-    const Eigen::Vector3d p = (1 - s) * vertex(a) + s * vertex(b);
-    out.V.row(next) = p.transpose();
-    fv.push_back(0.0);
-    edge_vertex[e] = next++;
-  }
-  std::vector<Eigen::Vector3i> F;
-  F.reserve(static_cast<std::size_t>(m.faces()) + static_cast<std::size_t>(m.faces()) / 8);
+  std::vector<double> fv(static_cast<std::size_t>(nv + crossings), 0.0);
+  std::copy(f.data(), f.data() + f.size(), fv.begin());
+  std::vector<int> edge_vertex(ne, -1);
+  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
+    int next = first_vertex[ch];
+    for (auto [e, e1] = bounds(ne, ch); e < e1; ++e) {
+      if (!crosses(e)) continue;
+      const int a = t.edges[e][0], b = t.edges[e][1];
+      const double fa = fv[static_cast<std::size_t>(a)], fb = fv[static_cast<std::size_t>(b)];
+      const double s = fa / (fa - fb);
+      const Eigen::Vector3d p = (1 - s) * vertex(a) + s * vertex(b);
+      out.V.row(next) = p.transpose();
+      edge_vertex[e] = next++;
+    }
+  });
   // A face with its crossings is a polygon of at most 5 corners, kept on the stack (no allocation
   // per face); its two sides have at most 4.
   struct Poly {
@@ -94,7 +113,7 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
     int operator[](std::size_t i) const { return v[i]; }
     void push_back(int x) { v[n++] = x; }
   };
-  auto tri = [&](const Poly& poly) {
+  auto tri = [&](const Poly& poly, std::vector<Eigen::Vector3i>& F) {
     if (poly.size() == 3) {
       F.emplace_back(poly[0], poly[1], poly[2]);
     } else if (poly.size() == 4) {  // shorter diagonal
@@ -111,34 +130,46 @@ std::pair<Mesh, Eigen::VectorXd> cut_zero_set(const Mesh& m, Eigen::VectorXd f) 
       WEAVE_ASSERT(false, "plane cut produced a polygon with more than 4 corners");
     }
   };
-  for (int fc = 0; fc < m.faces(); ++fc) {
-    Poly poly;
-    for (int i = 0; i < 3; ++i) {
-      poly.push_back(m.F(fc, i));
-      int e = t.face_edges(fc, (i + 2) % 3);  // edge from corner i to corner i+1
-      if (edge_vertex[static_cast<std::size_t>(e)] >= 0) poly.push_back(edge_vertex[static_cast<std::size_t>(e)]);
+  const auto nf = static_cast<std::size_t>(m.faces());
+  std::vector<std::vector<Eigen::Vector3i>> faces(chunks);
+  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
+    auto [f0, f1] = bounds(nf, ch);
+    std::vector<Eigen::Vector3i>& F = faces[ch];
+    F.reserve((f1 - f0) + (f1 - f0) / 8);
+    for (auto fc = static_cast<int>(f0); fc < static_cast<int>(f1); ++fc) {
+      Poly poly;
+      for (int i = 0; i < 3; ++i) {
+        poly.push_back(m.F(fc, i));
+        int e = t.face_edges(fc, (i + 2) % 3);  // edge from corner i to corner i+1
+        if (edge_vertex[static_cast<std::size_t>(e)] >= 0) poly.push_back(edge_vertex[static_cast<std::size_t>(e)]);
+      }
+      if (poly.size() == 3) {
+        tri(poly, F);
+        continue;
+      }
+      std::array<std::size_t, 5> zeros{};
+      std::size_t nz = 0;
+      for (std::size_t i = 0; i < poly.size(); ++i)
+        if (fv[static_cast<std::size_t>(poly[i])] == 0.0 && nz < zeros.size()) zeros[nz++] = i;
+      WEAVE_ASSERT(nz == 2, "a face crossed by a plane has two points on it");
+      const std::size_t i = zeros[0], j = zeros[1];
+      Poly p1, p2;  // poly[i..j] and poly[j..end) + poly[0..i]
+      for (std::size_t k = i; k <= j; ++k) p1.push_back(poly[k]);
+      for (std::size_t k = j; k < poly.size(); ++k) p2.push_back(poly[k]);
+      for (std::size_t k = 0; k <= i; ++k) p2.push_back(poly[k]);
+      WEAVE_ASSERT(p1.size() <= 4 && p2.size() <= 4, "plane cut produced a polygon with more than 4 corners");
+      tri(p1, F);
+      tri(p2, F);
     }
-    if (poly.size() == 3) {
-      tri(poly);
-      continue;
-    }
-    std::array<std::size_t, 5> zeros{};
-    std::size_t nz = 0;
-    for (std::size_t i = 0; i < poly.size(); ++i)
-      if (fv[static_cast<std::size_t>(poly[i])] == 0.0 && nz < zeros.size()) zeros[nz++] = i;
-    WEAVE_ASSERT(nz == 2, "a face crossed by a plane has two points on it");
-    const std::size_t i = zeros[0], j = zeros[1];
-    Poly p1, p2;  // poly[i..j] and poly[j..end) + poly[0..i]
-    for (std::size_t k = i; k <= j; ++k) p1.push_back(poly[k]);
-    for (std::size_t k = j; k < poly.size(); ++k) p2.push_back(poly[k]);
-    for (std::size_t k = 0; k <= i; ++k) p2.push_back(poly[k]);
-    WEAVE_ASSERT(p1.size() <= 4 && p2.size() <= 4, "plane cut produced a polygon with more than 4 corners");
-    tri(p1);
-    tri(p2);
-  }
+  });
   std::vector<int>().swap(edge_vertex);
-  out.F.resize(static_cast<Eigen::Index>(F.size()), 3);
-  for (std::size_t i = 0; i < F.size(); ++i) out.F.row(static_cast<Eigen::Index>(i)) = F[i].transpose();
+  std::vector<Eigen::Index> first_face(chunks + 1, 0);
+  for (std::size_t ch = 0; ch < chunks; ++ch) first_face[ch + 1] = first_face[ch] + static_cast<Eigen::Index>(faces[ch].size());
+  out.F.resize(first_face[chunks], 3);
+  tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t ch) {
+    for (std::size_t i = 0; i < faces[ch].size(); ++i) out.F.row(first_face[ch] + static_cast<Eigen::Index>(i)) = faces[ch][i].transpose();
+    std::vector<Eigen::Vector3i>().swap(faces[ch]);
+  });
   Eigen::VectorXd fo = Eigen::Map<Eigen::VectorXd>(fv.data(), static_cast<Eigen::Index>(fv.size()));
   return {std::move(out), std::move(fo)};
 }
@@ -158,18 +189,39 @@ Eigen::VectorXd snap_to_plane(Mesh& m, const Eigen::Vector3d& n, const Eigen::Ve
   return f;
 }
 
-SourceCut plane_source(const Mesh& m, const SourceSpec& s, double mean_edge) {
+Eigen::Vector3d plane_normal(const SourceSpec& s) {
   Eigen::Vector3d n = vec(s.normal);
   if (!(n.norm() > 0))
     throw UserError(Diagnostic::at(Severity::error, s.where, "source plane: `normal` must not be the zero vector"));
-  n.normalize();
-  Mesh snapped = m;
-  Eigen::VectorXd f = snap_to_plane(snapped, n, vec(s.point), mean_edge);
+  return n.normalized();
+}
+
+// The signed distances of m's vertices to the plane (unit normal n through p), on both cores.
+Eigen::VectorXd plane_distances(const Mesh& m, const Eigen::Vector3d& n, const Eigen::Vector3d& p) {
+  Eigen::VectorXd f(m.vertices());
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.vertices(), 16384), [&](const tbb::blocked_range<int>& r) {
+    for (int v = r.begin(); v < r.end(); ++v) f[v] = n.dot(m.vertex(v) - p);
+  });
+  return f;
+}
+
+// The plane cut from the vertices' distances `f` to it (snap_to_plane's, before the snap): the
+// vertices within 1e-3 of a mean edge move onto the plane in the cut mesh only (m is not copied).
+SourceCut plane_cut(const Mesh& m, const SourceSpec& s, const Eigen::Vector3d& n, Eigen::VectorXd f, double mean_edge) {
+  const double eps = 1e-3 * mean_edge;
+  std::vector<std::pair<int, Eigen::RowVector3d>> moved;
+  for (int v = 0; v < m.vertices(); ++v)
+    if (std::abs(f[v]) < eps) {
+      Eigen::RowVector3d row = m.V.row(v);
+      row -= f[v] * n.transpose();
+      moved.emplace_back(v, row);
+      f[v] = 0;
+    }
   if (f.maxCoeff() < 0 || f.minCoeff() > 0)
     throw UserError(Diagnostic::at(Severity::error, s.where,
         fmt::format("source plane does not meet the surface: the surface lies {} mm to {} mm from it along the normal; "
                     "move `point` inside the surface", detail::mm(f.minCoeff()), detail::mm(f.maxCoeff()))));
-  auto [cut, fc] = cut_zero_set(snapped, f);
+  auto [cut, fc] = cut_zero_set(m, std::move(f), moved);
   SourceCut out;
   out.mesh = std::move(cut);
   out.side.resize(static_cast<std::size_t>(out.mesh.vertices()));
@@ -183,6 +235,11 @@ SourceCut plane_source(const Mesh& m, const SourceSpec& s, double mean_edge) {
   }
   out.is_signed = pos && neg;
   return out;
+}
+
+SourceCut plane_source(const Mesh& m, const SourceSpec& s, double mean_edge) {
+  const Eigen::Vector3d n = plane_normal(s);
+  return plane_cut(m, s, n, plane_distances(m, n, vec(s.point)), mean_edge);
 }
 
 // Sides of a curve made of mesh edges: faces flood-filled without crossing the curve.
@@ -353,7 +410,14 @@ SourceCut boundary_source(const Mesh& m, const SourceSpec& s) {
 }  // namespace
 
 SourceCut cut_source(const Mesh& m, const SourceSpec& s) {
-  return detail::cut_source(m, s, s.kind == SourceKind::plane ? detail::mean_edge_length(m) : 0.0);
+  if (s.kind != SourceKind::plane) return detail::cut_source(m, s, 0.0);
+  // The mean edge (one serial sum: its order fixes its bits) and the distances to the plane, which
+  // do not need it, at once.
+  const Eigen::Vector3d n = plane_normal(s);
+  double mean_edge = 0;
+  Eigen::VectorXd f;
+  tbb::parallel_invoke([&] { mean_edge = detail::mean_edge_length(m); }, [&] { f = plane_distances(m, n, vec(s.point)); });
+  return plane_cut(m, s, n, std::move(f), mean_edge);
 }
 
 SourceCut detail::cut_source(const Mesh& m, const SourceSpec& s, double mean_edge) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/parallel_for.h>
 
 #include "topology.hpp"
 
@@ -45,12 +46,27 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
   if (kmax < kmin) return out;
   // Faces bucketed by the levels their value range spans: O(F + crossings) for all levels.
   const double dmin_all = D.minCoeff();
+  // Listed over fixed chunks of faces on both cores and joined in chunk order: the same pairs in
+  // the same order as one loop over the faces (each level's faces in increasing order).
+  const int chunks = std::clamp(nf / 32768, 1, 32);
+  std::vector<std::vector<std::pair<int, int>>> part(static_cast<std::size_t>(chunks));
+  tbb::parallel_for(0, chunks, [&](int ch) {
+    auto& out_part = part[static_cast<std::size_t>(ch)];
+    const int f0 = static_cast<int>(static_cast<long>(nf) * ch / chunks), f1 = static_cast<int>(static_cast<long>(nf) * (ch + 1) / chunks);
+    for (int f = f0; f < f1; ++f) {
+      double lo = std::min({D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]}), hi = std::max({D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]});
+      int k0 = std::max(kmin, static_cast<int>(std::floor(lo / spacing)) - 1), k1 = std::min(kmax, static_cast<int>(std::ceil(hi / spacing)) + 1);
+      for (int k = k0; k <= k1; ++k)
+        if (lo <= k * spacing && k * spacing <= hi) out_part.emplace_back(k - kmin, f);
+    }
+  });
+  std::size_t listed = 0;
+  for (const auto& p : part) listed += p.size();
   std::vector<std::pair<int, int>> level_faces;
-  for (int f = 0; f < nf; ++f) {
-    double lo = std::min({D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]}), hi = std::max({D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]});
-    int k0 = std::max(kmin, static_cast<int>(std::floor(lo / spacing)) - 1), k1 = std::min(kmax, static_cast<int>(std::ceil(hi / spacing)) + 1);
-    for (int k = k0; k <= k1; ++k)
-      if (lo <= k * spacing && k * spacing <= hi) level_faces.emplace_back(k - kmin, f);
+  level_faces.reserve(listed);
+  for (auto& p : part) {
+    level_faces.insert(level_faces.end(), p.begin(), p.end());
+    std::vector<std::pair<int, int>>().swap(p);
   }
   detail::Csr by_level = detail::Csr::from_pairs(static_cast<std::size_t>(kmax - kmin + 1), level_faces);
   level_faces.clear();

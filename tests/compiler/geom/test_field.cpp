@@ -1,6 +1,7 @@
 // Tests of the source embedding and the geodesic field against closed forms and CGAL's exact geodesics, the staged
 // signed field (GeodesicField) and the subdivision's derived topology.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <numeric>
@@ -20,6 +21,7 @@
 #include "weave/geom/exact_geodesic_distance.hpp"
 #include "weave/geom/geodesic_distance.hpp"
 #include "weave/geom/interior_extrema.hpp"
+#include "weave/geom/isocurves.hpp"
 #include "weave/geom/parametric_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 
@@ -87,6 +89,87 @@ TEST_CASE("cut_source: the plane x = 0 becomes mesh edges exactly, with signed s
   for (int v : cut.source) CHECK(std::abs(cut.mesh.V(v, 0)) < 1e-9);
   for (int v = 0; v < cut.mesh.vertices(); ++v)
     if (cut.side[static_cast<std::size_t>(v)] != 0) CHECK((cut.mesh.V(v, 0) > 0) == (cut.side[static_cast<std::size_t>(v)] > 0));
+}
+
+TEST_CASE("cut_source: a large mesh's plane cut, made over chunks, keeps edge and face order", "[geom][source]") {
+  // Over 130k edges: the cut runs in several chunks of edges and faces, joined in order.
+  Mesh m = surface(SurfaceKind::plate, {{"width", 300}, {"height", 260}}, 1.0);
+  const int nv = m.vertices();
+  const detail::Topology t(m);
+  REQUIRE(t.edges.size() > 3 * 65536);
+  SourceSpec s = plane_x0();
+  s.normal = {1, 0.3, 0};
+  s.point = {0.37, 0, 0};
+  SourceCut cut = cut_source(m, s);
+  REQUIRE(cut.is_signed);
+  const Mesh& c = cut.mesh;
+  REQUIRE(c.vertices() > nv + 200);
+  const detail::Topology tc(c);
+  // Each new vertex lies on an edge of m, and the new vertices come in the order of those edges.
+  int last_edge = -1;
+  bool ordered = true;
+  for (int w = nv; w < c.vertices(); ++w) {
+    int on = -1;
+    for (int e : tc.vertex_edges[static_cast<std::size_t>(w)])
+      for (int e2 : tc.vertex_edges[static_cast<std::size_t>(w)]) {
+        const int a = tc.edges[static_cast<std::size_t>(e)][0] == w ? tc.edges[static_cast<std::size_t>(e)][1] : tc.edges[static_cast<std::size_t>(e)][0];
+        const int b = tc.edges[static_cast<std::size_t>(e2)][0] == w ? tc.edges[static_cast<std::size_t>(e2)][1] : tc.edges[static_cast<std::size_t>(e2)][0];
+        if (a >= nv || b >= nv || a >= b) continue;
+        const int eab = t.find_edge(a, b);
+        const Eigen::Vector3d pa = c.vertex(a), pb = c.vertex(b), pw = c.vertex(w);
+        if (eab >= 0 && ((pw - pa).cross(pb - pa)).norm() < 1e-9 * (pb - pa).squaredNorm()) on = eab;
+      }
+    REQUIRE(on >= 0);
+    ordered = ordered && on > last_edge;
+    last_edge = on;
+  }
+  CHECK(ordered);
+  // The faces the plane does not split keep their order (and no face has vertices on both sides).
+  std::map<std::array<int, 3>, int> index;
+  for (int f = 0; f < m.faces(); ++f) index[{m.F(f, 0), m.F(f, 1), m.F(f, 2)}] = f;
+  int last_face = -1, kept = 0;
+  bool faces_ordered = true, one_side = true;
+  for (int f = 0; f < c.faces(); ++f) {
+    int pos = 0, neg = 0;
+    for (int i = 0; i < 3; ++i) pos |= cut.side[static_cast<std::size_t>(c.F(f, i))] > 0, neg |= cut.side[static_cast<std::size_t>(c.F(f, i))] < 0;
+    one_side = one_side && !(pos && neg);
+    if (c.F(f, 0) >= nv || c.F(f, 1) >= nv || c.F(f, 2) >= nv) continue;
+    auto it = index.find({c.F(f, 0), c.F(f, 1), c.F(f, 2)});
+    REQUIRE(it != index.end());
+    faces_ordered = faces_ordered && it->second > last_face;
+    last_face = it->second;
+    ++kept;
+  }
+  CHECK(faces_ordered);
+  CHECK(one_side);
+  CHECK(kept < m.faces());
+  // The same surface: the area is kept.
+  auto area = [](const Mesh& x) {
+    double a = 0;
+    for (int f = 0; f < x.faces(); ++f)
+      a += 0.5 * (x.vertex(x.F(f, 1)) - x.vertex(x.F(f, 0))).cross(x.vertex(x.F(f, 2)) - x.vertex(x.F(f, 0))).norm();
+    return a;
+  };
+  CHECK(area(c) == Approx(area(m)).epsilon(1e-9));
+}
+
+TEST_CASE("isocurves: a large plate's levels, listed over chunks of faces, are whole", "[geom][isocurves]") {
+  // Over 65k faces: the faces are listed by level over several chunks; a lost or misplaced chunk
+  // would break a level into pieces or shorten it.
+  Mesh m = surface(SurfaceKind::plate, {{"width", 300}, {"height", 260}}, 1.0);
+  REQUIRE(m.faces() > 4 * 32768);
+  const Eigen::VectorXd D = m.V.col(0);
+  const auto curves = isocurves(m, D, 10.0, {}, nullptr, false);
+  REQUIRE(curves.size() == 29);  // x = -140, ..., 140: the edges x = +-150 lie on the boundary
+  CHECK(curves.front().distance_mm == -140);
+  for (const auto& c : curves) {
+    INFO("k = " << c.k);
+    CHECK(c.piece_begin.size() == 1);
+    CHECK(c.length_mm == Approx(260.0).epsilon(1e-9));
+    double off = 0;
+    for (const auto& p : c.points) off = std::max(off, std::abs(p.x() - c.distance_mm));
+    CHECK(off < 1e-9);
+  }
 }
 
 TEST_CASE("cut_source: a plane that misses the surface is refused at the source", "[geom][source]") {

@@ -538,16 +538,13 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   Level base;
   base.mesh = &m;
   base.sources = sources;
-  // The adjacency (a new mesh's: the source cut's) is built while the side labels and, for the one
-  // level of a mesh too large to subdivide, its faces' squared edge lengths are made: the build's
-  // serial counting and filling leave a core to them.
-  const bool one_level = 4L * m.faces() > richardson_face_limit;
+  // The side labels are made while the adjacency (a new mesh's: the source cut's) is built: its
+  // serial counting and filling leave a core to them. (The single level's squared edge lengths made
+  // then too held 23 MB more beside the build's buffers: a peak of 229-252 MiB instead of 217.)
   std::shared_ptr<const detail::Topology> shared;
   tbb::parallel_invoke([&] { shared = detail::shared_topology(m); },
                        [&] {
                          if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
-                         // Unless it re-solves only near a cut, which reads few faces.
-                         if (one_level && !old) st.squares = all_edge_squares(m);
                        });
   const detail::Topology& tm = *shared;
   st.base = &m;
@@ -556,9 +553,11 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   // After a cut, each level's vertices before the cut (empty: the level is solved in full).
   const std::vector<int> none;
   const std::vector<int>& orig0 = old ? original : none;
-  if (one_level) {
-    // One level: its faces' squared edge lengths (made above: what the march's per-update frames
-    // are made from, once a face, on both cores; full frames would take 77 MB at 957k faces).
+  if (4L * m.faces() > richardson_face_limit) {
+    // One level: its faces' squared edge lengths (what the march's per-update frames are made
+    // from, once a face, on both cores; full frames would take 77 MB at 957k faces) unless it
+    // re-solves only near a cut, which reads few faces.
+    if (!old) st.squares = all_edge_squares(m);
     st.coarse = st.level_after_cut(0, base, tm.vertex_faces, 2, old ? old->coarse : Eigen::VectorXd(), orig0, old ? old->nv : 0);
     st.set_values(st.coarse);
     st.done();

@@ -3,9 +3,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <iterator>
+#include <optional>
+#include <span>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include "topology.hpp"
@@ -71,9 +76,36 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
   detail::Csr by_level = detail::Csr::from_pairs(static_cast<std::size_t>(kmax - kmin + 1), level_faces);
   level_faces.clear();
   level_faces.shrink_to_fit();
-  std::vector<int> entry(static_cast<std::size_t>(nf), -1), exit(static_cast<std::size_t>(nf), -1);
-  std::vector<int> used(static_cast<std::size_t>(nf), kmin - 1);  // = k once traced at level k
-  for (int k = kmin; k <= kmax; ++k) {
+  // The levels are traced on both cores and joined in level order: the notes of the levels before
+  // the first level that fails, that level's own and its error, as one loop over the levels gives.
+  // A level's records (where it enters and leaves each of its faces) are indexed by the face's place
+  // in the level's list: each thread keeps one map from faces to places (-1 outside the level).
+  struct Level {
+    std::optional<Isocurve> curve;
+    std::vector<Diagnostic> notes;
+    std::exception_ptr error;
+  };
+  tbb::enumerable_thread_specific<std::vector<int>> places([&] { return std::vector<int>(static_cast<std::size_t>(nf), -1); });
+  std::vector<Level> levels(static_cast<std::size_t>(kmax - kmin + 1));
+  auto trace_level = [&](int k, std::vector<int>& place, Level& lv) {
+    const std::span<const int> faces = by_level[static_cast<std::size_t>(k - kmin)];
+    struct Places {  // the level's faces placed, and unplaced when it ends (or throws)
+      std::vector<int>& place;
+      std::span<const int> fs;
+      Places(std::vector<int>& p, std::span<const int> f) : place(p), fs(f) {
+        int i = 0;
+        for (int x : fs) place[static_cast<std::size_t>(x)] = i++;
+      }
+      ~Places() {
+        for (int x : fs) place[static_cast<std::size_t>(x)] = -1;
+      }
+    } placed(place, faces);
+    auto slot_of = [&](int f) {
+      WEAVE_ASSERT(place[static_cast<std::size_t>(f)] >= 0, "an isocurve leaves a face for one its level does not span");
+      return static_cast<std::size_t>(place[static_cast<std::size_t>(f)]);
+    };
+    std::vector<int> entry(faces.size(), -1), exit(faces.size(), -1);
+    std::vector<char> used(faces.size(), 0);  // traced
     const double L = k * spacing;
     // Vertices on the level count as above it, except at the field's minimum (a source on the
     // boundary): there they count as below, so that the level runs along them.
@@ -81,15 +113,16 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
     auto above = [&](int v) { return at_min ? D[v] > L : D[v] >= L; };
     // Per face: the edge where the level enters (below -> above in face order) and leaves.
     std::vector<int> crossing;
-    for (int f : by_level[static_cast<std::size_t>(k - kmin)]) {
-      entry[static_cast<std::size_t>(f)] = exit[static_cast<std::size_t>(f)] = -1;
+    std::size_t slot = 0;
+    for (int f : faces) {
       for (int i = 0; i < 3; ++i) {
         bool a = above(m.F(f, i)), b = above(m.F(f, (i + 1) % 3));
         int e = t.face_edges(f, (i + 2) % 3);
-        if (!a && b) entry[static_cast<std::size_t>(f)] = e;
-        if (a && !b) exit[static_cast<std::size_t>(f)] = e;
+        if (!a && b) entry[slot] = e;
+        if (a && !b) exit[slot] = e;
       }
-      if (entry[static_cast<std::size_t>(f)] >= 0) crossing.push_back(f);
+      if (entry[slot] >= 0) crossing.push_back(f);
+      ++slot;
     }
     auto point = [&](int e) {
       int a = t.edges[static_cast<std::size_t>(e)][0], b = t.edges[static_cast<std::size_t>(e)][1];
@@ -98,11 +131,11 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
     };
     auto trace = [&](int f0) {
       Piece p;
-      p.pts.push_back(point(entry[static_cast<std::size_t>(f0)]));
+      p.pts.push_back(point(entry[slot_of(f0)]));
       int f = f0;
-      while (f >= 0 && used[static_cast<std::size_t>(f)] != k) {
-        used[static_cast<std::size_t>(f)] = k;
-        int e = exit[static_cast<std::size_t>(f)];
+      while (f >= 0 && !used[slot_of(f)]) {
+        used[slot_of(f)] = 1;
+        int e = exit[slot_of(f)];
         Eigen::Vector3d q = point(e);
         if ((q - p.pts.back()).norm() > 1e-12 * spacing) {
           // Postcondition: the orientation contract of warp_curves.hpp, (g x t) . n >= 0. Checked
@@ -121,20 +154,20 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
     };
     std::vector<Piece> pieces;
     for (int f : crossing)
-      if (used[static_cast<std::size_t>(f)] != k && t.is_boundary_edge(entry[static_cast<std::size_t>(f)])) pieces.push_back(trace(f));
+      if (!used[slot_of(f)] && t.is_boundary_edge(entry[slot_of(f)])) pieces.push_back(trace(f));
     for (int f : crossing)
-      if (used[static_cast<std::size_t>(f)] != k) pieces.push_back(trace(f));
+      if (!used[slot_of(f)]) pieces.push_back(trace(f));
     std::vector<Piece> real;
     for (auto& p : pieces)
       if (p.length > 1e-9 * spacing) real.push_back(std::move(p));
-    if (real.empty()) continue;
+    if (real.empty()) return;
     // Fragments: when a level has several pieces, those shorter than two stitch widths (a
     // corner grazed by the level, a ripple of the field) are dropped with a note.
     if (real.size() > 1) {
       std::sort(real.begin(), real.end(), [](const Piece& a, const Piece& b) { return a.length > b.length; });
       while (real.size() > 1 && real.back().length < 2 * spacing) {
         if (notes)
-          notes->push_back(Diagnostic::at(Severity::note, where,
+          lv.notes.push_back(Diagnostic::at(Severity::note, where,
               fmt::format("warp isocurve k = {}: dropped {} {:.1f} mm piece at {} (shorter than two stitch widths)",
                           k, real.back().closed ? "a closed" : "an open", real.back().length, at(real.back().pts.front()))));
         real.pop_back();
@@ -189,7 +222,20 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
       c.points.insert(c.points.end(), p.pts.begin(), p.pts.end());
       c.length_mm += p.length;
     }
-    out.push_back(std::move(c));
+    lv.curve = std::move(c);
+  };
+  tbb::parallel_for(kmin, kmax + 1, [&](int k) {
+    Level& lv = levels[static_cast<std::size_t>(k - kmin)];
+    try {
+      trace_level(k, places.local(), lv);
+    } catch (...) {
+      lv.error = std::current_exception();
+    }
+  });
+  for (Level& lv : levels) {
+    if (notes) notes->insert(notes->end(), std::make_move_iterator(lv.notes.begin()), std::make_move_iterator(lv.notes.end()));
+    if (lv.error) std::rethrow_exception(lv.error);
+    if (lv.curve) out.push_back(std::move(*lv.curve));
   }
   return out;
 }

@@ -172,6 +172,20 @@ TEST_CASE("isocurves: a large plate's levels, listed over chunks of faces, are w
   }
 }
 
+TEST_CASE("isocurves: of several levels that fail, the error names the first", "[geom][isocurves]") {
+  // Distance from the plate's centre: every level is a closed loop. The levels are traced on both
+  // cores; the error is still the one a loop over the levels meets first.
+  Mesh m = surface(SurfaceKind::plate, {{"width", 60}, {"height", 60}}, 1.0);
+  Eigen::VectorXd D(m.vertices());
+  for (int v = 0; v < m.vertices(); ++v) D[v] = m.vertex(v).norm();
+  try {
+    isocurves(m, D, 2.0, {"piece.weave", 3, 4}, nullptr, false);
+    FAIL("no error");
+  } catch (const weave::diag::UserError& e) {
+    CHECK_THAT(e.diagnostics().str(), Catch::StartsWith("piece.weave:3:4: error: warp isocurve k = 1 (distance 2.00 mm) is a closed loop"));
+  }
+}
+
 TEST_CASE("cut_source: a plane that misses the surface is refused at the source", "[geom][source]") {
   Mesh m = surface(SurfaceKind::plate, {{"width", 10}, {"height", 10}}, 2.0);
   SourceSpec s = plane_x0();

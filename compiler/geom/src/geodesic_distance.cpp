@@ -538,8 +538,14 @@ GeodesicField::GeodesicField(const Mesh& m, const std::vector<int>& sources, con
   Level base;
   base.mesh = &m;
   base.sources = sources;
-  if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
-  const auto shared = detail::shared_topology(m);
+  // The side labels are made while the adjacency (a new mesh's: the source cut's) is built: its
+  // serial counting and filling leave a core to them. (The single level's squared edge lengths made
+  // then too held 23 MB more beside the build's buffers: a peak of 229-252 MiB instead of 217.)
+  std::shared_ptr<const detail::Topology> shared;
+  tbb::parallel_invoke([&] { shared = detail::shared_topology(m); },
+                       [&] {
+                         if (!st.point && !side.empty()) base.label = split_labels(m, sources, side);
+                       });
   const detail::Topology& tm = *shared;
   st.base = &m;
   st.tb = shared;

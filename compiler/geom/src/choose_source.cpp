@@ -244,15 +244,13 @@ Mesh decimate(const Mesh& m, int target) {
     return (V[static_cast<std::size_t>(f[1])] - V[static_cast<std::size_t>(f[0])])
         .cross(V[static_cast<std::size_t>(f[2])] - V[static_cast<std::size_t>(f[0])]);
   };
-  // The sorted, distinct neighbours of v, into a buffer reused across calls (no allocation per edge).
-  auto neighbours = [&](int v, std::vector<int>& out) {
-    out.clear();
+  // Calls fn(w) once for each distinct neighbour w of v (the vertices of v's live faces): `seen`
+  // stamps each with `mark`, a value no earlier call used (no list, no sort; only the set matters).
+  auto each_neighbour = [&](int v, std::vector<int>& seen, int mark, auto&& fn) {
     for (int f : vf[static_cast<std::size_t>(v)])
       if (alive[static_cast<std::size_t>(f)])
         for (int w : F[static_cast<std::size_t>(f)])
-          if (w != v) out.push_back(w);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+          if (w != v && seen[static_cast<std::size_t>(w)] != mark) seen[static_cast<std::size_t>(w)] = mark, fn(w);
   };
   // A pass's candidates: every edge of the live faces once, as (squared length, {low end, high end}),
   // an edge joining two boundary vertices from either side. `only` (when given) keeps the edges
@@ -271,7 +269,9 @@ Mesh decimate(const Mesh& m, int target) {
   for (std::size_t f = 0; f < F.size(); ++f) emit(f, edges, nullptr);
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<int> na, nb, shared, moved;
+  std::vector<int> shared, moved;
+  std::vector<int> seen_a(V.size(), 0), seen_b(V.size(), 0);
+  int mark = 0;
   std::vector<char> locked(V.size(), 0), touched(V.size(), 0);
   int faces = m.faces();
   for (int pass = 0; pass < 64 && faces > target; ++pass) {
@@ -293,16 +293,12 @@ Mesh decimate(const Mesh& m, int target) {
       if (shared.size() == 2 && ba && bb) continue;  // would pinch the disk
       if (shared.size() == 1 && !(ba && bb)) continue;
       // Link condition: a and b share exactly the opposite corners of their common faces.
-      neighbours(a, na);
-      neighbours(b, nb);
-      std::size_t common = 0;
-      for (std::size_t i = 0, j = 0; i < na.size() && j < nb.size();) {
-        if (na[i] < nb[j]) ++i;
-        else if (nb[j] < na[i]) ++j;
-        else ++common, ++i, ++j;
-      }
+      const int ma = ++mark, mb = ++mark;
+      std::size_t degree_a = 0, degree_b = 0, common = 0;
+      each_neighbour(a, seen_a, ma, [&](int) { ++degree_a; });
+      each_neighbour(b, seen_b, mb, [&](int w) { ++degree_b, common += seen_a[static_cast<std::size_t>(w)] == ma; });
       if (common != shared.size()) continue;
-      if (shared.size() == 1 && (na.size() <= 2 || nb.size() <= 2)) continue;  // an ear: keep it
+      if (shared.size() == 1 && (degree_a <= 2 || degree_b <= 2)) continue;  // an ear: keep it
       if (bb && !ba) std::swap(a, b);  // keep the boundary end in place
       const Eigen::Vector3d p = (ba == bb) ? Eigen::Vector3d(0.5 * (V[static_cast<std::size_t>(a)] + V[static_cast<std::size_t>(b)]))
                                            : V[static_cast<std::size_t>(a)];
@@ -335,8 +331,7 @@ Mesh decimate(const Mesh& m, int target) {
       }
       vf[static_cast<std::size_t>(b)].clear();
       locked[static_cast<std::size_t>(a)] = locked[static_cast<std::size_t>(b)] = 1;
-      neighbours(a, na);
-      for (int w : na) locked[static_cast<std::size_t>(w)] = 1;
+      each_neighbour(a, seen_a, ++mark, [&](int w) { locked[static_cast<std::size_t>(w)] = 1; });
       touched[static_cast<std::size_t>(a)] = touched[static_cast<std::size_t>(b)] = 1;
       moved.push_back(a);
       moved.push_back(b);

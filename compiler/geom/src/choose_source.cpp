@@ -187,24 +187,29 @@ Levels levels(const Mesh& m, const detail::Topology& t, const Eigen::VectorXd& D
   out.length.assign(static_cast<std::size_t>(n), 0.0);
   out.crossings.assign(static_cast<std::size_t>(n), 0);
   if (n == 0) return out;
-  auto crossing = [&](int a, int b, double level, Eigen::Vector3d& p) {
-    const double da = D[a], db = D[b];
+  // Where the level crosses edge (a, b) of values da, db at positions pa, pb (false: it does not).
+  auto crossing = [](double da, double db, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, double level,
+                     Eigen::Vector3d& p) {
     if ((da - level) * (db - level) > 0 || da == db) return false;
     const double s = (level - da) / (db - da);
     if (s < 0 || s > 1) return false;
-    p = (1 - s) * m.vertex(a) + s * m.vertex(b);
+    p = (1 - s) * pa + s * pb;
     return true;
   };
   for (int f = 0; f < m.faces(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const double fl = std::min({D[a], D[b], D[c]}), fh = std::max({D[a], D[b], D[c]});
-    for (int k = std::max(out.first, static_cast<int>(std::ceil(fl / s_w))); k * s_w <= fh && k <= last; ++k) {
+    const double d[3] = {D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]};
+    const double fl = std::min({d[0], d[1], d[2]}), fh = std::max({d[0], d[1], d[2]});
+    int k = std::max(out.first, static_cast<int>(std::ceil(fl / s_w)));
+    if (!(k * s_w <= fh && k <= last)) continue;  // no level crosses the face: its corners are not read
+    const Eigen::Vector3d q[3] = {m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2))};
+    for (; k * s_w <= fh && k <= last; ++k) {
       const double level = k * s_w;
       Eigen::Vector3d p[3];
       int found = 0;
-      const int e[3][2] = {{a, b}, {b, c}, {c, a}};
-      for (const auto& ed : e)
-        if (found < 2 && crossing(ed[0], ed[1], level, p[found])) ++found;
+      for (int i = 0; i < 3; ++i) {  // the edges ab, bc, ca
+        const int j = i == 2 ? 0 : i + 1;
+        if (found < 2 && crossing(d[i], d[j], q[i], q[j], level, p[found])) ++found;
+      }
       if (found == 2) out.length[static_cast<std::size_t>(k - out.first)] += (p[1] - p[0]).norm();
     }
   }

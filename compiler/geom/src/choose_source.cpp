@@ -71,10 +71,10 @@ Eigen::Vector3d canonical(Eigen::Vector3d n) {
 /// as large as the radius: the query then scans the 27 cells around the point; the answer does
 /// not depend on the cell size). The cells are a dense array over the vertices' bounding box, each
 /// cell's vertices side by side (counting sort); cells grow when the box would need more than
-/// 8 cells a vertex.
+/// 8 cells a vertex; beside each cell's vertex ids, their positions (a query reads them in order).
 class Grid {
  public:
-  Grid(const Mesh& m, double cell) : m_(m), cell_(cell) {
+  Grid(const Mesh& m, double cell) : cell_(cell) {
     const int nv = m.vertices();
     lo_ = nv ? Eigen::Vector3d(m.V.colwise().minCoeff().transpose()) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d hi = nv ? Eigen::Vector3d(m.V.colwise().maxCoeff().transpose()) : Eigen::Vector3d::Zero();
@@ -98,8 +98,13 @@ class Grid {
     }
     for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
     items_.resize(static_cast<std::size_t>(nv));
+    at_.resize(static_cast<std::size_t>(nv));
     std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (int v = 0; v < nv; ++v) items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(at[static_cast<std::size_t>(v)])]++)] = v;
+    for (int v = 0; v < nv; ++v) {
+      const auto i = static_cast<std::size_t>(fill[static_cast<std::size_t>(at[static_cast<std::size_t>(v)])]++);
+      items_[i] = v;
+      at_[i] = m.vertex(v);
+    }
   }
   /// Nearest vertex within `radius` of p, or -1 (of equally near ones the lowest index).
   int nearest(const Eigen::Vector3d& p, double radius) const {
@@ -119,7 +124,7 @@ class Grid {
           const auto k = static_cast<std::size_t>(index(x, y, z));
           for (int i = start_[k]; i < start_[k + 1]; ++i) {
             const int v = items_[static_cast<std::size_t>(i)];
-            const double d = (m_.vertex(v) - p).squaredNorm();
+            const double d = (at_[static_cast<std::size_t>(i)] - p).squaredNorm();
             if (d < best_d || (d == best_d && v < best)) best_d = d, best = v;
           }
         }
@@ -136,11 +141,11 @@ class Grid {
     return {axis(0), axis(1), axis(2)};
   }
   long long index(long long x, long long y, long long z) const { return (x * n_[1] + y) * n_[2] + z; }
-  const Mesh& m_;
   double cell_;
   Eigen::Vector3d lo_;
   long long n_[3] = {1, 1, 1};
   std::vector<int> start_, items_;
+  std::vector<Eigen::Vector3d> at_;  ///< the position of items_[i]
 };
 
 Eigen::Vector3d reflect(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& o) {
@@ -152,8 +157,9 @@ std::vector<int> mirror_map(const Mesh& m, const MirrorPlane& mp) {
   const double edge = detail::mean_edge_length(m);
   Grid grid(m, 1.5 * edge);  // cells as large as the search radius: 27 cells a query instead of 125
   std::vector<int> out(static_cast<std::size_t>(m.vertices()));
-  for (int v = 0; v < m.vertices(); ++v)
+  tbb::parallel_for(0, m.vertices(), [&](int v) {  // independent queries: on both cores
     out[static_cast<std::size_t>(v)] = grid.nearest(reflect(m.vertex(v), mp.normal, mp.point), 1.5 * edge);
+  });
   return out;
 }
 
@@ -521,13 +527,15 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
   std::optional<MirrorPlane> best;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d n = canonical(mo.axes.col(i));
-    double sum = 0;
-    for (int v = 0; v < m.vertices(); ++v) {
+    // Each vertex's distance on both cores, summed in vertex order (the same sum as one loop).
+    std::vector<double> d(static_cast<std::size_t>(m.vertices()));
+    tbb::parallel_for(0, m.vertices(), [&](int v) {
       const Eigen::Vector3d r = reflect(m.vertex(v), n, mo.centroid);
       const int q = grid.nearest(r, 3 * edge);
-      const double d = q < 0 ? 3 * edge : (m.vertex(q) - r).norm();
-      sum += d * d;
-    }
+      d[static_cast<std::size_t>(v)] = q < 0 ? 3 * edge : (m.vertex(q) - r).norm();
+    });
+    double sum = 0;
+    for (const double x : d) sum += x * x;
     const double rms = std::sqrt(sum / m.vertices());
     if (rms < 0.75 * edge && (!best || rms < best->rms_mm)) best = MirrorPlane{n, mo.centroid, rms};
   }

@@ -80,11 +80,12 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     bool darts;
     const char* recipe;
     int coarse_faces;
+    double screened_best;  ///< the screening's best total, to the last bits: the same coarse mesh, levels and mirror partners
   };
   const Row rows[] = {
-      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000},
-      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999},
-      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000},
+      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000, 2.289750373172338},
+      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463},
+      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000, 5.244466861892791},
   };
   for (const Row& row : rows) {
     INFO(row.file);
@@ -92,6 +93,8 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     REQUIRE(r.choice);
     CHECK(r.choice->recipe == row.recipe);
     CHECK(r.choice->coarse_faces == row.coarse_faces);
+    REQUIRE(!r.choice->screened.empty());
+    CHECK(r.choice->screened.front().score.total == Approx(row.screened_best).epsilon(1e-12));
     // The finalists draw no lengths plot; the chosen one's is drawn afterwards, the plot of its pinned compile.
     if (std::string(row.file) == "mannequin_back.obj") {
       compiler::SurfaceJob pinned = mesh_job(test::source_path(std::string("examples/meshes/") + row.file), row.s_h, row.darts);

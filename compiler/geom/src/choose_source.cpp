@@ -89,6 +89,8 @@ class Grid {
       if (cells <= limit) break;
       cell_ *= 1.26;  // about twice the volume a cell
     }
+    // Far above the rounding of a cell's bounds and of `coords` (relative 1e-16 of the coordinates).
+    slack_ = 1e-6 * cell_ + 1e-12 * (lo_.cwiseAbs().maxCoeff() + hi.cwiseAbs().maxCoeff() + (hi - lo_).maxCoeff());
     start_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 1, 0);
     std::vector<long long> at(static_cast<std::size_t>(nv));
     for (int v = 0; v < nv; ++v) {
@@ -116,18 +118,39 @@ class Grid {
       to[i] = std::min<long long>(n_[i] - 1, c[static_cast<std::size_t>(i)] + r);
       if (from[i] > to[i]) return -1;
     }
+    // The answer is the least (distance, index) within the radius whatever the order the cells are
+    // read in: p's own cell first, then only the cells that could hold a vertex as near as the best
+    // so far (a lower bound from the cell's box, widened by `slack_` for the rounding of `coords`).
     int best = -1;
     double best_d = radius * radius;
-    for (long long x = from[0]; x <= to[0]; ++x)
-      for (long long y = from[1]; y <= to[1]; ++y)
+    auto scan = [&](std::size_t k) {
+      for (int i = start_[k]; i < start_[k + 1]; ++i) {
+        const int v = items_[static_cast<std::size_t>(i)];
+        const double d = (at_[static_cast<std::size_t>(i)] - p).squaredNorm();
+        if (d < best_d || (d == best_d && v < best)) best_d = d, best = v;
+      }
+    };
+    const bool inside = c[0] >= from[0] && c[0] <= to[0] && c[1] >= from[1] && c[1] <= to[1] && c[2] >= from[2] && c[2] <= to[2];
+    if (inside) scan(static_cast<std::size_t>(index(c[0], c[1], c[2])));
+    auto gap = [&](int i, long long x) {  // from p to the slab of cells x along axis i, never more than the truth
+      const double a = lo_[i] + static_cast<double>(x) * cell_, b = a + cell_;
+      const double g = x < c[static_cast<std::size_t>(i)] ? p[i] - b : x > c[static_cast<std::size_t>(i)] ? a - p[i] : 0.0;
+      return std::max(0.0, g - slack_);
+    };
+    for (long long x = from[0]; x <= to[0]; ++x) {
+      const double gx = gap(0, x), dx = gx * gx;
+      if (dx > best_d) continue;
+      for (long long y = from[1]; y <= to[1]; ++y) {
+        const double gy = gap(1, y), dy = dx + gy * gy;
+        if (dy > best_d) continue;
         for (long long z = from[2]; z <= to[2]; ++z) {
-          const auto k = static_cast<std::size_t>(index(x, y, z));
-          for (int i = start_[k]; i < start_[k + 1]; ++i) {
-            const int v = items_[static_cast<std::size_t>(i)];
-            const double d = (at_[static_cast<std::size_t>(i)] - p).squaredNorm();
-            if (d < best_d || (d == best_d && v < best)) best_d = d, best = v;
-          }
+          if (inside && x == c[0] && y == c[1] && z == c[2]) continue;
+          const double gz = gap(2, z);
+          if (dy + gz * gz > best_d) continue;
+          scan(static_cast<std::size_t>(index(x, y, z)));
         }
+      }
+    }
     return best;
   }
 
@@ -141,7 +164,7 @@ class Grid {
     return {axis(0), axis(1), axis(2)};
   }
   long long index(long long x, long long y, long long z) const { return (x * n_[1] + y) * n_[2] + z; }
-  double cell_;
+  double cell_, slack_ = 0;
   Eigen::Vector3d lo_;
   long long n_[3] = {1, 1, 1};
   std::vector<int> start_, items_;

@@ -7,6 +7,8 @@
 #include <memory>
 #include <numbers>
 #include <array>
+#include <bit>
+#include <cstdint>
 
 #include <Eigen/Eigenvalues>
 
@@ -286,17 +288,24 @@ Mesh decimate(const Mesh& m, int target) {
         for (int w : F[static_cast<std::size_t>(f)])
           if (w != v && seen[static_cast<std::size_t>(w)] != mark) seen[static_cast<std::size_t>(w)] = mark, fn(w);
   };
-  // A pass's candidates: every edge of the live faces once, as (squared length, {low end, high end}),
-  // an edge joining two boundary vertices from either side. `only` (when given) keeps the edges
+  // A pass's candidates: every edge of the live faces once, in the order of (squared length, low end,
+  // high end), an edge joining two boundary vertices from either side. `only` (when given) keeps the edges
   // with an end it marks.
-  using Edge = std::pair<double, std::array<int, 2>>;
+  // An edge as two integers that order as (squared length, low end, high end) do: the bits of a
+  // non-negative double order as the double, and (low << 32 | high) as the pair of ends.
+  using Edge = std::pair<std::uint64_t, std::uint64_t>;
+  const auto edge = [](double len, int a, int b) {
+    return Edge{std::bit_cast<std::uint64_t>(len), static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b)};
+  };
+  const auto low = [](const Edge& x) { return static_cast<int>(x.second >> 32); };
+  const auto high = [](const Edge& x) { return static_cast<int>(x.second & 0xffffffffu); };
   auto emit = [&](std::size_t f, std::vector<Edge>& out, const std::vector<char>* only) {
     for (int i = 0; i < 3; ++i) {
       const int a = F[f][static_cast<std::size_t>(i)], b = F[f][static_cast<std::size_t>((i + 1) % 3)];
       if (only && !(*only)[static_cast<std::size_t>(a)] && !(*only)[static_cast<std::size_t>(b)]) continue;
       const double len = (V[static_cast<std::size_t>(a)] - V[static_cast<std::size_t>(b)]).squaredNorm();
-      if (a < b) out.push_back({len, {a, b}});
-      else if (boundary[static_cast<std::size_t>(a)] && boundary[static_cast<std::size_t>(b)]) out.push_back({len, {b, a}});
+      if (a < b) out.push_back(edge(len, a, b));
+      else if (boundary[static_cast<std::size_t>(a)] && boundary[static_cast<std::size_t>(b)]) out.push_back(edge(len, b, a));
     }
   };
   std::vector<Edge> edges, fresh, next;
@@ -312,9 +321,9 @@ Mesh decimate(const Mesh& m, int target) {
     std::fill(locked.begin(), locked.end(), 0);
     moved.clear();
     int collapsed = 0;
-    for (const auto& [len, e] : edges) {
+    for (const Edge& e : edges) {
       if (faces <= target) break;
-      int a = e[0], b = e[1];
+      int a = low(e), b = high(e);
       if (locked[static_cast<std::size_t>(a)] || locked[static_cast<std::size_t>(b)]) continue;
       shared.clear();
       for (int f : vf[static_cast<std::size_t>(a)]) {
@@ -383,7 +392,7 @@ Mesh decimate(const Mesh& m, int target) {
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
     edges.erase(std::remove_if(edges.begin(), edges.end(),
                                [&](const Edge& x) {
-                                 return touched[static_cast<std::size_t>(x.second[0])] || touched[static_cast<std::size_t>(x.second[1])];
+                                 return touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))];
                                }),
                 edges.end());
     next.clear();

@@ -7,6 +7,8 @@
 #include <memory>
 #include <numbers>
 #include <array>
+#include <bit>
+#include <cstdint>
 
 #include <Eigen/Eigenvalues>
 
@@ -71,10 +73,10 @@ Eigen::Vector3d canonical(Eigen::Vector3d n) {
 /// as large as the radius: the query then scans the 27 cells around the point; the answer does
 /// not depend on the cell size). The cells are a dense array over the vertices' bounding box, each
 /// cell's vertices side by side (counting sort); cells grow when the box would need more than
-/// 8 cells a vertex.
+/// 8 cells a vertex; beside each cell's vertex ids, their positions (a query reads them in order).
 class Grid {
  public:
-  Grid(const Mesh& m, double cell) : m_(m), cell_(cell) {
+  Grid(const Mesh& m, double cell) : cell_(cell) {
     const int nv = m.vertices();
     lo_ = nv ? Eigen::Vector3d(m.V.colwise().minCoeff().transpose()) : Eigen::Vector3d::Zero();
     const Eigen::Vector3d hi = nv ? Eigen::Vector3d(m.V.colwise().maxCoeff().transpose()) : Eigen::Vector3d::Zero();
@@ -89,6 +91,8 @@ class Grid {
       if (cells <= limit) break;
       cell_ *= 1.26;  // about twice the volume a cell
     }
+    // Far above the rounding of a cell's bounds and of `coords` (relative 1e-16 of the coordinates).
+    slack_ = 1e-6 * cell_ + 1e-12 * (lo_.cwiseAbs().maxCoeff() + hi.cwiseAbs().maxCoeff() + (hi - lo_).maxCoeff());
     start_.assign(static_cast<std::size_t>(n_[0] * n_[1] * n_[2]) + 1, 0);
     std::vector<long long> at(static_cast<std::size_t>(nv));
     for (int v = 0; v < nv; ++v) {
@@ -98,8 +102,13 @@ class Grid {
     }
     for (std::size_t i = 1; i < start_.size(); ++i) start_[i] += start_[i - 1];
     items_.resize(static_cast<std::size_t>(nv));
+    at_.resize(static_cast<std::size_t>(nv));
     std::vector<int> fill(start_.begin(), start_.end() - 1);
-    for (int v = 0; v < nv; ++v) items_[static_cast<std::size_t>(fill[static_cast<std::size_t>(at[static_cast<std::size_t>(v)])]++)] = v;
+    for (int v = 0; v < nv; ++v) {
+      const auto i = static_cast<std::size_t>(fill[static_cast<std::size_t>(at[static_cast<std::size_t>(v)])]++);
+      items_[i] = v;
+      at_[i] = m.vertex(v);
+    }
   }
   /// Nearest vertex within `radius` of p, or -1 (of equally near ones the lowest index).
   int nearest(const Eigen::Vector3d& p, double radius) const {
@@ -111,18 +120,39 @@ class Grid {
       to[i] = std::min<long long>(n_[i] - 1, c[static_cast<std::size_t>(i)] + r);
       if (from[i] > to[i]) return -1;
     }
+    // The answer is the least (distance, index) within the radius whatever the order the cells are
+    // read in: p's own cell first, then only the cells that could hold a vertex as near as the best
+    // so far (a lower bound from the cell's box, widened by `slack_` for the rounding of `coords`).
     int best = -1;
     double best_d = radius * radius;
-    for (long long x = from[0]; x <= to[0]; ++x)
-      for (long long y = from[1]; y <= to[1]; ++y)
+    auto scan = [&](std::size_t k) {
+      for (int i = start_[k]; i < start_[k + 1]; ++i) {
+        const int v = items_[static_cast<std::size_t>(i)];
+        const double d = (at_[static_cast<std::size_t>(i)] - p).squaredNorm();
+        if (d < best_d || (d == best_d && v < best)) best_d = d, best = v;
+      }
+    };
+    const bool inside = c[0] >= from[0] && c[0] <= to[0] && c[1] >= from[1] && c[1] <= to[1] && c[2] >= from[2] && c[2] <= to[2];
+    if (inside) scan(static_cast<std::size_t>(index(c[0], c[1], c[2])));
+    auto gap = [&](int i, long long x) {  // from p to the slab of cells x along axis i, never more than the truth
+      const double a = lo_[i] + static_cast<double>(x) * cell_, b = a + cell_;
+      const double g = x < c[static_cast<std::size_t>(i)] ? p[i] - b : x > c[static_cast<std::size_t>(i)] ? a - p[i] : 0.0;
+      return std::max(0.0, g - slack_);
+    };
+    for (long long x = from[0]; x <= to[0]; ++x) {
+      const double gx = gap(0, x), dx = gx * gx;
+      if (dx > best_d) continue;
+      for (long long y = from[1]; y <= to[1]; ++y) {
+        const double gy = gap(1, y), dy = dx + gy * gy;
+        if (dy > best_d) continue;
         for (long long z = from[2]; z <= to[2]; ++z) {
-          const auto k = static_cast<std::size_t>(index(x, y, z));
-          for (int i = start_[k]; i < start_[k + 1]; ++i) {
-            const int v = items_[static_cast<std::size_t>(i)];
-            const double d = (m_.vertex(v) - p).squaredNorm();
-            if (d < best_d || (d == best_d && v < best)) best_d = d, best = v;
-          }
+          if (inside && x == c[0] && y == c[1] && z == c[2]) continue;
+          const double gz = gap(2, z);
+          if (dy + gz * gz > best_d) continue;
+          scan(static_cast<std::size_t>(index(x, y, z)));
         }
+      }
+    }
     return best;
   }
 
@@ -136,11 +166,11 @@ class Grid {
     return {axis(0), axis(1), axis(2)};
   }
   long long index(long long x, long long y, long long z) const { return (x * n_[1] + y) * n_[2] + z; }
-  const Mesh& m_;
-  double cell_;
+  double cell_, slack_ = 0;
   Eigen::Vector3d lo_;
   long long n_[3] = {1, 1, 1};
   std::vector<int> start_, items_;
+  std::vector<Eigen::Vector3d> at_;  ///< the position of items_[i]
 };
 
 Eigen::Vector3d reflect(const Eigen::Vector3d& p, const Eigen::Vector3d& n, const Eigen::Vector3d& o) {
@@ -152,8 +182,9 @@ std::vector<int> mirror_map(const Mesh& m, const MirrorPlane& mp) {
   const double edge = detail::mean_edge_length(m);
   Grid grid(m, 1.5 * edge);  // cells as large as the search radius: 27 cells a query instead of 125
   std::vector<int> out(static_cast<std::size_t>(m.vertices()));
-  for (int v = 0; v < m.vertices(); ++v)
+  tbb::parallel_for(0, m.vertices(), [&](int v) {  // independent queries: on both cores
     out[static_cast<std::size_t>(v)] = grid.nearest(reflect(m.vertex(v), mp.normal, mp.point), 1.5 * edge);
+  });
   return out;
 }
 
@@ -187,24 +218,29 @@ Levels levels(const Mesh& m, const detail::Topology& t, const Eigen::VectorXd& D
   out.length.assign(static_cast<std::size_t>(n), 0.0);
   out.crossings.assign(static_cast<std::size_t>(n), 0);
   if (n == 0) return out;
-  auto crossing = [&](int a, int b, double level, Eigen::Vector3d& p) {
-    const double da = D[a], db = D[b];
+  // Where the level crosses edge (a, b) of values da, db at positions pa, pb (false: it does not).
+  auto crossing = [](double da, double db, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb, double level,
+                     Eigen::Vector3d& p) {
     if ((da - level) * (db - level) > 0 || da == db) return false;
     const double s = (level - da) / (db - da);
     if (s < 0 || s > 1) return false;
-    p = (1 - s) * m.vertex(a) + s * m.vertex(b);
+    p = (1 - s) * pa + s * pb;
     return true;
   };
   for (int f = 0; f < m.faces(); ++f) {
-    const int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
-    const double fl = std::min({D[a], D[b], D[c]}), fh = std::max({D[a], D[b], D[c]});
-    for (int k = std::max(out.first, static_cast<int>(std::ceil(fl / s_w))); k * s_w <= fh && k <= last; ++k) {
+    const double d[3] = {D[m.F(f, 0)], D[m.F(f, 1)], D[m.F(f, 2)]};
+    const double fl = std::min({d[0], d[1], d[2]}), fh = std::max({d[0], d[1], d[2]});
+    int k = std::max(out.first, static_cast<int>(std::ceil(fl / s_w)));
+    if (!(k * s_w <= fh && k <= last)) continue;  // no level crosses the face: its corners are not read
+    const Eigen::Vector3d q[3] = {m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2))};
+    for (; k * s_w <= fh && k <= last; ++k) {
       const double level = k * s_w;
       Eigen::Vector3d p[3];
       int found = 0;
-      const int e[3][2] = {{a, b}, {b, c}, {c, a}};
-      for (const auto& ed : e)
-        if (found < 2 && crossing(ed[0], ed[1], level, p[found])) ++found;
+      for (int i = 0; i < 3; ++i) {  // the edges ab, bc, ca
+        const int j = i == 2 ? 0 : i + 1;
+        if (found < 2 && crossing(d[i], d[j], q[i], q[j], level, p[found])) ++found;
+      }
       if (found == 2) out.length[static_cast<std::size_t>(k - out.first)] += (p[1] - p[0]).norm();
     }
   }
@@ -244,43 +280,50 @@ Mesh decimate(const Mesh& m, int target) {
     return (V[static_cast<std::size_t>(f[1])] - V[static_cast<std::size_t>(f[0])])
         .cross(V[static_cast<std::size_t>(f[2])] - V[static_cast<std::size_t>(f[0])]);
   };
-  // The sorted, distinct neighbours of v, into a buffer reused across calls (no allocation per edge).
-  auto neighbours = [&](int v, std::vector<int>& out) {
-    out.clear();
+  // Calls fn(w) once for each distinct neighbour w of v (the vertices of v's live faces): `seen`
+  // stamps each with `mark`, a value no earlier call used (no list, no sort; only the set matters).
+  auto each_neighbour = [&](int v, std::vector<int>& seen, int mark, auto&& fn) {
     for (int f : vf[static_cast<std::size_t>(v)])
       if (alive[static_cast<std::size_t>(f)])
         for (int w : F[static_cast<std::size_t>(f)])
-          if (w != v) out.push_back(w);
-    std::sort(out.begin(), out.end());
-    out.erase(std::unique(out.begin(), out.end()), out.end());
+          if (w != v && seen[static_cast<std::size_t>(w)] != mark) seen[static_cast<std::size_t>(w)] = mark, fn(w);
   };
-  // A pass's candidates: every edge of the live faces once, as (squared length, {low end, high end}),
-  // an edge joining two boundary vertices from either side. `only` (when given) keeps the edges
+  // A pass's candidates: every edge of the live faces once, in the order of (squared length, low end,
+  // high end), an edge joining two boundary vertices from either side. `only` (when given) keeps the edges
   // with an end it marks.
-  using Edge = std::pair<double, std::array<int, 2>>;
+  // An edge as two integers that order as (squared length, low end, high end) do: the bits of a
+  // non-negative double order as the double, and (low << 32 | high) as the pair of ends.
+  using Edge = std::pair<std::uint64_t, std::uint64_t>;
+  const auto edge = [](double len, int a, int b) {
+    return Edge{std::bit_cast<std::uint64_t>(len), static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b)};
+  };
+  const auto low = [](const Edge& x) { return static_cast<int>(x.second >> 32); };
+  const auto high = [](const Edge& x) { return static_cast<int>(x.second & 0xffffffffu); };
   auto emit = [&](std::size_t f, std::vector<Edge>& out, const std::vector<char>* only) {
     for (int i = 0; i < 3; ++i) {
       const int a = F[f][static_cast<std::size_t>(i)], b = F[f][static_cast<std::size_t>((i + 1) % 3)];
       if (only && !(*only)[static_cast<std::size_t>(a)] && !(*only)[static_cast<std::size_t>(b)]) continue;
       const double len = (V[static_cast<std::size_t>(a)] - V[static_cast<std::size_t>(b)]).squaredNorm();
-      if (a < b) out.push_back({len, {a, b}});
-      else if (boundary[static_cast<std::size_t>(a)] && boundary[static_cast<std::size_t>(b)]) out.push_back({len, {b, a}});
+      if (a < b) out.push_back(edge(len, a, b));
+      else if (boundary[static_cast<std::size_t>(a)] && boundary[static_cast<std::size_t>(b)]) out.push_back(edge(len, b, a));
     }
   };
   std::vector<Edge> edges, fresh, next;
   for (std::size_t f = 0; f < F.size(); ++f) emit(f, edges, nullptr);
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  std::vector<int> na, nb, shared, moved;
+  std::vector<int> shared, moved;
+  std::vector<int> seen_a(V.size(), 0), seen_b(V.size(), 0);
+  int mark = 0;
   std::vector<char> locked(V.size(), 0), touched(V.size(), 0);
   int faces = m.faces();
   for (int pass = 0; pass < 64 && faces > target; ++pass) {
     std::fill(locked.begin(), locked.end(), 0);
     moved.clear();
     int collapsed = 0;
-    for (const auto& [len, e] : edges) {
+    for (const Edge& e : edges) {
       if (faces <= target) break;
-      int a = e[0], b = e[1];
+      int a = low(e), b = high(e);
       if (locked[static_cast<std::size_t>(a)] || locked[static_cast<std::size_t>(b)]) continue;
       shared.clear();
       for (int f : vf[static_cast<std::size_t>(a)]) {
@@ -293,16 +336,12 @@ Mesh decimate(const Mesh& m, int target) {
       if (shared.size() == 2 && ba && bb) continue;  // would pinch the disk
       if (shared.size() == 1 && !(ba && bb)) continue;
       // Link condition: a and b share exactly the opposite corners of their common faces.
-      neighbours(a, na);
-      neighbours(b, nb);
-      std::size_t common = 0;
-      for (std::size_t i = 0, j = 0; i < na.size() && j < nb.size();) {
-        if (na[i] < nb[j]) ++i;
-        else if (nb[j] < na[i]) ++j;
-        else ++common, ++i, ++j;
-      }
+      const int ma = ++mark, mb = ++mark;
+      std::size_t degree_a = 0, degree_b = 0, common = 0;
+      each_neighbour(a, seen_a, ma, [&](int) { ++degree_a; });
+      each_neighbour(b, seen_b, mb, [&](int w) { ++degree_b, common += seen_a[static_cast<std::size_t>(w)] == ma; });
       if (common != shared.size()) continue;
-      if (shared.size() == 1 && (na.size() <= 2 || nb.size() <= 2)) continue;  // an ear: keep it
+      if (shared.size() == 1 && (degree_a <= 2 || degree_b <= 2)) continue;  // an ear: keep it
       if (bb && !ba) std::swap(a, b);  // keep the boundary end in place
       const Eigen::Vector3d p = (ba == bb) ? Eigen::Vector3d(0.5 * (V[static_cast<std::size_t>(a)] + V[static_cast<std::size_t>(b)]))
                                            : V[static_cast<std::size_t>(a)];
@@ -335,8 +374,7 @@ Mesh decimate(const Mesh& m, int target) {
       }
       vf[static_cast<std::size_t>(b)].clear();
       locked[static_cast<std::size_t>(a)] = locked[static_cast<std::size_t>(b)] = 1;
-      neighbours(a, na);
-      for (int w : na) locked[static_cast<std::size_t>(w)] = 1;
+      each_neighbour(a, seen_a, ++mark, [&](int w) { locked[static_cast<std::size_t>(w)] = 1; });
       touched[static_cast<std::size_t>(a)] = touched[static_cast<std::size_t>(b)] = 1;
       moved.push_back(a);
       moved.push_back(b);
@@ -354,7 +392,7 @@ Mesh decimate(const Mesh& m, int target) {
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
     edges.erase(std::remove_if(edges.begin(), edges.end(),
                                [&](const Edge& x) {
-                                 return touched[static_cast<std::size_t>(x.second[0])] || touched[static_cast<std::size_t>(x.second[1])];
+                                 return touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))];
                                }),
                 edges.end());
     next.clear();
@@ -521,13 +559,15 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
   std::optional<MirrorPlane> best;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d n = canonical(mo.axes.col(i));
-    double sum = 0;
-    for (int v = 0; v < m.vertices(); ++v) {
+    // Each vertex's distance on both cores, summed in vertex order (the same sum as one loop).
+    std::vector<double> d(static_cast<std::size_t>(m.vertices()));
+    tbb::parallel_for(0, m.vertices(), [&](int v) {
       const Eigen::Vector3d r = reflect(m.vertex(v), n, mo.centroid);
       const int q = grid.nearest(r, 3 * edge);
-      const double d = q < 0 ? 3 * edge : (m.vertex(q) - r).norm();
-      sum += d * d;
-    }
+      d[static_cast<std::size_t>(v)] = q < 0 ? 3 * edge : (m.vertex(q) - r).norm();
+    });
+    double sum = 0;
+    for (const double x : d) sum += x * x;
     const double rms = std::sqrt(sum / m.vertices());
     if (rms < 0.75 * edge && (!best || rms < best->rms_mm)) best = MirrorPlane{n, mo.centroid, rms};
   }

@@ -44,6 +44,8 @@ struct PredictCliOptions {
   int coarse_iterations = predict::PredictOptions{}.coarse_iterations;
   double gradient_tol = predict::LayOptions{}.gradient_tol;
   double lock_deg = predict::Weights{}.lock_deg;
+  std::string solver = predict::LayOptions{}.method == predict::Method::lbfgs ? "lbfgs" : "anderson";
+  double lbfgs_tol = predict::LayOptions{}.lbfgs_tol;
   bool json = false;
 };
 
@@ -119,6 +121,8 @@ int run_predict(const PredictCliOptions& o) {
   options.coarse_iterations = o.coarse_iterations;
   options.lay.gradient_tol = o.gradient_tol;
   options.lay.weights.lock_deg = o.lock_deg;
+  options.lay.method = o.solver == "lbfgs" ? predict::Method::lbfgs : predict::Method::anderson;
+  options.lay.lbfgs_tol = o.lbfgs_tol;
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
   if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
@@ -170,6 +174,15 @@ void register_predict(Registry& r) {
                   "the weave's shear locking angle in degrees from square (90: shears freely; docs/predict.md)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 90.0))
+      ->check(finite_number());
+  app->add_option("--solver", o->solver,
+                  "the lay's solver: anderson (projective dynamics with Anderson acceleration) or lbfgs (quasi-Newton; docs/predict.md)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"anderson", "lbfgs"}));
+  app->add_option("--lbfgs-tol", o->lbfgs_tol,
+                  "lbfgs: stop when the energy fell by at most this share of itself over the last 5 iterations (0: off)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1.0))
       ->check(finite_number());
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
   app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");

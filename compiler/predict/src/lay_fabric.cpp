@@ -197,6 +197,7 @@ double FabricSolver::energy(const Eigen::MatrixXd& X) const {
 
 Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   WEAVE_ASSERT(X.rows() == n_ && X.cols() == 3, "one initial position per node");
+  if (options_.method == Method::lbfgs) return solve_lbfgs(std::move(X));
   Laid out;
   if (n_ == 0) return out;
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
@@ -280,6 +281,101 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     const std::size_t h = history.size();
     const bool stalled = h > kWindow && history[h - 1 - kWindow] - e <= options_.stall * e;
     if (moved < options_.tolerance_mm || stalled) {
+      ++it;
+      break;
+    }
+  }
+  out.X = std::move(X);
+  out.triangles = std::move(feet.triangles);
+  out.iterations = it;
+  out.energy = e;
+  return out;
+}
+
+// L-BFGS on the energy the local step measures (Liu, Bouaziz, Kavan 2017). For these energies the
+// gradient is M X - rhs(X) (M the global matrix, rhs the local step's right-hand side, which adds
+// back what M leaves out of the rope), and M, factored once, is the initial Hessian: the first step
+// from a fresh history is the plain projective-dynamics step. The history learns the curvature M
+// lacks (the pull's tangential freedom, the rope's slide), so the boundary's slide, the slowest mode
+// of the plain step, is taken in a few long steps. x, y and z are one vector of 3n (the columns of X).
+Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
+  Laid out;
+  if (n_ == 0) return out;
+  const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
+  auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
+  auto matrix = [&](const Eigen::VectorXd& v) { return Eigen::Map<const Eigen::MatrixXd>(v.data(), n_, 3); };
+  double e = 0;
+  Feet feet;
+  Eigen::MatrixXd rhs = project_rhs(X, X, &e, &feet);
+  Eigen::VectorXd grad = flat(Eigen::MatrixXd(matrix_ * X - rhs));
+  std::deque<Eigen::VectorXd> S, Y;
+  std::deque<double> rho;
+  const int window = std::max(1, options_.lbfgs_window);
+  std::vector<double> history{e};
+  constexpr double kArmijo = 1e-4;
+  constexpr int kBacktracks = 8;
+  const double gradient0 = grad.norm();
+  int it = 0;
+  for (; it < options_.max_iterations; ++it) {
+    if (options_.gradient_tol > 0 && grad.norm() <= options_.gradient_tol * gradient0) break;
+    // The two-loop recursion with H0 = M^-1.
+    Eigen::VectorXd q = grad;
+    std::vector<double> a(S.size());
+    for (std::size_t k = S.size(); k-- > 0;) {
+      a[k] = rho[k] * S[k].dot(q);
+      q -= a[k] * Y[k];
+    }
+    Eigen::VectorXd r = flat(back_substitute(matrix(q)));
+    for (std::size_t k = 0; k < S.size(); ++k) {
+      const double b = rho[k] * Y[k].dot(r);
+      r += (a[k] - b) * S[k];
+    }
+    Eigen::VectorXd dir = -r;
+    double slope = grad.dot(dir);
+    if (!(slope < 0) && !S.empty()) {  // the history lost the curvature: restart from M
+      S.clear();
+      Y.clear();
+      rho.clear();
+      dir = -flat(back_substitute(matrix(grad)));
+      slope = grad.dot(dir);
+    }
+    if (!(slope < 0)) break;  // the gradient is zero to rounding: nothing to descend
+    // Armijo backtracking on the energy, from the full step (the plain step when the history is empty).
+    double alpha = 1.0, e_next = 0;
+    Eigen::MatrixXd next, rhs_next;
+    Feet trial;
+    for (int b = 0;; ++b) {
+      next = X + alpha * matrix(dir);
+      trial = feet;
+      rhs_next = project_rhs(next, next, &e_next, &trial);
+      if (e_next <= e + kArmijo * alpha * slope || b == kBacktracks) break;
+      alpha *= 0.5;
+    }
+    const Eigen::VectorXd grad_next = flat(Eigen::MatrixXd(matrix_ * next - rhs_next));
+    Eigen::VectorXd s = alpha * dir;
+    Eigen::VectorXd y = grad_next - grad;
+    const double sy = s.dot(y);
+    if (sy > 1e-12 * s.squaredNorm()) {  // keep only pairs of positive curvature
+      S.push_back(std::move(s));
+      Y.push_back(std::move(y));
+      rho.push_back(1.0 / sy);
+      if (static_cast<int>(S.size()) > options_.lbfgs_history) {
+        S.pop_front();
+        Y.pop_front();
+        rho.pop_front();
+      }
+    }
+    const double moved = (next - X).rowwise().norm().maxCoeff();
+    X = std::move(next);
+    feet = std::move(trial);
+    e = e_next;
+    grad = grad_next;
+    history.push_back(e);
+    const std::size_t h = history.size();
+    const bool settled = options_.lbfgs_tol > 0 && h > static_cast<std::size_t>(window) &&
+                         history[h - 1 - static_cast<std::size_t>(window)] - e <= options_.lbfgs_tol * e;
+    // A step the line search shortened says nothing of the distance left: only a full one counts.
+    if ((alpha == 1.0 && moved < options_.tolerance_mm) || settled) {
       ++it;
       break;
     }

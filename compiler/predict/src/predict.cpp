@@ -213,6 +213,7 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   }
   Laid laid = FabricSolver(f, &form, o.lay).solve(std::move(start));
   p.iterations = laid.iterations;
+  p.energy = laid.energy;
   p.laid = std::move(laid.X);
   const std::vector<int> laid_triangles = std::move(laid.triangles);
   const Eigen::MatrixXd& X = p.laid;
@@ -403,7 +404,7 @@ nlohmann::ordered_json to_json(const Prediction& p) {
           {"sewn_gap_max_mm", p.sewn_gap_max_mm},
           {"per_warp_strain_pct", p.warp_strain},
           {"per_row_strain_pct", p.row_strain},
-          {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"free_iterations", p.free_iterations}}},
+          {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"free_iterations", p.free_iterations}, {"energy", p.energy}}},
           {"warnings", warnings}};
 }
 

@@ -428,6 +428,7 @@ TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabri
   const predict::Fabric& f = w.f;
   const predict::ClosestPoints& form = w.form;
   predict::LayOptions& o = w.o;
+  o.method = predict::Method::anderson;  // the plain step's speed is what the lighter matrix changes
   o.rope_matrix = 1.0;
   const predict::Laid a = w.lay();
   o.rope_matrix = 0.2;
@@ -444,6 +445,7 @@ TEST_CASE("predict: the rope's lighter matrix converges sooner to the same fabri
 TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser tolerance", "[predict][solve]") {
   WideRowsOnPlane w;
   predict::LayOptions& o = w.o;
+  o.method = predict::Method::anderson;
   const predict::Laid reference = w.lay();
   REQUIRE(reference.iterations < o.max_iterations);
   o.tolerance_mm = 0;  // the node-moved rule off: only the gradient's stops
@@ -456,6 +458,44 @@ TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser 
   CHECK(loose.iterations < tight.iterations);
   CHECK((tight.X - reference.X).rowwise().norm().maxCoeff() < 1e-3);
   CHECK(tight.energy <= loose.energy);
+}
+
+TEST_CASE("predict: the L-BFGS lay reaches the plane fabric's minimum, by either stopping rule", "[predict][solve][lbfgs]") {
+  WideRowsOnPlane w;
+  predict::LayOptions& o = w.o;
+  const predict::Laid reference = w.lay();  // Anderson
+  REQUIRE(reference.iterations < o.max_iterations);
+  o.method = predict::Method::lbfgs;
+  o.lbfgs_tol = 0;  // the node-moved rule (full steps) only
+  const predict::Laid q = w.lay();
+  INFO("iterations: Anderson " << reference.iterations << ", L-BFGS " << q.iterations);
+  CHECK(q.iterations < o.max_iterations);
+  CHECK((q.X - reference.X).rowwise().norm().maxCoeff() < 1e-3);
+  // The energy rule (relative, over the last lbfgs_window iterations) stops it near the same point.
+  o.tolerance_mm = 0;
+  o.lbfgs_tol = 1e-9;
+  const predict::Laid r = w.lay();
+  CHECK(r.iterations < o.max_iterations);
+  CHECK((r.X - reference.X).rowwise().norm().maxCoeff() < 1e-2);
+}
+
+TEST_CASE("predict: the L-BFGS lay takes the dome as low as Anderson, the same bits on 1 or 4 threads", "[predict][solve][lbfgs]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const predict::ClosestPoints form(dome().form.V, dome().form.F);
+  const Eigen::MatrixXd X0 = predict::initial_from_samples(f, dome().samples);
+  predict::LayOptions o;
+  o.max_iterations = 40;
+  o.lbfgs_tol = 0;
+  const predict::Laid a = predict::FabricSolver(f, &form, o).solve(X0);  // Anderson
+  o.method = predict::Method::lbfgs;
+  const predict::FabricSolver solver(f, &form, o);
+  auto on = [&](int threads) { return tbb::task_arena(threads).execute([&] { return solver.solve(X0); }); };
+  const predict::Laid b = on(1), again = on(4);
+  INFO("energy: start " << solver.energy(X0) << ", after 40 iterations Anderson " << a.energy << ", L-BFGS " << b.energy);
+  CHECK(b.energy < 0.5 * solver.energy(X0));
+  CHECK(b.energy < 1.05 * a.energy);  // measured 1.4 % above at 40 iterations, below on the Table 1 rows at 100
+  CHECK(b.X == again.X);
+  CHECK(solver.energy(b.X) == Approx(b.energy).epsilon(1e-9));
 }
 
 TEST_CASE("predict: the coarse-to-fine start lays the dome as well, the same bits twice", "[predict][solve][coarse]") {

@@ -35,8 +35,19 @@ struct Weights {
   double weft_share = 0.1;
 };
 
+/// How the solve steps (docs/predict.md, "A quasi-Newton lay"): projective dynamics with Anderson
+/// acceleration, or L-BFGS on the same energy with the global matrix as its initial Hessian.
+enum class Method { anderson, lbfgs };
+
 struct LayOptions {
   Weights weights;
+  Method method = Method::anderson;  ///< lbfgs: lower energies at the same cap on the Table 1 rows, not yet the default (docs/predict.md)
+  int lbfgs_history = 6;     ///< L-BFGS: the pairs (s, y) kept (20 laid hemisphere_72 no better)
+  /// L-BFGS stopping rule: the energy fell by at most this share of itself over the last
+  /// lbfgs_window iterations (scale-free: the energy at the minimum is not zero, the fabric does
+  /// not fit its form), or a full step moved no node more than tolerance_mm; else the cap.
+  double lbfgs_tol = 1e-5;
+  int lbfgs_window = 5;
   int max_iterations = 100;  ///< the fixed cap: same input, same bits
   int query_every = 1;       ///< the pull queries the form every this many iterations, between them its tangent planes (> 1 is faster and less accurate: docs/predict.md)
   int anderson = 10;         ///< Anderson window (0: plain local-global)
@@ -96,6 +107,11 @@ private:
   /// walks from `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
   Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
                               Feet* feet = nullptr, bool query = true) const;
+
+  /// L-BFGS (Liu et al. 2017): the energy's gradient from the local step (M X - rhs), the global
+  /// matrix's inverse as the initial inverse Hessian of the two-loop recursion, an Armijo
+  /// backtracking line search on the energy. Deterministic.
+  Laid solve_lbfgs(Eigen::MatrixXd X0) const;
 
   /// The global step: the factored matrix's solve for the three columns of rhs (#nodes x 3).
   Eigen::MatrixXd back_substitute(const Eigen::MatrixXd& rhs) const;

@@ -57,6 +57,7 @@ struct Prediction {
   std::vector<double> row_strain;   ///< per row (index row - 1): mean |weft strain|, %
   std::vector<Warning> warnings;
   int nodes = 0, segments = 0, iterations = 0, free_iterations = 0;
+  double energy = 0;  ///< the lay's energy on the form at its last iterate (LayOptions: how far it went)
   Eigen::MatrixXd laid;          ///< #nodes x 3, mm
   std::vector<double> node_strain;  ///< per node: largest |strain| of its segments, % (for colours)
   std::vector<double> target_distance_mm;  ///< per target vertex: its distance to the laid fabric, mm (-1: no area; empty: no fabric)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -101,7 +102,7 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
 }
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
-                                          Feet* feet, bool query) const {
+                                          Feet* feet, bool query, Eigen::MatrixXd* sides_gradient) const {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
   double e = 0;
   // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
@@ -119,14 +120,18 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     const auto& v = cells_[c];
     sides[c] = {0.5 * (side(v[0], v[1]) + side(v[3], v[2])), 0.5 * (side(v[0], v[3]) + side(v[1], v[2]))};
   }
+  // dE/du and dE/dv per cell, for sides_gradient: a target T(u, v) = sqrt(u^2 + v^2 + k 2 u v sin L)
+  // (k = 1 the lock's longest diagonal, -1 its shortest, 0 the weak shear's) has dT/du = (u + k v sin L) / T.
+  std::vector<std::pair<double, double>> side_force(sides_gradient ? sides.size() : 0, {0.0, 0.0});
   for (std::size_t i = 0; i < springs_.size(); ++i) {
     const Spring& s = springs_[i];
     const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
     const double len = d.norm();
     const int rope = rope_of_[i];
     double lo = s.lo, hi = s.hi;
+    double u = 0, v = 0;
     if (s.cell >= 0) {
-      const auto [u, v] = sides[static_cast<std::size_t>(s.cell)];
+      std::tie(u, v) = sides[static_cast<std::size_t>(s.cell)];
       const double d2 = u * u + v * v;
       lo = hi = std::sqrt(d2);
       if (s.lock) {
@@ -135,6 +140,13 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       }
     }
     const double target = rope >= 0 ? std::max(0.0, len + shortfall[static_cast<std::size_t>(rope)] / s.w) : std::clamp(len, lo, hi);
+    if (!side_force.empty() && s.cell >= 0 && target > 1e-12 && len != target) {
+      const double k = !s.lock ? 0.0 : len > hi ? 1.0 : -1.0;
+      const double f = -s.w * (len - target) / target;  // dE/dT / T
+      auto& [fu, fv] = side_force[static_cast<std::size_t>(s.cell)];
+      fu += f * (u + k * v * lock_sin_);
+      fv += f * (v + k * u * lock_sin_);
+    }
     const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (target / len)) : Eigen::Vector3d(target, 0, 0);
     e += 0.5 * s.w * (len - target) * (len - target);
     // A rope's segment weighs w in the energy and a w in the matrix: its right-hand side is
@@ -142,6 +154,25 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     const Eigen::Vector3d q = rope >= 0 ? Eigen::Vector3d(options_.rope_matrix * d + (p - d)) : p;
     rhs.row(s.a) += s.w * q.transpose();
     rhs.row(s.b) -= s.w * q.transpose();
+  }
+  if (sides_gradient) {
+    // u = (|x0 - x1| + |x3 - x2|) / 2 (weft), v = (|x0 - x3| + |x1 - x2|) / 2 (warp): each side's unit vector, halved.
+    *sides_gradient = Eigen::MatrixXd::Zero(n_, 3);
+    auto add = [&](int a, int b, double f) {
+      const Eigen::RowVector3d d = X.row(a) - X.row(b);
+      const double len = d.norm();
+      if (len <= 1e-12 || f == 0) return;
+      sides_gradient->row(a) += (0.5 * f / len) * d;
+      sides_gradient->row(b) -= (0.5 * f / len) * d;
+    };
+    for (std::size_t c = 0; c < side_force.size(); ++c) {
+      const auto& v = cells_[c];
+      const auto [fu, fv] = side_force[c];
+      add(v[0], v[1], fu);
+      add(v[3], v[2], fu);
+      add(v[0], v[3], fv);
+      add(v[1], v[2], fv);
+    }
   }
   for (const Bend& b : bends_) e += 0.5 * b.w * (X.row(b.a) - 2 * X.row(b.b) + X.row(b.c)).squaredNorm();
   if (form_) {
@@ -294,7 +325,8 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
 
 // L-BFGS on the energy the local step measures (Liu, Bouaziz, Kavan 2017). For these energies the
 // gradient is M X - rhs(X) (M the global matrix, rhs the local step's right-hand side, which adds
-// back what M leaves out of the rope), and M, factored once, is the initial Hessian: the first step
+// back what M leaves out of the rope) plus the shear targets' dependence on their cells' sides
+// (project_rhs's sides_gradient), and M, factored once, is the initial Hessian: the first step
 // from a fresh history is the plain projective-dynamics step. The history learns the curvature M
 // lacks (the pull's tangential freedom, the rope's slide), so the boundary's slide, the slowest mode
 // of the plain step, is taken in a few long steps. x, y and z are one vector of 3n (the columns of X).
@@ -306,8 +338,9 @@ Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
   auto matrix = [&](const Eigen::VectorXd& v) { return Eigen::Map<const Eigen::MatrixXd>(v.data(), n_, 3); };
   double e = 0;
   Feet feet;
-  Eigen::MatrixXd rhs = project_rhs(X, X, &e, &feet);
-  Eigen::VectorXd grad = flat(Eigen::MatrixXd(matrix_ * X - rhs));
+  Eigen::MatrixXd extra;  // the gradient's part the right-hand side leaves out (the shear targets' sides)
+  Eigen::MatrixXd rhs = project_rhs(X, X, &e, &feet, true, &extra);
+  Eigen::VectorXd grad = flat(Eigen::MatrixXd(matrix_ * X - rhs + extra));
   std::deque<Eigen::VectorXd> S, Y;
   std::deque<double> rho;
   const int window = std::max(1, options_.lbfgs_window);
@@ -347,11 +380,11 @@ Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
     for (int b = 0;; ++b) {
       next = X + alpha * matrix(dir);
       trial = feet;
-      rhs_next = project_rhs(next, next, &e_next, &trial);
+      rhs_next = project_rhs(next, next, &e_next, &trial, true, &extra);
       if (e_next <= e + kArmijo * alpha * slope || b == kBacktracks) break;
       alpha *= 0.5;
     }
-    const Eigen::VectorXd grad_next = flat(Eigen::MatrixXd(matrix_ * next - rhs_next));
+    const Eigen::VectorXd grad_next = flat(Eigen::MatrixXd(matrix_ * next - rhs_next + extra));
     Eigen::VectorXd s = alpha * dir;
     Eigen::VectorXd y = grad_next - grad;
     const double sy = s.dot(y);

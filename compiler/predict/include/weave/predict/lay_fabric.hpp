@@ -105,8 +105,12 @@ private:
   /// The local step at X: every projection, summed into the global step's right-hand side;
   /// the energy at X into *energy. The pull projects onto the form (AABB queries hinted by
   /// walks from `feet`, which receives the answers) when `query`, else onto each foot's tangent plane.
+  /// `sides_gradient` (#nodes x 3, optional) receives the part of the energy's gradient that the
+  /// right-hand side leaves out: the shear terms' targets follow their cells' current sides (with
+  /// the rope), so their energy depends on X through the sides too (L-BFGS needs the whole gradient;
+  /// the local-global step treats the targets as fixed).
   Eigen::MatrixXd project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
-                              Feet* feet = nullptr, bool query = true) const;
+                              Feet* feet = nullptr, bool query = true, Eigen::MatrixXd* sides_gradient = nullptr) const;
 
   /// L-BFGS (Liu et al. 2017): the energy's gradient from the local step (M X - rhs), the global
   /// matrix's inverse as the initial inverse Hessian of the two-loop recursion, an Armijo

@@ -226,6 +226,12 @@ double FabricSolver::energy(const Eigen::MatrixXd& X) const {
   return e;
 }
 
+Eigen::MatrixXd FabricSolver::gradient(const Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd extra;
+  const Eigen::MatrixXd rhs = project_rhs(X, X, nullptr, nullptr, true, &extra);
+  return matrix_ * X - rhs + extra;
+}
+
 Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   WEAVE_ASSERT(X.rows() == n_ && X.cols() == 3, "one initial position per node");
   if (options_.method == Method::lbfgs) return solve_lbfgs(std::move(X));

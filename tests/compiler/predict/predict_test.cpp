@@ -479,7 +479,7 @@ TEST_CASE("predict: the L-BFGS lay reaches the plane fabric's minimum, by either
   CHECK((r.X - reference.X).rowwise().norm().maxCoeff() < 1e-2);
 }
 
-TEST_CASE("predict: the L-BFGS lay takes the dome as low as Anderson, the same bits on 1 or 4 threads", "[predict][solve][lbfgs]") {
+TEST_CASE("predict: the L-BFGS lay takes the dome lower than Anderson at the same cap, the same bits on 1 or 4 threads", "[predict][solve][lbfgs]") {
   const predict::Fabric f = predict::fabric_of(dome().program);
   const predict::ClosestPoints form(dome().form.V, dome().form.F);
   const Eigen::MatrixXd X0 = predict::initial_from_samples(f, dome().samples);
@@ -493,9 +493,32 @@ TEST_CASE("predict: the L-BFGS lay takes the dome as low as Anderson, the same b
   const predict::Laid b = on(1), again = on(4);
   INFO("energy: start " << solver.energy(X0) << ", after 40 iterations Anderson " << a.energy << ", L-BFGS " << b.energy);
   CHECK(b.energy < 0.5 * solver.energy(X0));
-  CHECK(b.energy < 1.05 * a.energy);  // measured 1.4 % above at 40 iterations, below on the Table 1 rows at 100
+  CHECK(b.energy < a.energy);  // measured 3.6 % below (2.22 against 2.30); without the sides' gradient 1.4 % above
   CHECK(b.X == again.X);
   CHECK(solver.energy(b.X) == Approx(b.energy).epsilon(1e-9));
+}
+
+TEST_CASE("predict: the lay's gradient is the energy's, the shear targets' sides included", "[predict][solve][lbfgs]") {
+  // Central differences of the energy along random directions, at a half-laid dome (sheared, the
+  // rope and the lock active), against the gradient the L-BFGS lay takes.
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const predict::ClosestPoints form(dome().form.V, dome().form.F);
+  predict::LayOptions o;
+  o.max_iterations = 10;
+  const predict::FabricSolver solver(f, &form, o);
+  const Eigen::MatrixXd X = solver.solve(predict::initial_from_samples(f, dome().samples)).X;
+  const Eigen::MatrixXd G = solver.gradient(X);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int k = 0; k < 3; ++k) {
+    Eigen::MatrixXd D(X.rows(), 3);
+    for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
+    const double h = 1e-5;
+    const double numeric = (solver.energy(X + h * D) - solver.energy(X - h * D)) / (2 * h);
+    const double analytic = (G.array() * D.array()).sum();
+    INFO("direction " << k << ": numeric " << numeric << ", analytic " << analytic);
+    CHECK(analytic == Approx(numeric).epsilon(1e-3));
+  }
 }
 
 TEST_CASE("predict: the coarse-to-fine start lays the dome as well, the same bits twice", "[predict][solve][coarse]") {

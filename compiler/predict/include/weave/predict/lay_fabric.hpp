@@ -87,6 +87,10 @@ public:
   /// The energy at X (projections taken at X).
   double energy(const Eigen::MatrixXd& X) const;
 
+  /// The energy's gradient at X (#nodes x 3), as the L-BFGS lay takes it: M X - rhs(X) plus the shear
+  /// targets' dependence on their cells' sides.
+  Eigen::MatrixXd gradient(const Eigen::MatrixXd& X) const;
+
 private:
   /// |x_a - x_b| -> [lo, hi] (a thread segment or the weak shear: lo = hi = its rest; the
   /// shear lock: the range of a cell's diagonal).

@@ -14,6 +14,25 @@
 
 namespace weave::predict {
 
+namespace {
+
+// The energy fell by at most `share` of its last value over the last `window` iterations.
+bool fell_by_at_most(const std::vector<double>& history, std::size_t window, double share) {
+  const std::size_t h = history.size();
+  return h > window && history[h - 1 - window] - history.back() <= share * history.back();
+}
+
+Laid finished(Eigen::MatrixXd X, std::vector<int> triangles, int iterations, double energy) {
+  Laid out;
+  out.X = std::move(X);
+  out.triangles = std::move(triangles);
+  out.iterations = iterations;
+  out.energy = energy;
+  return out;
+}
+
+}  // namespace
+
 FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, const LayOptions& options)
     : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
   const Weights& w = options_.weights;
@@ -235,8 +254,7 @@ Eigen::MatrixXd FabricSolver::gradient(const Eigen::MatrixXd& X) const {
 Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   WEAVE_ASSERT(X.rows() == n_ && X.cols() == 3, "one initial position per node");
   if (options_.method == Method::lbfgs) return solve_lbfgs(std::move(X));
-  Laid out;
-  if (n_ == 0) return out;
+  if (n_ == 0) return Laid{};
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
   auto global = [&](const Eigen::MatrixXd& rhs) { return back_substitute(rhs); };
@@ -315,30 +333,25 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     e = e_next;
     G = global(rhs);
     history.push_back(e);
-    const std::size_t h = history.size();
-    const bool stalled = h > kWindow && history[h - 1 - kWindow] - e <= options_.stall * e;
+    const bool stalled = fell_by_at_most(history, kWindow, options_.stall);
     if (moved < options_.tolerance_mm || stalled) {
       ++it;
       break;
     }
   }
-  out.X = std::move(X);
-  out.triangles = std::move(feet.triangles);
-  out.iterations = it;
-  out.energy = e;
-  return out;
+  return finished(std::move(X), std::move(feet.triangles), it, e);
 }
 
 // L-BFGS on the energy the local step measures (Liu, Bouaziz, Kavan 2017). For these energies the
 // gradient is M X - rhs(X) (M the global matrix, rhs the local step's right-hand side, which adds
 // back what M leaves out of the rope) plus the shear targets' dependence on their cells' sides
 // (project_rhs's sides_gradient), and M, factored once, is the initial Hessian: the first step
-// from a fresh history is the plain projective-dynamics step. The history learns the curvature M
-// lacks (the pull's tangential freedom, the rope's slide), so the boundary's slide, the slowest mode
-// of the plain step, is taken in a few long steps. x, y and z are one vector of 3n (the columns of X).
+// from a fresh history is the plain projective-dynamics step. The history learns some of the
+// curvature M lacks; the boundary's slide along the form (the pull holds a node only across it) stays
+// the slowest mode, if 1.3-3.6x sooner than with Anderson (docs/predict.md, "A quasi-Newton lay").
+// x, y and z are one vector of 3n (the columns of X).
 Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
-  Laid out;
-  if (n_ == 0) return out;
+  if (n_ == 0) return Laid{};
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
   auto matrix = [&](const Eigen::VectorXd& v) { return Eigen::Map<const Eigen::MatrixXd>(v.data(), n_, 3); };
@@ -410,20 +423,14 @@ Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
     e = e_next;
     grad = grad_next;
     history.push_back(e);
-    const std::size_t h = history.size();
-    const bool settled = options_.lbfgs_tol > 0 && h > static_cast<std::size_t>(window) &&
-                         history[h - 1 - static_cast<std::size_t>(window)] - e <= options_.lbfgs_tol * e;
+    const bool settled = options_.lbfgs_tol > 0 && fell_by_at_most(history, static_cast<std::size_t>(window), options_.lbfgs_tol);
     // A step the line search shortened says nothing of the distance left: only a full one counts.
     if ((alpha == 1.0 && moved < options_.tolerance_mm) || settled) {
       ++it;
       break;
     }
   }
-  out.X = std::move(X);
-  out.triangles = std::move(feet.triangles);
-  out.iterations = it;
-  out.energy = e;
-  return out;
+  return finished(std::move(X), std::move(feet.triangles), it, e);
 }
 
 }  // namespace weave::predict

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <tuple>
 #include <utility>
 
 #include <Eigen/Cholesky>
@@ -12,6 +13,25 @@
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::predict {
+
+namespace {
+
+// The energy fell by at most `share` of its last value over the last `window` iterations.
+bool fell_by_at_most(const std::vector<double>& history, std::size_t window, double share) {
+  const std::size_t h = history.size();
+  return h > window && history[h - 1 - window] - history.back() <= share * history.back();
+}
+
+Laid finished(Eigen::MatrixXd X, std::vector<int> triangles, int iterations, double energy) {
+  Laid out;
+  out.X = std::move(X);
+  out.triangles = std::move(triangles);
+  out.iterations = iterations;
+  out.energy = energy;
+  return out;
+}
+
+}  // namespace
 
 FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, const LayOptions& options)
     : form_(form && !form->empty() ? form : nullptr), options_(options), n_(static_cast<int>(fabric.nodes.size())) {
@@ -101,7 +121,7 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
 }
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
-                                          Feet* feet, bool query) const {
+                                          Feet* feet, bool query, Eigen::MatrixXd* sides_gradient) const {
   Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
   double e = 0;
   // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
@@ -119,14 +139,18 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     const auto& v = cells_[c];
     sides[c] = {0.5 * (side(v[0], v[1]) + side(v[3], v[2])), 0.5 * (side(v[0], v[3]) + side(v[1], v[2]))};
   }
+  // dE/du and dE/dv per cell, for sides_gradient: a target T(u, v) = sqrt(u^2 + v^2 + k 2 u v sin L)
+  // (k = 1 the lock's longest diagonal, -1 its shortest, 0 the weak shear's) has dT/du = (u + k v sin L) / T.
+  std::vector<std::pair<double, double>> side_force(sides_gradient ? sides.size() : 0, {0.0, 0.0});
   for (std::size_t i = 0; i < springs_.size(); ++i) {
     const Spring& s = springs_[i];
     const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
     const double len = d.norm();
     const int rope = rope_of_[i];
     double lo = s.lo, hi = s.hi;
+    double u = 0, v = 0;
     if (s.cell >= 0) {
-      const auto [u, v] = sides[static_cast<std::size_t>(s.cell)];
+      std::tie(u, v) = sides[static_cast<std::size_t>(s.cell)];
       const double d2 = u * u + v * v;
       lo = hi = std::sqrt(d2);
       if (s.lock) {
@@ -135,6 +159,13 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       }
     }
     const double target = rope >= 0 ? std::max(0.0, len + shortfall[static_cast<std::size_t>(rope)] / s.w) : std::clamp(len, lo, hi);
+    if (!side_force.empty() && s.cell >= 0 && target > 1e-12 && len != target) {
+      const double k = !s.lock ? 0.0 : len > hi ? 1.0 : -1.0;
+      const double f = -s.w * (len - target) / target;  // dE/dT / T
+      auto& [fu, fv] = side_force[static_cast<std::size_t>(s.cell)];
+      fu += f * (u + k * v * lock_sin_);
+      fv += f * (v + k * u * lock_sin_);
+    }
     const Eigen::Vector3d p = len > 1e-12 ? Eigen::Vector3d(d * (target / len)) : Eigen::Vector3d(target, 0, 0);
     e += 0.5 * s.w * (len - target) * (len - target);
     // A rope's segment weighs w in the energy and a w in the matrix: its right-hand side is
@@ -142,6 +173,25 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     const Eigen::Vector3d q = rope >= 0 ? Eigen::Vector3d(options_.rope_matrix * d + (p - d)) : p;
     rhs.row(s.a) += s.w * q.transpose();
     rhs.row(s.b) -= s.w * q.transpose();
+  }
+  if (sides_gradient) {
+    // u = (|x0 - x1| + |x3 - x2|) / 2 (weft), v = (|x0 - x3| + |x1 - x2|) / 2 (warp): each side's unit vector, halved.
+    *sides_gradient = Eigen::MatrixXd::Zero(n_, 3);
+    auto add = [&](int a, int b, double f) {
+      const Eigen::RowVector3d d = X.row(a) - X.row(b);
+      const double len = d.norm();
+      if (len <= 1e-12 || f == 0) return;
+      sides_gradient->row(a) += (0.5 * f / len) * d;
+      sides_gradient->row(b) -= (0.5 * f / len) * d;
+    };
+    for (std::size_t c = 0; c < side_force.size(); ++c) {
+      const auto& v = cells_[c];
+      const auto [fu, fv] = side_force[c];
+      add(v[0], v[1], fu);
+      add(v[3], v[2], fu);
+      add(v[0], v[3], fv);
+      add(v[1], v[2], fv);
+    }
   }
   for (const Bend& b : bends_) e += 0.5 * b.w * (X.row(b.a) - 2 * X.row(b.b) + X.row(b.c)).squaredNorm();
   if (form_) {
@@ -195,10 +245,16 @@ double FabricSolver::energy(const Eigen::MatrixXd& X) const {
   return e;
 }
 
+Eigen::MatrixXd FabricSolver::gradient(const Eigen::MatrixXd& X) const {
+  Eigen::MatrixXd extra;
+  const Eigen::MatrixXd rhs = project_rhs(X, X, nullptr, nullptr, true, &extra);
+  return matrix_ * X - rhs + extra;
+}
+
 Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   WEAVE_ASSERT(X.rows() == n_ && X.cols() == 3, "one initial position per node");
-  Laid out;
-  if (n_ == 0) return out;
+  if (options_.method == Method::lbfgs) return solve_lbfgs(std::move(X));
+  if (n_ == 0) return Laid{};
   const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
   auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
   auto global = [&](const Eigen::MatrixXd& rhs) { return back_substitute(rhs); };
@@ -277,18 +333,104 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     e = e_next;
     G = global(rhs);
     history.push_back(e);
-    const std::size_t h = history.size();
-    const bool stalled = h > kWindow && history[h - 1 - kWindow] - e <= options_.stall * e;
+    const bool stalled = fell_by_at_most(history, kWindow, options_.stall);
     if (moved < options_.tolerance_mm || stalled) {
       ++it;
       break;
     }
   }
-  out.X = std::move(X);
-  out.triangles = std::move(feet.triangles);
-  out.iterations = it;
-  out.energy = e;
-  return out;
+  return finished(std::move(X), std::move(feet.triangles), it, e);
+}
+
+// L-BFGS on the energy the local step measures (Liu, Bouaziz, Kavan 2017). For these energies the
+// gradient is M X - rhs(X) (M the global matrix, rhs the local step's right-hand side, which adds
+// back what M leaves out of the rope) plus the shear targets' dependence on their cells' sides
+// (project_rhs's sides_gradient), and M, factored once, is the initial Hessian: the first step
+// from a fresh history is the plain projective-dynamics step. The history learns some of the
+// curvature M lacks; the boundary's slide along the form (the pull holds a node only across it) stays
+// the slowest mode, if 1.3-3.6x sooner than with Anderson (docs/predict.md, "A quasi-Newton lay").
+// x, y and z are one vector of 3n (the columns of X).
+Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
+  if (n_ == 0) return Laid{};
+  const Eigen::Index size = 3 * static_cast<Eigen::Index>(n_);
+  auto flat = [&](const Eigen::MatrixXd& M) { return Eigen::Map<const Eigen::VectorXd>(M.data(), size); };
+  auto matrix = [&](const Eigen::VectorXd& v) { return Eigen::Map<const Eigen::MatrixXd>(v.data(), n_, 3); };
+  double e = 0;
+  Feet feet;
+  Eigen::MatrixXd extra;  // the gradient's part the right-hand side leaves out (the shear targets' sides)
+  Eigen::MatrixXd rhs = project_rhs(X, X, &e, &feet, true, &extra);
+  Eigen::VectorXd grad = flat(Eigen::MatrixXd(matrix_ * X - rhs + extra));
+  std::deque<Eigen::VectorXd> S, Y;
+  std::deque<double> rho;
+  const int window = std::max(1, options_.lbfgs_window);
+  std::vector<double> history{e};
+  constexpr double kArmijo = 1e-4;
+  constexpr int kBacktracks = 8;
+  const double gradient0 = grad.norm();
+  int it = 0;
+  for (; it < options_.max_iterations; ++it) {
+    if (options_.gradient_tol > 0 && grad.norm() <= options_.gradient_tol * gradient0) break;
+    // The two-loop recursion with H0 = M^-1.
+    Eigen::VectorXd q = grad;
+    std::vector<double> a(S.size());
+    for (std::size_t k = S.size(); k-- > 0;) {
+      a[k] = rho[k] * S[k].dot(q);
+      q -= a[k] * Y[k];
+    }
+    Eigen::VectorXd r = flat(back_substitute(matrix(q)));
+    for (std::size_t k = 0; k < S.size(); ++k) {
+      const double b = rho[k] * Y[k].dot(r);
+      r += (a[k] - b) * S[k];
+    }
+    Eigen::VectorXd dir = -r;
+    double slope = grad.dot(dir);
+    if (!(slope < 0) && !S.empty()) {  // the history lost the curvature: restart from M
+      S.clear();
+      Y.clear();
+      rho.clear();
+      dir = -flat(back_substitute(matrix(grad)));
+      slope = grad.dot(dir);
+    }
+    if (!(slope < 0)) break;  // the gradient is zero to rounding: nothing to descend
+    // Armijo backtracking on the energy, from the full step (the plain step when the history is empty).
+    double alpha = 1.0, e_next = 0;
+    Eigen::MatrixXd next, rhs_next;
+    Feet trial;
+    for (int b = 0;; ++b) {
+      next = X + alpha * matrix(dir);
+      trial = feet;
+      rhs_next = project_rhs(next, next, &e_next, &trial, true, &extra);
+      if (e_next <= e + kArmijo * alpha * slope || b == kBacktracks) break;
+      alpha *= 0.5;
+    }
+    const Eigen::VectorXd grad_next = flat(Eigen::MatrixXd(matrix_ * next - rhs_next + extra));
+    Eigen::VectorXd s = alpha * dir;
+    Eigen::VectorXd y = grad_next - grad;
+    const double sy = s.dot(y);
+    if (sy > 1e-12 * s.squaredNorm()) {  // keep only pairs of positive curvature
+      S.push_back(std::move(s));
+      Y.push_back(std::move(y));
+      rho.push_back(1.0 / sy);
+      if (static_cast<int>(S.size()) > options_.lbfgs_history) {
+        S.pop_front();
+        Y.pop_front();
+        rho.pop_front();
+      }
+    }
+    const double moved = (next - X).rowwise().norm().maxCoeff();
+    X = std::move(next);
+    feet = std::move(trial);
+    e = e_next;
+    grad = grad_next;
+    history.push_back(e);
+    const bool settled = options_.lbfgs_tol > 0 && fell_by_at_most(history, static_cast<std::size_t>(window), options_.lbfgs_tol);
+    // A step the line search shortened says nothing of the distance left: only a full one counts.
+    if ((alpha == 1.0 && moved < options_.tolerance_mm) || settled) {
+      ++it;
+      break;
+    }
+  }
+  return finished(std::move(X), std::move(feet.triangles), it, e);
 }
 
 }  // namespace weave::predict

@@ -59,7 +59,8 @@ std::pair<int, int> count_first(int n, const Bad& bad) {
 
 }  // namespace
 
-SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const MeshFile* file, bool require_disk) {
+SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const MeshFile* file, bool require_disk,
+                           Scans scans) {
   Problems pr{where, file, {}};
   const std::string name = mesh_name(file);
   const int nf = m.faces();
@@ -84,7 +85,8 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   });
   const auto shared = detail::shared_topology(m);
   const detail::Topology& topo = *shared;
-  const auto [duplicate, first_dup] = count_first(nf, [&](int f) {
+  const bool all = scans == Scans::all;
+  const auto [duplicate, first_dup] = !all ? std::pair<int, int>{0, -1} : count_first(nf, [&](int f) {
     if (deg[static_cast<std::size_t>(f)]) return false;
     const int a = m.F(f, 0);
     for (int g : topo.edge_faces[static_cast<std::size_t>(topo.face_edges(f, 0))])
@@ -104,6 +106,13 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   st.faces = nf;
   st.edges = static_cast<int>(topo.edges.size());
   for (const auto& vf : topo.vertex_faces) st.vertices += vf.empty() ? 0 : 1;
+  if (!all) {
+    // Manifold, oriented, one piece and a disk by how the faces were indexed (Scans::by_construction).
+    st.components = st.boundary_loops = 1;
+    st.euler = st.vertices - st.edges + st.faces;
+    WEAVE_ASSERT(st.euler == 1, fmt::format("a mesh built as a disk has V - E + F = {}", st.euler));
+    return st;
+  }
 
   // Manifold edges and vertices.
   int bad_edges = 0, first_bad_edge_face = -1;

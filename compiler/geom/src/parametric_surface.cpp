@@ -153,6 +153,19 @@ double stdlib_edge_mm(const SurfaceSpec& s, double stitch_width_mm, double stitc
   return std::min(stitch_width_mm, std::max(fine, chord));
 }
 
+bool combinatorics_by_construction(SurfaceKind kind) {
+  switch (kind) {
+    case SurfaceKind::hemisphere:
+    case SurfaceKind::cap:
+    case SurfaceKind::cylinder:
+    case SurfaceKind::plate: return true;
+    case SurfaceKind::saddle:
+    case SurfaceKind::triple_peak:
+    case SurfaceKind::mesh_file: return false;
+  }
+  return false;
+}
+
 Mesh parametric_surface(const SurfaceSpec& s, double h) {
   WEAVE_ASSERT(h > 0, "edge length must be positive");
   switch (s.kind) {

@@ -96,7 +96,9 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
   });
   dump(timer, "surface", m, nullptr, nullptr);
 
-  timer.run("check", [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty()); });
+  // A stdlib ring or grid is manifold, oriented and a disk by construction: only its degenerate faces are looked for.
+  const Scans scans = !file && combinatorics_by_construction(job.surface.kind) ? Scans::by_construction : Scans::all;
+  timer.run("check", [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty(), scans); });
 
   timer.run("remesh", [&] {
     if (!(remesh ? *remesh : needs_remesh(m, job.stitch_width_mm))) return 0;

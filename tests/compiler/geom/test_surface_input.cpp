@@ -16,6 +16,7 @@
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/geom/remesh_surface.hpp"
 #include "weave/geom/repair_mesh.hpp"
+#include "weave/lang/surfaces.hpp"
 
 using namespace weave::geom;
 using weave::test::data_path;
@@ -190,6 +191,85 @@ TEST_CASE("parametric_surface: every stdlib surface is a well-shaped disk", "[ge
     CHECK(lmax < 2.0 * h);
     CHECK(min_angle > 15);
   }
+}
+
+// check_surface's outcome as text: its error, or the stats it measured.
+std::string check_outcome(const Mesh& m, Scans scans) {
+  SurfaceStats st;
+  const std::string e = user_error([&] { st = check_surface(m, recipe, nullptr, true, scans); });
+  if (!e.empty()) return e;
+  return fmt::format("V {} E {} F {} euler {} loops {} components {} genus {}", st.vertices, st.edges, st.faces, st.euler,
+                     st.boundary_loops, st.components, st.genus);
+}
+
+TEST_CASE("parametric_surface: the rings and grids pass every skipped scan across their parameter range", "[geom][parametric][checks]") {
+  // Each kind whose mesh is valid by construction, at the catalogue's extremes (lengths 1e-3 to 1e5 mm,
+  // angles near 0 and near their bound) and between, meshed with edges from above the surface's extent to
+  // 1/40 of it: the full scans must say what Scans::by_construction says (the degenerate scan both run).
+  struct Case {
+    SurfaceKind kind;
+    std::vector<std::pair<std::string, std::vector<double>>> params;
+  };
+  const std::vector<double> lengths{1e-3, 1, 46, 1e5};
+  const Case cases[] = {
+      {SurfaceKind::hemisphere, {{"radius", {1e-3, 1, 30, 46, 92, 1e5}}}},
+      {SurfaceKind::cap, {{"radius", lengths}, {"angle", {1e-3, 1, 60, 90, 150, 179.999}}}},
+      {SurfaceKind::cylinder, {{"radius", lengths}, {"angle", {1e-3, 120, 359.999}}, {"length", lengths}}},
+      {SurfaceKind::plate, {{"width", lengths}, {"height", lengths}}},
+  };
+  int meshes = 0, clean = 0;
+  for (const auto& c : cases) {
+    REQUIRE(combinatorics_by_construction(c.kind));
+    const auto& info = weave::lang::surface_info(c.kind);
+    // Every combination of the listed values.
+    std::vector<std::size_t> at(c.params.size(), 0);
+    for (bool more = true; more;) {
+      SurfaceSpec s;
+      s.kind = c.kind;
+      s.where = recipe;
+      for (std::size_t i = 0; i < at.size(); ++i) s.params[c.params[i].first] = c.params[i].second[at[i]];
+      const double extent = info.extent(s.params);
+      for (double k : {0.5, 3.0, 40.0}) {
+        const Mesh m = parametric_surface(s, extent / k);
+        std::string params;
+        for (const auto& [name, v] : s.params) params += fmt::format("{} = {} ", name, v);
+        INFO(info.name << ": " << params << "edge " << extent / k << " mm, " << m.faces() << " faces");
+        const std::string full = check_outcome(m, Scans::all);
+        CHECK(full == check_outcome(m, Scans::by_construction));
+        ++meshes;
+        clean += full.find("error") == std::string::npos;
+      }
+      more = false;
+      for (std::size_t i = 0; i < at.size() && !more; ++i) {
+        if (++at[i] < c.params[i].second.size()) more = true;
+        else at[i] = 0;
+      }
+    }
+  }
+  // All but the thinnest are clean (279 of 282 today): the cylinder of radius 1e-3 mm, angle 1e-3 degrees and
+  // length 1e5 mm has degenerate faces at every edge, which both find.
+  CHECK(meshes == 3 * (6 + 4 * 6 + 4 * 3 * 4 + 4 * 4));
+  CHECK(clean > meshes * 3 / 4);
+  for (SurfaceKind k : {SurfaceKind::saddle, SurfaceKind::triple_peak, SurfaceKind::mesh_file}) CHECK(!combinatorics_by_construction(k));
+}
+
+TEST_CASE("check_surface: Scans::by_construction skips what the construction guarantees and nothing else", "[geom][checks]") {
+  SurfaceSpec s;
+  s.kind = SurfaceKind::hemisphere;
+  s.params = {{"radius", 30}};
+  s.where = recipe;
+  const Mesh good = parametric_surface(s, 3);
+  // A flipped face: only the full scans see it (which is why only generated meshes may skip them).
+  Mesh flipped = good;
+  std::swap(flipped.F(5, 1), flipped.F(5, 2));
+  CHECK_THAT(check_outcome(flipped, Scans::all), Catch::Contains("is not consistently oriented"));
+  CHECK(check_outcome(flipped, Scans::by_construction) == check_outcome(good, Scans::all));
+  // A zero-area face: both find it, with the same message.
+  Mesh flat = good;
+  flat.V.row(flat.F(7, 0)) = 0.5 * (flat.V.row(flat.F(7, 1)) + flat.V.row(flat.F(7, 2)));
+  const std::string e = check_outcome(flat, Scans::all);
+  CHECK_THAT(e, Catch::Contains("degenerate face"));
+  CHECK(check_outcome(flat, Scans::by_construction) == e);
 }
 
 TEST_CASE("parametric_surface: missing and out-of-range parameters are refused at the recipe", "[geom][parametric]") {

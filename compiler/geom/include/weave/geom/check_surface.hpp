@@ -16,6 +16,15 @@ struct SurfaceStats {
   int genus = 0;            ///< (2 - euler - boundary_loops) / 2
 };
 
+/// Which of check_surface's scans run.
+///  - all: every scan below (mesh files, remeshed and cut surfaces);
+///  - by_construction: only the degenerate-face scan, the one that depends on the vertex positions,
+///    for a mesh whose faces are manifold, consistently oriented, one piece and a disk by how they
+///    were indexed (parametric_surface's rings and grids: combinatorics_by_construction); the other
+///    scans are skipped and the stats they give are the construction's (one component, one
+///    boundary loop); V - E + F = 1 is still asserted (an internal error if the construction broke).
+enum class Scans { all, by_construction };
+
 /// Checks, in this order, and throws diag::UserError (at `where`, the recipe's `surface =`,
 /// with counts and a hint; plus a note at FILE:LINE of the first offending face when `file`
 /// knows it) when any fails:
@@ -27,7 +36,8 @@ struct SurfaceStats {
 ///    refused with the suggestion to cut a dart from the inner to the outer boundary).
 /// Complexity O(F log F).
 /// With require_disk = false the last check is skipped (explicit darts may still open it up).
+/// With scans = by_construction only the first check's degenerate faces are looked for (see Scans).
 SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const MeshFile* file = nullptr,
-                           bool require_disk = true);
+                           bool require_disk = true, Scans scans = Scans::all);
 
 }  // namespace weave::geom

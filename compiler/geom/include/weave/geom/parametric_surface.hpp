@@ -22,6 +22,14 @@ namespace weave::geom {
 /// Complexity O(area / edge_mm^2).
 Mesh parametric_surface(const SurfaceSpec& spec, double edge_mm);
 
+/// Whether parametric_surface's mesh of this kind is, by how its faces are indexed, manifold,
+/// consistently oriented, one piece and a disk with no duplicate face, for every valid parameter
+/// and edge length: the spheres' rings (each ring zipped to the next by azimuth, the pole's fan
+/// closed) and the cylinder's and plate's grids. Not the saddle and the triple peak (remeshed),
+/// nor mesh files. check_surface may then run Scans::by_construction (tested across each kind's
+/// parameter range against the full scans).
+bool combinatorics_by_construction(SurfaceKind kind);
+
 /// The largest distance (mm) between a chord of the meshes of stdlib_edge_mm and their surface.
 inline constexpr double kStdlibSagittaMm = 0.0025;
 

@@ -55,48 +55,50 @@ struct Builder {
 };
 
 // Spherical cap of polar half-angle alpha: a pole vertex, then rings of constant polar angle
-// about 0.87 h apart, each with about 2 pi r / h vertices, zipped together by azimuth.
+// about 0.87 h apart, each with about 2 pi r / h vertices, zipped together by azimuth. Written
+// straight into the mesh: the ring sizes give the vertex and face counts before any is made.
 Mesh sphere_cap(double R, double alpha, double h) {
-  Builder b;
   const int rings = std::max(2, static_cast<int>(std::ceil(R * alpha / (0.866 * h))));
-  std::vector<std::vector<int>> ring(static_cast<std::size_t>(rings) + 1);
-  std::vector<double> phase(static_cast<std::size_t>(rings) + 1, 0.0);
-  ring[0].push_back(b.add(Eigen::Vector3d(0, 0, R)));
+  std::vector<int> size(static_cast<std::size_t>(rings) + 1, 1), first(static_cast<std::size_t>(rings) + 2, 0);
+  for (int i = 1; i <= rings; ++i)
+    size[static_cast<std::size_t>(i)] = std::max(6, static_cast<int>(std::lround(2 * pi * R * std::sin(alpha * i / rings) / h)));
+  for (int i = 0; i <= rings; ++i) first[static_cast<std::size_t>(i) + 1] = first[static_cast<std::size_t>(i)] + size[static_cast<std::size_t>(i)];
+  auto phase = [&](int i) { return i == 0 ? 0.0 : (i % 2) * pi / size[static_cast<std::size_t>(i)]; };
+  Mesh m;
+  m.V.resize(first.back(), 3);
+  m.V.row(0) << 0, 0, R;
   for (int i = 1; i <= rings; ++i) {
-    double th = alpha * i / rings;
-    int n = std::max(6, static_cast<int>(std::lround(2 * pi * R * std::sin(th) / h)));
-    phase[static_cast<std::size_t>(i)] = (i % 2) * pi / n;
+    const double th = alpha * i / rings, p0 = phase(i);
+    const int n = size[static_cast<std::size_t>(i)];
     for (int j = 0; j < n; ++j) {
-      double ph = phase[static_cast<std::size_t>(i)] + 2 * pi * j / n;
-      ring[static_cast<std::size_t>(i)].push_back(
-          b.add(R * Eigen::Vector3d(std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th))));
+      const double ph = p0 + 2 * pi * j / n;
+      const int id = first[static_cast<std::size_t>(i)] + j;
+      m.V(id, 0) = R * (std::sin(th) * std::cos(ph));
+      m.V(id, 1) = R * (std::sin(th) * std::sin(ph));
+      m.V(id, 2) = R * std::cos(th);
     }
   }
+  // Each zip of rings i - 1 and i makes one face per vertex of either; the pole ring's one
+  // "advance inner" face repeats the pole and is not made.
+  m.F.resize(first.back() + first[static_cast<std::size_t>(rings)] - 2, 3);
+  int nf = 0;
   for (int i = 1; i <= rings; ++i) {
-    const auto& in = ring[static_cast<std::size_t>(i - 1)];
-    const auto& out = ring[static_cast<std::size_t>(i)];
-    const int ni = static_cast<int>(in.size()), no = static_cast<int>(out.size());
-    const double pi0 = phase[static_cast<std::size_t>(i - 1)], po0 = phase[static_cast<std::size_t>(i)];
+    const int ni = size[static_cast<std::size_t>(i) - 1], no = size[static_cast<std::size_t>(i)];
+    const int in0 = first[static_cast<std::size_t>(i) - 1], out0 = first[static_cast<std::size_t>(i)];
+    const double pi0 = phase(i - 1), po0 = phase(i);
     auto ai = [&](int j) { return pi0 + 2 * pi * j / ni; };
     auto ao = [&](int k) { return po0 + 2 * pi * k / no; };
     int j = 0, k = 0;
     while (j < ni || k < no) {
-      bool adv_in = k == no || (j < ni && ai(j + 1) < ao(k + 1));
-      if (adv_in) {
-        b.f.emplace_back(in[static_cast<std::size_t>(j % ni)], out[static_cast<std::size_t>(k % no)], in[static_cast<std::size_t>((j + 1) % ni)]);
-        ++j;
-      } else {
-        b.f.emplace_back(in[static_cast<std::size_t>(j % ni)], out[static_cast<std::size_t>(k % no)], out[static_cast<std::size_t>((k + 1) % no)]);
-        ++k;
-      }
+      const bool adv_in = k == no || (j < ni && ai(j + 1) < ao(k + 1));
+      const int a = in0 + j % ni, b = out0 + k % no;
+      const int c = adv_in ? in0 + (j + 1) % ni : out0 + (k + 1) % no;
+      if (a != c) m.F.row(nf++) << a, b, c;
+      (adv_in ? j : k) += 1;
     }
   }
-  // The pole ring has one vertex: its "advance inner" triangles are degenerate; drop them.
-  std::vector<Eigen::Vector3i> keep;
-  for (auto& t : b.f)
-    if (t[0] != t[1] && t[1] != t[2] && t[0] != t[2]) keep.push_back(t);
-  b.f = keep;
-  return b.mesh();
+  WEAVE_ASSERT(nf == m.F.rows(), fmt::format("sphere_cap made {} faces, counted {}", nf, m.F.rows()));
+  return m;
 }
 
 // Regular grid over [0,1]^2 mapped by `pos`, nu x nv cells, diagonals alternating per cell so

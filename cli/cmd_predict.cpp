@@ -44,6 +44,7 @@ struct PredictCliOptions {
   int coarse_iterations = predict::PredictOptions{}.coarse_iterations;
   double gradient_tol = predict::LayOptions{}.gradient_tol;
   double lock_deg = predict::Weights{}.lock_deg;
+  double fit_edge = predict::Weights{}.edge;
   std::string solver = predict::LayOptions{}.method == predict::Method::lbfgs ? "lbfgs" : "anderson";
   double lbfgs_tol = predict::LayOptions{}.lbfgs_tol;
   bool json = false;
@@ -121,6 +122,7 @@ int run_predict(const PredictCliOptions& o) {
   options.coarse_iterations = o.coarse_iterations;
   options.lay.gradient_tol = o.gradient_tol;
   options.lay.weights.lock_deg = o.lock_deg;
+  options.lay.weights.edge = o.fit_edge;
   options.lay.method = o.solver == "lbfgs" ? predict::Method::lbfgs : predict::Method::anderson;
   options.lay.lbfgs_tol = o.lbfgs_tol;
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
@@ -174,6 +176,12 @@ void register_predict(Registry& r) {
                   "the weave's shear locking angle in degrees from square (90: shears freely; docs/predict.md)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 90.0))
+      ->check(finite_number());
+  app->add_option("--fit-edge", o->fit_edge,
+                  "fit the fabric's edge (each row's turns, the first and last rows) to the form's boundary at this "
+                  "weight per node (0: off; docs/predict.md, \"Fitted onto the form\")")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0))
       ->check(finite_number());
   app->add_option("--solver", o->solver,
                   "the lay's solver: anderson (projective dynamics with Anderson acceleration) or lbfgs (quasi-Newton; docs/predict.md)")

@@ -9,9 +9,15 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <utility>
+
 #include <Eigen/Geometry>
 
 #include "triangle_walk.hpp"
+#include "weave/diag/diagnostics.hpp"
 
 namespace weave::predict {
 namespace {
@@ -31,6 +37,7 @@ struct ClosestPoints::Impl {
   Tree tree;
   std::unique_ptr<TriangleWalk> walk;
   double fallback_mm = 0;  ///< a walked answer farther than this is checked by the tree
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boundary;  ///< the edges of one triangle only, sorted by their vertices
 };
 
 ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_(std::make_unique<Impl>()) {
@@ -48,6 +55,12 @@ ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
     edges += (b - a).norm() + (c - b).norm() + (a - c).norm();
   }
   if (impl_->triangles.empty()) return;
+  // The form's boundary: the edges of exactly one (non-degenerate) triangle, in a fixed order.
+  std::map<std::pair<int, int>, int> uses;
+  for (const Eigen::Vector3i& f : impl_->faces)
+    for (int k = 0; k < 3; ++k) ++uses[std::minmax(f(k), f((k + 1) % 3))];
+  for (const auto& [e, n] : uses)
+    if (n == 1) impl_->boundary.emplace_back(V.row(e.first).transpose(), V.row(e.second).transpose());
   impl_->tree.insert(impl_->triangles.cbegin(), impl_->triangles.cend());
   impl_->tree.build();
   impl_->tree.accelerate_distance_queries();
@@ -133,6 +146,29 @@ Eigen::MatrixXd ClosestPoints::closest_walk(const Eigen::MatrixXd& P, std::vecto
     C.row(i) = w.point.transpose();
     if (normals) normals->row(i) = impl_->normals[static_cast<std::size_t>(t)].transpose();
   });
+  return C;
+}
+
+bool ClosestPoints::has_boundary() const { return !impl_->boundary.empty(); }
+
+Eigen::MatrixXd ClosestPoints::closest_on_boundary(const Eigen::MatrixXd& P) const {
+  WEAVE_ASSERT(has_boundary(), "closest_on_boundary needs a form with a boundary");
+  Eigen::MatrixXd C(P.rows(), 3);
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
+    const Eigen::Vector3d p = P.row(i).transpose();
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector3d at = impl_->boundary.front().first;
+    for (const auto& [a, b] : impl_->boundary) {
+      const Eigen::Vector3d d = b - a;
+      const double t = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+      const Eigen::Vector3d q = a + t * d;
+      if (const double dist = (p - q).squaredNorm(); dist < best) {
+        best = dist;
+        at = q;
+      }
+    }
+    C.row(i) = at.transpose();
+  }
   return C;
 }
 

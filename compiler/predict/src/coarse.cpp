@@ -105,6 +105,7 @@ Weights coarse_weights(const Weights& w) {
   out.shear = 0.5 * w.shear;
   out.bending = w.bending / 8;
   out.pull = 2 * w.pull;
+  out.edge = 2 * w.edge;  // the edge is a curve: half of its nodes are kept
   return out;
 }
 

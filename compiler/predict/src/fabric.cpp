@@ -1,6 +1,7 @@
 // The fabric model from the W-code's bits: nodes per pick, warp segments per release, weft segments per row length.
 #include "weave/predict/fabric.hpp"
 
+#include <algorithm>
 #include <fmt/core.h>
 
 #include "weave/diag/diagnostics.hpp"
@@ -138,6 +139,45 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file) {
     }
   }
   return f;
+}
+
+std::vector<int> edge_nodes(const Fabric& f) {
+  std::vector<char> edge(f.nodes.size(), 0);
+  // A row's turn lies on the fabric's edge unless rows both below and above it reach beyond it (a
+  // short row's turn, inside the fabric: the longer rows around it weave the column beyond).
+  // below_first[i]: the least first warp of the rows before row i + 1 (f.warps + 1: none), and so on.
+  const auto rows = static_cast<std::size_t>(f.rows);
+  std::vector<int> below_first(rows + 1, f.warps + 1), below_last(rows + 1, 0), above_first(rows + 1, f.warps + 1),
+      above_last(rows + 1, 0);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const bool woven = f.first_warp[i] > 0;
+    below_first[i + 1] = std::min(below_first[i], woven ? f.first_warp[i] : f.warps + 1);
+    below_last[i + 1] = std::max(below_last[i], woven ? f.last_warp[i] : 0);
+  }
+  for (std::size_t i = rows; i-- > 0;) {
+    const bool woven = f.first_warp[i] > 0;
+    above_first[i] = std::min(above_first[i + 1], woven ? f.first_warp[i] : f.warps + 1);
+    above_last[i] = std::max(above_last[i + 1], woven ? f.last_warp[i] : 0);
+  }
+  int first_row = 0, last_row = 0;
+  for (int r = 1; r <= f.rows; ++r) {
+    const auto i = static_cast<std::size_t>(r - 1);
+    const int first = f.first_warp[i], last = f.last_warp[i];
+    if (!first) continue;
+    if (!first_row) first_row = r;
+    last_row = r;
+    if (below_first[i] >= first || above_first[i + 1] >= first) edge[static_cast<std::size_t>(f.node(r, first))] = 1;
+    if (below_last[i] <= last || above_last[i + 1] <= last) edge[static_cast<std::size_t>(f.node(r, last))] = 1;
+  }
+  for (const int r : {first_row, last_row}) {
+    if (!r) continue;
+    const auto i = static_cast<std::size_t>(r - 1);
+    for (int j = f.first_warp[i]; j <= f.last_warp[i]; ++j) edge[static_cast<std::size_t>(f.node(r, j))] = 1;
+  }
+  std::vector<int> out;
+  for (std::size_t n = 0; n < edge.size(); ++n)
+    if (edge[n]) out.push_back(static_cast<int>(n));
+  return out;
 }
 
 wcode::Program flat_woven(const wcode::Program& program) {

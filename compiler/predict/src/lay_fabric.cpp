@@ -88,6 +88,7 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     }
   }
   prox_ = form_ ? 0.0 : 1e-6;
+  if (form_ && w.edge > 0 && form_->has_boundary()) edge_ = edge_nodes(fabric);
 
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(springs_.size() * 4 + bends_.size() * 9 + static_cast<std::size_t>(n_));
@@ -108,6 +109,7 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
       for (int q = 0; q < 3; ++q) t.emplace_back(v[p], v[q], b.w * c[p] * c[q]);
   }
   for (int i = 0; i < n_; ++i) t.emplace_back(i, i, (form_ ? w.pull : 0.0) + prox_);
+  for (const int i : edge_) t.emplace_back(i, i, w.edge);  // the diagonal only: the pattern stays
   matrix_.resize(n_, n_);
   matrix_.setFromTriplets(t.begin(), t.end());
   ldlt_.compute(matrix_);
@@ -209,6 +211,15 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     }
     e += 0.5 * w * (X - C).squaredNorm();
     rhs += w * C;
+  }
+  if (!edge_.empty()) {
+    // The fitting: each edge node to its closest point on the form's boundary curve, queried afresh.
+    const double w = options_.weights.edge;
+    Eigen::MatrixXd P(static_cast<Eigen::Index>(edge_.size()), 3);
+    for (std::size_t k = 0; k < edge_.size(); ++k) P.row(static_cast<Eigen::Index>(k)) = X.row(edge_[k]);
+    const Eigen::MatrixXd B = form_->closest_on_boundary(P);
+    e += 0.5 * w * (P - B).squaredNorm();
+    for (std::size_t k = 0; k < edge_.size(); ++k) rhs.row(edge_[k]) += w * B.row(static_cast<Eigen::Index>(k));
   }
   if (prox_ > 0) rhs += prox_ * prox;
   if (energy) *energy = e;

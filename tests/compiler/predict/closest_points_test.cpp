@@ -112,3 +112,24 @@ TEST_CASE("closest points: a walked answer too far to trust is checked by the tr
     CHECK((walked.row(i) - tree.row(i)).norm() < 1e-9);
   }
 }
+
+TEST_CASE("closest points: the boundary curve is the edges of one triangle, none on a closed form", "[predict][closest][edge]") {
+  // A 100 mm square of two triangles: its boundary is the square's outline, not the diagonal.
+  Eigen::MatrixXd V(4, 3);
+  V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, 50, 0;
+  Eigen::MatrixXi F(2, 3);
+  F << 0, 1, 2, 0, 2, 3;
+  const predict::ClosestPoints square(V, F);
+  REQUIRE(square.has_boundary());
+  Eigen::MatrixXd P(3, 3);
+  P << 40, 10, 3,  // nearest the side x = 50
+      1, 2, 0,     // 48 mm from the sides x = 50 and y = 50, 51-52 mm from the others: not the diagonal
+      -70, -60, 0; // beyond the corner
+  const Eigen::MatrixXd C = square.closest_on_boundary(P);
+  CHECK((C.row(0) - Eigen::RowVector3d(50, 10, 0)).norm() < 1e-9);
+  CHECK((C.row(1) - P.row(1)).norm() == Approx(48.0));
+  CHECK(std::fabs(C(1, 2)) < 1e-12);
+  CHECK((C.row(2) - Eigen::RowVector3d(-50, -50, 0)).norm() < 1e-9);
+  const geom::Mesh closed = sphere();
+  CHECK_FALSE(predict::ClosestPoints(closed.V, closed.F).has_boundary());
+}

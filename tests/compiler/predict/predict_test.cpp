@@ -570,3 +570,54 @@ TEST_CASE("predict: the coarse-to-fine start lays the dome as well, the same bit
   CHECK(a.strain_pct.p95 < 1.2 * plain.strain_pct.p95);
   CHECK(a.coverage_mm.p95 < 1.0);
 }
+
+TEST_CASE("fabric: its edge is each row's outermost turns and the first and last rows, not a short row's turns",
+          "[predict][fabric][edge]") {
+  // Rows 1-2 and 4-5 weave warps 1-5; row 3 is short (warps 2-4): rows on both sides reach beyond its turns.
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 5; ++r) {
+    const bool short_row = r == 3;
+    text += "@row index=" + std::to_string(r) + " length_mm=" + (short_row ? "4" : "8") + " first=" + (short_row ? "2" : "1") +
+            " last=" + (short_row ? "4" : "5") + "\n" + (r % 2 ? "B01010\n" : "B10101\n") + (short_row ? "C01110\n" : "C11111\n") +
+            "D" + (r % 2 ? "1" : "0") + "\n";
+  }
+  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  std::vector<std::pair<int, int>> edge;
+  for (const int n : predict::edge_nodes(f)) edge.emplace_back(f.nodes[static_cast<std::size_t>(n)].row, f.nodes[static_cast<std::size_t>(n)].warp);
+  const std::vector<std::pair<int, int>> expected = {{1, 1}, {1, 2}, {1, 3}, {1, 4}, {1, 5}, {2, 1}, {2, 5},
+                                                     {4, 1}, {4, 5}, {5, 1}, {5, 2}, {5, 3}, {5, 4}, {5, 5}};
+  CHECK(edge == expected);
+}
+
+TEST_CASE("predict: fitted onto the form, a fabric too small is stretched to the form's edge instead of sliding",
+          "[predict][edge]") {
+  // wide_rows() lays 10 mm of weft a row over 5 mm of warp; the form is a 14 x 7 mm plane.
+  const predict::Fabric f = predict::fabric_of(wide_rows());
+  geom::Mesh plane;
+  plane.V = Eigen::MatrixXd(4, 3);
+  plane.V << -7, -3.5, 0, 7, -3.5, 0, 7, 3.5, 0, -7, 3.5, 0;
+  plane.F = Eigen::MatrixXi(2, 3);
+  plane.F << 0, 1, 2, 0, 2, 3;
+  predict::PredictOptions loose;
+  loose.free_shape = false;
+  loose.lay.max_iterations = 400;
+  predict::PredictOptions fitted = loose;
+  fitted.lay.weights.edge = 0.1;
+  const Eigen::MatrixXd X0 = predict::initial_on_form(f, plane);
+  const predict::Prediction a = predict::predict(f, plane, X0, loose);
+  const predict::Prediction b = predict::predict(f, plane, X0, fitted);
+  // The laid fabric's extent in x and y (the form's coverage samples are its four corners, which a
+  // fabric pulled to the nearest point of the edge does not reach either way).
+  auto extent = [](const Eigen::MatrixXd& X) { return Eigen::RowVector2d(X.col(0).maxCoeff() - X.col(0).minCoeff(), X.col(1).maxCoeff() - X.col(1).minCoeff()); };
+  const Eigen::RowVector2d ea = extent(a.laid), eb = extent(b.laid);
+  INFO("strain mean " << a.strain_pct.mean << " -> " << b.strain_pct.mean << ", extent " << ea << " -> " << eb);
+  // Loose, the fabric lies at its rest lengths, 10 x 5 mm, and leaves the form's margins bare.
+  CHECK(a.strain_pct.mean < 1);
+  CHECK(ea.maxCoeff() < 10.5);
+  // Fitted, its edge is pulled out towards the form's: the shortfall shows as strain.
+  CHECK(b.strain_pct.mean > a.strain_pct.mean + 5);
+  CHECK(eb.maxCoeff() > ea.maxCoeff() + 0.5);
+  CHECK(eb.minCoeff() > ea.minCoeff() + 0.25);
+  // Off by default: the default options lay it as `loose` does.
+  CHECK(predict::Weights{}.edge == 0.0);
+}

@@ -24,7 +24,8 @@ CoarseFabric coarsened(const Fabric& f);
 /// The weights that give the coarse fabric the fine one's energy balance: with the spacing
 /// doubled the stretch and lock terms' sum halves by itself, so the shear weight halves, the
 /// bending weight (its sum grows as the spacing squared) is divided by 8 and the pull (one term
-/// per node: a quarter of them) doubles.
+/// per node: a quarter of them) doubles, and so
+/// does the edge's (one term per edge node: half of them).
 Weights coarse_weights(const Weights& w);
 
 /// The rows of X (fine nodes x 3) at the coarse fabric's nodes.

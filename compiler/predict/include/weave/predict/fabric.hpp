@@ -68,6 +68,12 @@ struct Fabric {
 /// Complexity O(rows x warps).
 Fabric fabric_of(const wcode::Program& program, const std::string& file = "<wcode>");
 
+/// The fabric's edge, from its structure alone: each row's first and last pick (where its weft
+/// turns, Fabric::first_warp / last_warp) unless rows both before and after it turn beyond it (a
+/// short row's turn lies inside the fabric), and every pick of the first and the last row that has
+/// picks. Node ids, ascending, each once. Complexity O(rows x warps).
+std::vector<int> edge_nodes(const Fabric& f);
+
 /// The same piece woven flat, the paper's 2D control: every C bit 1 (every warp released every
 /// row) and every row's weft s_w x (warps - 1), across the whole width (`@row first=1 last=warps`
 /// where the row names its turns).

@@ -33,6 +33,11 @@ struct Weights {
   /// With the rope: each weft segment is also held at its share of the row's rest (L / c), this
   /// much weaker than stretch (the beat and the interlacing's friction fix the weft once beaten).
   double weft_share = 0.1;
+  /// The fitting (docs/predict.md, "Fitted onto the form"): the fabric's edge (edge_nodes: each
+  /// row's turning picks, the first and last rows) pulled to the form's boundary curve, at this
+  /// weight per node, as a person fitting the piece lays its edge along the form's. 0: off (the
+  /// edge is pulled onto the form's surface only, and may slide along it).
+  double edge = 0.0;
 };
 
 /// How the solve steps (docs/predict.md, "A quasi-Newton lay"): projective dynamics with Anderson
@@ -142,6 +147,7 @@ private:
   std::vector<std::array<int, 4>> cells_;  ///< each cell's corners (Cell::v)
   double lock_sin_ = 0;
   std::vector<Bend> bends_;
+  std::vector<int> edge_;  ///< the nodes pulled to the form's boundary curve (Weights::edge > 0 and a form with a boundary)
   double prox_ = 0;
   Eigen::SparseMatrix<double> matrix_;  ///< the global matrix (for the gradient's norm)
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;

@@ -75,10 +75,27 @@ TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][
   CHECK_THAT(r.out + r.err, Catch::Contains("--target"));
 }
 
+TEST_CASE("weave predict: --fit-edge pulls the dome's rim to its form's edge, a negative weight is bad usage", "[predict][cli][edge]") {
+  TempDir dir("predict");
+  compile_dome(dir, false);
+  auto figures = [&](const std::string& weight) {
+    const ProcessResult r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json",
+                                            "--fit-edge", weight});
+    INFO(r.out + r.err);
+    REQUIRE(r.exit_code == 0);
+    return nlohmann::json::parse(r.out);
+  };
+  const auto loose = figures("0"), fitted = figures("0.1");
+  // The rim's pull changes the lay (its energy gains the fitting's term), deterministically.
+  CHECK(fitted["solver"]["energy"].get<double>() != loose["solver"]["energy"].get<double>());
+  CHECK(figures("0.1")["solver"]["energy"].get<double>() == fitted["solver"]["energy"].get<double>());
+  CHECK(run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--fit-edge", "-1"}).exit_code == 2);
+}
+
 TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not a silent threshold", "[predict][cli]") {
   // CLI11's ranges let `nan` through; before the check --warn-strain nan named every warp.
   TempDir dir("predict");
-  for (const char* option : {"--warn-strain", "--gradient-tol", "--shear-lock"}) {
+  for (const char* option : {"--warn-strain", "--gradient-tol", "--shear-lock", "--fit-edge"}) {
     INFO(option);
     const ProcessResult r = run_weave(dir, {"predict", dir.file("x.wcode"), "--target", dir.file("x.obj"), option, "nan"});
     CHECK(r.exit_code == 2);

@@ -37,7 +37,7 @@ struct ClosestPoints::Impl {
   Tree tree;
   std::unique_ptr<TriangleWalk> walk;
   double fallback_mm = 0;  ///< a walked answer farther than this is checked by the tree
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boundary;  ///< the edges of one triangle only, sorted by their vertices
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boundary;  ///< the edges of one triangle only (slivers included), sorted by their vertices
 };
 
 ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_(std::make_unique<Impl>()) {
@@ -55,10 +55,16 @@ ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
     edges += (b - a).norm() + (c - b).norm() + (a - c).norm();
   }
   if (impl_->triangles.empty()) return;
-  // The form's boundary: the edges of exactly one (non-degenerate) triangle, in a fixed order.
+  // The form's boundary: the edges of exactly one triangle, in a fixed order. A zero-area sliver
+  // of three vertices (a T-junction's) counts: it has no closest points, but it joins the faces
+  // around it (left out, its sides would open a boundary inside the form). A face that repeats a
+  // vertex joins nothing.
   std::map<std::pair<int, int>, int> uses;
-  for (const Eigen::Vector3i& f : impl_->faces)
-    for (int k = 0; k < 3; ++k) ++uses[std::minmax(f(k), f((k + 1) % 3))];
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    if (a == b || b == c || a == c) continue;
+    for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) ++uses[std::minmax(p, q)];
+  }
   for (const auto& [e, n] : uses)
     if (n == 1) impl_->boundary.emplace_back(V.row(e.first).transpose(), V.row(e.second).transpose());
   impl_->tree.insert(impl_->triangles.cbegin(), impl_->triangles.cend());

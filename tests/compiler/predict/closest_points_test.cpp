@@ -133,3 +133,20 @@ TEST_CASE("closest points: the boundary curve is the edges of one triangle, none
   const geom::Mesh closed = sphere();
   CHECK_FALSE(predict::ClosestPoints(closed.V, closed.F).has_boundary());
 }
+
+TEST_CASE("closest points: a zero-area sliver inside the form does not open a boundary there", "[predict][closest][edge]") {
+  // A 2 mm square whose inner segment 4-6-5 (y = 1) is a T-junction: the faces below it have the
+  // edge 4-5, those above the edges 4-6 and 6-5, and the collinear sliver (4, 5, 6) joins them. A
+  // mesh file's form can hold such a sliver (predict --target does not repair it): dropped from
+  // the closest-point queries, it must still count in the boundary, which is the square's outline only.
+  Eigen::MatrixXd V(7, 3);
+  V << 0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 2, 0, 0.5, 1, 0, 1.5, 1, 0, 1, 1, 0;
+  Eigen::MatrixXi F(8, 3);
+  F << 0, 1, 5, 0, 5, 4, 1, 2, 5, 0, 4, 3, 3, 4, 6, 3, 6, 2, 2, 6, 5, 4, 5, 6;
+  const predict::ClosestPoints form(V, F);
+  REQUIRE(form.has_boundary());
+  Eigen::MatrixXd P(1, 3);
+  P << 1, 1.05, 0;  // 0.05 mm above the segment, 0.95 mm below the side y = 2
+  const Eigen::MatrixXd C = form.closest_on_boundary(P);
+  CHECK((C.row(0) - Eigen::RowVector3d(1, 2, 0)).norm() < 1e-12);
+}

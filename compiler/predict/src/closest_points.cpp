@@ -10,6 +10,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <limits>
 #include <map>
 #include <utility>
@@ -37,7 +38,7 @@ struct ClosestPoints::Impl {
   Tree tree;
   std::unique_ptr<TriangleWalk> walk;
   double fallback_mm = 0;  ///< a walked answer farther than this is checked by the tree
-  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boundary;  ///< the edges of one triangle only (slivers included), sorted by their vertices
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> boundary;  ///< the edges of one triangle only (slivers included, coincident vertices one), sorted by their vertices
 };
 
 ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F) : impl_(std::make_unique<Impl>()) {
@@ -58,10 +59,17 @@ ClosestPoints::ClosestPoints(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F)
   // The form's boundary: the edges of exactly one triangle, in a fixed order. A zero-area sliver
   // of three vertices (a T-junction's) counts: it has no closest points, but it joins the faces
   // around it (left out, its sides would open a boundary inside the form). A face that repeats a
-  // vertex joins nothing.
+  // vertex joins nothing. Vertices at bit-identical positions are one (a mesh file split along a
+  // texture seam has copies of the seam's vertices: its sides would be a boundary inside the form).
+  std::map<std::array<double, 3>, int> at;
+  std::vector<int> same(static_cast<std::size_t>(V.rows()));
+  for (Eigen::Index v = 0; v < V.rows(); ++v)  // (a coordinate that is not finite would break the map's order)
+    same[static_cast<std::size_t>(v)] = !V.row(v).allFinite() ? static_cast<int>(v)
+                                        : at.try_emplace({V(v, 0), V(v, 1), V(v, 2)}, static_cast<int>(v)).first->second;
   std::map<std::pair<int, int>, int> uses;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    const int a = same[static_cast<std::size_t>(F(f, 0))], b = same[static_cast<std::size_t>(F(f, 1))],
+              c = same[static_cast<std::size_t>(F(f, 2))];
     if (a == b || b == c || a == c) continue;
     for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}, std::pair{c, a}}) ++uses[std::minmax(p, q)];
   }

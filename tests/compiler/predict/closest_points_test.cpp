@@ -150,3 +150,18 @@ TEST_CASE("closest points: a zero-area sliver inside the form does not open a bo
   const Eigen::MatrixXd C = form.closest_on_boundary(P);
   CHECK((C.row(0) - Eigen::RowVector3d(1, 2, 0)).norm() < 1e-12);
 }
+
+TEST_CASE("closest points: a seam of coincident vertices inside the form does not open a boundary there", "[predict][closest][edge]") {
+  // The 100 mm square's two triangles with their own copies of the diagonal's corners (an OBJ or PLY
+  // file split along a texture seam: predict --target does not weld it). The boundary is the outline.
+  Eigen::MatrixXd V(6, 3);
+  V << -50, -50, 0, 50, -50, 0, 50, 50, 0, -50, -50, 0, 50, 50, 0, -50, 50, 0;
+  Eigen::MatrixXi F(2, 3);
+  F << 0, 1, 2, 3, 4, 5;
+  const predict::ClosestPoints square(V, F);
+  REQUIRE(square.has_boundary());
+  Eigen::MatrixXd P(1, 3);
+  P << 1, 2, 0;  // 0.7 mm from the diagonal, 48 mm from the sides x = 50 and y = 50
+  const Eigen::MatrixXd C = square.closest_on_boundary(P);
+  CHECK((C.row(0) - P.row(0)).norm() == Approx(48.0));
+}

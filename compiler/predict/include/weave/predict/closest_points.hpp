@@ -40,7 +40,8 @@ public:
   Eigen::MatrixXd closest_walk(const Eigen::MatrixXd& P, std::vector<int>& triangles, Eigen::MatrixXd* normals = nullptr) const;
 
   /// Whether the form has a boundary: edges of exactly one of its triangles (zero-area slivers of
-  /// three vertices included: they join their neighbours; a face that repeats a vertex does not).
+  /// three vertices included: they join their neighbours; a face that repeats a vertex does not;
+  /// vertices at bit-identical positions, as along a mesh file's texture seam, count as one).
   bool has_boundary() const;
   /// The nearest point of the form's boundary curve (its boundary edges, every loop: the outline and
   /// any hole) to each row of P, as #P x 3. Precondition: has_boundary(). Serial, O(#P x boundary edges).

@@ -414,6 +414,15 @@ Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
       if (e_next <= e + kArmijo * alpha * slope || b == kBacktracks) break;
       alpha *= 0.5;
     }
+    // No decrease even at the shortest step (or an energy that is not a number): the step is not taken.
+    // Once more from M when a history shaped it, else the lay stops where it is.
+    if (!(e_next < e) && !(e_next <= e + kArmijo * alpha * slope)) {
+      if (S.empty()) break;
+      S.clear();
+      Y.clear();
+      rho.clear();
+      continue;
+    }
     const Eigen::VectorXd grad_next = flat(Eigen::MatrixXd(matrix_ * next - rhs_next + extra));
     Eigen::VectorXd s = alpha * dir;
     Eigen::VectorXd y = grad_next - grad;

@@ -83,8 +83,50 @@ std::string describe(const geom::SourceScore& s) {
 
 }  // namespace
 
+/// `--choices`: each row's choice, its finalists (exact) and the screening's best (no timing).
+void print_choices(const compiler::SurfaceResult& r, const std::string& row) {
+  const compiler::SourceChoice& c = *r.choice;
+  fmt::print("{}: {} finished {}\n", row, c.recipe, c.finished);
+  auto rank = [&](const geom::SourceCandidate& x) {
+    for (std::size_t i = 0; i < c.screened.size(); ++i)
+      if (geom::recipe_text(c.screened[i].spec) == geom::recipe_text(x.spec)) return std::pair{static_cast<int>(i) + 1, c.screened[i].score.total};
+    return std::pair{0, 0.0};
+  };
+  for (const auto& b : c.best) {
+    const auto [k, t] = rank(b);
+    fmt::print("  {} {} exact={} total {:.4f} darts {} | screened rank {} total {:.4f}\n", b.family, geom::recipe_text(b.spec), b.score.exact,
+               b.score.total, b.score.darts, k, t);
+  }
+  for (std::size_t i = 0; i < std::min<std::size_t>(30, c.screened.size()); ++i) {
+    const auto& x = c.screened[i];
+    fmt::print("    #{} {} {} fits={} total {:.4f} warps {} darts {} dist {:.4f} splits {} turns {:.1f} asym {:.4f}\n", i + 1, x.family,
+               geom::recipe_text(x.spec), x.score.fits, x.score.total, x.score.warps, x.score.darts, x.score.distortion, x.score.splits,
+               x.score.short_rows, x.score.asymmetry);
+  }
+}
+
 int main(int argc, char** argv) {
   const fs::path root = WEAVE_SOURCE_ROOT;
+  if (argc > 1 && std::string(argv[1]) == "--choices") {
+    const fs::path tmp = fs::temp_directory_path() / ("weave_bench_rotated_" + std::to_string(::getpid()));
+    fs::create_directories(tmp);
+    for (const Model& m : kModels) {
+      geom::SurfaceJob job = job_for(m, (root / "examples/meshes" / m.mesh).string());
+      job.source.kind = geom::SourceKind::automatic;
+      print_choices(compiler::compile_surface(job), m.name);
+      if (m.darts) continue;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3d axis = Eigen::Vector3d(std::sin(1.3 * k + 0.4), std::cos(2.1 * k + 1.1), 0.7 + 0.2 * k).normalized();
+        const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 + 0.9 * k, axis).toRotationMatrix();
+        geom::SurfaceJob t = job_for(m, test::turned_obj((root / "examples/meshes" / m.mesh).string(), R,
+                                                          (tmp / fmt::format("{}_{}.obj", m.name, k)).string()));
+        t.source.kind = geom::SourceKind::automatic;
+        print_choices(compiler::compile_surface(t), fmt::format("{} turned {}", m.name, k));
+      }
+    }
+    fs::remove_all(tmp);
+    return 0;
+  }
   const bool sweep = argc < 2 || std::string(argv[1]) != "--no-sweep";
   int failures = 0;
   fmt::print("## `source = auto` (issue 16)\n\n");

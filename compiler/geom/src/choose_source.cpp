@@ -24,9 +24,12 @@ namespace weave::geom {
 namespace {
 
 constexpr int coarse_target_faces = 2000;
+constexpr int rough_target_faces = 500;  ///< the rough copy of the coarse mesh that screens every candidate first
+constexpr int fine_stage1 = 8;           ///< of the first candidates, the best this many by the rough score are screened on the coarse mesh
+constexpr int fine_stage2 = 6;           ///< of stage 2's refined planes, likewise
 constexpr int hemisphere_normals = 48;
-constexpr int offset_normals = 4;
-constexpr double refine_angle = 5.0 * std::numbers::pi / 180;  ///< stage 2's turn of the best normals  ///< stage 2 moves the planes of this many best normals
+constexpr int offset_normals = 4;                                ///< stage 2 moves and turns the planes of this many best normals
+constexpr double refine_angle = 5.0 * std::numbers::pi / 180;  ///< stage 2's turn of the best normals
 
 Point3 pt(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
@@ -259,13 +262,13 @@ Levels levels(const Mesh& m, const detail::Topology& t, const Eigen::VectorXd& D
 /// when it keeps the mesh a manifold disk (the link condition; an interior edge never joins two
 /// boundary vertices) and turns no face by more than 60 degrees. Boundary vertices stay on the
 /// boundary (an edge from the boundary collapses onto its boundary end). O(F) per pass.
-Mesh decimate(const Mesh& m, int target) {
+/// `boundary`: m's boundary vertices (detail::boundary_vertices).
+Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   std::vector<Eigen::Vector3d> V(static_cast<std::size_t>(m.vertices()));
   for (int v = 0; v < m.vertices(); ++v) V[static_cast<std::size_t>(v)] = m.vertex(v);
   std::vector<std::array<int, 3>> F(static_cast<std::size_t>(m.faces()));
   for (int f = 0; f < m.faces(); ++f) F[static_cast<std::size_t>(f)] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
   std::vector<char> alive(F.size(), 1);
-  const std::vector<char> boundary = detail::boundary_vertices(m, *detail::shared_topology(m));  // the prepared mesh's is kept from its checks
   std::vector<std::vector<int>> vf(V.size());
   {
     // Room for twice each vertex's faces: a collapse appends the other end's (one allocation a vertex, not four).
@@ -594,7 +597,8 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   Coarse c;
   c.mesh = m;
   if (m.faces() > 2 * coarse_target_faces) {
-    c.mesh = decimate(m, coarse_target_faces);
+    // The prepared mesh's topology is kept from its checks.
+    c.mesh = decimate(m, detail::boundary_vertices(m, *detail::shared_topology(m)), coarse_target_faces);
   }
   c.edge = detail::mean_edge_length(c.mesh);
   c.geometry = std::make_unique<detail::BaseFaceGeometry>(c.mesh);
@@ -604,30 +608,28 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   auto list = given ? std::move(*given) : candidates(c.mesh, mo, out.mirror, job.source.families);
   for (auto& cand : list) pinnable(cand.spec);
   out.candidates = static_cast<int>(list.size());
-  // The candidates are independent: screened on both cores, kept in list order.
-  auto score_all = [&](std::vector<SourceCandidate>& cands) {
+  // Scores every candidate on `on` (independent: on both cores); false where one misses the surface
+  // (a plane beside it).
+  auto score_on = [&](std::vector<SourceCandidate>& cands, const Coarse& on) {
     std::vector<char> met(cands.size(), 0);
     tbb::parallel_for(std::size_t{0}, cands.size(), [&](std::size_t i) {
       SourceCandidate& cand = cands[i];
       cand.spec.where = job.source.where;
       try {
-        cand.score = screen_one(c, cand.spec, job);
+        cand.score = screen_one(on, cand.spec, job);
         met[i] = 1;
       } catch (const diag::UserError&) {
-        // the candidate misses the surface (a plane beside it)
       }
     });
-    for (std::size_t i = 0; i < cands.size(); ++i)
-      if (met[i]) out.ranked.push_back(std::move(cands[i]));
+    return met;
   };
-  score_all(list);
-  if (!given) {
-    // Stage 2: the best few plane normals again, with the plane moved +-1/4 of the extent.
-    std::stable_sort(out.ranked.begin(), out.ranked.end(),
-                     [](const SourceCandidate& a, const SourceCandidate& b) { return better(a.score, b.score); });
+  const auto by_score = [](const SourceCandidate& a, const SourceCandidate& b) { return better(a.score, b.score); };
+  // Stage 2: the best few plane normals of `ranked` again, with the plane moved +-1/4 of the extent,
+  // and turned by 5 degrees four ways (a local refinement of the hemisphere's sampling).
+  auto refine = [&](const std::vector<SourceCandidate>& ranked) {
     std::vector<SourceCandidate> moved;
     int planes = 0;
-    for (const auto& r : out.ranked) {
+    for (const auto& r : ranked) {
       if (r.spec.kind != SourceKind::plane || !r.score.fits || planes >= offset_normals) continue;
       ++planes;
       const Eigen::Vector3d n(r.spec.normal[0], r.spec.normal[1], r.spec.normal[2]);
@@ -642,7 +644,6 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
         pinnable(o.spec);
         moved.push_back(o);
       }
-      // And the normal turned by 5 degrees four ways (a local refinement of the hemisphere's sampling).
       const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
       for (const Eigen::Vector3d& d : {u, Eigen::Vector3d(-u), w, Eigen::Vector3d(-w)}) {
         SourceCandidate o = r;
@@ -651,11 +652,78 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
         moved.push_back(o);
       }
     }
-    out.candidates += static_cast<int>(moved.size());
-    score_all(moved);
+    return moved;
+  };
+  if (given || c.mesh.faces() <= 2 * rough_target_faces) {
+    // Every candidate on the coarse mesh (given lists, and surfaces too small for a rough copy).
+    const auto met = score_on(list, c);
+    for (std::size_t i = 0; i < list.size(); ++i)
+      if (met[i]) out.ranked.push_back(std::move(list[i]));
+    if (!given) {
+      std::stable_sort(out.ranked.begin(), out.ranked.end(), by_score);
+      std::vector<SourceCandidate> moved = refine(out.ranked);
+      out.candidates += static_cast<int>(moved.size());
+      const auto met2 = score_on(moved, c);
+      for (std::size_t i = 0; i < moved.size(); ++i)
+        if (met2[i]) out.ranked.push_back(std::move(moved[i]));
+    }
+    std::stable_sort(out.ranked.begin(), out.ranked.end(), by_score);
+    out.fine = static_cast<int>(out.ranked.size());
+    return out;
   }
-  std::stable_sort(out.ranked.begin(), out.ranked.end(),
-                   [](const SourceCandidate& a, const SourceCandidate& b) { return better(a.score, b.score); });
+  // Coarse to fine: every candidate is screened first on a rough copy of the coarse mesh (about a
+  // quarter of its faces, a quarter of the cost); the principal axes and the mirror normal (the priors
+  // that finish as the axis and mirror finalists) and the best `fine_stage1` others that fit by the rough
+  // score are screened again on the coarse mesh. Stage 2 refines the best coarse-screened normals,
+  // screened rough, of which the best `fine_stage2` are screened again on the coarse mesh. `ranked`
+  // holds the coarse-screened candidates, best first, then the rest with their rough scores
+  // (SourceScore::rough), best first.
+  Coarse r;
+  r.mesh = decimate(c.mesh, detail::boundary_vertices(c.mesh, detail::Topology(c.mesh)), rough_target_faces);
+  r.edge = detail::mean_edge_length(r.mesh);
+  r.geometry = std::make_unique<detail::BaseFaceGeometry>(r.mesh);
+  if (out.mirror) r.partner = mirror_map(r.mesh, *out.mirror);
+  out.rough_faces = r.mesh.faces();
+  std::vector<SourceCandidate> rough_only;
+  // Screens `cands` rough, then the first `priors` and the best `fine` others that fit again on the
+  // coarse mesh (into out.ranked); the rest go to rough_only.
+  auto coarse_to_fine = [&](std::vector<SourceCandidate> cands, std::size_t priors, int fine) {
+    std::vector<SourceCandidate> rough = cands;
+    const auto met = score_on(rough, r);
+    std::vector<std::size_t> order;
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      if (met[i] || i < priors) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+      if (met[a] != met[b]) return met[a] > met[b];
+      return better(rough[a].score, rough[b].score);
+    });
+    std::vector<char> again(cands.size(), 0);
+    for (std::size_t i = 0; i < priors && i < cands.size(); ++i) again[i] = 1;
+    int taken = 0;
+    for (std::size_t i : order)
+      if (taken < fine && !again[i] && met[i] && rough[i].score.fits) again[i] = 1, ++taken;
+    std::vector<SourceCandidate> fine_list;
+    for (std::size_t i = 0; i < cands.size(); ++i)
+      if (again[i]) fine_list.push_back(cands[i]);
+    const auto fine_met = score_on(fine_list, c);
+    for (std::size_t i = 0; i < fine_list.size(); ++i)
+      if (fine_met[i]) out.ranked.push_back(std::move(fine_list[i]));
+    for (std::size_t i : order)
+      if (!again[i] && met[i]) {
+        rough[i].score.rough = true;
+        rough_only.push_back(std::move(rough[i]));
+      }
+  };
+  const std::size_t priors = (job.source.families & family_planes) ? 3 + (out.mirror ? 1 : 0) : 0;
+  coarse_to_fine(std::move(list), priors, fine_stage1);
+  std::stable_sort(out.ranked.begin(), out.ranked.end(), by_score);
+  std::vector<SourceCandidate> moved = refine(out.ranked);
+  out.candidates += static_cast<int>(moved.size());
+  coarse_to_fine(std::move(moved), 0, fine_stage2);
+  std::stable_sort(out.ranked.begin(), out.ranked.end(), by_score);
+  std::stable_sort(rough_only.begin(), rough_only.end(), by_score);
+  out.fine = static_cast<int>(out.ranked.size());
+  for (auto& x : rough_only) out.ranked.push_back(std::move(x));
   return out;
 }
 

@@ -256,6 +256,9 @@ geom::SourceScore score_of(const geom::MachineBounds& bounds, const SurfaceResul
 }
 
 constexpr std::size_t finalists = 2;
+/// The screening's totals closer than this (relative to the best's) do not separate two candidates:
+/// screened against exact totals, the vests' candidates move by 0.15-0.6 of about 2.8.
+constexpr double unseparated = 0.10;
 
 /// Two planes whose normals are within 20 degrees through the same point: finishing both says little more.
 bool near_repeat(const geom::SourceCandidate& a, const geom::SourceCandidate& b) {
@@ -264,9 +267,10 @@ bool near_repeat(const geom::SourceCandidate& a, const geom::SourceCandidate& b)
   return std::abs(na.normalized().dot(nb.normalized())) > std::cos(20.0 * 3.14159265358979 / 180);
 }
 
-/// `choose_source`'s dump: every screened candidate, ranked, with its score terms (CSV).
+/// `choose_source`'s dump: every screened candidate, ranked, with its score terms (CSV; `rough` 1: screened
+/// only on the rough copy, ranked after those screened on the screening mesh).
 void dump_candidates(const geom::Screening& screen, const std::string& path) {
-  std::string text = "rank,family,source,fits,why_not,total,warps,rows,darts,stitch_distortion,split_warps,short_rows,asymmetry\n";
+  std::string text = "rank,family,source,fits,why_not,total,warps,rows,darts,stitch_distortion,split_warps,short_rows,asymmetry,rough\n";
   auto quoted = [](const std::string& v) {
     std::string q = "\"";
     for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
@@ -275,9 +279,9 @@ void dump_candidates(const geom::Screening& screen, const std::string& path) {
   int rank = 0;
   for (const auto& c : screen.ranked) {
     const geom::SourceScore& sc = c.score;
-    text += fmt::format("{},{},{},{},{},{:.4f},{},{},{},{:.4f},{},{:.2f},{:.4f}\n", ++rank, c.family,
+    text += fmt::format("{},{},{},{},{},{:.4f},{},{},{},{:.4f},{},{:.2f},{:.4f},{}\n", ++rank, c.family,
                         quoted(geom::recipe_text(c.spec)), sc.fits ? 1 : 0, quoted(sc.why_not), sc.total, sc.warps,
-                        sc.rows, sc.darts, sc.distortion, sc.splits, sc.short_rows, sc.asymmetry);
+                        sc.rows, sc.darts, sc.distortion, sc.splits, sc.short_rows, sc.asymmetry, sc.rough ? 1 : 0);
   }
   dump_bytes(text, path);
 }
@@ -293,45 +297,56 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   std::optional<geom::SourceCandidate> best_cand;
   std::vector<geom::SourceCandidate> finished;
   std::string failures;
-  // Finish the best few that fit, with the exact pipeline, skipping near-repeats of a finished
-  // plane (normals within 20 degrees, the same point); then, when the surface has a mirror plane,
-  // the mirror plane itself (the one source whose map is mirror-symmetric warp for warp), since the
-  // coarse screening can miss low extrema and so under-count darts.
-  std::vector<const geom::SourceCandidate*> queue;
-  for (const auto& c : screen.ranked) {
-    if (!c.score.fits || queue.size() >= finalists) break;
-    bool repeat = false;
-    for (const auto* q : queue) repeat = repeat || near_repeat(*q, c);
-    if (!repeat) queue.push_back(&c);
-  }
-  if (screen.mirror)
-    for (const auto& c : screen.ranked)
-      if (c.score.fits && c.spec.kind == geom::SourceKind::plane && c.score.asymmetry < 0.05 &&
-          std::abs(Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized().dot(screen.mirror->normal)) > 0.999) {
-        bool seen = false;
-        for (const auto* q : queue) seen = seen || q == &c;
-        if (!seen) queue.push_back(&c);
-        break;
-      }
-  // A finalist plane a few degrees off a coordinate axis brings that axis' plane along (the
-  // principal axes are candidates): when both make the same job, the round normal is chosen.
+  // A plane's alignment with the nearest coordinate axis (1: an axis plane; 0 for other kinds).
   const auto axis_alignment = [](const geom::SourceCandidate& c) {
     if (c.spec.kind != geom::SourceKind::plane) return 0.0;
     const Eigen::Vector3d n = Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
     return n.cwiseAbs().maxCoeff();
   };
-  for (std::size_t i = 0, finalists = queue.size(); i < finalists; ++i) {
-    const geom::SourceCandidate& f = *queue[i];
-    if (f.spec.kind != geom::SourceKind::plane || axis_alignment(f) > 1 - 1e-9) continue;
-    const Eigen::Vector3d nf = Eigen::Vector3d(f.spec.normal[0], f.spec.normal[1], f.spec.normal[2]).normalized();
-    for (const auto& c : screen.ranked) {
-      if (!c.score.fits || axis_alignment(c) < 1 - 1e-9) continue;
-      const Eigen::Vector3d nc = Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
-      if (std::abs(nc.dot(nf)) < std::cos(30 * std::numbers::pi / 180)) continue;
-      bool seen = false;
-      for (const auto* q : queue) seen = seen || q == &c;
-      if (!seen) queue.push_back(&c);
+  const auto normal_of = [](const geom::SourceCandidate& c) {
+    return Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
+  };
+  // Finish at most two candidates with the exact pipeline (two threads on two cores cost one compile
+  // of wall): the best that fits, then, in this order while a place is left,
+  //  - the coordinate-axis plane within 30 degrees of the best (the principal axes are candidates), when
+  //    the best is a plane off the axes: when both make the same job, the round normal is chosen;
+  //  - the mirror plane (the one source whose map is mirror-symmetric warp for warp), since the coarse
+  //    screening can miss low extrema and so under-count darts;
+  //  - the next best that fits, when the screening cannot separate it from the best (its total within
+  //    `unseparated` of the best's; rough scores do not count) and it is no near-repeat (a plane within
+  //    20 degrees, the same point).
+  std::vector<const geom::SourceCandidate*> queue;
+  const auto take = [&](const geom::SourceCandidate& c) {
+    for (const auto* q : queue)
+      if (q == &c) return;
+    if (queue.size() < finalists) queue.push_back(&c);
+  };
+  const geom::SourceCandidate* first = nullptr;
+  for (const auto& c : screen.ranked)
+    if (c.score.fits) {
+      first = &c;
       break;
+    }
+  if (first) {
+    take(*first);
+    if (first->spec.kind == geom::SourceKind::plane && axis_alignment(*first) <= 1 - 1e-9)
+      for (const auto& c : screen.ranked)
+        if (c.score.fits && axis_alignment(c) >= 1 - 1e-9 && std::abs(normal_of(c).dot(normal_of(*first))) >= std::cos(30 * std::numbers::pi / 180)) {
+          take(c);
+          break;
+        }
+    if (screen.mirror)
+      for (const auto& c : screen.ranked)
+        if (c.score.fits && c.spec.kind == geom::SourceKind::plane && c.score.asymmetry < 0.05 &&
+            std::abs(normal_of(c).dot(screen.mirror->normal)) > 0.999) {
+          take(c);
+          break;
+        }
+    for (const auto& c : screen.ranked) {
+      if (queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
+      bool repeat = false;
+      for (const auto* q : queue) repeat = repeat || near_repeat(*q, c);
+      if (!repeat) take(c);
     }
   }
   // Of two finished candidates that make the same job (warps and rows equal, totals within 2 %),
@@ -439,6 +454,8 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   choice.candidates = screen.candidates;
   choice.screened = screen.ranked;
   choice.coarse_faces = screen.coarse_faces;
+  choice.rough_faces = screen.rough_faces;
+  choice.fine = screen.fine;
   choice.finished = static_cast<int>(finished.size());
   std::vector<geom::SourceCandidate> pool = finished;
   for (const auto& c : screen.ranked) {
@@ -458,9 +475,10 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   out.timings = std::move(timings);
   out.warnings.insert(out.warnings.begin(), diag::Diagnostic::at(diag::Severity::note, job.source.where,
       fmt::format("source = auto chose {} (score {:.3f}: {} warps, {} darts, stitch distortion {:.3f}, {} split warps, "
-                  "asymmetry {:.2f}; {} candidates screened on {} faces, {} finished); pin it with `source = {}`",
+                  "asymmetry {:.2f}; {} candidates screened{} on {} faces, {} finished); pin it with `source = {}`",
                   choice.recipe, best_cand->score.total, best_cand->score.warps, best_cand->score.darts,
                   best_cand->score.distortion, best_cand->score.splits, best_cand->score.asymmetry, choice.candidates,
+                  choice.rough_faces ? fmt::format(" on {} faces, the best {}", choice.rough_faces, choice.fine) : std::string(),
                   choice.coarse_faces, choice.finished, choice.recipe)));
   out.choice = std::move(choice);
   return out;

@@ -23,6 +23,7 @@ json score_json(const geom::SourceScore& s) {
   json j{{"total", s.total}, {"fits", s.fits}, {"exact", s.exact}, {"warps", s.warps}, {"rows", s.rows},
          {"darts", s.darts}, {"stitch_distortion", s.distortion}, {"split_warps", s.splits},
          {"short_rows", s.short_rows}, {"worst_warp_error_stitches", s.fidelity}, {"asymmetry", s.asymmetry}};
+  if (s.rough) j["rough"] = true;  // screened only on the rough copy of the screening mesh
   if (!s.fits) j["why_not"] = s.why_not;
   return j;
 }
@@ -49,6 +50,8 @@ json source_json(const geom::SourceSpec& source, const std::optional<compiler::S
   j["family"] = choice->chosen.family;
   j["screened"] = choice->candidates;
   j["screening_faces"] = choice->coarse_faces;
+  j["rough_faces"] = choice->rough_faces;
+  j["screened_on_screening_faces"] = choice->fine;
   j["finished"] = choice->finished;
   if (choice->mirror)
     j["mirror"] = {{"normal", vec_json(choice->mirror->normal)}, {"point", vec_json(choice->mirror->point)},

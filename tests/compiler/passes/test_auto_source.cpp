@@ -72,8 +72,10 @@ TEST_CASE("auto source: a turned vest gets a plane within 20 degrees of the pape
 }
 
 TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the screening's speed-ups", "[source][auto]") {
-  // The choices `weave_bench_source` recorded on 2026-12-24 before issue 23's screening levers
-  // (those levers must not move a plane: the same coarse mesh, the same scores, the same finalists).
+  // The choices `weave_bench_source` recorded on 2026-12-24 before issue 23's levers (those levers
+  // must not move a plane). Since the coarse-to-fine screening (stop 31) every candidate is screened
+  // first on a rough copy and only the best again on the coarse mesh, whose scores are the same to the
+  // last bits; at most two finish, the vest front's mirror plane alone.
   struct Row {
     const char* file;
     double s_h;
@@ -81,11 +83,15 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     const char* recipe;
     int coarse_faces;
     double screened_best;  ///< the screening's best total, to the last bits: the same coarse mesh, levels and mirror partners
+    int finished;          ///< finalists: the best, then the axis plane near it, the mirror plane, the unseparated
+    const char* loser;     ///< the other finalist (empty: none)
   };
   const Row rows[] = {
-      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000, 2.289750373172338},
-      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463},
-      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000, 5.244466861892791},
+      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000, 2.289750373172338, 1, ""},
+      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463, 2,
+       "plane(normal = [0.9999, -0.0006, 0.0119], point = [-0.14, 12.91, -21.32] mm)"},  // the mirror plane
+      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000, 5.244466861892791, 2,
+       "plane(normal = [-0.1786, 0.9815, 0.0696], point = [0, 0, 9.98] mm)"},  // the best screened: two darts once exact
   };
   for (const Row& row : rows) {
     INFO(row.file);
@@ -93,8 +99,19 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     REQUIRE(r.choice);
     CHECK(r.choice->recipe == row.recipe);
     CHECK(r.choice->coarse_faces == row.coarse_faces);
+    CHECK(r.choice->rough_faces > 0);
+    CHECK(r.choice->rough_faces < r.choice->coarse_faces / 3);
+    CHECK(r.choice->fine < r.choice->candidates / 3);
     REQUIRE(!r.choice->screened.empty());
     CHECK(r.choice->screened.front().score.total == Approx(row.screened_best).epsilon(1e-12));
+    CHECK(!r.choice->screened.front().score.rough);
+    CHECK(r.choice->screened.back().score.rough);
+    CHECK(r.choice->finished == row.finished);
+    REQUIRE(r.choice->best.size() >= 2);
+    CHECK(r.choice->best[0].score.exact);
+    CHECK(geom::recipe_text(r.choice->best[0].spec) == row.recipe);
+    CHECK(r.choice->best[1].score.exact == (row.finished == 2));
+    if (row.finished == 2) CHECK(geom::recipe_text(r.choice->best[1].spec) == row.loser);
     // The finalists draw no lengths plot; the chosen one's is drawn afterwards, the plot of its pinned compile.
     if (std::string(row.file) == "mannequin_back.obj") {
       compiler::SurfaceJob pinned = mesh_job(test::source_path(std::string("examples/meshes/") + row.file), row.s_h, row.darts);
@@ -104,6 +121,31 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
       CHECK(r.lengths_png == p.lengths_png);
     }
   }
+}
+
+TEST_CASE("auto source: the benchmark's turned vests get the planes chosen before the screening's speed-ups", "[source][auto]") {
+  // bench/choose_source.cpp's three fixed rotations of each vest, and the planes recorded in
+  // bench/results.md (rotated frames) before issue 23's levers: one is the mirror plane, which is not
+  // the best screened (the first rotation of the back), two are stage 2's turns of hemisphere samples.
+  const char* expected[2][3] = {
+      {"plane(normal = [0.8144, 0.5335, -0.2285], point = [5.7, 3.01, 26.46] mm)",
+       "plane(normal = [0.3319, 0.1576, 0.93], point = [-15.5, -20.41, 9.21] mm)",
+       "plane(normal = [0.7692, -0.6342, 0.0782], point = [7.43, 12.19, 23.19] mm)"},
+      {"plane(normal = [0.8118, 0.5362, -0.2313], point = [-14.19, 14.47, -14.52] mm)",
+       "plane(normal = [0.2764, 0.3605, 0.8909], point = [-6, 24.06, -2.5] mm)",
+       "plane(normal = [0.7933, -0.6021, 0.0906], point = [-15.14, -19.56, -3.03] mm)"},
+  };
+  const char* files[2] = {"mannequin_front.obj", "mannequin_back.obj"};
+  for (int f = 0; f < 2; ++f)
+    for (int k = 0; k < 3; ++k) {
+      INFO(files[f] << " rotation " << k);
+      const Eigen::Vector3d axis = Eigen::Vector3d(std::sin(1.3 * k + 0.4), std::cos(2.1 * k + 1.1), 0.7 + 0.2 * k).normalized();
+      const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7 + 0.9 * k, axis).toRotationMatrix();
+      const compiler::SurfaceResult r = compiler::compile_surface(mesh_job(turned(files[f], R), 1.15, false));
+      REQUIRE(r.choice);
+      CHECK(r.choice->recipe == expected[f][k]);
+      CHECK(r.choice->finished <= 2);
+    }
 }
 
 TEST_CASE("auto source: the triple peak needs no more darts than the paper's plane x = 0", "[source][auto]") {

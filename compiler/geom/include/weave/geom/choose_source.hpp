@@ -26,6 +26,7 @@ struct SourceScore {
   double asymmetry = 0;      ///< 0 when the map is mirror-symmetric, up to 1 (no mirror plane: 0)
   double total = 0;          ///< the weighted sum (lower is better); meaningful only when fits
   bool exact = false;        ///< finished with the exact pipeline (else the coarse screening's estimate)
+  bool rough = false;        ///< screened only on the rough copy (Screening::rough_faces): an estimate below the coarse one
 };
 
 /// Sums the weighted terms into score.total (the weights are documented in docs/geometry.md).
@@ -51,6 +52,8 @@ struct Screening {
   std::vector<SourceCandidate> ranked;  ///< every candidate that meets the surface, best first
   std::optional<MirrorPlane> mirror;
   int coarse_faces = 0;
+  int rough_faces = 0;                  ///< faces of the rough copy that screens every candidate first (0: none)
+  int fine = 0;                         ///< the first `fine` of `ranked` are screened on the coarse mesh (the rest rough)
   int candidates = 0;                   ///< generated (some may miss the surface: not ranked)
 };
 
@@ -66,8 +69,11 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m);
 ///  - boundary: arcs between 8 points evenly spaced along the longest boundary loop (each arc
 ///    spans a quarter of the loop);
 ///  - points: the surface's extreme vertices along +- each principal axis.
-/// Every candidate is scored on a coarse copy of m (about 3000 faces: one isotropic remesh) with
-/// one first-order fast-marching solve, and the list is ranked. Deterministic.
+/// Every candidate is scored with one first-order fast-marching solve, coarse to fine: on a rough
+/// copy of m (about 500 faces), then the priors (principal axes, mirror normal) and the best by the
+/// rough score again on the coarse copy (about 2000 faces: shortest-edge collapses); stage 2 refines
+/// the best normals likewise. `ranked`: the coarse-screened best first, then the rough-only ones
+/// (SourceScore::rough). Deterministic.
 Screening screen_sources(const Mesh& m, const SurfaceJob& job);
 
 /// Screens the given candidates (specs: plane, boundary or point) as screen_sources does; for

@@ -18,6 +18,8 @@ struct SourceChoice {
   std::optional<geom::MirrorPlane> mirror;    ///< the surface's mirror plane, when it has one
   int candidates = 0;                         ///< screened
   int coarse_faces = 0;                       ///< faces of the screening mesh
+  int rough_faces = 0;                        ///< faces of its rough copy, which screens every candidate first (0: none)
+  int fine = 0;                               ///< candidates screened on the screening mesh (the rest only on the rough copy)
   int finished = 0;                           ///< candidates finished with the exact pipeline
 };
 

@@ -51,8 +51,8 @@ struct SurfaceResult {
 /// diag::UserError with a located diagnostic for bad input. `fit`, when given, sees the
 /// isocurves before the passes that follow them (the compile pipeline checks there that
 /// the warps fit the machine) and may throw. With `source = auto` it screens the candidates
-/// (pass `choose_source`, geom::screen_sources, against job.source.bounds), finishes the best
-/// few with this whole pipeline, `fit` included (pass `finish_candidates`; a candidate `fit`
+/// (pass `choose_source`, geom::screen_sources, against job.source.bounds), finishes at most two
+/// (the best, then the axis plane near it, the mirror plane, an unseparated runner-up) with this whole pipeline, `fit` included (pass `finish_candidates`; a candidate `fit`
 /// refuses does not fit), keeps the best by the exact score, fills `choice` and adds a note
 /// naming the chosen source.
 SurfaceResult compile_surface(const SurfaceJob& job, const std::function<void(const geom::WarpCurves&)>& fit = {});

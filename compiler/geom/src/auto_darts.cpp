@@ -83,6 +83,11 @@ bool cut_auto_darts(Mesh& m, SourceCut& src, GeodesicField& field, const Surface
           fmt::format("darts = auto: cut a dart from the interior {} at {} ({:.1f} mm) to the boundary at {}",
                       e.maximum ? "maximum" : "minimum", detail::at(e.position), e.distance_mm, detail::at(m.vertex(path.back())))));
     }
+    if (job.after_dart_round) {
+      int automatic = 0;
+      for (const auto& d : cut) automatic += d.automatic;
+      job.after_dart_round(automatic);
+    }
     // The field is re-solved only where the cuts change it; when the last field needed h/4, that
     // decision stands.
     field = GeodesicField(m, src.source, src.side, std::move(field), original);

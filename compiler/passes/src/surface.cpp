@@ -2,11 +2,14 @@
 #include "weave/compiler/surface.hpp"
 
 #include <cmath>
+#include <condition_variable>
 #include <functional>
 #include <future>
 #include <iterator>
 #include <memory>
+#include <mutex>
 #include <numbers>
+#include <optional>
 #include <string_view>
 #include <utility>
 
@@ -286,6 +289,48 @@ void dump_candidates(const geom::Screening& screen, const std::string& path) {
   dump_bytes(text, path);
 }
 
+/// Thrown by FinalistRace::after_darts: the finalist cannot win.
+struct Outclassed {};
+
+/// The exact early exit of `source = auto`'s finalists on parallel threads. A finalist's automatic
+/// darts bound its exact total from below (4 a dart; every other term is at least 0). After each dart
+/// round (before the field is solved again) a finalist waits for every other one still running whose
+/// bound is below its own, then stops when one of them finished, fitting, with a total below 0.98 of
+/// its bound: it could not win, not even by the axis rule's 2 % tie. Which finalists stop does not
+/// depend on the threads: one that could stop another has a total, so a bound, below the other's
+/// bound, and the other waits for it.
+class FinalistRace {
+ public:
+  explicit FinalistRace(std::size_t n) : bound_(n, 0.0), total_(n), done_(n, 0) {}
+  /// Finalist i has cut `darts` automatic darts; throws Outclassed when it cannot win.
+  void after_darts(std::size_t i, int darts) {
+    std::unique_lock<std::mutex> hold(lock_);
+    bound_[i] = 4.0 * darts;
+    changed_.notify_all();
+    changed_.wait(hold, [&] {
+      for (std::size_t j = 0; j < done_.size(); ++j)
+        if (j != i && !done_[j] && bound_[j] < bound_[i]) return false;
+      return true;
+    });
+    for (std::size_t j = 0; j < done_.size(); ++j)
+      if (j != i && total_[j] && *total_[j] < 0.98 * bound_[i]) throw Outclassed{};
+  }
+  /// Finalist i is done: `total` is its exact total when it finished and fits (else none).
+  void done(std::size_t i, std::optional<double> total) {
+    const std::lock_guard<std::mutex> hold(lock_);
+    done_[i] = 1;
+    total_[i] = total;
+    changed_.notify_all();
+  }
+
+ private:
+  std::mutex lock_;
+  std::condition_variable changed_;
+  std::vector<double> bound_;
+  std::vector<std::optional<double>> total_;
+  std::vector<char> done_;
+};
+
 SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   const geom::PreparedSurface prepared = geom::prepare_surface(job);
   std::vector<PassTiming> timings = prepared.timings;
@@ -364,33 +409,49 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   struct Finished {
     geom::SourceCandidate cand;
     std::optional<SurfaceResult> result;
+    bool stopped = false;  ///< outclassed by another finalist after a dart round (FinalistRace)
   };
+  FinalistRace race(queue.size());
   // The surface's mirror partners, once for all finalists (the cut only appends vertices).
   const std::vector<int> partners = screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{};
-  auto run_one = [&](geom::SourceCandidate cand) {
+  auto run_one = [&](geom::SourceCandidate cand, std::size_t i) {
     SurfaceJob one = job;
     one.source = cand.spec;
     one.dump_after.clear();
     one.debug_dir.clear();
+    one.after_dart_round = [&race, i](int darts) { race.after_darts(i, darts); };
     geom::WarpCurves g;
     Finished f;
+    std::optional<double> total;
     try {
       SurfaceResult r = finish(one, prepared, fit, g, false);
       cand.score = score_of(job.source.bounds, r, g, partners);
+      if (cand.score.fits) total = cand.score.total;
       f.result = std::move(r);
     } catch (const diag::UserError& e) {
       cand.score.fits = false;
       cand.score.why_not = first_message(e);
       cand.score.exact = true;
+    } catch (const Outclassed&) {
+      f.stopped = true;
+    } catch (...) {
+      race.done(i, std::nullopt);  // no other finalist waits for this one forever
+      throw;
     }
+    race.done(i, total);
     f.cand = std::move(cand);
     return f;
   };
+  int stopped = 0;
   run.run("finish_candidates", [&] {
     std::vector<std::future<Finished>> running;
-    for (const geom::SourceCandidate* q : queue) running.push_back(std::async(std::launch::async, run_one, *q));
+    for (std::size_t i = 0; i < queue.size(); ++i) running.push_back(std::async(std::launch::async, run_one, *queue[i], i));
     for (auto& fut : running) {
       Finished f = fut.get();
+      if (f.stopped) {
+        ++stopped;
+        continue;
+      }
       if (!f.result) {
         failures += fmt::format(" {}: {};", geom::recipe_text(f.cand.spec), f.cand.score.why_not);
         continue;
@@ -457,6 +518,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   choice.rough_faces = screen.rough_faces;
   choice.fine = screen.fine;
   choice.finished = static_cast<int>(finished.size());
+  choice.stopped = stopped;
   std::vector<geom::SourceCandidate> pool = finished;
   for (const auto& c : screen.ranked) {
     if (pool.size() >= 5 + finished.size()) break;
@@ -475,11 +537,12 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   out.timings = std::move(timings);
   out.warnings.insert(out.warnings.begin(), diag::Diagnostic::at(diag::Severity::note, job.source.where,
       fmt::format("source = auto chose {} (score {:.3f}: {} warps, {} darts, stitch distortion {:.3f}, {} split warps, "
-                  "asymmetry {:.2f}; {} candidates screened{} on {} faces, {} finished); pin it with `source = {}`",
+                  "asymmetry {:.2f}; {} candidates screened{} on {} faces, {} finished{}); pin it with `source = {}`",
                   choice.recipe, best_cand->score.total, best_cand->score.warps, best_cand->score.darts,
                   best_cand->score.distortion, best_cand->score.splits, best_cand->score.asymmetry, choice.candidates,
                   choice.rough_faces ? fmt::format(" on {} faces, the best {}", choice.rough_faces, choice.fine) : std::string(),
-                  choice.coarse_faces, choice.finished, choice.recipe)));
+                  choice.coarse_faces, choice.finished,
+                  stopped ? fmt::format(", {} stopped by its darts", stopped) : std::string(), choice.recipe)));
   out.choice = std::move(choice);
   return out;
 }

@@ -53,6 +53,7 @@ json source_json(const geom::SourceSpec& source, const std::optional<compiler::S
   j["rough_faces"] = choice->rough_faces;
   j["screened_on_screening_faces"] = choice->fine;
   j["finished"] = choice->finished;
+  j["stopped"] = choice->stopped;
   if (choice->mirror)
     j["mirror"] = {{"normal", vec_json(choice->mirror->normal)}, {"point", vec_json(choice->mirror->point)},
                    {"rms_mm", choice->mirror->rms_mm}};

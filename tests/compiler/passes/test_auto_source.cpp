@@ -75,7 +75,8 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
   // The choices `weave_bench_source` recorded on 2026-12-24 before issue 23's levers (those levers
   // must not move a plane). Since the coarse-to-fine screening (stop 31) every candidate is screened
   // first on a rough copy and only the best again on the coarse mesh, whose scores are the same to the
-  // last bits; at most two finish, the vest front's mirror plane alone.
+  // last bits. At most two finalists: the vest front's mirror plane alone; on the triple peak the best
+  // screened stops after its dart round (two darts, 8 points, above y = 0's exact 6.40).
   struct Row {
     const char* file;
     double s_h;
@@ -84,14 +85,14 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     int coarse_faces;
     double screened_best;  ///< the screening's best total, to the last bits: the same coarse mesh, levels and mirror partners
     int finished;          ///< finalists: the best, then the axis plane near it, the mirror plane, the unseparated
-    const char* loser;     ///< the other finalist (empty: none)
+    int stopped;           ///< finalists stopped after a dart round (they could not win)
+    const char* loser;     ///< the other finalist finished (empty: none)
   };
   const Row rows[] = {
-      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000, 2.289750373172338, 1, ""},
-      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463, 2,
+      {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000, 2.289750373172338, 1, 0, ""},
+      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463, 2, 0,
        "plane(normal = [0.9999, -0.0006, 0.0119], point = [-0.14, 12.91, -21.32] mm)"},  // the mirror plane
-      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000, 5.244466861892791, 2,
-       "plane(normal = [-0.1786, 0.9815, 0.0696], point = [0, 0, 9.98] mm)"},  // the best screened: two darts once exact
+      {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000, 5.244466861892791, 1, 1, ""},
   };
   for (const Row& row : rows) {
     INFO(row.file);
@@ -107,6 +108,7 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
     CHECK(!r.choice->screened.front().score.rough);
     CHECK(r.choice->screened.back().score.rough);
     CHECK(r.choice->finished == row.finished);
+    CHECK(r.choice->stopped == row.stopped);
     REQUIRE(r.choice->best.size() >= 2);
     CHECK(r.choice->best[0].score.exact);
     CHECK(geom::recipe_text(r.choice->best[0].spec) == row.recipe);

@@ -88,6 +88,10 @@ struct SurfaceJob {
   /// pass. The compile pipeline's "fit to the machine" stage refuses there a job too large to
   /// make or to hold in memory (it may throw diag::UserError) and adds notes (a mesh's size).
   std::function<void(const SurfaceMeasure&, std::vector<diag::Diagnostic>& notes)> before_geometry;
+  /// When set: called by darts = auto after each round's darts are cut, before the field is solved
+  /// again on the cut surface, with the automatic darts cut so far (a later round only adds). `source
+  /// = auto` stops there a finalist whose darts alone cost more than another's exact score (it may throw).
+  std::function<void(int darts)> after_dart_round;
 };
 
 struct PassTiming {

@@ -21,6 +21,7 @@ struct SourceChoice {
   int rough_faces = 0;                        ///< faces of its rough copy, which screens every candidate first (0: none)
   int fine = 0;                               ///< candidates screened on the screening mesh (the rest only on the rough copy)
   int finished = 0;                           ///< candidates finished with the exact pipeline
+  int stopped = 0;                            ///< finalists stopped after a dart round: their darts alone cost more than another's total
 };
 
 }  // namespace weave::compiler

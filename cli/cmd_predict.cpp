@@ -138,6 +138,16 @@ int run_predict(const PredictCliOptions& o) {
              "{:.1f} % within 1 mm; free shape p95 {:.2f} mm; {} warnings ({} ms)\n",
              src->path(), x.strain_pct.mean, x.strain_pct.p95, x.strain_pct.max, x.coverage_mm.mean, x.coverage_mm.p95,
              x.coverage_mm.max, 100 * x.within_1mm, x.free_mm.p95, x.warnings.size(), static_cast<int>(p.ms));
+  const predict::Worst& w = x.worst;
+  const std::string strained =
+      w.thread == predict::Thread::warp
+          ? fmt::format("warp {} between rows {} and {}", w.from.warp, w.from.row, w.to.row)
+          : fmt::format("the weft of row {}, warps {}-{}", w.from.row, w.from.warp, w.to.warp);
+  fmt::print("{}: worst strain {:.1f} % in {}, near ({:.1f}, {:.1f}, {:.1f}) mm; worst coverage {:.2f} mm at "
+             "({:.1f}, {:.1f}, {:.1f}) mm, beside the pick of row {}, warp {} ({:.2f} mm away)\n",
+             src->path(), w.strain_pct, strained, w.strain_near.x(),
+             w.strain_near.y(), w.strain_near.z(), w.coverage_mm, w.coverage_at.x(), w.coverage_at.y(), w.coverage_at.z(),
+             w.coverage_pick.row, w.coverage_pick.warp, w.coverage_pick_mm);
   return ok;
 }
 

@@ -92,6 +92,21 @@ void solve_free_shape(const Fabric& f, const Eigen::MatrixXd& X0, const ClosestP
   p.free_mm = figures_of(std::move(d));
 }
 
+json pick_json(const Node& n) { return {{"row", n.row}, {"warp", n.warp}}; }
+json point_json(const Eigen::Vector3d& x) { return json::array({x.x(), x.y(), x.z()}); }
+
+json worst_json(const Worst& w) {
+  return {{"strain", {{"thread", w.thread == Thread::warp ? "warp" : "weft"},
+                      {"strain_pct", w.strain_pct},
+                      {"from", pick_json(w.from)},
+                      {"to", pick_json(w.to)},
+                      {"near", point_json(w.strain_near)}}},
+          {"coverage", {{"mm", w.coverage_mm},
+                        {"at", point_json(w.coverage_at)},
+                        {"pick", pick_json(w.coverage_pick)},
+                        {"pick_mm", w.coverage_pick_mm}}}};
+}
+
 }  // namespace
 
 Eigen::MatrixXd initial_from_samples(const Fabric& f, const std::vector<NodeSample>& samples) {
@@ -249,6 +264,18 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
       e = 100.0 * std::fabs(scale - 1.0);
     }
     all.push_back(e);
+    if (e > p.worst.strain_pct) {
+      p.worst.strain_pct = e;
+      p.worst.thread = s.thread;
+      p.worst.from = f.nodes[static_cast<std::size_t>(s.a)];
+      p.worst.to = f.nodes[static_cast<std::size_t>(s.b)];
+      p.worst.strain_near = 0.5 * (X.row(s.a) + X.row(s.b)).transpose();
+      if (s.thread == Thread::weft && o.lay.weights.weft_rope) {
+        const auto r = static_cast<std::size_t>(s.row - 1);
+        p.worst.from = {s.row, f.first_warp[r]};
+        p.worst.to = {s.row, f.last_warp[r]};
+      }
+    }
     for (int v : {s.a, s.b}) p.node_strain[static_cast<std::size_t>(v)] = std::max(p.node_strain[static_cast<std::size_t>(v)], e);
     if (s.thread == Thread::warp) {
       warp.push_back(e);
@@ -298,6 +325,20 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
       if (dist > f.stitch_width_mm) p.missing_area_mm2 += vertex_area[static_cast<std::size_t>(v)];
     }
     p.coverage_mm = figures_of(d);
+    // Where the worst miss is: its sample, and the pick nearest to the fabric's point closest to it.
+    int worst_v = -1;
+    for (int v = 0; v < target.vertices(); ++v)
+      if (p.target_distance_mm[static_cast<std::size_t>(v)] > (worst_v < 0 ? -1.0 : p.target_distance_mm[static_cast<std::size_t>(worst_v)]))
+        worst_v = v;
+    if (worst_v >= 0 && p.nodes > 0) {
+      const Eigen::RowVector3d foot = near.row(worst_v);
+      Eigen::Index pick = 0;
+      (X.rowwise() - foot).rowwise().squaredNorm().minCoeff(&pick);
+      p.worst.coverage_mm = p.target_distance_mm[static_cast<std::size_t>(worst_v)];
+      p.worst.coverage_at = target.V.row(worst_v).transpose();
+      p.worst.coverage_pick = f.nodes[static_cast<std::size_t>(pick)];
+      p.worst.coverage_pick_mm = (X.row(pick) - target.V.row(worst_v)).norm();
+    }
     p.within_1mm = p.target_area_mm2 > 0 ? within / p.target_area_mm2 : 0.0;
   } else {
     p.missing_area_mm2 = p.target_area_mm2;
@@ -405,6 +446,7 @@ nlohmann::ordered_json to_json(const Prediction& p) {
           {"per_warp_strain_pct", p.warp_strain},
           {"per_row_strain_pct", p.row_strain},
           {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"free_iterations", p.free_iterations}, {"energy", p.energy}}},
+          {"worst", worst_json(p.worst)},
           {"warnings", warnings}};
 }
 

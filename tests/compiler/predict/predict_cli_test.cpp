@@ -43,6 +43,14 @@ TEST_CASE("weave predict: a recipe target prints the figures, --json the documen
   for (const char* key : {"mean", "p95", "max", "within_1mm"}) CHECK(j["coverage_mm"].contains(key));
   CHECK(j["coverage_mm"]["p95"].get<double>() < 1.0);
   CHECK(test::slurp(dir.file("pred.ply")).rfind("ply\nformat ascii 1.0\n", 0) == 0);
+  // Where the worst strain and the worst coverage sit, in the document and in the summary.
+  CHECK(j["worst"]["strain"]["strain_pct"].get<double>() == j["strain_pct"]["max"].get<double>());
+  CHECK(j["worst"]["coverage"]["mm"].get<double>() == j["coverage_mm"]["max"].get<double>());
+  CHECK(j["worst"]["coverage"]["pick"]["row"].get<int>() >= 1);
+  const ProcessResult text = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave")});
+  INFO(text.out + text.err);
+  REQUIRE(text.exit_code == 0);
+  CHECK_THAT(text.out, Catch::Contains(": worst strain ") && Catch::Contains(", beside the pick of row "));
 }
 
 TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located message", "[predict][cli]") {

@@ -621,3 +621,59 @@ TEST_CASE("predict: fitted onto the form, a fabric too small is stretched to the
   // Off by default: the default options lay it as `loose` does.
   CHECK(predict::Weights{}.edge == 0.0);
 }
+
+TEST_CASE("predict: the worst strain is located at its segment, in the warp whose releases were cut",
+          "[predict][worst]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const int j = f.warps / 2 + 3;
+  const predict::Prediction p = run(cut_releases(dome().program, j), dome().samples);
+  const predict::Worst& w = p.worst;
+  CHECK(w.strain_pct == p.strain_pct.max);
+  // The corrupted warp: a warp segment of warp j, between two of its picks in row order.
+  CHECK(w.thread == predict::Thread::warp);
+  CHECK(w.from.warp == j);
+  CHECK(w.to.warp == j);
+  CHECK(w.from.row < w.to.row);
+  // That segment is laid at that strain, and its midpoint is where the report says.
+  const int a = f.node(w.from.row, w.from.warp), b = f.node(w.to.row, w.to.warp);
+  REQUIRE(a >= 0);
+  REQUIRE(b >= 0);
+  const predict::Fabric cut = predict::fabric_of(cut_releases(dome().program, j));
+  const auto s = std::find_if(cut.segments.begin(), cut.segments.end(),
+                              [&](const predict::Segment& x) { return x.a == a && x.b == b && x.thread == predict::Thread::warp; });
+  REQUIRE(s != cut.segments.end());
+  const double laid = (p.laid.row(a) - p.laid.row(b)).norm();
+  CHECK(std::fabs(100.0 * std::fabs(laid / s->rest_mm - 1.0) - w.strain_pct) < 1e-9);
+  CHECK((0.5 * (p.laid.row(a) + p.laid.row(b)).transpose() - w.strain_near).norm() < 1e-9);
+  // On the dome as compiled the worst strain lies elsewhere.
+  CHECK_FALSE((baseline().worst.thread == predict::Thread::warp && baseline().worst.from.warp == j));
+}
+
+TEST_CASE("predict: the worst coverage is located at the form's sample farthest from the fabric, beside its nearest pick",
+          "[predict][worst]") {
+  // wide_rows() laid on a 100 mm square: the fabric (about 10 x 5 mm) covers its middle only, so the
+  // worst samples are the square's corners, and the pick beside each is a corner of the fabric.
+  const predict::Fabric f = predict::fabric_of(wide_rows());
+  const geom::Mesh plane = plane_100mm();
+  predict::PredictOptions o;
+  o.free_shape = false;
+  const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
+  const predict::Worst& w = p.worst;
+  CHECK(w.coverage_mm == p.coverage_mm.max);
+  CHECK(std::fabs(std::fabs(w.coverage_at.x()) - 50) < 1e-12);
+  CHECK(std::fabs(std::fabs(w.coverage_at.y()) - 50) < 1e-12);
+  // The pick: the fabric's node nearest to that corner, which is one of the fabric's corners.
+  Eigen::Index nearest = 0;
+  (p.laid.rowwise() - w.coverage_at.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
+  const predict::Node& n = f.nodes[static_cast<std::size_t>(nearest)];
+  CHECK(w.coverage_pick.row == n.row);
+  CHECK(w.coverage_pick.warp == n.warp);
+  CHECK((w.coverage_pick.row == 1 || w.coverage_pick.row == 6));
+  CHECK((w.coverage_pick.warp == 1 || w.coverage_pick.warp == 5));
+  CHECK(w.coverage_pick_mm >= w.coverage_mm);
+  CHECK(std::fabs(w.coverage_pick_mm - (p.laid.row(nearest).transpose() - w.coverage_at).norm()) < 1e-9);
+  // The JSON carries both.
+  const nlohmann::ordered_json j = predict::to_json(p);
+  CHECK(j["worst"]["coverage"]["pick"]["row"] == w.coverage_pick.row);
+  CHECK(j["worst"]["strain"]["thread"] == (w.thread == predict::Thread::warp ? "warp" : "weft"));
+}

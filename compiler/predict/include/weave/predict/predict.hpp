@@ -38,6 +38,24 @@ struct PredictOptions {
   int coarse_iterations = 0;
 };
 
+/// Where the largest strain and the largest coverage miss sit, to locate them (docs/predict.md,
+/// "The triple peak's edges"). Warps and rows 1-based, as in the W-code; 0 where there is none.
+struct Worst {
+  /// The most strained segment (the first of equals, in the fabric's order): a warp segment's two
+  /// picks (rows from < to, one warp); a weft segment's row with the rope (its strain is the row's)
+  /// from its first to its last pick, else the segment's column.
+  Thread thread = Thread::warp;
+  double strain_pct = 0;
+  Node from, to;
+  Eigen::Vector3d strain_near = Eigen::Vector3d::Zero();  ///< the laid midpoint of that segment, mm
+  /// The target sample (mesh vertex) farthest from the laid fabric, and the pick nearest to the
+  /// fabric's point closest to it (the fabric's corner or edge it lacks beyond).
+  double coverage_mm = 0;
+  Eigen::Vector3d coverage_at = Eigen::Vector3d::Zero();
+  Node coverage_pick;
+  double coverage_pick_mm = 0;  ///< from the sample to that pick, mm
+};
+
 struct Prediction {
   Figures strain_pct;         ///< |strain| of every warp and weft segment with rest > 0, in %
   Figures warp_strain_pct, weft_strain_pct;  ///< weft: with the rope (Weights::weft_rope), its row's |laid / rest - 1| for every segment
@@ -61,6 +79,7 @@ struct Prediction {
   Eigen::MatrixXd laid;          ///< #nodes x 3, mm
   std::vector<double> node_strain;  ///< per node: largest |strain| of its segments, % (for colours)
   std::vector<double> target_distance_mm;  ///< per target vertex: its distance to the laid fabric, mm (-1: no area; empty: no fabric)
+  Worst worst;
 };
 
 /// A known position of a pick (the compiler's stitch mesh): initial positions only.

@@ -384,16 +384,40 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
 
   free_task.wait();
 
-  // Warnings: warps, then runs of rows, over the threshold, with where they are.
+  // Warnings: warps, then runs of rows, over the threshold, with where they are. A warp's floats
+  // that release in every row between their picks are as long as the machine can make them (s_h a
+  // row): the warning names them, since only more rows there (a smaller stitch height) lengthen them.
+  std::vector<std::vector<std::pair<int, int>>> full_floats(static_cast<std::size_t>(f.warps));
+  for (const Segment& s : f.segments) {
+    const int r0 = f.nodes[static_cast<std::size_t>(s.a)].row, r1 = f.nodes[static_cast<std::size_t>(s.b)].row;
+    if (s.thread == Thread::warp && r1 - r0 >= 2 && std::lround(s.rest_mm / f.stitch_height_mm) == r1 - r0)
+      full_floats[static_cast<std::size_t>(s.warp - 1)].push_back({r0 + 1, r1 - 1});
+  }
   for (int j = 1; j <= f.warps; ++j) {
     const auto k = static_cast<std::size_t>(j - 1);
     if (p.warp_strain[k] <= o.warn_strain_pct) continue;
     const int at = warp_worst_node[k];
     const Node& nd = f.nodes[static_cast<std::size_t>(at)];
-    p.warnings.push_back({j, std::nullopt, p.warp_strain[k],
-                          fmt::format("warp {} is strained {:.1f} % on average (worst {:.1f} % at row {}, near {}): its "
+    std::string message = fmt::format("warp {} is strained {:.1f} % on average (worst {:.1f} % at row {}, near {}): its "
                                       "releases do not match its length on the form",
-                                      j, p.warp_strain[k], warp_worst[k], nd.row, where(X.row(at).transpose()))});
+                                      j, p.warp_strain[k], warp_worst[k], nd.row, where(X.row(at).transpose()));
+    double laid_total = 0, rest_total = 0;  // the note is for a warp too short, not one too long
+    for (const Segment& s : f.segments)
+      if (s.thread == Thread::warp && s.warp == j) {
+        laid_total += (X.row(s.a) - X.row(s.b)).norm();
+        rest_total += s.rest_mm;
+      }
+    if (const auto& spans = full_floats[k]; !spans.empty() && laid_total > rest_total) {
+      std::string rows;
+      for (std::size_t n = 0; n < spans.size() && n < 3; ++n)
+        rows += fmt::format("{}{}-{}", n == 0 ? "" : n + 1 == std::min<std::size_t>(spans.size(), 3) ? " and " : ", ",
+                            spans[n].first, spans[n].second);
+      if (spans.size() > 3) rows += fmt::format(" and {} more", spans.size() - 3);
+      message += fmt::format("; it floats over rows {} releasing in every row, the most the machine can (one stitch "
+                             "height a row): only more rows there (a smaller stitch height) give those floats more warp",
+                             rows);
+    }
+    p.warnings.push_back({j, std::nullopt, p.warp_strain[k], std::move(message)});
   }
   for (int r = 1; r <= f.rows;) {
     if (p.row_strain[static_cast<std::size_t>(r - 1)] <= o.warn_strain_pct) {

@@ -677,3 +677,46 @@ TEST_CASE("predict: the worst coverage is located at the form's sample farthest 
   CHECK(j["worst"]["coverage"]["pick"]["row"] == w.coverage_pick.row);
   CHECK(j["worst"]["strain"]["thread"] == (w.thread == predict::Thread::warp ? "warp" : "weft"));
 }
+
+TEST_CASE("predict: a strained warp's floats that release in every row are named as the machine's most",
+          "[predict][warnings][floats]") {
+  // Five warps, ten rows on a plane; rows 4-7 turn at warp 4, so warp 5 floats there. `hold` holds
+  // warp 5 in the listed rows (down); holding it in rows 9 and 10, where it has picks, sews them
+  // together and leaves warp 5 laid longer than its rest.
+  auto program = [](std::vector<int> hold) {
+    std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+    for (int r = 1; r <= 10; ++r) {
+      const bool floats = r >= 4 && r <= 7;
+      const bool held = std::find(hold.begin(), hold.end(), r) != hold.end();
+      std::string b = r % 2 ? "01010" : "10101", c = "11111";
+      if (held) b[4] = c[4] = '0';
+      text += "@row index=" + std::to_string(r) + (floats ? " length_mm=6 first=1 last=4\n" : " length_mm=8 first=1 last=5\n") +
+              "B" + b + "\nC" + c + "\nD" + (r % 2 ? "1" : "0") + "\n";
+    }
+    return read(text + "E\n");
+  };
+  predict::PredictOptions o;
+  o.free_shape = false;
+  o.warn_strain_pct = 1e-9;  // name every warp that is strained at all
+  const geom::Mesh plane = plane_100mm();
+  auto message = [&](const wcode::Program& program, int j) {
+    const predict::Fabric f = predict::fabric_of(program);
+    const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
+    for (const predict::Warning& w : p.warnings)
+      if (w.warp == j) return w.message;
+    return std::string("(no warning)");
+  };
+  const std::string full = message(program({9, 10}), 5);
+  INFO(full);
+  CHECK_THAT(full, Catch::StartsWith("warp 5 is strained"));
+  CHECK_THAT(full, Catch::Contains("it floats over rows 4-7 releasing in every row, the most the machine can"));
+  // Held in one of the float's rows, the float is not the machine's most: not named.
+  const std::string short_of_it = message(program({5, 9, 10}), 5);
+  INFO(short_of_it);
+  CHECK_THAT(short_of_it, Catch::StartsWith("warp 5 is strained"));
+  CHECK_THAT(short_of_it, !Catch::Contains("floats over"));
+  // A warp without a float is named without it.
+  const std::string plain = message(program({9, 10}), 1);
+  CHECK_THAT(plain, Catch::StartsWith("warp 1 is strained"));
+  CHECK_THAT(plain, !Catch::Contains("floats over"));
+}

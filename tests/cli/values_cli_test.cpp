@@ -249,7 +249,7 @@ TEST_CASE("values cli: reports carry integers as integers and no float noise", "
   check_tidy(nlohmann::json::parse(run), "run.json");
   // The dry-run line: a range only when the ends differ, lengths fixed-point.
   const ProcessResult k = run_weave(dir, {"check", job});
-  CHECK_THAT(k.out, Catch::Contains("warp 7.28..144.56 mm per thread, weft 13589.91 mm"));
+  CHECK_THAT(k.out, Catch::Contains("warp 7.28..144.56 mm per thread, weft 13166.47 mm"));
   CHECK_FALSE(std::regex_search(k.out, std::regex(R"(\de\+\d)")));
 }
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 
 #include "weave/diag/diagnostics.hpp"
@@ -32,11 +33,35 @@ enum Step : unsigned char { s11, s21, s31, s12, s13, start };
 constexpr int kStepDi[] = {1, 2, 3, 1, 1};
 constexpr int kStepDk[] = {1, 1, 1, 2, 3};
 
+/// Unit tangents of a warp's samples (central differences, one-sided at the ends).
+std::vector<Eigen::Vector3d> sample_tangents(const std::vector<Eigen::Vector3d>& P) {
+  std::vector<Eigen::Vector3d> t(P.size(), Eigen::Vector3d::Zero());
+  const std::size_t n = P.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = P[std::min(i + 1, n - 1)] - P[i > 0 ? i - 1 : 0];
+    const double len = d.norm();
+    if (len > 0) t[i] = d / len;
+  }
+  return t;
+}
+
 struct Strip {
   const std::vector<Eigen::Vector3d>& A;  // left warp samples
   const std::vector<Eigen::Vector3d>& B;  // right warp samples
+  std::vector<Eigen::Vector3d> tA, tB;    // their unit tangents
+  double shear_cost;                      // shear_weight * s_w per unit of sin(shear) beyond the lock
+  double sin_lock;                        // sin(shear_lock_deg)
+  /// A rung's length, plus its shear beyond the weave's lock: the rung is the row's weft
+  /// between the two warps, so its angle to their tangent is the stitch's shear.
   double rung(int a, int b) const {
-    return (A[static_cast<std::size_t>(a)] - B[static_cast<std::size_t>(b)]).norm();
+    const Eigen::Vector3d r = B[static_cast<std::size_t>(b)] - A[static_cast<std::size_t>(a)];
+    const double len = r.norm();
+    if (shear_cost <= 0 || len <= 0) return len;
+    const Eigen::Vector3d t = tA[static_cast<std::size_t>(a)] + tB[static_cast<std::size_t>(b)];
+    const double tn = t.norm();
+    if (tn <= 0) return len;
+    const double sin_shear = std::abs(r.dot(t)) / (len * tn);
+    return len + shear_cost * std::max(0.0, sin_shear - sin_lock);
   }
 };
 
@@ -62,14 +87,23 @@ struct StripResult {
 StripResult link_one(int column, const SampledWarp& left, const SampledWarp& right,
                      const std::vector<Eigen::Vector3d>& prev_apex_left,
                      const std::vector<Eigen::Vector3d>& prev_apex_right, const LinkOptions& o) {
-  const Strip st{left.points, right.points};
+  const bool shear = o.shear_weight > 0;
+  const double sin_lock = std::sin(o.shear_lock_deg * std::numbers::pi / 180.0);
+  const Strip st{left.points,
+                 right.points,
+                 shear ? sample_tangents(left.points) : std::vector<Eigen::Vector3d>{},
+                 shear ? sample_tangents(right.points) : std::vector<Eigen::Vector3d>{},
+                 o.shear_weight * o.stitch_width_mm,
+                 sin_lock};
   const int nA = left.segments(), nB = right.segments();
   const int mA = nA / 2, mB = nB / 2;
   const double tol = o.stitch_width_mm + 2.0 * o.stitch_height_mm;
   const double tol2 = tol * tol;
-  // Leaving a coarse step unlinked must cost more than the dearest turn (rungs + full apex term), or
-  // strips far from earlier turns would rather drop stitches than turn.
-  const double skip = (o.skip_weight + std::max(0.0, o.apex_weight)) * o.stitch_width_mm;
+  // Leaving a coarse step unlinked must cost more than the dearest turn (rungs + full apex term + its
+  // four rungs' full shear term), or strips far from earlier turns, or whose rows slant, would rather
+  // drop stitches than turn.
+  const double shear_max = std::max(0.0, o.shear_weight) * (1.0 - sin_lock);
+  const double skip = (o.skip_weight + std::max(0.0, o.apex_weight) + 4.0 * shear_max) * o.stitch_width_mm;
   const int W = mB + 1;
 
   auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {

@@ -1,6 +1,7 @@
 // Tests of the strips pass: quads and short-row turns chosen by a shortest path over bridges.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <set>
 
 #include "analytic_warps.hpp"
@@ -12,11 +13,13 @@ using compiler::FaceKind;
 
 namespace {
 
-compiler::StitchMesh link(const std::vector<compiler::WarpPolyline>& ws, double apex_weight = 100.0) {
+compiler::StitchMesh link(const std::vector<compiler::WarpPolyline>& ws, double apex_weight = 100.0,
+                          double shear_weight = compiler::LinkOptions{}.shear_weight) {
   compiler::LinkOptions o;
   o.stitch_width_mm = 2.0;
   o.stitch_height_mm = 1.0;
   o.apex_weight = apex_weight;
+  o.shear_weight = shear_weight;
   return compiler::link_strips(compiler::sample_warps(ws, 1.0), o);
 }
 
@@ -91,10 +94,11 @@ TEST_CASE("strips: turns come in triangle pairs sharing an apex, with the docume
 }
 
 TEST_CASE("strips: the apex attraction lines turns up across columns", "[passes][strips]") {
-  // A trapezoid: every column needs the same number of turns on its right.
+  // A trapezoid: every column needs the same number of turns on its right. The attraction on its
+  // own (no shear term: lined up, this trapezoid's rows would slant beyond it; next test).
   const auto ws = test::plate_warps(20.0, 2.0, [](double) { return 0.0; }, [](double x) { return 60.0 - 1.2 * x; });
   auto spread = [&](double weight) {
-    const auto m = link(ws, weight);
+    const auto m = link(ws, weight, 0.0);
     // mean distance from each turn apex (columns >= 1) to the nearest apex of the previous column
     double sum = 0;
     int n = 0;
@@ -121,6 +125,36 @@ TEST_CASE("strips: the apex attraction lines turns up across columns", "[passes]
   INFO("mean distance to the previous column's nearest turn: " << attracted << " mm attracted, " << free << " mm free");
   CHECK(attracted < 0.8 * free);
   CHECK(attracted < 2.5 * 2.0);  // within a few stitches: turns line up
+}
+
+TEST_CASE("strips: the shear term keeps rows within the lock where the attraction would slant them", "[passes][strips][turns]") {
+  // The trapezoid above: lining its turns up slants the rows before them. Each quad's shear is the
+  // angle off square between its mid-rung (its sides' midpoints) and the warps (vertical here).
+  const auto ws = test::plate_warps(20.0, 2.0, [](double) { return 0.0; }, [](double x) { return 60.0 - 1.2 * x; });
+  auto sheared = [&](double shear_weight, double& worst) {
+    const auto m = link(ws, 100.0, shear_weight);
+    int beyond = 0;
+    worst = 0;
+    for (const auto& face : m.faces) {
+      if (face.kind != FaceKind::quad) continue;
+      const auto& L = m.warps[static_cast<std::size_t>(face.column)].points;
+      const auto& R = m.warps[static_cast<std::size_t>(face.column) + 1].points;
+      const auto l = static_cast<std::size_t>(face.left_seg), r = static_cast<std::size_t>(face.right_seg);
+      const Eigen::Vector3d rung = 0.5 * (R[r] + R[r + 1]) - 0.5 * (L[l] + L[l + 1]);
+      const double deg = std::asin(std::abs(rung.y()) / rung.norm()) * 180.0 / M_PI;
+      worst = std::max(worst, deg);
+      beyond += deg > 40.0;
+    }
+    for (int c = 0; c < m.columns_count(); ++c) CHECK(m.uncovered[static_cast<std::size_t>(c)] == 0);  // turns, never drops
+    return beyond;
+  };
+  double worst_free = 0, worst = 0;
+  const int free = sheared(0.0, worst_free), priced = sheared(compiler::LinkOptions{}.shear_weight, worst);
+  INFO("quads sheared beyond 40 deg: " << free << " (worst " << worst_free << " deg) attracted alone, " << priced
+                                       << " (worst " << worst << " deg) with the shear term");
+  CHECK(free > 0);
+  CHECK(priced < free);
+  CHECK(worst < worst_free);
 }
 
 TEST_CASE("strips: a warp overhanging a steep edge is left unlinked there", "[passes][strips]") {

@@ -1,5 +1,6 @@
 // Tests of weave::predict: the fabric read from the W-code, the solve on the form, and what corrupts its figures.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -412,11 +413,57 @@ TEST_CASE("predict: shear locks at the weave's locking angle, and what it cannot
   const predict::Prediction b = predict::predict(f, dome().form, X0, locked);
   INFO("shear p95 " << a.shear_deg.p95 << " -> " << b.shear_deg.p95 << ", strain p95 " << a.strain_pct.p95 << " -> "
                     << b.strain_pct.p95);
-  CHECK(a.shear_deg.p95 > 35);
+  CHECK(a.shear_deg.p95 > 30);  // the dome shears when free (33 deg at p95; 37 before turns8 squared its turns)
   // The lock weighs as much as stretch (a soft constraint), and the figure averages a cell's corners.
   CHECK(b.shear_deg.p95 < 20 + 6);
   CHECK(b.shear_deg.p95 < a.shear_deg.p95 - 10);
   CHECK(b.strain_pct.p95 > a.strain_pct.p95 + 0.5);
+}
+
+namespace {
+
+// The share of the cells within `near` columns of their rows' nearer turn, at the compiler's
+// stitch positions (the start), sheared beyond `lock_deg` (the shear as predict() measures it:
+// the mean over the corners of |90 deg - the angle between the weft and the warp side|).
+double share_sheared_near_turns(const predict::Fabric& f, const Eigen::MatrixXd& X, int near, double lock_deg, int& cells) {
+  int beyond = 0;
+  cells = 0;
+  for (const predict::Cell& c : f.cells) {
+    int from_turn = f.warps;
+    for (int v : {c.v[0], c.v[3]}) {
+      const int r = f.nodes[static_cast<std::size_t>(v)].row;
+      from_turn = std::min({from_turn, c.column - f.first_warp[static_cast<std::size_t>(r - 1)],
+                            f.last_warp[static_cast<std::size_t>(r - 1)] - (c.column + 1)});
+    }
+    if (from_turn > near) continue;
+    const auto P = [&](int k) { return Eigen::Vector3d(X.row(c.v[k]).transpose()); };
+    double sum = 0;
+    for (const auto& [corner, a, b] : {std::array{0, 1, 3}, std::array{1, 0, 2}, std::array{2, 3, 1}, std::array{3, 2, 0}}) {
+      const Eigen::Vector3d u = P(a) - P(corner), w = P(b) - P(corner);
+      sum += std::fabs(90.0 - std::acos(std::clamp(u.dot(w) / (u.norm() * w.norm()), -1.0, 1.0)) * 180.0 / M_PI);
+    }
+    ++cells;
+    beyond += sum / 4 > lock_deg;
+  }
+  return cells ? double(beyond) / cells : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("predict: at the start the dome's stitches next to its turns are within the shear lock", "[predict][shear][turns]") {
+  // The rows the compiler lays cross the warps near square up to the turns (its strip optimisation
+  // prices a rung's shear beyond 40 deg): a fabric woven to the surface need not shear beyond the
+  // weave's 35 deg lock there (3.8 % of them are). Before (the attraction alone), rows slanted into their turns.
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const Eigen::MatrixXd X0 = predict::initial_from_samples(f, dome().samples);
+  int near_cells = 0, all_cells = 0;
+  const double near = share_sheared_near_turns(f, X0, 4, 35.0, near_cells);
+  const double all = share_sheared_near_turns(f, X0, f.warps, 35.0, all_cells);
+  INFO(near_cells << " cells within 4 columns of a turn, " << 100 * near << " % beyond 35 deg; all " << all_cells
+                  << " cells: " << 100 * all << " %");
+  REQUIRE(near_cells > 100);
+  CHECK(near < 0.06);  // before: 17.8 % (9.8 % of all cells)
+  CHECK(all < 0.05);
 }
 
 TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in total", "[predict][rope]") {

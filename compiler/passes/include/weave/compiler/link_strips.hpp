@@ -46,6 +46,8 @@ struct LinkOptions {
   double stitch_height_mm = 1.0;  ///< s_h (the samples' nominal spacing)
   double apex_weight = 100.0;     ///< attraction of a turn to the same-side turns of the previous strip
   double steep_penalty = 10.0;    ///< factor on 3:1 and 1:3 steps
+  double shear_weight = 300.0;    ///< cost of a rung sheared beyond shear_lock_deg, in s_w per unit of sin(shear) beyond it
+  double shear_lock_deg = 40.0;   ///< a rung's angle off square to its warps' tangent from which shear_weight applies
   double skip_weight = 25.0;      ///< cost of a jump, in s_w per coarse step left unlinked, plus apex_weight
 };
 
@@ -53,10 +55,13 @@ struct LinkOptions {
 /// ("coarse" sample pairs (2i, 2k) closer than s_w + 2 s_h, consistently oriented), with
 /// steps 1:1 (two quads), 2:1 and 1:2 (two quads and one short-row turn: two triangles
 /// sharing an apex), 3:1 and 1:3 (two turns, penalised), and jumps that leave coarse
-/// steps unlinked at (skip_weight + apex_weight) * s_w each (dearer than any turn) (warps overhanging a steep edge, gaps between
+/// steps unlinked at (skip_weight + apex_weight + 4 shear_weight (1 - sin shear_lock_deg)) * s_w each (dearer than any turn) (warps overhanging a steep edge, gaps between
 /// a warp's pieces; any bridge may start or end the path, paying for what it leaves). A step costs the length of the rungs it adds; a turn adds
 /// apex_weight * s_w * (1 - exp(-(d / 2 s_h)^2)), d = distance to the nearest same-side
-/// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns.
+/// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns. Each rung
+/// also costs shear_weight * s_w * max(0, sin(shear) - sin(shear_lock_deg)), its shear the angle
+/// between the rung and its two warps' mean tangent off square: the attraction may not hold a turn
+/// back while the rows before it slant beyond what a woven stitch shears (docs/knitmap.md).
 /// Turn layout (what the knitting-map pass relies on): a right-ending turn's two
 /// triangles use left segments (2t+2, 2t+3), a left-ending turn's right segments
 /// (2u+1, 2u+2); quads preserve segment parity, so each row has one parity.

@@ -38,6 +38,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)  # the tests decode the pictures with libpng (weave writes them with libdeflate)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
+include(WeaveMetis)  # METIS (libmetis-dev): the fill-reducing ordering of the shape prediction's factor
 
 # The Python module (python/, `import weave`) needs every library built position-independent. Not in the
 # sanitized or fuzz builds: an instrumented module cannot load into an uninstrumented interpreter.

@@ -32,5 +32,6 @@ function(weave_install_package)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/package/weaveConfigVersion.cmake
                                    COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/package/weaveConfig.cmake ${PROJECT_BINARY_DIR}/package/weaveConfigVersion.cmake
+                ${PROJECT_SOURCE_DIR}/cmake/WeaveMetis.cmake
           DESTINATION ${WEAVE_CMAKE_DIR})
 endfunction()

@@ -28,5 +28,5 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "man-db, bash-completion, qemu-system-arm, python3, python3-numpy")
 # What a program built against the CMake package needs (weaveConfig.cmake finds them).
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfmt-dev, libeigen3-dev, libcgal-dev, libtbb-dev, tao-pegtl-dev, nlohmann-json3-dev, libdeflate-dev, libedit-dev, libgpiod-dev, pkg-config")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "libfmt-dev, libeigen3-dev, libcgal-dev, libtbb-dev, tao-pegtl-dev, nlohmann-json3-dev, libdeflate-dev, libmetis-dev, libedit-dev, libgpiod-dev, pkg-config")
 include(CPack)

@@ -11,5 +11,5 @@ add_library(weave_predict
 add_library(weave::predict ALIAS weave_predict)
 weave_public_headers(weave_predict ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_predict PUBLIC weave::wcode weave::geom weave::diag Eigen3::Eigen nlohmann_json::nlohmann_json
-                      PRIVATE CGAL::CGAL TBB::tbb fmt::fmt)
+                      PRIVATE CGAL::CGAL TBB::tbb fmt::fmt weave_metis)
 weave_warnings(weave_predict)

@@ -7,12 +7,19 @@
 #include <tuple>
 #include <utility>
 
+#include <iostream>  // Eigen's MetisSupport writes its errors to std::cerr without including it
+
 #include <Eigen/Cholesky>
+#include <Eigen/MetisSupport>
 #include <Eigen/SparseCore>
 
 #include "weave/diag/diagnostics.hpp"
 
 namespace weave::predict {
+
+void FabricOrdering::operator()(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& A, PermutationType& perm) const {
+  Eigen::MetisOrdering<int>()(A, perm);  // deterministic: METIS's default seed
+}
 
 namespace {
 

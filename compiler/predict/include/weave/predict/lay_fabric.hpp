@@ -11,6 +11,15 @@
 
 namespace weave::predict {
 
+/// The global matrix's fill-reducing ordering: METIS's nested dissection (Eigen's MetisSupport, in
+/// lay_fabric.cpp so that no user of this header needs metis.h). On the fabric's grid-like graph it
+/// leaves 17 % fewer non-zeros in L than Eigen's default AMD (vest_back_144: 2.53 M against 3.06 M),
+/// and every iteration passes over L once (docs/predict.md).
+struct FabricOrdering {
+  using PermutationType = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
+  void operator()(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& A, PermutationType& perm) const;
+};
+
 /// The energy's weights (docs/predict.md). Each term is w/2 |A x - p|^2 with p its projection.
 /// A thread segment of rest L weighs stretch x 1 mm / max(L, 0.25 mm) (a uniform yarn: energy
 /// per mm of thread ~ strain^2; a sewn pair of picks, L = 0, weighs as a 0.25 mm segment).
@@ -150,7 +159,7 @@ private:
   std::vector<int> edge_;  ///< the nodes pulled to the form's boundary curve (Weights::edge > 0 and a form with a boundary)
   double prox_ = 0;
   Eigen::SparseMatrix<double> matrix_;  ///< the global matrix (for the gradient's norm)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, FabricOrdering> ldlt_;
 };
 
 }  // namespace weave::predict

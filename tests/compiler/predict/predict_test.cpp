@@ -1,5 +1,6 @@
 // Tests of weave::predict: the fabric read from the W-code, the solve on the form, and what corrupts its figures.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -412,11 +413,57 @@ TEST_CASE("predict: shear locks at the weave's locking angle, and what it cannot
   const predict::Prediction b = predict::predict(f, dome().form, X0, locked);
   INFO("shear p95 " << a.shear_deg.p95 << " -> " << b.shear_deg.p95 << ", strain p95 " << a.strain_pct.p95 << " -> "
                     << b.strain_pct.p95);
-  CHECK(a.shear_deg.p95 > 35);
+  CHECK(a.shear_deg.p95 > 30);  // the dome shears when free (33 deg at p95; 37 before turns8 squared its turns)
   // The lock weighs as much as stretch (a soft constraint), and the figure averages a cell's corners.
   CHECK(b.shear_deg.p95 < 20 + 6);
   CHECK(b.shear_deg.p95 < a.shear_deg.p95 - 10);
   CHECK(b.strain_pct.p95 > a.strain_pct.p95 + 0.5);
+}
+
+namespace {
+
+// The share of the cells within `near` columns of their rows' nearer turn, at the compiler's
+// stitch positions (the start), sheared beyond `lock_deg` (the shear as predict() measures it:
+// the mean over the corners of |90 deg - the angle between the weft and the warp side|).
+double share_sheared_near_turns(const predict::Fabric& f, const Eigen::MatrixXd& X, int near, double lock_deg, int& cells) {
+  int beyond = 0;
+  cells = 0;
+  for (const predict::Cell& c : f.cells) {
+    int from_turn = f.warps;
+    for (int v : {c.v[0], c.v[3]}) {
+      const int r = f.nodes[static_cast<std::size_t>(v)].row;
+      from_turn = std::min({from_turn, c.column - f.first_warp[static_cast<std::size_t>(r - 1)],
+                            f.last_warp[static_cast<std::size_t>(r - 1)] - (c.column + 1)});
+    }
+    if (from_turn > near) continue;
+    const auto P = [&](int k) { return Eigen::Vector3d(X.row(c.v[k]).transpose()); };
+    double sum = 0;
+    for (const auto& [corner, a, b] : {std::array{0, 1, 3}, std::array{1, 0, 2}, std::array{2, 3, 1}, std::array{3, 2, 0}}) {
+      const Eigen::Vector3d u = P(a) - P(corner), w = P(b) - P(corner);
+      sum += std::fabs(90.0 - std::acos(std::clamp(u.dot(w) / (u.norm() * w.norm()), -1.0, 1.0)) * 180.0 / M_PI);
+    }
+    ++cells;
+    beyond += sum / 4 > lock_deg;
+  }
+  return cells ? double(beyond) / cells : 0.0;
+}
+
+}  // namespace
+
+TEST_CASE("predict: at the start the dome's stitches next to its turns are within the shear lock", "[predict][shear][turns]") {
+  // The rows the compiler lays cross the warps near square up to the turns (its strip optimisation
+  // prices a rung's shear beyond 40 deg): a fabric woven to the surface need not shear beyond the
+  // weave's 35 deg lock there (3.8 % of them are). Before (the attraction alone), rows slanted into their turns.
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const Eigen::MatrixXd X0 = predict::initial_from_samples(f, dome().samples);
+  int near_cells = 0, all_cells = 0;
+  const double near = share_sheared_near_turns(f, X0, 4, 35.0, near_cells);
+  const double all = share_sheared_near_turns(f, X0, f.warps, 35.0, all_cells);
+  INFO(near_cells << " cells within 4 columns of a turn, " << 100 * near << " % beyond 35 deg; all " << all_cells
+                  << " cells: " << 100 * all << " %");
+  REQUIRE(near_cells > 100);
+  CHECK(near < 0.06);  // before: 17.8 % (9.8 % of all cells)
+  CHECK(all < 0.05);
 }
 
 TEST_CASE("predict: each row's weft is one rope, laid to its @row length_mm in total", "[predict][rope]") {
@@ -620,4 +667,103 @@ TEST_CASE("predict: fitted onto the form, a fabric too small is stretched to the
   CHECK(eb.minCoeff() > ea.minCoeff() + 0.25);
   // Off by default: the default options lay it as `loose` does.
   CHECK(predict::Weights{}.edge == 0.0);
+}
+
+TEST_CASE("predict: the worst strain is located at its segment, in the warp whose releases were cut",
+          "[predict][worst]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const int j = f.warps / 2 + 3;
+  const predict::Prediction p = run(cut_releases(dome().program, j), dome().samples);
+  const predict::Worst& w = p.worst;
+  CHECK(w.strain_pct == p.strain_pct.max);
+  // The corrupted warp: a warp segment of warp j, between two of its picks in row order.
+  CHECK(w.thread == predict::Thread::warp);
+  CHECK(w.from.warp == j);
+  CHECK(w.to.warp == j);
+  CHECK(w.from.row < w.to.row);
+  // That segment is laid at that strain, and its midpoint is where the report says.
+  const int a = f.node(w.from.row, w.from.warp), b = f.node(w.to.row, w.to.warp);
+  REQUIRE(a >= 0);
+  REQUIRE(b >= 0);
+  const predict::Fabric cut = predict::fabric_of(cut_releases(dome().program, j));
+  const auto s = std::find_if(cut.segments.begin(), cut.segments.end(),
+                              [&](const predict::Segment& x) { return x.a == a && x.b == b && x.thread == predict::Thread::warp; });
+  REQUIRE(s != cut.segments.end());
+  const double laid = (p.laid.row(a) - p.laid.row(b)).norm();
+  CHECK(std::fabs(100.0 * std::fabs(laid / s->rest_mm - 1.0) - w.strain_pct) < 1e-9);
+  CHECK((0.5 * (p.laid.row(a) + p.laid.row(b)).transpose() - w.strain_near).norm() < 1e-9);
+  // On the dome as compiled the worst strain lies elsewhere.
+  CHECK_FALSE((baseline().worst.thread == predict::Thread::warp && baseline().worst.from.warp == j));
+}
+
+TEST_CASE("predict: the worst coverage is located at the form's sample farthest from the fabric, beside its nearest pick",
+          "[predict][worst]") {
+  // wide_rows() laid on a 100 mm square: the fabric (about 10 x 5 mm) covers its middle only, so the
+  // worst samples are the square's corners, and the pick beside each is a corner of the fabric.
+  const predict::Fabric f = predict::fabric_of(wide_rows());
+  const geom::Mesh plane = plane_100mm();
+  predict::PredictOptions o;
+  o.free_shape = false;
+  const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
+  const predict::Worst& w = p.worst;
+  CHECK(w.coverage_mm == p.coverage_mm.max);
+  CHECK(std::fabs(std::fabs(w.coverage_at.x()) - 50) < 1e-12);
+  CHECK(std::fabs(std::fabs(w.coverage_at.y()) - 50) < 1e-12);
+  // The pick: the fabric's node nearest to that corner, which is one of the fabric's corners.
+  Eigen::Index nearest = 0;
+  (p.laid.rowwise() - w.coverage_at.transpose()).rowwise().squaredNorm().minCoeff(&nearest);
+  const predict::Node& n = f.nodes[static_cast<std::size_t>(nearest)];
+  CHECK(w.coverage_pick.row == n.row);
+  CHECK(w.coverage_pick.warp == n.warp);
+  CHECK((w.coverage_pick.row == 1 || w.coverage_pick.row == 6));
+  CHECK((w.coverage_pick.warp == 1 || w.coverage_pick.warp == 5));
+  CHECK(w.coverage_pick_mm >= w.coverage_mm);
+  CHECK(std::fabs(w.coverage_pick_mm - (p.laid.row(nearest).transpose() - w.coverage_at).norm()) < 1e-9);
+  // The JSON carries both.
+  const nlohmann::ordered_json j = predict::to_json(p);
+  CHECK(j["worst"]["coverage"]["pick"]["row"] == w.coverage_pick.row);
+  CHECK(j["worst"]["strain"]["thread"] == (w.thread == predict::Thread::warp ? "warp" : "weft"));
+}
+
+TEST_CASE("predict: a strained warp's floats that release in every row are named as the machine's most",
+          "[predict][warnings][floats]") {
+  // Five warps, ten rows on a plane; rows 4-7 turn at warp 4, so warp 5 floats there. `hold` holds
+  // warp 5 in the listed rows (down); holding it in rows 9 and 10, where it has picks, sews them
+  // together and leaves warp 5 laid longer than its rest.
+  auto program = [](std::vector<int> hold) {
+    std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+    for (int r = 1; r <= 10; ++r) {
+      const bool floats = r >= 4 && r <= 7;
+      const bool held = std::find(hold.begin(), hold.end(), r) != hold.end();
+      std::string b = r % 2 ? "01010" : "10101", c = "11111";
+      if (held) b[4] = c[4] = '0';
+      text += "@row index=" + std::to_string(r) + (floats ? " length_mm=6 first=1 last=4\n" : " length_mm=8 first=1 last=5\n") +
+              "B" + b + "\nC" + c + "\nD" + (r % 2 ? "1" : "0") + "\n";
+    }
+    return read(text + "E\n");
+  };
+  predict::PredictOptions o;
+  o.free_shape = false;
+  o.warn_strain_pct = 1e-9;  // name every warp that is strained at all
+  const geom::Mesh plane = plane_100mm();
+  auto message = [&](const wcode::Program& program, int j) {
+    const predict::Fabric f = predict::fabric_of(program);
+    const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
+    for (const predict::Warning& w : p.warnings)
+      if (w.warp == j) return w.message;
+    return std::string("(no warning)");
+  };
+  const std::string full = message(program({9, 10}), 5);
+  INFO(full);
+  CHECK_THAT(full, Catch::StartsWith("warp 5 is strained"));
+  CHECK_THAT(full, Catch::Contains("it floats over rows 4-7 releasing in every row, the most the machine can"));
+  // Held in one of the float's rows, the float is not the machine's most: not named.
+  const std::string short_of_it = message(program({5, 9, 10}), 5);
+  INFO(short_of_it);
+  CHECK_THAT(short_of_it, Catch::StartsWith("warp 5 is strained"));
+  CHECK_THAT(short_of_it, !Catch::Contains("floats over"));
+  // A warp without a float is named without it.
+  const std::string plain = message(program({9, 10}), 1);
+  CHECK_THAT(plain, Catch::StartsWith("warp 1 is strained"));
+  CHECK_THAT(plain, !Catch::Contains("floats over"));
 }

@@ -128,15 +128,17 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
 }
 
 TEST_CASE("auto source: the benchmark's turned vests get the planes chosen before the screening's speed-ups", "[source][auto]") {
-  // bench/choose_source.cpp's three fixed rotations of each vest, and the planes recorded in
-  // bench/results.md (rotated frames) before issue 23's levers: one is the mirror plane, which is not
-  // the best screened (the first rotation of the back), two are stage 2's turns of hemisphere samples.
+  // bench/choose_source.cpp's three fixed rotations of each vest, and the planes main chose with every
+  // finalist finished (bench/choose_source.cpp's rotated frames, main at 4a22636 after turns8's squarer
+  // turns, whose scores made the back's second rotation choose its mirror plane, 0.7 deg off the paper's,
+  // instead of [0.2764, 0.3605, 0.8909], 11.4 deg off): one is the mirror plane, which is not the best
+  // screened (the first rotation of the back), two are stage 2's turns of hemisphere samples.
   const char* expected[2][3] = {
       {"plane(normal = [0.8144, 0.5335, -0.2285], point = [5.7, 3.01, 26.46] mm)",
        "plane(normal = [0.3319, 0.1576, 0.93], point = [-15.5, -20.41, 9.21] mm)",
        "plane(normal = [0.7692, -0.6342, 0.0782], point = [7.43, 12.19, 23.19] mm)"},
       {"plane(normal = [0.8118, 0.5362, -0.2313], point = [-14.19, 14.47, -14.52] mm)",
-       "plane(normal = [0.2764, 0.3605, 0.8909], point = [-6, 24.06, -2.5] mm)",
+       "plane(normal = [0.3309, 0.1623, 0.9296], point = [-6, 24.06, -2.5] mm)",
        "plane(normal = [0.7933, -0.6021, 0.0906], point = [-15.14, -19.56, -3.03] mm)"},
   };
   const char* files[2] = {"mannequin_front.obj", "mannequin_back.obj"};

@@ -18,7 +18,15 @@
 namespace weave::predict {
 
 void FabricOrdering::operator()(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& A, PermutationType& perm) const {
+  // METIS divides by zero on an empty graph (an empty fabric, which the solver lays to nothing), and
+  // one node has only one order.
+  if (A.cols() <= 1) {
+    perm.setIdentity(A.cols());
+    return;
+  }
   Eigen::MetisOrdering<int>()(A, perm);  // deterministic: METIS's default seed
+  // On a METIS error Eigen prints to std::cerr and leaves perm as it was.
+  WEAVE_ASSERT(perm.size() == A.cols(), "METIS ordered the fabric's matrix");
 }
 
 namespace {

@@ -540,6 +540,29 @@ TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser 
   CHECK(tight.energy <= loose.energy);
 }
 
+TEST_CASE("predict: the fabric's ordering is a permutation for any size, an empty fabric lays to nothing", "[predict][solve][ordering]") {
+  // METIS divides by zero on an empty graph (SIGFPE): FabricOrdering must not hand it one.
+  for (int n : {0, 1, 2, 7}) {
+    Eigen::SparseMatrix<double> A(n, n);
+    for (int i = 0; i < n; ++i) A.insert(i, i) = 1.0;  // isolated nodes: no edge in the graph
+    if (n == 7) A.insert(6, 0) = A.insert(0, 6) = -0.5;
+    A.makeCompressed();
+    predict::FabricOrdering::PermutationType perm;
+    predict::FabricOrdering()(A, perm);
+    INFO("n = " << n);
+    REQUIRE(perm.size() == n);
+    std::vector<int> seen(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < n; ++i) ++seen[static_cast<std::size_t>(perm.indices()(i))];
+    CHECK(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));
+  }
+  for (predict::Method method : {predict::Method::anderson, predict::Method::lbfgs}) {
+    predict::LayOptions o;
+    o.method = method;
+    const predict::Laid laid = predict::FabricSolver(predict::Fabric{}, nullptr, o).solve(Eigen::MatrixXd(0, 3));
+    CHECK(laid.X.rows() == 0);
+  }
+}
+
 TEST_CASE("predict: the L-BFGS lay reaches the plane fabric's minimum, by either stopping rule", "[predict][solve][lbfgs]") {
   WideRowsOnPlane w;
   predict::LayOptions& o = w.o;

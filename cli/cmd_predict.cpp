@@ -134,20 +134,31 @@ int run_predict(const PredictCliOptions& o) {
     return ok;
   }
   const predict::Prediction& x = p.prediction;
-  fmt::print("{}: strain mean {:.2f} %, p95 {:.2f} %, max {:.1f} %; coverage mean {:.2f} mm, p95 {:.2f} mm, max {:.2f} mm, "
-             "{:.1f} % within 1 mm; free shape p95 {:.2f} mm; {} warnings ({} ms)\n",
-             src->path(), x.strain_pct.mean, x.strain_pct.p95, x.strain_pct.max, x.coverage_mm.mean, x.coverage_mm.p95,
-             x.coverage_mm.max, 100 * x.within_1mm, x.free_mm.p95, x.warnings.size(), static_cast<int>(p.ms));
+  // A fabric without a woven cell covers nothing (Prediction::target_distance_mm empty), and with no
+  // segment strained Worst names no pick (rows and warps are 1-based: 0 is none): say so.
+  const bool covers = !x.target_distance_mm.empty();
+  const std::string coverage =
+      covers ? fmt::format("coverage mean {:.2f} mm, p95 {:.2f} mm, max {:.2f} mm, {:.1f} % within 1 mm", x.coverage_mm.mean,
+                           x.coverage_mm.p95, x.coverage_mm.max, 100 * x.within_1mm)
+             : std::string("no coverage: the fabric has no area (no cell is woven)");
+  fmt::print("{}: strain mean {:.2f} %, p95 {:.2f} %, max {:.1f} %; {}; free shape p95 {:.2f} mm; {} warnings ({} ms)\n",
+             src->path(), x.strain_pct.mean, x.strain_pct.p95, x.strain_pct.max, coverage, x.free_mm.p95, x.warnings.size(),
+             static_cast<int>(p.ms));
   const predict::Worst& w = x.worst;
   const std::string strained =
-      w.thread == predict::Thread::warp
-          ? fmt::format("warp {} between rows {} and {}", w.from.warp, w.from.row, w.to.row)
-          : fmt::format("the weft of row {}, warps {}-{}", w.from.row, w.from.warp, w.to.warp);
-  fmt::print("{}: worst strain {:.1f} % in {}, near ({:.1f}, {:.1f}, {:.1f}) mm; worst coverage {:.2f} mm at "
-             "({:.1f}, {:.1f}, {:.1f}) mm, beside the pick of row {}, warp {} ({:.2f} mm away)\n",
-             src->path(), w.strain_pct, strained, w.strain_near.x(),
-             w.strain_near.y(), w.strain_near.z(), w.coverage_mm, w.coverage_at.x(), w.coverage_at.y(), w.coverage_at.z(),
-             w.coverage_pick.row, w.coverage_pick.warp, w.coverage_pick_mm);
+      w.from.row == 0 ? std::string("worst strain: none, no segment is strained")
+      : w.thread == predict::Thread::warp
+          ? fmt::format("worst strain {:.1f} % in warp {} between rows {} and {}, near ({:.1f}, {:.1f}, {:.1f}) mm", w.strain_pct,
+                        w.from.warp, w.from.row, w.to.row, w.strain_near.x(), w.strain_near.y(), w.strain_near.z())
+          : fmt::format("worst strain {:.1f} % in the weft of row {}, warps {}-{}, near ({:.1f}, {:.1f}, {:.1f}) mm", w.strain_pct,
+                        w.from.row, w.from.warp, w.to.warp, w.strain_near.x(), w.strain_near.y(), w.strain_near.z());
+  const std::string missed =
+      covers && w.coverage_pick.row > 0
+          ? fmt::format("worst coverage {:.2f} mm at ({:.1f}, {:.1f}, {:.1f}) mm, beside the pick of row {}, warp {} ({:.2f} mm away)",
+                        w.coverage_mm, w.coverage_at.x(), w.coverage_at.y(), w.coverage_at.z(), w.coverage_pick.row,
+                        w.coverage_pick.warp, w.coverage_pick_mm)
+          : std::string("no coverage: the fabric has no area");
+  fmt::print("{}: {}; {}\n", src->path(), strained, missed);
   return ok;
 }
 

@@ -76,6 +76,20 @@ TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located 
   CHECK_THAT(r.out + r.err, Catch::Contains("strict.wcode:1:") && Catch::Contains("@stitch"));
 }
 
+TEST_CASE("weave predict: a fabric with nothing strained and no area says so, it names no row 0 or warp 0", "[predict][cli][worst]") {
+  // One row across two warps: one weft segment laid at its rest, no cell, so nothing to cover with.
+  TempDir dir("predict");
+  std::ofstream(dir.file("plane.obj")) << "v -50 -50 0\nv 50 -50 0\nv 50 50 0\nv -50 50 0\nf 1 2 3\nf 1 3 4\n";
+  std::ofstream(dir.file("one_row.wcode")) << "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=2\nB01\nC11\nD0\nE\n";
+  const ProcessResult r = run_weave(dir, {"predict", dir.file("one_row.wcode"), "--target", dir.file("plane.obj")});
+  INFO(r.out + r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, !Catch::Contains("row 0") && !Catch::Contains("warp 0"));
+  CHECK_THAT(r.out, Catch::Contains("no segment is strained") && Catch::Contains("no coverage: the fabric has no area"));
+  // The first line gives no coverage figures that read as a perfect fit.
+  CHECK_THAT(r.out, !Catch::Contains("coverage mean 0.00 mm"));
+}
+
 TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][cli]") {
   TempDir dir("predict");
   const ProcessResult r = run_weave(dir, {"predict", dir.file("x.wcode")});

@@ -769,8 +769,8 @@ TEST_CASE("predict: a strained warp's floats that release in every row are named
   o.free_shape = false;
   o.warn_strain_pct = 1e-9;  // name every warp that is strained at all
   const geom::Mesh plane = plane_100mm();
-  auto message = [&](const wcode::Program& program, int j) {
-    const predict::Fabric f = predict::fabric_of(program);
+  auto message = [&](const wcode::Program& job, int j) {
+    const predict::Fabric f = predict::fabric_of(job);
     const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
     for (const predict::Warning& w : p.warnings)
       if (w.warp == j) return w.message;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <deque>
+#include <mutex>
 #include <tuple>
 #include <utility>
 
@@ -24,7 +25,13 @@ void FabricOrdering::operator()(const Eigen::SparseMatrix<double, Eigen::ColMajo
     perm.setIdentity(A.cols());
     return;
   }
-  Eigen::MetisOrdering<int>()(A, perm);  // deterministic: METIS's default seed
+  // METIS seeds one process-wide random state on each call and draws from it while it orders: two
+  // solvers built at once (predict() lays the fabric while another core lays its free shape) drew
+  // from each other's sequence, and the orders, so the laid bits, changed run to run. One call at a
+  // time, each from METIS's default seed, is deterministic.
+  static std::mutex metis;
+  const std::lock_guard<std::mutex> lock(metis);
+  Eigen::MetisOrdering<int>()(A, perm);
   // On a METIS error Eigen prints to std::cerr and leaves perm as it was.
   WEAVE_ASSERT(perm.size() == A.cols(), "METIS ordered the fabric's matrix");
 }

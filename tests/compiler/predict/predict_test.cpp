@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <latch>
 #include <random>
+#include <thread>
 
 #include <catch2/catch.hpp>
 #include <tbb/task_arena.h>
@@ -561,6 +563,41 @@ TEST_CASE("predict: the fabric's ordering is a permutation for any size, an empt
     const predict::Laid laid = predict::FabricSolver(predict::Fabric{}, nullptr, o).solve(Eigen::MatrixXd(0, 3));
     CHECK(laid.X.rows() == 0);
   }
+}
+
+TEST_CASE("predict: the fabric's ordering is the same when two solvers are built at once", "[predict][solve][ordering]") {
+  // METIS draws from one process-wide random state: predict() builds the free shape's solver on another
+  // core while it builds the fabric's, and unguarded the two orders (so the laid bits) varied run to run.
+  const int side = 70;  // a grid beyond METIS's switch to minimum degree, so that its matching draws
+  std::vector<Eigen::Triplet<double>> t;
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const int v = y * side + x;
+      t.emplace_back(v, v, 4.5);
+      for (const int u : {x + 1 < side ? v + 1 : -1, y + 1 < side ? v + side : -1, x + 2 < side ? v + 2 : -1})
+        if (u >= 0) {
+          t.emplace_back(v, u, -1.0);
+          t.emplace_back(u, v, -1.0);
+        }
+    }
+  Eigen::SparseMatrix<double> A(side * side, side * side);
+  A.setFromTriplets(t.begin(), t.end());
+  predict::FabricOrdering::PermutationType reference;
+  predict::FabricOrdering()(A, reference);
+  int differ = 0;
+  for (int round = 0; round < 6; ++round) {
+    std::array<predict::FabricOrdering::PermutationType, 2> perm;
+    std::latch start(2);
+    auto order = [&](std::size_t k) {
+      start.arrive_and_wait();
+      predict::FabricOrdering()(A, perm[k]);
+    };
+    std::thread other(order, 1);
+    order(0);
+    other.join();
+    for (const auto& p : perm) differ += p.indices() != reference.indices();
+  }
+  CHECK(differ == 0);
 }
 
 TEST_CASE("predict: the L-BFGS lay reaches the plane fabric's minimum, by either stopping rule", "[predict][solve][lbfgs]") {

@@ -15,7 +15,8 @@ namespace weave::predict {
 /// lay_fabric.cpp so that no user of this header needs metis.h). On the fabric's grid-like graph it
 /// leaves 17 % fewer non-zeros in L than Eigen's default AMD (vest_back_144: 2.53 M against 3.06 M),
 /// and every iteration passes over L once (docs/predict.md). Fewer than two nodes: the identity (METIS
-/// divides by zero on an empty graph).
+/// divides by zero on an empty graph). Thread-safe: one METIS call at a time (it draws from one
+/// process-wide random state), so the order is the same however many solvers are built at once.
 struct FabricOrdering {
   using PermutationType = Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int>;
   void operator()(const Eigen::SparseMatrix<double, Eigen::ColMajor, int>& A, PermutationType& perm) const;

@@ -143,9 +143,12 @@ int run_predict(const PredictCliOptions& o) {
       w.thread == predict::Thread::warp
           ? fmt::format("warp {} between rows {} and {}", w.from.warp, w.from.row, w.to.row)
           : fmt::format("the weft of row {}, warps {}-{}", w.from.row, w.from.warp, w.to.warp);
-  fmt::print("{}: worst strain {:.1f} % in {}, near ({:.1f}, {:.1f}, {:.1f}) mm; worst coverage {:.2f} mm at "
+  // Slack (laid shorter than its rest: a float the lay shortens) or stretched: they call for opposite fixes.
+  const std::string sense = fmt::format("{}: laid {:.2f} of {:.2f} mm", w.strain_laid_mm < w.strain_rest_mm ? "slack" : "stretched",
+                                        w.strain_laid_mm, w.strain_rest_mm);
+  fmt::print("{}: worst strain {:.1f} % ({}) in {}, near ({:.1f}, {:.1f}, {:.1f}) mm; worst coverage {:.2f} mm at "
              "({:.1f}, {:.1f}, {:.1f}) mm, beside the pick of row {}, warp {} ({:.2f} mm away)\n",
-             src->path(), w.strain_pct, strained, w.strain_near.x(),
+             src->path(), w.strain_pct, sense, strained, w.strain_near.x(),
              w.strain_near.y(), w.strain_near.z(), w.coverage_mm, w.coverage_at.x(), w.coverage_at.y(), w.coverage_at.z(),
              w.coverage_pick.row, w.coverage_pick.warp, w.coverage_pick_mm);
   return ok;

@@ -100,7 +100,9 @@ json worst_json(const Worst& w) {
                       {"strain_pct", w.strain_pct},
                       {"from", pick_json(w.from)},
                       {"to", pick_json(w.to)},
-                      {"near", point_json(w.strain_near)}}},
+                      {"near", point_json(w.strain_near)},
+                      {"laid_mm", w.strain_laid_mm},
+                      {"rest_mm", w.strain_rest_mm}}},
           {"coverage", {{"mm", w.coverage_mm},
                         {"at", point_json(w.coverage_at)},
                         {"pick", pick_json(w.coverage_pick)},
@@ -270,10 +272,14 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
       p.worst.from = f.nodes[static_cast<std::size_t>(s.a)];
       p.worst.to = f.nodes[static_cast<std::size_t>(s.b)];
       p.worst.strain_near = 0.5 * (X.row(s.a) + X.row(s.b)).transpose();
+      p.worst.strain_laid_mm = len;
+      p.worst.strain_rest_mm = s.rest_mm;
       if (s.thread == Thread::weft && o.lay.weights.weft_rope) {
         const auto r = static_cast<std::size_t>(s.row - 1);
         p.worst.from = {s.row, f.first_warp[r]};
         p.worst.to = {s.row, f.last_warp[r]};
+        p.worst.strain_laid_mm = rope_laid[r];
+        p.worst.strain_rest_mm = rope_rest[r];
       }
     }
     for (int v : {s.a, s.b}) p.node_strain[static_cast<std::size_t>(v)] = std::max(p.node_strain[static_cast<std::size_t>(v)], e);

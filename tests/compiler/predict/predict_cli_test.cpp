@@ -1,7 +1,9 @@
 // End-to-end tests of `weave predict` and of `weave compile`'s prediction: outputs and exit codes.
+#include <cmath>
 #include <fstream>
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "../../runtime/process.hpp"
@@ -47,10 +49,13 @@ TEST_CASE("weave predict: a recipe target prints the figures, --json the documen
   CHECK(j["worst"]["strain"]["strain_pct"].get<double>() == j["strain_pct"]["max"].get<double>());
   CHECK(j["worst"]["coverage"]["mm"].get<double>() == j["coverage_mm"]["max"].get<double>());
   CHECK(j["worst"]["coverage"]["pick"]["row"].get<int>() >= 1);
+  const double laid = j["worst"]["strain"]["laid_mm"].get<double>(), rest = j["worst"]["strain"]["rest_mm"].get<double>();
+  CHECK(std::fabs(100.0 * std::fabs(laid / rest - 1.0) - j["worst"]["strain"]["strain_pct"].get<double>()) < 1e-6);
   const ProcessResult text = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave")});
   INFO(text.out + text.err);
   REQUIRE(text.exit_code == 0);
   CHECK_THAT(text.out, Catch::Contains(": worst strain ") && Catch::Contains(", beside the pick of row "));
+  CHECK_THAT(text.out, Catch::Contains(fmt::format(" % ({}: laid {:.2f} of {:.2f} mm) in ", laid < rest ? "slack" : "stretched", laid, rest)));
 }
 
 TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located message", "[predict][cli]") {

@@ -696,6 +696,25 @@ TEST_CASE("predict: the worst strain is located at its segment, in the warp whos
   CHECK_FALSE((baseline().worst.thread == predict::Thread::warp && baseline().worst.from.warp == j));
 }
 
+TEST_CASE("predict: the worst strain says whether its segment is laid slack or stretched", "[predict][worst]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const int j = f.warps / 2 + 3;
+  // Releases cut: warp j is short for the form, its worst segment stretched.
+  const predict::Prediction cut = run(cut_releases(dome().program, j), dome().samples);
+  CHECK(cut.worst.from.warp == j);
+  CHECK(cut.worst.strain_laid_mm > cut.worst.strain_rest_mm);
+  CHECK(std::fabs(100.0 * (cut.worst.strain_laid_mm / cut.worst.strain_rest_mm - 1.0) - cut.worst.strain_pct) < 1e-9);
+  // Warp j given 40 % more than its releases: too long for the form, its worst segment slack.
+  predict::Fabric slack = f;
+  for (predict::Segment& s : slack.segments)
+    if (s.thread == predict::Thread::warp && s.warp == j) s.rest_mm *= 1.4;
+  const predict::Prediction p = predict::predict(slack, dome().form, predict::initial_from_samples(slack, dome().samples));
+  CHECK(p.worst.thread == predict::Thread::warp);
+  CHECK(p.worst.from.warp == j);
+  CHECK(p.worst.strain_laid_mm < p.worst.strain_rest_mm);
+  CHECK(std::fabs(100.0 * (1.0 - p.worst.strain_laid_mm / p.worst.strain_rest_mm) - p.worst.strain_pct) < 1e-9);
+}
+
 TEST_CASE("predict: the worst coverage is located at the form's sample farthest from the fabric, beside its nearest pick",
           "[predict][worst]") {
   // wide_rows() laid on a 100 mm square: the fabric (about 10 x 5 mm) covers its middle only, so the

@@ -48,6 +48,9 @@ struct Worst {
   double strain_pct = 0;
   Node from, to;
   Eigen::Vector3d strain_near = Eigen::Vector3d::Zero();  ///< the laid midpoint of that segment, mm
+  /// That segment's laid length and rest, mm (a weft segment with the rope: its row's laid total and
+  /// rest total): laid < rest is a slack thread (a float the lay shortens), laid > rest a stretch.
+  double strain_laid_mm = 0, strain_rest_mm = 0;
   /// The target sample (mesh vertex) farthest from the laid fabric, and the pick nearest to the
   /// fabric's point closest to it (the fabric's corner or edge it lacks beyond).
   double coverage_mm = 0;

@@ -146,19 +146,23 @@ int run_predict(const PredictCliOptions& o) {
              static_cast<int>(p.ms));
   const predict::Worst& w = x.worst;
   const std::string strained =
+      w.thread == predict::Thread::warp
+          ? fmt::format("warp {} between rows {} and {}", w.from.warp, w.from.row, w.to.row)
+          : fmt::format("the weft of row {}, warps {}-{}", w.from.row, w.from.warp, w.to.warp);
+  // Slack (laid shorter than its rest: a float the lay shortens) or stretched: they call for opposite fixes.
+  const std::string sense = fmt::format("{}: laid {:.2f} of {:.2f} mm", w.strain_laid_mm < w.strain_rest_mm ? "slack" : "stretched",
+                                        w.strain_laid_mm, w.strain_rest_mm);
+  const std::string worst_strain =
       w.from.row == 0 ? std::string("worst strain: none, no segment is strained")
-      : w.thread == predict::Thread::warp
-          ? fmt::format("worst strain {:.1f} % in warp {} between rows {} and {}, near ({:.1f}, {:.1f}, {:.1f}) mm", w.strain_pct,
-                        w.from.warp, w.from.row, w.to.row, w.strain_near.x(), w.strain_near.y(), w.strain_near.z())
-          : fmt::format("worst strain {:.1f} % in the weft of row {}, warps {}-{}, near ({:.1f}, {:.1f}, {:.1f}) mm", w.strain_pct,
-                        w.from.row, w.from.warp, w.to.warp, w.strain_near.x(), w.strain_near.y(), w.strain_near.z());
+                      : fmt::format("worst strain {:.1f} % ({}) in {}, near ({:.1f}, {:.1f}, {:.1f}) mm", w.strain_pct, sense, strained,
+                                    w.strain_near.x(), w.strain_near.y(), w.strain_near.z());
   const std::string missed =
       covers && w.coverage_pick.row > 0
           ? fmt::format("worst coverage {:.2f} mm at ({:.1f}, {:.1f}, {:.1f}) mm, beside the pick of row {}, warp {} ({:.2f} mm away)",
                         w.coverage_mm, w.coverage_at.x(), w.coverage_at.y(), w.coverage_at.z(), w.coverage_pick.row,
                         w.coverage_pick.warp, w.coverage_pick_mm)
           : std::string("no coverage: the fabric has no area");
-  fmt::print("{}: {}; {}\n", src->path(), strained, missed);
+  fmt::print("{}: {}; {}\n", src->path(), worst_strain, missed);
   return ok;
 }
 

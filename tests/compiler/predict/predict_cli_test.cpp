@@ -1,7 +1,9 @@
 // End-to-end tests of `weave predict` and of `weave compile`'s prediction: outputs and exit codes.
+#include <cmath>
 #include <fstream>
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "../../runtime/process.hpp"
@@ -47,10 +49,13 @@ TEST_CASE("weave predict: a recipe target prints the figures, --json the documen
   CHECK(j["worst"]["strain"]["strain_pct"].get<double>() == j["strain_pct"]["max"].get<double>());
   CHECK(j["worst"]["coverage"]["mm"].get<double>() == j["coverage_mm"]["max"].get<double>());
   CHECK(j["worst"]["coverage"]["pick"]["row"].get<int>() >= 1);
+  const double laid = j["worst"]["strain"]["laid_mm"].get<double>(), rest = j["worst"]["strain"]["rest_mm"].get<double>();
+  CHECK(std::fabs(100.0 * std::fabs(laid / rest - 1.0) - j["worst"]["strain"]["strain_pct"].get<double>()) < 1e-6);
   const ProcessResult text = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave")});
   INFO(text.out + text.err);
   REQUIRE(text.exit_code == 0);
   CHECK_THAT(text.out, Catch::Contains(": worst strain ") && Catch::Contains(", beside the pick of row "));
+  CHECK_THAT(text.out, Catch::Contains(fmt::format(" % ({}: laid {:.2f} of {:.2f} mm) in ", laid < rest ? "slack" : "stretched", laid, rest)));
 }
 
 TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located message", "[predict][cli]") {
@@ -74,6 +79,20 @@ TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located 
   r = run_weave(dir, {"predict", dir.file("strict.wcode"), "--target", dir.file("dome.weave")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains("strict.wcode:1:") && Catch::Contains("@stitch"));
+}
+
+TEST_CASE("weave predict: a fabric with nothing strained and no area says so, it names no row 0 or warp 0", "[predict][cli][worst]") {
+  // One row across two warps: one weft segment laid at its rest, no cell, so nothing to cover with.
+  TempDir dir("predict");
+  std::ofstream(dir.file("plane.obj")) << "v -50 -50 0\nv 50 -50 0\nv 50 50 0\nv -50 50 0\nf 1 2 3\nf 1 3 4\n";
+  std::ofstream(dir.file("one_row.wcode")) << "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=2\nB01\nC11\nD0\nE\n";
+  const ProcessResult r = run_weave(dir, {"predict", dir.file("one_row.wcode"), "--target", dir.file("plane.obj")});
+  INFO(r.out + r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK_THAT(r.out, !Catch::Contains("row 0") && !Catch::Contains("warp 0"));
+  CHECK_THAT(r.out, Catch::Contains("no segment is strained") && Catch::Contains("no coverage: the fabric has no area"));
+  // The first line gives no coverage figures that read as a perfect fit.
+  CHECK_THAT(r.out, !Catch::Contains("coverage mean 0.00 mm"));
 }
 
 TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][cli]") {

@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <latch>
 #include <random>
+#include <thread>
 
 #include <catch2/catch.hpp>
 #include <tbb/task_arena.h>
@@ -540,6 +542,64 @@ TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser 
   CHECK(tight.energy <= loose.energy);
 }
 
+TEST_CASE("predict: the fabric's ordering is a permutation for any size, an empty fabric lays to nothing", "[predict][solve][ordering]") {
+  // METIS divides by zero on an empty graph (SIGFPE): FabricOrdering must not hand it one.
+  for (int n : {0, 1, 2, 7}) {
+    Eigen::SparseMatrix<double> A(n, n);
+    for (int i = 0; i < n; ++i) A.insert(i, i) = 1.0;  // isolated nodes: no edge in the graph
+    if (n == 7) A.insert(6, 0) = A.insert(0, 6) = -0.5;
+    A.makeCompressed();
+    predict::FabricOrdering::PermutationType perm;
+    predict::FabricOrdering()(A, perm);
+    INFO("n = " << n);
+    REQUIRE(perm.size() == n);
+    std::vector<int> seen(static_cast<std::size_t>(n), 0);
+    for (int i = 0; i < n; ++i) ++seen[static_cast<std::size_t>(perm.indices()(i))];
+    CHECK(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; }));
+  }
+  for (predict::Method method : {predict::Method::anderson, predict::Method::lbfgs}) {
+    predict::LayOptions o;
+    o.method = method;
+    const predict::Laid laid = predict::FabricSolver(predict::Fabric{}, nullptr, o).solve(Eigen::MatrixXd(0, 3));
+    CHECK(laid.X.rows() == 0);
+  }
+}
+
+TEST_CASE("predict: the fabric's ordering is the same when two solvers are built at once", "[predict][solve][ordering]") {
+  // METIS draws from one process-wide random state: predict() builds the free shape's solver on another
+  // core while it builds the fabric's, and unguarded the two orders (so the laid bits) varied run to run.
+  const int side = 70;  // a grid beyond METIS's switch to minimum degree, so that its matching draws
+  std::vector<Eigen::Triplet<double>> t;
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      const int v = y * side + x;
+      t.emplace_back(v, v, 4.5);
+      for (const int u : {x + 1 < side ? v + 1 : -1, y + 1 < side ? v + side : -1, x + 2 < side ? v + 2 : -1})
+        if (u >= 0) {
+          t.emplace_back(v, u, -1.0);
+          t.emplace_back(u, v, -1.0);
+        }
+    }
+  Eigen::SparseMatrix<double> A(side * side, side * side);
+  A.setFromTriplets(t.begin(), t.end());
+  predict::FabricOrdering::PermutationType reference;
+  predict::FabricOrdering()(A, reference);
+  int differ = 0;
+  for (int round = 0; round < 6; ++round) {
+    std::array<predict::FabricOrdering::PermutationType, 2> perm;
+    std::latch start(2);
+    auto order = [&](std::size_t k) {
+      start.arrive_and_wait();
+      predict::FabricOrdering()(A, perm[k]);
+    };
+    std::thread other(order, 1);
+    order(0);
+    other.join();
+    for (const auto& p : perm) differ += p.indices() != reference.indices();
+  }
+  CHECK(differ == 0);
+}
+
 TEST_CASE("predict: the L-BFGS lay reaches the plane fabric's minimum, by either stopping rule", "[predict][solve][lbfgs]") {
   WideRowsOnPlane w;
   predict::LayOptions& o = w.o;
@@ -696,6 +756,25 @@ TEST_CASE("predict: the worst strain is located at its segment, in the warp whos
   CHECK_FALSE((baseline().worst.thread == predict::Thread::warp && baseline().worst.from.warp == j));
 }
 
+TEST_CASE("predict: the worst strain says whether its segment is laid slack or stretched", "[predict][worst]") {
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const int j = f.warps / 2 + 3;
+  // Releases cut: warp j is short for the form, its worst segment stretched.
+  const predict::Prediction cut = run(cut_releases(dome().program, j), dome().samples);
+  CHECK(cut.worst.from.warp == j);
+  CHECK(cut.worst.strain_laid_mm > cut.worst.strain_rest_mm);
+  CHECK(std::fabs(100.0 * (cut.worst.strain_laid_mm / cut.worst.strain_rest_mm - 1.0) - cut.worst.strain_pct) < 1e-9);
+  // Warp j given 40 % more than its releases: too long for the form, its worst segment slack.
+  predict::Fabric slack = f;
+  for (predict::Segment& s : slack.segments)
+    if (s.thread == predict::Thread::warp && s.warp == j) s.rest_mm *= 1.4;
+  const predict::Prediction p = predict::predict(slack, dome().form, predict::initial_from_samples(slack, dome().samples));
+  CHECK(p.worst.thread == predict::Thread::warp);
+  CHECK(p.worst.from.warp == j);
+  CHECK(p.worst.strain_laid_mm < p.worst.strain_rest_mm);
+  CHECK(std::fabs(100.0 * (1.0 - p.worst.strain_laid_mm / p.worst.strain_rest_mm) - p.worst.strain_pct) < 1e-9);
+}
+
 TEST_CASE("predict: the worst coverage is located at the form's sample farthest from the fabric, beside its nearest pick",
           "[predict][worst]") {
   // wide_rows() laid on a 100 mm square: the fabric (about 10 x 5 mm) covers its middle only, so the
@@ -746,8 +825,8 @@ TEST_CASE("predict: a strained warp's floats that release in every row are named
   o.free_shape = false;
   o.warn_strain_pct = 1e-9;  // name every warp that is strained at all
   const geom::Mesh plane = plane_100mm();
-  auto message = [&](const wcode::Program& program, int j) {
-    const predict::Fabric f = predict::fabric_of(program);
+  auto message = [&](const wcode::Program& job, int j) {
+    const predict::Fabric f = predict::fabric_of(job);
     const predict::Prediction p = predict::predict(f, plane, predict::initial_on_form(f, plane), o);
     for (const predict::Warning& w : p.warnings)
       if (w.warp == j) return w.message;

@@ -1,6 +1,7 @@
 // The surface pipeline as a list of passes, each timed, with --dump-after support.
 #include "weave/compiler/surface.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <condition_variable>
 #include <functional>
@@ -470,9 +471,14 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     const geom::MachineBounds& bounds = job.source.bounds;
     int fewest_warps = 0, fewest_rows = 0;
     bool darts_help = false;
+    // The counts of candidates screened on the coarse copy, when there are any: a rough-only
+    // candidate's are an estimate on a smaller copy (a 300 mm plate: 150 warps where it needs 151).
+    const bool any_fine = std::any_of(screen.ranked.begin(), screen.ranked.end(),
+                                      [](const geom::SourceCandidate& c) { return !c.score.rough && c.score.warps >= 2; });
     for (const geom::SourceCandidate& c : screen.ranked) {
-      if (c.score.warps >= 2 && (!fewest_warps || c.score.warps < fewest_warps)) fewest_warps = c.score.warps;
-      if (c.score.warps >= 2 && (!fewest_rows || c.score.rows < fewest_rows)) fewest_rows = c.score.rows;
+      const bool counted = c.score.warps >= 2 && (!any_fine || !c.score.rough);
+      if (counted && (!fewest_warps || c.score.warps < fewest_warps)) fewest_warps = c.score.warps;
+      if (counted && (!fewest_rows || c.score.rows < fewest_rows)) fewest_rows = c.score.rows;
       darts_help = darts_help || (c.score.darts > 0 && !job.auto_darts && (!bounds.warps || c.score.warps <= bounds.warps * 1.03) &&
                                   (!bounds.rows || c.score.rows <= bounds.rows));
     }

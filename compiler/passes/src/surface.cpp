@@ -468,11 +468,20 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     // Say the cause that holds for every candidate (too wide or too long for the machine in
     // every direction) rather than the first one's; suggest darts only when they would help.
     const geom::MachineBounds& bounds = job.source.bounds;
+    // The fewest warps and rows from the screening mesh's scores: a rough copy's are cruder (on a
+    // 300 x 300 mm plate a boundary arc screened rough counts 150 warps, the screening mesh 151 for
+    // every candidate); the rough ones count only when no other has a field.
     int fewest_warps = 0, fewest_rows = 0;
+    for (const bool rough : {false, true}) {
+      for (const geom::SourceCandidate& c : screen.ranked) {
+        if (c.score.rough != rough || c.score.warps < 2) continue;
+        if (!fewest_warps || c.score.warps < fewest_warps) fewest_warps = c.score.warps;
+        if (!fewest_rows || c.score.rows < fewest_rows) fewest_rows = c.score.rows;
+      }
+      if (fewest_warps) break;
+    }
     bool darts_help = false;
     for (const geom::SourceCandidate& c : screen.ranked) {
-      if (c.score.warps >= 2 && (!fewest_warps || c.score.warps < fewest_warps)) fewest_warps = c.score.warps;
-      if (c.score.warps >= 2 && (!fewest_rows || c.score.rows < fewest_rows)) fewest_rows = c.score.rows;
       darts_help = darts_help || (c.score.darts > 0 && !job.auto_darts && (!bounds.warps || c.score.warps <= bounds.warps * 1.03) &&
                                   (!bounds.rows || c.score.rows <= bounds.rows));
     }

@@ -205,3 +205,25 @@ TEST_CASE("auto source: auto(points) and auto(boundary) choose only from their f
     CHECK(msg.find("source = auto: no candidate source makes a weavable piece") != std::string::npos);
   }
 }
+
+TEST_CASE("auto source: when nothing fits, the fewest warps come from the screening mesh, not its rough copy", "[source][auto]") {
+  // A 300 x 300 mm plate needs 151 warps across in every direction (s_w 2 mm); a boundary arc screened
+  // only on the rough copy counted 150, and the error named that.
+  compiler::SurfaceJob job;
+  job.piece = "plate";
+  job.surface.kind = compiler::SurfaceKind::plate;
+  job.surface.params = {{"width", 300}, {"height", 300}};
+  job.source.kind = compiler::SourceKind::automatic;
+  job.source.where = {"plate.weave", 4, 12};
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  job.source.bounds.warps = 100;
+  try {
+    compiler::compile_surface(job);
+    FAIL("expected an error");
+  } catch (const diag::UserError& e) {
+    const std::string msg = e.diagnostics().str();
+    CHECK(msg.find("plate.weave:4:12") != std::string::npos);
+    CHECK(msg.find("every candidate needs at least 151 warps across, in every direction, and the machine has 100") != std::string::npos);
+  }
+}

@@ -564,14 +564,21 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m) {
     const Eigen::Vector3d n = canonical(mo.axes.col(i));
     // Each vertex's distance on both cores, summed in vertex order (the same sum as one loop).
     std::vector<double> d(static_cast<std::size_t>(m.vertices()));
+    std::vector<char> itself(d.size(), 0);
     tbb::parallel_for(0, m.vertices(), [&](int v) {
       const Eigen::Vector3d r = reflect(m.vertex(v), n, mo.centroid);
       const int q = grid.nearest(r, 3 * edge);
       d[static_cast<std::size_t>(v)] = q < 0 ? 3 * edge : (m.vertex(q) - r).norm();
+      itself[static_cast<std::size_t>(v)] = q == v;
     });
     double sum = 0;
     for (const double x : d) sum += x * x;
     const double rms = std::sqrt(sum / m.vertices());
+    // A plane that holds the surface (a flat plate's own plane, or a nearly flat one's) maps most
+    // vertices onto themselves: no mirror, since its map is the identity and every field's D(v) + D(v)
+    // would count as asymmetry. A true mirror plane maps onto themselves only the vertices near it.
+    const auto fixed = std::count(itself.begin(), itself.end(), char{1});
+    if (2 * fixed > m.vertices()) continue;
     if (rms < 0.75 * edge && (!best || rms < best->rms_mm)) best = MirrorPlane{n, mo.centroid, rms};
   }
   return best;

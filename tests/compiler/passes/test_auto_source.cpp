@@ -10,6 +10,8 @@
 #include "data_path.hpp"
 #include "turned_obj.hpp"
 #include "weave/compiler/surface.hpp"
+#include "weave/geom/choose_source.hpp"
+#include "weave/geom/parametric_surface.hpp"
 
 using namespace weave;
 
@@ -204,6 +206,31 @@ TEST_CASE("auto source: auto(points) and auto(boundary) choose only from their f
     CHECK(msg.find("dome.weave:4:13") != std::string::npos);
     CHECK(msg.find("source = auto: no candidate source makes a weavable piece") != std::string::npos);
   }
+}
+
+TEST_CASE("auto source: a flat plate's own plane is no mirror plane, an axis plane in it is", "[source][auto]") {
+  // The plane that holds a flat surface maps every vertex onto itself (RMS 0): taken as the mirror, it
+  // counted every field's D(v) + D(v) as asymmetry (about 0.44 for every candidate), and auto chose a
+  // tilted plane (35 warps, stitch distortion 0.12 on this plate) over the axis planes (no distortion).
+  compiler::SurfaceJob job;
+  job.piece = "plate";
+  job.surface.kind = compiler::SurfaceKind::plate;
+  job.surface.params = {{"width", 60}, {"height", 40}};
+  job.source.kind = compiler::SourceKind::automatic;
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  job.source.bounds.warps = 100;
+  const compiler::SurfaceResult r = compiler::compile_surface(job);
+  REQUIRE(r.choice);
+  REQUIRE(r.choice->mirror);
+  CHECK(std::abs(r.choice->mirror->normal.z()) < 1e-6);  // a mirror across the plate, not the plate's own plane
+  CHECK(r.choice->recipe == "plane(normal = [0, 1, 0], point = [0, 0, 0] mm)");
+  CHECK(r.choice->chosen.score.asymmetry < 1e-6);
+  CHECK(r.choice->chosen.score.distortion < 0.01);
+  // The mirror search alone: a flat mesh's normal is refused, a mirror across it is kept.
+  const std::optional<geom::MirrorPlane> mp = geom::find_mirror_plane(geom::parametric_surface(job.surface, 1.0));
+  REQUIRE(mp);
+  CHECK(std::abs(mp->normal.z()) < 1e-6);
 }
 
 TEST_CASE("auto source: when nothing fits, the fewest warps come from the screening mesh, not its rough copy", "[source][auto]") {

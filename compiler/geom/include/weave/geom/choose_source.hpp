@@ -59,7 +59,8 @@ struct Screening {
 
 /// Finds a mirror plane of m (area-weighted principal axes through the area centroid; the one
 /// whose reflection maps the vertices closest onto the vertices, accepted below 0.75 x the mean
-/// edge length RMS). Deterministic. O(V) per axis with a grid.
+/// edge length RMS; never a plane that maps most vertices onto themselves: it holds a flat surface).
+/// Deterministic. O(V) per axis with a grid.
 std::optional<MirrorPlane> find_mirror_plane(const Mesh& m);
 
 /// Generates the candidates of `spec.families` for m (mm; prepared: checked, remeshed, darted):

@@ -254,3 +254,21 @@ TEST_CASE("auto source: when nothing fits, the fewest warps come from the screen
     CHECK(msg.find("every candidate needs at least 151 warps across, in every direction, and the machine has 100") != std::string::npos);
   }
 }
+
+TEST_CASE("auto source: a surface of at most 1000 faces is screened without a rough copy", "[source][auto]") {
+  compiler::SurfaceJob job;
+  job.piece = "tab";
+  job.surface.kind = compiler::SurfaceKind::plate;
+  job.surface.params = {{"width", 24}, {"height", 14}};
+  job.source.kind = compiler::SourceKind::automatic;
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  job.source.bounds.warps = 100;
+  const compiler::SurfaceResult r = compiler::compile_surface(job);
+  REQUIRE(r.choice);
+  REQUIRE(r.choice->coarse_faces <= 1000);
+  CHECK(r.choice->rough_faces == 0);  // the report's `rough_faces`: 0, none
+  CHECK(r.choice->fine == static_cast<int>(r.choice->screened.size()));
+  for (const auto& c : r.choice->screened) CHECK(!c.score.rough);
+  CHECK(r.choice->finished >= 1);
+}

@@ -44,6 +44,19 @@ double plane_angle_deg(const geom::Point3& n, const Eigen::Vector3d& m) {
   return std::acos(std::min(1.0, std::abs(a.normalized().dot(m.normalized())))) * 180 / 3.14159265358979323846;
 }
 
+/// A flat plate of width x height mm with source = auto at the prototype's pitch (100 warps).
+compiler::SurfaceJob plate_job(double width, double height) {
+  compiler::SurfaceJob job;
+  job.piece = "plate";
+  job.surface.kind = compiler::SurfaceKind::plate;
+  job.surface.params = {{"width", width}, {"height", height}};
+  job.source.kind = compiler::SourceKind::automatic;
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  job.source.bounds.warps = 100;
+  return job;
+}
+
 }  // namespace
 
 TEST_CASE("auto source: a turned vest gets a plane within 20 degrees of the paper's x = 0", "[source][auto]") {
@@ -212,14 +225,7 @@ TEST_CASE("auto source: a flat plate's own plane is no mirror plane, an axis pla
   // The plane that holds a flat surface maps every vertex onto itself (RMS 0): taken as the mirror, it
   // counted every field's D(v) + D(v) as asymmetry (about 0.44 for every candidate), and auto chose a
   // tilted plane (35 warps, stitch distortion 0.12 on this plate) over the axis planes (no distortion).
-  compiler::SurfaceJob job;
-  job.piece = "plate";
-  job.surface.kind = compiler::SurfaceKind::plate;
-  job.surface.params = {{"width", 60}, {"height", 40}};
-  job.source.kind = compiler::SourceKind::automatic;
-  job.stitch_width_mm = 2.0;
-  job.stitch_height_mm = 1.0;
-  job.source.bounds.warps = 100;
+  const compiler::SurfaceJob job = plate_job(60, 40);
   const compiler::SurfaceResult r = compiler::compile_surface(job);
   REQUIRE(r.choice);
   REQUIRE(r.choice->mirror);
@@ -236,15 +242,8 @@ TEST_CASE("auto source: a flat plate's own plane is no mirror plane, an axis pla
 TEST_CASE("auto source: when nothing fits, the fewest warps come from the screening mesh, not its rough copy", "[source][auto]") {
   // A 300 x 300 mm plate needs 151 warps across in every direction (s_w 2 mm); a boundary arc screened
   // only on the rough copy counted 150, and the error named that.
-  compiler::SurfaceJob job;
-  job.piece = "plate";
-  job.surface.kind = compiler::SurfaceKind::plate;
-  job.surface.params = {{"width", 300}, {"height", 300}};
-  job.source.kind = compiler::SourceKind::automatic;
+  compiler::SurfaceJob job = plate_job(300, 300);
   job.source.where = {"plate.weave", 4, 12};
-  job.stitch_width_mm = 2.0;
-  job.stitch_height_mm = 1.0;
-  job.source.bounds.warps = 100;
   try {
     compiler::compile_surface(job);
     FAIL("expected an error");
@@ -256,14 +255,7 @@ TEST_CASE("auto source: when nothing fits, the fewest warps come from the screen
 }
 
 TEST_CASE("auto source: a surface of at most 1000 faces is screened without a rough copy", "[source][auto]") {
-  compiler::SurfaceJob job;
-  job.piece = "tab";
-  job.surface.kind = compiler::SurfaceKind::plate;
-  job.surface.params = {{"width", 24}, {"height", 14}};
-  job.source.kind = compiler::SourceKind::automatic;
-  job.stitch_width_mm = 2.0;
-  job.stitch_height_mm = 1.0;
-  job.source.bounds.warps = 100;
+  const compiler::SurfaceJob job = plate_job(24, 14);
   const compiler::SurfaceResult r = compiler::compile_surface(job);
   REQUIRE(r.choice);
   REQUIRE(r.choice->coarse_faces <= 1000);

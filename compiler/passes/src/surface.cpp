@@ -446,7 +446,16 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   int stopped = 0;
   run.run("finish_candidates", [&] {
     std::vector<std::future<Finished>> running;
-    for (std::size_t i = 0; i < queue.size(); ++i) running.push_back(std::async(std::launch::async, run_one, *queue[i], i));
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      try {
+        running.push_back(std::async(std::launch::async, run_one, *queue[i], i));
+      } catch (...) {
+        // A thread that cannot start: the finalists that never run are done, or one already
+        // running would wait for them in after_darts while `running` waits for it (a hang, not exit 3).
+        for (std::size_t j = i; j < queue.size(); ++j) race.done(j, std::nullopt);
+        throw;
+      }
+    }
     for (auto& fut : running) {
       Finished f = fut.get();
       if (f.stopped) {
@@ -469,16 +478,20 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     // Say the cause that holds for every candidate (too wide or too long for the machine in
     // every direction) rather than the first one's; suggest darts only when they would help.
     const geom::MachineBounds& bounds = job.source.bounds;
+    // The fewest warps and rows from the screening mesh's scores: a rough copy's are cruder (on a
+    // 300 x 300 mm plate a boundary arc screened rough counts 150 warps, the screening mesh 151 for
+    // every candidate); the rough ones count only when no other has a field.
     int fewest_warps = 0, fewest_rows = 0;
+    for (const bool rough : {false, true}) {
+      for (const geom::SourceCandidate& c : screen.ranked) {
+        if (c.score.rough != rough || c.score.warps < 2) continue;
+        if (!fewest_warps || c.score.warps < fewest_warps) fewest_warps = c.score.warps;
+        if (!fewest_rows || c.score.rows < fewest_rows) fewest_rows = c.score.rows;
+      }
+      if (fewest_warps) break;
+    }
     bool darts_help = false;
-    // The counts of candidates screened on the coarse copy, when there are any: a rough-only
-    // candidate's are an estimate on a smaller copy (a 300 mm plate: 150 warps where it needs 151).
-    const bool any_fine = std::any_of(screen.ranked.begin(), screen.ranked.end(),
-                                      [](const geom::SourceCandidate& c) { return !c.score.rough && c.score.warps >= 2; });
     for (const geom::SourceCandidate& c : screen.ranked) {
-      const bool counted = c.score.warps >= 2 && (!any_fine || !c.score.rough);
-      if (counted && (!fewest_warps || c.score.warps < fewest_warps)) fewest_warps = c.score.warps;
-      if (counted && (!fewest_rows || c.score.rows < fewest_rows)) fewest_rows = c.score.rows;
       darts_help = darts_help || (c.score.darts > 0 && !job.auto_darts && (!bounds.warps || c.score.warps <= bounds.warps * 1.03) &&
                                   (!bounds.rows || c.score.rows <= bounds.rows));
     }

@@ -10,6 +10,8 @@
 #include "data_path.hpp"
 #include "turned_obj.hpp"
 #include "weave/compiler/surface.hpp"
+#include "weave/geom/choose_source.hpp"
+#include "weave/geom/parametric_surface.hpp"
 
 using namespace weave;
 
@@ -40,6 +42,19 @@ std::string turned(const std::string& file, const Eigen::Matrix3d& R) {
 double plane_angle_deg(const geom::Point3& n, const Eigen::Vector3d& m) {
   const Eigen::Vector3d a(n[0], n[1], n[2]);
   return std::acos(std::min(1.0, std::abs(a.normalized().dot(m.normalized())))) * 180 / 3.14159265358979323846;
+}
+
+/// A flat plate of width x height mm with source = auto at the prototype's pitch (100 warps).
+compiler::SurfaceJob plate_job(double width, double height) {
+  compiler::SurfaceJob job;
+  job.piece = "plate";
+  job.surface.kind = compiler::SurfaceKind::plate;
+  job.surface.params = {{"width", width}, {"height", height}};
+  job.source.kind = compiler::SourceKind::automatic;
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  job.source.bounds.warps = 100;
+  return job;
 }
 
 }  // namespace
@@ -204,4 +219,48 @@ TEST_CASE("auto source: auto(points) and auto(boundary) choose only from their f
     CHECK(msg.find("dome.weave:4:13") != std::string::npos);
     CHECK(msg.find("source = auto: no candidate source makes a weavable piece") != std::string::npos);
   }
+}
+
+TEST_CASE("auto source: a flat plate's own plane is no mirror plane, an axis plane in it is", "[source][auto]") {
+  // The plane that holds a flat surface maps every vertex onto itself (RMS 0): taken as the mirror, it
+  // counted every field's D(v) + D(v) as asymmetry (about 0.44 for every candidate), and auto chose a
+  // tilted plane (35 warps, stitch distortion 0.12 on this plate) over the axis planes (no distortion).
+  const compiler::SurfaceJob job = plate_job(60, 40);
+  const compiler::SurfaceResult r = compiler::compile_surface(job);
+  REQUIRE(r.choice);
+  REQUIRE(r.choice->mirror);
+  CHECK(std::abs(r.choice->mirror->normal.z()) < 1e-6);  // a mirror across the plate, not the plate's own plane
+  CHECK(r.choice->recipe == "plane(normal = [0, 1, 0], point = [0, 0, 0] mm)");
+  CHECK(r.choice->chosen.score.asymmetry < 1e-6);
+  CHECK(r.choice->chosen.score.distortion < 0.01);
+  // The mirror search alone: a flat mesh's normal is refused, a mirror across it is kept.
+  const std::optional<geom::MirrorPlane> mp = geom::find_mirror_plane(geom::parametric_surface(job.surface, 1.0));
+  REQUIRE(mp);
+  CHECK(std::abs(mp->normal.z()) < 1e-6);
+}
+
+TEST_CASE("auto source: when nothing fits, the fewest warps come from the screening mesh, not its rough copy", "[source][auto]") {
+  // A 300 x 300 mm plate needs 151 warps across in every direction (s_w 2 mm); a boundary arc screened
+  // only on the rough copy counted 150, and the error named that.
+  compiler::SurfaceJob job = plate_job(300, 300);
+  job.source.where = {"plate.weave", 4, 12};
+  try {
+    compiler::compile_surface(job);
+    FAIL("expected an error");
+  } catch (const diag::UserError& e) {
+    const std::string msg = e.diagnostics().str();
+    CHECK(msg.find("plate.weave:4:12") != std::string::npos);
+    CHECK(msg.find("every candidate needs at least 151 warps across, in every direction, and the machine has 100") != std::string::npos);
+  }
+}
+
+TEST_CASE("auto source: a surface of at most 1000 faces is screened without a rough copy", "[source][auto]") {
+  const compiler::SurfaceJob job = plate_job(24, 14);
+  const compiler::SurfaceResult r = compiler::compile_surface(job);
+  REQUIRE(r.choice);
+  REQUIRE(r.choice->coarse_faces <= 1000);
+  CHECK(r.choice->rough_faces == 0);  // the report's `rough_faces`: 0, none
+  CHECK(r.choice->fine == static_cast<int>(r.choice->screened.size()));
+  for (const auto& c : r.choice->screened) CHECK(!c.score.rough);
+  CHECK(r.choice->finished >= 1);
 }

@@ -332,10 +332,8 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
     }
     p.coverage_mm = figures_of(d);
     // Where the worst miss is: its sample, and the pick nearest to the fabric's point closest to it.
-    int worst_v = -1;
-    for (int v = 0; v < target.vertices(); ++v)
-      if (p.target_distance_mm[static_cast<std::size_t>(v)] > (worst_v < 0 ? -1.0 : p.target_distance_mm[static_cast<std::size_t>(worst_v)]))
-        worst_v = v;
+    const auto& dist = p.target_distance_mm;
+    const int worst_v = dist.empty() ? -1 : static_cast<int>(std::max_element(dist.begin(), dist.end()) - dist.begin());
     if (worst_v >= 0 && p.nodes > 0) {
       const Eigen::RowVector3d foot = near.row(worst_v);
       Eigen::Index pick = 0;
@@ -394,7 +392,13 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
   // that release in every row between their picks are as long as the machine can make them (s_h a
   // row): the warning names them, since only more rows there (a smaller stitch height) lengthen them.
   std::vector<std::vector<std::pair<int, int>>> full_floats(static_cast<std::size_t>(f.warps));
+  // Each warp's laid and rest totals: the floats' note is for a warp laid longer than its rest.
+  std::vector<double> warp_laid(static_cast<std::size_t>(f.warps)), warp_rest(static_cast<std::size_t>(f.warps));
   for (const Segment& s : f.segments) {
+    if (s.thread == Thread::warp) {
+      warp_laid[static_cast<std::size_t>(s.warp - 1)] += (X.row(s.a) - X.row(s.b)).norm();
+      warp_rest[static_cast<std::size_t>(s.warp - 1)] += s.rest_mm;
+    }
     const int r0 = f.nodes[static_cast<std::size_t>(s.a)].row, r1 = f.nodes[static_cast<std::size_t>(s.b)].row;
     if (s.thread == Thread::warp && r1 - r0 >= 2 && std::lround(s.rest_mm / f.stitch_height_mm) == r1 - r0)
       full_floats[static_cast<std::size_t>(s.warp - 1)].push_back({r0 + 1, r1 - 1});
@@ -407,13 +411,7 @@ Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::Matri
     std::string message = fmt::format("warp {} is strained {:.1f} % on average (worst {:.1f} % at row {}, near {}): its "
                                       "releases do not match its length on the form",
                                       j, p.warp_strain[k], warp_worst[k], nd.row, where(X.row(at).transpose()));
-    double laid_total = 0, rest_total = 0;  // the note is for a warp too short, not one too long
-    for (const Segment& s : f.segments)
-      if (s.thread == Thread::warp && s.warp == j) {
-        laid_total += (X.row(s.a) - X.row(s.b)).norm();
-        rest_total += s.rest_mm;
-      }
-    if (const auto& spans = full_floats[k]; !spans.empty() && laid_total > rest_total) {
+    if (const auto& spans = full_floats[k]; !spans.empty() && warp_laid[k] > warp_rest[k]) {
       std::string rows;
       for (std::size_t n = 0; n < spans.size() && n < 3; ++n)
         rows += fmt::format("{}{}-{}", n == 0 ? "" : n + 1 == std::min<std::size_t>(spans.size(), 3) ? " and " : ", ",

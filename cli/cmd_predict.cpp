@@ -13,6 +13,7 @@
 #include "weave/diag/read_input.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 #include "weave/lang/front_end.hpp"
+#include "weave/predict/closest_points.hpp"
 #include "weave/pipeline/prediction.hpp"
 #include "weave/pipeline/shape.hpp"
 #include "weave/wcode/wcode_reader.hpp"
@@ -116,6 +117,13 @@ int run_predict(const PredictCliOptions& o) {
   if (!r.ok()) return bad_input;
   if (!o.output.empty()) diag::check_output_path(o.output, false);
   const Target target = load_target(o, r.program);
+  // The fitting pulls the fabric's edge to the form's boundary curve; a closed form has none, and the
+  // solver then leaves the term out (lay_fabric.hpp). Say so instead of printing the unfitted lay as fitted.
+  if (o.fit_edge > 0 && !predict::ClosestPoints(target.mesh.V, target.mesh.F).has_boundary())
+    fmt::print(stderr,
+               "{}: warning: --fit-edge {}: the form is closed (no edge of it borders one triangle only), so there is no "
+               "boundary to fit the fabric's edge to; the edge is pulled onto the form's surface only, as with --fit-edge 0\n",
+               o.target, o.fit_edge);
   predict::PredictOptions options;
   options.warn_strain_pct = o.warn_pct;
   options.lay.max_iterations = o.iterations;

@@ -119,6 +119,29 @@ TEST_CASE("weave predict: --fit-edge pulls the dome's rim to its form's edge, a 
   CHECK(run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--fit-edge", "-1"}).exit_code == 2);
 }
 
+TEST_CASE("weave predict: --fit-edge on a closed form warns that there is no boundary to fit to", "[predict][cli][edge]") {
+  TempDir dir("predict");
+  compile_dome(dir, false);
+  // An octahedron around the dome (closed: every edge borders two triangles), and the same with its
+  // lower half left out (open: its equator is a boundary).
+  const char* vertices = "v 20 0 0\nv -20 0 0\nv 0 20 0\nv 0 -20 0\nv 0 0 20\nv 0 0 -20\n";
+  const char* upper = "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\n";
+  std::ofstream(dir.file("closed.obj")) << vertices << upper << "f 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n";
+  std::ofstream(dir.file("open.obj")) << vertices << upper;
+  auto predict = [&](const char* target, const char* weight) {
+    const ProcessResult r =
+        run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file(target), "--iterations", "5", "--fit-edge", weight});
+    INFO(r.out + r.err);
+    REQUIRE(r.exit_code == 0);
+    return r.err;
+  };
+  CHECK_THAT(predict("closed.obj", "0.1"),
+             Catch::Contains(dir.file("closed.obj") + ": warning: --fit-edge 0.1: the form is closed") &&
+                 Catch::Contains("no boundary to fit the fabric's edge to"));
+  CHECK_THAT(predict("open.obj", "0.1"), !Catch::Contains("the form is closed"));
+  CHECK_THAT(predict("closed.obj", "0"), !Catch::Contains("the form is closed"));
+}
+
 TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not a silent threshold", "[predict][cli]") {
   // CLI11's ranges let `nan` through; before the check --warn-strain nan named every warp.
   TempDir dir("predict");

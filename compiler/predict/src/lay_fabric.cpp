@@ -2,9 +2,11 @@
 #include "weave/predict/lay_fabric.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <deque>
 #include <mutex>
+#include <optional>
 #include <tuple>
 #include <utility>
 
@@ -42,6 +44,21 @@ namespace {
 bool fell_by_at_most(const std::vector<double>& history, std::size_t window, double share) {
   const std::size_t h = history.size();
   return h > window && history[h - 1 - window] - history.back() <= share * history.back();
+}
+
+/// The bending term's coefficients over three consecutive picks a, b, c of one thread whose two
+/// segments rest l1 (a to b) and l2 (b to c): (m / l1, -(m / l1 + m / l2), m / l2), m = min(l1, l2),
+/// the turn between the two segments' directions times the shorter rest. It is 0 along a straight
+/// thread whatever the spacing, and x_a - 2 x_b + x_c for equal rests. x_a - 2 x_b + x_c itself is
+/// not 0 on a straight thread of unequal rests: across a float of 46 stitch heights beside a pick
+/// one stitch height away it pulled the float's far pick towards the near one about as hard as the
+/// float's spring (1 mm / rest) holds it, and the floats along the triple peak's darts were laid 4-11 %
+/// short (docs/predict.md, "The darts' floats laid short"). A sewn pair (a rest 0) has no direction
+/// of its own: no term (nullopt).
+std::optional<std::array<double, 3>> bend_coefficients(double l1, double l2) {
+  if (!(l1 > 0) || !(l2 > 0)) return std::nullopt;
+  const double m = std::min(l1, l2);
+  return std::array<double, 3>{m / l1, -(m / l1 + m / l2), m / l2};
 }
 
 Laid finished(Eigen::MatrixXd X, std::vector<int> triangles, int iterations, double energy) {
@@ -96,17 +113,30 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     }
   }
   rope_of_.resize(springs_.size(), -1);  // the cells' diagonals belong to no rope
-  // Bending along each warp (consecutive picks) and each row (consecutive warps).
+  // Bending along each warp (consecutive picks) and each row (consecutive warps), weighed by the
+  // rests of the two segments (bend_coefficients): each node's rest to its pick below on its warp
+  // and to its left neighbour in its row.
+  std::vector<double> rest_below(fabric.nodes.size(), -1.0), rest_left(fabric.nodes.size(), -1.0);
+  for (const Segment& s : fabric.segments) {
+    const Node& a = fabric.nodes[static_cast<std::size_t>(s.a)];
+    const Node& b = fabric.nodes[static_cast<std::size_t>(s.b)];
+    if (s.thread == Thread::warp) rest_below[static_cast<std::size_t>(a.row > b.row ? s.a : s.b)] = s.rest_mm;
+    else rest_left[static_cast<std::size_t>(a.warp > b.warp ? s.a : s.b)] = s.rest_mm;
+  }
+  auto bend = [&](int a, int b, int c, const std::vector<double>& rest_before) {
+    if (const auto k = bend_coefficients(rest_before[static_cast<std::size_t>(b)], rest_before[static_cast<std::size_t>(c)]))
+      bends_.push_back({a, b, c, w.bending, *k});
+  };
   std::vector<int> prev(static_cast<std::size_t>(fabric.warps), -1), prev2(static_cast<std::size_t>(fabric.warps), -1);
   for (int r = 1; r <= fabric.rows; ++r) {
     const auto i = static_cast<std::size_t>(r - 1);
     for (int j = fabric.first_warp[i]; j && j <= fabric.last_warp[i]; ++j) {
       const int n = fabric.node(r, j);
       const auto k = static_cast<std::size_t>(j - 1);
-      if (prev2[k] >= 0) bends_.push_back({prev2[k], prev[k], n, w.bending});
+      if (prev2[k] >= 0) bend(prev2[k], prev[k], n, rest_below);
       prev2[k] = prev[k];
       prev[k] = n;
-      if (j >= fabric.first_warp[i] + 2) bends_.push_back({fabric.node(r, j - 2), fabric.node(r, j - 1), n, w.bending});
+      if (j >= fabric.first_warp[i] + 2) bend(fabric.node(r, j - 2), fabric.node(r, j - 1), n, rest_left);
     }
   }
   prox_ = form_ ? 0.0 : 1e-6;
@@ -126,9 +156,8 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
   }
   for (const Bend& b : bends_) {
     const int v[3] = {b.a, b.b, b.c};
-    const double c[3] = {1, -2, 1};
     for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) t.emplace_back(v[p], v[q], b.w * c[p] * c[q]);
+      for (int q = 0; q < 3; ++q) t.emplace_back(v[p], v[q], b.w * b.k[static_cast<std::size_t>(p)] * b.k[static_cast<std::size_t>(q)]);
   }
   for (int i = 0; i < n_; ++i) t.emplace_back(i, i, (form_ ? w.pull : 0.0) + prox_);
   for (const int i : edge_) t.emplace_back(i, i, w.edge);  // the diagonal only: the pattern stays
@@ -217,7 +246,7 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       add(v[1], v[2], fv);
     }
   }
-  for (const Bend& b : bends_) e += 0.5 * b.w * (X.row(b.a) - 2 * X.row(b.b) + X.row(b.c)).squaredNorm();
+  for (const Bend& b : bends_) e += 0.5 * b.w * (b.k[0] * X.row(b.a) + b.k[1] * X.row(b.b) + b.k[2] * X.row(b.c)).squaredNorm();
   if (form_) {
     const double w = options_.weights.pull;
     Eigen::MatrixXd C;

@@ -846,3 +846,36 @@ TEST_CASE("predict: a strained warp's floats that release in every row are named
   CHECK_THAT(plain, Catch::StartsWith("warp 1 is strained"));
   CHECK_THAT(plain, !Catch::Contains("floats over"));
 }
+
+TEST_CASE("predict: a straight float is laid at its rest, however far its picks lie apart", "[predict][solve][floats]") {
+  // Five warps, 36 rows on a plane; rows 4-33 turn at warp 3, so warps 4 and 5 float over 30 rows
+  // (rest 31 s_h from the pick of row 3 to that of row 34), beside picks one s_h apart. The bending
+  // term x_a - 2 x_b + x_c over the picks of rows 2, 3 and 34 is 29 s_h on the straight warp and
+  // pulled the float short (docs/predict.md, "The darts' floats laid short").
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 36; ++r) {
+    const bool floats = r >= 4 && r <= 33;
+    std::string b = r % 2 ? "01010" : "10101";
+    if (floats) b[3] = b[4] = '0';  // floating warps are down: no weft binds them
+    text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
+            "B" + b + "\nC11111\nD" + (r % 2 ? "1" : "0") + "\n";
+  }
+  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  const geom::Mesh plane = plane_100mm();
+  const predict::ClosestPoints form(plane.V, plane.F);
+  predict::LayOptions o;
+  o.max_iterations = 2000;
+  o.tolerance_mm = 1e-7;
+  const predict::Laid laid = predict::FabricSolver(f, &form, o).solve(predict::initial_on_form(f, plane));
+  REQUIRE(laid.iterations < o.max_iterations);
+  int floats = 0;
+  for (const predict::Segment& s : f.segments)
+    if (s.thread == predict::Thread::warp && s.rest_mm > 10) {
+      ++floats;
+      const double length = (laid.X.row(s.a) - laid.X.row(s.b)).norm();
+      INFO("warp " << s.warp << ": float rest " << s.rest_mm << " mm, laid " << length << " mm");
+      CHECK(s.rest_mm == Approx(31.0));
+      CHECK(rel(length, s.rest_mm) < 0.002);
+    }
+  CHECK(floats == 2);
+}

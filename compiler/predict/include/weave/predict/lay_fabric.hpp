@@ -33,7 +33,10 @@ struct Weights {
   /// weight, within the lengths of its rest sides at 90 +- lock_deg, so the weft a cell lacks
   /// beyond the lock shows as strain, not as shear. 90: no lock.
   double lock_deg = 35.0;
-  double bending = 0.001; ///< x_a - 2 x_b + x_c -> 0 along every thread (three consecutive picks)
+  /// Three consecutive picks of a thread: the turn between its two segments' directions -> 0, as
+  /// (m / l1) x_a - (m / l1 + m / l2) x_b + (m / l2) x_c with the segments' rests l1, l2 and
+  /// m = min(l1, l2) (x_a - 2 x_b + x_c for equal rests; none across a sewn pair, rest 0).
+  double bending = 0.001;
   double pull = 0.1;      ///< every node -> its closest point on the form
   /// The weft of a row as one rope (docs/predict.md, "The weft as one rope per row"): the machine
   /// lays the row's `@row length_mm` through an open shed and the weft slides there before the
@@ -145,6 +148,7 @@ private:
   struct Bend {
     int a, b, c;
     double w;
+    std::array<double, 3> k;  ///< k0 x_a + k1 x_b + k2 x_c -> 0 (bend_coefficients)
   };
   /// One row's weft: springs_[begin, end) projected together onto sum |x_a - x_b| = rest.
   struct Rope {

@@ -287,6 +287,15 @@ KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<
   out.face_row.assign(mesh.faces.size(), 0);
   out.traced_rows = N;
   out.repaired_turns = best.repairs;
+  std::vector<int> row_at(static_cast<std::size_t>(N));  // traced row -> its 1-based map row
+  for (int p = 0; p < N; ++p) row_at[static_cast<std::size_t>(best.order[static_cast<std::size_t>(p)])] = p + 1;
+  out.rows_above.assign(static_cast<std::size_t>(N), {});
+  for (std::size_t r = 0; r < t.succ.size(); ++r) {
+    auto& above = out.rows_above[static_cast<std::size_t>(row_at[r] - 1)];
+    for (int s : t.succ[r]) above.push_back(row_at[static_cast<std::size_t>(s)]);
+    std::sort(above.begin(), above.end());
+    above.erase(std::unique(above.begin(), above.end()), above.end());
+  }
   for (int p = 0; p < N; ++p) {
     const std::size_t up = static_cast<std::size_t>(p);
     const Row& row = t.rows[static_cast<std::size_t>(best.order[up])];
@@ -317,6 +326,33 @@ KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<
   const wcode::KnitCheck check = wcode::check_knit(out.map, 1);
   WEAVE_ASSERT(check.ok(), "the knitting map pass produced an invalid map: " + wcode::describe(check.violations.front()));
   return out;
+}
+
+int rows_between_at_most(const KnitMapBuild& build, int a, int b) {
+  const int N = static_cast<int>(build.rows_above.size());
+  WEAVE_ASSERT(1 <= a && a < b && b <= N, "rows_between_at_most: rows out of order or outside the map");
+  std::vector<std::vector<int>> below(static_cast<std::size_t>(N));
+  for (int r = 1; r <= N; ++r)
+    for (int s : build.rows_above[static_cast<std::size_t>(r - 1)]) below[static_cast<std::size_t>(s - 1)].push_back(r);
+  // forced[r - 1]: r must come before a (a chain of rows_above leads from r to a) or after b.
+  std::vector<char> forced(static_cast<std::size_t>(N), 0);
+  auto reach = [&forced](int from, const std::vector<std::vector<int>>& next) {
+    std::vector<int> stack{from};
+    forced[static_cast<std::size_t>(from - 1)] = 1;
+    while (!stack.empty()) {
+      const int r = stack.back();
+      stack.pop_back();
+      for (int s : next[static_cast<std::size_t>(r - 1)])
+        if (!forced[static_cast<std::size_t>(s - 1)]) {
+          forced[static_cast<std::size_t>(s - 1)] = 1;
+          stack.push_back(s);
+        }
+    }
+  };
+  reach(a, below);
+  WEAVE_ASSERT(!forced[static_cast<std::size_t>(b - 1)], "rows_between_at_most: row b lies below row a");
+  reach(b, build.rows_above);
+  return static_cast<int>(std::count(forced.begin(), forced.end(), 0));
 }
 
 }  // namespace weave::compiler

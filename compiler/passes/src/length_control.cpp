@@ -46,7 +46,8 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<double>& 
 LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& woven, const std::vector<double>& L,
                             const std::vector<double>& D, double s_h, const diag::Location& where,
                             const std::vector<std::string>& places, const std::vector<int>& held,
-                            const std::vector<double>& float_mm, const std::vector<int>& float_stitches) {
+                            const std::vector<double>& float_mm, const std::vector<int>& float_stitches,
+                            const std::vector<FloatRows>& float_rows) {
   const int N = K.rows(), M = K.cols();
   WEAVE_ASSERT(static_cast<int>(L.size()) == M + 1 && D.size() == L.size() && woven.size() == L.size(),
                "one length and one stitch count per warp");
@@ -54,6 +55,7 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
   WEAVE_ASSERT(held.empty() || static_cast<int>(held.size()) == M, "one held count per column, or none");
   WEAVE_ASSERT(float_mm.size() == float_stitches.size() && (float_mm.empty() || float_mm.size() == L.size()),
                "one float length and count per warp, or none");
+  WEAVE_ASSERT(float_rows.empty() || float_rows.size() == L.size(), "one float row count per warp, or none");
   LengthReport rep;
   rep.column_stitches.assign(static_cast<std::size_t>(M), 0);
   for (int i = 1; i <= N; ++i)
@@ -81,6 +83,7 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
   }
   constexpr double kLongWarpMm = 20.0;
   std::vector<std::string> short_floats;
+  std::vector<std::string> roomy;  // short floats that some row order could give more rows
   for (int j = 1; j <= M + 1; ++j) {
     const auto k = static_cast<std::size_t>(j) - 1;
     WarpResult w;
@@ -95,7 +98,14 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
     const double err = std::abs(on_surface - w.length_mm);
     if (w.float_stitches * s_h < w.float_mm - s_h * (1 + 1e-9)) {
       ++rep.floats_short;
-      short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm)", j, w.float_stitches * s_h, w.float_mm));
+      if (float_rows.empty()) {
+        short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm)", j, w.float_stitches * s_h, w.float_mm));
+      } else {
+        const FloatRows& fr = float_rows[k];
+        short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm; {} rows for {} releases, at most {} in any row order)",
+                                           j, w.float_stitches * s_h, w.float_mm, fr.between, fr.wanted, fr.most));
+        if (fr.most > fr.between) roomy.push_back(fmt::format("{} (up to {} rows)", j, fr.most));
+      }
     }
     const bool within = err <= s_h * (1 + 1e-9);
     rep.warps_within_one_stitch += within;
@@ -124,14 +134,29 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
                       place)));
     rep.warps.push_back(w);
   }
-  if (!short_floats.empty())
+  if (!short_floats.empty()) {
+    // The rows beside a gap and the releases it needs both scale with 1 / s_h, so a smaller stitch
+    // height is no remedy; what is, depends on whether the row order or the stitch mesh set the rows.
+    const std::string advice =
+        float_rows.empty()
+            ? std::string("the gap's lips decide how many rows pass beside it, so moving the gap (another source, or at a "
+                          "dart a `dart from P to boundary` line in place of `darts = auto`) can lengthen it")
+        : roomy.empty()
+            ? std::string("no row order has more rows there (the stitch mesh puts every other row below a lower lip or "
+                          "above an upper one), and a smaller stitch height multiplies the rows beside a gap and the "
+                          "releases it needs alike: only moving the gap lengthens the float (another source, or at a "
+                          "dart a `dart from P to boundary` line in place of `darts = auto`)")
+            : fmt::format("a row order the stitch mesh allows has more rows there for warp {}, but the knitting map's "
+                          "order (rule 4's turns first) did not take it",
+                          fmt::join(roomy, ", "));
     rep.warnings.push_back(diag::Diagnostic::at(
         diag::Severity::warning, where,
         fmt::format("{} float shorter than the gap it crosses by more than one stitch height (warp: float of gap): {}; "
                     "fewer rows lie between the gap's lips than the gap needs (a warp releases s_h a row at most), "
-                    "so the fabric is held short across it; a smaller stitch height gives more rows",
+                    "so the fabric is held short across it; {}",
                     short_floats.size() == 1 ? "a warp's" : fmt::format("{} warps'", short_floats.size()),
-                    fmt::format("{}", fmt::join(short_floats, ", ")))));
+                    fmt::format("{}", fmt::join(short_floats, ", ")), advice)));
+  }
   return rep;
 }
 

@@ -165,8 +165,16 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
       [&] {
         std::vector<int> held(static_cast<std::size_t>(build.map.cols()), 0);
         for (const AddedStitch& a : build.added) ++held[static_cast<std::size_t>(a.col) - 1];
+        std::vector<FloatRows> float_rows(woven.float_mm.size());
+        for (const GapFloat& g : woven.floats)
+          if (g.rows_free < g.wanted) {
+            FloatRows& fr = float_rows[static_cast<std::size_t>(g.warp - 1)];
+            fr.between += g.rows_free;
+            fr.wanted += g.wanted;
+            fr.most += g.rows_most;
+          }
         return length_control(build.map, wcode::woven_stitches(woven.weaving), lengths, distances, s_h,
-                              job.surface.where, places, held, woven.float_mm, woven.float_stitches);
+                              job.surface.where, places, held, woven.float_mm, woven.float_stitches, float_rows);
       },
       [](const auto& r, const std::string& p) { dump_lengths(r, p); });
   // The stitch mesh PLY is this pass's own output: written whenever there is a debug folder or a dump.

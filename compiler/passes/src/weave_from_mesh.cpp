@@ -109,6 +109,8 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
         seg_row[static_cast<std::size_t>(s)] = i;
     for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, s_h)) {
       out.float_mm[static_cast<std::size_t>(j)] += g.gap_mm;
+      g.rows_most = rows_between_at_most(build, g.below, g.above);
+      g.wanted = g.releases;
       g.releases = std::min(g.releases, g.rows_free);
       out.float_stitches[static_cast<std::size_t>(j)] += g.releases;
       // Evenly over the free rows: release t of n in row below + 1 + floor((t + 1/2) free / n).

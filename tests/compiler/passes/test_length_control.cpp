@@ -90,3 +90,25 @@ TEST_CASE("lengths: a warp off by more than one stitch is a warning naming it", 
   // no places: a chart demands nothing, so no per-warp warnings
   CHECK(compiler::length_control(K, {4, 2, 4}, {4, 4, 4}, {-2, 0, 2}, 1.0, {}, {}).warnings.empty());
 }
+
+TEST_CASE("lengths: a short float's advice says whether any row order has more rows, not a smaller stitch height",
+          "[passes][lengths][floats]") {
+  // Warp 2 floats 2 stitches of a 10 mm gap (on the surface it weaves its 4 mm).
+  const auto K = parse({"<<", ">>", "<<", ">>"});
+  const std::vector<std::string> places{"", "", ""};
+  auto warning = [&](int most) {
+    const auto r = compiler::length_control(K, {4, 6, 4}, {4, 4, 4}, {-2, 0, 2}, 1.0, {"x.weave", 3, 5}, places, {},
+                                            {0, 10, 0}, {0, 2, 0}, {{}, {2, 10, most}, {}});
+    CHECK(r.floats_short == 1);
+    REQUIRE(r.warnings.size() == 1);
+    return r.warnings[0].message;
+  };
+  const std::string forced = warning(2);
+  CHECK_THAT(forced, Catch::Contains("2 (2.0 of 10.0 mm; 2 rows for 10 releases, at most 2 in any row order)"));
+  CHECK_THAT(forced, Catch::Contains("no row order has more rows there"));
+  CHECK_THAT(forced, Catch::Contains("only moving the gap lengthens the float"));
+  CHECK_THAT(forced, !Catch::Contains("gives more rows"));
+  const std::string room = warning(7);
+  CHECK_THAT(room, Catch::Contains("a row order the stitch mesh allows has more rows there for warp 2 (up to 7 rows)"));
+  CHECK_THAT(room, !Catch::Contains("gives more rows"));
+}

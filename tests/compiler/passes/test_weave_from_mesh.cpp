@@ -225,6 +225,13 @@ TEST_CASE("weaving: a warp across a notch floats the gap's length in the rows be
     ++floated;
   }
   CHECK(floated == 5);
+  // Each float knows the most rows any row order could give it: at least the rows it has.
+  for (const auto& g : w.floats) {
+    INFO("warp " << g.warp);
+    CHECK(g.rows_most == compiler::rows_between_at_most(p.build, g.below, g.above));
+    CHECK(g.rows_most >= g.rows_free);
+    CHECK(g.releases == std::min(g.wanted, g.rows_free));
+  }
   // Length control counts the floats apart: on the surface every warp is within one stitch of its
   // isocurve, and the floats left short by the rows between the lips are named.
   const auto res = compiler::compile_warps(job(2.0, s_h), warps);

@@ -22,6 +22,9 @@ struct KnitMapBuild {
   int traced_rows = 0;                ///< rows traced through the mesh (= map rows N)
   int repaired_turns = 0;             ///< consecutive-row pairs whose ends had to be moved (rule 4)
   int dropped_stitches = 0;           ///< mesh faces removed by those repairs
+  /// Per map row (index = row - 1): the map rows (1-based) directly above it in some column of the
+  /// stitch mesh, the relation every row order must keep (repairs do not change it).
+  std::vector<std::vector<int>> rows_above;
 };
 
 /// Builds the knitting map K (N rows x M columns, row 1 at the bottom) from the stitch mesh.
@@ -46,5 +49,12 @@ struct KnitMapBuild {
 /// and the white/gray rule (wcode::check_knit); M = mesh columns; every kept face has a row.
 /// Complexity: O(F + R log R + R * r + repairs * M), F faces, R rows, r ready rows at a time.
 KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<double, double>>& target);
+
+/// The most rows any order of `build`'s rows can place between map rows a < b (1-based): the rows
+/// neither below a nor above b through chains of `rows_above` (those must come before a, or after b,
+/// in every order; the others can all be put between them, rule 4 aside, so this bounds what any
+/// order gives, e.g. the rows a float across a gap between picks in rows a and b can release in).
+/// Complexity: O(N + the relation's pairs).
+int rows_between_at_most(const KnitMapBuild& build, int a, int b);
 
 }  // namespace weave::compiler

@@ -22,6 +22,15 @@ struct ColumnBound {
 /// Per column: [min, max] of its two warps' lengths in stitches, and the slack.
 std::vector<ColumnBound> column_bounds(const std::vector<double>& warp_lengths_mm, double s_h);
 
+/// A warp's floats that have fewer rows between their lips than releases wanted (all such gaps of
+/// the warp together): those rows, the releases, and the most rows any row order of the stitch mesh
+/// could put there (rows_between_at_most).
+struct FloatRows {
+  int between = 0;
+  int wanted = 0;
+  int most = 0;
+};
+
 struct LengthReport {
   std::vector<WarpResult> warps;        ///< left to right, one per warp (M + 1)
   std::vector<int> column_stitches;     ///< per column (M): stitches of K, held ones included
@@ -51,12 +60,16 @@ struct LengthReport {
 /// across its isocurve's gaps and the float releases `woven` counts for them. The per-warp check
 /// compares the releases on the surface (woven - float_stitches) with the isocurve's length; a
 /// float shorter than its gap by more than one s_h is reported on its own (one warning naming the
-/// warps). The columns' bands are those of the lengths on the surface.
+/// warps, with `float_rows[j-1]` when given, and advice from it: where no row order has more rows
+/// there, neither the order nor a smaller stitch height, which multiplies the rows beside a gap
+/// and the releases it needs alike, can lengthen the float; only moving the gap can). The
+/// columns' bands are those of the lengths on the surface.
 LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& woven,
                             const std::vector<double>& warp_lengths_mm, const std::vector<double>& warp_distances_mm,
                             double s_h, const diag::Location& where, const std::vector<std::string>& warp_places,
                             const std::vector<int>& held = {}, const std::vector<double>& float_mm = {},
-                            const std::vector<int>& float_stitches = {});
+                            const std::vector<int>& float_stitches = {},
+                            const std::vector<FloatRows>& float_rows = {});
 
 /// The stitches a chart's literal weaving map (Steps 1-5) weaves on each warp, from K alone:
 /// see length_control(K, L, D, s_h, where) below.

@@ -20,7 +20,9 @@ struct GapFloat {
   int below = 0, above = 0;  ///< knitting rows of the picks on the gap's lips (the float lies in rows below+1..above-1)
   double gap_mm = 0;       ///< 3D distance between the lips
   int releases = 0;        ///< float releases of s_h placed in those rows
+  int wanted = 0;          ///< its share of round(sum of the warp's gaps / s_h), before the rows between cap it
   int rows_free = 0;       ///< rows between the lips (at most this many releases fit)
+  int rows_most = 0;       ///< the most rows any row order of the stitch mesh puts there (rows_between_at_most)
 };
 
 struct MeshWeaving {

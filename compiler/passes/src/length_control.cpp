@@ -139,8 +139,9 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
     // height is no remedy; what is, depends on whether the row order or the stitch mesh set the rows.
     const std::string advice =
         float_rows.empty()
-            ? std::string("the gap's lips decide how many rows pass beside it, so moving the gap (another source, or at a "
-                          "dart a `dart from P to boundary` line in place of `darts = auto`) can lengthen it")
+            ? std::string("the rows woven beside the gap decide its length, and a smaller stitch height multiplies them "
+                          "and the releases it needs alike: moving the gap (another source, or at a dart a `dart from P "
+                          "to boundary` line in place of `darts = auto`) can lengthen it")
         : roomy.empty()
             ? std::string("no row order has more rows there (the stitch mesh puts every other row below a lower lip or "
                           "above an upper one), and a smaller stitch height multiplies the rows beside a gap and the "

@@ -335,28 +335,44 @@ MeshFile to_mesh_file(const std::string& path, std::span<const Soup> parts, doub
   for (const Soup& s : parts) nv += static_cast<Eigen::Index>(s.vertex_line.size()), nt += static_cast<Eigen::Index>(s.tri_line.size());
   out.mesh.V.resize(nv, 3);
   out.mesh.F.resize(nt, 3);
-  out.face_line.reserve(static_cast<std::size_t>(nt));
-  Eigen::Index v0 = 0, t0 = 0;
-  for (const Soup& s : parts) {
+  out.face_line.resize(static_cast<std::size_t>(nt));
+  // Each part into its own rows, two parts on two cores; the first vertex that is not finite, in
+  // file order, is the one reported (a part's first, the earlier part's first).
+  std::vector<Eigen::Index> bad(parts.size(), -1);
+  auto fill = [&](std::size_t k, Eigen::Index v0, Eigen::Index t0) {
+    const Soup& s = parts[k];
     const auto n = static_cast<Eigen::Index>(s.vertex_line.size());
     for (Eigen::Index i = 0; i < n; ++i)
       for (int c = 0; c < 3; ++c) {
         const double x = s.xyz[static_cast<std::size_t>(3 * i + c)];
         out.mesh.V(v0 + i, c) = x * mm_per_unit;
         if (!std::isfinite(x * mm_per_unit)) {
-          const double* p = &s.xyz[static_cast<std::size_t>(3 * i)];
-          throw UserError(Diagnostic::at(Severity::error, diag::Location{path, s.vertex_line[static_cast<std::size_t>(i)], 0},
-              fmt::format("vertex {} has a coordinate that is not a finite number ([{}, {}, {}] x {} mm per unit); fix or "
-                          "delete this vertex", v0 + i + 1, p[0], p[1], p[2], mm_per_unit)));
+          bad[k] = i;
+          return;
         }
       }
     const auto m = static_cast<Eigen::Index>(s.tri_line.size());
     for (Eigen::Index t = 0; t < m; ++t)
       for (int c = 0; c < 3; ++c) out.mesh.F(t0 + t, c) = s.tri[static_cast<std::size_t>(3 * t + c)];
-    out.face_line.insert(out.face_line.end(), s.tri_line.begin(), s.tri_line.end());
-    v0 += n;
-    t0 += m;
+    std::copy(s.tri_line.begin(), s.tri_line.end(), out.face_line.begin() + t0);
+  };
+  std::vector<Eigen::Index> v0(parts.size() + 1, 0), t0(parts.size() + 1, 0);
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    v0[k + 1] = v0[k] + static_cast<Eigen::Index>(parts[k].vertex_line.size());
+    t0[k + 1] = t0[k] + static_cast<Eigen::Index>(parts[k].tri_line.size());
   }
+  if (parts.size() == 2) tbb::parallel_invoke([&] { fill(0, v0[0], t0[0]); }, [&] { fill(1, v0[1], t0[1]); });
+  else
+    for (std::size_t k = 0; k < parts.size(); ++k) fill(k, v0[k], t0[k]);
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    if (bad[k] >= 0) {
+      const Soup& s = parts[k];
+      const Eigen::Index i = bad[k];
+      const double* p = &s.xyz[static_cast<std::size_t>(3 * i)];
+      throw UserError(Diagnostic::at(Severity::error, diag::Location{path, s.vertex_line[static_cast<std::size_t>(i)], 0},
+          fmt::format("vertex {} has a coordinate that is not a finite number ([{}, {}, {}] x {} mm per unit); fix or "
+                      "delete this vertex", v0[k] + i + 1, p[0], p[1], p[2], mm_per_unit)));
+    }
   return out;
 }
 

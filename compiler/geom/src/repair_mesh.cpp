@@ -9,6 +9,9 @@
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
 
 namespace weave::geom {
 namespace {
@@ -144,36 +147,47 @@ RepairedMesh repair_mesh(MeshFile file) {
   for (int f = 0; f < nf; ++f)
     for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(m.F(f, c))] = true;
 
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(HUGE_VAL), hi = Eigen::Vector3d::Constant(-HUGE_VAL);
-  for (int v = 0; v < nv; ++v)
-    if (used[static_cast<std::size_t>(v)]) {
-      lo = lo.cwiseMin(m.vertex(v));
-      hi = hi.cwiseMax(m.vertex(v));
-    }
+  // The used vertices' box on both cores (a minimum and a maximum: the same whatever the split).
+  using Box = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
+  const auto [lo, hi] = tbb::parallel_reduce(
+      tbb::blocked_range<int>(0, nv, 16384), Box{Eigen::Vector3d::Constant(HUGE_VAL), Eigen::Vector3d::Constant(-HUGE_VAL)},
+      [&](const tbb::blocked_range<int>& r, Box b) {
+        for (int v = r.begin(); v < r.end(); ++v)
+          if (used[static_cast<std::size_t>(v)]) {
+            b.first = b.first.cwiseMin(m.vertex(v));
+            b.second = b.second.cwiseMax(m.vertex(v));
+          }
+        return b;
+      },
+      [](const Box& a, const Box& b) { return Box{a.first.cwiseMin(b.first), a.second.cwiseMax(b.second)}; });
   const double diagonal = nf > 0 ? (hi - lo).norm() : 0.0;
   const double tol = std::max(1e-6 * diagonal, 1e-9);
   out.repairs.weld_tolerance_mm = tol;
   const std::vector<int> into = weld_map(m.V, used, lo, tol);
   for (int v = 0; v < nv; ++v) out.repairs.welded_vertices += used[static_cast<std::size_t>(v)] && into[static_cast<std::size_t>(v)] != v;
 
-  // Faces: welded, then those without area dropped (check_surface's degeneracy test).
+  // Faces: welded, then those without area dropped (check_surface's degeneracy test), each face on
+  // its own (both cores), then the kept ones listed in file order.
+  std::vector<char> flat(static_cast<std::size_t>(nf));
+  tbb::parallel_for(tbb::blocked_range<int>(0, nf, 16384), [&](const tbb::blocked_range<int>& r) {
+    for (int f = r.begin(); f < r.end(); ++f) {
+      const int a = into[static_cast<std::size_t>(m.F(f, 0))], b = into[static_cast<std::size_t>(m.F(f, 1))],
+                c = into[static_cast<std::size_t>(m.F(f, 2))];
+      bool no_area = a == b || b == c || a == c;
+      if (!no_area) {
+        const Eigen::Vector3d pa = m.vertex(a), pb = m.vertex(b), pc = m.vertex(c);
+        const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+        no_area = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
+      }
+      flat[static_cast<std::size_t>(f)] = no_area;
+      if (!no_area) m.F.row(f) << a, b, c;
+    }
+  });
   std::vector<int> kept;
   kept.reserve(static_cast<std::size_t>(nf));
   for (int f = 0; f < nf; ++f) {
-    const int a = into[static_cast<std::size_t>(m.F(f, 0))], b = into[static_cast<std::size_t>(m.F(f, 1))],
-              c = into[static_cast<std::size_t>(m.F(f, 2))];
-    bool flat = a == b || b == c || a == c;
-    if (!flat) {
-      const Eigen::Vector3d pa = m.vertex(a), pb = m.vertex(b), pc = m.vertex(c);
-      const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
-      flat = (pb - pa).cross(pc - pa).norm() <= 1e-10 * lmax;
-    }
-    if (flat) {
-      ++out.repairs.zero_area_faces;
-      continue;
-    }
-    m.F.row(f) << a, b, c;
-    kept.push_back(f);
+    if (flat[static_cast<std::size_t>(f)]) ++out.repairs.zero_area_faces;
+    else kept.push_back(f);
   }
 
   // Vertices: those the kept faces use, renumbered in file order.

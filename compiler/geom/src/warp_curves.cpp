@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 #include "format_mm.hpp"
 #include "weave/geom/auto_darts.hpp"
@@ -36,8 +37,8 @@ void dump(const PassRunner& runner, const char* pass, const Mesh& m, const Eigen
   if (curves) write_isocurves_obj(base + ".obj", *curves);
 }
 
-// The bounding box and area of `m`, and the triangles of edge `field_edge` (0: m's own) it holds.
-SurfaceMeasure measure(const Mesh& m, double field_edge, bool mesh_file) {
+// The bounding box and area of `m`, and the triangles of its own mean edge it holds (see with_field_edge).
+SurfaceMeasure measure(const Mesh& m, bool mesh_file) {
   SurfaceMeasure s;
   s.mesh_file = mesh_file;
   const Eigen::RowVector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
@@ -48,8 +49,17 @@ SurfaceMeasure measure(const Mesh& m, double field_edge, bool mesh_file) {
     s.area_mm2 += 0.5 * (b - a).cross(c - a).norm();
     edge_sum += (b - a).norm() + (c - b).norm() + (a - c).norm();
   }
-  s.edge_mm = field_edge > 0 ? field_edge : edge_sum / (3.0 * std::max(1, m.faces()));
-  s.field_faces = field_edge > 0 ? s.area_mm2 / (std::sqrt(3.0) / 4 * s.edge_mm * s.edge_mm) : m.faces();
+  s.edge_mm = edge_sum / (3.0 * std::max(1, m.faces()));
+  s.field_faces = m.faces();
+  return s;
+}
+
+// `s` for a field meshed at edge `field_edge` (0: the mesh's own edges, s as measured).
+SurfaceMeasure with_field_edge(SurfaceMeasure s, double field_edge) {
+  if (field_edge > 0) {
+    s.edge_mm = field_edge;
+    s.field_faces = s.area_mm2 / (std::sqrt(3.0) / 4 * s.edge_mm * s.edge_mm);
+  }
   return s;
 }
 
@@ -84,14 +94,20 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
             fmt::format("mesh `{}` repaired as it was read: {}", job.surface.path, read.repairs.describe())));
       file = std::move(read.file);
       if (job.before_geometry && file->mesh.faces() > 0) {
-        remesh = needs_remesh(file->mesh, job.stitch_width_mm);
-        const double field_edge = *remesh ? std::max(edge, job.stitch_width_mm / 2) : 0;
-        job.before_geometry(measure(file->mesh, field_edge, true), out.warnings);
+        // Two serial scans of the faces, one core each (the measure's sums keep their order, so their bits).
+        SurfaceMeasure measured;
+        tbb::parallel_invoke([&] { remesh = needs_remesh(file->mesh, job.stitch_width_mm); },
+                             [&] { measured = measure(file->mesh, true); });
+        job.before_geometry(with_field_edge(measured, *remesh ? std::max(edge, job.stitch_width_mm / 2) : 0), out.warnings);
       }
-      return file->mesh;
+      // Moved, not copied: the checks read only the file's path and face lines.
+      Mesh read_mesh = std::move(file->mesh);
+      file->mesh = Mesh{};
+      return read_mesh;
     }
     const double field_edge = stdlib_edge_mm(job.surface, job.stitch_width_mm, job.stitch_height_mm);
-    if (job.before_geometry) job.before_geometry(measure(coarse_parametric_surface(job.surface), field_edge, false), out.warnings);
+    if (job.before_geometry)
+      job.before_geometry(with_field_edge(measure(coarse_parametric_surface(job.surface), false), field_edge), out.warnings);
     return parametric_surface(job.surface, field_edge);
   });
   dump(timer, "surface", m, nullptr, nullptr);

@@ -313,4 +313,12 @@ TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in or
   const std::string bad_head = "v 1 2 x\n" + text;
   CHECK_THAT(user_error([&] { read_mesh_file(s.write("bad_head.obj", bad_head), 1.0, recipe); }),
              Catch::Contains("bad_head.obj:1:1: error: vertex needs three numbers"));
+  // A vertex that the scale takes past the doubles, in the second half, then in both: the first in the file is named.
+  const std::string far_tail = text + "v 1e300 0 0\n";
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("far_tail.obj", far_tail), 1e10, recipe); }),
+             Catch::Contains(fmt::format("far_tail.obj:{}: error: vertex {} has a coordinate that is not a finite number",
+                                         line + 1, k * k + 1)));
+  const std::string far_both = "v 0 1e300 0\n" + far_tail;
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("far_both.obj", far_both), 1e10, recipe); }),
+             Catch::Contains("far_both.obj:1: error: vertex 1 has a coordinate that is not a finite number"));
 }

@@ -87,20 +87,38 @@ Topology::Topology(const Mesh& m) {
   face_edges.resize(nf, 3);
   // Corner records r = 3 f + i, bucketed by the lower vertex of the opposite edge; each
   // bucket entry packs (higher vertex, record) in 64 bits so that sorting it groups edges.
+  // On a large mesh the faces in two halves, one core each, counted and filled with a counter per
+  // half (the second half's records of a bucket after the first's); a bucket is sorted below, so
+  // its records' order before does not matter anyway.
+  const bool both = nf >= 20000;
+  const int fmid = both ? nf / 2 : nf;
   std::vector<int> start(snv + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(std::min(m.F(f, (i + 1) % 3), m.F(f, (i + 2) % 3))) + 1];
-  for (std::size_t v = 0; v < snv; ++v) start[v + 1] += start[v];
+  std::vector<int> low(snv, 0), high(both ? snv : 0, 0);  // records per bucket of each half, then where each fills
+  auto count = [&](int f0, int f1, std::vector<int>& c) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) ++c[static_cast<std::size_t>(std::min(m.F(f, (i + 1) % 3), m.F(f, (i + 2) % 3)))];
+  };
+  if (both) tbb::parallel_invoke([&] { count(0, fmid, low); }, [&] { count(fmid, nf, high); });
+  else count(0, nf, low);
+  for (std::size_t v = 0; v < snv; ++v) {
+    const int n0 = low[v];
+    start[v + 1] = start[v] + n0 + (both ? high[v] : 0);
+    low[v] = start[v];
+    if (both) high[v] = start[v] + n0;
+  }
   std::vector<std::uint64_t> packed(static_cast<std::size_t>(nf) * 3);
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int f = 0; f < nf; ++f)
+  auto place = [&](int f0, int f1, std::vector<int>& fill) {
+    for (int f = f0; f < f1; ++f)
       for (int i = 0; i < 3; ++i) {
         int a = m.F(f, (i + 1) % 3), b = m.F(f, (i + 2) % 3);
         packed[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] =
             (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(a, b))) << 32) | static_cast<std::uint32_t>(3 * f + i);
       }
-  }
+  };
+  if (both) tbb::parallel_invoke([&] { place(0, fmid, low); }, [&] { place(fmid, nf, high); });
+  else place(0, nf, low);
+  std::vector<int>().swap(low);
+  std::vector<int>().swap(high);
   // Each bucket sorted (insertion sort: a few entries) and its distinct higher vertices counted,
   // then the edges written in bucket order: every record is one item of edge_faces, at its place in
   // `packed`. The vertex range in two halves, one core each on a large mesh: the second half's
@@ -136,7 +154,6 @@ Topology::Topology(const Mesh& m) {
       }
     }
   };
-  const bool both = nf >= 20000;
   const int mid = both ? nv / 2 : nv;
   int n0 = 0, n1 = 0;
   if (both) tbb::parallel_invoke([&] { n0 = sort_and_count(0, mid); }, [&] { n1 = sort_and_count(mid, nv); });

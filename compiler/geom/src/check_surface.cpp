@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 #include "topology.hpp"
@@ -105,7 +106,7 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   SurfaceStats st;
   st.faces = nf;
   st.edges = static_cast<int>(topo.edges.size());
-  for (const auto& vf : topo.vertex_faces) st.vertices += vf.empty() ? 0 : 1;
+  st.vertices = count_first(m.vertices(), [&](int v) { return !topo.vertex_faces[static_cast<std::size_t>(v)].empty(); }).first;
   if (!all) {
     // Manifold, oriented, one piece and a disk by how the faces were indexed (Scans::by_construction).
     st.components = st.boundary_loops = 1;
@@ -115,16 +116,13 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   }
 
   // Manifold edges and vertices.
-  int bad_edges = 0, first_bad_edge_face = -1;
-  std::size_t first_bad_edge = 0;
-  for (std::size_t e = 0; e < topo.edges.size(); ++e) {
-    const auto ef = topo.edge_faces[e];
-    if (ef.size() > 2 && !bad_edges++) {
-      first_bad_edge = e;
-      first_bad_edge_face = *std::max_element(ef.begin(), ef.end());  // the last in file order: usually the stray one
-    }
-  }
+  const auto [bad_edges, first_bad] = count_first(static_cast<int>(topo.edges.size()), [&](int e) {
+    return topo.edge_faces[static_cast<std::size_t>(e)].size() > 2;
+  });
   if (bad_edges) {
+    const auto first_bad_edge = static_cast<std::size_t>(first_bad);
+    const auto ef = topo.edge_faces[first_bad_edge];
+    const int first_bad_edge_face = *std::max_element(ef.begin(), ef.end());  // the last in file order: usually the stray one
     // Vertex numbers as the file counts them (OBJ from 1, OFF from 0).
     const int base = file && file->path.size() >= 4 && file->path.substr(file->path.size() - 4) == ".off" ? 0 : 1;
     const int va = topo.edges[first_bad_edge][0], vb = topo.edges[first_bad_edge][1];
@@ -197,14 +195,38 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
                        name, flipped, flipped == 1 ? " lies" : "s lie"), first_flip, "face with a flipped neighbour");
   pr.raise_if_any();
 
-  // Components (faces joined through edges).
+  // Components (faces joined through edges): a union-find, on a large mesh the faces in two halves
+  // joined one core each through the edges inside their half, then the edges between the halves;
+  // the count of roots and the pieces' sizes do not depend on the order of the unions.
   std::vector<int> parent(static_cast<std::size_t>(nf));
   std::iota(parent.begin(), parent.end(), 0);
-  for (const auto& ef : topo.edge_faces)
-    if (ef.size() == 2) parent[static_cast<std::size_t>(find_root(parent, ef[0]))] = find_root(parent, ef[1]);
-  std::vector<int> comp_size(static_cast<std::size_t>(nf), 0);  // per root
-  for (int f = 0; f < nf; ++f) st.components += !comp_size[static_cast<std::size_t>(find_root(parent, f))]++;
+  const int ne = static_cast<int>(topo.edges.size());
+  auto join = [&](int e) {
+    const auto ef = topo.edge_faces[static_cast<std::size_t>(e)];
+    parent[static_cast<std::size_t>(find_root(parent, ef[0]))] = find_root(parent, ef[1]);
+  };
+  if (nf >= 20000) {
+    const int fmid = nf / 2;
+    std::vector<int> across;  // interior edges between a face of each half
+    auto within = [&](bool low) {
+      for (int e = 0; e < ne; ++e) {
+        const auto ef = topo.edge_faces[static_cast<std::size_t>(e)];
+        if (ef.size() != 2) continue;
+        const bool lo0 = ef[0] < fmid, lo1 = ef[1] < fmid;
+        if (lo0 == lo1 && lo0 == low) join(e);
+        else if (low && lo0 != lo1) across.push_back(e);
+      }
+    };
+    tbb::parallel_invoke([&] { within(true); }, [&] { within(false); });
+    for (int e : across) join(e);
+  } else {
+    for (int e = 0; e < ne; ++e)
+      if (topo.edge_faces[static_cast<std::size_t>(e)].size() == 2) join(e);
+  }
+  st.components = count_first(nf, [&](int f) { return parent[static_cast<std::size_t>(f)] == f; }).first;
   if (st.components > 1) {
+    std::vector<int> comp_size(static_cast<std::size_t>(nf), 0);  // per root
+    for (int f = 0; f < nf; ++f) ++comp_size[static_cast<std::size_t>(find_root(parent, f))];
     std::vector<int> sizes;
     for (int s : comp_size)
       if (s) sizes.push_back(s);

@@ -453,3 +453,70 @@ TEST_CASE("repair_mesh: the weld grid finds what comparing every pair of vertice
     CHECK(r.file.mesh.faces() == kept);
   }
 }
+
+namespace {
+
+// Grids of n x n squares (two faces each), the k-th placed 1000 mm beyond the one before, with all
+// faces shuffled: each grid's faces lie in both halves of the face list.
+MeshFile shuffled_grids(const std::vector<int>& sizes, unsigned seed) {
+  std::vector<std::array<double, 3>> V;
+  std::vector<std::array<int, 3>> F;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const int n = sizes[k], v0 = static_cast<int>(V.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) V.push_back({1000.0 * static_cast<double>(k) + j, static_cast<double>(i), 0});
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const int a = v0 + i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
+        F.push_back({a, b, d});
+        F.push_back({a, d, c});
+      }
+  }
+  std::mt19937 rng(seed);
+  std::shuffle(F.begin(), F.end(), rng);
+  MeshFile file;
+  file.path = "grids.obj";
+  file.mesh.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (std::size_t v = 0; v < V.size(); ++v) file.mesh.V.row(static_cast<Eigen::Index>(v)) << V[v][0], V[v][1], V[v][2];
+  file.mesh.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (std::size_t f = 0; f < F.size(); ++f) {
+    file.mesh.F.row(static_cast<Eigen::Index>(f)) << F[f][0], F[f][1], F[f][2];
+    file.face_line.push_back(static_cast<int>(f) + 1);
+  }
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("check_surface: a large mesh's pieces, vertices and non-manifold edges as a small one's", "[geom][checks]") {
+  // Past 20000 faces the pieces are joined by halves of the face list on both cores and the edges
+  // between the halves after: one shuffled grid is one piece, three are three, with their sizes.
+  const MeshFile one = shuffled_grids({110}, 1);
+  REQUIRE(one.mesh.faces() > 20000);
+  const SurfaceStats st = check_surface(one.mesh, recipe, &one);
+  CHECK(st.components == 1);
+  CHECK(st.vertices == 111 * 111);
+  CHECK(st.euler == 1);
+  const MeshFile three = shuffled_grids({3, 100, 5}, 2);
+  REQUIRE(three.mesh.faces() > 20000);
+  CHECK_THAT(user_error([&] { check_surface(three.mesh, recipe, &three); }),
+             Catch::Contains("has 3 separate pieces (faces per piece: 20000, 50, 18)"));
+
+  // Two fins on interior edges: the first edge in (lower, higher) vertex order is named, its last face pointed at.
+  MeshFile fins = one;
+  const auto nf = fins.mesh.faces();
+  fins.mesh.V.conservativeResize(fins.mesh.vertices() + 2, 3);
+  const int top = fins.mesh.vertices() - 2;
+  fins.mesh.V.row(top) << 50.5, 50.5, 5;
+  fins.mesh.V.row(top + 1) << 20.5, 20.5, 5;
+  const int a = 50 * 111 + 50, b = 20 * 111 + 20;  // interior vertices; edges (a, a + 1) and (b, b + 1)
+  fins.mesh.F.conservativeResize(nf + 2, 3);
+  fins.mesh.F.row(nf) << a, a + 1, top;
+  fins.mesh.F.row(nf + 1) << b, b + 1, top + 1;
+  fins.face_line.push_back(static_cast<int>(nf) + 1);
+  fins.face_line.push_back(static_cast<int>(nf) + 2);
+  const std::string e = user_error([&] { check_surface(fins.mesh, recipe, &fins); });
+  CHECK_THAT(e, Catch::Contains(fmt::format("is not manifold: 2 edges are shared by more than two faces (the first joins "
+                                            "vertices {} and {},", b + 1, b + 2)));
+  CHECK_THAT(e, Catch::Contains(fmt::format("grids.obj:{}: note: first face on a non-manifold edge is here", nf + 2)));
+}

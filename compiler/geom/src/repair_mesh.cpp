@@ -81,46 +81,54 @@ std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& use
   const int n = static_cast<int>(V.rows());
   std::vector<int> into(static_cast<std::size_t>(n));
   CellTable grid(static_cast<std::size_t>(n));
-  const double tol2 = tol * tol, cell = 32 * tol, reach = 1.01 * tol;
+  const double tol2 = tol * tol, cell = 32 * tol, reach = 1.01 * tol, per_cell = 1 / cell;
   // std::floor's value, inline: the quotients are small (at most the box's diagonal over 32 tol,
-  // 31250 cells, plus one).
+  // 31250 cells, plus one). A product by 1 / cell, not a quotient: any index that does not decrease
+  // as x grows finds every vertex within tol (the 0.01 tol of reach is far above its rounding).
   auto index = [&](double x, int c) {
-    const double q = (x - lo[c]) / cell;
+    const double q = (x - lo[c]) * per_cell;
     const auto i = static_cast<std::int64_t>(q);
     return static_cast<double>(i) > q ? i - 1 : i;
   };
-  // The cells vertex v looks in: from .. to (own: its own).
-  auto cells = [&](int v, Cell& own, Cell& from, Cell& to) {
+  // The cells a vertex looks in: from .. to (own: its own), made once, when it is prefetched.
+  struct Look {
+    Cell own, from, to;
+  };
+  auto cells = [&](int v, Look& l) {
     for (int c = 0; c < 3; ++c) {
       const double x = V(v, c);
-      own[static_cast<std::size_t>(c)] = index(x, c);
-      from[static_cast<std::size_t>(c)] = index(x - reach, c);
-      to[static_cast<std::size_t>(c)] = index(x + reach, c);
+      l.own[static_cast<std::size_t>(c)] = index(x, c);
+      l.from[static_cast<std::size_t>(c)] = index(x - reach, c);
+      l.to[static_cast<std::size_t>(c)] = index(x + reach, c);
     }
   };
   constexpr int ahead = 16;  // vertices between a prefetch and its look-ups
+  std::array<Look, 2 * ahead> ring{};  // vertex v's cells at v % (2 ahead), from v - ahead to v
+  auto look = [&](int v) -> Look& { return ring[static_cast<std::size_t>(v % (2 * ahead))]; };
+  for (int v = 0; v < std::min(ahead, n); ++v)
+    if (used[static_cast<std::size_t>(v)]) cells(v, look(v));
   for (int v = 0; v < n; ++v) {
     into[static_cast<std::size_t>(v)] = v;
-    Cell own{}, from{}, to{};
     if (v + ahead < n && used[static_cast<std::size_t>(v + ahead)]) {
-      cells(v + ahead, own, from, to);
-      for (std::int64_t x = from[0]; x <= to[0]; ++x)
-        for (std::int64_t y = from[1]; y <= to[1]; ++y)
-          for (std::int64_t z = from[2]; z <= to[2]; ++z) grid.prefetch({x, y, z});
+      Look& a = look(v + ahead);
+      cells(v + ahead, a);
+      for (std::int64_t x = a.from[0]; x <= a.to[0]; ++x)
+        for (std::int64_t y = a.from[1]; y <= a.to[1]; ++y)
+          for (std::int64_t z = a.from[2]; z <= a.to[2]; ++z) grid.prefetch({x, y, z});
     }
     if (!used[static_cast<std::size_t>(v)]) continue;
-    cells(v, own, from, to);
+    const Look& l = look(v);
     int best = v;
-    for (std::int64_t x = from[0]; x <= to[0]; ++x)
-      for (std::int64_t y = from[1]; y <= to[1]; ++y)
-        for (std::int64_t z = from[2]; z <= to[2]; ++z)
+    for (std::int64_t x = l.from[0]; x <= l.to[0]; ++x)
+      for (std::int64_t y = l.from[1]; y <= l.to[1]; ++y)
+        for (std::int64_t z = l.from[2]; z <= l.to[2]; ++z)
           for (int w = grid.head({x, y, z}); w >= 0; w = grid.next(w))
             if (w < best && (V.row(v) - V.row(w)).squaredNorm() <= tol2) best = w;
     if (best != v) {
       into[static_cast<std::size_t>(v)] = best;  // `best` is its own representative
       continue;
     }
-    grid.add(own, v);
+    grid.add(l.own, v);
   }
   return into;
 }

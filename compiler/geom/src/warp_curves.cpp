@@ -3,9 +3,12 @@
 
 #include <cmath>
 #include <optional>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 
 #include "format_mm.hpp"
@@ -43,11 +46,20 @@ SurfaceMeasure measure(const Mesh& m, bool mesh_file) {
   s.mesh_file = mesh_file;
   const Eigen::RowVector3d size = m.V.colwise().maxCoeff() - m.V.colwise().minCoeff();
   s.size_mm = {size.x(), size.y(), size.z()};
+  // Each face's area and edge lengths on both cores, then summed in face order (the order fixes the sums' bits).
+  const auto nf = static_cast<std::size_t>(m.faces());
+  std::vector<double> area(nf), edges(nf);
+  tbb::parallel_for(tbb::blocked_range<int>(0, m.faces(), 16384), [&](const tbb::blocked_range<int>& r) {
+    for (int f = r.begin(); f < r.end(); ++f) {
+      const Eigen::Vector3d a = m.vertex(m.F(f, 0)), b = m.vertex(m.F(f, 1)), c = m.vertex(m.F(f, 2));
+      area[static_cast<std::size_t>(f)] = 0.5 * (b - a).cross(c - a).norm();
+      edges[static_cast<std::size_t>(f)] = (b - a).norm() + (c - b).norm() + (a - c).norm();
+    }
+  });
   double edge_sum = 0;
-  for (int f = 0; f < m.faces(); ++f) {
-    const Eigen::Vector3d a = m.vertex(m.F(f, 0)), b = m.vertex(m.F(f, 1)), c = m.vertex(m.F(f, 2));
-    s.area_mm2 += 0.5 * (b - a).cross(c - a).norm();
-    edge_sum += (b - a).norm() + (c - b).norm() + (a - c).norm();
+  for (std::size_t f = 0; f < nf; ++f) {
+    s.area_mm2 += area[f];
+    edge_sum += edges[f];
   }
   s.edge_mm = edge_sum / (3.0 * std::max(1, m.faces()));
   s.field_faces = m.faces();

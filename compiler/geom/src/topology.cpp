@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <mutex>
 
 #include <Eigen/Geometry>
@@ -106,7 +107,9 @@ Topology::Topology(const Mesh& m) {
     low[v] = start[v];
     if (both) high[v] = start[v] + n0;
   }
-  std::vector<std::uint64_t> packed(static_cast<std::size_t>(nf) * 3);
+  // Every record is written before it is read: not zeroed (23 MB at 957k faces).
+  const std::size_t records = static_cast<std::size_t>(nf) * 3;
+  const std::unique_ptr<std::uint64_t[]> packed(new std::uint64_t[records]);
   auto place = [&](int f0, int f1, std::vector<int>& fill) {
     for (int f = f0; f < f1; ++f)
       for (int i = 0; i < 3; ++i) {
@@ -126,8 +129,8 @@ Topology::Topology(const Mesh& m) {
   auto sort_and_count = [&](int v0, int v1) {
     int n = 0;
     for (int lo = v0; lo < v1; ++lo) {
-      std::uint64_t* first = packed.data() + start[static_cast<std::size_t>(lo)];
-      std::uint64_t* last = packed.data() + start[static_cast<std::size_t>(lo) + 1];
+      std::uint64_t* first = packed.get() + start[static_cast<std::size_t>(lo)];
+      std::uint64_t* last = packed.get() + start[static_cast<std::size_t>(lo) + 1];
       if (last - first > 16) {
         std::sort(first, last);
       } else {
@@ -138,7 +141,7 @@ Topology::Topology(const Mesh& m) {
     }
     return n;
   };
-  edge_faces.items.resize(packed.size());
+  edge_faces.items.resize(records);
   auto emit = [&](int v0, int v1, int e) {
     for (int lo = v0; lo < v1; ++lo) {
       const auto k0 = static_cast<std::size_t>(start[static_cast<std::size_t>(lo)]), k1 = static_cast<std::size_t>(start[static_cast<std::size_t>(lo) + 1]);
@@ -159,7 +162,7 @@ Topology::Topology(const Mesh& m) {
   if (both) tbb::parallel_invoke([&] { n0 = sort_and_count(0, mid); }, [&] { n1 = sort_and_count(mid, nv); });
   else n0 = sort_and_count(0, nv);
   edges.resize(static_cast<std::size_t>(n0 + n1));
-  edge_faces.start.assign(edges.size() + 1, static_cast<int>(packed.size()));
+  edge_faces.start.assign(edges.size() + 1, static_cast<int>(records));
   if (both) tbb::parallel_invoke([&] { emit(0, mid, 0); }, [&] { emit(mid, nv, n0); });
   else emit(0, nv, 0);
   if (edges.empty()) edge_faces.start = {0};

@@ -5,12 +5,14 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
 #include <fmt/core.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/parallel_reduce.h>
 
 namespace weave::geom {
@@ -32,10 +34,11 @@ std::uint64_t cell_key(const Cell& c) {
 // of a 957k-face import at load 14).
 class CellTable {
  public:
-  explicit CellTable(std::size_t n) : next_(n, -1) {
+  /// For vertex ids 0 .. n - 1, of which at most `capacity` are added.
+  CellTable(std::size_t n, std::size_t capacity) : next_(n, -1) {
     std::size_t size = 16;
     int bits = 4;
-    while (size < 2 * n) size *= 2, ++bits;
+    while (size < 2 * capacity) size *= 2, ++bits;
     slots_.resize(size);
     shift_ = 64 - bits;
   }
@@ -77,59 +80,118 @@ class CellTable {
 // 31250 cells along it); the cells a vertex looks in are those meeting its box of half-width
 // 1.01 tol: its own, and a neighbour on each axis where it lies within 1.01 tol of a cell's side
 // (about 1.2 cells a vertex on average; 8 tol wide, about 2: each look-up is a cache miss).
-std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
-  const int n = static_cast<int>(V.rows());
-  std::vector<int> into(static_cast<std::size_t>(n));
-  CellTable grid(static_cast<std::size_t>(n));
-  const double tol2 = tol * tol, cell = 32 * tol, reach = 1.01 * tol, per_cell = 1 / cell;
-  // std::floor's value, inline: the quotients are small (at most the box's diagonal over 32 tol,
-  // 31250 cells, plus one). A product by 1 / cell, not a quotient: any index that does not decrease
-  // as x grows finds every vertex within tol (the 0.01 tol of reach is far above its rounding).
-  auto index = [&](double x, int c) {
-    const double q = (x - lo[c]) * per_cell;
-    const auto i = static_cast<std::int64_t>(q);
-    return static_cast<double>(i) > q ? i - 1 : i;
-  };
-  // The cells a vertex looks in: from .. to (own: its own), made once, when it is prefetched.
+class Weld {
+ public:
+  Weld(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol)
+      : V_(V), used_(used), lo_(lo), tol2_(tol * tol), reach_(1.01 * tol), per_cell_(1 / (32 * tol)) {}
+
+  /// into[v] for v in v0 .. v1 - 1, in order, `grid` holding the representatives before v0 (and
+  /// given those after it).
+  void range(CellTable& grid, std::vector<int>& into, int v0, int v1) const {
+    constexpr int ahead = 16;  // vertices between a prefetch and its look-ups
+    std::array<Look, 2 * ahead> ring{};  // vertex v's cells at v % (2 ahead), from v - ahead to v
+    auto look = [&](int v) -> Look& { return ring[static_cast<std::size_t>(v % (2 * ahead))]; };
+    for (int v = v0; v < std::min(v0 + ahead, v1); ++v)
+      if (used_[static_cast<std::size_t>(v)]) cells(v, look(v));
+    for (int v = v0; v < v1; ++v) {
+      into[static_cast<std::size_t>(v)] = v;
+      if (v + ahead < v1 && used_[static_cast<std::size_t>(v + ahead)]) {
+        Look& a = look(v + ahead);
+        cells(v + ahead, a);
+        for (std::int64_t x = a.from[0]; x <= a.to[0]; ++x)
+          for (std::int64_t y = a.from[1]; y <= a.to[1]; ++y)
+            for (std::int64_t z = a.from[2]; z <= a.to[2]; ++z) grid.prefetch({x, y, z});
+      }
+      if (!used_[static_cast<std::size_t>(v)]) continue;
+      const Look& l = look(v);
+      const int best = nearest_first(grid, v, l);
+      if (best != v) {
+        into[static_cast<std::size_t>(v)] = best;  // `best` is its own representative
+        continue;
+      }
+      grid.add(l.own, v);
+    }
+  }
+
+  /// Whether some vertex of v0 .. v1 - 1 has one of `grid`'s vertices within tol.
+  bool any_within(const CellTable& grid, int v0, int v1) const {
+    for (int v = v0; v < v1; ++v) {
+      if (!used_[static_cast<std::size_t>(v)]) continue;
+      Look l;
+      cells(v, l);
+      if (nearest_first(grid, v, l) != v) return true;
+    }
+    return false;
+  }
+
+ private:
+  // The cells a vertex looks in: from .. to (own: its own).
   struct Look {
     Cell own, from, to;
   };
-  auto cells = [&](int v, Look& l) {
+  // std::floor's value, inline: the quotients are small (at most the box's diagonal over 32 tol,
+  // 31250 cells, plus one). A product by 1 / cell, not a quotient: any index that does not decrease
+  // as x grows finds every vertex within tol (the 0.01 tol of reach is far above its rounding).
+  std::int64_t index(double x, int c) const {
+    const double q = (x - lo_[c]) * per_cell_;
+    const auto i = static_cast<std::int64_t>(q);
+    return static_cast<double>(i) > q ? i - 1 : i;
+  }
+  void cells(int v, Look& l) const {
     for (int c = 0; c < 3; ++c) {
-      const double x = V(v, c);
+      const double x = V_(v, c);
       l.own[static_cast<std::size_t>(c)] = index(x, c);
-      l.from[static_cast<std::size_t>(c)] = index(x - reach, c);
-      l.to[static_cast<std::size_t>(c)] = index(x + reach, c);
+      l.from[static_cast<std::size_t>(c)] = index(x - reach_, c);
+      l.to[static_cast<std::size_t>(c)] = index(x + reach_, c);
     }
-  };
-  constexpr int ahead = 16;  // vertices between a prefetch and its look-ups
-  std::array<Look, 2 * ahead> ring{};  // vertex v's cells at v % (2 ahead), from v - ahead to v
-  auto look = [&](int v) -> Look& { return ring[static_cast<std::size_t>(v % (2 * ahead))]; };
-  for (int v = 0; v < std::min(ahead, n); ++v)
-    if (used[static_cast<std::size_t>(v)]) cells(v, look(v));
-  for (int v = 0; v < n; ++v) {
-    into[static_cast<std::size_t>(v)] = v;
-    if (v + ahead < n && used[static_cast<std::size_t>(v + ahead)]) {
-      Look& a = look(v + ahead);
-      cells(v + ahead, a);
-      for (std::int64_t x = a.from[0]; x <= a.to[0]; ++x)
-        for (std::int64_t y = a.from[1]; y <= a.to[1]; ++y)
-          for (std::int64_t z = a.from[2]; z <= a.to[2]; ++z) grid.prefetch({x, y, z});
-    }
-    if (!used[static_cast<std::size_t>(v)]) continue;
-    const Look& l = look(v);
+  }
+  // The least of grid's vertices below v within tol of it, or v.
+  int nearest_first(const CellTable& grid, int v, const Look& l) const {
     int best = v;
     for (std::int64_t x = l.from[0]; x <= l.to[0]; ++x)
       for (std::int64_t y = l.from[1]; y <= l.to[1]; ++y)
         for (std::int64_t z = l.from[2]; z <= l.to[2]; ++z)
           for (int w = grid.head({x, y, z}); w >= 0; w = grid.next(w))
-            if (w < best && (V.row(v) - V.row(w)).squaredNorm() <= tol2) best = w;
-    if (best != v) {
-      into[static_cast<std::size_t>(v)] = best;  // `best` is its own representative
-      continue;
-    }
-    grid.add(l.own, v);
+            if (w < best && (V_.row(v) - V_.row(w)).squaredNorm() <= tol2_) best = w;
+    return best;
   }
+
+  const Eigen::MatrixXd& V_;
+  const std::vector<bool>& used_;
+  Eigen::Vector3d lo_;
+  double tol2_, reach_, per_cell_;
+};
+
+// weld_map's vertices in two halves on a large mesh: each half welded on its own core (the first
+// half is what one pass gives; the second as if the first were not there), then every vertex of
+// the second half looked for among the first half's representatives, on both cores. When none has
+// one within tol, the first half cannot change the second's (its candidates are only the second
+// half's representatives before it, so they are the same by induction): one pass's answer. When
+// one has, the second half is welded again after the first, as one pass does.
+std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
+  const int n = static_cast<int>(V.rows());
+  std::vector<int> into(static_cast<std::size_t>(n));
+  const Weld weld(V, used, lo, tol);
+  constexpr int split_above = 100000;
+  if (n < split_above) {
+    CellTable grid(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
+    weld.range(grid, into, 0, n);
+    return into;
+  }
+  const int mid = n / 2;
+  CellTable first(static_cast<std::size_t>(n), static_cast<std::size_t>(n));  // sized for the second half welded after it
+  std::optional<CellTable> second;
+  tbb::parallel_invoke([&] { weld.range(first, into, 0, mid); },
+                       [&] {
+                         second.emplace(static_cast<std::size_t>(n), static_cast<std::size_t>(n - mid));
+                         weld.range(*second, into, mid, n);
+                       });
+  second.reset();
+  const bool across = tbb::parallel_reduce(
+      tbb::blocked_range<int>(mid, n, 16384), false,
+      [&](const tbb::blocked_range<int>& r, bool found) { return found || weld.any_within(first, r.begin(), r.end()); },
+      [](bool a, bool b) { return a || b; });
+  if (across) weld.range(first, into, mid, n);
   return into;
 }
 

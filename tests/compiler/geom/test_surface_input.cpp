@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -27,6 +28,29 @@ namespace {
 
 const weave::diag::Location recipe{"piece.weave", 4, 11};
 
+
+// A strip of faces k, k + 1, k + 2 over the vertices V, as a mesh file.
+MeshFile strip_of(const Eigen::MatrixXd& V) {
+  MeshFile f;
+  f.mesh.V = V;
+  const auto n = static_cast<int>(V.rows());
+  f.mesh.F.resize(n - 2, 3);
+  for (int k = 0; k + 2 < n; ++k) f.mesh.F.row(k) << k, k + 1, k + 2;
+  return f;
+}
+
+// How many of strip_of(V)'s faces keep an area once each vertex v is replaced by rep[v].
+int kept_faces(const Eigen::MatrixXd& V, const std::vector<int>& rep) {
+  int kept = 0;
+  for (std::size_t k = 0; k + 2 < rep.size(); ++k) {
+    const int a = rep[k], b = rep[k + 1], c = rep[k + 2];
+    if (a == b || b == c || a == c) continue;
+    const Eigen::Vector3d pa = V.row(a), pb = V.row(b), pc = V.row(c);
+    const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+    kept += (pb - pa).cross(pc - pa).norm() > 1e-10 * lmax;
+  }
+  return kept;
+}
 
 // Reads and checks a test mesh; returns the error text.
 std::string check_file(const std::string& rel) {
@@ -435,22 +459,65 @@ TEST_CASE("repair_mesh: the weld grid finds what comparing every pair of vertice
         }
     }
     REQUIRE(welds > 50);
-    MeshFile f;
-    f.mesh.V = V;
-    f.mesh.F.resize(n - 2, 3);
-    for (int k = 0; k + 2 < n; ++k) f.mesh.F.row(k) << k, k + 1, k + 2;
-    int kept = 0;
-    for (int k = 0; k + 2 < n; ++k) {
-      const int a = rep[static_cast<std::size_t>(k)], b = rep[static_cast<std::size_t>(k + 1)], c = rep[static_cast<std::size_t>(k + 2)];
-      if (a == b || b == c || a == c) continue;
-      const Eigen::Vector3d pa = V.row(a), pb = V.row(b), pc = V.row(c);
-      const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
-      kept += (pb - pa).cross(pc - pa).norm() > 1e-10 * lmax;
-    }
-    const RepairedMesh r = repair_mesh(f);
+    const RepairedMesh r = repair_mesh(strip_of(V));
     CHECK(r.repairs.weld_tolerance_mm == Approx(tol).epsilon(1e-12));
     CHECK(r.repairs.welded_vertices == welds);
-    CHECK(r.file.mesh.faces() == kept);
+    CHECK(r.file.mesh.faces() == kept_faces(V, rep));
+  }
+}
+
+TEST_CASE("repair_mesh: a large mesh welded in two halves welds as one pass in file order", "[geom][input]") {
+  // Past 100000 vertices the halves are welded one core each and the second half is welded again
+  // after the first when one of its vertices is within tol of a first-half representative. Copies
+  // (0.3 .. 1.5 tol away, chains of copies among them) within the second half only, then also of
+  // first-half vertices in the second half: each vertex's target against the definition, computed
+  // from the vertices sorted by x.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> box(0, 100), unit(-1, 1), spread(0.3, 1.5);
+  const int n = 120000, mid = n / 2;
+  const double tol = 1e-6 * std::sqrt(3.0) * 100;
+  for (const bool across : {false, true}) {
+    INFO("copies across the halves: " << across);
+    Eigen::MatrixXd V(n, 3);
+    V.row(0) << 0, 0, 0;
+    V.row(1) << 100, 100, 100;
+    for (int v = 2; v < n; ++v) {
+      const int lowest = across || v < mid ? 2 : mid;
+      if (v > lowest && rng() % 3 == 0) {
+        const Eigen::RowVector3d d(unit(rng), unit(rng), unit(rng));
+        V.row(v) = V.row(static_cast<Eigen::Index>(lowest + rng() % static_cast<unsigned>(v - lowest))) +
+                   spread(rng) * tol * d.normalized();
+      } else {
+        V.row(v) << box(rng), box(rng), box(rng);
+      }
+    }
+    // The definition: v goes into the least representative before it within tol.
+    std::vector<int> by_x(static_cast<std::size_t>(n));
+    std::iota(by_x.begin(), by_x.end(), 0);
+    std::sort(by_x.begin(), by_x.end(), [&](int a, int b) { return V(a, 0) < V(b, 0); });
+    std::vector<std::vector<int>> near(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < by_x.size(); ++i)
+      for (std::size_t j = i + 1; j < by_x.size() && V(by_x[j], 0) - V(by_x[i], 0) <= tol; ++j)
+        if ((V.row(by_x[i]) - V.row(by_x[j])).squaredNorm() <= tol * tol) {
+          near[static_cast<std::size_t>(by_x[i])].push_back(by_x[j]);
+          near[static_cast<std::size_t>(by_x[j])].push_back(by_x[i]);
+        }
+    std::vector<int> rep(static_cast<std::size_t>(n));
+    int welds = 0, welds_across = 0;
+    for (int v = 0; v < n; ++v) {
+      int best = v;
+      for (int w : near[static_cast<std::size_t>(v)])
+        if (w < best && rep[static_cast<std::size_t>(w)] == w) best = w;
+      rep[static_cast<std::size_t>(v)] = best;
+      welds += best != v;
+      welds_across += best != v && best < mid && v >= mid;
+    }
+    REQUIRE(welds > 1000);
+    CHECK((welds_across > 100) == across);
+    const RepairedMesh r = repair_mesh(strip_of(V));
+    CHECK(r.repairs.welded_vertices == welds);
+    CHECK(r.file.mesh.faces() == kept_faces(V, rep));
+    CHECK(r.file.mesh.vertices() == n - welds);
   }
 }
 

@@ -112,10 +112,9 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
                              [&] { measured = measure(file->mesh, true); });
         job.before_geometry(with_field_edge(measured, *remesh ? std::max(edge, job.stitch_width_mm / 2) : 0), out.warnings);
       }
-      // Moved, not copied: the checks read only the file's path and face lines.
-      Mesh read_mesh = std::move(file->mesh);
-      file->mesh = Mesh{};
-      return read_mesh;
+      // A copy, not a move: moved, the 957k-face row's peak rose by 20-25 MB (the later passes no
+      // longer reused the file mesh's freed pages), for a copy of about 3 ms.
+      return file->mesh;
     }
     const double field_edge = stdlib_edge_mm(job.surface, job.stitch_width_mm, job.stitch_height_mm);
     if (job.before_geometry)

@@ -5,7 +5,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -85,23 +84,27 @@ class Weld {
   Weld(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol)
       : V_(V), used_(used), lo_(lo), tol2_(tol * tol), reach_(1.01 * tol), per_cell_(1 / (32 * tol)) {}
 
-  /// into[v] for v in v0 .. v1 - 1, in order, `grid` holding the representatives before v0 (and
-  /// given those after it).
-  void range(CellTable& grid, std::vector<int>& into, int v0, int v1) const {
+  /// into[v] for every vertex, in order, `grid` empty; with `slab`, only the vertices v of slab
+  /// `mine` (slab[v] == mine), as if the others were not there.
+  void all(CellTable& grid, std::vector<int>& into, const std::vector<char>* slab = nullptr, char mine = 0) const {
+    const int n = static_cast<int>(V_.rows());
+    auto ours = [&](int v) { return !slab || (*slab)[static_cast<std::size_t>(v)] == mine; };
+    auto takes_part = [&](int v) { return used_[static_cast<std::size_t>(v)] && ours(v); };
     constexpr int ahead = 16;  // vertices between a prefetch and its look-ups
     std::array<Look, 2 * ahead> ring{};  // vertex v's cells at v % (2 ahead), from v - ahead to v
     auto look = [&](int v) -> Look& { return ring[static_cast<std::size_t>(v % (2 * ahead))]; };
-    for (int v = v0; v < std::min(v0 + ahead, v1); ++v)
-      if (used_[static_cast<std::size_t>(v)]) cells(v, look(v));
-    for (int v = v0; v < v1; ++v) {
-      into[static_cast<std::size_t>(v)] = v;
-      if (v + ahead < v1 && used_[static_cast<std::size_t>(v + ahead)]) {
+    for (int v = 0; v < std::min(ahead, n); ++v)
+      if (takes_part(v)) cells(v, look(v));
+    for (int v = 0; v < n; ++v) {
+      if (v + ahead < n && takes_part(v + ahead)) {
         Look& a = look(v + ahead);
         cells(v + ahead, a);
         for (std::int64_t x = a.from[0]; x <= a.to[0]; ++x)
           for (std::int64_t y = a.from[1]; y <= a.to[1]; ++y)
             for (std::int64_t z = a.from[2]; z <= a.to[2]; ++z) grid.prefetch({x, y, z});
       }
+      if (!ours(v)) continue;
+      into[static_cast<std::size_t>(v)] = v;
       if (!used_[static_cast<std::size_t>(v)]) continue;
       const Look& l = look(v);
       const int best = nearest_first(grid, v, l);
@@ -111,17 +114,6 @@ class Weld {
       }
       grid.add(l.own, v);
     }
-  }
-
-  /// Whether some vertex of v0 .. v1 - 1 has one of `grid`'s vertices within tol.
-  bool any_within(const CellTable& grid, int v0, int v1) const {
-    for (int v = v0; v < v1; ++v) {
-      if (!used_[static_cast<std::size_t>(v)]) continue;
-      Look l;
-      cells(v, l);
-      if (nearest_first(grid, v, l) != v) return true;
-    }
-    return false;
   }
 
  private:
@@ -162,36 +154,64 @@ class Weld {
   double tol2_, reach_, per_cell_;
 };
 
-// weld_map's vertices in two halves on a large mesh: each half welded on its own core (the first
-// half is what one pass gives; the second as if the first were not there), then every vertex of
-// the second half looked for among the first half's representatives, on both cores. When none has
-// one within tol, the first half cannot change the second's (its candidates are only the second
-// half's representatives before it, so they are the same by induction): one pass's answer. When
-// one has, the second half is welded again after the first, as one pass does.
-std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol) {
+// weld_map on a large mesh: the used vertices split at a plane across the box's longest axis,
+// about half on each side, and each side welded on its own core, in file order, as if the other
+// were not there. That is one pass's answer when no vertex has one of the other side's within tol
+// (each vertex's candidates are then on its own side, so the representatives are the same by
+// induction); such a pair lies within tol of the plane, so only the vertices that close to it are
+// compared across. When a pair is found (or too many are that close), one pass over all.
+std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo,
+                          const Eigen::Vector3d& hi, double tol) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> into(static_cast<std::size_t>(n));
   const Weld weld(V, used, lo, tol);
-  constexpr int split_above = 100000;
-  if (n < split_above) {
+  auto one_pass = [&] {
     CellTable grid(static_cast<std::size_t>(n), static_cast<std::size_t>(n));
-    weld.range(grid, into, 0, n);
+    weld.all(grid, into);
     return into;
+  };
+  constexpr int split_above = 100000;
+  int axis = 0;
+  for (int c = 1; c < 3; ++c)
+    if (hi[c] - lo[c] > hi[axis] - lo[axis]) axis = c;
+  const double extent = hi[axis] - lo[axis];
+  if (n < split_above || !(extent > 0)) return one_pass();
+  // The plane: the edge of 64 bins along the axis where the used vertices' count passes half.
+  constexpr int bins = 64;
+  std::array<int, bins> count{};
+  int total = 0;
+  for (int v = 0; v < n; ++v)
+    if (used[static_cast<std::size_t>(v)]) {
+      ++count[static_cast<std::size_t>(std::clamp(static_cast<int>((V(v, axis) - lo[axis]) / extent * bins), 0, bins - 1))];
+      ++total;
+    }
+  int k = 0;
+  for (int below = 0; k < bins - 1 && 2 * (below + count[static_cast<std::size_t>(k)]) <= total; ++k) below += count[static_cast<std::size_t>(k)];
+  const double plane = lo[axis] + extent * std::max(k, 1) / bins;
+  std::vector<char> slab(static_cast<std::size_t>(n), 0);
+  std::array<std::vector<int>, 2> near;  // each side's used vertices within 1.01 tol of the plane
+  int on_high = 0;
+  for (int v = 0; v < n; ++v) {
+    if (!used[static_cast<std::size_t>(v)]) continue;
+    const double x = V(v, axis);
+    const int side = x >= plane;
+    slab[static_cast<std::size_t>(v)] = static_cast<char>(side);
+    on_high += side;
+    if (std::abs(x - plane) <= 1.01 * tol) near[static_cast<std::size_t>(side)].push_back(v);
   }
-  const int mid = n / 2;
-  CellTable first(static_cast<std::size_t>(n), static_cast<std::size_t>(n));  // sized for the second half welded after it
-  std::optional<CellTable> second;
-  tbb::parallel_invoke([&] { weld.range(first, into, 0, mid); },
-                       [&] {
-                         second.emplace(static_cast<std::size_t>(n), static_cast<std::size_t>(n - mid));
-                         weld.range(*second, into, mid, n);
-                       });
-  second.reset();
-  const bool across = tbb::parallel_reduce(
-      tbb::blocked_range<int>(mid, n, 16384), false,
-      [&](const tbb::blocked_range<int>& r, bool found) { return found || weld.any_within(first, r.begin(), r.end()); },
-      [](bool a, bool b) { return a || b; });
-  if (across) weld.range(first, into, mid, n);
+  if (near[0].size() * near[1].size() > 1000000) return one_pass();
+  for (int a : near[0])
+    for (int b : near[1])
+      if ((V.row(std::max(a, b)) - V.row(std::min(a, b))).squaredNorm() <= tol * tol) return one_pass();
+  tbb::parallel_invoke(
+      [&] {
+        CellTable grid(static_cast<std::size_t>(n), static_cast<std::size_t>(n - on_high));
+        weld.all(grid, into, &slab, 0);
+      },
+      [&] {
+        CellTable grid(static_cast<std::size_t>(n), static_cast<std::size_t>(on_high));
+        weld.all(grid, into, &slab, 1);
+      });
   return into;
 }
 
@@ -233,7 +253,7 @@ RepairedMesh repair_mesh(MeshFile file) {
   const double diagonal = nf > 0 ? (hi - lo).norm() : 0.0;
   const double tol = std::max(1e-6 * diagonal, 1e-9);
   out.repairs.weld_tolerance_mm = tol;
-  const std::vector<int> into = weld_map(m.V, used, lo, tol);
+  const std::vector<int> into = weld_map(m.V, used, lo, hi, tol);
   for (int v = 0; v < nv; ++v) out.repairs.welded_vertices += used[static_cast<std::size_t>(v)] && into[static_cast<std::size_t>(v)] != v;
 
   // Faces: welded, then those without area dropped (check_surface's degeneracy test), each face on

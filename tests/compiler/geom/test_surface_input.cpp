@@ -466,27 +466,29 @@ TEST_CASE("repair_mesh: the weld grid finds what comparing every pair of vertice
   }
 }
 
-TEST_CASE("repair_mesh: a large mesh welded in two halves welds as one pass in file order", "[geom][input]") {
-  // Past 100000 vertices the halves are welded one core each and the second half is welded again
-  // after the first when one of its vertices is within tol of a first-half representative. Copies
-  // (0.3 .. 1.5 tol away, chains of copies among them) within the second half only, then also of
-  // first-half vertices in the second half: each vertex's target against the definition, computed
-  // from the vertices sorted by x.
+TEST_CASE("repair_mesh: a large mesh welded in two slabs welds as one pass in file order", "[geom][input]") {
+  // Past 100000 vertices the vertices are split at a plane across the box's longest axis (here x
+  // = 50: half of them on each side) and each side welded on its own core, unless a vertex has one
+  // of the other side's within tol: then in one pass. Copies (0.3 .. 1.5 tol away, chains of copies
+  // among them), then also pairs across the plane: each vertex's target against the definition,
+  // computed from the vertices sorted by x.
   std::mt19937 rng(23);
   std::uniform_real_distribution<double> box(0, 100), unit(-1, 1), spread(0.3, 1.5);
-  const int n = 120000, mid = n / 2;
+  const int n = 120000;
   const double tol = 1e-6 * std::sqrt(3.0) * 100;
   for (const bool across : {false, true}) {
-    INFO("copies across the halves: " << across);
+    INFO("pairs across the plane: " << across);
     Eigen::MatrixXd V(n, 3);
     V.row(0) << 0, 0, 0;
     V.row(1) << 100, 100, 100;
     for (int v = 2; v < n; ++v) {
-      const int lowest = across || v < mid ? 2 : mid;
-      if (v > lowest && rng() % 3 == 0) {
+      if (across && v % 1000 == 999) {
+        V.row(v) = V.row(v - 1);  // the one before moved next to the plane, this one across it
+        V(v - 1, 0) = 50 - 0.3 * tol;
+        V.row(v) << 50 + 0.4 * tol, V(v - 1, 1), V(v - 1, 2);
+      } else if (v > 2 && rng() % 3 == 0) {
         const Eigen::RowVector3d d(unit(rng), unit(rng), unit(rng));
-        V.row(v) = V.row(static_cast<Eigen::Index>(lowest + rng() % static_cast<unsigned>(v - lowest))) +
-                   spread(rng) * tol * d.normalized();
+        V.row(v) = V.row(static_cast<Eigen::Index>(2 + rng() % static_cast<unsigned>(v - 2))) + spread(rng) * tol * d.normalized();
       } else {
         V.row(v) << box(rng), box(rng), box(rng);
       }
@@ -510,10 +512,10 @@ TEST_CASE("repair_mesh: a large mesh welded in two halves welds as one pass in f
         if (w < best && rep[static_cast<std::size_t>(w)] == w) best = w;
       rep[static_cast<std::size_t>(v)] = best;
       welds += best != v;
-      welds_across += best != v && best < mid && v >= mid;
+      welds_across += best != v && (V(best, 0) < 50) != (V(v, 0) < 50);
     }
     REQUIRE(welds > 1000);
-    CHECK((welds_across > 100) == across);
+    CHECK((welds_across > 50) == across);
     const RepairedMesh r = repair_mesh(strip_of(V));
     CHECK(r.repairs.welded_vertices == welds);
     CHECK(r.file.mesh.faces() == kept_faces(V, rep));

@@ -74,7 +74,7 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   // has area) shares the edge opposite its first corner with that face: the topology's faces on
   // that edge find it, without sorting the faces.
   std::vector<char> deg(static_cast<std::size_t>(nf), 0);
-  const auto [degenerate, first_deg] = count_first(nf, [&](int f) {
+  const auto [degenerate, first_deg] = scans == Scans::after_repair ? std::pair<int, int>{0, -1} : count_first(nf, [&](int f) {
     int a = m.F(f, 0), b = m.F(f, 1), c = m.F(f, 2);
     bool flat = a == b || b == c || a == c;
     if (!flat) {
@@ -86,7 +86,7 @@ SurfaceStats check_surface(const Mesh& m, const diag::Location& where, const Mes
   });
   const auto shared = detail::shared_topology(m);
   const detail::Topology& topo = *shared;
-  const bool all = scans == Scans::all;
+  const bool all = scans != Scans::by_construction;
   const auto [duplicate, first_dup] = !all ? std::pair<int, int>{0, -1} : count_first(nf, [&](int f) {
     if (deg[static_cast<std::size_t>(f)]) return false;
     const int a = m.F(f, 0);

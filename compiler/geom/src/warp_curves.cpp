@@ -123,8 +123,10 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
   });
   dump(timer, "surface", m, nullptr, nullptr);
 
-  // A stdlib ring or grid is manifold, oriented and a disk by construction: only its degenerate faces are looked for.
-  const Scans scans = !file && combinatorics_by_construction(job.surface.kind) ? Scans::by_construction : Scans::all;
+  // A stdlib ring or grid is manifold, oriented and a disk by construction: only its degenerate faces are looked for;
+  // a mesh file's repair dropped its degenerate faces: everything else is looked for.
+  const Scans scans = file ? Scans::after_repair
+                           : combinatorics_by_construction(job.surface.kind) ? Scans::by_construction : Scans::all;
   timer.run("check", [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty(), scans); });
 
   timer.run("remesh", [&] {

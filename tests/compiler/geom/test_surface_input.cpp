@@ -296,6 +296,22 @@ TEST_CASE("check_surface: Scans::by_construction skips what the construction gua
   CHECK(check_outcome(flat, Scans::by_construction) == e);
 }
 
+TEST_CASE("check_surface: Scans::after_repair says what every scan says on a repaired mesh", "[geom][checks]") {
+  // Each bad-mesh class and the good square, repaired as the pipeline reads them: the same outcome
+  // (message or stats) with or without the degenerate scan, which repair made redundant.
+  for (const char* rel : {"geom/square.obj", "geom/degenerate.obj", "geom/zero_area.obj", "geom/duplicate.obj",
+                          "geom/nonmanifold_edge.obj", "geom/bowtie.obj", "geom/flipped.obj", "geom/two_pieces.obj",
+                          "geom/closed.obj", "geom/annulus.obj", "geom/fin_interior.obj"}) {
+    INFO(rel);
+    const RepairedMesh r = repair_mesh(read_mesh_file(data_path(rel), 1.0, recipe));
+    CHECK(check_outcome(r.file.mesh, Scans::after_repair) == check_outcome(r.file.mesh, Scans::all));
+  }
+  // Not repaired, a degenerate face goes unseen by it: only for what repair_mesh returned.
+  const MeshFile raw = read_mesh_file(data_path("geom/degenerate.obj"), 1.0, recipe);
+  CHECK_THAT(check_outcome(raw.mesh, Scans::all), Catch::Contains("degenerate face"));
+  CHECK_THAT(check_outcome(raw.mesh, Scans::after_repair), !Catch::Contains("degenerate face"));
+}
+
 TEST_CASE("parametric_surface: missing and out-of-range parameters are refused at the recipe", "[geom][parametric]") {
   SurfaceSpec s;
   s.kind = SurfaceKind::cap;

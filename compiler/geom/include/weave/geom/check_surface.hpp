@@ -22,8 +22,10 @@ struct SurfaceStats {
 ///    for a mesh whose faces are manifold, consistently oriented, one piece and a disk by how they
 ///    were indexed (parametric_surface's rings and grids: combinatorics_by_construction); the other
 ///    scans are skipped and the stats they give are the construction's (one component, one
-///    boundary loop); V - E + F = 1 is still asserted (an internal error if the construction broke).
-enum class Scans { all, by_construction };
+///    boundary loop); V - E + F = 1 is still asserted (an internal error if the construction broke);
+///  - after_repair: every scan but the degenerate-face one, for a mesh as repair_mesh returned it
+///    (it dropped every face that scan finds, by the same test on the same positions).
+enum class Scans { all, by_construction, after_repair };
 
 /// Checks, in this order, and throws diag::UserError (at `where`, the recipe's `surface =`,
 /// with counts and a hint; plus a note at FILE:LINE of the first offending face when `file`

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <mutex>
 
 #include <Eigen/Geometry>
@@ -87,20 +88,40 @@ Topology::Topology(const Mesh& m) {
   face_edges.resize(nf, 3);
   // Corner records r = 3 f + i, bucketed by the lower vertex of the opposite edge; each
   // bucket entry packs (higher vertex, record) in 64 bits so that sorting it groups edges.
+  // On a large mesh the faces in two halves, one core each, counted and filled with a counter per
+  // half (the second half's records of a bucket after the first's); a bucket is sorted below, so
+  // its records' order before does not matter anyway.
+  const bool both = nf >= 20000;
+  const int fmid = both ? nf / 2 : nf;
   std::vector<int> start(snv + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) ++start[static_cast<std::size_t>(std::min(m.F(f, (i + 1) % 3), m.F(f, (i + 2) % 3))) + 1];
-  for (std::size_t v = 0; v < snv; ++v) start[v + 1] += start[v];
-  std::vector<std::uint64_t> packed(static_cast<std::size_t>(nf) * 3);
-  {
-    std::vector<int> fill(start.begin(), start.end() - 1);
-    for (int f = 0; f < nf; ++f)
+  std::vector<int> low(snv, 0), high(both ? snv : 0, 0);  // records per bucket of each half, then where each fills
+  auto count = [&](int f0, int f1, std::vector<int>& c) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) ++c[static_cast<std::size_t>(std::min(m.F(f, (i + 1) % 3), m.F(f, (i + 2) % 3)))];
+  };
+  if (both) tbb::parallel_invoke([&] { count(0, fmid, low); }, [&] { count(fmid, nf, high); });
+  else count(0, nf, low);
+  for (std::size_t v = 0; v < snv; ++v) {
+    const int n0 = low[v];
+    start[v + 1] = start[v] + n0 + (both ? high[v] : 0);
+    low[v] = start[v];
+    if (both) high[v] = start[v] + n0;
+  }
+  // Every record is written before it is read: not zeroed (23 MB at 957k faces).
+  const std::size_t records = static_cast<std::size_t>(nf) * 3;
+  const std::unique_ptr<std::uint64_t[]> packed(new std::uint64_t[records]);
+  auto place = [&](int f0, int f1, std::vector<int>& fill) {
+    for (int f = f0; f < f1; ++f)
       for (int i = 0; i < 3; ++i) {
         int a = m.F(f, (i + 1) % 3), b = m.F(f, (i + 2) % 3);
         packed[static_cast<std::size_t>(fill[static_cast<std::size_t>(std::min(a, b))]++)] =
             (static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::max(a, b))) << 32) | static_cast<std::uint32_t>(3 * f + i);
       }
-  }
+  };
+  if (both) tbb::parallel_invoke([&] { place(0, fmid, low); }, [&] { place(fmid, nf, high); });
+  else place(0, nf, low);
+  std::vector<int>().swap(low);
+  std::vector<int>().swap(high);
   // Each bucket sorted (insertion sort: a few entries) and its distinct higher vertices counted,
   // then the edges written in bucket order: every record is one item of edge_faces, at its place in
   // `packed`. The vertex range in two halves, one core each on a large mesh: the second half's
@@ -108,8 +129,8 @@ Topology::Topology(const Mesh& m) {
   auto sort_and_count = [&](int v0, int v1) {
     int n = 0;
     for (int lo = v0; lo < v1; ++lo) {
-      std::uint64_t* first = packed.data() + start[static_cast<std::size_t>(lo)];
-      std::uint64_t* last = packed.data() + start[static_cast<std::size_t>(lo) + 1];
+      std::uint64_t* first = packed.get() + start[static_cast<std::size_t>(lo)];
+      std::uint64_t* last = packed.get() + start[static_cast<std::size_t>(lo) + 1];
       if (last - first > 16) {
         std::sort(first, last);
       } else {
@@ -120,7 +141,7 @@ Topology::Topology(const Mesh& m) {
     }
     return n;
   };
-  edge_faces.items.resize(packed.size());
+  edge_faces.items.resize(records);
   auto emit = [&](int v0, int v1, int e) {
     for (int lo = v0; lo < v1; ++lo) {
       const auto k0 = static_cast<std::size_t>(start[static_cast<std::size_t>(lo)]), k1 = static_cast<std::size_t>(start[static_cast<std::size_t>(lo) + 1]);
@@ -136,13 +157,12 @@ Topology::Topology(const Mesh& m) {
       }
     }
   };
-  const bool both = nf >= 20000;
   const int mid = both ? nv / 2 : nv;
   int n0 = 0, n1 = 0;
   if (both) tbb::parallel_invoke([&] { n0 = sort_and_count(0, mid); }, [&] { n1 = sort_and_count(mid, nv); });
   else n0 = sort_and_count(0, nv);
   edges.resize(static_cast<std::size_t>(n0 + n1));
-  edge_faces.start.assign(edges.size() + 1, static_cast<int>(packed.size()));
+  edge_faces.start.assign(edges.size() + 1, static_cast<int>(records));
   if (both) tbb::parallel_invoke([&] { emit(0, mid, 0); }, [&] { emit(mid, nv, n0); });
   else emit(0, nv, 0);
   if (edges.empty()) edge_faces.start = {0};

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -27,6 +28,29 @@ namespace {
 
 const weave::diag::Location recipe{"piece.weave", 4, 11};
 
+
+// A strip of faces k, k + 1, k + 2 over the vertices V, as a mesh file.
+MeshFile strip_of(const Eigen::MatrixXd& V) {
+  MeshFile f;
+  f.mesh.V = V;
+  const auto n = static_cast<int>(V.rows());
+  f.mesh.F.resize(n - 2, 3);
+  for (int k = 0; k + 2 < n; ++k) f.mesh.F.row(k) << k, k + 1, k + 2;
+  return f;
+}
+
+// How many of strip_of(V)'s faces keep an area once each vertex v is replaced by rep[v].
+int kept_faces(const Eigen::MatrixXd& V, const std::vector<int>& rep) {
+  int kept = 0;
+  for (std::size_t k = 0; k + 2 < rep.size(); ++k) {
+    const int a = rep[k], b = rep[k + 1], c = rep[k + 2];
+    if (a == b || b == c || a == c) continue;
+    const Eigen::Vector3d pa = V.row(a), pb = V.row(b), pc = V.row(c);
+    const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
+    kept += (pb - pa).cross(pc - pa).norm() > 1e-10 * lmax;
+  }
+  return kept;
+}
 
 // Reads and checks a test mesh; returns the error text.
 std::string check_file(const std::string& rel) {
@@ -272,6 +296,22 @@ TEST_CASE("check_surface: Scans::by_construction skips what the construction gua
   CHECK(check_outcome(flat, Scans::by_construction) == e);
 }
 
+TEST_CASE("check_surface: Scans::after_repair says what every scan says on a repaired mesh", "[geom][checks]") {
+  // Each bad-mesh class and the good square, repaired as the pipeline reads them: the same outcome
+  // (message or stats) with or without the degenerate scan, which repair made redundant.
+  for (const char* rel : {"geom/square.obj", "geom/degenerate.obj", "geom/zero_area.obj", "geom/duplicate.obj",
+                          "geom/nonmanifold_edge.obj", "geom/bowtie.obj", "geom/flipped.obj", "geom/two_pieces.obj",
+                          "geom/closed.obj", "geom/annulus.obj", "geom/fin_interior.obj"}) {
+    INFO(rel);
+    const RepairedMesh r = repair_mesh(read_mesh_file(data_path(rel), 1.0, recipe));
+    CHECK(check_outcome(r.file.mesh, Scans::after_repair) == check_outcome(r.file.mesh, Scans::all));
+  }
+  // Not repaired, a degenerate face goes unseen by it: only for what repair_mesh returned.
+  const MeshFile raw = read_mesh_file(data_path("geom/degenerate.obj"), 1.0, recipe);
+  CHECK_THAT(check_outcome(raw.mesh, Scans::all), Catch::Contains("degenerate face"));
+  CHECK_THAT(check_outcome(raw.mesh, Scans::after_repair), !Catch::Contains("degenerate face"));
+}
+
 TEST_CASE("parametric_surface: missing and out-of-range parameters are refused at the recipe", "[geom][parametric]") {
   SurfaceSpec s;
   s.kind = SurfaceKind::cap;
@@ -435,21 +475,133 @@ TEST_CASE("repair_mesh: the weld grid finds what comparing every pair of vertice
         }
     }
     REQUIRE(welds > 50);
-    MeshFile f;
-    f.mesh.V = V;
-    f.mesh.F.resize(n - 2, 3);
-    for (int k = 0; k + 2 < n; ++k) f.mesh.F.row(k) << k, k + 1, k + 2;
-    int kept = 0;
-    for (int k = 0; k + 2 < n; ++k) {
-      const int a = rep[static_cast<std::size_t>(k)], b = rep[static_cast<std::size_t>(k + 1)], c = rep[static_cast<std::size_t>(k + 2)];
-      if (a == b || b == c || a == c) continue;
-      const Eigen::Vector3d pa = V.row(a), pb = V.row(b), pc = V.row(c);
-      const double lmax = std::max({(pb - pa).squaredNorm(), (pc - pb).squaredNorm(), (pa - pc).squaredNorm()});
-      kept += (pb - pa).cross(pc - pa).norm() > 1e-10 * lmax;
-    }
-    const RepairedMesh r = repair_mesh(f);
+    const RepairedMesh r = repair_mesh(strip_of(V));
     CHECK(r.repairs.weld_tolerance_mm == Approx(tol).epsilon(1e-12));
     CHECK(r.repairs.welded_vertices == welds);
-    CHECK(r.file.mesh.faces() == kept);
+    CHECK(r.file.mesh.faces() == kept_faces(V, rep));
   }
+}
+
+TEST_CASE("repair_mesh: a large mesh welded in two slabs welds as one pass in file order", "[geom][input]") {
+  // Past 100000 vertices the vertices are split at a plane across the box's longest axis (here x
+  // = 50: half of them on each side) and each side welded on its own core, unless a vertex has one
+  // of the other side's within tol: then in one pass. Copies (0.3 .. 1.5 tol away, chains of copies
+  // among them), then also pairs across the plane: each vertex's target against the definition,
+  // computed from the vertices sorted by x.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> box(0, 100), unit(-1, 1), spread(0.3, 1.5);
+  const int n = 120000;
+  const double tol = 1e-6 * std::sqrt(3.0) * 100;
+  for (const bool across : {false, true}) {
+    INFO("pairs across the plane: " << across);
+    Eigen::MatrixXd V(n, 3);
+    V.row(0) << 0, 0, 0;
+    V.row(1) << 100, 100, 100;
+    for (int v = 2; v < n; ++v) {
+      if (across && v % 1000 == 999) {
+        V.row(v) = V.row(v - 1);  // the one before moved next to the plane, this one across it
+        V(v - 1, 0) = 50 - 0.3 * tol;
+        V.row(v) << 50 + 0.4 * tol, V(v - 1, 1), V(v - 1, 2);
+      } else if (v > 2 && rng() % 3 == 0) {
+        const Eigen::RowVector3d d(unit(rng), unit(rng), unit(rng));
+        V.row(v) = V.row(static_cast<Eigen::Index>(2 + rng() % static_cast<unsigned>(v - 2))) + spread(rng) * tol * d.normalized();
+      } else {
+        V.row(v) << box(rng), box(rng), box(rng);
+      }
+    }
+    // The definition: v goes into the least representative before it within tol.
+    std::vector<int> by_x(static_cast<std::size_t>(n));
+    std::iota(by_x.begin(), by_x.end(), 0);
+    std::sort(by_x.begin(), by_x.end(), [&](int a, int b) { return V(a, 0) < V(b, 0); });
+    std::vector<std::vector<int>> near(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < by_x.size(); ++i)
+      for (std::size_t j = i + 1; j < by_x.size() && V(by_x[j], 0) - V(by_x[i], 0) <= tol; ++j)
+        if ((V.row(by_x[i]) - V.row(by_x[j])).squaredNorm() <= tol * tol) {
+          near[static_cast<std::size_t>(by_x[i])].push_back(by_x[j]);
+          near[static_cast<std::size_t>(by_x[j])].push_back(by_x[i]);
+        }
+    std::vector<int> rep(static_cast<std::size_t>(n));
+    int welds = 0, welds_across = 0;
+    for (int v = 0; v < n; ++v) {
+      int best = v;
+      for (int w : near[static_cast<std::size_t>(v)])
+        if (w < best && rep[static_cast<std::size_t>(w)] == w) best = w;
+      rep[static_cast<std::size_t>(v)] = best;
+      welds += best != v;
+      welds_across += best != v && (V(best, 0) < 50) != (V(v, 0) < 50);
+    }
+    REQUIRE(welds > 1000);
+    CHECK((welds_across > 50) == across);
+    const RepairedMesh r = repair_mesh(strip_of(V));
+    CHECK(r.repairs.welded_vertices == welds);
+    CHECK(r.file.mesh.faces() == kept_faces(V, rep));
+    CHECK(r.file.mesh.vertices() == n - welds);
+  }
+}
+
+namespace {
+
+// Grids of n x n squares (two faces each), the k-th placed 1000 mm beyond the one before, with all
+// faces shuffled: each grid's faces lie in both halves of the face list.
+MeshFile shuffled_grids(const std::vector<int>& sizes, unsigned seed) {
+  std::vector<std::array<double, 3>> V;
+  std::vector<std::array<int, 3>> F;
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    const int n = sizes[k], v0 = static_cast<int>(V.size());
+    for (int i = 0; i <= n; ++i)
+      for (int j = 0; j <= n; ++j) V.push_back({1000.0 * static_cast<double>(k) + j, static_cast<double>(i), 0});
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        const int a = v0 + i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
+        F.push_back({a, b, d});
+        F.push_back({a, d, c});
+      }
+  }
+  std::mt19937 rng(seed);
+  std::shuffle(F.begin(), F.end(), rng);
+  MeshFile file;
+  file.path = "grids.obj";
+  file.mesh.V.resize(static_cast<Eigen::Index>(V.size()), 3);
+  for (std::size_t v = 0; v < V.size(); ++v) file.mesh.V.row(static_cast<Eigen::Index>(v)) << V[v][0], V[v][1], V[v][2];
+  file.mesh.F.resize(static_cast<Eigen::Index>(F.size()), 3);
+  for (std::size_t f = 0; f < F.size(); ++f) {
+    file.mesh.F.row(static_cast<Eigen::Index>(f)) << F[f][0], F[f][1], F[f][2];
+    file.face_line.push_back(static_cast<int>(f) + 1);
+  }
+  return file;
+}
+
+}  // namespace
+
+TEST_CASE("check_surface: a large mesh's pieces, vertices and non-manifold edges as a small one's", "[geom][checks]") {
+  // Past 20000 faces the pieces are joined by halves of the face list on both cores and the edges
+  // between the halves after: one shuffled grid is one piece, three are three, with their sizes.
+  const MeshFile one = shuffled_grids({110}, 1);
+  REQUIRE(one.mesh.faces() > 20000);
+  const SurfaceStats st = check_surface(one.mesh, recipe, &one);
+  CHECK(st.components == 1);
+  CHECK(st.vertices == 111 * 111);
+  CHECK(st.euler == 1);
+  const MeshFile three = shuffled_grids({3, 100, 5}, 2);
+  REQUIRE(three.mesh.faces() > 20000);
+  CHECK_THAT(user_error([&] { check_surface(three.mesh, recipe, &three); }),
+             Catch::Contains("has 3 separate pieces (faces per piece: 20000, 50, 18)"));
+
+  // Two fins on interior edges: the first edge in (lower, higher) vertex order is named, its last face pointed at.
+  MeshFile fins = one;
+  const auto nf = fins.mesh.faces();
+  fins.mesh.V.conservativeResize(fins.mesh.vertices() + 2, 3);
+  const int top = fins.mesh.vertices() - 2;
+  fins.mesh.V.row(top) << 50.5, 50.5, 5;
+  fins.mesh.V.row(top + 1) << 20.5, 20.5, 5;
+  const int a = 50 * 111 + 50, b = 20 * 111 + 20;  // interior vertices; edges (a, a + 1) and (b, b + 1)
+  fins.mesh.F.conservativeResize(nf + 2, 3);
+  fins.mesh.F.row(nf) << a, a + 1, top;
+  fins.mesh.F.row(nf + 1) << b, b + 1, top + 1;
+  fins.face_line.push_back(static_cast<int>(nf) + 1);
+  fins.face_line.push_back(static_cast<int>(nf) + 2);
+  const std::string e = user_error([&] { check_surface(fins.mesh, recipe, &fins); });
+  CHECK_THAT(e, Catch::Contains(fmt::format("is not manifold: 2 edges are shared by more than two faces (the first joins "
+                                            "vertices {} and {},", b + 1, b + 2)));
+  CHECK_THAT(e, Catch::Contains(fmt::format("grids.obj:{}: note: first face on a non-manifold edge is here", nf + 2)));
 }

@@ -353,43 +353,52 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     return Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
   };
   // Finish at most two candidates with the exact pipeline (two threads on two cores cost one compile
-  // of wall): the best that fits, then, in this order while a place is left,
-  //  - the coordinate-axis plane within 30 degrees of the best (the principal axes are candidates), when
-  //    the best is a plane off the axes: when both make the same job, the round normal is chosen;
+  // of wall): the lead, then, in this order while a place is left,
+  //  - the coordinate-axis plane within 30 degrees of the lead (the principal axes are candidates), when
+  //    the lead is a plane off the axes: when both make the same job, the round normal is chosen;
   //  - the mirror plane (the one source whose map is mirror-symmetric warp for warp), since the coarse
   //    screening can miss low extrema and so under-count darts;
   //  - the next best that fits, when the screening cannot separate it from the best (its total within
   //    `unseparated` of the best's; rough scores do not count) and it is no near-repeat (a plane within
   //    20 degrees, the same point).
+  // The lead is the best that fits, or the mirror plane when the screening cannot separate it from the
+  // best (within `unseparated`): it then goes without the best and the unseparated ones. Its map is
+  // mirror-symmetric warp for warp (exact asymmetry about 0), which the coarse field's levels under-rate
+  // (their distortion); finished beside the best screened it won on every vest, turned or not (exact
+  // 1.76-1.77 against 1.86-2.13; bench/notes.md, stop 32, auto9).
   std::vector<const geom::SourceCandidate*> queue;
   const auto take = [&](const geom::SourceCandidate& c) {
     for (const auto* q : queue)
       if (q == &c) return;
     if (queue.size() < finalists) queue.push_back(&c);
   };
-  const geom::SourceCandidate* first = nullptr;
+  const geom::SourceCandidate *first = nullptr, *mirror_plane = nullptr;
   for (const auto& c : screen.ranked)
     if (c.score.fits) {
       first = &c;
       break;
     }
+  if (screen.mirror)
+    for (const auto& c : screen.ranked)
+      if (c.score.fits && c.spec.kind == geom::SourceKind::plane && c.score.asymmetry < 0.05 &&
+          std::abs(normal_of(c).dot(screen.mirror->normal)) > 0.999) {
+        mirror_plane = &c;
+        break;
+      }
+  const bool mirror_leads = first && mirror_plane && !mirror_plane->score.rough &&
+                            mirror_plane->score.total <= first->score.total + unseparated * std::abs(first->score.total);
   if (first) {
-    take(*first);
-    if (first->spec.kind == geom::SourceKind::plane && axis_alignment(*first) <= 1 - 1e-9)
+    const geom::SourceCandidate& lead = mirror_leads ? *mirror_plane : *first;
+    take(lead);
+    if (lead.spec.kind == geom::SourceKind::plane && axis_alignment(lead) <= 1 - 1e-9)
       for (const auto& c : screen.ranked)
-        if (c.score.fits && axis_alignment(c) >= 1 - 1e-9 && std::abs(normal_of(c).dot(normal_of(*first))) >= std::cos(30 * std::numbers::pi / 180)) {
+        if (c.score.fits && axis_alignment(c) >= 1 - 1e-9 && std::abs(normal_of(c).dot(normal_of(lead))) >= std::cos(30 * std::numbers::pi / 180)) {
           take(c);
           break;
         }
-    if (screen.mirror)
-      for (const auto& c : screen.ranked)
-        if (c.score.fits && c.spec.kind == geom::SourceKind::plane && c.score.asymmetry < 0.05 &&
-            std::abs(normal_of(c).dot(screen.mirror->normal)) > 0.999) {
-          take(c);
-          break;
-        }
+    if (mirror_plane) take(*mirror_plane);
     for (const auto& c : screen.ranked) {
-      if (queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
+      if (mirror_leads || queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
       bool repeat = false;
       for (const auto* q : queue) repeat = repeat || near_repeat(*q, c);
       if (!repeat) take(c);

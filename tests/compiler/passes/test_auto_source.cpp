@@ -106,9 +106,9 @@ TEST_CASE("auto source: the benchmark's meshes get the planes chosen before the 
   const Row rows[] = {
       {"mannequin_front.obj", 1.15, false, "plane(normal = [0.9999, -0.003, 0.016], point = [-0.18, 9.51, 25.52] mm)", 2000, 2.289750373172338, 1, 0, ""},
       // turns8 (2026-12-25): the finalists' full compiles price sheared rungs (link_strips), so their
-      // scores moved and the mirror plane wins (before: normal = [0.9962, 0.0866, 0.0118], now the loser).
-      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9999, -0.0006, 0.0119], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463, 2, 0,
-       "plane(normal = [0.9962, 0.0866, 0.0118], point = [-0.14, 12.91, -21.32] mm)"},  // the best screened
+      // scores moved and the mirror plane wins (before: normal = [0.9962, 0.0866, 0.0118], the best
+      // screened). auto9: the mirror plane, within 10 % of the best screened, finishes alone.
+      {"mannequin_back.obj", 1.15, false, "plane(normal = [0.9999, -0.0006, 0.0119], point = [-0.14, 12.91, -21.32] mm)", 1999, 2.7527093795428463, 1, 0, ""},
       {"triple_peak.obj", 1.24, true, "plane(normal = [0, 1, 0], point = [0, 0, 9.98] mm)", 2000, 5.244466861892791, 1, 1, ""},
   };
   for (const Row& row : rows) {

@@ -366,12 +366,6 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   // mirror-symmetric warp for warp (exact asymmetry about 0), which the coarse field's levels under-rate
   // (their distortion); finished beside the best screened it won on every vest, turned or not (exact
   // 1.76-1.77 against 1.86-2.13; bench/notes.md, stop 32, auto9).
-  std::vector<const geom::SourceCandidate*> queue;
-  const auto take = [&](const geom::SourceCandidate& c) {
-    for (const auto* q : queue)
-      if (q == &c) return;
-    if (queue.size() < finalists) queue.push_back(&c);
-  };
   const geom::SourceCandidate *first = nullptr, *mirror_plane = nullptr;
   for (const auto& c : screen.ranked)
     if (c.score.fits) {
@@ -387,8 +381,17 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
       }
   const bool mirror_leads = first && mirror_plane && !mirror_plane->score.rough &&
                             mirror_plane->score.total <= first->score.total + unseparated * std::abs(first->score.total);
-  if (first) {
-    const geom::SourceCandidate& lead = mirror_leads ? *mirror_plane : *first;
+  // The finalists, the mirror plane leading or not; `failed` (a lead the exact pipeline refused) is left out.
+  const auto make_queue = [&](bool lead_mirror, const geom::SourceCandidate* failed) {
+    std::vector<const geom::SourceCandidate*> queue;
+    const auto take = [&](const geom::SourceCandidate& c) {
+      if (&c == failed) return;
+      for (const auto* q : queue)
+        if (q == &c) return;
+      if (queue.size() < finalists) queue.push_back(&c);
+    };
+    if (!first) return queue;
+    const geom::SourceCandidate& lead = lead_mirror ? *mirror_plane : *first;
     take(lead);
     if (lead.spec.kind == geom::SourceKind::plane && axis_alignment(lead) <= 1 - 1e-9)
       for (const auto& c : screen.ranked)
@@ -398,12 +401,13 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         }
     if (mirror_plane) take(*mirror_plane);
     for (const auto& c : screen.ranked) {
-      if (mirror_leads || queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
+      if (lead_mirror || queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
       bool repeat = false;
       for (const auto* q : queue) repeat = repeat || near_repeat(*q, c);
       if (!repeat) take(c);
     }
-  }
+    return queue;
+  };
   // Of two finished candidates that make the same job (warps and rows equal, totals within 2 %),
   // the one whose normal is nearer a coordinate axis.
   const auto preferred = [&](const geom::SourceCandidate& a, const geom::SourceCandidate& b) {
@@ -421,10 +425,9 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     std::optional<SurfaceResult> result;
     bool stopped = false;  ///< outclassed by another finalist after a dart round (FinalistRace)
   };
-  FinalistRace race(queue.size());
   // The surface's mirror partners, once for all finalists (the cut only appends vertices).
   const std::vector<int> partners = screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{};
-  auto run_one = [&](geom::SourceCandidate cand, std::size_t i) {
+  auto run_one = [&](geom::SourceCandidate cand, std::size_t i, FinalistRace& race) {
     SurfaceJob one = job;
     one.source = cand.spec;
     one.dump_after.clear();
@@ -453,11 +456,12 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     return f;
   };
   int stopped = 0;
-  run.run("finish_candidates", [&] {
+  const auto finish_all = [&](const std::vector<const geom::SourceCandidate*>& queue) {
+    FinalistRace race(queue.size());
     std::vector<std::future<Finished>> running;
     for (std::size_t i = 0; i < queue.size(); ++i) {
       try {
-        running.push_back(std::async(std::launch::async, run_one, *queue[i], i));
+        running.push_back(std::async(std::launch::async, run_one, *queue[i], i, std::ref(race)));
       } catch (...) {
         // A thread that cannot start: the finalists that never run are done, or one already
         // running would wait for them in after_darts while `running` waits for it (a hang, not exit 3).
@@ -481,6 +485,12 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         best = std::move(f.result);
       }
     }
+  };
+  run.run("finish_candidates", [&] {
+    finish_all(make_queue(mirror_leads, nullptr));
+    // A leading mirror plane that the exact pipeline refused or that does not fit once exact (more
+    // warps or rows than the machine's): the finalists it went without.
+    if (mirror_leads && (!best_cand || !best_cand->score.fits)) finish_all(make_queue(false, mirror_plane));
     return 0;
   });
   if (!best_cand) {

@@ -263,4 +263,27 @@ TEST_CASE("auto source: a surface of at most 1000 faces is screened without a ro
   CHECK(r.choice->fine == static_cast<int>(r.choice->screened.size()));
   for (const auto& c : r.choice->screened) CHECK(!c.score.rough);
   CHECK(r.choice->finished >= 1);
+  for (const auto& b : r.choice->best) WARN(geom::recipe_text(b.spec) << " exact " << b.score.exact << " fits " << b.score.fits << " warps " << b.score.warps << " total " << b.score.total << " finished " << r.choice->finished);
+}
+
+TEST_CASE("auto source: a leading mirror plane that does not fit once exact gives way to the other finalists", "[source][auto]") {
+  // The vest back on a machine of 71 warps: the mirror plane screens 72 warps (within the screening's
+  // 3 % slack), leads and finishes alone with 72, more than the machine's; the finalists it went
+  // without (the best screened's queue, less the mirror plane) are finished then. None fits either
+  // (72 warps each): the compile pipeline's fit hook refuses the piece.
+  compiler::SurfaceJob job = mesh_job(test::source_path("examples/meshes/mannequin_back.obj"), 1.15, false);
+  job.source.bounds.warps = 71;
+  const compiler::SurfaceResult r = compiler::compile_surface(job);
+  REQUIRE(r.choice);
+  REQUIRE(r.choice->mirror);
+  CHECK(r.choice->finished == 3);
+  REQUIRE(r.choice->best.size() >= 3);
+  for (int i = 0; i < 3; ++i) {
+    INFO(geom::recipe_text(r.choice->best[i].spec));
+    CHECK(r.choice->best[i].score.exact);
+    CHECK(!r.choice->best[i].score.fits);
+    CHECK(r.choice->best[i].score.warps > 71);
+  }
+  CHECK(plane_angle_deg(r.choice->best[0].spec.normal, r.choice->mirror->normal) < 0.1);  // the mirror plane, the best exact total
+  CHECK(plane_angle_deg(r.choice->best[1].spec.normal, r.choice->mirror->normal) > 2.6);
 }

@@ -693,30 +693,29 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   out.rough_faces = r.mesh.faces();
   std::vector<SourceCandidate> rough_only;
   // Screens `cands` rough, then the first `priors` and the best `fine` others that fit again on the
-  // coarse mesh (into out.ranked); the rest go to rough_only.
+  // coarse mesh (into out.ranked); the rest go to rough_only. The priors go to the coarse mesh whatever
+  // their rough score, so only the others are screened rough (the others' order by rough score is the
+  // same without the priors among them: a stable sort).
   auto coarse_to_fine = [&](std::vector<SourceCandidate> cands, std::size_t priors, int fine) {
-    std::vector<SourceCandidate> rough = cands;
+    priors = std::min(priors, cands.size());
+    std::vector<SourceCandidate> rough(cands.begin() + static_cast<std::ptrdiff_t>(priors), cands.end());
     const auto met = score_on(rough, r);
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < cands.size(); ++i)
-      if (met[i] || i < priors) order.push_back(i);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      if (met[a] != met[b]) return met[a] > met[b];
-      return better(rough[a].score, rough[b].score);
-    });
-    std::vector<char> again(cands.size(), 0);
-    for (std::size_t i = 0; i < priors && i < cands.size(); ++i) again[i] = 1;
+    std::vector<std::size_t> order;  // into `rough`
+    for (std::size_t i = 0; i < rough.size(); ++i)
+      if (met[i]) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return better(rough[a].score, rough[b].score); });
+    std::vector<char> again(rough.size(), 0);
     int taken = 0;
     for (std::size_t i : order)
-      if (taken < fine && !again[i] && met[i] && rough[i].score.fits) again[i] = 1, ++taken;
-    std::vector<SourceCandidate> fine_list;
-    for (std::size_t i = 0; i < cands.size(); ++i)
-      if (again[i]) fine_list.push_back(cands[i]);
+      if (taken < fine && rough[i].score.fits) again[i] = 1, ++taken;
+    std::vector<SourceCandidate> fine_list(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(priors));
+    for (std::size_t i = 0; i < rough.size(); ++i)
+      if (again[i]) fine_list.push_back(cands[priors + i]);
     const auto fine_met = score_on(fine_list, c);
     for (std::size_t i = 0; i < fine_list.size(); ++i)
       if (fine_met[i]) out.ranked.push_back(std::move(fine_list[i]));
     for (std::size_t i : order)
-      if (!again[i] && met[i]) {
+      if (!again[i]) {
         rough[i].score.rough = true;
         rough_only.push_back(std::move(rough[i]));
       }

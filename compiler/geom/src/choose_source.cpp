@@ -24,7 +24,11 @@ namespace weave::geom {
 namespace {
 
 constexpr int coarse_target_faces = 2000;
-constexpr int rough_target_faces = 500;  ///< the rough copy of the coarse mesh that screens every candidate first
+/// The rough copy of the coarse mesh that screens every candidate first: it only picks the ones screened
+/// again on the coarse mesh, and any target from 250 to 500 faces makes the same choices on the
+/// benchmark's nine rows (bench/notes.md, stop 32, auto9); 350 also keeps their screening's best.
+constexpr int rough_target_faces = 350;
+constexpr int rough_from_faces = 1000;   ///< a coarse mesh of more faces gets a rough copy
 constexpr int fine_stage1 = 8;           ///< of the first candidates, the best this many by the rough score are screened on the coarse mesh
 constexpr int fine_stage2 = 6;           ///< of stage 2's refined planes, likewise
 constexpr int hemisphere_normals = 48;
@@ -661,7 +665,7 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     }
     return moved;
   };
-  if (given || c.mesh.faces() <= 2 * rough_target_faces) {
+  if (given || c.mesh.faces() <= rough_from_faces) {
     // Every candidate on the coarse mesh (given lists, and surfaces too small for a rough copy).
     const auto met = score_on(list, c);
     for (std::size_t i = 0; i < list.size(); ++i)
@@ -679,7 +683,7 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     return out;
   }
   // Coarse to fine: every candidate is screened first on a rough copy of the coarse mesh (about a
-  // quarter of its faces, a quarter of the cost); the principal axes and the mirror normal (the priors
+  // sixth of its faces); the principal axes and the mirror normal (the priors
   // that finish as the axis and mirror finalists) and the best `fine_stage1` others that fit by the rough
   // score are screened again on the coarse mesh. Stage 2 refines the best coarse-screened normals,
   // screened rough, of which the best `fine_stage2` are screened again on the coarse mesh. `ranked`

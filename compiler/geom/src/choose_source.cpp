@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iterator>
 #include <memory>
+#include <memory_resource>
 #include <numbers>
 #include <array>
 #include <bit>
@@ -273,9 +274,12 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   std::vector<std::array<int, 3>> F(static_cast<std::size_t>(m.faces()));
   for (int f = 0; f < m.faces(); ++f) F[static_cast<std::size_t>(f)] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
   std::vector<char> alive(F.size(), 1);
-  std::vector<std::vector<int>> vf(V.size());
+  // Each vertex's faces in one arena (an allocation is a pointer bump, a free nothing: the lists were
+  // about a tenth of the decimation's instructions in malloc and free), with room for twice its faces:
+  // a collapse appends the other end's (a list that outgrows it moves within the arena).
+  std::pmr::monotonic_buffer_resource arena(m.faces() * 3 * 2 * sizeof(int) + 4096);
+  std::pmr::vector<std::pmr::vector<int>> vf(V.size(), &arena);
   {
-    // Room for twice each vertex's faces: a collapse appends the other end's (one allocation a vertex, not four).
     std::vector<int> count(V.size(), 0);
     for (const auto& f : F)
       for (int v : f) ++count[static_cast<std::size_t>(v)];

@@ -401,13 +401,16 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
         if (alive[static_cast<std::size_t>(f)]) emit(static_cast<std::size_t>(f), fresh, &touched);
     std::sort(fresh.begin(), fresh.end());
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
-    edges.erase(std::remove_if(edges.begin(), edges.end(),
-                               [&](const Edge& x) {
-                                 return touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))];
-                               }),
-                edges.end());
+    // The kept edges (no touched end) and the fresh ones (a touched end: never equal to a kept one)
+    // merged in one pass.
     next.clear();
-    std::merge(edges.begin(), edges.end(), fresh.begin(), fresh.end(), std::back_inserter(next));
+    auto in = fresh.begin();
+    for (const Edge& x : edges) {
+      if (touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))]) continue;
+      while (in != fresh.end() && *in < x) next.push_back(*in++);
+      next.push_back(x);
+    }
+    next.insert(next.end(), in, fresh.end());
     std::swap(edges, next);
     for (int v : moved) touched[static_cast<std::size_t>(v)] = 0;
   }

@@ -308,6 +308,8 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   const auto edge = [](double len, int a, int b) {
     return Edge{std::bit_cast<std::uint64_t>(len), static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b)};
   };
+  // std::pair's own < goes through a three-way compare (C++20) that the sorts did not inline away.
+  const auto edge_less = [](const Edge& x, const Edge& y) { return x.first != y.first ? x.first < y.first : x.second < y.second; };
   const auto low = [](const Edge& x) { return static_cast<int>(x.second >> 32); };
   const auto high = [](const Edge& x) { return static_cast<int>(x.second & 0xffffffffu); };
   auto emit = [&](std::size_t f, std::vector<Edge>& out, const std::vector<char>* only) {
@@ -321,7 +323,7 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   };
   std::vector<Edge> edges, fresh, next;
   for (std::size_t f = 0; f < F.size(); ++f) emit(f, edges, nullptr);
-  std::sort(edges.begin(), edges.end());
+  std::sort(edges.begin(), edges.end(), edge_less);
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   std::vector<int> shared, moved;
   std::vector<int> seen_a(V.size(), 0), seen_b(V.size(), 0);
@@ -399,7 +401,7 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
     for (int v : moved)
       for (int f : vf[static_cast<std::size_t>(v)])
         if (alive[static_cast<std::size_t>(f)]) emit(static_cast<std::size_t>(f), fresh, &touched);
-    std::sort(fresh.begin(), fresh.end());
+    std::sort(fresh.begin(), fresh.end(), edge_less);
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
     // The kept edges (no touched end) and the fresh ones (a touched end: never equal to a kept one)
     // merged in one pass.
@@ -407,7 +409,7 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
     auto in = fresh.begin();
     for (const Edge& x : edges) {
       if (touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))]) continue;
-      while (in != fresh.end() && *in < x) next.push_back(*in++);
+      while (in != fresh.end() && edge_less(*in, x)) next.push_back(*in++);
       next.push_back(x);
     }
     next.insert(next.end(), in, fresh.end());

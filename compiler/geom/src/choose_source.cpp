@@ -691,10 +691,10 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     out.fine = static_cast<int>(out.ranked.size());
     return out;
   }
-  // Coarse to fine: every candidate is screened first on a rough copy of the coarse mesh (about a
-  // sixth of its faces); the principal axes and the mirror normal (the priors
-  // that finish as the axis and mirror finalists) and the best `fine_stage1` others that fit by the rough
-  // score are screened again on the coarse mesh. Stage 2 refines the best coarse-screened normals,
+  // Coarse to fine: every candidate but the priors is screened first on a rough copy of the coarse
+  // mesh (about a sixth of its faces); the principal axes and the mirror normal (the priors, that finish
+  // as the axis and mirror finalists) and the best `fine_stage1` others that fit by the rough score are
+  // screened on the coarse mesh. Stage 2 refines the best coarse-screened normals,
   // screened rough, of which the best `fine_stage2` are screened again on the coarse mesh. `ranked`
   // holds the coarse-screened candidates, best first, then the rest with their rough scores
   // (SourceScore::rough), best first.

@@ -71,8 +71,8 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m);
 ///    spans a quarter of the loop);
 ///  - points: the surface's extreme vertices along +- each principal axis.
 /// Every candidate is scored with one first-order fast-marching solve, coarse to fine: on a rough
-/// copy of m (about 350 faces), then the priors (principal axes, mirror normal) and the best by the
-/// rough score again on the coarse copy (about 2000 faces: shortest-edge collapses); stage 2 refines
+/// copy of m (about 350 faces), then the best by the rough score again on the coarse copy (about 2000
+/// faces: shortest-edge collapses), where the priors (principal axes, mirror normal) go directly; stage 2 refines
 /// the best normals likewise. `ranked`: the coarse-screened best first, then the rough-only ones
 /// (SourceScore::rough). Deterministic.
 Screening screen_sources(const Mesh& m, const SurfaceJob& job);

@@ -277,7 +277,7 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   // Each vertex's faces in one arena (an allocation is a pointer bump, a free nothing: the lists were
   // about a tenth of the decimation's instructions in malloc and free), with room for twice its faces:
   // a collapse appends the other end's (a list that outgrows it moves within the arena).
-  std::pmr::monotonic_buffer_resource arena(m.faces() * 3 * 2 * sizeof(int) + 4096);
+  std::pmr::monotonic_buffer_resource arena(static_cast<std::size_t>(m.faces()) * 3 * 2 * sizeof(int) + 4096);
   std::pmr::vector<std::pmr::vector<int>> vf(V.size(), &arena);
   {
     std::vector<int> count(V.size(), 0);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <iterator>
 #include <memory>
+#include <memory_resource>
 #include <numbers>
 #include <array>
 #include <bit>
@@ -24,7 +25,11 @@ namespace weave::geom {
 namespace {
 
 constexpr int coarse_target_faces = 2000;
-constexpr int rough_target_faces = 500;  ///< the rough copy of the coarse mesh that screens every candidate first
+/// The rough copy of the coarse mesh that screens every candidate first: it only picks the ones screened
+/// again on the coarse mesh, and any target from 250 to 500 faces makes the same choices on the
+/// benchmark's nine rows (bench/notes.md, stop 32, auto9); 350 also keeps their screening's best.
+constexpr int rough_target_faces = 350;
+constexpr int rough_from_faces = 1000;   ///< a coarse mesh of more faces gets a rough copy
 constexpr int fine_stage1 = 8;           ///< of the first candidates, the best this many by the rough score are screened on the coarse mesh
 constexpr int fine_stage2 = 6;           ///< of stage 2's refined planes, likewise
 constexpr int hemisphere_normals = 48;
@@ -269,9 +274,12 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   std::vector<std::array<int, 3>> F(static_cast<std::size_t>(m.faces()));
   for (int f = 0; f < m.faces(); ++f) F[static_cast<std::size_t>(f)] = {m.F(f, 0), m.F(f, 1), m.F(f, 2)};
   std::vector<char> alive(F.size(), 1);
-  std::vector<std::vector<int>> vf(V.size());
+  // Each vertex's faces in one arena (an allocation is a pointer bump, a free nothing: the lists were
+  // about a tenth of the decimation's instructions in malloc and free), with room for twice its faces:
+  // a collapse appends the other end's (a list that outgrows it moves within the arena).
+  std::pmr::monotonic_buffer_resource arena(static_cast<std::size_t>(m.faces()) * 3 * 2 * sizeof(int) + 4096);
+  std::pmr::vector<std::pmr::vector<int>> vf(V.size(), &arena);
   {
-    // Room for twice each vertex's faces: a collapse appends the other end's (one allocation a vertex, not four).
     std::vector<int> count(V.size(), 0);
     for (const auto& f : F)
       for (int v : f) ++count[static_cast<std::size_t>(v)];
@@ -300,6 +308,8 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   const auto edge = [](double len, int a, int b) {
     return Edge{std::bit_cast<std::uint64_t>(len), static_cast<std::uint64_t>(a) << 32 | static_cast<std::uint32_t>(b)};
   };
+  // std::pair's own < goes through a three-way compare (C++20) that the sorts did not inline away.
+  const auto edge_less = [](const Edge& x, const Edge& y) { return x.first != y.first ? x.first < y.first : x.second < y.second; };
   const auto low = [](const Edge& x) { return static_cast<int>(x.second >> 32); };
   const auto high = [](const Edge& x) { return static_cast<int>(x.second & 0xffffffffu); };
   auto emit = [&](std::size_t f, std::vector<Edge>& out, const std::vector<char>* only) {
@@ -313,7 +323,7 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
   };
   std::vector<Edge> edges, fresh, next;
   for (std::size_t f = 0; f < F.size(); ++f) emit(f, edges, nullptr);
-  std::sort(edges.begin(), edges.end());
+  std::sort(edges.begin(), edges.end(), edge_less);
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   std::vector<int> shared, moved;
   std::vector<int> seen_a(V.size(), 0), seen_b(V.size(), 0);
@@ -391,15 +401,18 @@ Mesh decimate(const Mesh& m, const std::vector<char>& boundary, int target) {
     for (int v : moved)
       for (int f : vf[static_cast<std::size_t>(v)])
         if (alive[static_cast<std::size_t>(f)]) emit(static_cast<std::size_t>(f), fresh, &touched);
-    std::sort(fresh.begin(), fresh.end());
+    std::sort(fresh.begin(), fresh.end(), edge_less);
     fresh.erase(std::unique(fresh.begin(), fresh.end()), fresh.end());
-    edges.erase(std::remove_if(edges.begin(), edges.end(),
-                               [&](const Edge& x) {
-                                 return touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))];
-                               }),
-                edges.end());
+    // The kept edges (no touched end) and the fresh ones (a touched end: never equal to a kept one)
+    // merged in one pass.
     next.clear();
-    std::merge(edges.begin(), edges.end(), fresh.begin(), fresh.end(), std::back_inserter(next));
+    auto in = fresh.begin();
+    for (const Edge& x : edges) {
+      if (touched[static_cast<std::size_t>(low(x))] || touched[static_cast<std::size_t>(high(x))]) continue;
+      while (in != fresh.end() && edge_less(*in, x)) next.push_back(*in++);
+      next.push_back(x);
+    }
+    next.insert(next.end(), in, fresh.end());
     std::swap(edges, next);
     for (int v : moved) touched[static_cast<std::size_t>(v)] = 0;
   }
@@ -661,7 +674,7 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     }
     return moved;
   };
-  if (given || c.mesh.faces() <= 2 * rough_target_faces) {
+  if (given || c.mesh.faces() <= rough_from_faces) {
     // Every candidate on the coarse mesh (given lists, and surfaces too small for a rough copy).
     const auto met = score_on(list, c);
     for (std::size_t i = 0; i < list.size(); ++i)
@@ -678,10 +691,10 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     out.fine = static_cast<int>(out.ranked.size());
     return out;
   }
-  // Coarse to fine: every candidate is screened first on a rough copy of the coarse mesh (about a
-  // quarter of its faces, a quarter of the cost); the principal axes and the mirror normal (the priors
-  // that finish as the axis and mirror finalists) and the best `fine_stage1` others that fit by the rough
-  // score are screened again on the coarse mesh. Stage 2 refines the best coarse-screened normals,
+  // Coarse to fine: every candidate but the priors is screened first on a rough copy of the coarse
+  // mesh (about a sixth of its faces); the principal axes and the mirror normal (the priors, that finish
+  // as the axis and mirror finalists) and the best `fine_stage1` others that fit by the rough score are
+  // screened on the coarse mesh. Stage 2 refines the best coarse-screened normals,
   // screened rough, of which the best `fine_stage2` are screened again on the coarse mesh. `ranked`
   // holds the coarse-screened candidates, best first, then the rest with their rough scores
   // (SourceScore::rough), best first.
@@ -693,30 +706,29 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   out.rough_faces = r.mesh.faces();
   std::vector<SourceCandidate> rough_only;
   // Screens `cands` rough, then the first `priors` and the best `fine` others that fit again on the
-  // coarse mesh (into out.ranked); the rest go to rough_only.
+  // coarse mesh (into out.ranked); the rest go to rough_only. The priors go to the coarse mesh whatever
+  // their rough score, so only the others are screened rough (the others' order by rough score is the
+  // same without the priors among them: a stable sort).
   auto coarse_to_fine = [&](std::vector<SourceCandidate> cands, std::size_t priors, int fine) {
-    std::vector<SourceCandidate> rough = cands;
+    priors = std::min(priors, cands.size());
+    std::vector<SourceCandidate> rough(cands.begin() + static_cast<std::ptrdiff_t>(priors), cands.end());
     const auto met = score_on(rough, r);
-    std::vector<std::size_t> order;
-    for (std::size_t i = 0; i < cands.size(); ++i)
-      if (met[i] || i < priors) order.push_back(i);
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      if (met[a] != met[b]) return met[a] > met[b];
-      return better(rough[a].score, rough[b].score);
-    });
-    std::vector<char> again(cands.size(), 0);
-    for (std::size_t i = 0; i < priors && i < cands.size(); ++i) again[i] = 1;
+    std::vector<std::size_t> order;  // into `rough`
+    for (std::size_t i = 0; i < rough.size(); ++i)
+      if (met[i]) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return better(rough[a].score, rough[b].score); });
+    std::vector<char> again(rough.size(), 0);
     int taken = 0;
     for (std::size_t i : order)
-      if (taken < fine && !again[i] && met[i] && rough[i].score.fits) again[i] = 1, ++taken;
-    std::vector<SourceCandidate> fine_list;
-    for (std::size_t i = 0; i < cands.size(); ++i)
-      if (again[i]) fine_list.push_back(cands[i]);
+      if (taken < fine && rough[i].score.fits) again[i] = 1, ++taken;
+    std::vector<SourceCandidate> fine_list(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(priors));
+    for (std::size_t i = 0; i < rough.size(); ++i)
+      if (again[i]) fine_list.push_back(cands[priors + i]);
     const auto fine_met = score_on(fine_list, c);
     for (std::size_t i = 0; i < fine_list.size(); ++i)
       if (fine_met[i]) out.ranked.push_back(std::move(fine_list[i]));
     for (std::size_t i : order)
-      if (!again[i] && met[i]) {
+      if (!again[i]) {
         rough[i].score.rough = true;
         rough_only.push_back(std::move(rough[i]));
       }

@@ -361,48 +361,61 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     return Eigen::Vector3d(c.spec.normal[0], c.spec.normal[1], c.spec.normal[2]).normalized();
   };
   // Finish at most two candidates with the exact pipeline (two threads on two cores cost one compile
-  // of wall): the best that fits, then, in this order while a place is left,
-  //  - the coordinate-axis plane within 30 degrees of the best (the principal axes are candidates), when
-  //    the best is a plane off the axes: when both make the same job, the round normal is chosen;
+  // of wall): the lead, then, in this order while a place is left,
+  //  - the coordinate-axis plane within 30 degrees of the lead (the principal axes are candidates), when
+  //    the lead is a plane off the axes: when both make the same job, the round normal is chosen;
   //  - the mirror plane (the one source whose map is mirror-symmetric warp for warp), since the coarse
   //    screening can miss low extrema and so under-count darts;
   //  - the next best that fits, when the screening cannot separate it from the best (its total within
   //    `unseparated` of the best's; rough scores do not count) and it is no near-repeat (a plane within
   //    20 degrees, the same point).
-  std::vector<const geom::SourceCandidate*> queue;
-  const auto take = [&](const geom::SourceCandidate& c) {
-    for (const auto* q : queue)
-      if (q == &c) return;
-    if (queue.size() < finalists) queue.push_back(&c);
-  };
-  const geom::SourceCandidate* first = nullptr;
+  // The lead is the best that fits, or the mirror plane when the screening cannot separate it from the
+  // best (within `unseparated`): it then goes without the best and the unseparated ones. Its map is
+  // mirror-symmetric warp for warp (exact asymmetry about 0), which the coarse field's levels under-rate
+  // (their distortion); finished beside the best screened it won on every vest, turned or not (exact
+  // 1.76-1.77 against 1.86-2.13; bench/notes.md, stop 32, auto9).
+  const geom::SourceCandidate *first = nullptr, *mirror_plane = nullptr;
   for (const auto& c : screen.ranked)
     if (c.score.fits) {
       first = &c;
       break;
     }
-  if (first) {
-    take(*first);
-    if (first->spec.kind == geom::SourceKind::plane && axis_alignment(*first) <= 1 - 1e-9)
+  if (screen.mirror)
+    for (const auto& c : screen.ranked)
+      if (c.score.fits && c.spec.kind == geom::SourceKind::plane && c.score.asymmetry < 0.05 &&
+          std::abs(normal_of(c).dot(screen.mirror->normal)) > 0.999) {
+        mirror_plane = &c;
+        break;
+      }
+  const bool mirror_leads = first && mirror_plane && !mirror_plane->score.rough &&
+                            mirror_plane->score.total <= first->score.total + unseparated * std::abs(first->score.total);
+  // The finalists, the mirror plane leading or not; `failed` (a lead the exact pipeline refused) is left out.
+  const auto make_queue = [&](bool lead_mirror, const geom::SourceCandidate* failed) {
+    std::vector<const geom::SourceCandidate*> queue;
+    const auto take = [&](const geom::SourceCandidate& c) {
+      if (&c == failed) return;
+      for (const auto* q : queue)
+        if (q == &c) return;
+      if (queue.size() < finalists) queue.push_back(&c);
+    };
+    if (!first) return queue;
+    const geom::SourceCandidate& lead = lead_mirror ? *mirror_plane : *first;
+    take(lead);
+    if (lead.spec.kind == geom::SourceKind::plane && axis_alignment(lead) <= 1 - 1e-9)
       for (const auto& c : screen.ranked)
-        if (c.score.fits && axis_alignment(c) >= 1 - 1e-9 && std::abs(normal_of(c).dot(normal_of(*first))) >= std::cos(30 * std::numbers::pi / 180)) {
+        if (c.score.fits && axis_alignment(c) >= 1 - 1e-9 && std::abs(normal_of(c).dot(normal_of(lead))) >= std::cos(30 * std::numbers::pi / 180)) {
           take(c);
           break;
         }
-    if (screen.mirror)
-      for (const auto& c : screen.ranked)
-        if (c.score.fits && c.spec.kind == geom::SourceKind::plane && c.score.asymmetry < 0.05 &&
-            std::abs(normal_of(c).dot(screen.mirror->normal)) > 0.999) {
-          take(c);
-          break;
-        }
+    if (mirror_plane) take(*mirror_plane);
     for (const auto& c : screen.ranked) {
-      if (queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
+      if (lead_mirror || queue.size() >= finalists || c.score.rough || !c.score.fits || c.score.total > first->score.total + unseparated * std::abs(first->score.total)) break;
       bool repeat = false;
       for (const auto* q : queue) repeat = repeat || near_repeat(*q, c);
       if (!repeat) take(c);
     }
-  }
+    return queue;
+  };
   // Of two finished candidates that make the same job (warps and rows equal, totals within 2 %),
   // the one whose normal is nearer a coordinate axis.
   const auto preferred = [&](const geom::SourceCandidate& a, const geom::SourceCandidate& b) {
@@ -420,10 +433,9 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     std::optional<SurfaceResult> result;
     bool stopped = false;  ///< outclassed by another finalist after a dart round (FinalistRace)
   };
-  FinalistRace race(queue.size());
   // The surface's mirror partners, once for all finalists (the cut only appends vertices).
   const std::vector<int> partners = screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{};
-  auto run_one = [&](geom::SourceCandidate cand, std::size_t i) {
+  auto run_one = [&](geom::SourceCandidate cand, std::size_t i, FinalistRace& race) {
     SurfaceJob one = job;
     one.source = cand.spec;
     one.dump_after.clear();
@@ -452,11 +464,12 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     return f;
   };
   int stopped = 0;
-  run.run("finish_candidates", [&] {
+  const auto finish_all = [&](const std::vector<const geom::SourceCandidate*>& queue) {
+    FinalistRace race(queue.size());
     std::vector<std::future<Finished>> running;
     for (std::size_t i = 0; i < queue.size(); ++i) {
       try {
-        running.push_back(std::async(std::launch::async, run_one, *queue[i], i));
+        running.push_back(std::async(std::launch::async, run_one, *queue[i], i, std::ref(race)));
       } catch (...) {
         // A thread that cannot start: the finalists that never run are done, or one already
         // running would wait for them in after_darts while `running` waits for it (a hang, not exit 3).
@@ -480,6 +493,12 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
         best = std::move(f.result);
       }
     }
+  };
+  run.run("finish_candidates", [&] {
+    finish_all(make_queue(mirror_leads, nullptr));
+    // A leading mirror plane that the exact pipeline refused or that does not fit once exact (more
+    // warps or rows than the machine's): the finalists it went without.
+    if (mirror_leads && (!best_cand || !best_cand->score.fits)) finish_all(make_queue(false, mirror_plane));
     return 0;
   });
   if (!best_cand) {

@@ -22,9 +22,17 @@ namespace {
 struct CompileCliOptions {
   std::string recipe;
   lang::LoadOptions load;
-  pipeline::CompileOptions compile;
+  pipeline::CompileOptions compile = predicting();
   bool quiet = false;
   bool json = false;
+
+  // The CLI predicts each surface's fabric unless told not to (--no-predict); the library
+  // leaves it to its caller (pipeline::CompileOptions::predict, docs/predict.md).
+  static pipeline::CompileOptions predicting() {
+    pipeline::CompileOptions c;
+    c.predict = true;
+    return c;
+  }
 };
 
 // --debug-dir: created when missing (with its parents), before any work.
@@ -131,7 +139,8 @@ void register_compile(Registry& r) {
   CLI::App* app = r.add("compile",
                         "Compile a .weave recipe: for each piece write DIR/<piece>.wcode (the W-code), .knit (the knitting map), "
                         ".report.json, .png (the weaving map), .lengths.png (warp lengths), .wif (WIF 1.1 draft), "
-                        ".jacquard.png and .html (the piece's page); with --predict also .predicted.ply and .strain.png",
+                        ".jacquard.png and .html (the piece's page) and, for a surface, .predicted.ply and .strain.png (the shape "
+                        "prediction; --no-predict skips it)",
                         [o] { return run_compile(*o); });
   app->add_option("RECIPE", o->recipe, "the recipe (.weave)")->required();
   app->add_option("-o,--output", o->compile.output_dir, "folder for the outputs (created when missing)")
@@ -143,8 +152,9 @@ void register_compile(Registry& r) {
                   "write the geometry passes' intermediate meshes here (created when missing)");
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");
   app->add_flag("--predict,!--no-predict", o->compile.predict,
-                "also predict the fabric on its form (the report's `prediction`, <piece>.predicted.ply; docs/predict.md); "
-                "off by default until it takes under 1 s a piece");
+                "predict each surface's fabric on its form: the report's `prediction`, <piece>.predicted.ply, "
+                "<piece>.strain.png and the page's fabric (on by default; 0.3-3 s a piece on the Table 1 rows, "
+                "docs/predict.md); --no-predict skips it");
   app->add_flag("-q,--quiet", o->quiet, "print only errors and warnings: no notes, no summary lines");
   app->add_flag("--json", o->json,
                 "print one JSON summary on stdout (format weave-compile-1, docs/language.md); diagnostics still go to stderr");

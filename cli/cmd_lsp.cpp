@@ -19,7 +19,8 @@ struct LspOptions {
 int run_lsp(const LspOptions& o) {
   lsp::ServerOptions options;
   options.load.stdlib_dir = o.stdlib;
-  if (o.compile_on_save) options.compile_command = {"/proc/self/exe", "compile"};
+  // On save, the geometry's warnings, quickly: without the shape prediction (docs/editors.md).
+  if (o.compile_on_save) options.compile_command = {"/proc/self/exe", "compile", "--no-predict"};
   lsp::Server server(std::move(options));
   return lsp::serve(server, STDIN_FILENO, STDOUT_FILENO);
 }
@@ -36,7 +37,8 @@ void register_lsp(Registry& r) {
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (default: the installed one)")
       ->type_name("DIR");
   app->add_flag("--compile-on-save,!--no-compile-on-save", o->compile_on_save,
-                "on save, compile the recipe in the background and show its geometry warnings (default: on)");
+                "on save, compile the recipe in the background (without the shape prediction) and show its geometry "
+                "warnings (default: on)");
   app->footer(
       "Editors start it themselves; docs/editors.md shows Neovim, VS Code, Emacs (eglot) and Helix.\n"
       "Exit code: 0 after the client's shutdown and exit, 1 when the input ends without them.");

@@ -151,7 +151,9 @@ void register_watch(Registry& r) {
                   "serve DIR over HTTP on [ADDR:]PORT (ADDR default 127.0.0.1; PORT 0: a free one, the URL is printed)")
       ->type_name("[ADDR:]PORT");
   app->add_option("--stdlib", o->load.stdlib_dir, "folder of the standard library modules (as for weave compile)");
-  app->add_flag("--predict,!--no-predict", o->compile.predict, "also predict the fabric on its form (as for weave compile)");
+  app->add_flag("--predict,!--no-predict", o->compile.predict,
+                "also predict the fabric on its form, as weave compile does by default; off here so that a save stays "
+                "quick (a second or more a piece on top of the compile; docs/watch.md)");
   app->add_flag("-q,--quiet", o->quiet, "print only errors and warnings and the round lines: no notes");
 }
 

@@ -128,7 +128,7 @@ bool is_text(const std::string& s) {
 }
 
 std::vector<std::shared_ptr<Job>> compile(const std::string& path_or_text, const std::optional<std::string>& piece,
-                                          const std::optional<std::string>& stdlib, const py::kwargs& overrides) {
+                                          const std::optional<std::string>& stdlib, bool predict, const py::kwargs& overrides) {
   std::optional<double> stitch_height;
   for (const auto& [key, value] : overrides) {
     const std::string k = py::str(key);
@@ -143,6 +143,7 @@ std::vector<std::shared_ptr<Job>> compile(const std::string& path_or_text, const
   if (stdlib) load.stdlib_dir = *stdlib;
   else if (const char* env = std::getenv("WEAVE_STDLIB"); !env || !*env) load.stdlib_dir = installed_stdlib();
   pipeline::CompileOptions options;
+  options.predict = predict;  // off unless asked for, unlike `weave compile` (docs/predict.md, "On by default")
   if (piece) options.piece = load.piece = *piece;
   const bool text = is_text(path_or_text);
   pipeline::CompileResult r = without_gil([&] {
@@ -304,13 +305,17 @@ PYBIND11_MODULE(weave, m) {
              files.commit();
              return paths;
            },
-           py::arg("dir"), "writes DIR/<piece>.wcode, .knit, ... (all or nothing), as `weave compile -o DIR`")
+           py::arg("dir"),
+           "writes DIR/<piece>.wcode, .knit, ... (all or nothing), as `weave compile -o DIR` (--no-predict unless compiled "
+           "with predict=True)")
       .def("__repr__", [](const Job& j) {
         return fmt::format("<weave.Job {}: {} warps x {} rows>", j.out.piece, j.out.warp_threads, j.out.weft_rows);
       });
 
   m.def("compile", &compile, py::arg("path_or_text"), py::arg("piece") = py::none(), py::arg("stdlib") = py::none(),
-        "compile a recipe (a path, or the text) into a list of Job; overrides: stitch_height_mm=H. Raises RecipeError.");
+        py::arg("predict") = false,
+        "compile a recipe (a path, or the text) into a list of Job; predict=True adds the shape prediction (off by "
+        "default, unlike `weave compile`); overrides: stitch_height_mm=H. Raises RecipeError.");
   m.def("check", &check, py::arg("path_or_text"), py::arg("machine_warps") = py::none(),
         "validate W-code (a path, or the text) and dry-run it: a dict as `weave check --json`");
   m.def("run", &run, py::arg("path_or_text"), py::arg("backend") = "sim", py::arg("machine_warps") = py::none(),

@@ -29,7 +29,7 @@ using weave::test::slurp;
 
 // Compiles examples/<name>.weave into dir/out; returns the first piece's W-code path.
 std::string compiled(const TempDir& dir, const std::string& name, const std::string& piece) {
-  const ProcessResult c = run_weave(dir, {"compile", "-q", test::source_path("examples/" + name + ".weave"), "-o", dir.file("out")});
+  const ProcessResult c = run_weave(dir, {"compile", "-q", test::source_path("examples/" + name + ".weave"), "-o", dir.file("out"), "--no-predict"});
   REQUIRE(c.exit_code == 0);
   return dir.file("out/" + piece + ".wcode");
 }
@@ -115,7 +115,7 @@ TEST_CASE("values cli: the progress ETA never goes negative or overflows", "[cli
 
 TEST_CASE("values cli: compile, check, run and the progress agree on one estimate for examples/inlay.weave", "[cli][values][estimate]") {
   TempDir dir("estimate");
-  const ProcessResult c = run_weave(dir, {"compile", "--json", test::source_path("examples/inlay.weave"), "-o", dir.file("out")});
+  const ProcessResult c = run_weave(dir, {"compile", "--json", test::source_path("examples/inlay.weave"), "-o", dir.file("out"), "--no-predict"});
   REQUIRE(c.exit_code == 0);
   const auto cj = nlohmann::json::parse(c.out);
   const double compiled_min = cj["pieces"][0]["estimated_minutes"].get<double>();
@@ -180,7 +180,7 @@ TEST_CASE("values cli: a job narrower than the machine runs, a wider one is refu
 
 TEST_CASE("values cli: check --json and compile --json print one documented document on stdout", "[cli][values][json]") {
   TempDir dir("json");
-  const ProcessResult c = run_weave(dir, {"compile", "--json", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out")});
+  const ProcessResult c = run_weave(dir, {"compile", "--json", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "--no-predict"});
   REQUIRE(c.exit_code == 0);
   const auto cj = nlohmann::json::parse(c.out);  // stdout is only the JSON
   CHECK(cj["format"] == "weave-compile-1");
@@ -215,7 +215,7 @@ TEST_CASE("values cli: check --json and compile --json print one documented docu
   CHECK_THAT(bj["diagnostics"][0]["message"].get<std::string>(), Catch::Contains("reed pitch"));
   CHECK_THAT(bad.err, Catch::Contains("reed pitch"));
   diag::write_file_atomic(dir.file("bad.weave"), "piece p {\n");
-  const ProcessResult cb = run_weave(dir, {"compile", "--json", dir.file("bad.weave"), "-o", dir.file("o2")});
+  const ProcessResult cb = run_weave(dir, {"compile", "--json", dir.file("bad.weave"), "-o", dir.file("o2"), "--no-predict"});
   CHECK(cb.exit_code == 1);
   const auto cbj = nlohmann::json::parse(cb.out);
   CHECK(cbj["ok"] == false);

@@ -65,7 +65,7 @@ TEST_CASE("qemu: the hemisphere example, compiled, weaves on the qemu board as o
   require_qemu();
   test::TempDir dir("qemu-dome");
   const auto c = test::run({test::weave_exe(), "compile", test::source_path("examples/hemisphere.weave"), "-o",
-                            dir.file("out")},
+                            dir.file("out"), "--no-predict"},
                            dir.path());
   INFO(c.err);
   REQUIRE(c.exit_code == 0);

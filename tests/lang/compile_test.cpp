@@ -168,7 +168,7 @@ TEST_CASE("compile: --piece picks one piece and refuses an unknown one", "[compi
 
 TEST_CASE("compile: the CLI writes the outputs and matches knit2wcode", "[compile][cli]") {
   fs::path out = scratch("cli");
-  Run r = run_weave("compile " + test::source_path("examples/chart.weave") + " -o " + out.string());
+  Run r = run_weave("compile --no-predict " + test::source_path("examples/chart.weave") + " -o " + out.string());
   INFO(r.err);
   REQUIRE(r.code == 0);
   fs::path strict = scratch("strict.wcode");
@@ -183,7 +183,7 @@ TEST_CASE("compile: the CLI refuses every corpus recipe with exit 1 at the right
   fs::path out = scratch("corpus_out");
   for (const auto& c : test::load_corpus(dir)) {
     INFO(c.name);
-    Run r = run_weave("compile " + c.weave + " -o " + out.string());
+    Run r = run_weave("compile --no-predict " + c.weave + " -o " + out.string());
     CHECK(r.code == 1);
     REQUIRE_FALSE(c.expected.empty());
     std::string first = r.err.substr(0, r.err.find('\n'));
@@ -201,7 +201,7 @@ TEST_CASE("compile: bad usage and unreadable recipes", "[compile][cli]") {
   Run r = run_weave("compile /nonexistent/x.weave");
   CHECK(r.code == 1);
   CHECK(r.err.find("/nonexistent/x.weave: error: cannot read recipe: it does not exist") == 0);
-  r = run_weave("compile " + test::source_path("examples"));
+  r = run_weave("compile --no-predict " + test::source_path("examples"));
   CHECK(r.code == 1);
   CHECK(r.err.find("examples: error: this is a folder, not a .weave recipe") != std::string::npos);
 }
@@ -359,7 +359,7 @@ TEST_CASE("compile: --dump-after choose_source writes the ranked candidates of s
   }
   const fs::path dbg = dir / "dbg";
   fs::create_directories(dbg);
-  Run r = run_weave("compile " + recipe + " -q -o " + (dir / "out").string() + " --dump-after choose_source --debug-dir " + dbg.string());
+  Run r = run_weave("compile --no-predict " + recipe + " -q -o " + (dir / "out").string() + " --dump-after choose_source --debug-dir " + dbg.string());
   REQUIRE(r.code == 0);
   const std::string csv = slurp((dbg / "dome.source_candidates.csv").string());
   CHECK_THAT(csv, Catch::StartsWith("rank,family,source,fits,why_not,total,warps,rows,darts"));
@@ -372,7 +372,7 @@ TEST_CASE("compile: --dump-after choose_source writes the ranked candidates of s
 
 TEST_CASE("compile: one job gets one time estimate from compile, check and run", "[compile][timing]") {
   const fs::path dir = scratch("one_estimate");
-  REQUIRE(run_weave("compile " + test::source_path("examples/hemisphere.weave") + " -o " + dir.string()).code == 0);
+  REQUIRE(run_weave("compile --no-predict " + test::source_path("examples/hemisphere.weave") + " -o " + dir.string()).code == 0);
   const auto compiled = nlohmann::json::parse(slurp((dir / "dome.report.json").string()));
   const std::string wcode = (dir / "dome.wcode").string();
   CHECK_THAT(slurp(wcode), Catch::Contains("@timing init_ms=31000 lift_ms=8500"));
@@ -401,18 +401,18 @@ TEST_CASE("compile: one job gets one time estimate from compile, check and run",
 TEST_CASE("compile: --dump-after refuses an unknown pass up front and dumps only into --debug-dir", "[compile][cli][dump]") {
   const std::string recipe = test::source_path("examples/hemisphere.weave");
   const fs::path out = scratch("dump_out");
-  Run r = run_weave("compile " + recipe + " -o " + out.string() + " --dump-after stiches --debug-dir " + out.string());
+  Run r = run_weave("compile --no-predict " + recipe + " -o " + out.string() + " --dump-after stiches --debug-dir " + out.string());
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("no pass `stiches`") && Catch::Contains("isocurves, samples, strips, knitmap"));
   CHECK_FALSE(fs::exists(out));  // refused before anything ran or was written
-  r = run_weave("compile " + recipe + " -o " + out.string() + " --dump-after knitmap");
+  r = run_weave("compile --no-predict " + recipe + " -o " + out.string() + " --dump-after knitmap");
   CHECK(r.code == 2);
   CHECK_THAT(r.err, Catch::Contains("needs --debug-dir"));
   CHECK_FALSE(fs::exists(out));
   const fs::path dbg = scratch("dump_dbg");
   fs::create_directories(dbg);
   for (const char* pass : {"isocurves", "knitmap"}) {
-    r = run_weave("compile " + recipe + " --piece dome -o " + out.string() + " --dump-after " + pass + " --debug-dir " +
+    r = run_weave("compile --no-predict " + recipe + " --piece dome -o " + out.string() + " --dump-after " + pass + " --debug-dir " +
                   dbg.string());
     CHECK(r.code == 0);
   }

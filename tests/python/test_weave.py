@@ -21,14 +21,20 @@ def cli(*args, cwd):
 
 
 def without_timings(report):
-    """The report minus what changes from run to run (the passes' wall times)."""
-    return {k: v for k, v in report.items() if k != "timings_ms"}
+    """The report minus what changes from run to run (the passes' and the prediction's wall times)."""
+    out = {k: v for k, v in report.items() if k != "timings_ms"}
+    if "prediction" in out:
+        out["prediction"] = {k: v for k, v in out["prediction"].items() if k != "ms"}
+    return out
 
 
-@pytest.mark.parametrize("recipe", [CHART, DOME], ids=["chart", "surface"])
-def test_compile_equals_the_cli_byte_for_byte(recipe, tmp_path):
-    jobs = weave.compile(str(recipe))
-    assert cli("compile", "-q", recipe, "-o", tmp_path / "cli", cwd=tmp_path).returncode == 0
+@pytest.mark.parametrize("recipe,predict", [(CHART, False), (DOME, False), (DOME, True)],
+                         ids=["chart", "surface", "surface-predicted"])
+def test_compile_equals_the_cli_byte_for_byte(recipe, predict, tmp_path):
+    # The module predicts only when asked; the CLI unless told not to.
+    jobs = weave.compile(str(recipe), predict=True) if predict else weave.compile(str(recipe))
+    flag = [] if predict else ["--no-predict"]
+    assert cli("compile", "-q", *flag, recipe, "-o", tmp_path / "cli", cwd=tmp_path).returncode == 0
     assert len(jobs) == len(list((tmp_path / "cli").glob("*.wcode")))
     for job in jobs:
         out = tmp_path / "cli"
@@ -37,6 +43,7 @@ def test_compile_equals_the_cli_byte_for_byte(recipe, tmp_path):
         assert without_timings(job.report) == without_timings(json.loads((out / f"{job.piece}.report.json").read_text()))
         written = job.write(str(tmp_path / "py"))
         assert [Path(p).name for p in written] == job.files
+        assert (f"{job.piece}.predicted.ply" in job.files) == predict
         for name in job.files:
             if name.endswith((".report.json", ".html")):  # they carry the timings
                 continue

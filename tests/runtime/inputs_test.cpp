@@ -59,7 +59,7 @@ TEST_CASE("inputs: /dev/zero as any input is refused by its type, located, exit 
       {{"check", "/dev/zero"}, "cannot read W-code"},
       {{"export", "/dev/zero", "--wif", dir.file("x.wif")}, "cannot read W-code"},
       {{"knit2wcode", "/dev/zero", "-o", dir.file("k.wcode")}, "cannot read knitting chart"},
-      {{"compile", "/dev/zero", "-o", dir.file("c")}, "cannot read recipe"},
+      {{"compile", "/dev/zero", "-o", dir.file("c"), "--no-predict"}, "cannot read recipe"},
   };
   for (const auto& [args, what] : cases) {
     INFO(args[0] << " " << args.back());
@@ -70,7 +70,7 @@ TEST_CASE("inputs: /dev/zero as any input is refused by its type, located, exit 
   // A chart named in a recipe: the reason, at the recipe's line.
   diag::write_file_atomic(dir.file("z.weave"), "machine m {\n  warps = 40\n}\npiece p {\n  machine = m\n  knitmap = \"/dev/zero\"\n"
                                                "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
-  const auto r = run_weave(dir, {"compile", dir.file("z.weave"), "-o", dir.file("zo")});
+  const auto r = run_weave(dir, {"compile", dir.file("z.weave"), "-o", dir.file("zo"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("z.weave:6:") && Catch::Contains("cannot read chart `/dev/zero`") &&
                         Catch::Contains("it is a device, not a file"));
@@ -83,22 +83,22 @@ TEST_CASE("inputs: paths too long, with a NUL or unreadable are located errors, 
   for (const std::string& import : {long_name, "parts/" + long_name + ".weave", long_name + ".weave"}) {
     INFO(import.size());
     diag::write_file_atomic(dir.file("i.weave"), "import \"" + import + "\"\n");
-    const auto r = run_weave(dir, {"compile", dir.file("i.weave"), "-o", dir.file("io")});
+    const auto r = run_weave(dir, {"compile", dir.file("i.weave"), "-o", dir.file("io"), "--no-predict"});
     CHECK(r.exit_code == 1);
     CHECK_THAT(r.err, Catch::Contains("i.weave:1:8: error:"));
     CHECK(r.err.find("internal error") == std::string::npos);
   }
   diag::write_file_atomic(dir.file("m.weave"), "piece p {\n  surface = mesh(path = \"" + long_name + ".obj\")\n}\n");
-  auto r = run_weave(dir, {"compile", dir.file("m.weave"), "-o", dir.file("mo")});
+  auto r = run_weave(dir, {"compile", dir.file("m.weave"), "-o", dir.file("mo"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("m.weave:2:"));
   CHECK(r.err.find("internal error") == std::string::npos);
   diag::write_file_atomic(dir.file("c.weave"), "piece p {\n  knitmap = \"" + long_name + ".knit\"\n}\n");
-  r = run_weave(dir, {"compile", dir.file("c.weave"), "-o", dir.file("co")});
+  r = run_weave(dir, {"compile", dir.file("c.weave"), "-o", dir.file("co"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("c.weave:2:"));
   CHECK(r.err.find("internal error") == std::string::npos);
-  r = run_weave(dir, {"compile", dir.file(long_name + ".weave"), "-o", dir.file("lo")});
+  r = run_weave(dir, {"compile", dir.file(long_name + ".weave"), "-o", dir.file("lo"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot read recipe: the name is too long"));
   r = run_weave(dir, {"run", small_job(dir), "-q", "-y", "--report", dir.file(long_name + ".json")});
@@ -143,14 +143,14 @@ TEST_CASE("outputs: a dangling link in the output folder creates no folder at it
   fs::create_directories(dir.path() / "out");
   const std::string target = dir.file("nonexist/x");
   fs::create_symlink(target, dir.path() / "out/dome.knit");
-  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"});
+  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q", "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("out/dome.knit: error: cannot write file: it is a symbolic link to " + target));
   CHECK_FALSE(fs::exists(dir.path() / "nonexist"));
   CHECK_FALSE(fs::exists(dir.file("out/dome.wcode")));  // refused before the job: nothing written
   // With the folder there, the link is followed and kept.
   fs::create_directories(dir.path() / "nonexist");
-  const auto ok = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"});
+  const auto ok = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q", "--no-predict"});
   CHECK(ok.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "out/dome.knit"));
   CHECK(fs::file_size(target) > 0);
@@ -200,7 +200,7 @@ TEST_CASE("inputs: a mesh with unused vertices is repaired with one note, not an
   for (const char* stray : {"v 500 0 0\n", "v 1e5 0 0\n", "v 1e300 0 0\n"}) {
     INFO(stray);
     const std::string recipe = mesh_recipe(dir, "p", "path = \"" + plate_obj(dir, "p.obj", all, stray) + "\"");
-    const auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("out")});
+    const auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("out"), "--no-predict"});
     INFO(r.err);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.err, Catch::Contains("p.weave:3:13: note: mesh `" + dir.file("p.obj") +
@@ -214,12 +214,12 @@ TEST_CASE("inputs: a plate with a hole made by deleting faces compiles with the 
   TempDir dir("hole");
   // Faces deleted over [3, 12] x [0, 9] mm: an inner boundary, and four vertices left unused.
   const std::string obj = plate_obj(dir, "hole.obj", [](double x, double y) { return !(x > 3 && x < 12 && y > 0 && y < 9); });
-  auto r = run_weave(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\""), "-o", dir.file("o1")});
+  auto r = run_weave(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\""), "-o", dir.file("o1"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("it has 2 boundary loops") && Catch::Contains("dart from"));
   for (const char* dart : {"  dart from [12, 3, 0] to [30, 3, 0] mm\n", "  dart from [3, 3, 0] to [-30, 3, 0] mm\n"}) {
     INFO(dart);
-    r = run_weave(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\"", dart), "-o", dir.file("o2")});
+    r = run_weave(dir, {"compile", mesh_recipe(dir, "hole", "path = \"" + obj + "\"", dart), "-o", dir.file("o2"), "--no-predict"});
     INFO(r.err);
     CHECK(r.exit_code == 0);
     CHECK_THAT(r.err, Catch::Contains("dropped 4 unused vertices"));
@@ -237,12 +237,12 @@ TEST_CASE("inputs: a mesh modelled in cm is reported with its size and `units = 
     small += line + "\n";
   }
   diag::write_file_atomic(dir.file("cm.obj"), small);
-  auto r = run_weave(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\""), "-o", dir.file("o"), "-q"});
+  auto r = run_weave(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\""), "-o", dir.file("o"), "-q", "--no-predict"});
   CHECK_THAT(r.err, Catch::Contains("warning: mesh `" + dir.file("cm.obj") + "` is 6 x 6 x 0 mm at `units = mm`: about 3 "
                                     "warps across, small for machine `prototype` (100 warps at 2 mm); if it was "
                                     "modelled in cm, write `units = cm` (60 x 60 x 0 mm)"));
   // Written so, it is the 60 mm plate.
-  r = run_weave(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\", units = cm"), "-o", dir.file("o")});
+  r = run_weave(dir, {"compile", mesh_recipe(dir, "cm", "path = \"cm.obj\", units = cm"), "-o", dir.file("o"), "--no-predict"});
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("is 60 x 60 x 0 mm at `units = cm`"));
   CHECK(r.err.find("warning: mesh") == std::string::npos);
@@ -250,7 +250,7 @@ TEST_CASE("inputs: a mesh modelled in cm is reported with its size and `units = 
   // A mesh in metres read as cm is too large: `units = m` is not what helps, mm is.
   r = run_weave(dir, {"compile", mesh_recipe(dir, "m", "path = \"" + plate_obj(dir, "p.obj", [](double, double) { return true; }) +
                                                           "\", units = m"),
-                      "-o", dir.file("o")});
+                      "-o", dir.file("o"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("is 60000 x 60000 x 0 mm at `units = m`: larger than machine `prototype` weaves") &&
                         Catch::Contains("if it was modelled in mm, write `units = mm` (60 x 60 x 0 mm)"));
@@ -274,7 +274,7 @@ std::string fine_recipe(const TempDir& dir, const std::string& radius, const std
 TEST_CASE("inputs: a job too big for memory is refused before the geometry, with the estimate", "[inputs][size]") {
   TempDir dir("huge");
   const std::string recipe = fine_recipe(dir, "100", "0.05 mm by 0.01 mm");
-  auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("o")});
+  auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("fine.weave:12:23: error: this piece is too large to compile in memory: at 0.05 mm "
                                     "by 0.01 mm its 62800 mm2 make about 4188 warps x 29991 rows (125599423 stitches) "
@@ -282,7 +282,7 @@ TEST_CASE("inputs: a job too big for memory is refused before the geometry, with
                         Catch::Contains("use a larger stitch"));
   CHECK_FALSE(fs::exists(dir.file("o")));
   // --json still prints its result object.
-  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
+  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--json", "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out, Catch::Contains("\"ok\": false") && Catch::Contains("too large to compile in memory"));
 }
@@ -290,7 +290,7 @@ TEST_CASE("inputs: a job too big for memory is refused before the geometry, with
 TEST_CASE("outputs: the page of a large piece thins its 3D mesh and stays a few MB", "[outputs][size]") {
   TempDir dir("page");
   // 124 000 field triangles, a 288 x 578 knitting map: about 110 000 stitch faces.
-  const auto r = run_weave(dir, {"compile", fine_recipe(dir, "46", "0.5 mm by 0.25 mm"), "-o", dir.file("o"), "-q"});
+  const auto r = run_weave(dir, {"compile", fine_recipe(dir, "46", "0.5 mm by 0.25 mm"), "-o", dir.file("o"), "-q", "--no-predict"});
   REQUIRE(r.exit_code == 0);
   const std::string page = diag::read_input(dir.file("o/big.html"), diag::InputKind::report);
   CHECK(page.size() < 5u << 20);  // 43 MB before it was thinned
@@ -305,17 +305,17 @@ TEST_CASE("inputs: a polyline source from corner to corner of a plate compiles",
   diag::write_file_atomic(recipe, "import \"materials\"\npiece p {\n  surface = plate(width = 80 mm, height = 60 mm)\n"
                                   "  source = polyline(points = [[-40, -30, 0], [40, 30, 0]])\n"
                                   "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
-  auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "-q"});
+  auto r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "-q", "--no-predict"});
   INFO(r.err);
   CHECK(r.exit_code == 0);
-  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--json"});
+  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o"), "--json", "--no-predict"});
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.out, Catch::Contains("\"ok\": true"));
   // The same from the corner to the centre is a user error (folded levels), with the fix.
   diag::write_file_atomic(recipe, "import \"materials\"\npiece p {\n  surface = plate(width = 80 mm, height = 60 mm)\n"
                                   "  source = polyline(points = [[-40, -30, 0], [0, 0, 0]])\n"
                                   "  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
-  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o2"), "--json"});
+  r = run_weave(dir, {"compile", recipe, "-o", dir.file("o2"), "--json", "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("c.weave:3:13: error:") && Catch::Contains("cut a dart there"));
   CHECK_THAT(r.out, Catch::Contains("\"ok\": false"));
@@ -362,13 +362,13 @@ TEST_CASE("inputs: source = auto says when no direction fits the machine, and pr
                                       ")\n  source = auto\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n");
     return path;
   };
-  auto r = run_weave(dir, {"compile", plate("width = 300 mm, height = 300 mm"), "-o", dir.file("o")});
+  auto r = run_weave(dir, {"compile", plate("width = 300 mm, height = 300 mm"), "-o", dir.file("o"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("a.weave:4:12: error: source = auto: no candidate source makes a weavable piece "
                                     "(every candidate needs at least 151 warps across, in every direction, and the "
                                     "machine has 100: make the surface smaller or use a machine with more warps)"));
   CHECK(r.err.find("darts = auto") == std::string::npos);  // darts would not help
-  r = run_weave(dir, {"compile", plate("width = 300 mm, height = 150 mm"), "-o", dir.file("o")});
+  r = run_weave(dir, {"compile", plate("width = 300 mm, height = 150 mm"), "-o", dir.file("o"), "--no-predict"});
   CHECK(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("source = auto chose plane(normal = [0, 1, 0], point = [0, 0, 0] mm)") &&
                         Catch::Contains("75 warps"));
@@ -411,7 +411,7 @@ TEST_CASE("inputs: every example command of issue 25 ends with exit 0, 1 or 2, n
   REQUIRE(is_device("/dev/full"));
   const std::string S = small_job(dir);
   // J: the hemisphere example's 71-warp dome, compiled.
-  REQUIRE(run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ok"), "-q"}).exit_code == 0);
+  REQUIRE(run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ok"), "-q", "--no-predict"}).exit_code == 0);
   const std::string J = dir.file("ok/dome.wcode");
   fs::create_directories(dir.path() / "D");
   fs::create_directories(dir.path() / "out");
@@ -439,41 +439,41 @@ TEST_CASE("inputs: every example command of issue 25 ends with exit 0, 1 or 2, n
   const std::vector<Example> examples{
       {"1 trace on /dev/full", {"run", S, "--backend", "gpio", "--device", "virtual:/dev/full", "--yes", "-q"}, ""},
       {"1 trace on a folder", {"run", S, "--backend", "gpio", "--device", "virtual:" + dir.file("D"), "--yes", "-q"}, ""},
-      {"2 dangling link", {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q"}, ""},
-      {"3 v 500", {"compile", mesh_recipe(dir, "u1", "path = \"" + plate_obj(dir, "u1.obj", all, "v 500 0 0\n") + "\""), "-o", dir.file("o3a"), "-q"}, ""},
-      {"3 v 1e5", {"compile", mesh_recipe(dir, "u2", "path = \"" + plate_obj(dir, "u2.obj", all, "v 1e5 0 0\n") + "\""), "-o", dir.file("o3b"), "-q"}, ""},
-      {"3 v 1e300", {"compile", mesh_recipe(dir, "u3", "path = \"" + plate_obj(dir, "u3.obj", all, "v 1e300 0 0\n") + "\""), "-o", dir.file("o3c"), "-q"}, ""},
+      {"2 dangling link", {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("out"), "-q", "--no-predict"}, ""},
+      {"3 v 500", {"compile", mesh_recipe(dir, "u1", "path = \"" + plate_obj(dir, "u1.obj", all, "v 500 0 0\n") + "\""), "-o", dir.file("o3a"), "-q", "--no-predict"}, ""},
+      {"3 v 1e5", {"compile", mesh_recipe(dir, "u2", "path = \"" + plate_obj(dir, "u2.obj", all, "v 1e5 0 0\n") + "\""), "-o", dir.file("o3b"), "-q", "--no-predict"}, ""},
+      {"3 v 1e300", {"compile", mesh_recipe(dir, "u3", "path = \"" + plate_obj(dir, "u3.obj", all, "v 1e300 0 0\n") + "\""), "-o", dir.file("o3c"), "-q", "--no-predict"}, ""},
       {"3 hole with the suggested dart",
        {"compile", mesh_recipe(dir, "hole", "path = \"" + plate_obj(dir, "hole.obj", [](double x, double y) { return !(x > 3 && x < 12 && y > 0 && y < 9); }) + "\"",
                                "  dart from [12, 3, 0] to [30, 3, 0] mm\n"),
-        "-o", dir.file("o3d"), "-q"}, ""},
-      {"4 polyline corner to corner", {"compile", piece_recipe(dir, "c.weave", plate + "  source = polyline(points = [[-40, -30, 0], [40, 30, 0]])\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o4"), "--json"}, ""},
-      {"5 a 10000-warp job", {"compile", fine_recipe(dir, "100", "0.05 mm by 0.01 mm"), "-o", dir.file("o5"), "-q"}, ""},
+        "-o", dir.file("o3d"), "-q", "--no-predict"}, ""},
+      {"4 polyline corner to corner", {"compile", piece_recipe(dir, "c.weave", plate + "  source = polyline(points = [[-40, -30, 0], [40, 30, 0]])\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o4"), "--json", "--no-predict"}, ""},
+      {"5 a 10000-warp job", {"compile", fine_recipe(dir, "100", "0.05 mm by 0.01 mm"), "-o", dir.file("o5"), "-q", "--no-predict"}, ""},
       {"6 run --state /dev/zero", {"run", S, "-q", "-y", "--state", "/dev/zero"}, ""},
       {"6 run --profile /dev/zero", {"run", S, "-q", "-y", "--profile", "/dev/zero"}, ""},
       {"6 run --pins /dev/zero", {"run", S, "-q", "-y", "--backend", "gpio", "--device", "virtual:" + dir.file("t.vcd"), "--pins", "/dev/zero"}, ""},
       {"6 check /dev/zero", {"check", "/dev/zero"}, ""},
       {"6 export /dev/zero", {"export", "/dev/zero", "--wif", dir.file("x.wif")}, ""},
       {"6 knit2wcode /dev/zero", {"knit2wcode", "/dev/zero", "-o", dir.file("k.wcode")}, ""},
-      {"6 compile /dev/zero", {"compile", "/dev/zero", "-o", dir.file("o6")}, ""},
-      {"6 knitmap = /dev/zero", {"compile", dir.file("zero.weave"), "-o", dir.file("o6b")}, ""},
+      {"6 compile /dev/zero", {"compile", "/dev/zero", "-o", dir.file("o6"), "--no-predict"}, ""},
+      {"6 knitmap = /dev/zero", {"compile", dir.file("zero.weave"), "-o", dir.file("o6b"), "--no-predict"}, ""},
       {"10 tampered clock", {"run", S, "-q", "-y", "--state", dir.file("tampered.json"), "--resume"}, ""},
       {"11 a wide job on the rig", {"run", J, "--backend", "gpio", "--device", "virtual:" + dir.file("t.vcd"), "-y", "-q"}, ""},
-      {"12 auto on 300 x 300", {"compile", piece_recipe(dir, "a1.weave", "  surface = plate(width = 300 mm, height = 300 mm)\n  source = auto\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o12a"), "-q"}, ""},
-      {"12 auto on 300 x 150", {"compile", piece_recipe(dir, "a2.weave", "  surface = plate(width = 300 mm, height = 150 mm)\n  source = auto\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o12b"), "-q"}, ""},
+      {"12 auto on 300 x 300", {"compile", piece_recipe(dir, "a1.weave", "  surface = plate(width = 300 mm, height = 300 mm)\n  source = auto\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o12a"), "-q", "--no-predict"}, ""},
+      {"12 auto on 300 x 150", {"compile", piece_recipe(dir, "a2.weave", "  surface = plate(width = 300 mm, height = 150 mm)\n  source = auto\n  stitch = 2 mm by 1 mm\n"), "-o", dir.file("o12b"), "-q", "--no-predict"}, ""},
       {"13 --speed on mcu", {"run", S, "--backend", "mcu", "--device", dir.file("no.sock"), "--speed", "2", "-y"}, ""},
       {"13 --state on mcu", {"run", S, "--backend", "mcu", "--device", dir.file("no.sock"), "--state", dir.file("m.json"), "-y"}, ""},
       {"13 --device on sim", {"run", S, "--backend", "sim", "--device", "x", "-y", "-q"}, ""},
       {"13 --backend foo", {"run", S, "--backend", "foo"}, ""},
       {"14 lower-case b", {"check", dir.file("lower.wcode")}, ""},
-      {"14 2 mm x 1.04 mm", {"compile", piece_recipe(dir, "x.weave", "  surface = hemisphere(radius = 30 mm)\n  stitch = 2 mm x 1.04 mm\n"), "-o", dir.file("o14a")}, ""},
-      {"14 colour", {"compile", piece_recipe(dir, "col.weave", "  surface = hemisphere(radius = 30 mm)\n  colour = red\n"), "-o", dir.file("o14b")}, ""},
+      {"14 2 mm x 1.04 mm", {"compile", piece_recipe(dir, "x.weave", "  surface = hemisphere(radius = 30 mm)\n  stitch = 2 mm x 1.04 mm\n"), "-o", dir.file("o14a"), "--no-predict"}, ""},
+      {"14 colour", {"compile", piece_recipe(dir, "col.weave", "  surface = hemisphere(radius = 30 mm)\n  colour = red\n"), "-o", dir.file("o14b"), "--no-predict"}, ""},
       {"14 STEP in the REPL", {"repl", S}, "STEP\nquit\n"},
       {"14 export of bad W-code", {"export", dir.file("bad.wcode"), "--wif", dir.file("bad.wif")}, ""},
       {"14 shuttle_ms=99999999999999", {"check", dir.file("timing.wcode")}, ""},
-      {"15 a mesh in cm", {"compile", mesh_recipe(dir, "cm", "path = \"" + plate_obj(dir, "cm.obj", all) + "\", units = m"), "-o", dir.file("o15"), "-q"}, ""},
+      {"15 a mesh in cm", {"compile", mesh_recipe(dir, "cm", "path = \"" + plate_obj(dir, "cm.obj", all) + "\", units = m"), "-o", dir.file("o15"), "-q", "--no-predict"}, ""},
       {"16 compile --help", {"compile", "--help"}, ""},
-      {"23 a 400-character import", {"compile", dir.file("import.weave"), "-o", dir.file("o23")}, ""},
+      {"23 a 400-character import", {"compile", dir.file("import.weave"), "-o", dir.file("o23"), "--no-predict"}, ""},
   };
   for (const Example& e : examples) {
     INFO(e.what);
@@ -512,9 +512,10 @@ TEST_CASE("inputs: the biggest job the default machine allows compiles in under 
   };
   CHECK_THROWS_AS(compiler::compile_surface(job), Measured);
   CHECK(estimate.bytes < 2e9);
-  // The compile itself, its peak resident memory from the kernel (not a time: any speed).
-  const pid_t pid = test::spawn({test::weave_exe(), "compile", path, "-o", dir.file("o")}, dir.file("out.txt"),
-                                dir.file("err.txt"));
+  // The compile itself, its peak resident memory from the kernel (not a time: any speed). The
+  // estimate is the geometry's: without the prediction (1.56 GB with it, docs/predict.md).
+  const pid_t pid = test::spawn({test::weave_exe(), "compile", path, "-o", dir.file("o"), "--no-predict"},
+                                dir.file("out.txt"), dir.file("err.txt"));
   int status = 0;
   struct rusage usage {};
   REQUIRE(::wait4(pid, &status, 0, &usage) == pid);

@@ -30,7 +30,7 @@ using weave::test::slurp;
 
 /// The hemisphere example compiled into `dir`/ob: a 139-row job with two in-lay pauses.
 std::string dome_job(const TempDir& dir) {
-  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob"), "-q"});
+  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob"), "-q", "--no-predict"});
   REQUIRE(r.exit_code == 0);
   return dir.file("ob/dome.wcode");
 }
@@ -102,7 +102,7 @@ TEST_CASE("outputs: a symlinked output replaces its target and keeps the link, f
   fs::create_directories(dir.path() / "ob2");
   diag::write_file_atomic(dir.file("real/dome.wcode"), "OLD\n");
   fs::create_symlink(dir.file("real/dome.wcode"), dir.path() / "ob2/dome.wcode");
-  r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob2"), "-q"});
+  r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob2"), "-q", "--no-predict"});
   REQUIRE(r.exit_code == 0);
   CHECK(fs::is_symlink(dir.path() / "ob2/dome.wcode"));
   CHECK(slurp(dir.file("real/dome.wcode")) == slurp(job));
@@ -112,7 +112,7 @@ TEST_CASE("outputs: compile is all or nothing when a folder is in the way", "[ou
   TempDir dir("compile-in-the-way");
   fs::create_directories(dir.path() / "ob/dome.png");
   diag::write_file_atomic(dir.file("ob/dome.wcode"), "OLD\n");
-  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob")});
+  const auto r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("ob"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("ob/dome.png: error: cannot write file: it is a folder"));
   CHECK(r.err.find(".tmp") == std::string::npos);
@@ -208,7 +208,7 @@ TEST_CASE("outputs: output paths are judged before the job runs, and no message 
   CHECK_THAT(r.err, Catch::Contains("a-folder: error: cannot write file: it is a folder, not a file"));
   // compile: a file where the output folder should be, refused before the geometry runs.
   diag::write_file_atomic(dir.file("afile"), "x");
-  r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("afile/sub")});
+  r = run_weave(dir, {"compile", test::source_path("examples/hemisphere.weave"), "-o", dir.file("afile/sub"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("a part of") && Catch::Contains("is a file, not a folder"));
 }
@@ -330,10 +330,10 @@ TEST_CASE("outputs: -q prints errors only, the default adds notes and progress",
   CHECK(run_weave(dir, {"run", job, "-q", "-v"}).exit_code == 2);
   // compile -q: no "dropped an open ... piece" notes, no summary.
   const std::string sensor = test::source_path("examples/touch_sensor.weave");
-  r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts")});
+  r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts"), "--no-predict"});
   REQUIRE(r.exit_code == 0);
   CHECK_THAT(r.err, Catch::Contains("note: warp isocurve") && Catch::Contains("dropped an open"));
-  r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts"), "-q"});
+  r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts"), "-q", "--no-predict"});
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("note:") == std::string::npos);
   CHECK(r.out.empty());
@@ -344,15 +344,15 @@ TEST_CASE("outputs: --debug-dir is created, --dump-after bogus is refused up fro
   TempDir dir("debug");
   const std::string dome = test::source_path("examples/hemisphere.weave");
   auto r = run_weave(dir, {"compile", dome, "-o", dir.file("ob"), "-q", "--piece", "dome", "--debug-dir",
-                           dir.file("dbg/deeper")});
+                           dir.file("dbg/deeper"), "--no-predict"});
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir.file("dbg/deeper/dome.field.ply")));
   diag::write_file_atomic(dir.file("afile"), "x");
-  r = run_weave(dir, {"compile", dome, "-o", dir.file("ob2"), "--debug-dir", dir.file("afile")});
+  r = run_weave(dir, {"compile", dome, "-o", dir.file("ob2"), "--debug-dir", dir.file("afile"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("--debug-dir") && Catch::Contains("a file is in the way"));
   CHECK_FALSE(fs::exists(dir.file("ob2")));
-  r = run_weave(dir, {"compile", dome, "-o", dir.file("ob3"), "--debug-dir", dir.file("dbg3"), "--dump-after", "bogus"});
+  r = run_weave(dir, {"compile", dome, "-o", dir.file("ob3"), "--debug-dir", dir.file("dbg3"), "--dump-after", "bogus", "--no-predict"});
   CHECK(r.exit_code == 2);
   CHECK_THAT(r.err, Catch::Contains("there is no pass `bogus`"));
   CHECK_FALSE(fs::exists(dir.file("ob3")));
@@ -363,14 +363,14 @@ TEST_CASE("outputs: --debug-dir is created, --dump-after bogus is refused up fro
                                                      "\"\n  stitch = 2 mm by 1 mm\n  warp = cotton\n  weft = cotton\n}\n"
                                                      "piece bad {\n  knitmap = \"missing.knit\"\n  stitch = 2 mm by 1 mm\n"
                                                      "  warp = cotton\n  weft = cotton\n}\n");
-  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob4"), "--piece", "good", "-q"});
+  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob4"), "--piece", "good", "-q", "--no-predict"});
   CHECK(r.exit_code == 0);
   CHECK(fs::exists(dir.file("ob4/good.wcode")));
   CHECK_FALSE(fs::exists(dir.file("ob4/bad.wcode")));
-  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5")});
+  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5"), "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("two.weave:9:") && Catch::Contains("cannot find chart `missing.knit`"));
-  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5"), "--piece", "bad"});
+  r = run_weave(dir, {"compile", dir.file("two.weave"), "-o", dir.file("ob5"), "--piece", "bad", "--no-predict"});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.err, Catch::Contains("cannot find chart `missing.knit`"));
 }

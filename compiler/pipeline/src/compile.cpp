@@ -106,30 +106,12 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
 
   // The prediction: this W-code's fabric laid on the piece's own surface, from the stitch
   // mesh's positions, and the same piece woven flat as the control.
-  std::optional<nlohmann::ordered_json> prediction;
-  std::optional<exports::PredictionView> page_view;
+  std::optional<CompilePrediction> predicted;
   if (o.predict && p.surface && shape.stitch_mesh) {
-    t0 = Clock::now();
-    const geom::Mesh form = target_form(p);
-    PiecePrediction pp = predict_program(program, p.name + ".wcode", form, stitch_samples(*shape.stitch_mesh),
-                                         /*flat_control=*/true);
-    timings.push_back({"predict", ms_since(t0)});
-    constexpr std::size_t kShown = 8;
-    for (std::size_t k = 0; k < pp.prediction.warnings.size() && k < kShown; ++k)
-      warnings.add(Diagnostic::at(Severity::warning, shape.where,
-                                  fmt::format("piece {}: prediction: {}", p.name, pp.prediction.warnings[k].message)));
-    if (pp.prediction.warnings.size() > kShown)
-      warnings.add(Diagnostic::at(Severity::note, shape.where,
-                                  fmt::format("piece {}: the prediction named {} warps and row runs in all; every one is "
-                                              "under `prediction.warnings` in {}.report.json",
-                                              p.name, pp.prediction.warnings.size(), p.name)));
-    made.predicted_ply = std::move(pp.ply);
-    t0 = Clock::now();
-    made.strain_png = strain_map_png(pp);
-    // Two fabrics on the page: half the page's faces each.
-    page_view = page_prediction(pp, form, exports::kPageMaxFaces / 2);
-    timings.push_back({"predict_outputs", ms_since(t0)});
-    prediction = std::move(pp.json);
+    predicted = predict_for_compile(p, program, stitch_samples(*shape.stitch_mesh), shape.where, warnings);
+    timings.insert(timings.end(), predicted->timings.begin(), predicted->timings.end());
+    made.predicted_ply = std::move(predicted->ply);
+    made.strain_png = std::move(predicted->strain_png);
   }
 
   // Woven stitches per warp: for surfaces what the weaving map above weaves (the pipeline's
@@ -199,11 +181,13 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.weft_rows = rows;
   made.out.weaving_minutes = rep.estimated_weaving_min;
   made.out.report = to_json(rep);
-  if (prediction) made.out.report["prediction"] = std::move(*prediction);
+  if (predicted && predicted->error.empty()) made.out.report["prediction"] = std::move(predicted->json);
+  if (predicted && !predicted->error.empty()) made.out.report["prediction_error"] = predicted->error;
   diag::tidy_numbers(made.out.report);
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
-                               p.name + ".report.json", pictures, std::move(page_view));
+                               p.name + ".report.json", pictures,
+                               predicted ? std::move(predicted->page) : std::nullopt);
   made.out.knit_map = std::move(shape.map);
   made.out.weaving_map = std::move(weaving);
   return made;

@@ -207,4 +207,69 @@ exports::PredictionView page_prediction(const PiecePrediction& pp, const geom::M
   return v;
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+CompilePrediction predicted_piece(const lang::Piece& piece, const wcode::Program& program,
+                                  const std::vector<predict::NodeSample>& samples, const diag::Location& where,
+                                  diag::Diagnostics& warnings) {
+  using diag::Diagnostic;
+  using diag::Severity;
+  CompilePrediction out;
+  auto t0 = Clock::now();
+  const geom::Mesh form = target_form(piece);
+  PiecePrediction pp = predict_program(program, piece.name + ".wcode", form, samples, /*flat_control=*/true);
+  out.timings.push_back({"predict", ms_since(t0)});
+  t0 = Clock::now();
+  out.strain_png = strain_map_png(pp);
+  // Two fabrics on the page: half the page's faces each.
+  out.page = page_prediction(pp, form, exports::kPageMaxFaces / 2);
+  out.timings.push_back({"predict_outputs", ms_since(t0)});
+  out.ply = std::move(pp.ply);
+  out.json = std::move(pp.json);
+  constexpr std::size_t kShown = 8;
+  const std::vector<predict::Warning>& named = pp.prediction.warnings;
+  for (std::size_t k = 0; k < named.size() && k < kShown; ++k)
+    warnings.add(Diagnostic::at(Severity::warning, where, fmt::format("piece {}: prediction: {}", piece.name, named[k].message)));
+  if (named.size() > kShown)
+    warnings.add(Diagnostic::at(Severity::note, where,
+                                fmt::format("piece {}: the prediction named {} warps and row runs in all; every one is "
+                                            "under `prediction.warnings` in {}.report.json",
+                                            piece.name, named.size(), piece.name)));
+  return out;
+}
+
+}  // namespace
+
+CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
+                                      const std::vector<predict::NodeSample>& samples, const diag::Location& where,
+                                      diag::Diagnostics& warnings) {
+  try {
+    return predicted_piece(piece, program, samples, where, warnings);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const std::exception& e) {
+    const auto* user = dynamic_cast<const diag::UserError*>(&e);
+    CompilePrediction out;
+    out.error = user ? (user->diagnostics().empty() ? std::string(e.what()) : user->diagnostics().items().front().message)
+                     : fmt::format("an internal error, a bug in weave (please report it with the recipe): {}", e.what());
+    warnings.add(diag::Diagnostic::at(diag::Severity::warning, where,
+                                      fmt::format("piece {}: no shape prediction: {}; the W-code and the other outputs are "
+                                                  "written without it (no {}.predicted.ply or .strain.png)",
+                                                  piece.name, out.error, piece.name)));
+    if (user)
+      for (diag::Diagnostic d : user->diagnostics().items())
+        if (!d.where.file.empty()) {
+          d.severity = diag::Severity::note;
+          warnings.add(std::move(d));
+        }
+    return out;
+  }
+}
+
 }  // namespace weave::pipeline

@@ -57,7 +57,7 @@ TEST_CASE("examples: the WIF liftplan and the jacquard image equal the B rows, a
   for (const fs::path& recipe : recipes) {
     INFO(recipe.string());
     const std::string out = "out-" + recipe.stem().string();
-    const Run c = run_weave(s, "compile -q " + shell_quote(recipe.string()) + " -o " + out);
+    const Run c = run_weave(s, "compile -q --no-predict " + shell_quote(recipe.string()) + " -o " + out);
     REQUIRE(c.code == 0);
     for (const auto& e : fs::directory_iterator(s / out)) {
       if (e.path().extension() != ".wcode") continue;

@@ -30,7 +30,7 @@ namespace {
 
 // Compiles examples/NAME.weave into s/out and returns the page of `piece`.
 fs::path compiled_page(const Scratch& s, const std::string& recipe, const std::string& piece) {
-  const auto r = run_weave(s, "compile -q " + shell_quote(weave::test::source_path("examples/" + recipe)) + " -o out");
+  const auto r = run_weave(s, "compile -q --no-predict " + shell_quote(weave::test::source_path("examples/" + recipe)) + " -o out");
   INFO(r.err);
   REQUIRE(r.code == 0);
   return s / ("out/" + piece + ".html");

@@ -94,7 +94,7 @@ int check_turns(const fs::path& out, const std::string& piece, int& float_releas
 wcode::KnitMap compile(const std::string& recipe, const std::string& piece, std::pair<int, int>* floats = nullptr) {
   const fs::path out = fs::temp_directory_path() / ("weave_table1_" + std::to_string(::getpid()) + "_" + recipe);
   fs::remove_all(out);
-  const std::string cmd = test::weave_exe() + " compile -q " + test::source_path("examples/table1/" + recipe + ".weave") +
+  const std::string cmd = test::weave_exe() + " compile -q --no-predict " + test::source_path("examples/table1/" + recipe + ".weave") +
                           " -o " + out.string();
   REQUIRE(std::system(cmd.c_str()) == 0);
   const auto knit = wcode::load_knit((out / (piece + ".knit")).string());

@@ -18,14 +18,15 @@ using test::run_weave;
 
 namespace {
 
-// A small dome recipe compiled into `dir` (with the prediction unless told not to).
-void compile_dome(const TempDir& dir, bool predict = true) {
+// A small dome recipe compiled into `dir`: with the prediction as `weave compile` does by
+// default, or with `flag` ("--no-predict", "--predict") added.
+void compile_dome(const TempDir& dir, const std::string& flag = "") {
   std::ofstream(dir.file("dome.weave")) << "import \"materials\"\nmachine prototype\npiece dome {\n"
                                            "  surface = hemisphere(radius = 16 mm)\n"
                                            "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
                                            "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n";
   std::vector<std::string> args{"compile", dir.file("dome.weave"), "-o", dir.file("out"), "-q"};
-  args.push_back(predict ? "--predict" : "--no-predict");
+  if (!flag.empty()) args.push_back(flag);
   const ProcessResult r = run_weave(dir, args);
   INFO(r.out + r.err);
   REQUIRE(r.exit_code == 0);
@@ -35,7 +36,7 @@ void compile_dome(const TempDir& dir, bool predict = true) {
 
 TEST_CASE("weave predict: a recipe target prints the figures, --json the document, -o the PLY", "[predict][cli]") {
   TempDir dir("predict");
-  compile_dome(dir);
+  compile_dome(dir, "--no-predict");
   const ProcessResult r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json",
                                           "-o", dir.file("pred.ply")});
   INFO(r.out + r.err);
@@ -60,7 +61,7 @@ TEST_CASE("weave predict: a recipe target prints the figures, --json the documen
 
 TEST_CASE("weave predict: a missing or unreadable target exits 1 with a located message", "[predict][cli]") {
   TempDir dir("predict");
-  compile_dome(dir, /*predict=*/false);
+  compile_dome(dir, "--no-predict");
   ProcessResult r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("nope.obj")});
   CHECK(r.exit_code == 1);
   CHECK_THAT(r.out + r.err, Catch::Contains(dir.file("nope.obj")) && Catch::Contains("error:"));
@@ -104,7 +105,7 @@ TEST_CASE("weave predict: a missing --target is bad usage (exit 2)", "[predict][
 
 TEST_CASE("weave predict: --fit-edge pulls the dome's rim to its form's edge, a negative weight is bad usage", "[predict][cli][edge]") {
   TempDir dir("predict");
-  compile_dome(dir, false);
+  compile_dome(dir, "--no-predict");
   auto figures = [&](const std::string& weight) {
     const ProcessResult r = run_weave(dir, {"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json",
                                             "--fit-edge", weight});
@@ -130,17 +131,23 @@ TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not
   }
 }
 
-TEST_CASE("weave compile: the report holds the prediction and the .predicted.ply is written, --no-predict skips both",
+TEST_CASE("weave compile: predicts by default (the report's prediction, .predicted.ply, .strain.png), --no-predict writes none",
           "[predict][cli]") {
   TempDir dir("predict");
   compile_dome(dir);
   const auto report = nlohmann::json::parse(test::slurp(dir.file("out/dome.report.json")));
   REQUIRE(report.contains("prediction"));
   CHECK(report["prediction"]["fits_better_than_flat"] == true);
+  CHECK_FALSE(report.contains("prediction_error"));
   CHECK(report["timings_ms"].contains("predict"));
-  CHECK(std::ifstream(dir.file("out/dome.predicted.ply")).good());
+  CHECK(test::slurp(dir.file("out/dome.predicted.ply")).rfind("ply\n", 0) == 0);
+  CHECK(test::slurp(dir.file("out/dome.strain.png")).rfind("\x89PNG", 0) == 0);
+  CHECK_THAT(test::slurp(dir.file("out/dome.html")), Catch::Contains("id=\"predicted-view\""));
   TempDir skip("no-predict");
-  compile_dome(skip, /*predict=*/false);
+  compile_dome(skip, "--no-predict");
   CHECK_FALSE(nlohmann::json::parse(test::slurp(skip.file("out/dome.report.json"))).contains("prediction"));
   CHECK_FALSE(std::ifstream(skip.file("out/dome.predicted.ply")).good());
+  CHECK_FALSE(std::ifstream(skip.file("out/dome.strain.png")).good());
+  CHECK(std::ifstream(skip.file("out/dome.wcode")).good());
+  CHECK_THAT(test::slurp(skip.file("out/dome.html")), !Catch::Contains("id=\"predicted-view\""));
 }

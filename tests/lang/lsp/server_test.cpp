@@ -315,7 +315,7 @@ TEST_CASE("lsp server: every keyword of the grammar has its hover text", "[lsp]"
 
 TEST_CASE("lsp server: on save the compile runs in the background and its notes land on the piece's line", "[lsp][compile]") {
   weave::lsp::ServerOptions o;
-  o.compile_command = {weave::test::weave_exe(), "compile"};
+  o.compile_command = {weave::test::weave_exe(), "compile", "--no-predict"};
   Client c(o);
   const std::string path = weave::test::source_path("examples/triple_peak.weave");
   const std::string uri = uri_of(path);

@@ -23,8 +23,9 @@ struct CompileOptions {
   std::string piece;             ///< compile only this piece ("" = every piece)
   std::string debug_dir;         ///< handed to the surface pipeline (SurfaceJob::debug_dir)
   std::string dump_after;        ///< SurfaceJob::dump_after
-  bool predict = false;          ///< surfaces: predict the fabric on its form (report `prediction`, <piece>.predicted.ply);
-                                 ///< off by default while it takes seconds a piece (docs/predict.md)
+  bool predict = false;          ///< surfaces: predict the fabric on its form (report `prediction`, <piece>.predicted.ply,
+                                 ///< .strain.png). Off here, for programs that compile often (watch, the Python module);
+                                 ///< `weave compile` turns it on (docs/predict.md, "On by default")
   /// When set (and writing), run on a thread of its own while the outputs are flushed to disk
   /// (a wait on the disk, not on a core); compile() returns after both. The CLI hands the freed
   /// memory back here, so that the process's exit has less to unmap.
@@ -54,7 +55,8 @@ struct CompileResult {
 /// W-code), DIR/<piece>.knit, DIR/<piece>.report.json, DIR/<piece>.png (the weaving map),
 /// DIR/<piece>.lengths.png (surfaces) and the exports DIR/<piece>.wif (WIF 1.1),
 /// DIR/<piece>.jacquard.png, DIR/<piece>.html (the piece's page, docs/exports.md) and, for a surface
-/// with options.predict, DIR/<piece>.predicted.ply (docs/predict.md; the report's `prediction`), all or
+/// with options.predict, DIR/<piece>.predicted.ply and .strain.png (docs/predict.md; the report's
+/// `prediction`; a prediction that fails is a warning and the report's `prediction_error`), all or
 /// nothing (diag::OutputFiles): only once every piece compiled, and a failed write leaves DIR as it
 /// was. Throws UserError for bad input: a chart (located in the .knit), a mesh, an unknown `--piece`.
 /// With `write` unset nothing is written; each piece's `contents` still holds the files' bytes

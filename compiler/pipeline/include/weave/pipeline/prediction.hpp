@@ -1,13 +1,16 @@
 // Stage "predict": the fabric a piece's W-code weaves, laid on the piece's own surface, and the flat-woven control.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "weave/compiler/stitch_output.hpp"
+#include "weave/diag/diagnostics.hpp"
 #include "weave/exports/page.hpp"
+#include "weave/geom/job.hpp"
 #include "weave/geom/mesh.hpp"
 #include "weave/lang/recipe.hpp"
 #include "weave/predict/predict.hpp"
@@ -52,5 +55,25 @@ std::string strain_map_png(const PiecePrediction& pp);
 /// its vertices, by the vertex's distance to each fabric: bins 0-0.5, 0.5-1, 1-2, 2-3, 3-5, > 5 mm),
 /// the figures side by side and the verdict. O(target vertices x log cells + cells).
 exports::PredictionView page_prediction(const PiecePrediction& pp, const geom::Mesh& target, int max_cells);
+
+/// What `weave compile` adds to a surface piece from its prediction.
+struct CompilePrediction {
+  std::string error;                        ///< why there is no prediction ("" when there is one)
+  nlohmann::ordered_json json;              ///< the report's `prediction`
+  std::string ply, strain_png;              ///< `<piece>.predicted.ply`, `<piece>.strain.png` (empty on error)
+  std::optional<exports::PredictionView> page;  ///< what the piece's page shows of it
+  std::vector<geom::PassTiming> timings;    ///< `predict`, `predict_outputs`
+};
+
+/// `weave compile`'s prediction of one surface piece: `program`, its W-code, laid on
+/// target_form(piece) from `samples`, with the flat control, its files and its page view. The
+/// first 8 of its warnings (then a note counting them all) go into `warnings` at `where`, the
+/// piece's `surface =`. A prediction that cannot be made leaves the compile good: `error` says
+/// why, and so does a warning at `where` (a bad input's own located diagnostic follows as a note;
+/// an internal error says it is a bug), so the piece's other outputs are written without it
+/// (docs/predict.md, "On by default"). Out of memory still throws.
+CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
+                                      const std::vector<predict::NodeSample>& samples, const diag::Location& where,
+                                      diag::Diagnostics& warnings);
 
 }  // namespace weave::pipeline

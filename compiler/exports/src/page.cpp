@@ -753,7 +753,11 @@ std::string page_text(const PageInput& in) {
         in.source_planes.size(), html_escape(in.chosen_source));
     h += source_plot(in);
   }
-  if (in.prediction) h += prediction_section(*in.prediction);
+  if (in.prediction)
+    h += prediction_section(*in.prediction);
+  else if (!in.no_prediction.empty())
+    h += "<section id=\"prediction\" class=\"screen-only\">\n<h2>Shape prediction</h2>\n<p class=\"note\" id=\"prediction-none\">" +
+         html_escape(in.no_prediction) + "</p>\n</section>\n";
   h += "<h2>Knitting map and weaving map</h2>\n<div id=\"maps\">\n";
   h += picture(in.knit_map_png, "knitting map (white/gray/yellow/cyan), row 1 at the bottom", "knit-map");
   h += picture(in.weaving_map_png, "weaving map (green/magenta/blue), pick 1 at the bottom", "weaving-map");

@@ -108,7 +108,8 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   // mesh's positions, and the same piece woven flat as the control.
   std::optional<CompilePrediction> predicted;
   if (o.predict && p.surface && shape.stitch_mesh) {
-    predicted = predict_for_compile(p, program, stitch_samples(*shape.stitch_mesh), shape.where, warnings);
+    predicted = predict_for_compile(p, program, stitch_samples(*shape.stitch_mesh), shape.where, warnings,
+                                    memory_budget_bytes());
     timings.insert(timings.end(), predicted->timings.begin(), predicted->timings.end());
     made.predicted_ply = std::move(predicted->ply);
     made.strain_png = std::move(predicted->strain_png);

@@ -14,6 +14,13 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
                              std::optional<exports::PredictionView> prediction) {
   exports::PageInput in;
   in.prediction = std::move(prediction);
+  if (!in.prediction && mesh) {
+    const auto error = report.find("prediction_error");
+    in.no_prediction = error != report.end() && error->is_string()
+                           ? "None: the prediction could not be made (" + error->get<std::string>() + ")."
+                           : "Not run for this compile (weave compile --no-predict, weave watch without --predict, or the "
+                             "library without it): weave compile predicts by default (docs/predict.md).";
+  }
   // The page's mesh and the draft with its pictures are independent: one core each.
   tbb::parallel_invoke(
       [&] {

@@ -211,17 +211,28 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// The lay's memory per pick (its factorised matrix, the solver's state, the flat control and the
+// free shape): 3.5-5.2 KB measured (docs/predict.md, "On by default"), about ten times the
+// geometry's per stitch, which is all the size guard (fit_surface) counts.
+constexpr double kBytesPerPick = 5000;
+
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
 CompilePrediction predicted_piece(const lang::Piece& piece, const wcode::Program& program,
                                   const std::vector<predict::NodeSample>& samples, const diag::Location& where,
-                                  diag::Diagnostics& warnings) {
+                                  diag::Diagnostics& warnings, double budget_bytes) {
   using diag::Diagnostic;
   using diag::Severity;
   CompilePrediction out;
   auto t0 = Clock::now();
+  const std::size_t picks = predict::fabric_of(program, piece.name + ".wcode").nodes.size();
+  if (kBytesPerPick * static_cast<double>(picks) > budget_bytes)
+    throw diag::UserError(fmt::format("its {} picks would need about {} MB, more than the {} MB weave may use here (a "
+                                      "larger stitch height makes fewer picks)",
+                                      picks, std::llround(kBytesPerPick * static_cast<double>(picks) / 1e6),
+                                      std::llround(budget_bytes / 1e6)));
   const geom::Mesh form = target_form(piece);
   PiecePrediction pp = predict_program(program, piece.name + ".wcode", form, samples, /*flat_control=*/true);
   out.timings.push_back({"predict", ms_since(t0)});
@@ -248,9 +259,9 @@ CompilePrediction predicted_piece(const lang::Piece& piece, const wcode::Program
 
 CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
                                       const std::vector<predict::NodeSample>& samples, const diag::Location& where,
-                                      diag::Diagnostics& warnings) {
+                                      diag::Diagnostics& warnings, double budget_bytes) {
   try {
-    return predicted_piece(piece, program, samples, where, warnings);
+    return predicted_piece(piece, program, samples, where, warnings, budget_bytes);
   } catch (const std::bad_alloc&) {
     throw;
   } catch (const std::exception& e) {

@@ -149,5 +149,7 @@ TEST_CASE("weave compile: predicts by default (the report's prediction, .predict
   CHECK_FALSE(std::ifstream(skip.file("out/dome.predicted.ply")).good());
   CHECK_FALSE(std::ifstream(skip.file("out/dome.strain.png")).good());
   CHECK(std::ifstream(skip.file("out/dome.wcode")).good());
-  CHECK_THAT(test::slurp(skip.file("out/dome.html")), !Catch::Contains("id=\"predicted-view\""));
+  const std::string page = test::slurp(skip.file("out/dome.html"));
+  CHECK_THAT(page, !Catch::Contains("id=\"predicted-view\""));
+  CHECK_THAT(page, Catch::Contains("<p class=\"note\" id=\"prediction-none\">Not run for this compile (weave compile --no-predict"));
 }

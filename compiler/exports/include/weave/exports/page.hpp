@@ -125,6 +125,8 @@ struct PageInput {
   std::string chosen_source;
   std::vector<DartCut> darts;
   std::optional<PredictionView> prediction;  ///< when the compile ran the prediction
+  /// Without `prediction`: why there is none, said where it would be ("" = no such section).
+  std::string no_prediction;
 };
 
 /// The HTML page: UTF-8, no external resource (a Content-Security-Policy forbids any),

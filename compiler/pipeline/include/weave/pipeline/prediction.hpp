@@ -71,9 +71,11 @@ struct CompilePrediction {
 /// piece's `surface =`. A prediction that cannot be made leaves the compile good: `error` says
 /// why, and so does a warning at `where` (a bad input's own located diagnostic follows as a note;
 /// an internal error says it is a bug), so the piece's other outputs are written without it
-/// (docs/predict.md, "On by default"). Out of memory still throws.
+/// (docs/predict.md, "On by default"). So is a fabric whose lay would need more than
+/// `budget_bytes` (about 5 KB a pick; the compile passes memory_budget_bytes()). Out of memory
+/// still throws.
 CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
                                       const std::vector<predict::NodeSample>& samples, const diag::Location& where,
-                                      diag::Diagnostics& warnings);
+                                      diag::Diagnostics& warnings, double budget_bytes);
 
 }  // namespace weave::pipeline

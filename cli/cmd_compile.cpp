@@ -153,8 +153,8 @@ void register_compile(Registry& r) {
   app->add_option("--dump-after", o->compile.dump_after, "dump the result of this pass into --debug-dir (surface, remesh, choose_source, source, field, darts, isocurves, samples, strips, knitmap, weaving, lengths, stitches)");
   app->add_flag("--predict,!--no-predict", o->compile.predict,
                 "predict each surface's fabric on its form: the report's `prediction`, <piece>.predicted.ply, "
-                "<piece>.strain.png and the page's fabric (on by default; 0.3-3 s a piece on the Table 1 rows, "
-                "docs/predict.md); --no-predict skips it");
+                "<piece>.strain.png and the page's fabric (on by default; seconds a piece: 0.3-3 s on the Table 1 rows on "
+                "a quiet machine, docs/predict.md); --no-predict skips it");
   app->add_flag("-q,--quiet", o->quiet, "print only errors and warnings: no notes, no summary lines");
   app->add_flag("--json", o->json,
                 "print one JSON summary on stdout (format weave-compile-1, docs/language.md); diagnostics still go to stderr");

@@ -263,7 +263,6 @@ TEST_CASE("auto source: a surface of at most 1000 faces is screened without a ro
   CHECK(r.choice->fine == static_cast<int>(r.choice->screened.size()));
   for (const auto& c : r.choice->screened) CHECK(!c.score.rough);
   CHECK(r.choice->finished >= 1);
-  for (const auto& b : r.choice->best) WARN(geom::recipe_text(b.spec) << " exact " << b.score.exact << " fits " << b.score.fits << " warps " << b.score.warps << " total " << b.score.total << " finished " << r.choice->finished);
 }
 
 TEST_CASE("auto source: a leading mirror plane that does not fit once exact gives way to the other finalists", "[source][auto]") {

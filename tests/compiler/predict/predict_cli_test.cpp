@@ -122,7 +122,7 @@ TEST_CASE("weave predict: --fit-edge pulls the dome's rim to its form's edge, a 
 
 TEST_CASE("weave predict: --fit-edge on a closed form warns that there is no boundary to fit to", "[predict][cli][edge]") {
   TempDir dir("predict");
-  compile_dome(dir, false);
+  compile_dome(dir, "--no-predict");
   // An octahedron around the dome (closed: every edge borders two triangles), and the same with its
   // lower half left out (open: its equator is a boundary).
   const char* vertices = "v 20 0 0\nv -20 0 0\nv 0 20 0\nv 0 -20 0\nv 0 0 20\nv 0 0 -20\n";

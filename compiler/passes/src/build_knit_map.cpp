@@ -328,31 +328,36 @@ KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<
   return out;
 }
 
-int rows_between_at_most(const KnitMapBuild& build, int a, int b) {
+int rows_between_at_most(const KnitMapBuild& build, int a, int b) { return RowsBetween(build).at_most(a, b); }
+
+RowsBetween::RowsBetween(const KnitMapBuild& build) : build_(build), below_(build.rows_above.size()), forced_(build.rows_above.size()) {
   const int N = static_cast<int>(build.rows_above.size());
-  WEAVE_ASSERT(1 <= a && a < b && b <= N, "rows_between_at_most: rows out of order or outside the map");
-  std::vector<std::vector<int>> below(static_cast<std::size_t>(N));
   for (int r = 1; r <= N; ++r)
-    for (int s : build.rows_above[static_cast<std::size_t>(r - 1)]) below[static_cast<std::size_t>(s - 1)].push_back(r);
-  // forced[r - 1]: r must come before a (a chain of rows_above leads from r to a) or after b.
-  std::vector<char> forced(static_cast<std::size_t>(N), 0);
-  auto reach = [&forced](int from, const std::vector<std::vector<int>>& next) {
-    std::vector<int> stack{from};
-    forced[static_cast<std::size_t>(from - 1)] = 1;
-    while (!stack.empty()) {
-      const int r = stack.back();
-      stack.pop_back();
+    for (int s : build.rows_above[static_cast<std::size_t>(r - 1)]) below_[static_cast<std::size_t>(s - 1)].push_back(r);
+}
+
+int RowsBetween::at_most(int a, int b) {
+  const int N = static_cast<int>(build_.rows_above.size());
+  WEAVE_ASSERT(1 <= a && a < b && b <= N, "rows_between_at_most: rows out of order or outside the map");
+  // forced_[r - 1]: r must come before a (a chain of rows_above leads from r to a) or after b.
+  std::fill(forced_.begin(), forced_.end(), 0);
+  auto reach = [this](int from, const std::vector<std::vector<int>>& next) {
+    stack_.assign(1, from);
+    forced_[static_cast<std::size_t>(from - 1)] = 1;
+    while (!stack_.empty()) {
+      const int r = stack_.back();
+      stack_.pop_back();
       for (int s : next[static_cast<std::size_t>(r - 1)])
-        if (!forced[static_cast<std::size_t>(s - 1)]) {
-          forced[static_cast<std::size_t>(s - 1)] = 1;
-          stack.push_back(s);
+        if (!forced_[static_cast<std::size_t>(s - 1)]) {
+          forced_[static_cast<std::size_t>(s - 1)] = 1;
+          stack_.push_back(s);
         }
     }
   };
-  reach(a, below);
-  WEAVE_ASSERT(!forced[static_cast<std::size_t>(b - 1)], "rows_between_at_most: row b lies below row a");
-  reach(b, build.rows_above);
-  return static_cast<int>(std::count(forced.begin(), forced.end(), 0));
+  reach(a, below_);
+  WEAVE_ASSERT(!forced_[static_cast<std::size_t>(b - 1)], "rows_between_at_most: row b lies below row a");
+  reach(b, build_.rows_above);
+  return static_cast<int>(std::count(forced_.begin(), forced_.end(), 0));
 }
 
 }  // namespace weave::compiler

@@ -102,6 +102,7 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
 
   out.float_mm.assign(static_cast<std::size_t>(M + 1), 0.0);
   out.float_stitches.assign(static_cast<std::size_t>(M + 1), 0);
+  RowsBetween rows_between(build);
   for (int j = 0; j <= M; ++j) {
     std::vector<int> seg_row(mesh.warps[static_cast<std::size_t>(j)].gap.size(), 0);
     for (int i = 1; i <= N; ++i)
@@ -109,7 +110,7 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
         seg_row[static_cast<std::size_t>(s)] = i;
     for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, s_h)) {
       out.float_mm[static_cast<std::size_t>(j)] += g.gap_mm;
-      g.rows_most = rows_between_at_most(build, g.below, g.above);
+      g.rows_most = rows_between.at_most(g.below, g.above);
       g.wanted = g.releases;
       g.releases = std::min(g.releases, g.rows_free);
       out.float_stitches[static_cast<std::size_t>(j)] += g.releases;

@@ -57,4 +57,18 @@ KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<
 /// Complexity: O(N + the relation's pairs).
 int rows_between_at_most(const KnitMapBuild& build, int a, int b);
 
+/// rows_between_at_most for many pairs of one build: the inverse relation is made once, each
+/// query then costs O(N + the pairs it reaches). Keeps a reference to `build`.
+class RowsBetween {
+public:
+  explicit RowsBetween(const KnitMapBuild& build);
+  int at_most(int a, int b);
+
+private:
+  const KnitMapBuild& build_;
+  std::vector<std::vector<int>> below_;  ///< per row (index = row - 1): the rows directly below it
+  std::vector<char> forced_;
+  std::vector<int> stack_;
+};
+
 }  // namespace weave::compiler

@@ -57,6 +57,18 @@ compiler::SurfaceJob plate_job(double width, double height) {
   return job;
 }
 
+// compile_surface(job) refuses the job: a UserError whose diagnostics name `location` and say `message`.
+void require_user_error(const compiler::SurfaceJob& job, const std::string& location, const std::string& message) {
+  try {
+    compiler::compile_surface(job);
+    FAIL("expected an error");
+  } catch (const diag::UserError& e) {
+    const std::string msg = e.diagnostics().str();
+    CHECK(msg.find(location) != std::string::npos);
+    CHECK(msg.find(message) != std::string::npos);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("auto source: a turned vest gets a plane within 20 degrees of the paper's x = 0", "[source][auto]") {
@@ -211,14 +223,7 @@ TEST_CASE("auto source: auto(points) and auto(boundary) choose only from their f
   job.auto_darts = false;
   job.source.bounds.warps = 5;
   job.source.where = {"dome.weave", 4, 13};
-  try {
-    compiler::compile_surface(job);
-    FAIL("expected an error");
-  } catch (const diag::UserError& e) {
-    const std::string msg = e.diagnostics().str();
-    CHECK(msg.find("dome.weave:4:13") != std::string::npos);
-    CHECK(msg.find("source = auto: no candidate source makes a weavable piece") != std::string::npos);
-  }
+  require_user_error(job, "dome.weave:4:13", "source = auto: no candidate source makes a weavable piece");
 }
 
 TEST_CASE("auto source: a flat plate's own plane is no mirror plane, an axis plane in it is", "[source][auto]") {
@@ -244,14 +249,8 @@ TEST_CASE("auto source: when nothing fits, the fewest warps come from the screen
   // only on the rough copy counted 150, and the error named that.
   compiler::SurfaceJob job = plate_job(300, 300);
   job.source.where = {"plate.weave", 4, 12};
-  try {
-    compiler::compile_surface(job);
-    FAIL("expected an error");
-  } catch (const diag::UserError& e) {
-    const std::string msg = e.diagnostics().str();
-    CHECK(msg.find("plate.weave:4:12") != std::string::npos);
-    CHECK(msg.find("every candidate needs at least 151 warps across, in every direction, and the machine has 100") != std::string::npos);
-  }
+  require_user_error(job, "plate.weave:4:12",
+                     "every candidate needs at least 151 warps across, in every direction, and the machine has 100");
 }
 
 TEST_CASE("auto source: a surface of at most 1000 faces is screened without a rough copy", "[source][auto]") {

@@ -840,13 +840,18 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   }
   Eigen::VectorXd D = Eigen::VectorXd::Constant(nv, inf);
   std::vector<char> alive(static_cast<std::size_t>(nv), 0);
+  enum class Known { none, a, b };
+  constexpr std::integral_constant<Known, Known::none> known_none;
+  constexpr std::integral_constant<Known, Known::a> known_a;
+  constexpr std::integral_constant<Known, Known::b> known_b;
   // Corner i of face f, whose next two corners are va and vb; `unfolds`: it has an unfolded vertex;
-  // `is_alive(v)`: v is settled.
+  // `is_alive(v)`: v is settled. `known` (a Known constant): which of va and vb the caller knows to
+  // be settled (the vertex the march settles now), whose test is then not made.
   // From kept squared edge lengths (the one level of a mesh too large to subdivide), corner i's
   // update makes only what it reads: an edge's length when that neighbour is settled, the planar
   // frame when both are (the same values as the whole frame).
-  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive) __attribute__((always_inline)) {
-    const bool ka = is_alive(va), kb = is_alive(vb);
+  auto corner_update = [&](int f, int i, int va, int vb, bool unfolds, auto&& is_alive, auto known) __attribute__((always_inline)) {
+    const bool ka = known == Known::a || is_alive(va), kb = known == Known::b || is_alive(vb);
     const double da = D[va], db = D[vb];
     double best = inf;
     const EdgeSquares* e2 = nullptr;
@@ -884,8 +889,8 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   std::vector<int> pos(static_cast<std::size_t>(nv), -1);
   auto alive_now = [&](int v) { return alive[static_cast<std::size_t>(v)] != 0; };
   // The corners that settling v relaxes, on side `part` (0: all): relax(vertex, face, corner, next
-  // two vertices, unfolds) for the corners of v's faces at their two other vertices, and the
-  // corners that unfold to v.
+  // two vertices, unfolds, which of the two is v) for the corners of v's faces at their two other
+  // vertices, and the corners that unfold to v.
   auto around = [&](int v, int part, auto&& relax) __attribute__((always_inline)) {
     const int k1 = vf.start[static_cast<std::size_t>(v) + 1];
     for (int k = vf.start[static_cast<std::size_t>(v)]; k < k1; ++k) {
@@ -893,20 +898,20 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       const auto fj = static_cast<unsigned>(r.fj);
       const int f = static_cast<int>(fj & 0x0FFFFFFFu), j = static_cast<int>((fj >> 28) & 3u);
       // The corner at u1 has next corners u2, v; the one at u2 has v, u1.
-      if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, (j + 1) % 3, r.u2, v, (fj >> 30) & 1u);
-      if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, (j + 2) % 3, v, r.u1, (fj >> 31) & 1u);
+      if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, (j + 1) % 3, r.u2, v, (fj >> 30) & 1u, known_b);
+      if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, (j + 2) % 3, v, r.u1, (fj >> 31) & 1u, known_a);
     }
     for (int cid : dependents[static_cast<std::size_t>(v)]) {
       const int f = cid / 3, i = cid % 3;
-      if (part == 0 || side_of(tri(f, i)) == part) relax(tri(f, i), f, i, tri(f, (i + 1) % 3), tri(f, (i + 2) % 3), true);
+      if (part == 0 || side_of(tri(f, i)) == part) relax(tri(f, i), f, i, tri(f, (i + 1) % 3), tri(f, (i + 2) % 3), true, known_none);
     }
   };
   auto run = [&](int part) {
     FrontHeap heap(D, pos);
     // Inlined into `around` (the march's inner loop; it is not by itself).
-    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) __attribute__((always_inline)) {
+    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds, auto known) __attribute__((always_inline)) {
       if (alive[static_cast<std::size_t>(vc)]) return;
-      double d = corner_update(f, i, va, vb, unfolds, alive_now);
+      double d = corner_update(f, i, va, vb, unfolds, alive_now, known);
       if (d < D[vc]) {
         D[vc] = d;
         heap.push_or_decrease(vc);
@@ -987,7 +992,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
         row(t, [&](int f, int j, int u1, int u2) {
           const bool u = unfolds_at(f, j);
           if (w == u1 || w == u2 || (u && virtual_of(3 * f + j).v == w))
-            best = std::min(best, corner_update(f, j, u1, u2, u, alive_then));
+            best = std::min(best, corner_update(f, j, u1, u2, u, alive_then, known_none));
         });
       }
       return best;
@@ -997,17 +1002,18 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       if (mine(x) && state[static_cast<std::size_t>(x)] == frozen && !heap.contains(x) && !key_le(x, now_d, now_v))
         heap.push_or_decrease(x);
     };
-    auto watch_around = [&](int t) { around(t, part, [&](int x, int, int, int, int, bool) { watch(x); }); };
+    auto watch_around = [&](int t) { around(t, part, [&](int x, int, int, int, int, bool, auto) { watch(x); }); };
     auto open_up = [&](int t, double d) {
       state[static_cast<std::size_t>(t)] = open;
       D[t] = d;
       if (d < inf) heap.push_or_decrease(t);
       watch_around(t);
     };
-    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds) {
+    // A local re-solve asks each vertex (`known` unused: a zero seed's value before the cut need not be 0).
+    auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds, auto) {
       const unsigned char st = state[static_cast<std::size_t>(vc)];
       if (st == settled || st == confirmed || (st == frozen && key_le(vc, now_d, now_v))) return;
-      const double d = corner_update(f, i, va, vb, unfolds, is_alive);
+      const double d = corner_update(f, i, va, vb, unfolds, is_alive, known_none);
       if (d >= D[vc]) return;
       if (st == open) {
         D[vc] = d;

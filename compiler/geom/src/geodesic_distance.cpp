@@ -32,6 +32,10 @@ constexpr double refine_above = 1e-3;              // mean relative Richardson c
 
 double cross2(const Vector2d& a, const Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
+// A face's corners after corner i, (i + 1) % 3 and (i + 2) % 3, read from a table in the march's
+// inner loop (a load instead of a multiply, shift and subtract each).
+constexpr std::array<int, 3> next_corner{1, 2, 0}, prev_corner{2, 0, 1};
+
 // Distance at the origin C given settled values dA, dB at A = a, B = b (vectors from C, in the
 // face plane): the planar front through both, when it arrives from inside the angle ACB.
 double planar_update(const Vector2d& a, const Vector2d& b, double dA, double dB) {
@@ -164,7 +168,8 @@ FaceFrames face_frames(const Mesh& m) {
 [[gnu::always_inline]] inline double planar_update(const FaceFrame& fr, int i, double dA, double dB) {
   const double icq = fr.icq[static_cast<std::size_t>(i)];
   if (icq == 0) return inf;
-  const double aa = fr.e2[static_cast<std::size_t>((i + 2) % 3)], bb = fr.e2[static_cast<std::size_t>((i + 1) % 3)],
+  const double aa = fr.e2[static_cast<std::size_t>(prev_corner[static_cast<std::size_t>(i)])],
+               bb = fr.e2[static_cast<std::size_t>(next_corner[static_cast<std::size_t>(i)])],
                cc = fr.e2[static_cast<std::size_t>(i)];
   const double ab = 0.5 * (aa + bb - cc);
   const double g11 = bb * fr.idet, g12 = -ab * fr.idet, g22 = aa * fr.idet, qa = cc * fr.idet;
@@ -865,8 +870,8 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
     if (!e2) {
       if constexpr (kTable) fr = &frame(f);
       else fr = &(own = frame(f));
-      if (ka) best = std::min(best, da + sc * fr->e[static_cast<std::size_t>((i + 2) % 3)]);
-      if (kb) best = std::min(best, db + sc * fr->e[static_cast<std::size_t>((i + 1) % 3)]);
+      if (ka) best = std::min(best, da + sc * fr->e[static_cast<std::size_t>(prev_corner[static_cast<std::size_t>(i)])]);
+      if (kb) best = std::min(best, db + sc * fr->e[static_cast<std::size_t>(next_corner[static_cast<std::size_t>(i)])]);
     }
     const Virtual* vp = unfolds ? &virtual_of(3 * f + i) : nullptr;
     if (vp && is_alive(vp->v)) {
@@ -898,8 +903,9 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       const auto fj = static_cast<unsigned>(r.fj);
       const int f = static_cast<int>(fj & 0x0FFFFFFFu), j = static_cast<int>((fj >> 28) & 3u);
       // The corner at u1 has next corners u2, v; the one at u2 has v, u1.
-      if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, (j + 1) % 3, r.u2, v, (fj >> 30) & 1u, known_b);
-      if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, (j + 2) % 3, v, r.u1, (fj >> 31) & 1u, known_a);
+      const int j1 = next_corner[static_cast<std::size_t>(j)], j2 = prev_corner[static_cast<std::size_t>(j)];
+      if (part == 0 || side_of(r.u1) == part) relax(r.u1, f, j1, r.u2, v, (fj >> 30) & 1u, known_b);
+      if (part == 0 || side_of(r.u2) == part) relax(r.u2, f, j2, v, r.u1, (fj >> 31) & 1u, known_a);
     }
     for (int cid : dependents[static_cast<std::size_t>(v)]) {
       const int f = cid / 3, i = cid % 3;

@@ -341,25 +341,25 @@ struct Prior {
 // otherwise GCC outlines them, measured 1-5 % more instructions for a whole hemisphere x2 compile).
 class FrontHeap {
  public:
-  FrontHeap(const Eigen::VectorXd& D, std::vector<int>& pos) : D_(D), pos_(pos) { heap_.reserve(1024); }
-  bool empty() const { return heap_.empty(); }
-  int top() const { return heap_.front().v; }
+  // Room for every vertex at once (each is in the heap at most once), allocated without being
+  // written: the pages the front never reaches are never touched.
+  FrontHeap(const Eigen::VectorXd& D, std::vector<int>& pos) : D_(D), pos_(pos), heap_(new Entry[pos.size()]) {}
+  bool empty() const { return n_ == 0; }
+  int top() const { return heap_[0].v; }
   bool contains(int v) const { return pos_[static_cast<std::size_t>(v)] >= 0; }
   [[gnu::always_inline]] void push_or_decrease(int v) {
     const Entry e{D_[v], v};
     if (pos_[static_cast<std::size_t>(v)] < 0) {
-      heap_.push_back(e);
-      sift_up(heap_.size() - 1, e);
+      sift_up(n_++, e);
     } else {
       sift_up(static_cast<std::size_t>(pos_[static_cast<std::size_t>(v)]), e);
     }
   }
   [[gnu::always_inline]] int pop() {
-    const int v = heap_.front().v;
+    const int v = heap_[0].v;
     pos_[static_cast<std::size_t>(v)] = -1;
-    const Entry last = heap_.back();
-    heap_.pop_back();
-    if (!heap_.empty()) sift_down(0, last);
+    const Entry last = heap_[--n_];
+    if (n_ > 0) sift_down(0, last);
     return v;
   }
 
@@ -382,7 +382,7 @@ class FrontHeap {
   }
   // e into slot i or below.
   [[gnu::always_inline]] void sift_down(std::size_t i, const Entry& e) {
-    const std::size_t n = heap_.size();
+    const std::size_t n = n_;
     for (;;) {
       std::size_t c = 2 * i + 1;
       if (c >= n) break;
@@ -395,7 +395,8 @@ class FrontHeap {
   }
   const Eigen::VectorXd& D_;
   std::vector<int>& pos_;
-  std::vector<Entry> heap_;
+  std::unique_ptr<Entry[]> heap_;
+  std::size_t n_ = 0;
 };
 
 Eigen::VectorXd march(const Mesh& m, const detail::Csr& vertex_faces, const std::vector<std::pair<int, double>>& seeds,

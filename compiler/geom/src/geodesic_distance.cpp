@@ -359,7 +359,7 @@ class FrontHeap {
     const int v = heap_[0].v;
     pos_[static_cast<std::size_t>(v)] = -1;
     const Entry last = heap_[--n_];
-    if (n_ > 0) sift_down(0, last);
+    if (n_ > 0) sift_from_root(last);
     return v;
   }
 
@@ -370,7 +370,7 @@ class FrontHeap {
   };
   [[gnu::always_inline]] static bool less(const Entry& a, const Entry& b) { return a.d < b.d || (a.d == b.d && a.v < b.v); }
   [[gnu::always_inline]] void place(std::size_t i, const Entry& e) { heap_[i] = e, pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i); }
-  // e into slot i or above (its key is at most the one slot i held).
+  // e into slot i or above (slot i free, every entry below it not less than e).
   [[gnu::always_inline]] void sift_up(std::size_t i, const Entry& e) {
     while (i > 0) {
       const std::size_t p = (i - 1) / 2;
@@ -380,18 +380,20 @@ class FrontHeap {
     }
     place(i, e);
   }
-  // e into slot i or below.
-  [[gnu::always_inline]] void sift_down(std::size_t i, const Entry& e) {
+  // e into the heap whose root slot is free: the hole goes down to a leaf along the lesser
+  // children, one compare a level instead of two, and e climbs back from there (pop() sifts the
+  // heap's last entry, which is rarely far from the bottom).
+  [[gnu::always_inline]] void sift_from_root(const Entry& e) {
     const std::size_t n = n_;
+    std::size_t i = 0;
     for (;;) {
       std::size_t c = 2 * i + 1;
       if (c >= n) break;
       if (c + 1 < n && less(heap_[c + 1], heap_[c])) ++c;
-      if (!less(heap_[c], e)) break;
       place(i, heap_[c]);
       i = c;
     }
-    place(i, e);
+    sift_up(i, e);
   }
   const Eigen::VectorXd& D_;
   std::vector<int>& pos_;

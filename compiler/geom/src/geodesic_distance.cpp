@@ -368,7 +368,9 @@ class FrontHeap {
     double d;
     int v;
   };
-  [[gnu::always_inline]] static bool less(const Entry& a, const Entry& b) { return a.d < b.d || (a.d == b.d && a.v < b.v); }
+  // With no NaN (the march never makes one a value), a.d == b.d is !(b.d < a.d) once a.d < b.d is
+  // false: one ordered compare instead of an equality's two flags.
+  [[gnu::always_inline]] static bool less(const Entry& a, const Entry& b) { return a.d < b.d || (!(b.d < a.d) && a.v < b.v); }
   [[gnu::always_inline]] void place(std::size_t i, const Entry& e) { heap_[i] = e, pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i); }
   // e into slot i or above (slot i free, every entry below it not less than e).
   [[gnu::always_inline]] void sift_up(std::size_t i, const Entry& e) {

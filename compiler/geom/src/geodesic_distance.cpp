@@ -1020,7 +1020,7 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
       if (d < inf) heap.push_or_decrease(t);
       watch_around(t);
     };
-    // A local re-solve asks each vertex (`known` unused: a zero seed's value before the cut need not be 0).
+    // A local re-solve's settled test is a key compare (known_by) that it makes for every vertex: `known` unused.
     auto relax = [&](int vc, int f, int i, int va, int vb, bool unfolds, auto) {
       const unsigned char st = state[static_cast<std::size_t>(vc)];
       if (st == settled || st == confirmed || (st == frozen && key_le(vc, now_d, now_v))) return;

@@ -48,6 +48,7 @@ struct PredictCliOptions {
   double fit_edge = predict::Weights{}.edge;
   std::string solver = predict::LayOptions{}.method == predict::Method::lbfgs ? "lbfgs" : "anderson";
   double lbfgs_tol = predict::LayOptions{}.lbfgs_tol;
+  std::string rests = "none";
   bool json = false;
 };
 
@@ -133,6 +134,13 @@ int run_predict(const PredictCliOptions& o) {
   options.lay.weights.edge = o.fit_edge;
   options.lay.method = o.solver == "lbfgs" ? predict::Method::lbfgs : predict::Method::anderson;
   options.lay.lbfgs_tol = o.lbfgs_tol;
+  for (const predict::Rests which : {predict::Rests::floats, predict::Rests::warp, predict::Rests::weft, predict::Rests::all})
+    if (o.rests == predict::rests_name(which)) options.rests = which;
+  if (options.rests != predict::Rests::wcode)
+    fmt::print(stderr,
+               "{}: note: --rests-from-start {}: those rests are the distances between their picks at the start ({}), not "
+               "the W-code's: a diagnosis of whose a miss is, not a prediction of this W-code\n",
+               src->path(), o.rests, target.samples.empty() ? "the knitting-map grid moved onto the mesh" : "the compiler's stitches");
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
   if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
@@ -225,6 +233,11 @@ void register_predict(Registry& r) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1.0))
       ->check(finite_number());
+  app->add_option("--rests-from-start", o->rests,
+                  "a diagnosis: lay with these rests taken from the start (the compiler's stitches) instead of the W-code: "
+                  "none, floats, warp, weft or all (docs/predict.md, \"The vests' maxima\")")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"none", "floats", "warp", "weft", "all"}));
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
   app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");
 }

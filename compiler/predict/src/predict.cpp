@@ -204,8 +204,61 @@ Eigen::MatrixXd initial_on_form(const Fabric& f, const geom::Mesh& target) {
   return form.empty() ? X : form.closest(X);
 }
 
-Prediction predict(const Fabric& f, const geom::Mesh& target, const Eigen::MatrixXd& X0, const PredictOptions& o) {
+const char* rests_name(Rests r) {
+  switch (r) {
+    case Rests::wcode: return "wcode";
+    case Rests::floats: return "floats";
+    case Rests::warp: return "warp";
+    case Rests::weft: return "weft";
+    case Rests::all: return "all";
+  }
+  return "wcode";
+}
+
+Fabric rests_from(const Fabric& fabric, const Eigen::MatrixXd& X, Rests which) {
+  WEAVE_ASSERT(X.rows() == static_cast<Eigen::Index>(fabric.nodes.size()), "one start position per pick");
+  Fabric f = fabric;
+  if (which == Rests::wcode) return f;
+  const bool warp = which == Rests::warp || which == Rests::all, weft = which == Rests::weft || which == Rests::all;
+  for (Segment& s : f.segments) {
+    const int rows = f.nodes[static_cast<std::size_t>(s.b)].row - f.nodes[static_cast<std::size_t>(s.a)].row;
+    const bool named = s.thread == Thread::weft ? weft
+                                                : warp || (which == Rests::floats && rows >= 2 && s.rest_mm >= 1.5 * f.stitch_height_mm);
+    if (named) s.rest_mm = (X.row(s.a) - X.row(s.b)).norm();
+  }
+  if (weft) {
+    std::fill(f.row_length_mm.begin(), f.row_length_mm.end(), 0.0);
+    for (const Segment& s : f.segments)
+      if (s.thread == Thread::weft) f.row_length_mm[static_cast<std::size_t>(s.row - 1)] += s.rest_mm;
+  }
+  // A cell's rest sides are the means of its two weft and its two warp sides' rests (fabric_of): follow them.
+  std::vector<double> right_of(f.nodes.size(), 0.0), below(f.nodes.size(), 0.0);  // the weft segment from a pick, the warp segment to it
+  for (const Segment& s : f.segments)
+    (s.thread == Thread::weft ? right_of[static_cast<std::size_t>(s.a)] : below[static_cast<std::size_t>(s.b)]) = s.rest_mm;
+  auto warp_side = [&](int r0, int r, int j) {  // warp j's rest from its pick in row r0 up to its pick in row r
+    double sum = 0;
+    for (int q = r0 + 1; q <= r; ++q)
+      if (const int n = f.node(q, j); n >= 0) sum += below[static_cast<std::size_t>(n)];
+    return sum;
+  };
+  for (Cell& c : f.cells) {
+    const int r = f.nodes[static_cast<std::size_t>(c.v[3])].row;
+    c.rest_width_mm = 0.5 * (right_of[static_cast<std::size_t>(c.v[0])] + right_of[static_cast<std::size_t>(c.v[3])]);
+    c.rest_height_mm = 0.5 * (warp_side(c.row, r, c.column) + warp_side(c.row, r, c.column + 1));
+  }
+  return f;
+}
+
+Prediction predict(const Fabric& f_wcode, const geom::Mesh& target, const Eigen::MatrixXd& X0, const PredictOptions& o) {
   WEAVE_ASSERT(target.faces() > 0, "the prediction needs a target with faces");
+  if (o.rests != Rests::wcode) {
+    PredictOptions w = o;
+    w.rests = Rests::wcode;
+    Prediction p = predict(rests_from(f_wcode, X0, o.rests), target, X0, w);
+    p.rests = o.rests;
+    return p;
+  }
+  const Fabric& f = f_wcode;
   Prediction p;
   p.nodes = static_cast<int>(f.nodes.size());
   p.segments = static_cast<int>(f.segments.size());
@@ -456,7 +509,7 @@ nlohmann::ordered_json to_json(const Prediction& p) {
                         {"rows", w.rows ? json::array({w.rows->first, w.rows->second}) : json(nullptr)},
                         {"strain_pct", w.strain_pct},
                         {"message", w.message}});
-  return {{"strain_pct", figures_json(p.strain_pct)},
+  json out = {{"strain_pct", figures_json(p.strain_pct)},
           {"warp_strain_pct", figures_json(p.warp_strain_pct)},
           {"weft_strain_pct", figures_json(p.weft_strain_pct)},
           {"weft_share_pct", figures_json(p.weft_share_pct)},
@@ -479,6 +532,9 @@ nlohmann::ordered_json to_json(const Prediction& p) {
           {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"free_iterations", p.free_iterations}, {"energy", p.energy}}},
           {"worst", worst_json(p.worst)},
           {"warnings", warnings}};
+  // A diagnosis, not the W-code's prediction: say which rests were the start's.
+  if (p.rests != Rests::wcode) out["rests_from_start"] = rests_name(p.rests);
+  return out;
 }
 
 std::string predicted_ply(const Fabric& f, const Prediction& p, double warn_strain_pct) {

@@ -143,6 +143,31 @@ TEST_CASE("weave predict: --fit-edge on a closed form warns that there is no bou
   CHECK_THAT(predict("closed.obj", "0"), !Catch::Contains("the form is closed"));
 }
 
+TEST_CASE("weave predict: --rests-from-start says on stderr and in the document that it is a diagnosis, an unknown one is bad usage",
+          "[predict][cli][rests]") {
+  TempDir dir("predict");
+  compile_dome(dir, "--no-predict");
+  auto predict = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"predict", dir.file("out/dome.wcode"), "--target", dir.file("dome.weave"), "--json", "--iterations", "5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_weave(dir, args);
+  };
+  const ProcessResult all = predict({"--rests-from-start", "all"});
+  INFO(all.out + all.err);
+  REQUIRE(all.exit_code == 0);
+  CHECK_THAT(all.err, Catch::Contains(": note: --rests-from-start all: those rests are the distances between their picks at the "
+                                      "start (the compiler's stitches), not the W-code's"));
+  CHECK(nlohmann::json::parse(all.out)["rests_from_start"] == "all");
+  const ProcessResult none = predict({});
+  REQUIRE(none.exit_code == 0);
+  CHECK_THAT(none.err, !Catch::Contains("--rests-from-start"));
+  const auto j = nlohmann::json::parse(none.out);
+  CHECK_FALSE(j.contains("rests_from_start"));
+  // The dome's own rests from its surface strain it less than its W-code does.
+  CHECK(nlohmann::json::parse(all.out)["strain_pct"]["p95"].get<double>() < j["strain_pct"]["p95"].get<double>());
+  CHECK(predict({"--rests-from-start", "surface"}).exit_code == 2);
+}
+
 TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not a silent threshold", "[predict][cli]") {
   // CLI11's ranges let `nan` through; before the check --warn-strain nan named every warp.
   TempDir dir("predict");

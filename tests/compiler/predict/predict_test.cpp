@@ -879,3 +879,79 @@ TEST_CASE("predict: a straight float is laid at its rest, however far its picks 
     }
   CHECK(floats == 2);
 }
+
+TEST_CASE("predict: rests from the start replace only the segments named, and the document says it is a diagnosis",
+          "[predict][rests]") {
+  // Five warps, 36 rows; rows 4-33 turn at warp 3, so warps 4 and 5 float over 30 rows (rest 31 s_h).
+  // The start puts every pick at (2.2 (j - 1), r - 1) mm, rows 34-36 9 mm higher: the floats' picks
+  // 40 mm apart, the weft 2.2 mm a column against the W-code's 2 mm.
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 36; ++r) {
+    const bool floats = r >= 4 && r <= 33;
+    std::string b = r % 2 ? "01010" : "10101";
+    if (floats) b[3] = b[4] = '0';
+    text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
+            "B" + b + "\nC11111\nD" + (r % 2 ? "1" : "0") + "\n";
+  }
+  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(f.nodes.size()), 3);
+  for (std::size_t i = 0; i < f.nodes.size(); ++i)
+    X.row(static_cast<Eigen::Index>(i)) << 2.2 * (f.nodes[i].warp - 1), f.nodes[i].row - 1 + (f.nodes[i].row >= 34 ? 9.0 : 0.0), 0.0;
+  auto start_length = [&](const predict::Segment& s) { return (X.row(s.a) - X.row(s.b)).norm(); };
+  auto is_float = [&](const predict::Segment& s) { return s.thread == predict::Thread::warp && s.rest_mm > 10; };
+  for (const predict::Rests which : {predict::Rests::wcode, predict::Rests::floats, predict::Rests::warp, predict::Rests::weft,
+                                     predict::Rests::all}) {
+    INFO(predict::rests_name(which));
+    const predict::Fabric g = predict::rests_from(f, X, which);
+    REQUIRE(g.segments.size() == f.segments.size());
+    const bool warp = which == predict::Rests::warp || which == predict::Rests::all;
+    const bool weft = which == predict::Rests::weft || which == predict::Rests::all;
+    for (std::size_t k = 0; k < f.segments.size(); ++k) {
+      const predict::Segment& s = f.segments[k];
+      const bool named = s.thread == predict::Thread::weft ? weft : warp || (which == predict::Rests::floats && is_float(s));
+      INFO("segment " << k << (s.thread == predict::Thread::warp ? " warp " : " weft ") << s.warp << " row " << s.row);
+      CHECK(g.segments[k].rest_mm == Approx(named ? start_length(s) : s.rest_mm));
+    }
+    // The floats' start is 40 mm, the W-code's 31; a row's length follows its weft.
+    int floats = 0;
+    for (const predict::Segment& s : g.segments)
+      if (s.thread == predict::Thread::warp && f.segments[static_cast<std::size_t>(&s - g.segments.data())].rest_mm > 10) {
+        ++floats;
+        CHECK(s.rest_mm == Approx(which == predict::Rests::floats || warp ? 40.0 : 31.0));
+      }
+    CHECK(floats == 2);
+    CHECK(g.row_length_mm.front() == Approx(weft ? 8.8 : 8.0));
+    CHECK(g.row_length_mm[4] == Approx(weft ? 4.4 : 4.0));
+    // The cells' rest sides follow their segments: column 3 from row 3 to row 34 has warp 3's 31 picks
+    // (40 mm at the start, 9 of them between rows 33 and 34) and warp 4's float.
+    int cells = 0;
+    for (const predict::Cell& c : g.cells) {
+      if (c.row == 1 && c.column == 1) CHECK(c.rest_width_mm == Approx(weft ? 2.2 : 2.0));
+      if (c.row == 3 && c.column == 3) {
+        ++cells;
+        CHECK(c.rest_height_mm == Approx(warp ? 40.0 : which == predict::Rests::floats ? 35.5 : 31.0));
+      }
+    }
+    CHECK(cells == 1);
+  }
+  // Laid from that start with every warp rest from it, the floats keep their 40 mm; with the W-code's
+  // the top comes back to 31 mm.
+  const geom::Mesh plane = plane_100mm();
+  predict::PredictOptions o;
+  o.free_shape = false;
+  o.lay.max_iterations = 2000;
+  o.lay.tolerance_mm = 1e-7;
+  auto laid_float = [&](const predict::Prediction& p) {
+    for (const predict::Segment& s : f.segments)
+      if (is_float(s)) return (p.laid.row(s.a) - p.laid.row(s.b)).norm();
+    return 0.0;
+  };
+  const predict::Prediction wcode = predict::predict(f, plane, X, o);
+  o.rests = predict::Rests::warp;
+  const predict::Prediction warp = predict::predict(f, plane, X, o);
+  CHECK(laid_float(wcode) == Approx(31.0).epsilon(0.01));
+  CHECK(laid_float(warp) == Approx(40.0).epsilon(0.01));
+  CHECK(warp.rests == predict::Rests::warp);
+  CHECK(predict::to_json(warp)["rests_from_start"] == "warp");
+  CHECK_FALSE(predict::to_json(wcode).contains("rests_from_start"));
+}

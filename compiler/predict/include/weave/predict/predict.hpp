@@ -27,6 +27,25 @@ struct Warning {
   std::string message;
 };
 
+/// Which rest lengths the lay takes from the start (the initial positions: with a recipe target the
+/// compiler's stitches on the surface) instead of the W-code. A diagnosis of whose a miss is, the
+/// W-code's lengths or the model's (docs/predict.md, "The vests' maxima"), never a prediction.
+enum class Rests {
+  wcode,   ///< every rest from the W-code (the prediction)
+  floats,  ///< warp segments across two rows or more that release in two of them or more (rest >= 1.5 s_h)
+  warp,    ///< every warp segment, held (sewn) ones too
+  weft,    ///< every weft segment, each row's @row length_mm their sum
+  all,     ///< warp and weft
+};
+
+/// "wcode", "floats", "warp", "weft", "all".
+const char* rests_name(Rests r);
+
+/// `fabric` with the segments `which` names given their picks' distance at X (#nodes x 3, mm) as rest,
+/// and each row's @row length_mm the sum of its weft rests when the weft is named. Rests::wcode:
+/// `fabric` unchanged. Complexity O(segments).
+Fabric rests_from(const Fabric& fabric, const Eigen::MatrixXd& X, Rests which);
+
 struct PredictOptions {
   LayOptions lay;
   double warn_strain_pct = 4.0;  ///< a warp's or row's mean |strain| above this is named
@@ -36,6 +55,9 @@ struct PredictOptions {
   /// for this many iterations first and start the fine solve from its positions (prolongate);
   /// 0: the fine solve starts from X0 (docs/predict.md).
   int coarse_iterations = 0;
+  /// A diagnosis: these rests from X0 instead of the W-code (rests_from); the figures are then not
+  /// the W-code's, and to_json says so ("rests_from_start").
+  Rests rests = Rests::wcode;
 };
 
 /// Where the largest strain and the largest coverage miss sit, to locate them (docs/predict.md,
@@ -79,6 +101,7 @@ struct Prediction {
   std::vector<Warning> warnings;
   int nodes = 0, segments = 0, iterations = 0, free_iterations = 0;
   double energy = 0;  ///< the lay's energy on the form at its last iterate (LayOptions: how far it went)
+  Rests rests = Rests::wcode;  ///< PredictOptions::rests: which rests were the start's, not the W-code's
   Eigen::MatrixXd laid;          ///< #nodes x 3, mm
   std::vector<double> node_strain;  ///< per node: largest |strain| of its segments, % (for colours)
   std::vector<double> target_distance_mm;  ///< per target vertex: its distance to the laid fabric, mm (-1: no area; empty: no fabric)

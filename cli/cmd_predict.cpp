@@ -139,7 +139,7 @@ int run_predict(const PredictCliOptions& o) {
   if (options.rests != predict::Rests::wcode)
     fmt::print(stderr,
                "{}: note: --rests-from-start {}: those rests are the distances between their picks at the start ({}), not "
-               "the W-code's: a diagnosis of whose a miss is, not a prediction of this W-code\n",
+               "the W-code's: a diagnosis of whose miss it is, not a prediction of this W-code\n",
                src->path(), o.rests, target.samples.empty() ? "the knitting-map grid moved onto the mesh" : "the compiler's stitches");
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);

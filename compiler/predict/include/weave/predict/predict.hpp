@@ -28,7 +28,7 @@ struct Warning {
 };
 
 /// Which rest lengths the lay takes from the start (the initial positions: with a recipe target the
-/// compiler's stitches on the surface) instead of the W-code. A diagnosis of whose a miss is, the
+/// compiler's stitches on the surface) instead of the W-code. A diagnosis of whose miss it is, the
 /// W-code's lengths or the model's (docs/predict.md, "The vests' maxima"), never a prediction.
 enum class Rests {
   wcode,   ///< every rest from the W-code (the prediction)

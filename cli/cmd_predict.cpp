@@ -49,6 +49,7 @@ struct PredictCliOptions {
   std::string solver = predict::LayOptions{}.method == predict::Method::lbfgs ? "lbfgs" : "anderson";
   double lbfgs_tol = predict::LayOptions{}.lbfgs_tol;
   std::string rests = "none";
+  bool clip_floats = false;
   bool json = false;
 };
 
@@ -134,6 +135,7 @@ int run_predict(const PredictCliOptions& o) {
   options.lay.weights.edge = o.fit_edge;
   options.lay.method = o.solver == "lbfgs" ? predict::Method::lbfgs : predict::Method::anderson;
   options.lay.lbfgs_tol = o.lbfgs_tol;
+  options.clip_floats = o.clip_floats;
   for (const predict::Rests which : {predict::Rests::floats, predict::Rests::warp, predict::Rests::weft, predict::Rests::all})
     if (o.rests == predict::rests_name(which)) options.rests = which;
   if (options.rests != predict::Rests::wcode)
@@ -238,6 +240,9 @@ void register_predict(Registry& r) {
                   "none, floats, warp, weft or all (docs/predict.md, \"The vests' maxima\")")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "floats", "warp", "weft", "all"}));
+  app->add_flag("--clip-floats", o->clip_floats,
+                "lay the fabric without its floats, as if they were cut after weaving (measured, not the default; "
+                "docs/predict.md, \"The vests' maxima\")");
   app->add_option("--stdlib", o->stdlib, "folder of the standard library modules (recipe targets)");
   app->add_flag("--json", o->json, "print the prediction as one JSON document on stdout (docs/predict.md)");
 }

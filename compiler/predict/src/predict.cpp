@@ -215,15 +215,30 @@ const char* rests_name(Rests r) {
   return "wcode";
 }
 
+namespace {
+
+// A float: a warp segment across two rows or more that releases in two of them or more.
+bool is_float(const Fabric& f, const Segment& s) {
+  return s.thread == Thread::warp &&
+         f.nodes[static_cast<std::size_t>(s.b)].row - f.nodes[static_cast<std::size_t>(s.a)].row >= 2 &&
+         s.rest_mm >= 1.5 * f.stitch_height_mm;
+}
+
+}  // namespace
+
+Fabric without_floats(const Fabric& fabric) {
+  Fabric f = fabric;
+  std::erase_if(f.segments, [&](const Segment& s) { return is_float(fabric, s); });
+  return f;
+}
+
 Fabric rests_from(const Fabric& fabric, const Eigen::MatrixXd& X, Rests which) {
   WEAVE_ASSERT(X.rows() == static_cast<Eigen::Index>(fabric.nodes.size()), "one start position per pick");
   Fabric f = fabric;
   if (which == Rests::wcode) return f;
   const bool warp = which == Rests::warp || which == Rests::all, weft = which == Rests::weft || which == Rests::all;
   for (Segment& s : f.segments) {
-    const int rows = f.nodes[static_cast<std::size_t>(s.b)].row - f.nodes[static_cast<std::size_t>(s.a)].row;
-    const bool named = s.thread == Thread::weft ? weft
-                                                : warp || (which == Rests::floats && rows >= 2 && s.rest_mm >= 1.5 * f.stitch_height_mm);
+    const bool named = s.thread == Thread::weft ? weft : warp || (which == Rests::floats && is_float(f, s));
     if (named) s.rest_mm = (X.row(s.a) - X.row(s.b)).norm();
   }
   if (weft) {
@@ -256,6 +271,14 @@ Prediction predict(const Fabric& f_wcode, const geom::Mesh& target, const Eigen:
     w.rests = Rests::wcode;
     Prediction p = predict(rests_from(f_wcode, X0, o.rests), target, X0, w);
     p.rests = o.rests;
+    return p;
+  }
+  if (o.clip_floats) {
+    PredictOptions w = o;
+    w.clip_floats = false;
+    const Fabric clipped = without_floats(f_wcode);
+    Prediction p = predict(clipped, target, X0, w);
+    p.floats_clipped = static_cast<int>(f_wcode.segments.size() - clipped.segments.size());
     return p;
   }
   const Fabric& f = f_wcode;
@@ -534,6 +557,7 @@ nlohmann::ordered_json to_json(const Prediction& p) {
           {"warnings", warnings}};
   // A diagnosis, not the W-code's prediction: say which rests were the start's.
   if (p.rests != Rests::wcode) out["rests_from_start"] = rests_name(p.rests);
+  if (p.floats_clipped >= 0) out["floats_clipped"] = p.floats_clipped;
   return out;
 }
 

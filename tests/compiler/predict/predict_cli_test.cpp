@@ -166,6 +166,10 @@ TEST_CASE("weave predict: --rests-from-start says on stderr and in the document 
   // The dome's own rests from its surface strain it less than its W-code does.
   CHECK(nlohmann::json::parse(all.out)["strain_pct"]["p95"].get<double>() < j["strain_pct"]["p95"].get<double>());
   CHECK(predict({"--rests-from-start", "surface"}).exit_code == 2);
+  // The dome has no float to clip; the document says how many were left out.
+  const ProcessResult clipped = predict({"--clip-floats"});
+  REQUIRE(clipped.exit_code == 0);
+  CHECK(nlohmann::json::parse(clipped.out)["floats_clipped"] == 0);
 }
 
 TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not a silent threshold", "[predict][cli]") {

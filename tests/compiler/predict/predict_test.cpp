@@ -955,3 +955,49 @@ TEST_CASE("predict: rests from the start replace only the segments named, and th
   CHECK(predict::to_json(warp)["rests_from_start"] == "warp");
   CHECK_FALSE(predict::to_json(wcode).contains("rests_from_start"));
 }
+
+TEST_CASE("predict: clipped floats are left out of the fabric, and a float short of its rows no longer pulls",
+          "[predict][floats][clip]") {
+  // Five warps, 36 rows on a plane; rows 4-33 turn at warp 3, so warps 4 and 5 float over 30 rows,
+  // releasing only in every third of them: 11 mm of warp for picks 31 rows apart, beside warps 1-3
+  // woven at 1 mm a row. One more warp segment across two rows, warp 3's between rows 1 and 3 (held
+  // in row 2: one release), is not a float.
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 36; ++r) {
+    const bool floats = r >= 4 && r <= 33;
+    std::string b = r % 2 ? "01010" : "10101", c = "11111";
+    if (floats) b[3] = b[4] = '0';
+    if (floats && r % 3 != 0) c[3] = c[4] = '0';
+    if (r == 2) b[2] = c[2] = '0';
+    text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
+            "B" + b + "\nC" + c + "\nD" + (r % 2 ? "1" : "0") + "\n";
+  }
+  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  const predict::Fabric g = predict::without_floats(f);
+  int floats = 0;
+  for (const predict::Segment& s : f.segments)
+    if (s.thread == predict::Thread::warp && f.nodes[static_cast<std::size_t>(s.b)].row - f.nodes[static_cast<std::size_t>(s.a)].row >= 2) {
+      INFO("warp " << s.warp << " rows " << f.nodes[static_cast<std::size_t>(s.a)].row << "-" << f.nodes[static_cast<std::size_t>(s.b)].row);
+      const bool kept = std::any_of(g.segments.begin(), g.segments.end(), [&](const predict::Segment& t) { return t.a == s.a && t.b == s.b; });
+      CHECK(kept == (s.rest_mm < 1.5));
+      floats += !kept;
+    }
+  CHECK(floats == 2);
+  CHECK(g.segments.size() == f.segments.size() - 2);
+  CHECK(g.cells.size() == f.cells.size());
+  CHECK(g.nodes.size() == f.nodes.size());
+  Eigen::MatrixXd X(static_cast<Eigen::Index>(f.nodes.size()), 3);
+  for (std::size_t i = 0; i < f.nodes.size(); ++i)
+    X.row(static_cast<Eigen::Index>(i)) << 2.0 * (f.nodes[i].warp - 1), f.nodes[i].row - 1, 0.0;
+  predict::PredictOptions o;
+  o.free_shape = false;
+  const predict::Prediction held = predict::predict(f, plane_100mm(), X, o);
+  o.clip_floats = true;
+  const predict::Prediction clipped = predict::predict(f, plane_100mm(), X, o);
+  INFO("strain max " << held.strain_pct.max << " % held by the floats, " << clipped.strain_pct.max << " % clipped");
+  CHECK(held.strain_pct.max > 5);
+  CHECK(clipped.strain_pct.max < 1);
+  CHECK(clipped.floats_clipped == 2);
+  CHECK(predict::to_json(clipped)["floats_clipped"] == 2);
+  CHECK_FALSE(predict::to_json(held).contains("floats_clipped"));
+}

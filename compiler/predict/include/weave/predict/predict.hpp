@@ -46,6 +46,12 @@ const char* rests_name(Rests r);
 /// `fabric` unchanged. Complexity O(segments).
 Fabric rests_from(const Fabric& fabric, const Eigen::MatrixXd& X, Rests which);
 
+/// `fabric` without its floats (warp segments across two rows or more that release in two of them or
+/// more, Rests::floats' segments): as if they were clipped after weaving, which the W-code does not say
+/// (docs/predict.md, "The vests' maxima": measured, not the default). Cells and nodes stay.
+/// Complexity O(segments).
+Fabric without_floats(const Fabric& fabric);
+
 struct PredictOptions {
   LayOptions lay;
   double warn_strain_pct = 4.0;  ///< a warp's or row's mean |strain| above this is named
@@ -58,6 +64,9 @@ struct PredictOptions {
   /// A diagnosis: these rests from X0 instead of the W-code (rests_from); the figures are then not
   /// the W-code's, and to_json says so ("rests_from_start").
   Rests rests = Rests::wcode;
+  /// Lay without_floats(fabric) (`weave predict --clip-floats`): measured, not the default; to_json
+  /// says how many floats were left out ("floats_clipped").
+  bool clip_floats = false;
 };
 
 /// Where the largest strain and the largest coverage miss sit, to locate them (docs/predict.md,
@@ -102,6 +111,7 @@ struct Prediction {
   int nodes = 0, segments = 0, iterations = 0, free_iterations = 0;
   double energy = 0;  ///< the lay's energy on the form at its last iterate (LayOptions: how far it went)
   Rests rests = Rests::wcode;  ///< PredictOptions::rests: which rests were the start's, not the W-code's
+  int floats_clipped = -1;     ///< with PredictOptions::clip_floats: the floats left out, else -1
   Eigen::MatrixXd laid;          ///< #nodes x 3, mm
   std::vector<double> node_strain;  ///< per node: largest |strain| of its segments, % (for colours)
   std::vector<double> target_distance_mm;  ///< per target vertex: its distance to the laid fabric, mm (-1: no area; empty: no fabric)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -113,6 +114,41 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     }
   }
   rope_of_.resize(springs_.size(), -1);  // the cells' diagonals belong to no rope
+  // Each node pair once: the segments', then each cell's two diagonals (the weak shear and the lock
+  // share one); a share spring is its weft segment's pair. The cells' sides are their segments'.
+  pair_of_.reserve(springs_.size());
+  for (std::size_t k = 0; k < fabric.segments.size(); ++k) {
+    pairs_.push_back({springs_[k].a, springs_[k].b});
+    pair_of_.push_back(static_cast<int>(k));
+  }
+  if (w.weft_rope && w.weft_share > 0)
+    for (std::size_t k = 0; k < fabric.segments.size(); ++k)
+      if (fabric.segments[k].thread == Thread::weft) pair_of_.push_back(static_cast<int>(k));
+  const std::size_t first_diagonal = pair_of_.size();
+  for (std::size_t i = first_diagonal; i < springs_.size(); ++i) {
+    const Spring& s = springs_[i];
+    const bool lock_of_the_last = i > first_diagonal && s.lock && !springs_[i - 1].lock && springs_[i - 1].a == s.a && springs_[i - 1].b == s.b;
+    if (!lock_of_the_last) pairs_.push_back({s.a, s.b});
+    pair_of_.push_back(static_cast<int>(pairs_.size()) - 1);
+  }
+  for (std::size_t i = 0; i < springs_.size(); ++i)
+    WEAVE_ASSERT(pairs_[static_cast<std::size_t>(pair_of_[i])][0] == springs_[i].a && pairs_[static_cast<std::size_t>(pair_of_[i])][1] == springs_[i].b,
+                 "each spring's node pair");
+  if (w.weft_rope) {
+    // A cell's side is a segment's pair in either direction (a length does not depend on it).
+    auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint64_t>(std::max(a, b)); };
+    std::vector<std::pair<std::uint64_t, int>> by_nodes;
+    by_nodes.reserve(fabric.segments.size());
+    for (std::size_t k = 0; k < fabric.segments.size(); ++k) by_nodes.emplace_back(key(pairs_[k][0], pairs_[k][1]), static_cast<int>(k));
+    std::sort(by_nodes.begin(), by_nodes.end());
+    auto pair_between = [&](int a, int b) {
+      const auto it = std::lower_bound(by_nodes.begin(), by_nodes.end(), std::pair{key(a, b), -1});
+      if (it != by_nodes.end() && it->first == key(a, b)) return it->second;
+      pairs_.push_back({a, b});
+      return static_cast<int>(pairs_.size()) - 1;
+    };
+    for (const auto& v : cells_) cell_sides_.push_back({pair_between(v[0], v[1]), pair_between(v[3], v[2]), pair_between(v[0], v[3]), pair_between(v[1], v[2])});
+  }
   // Bending along each warp (consecutive picks) and each row (consecutive warps), weighed by the
   // rests of the two segments (bend_coefficients): each node's rest to its pick below on its warp
   // and to its left neighbour in its row.
@@ -179,37 +215,48 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   double e = 0;
   // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
   // (1 / w_k) / sum (1 / w), the closest lengths in the springs' own metric (each spring keeps its direction).
+  // Each node pair's difference and length, once (pairs_).
+  std::vector<Eigen::Vector3d> diff(pairs_.size());
+  std::vector<double> length(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    diff[k] = (X.row(pairs_[k][0]) - X.row(pairs_[k][1])).transpose();
+    length[k] = diff[k].norm();
+  }
   std::vector<double> shortfall(ropes_.size());
   for (std::size_t r = 0; r < ropes_.size(); ++r) {
     double laid = 0;
-    for (std::size_t k = ropes_[r].begin; k < ropes_[r].end; ++k) laid += (X.row(springs_[k].a) - X.row(springs_[k].b)).norm();
+    for (std::size_t k = ropes_[r].begin; k < ropes_[r].end; ++k) laid += length[static_cast<std::size_t>(pair_of_[k])];
     shortfall[r] = (ropes_[r].rest - laid) / ropes_[r].compliance;
   }
-  // Each cell's current sides (u: weft, v: warp), for the shear terms that follow them.
-  auto side = [&](int a, int b) { return (X.row(a) - X.row(b)).norm(); };
+  // Each cell's current sides (u: weft, v: warp), for the shear terms that follow them, and the
+  // targets of its diagonals: the weak shear's right angle, the lock's shortest and longest.
+  auto side = [&](int pair) { return length[static_cast<std::size_t>(pair)]; };
   std::vector<std::pair<double, double>> sides(options_.weights.weft_rope ? cells_.size() : 0);
+  std::vector<std::array<double, 3>> diagonals(sides.size());
   for (std::size_t c = 0; c < sides.size(); ++c) {
-    const auto& v = cells_[c];
-    sides[c] = {0.5 * (side(v[0], v[1]) + side(v[3], v[2])), 0.5 * (side(v[0], v[3]) + side(v[1], v[2]))};
+    const auto& v = cell_sides_[c];
+    sides[c] = {0.5 * (side(v[0]) + side(v[1])), 0.5 * (side(v[2]) + side(v[3]))};
+    const auto [u, w] = sides[c];
+    const double d2 = u * u + w * w;
+    diagonals[c] = {std::sqrt(d2), std::sqrt(std::max(0.0, d2 - 2 * u * w * lock_sin_)), std::sqrt(d2 + 2 * u * w * lock_sin_)};
   }
   // dE/du and dE/dv per cell, for sides_gradient: a target T(u, v) = sqrt(u^2 + v^2 + k 2 u v sin L)
   // (k = 1 the lock's longest diagonal, -1 its shortest, 0 the weak shear's) has dT/du = (u + k v sin L) / T.
   std::vector<std::pair<double, double>> side_force(sides_gradient ? sides.size() : 0, {0.0, 0.0});
   for (std::size_t i = 0; i < springs_.size(); ++i) {
     const Spring& s = springs_[i];
-    const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
-    const double len = d.norm();
+    const auto pair = static_cast<std::size_t>(pair_of_[i]);
+    const Eigen::Vector3d& d = diff[pair];
+    const double len = length[pair];
     const int rope = rope_of_[i];
     double lo = s.lo, hi = s.hi;
     double u = 0, v = 0;
     if (s.cell >= 0) {
-      std::tie(u, v) = sides[static_cast<std::size_t>(s.cell)];
-      const double d2 = u * u + v * v;
-      lo = hi = std::sqrt(d2);
-      if (s.lock) {
-        lo = std::sqrt(std::max(0.0, d2 - 2 * u * v * lock_sin_));
-        hi = std::sqrt(d2 + 2 * u * v * lock_sin_);
-      }
+      const auto cell = static_cast<std::size_t>(s.cell);
+      std::tie(u, v) = sides[cell];
+      const auto& [right, shortest, longest] = diagonals[cell];
+      lo = s.lock ? shortest : right;
+      hi = s.lock ? longest : right;
     }
     const double target = rope >= 0 ? std::max(0.0, len + shortfall[static_cast<std::size_t>(rope)] / s.w) : std::clamp(len, lo, hi);
     if (!side_force.empty() && s.cell >= 0 && target > 1e-12 && len != target) {

@@ -157,6 +157,11 @@ private:
     double compliance = 0;  ///< sum of its springs' 1 / w: the shortfall is shared in proportion to 1 / w (to the rests)
   };
   std::vector<Spring> springs_;
+  /// The springs' node pairs, each once (a weft segment and its share spring, a cell's weak shear and
+  /// its lock have the same two nodes): project_rhs takes each pair's difference and length once.
+  std::vector<std::array<int, 2>> pairs_;
+  std::vector<int> pair_of_;  ///< per spring: its pair (pairs_[pair_of_[i]] = {a, b})
+  std::vector<std::array<int, 4>> cell_sides_;  ///< per cell: the pairs of its sides 0-1, 3-2 (weft), 0-3, 1-2 (warp)
   std::vector<Rope> ropes_;
   std::vector<int> rope_of_;  ///< per spring: its rope, or -1
   std::vector<std::array<int, 4>> cells_;  ///< each cell's corners (Cell::v)

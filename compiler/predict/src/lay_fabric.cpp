@@ -211,17 +211,20 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
                                           Feet* feet, bool query, Eigen::MatrixXd* sides_gradient) const {
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
   double e = 0;
-  // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
-  // (1 / w_k) / sum (1 / w), the closest lengths in the springs' own metric (each spring keeps its direction).
+  // The nodes node by node (x, y, z of a node together: one cache line, not three columns).
+  std::vector<Eigen::Vector3d> at(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) at[static_cast<std::size_t>(i)] = X.row(i).transpose();
+  auto node = [&](int i) -> const Eigen::Vector3d& { return at[static_cast<std::size_t>(i)]; };
   // Each node pair's difference and length, once (pairs_).
   std::vector<Eigen::Vector3d> diff(pairs_.size());
   std::vector<double> length(pairs_.size());
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    diff[k] = (X.row(pairs_[k][0]) - X.row(pairs_[k][1])).transpose();
+    diff[k] = node(pairs_[k][0]) - node(pairs_[k][1]);
     length[k] = diff[k].norm();
   }
+  // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
+  // (1 / w_k) / sum (1 / w), the closest lengths in the springs' own metric (each spring keeps its direction).
   std::vector<double> shortfall(ropes_.size());
   for (std::size_t r = 0; r < ropes_.size(); ++r) {
     double laid = 0;
@@ -243,6 +246,8 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   // dE/du and dE/dv per cell, for sides_gradient: a target T(u, v) = sqrt(u^2 + v^2 + k 2 u v sin L)
   // (k = 1 the lock's longest diagonal, -1 its shortest, 0 the weak shear's) has dT/du = (u + k v sin L) / T.
   std::vector<std::pair<double, double>> side_force(sides_gradient ? sides.size() : 0, {0.0, 0.0});
+  // The springs' sums node by node (x, y, z of a node together: one cache line, not three columns).
+  std::vector<Eigen::Vector3d> sums(static_cast<std::size_t>(n_), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < springs_.size(); ++i) {
     const Spring& s = springs_[i];
     const auto pair = static_cast<std::size_t>(pair_of_[i]);
@@ -271,9 +276,11 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     // A rope's segment weighs w in the energy and a w in the matrix: its right-hand side is
     // a w d + w (p - d), the step of the whole weight from the matrix's share.
     const Eigen::Vector3d q = rope >= 0 ? Eigen::Vector3d(options_.rope_matrix * d + (p - d)) : p;
-    rhs.row(s.a) += s.w * q.transpose();
-    rhs.row(s.b) -= s.w * q.transpose();
+    sums[static_cast<std::size_t>(s.a)] += s.w * q;
+    sums[static_cast<std::size_t>(s.b)] -= s.w * q;
   }
+  Eigen::MatrixXd rhs(n_, 3);
+  for (int i = 0; i < n_; ++i) rhs.row(i) = sums[static_cast<std::size_t>(i)].transpose();
   if (sides_gradient) {
     // u = (|x0 - x1| + |x3 - x2|) / 2 (weft), v = (|x0 - x3| + |x1 - x2|) / 2 (warp): each side's unit vector, halved.
     *sides_gradient = Eigen::MatrixXd::Zero(n_, 3);
@@ -293,7 +300,7 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       add(v[1], v[2], fv);
     }
   }
-  for (const Bend& b : bends_) e += 0.5 * b.w * (b.k[0] * X.row(b.a) + b.k[1] * X.row(b.b) + b.k[2] * X.row(b.c)).squaredNorm();
+  for (const Bend& b : bends_) e += 0.5 * b.w * (b.k[0] * node(b.a) + b.k[1] * node(b.b) + b.k[2] * node(b.c)).squaredNorm();
   if (form_) {
     const double w = options_.weights.pull;
     Eigen::MatrixXd C;

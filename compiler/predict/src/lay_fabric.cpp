@@ -382,7 +382,8 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   std::deque<Eigen::VectorXd> dF, dG;
   const Eigen::Index window = std::max(1, options_.anderson + 1);
   Eigen::MatrixXd dFdF = Eigen::MatrixXd::Zero(window, window);  // dF's Gram matrix, kept across steps
-  Eigen::VectorXd f_prev, g_prev;
+  Eigen::VectorXd f_prev;
+  Eigen::MatrixXd G_prev;  // the last step's G (its f is f_prev)
   // Stopping rule: the gradient fell to gradient_tol of the start's, no node moved more than
   // tolerance_mm, or the energy fell by no more than `stall` (relative) over the last kWindow
   // iterations; else max_iterations.
@@ -396,27 +397,32 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       if (gradient0 < 0) gradient0 = gradient;
       if (gradient <= options_.gradient_tol * gradient0) break;
     }
-    const Eigen::VectorXd g = flat(G);
-    const Eigen::VectorXd f = g - flat(X);
-    if (f_prev.size()) {
-      dF.push_back(f - f_prev);
-      dG.push_back(g - g_prev);
-      if (static_cast<int>(dF.size()) > options_.anderson) {
+    const auto g = flat(G);
+    Eigen::VectorXd f = g - flat(X);
+    if (options_.anderson > 0 && f_prev.size()) {
+      // The window's oldest differences leave first and lend their storage to the new ones.
+      Eigen::VectorXd df, dg;
+      if (static_cast<int>(dF.size()) == options_.anderson) {
+        df = std::move(dF.front());
+        dg = std::move(dG.front());
         dF.pop_front();
         dG.pop_front();
         // The Gram matrix of the window moves with it: drop its first row and column.
         const auto m = static_cast<Eigen::Index>(dF.size());
         dFdF.topLeftCorner(m, m) = dFdF.block(1, 1, m, m).eval();
       }
+      df = f - f_prev;
+      dg = g - flat(G_prev);
+      dF.push_back(std::move(df));
+      dG.push_back(std::move(dg));
       // Only the new difference's dot products are new (the same operands in the same order as
       // a full recomputation: the same bits).
       const auto last = static_cast<Eigen::Index>(dF.size()) - 1;
       for (Eigen::Index b = 0; b <= last; ++b)
         dFdF(last, b) = dFdF(b, last) = dF[static_cast<std::size_t>(last)].dot(dF[static_cast<std::size_t>(b)]);
     }
-    f_prev = f;
-    g_prev = g;
-    Eigen::MatrixXd next = G;
+    Eigen::MatrixXd next;
+    bool accelerated = false;
     if (options_.anderson > 0 && !dF.empty()) {
       // The least-squares theta = argmin |f - dF theta| by its normal equations (m x m, m <= the
       // window), with a relative 1e-10 ridge for nearly parallel columns: a QR of the 3n x m
@@ -427,17 +433,35 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       for (Eigen::Index a = 0; a < m; ++a) rhs_theta(a) = dF[static_cast<std::size_t>(a)].dot(f);
       gram.diagonal().array() += 1e-10 * std::max(gram.trace(), 1e-300);
       const Eigen::VectorXd theta = gram.ldlt().solve(rhs_theta);
-      Eigen::VectorXd x = g;
-      for (std::size_t k = 0; k < dG.size(); ++k) x -= theta(static_cast<Eigen::Index>(k)) * dG[k];
-      if (x.allFinite()) next = Eigen::Map<const Eigen::MatrixXd>(x.data(), n_, 3);
+      // x = g - sum theta_k dG_k, each element's subtractions in the window's order, by blocks that
+      // stay in the cache while the window's differences pass (one pass over each, not m over x).
+      next.resize(n_, 3);
+      Eigen::Map<Eigen::VectorXd> x(next.data(), size);
+      constexpr Eigen::Index kBlock = 512;
+      for (Eigen::Index i = 0; i < size; i += kBlock) {
+        const Eigen::Index len = std::min(kBlock, size - i);
+        auto xs = x.segment(i, len);
+        xs = g.segment(i, len);
+        for (std::size_t k = 0; k < dG.size(); ++k) xs -= theta(static_cast<Eigen::Index>(k)) * dG[k].segment(i, len);
+      }
+      accelerated = x.allFinite();
     }
+    if (!accelerated) next = G;
+    f_prev = std::move(f);
     double e_next = 0;
     const bool query = (it + 1) % std::max(1, options_.query_every) == 0;
-    Feet trial_feet = feet;
+    // A query overwrites the feet's points and normals and walks on from their triangles.
+    auto trial_of = [&](const Feet& from) {
+      if (!query) return from;
+      Feet trial;
+      trial.triangles = from.triangles;
+      return trial;
+    };
+    Feet trial_feet = trial_of(feet);
     Eigen::MatrixXd rhs = project_rhs(next, next, &e_next, &trial_feet, query);
     if (!(e_next <= e) && next != G) {  // the accelerated step went uphill: take the plain one
       next = G;
-      trial_feet = feet;
+      trial_feet = trial_of(feet);
       rhs = project_rhs(next, next, &e_next, &trial_feet, query);
       dF.clear();
       dG.clear();
@@ -447,6 +471,7 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     X = std::move(next);
     feet = std::move(trial_feet);
     e = e_next;
+    G_prev = std::move(G);
     G = global(rhs);
     history.push_back(e);
     const bool stalled = fell_by_at_most(history, kWindow, options_.stall);

@@ -30,7 +30,7 @@ OnTriangle closest_on_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& 
   return {a + ab * (vb * denom) + ac * (vc * denom), -1, -1};
 }
 
-TriangleWalk::TriangleWalk(const Eigen::MatrixXd& V, const std::vector<Eigen::Vector3i>& T) : V_(V), T_(T) {
+TriangleWalk::TriangleWalk(const Eigen::MatrixXd& V, const std::vector<Eigen::Vector3i>& T) : T_(T) {
   const auto nt = static_cast<int>(T.size());
   across_.assign(T.size(), Eigen::Vector3i::Constant(-1));
   // Edges by their sorted vertex pair (one sort of the triangles' sides, not a map: the fabric's
@@ -59,10 +59,12 @@ TriangleWalk::TriangleWalk(const Eigen::MatrixXd& V, const std::vector<Eigen::Ve
     i = end;
   }
   planes_.resize(T.size());
+  corners_.resize(T.size());
   for (std::size_t t = 0; t < T.size(); ++t) {
     const Eigen::Vector3d a = V.row(T[t][0]).transpose(), b = V.row(T[t][1]).transpose(), c = V.row(T[t][2]).transpose();
     const Eigen::Vector3d n = (b - a).cross(c - a).normalized();
     planes_[t] << n, -n.dot(a);
+    corners_[t] = {a, b, c};
   }
   ring_start_.assign(static_cast<std::size_t>(V.rows()) + 1, 0);
   for (const Eigen::Vector3i& t : T)
@@ -76,8 +78,8 @@ TriangleWalk::TriangleWalk(const Eigen::MatrixXd& V, const std::vector<Eigen::Ve
 
 TriangleWalk::Result TriangleWalk::walk(const Eigen::Vector3d& p, int start, int max_steps) const {
   auto on = [&](int t) {
-    const Eigen::Vector3i& f = T_[static_cast<std::size_t>(t)];
-    return closest_on_triangle(p, V_.row(f[0]).transpose(), V_.row(f[1]).transpose(), V_.row(f[2]).transpose());
+    const auto& [a, b, c] = corners_[static_cast<std::size_t>(t)];
+    return closest_on_triangle(p, a, b, c);
   };
   int t = start;
   OnTriangle here = on(t);

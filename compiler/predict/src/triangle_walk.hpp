@@ -1,6 +1,7 @@
 // Closest points on a triangle mesh by walking from a nearby triangle over its adjacency (no tree).
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,8 +39,10 @@ public:
   Result walk(const Eigen::Vector3d& p, int start, int max_steps = 32) const;
 
 private:
-  const Eigen::MatrixXd& V_;
   const std::vector<Eigen::Vector3i>& T_;
+  /// per triangle: its three corners together (a walk's tests read one triangle's 72 bytes, not nine
+  /// entries scattered over V's three columns)
+  std::vector<std::array<Eigen::Vector3d, 3>> corners_;
   std::vector<Eigen::Vector3i> across_;  ///< per triangle, per edge k: the triangle across it, -1 on a boundary
   std::vector<int> ring_start_, ring_;   ///< CSR: the triangles around each vertex
   std::vector<Eigen::Vector4d> planes_;  ///< per triangle: unit normal n and offset -n . a (a lower bound on its distance)

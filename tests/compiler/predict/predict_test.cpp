@@ -661,6 +661,35 @@ TEST_CASE("predict: the lay's gradient is the energy's, the shear targets' sides
   }
 }
 
+TEST_CASE("predict: the lay's gradient is the energy's without the rope, its share spring or the lock", "[predict][solve]") {
+  // The local step takes each node pair's difference once (a weft segment and its share spring, a
+  // cell's weak shear and its lock share it): with each term off the pairs are others, and a spring
+  // read through the wrong pair would make the right-hand side disagree with the energy.
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const predict::ClosestPoints form(dome().form.V, dome().form.F);
+  for (int variant = 0; variant < 3; ++variant) {
+    predict::LayOptions o;
+    o.max_iterations = 10;
+    if (variant == 0) o.weights.weft_rope = false;
+    if (variant == 1) o.weights.weft_share = 0;
+    if (variant == 2) o.weights.lock_deg = 90;
+    const predict::FabricSolver solver(f, &form, o);
+    const Eigen::MatrixXd X = solver.solve(predict::initial_from_samples(f, dome().samples)).X;
+    const Eigen::MatrixXd G = solver.gradient(X);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> n(0.0, 1.0);
+    for (int k = 0; k < 2; ++k) {
+      Eigen::MatrixXd D(X.rows(), 3);
+      for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
+      const double h = 1e-5;
+      const double numeric = (solver.energy(X + h * D) - solver.energy(X - h * D)) / (2 * h);
+      const double analytic = (G.array() * D.array()).sum();
+      INFO("variant " << variant << ", direction " << k << ": numeric " << numeric << ", analytic " << analytic);
+      CHECK(analytic == Approx(numeric).epsilon(1e-3));
+    }
+  }
+}
+
 TEST_CASE("predict: the coarse-to-fine start lays the dome as well, the same bits twice", "[predict][solve][coarse]") {
   const predict::Fabric f = predict::fabric_of(dome().program);
   predict::PredictOptions o;

@@ -638,19 +638,14 @@ TEST_CASE("predict: the L-BFGS lay takes the dome lower than Anderson at the sam
   CHECK(solver.energy(b.X) == Approx(b.energy).epsilon(1e-9));
 }
 
-TEST_CASE("predict: the lay's gradient is the energy's, the shear targets' sides included", "[predict][solve][lbfgs]") {
-  // Central differences of the energy along random directions, at a half-laid dome (sheared, the
-  // rope and the lock active), against the gradient the L-BFGS lay takes.
-  const predict::Fabric f = predict::fabric_of(dome().program);
-  const predict::ClosestPoints form(dome().form.V, dome().form.F);
-  predict::LayOptions o;
-  o.max_iterations = 10;
-  const predict::FabricSolver solver(f, &form, o);
-  const Eigen::MatrixXd X = solver.solve(predict::initial_from_samples(f, dome().samples)).X;
+namespace {
+// Central differences of the solver's energy at X along `directions` random directions (seeded),
+// against the gradient the L-BFGS lay takes.
+void check_gradient(const predict::FabricSolver& solver, const Eigen::MatrixXd& X, unsigned seed, int directions) {
   const Eigen::MatrixXd G = solver.gradient(X);
-  std::mt19937 rng(5);
+  std::mt19937 rng(seed);
   std::normal_distribution<double> n(0.0, 1.0);
-  for (int k = 0; k < 3; ++k) {
+  for (int k = 0; k < directions; ++k) {
     Eigen::MatrixXd D(X.rows(), 3);
     for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
     const double h = 1e-5;
@@ -659,6 +654,18 @@ TEST_CASE("predict: the lay's gradient is the energy's, the shear targets' sides
     INFO("direction " << k << ": numeric " << numeric << ", analytic " << analytic);
     CHECK(analytic == Approx(numeric).epsilon(1e-3));
   }
+}
+}  // namespace
+
+TEST_CASE("predict: the lay's gradient is the energy's, the shear targets' sides included", "[predict][solve][lbfgs]") {
+  // Central differences of the energy along random directions, at a half-laid dome (sheared, the
+  // rope and the lock active), against the gradient the L-BFGS lay takes.
+  const predict::Fabric f = predict::fabric_of(dome().program);
+  const predict::ClosestPoints form(dome().form.V, dome().form.F);
+  predict::LayOptions o;
+  o.max_iterations = 10;
+  const predict::FabricSolver solver(f, &form, o);
+  check_gradient(solver, solver.solve(predict::initial_from_samples(f, dome().samples)).X, 5, 3);
 }
 
 TEST_CASE("predict: the lay's gradient is the energy's without the rope, its share spring or the lock", "[predict][solve]") {
@@ -674,19 +681,8 @@ TEST_CASE("predict: the lay's gradient is the energy's without the rope, its sha
     if (variant == 1) o.weights.weft_share = 0;
     if (variant == 2) o.weights.lock_deg = 90;
     const predict::FabricSolver solver(f, &form, o);
-    const Eigen::MatrixXd X = solver.solve(predict::initial_from_samples(f, dome().samples)).X;
-    const Eigen::MatrixXd G = solver.gradient(X);
-    std::mt19937 rng(7);
-    std::normal_distribution<double> n(0.0, 1.0);
-    for (int k = 0; k < 2; ++k) {
-      Eigen::MatrixXd D(X.rows(), 3);
-      for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = n(rng);
-      const double h = 1e-5;
-      const double numeric = (solver.energy(X + h * D) - solver.energy(X - h * D)) / (2 * h);
-      const double analytic = (G.array() * D.array()).sum();
-      INFO("variant " << variant << ", direction " << k << ": numeric " << numeric << ", analytic " << analytic);
-      CHECK(analytic == Approx(numeric).epsilon(1e-3));
-    }
+    INFO("variant " << variant);
+    check_gradient(solver, solver.solve(predict::initial_from_samples(f, dome().samples)).X, 7, 2);
   }
 }
 

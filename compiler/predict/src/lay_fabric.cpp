@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <mutex>
 #include <optional>
@@ -113,6 +114,41 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
     }
   }
   rope_of_.resize(springs_.size(), -1);  // the cells' diagonals belong to no rope
+  // Each node pair once: the segments', then each cell's two diagonals (the weak shear and the lock
+  // share one); a share spring is its weft segment's pair. The cells' sides are their segments'.
+  pair_of_.reserve(springs_.size());
+  for (std::size_t k = 0; k < fabric.segments.size(); ++k) {
+    pairs_.push_back({springs_[k].a, springs_[k].b});
+    pair_of_.push_back(static_cast<int>(k));
+  }
+  if (w.weft_rope && w.weft_share > 0)
+    for (std::size_t k = 0; k < fabric.segments.size(); ++k)
+      if (fabric.segments[k].thread == Thread::weft) pair_of_.push_back(static_cast<int>(k));
+  const std::size_t first_diagonal = pair_of_.size();
+  for (std::size_t i = first_diagonal; i < springs_.size(); ++i) {
+    const Spring& s = springs_[i];
+    const bool lock_of_the_last = i > first_diagonal && s.lock && !springs_[i - 1].lock && springs_[i - 1].a == s.a && springs_[i - 1].b == s.b;
+    if (!lock_of_the_last) pairs_.push_back({s.a, s.b});
+    pair_of_.push_back(static_cast<int>(pairs_.size()) - 1);
+  }
+  for (std::size_t i = 0; i < springs_.size(); ++i)
+    WEAVE_ASSERT(pairs_[static_cast<std::size_t>(pair_of_[i])][0] == springs_[i].a && pairs_[static_cast<std::size_t>(pair_of_[i])][1] == springs_[i].b,
+                 "each spring's node pair");
+  if (w.weft_rope) {
+    // A cell's side is a segment's pair in either direction (a length does not depend on it).
+    auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint64_t>(std::max(a, b)); };
+    std::vector<std::pair<std::uint64_t, int>> by_nodes;
+    by_nodes.reserve(fabric.segments.size());
+    for (std::size_t k = 0; k < fabric.segments.size(); ++k) by_nodes.emplace_back(key(pairs_[k][0], pairs_[k][1]), static_cast<int>(k));
+    std::sort(by_nodes.begin(), by_nodes.end());
+    auto pair_between = [&](int a, int b) {
+      const auto it = std::lower_bound(by_nodes.begin(), by_nodes.end(), std::pair{key(a, b), -1});
+      if (it != by_nodes.end() && it->first == key(a, b)) return it->second;
+      pairs_.push_back({a, b});
+      return static_cast<int>(pairs_.size()) - 1;
+    };
+    for (const auto& v : cells_) cell_sides_.push_back({pair_between(v[0], v[1]), pair_between(v[3], v[2]), pair_between(v[0], v[3]), pair_between(v[1], v[2])});
+  }
   // Bending along each warp (consecutive picks) and each row (consecutive warps), weighed by the
   // rests of the two segments (bend_coefficients): each node's rest to its pick below on its warp
   // and to its left neighbour in its row.
@@ -175,41 +211,57 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
                                           Feet* feet, bool query, Eigen::MatrixXd* sides_gradient) const {
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_, 3);
   double e = 0;
+  // The nodes node by node (x, y, z of a node together: one cache line, not three columns).
+  std::vector<Eigen::Vector3d> at(static_cast<std::size_t>(n_));
+  for (int i = 0; i < n_; ++i) at[static_cast<std::size_t>(i)] = X.row(i).transpose();
+  auto node = [&](int i) -> const Eigen::Vector3d& { return at[static_cast<std::size_t>(i)]; };
+  // Each node pair's difference and length, once (pairs_).
+  std::vector<Eigen::Vector3d> diff(pairs_.size());
+  std::vector<double> length(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    diff[k] = node(pairs_[k][0]) - node(pairs_[k][1]);
+    length[k] = diff[k].norm();
+  }
   // A rope's springs are projected together onto sum |d_k| = rest: t_k = |d_k| + shortfall x
   // (1 / w_k) / sum (1 / w), the closest lengths in the springs' own metric (each spring keeps its direction).
   std::vector<double> shortfall(ropes_.size());
   for (std::size_t r = 0; r < ropes_.size(); ++r) {
     double laid = 0;
-    for (std::size_t k = ropes_[r].begin; k < ropes_[r].end; ++k) laid += (X.row(springs_[k].a) - X.row(springs_[k].b)).norm();
+    for (std::size_t k = ropes_[r].begin; k < ropes_[r].end; ++k) laid += length[static_cast<std::size_t>(pair_of_[k])];
     shortfall[r] = (ropes_[r].rest - laid) / ropes_[r].compliance;
   }
-  // Each cell's current sides (u: weft, v: warp), for the shear terms that follow them.
-  auto side = [&](int a, int b) { return (X.row(a) - X.row(b)).norm(); };
+  // Each cell's current sides (u: weft, v: warp), for the shear terms that follow them, and the
+  // targets of its diagonals: the weak shear's right angle, the lock's shortest and longest.
+  auto side = [&](int pair) { return length[static_cast<std::size_t>(pair)]; };
   std::vector<std::pair<double, double>> sides(options_.weights.weft_rope ? cells_.size() : 0);
+  std::vector<std::array<double, 3>> diagonals(sides.size());
   for (std::size_t c = 0; c < sides.size(); ++c) {
-    const auto& v = cells_[c];
-    sides[c] = {0.5 * (side(v[0], v[1]) + side(v[3], v[2])), 0.5 * (side(v[0], v[3]) + side(v[1], v[2]))};
+    const auto& v = cell_sides_[c];
+    sides[c] = {0.5 * (side(v[0]) + side(v[1])), 0.5 * (side(v[2]) + side(v[3]))};
+    const auto [u, w] = sides[c];
+    const double d2 = u * u + w * w;
+    diagonals[c] = {std::sqrt(d2), std::sqrt(std::max(0.0, d2 - 2 * u * w * lock_sin_)), std::sqrt(d2 + 2 * u * w * lock_sin_)};
   }
   // dE/du and dE/dv per cell, for sides_gradient: a target T(u, v) = sqrt(u^2 + v^2 + k 2 u v sin L)
   // (k = 1 the lock's longest diagonal, -1 its shortest, 0 the weak shear's) has dT/du = (u + k v sin L) / T.
   std::vector<std::pair<double, double>> side_force(sides_gradient ? sides.size() : 0, {0.0, 0.0});
+  // The springs' sums node by node (x, y, z of a node together: one cache line, not three columns).
+  std::vector<Eigen::Vector3d> sums(static_cast<std::size_t>(n_), Eigen::Vector3d::Zero());
   for (std::size_t i = 0; i < springs_.size(); ++i) {
     const Spring& s = springs_[i];
-    const Eigen::Vector3d d = (X.row(s.a) - X.row(s.b)).transpose();
-    const double len = d.norm();
+    const auto pair = static_cast<std::size_t>(pair_of_[i]);
+    const Eigen::Vector3d& d = diff[pair];
+    const double len = length[pair];
     const int rope = rope_of_[i];
     double lo = s.lo, hi = s.hi;
     double u = 0, v = 0;
     if (s.cell >= 0) {
-      std::tie(u, v) = sides[static_cast<std::size_t>(s.cell)];
-      const double d2 = u * u + v * v;
-      lo = hi = std::sqrt(d2);
-      if (s.lock) {
-        lo = std::sqrt(std::max(0.0, d2 - 2 * u * v * lock_sin_));
-        hi = std::sqrt(d2 + 2 * u * v * lock_sin_);
-      }
+      const auto cell = static_cast<std::size_t>(s.cell);
+      std::tie(u, v) = sides[cell];
+      const auto& [right, shortest, longest] = diagonals[cell];
+      lo = s.lock ? shortest : right;
+      hi = s.lock ? longest : right;
     }
     const double target = rope >= 0 ? std::max(0.0, len + shortfall[static_cast<std::size_t>(rope)] / s.w) : std::clamp(len, lo, hi);
     if (!side_force.empty() && s.cell >= 0 && target > 1e-12 && len != target) {
@@ -224,9 +276,11 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
     // A rope's segment weighs w in the energy and a w in the matrix: its right-hand side is
     // a w d + w (p - d), the step of the whole weight from the matrix's share.
     const Eigen::Vector3d q = rope >= 0 ? Eigen::Vector3d(options_.rope_matrix * d + (p - d)) : p;
-    rhs.row(s.a) += s.w * q.transpose();
-    rhs.row(s.b) -= s.w * q.transpose();
+    sums[static_cast<std::size_t>(s.a)] += s.w * q;
+    sums[static_cast<std::size_t>(s.b)] -= s.w * q;
   }
+  Eigen::MatrixXd rhs(n_, 3);
+  for (int i = 0; i < n_; ++i) rhs.row(i) = sums[static_cast<std::size_t>(i)].transpose();
   if (sides_gradient) {
     // u = (|x0 - x1| + |x3 - x2|) / 2 (weft), v = (|x0 - x3| + |x1 - x2|) / 2 (warp): each side's unit vector, halved.
     *sides_gradient = Eigen::MatrixXd::Zero(n_, 3);
@@ -246,7 +300,7 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
       add(v[1], v[2], fv);
     }
   }
-  for (const Bend& b : bends_) e += 0.5 * b.w * (b.k[0] * X.row(b.a) + b.k[1] * X.row(b.b) + b.k[2] * X.row(b.c)).squaredNorm();
+  for (const Bend& b : bends_) e += 0.5 * b.w * (b.k[0] * node(b.a) + b.k[1] * node(b.b) + b.k[2] * node(b.c)).squaredNorm();
   if (form_) {
     const double w = options_.weights.pull;
     Eigen::MatrixXd C;
@@ -328,7 +382,8 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   std::deque<Eigen::VectorXd> dF, dG;
   const Eigen::Index window = std::max(1, options_.anderson + 1);
   Eigen::MatrixXd dFdF = Eigen::MatrixXd::Zero(window, window);  // dF's Gram matrix, kept across steps
-  Eigen::VectorXd f_prev, g_prev;
+  Eigen::VectorXd f_prev;
+  Eigen::MatrixXd G_prev;  // the last step's G (its f is f_prev)
   // Stopping rule: the gradient fell to gradient_tol of the start's, no node moved more than
   // tolerance_mm, or the energy fell by no more than `stall` (relative) over the last kWindow
   // iterations; else max_iterations.
@@ -342,27 +397,32 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       if (gradient0 < 0) gradient0 = gradient;
       if (gradient <= options_.gradient_tol * gradient0) break;
     }
-    const Eigen::VectorXd g = flat(G);
-    const Eigen::VectorXd f = g - flat(X);
-    if (f_prev.size()) {
-      dF.push_back(f - f_prev);
-      dG.push_back(g - g_prev);
-      if (static_cast<int>(dF.size()) > options_.anderson) {
+    const auto g = flat(G);
+    Eigen::VectorXd f = g - flat(X);
+    if (options_.anderson > 0 && f_prev.size()) {
+      // The window's oldest differences leave first and lend their storage to the new ones.
+      Eigen::VectorXd df, dg;
+      if (static_cast<int>(dF.size()) == options_.anderson) {
+        df = std::move(dF.front());
+        dg = std::move(dG.front());
         dF.pop_front();
         dG.pop_front();
         // The Gram matrix of the window moves with it: drop its first row and column.
         const auto m = static_cast<Eigen::Index>(dF.size());
         dFdF.topLeftCorner(m, m) = dFdF.block(1, 1, m, m).eval();
       }
+      df = f - f_prev;
+      dg = g - flat(G_prev);
+      dF.push_back(std::move(df));
+      dG.push_back(std::move(dg));
       // Only the new difference's dot products are new (the same operands in the same order as
       // a full recomputation: the same bits).
       const auto last = static_cast<Eigen::Index>(dF.size()) - 1;
       for (Eigen::Index b = 0; b <= last; ++b)
         dFdF(last, b) = dFdF(b, last) = dF[static_cast<std::size_t>(last)].dot(dF[static_cast<std::size_t>(b)]);
     }
-    f_prev = f;
-    g_prev = g;
-    Eigen::MatrixXd next = G;
+    Eigen::MatrixXd next;
+    bool accelerated = false;
     if (options_.anderson > 0 && !dF.empty()) {
       // The least-squares theta = argmin |f - dF theta| by its normal equations (m x m, m <= the
       // window), with a relative 1e-10 ridge for nearly parallel columns: a QR of the 3n x m
@@ -373,17 +433,35 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
       for (Eigen::Index a = 0; a < m; ++a) rhs_theta(a) = dF[static_cast<std::size_t>(a)].dot(f);
       gram.diagonal().array() += 1e-10 * std::max(gram.trace(), 1e-300);
       const Eigen::VectorXd theta = gram.ldlt().solve(rhs_theta);
-      Eigen::VectorXd x = g;
-      for (std::size_t k = 0; k < dG.size(); ++k) x -= theta(static_cast<Eigen::Index>(k)) * dG[k];
-      if (x.allFinite()) next = Eigen::Map<const Eigen::MatrixXd>(x.data(), n_, 3);
+      // x = g - sum theta_k dG_k, each element's subtractions in the window's order, by blocks that
+      // stay in the cache while the window's differences pass (one pass over each, not m over x).
+      next.resize(n_, 3);
+      Eigen::Map<Eigen::VectorXd> x(next.data(), size);
+      constexpr Eigen::Index kBlock = 512;
+      for (Eigen::Index i = 0; i < size; i += kBlock) {
+        const Eigen::Index len = std::min(kBlock, size - i);
+        auto xs = x.segment(i, len);
+        xs = g.segment(i, len);
+        for (std::size_t k = 0; k < dG.size(); ++k) xs -= theta(static_cast<Eigen::Index>(k)) * dG[k].segment(i, len);
+      }
+      accelerated = x.allFinite();
     }
+    if (!accelerated) next = G;
+    f_prev = std::move(f);
     double e_next = 0;
     const bool query = (it + 1) % std::max(1, options_.query_every) == 0;
-    Feet trial_feet = feet;
+    // A query overwrites the feet's points and normals and walks on from their triangles.
+    auto trial_of = [&](const Feet& from) {
+      if (!query) return from;
+      Feet trial;
+      trial.triangles = from.triangles;
+      return trial;
+    };
+    Feet trial_feet = trial_of(feet);
     Eigen::MatrixXd rhs = project_rhs(next, next, &e_next, &trial_feet, query);
     if (!(e_next <= e) && next != G) {  // the accelerated step went uphill: take the plain one
       next = G;
-      trial_feet = feet;
+      trial_feet = trial_of(feet);
       rhs = project_rhs(next, next, &e_next, &trial_feet, query);
       dF.clear();
       dG.clear();
@@ -393,6 +471,7 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     X = std::move(next);
     feet = std::move(trial_feet);
     e = e_next;
+    G_prev = std::move(G);
     G = global(rhs);
     history.push_back(e);
     const bool stalled = fell_by_at_most(history, kWindow, options_.stall);

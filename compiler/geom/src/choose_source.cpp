@@ -548,7 +548,7 @@ std::vector<SourceCandidate> candidates(const Mesh& m, const Moments& mo, const 
   return out;
 }
 
-Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate>* given);
+Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate>* given, const Mesh* coarse);
 
 }  // namespace
 
@@ -603,23 +603,27 @@ double field_asymmetry(const Eigen::VectorXd& D, const std::vector<int>& partner
   return asymmetry(D.head(static_cast<Eigen::Index>(partners.size())), partners);
 }
 
-Screening screen_sources(const Mesh& m, const SurfaceJob& job) { return screen(m, job, nullptr); }
+Screening screen_sources(const Mesh& m, const SurfaceJob& job) { return screen(m, job, nullptr, nullptr); }
+
+Mesh screening_mesh(const Mesh& m) {
+  if (m.faces() <= 2 * coarse_target_faces) return m;
+  // The prepared mesh's topology is kept from its checks.
+  return decimate(m, detail::boundary_vertices(m, *detail::shared_topology(m)), coarse_target_faces);
+}
+
+Screening screen_sources(const Mesh& m, const SurfaceJob& job, const Mesh& coarse) { return screen(m, job, nullptr, &coarse); }
 
 Screening screen_candidates(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate> list) {
-  return screen(m, job, &list);
+  return screen(m, job, &list, nullptr);
 }
 
 namespace {
 
-Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate>* given) {
+Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate>* given, const Mesh* coarse) {
   Screening out;
   const Moments mo = moments(m);
   Coarse c;
-  c.mesh = m;
-  if (m.faces() > 2 * coarse_target_faces) {
-    // The prepared mesh's topology is kept from its checks.
-    c.mesh = decimate(m, detail::boundary_vertices(m, *detail::shared_topology(m)), coarse_target_faces);
-  }
+  c.mesh = coarse ? *coarse : screening_mesh(m);
   c.edge = detail::mean_edge_length(c.mesh);
   c.geometry = std::make_unique<detail::BaseFaceGeometry>(c.mesh);
   out.coarse_faces = c.mesh.faces();

@@ -12,6 +12,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include "format_mm.hpp"
+#include "topology.hpp"
 #include "weave/geom/auto_darts.hpp"
 #include "weave/geom/check_surface.hpp"
 #include "weave/geom/cut_source.hpp"
@@ -86,7 +87,9 @@ Mesh coarse_parametric_surface(const SurfaceSpec& spec) {
 
 }  // namespace
 
-PreparedSurface prepare_surface(const SurfaceJob& job) {
+PreparedSurface prepare_surface(const SurfaceJob& job) { return prepare_surface(job, {}); }
+
+PreparedSurface prepare_surface(const SurfaceJob& job, const std::function<void(const Mesh&)>& beside_check) {
   if (!(job.stitch_width_mm > 0) || !(job.stitch_height_mm > 0))
     throw UserError(Diagnostic::at(Severity::error, job.surface.where,
         fmt::format("stitch width and height must be positive (got {} mm x {} mm)", detail::mm(job.stitch_width_mm), detail::mm(job.stitch_height_mm))));
@@ -127,7 +130,18 @@ PreparedSurface prepare_surface(const SurfaceJob& job) {
   // a mesh file's repair dropped its degenerate faces: everything else is looked for.
   const Scans scans = file ? Scans::after_repair
                            : combinatorics_by_construction(job.surface.kind) ? Scans::by_construction : Scans::all;
-  timer.run("check", [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty(), scans); });
+  timer.run("check", [&] {
+    const auto check = [&] { return check_surface(m, where, file ? &*file : nullptr, job.darts.empty(), scans); };
+    if (!beside_check || !job.darts.empty()) return check();
+    // The remesh pass's question asked now (its answer kept for it): a surface that will be
+    // remeshed is not the one prepared.
+    if (!remesh) remesh = needs_remesh(m, job.stitch_width_mm);
+    if (*remesh) return check();
+    detail::shared_topology(m);  // kept: the check and the task find it
+    SurfaceStats stats;
+    tbb::parallel_invoke([&] { stats = check(); }, [&] { beside_check(m); });
+    return stats;
+  });
 
   timer.run("remesh", [&] {
     if (!(remesh ? *remesh : needs_remesh(m, job.stitch_width_mm))) return 0;

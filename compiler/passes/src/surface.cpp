@@ -341,11 +341,14 @@ class FinalistRace {
 };
 
 SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
-  const geom::PreparedSurface prepared = geom::prepare_surface(job);
+  // The screening mesh (a serial decimation, the screening's longest step) is made on the other core
+  // while the surface is checked, when the checked mesh is the prepared one.
+  std::optional<geom::Mesh> coarse;
+  const geom::PreparedSurface prepared = geom::prepare_surface(job, [&](const geom::Mesh& m) { coarse = geom::screening_mesh(m); });
   std::vector<PassTiming> timings = prepared.timings;
   geom::PassRunner run(job, timings);
   const geom::Screening screen = run.run(
-      "choose_source", [&] { return geom::screen_sources(prepared.mesh, job); },
+      "choose_source", [&] { return coarse ? geom::screen_sources(prepared.mesh, job, *coarse) : geom::screen_sources(prepared.mesh, job); },
       [](const auto& r, const std::string& p) { dump_candidates(r, p); });
   std::optional<SurfaceResult> best;
   std::optional<geom::SourceCandidate> best_cand;

@@ -61,3 +61,27 @@ TEST_CASE("choose_source: mirror partners are each vertex's nearest vertex to it
     CHECK(off < m.vertices() / 2);
   }
 }
+
+TEST_CASE("choose_source: the screening on a screening mesh made apart is screen_sources' own", "[source][auto]") {
+  const geom::Mesh m = plate(50, Eigen::Vector3d(0, 0, 0));  // 4802 faces: screened on a decimated copy
+  geom::SurfaceJob job;
+  job.source.kind = geom::SourceKind::automatic;
+  job.source.bounds.warps = 100;
+  job.stitch_width_mm = 2.0;
+  job.stitch_height_mm = 1.0;
+  const geom::Mesh coarse = geom::screening_mesh(m);
+  CHECK(coarse.faces() < m.faces());
+  const geom::Screening alone = geom::screen_sources(m, job), apart = geom::screen_sources(m, job, coarse);
+  REQUIRE(!alone.ranked.empty());
+  REQUIRE(apart.ranked.size() == alone.ranked.size());
+  CHECK(apart.coarse_faces == alone.coarse_faces);
+  for (std::size_t i = 0; i < alone.ranked.size(); ++i) {
+    INFO("rank " << i + 1);
+    CHECK(geom::recipe_text(apart.ranked[i].spec) == geom::recipe_text(alone.ranked[i].spec));
+    CHECK(apart.ranked[i].score.total == alone.ranked[i].score.total);
+  }
+  // The mesh given is the one screened on (here the surface itself), and a small surface is its own.
+  CHECK(geom::screen_sources(m, job, m).coarse_faces == m.faces());
+  const geom::Mesh small = plate(20, Eigen::Vector3d(0, 0, 0));
+  CHECK(geom::screening_mesh(small).F == small.F);
+}

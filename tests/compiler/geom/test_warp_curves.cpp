@@ -303,3 +303,40 @@ TEST_CASE("warp_curves: an annulus is refused, and compiles once a dart joins it
   for (const auto& c : w.curves)
     if (c.k == 0) CHECK(c.length_mm == Approx(40).epsilon(0.01));
 }
+
+TEST_CASE("warp_curves: prepare_surface's task beside the check gets the prepared mesh, and only that", "[geom][source]") {
+  int calls = 0;
+  Mesh seen;
+  const auto task = [&](const Mesh& m) { ++calls, seen = m; };
+  // The vest back: neither remeshed nor darted, so the mesh checked is the one prepared.
+  const SurfaceJob vest = mesh_job("mannequin_back.obj");
+  const PreparedSurface p = prepare_surface(vest, task);
+  CHECK(calls == 1);
+  CHECK(seen.V == p.mesh.V);
+  CHECK(seen.F == p.mesh.F);
+  CHECK(p.mesh.F == prepare_surface(vest).mesh.F);
+  // A 3 mm grid against a 2 mm stitch width is remeshed after the check: no task, the same surface.
+  calls = 0;
+  SurfaceJob plate = job_for(SurfaceKind::mesh_file, {});
+  plate.surface.path = weave::test::data_path("geom/plate60.obj");
+  plate.surface.mm_per_unit = 1.0;
+  const PreparedSurface remeshed = prepare_surface(plate, task);
+  CHECK(calls == 0);
+  CHECK(remeshed.mesh.F == prepare_surface(plate).mesh.F);
+  // Explicit darts change the mesh after the check: no task.
+  SurfaceJob darted = vest;
+  DartSpec d;
+  d.from = {0, 0, 0};
+  d.to_boundary = true;
+  darted.darts = {d};
+  CHECK(user_error([&] { prepare_surface(darted, task); }) == user_error([&] { prepare_surface(darted); }));
+  CHECK(calls == 0);
+  // A bad surface (1 mm edges: no remesh) is the check's own error, raised after the task ran.
+  SurfaceJob bad = job_for(SurfaceKind::mesh_file, {});
+  bad.surface.path = weave::test::data_path("geom/nonmanifold_edge.obj");
+  bad.surface.mm_per_unit = 1.0;
+  const std::string alone = user_error([&] { prepare_surface(bad); });
+  CHECK_THAT(alone, Catch::Contains("is not manifold"));
+  CHECK(user_error([&] { prepare_surface(bad, task); }) == alone);
+  CHECK(calls == 1);
+}

@@ -77,6 +77,14 @@ std::optional<MirrorPlane> find_mirror_plane(const Mesh& m);
 /// (SourceScore::rough). Deterministic.
 Screening screen_sources(const Mesh& m, const SurfaceJob& job);
 
+/// The coarse copy of m that screen_sources screens on (about 2000 faces, by shortest-edge
+/// collapses; m itself up to 4000 faces). Depends on m only, not on the job: `source = auto` makes
+/// it beside the surface's checks (prepare_surface's task). Deterministic; O(F log F) on one core.
+Mesh screening_mesh(const Mesh& m);
+
+/// screen_sources with m's screening mesh given (`coarse`: screening_mesh(m)); the same screening.
+Screening screen_sources(const Mesh& m, const SurfaceJob& job, const Mesh& coarse);
+
 /// Screens the given candidates (specs: plane, boundary or point) as screen_sources does; for
 /// comparisons such as an exhaustive sweep of planes.
 Screening screen_candidates(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandidate> list);

@@ -1,6 +1,7 @@
 // The geometry stage's output for the stitch-mesh stage: warp isocurves, the cut mesh and its field.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ struct PreparedSurface {
 /// load_surface, check_surface, remesh, darts (explicit): the part of warp_curves that does not
 /// depend on the source, so that `source = auto` runs it once for every candidate.
 PreparedSurface prepare_surface(const SurfaceJob& job);
+
+/// prepare_surface, with `beside_check(mesh)` run on the other core while the surface is checked
+/// when the mesh checked is the one prepared (no remesh, no explicit darts; it is then
+/// PreparedSurface::mesh), and not at all otherwise: `source = auto`'s screening mesh, which
+/// does not depend on the source. Its adjacency (detail::shared_topology) is built first, so
+/// that the check and the task read one. A bad surface is the check's error, raised once the
+/// task has returned; the task must not throw diag::UserError.
+PreparedSurface prepare_surface(const SurfaceJob& job, const std::function<void(const Mesh&)>& beside_check);
 
 /// The passes from cut_source on, on a prepared surface (job.source must not be automatic).
 WarpCurves warp_curves(const SurfaceJob& job, const PreparedSurface& prepared);

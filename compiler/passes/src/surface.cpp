@@ -436,8 +436,11 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     std::optional<SurfaceResult> result;
     bool stopped = false;  ///< outclassed by another finalist after a dart round (FinalistRace)
   };
-  // The surface's mirror partners, once for all finalists (the cut only appends vertices).
-  const std::vector<int> partners = screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{};
+  // The surface's mirror partners, once for all finalists (the cut only appends vertices), made on a
+  // thread of their own beside the finalists: a finalist reads them only for its score, at its end,
+  // and its serial passes (isocurves to the knitting map) leave a core to them.
+  const std::shared_future<std::vector<int>> partners =
+      std::async(std::launch::async, [&] { return screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{}; }).share();
   auto run_one = [&](geom::SourceCandidate cand, std::size_t i, FinalistRace& race) {
     SurfaceJob one = job;
     one.source = cand.spec;
@@ -449,7 +452,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     std::optional<double> total;
     try {
       SurfaceResult r = finish(one, prepared, fit, g, false);
-      cand.score = score_of(job.source.bounds, r, g, partners);
+      cand.score = score_of(job.source.bounds, r, g, partners.get());
       if (cand.score.fits) total = cand.score.total;
       f.result = std::move(r);
     } catch (const diag::UserError& e) {

@@ -1,4 +1,5 @@
 # tests/compiler/passes: tests of compiler/passes (analytic warps; meshes once the geometry passes exist).
+find_package(TBB REQUIRED)  # the auto source test runs one compile on one core
 weave_test(test_passes
   SOURCES
     test_sample_warps.cpp
@@ -12,4 +13,4 @@ weave_test(test_passes
     test_table1.cpp
     test_robustness.cpp
     test_auto_source.cpp
-  LIBS weave::compiler)
+  LIBS weave::compiler TBB::tbb)

@@ -4,14 +4,18 @@
 
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 #include <Eigen/Geometry>
+#include <tbb/global_control.h>
 
 #include "data_path.hpp"
 #include "turned_obj.hpp"
 #include "weave/compiler/surface.hpp"
 #include "weave/geom/choose_source.hpp"
 #include "weave/geom/parametric_surface.hpp"
+#include "weave/wcode/knit_text.hpp"
+#include "weave/wcode/map_image.hpp"
 
 using namespace weave;
 
@@ -284,4 +288,36 @@ TEST_CASE("auto source: a leading mirror plane that does not fit once exact give
   }
   CHECK(plane_angle_deg(r.choice->best[0].spec.normal, r.choice->mirror->normal) < 0.1);  // the mirror plane, the best exact total
   CHECK(plane_angle_deg(r.choice->best[1].spec.normal, r.choice->mirror->normal) > 2.6);
+}
+
+TEST_CASE("auto source: one core or two make the same choice, scores and map", "[source][auto]") {
+  // Made beside other work on two cores: the screening mesh beside the surface's checks, the mirror
+  // partners beside the finalists, the screenings of independent candidates; on one core each waits
+  // its turn. The vest back (a mirror plane, partners read by the finalist) and the triple peak (darts).
+  for (const auto& [file, s_h, darts] : {std::tuple{"mannequin_back.obj", 1.15, false}, std::tuple{"triple_peak.obj", 1.24, true}}) {
+    INFO(file);
+    const compiler::SurfaceJob job = mesh_job(test::source_path(std::string("examples/meshes/") + file), s_h, darts);
+    const compiler::SurfaceResult two = compiler::compile_surface(job);
+    const compiler::SurfaceResult one = [&] {
+      const tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+      return compiler::compile_surface(job);
+    }();
+    REQUIRE(one.choice);
+    REQUIRE(two.choice);
+    CHECK(one.choice->recipe == two.choice->recipe);
+    CHECK(one.choice->finished == two.choice->finished);
+    CHECK(one.choice->stopped == two.choice->stopped);
+    CHECK(one.choice->chosen.score.total == two.choice->chosen.score.total);
+    CHECK(one.choice->chosen.score.asymmetry == two.choice->chosen.score.asymmetry);
+    REQUIRE(one.choice->screened.size() == two.choice->screened.size());
+    for (std::size_t i = 0; i < one.choice->screened.size(); ++i) {
+      INFO("rank " << i + 1);
+      CHECK(geom::recipe_text(one.choice->screened[i].spec) == geom::recipe_text(two.choice->screened[i].spec));
+      CHECK(one.choice->screened[i].score.total == two.choice->screened[i].score.total);
+    }
+    CHECK(wcode::write_knit(one.map) == wcode::write_knit(two.map));
+    CHECK(wcode::weaving_map_png(one.weaving) == wcode::weaving_map_png(two.weaving));
+    CHECK(one.lengths_png == two.lengths_png);
+    CHECK(one.stats == two.stats);
+  }
 }

@@ -471,20 +471,26 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   };
   int stopped = 0;
   const auto finish_all = [&](const std::vector<const geom::SourceCandidate*>& queue) {
+    if (queue.empty()) return;
     FinalistRace race(queue.size());
+    // The first finalist runs on this thread, the others on threads of their own: this thread's
+    // oneTBB arena holds the worker that shared the screening, and a finalist alone on a new
+    // thread had its own arena, which the worker did not join: its field's two sides ran on one core.
     std::vector<std::future<Finished>> running;
-    for (std::size_t i = 0; i < queue.size(); ++i) {
+    for (std::size_t i = 1; i < queue.size(); ++i) {
       try {
         running.push_back(std::async(std::launch::async, run_one, *queue[i], i, std::ref(race)));
       } catch (...) {
         // A thread that cannot start: the finalists that never run are done, or one already
         // running would wait for them in after_darts while `running` waits for it (a hang, not exit 3).
         for (std::size_t j = i; j < queue.size(); ++j) race.done(j, std::nullopt);
+        race.done(0, std::nullopt);
         throw;
       }
     }
-    for (auto& fut : running) {
-      Finished f = fut.get();
+    std::optional<Finished> here = run_one(*queue[0], 0, race);
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      Finished f = i == 0 ? std::move(*here) : running[i - 1].get();
       if (f.stopped) {
         ++stopped;
         continue;

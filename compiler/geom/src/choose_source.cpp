@@ -15,6 +15,7 @@
 
 #include <fmt/core.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 
 #include "topology.hpp"
 #include "weave/geom/cut_source.hpp"
@@ -701,21 +702,30 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
   // screened on the coarse mesh. Stage 2 refines the best coarse-screened normals,
   // screened rough, of which the best `fine_stage2` are screened again on the coarse mesh. `ranked`
   // holds the coarse-screened candidates, best first, then the rest with their rough scores
-  // (SourceScore::rough), best first.
+  // (SourceScore::rough), best first. The rough copy is made (a serial decimation of the coarse mesh)
+  // while the priors, which go to the coarse mesh whatever a rough score would say, are screened there:
+  // the same scores, on both cores.
   Coarse r;
-  r.mesh = decimate(c.mesh, detail::boundary_vertices(c.mesh, detail::Topology(c.mesh)), rough_target_faces);
-  r.edge = detail::mean_edge_length(r.mesh);
-  r.geometry = std::make_unique<detail::BaseFaceGeometry>(r.mesh);
-  if (out.mirror) r.partner = mirror_map(r.mesh, *out.mirror);
+  const std::size_t priors = std::min(list.size(), (job.source.families & family_planes) ? 3 + (out.mirror ? std::size_t{1} : 0) : 0);
+  std::vector<SourceCandidate> prior_list(list.begin(), list.begin() + static_cast<std::ptrdiff_t>(priors));
+  std::vector<char> prior_met;
+  tbb::parallel_invoke([&] { prior_met = score_on(prior_list, c); },
+                       [&] {
+                         r.mesh = decimate(c.mesh, detail::boundary_vertices(c.mesh, detail::Topology(c.mesh)), rough_target_faces);
+                         r.edge = detail::mean_edge_length(r.mesh);
+                         r.geometry = std::make_unique<detail::BaseFaceGeometry>(r.mesh);
+                         if (out.mirror) r.partner = mirror_map(r.mesh, *out.mirror);
+                       });
   out.rough_faces = r.mesh.faces();
   std::vector<SourceCandidate> rough_only;
-  // Screens `cands` rough, then the first `priors` and the best `fine` others that fit again on the
-  // coarse mesh (into out.ranked); the rest go to rough_only. The priors go to the coarse mesh whatever
-  // their rough score, so only the others are screened rough (the others' order by rough score is the
-  // same without the priors among them: a stable sort).
-  auto coarse_to_fine = [&](std::vector<SourceCandidate> cands, std::size_t priors, int fine) {
-    priors = std::min(priors, cands.size());
-    std::vector<SourceCandidate> rough(cands.begin() + static_cast<std::ptrdiff_t>(priors), cands.end());
+  // Screens `cands` after the first `screened` (screened on the coarse mesh already, `met` saying which
+  // met it) rough, then the best `fine` of those that fit again on the coarse mesh; into out.ranked go
+  // the first ones that met the coarse mesh, then those screened again, and the rest to rough_only.
+  // Only the others are screened rough (their order by rough score is the same without the first
+  // among them: a stable sort).
+  auto coarse_to_fine = [&](std::vector<SourceCandidate> cands, std::vector<SourceCandidate> first, const std::vector<char>& met_first,
+                            int fine) {
+    std::vector<SourceCandidate> rough(cands.begin() + static_cast<std::ptrdiff_t>(first.size()), cands.end());
     const auto met = score_on(rough, r);
     std::vector<std::size_t> order;  // into `rough`
     for (std::size_t i = 0; i < rough.size(); ++i)
@@ -725,10 +735,12 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
     int taken = 0;
     for (std::size_t i : order)
       if (taken < fine && rough[i].score.fits) again[i] = 1, ++taken;
-    std::vector<SourceCandidate> fine_list(cands.begin(), cands.begin() + static_cast<std::ptrdiff_t>(priors));
+    std::vector<SourceCandidate> fine_list;
     for (std::size_t i = 0; i < rough.size(); ++i)
-      if (again[i]) fine_list.push_back(cands[priors + i]);
+      if (again[i]) fine_list.push_back(cands[first.size() + i]);
     const auto fine_met = score_on(fine_list, c);
+    for (std::size_t i = 0; i < first.size(); ++i)
+      if (met_first[i]) out.ranked.push_back(std::move(first[i]));
     for (std::size_t i = 0; i < fine_list.size(); ++i)
       if (fine_met[i]) out.ranked.push_back(std::move(fine_list[i]));
     for (std::size_t i : order)
@@ -737,12 +749,11 @@ Screening screen(const Mesh& m, const SurfaceJob& job, std::vector<SourceCandida
         rough_only.push_back(std::move(rough[i]));
       }
   };
-  const std::size_t priors = (job.source.families & family_planes) ? 3 + (out.mirror ? 1 : 0) : 0;
-  coarse_to_fine(std::move(list), priors, fine_stage1);
+  coarse_to_fine(std::move(list), std::move(prior_list), prior_met, fine_stage1);
   std::stable_sort(out.ranked.begin(), out.ranked.end(), by_score);
   std::vector<SourceCandidate> moved = refine(out.ranked);
   out.candidates += static_cast<int>(moved.size());
-  coarse_to_fine(std::move(moved), 0, fine_stage2);
+  coarse_to_fine(std::move(moved), {}, {}, fine_stage2);
   std::stable_sort(out.ranked.begin(), out.ranked.end(), by_score);
   std::stable_sort(rough_only.begin(), rough_only.end(), by_score);
   out.fine = static_cast<int>(out.ranked.size());

@@ -341,11 +341,14 @@ class FinalistRace {
 };
 
 SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
-  const geom::PreparedSurface prepared = geom::prepare_surface(job);
+  // The screening mesh (a serial decimation, the screening's longest step) is made on the other core
+  // while the surface is checked, when the checked mesh is the prepared one.
+  std::optional<geom::Mesh> coarse;
+  const geom::PreparedSurface prepared = geom::prepare_surface(job, [&](const geom::Mesh& m) { coarse = geom::screening_mesh(m); });
   std::vector<PassTiming> timings = prepared.timings;
   geom::PassRunner run(job, timings);
   const geom::Screening screen = run.run(
-      "choose_source", [&] { return geom::screen_sources(prepared.mesh, job); },
+      "choose_source", [&] { return coarse ? geom::screen_sources(prepared.mesh, job, *coarse) : geom::screen_sources(prepared.mesh, job); },
       [](const auto& r, const std::string& p) { dump_candidates(r, p); });
   std::optional<SurfaceResult> best;
   std::optional<geom::SourceCandidate> best_cand;
@@ -433,8 +436,11 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     std::optional<SurfaceResult> result;
     bool stopped = false;  ///< outclassed by another finalist after a dart round (FinalistRace)
   };
-  // The surface's mirror partners, once for all finalists (the cut only appends vertices).
-  const std::vector<int> partners = screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{};
+  // The surface's mirror partners, once for all finalists (the cut only appends vertices), made on a
+  // thread of their own beside the finalists: a finalist reads them only for its score, at its end,
+  // and its serial passes (isocurves to the knitting map) leave a core to them.
+  const std::shared_future<std::vector<int>> partners =
+      std::async(std::launch::async, [&] { return screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{}; }).share();
   auto run_one = [&](geom::SourceCandidate cand, std::size_t i, FinalistRace& race) {
     SurfaceJob one = job;
     one.source = cand.spec;
@@ -446,7 +452,7 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     std::optional<double> total;
     try {
       SurfaceResult r = finish(one, prepared, fit, g, false);
-      cand.score = score_of(job.source.bounds, r, g, partners);
+      cand.score = score_of(job.source.bounds, r, g, partners.get());
       if (cand.score.fits) total = cand.score.total;
       f.result = std::move(r);
     } catch (const diag::UserError& e) {
@@ -465,20 +471,26 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   };
   int stopped = 0;
   const auto finish_all = [&](const std::vector<const geom::SourceCandidate*>& queue) {
+    if (queue.empty()) return;
     FinalistRace race(queue.size());
+    // The first finalist runs on this thread, the others on threads of their own: this thread's
+    // oneTBB arena holds the worker that shared the screening, and a finalist alone on a new
+    // thread had its own arena, which the worker did not join: its field's two sides ran on one core.
     std::vector<std::future<Finished>> running;
-    for (std::size_t i = 0; i < queue.size(); ++i) {
+    for (std::size_t i = 1; i < queue.size(); ++i) {
       try {
         running.push_back(std::async(std::launch::async, run_one, *queue[i], i, std::ref(race)));
       } catch (...) {
         // A thread that cannot start: the finalists that never run are done, or one already
         // running would wait for them in after_darts while `running` waits for it (a hang, not exit 3).
         for (std::size_t j = i; j < queue.size(); ++j) race.done(j, std::nullopt);
+        race.done(0, std::nullopt);
         throw;
       }
     }
-    for (auto& fut : running) {
-      Finished f = fut.get();
+    std::optional<Finished> here = run_one(*queue[0], 0, race);
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      Finished f = i == 0 ? std::move(*here) : running[i - 1].get();
       if (f.stopped) {
         ++stopped;
         continue;

@@ -66,6 +66,10 @@ struct Strip {
 };
 
 /// Attraction term for a turn whose apex is at p, towards the same-side apices of the previous strip.
+/// Beyond a few s_h the Gaussian is flat (exactly apex_weight s_w in doubles from about 12 mm), so
+/// turns that cannot line up would all cost the same wherever they go, and which of two equally
+/// good places a strip takes would be left to the order the path search meets them in; the tail
+/// (apex_tail per mm of d, up to apex_tail_reach s_w) makes the one nearer the previous turn win.
 double apex_term(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& previous, const LinkOptions& o) {
   if (previous.empty() || o.apex_weight <= 0) return 0.0;
   double best = kInf;
@@ -73,7 +77,8 @@ double apex_term(const Eigen::Vector3d& p, const std::vector<Eigen::Vector3d>& p
   const double sw2 = o.stitch_width_mm * o.stitch_width_mm;
   const double d2 = std::max(0.0, best - sw2);
   const double sigma = 2.0 * o.stitch_height_mm;
-  return o.apex_weight * o.stitch_width_mm * (1.0 - std::exp(-d2 / (sigma * sigma)));
+  const double tail = std::max(0.0, o.apex_tail) * std::min(std::sqrt(d2), o.apex_tail_reach * o.stitch_width_mm);
+  return o.apex_weight * o.stitch_width_mm * (1.0 - std::exp(-d2 / (sigma * sigma))) + tail;
 }
 
 struct StripResult {
@@ -99,11 +104,13 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   const int mA = nA / 2, mB = nB / 2;
   const double tol = o.stitch_width_mm + 2.0 * o.stitch_height_mm;
   const double tol2 = tol * tol;
-  // Leaving a coarse step unlinked must cost more than the dearest turn (rungs + full apex term + its
-  // four rungs' full shear term), or strips far from earlier turns, or whose rows slant, would rather
-  // drop stitches than turn.
+  // Leaving a coarse step unlinked must cost more than the dearest turn (rungs + full apex term with
+  // its tail + its four rungs' full shear term), or strips far from earlier turns, or whose rows
+  // slant, would rather drop stitches than turn.
   const double shear_max = std::max(0.0, o.shear_weight) * (1.0 - sin_lock);
-  const double skip = (o.skip_weight + std::max(0.0, o.apex_weight) + 4.0 * shear_max) * o.stitch_width_mm;
+  const double tail_max = std::max(0.0, o.apex_tail) * o.apex_tail_reach;
+  const double skip =
+      (o.skip_weight + std::max(0.0, o.apex_weight) + tail_max + 4.0 * shear_max) * o.stitch_width_mm;
   const int W = mB + 1;
 
   auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {

@@ -1,6 +1,7 @@
 // Tests of the strips pass: quads and short-row turns chosen by a shortest path over bridges.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -125,6 +126,59 @@ TEST_CASE("strips: the apex attraction lines turns up across columns", "[passes]
   INFO("mean distance to the previous column's nearest turn: " << attracted << " mm attracted, " << free << " mm free");
   CHECK(attracted < 0.8 * free);
   CHECK(attracted < 2.5 * 2.0);  // within a few stitches: turns line up
+}
+
+TEST_CASE("strips: a turn that cannot line up goes to the equally good place nearer the previous column's turn",
+          "[passes][strips][turns]") {
+  // Three straight warps 80 mm long, 2 mm apart. Warp 1 has two bumps (1 mm more length each, at
+  // y = 20 and 60): column 1 needs one turn, and any place between the bumps costs the same (the
+  // rows there are one s_h off square either way). Warp 0 has the same bumps and one more (2 mm)
+  // at y = c0: column 0 turns there. Column 1's place is at least 16 mm from column 0's turn, where
+  // the attraction's Gaussian is flat to the last bit; its tail picks the end nearer c0.
+  auto bumped = [](double x, std::vector<std::pair<double, double>> bumps) {
+    compiler::WarpPolyline w;
+    w.distance_mm = x;
+    std::sort(bumps.begin(), bumps.end());
+    w.points.emplace_back(x, 0.0, 0.0);
+    for (const auto& [c, extra] : bumps) {
+      const double h = std::sqrt((1.0 + extra / 2) * (1.0 + extra / 2) - 1.0);  // two legs of 1 mm along y
+      w.points.emplace_back(x, c - 1, 0.0);
+      w.points.emplace_back(x, c, h);
+      w.points.emplace_back(x, c + 1, 0.0);
+    }
+    w.points.emplace_back(x, 80.0, 0.0);
+    return w;
+  };
+  auto turn_y = [&](double c0, double tail) {
+    const std::vector<compiler::WarpPolyline> ws{bumped(0, {{20, 1}, {60, 1}, {c0, 2}}), bumped(2, {{20, 1}, {60, 1}}),
+                                                 bumped(4, {})};
+    compiler::LinkOptions o;
+    o.stitch_width_mm = 2.0;
+    o.stitch_height_mm = 1.0;
+    o.apex_tail = tail;
+    const auto m = compiler::link_strips(compiler::sample_warps(ws, 1.0), o);
+    std::vector<double> ys[2];
+    for (int c = 0; c < 2; ++c)
+      for (int f : m.columns[static_cast<std::size_t>(c)]) {
+        const auto& face = m.faces[static_cast<std::size_t>(f)];
+        CHECK(face.kind != FaceKind::tri_right);
+        if (face.kind == FaceKind::tri_left)
+          ys[c].push_back(m.warps[static_cast<std::size_t>(c) + 1].points[static_cast<std::size_t>(face.apex)].y());
+      }
+    REQUIRE(ys[0].size() == 2);  // one turn each
+    REQUIRE(ys[1].size() == 2);
+    CHECK(std::abs(ys[0][0] - c0) <= 3.0);
+    INFO("c0 " << c0 << " tail " << tail << ": column 1 turns at y = " << ys[1][0]);
+    CHECK(ys[1][0] >= 18.0);
+    CHECK(ys[1][0] <= 62.0);
+    return ys[1][0];
+  };
+  const double tail = compiler::LinkOptions{}.apex_tail;
+  REQUIRE(tail > 0);
+  CHECK(turn_y(76.0, tail) >= 56.0);  // the bump at 60 is the nearer end
+  CHECK(turn_y(4.0, tail) <= 24.0);   // the bump at 20
+  // Without the tail the search's order decides: the same place, wherever column 0 turned.
+  CHECK(turn_y(76.0, 0.0) == turn_y(4.0, 0.0));
 }
 
 TEST_CASE("strips: the shear term keeps rows within the lock where the attraction would slant them", "[passes][strips][turns]") {

@@ -89,10 +89,15 @@ int check_turns(const fs::path& out, const std::string& piece, int& float_releas
   return outside;
 }
 
+/// Where compile() writes examples/table1/<recipe>.weave's outputs.
+fs::path out_dir(const std::string& recipe) {
+  return fs::temp_directory_path() / ("weave_table1_" + std::to_string(::getpid()) + "_" + recipe);
+}
+
 /// Compiles examples/table1/<recipe>.weave with the CLI; returns its knitting map and (when
 /// `floats` is given) the releases outside the rows' turns and the report's float releases.
 wcode::KnitMap compile(const std::string& recipe, const std::string& piece, std::pair<int, int>* floats = nullptr) {
-  const fs::path out = fs::temp_directory_path() / ("weave_table1_" + std::to_string(::getpid()) + "_" + recipe);
+  const fs::path out = out_dir(recipe);
   fs::remove_all(out);
   const std::string cmd = test::weave_exe() + " compile -q --no-predict " + test::source_path("examples/table1/" + recipe + ".weave") +
                           " -o " + out.string();
@@ -163,4 +168,22 @@ TEST_CASE("table 1: triple peak 190 x 58", "[passes][table1][floats][slow]") {
   CHECK(floats.second > 0);
   CHECK(floats.first == floats.second);
 }
-TEST_CASE("table 1: triple peak 380 x 116", "[passes][table1][slow]") { check_counts(compile("triple_peak_116", "triple_peak"), 380, 116); }
+TEST_CASE("table 1: triple peak 380 x 116", "[passes][table1][floats][slow]") {
+  check_counts(compile("triple_peak_116", "triple_peak"), 380, 116);
+  // Both auto-darts' lip warps (3-5 and 113-115) float across their gaps within one stitch of the
+  // gap's length: the stitch mesh leaves the rows a float needs beside each lip (docs/predict.md,
+  // "Ties in the strips' turns"; before, warps 113-115 got 22-40 rows for 26-46 releases).
+  std::ifstream in(out_dir("triple_peak_116") / "triple_peak.report.json");
+  const auto report = nlohmann::json::parse(in);
+  const double s_h = report["stitch"]["height_mm"].get<double>();
+  int floating = 0;
+  for (std::size_t j = 0; j < report["warps"].size(); ++j) {
+    const auto& w = report["warps"][j];
+    const double gap = w["float_mm"].get<double>();
+    if (gap <= 0) continue;
+    ++floating;
+    INFO("warp " << j + 1 << ": float " << w["float_stitches"].get<int>() * s_h << " mm of a " << gap << " mm gap");
+    CHECK(w["float_stitches"].get<int>() * s_h >= gap - s_h);
+  }
+  CHECK(floating >= 6);
+}

@@ -45,6 +45,8 @@ struct LinkOptions {
   double stitch_width_mm = 2.0;   ///< s_w: bridges longer than s_w + 2 s_h are not candidates
   double stitch_height_mm = 1.0;  ///< s_h (the samples' nominal spacing)
   double apex_weight = 100.0;     ///< attraction of a turn to the same-side turns of the previous strip
+  double apex_tail = 0.02;        ///< beyond the attraction's reach: cost per mm to the previous strip's nearest same-side turn (ties go to the nearer)
+  double apex_tail_reach = 50.0;  ///< the tail grows up to this distance, in s_w
   double steep_penalty = 10.0;    ///< factor on 3:1 and 1:3 steps
   double shear_weight = 300.0;    ///< cost of a rung sheared beyond shear_lock_deg, in s_w per unit of sin(shear) beyond it
   double shear_lock_deg = 40.0;   ///< a rung's angle off square to its warps' tangent from which shear_weight applies
@@ -55,10 +57,11 @@ struct LinkOptions {
 /// ("coarse" sample pairs (2i, 2k) closer than s_w + 2 s_h, consistently oriented), with
 /// steps 1:1 (two quads), 2:1 and 1:2 (two quads and one short-row turn: two triangles
 /// sharing an apex), 3:1 and 1:3 (two turns, penalised), and jumps that leave coarse
-/// steps unlinked at (skip_weight + apex_weight + 4 shear_weight (1 - sin shear_lock_deg)) * s_w each (dearer than any turn) (warps overhanging a steep edge, gaps between
+/// steps unlinked at (skip_weight + apex_weight + apex_tail apex_tail_reach + 4 shear_weight (1 - sin shear_lock_deg)) * s_w each (dearer than any turn) (warps overhanging a steep edge, gaps between
 /// a warp's pieces; any bridge may start or end the path, paying for what it leaves). A step costs the length of the rungs it adds; a turn adds
-/// apex_weight * s_w * (1 - exp(-(d / 2 s_h)^2)), d = distance to the nearest same-side
-/// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns. Each rung
+/// apex_weight * s_w * (1 - exp(-(d / 2 s_h)^2)) + apex_tail * min(d, apex_tail_reach * s_w), d = distance to the nearest same-side
+/// apex of strip j - 1 beyond one s_w, so turns line up into wedges across columns, and a turn that cannot
+/// line up goes to the nearer of equally good places, not to the one the search meets first. Each rung
 /// also costs shear_weight * s_w * max(0, sin(shear) - sin(shear_lock_deg)), its shear the angle
 /// between the rung and its two warps' mean tangent off square: the attraction may not hold a turn
 /// back while the rows before it slant beyond what a woven stitch shears (docs/knitmap.md).

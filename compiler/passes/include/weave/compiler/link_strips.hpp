@@ -45,7 +45,7 @@ struct LinkOptions {
   double stitch_width_mm = 2.0;   ///< s_w: bridges longer than s_w + 2 s_h are not candidates
   double stitch_height_mm = 1.0;  ///< s_h (the samples' nominal spacing)
   double apex_weight = 100.0;     ///< attraction of a turn to the same-side turns of the previous strip
-  double apex_tail = 0.02;        ///< beyond the attraction's reach: cost per mm to the previous strip's nearest same-side turn (ties go to the nearer)
+  double apex_tail = 0.01;        ///< beyond the attraction's reach: cost per mm to the previous strip's nearest same-side turn (ties go to the nearer)
   double apex_tail_reach = 50.0;  ///< the tail grows up to this distance, in s_w
   double steep_penalty = 10.0;    ///< factor on 3:1 and 1:3 steps
   double shear_weight = 300.0;    ///< cost of a rung sheared beyond shear_lock_deg, in s_w per unit of sin(shear) beyond it

@@ -45,13 +45,20 @@ bool to_double(std::string_view t, double& v) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
+bool digit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
+
+// The two number readers below take a token inside one line [q, e) whose end *e is readable and
+// is '\n' or the text's terminating '\0': neither is a digit, sign, point or exponent, so their
+// loops stop there without comparing against e (the 957k-face row's parse spent about a fifth of
+// its instructions on those comparisons).
+
 // std::from_chars for a face's vertex number: up to nine plain digits read inline (the library's
 // general parse took about 100 instructions a number on the 957k-face row), else the library's.
 std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
   long x = 0;
   const char* r = q;
-  while (r < e && r - q < 9 && static_cast<unsigned>(*r - '0') < 10u) x = 10 * x + (*r++ - '0');
-  if (r == q || (r < e && static_cast<unsigned>(*r - '0') < 10u)) return std::from_chars(q, e, v);
+  for (const char* last = q + 9; r < last && digit(*r); ++r) x = 10 * x + (*r - '0');
+  if (r == q || digit(*r)) return std::from_chars(q, e, v);
   v = x;
   return {r, std::errc()};
 }
@@ -63,30 +70,36 @@ std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
 std::from_chars_result coordinate_from_chars(const char* q, const char* e, double& v) {
   static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  auto digit = [&](const char* r) { return r < e && static_cast<unsigned>(*r - '0') < 10u; };
   const char* r = q;
-  const bool minus = r < e && *r == '-';
+  const bool minus = *r == '-';
   if (minus) ++r;
-  if (!digit(r)) return std::from_chars(q, e, v);
+  if (!digit(*r)) return std::from_chars(q, e, v);
   std::uint64_t m = 0;
-  int digits = 0, exp10 = 0;
-  while (r < e && *r == '0') ++r;  // leading zeros are not significant
-  for (; digit(r); ++r, ++digits) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
-  if (r < e && *r == '.') {
+  while (*r == '0') ++r;  // leading zeros are not significant
+  const char* const whole = r;
+  for (; digit(*r); ++r) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+  std::ptrdiff_t digits = r - whole, exp10 = 0;
+  if (*r == '.') {
     ++r;
-    if (!digit(r)) return std::from_chars(q, e, v);
-    if (digits == 0)
-      for (; r < e && *r == '0'; ++r) --exp10;
-    for (; digit(r); ++r, ++digits, --exp10) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+    if (!digit(*r)) return std::from_chars(q, e, v);
+    if (digits == 0) {
+      const char* const zeros = r;
+      while (*r == '0') ++r;
+      exp10 = zeros - r;
+    }
+    const char* const fraction = r;
+    for (; digit(*r); ++r) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+    digits += r - fraction;
+    exp10 -= r - fraction;
   }
-  if (r < e && (*r == 'e' || *r == 'E')) {
+  if (*r == 'e' || *r == 'E') {
     const char* x = r + 1;
-    const bool neg = x < e && *x == '-';
-    if (x < e && (*x == '-' || *x == '+')) ++x;
-    if (!digit(x)) return std::from_chars(q, e, v);
+    const bool neg = *x == '-';
+    if (*x == '-' || *x == '+') ++x;
+    if (!digit(*x)) return std::from_chars(q, e, v);
     int n = 0;
-    for (; digit(x) && n < 1000; ++x) n = 10 * n + (*x - '0');
-    if (digit(x)) return std::from_chars(q, e, v);
+    for (; digit(*x) && n < 1000; ++x) n = 10 * n + (*x - '0');
+    if (digit(*x)) return std::from_chars(q, e, v);
     exp10 += neg ? -n : n;
     r = x;
   }
@@ -155,12 +168,13 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
   fail_at(*src, l, "this record could not be read; check the line's syntax");
 }
 
-// The records of OBJ bytes [p, end): what scan_obj collects, lines numbered from 1 at p. `known`:
+// The records of OBJ bytes [p, end): what scan_obj collects, lines numbered from 1 at p. `end` is
+// the text's end (a std::string's: its '\0' is readable) or just after a '\n'. `known`:
 // the vertices before p are none (the start of the file), so each face's vertex numbers are checked
 // here; else (the second half of a file) only positive numbers are taken and `excess` keeps the
 // largest amount by which one exceeds the vertices defined before it in this part, for the caller to
 // check against the first part's vertex count. Returns 0, or the first line refused (the soup then
-// holds what came before it).
+// holds what came before it and maybe part of that line: the caller reads nothing of it).
 struct ObjPart {
   Soup s;
   int lines = 0;
@@ -171,22 +185,23 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
   const auto bytes = static_cast<std::size_t>(end - p);
   s.xyz.reserve(bytes / 12);
   s.tri.reserve(bytes / 6);
-  std::vector<int> poly;
   int l = 0;
   while (p < end) {
     ++l;
+    // The line [p, e): *e is its '\n' or, on the text's last line, the string's '\0' (what the
+    // number readers and the loops below stop at; neither is a space).
     const char* e = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     if (!e) e = end;
     const char* q = p;
     const char* next = e < end ? e + 1 : end;
-    while (q < e && space(*q)) ++q;
-    if (q < e && (*q == 'v' || *q == 'f') && (q + 1 == e || space(q[1]))) {
+    while (space(*q)) ++q;
+    if ((*q == 'v' || *q == 'f') && (q + 1 == e || space(q[1]))) {
       const bool vert = *q == 'v';
       ++q;
       const long nv = static_cast<long>(s.vertex_line.size());
       if (vert) {
         for (int k = 0; k < 3; ++k) {
-          while (q < e && space(*q)) ++q;
+          while (space(*q)) ++q;
           double x;
           auto [r, ec] = coordinate_from_chars(q, e, x);
           if (ec != std::errc() || (r < e && !space(*r)) || !std::isfinite(x)) return l;
@@ -195,9 +210,10 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
         }
         s.vertex_line.push_back(l);
       } else {
-        poly.clear();
+        // Fan triangles (first, previous, this) as each vertex number after the second is read.
+        int n = 0, first = 0, previous = 0;
         for (;;) {
-          while (q < e && space(*q)) ++q;
+          while (space(*q)) ++q;
           if (q == e) break;
           long idx;
           auto [r, ec] = index_from_chars(q, e, idx);
@@ -206,15 +222,21 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
           const long abs = idx < 0 ? nv + idx + 1 : idx;
           if (abs < 1 || (known && abs > nv)) return l;
           if (!known) out.excess = std::max(out.excess, abs - nv);
-          poly.push_back(static_cast<int>(abs - 1));
+          const int v = static_cast<int>(abs - 1);
+          if (n == 0) first = v;
+          if (n >= 2) {
+            s.tri.push_back(first);
+            s.tri.push_back(previous);
+            s.tri.push_back(v);
+            s.tri_line.push_back(l);
+          }
+          previous = v;
+          ++n;
           q = r;
-          while (q < e && !space(*q)) ++q;
+          if (*q == '/')
+            while (q < e && !space(*q)) ++q;
         }
-        if (poly.size() < 3) return l;
-        for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
-          s.tri.insert(s.tri.end(), {poly[0], poly[k], poly[k + 1]});
-          s.tri_line.push_back(l);
-        }
+        if (n < 3) return l;
       }
     }
     p = next;

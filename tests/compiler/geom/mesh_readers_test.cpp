@@ -243,6 +243,40 @@ TEST_CASE("read_mesh_file: OBJ coordinates and vertex numbers are what std::from
   CHECK(f.mesh.F(1, 2) == 3);
 }
 
+TEST_CASE("read_mesh_file: OBJ lines in every layout read as their words say, up to the file's last byte", "[geom][input]") {
+  // The reader's number loops stop at a line's '\n' or the text's end without comparing against
+  // it: a last line with no newline (ending in a digit), CR line ends, tabs, slashes, a polygon, a
+  // fourth coordinate, relative vertex numbers, records that only start with `v` or `f`.
+  Scratch s;
+  const std::string text = std::string("# a comment\r\nvt 0 0\nv 0 0 0 1\r\nv\t1 0 0\n  v 1 1 0\nv 0 1.5e0 0\nv1 5 5 5\n") +
+                           "fo 1 2 3\nf 1/1/1 2//2 3/4\nf -4 -2 -1 \r\nf\t1 2 3 4\nv 2 2 2.25";
+  const MeshFile m = read_mesh_file(s.write("layout.obj", text), 2.0, recipe);
+  REQUIRE(m.mesh.vertices() == 5);
+  Eigen::MatrixXd V(5, 3);
+  V << 0, 0, 0, 2, 0, 0, 2, 2, 0, 0, 3, 0, 4, 4, 4.5;
+  CHECK(m.mesh.V == V);
+  REQUIRE(m.mesh.faces() == 4);
+  Eigen::MatrixXi F(4, 3);
+  F << 0, 1, 2, 0, 2, 3, 0, 1, 2, 0, 2, 3;
+  CHECK(m.mesh.F == F);
+  CHECK(m.face_line == std::vector<int>{9, 10, 11, 11});
+  // A face on the last line, no newline after its last digit; a vertex number there too long to read inline.
+  const MeshFile last = read_mesh_file(s.write("last.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 3 1 0000000002"), 1.0, recipe);
+  REQUIRE(last.mesh.faces() == 1);
+  CHECK(last.mesh.F.row(0) == Eigen::RowVector3i(2, 0, 1));
+  // A NUL byte inside a number ends neither the line nor the file: the line is refused where it is.
+  const std::string nul_vertex = std::string("v 0 0 0\nv 1 0 0\nv 0 1") + '\0' + "5 0\nf 1 2 3\n";
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("nul_vertex.obj", nul_vertex), 1.0, recipe); }),
+             Catch::Contains("nul_vertex.obj:3:1: error: vertex needs three numbers"));
+  const std::string nul_face = std::string("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3") + '\0';
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("nul_face.obj", nul_face), 1.0, recipe); }),
+             Catch::Contains("nul_face.obj:4:1: error: face vertex `3"));
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("short_face.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2"), 1.0, recipe); }),
+             Catch::Contains("short_face.obj:4:1: error: face has 2 vertices; a face needs at least 3"));
+  CHECK_THAT(user_error([&] { read_mesh_file(s.write("short_vertex.obj", "v 0 0 0\nv 1 0 0\nv 0 1"), 1.0, recipe); }),
+             Catch::Contains("short_vertex.obj:3:1: error: vertex needs three numbers"));
+}
+
 TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in order, errors at their lines", "[geom][input]") {
   // A 12 MB grid (two cores above 4 MB): vertices and faces in two blocks, so that the second half
   // of the bytes holds vertices and faces referring to the first half's. The mesh, the faces'
@@ -300,6 +334,10 @@ TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in or
   REQUIRE(r.mesh.faces() == m.mesh.faces() + 1);
   CHECK(r.mesh.F.row(r.mesh.faces() - 1) == Eigen::RowVector3i(k * k - 1, k * k - 2, k * k - 401));
   CHECK(r.face_line.back() == line + 1);
+  // The second half's last line with no newline after its last digit.
+  const MeshFile open_end = read_mesh_file(s.write("open_end.obj", text + "f 1 2 401"), 1.0, recipe);
+  REQUIRE(open_end.mesh.faces() == m.mesh.faces() + 1);
+  CHECK(open_end.mesh.F.row(open_end.mesh.faces() - 1) == Eigen::RowVector3i(0, 1, 400));
 
   // A face naming a vertex defined only after it, near the end: the error the file's order gives.
   const std::string forward = text + fmt::format("f 1 2 {}\nv 0 0 0\n", k * k + 1);

@@ -12,6 +12,7 @@
 #include <fmt/core.h>
 
 #include "weave/diag/diagnostics.hpp"
+#include "weave/diag/input_file.hpp"
 
 namespace weave::diag {
 
@@ -121,6 +122,36 @@ InputProblem input_problem(const std::string& path) {
   return p;
 }
 
+namespace {
+
+// `path` opened and judged as an input of `kind` (type, size limit), its descriptor and stat in
+// `fd` and `st`; false when it does not exist. The caller closes `fd`.
+bool open_judged(const std::string& path, InputKind kind, std::uint64_t limit, int& fd, struct stat& st) {
+  if (const InputProblem p = input_problem(path)) {
+    if (p.missing) return false;
+    refuse(path, kind, p.why);
+  }
+  fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) {
+    if (errno == ENOENT) return false;
+    refuse(path, kind, os_reason(errno));
+  }
+  // Judged again on what was opened: the path may have changed since input_problem().
+  std::string why;
+  if (::fstat(fd, &st) != 0) why = std::strerror(errno);
+  else why = type_problem(st);
+  if (why.empty() && S_ISREG(st.st_mode) && static_cast<std::uint64_t>(st.st_size) > limit)
+    why = fmt::format("it is {}, more than the {} a {} may be", size_words(static_cast<std::uint64_t>(st.st_size)),
+                      size_words(limit), input_name(kind));
+  if (!why.empty()) {
+    ::close(fd);
+    refuse(path, kind, why);
+  }
+  return true;
+}
+
+}  // namespace
+
 bool read_input_if_exists(const std::string& path, InputKind kind, std::string& text) {
   const std::uint64_t limit = input_limit(kind);
   std::string out;
@@ -129,33 +160,58 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
     text = std::move(out);
     return true;
   }
-  if (const InputProblem p = input_problem(path)) {
-    if (p.missing) return false;
-    refuse(path, kind, p.why);
-  }
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) {
-    if (errno == ENOENT) return false;
-    refuse(path, kind, os_reason(errno));
-  }
+  int fd = -1;
+  struct stat st {};
+  if (!open_judged(path, kind, limit, fd, st)) return false;
   struct FdCloser {
     int fd;
     ~FdCloser() { ::close(fd); }
   } closer{fd};
-  // Judged again on what was opened: the path may have changed since input_problem().
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) refuse(path, kind, std::strerror(errno));
-  if (const std::string why = type_problem(st); !why.empty()) refuse(path, kind, why);
-  if (S_ISREG(st.st_mode)) {
-    const auto size = static_cast<std::uint64_t>(st.st_size);
-    if (size > limit)
-      refuse(path, kind, fmt::format("it is {}, more than the {} a {} may be", size_words(size), size_words(limit),
-                                     input_name(kind)));
-    out.reserve(static_cast<std::size_t>(size));
-  }
+  if (S_ISREG(st.st_mode)) out.reserve(static_cast<std::size_t>(st.st_size));
   read_bounded(fd, path, kind, limit, out);
   text = std::move(out);
   return true;
+}
+
+std::optional<InputFile> InputFile::open_regular(const std::string& path, InputKind kind) {
+  if (path == "-") return std::nullopt;
+  int fd = -1;
+  struct stat st {};
+  if (!open_judged(path, kind, input_limit(kind), fd, st)) refuse(path, kind, "it does not exist");
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return std::nullopt;
+  }
+  return InputFile(path, kind, fd, static_cast<std::uint64_t>(st.st_size));
+}
+
+InputFile::InputFile(InputFile&& o) noexcept : path_(std::move(o.path_)), kind_(o.kind_), fd_(o.fd_), size_(o.size_) { o.fd_ = -1; }
+
+InputFile& InputFile::operator=(InputFile&& o) noexcept {
+  if (this != &o) {
+    if (fd_ >= 0) ::close(fd_);
+    path_ = std::move(o.path_), kind_ = o.kind_, fd_ = o.fd_, size_ = o.size_;
+    o.fd_ = -1;
+  }
+  return *this;
+}
+
+InputFile::~InputFile() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::size_t InputFile::read_at(std::uint64_t offset, char* to, std::size_t n) const {
+  std::size_t got = 0;
+  while (got < n) {
+    const ssize_t r = ::pread(fd_, to + got, n - got, static_cast<off_t>(offset + got));
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      refuse(path_, kind_, std::strerror(errno));
+    }
+    if (r == 0) break;
+    got += static_cast<std::size_t>(r);
+  }
+  return got;
 }
 
 std::string read_input(const std::string& path, InputKind kind) {

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
+#include <optional>
 #include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include "weave/diag/atomic_file.hpp"
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/file_text.hpp"
+#include "weave/diag/input_file.hpp"
 #include "weave/diag/read_input.hpp"
 #include "weave/diag/source_cache.hpp"
 #include "weave/diag/terminal.hpp"
@@ -239,6 +241,45 @@ TEST_CASE("read_input: folders, devices, bad names and oversize files refused be
   CHECK_THAT(stream, Catch::Contains("cannot read state file: it goes on past the 8 bytes a state file may be"));
   CHECK(diag::read_input(s.file("plain"), InputKind::recipe) == "0123456789");
   CHECK(diag::input_limit(InputKind::recipe) == 16u << 20);
+}
+
+TEST_CASE("InputFile: a regular file judged as read_input judges it, read in parts, short only at its end", "[diag][files]") {
+  Scratch s("parts");
+  using diag::InputKind;
+  CHECK_THAT(error_of([&] { diag::InputFile::open_regular(s.file("none"), InputKind::mesh); }),
+             Catch::Contains("none: error: cannot read mesh: it does not exist"));
+  CHECK_THAT(error_of([&] { diag::InputFile::open_regular(s.dir.string(), InputKind::mesh); }),
+             Catch::Contains("cannot read mesh: it is a folder, not a file"));
+  CHECK_THAT(error_of([&] { diag::InputFile::open_regular("/dev/zero", InputKind::mesh); }),
+             Catch::Contains("/dev/zero: error: cannot read mesh: it is a device, not a file"));
+  diag::write_file_atomic(s.file("plain"), "0123456789");
+  diag::testing::input_limit_override = 8;
+  const std::string big = error_of([&] { diag::InputFile::open_regular(s.file("plain"), InputKind::mesh); });
+  diag::testing::input_limit_override = 0;
+  CHECK_THAT(big, Catch::Contains("cannot read mesh: it is 10 bytes, more than the 8 bytes a mesh may be"));
+  // A stream is not a regular file: nothing (read_input reads it).
+  REQUIRE(::mkfifo(s.file("fifo").c_str(), 0600) == 0);
+  std::thread writer([&] {
+    const int fd = ::open(s.file("fifo").c_str(), O_WRONLY);
+    if (fd >= 0) ::close(fd);
+  });
+  const int reader = ::open(s.file("fifo").c_str(), O_RDONLY);  // lets the writer's open return
+  CHECK_FALSE(diag::InputFile::open_regular(s.file("fifo"), InputKind::mesh).has_value());
+  writer.join();
+  ::close(reader);
+  CHECK_FALSE(diag::InputFile::open_regular("-", InputKind::mesh).has_value());
+  std::optional<diag::InputFile> in = diag::InputFile::open_regular(s.file("plain"), InputKind::mesh);
+  REQUIRE(in);
+  CHECK(in->size() == 10);
+  char buf[8] = {};
+  CHECK(in->read_at(3, buf, 4) == 4);
+  CHECK(std::string(buf, 4) == "3456");
+  CHECK(in->read_at(6, buf, 8) == 4);  // the end
+  CHECK(std::string(buf, 4) == "6789");
+  CHECK(in->read_at(10, buf, 8) == 0);
+  const diag::InputFile moved = std::move(*in);
+  CHECK(moved.read_at(0, buf, 2) == 2);
+  CHECK(std::string(buf, 2) == "01");
 }
 
 TEST_CASE("colour_allowed: never under TERM=dumb, with NO_COLOR set or off a terminal", "[diag][terminal]") {

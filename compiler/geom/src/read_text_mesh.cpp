@@ -15,6 +15,8 @@
 #include <fmt/core.h>
 #include <tbb/parallel_invoke.h>
 
+#include "weave/diag/input_file.hpp"
+
 namespace weave::geom::detail {
 namespace {
 
@@ -175,6 +177,9 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
 // largest amount by which one exceeds the vertices defined before it in this part, for the caller to
 // check against the first part's vertex count. Returns 0, or the first line refused (the soup then
 // holds what came before it and maybe part of that line: the caller reads nothing of it).
+// An OBJ of this many bytes or more is read in two halves, one core each.
+constexpr std::uint64_t kSplitAbove = std::uint64_t{4} << 20;
+
 struct ObjPart {
   Soup s;
   int lines = 0;
@@ -182,10 +187,7 @@ struct ObjPart {
 };
 int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out) {
   Soup& s = out.s;
-  const auto bytes = static_cast<std::size_t>(end - p);
-  s.xyz.reserve(bytes / 12);
-  s.tri.reserve(bytes / 6);
-  int l = 0;
+  int l = out.lines;
   while (p < end) {
     ++l;
     // The line [p, e): *e is its '\n' or, on the text's last line, the string's '\0' (what the
@@ -245,37 +247,73 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
   return 0;
 }
 
+// Room for the records of `bytes` bytes of OBJ (about what the benchmark's mesh needs; more grows).
+void reserve_for(Soup& s, std::uint64_t bytes) {
+  s.xyz.reserve(static_cast<std::size_t>(bytes / 12));
+  s.tri.reserve(static_cast<std::size_t>(bytes / 6));
+}
+
+// The OBJ bytes [b, e) of a file (b a line's start, e the file's end or just after a '\n')
+// through scan_obj_part 64 KiB at a time: one buffer read again and again stays in the caches,
+// where the whole file read into memory first cost its pages' faults, its copy and its unmapping
+// (~75 ms for the benchmark's 35.7 MB at load 5, against ~6 ms in chunks; the 957k-face row's
+// largest serial part). Not 1 MiB: a buffer that large is mapped for itself, and the row's peak
+// RSS came out 8-10 MiB higher (5 runs each). A line that does not fit grows the buffer; a file cut
+// short while it is read ends where the read ends, as if it ended there. Returns what
+// scan_obj_part returns.
+int scan_obj_file_part(const diag::InputFile& in, std::uint64_t b, std::uint64_t e, bool known, ObjPart& out) {
+  reserve_for(out.s, e - b);
+  std::vector<char> buf((std::size_t{1} << 16) + 1);  // and the '\0' after the last line
+  std::size_t kept = 0;                              // a line the last chunk began, moved to the front
+  for (std::uint64_t at = b;;) {
+    if (kept == buf.size() - 1) buf.resize(2 * buf.size() - 1);
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size() - 1 - kept, e - at));
+    const std::size_t got = want ? in.read_at(at, buf.data() + kept, want) : 0;
+    at += got;
+    const std::size_t n = kept + got;
+    const bool last = got < want || at == e;
+    buf[n] = '\0';
+    const char* stop = buf.data() + n;
+    if (!last) {
+      const void* nl = ::memrchr(buf.data(), '\n', n);
+      stop = nl ? static_cast<const char*>(nl) + 1 : buf.data();
+    }
+    if (const int bad = scan_obj_part(buf.data(), stop, known, out)) return bad;
+    if (last) return 0;
+    kept = n - static_cast<std::size_t>(stop - buf.data());
+    std::memmove(buf.data(), stop, kept);
+  }
+}
+
 // The whole file as its parts in order; a large one in two halves (split after a line end), one
 // core each, kept when
 // both read cleanly and the second half's vertex numbers stay within the vertices before them;
 // anything else (a bad line, a relative vertex number in the second half) is read again in one
 // pass, which finds and words the first bad line as it always did.
-std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
-  const char* const begin = text.data();
-  const char* const end = begin + text.size();
-  constexpr std::size_t split_above = std::size_t{4} << 20;
-  if (text.size() >= split_above) {
-    const char* mid = static_cast<const char*>(std::memchr(begin + text.size() / 2, '\n', text.size() - text.size() / 2));
-    if (mid && mid + 1 < end) {
-      ObjPart first, second;
-      int bad_first = 0, bad_second = 0;
-      tbb::parallel_invoke([&] { bad_first = scan_obj_part(begin, mid + 1, true, first); },
-                           [&] { bad_second = scan_obj_part(mid + 1, end, false, second); });
-      const auto nv_first = static_cast<long>(first.s.vertex_line.size());
-      if (bad_first) obj_line_error(path, bad_first, nv_first);
-      if (!bad_second && second.excess <= nv_first && !first.s.vertex_line.empty() &&
-          !(first.s.tri.empty() && second.s.tri.empty())) {
-        for (int& l : second.s.vertex_line) l += first.lines;
-        for (int& l : second.s.tri_line) l += first.lines;
-        std::vector<Soup> parts;
-        parts.push_back(std::move(first.s));
-        parts.push_back(std::move(second.s));
-        return parts;
-      }
+//
+// `size` bytes; `split` just after the first '\n' at or after the middle (0: none); `scan(b, e,
+// known, part)` reads bytes [b, e) into `part` as scan_obj_part does.
+template <class Scan>
+std::vector<Soup> scan_obj(const std::string& path, std::uint64_t size, std::uint64_t split, Scan&& scan) {
+  if (size >= kSplitAbove && split > 0 && split < size) {
+    ObjPart first, second;
+    int bad_first = 0, bad_second = 0;
+    tbb::parallel_invoke([&] { bad_first = scan(0, split, true, first); },
+                         [&] { bad_second = scan(split, size, false, second); });
+    const auto nv_first = static_cast<long>(first.s.vertex_line.size());
+    if (bad_first) obj_line_error(path, bad_first, nv_first);
+    if (!bad_second && second.excess <= nv_first && !first.s.vertex_line.empty() &&
+        !(first.s.tri.empty() && second.s.tri.empty())) {
+      for (int& l : second.s.vertex_line) l += first.lines;
+      for (int& l : second.s.tri_line) l += first.lines;
+      std::vector<Soup> parts;
+      parts.push_back(std::move(first.s));
+      parts.push_back(std::move(second.s));
+      return parts;
     }
   }
   ObjPart whole;
-  if (const int bad = scan_obj_part(begin, end, true, whole)) obj_line_error(path, bad, static_cast<long>(whole.s.vertex_line.size()));
+  if (const int bad = scan(0, size, true, whole)) obj_line_error(path, bad, static_cast<long>(whole.s.vertex_line.size()));
   Soup& s = whole.s;
   if (s.vertex_line.empty() || s.tri.empty()) {
     const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
@@ -288,6 +326,35 @@ std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
   std::vector<Soup> parts;
   parts.push_back(std::move(s));
   return parts;
+}
+
+// The OBJ text in memory, its halves (when large) straight from the bytes.
+std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
+  const char* const begin = text.data();
+  std::uint64_t split = 0;
+  if (text.size() >= kSplitAbove)
+    if (const void* nl = std::memchr(begin + text.size() / 2, '\n', text.size() - text.size() / 2))
+      split = static_cast<std::uint64_t>(static_cast<const char*>(nl) - begin) + 1;
+  return scan_obj(path, text.size(), split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
+    reserve_for(part.s, e - b);
+    return scan_obj_part(begin + b, begin + e, known, part);
+  });
+}
+
+// The OBJ file `in` (kSplitAbove bytes or more), each half a chunk at a time.
+std::vector<Soup> scan_obj(const std::string& path, const diag::InputFile& in) {
+  const std::uint64_t size = in.size();
+  std::uint64_t split = 0;
+  char window[4096];
+  for (std::uint64_t at = size / 2; at < size && !split;) {
+    const std::size_t got = in.read_at(at, window, sizeof window);
+    if (got == 0) break;
+    if (const void* nl = std::memchr(window, '\n', got)) split = at + static_cast<std::uint64_t>(static_cast<const char*>(nl) - window) + 1;
+    at += got;
+  }
+  return scan_obj(path, size, split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
+    return scan_obj_file_part(in, b, e, known, part);
+  });
 }
 
 // OFF: header, counts, vertices, faces (comments and blank lines skipped). Small files in practice:
@@ -399,6 +466,9 @@ MeshFile to_mesh_file(const std::string& path, std::span<const Soup> parts, doub
 }
 
 MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
+  if (obj)
+    if (const auto in = diag::InputFile::open_regular(path, diag::InputKind::mesh); in && in->size() >= kSplitAbove)
+      return to_mesh_file(path, scan_obj(path, *in), mm_per_unit);
   std::string text = diag::read_input(path, diag::InputKind::mesh);
   return read_text_mesh(path, std::move(text), obj, mm_per_unit);
 }

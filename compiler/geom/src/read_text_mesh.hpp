@@ -25,7 +25,8 @@ MeshFile to_mesh_file(const std::string& path, const Soup& soup, double mm_per_u
 MeshFile to_mesh_file(const std::string& path, std::span<const Soup> parts, double mm_per_unit);
 
 /// Reads a Wavefront OBJ (`v X Y Z` and `f I J K ...` lines; other records ignored) or an OFF file
-/// in one pass over the file's bytes (an OBJ of 4 MB or more in two halves on two cores), numbers
+/// in one pass over the file's bytes (an OBJ of 4 MB or more in two halves on two cores, each read
+/// from the file 64 KiB at a time), numbers
 /// as std::from_chars reads them. V is scaled by mm_per_unit,
 /// polygons are fan-triangulated, face_line holds each triangle's 1-based line. A malformed record
 /// (bad or non-finite number, index out of range, face with fewer than 3 vertices, no vertex or no

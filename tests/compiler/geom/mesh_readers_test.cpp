@@ -1,6 +1,7 @@
 // weave's own PLY and STL readers and the mesh path checks (issue 15 item 11): good files in every encoding, bad ones located, nothing on stderr.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <charconv>
@@ -327,6 +328,18 @@ TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in or
     for (int c = 0; c < 3; ++c) wrong += m.mesh.F(static_cast<Eigen::Index>(f), c) != F[f][static_cast<std::size_t>(c)];
   CHECK(wrong == 0);
   CHECK(m.face_line == face_line);
+
+  // A comment line of 300 kB across the middle (longer than the reader's buffer, the middle's line
+  // end far after the middle): the same mesh, the lines after it one later.
+  const std::size_t at = text.find('\n', text.size() / 2) + 1;
+  const int lines_before = static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  const std::string wide = text.substr(0, at) + "# " + std::string(300000, 'x') + "\n" + text.substr(at);
+  const MeshFile w = read_mesh_file(s.write("wide.obj", wide), 1.0, recipe);
+  CHECK(w.mesh.V == m.mesh.V);
+  CHECK(w.mesh.F == m.mesh.F);
+  std::vector<int> wide_lines = m.face_line;
+  for (int& l : wide_lines) l += l > lines_before;
+  CHECK(w.face_line == wide_lines);
 
   // Relative vertex numbers in the second half: the same mesh.
   const std::string rel = text + "f -1 -2 -401\n";

@@ -18,7 +18,8 @@ struct MeshFile {
 
 /// Reads `path` as a polygon soup, the format chosen by extension (.obj .off .ply .stl, any case),
 /// all through weave's own readers (no CGAL, nothing printed): OBJ and OFF in one pass over the
-/// bytes (an OBJ of 4 MB or more in two halves on two cores; numbers as std::from_chars reads them;
+/// bytes (an OBJ of 4 MB or more in two halves on two cores, read 64 KiB at a time, never whole;
+/// numbers as std::from_chars reads them;
 /// a malformed record is reported at FILE:LINE, with a note at `where`),
 /// PLY (ascii, binary little or big endian) and STL (ascii, binary; identical corners merged)
 /// with errors at `where` naming the file, the problem and, for ascii records, the line. Nothing

@@ -436,10 +436,35 @@ Eigen::Vector3d face_gradient(const Mesh& m, const Eigen::VectorXd& D, int f) {
 }
 
 double mean_edge_length(const Mesh& m) {
+  const int nf = m.faces();
+  auto length = [&](int f, int i) { return (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm(); };
+  // One sum in face order (its order fixes its bits). On a large mesh the second half's lengths
+  // are listed on the other core while this one sums the first half, then added in their order:
+  // the same additions in the same order as the one loop, with half of the square roots and
+  // gathers (most of its time) beside it. (The sum is a local of each loop: one held by reference
+  // is stored and reloaded at every addition.)
+  auto sum = [&](int f0, int f1, double s) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) s += length(f, i);
+    return s;
+  };
   double s = 0;
-  for (int f = 0; f < m.faces(); ++f)
-    for (int i = 0; i < 3; ++i) s += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm();
-  return m.faces() ? s / (3.0 * m.faces()) : 0.0;
+  if (nf < 20000) {
+    s = sum(0, nf, 0.0);
+  } else {
+    const int mid = nf / 2;
+    std::vector<double> rest(3 * static_cast<std::size_t>(nf - mid));
+    tbb::parallel_invoke([&] { s = sum(0, mid, 0.0); },
+                         [&] {
+                           double* out = rest.data();
+                           for (int f = mid; f < nf; ++f)
+                             for (int i = 0; i < 3; ++i) *out++ = length(f, i);
+                         });
+    double t = s;
+    for (double x : rest) t += x;
+    s = t;
+  }
+  return nf ? s / (3.0 * nf) : 0.0;
 }
 
 int nearest_vertex(const Mesh& m, const Eigen::Vector3d& p) {

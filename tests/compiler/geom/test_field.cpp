@@ -2,7 +2,9 @@
 // signed field (GeodesicField) and the subdivision's derived topology.
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numeric>
 #include <random>
@@ -550,4 +552,28 @@ TEST_CASE("topology: a large mesh's edges, faces per edge and edges per face are
     }
   CHECK(wrong_edges == 0);
   CHECK(wrong_faces == 0);
+}
+
+TEST_CASE("topology: a large mesh's mean edge is the one sum in face order, bit for bit", "[geom][topology]") {
+  // Past 20000 faces the second half's lengths are made on the other core and added after the
+  // first half's: the same additions in the same order as the definition's loop. Vertices jittered
+  // so that the lengths differ in their last bits (an addition in another order would show).
+  Mesh m = surface(SurfaceKind::hemisphere, {{"radius", 60}}, 0.8);
+  REQUIRE(m.faces() > 20000);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> jitter(-0.05, 0.05);
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v)
+    for (int c = 0; c < 3; ++c) m.V(v, c) += jitter(rng);
+  double s = 0;
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) s += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm();
+  const double want = s / (3.0 * m.faces());
+  const double got = detail::mean_edge_length(m);
+  CHECK(std::bit_cast<std::uint64_t>(got) == std::bit_cast<std::uint64_t>(want));
+  // The halves' sums added at the end instead (another order) differ: the check above can fail.
+  double a = 0, b = 0;
+  const int mid = m.faces() / 2;
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) (f < mid ? a : b) += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm();
+  CHECK(std::bit_cast<std::uint64_t>((a + b) / (3.0 * m.faces())) != std::bit_cast<std::uint64_t>(want));
 }

@@ -194,13 +194,34 @@ Csr vertex_face_rows(const Mesh& m) {
   const auto snv = static_cast<std::size_t>(m.vertices());
   Csr out;
   out.start.assign(snv + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) ++out.start[static_cast<std::size_t>(m.F(f, i)) + 1];
-  for (std::size_t v = 0; v < snv; ++v) out.start[v + 1] += out.start[v];
   out.items.resize(static_cast<std::size_t>(nf) * 3);
-  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) out.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
+  auto count = [&](int f0, int f1, int* c) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) ++c[m.F(f, i)];
+  };
+  auto place = [&](int f0, int f1, int* fill) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) out.items[static_cast<std::size_t>(fill[m.F(f, i)]++)] = f;
+  };
+  if (nf < 20000) {
+    count(0, nf, out.start.data() + 1);
+    for (std::size_t v = 0; v < snv; ++v) out.start[v + 1] += out.start[v];
+    std::vector<int> fill(out.start.begin(), out.start.end() - 1);
+    place(0, nf, fill.data());
+    return out;
+  }
+  // Two halves of the faces, one core each, counted and placed with a counter per half: a row
+  // holds the first half's faces, then the second half's, each in increasing order (what one pass
+  // in face order makes).
+  const int mid = nf / 2;
+  std::vector<int> low(snv, 0), high(snv, 0);
+  tbb::parallel_invoke([&] { count(0, mid, low.data()); }, [&] { count(mid, nf, high.data()); });
+  for (std::size_t v = 0; v < snv; ++v) {
+    out.start[v + 1] = out.start[v] + low[v] + high[v];
+    high[v] = out.start[v] + low[v];
+    low[v] = out.start[v];
+  }
+  tbb::parallel_invoke([&] { place(0, mid, low.data()); }, [&] { place(mid, nf, high.data()); });
   return out;
 }
 

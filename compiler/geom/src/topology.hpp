@@ -32,7 +32,7 @@ class Csr {
 };
 
 /// Faces per vertex of m, each row in increasing face order (Topology::vertex_faces without the
-/// rest of the adjacency), O(F).
+/// rest of the adjacency), O(F); past 20000 faces its two halves on both cores.
 Csr vertex_face_rows(const Mesh& m);
 
 /// The face other than f that holds both a and b (the face across edge ab), or -1: a search of a's

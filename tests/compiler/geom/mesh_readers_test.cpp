@@ -261,10 +261,12 @@ TEST_CASE("read_mesh_file: OBJ lines in every layout read as their words say, up
   F << 0, 1, 2, 0, 2, 3, 0, 1, 2, 0, 2, 3;
   CHECK(m.mesh.F == F);
   CHECK(m.face_line == std::vector<int>{9, 10, 11, 11});
-  // A face on the last line, no newline after its last digit; a vertex number there too long to read inline.
-  const MeshFile last = read_mesh_file(s.write("last.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 3 1 0000000002"), 1.0, recipe);
-  REQUIRE(last.mesh.faces() == 1);
+  // A face on the last line, no newline after its last digit; a vertex number there too long to read
+  // inline; vertex numbers of 7, 8 and 9 digits (the reader takes digits 8 bytes at a time).
+  const MeshFile last = read_mesh_file(s.write("last.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0000003 00000001 000000002\nf 3 1 0000000002"), 1.0, recipe);
+  REQUIRE(last.mesh.faces() == 2);
   CHECK(last.mesh.F.row(0) == Eigen::RowVector3i(2, 0, 1));
+  CHECK(last.mesh.F.row(1) == Eigen::RowVector3i(2, 0, 1));
   // A NUL byte inside a number ends neither the line nor the file: the line is refused where it is.
   const std::string nul_vertex = std::string("v 0 0 0\nv 1 0 0\nv 0 1") + '\0' + "5 0\nf 1 2 3\n";
   CHECK_THAT(user_error([&] { read_mesh_file(s.write("nul_vertex.obj", nul_vertex), 1.0, recipe); }),

@@ -516,7 +516,7 @@ TEST_CASE("topology: a mesh's shared topology is kept until release_caches, and 
   CHECK(again->edges == edges);
 }
 
-TEST_CASE("topology: a large mesh's edges, faces per edge and edges per face are those of a sorted edge list", "[geom][topology]") {
+TEST_CASE("topology: a large mesh's edges, faces per edge, edges per face and faces per vertex are those of the definition", "[geom][topology]") {
   // Past 20000 faces the buckets are sorted and numbered on both cores: against the definition
   // (edges in (lower, higher) order, each edge's faces in increasing order, face_edges(f, i) the
   // edge opposite corner i), on a hemisphere with its faces shuffled so that vertex ids are not in
@@ -552,6 +552,18 @@ TEST_CASE("topology: a large mesh's edges, faces per edge and edges per face are
     }
   CHECK(wrong_edges == 0);
   CHECK(wrong_faces == 0);
+  // Faces per vertex (both halves of the faces counted and placed at once): each vertex's faces in
+  // increasing order.
+  std::vector<std::vector<int>> faces_at(static_cast<std::size_t>(m.vertices()));
+  for (int f = 0; f < m.faces(); ++f)
+    for (int i = 0; i < 3; ++i) faces_at[static_cast<std::size_t>(m.F(f, i))].push_back(f);
+  std::size_t wrong_rows = 0;
+  for (std::size_t v = 0; v < faces_at.size(); ++v) {
+    const auto row = t.vertex_faces[v];
+    wrong_rows += std::vector<int>(row.begin(), row.end()) != faces_at[v];
+  }
+  CHECK(wrong_rows == 0);
+  CHECK(detail::vertex_face_rows(m).start == t.vertex_faces.start);
 }
 
 TEST_CASE("topology: a large mesh's mean edge is the one sum in face order, bit for bit", "[geom][topology]") {

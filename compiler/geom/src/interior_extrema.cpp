@@ -18,13 +18,17 @@ void maxima(const Mesh& m, const detail::Topology& t, const std::vector<char>& o
   // When every such vertex is on the boundary, every region touches the boundary from its birth
   // and none can die as an interior extremum: the sweep (a sort and a union-find) is skipped.
   auto precedes = [&](int u, int v) { return F[u] > F[v] || (F[u] == F[v] && u < v); };
+  // A vertex's scan stops at its first neighbour that precedes it (most have one among the first
+  // few), the same answer as asking all of them.
+  auto born_here = [&](int v) {
+    for (int e : t.vertex_edges[static_cast<std::size_t>(v)]) {
+      const auto& ends = t.edges[static_cast<std::size_t>(e)];
+      if (precedes(ends[0] == v ? ends[1] : ends[0], v)) return false;
+    }
+    return true;
+  };
   bool interior_birth = false;
-  for (std::size_t v = 0; v < nv && !interior_birth; ++v) {
-    if (on_boundary[v]) continue;
-    bool first = true;
-    t.for_each_neighbour(static_cast<int>(v), [&](int u) { first = first && !precedes(u, static_cast<int>(v)); });
-    interior_birth = first;
-  }
+  for (std::size_t v = 0; v < nv && !interior_birth; ++v) interior_birth = !on_boundary[v] && born_here(static_cast<int>(v));
   if (!interior_birth) return;
   // Decreasing F, ties by vertex id: sorted as (-F, id) pairs, which keeps the keys next to each
   // other in memory instead of gathering them through F at every comparison (the same order).

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -81,7 +82,7 @@ class CellTable {
 // (about 1.2 cells a vertex on average; 8 tol wide, about 2: each look-up is a cache miss).
 class Weld {
  public:
-  Weld(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo, double tol)
+  Weld(const Eigen::MatrixXd& V, const std::vector<char>& used, const Eigen::Vector3d& lo, double tol)
       : V_(V), used_(used), lo_(lo), tol2_(tol * tol), reach_(1.01 * tol), per_cell_(1 / (32 * tol)) {}
 
   /// into[v] for every vertex, in order, `grid` empty; with `slab`, only the vertices v of slab
@@ -149,7 +150,7 @@ class Weld {
   }
 
   const Eigen::MatrixXd& V_;
-  const std::vector<bool>& used_;
+  const std::vector<char>& used_;
   Eigen::Vector3d lo_;
   double tol2_, reach_, per_cell_;
 };
@@ -160,7 +161,7 @@ class Weld {
 // (each vertex's candidates are then on its own side, so the representatives are the same by
 // induction); such a pair lies within tol of the plane, so only the vertices that close to it are
 // compared across. When a pair is found (or too many are that close), one pass over all.
-std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<bool>& used, const Eigen::Vector3d& lo,
+std::vector<int> weld_map(const Eigen::MatrixXd& V, const std::vector<char>& used, const Eigen::Vector3d& lo,
                           const Eigen::Vector3d& hi, double tol) {
   const int n = static_cast<int>(V.rows());
   std::vector<int> into(static_cast<std::size_t>(n));
@@ -233,9 +234,13 @@ RepairedMesh repair_mesh(MeshFile file) {
   RepairedMesh out;
   Mesh& m = file.mesh;
   const int nv = m.vertices(), nf = m.faces();
-  std::vector<bool> used(static_cast<std::size_t>(nv), false);
-  for (int f = 0; f < nf; ++f)
-    for (int c = 0; c < 3; ++c) used[static_cast<std::size_t>(m.F(f, c))] = true;
+  // The vertices the faces use, marked on both cores (a byte each, not std::vector<bool>'s bits:
+  // two cores may mark the same vertex, each byte's store the same value, relaxed atomic).
+  std::vector<char> used(static_cast<std::size_t>(nv), 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, nf, 65536), [&](const tbb::blocked_range<int>& r) {
+    for (int f = r.begin(); f < r.end(); ++f)
+      for (int c = 0; c < 3; ++c) std::atomic_ref<char>(used[static_cast<std::size_t>(m.F(f, c))]).store(1, std::memory_order_relaxed);
+  });
 
   // The used vertices' box on both cores (a minimum and a maximum: the same whatever the split).
   using Box = std::pair<Eigen::Vector3d, Eigen::Vector3d>;
@@ -282,8 +287,11 @@ RepairedMesh repair_mesh(MeshFile file) {
 
   // Vertices: those the kept faces use, renumbered in file order.
   std::vector<int> number(static_cast<std::size_t>(nv), -1);
-  for (const int f : kept)
-    for (int c = 0; c < 3; ++c) number[static_cast<std::size_t>(m.F(f, c))] = 0;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, kept.size(), 65536), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k)
+      for (int c = 0; c < 3; ++c)
+        std::atomic_ref<int>(number[static_cast<std::size_t>(m.F(kept[k], c))]).store(0, std::memory_order_relaxed);
+  });
   int next = 0;
   for (int v = 0; v < nv; ++v)
     if (number[static_cast<std::size_t>(v)] == 0) number[static_cast<std::size_t>(v)] = next++;

@@ -124,14 +124,15 @@ InputProblem input_problem(const std::string& path) {
 
 namespace {
 
-// `path` opened and judged as an input of `kind` (type, size limit), its descriptor and stat in
-// `fd` and `st`; false when it does not exist. The caller closes `fd`.
-bool open_judged(const std::string& path, InputKind kind, std::uint64_t limit, int& fd, struct stat& st) {
+// `path` opened (open(2) `flags` besides O_RDONLY | O_CLOEXEC) and judged as an input of `kind`
+// (type, size limit), its descriptor and stat in `fd` and `st`; false when it does not exist. The
+// caller closes `fd`.
+bool open_judged(const std::string& path, InputKind kind, std::uint64_t limit, int flags, int& fd, struct stat& st) {
   if (const InputProblem p = input_problem(path)) {
     if (p.missing) return false;
     refuse(path, kind, p.why);
   }
-  fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | flags);
   if (fd < 0) {
     if (errno == ENOENT) return false;
     refuse(path, kind, os_reason(errno));
@@ -162,7 +163,7 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
   }
   int fd = -1;
   struct stat st {};
-  if (!open_judged(path, kind, limit, fd, st)) return false;
+  if (!open_judged(path, kind, limit, 0, fd, st)) return false;
   struct FdCloser {
     int fd;
     ~FdCloser() { ::close(fd); }
@@ -177,7 +178,9 @@ std::optional<InputFile> InputFile::open_regular(const std::string& path, InputK
   if (path == "-") return std::nullopt;
   int fd = -1;
   struct stat st {};
-  if (!open_judged(path, kind, input_limit(kind), fd, st)) refuse(path, kind, "it does not exist");
+  // Non-blocking: a FIFO's open would wait for a writer, and read_input (which reads it) would
+  // then wait for another; a regular file's reads do not block either way.
+  if (!open_judged(path, kind, input_limit(kind), O_NONBLOCK, fd, st)) refuse(path, kind, "it does not exist");
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
     return std::nullopt;

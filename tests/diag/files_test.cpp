@@ -257,16 +257,9 @@ TEST_CASE("InputFile: a regular file judged as read_input judges it, read in par
   const std::string big = error_of([&] { diag::InputFile::open_regular(s.file("plain"), InputKind::mesh); });
   diag::testing::input_limit_override = 0;
   CHECK_THAT(big, Catch::Contains("cannot read mesh: it is 10 bytes, more than the 8 bytes a mesh may be"));
-  // A stream is not a regular file: nothing (read_input reads it).
+  // A stream is not a regular file: nothing, at once, with no writer there (read_input reads it).
   REQUIRE(::mkfifo(s.file("fifo").c_str(), 0600) == 0);
-  std::thread writer([&] {
-    const int fd = ::open(s.file("fifo").c_str(), O_WRONLY);
-    if (fd >= 0) ::close(fd);
-  });
-  const int reader = ::open(s.file("fifo").c_str(), O_RDONLY);  // lets the writer's open return
   CHECK_FALSE(diag::InputFile::open_regular(s.file("fifo"), InputKind::mesh).has_value());
-  writer.join();
-  ::close(reader);
   CHECK_FALSE(diag::InputFile::open_regular("-", InputKind::mesh).has_value());
   std::optional<diag::InputFile> in = diag::InputFile::open_regular(s.file("plain"), InputKind::mesh);
   REQUIRE(in);

@@ -15,6 +15,8 @@
 #include <fmt/core.h>
 #include <tbb/parallel_invoke.h>
 
+#include "weave/diag/input_file.hpp"
+
 namespace weave::geom::detail {
 namespace {
 
@@ -45,13 +47,20 @@ bool to_double(std::string_view t, double& v) {
   return ec == std::errc() && p == t.data() + t.size();
 }
 
+bool digit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
+
+// The two number readers below take a token inside one line [q, e) whose end *e is readable and
+// is '\n' or the text's terminating '\0': neither is a digit, sign, point or exponent, so their
+// loops stop there without comparing against e (the 957k-face row's parse spent about a fifth of
+// its instructions on those comparisons).
+
 // std::from_chars for a face's vertex number: up to nine plain digits read inline (the library's
 // general parse took about 100 instructions a number on the 957k-face row), else the library's.
 std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
   long x = 0;
   const char* r = q;
-  while (r < e && r - q < 9 && static_cast<unsigned>(*r - '0') < 10u) x = 10 * x + (*r++ - '0');
-  if (r == q || (r < e && static_cast<unsigned>(*r - '0') < 10u)) return std::from_chars(q, e, v);
+  for (const char* last = q + 9; r < last && digit(*r); ++r) x = 10 * x + (*r - '0');
+  if (r == q || digit(*r)) return std::from_chars(q, e, v);
   v = x;
   return {r, std::errc()};
 }
@@ -63,30 +72,36 @@ std::from_chars_result index_from_chars(const char* q, const char* e, long& v) {
 std::from_chars_result coordinate_from_chars(const char* q, const char* e, double& v) {
   static constexpr double kTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                     1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  auto digit = [&](const char* r) { return r < e && static_cast<unsigned>(*r - '0') < 10u; };
   const char* r = q;
-  const bool minus = r < e && *r == '-';
+  const bool minus = *r == '-';
   if (minus) ++r;
-  if (!digit(r)) return std::from_chars(q, e, v);
+  if (!digit(*r)) return std::from_chars(q, e, v);
   std::uint64_t m = 0;
-  int digits = 0, exp10 = 0;
-  while (r < e && *r == '0') ++r;  // leading zeros are not significant
-  for (; digit(r); ++r, ++digits) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
-  if (r < e && *r == '.') {
+  while (*r == '0') ++r;  // leading zeros are not significant
+  const char* const whole = r;
+  for (; digit(*r); ++r) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+  std::ptrdiff_t digits = r - whole, exp10 = 0;
+  if (*r == '.') {
     ++r;
-    if (!digit(r)) return std::from_chars(q, e, v);
-    if (digits == 0)
-      for (; r < e && *r == '0'; ++r) --exp10;
-    for (; digit(r); ++r, ++digits, --exp10) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+    if (!digit(*r)) return std::from_chars(q, e, v);
+    if (digits == 0) {
+      const char* const zeros = r;
+      while (*r == '0') ++r;
+      exp10 = zeros - r;
+    }
+    const char* const fraction = r;
+    for (; digit(*r); ++r) m = 10 * m + static_cast<std::uint64_t>(*r - '0');
+    digits += r - fraction;
+    exp10 -= r - fraction;
   }
-  if (r < e && (*r == 'e' || *r == 'E')) {
+  if (*r == 'e' || *r == 'E') {
     const char* x = r + 1;
-    const bool neg = x < e && *x == '-';
-    if (x < e && (*x == '-' || *x == '+')) ++x;
-    if (!digit(x)) return std::from_chars(q, e, v);
+    const bool neg = *x == '-';
+    if (*x == '-' || *x == '+') ++x;
+    if (!digit(*x)) return std::from_chars(q, e, v);
     int n = 0;
-    for (; digit(x) && n < 1000; ++x) n = 10 * n + (*x - '0');
-    if (digit(x)) return std::from_chars(q, e, v);
+    for (; digit(*x) && n < 1000; ++x) n = 10 * n + (*x - '0');
+    if (digit(*x)) return std::from_chars(q, e, v);
     exp10 += neg ? -n : n;
     r = x;
   }
@@ -155,12 +170,16 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
   fail_at(*src, l, "this record could not be read; check the line's syntax");
 }
 
-// The records of OBJ bytes [p, end): what scan_obj collects, lines numbered from 1 at p. `known`:
+// The records of OBJ bytes [p, end): what scan_obj collects, lines numbered from 1 at p. `end` is
+// the text's end (a std::string's: its '\0' is readable) or just after a '\n'. `known`:
 // the vertices before p are none (the start of the file), so each face's vertex numbers are checked
 // here; else (the second half of a file) only positive numbers are taken and `excess` keeps the
 // largest amount by which one exceeds the vertices defined before it in this part, for the caller to
 // check against the first part's vertex count. Returns 0, or the first line refused (the soup then
-// holds what came before it).
+// holds what came before it and maybe part of that line: the caller reads nothing of it).
+// An OBJ of this many bytes or more is read in two halves, one core each.
+constexpr std::uint64_t kSplitAbove = std::uint64_t{4} << 20;
+
 struct ObjPart {
   Soup s;
   int lines = 0;
@@ -168,25 +187,23 @@ struct ObjPart {
 };
 int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out) {
   Soup& s = out.s;
-  const auto bytes = static_cast<std::size_t>(end - p);
-  s.xyz.reserve(bytes / 12);
-  s.tri.reserve(bytes / 6);
-  std::vector<int> poly;
-  int l = 0;
+  int l = out.lines;
   while (p < end) {
     ++l;
+    // The line [p, e): *e is its '\n' or, on the text's last line, the string's '\0' (what the
+    // number readers and the loops below stop at; neither is a space).
     const char* e = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
     if (!e) e = end;
     const char* q = p;
     const char* next = e < end ? e + 1 : end;
-    while (q < e && space(*q)) ++q;
-    if (q < e && (*q == 'v' || *q == 'f') && (q + 1 == e || space(q[1]))) {
+    while (space(*q)) ++q;
+    if ((*q == 'v' || *q == 'f') && (q + 1 == e || space(q[1]))) {
       const bool vert = *q == 'v';
       ++q;
       const long nv = static_cast<long>(s.vertex_line.size());
       if (vert) {
         for (int k = 0; k < 3; ++k) {
-          while (q < e && space(*q)) ++q;
+          while (space(*q)) ++q;
           double x;
           auto [r, ec] = coordinate_from_chars(q, e, x);
           if (ec != std::errc() || (r < e && !space(*r)) || !std::isfinite(x)) return l;
@@ -195,9 +212,10 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
         }
         s.vertex_line.push_back(l);
       } else {
-        poly.clear();
+        // Fan triangles (first, previous, this) as each vertex number after the second is read.
+        int n = 0, first = 0, previous = 0;
         for (;;) {
-          while (q < e && space(*q)) ++q;
+          while (space(*q)) ++q;
           if (q == e) break;
           long idx;
           auto [r, ec] = index_from_chars(q, e, idx);
@@ -206,15 +224,21 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
           const long abs = idx < 0 ? nv + idx + 1 : idx;
           if (abs < 1 || (known && abs > nv)) return l;
           if (!known) out.excess = std::max(out.excess, abs - nv);
-          poly.push_back(static_cast<int>(abs - 1));
+          const int v = static_cast<int>(abs - 1);
+          if (n == 0) first = v;
+          if (n >= 2) {
+            s.tri.push_back(first);
+            s.tri.push_back(previous);
+            s.tri.push_back(v);
+            s.tri_line.push_back(l);
+          }
+          previous = v;
+          ++n;
           q = r;
-          while (q < e && !space(*q)) ++q;
+          if (*q == '/')
+            while (q < e && !space(*q)) ++q;
         }
-        if (poly.size() < 3) return l;
-        for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
-          s.tri.insert(s.tri.end(), {poly[0], poly[k], poly[k + 1]});
-          s.tri_line.push_back(l);
-        }
+        if (n < 3) return l;
       }
     }
     p = next;
@@ -223,37 +247,73 @@ int scan_obj_part(const char* p, const char* const end, bool known, ObjPart& out
   return 0;
 }
 
+// Room for the records of `bytes` bytes of OBJ (about what the benchmark's mesh needs; more grows).
+void reserve_for(Soup& s, std::uint64_t bytes) {
+  s.xyz.reserve(static_cast<std::size_t>(bytes / 12));
+  s.tri.reserve(static_cast<std::size_t>(bytes / 6));
+}
+
+// The OBJ bytes [b, e) of a file (b a line's start, e the file's end or just after a '\n')
+// through scan_obj_part 64 KiB at a time: one buffer read again and again stays in the caches,
+// where the whole file read into memory first cost its pages' faults, its copy and its unmapping
+// (~75 ms for the benchmark's 35.7 MB at load 5, against ~6 ms in chunks; the 957k-face row's
+// largest serial part). Not 1 MiB: a buffer that large is mapped for itself, and the row's peak
+// RSS came out 8-10 MiB higher (5 runs each). A line that does not fit grows the buffer; a file cut
+// short while it is read ends where the read ends, as if it ended there. Returns what
+// scan_obj_part returns.
+int scan_obj_file_part(const diag::InputFile& in, std::uint64_t b, std::uint64_t e, bool known, ObjPart& out) {
+  reserve_for(out.s, e - b);
+  std::vector<char> buf((std::size_t{1} << 16) + 1);  // and the '\0' after the last line
+  std::size_t kept = 0;                              // a line the last chunk began, moved to the front
+  for (std::uint64_t at = b;;) {
+    if (kept == buf.size() - 1) buf.resize(2 * buf.size() - 1);
+    const auto want = static_cast<std::size_t>(std::min<std::uint64_t>(buf.size() - 1 - kept, e - at));
+    const std::size_t got = want ? in.read_at(at, buf.data() + kept, want) : 0;
+    at += got;
+    const std::size_t n = kept + got;
+    const bool last = got < want || at == e;
+    buf[n] = '\0';
+    const char* stop = buf.data() + n;
+    if (!last) {
+      const void* nl = ::memrchr(buf.data(), '\n', n);
+      stop = nl ? static_cast<const char*>(nl) + 1 : buf.data();
+    }
+    if (const int bad = scan_obj_part(buf.data(), stop, known, out)) return bad;
+    if (last) return 0;
+    kept = n - static_cast<std::size_t>(stop - buf.data());
+    std::memmove(buf.data(), stop, kept);
+  }
+}
+
 // The whole file as its parts in order; a large one in two halves (split after a line end), one
 // core each, kept when
 // both read cleanly and the second half's vertex numbers stay within the vertices before them;
 // anything else (a bad line, a relative vertex number in the second half) is read again in one
 // pass, which finds and words the first bad line as it always did.
-std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
-  const char* const begin = text.data();
-  const char* const end = begin + text.size();
-  constexpr std::size_t split_above = std::size_t{4} << 20;
-  if (text.size() >= split_above) {
-    const char* mid = static_cast<const char*>(std::memchr(begin + text.size() / 2, '\n', text.size() - text.size() / 2));
-    if (mid && mid + 1 < end) {
-      ObjPart first, second;
-      int bad_first = 0, bad_second = 0;
-      tbb::parallel_invoke([&] { bad_first = scan_obj_part(begin, mid + 1, true, first); },
-                           [&] { bad_second = scan_obj_part(mid + 1, end, false, second); });
-      const auto nv_first = static_cast<long>(first.s.vertex_line.size());
-      if (bad_first) obj_line_error(path, bad_first, nv_first);
-      if (!bad_second && second.excess <= nv_first && !first.s.vertex_line.empty() &&
-          !(first.s.tri.empty() && second.s.tri.empty())) {
-        for (int& l : second.s.vertex_line) l += first.lines;
-        for (int& l : second.s.tri_line) l += first.lines;
-        std::vector<Soup> parts;
-        parts.push_back(std::move(first.s));
-        parts.push_back(std::move(second.s));
-        return parts;
-      }
+//
+// `size` bytes; `split` just after the first '\n' at or after the middle (0: none); `scan(b, e,
+// known, part)` reads bytes [b, e) into `part` as scan_obj_part does.
+template <class Scan>
+std::vector<Soup> scan_obj(const std::string& path, std::uint64_t size, std::uint64_t split, Scan&& scan) {
+  if (size >= kSplitAbove && split > 0 && split < size) {
+    ObjPart first, second;
+    int bad_first = 0, bad_second = 0;
+    tbb::parallel_invoke([&] { bad_first = scan(0, split, true, first); },
+                         [&] { bad_second = scan(split, size, false, second); });
+    const auto nv_first = static_cast<long>(first.s.vertex_line.size());
+    if (bad_first) obj_line_error(path, bad_first, nv_first);
+    if (!bad_second && second.excess <= nv_first && !first.s.vertex_line.empty() &&
+        !(first.s.tri.empty() && second.s.tri.empty())) {
+      for (int& l : second.s.vertex_line) l += first.lines;
+      for (int& l : second.s.tri_line) l += first.lines;
+      std::vector<Soup> parts;
+      parts.push_back(std::move(first.s));
+      parts.push_back(std::move(second.s));
+      return parts;
     }
   }
   ObjPart whole;
-  if (const int bad = scan_obj_part(begin, end, true, whole)) obj_line_error(path, bad, static_cast<long>(whole.s.vertex_line.size()));
+  if (const int bad = scan(0, size, true, whole)) obj_line_error(path, bad, static_cast<long>(whole.s.vertex_line.size()));
   Soup& s = whole.s;
   if (s.vertex_line.empty() || s.tri.empty()) {
     const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
@@ -266,6 +326,35 @@ std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
   std::vector<Soup> parts;
   parts.push_back(std::move(s));
   return parts;
+}
+
+// The OBJ text in memory, its halves (when large) straight from the bytes.
+std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
+  const char* const begin = text.data();
+  std::uint64_t split = 0;
+  if (text.size() >= kSplitAbove)
+    if (const void* nl = std::memchr(begin + text.size() / 2, '\n', text.size() - text.size() / 2))
+      split = static_cast<std::uint64_t>(static_cast<const char*>(nl) - begin) + 1;
+  return scan_obj(path, text.size(), split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
+    reserve_for(part.s, e - b);
+    return scan_obj_part(begin + b, begin + e, known, part);
+  });
+}
+
+// The OBJ file `in` (kSplitAbove bytes or more), each half a chunk at a time.
+std::vector<Soup> scan_obj(const std::string& path, const diag::InputFile& in) {
+  const std::uint64_t size = in.size();
+  std::uint64_t split = 0;
+  char window[4096];
+  for (std::uint64_t at = size / 2; at < size && !split;) {
+    const std::size_t got = in.read_at(at, window, sizeof window);
+    if (got == 0) break;
+    if (const void* nl = std::memchr(window, '\n', got)) split = at + static_cast<std::uint64_t>(static_cast<const char*>(nl) - window) + 1;
+    at += got;
+  }
+  return scan_obj(path, size, split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
+    return scan_obj_file_part(in, b, e, known, part);
+  });
 }
 
 // OFF: header, counts, vertices, faces (comments and blank lines skipped). Small files in practice:
@@ -377,6 +466,9 @@ MeshFile to_mesh_file(const std::string& path, std::span<const Soup> parts, doub
 }
 
 MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
+  if (obj)
+    if (const auto in = diag::InputFile::open_regular(path, diag::InputKind::mesh); in && in->size() >= kSplitAbove)
+      return to_mesh_file(path, scan_obj(path, *in), mm_per_unit);
   std::string text = diag::read_input(path, diag::InputKind::mesh);
   return read_text_mesh(path, std::move(text), obj, mm_per_unit);
 }

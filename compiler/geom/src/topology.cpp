@@ -194,13 +194,34 @@ Csr vertex_face_rows(const Mesh& m) {
   const auto snv = static_cast<std::size_t>(m.vertices());
   Csr out;
   out.start.assign(snv + 1, 0);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) ++out.start[static_cast<std::size_t>(m.F(f, i)) + 1];
-  for (std::size_t v = 0; v < snv; ++v) out.start[v + 1] += out.start[v];
   out.items.resize(static_cast<std::size_t>(nf) * 3);
-  std::vector<int> fill(out.start.begin(), out.start.end() - 1);
-  for (int f = 0; f < nf; ++f)
-    for (int i = 0; i < 3; ++i) out.items[static_cast<std::size_t>(fill[static_cast<std::size_t>(m.F(f, i))]++)] = f;
+  auto count = [&](int f0, int f1, int* c) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) ++c[m.F(f, i)];
+  };
+  auto place = [&](int f0, int f1, int* fill) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) out.items[static_cast<std::size_t>(fill[m.F(f, i)]++)] = f;
+  };
+  if (nf < 20000) {
+    count(0, nf, out.start.data() + 1);
+    for (std::size_t v = 0; v < snv; ++v) out.start[v + 1] += out.start[v];
+    std::vector<int> fill(out.start.begin(), out.start.end() - 1);
+    place(0, nf, fill.data());
+    return out;
+  }
+  // Two halves of the faces, one core each, counted and placed with a counter per half: a row
+  // holds the first half's faces, then the second half's, each in increasing order (what one pass
+  // in face order makes).
+  const int mid = nf / 2;
+  std::vector<int> low(snv, 0), high(snv, 0);
+  tbb::parallel_invoke([&] { count(0, mid, low.data()); }, [&] { count(mid, nf, high.data()); });
+  for (std::size_t v = 0; v < snv; ++v) {
+    out.start[v + 1] = out.start[v] + low[v] + high[v];
+    high[v] = out.start[v] + low[v];
+    low[v] = out.start[v];
+  }
+  tbb::parallel_invoke([&] { place(0, mid, low.data()); }, [&] { place(mid, nf, high.data()); });
   return out;
 }
 
@@ -436,10 +457,35 @@ Eigen::Vector3d face_gradient(const Mesh& m, const Eigen::VectorXd& D, int f) {
 }
 
 double mean_edge_length(const Mesh& m) {
+  const int nf = m.faces();
+  auto length = [&](int f, int i) { return (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm(); };
+  // One sum in face order (its order fixes its bits). On a large mesh the second half's lengths
+  // are listed on the other core while this one sums the first half, then added in their order:
+  // the same additions in the same order as the one loop, with half of the square roots and
+  // gathers (most of its time) beside it. (The sum is a local of each loop: one held by reference
+  // is stored and reloaded at every addition.)
+  auto sum = [&](int f0, int f1, double s) {
+    for (int f = f0; f < f1; ++f)
+      for (int i = 0; i < 3; ++i) s += length(f, i);
+    return s;
+  };
   double s = 0;
-  for (int f = 0; f < m.faces(); ++f)
-    for (int i = 0; i < 3; ++i) s += (m.vertex(m.F(f, i)) - m.vertex(m.F(f, (i + 1) % 3))).norm();
-  return m.faces() ? s / (3.0 * m.faces()) : 0.0;
+  if (nf < 20000) {
+    s = sum(0, nf, 0.0);
+  } else {
+    const int mid = nf / 2;
+    std::vector<double> rest(3 * static_cast<std::size_t>(nf - mid));
+    tbb::parallel_invoke([&] { s = sum(0, mid, 0.0); },
+                         [&] {
+                           double* out = rest.data();
+                           for (int f = mid; f < nf; ++f)
+                             for (int i = 0; i < 3; ++i) *out++ = length(f, i);
+                         });
+    double t = s;
+    for (double x : rest) t += x;
+    s = t;
+  }
+  return nf ? s / (3.0 * nf) : 0.0;
 }
 
 int nearest_vertex(const Mesh& m, const Eigen::Vector3d& p) {

@@ -119,6 +119,16 @@ int run_predict(const PredictCliOptions& o) {
   if (!r.ok()) return bad_input;
   if (!o.output.empty()) diag::check_output_path(o.output, false);
   const Target target = load_target(o, r.program);
+  // Rests from the start are the compiler's stitch distances only with a recipe target: a mesh target's
+  // start is the map's grid moved onto the form, whose picks can land on one point (rests of 0, strains
+  // of 1e17 %), and whose distances are no length anyone meant.
+  if (o.rests != "none" && target.samples.empty()) {
+    fmt::print(stderr,
+               "weave predict: --rests-from-start {} needs the compiler's stitches as the start: give the recipe as the "
+               "target (--target RECIPE.weave[:PIECE]), not a mesh\n",
+               o.rests);
+    return bad_usage;
+  }
   // The fitting pulls the fabric's edge to the form's boundary curve; a closed form has none, and the
   // solver then leaves the term out (lay_fabric.hpp). Say so instead of printing the unfitted lay as fitted.
   if (o.fit_edge > 0 && !predict::ClosestPoints(target.mesh.V, target.mesh.F).has_boundary())
@@ -140,9 +150,9 @@ int run_predict(const PredictCliOptions& o) {
     if (o.rests == predict::rests_name(which)) options.rests = which;
   if (options.rests != predict::Rests::wcode)
     fmt::print(stderr,
-               "{}: note: --rests-from-start {}: those rests are the distances between their picks at the start ({}), not "
-               "the W-code's: a diagnosis of whose miss it is, not a prediction of this W-code\n",
-               src->path(), o.rests, target.samples.empty() ? "the knitting-map grid moved onto the mesh" : "the compiler's stitches");
+               "{}: note: --rests-from-start {}: those rests are the distances between their picks at the start (the "
+               "compiler's stitches), not the W-code's: a diagnosis of whose miss it is, not a prediction of this W-code\n",
+               src->path(), o.rests);
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
   if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
@@ -237,7 +247,7 @@ void register_predict(Registry& r) {
       ->check(finite_number());
   app->add_option("--rests-from-start", o->rests,
                   "a diagnosis: lay with these rests taken from the start (the compiler's stitches) instead of the W-code: "
-                  "none, floats, warp, weft or all (docs/predict.md, \"The vests' maxima\")")
+                  "none, floats, warp, weft or all; needs a recipe target (docs/predict.md, \"The vests' maxima\")")
       ->capture_default_str()
       ->check(CLI::IsMember({"none", "floats", "warp", "weft", "all"}));
   app->add_flag("--clip-floats", o->clip_floats,

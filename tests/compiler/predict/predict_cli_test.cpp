@@ -172,6 +172,32 @@ TEST_CASE("weave predict: --rests-from-start says on stderr and in the document 
   CHECK(nlohmann::json::parse(clipped.out)["floats_clipped"] == 0);
 }
 
+TEST_CASE("weave predict: --rests-from-start with a mesh target is bad usage, not strains of 1e17 %", "[predict][cli][rests]") {
+  // A mesh target's start is the map's grid moved onto the form: picks that land on one point had rests
+  // of 0 and the figures were 1e16-1e19 % (exit 0). The diagnosis needs the compiler's stitches.
+  TempDir dir("predict");
+  compile_dome(dir, "--no-predict");
+  std::ofstream(dir.file("open.obj")) << "v 20 0 0\nv -20 0 0\nv 0 20 0\nv 0 -20 0\nv 0 0 20\n"
+                                         "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\n";
+  auto predict = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"predict", dir.file("out/dome.wcode"), "--target", dir.file("open.obj"), "--json", "--iterations", "5"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_weave(dir, args);
+  };
+  for (const char* which : {"floats", "warp", "weft", "all"}) {
+    const ProcessResult r = predict({"--rests-from-start", which});
+    INFO(which << ": " << r.out + r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.out.empty());
+    CHECK_THAT(r.err, Catch::Contains(std::string("--rests-from-start ") + which + " needs the compiler's stitches as the start") &&
+                          Catch::Contains("--target RECIPE.weave[:PIECE]"));
+  }
+  // The W-code's own rests on the same mesh, and --clip-floats, still predict.
+  CHECK(predict({}).exit_code == 0);
+  CHECK(predict({"--rests-from-start", "none"}).exit_code == 0);
+  CHECK(predict({"--clip-floats"}).exit_code == 0);
+}
+
 TEST_CASE("weave predict: a number option that is NaN is bad usage (exit 2), not a silent threshold", "[predict][cli]") {
   // CLI11's ranges let `nan` through; before the check --warn-strain nan named every warp.
   TempDir dir("predict");

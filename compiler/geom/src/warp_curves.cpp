@@ -2,6 +2,7 @@
 #include "weave/geom/warp_curves.hpp"
 
 #include <cmath>
+#include <exception>
 #include <optional>
 #include <vector>
 
@@ -138,8 +139,28 @@ PreparedSurface prepare_surface(const SurfaceJob& job, const std::function<void(
     if (!remesh) remesh = needs_remesh(m, job.stitch_width_mm);
     if (*remesh) return check();
     detail::shared_topology(m);  // kept: the check and the task find it
+    // Neither side throws into parallel_invoke: a throw there cancels the other side if it has not
+    // started, and the first throw wins. Caught, both always run and a bad surface is the check's
+    // error whatever the task does (it reads an unchecked mesh); the task's own error only without one.
     SurfaceStats stats;
-    tbb::parallel_invoke([&] { stats = check(); }, [&] { beside_check(m); });
+    std::exception_ptr bad_surface, task_error;
+    tbb::parallel_invoke(
+        [&] {
+          try {
+            stats = check();
+          } catch (...) {
+            bad_surface = std::current_exception();
+          }
+        },
+        [&] {
+          try {
+            beside_check(m);
+          } catch (...) {
+            task_error = std::current_exception();
+          }
+        });
+    if (bad_surface) std::rethrow_exception(bad_surface);
+    if (task_error) std::rethrow_exception(task_error);
     return stats;
   });
 

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
@@ -339,4 +340,10 @@ TEST_CASE("warp_curves: prepare_surface's task beside the check gets the prepare
   CHECK_THAT(alone, Catch::Contains("is not manifold"));
   CHECK(user_error([&] { prepare_surface(bad, task); }) == alone);
   CHECK(calls == 1);
+  // A task that throws (it reads the mesh before the check has passed it) does not hide the check's
+  // error, nor cancel the check: before, the task's throw won and a bad surface was an internal error.
+  const auto throws = [](const Mesh&) { throw std::runtime_error("the task failed"); };
+  CHECK(user_error([&] { prepare_surface(bad, throws); }) == alone);
+  // On a good surface the task's error is the call's.
+  CHECK_THROWS_WITH(prepare_surface(vest, throws), "the task failed");
 }

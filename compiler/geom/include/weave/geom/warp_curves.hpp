@@ -73,7 +73,8 @@ PreparedSurface prepare_surface(const SurfaceJob& job);
 /// PreparedSurface::mesh), and not at all otherwise: `source = auto`'s screening mesh, which
 /// does not depend on the source. Its adjacency (detail::shared_topology) is built first, so
 /// that the check and the task read one. A bad surface is the check's error, raised once the
-/// task has returned; the task must not throw diag::UserError.
+/// task has returned, whatever the task throws (both always run; the task's error is raised only
+/// when the surface is good); the task must not throw diag::UserError.
 PreparedSurface prepare_surface(const SurfaceJob& job, const std::function<void(const Mesh&)>& beside_check);
 
 /// The passes from cut_source on, on a prepared surface (job.source must not be automatic).

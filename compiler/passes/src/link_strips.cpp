@@ -66,7 +66,7 @@ struct Strip {
 };
 
 /// Attraction term for a turn whose apex is at p, towards the same-side apices of the previous strip.
-/// Beyond a few s_h the Gaussian is flat (exactly apex_weight s_w in doubles from about 12 mm), so
+/// Beyond a few s_h the Gaussian is flat (exactly apex_weight s_w in doubles from d = 6.12 x 2 s_h: 12.2 mm at s_h = 1 mm), so
 /// turns that cannot line up would all cost the same wherever they go, and which of two equally
 /// good places a strip takes would be left to the order the path search meets them in; the tail
 /// (apex_tail per mm of d, up to apex_tail_reach s_w) makes the one nearer the previous turn win.

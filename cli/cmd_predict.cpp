@@ -156,6 +156,12 @@ int run_predict(const PredictCliOptions& o) {
   pipeline::PiecePrediction p = pipeline::predict_program(r.program, src->path(), target.mesh, target.samples,
                                                           /*flat_control=*/false, options);
   if (!o.output.empty()) diag::write_file_atomic(o.output, p.ply);
+  // As --rests-from-start does: the figures that follow are not the fabric this W-code weaves.
+  if (p.prediction.floats_clipped >= 0)
+    fmt::print(stderr,
+               "{}: note: --clip-floats: {} float{} left out of the fabric, as if cut after weaving: a measure, not what this "
+               "W-code weaves\n",
+               src->path(), p.prediction.floats_clipped, p.prediction.floats_clipped == 1 ? "" : "s");
   for (const predict::Warning& w : p.prediction.warnings) fmt::print(stderr, "{}: warning: {}\n", src->path(), w.message);
   if (o.json) {
     print_json(p.json);

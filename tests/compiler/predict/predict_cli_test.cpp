@@ -170,6 +170,9 @@ TEST_CASE("weave predict: --rests-from-start says on stderr and in the document 
   const ProcessResult clipped = predict({"--clip-floats"});
   REQUIRE(clipped.exit_code == 0);
   CHECK(nlohmann::json::parse(clipped.out)["floats_clipped"] == 0);
+  // stderr says so too, as for the rests (the summary line alone looked like the W-code's prediction).
+  CHECK_THAT(clipped.err, Catch::Contains(": note: --clip-floats: 0 floats left out of the fabric, as if cut after weaving"));
+  CHECK_THAT(none.err, !Catch::Contains("--clip-floats"));
 }
 
 TEST_CASE("weave predict: --rests-from-start with a mesh target is bad usage, not strains of 1e17 %", "[predict][cli][rests]") {

@@ -266,19 +266,27 @@ Fabric rests_from(const Fabric& fabric, const Eigen::MatrixXd& X, Rests which) {
 
 Prediction predict(const Fabric& f_wcode, const geom::Mesh& target, const Eigen::MatrixXd& X0, const PredictOptions& o) {
   WEAVE_ASSERT(target.faces() > 0, "the prediction needs a target with faces");
+  // The floats to clip are the W-code's (its rests say which warp segments float), so they are
+  // picked before other rests replace the W-code's; the cells then keep the rests named.
+  if (o.clip_floats) {
+    PredictOptions w = o;
+    w.clip_floats = false;
+    w.rests = Rests::wcode;
+    Fabric f = rests_from(f_wcode, X0, o.rests);  // the same segments in the same order, other rests
+    std::vector<Segment> kept;
+    for (std::size_t i = 0; i < f.segments.size(); ++i)
+      if (!is_float(f_wcode, f_wcode.segments[i])) kept.push_back(f.segments[i]);
+    f.segments = std::move(kept);
+    Prediction p = predict(f, target, X0, w);
+    p.floats_clipped = static_cast<int>(f_wcode.segments.size() - f.segments.size());
+    p.rests = o.rests;
+    return p;
+  }
   if (o.rests != Rests::wcode) {
     PredictOptions w = o;
     w.rests = Rests::wcode;
     Prediction p = predict(rests_from(f_wcode, X0, o.rests), target, X0, w);
     p.rests = o.rests;
-    return p;
-  }
-  if (o.clip_floats) {
-    PredictOptions w = o;
-    w.clip_floats = false;
-    const Fabric clipped = without_floats(f_wcode);
-    Prediction p = predict(clipped, target, X0, w);
-    p.floats_clipped = static_cast<int>(f_wcode.segments.size() - clipped.segments.size());
     return p;
   }
   const Fabric& f = f_wcode;

@@ -1025,4 +1025,10 @@ TEST_CASE("predict: clipped floats are left out of the fabric, and a float short
   CHECK(clipped.floats_clipped == 2);
   CHECK(predict::to_json(clipped)["floats_clipped"] == 2);
   CHECK_FALSE(predict::to_json(held).contains("floats_clipped"));
+  // With the warp's rests from the start too, the floats clipped are still the W-code's: warp 3's
+  // segment held in row 2 (1 mm of release, 2 mm apart at the start) is not one of them.
+  o.rests = predict::Rests::warp;
+  const predict::Prediction both = predict::predict(f, plane_100mm(), X, o);
+  CHECK(both.floats_clipped == 2);
+  CHECK(both.rests == predict::Rests::warp);
 }

@@ -176,15 +176,22 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
 
 std::optional<InputFile> InputFile::open_regular(const std::string& path, InputKind kind) {
   if (path == "-") return std::nullopt;
-  int fd = -1;
+  // A FIFO is not opened here at all: an open, even a non-blocking one, lets a writer waiting in
+  // its own open go, and one that writes before read_input opens the FIFO again (no reader there)
+  // dies of SIGPIPE, leaving read_input waiting for a writer that never comes.
   struct stat st {};
-  // Non-blocking: a FIFO's open would wait for a writer, and read_input (which reads it) would
-  // then wait for another; a regular file's reads do not block either way.
+  if (::stat(path.c_str(), &st) == 0 && S_ISFIFO(st.st_mode)) return std::nullopt;
+  int fd = -1;
+  // Non-blocking for a path that became a FIFO since: its open would wait for a writer, and
+  // read_input (which reads it) would then wait for another.
   if (!open_judged(path, kind, input_limit(kind), O_NONBLOCK, fd, st)) refuse(path, kind, "it does not exist");
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
     return std::nullopt;
   }
+  // A regular file's reads block as read_input's do (a file system that honours O_NONBLOCK, as
+  // some FUSE ones may, would otherwise refuse a read with EAGAIN).
+  if (const int fl = ::fcntl(fd, F_GETFL); fl >= 0) ::fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
   return InputFile(path, kind, fd, static_cast<std::uint64_t>(st.st_size));
 }
 

@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <optional>
+#include <sys/inotify.h>
 #include <sys/stat.h>
 #include <thread>
 #include <unistd.h>
@@ -273,6 +274,30 @@ TEST_CASE("InputFile: a regular file judged as read_input judges it, read in par
   const diag::InputFile moved = std::move(*in);
   CHECK(moved.read_at(0, buf, 2) == 2);
   CHECK(std::string(buf, 2) == "01");
+}
+
+TEST_CASE("InputFile: a FIFO is not opened, so a writer waiting at it is not let go before read_input reads it", "[diag][files]") {
+  // An open of the FIFO (even non-blocking) would let a writer blocked in its open go; one that
+  // wrote before read_input opened the FIFO again would die of SIGPIPE and leave read_input
+  // waiting. inotify records every open of the FIFO, in order, before open() returns.
+  Scratch s("fifo_open");
+  REQUIRE(::mkfifo(s.file("fifo").c_str(), 0600) == 0);
+  const int in = ::inotify_init1(IN_NONBLOCK | IN_CLOEXEC);
+  REQUIRE(in >= 0);
+  REQUIRE(::inotify_add_watch(in, s.file("fifo").c_str(), IN_OPEN) >= 0);
+  alignas(inotify_event) char events[4096];
+  auto opens = [&] {
+    const ssize_t n = ::read(in, events, sizeof events);
+    return n > 0 ? static_cast<int>(static_cast<std::size_t>(n) / sizeof(inotify_event)) : 0;
+  };
+  // The watch sees an open (so the check below can fail).
+  const int probe = ::open(s.file("fifo").c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  REQUIRE(probe >= 0);
+  ::close(probe);
+  CHECK(opens() == 1);
+  CHECK_FALSE(diag::InputFile::open_regular(s.file("fifo"), diag::InputKind::mesh).has_value());
+  CHECK(opens() == 0);
+  ::close(in);
 }
 
 TEST_CASE("colour_allowed: never under TERM=dumb, with NO_COLOR set or off a terminal", "[diag][terminal]") {

@@ -16,7 +16,8 @@ namespace weave::diag {
 class InputFile {
  public:
   /// The regular file at `path`, or nothing when it is a stream ("-", a pipe or FIFO: read_input()
-  /// reads those). Throws read_input()'s UserErrors (missing, a folder, a device, larger than
+  /// reads those; a FIFO is not even opened, so a writer waiting at it goes on waiting for
+  /// read_input's open). Throws read_input()'s UserErrors (missing, a folder, a device, larger than
   /// `kind`'s limit, the system's refusal).
   static std::optional<InputFile> open_regular(const std::string& path, InputKind kind);
   InputFile(InputFile&& o) noexcept;

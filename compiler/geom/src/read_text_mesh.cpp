@@ -150,24 +150,26 @@ Eigen::Vector3d vertex_of(const diag::SourceFile& src, int l, const std::vector<
   return p;
 }
 
-// The OBJ line `l` was refused by the fast path: word why (nv = vertices defined before it).
-[[noreturn]] void obj_line_error(const std::string& path, int l, long nv) {
-  const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
-  auto tk = tokens(src->line(l));
+// The OBJ line `l` of `src` was refused by the fast path: word why (nv = vertices defined before it).
+[[noreturn]] void obj_line_error(const diag::SourceFile& src, int l, long nv) {
+  auto tk = tokens(src.line(l));
+  // A file read again in parts to word its error may have changed since the fast path read it.
+  if (tk.empty() || (tk[0] != "v" && tk[0] != "f"))
+    fail_at(src, l, "this line changed while the file was read; read the mesh again once it is written");
   if (tk[0] == "v") {
-    vertex_of(*src, l, tk, 1, "vertex needs three numbers: `v X Y Z`");
+    vertex_of(src, l, tk, 1, "vertex needs three numbers: `v X Y Z`");
   } else {
-    if (tk.size() < 4) fail_at(*src, l, fmt::format("face has {} vertices; a face needs at least 3", tk.size() - 1));
+    if (tk.size() < 4) fail_at(src, l, fmt::format("face has {} vertices; a face needs at least 3", tk.size() - 1));
     for (std::size_t i = 1; i < tk.size(); ++i) {
       auto ref = tk[i].substr(0, tk[i].find('/'));
       long idx;
-      if (!to_int(ref, idx) || idx == 0) fail_at(*src, l, fmt::format("face vertex `{}` is not a vertex number", tk[i]));
+      if (!to_int(ref, idx) || idx == 0) fail_at(src, l, fmt::format("face vertex `{}` is not a vertex number", tk[i]));
       long abs = idx < 0 ? nv + idx + 1 : idx;
       if (abs < 1 || abs > nv)
-        fail_at(*src, l, fmt::format("face refers to vertex {} but only {} vertices are defined before this line", idx, nv));
+        fail_at(src, l, fmt::format("face refers to vertex {} but only {} vertices are defined before this line", idx, nv));
     }
   }
-  fail_at(*src, l, "this record could not be read; check the line's syntax");
+  fail_at(src, l, "this record could not be read; check the line's syntax");
 }
 
 // The records of OBJ bytes [p, end): what scan_obj collects, lines numbered from 1 at p. `end` is
@@ -292,16 +294,17 @@ int scan_obj_file_part(const diag::InputFile& in, std::uint64_t b, std::uint64_t
 // pass, which finds and words the first bad line as it always did.
 //
 // `size` bytes; `split` just after the first '\n' at or after the middle (0: none); `scan(b, e,
-// known, part)` reads bytes [b, e) into `part` as scan_obj_part does.
-template <class Scan>
-std::vector<Soup> scan_obj(const std::string& path, std::uint64_t size, std::uint64_t split, Scan&& scan) {
+// known, part)` reads bytes [b, e) into `part` as scan_obj_part does; `source()` the text the
+// errors are worded from (what was read: a pipe's bytes cannot be read again).
+template <class Scan, class Source>
+std::vector<Soup> scan_obj(std::uint64_t size, std::uint64_t split, Scan&& scan, Source&& source) {
   if (size >= kSplitAbove && split > 0 && split < size) {
     ObjPart first, second;
     int bad_first = 0, bad_second = 0;
     tbb::parallel_invoke([&] { bad_first = scan(0, split, true, first); },
                          [&] { bad_second = scan(split, size, false, second); });
     const auto nv_first = static_cast<long>(first.s.vertex_line.size());
-    if (bad_first) obj_line_error(path, bad_first, nv_first);
+    if (bad_first) obj_line_error(*source(), bad_first, nv_first);
     if (!bad_second && second.excess <= nv_first && !first.s.vertex_line.empty() &&
         !(first.s.tri.empty() && second.s.tri.empty())) {
       for (int& l : second.s.vertex_line) l += first.lines;
@@ -313,10 +316,10 @@ std::vector<Soup> scan_obj(const std::string& path, std::uint64_t size, std::uin
     }
   }
   ObjPart whole;
-  if (const int bad = scan(0, size, true, whole)) obj_line_error(path, bad, static_cast<long>(whole.s.vertex_line.size()));
+  if (const int bad = scan(0, size, true, whole)) obj_line_error(*source(), bad, static_cast<long>(whole.s.vertex_line.size()));
   Soup& s = whole.s;
   if (s.vertex_line.empty() || s.tri.empty()) {
-    const auto src = diag::SourceFile::load(path, diag::InputKind::mesh);
+    const auto src = source();
     if (s.vertex_line.empty())
       fail_at(*src, 1, "no vertex line (`v X Y Z`) in this file: it is not a text OBJ mesh (empty, binary or another format?)");
     fail_at(*src, std::max(1, src->line_count()), fmt::format("the file has {} vertices but no face line (`f I J K`): a "
@@ -335,10 +338,13 @@ std::vector<Soup> scan_obj(const std::string& path, const std::string& text) {
   if (text.size() >= kSplitAbove)
     if (const void* nl = std::memchr(begin + text.size() / 2, '\n', text.size() - text.size() / 2))
       split = static_cast<std::uint64_t>(static_cast<const char*>(nl) - begin) + 1;
-  return scan_obj(path, text.size(), split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
-    reserve_for(part.s, e - b);
-    return scan_obj_part(begin + b, begin + e, known, part);
-  });
+  return scan_obj(
+      text.size(), split,
+      [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
+        reserve_for(part.s, e - b);
+        return scan_obj_part(begin + b, begin + e, known, part);
+      },
+      [&] { return std::make_shared<const diag::SourceFile>(path == "-" ? "<stdin>" : path, text); });
 }
 
 // The OBJ file `in` (kSplitAbove bytes or more), each half a chunk at a time.
@@ -352,9 +358,9 @@ std::vector<Soup> scan_obj(const std::string& path, const diag::InputFile& in) {
     if (const void* nl = std::memchr(window, '\n', got)) split = at + static_cast<std::uint64_t>(static_cast<const char*>(nl) - window) + 1;
     at += got;
   }
-  return scan_obj(path, size, split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) {
-    return scan_obj_file_part(in, b, e, known, part);
-  });
+  return scan_obj(
+      size, split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) { return scan_obj_file_part(in, b, e, known, part); },
+      [&] { return diag::SourceFile::load(path, diag::InputKind::mesh); });
 }
 
 // OFF: header, counts, vertices, faces (comments and blank lines skipped). Small files in practice:

@@ -280,6 +280,28 @@ TEST_CASE("read_mesh_file: OBJ lines in every layout read as their words say, up
              Catch::Contains("short_vertex.obj:3:1: error: vertex needs three numbers"));
 }
 
+TEST_CASE("read_mesh_file: an OBJ from a pipe is refused at its bad line from the bytes read, not read again", "[geom][input]") {
+  // A pipe named `stream.obj` (a link to the test's pipe): its bytes can be read once. The bad
+  // line's message, and the message of a file with no face, are worded from what was read (a
+  // second read of the pipe got nothing: no line to word, an out-of-range token before).
+  Scratch s;
+  auto piped = [&](const std::string& name, const std::string& text) {
+    int fds[2];
+    REQUIRE(::pipe(fds) == 0);
+    REQUIRE(::write(fds[1], text.data(), text.size()) == static_cast<ssize_t>(text.size()));
+    ::close(fds[1]);
+    const fs::path link = s.dir / name;
+    fs::create_symlink(fmt::format("/proc/{}/fd/{}", ::getpid(), fds[0]), link);
+    const std::string err = user_error([&] { read_mesh_file(link.string(), 1, recipe); });
+    ::close(fds[0]);
+    return err;
+  };
+  CHECK_THAT(piped("bad_line.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+             Catch::Contains("bad_line.obj:4:1: error: face refers to vertex 4 but only 3 vertices are defined before this line"));
+  CHECK_THAT(piped("no_face.obj", "# points\nv 0 0 0\nv 1 0 0\n"),
+             Catch::Contains("no_face.obj:3:1: error: the file has 2 vertices but no face line"));
+}
+
 TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in order, errors at their lines", "[geom][input]") {
   // A 12 MB grid (two cores above 4 MB): vertices and faces in two blocks, so that the second half
   // of the bytes holds vertices and faces referring to the first half's. The mesh, the faces'

@@ -281,21 +281,32 @@ TEST_CASE("read_mesh_file: OBJ lines in every layout read as their words say, up
 }
 
 TEST_CASE("read_mesh_file: an OBJ from a pipe is refused at its bad line from the bytes read, not read again", "[geom][input]") {
-  // A pipe named `stream.obj` (a link to the test's pipe): its bytes can be read once. The bad
-  // line's message, and the message of a file with no face, are worded from what was read (a
-  // second read of the pipe got nothing: no line to word, an out-of-range token before).
+  // A mesh path that is a link to the test's pipe: its bytes can be read once. The bad line's
+  // message, and the message of a file with no face, are worded from what was read (a second
+  // read of the pipe got nothing: no line to word, a SIGSEGV before).
   Scratch s;
-  auto piped = [&](const std::string& name, const std::string& text) {
+  // `text` in a pipe, `name` a link to its read end; `use(path)` then the read end closed.
+  auto through_pipe = [&](const std::string& name, const std::string& text, auto&& use) {
     int fds[2];
     REQUIRE(::pipe(fds) == 0);
     REQUIRE(::write(fds[1], text.data(), text.size()) == static_cast<ssize_t>(text.size()));
     ::close(fds[1]);
     const fs::path link = s.dir / name;
     fs::create_symlink(fmt::format("/proc/{}/fd/{}", ::getpid(), fds[0]), link);
-    const std::string err = user_error([&] { read_mesh_file(link.string(), 1, recipe); });
+    use(link.string());
     ::close(fds[0]);
+  };
+  auto piped = [&](const std::string& name, const std::string& text) {
+    std::string err;
+    through_pipe(name, text, [&](const std::string& path) { err = user_error([&] { read_mesh_file(path, 1, recipe); }); });
     return err;
   };
+  // A good mesh through a pipe reads as from a file.
+  through_pipe("good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", [&](const std::string& path) {
+    const MeshFile m = read_mesh_file(path, 2.0, recipe);
+    REQUIRE(m.mesh.faces() == 1);
+    CHECK(m.mesh.V(2, 1) == 2.0);
+  });
   CHECK_THAT(piped("bad_line.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
              Catch::Contains("bad_line.obj:4:1: error: face refers to vertex 4 but only 3 vertices are defined before this line"));
   CHECK_THAT(piped("no_face.obj", "# points\nv 0 0 0\nv 1 0 0\n"),

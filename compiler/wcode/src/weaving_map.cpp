@@ -1,6 +1,8 @@
 // Sec. 4.2 Steps 1-5, one loop per step so the code can be read against the paper.
 #include "weave/wcode/weaving_map.hpp"
 
+#include <algorithm>
+
 #include "weave/diag/diagnostics.hpp"
 #include "weave/wcode/knit_rules.hpp"
 
@@ -109,8 +111,20 @@ std::vector<int> woven_stitches(const WeavingMap& w) {
   std::vector<int> out(static_cast<std::size_t>(w.cols()), 0);
   for (int i = 2; i <= w.rows(); ++i)
     for (int j = 1; j <= w.cols(); ++j)
-      if (w.at(i, j) != Weave::blue) ++out[static_cast<std::size_t>(j - 1)];
+      out[static_cast<std::size_t>(j - 1)] += w.releases(i, j);
   return out;
+}
+
+void WeavingMap::set_releases(int row, int col, int n) {
+  WEAVE_ASSERT(at(row, col) != Weave::blue, "a held (blue) cell releases nothing");
+  WEAVE_ASSERT(n >= 1 && n <= kMaxReleasesPerRow, "a cell releases 1 to kMaxReleasesPerRow stitch heights a row");
+  extra_[index(row, col)] = static_cast<std::uint8_t>(n - 1);
+}
+
+int WeavingMap::row_releases(int row) const {
+  int most = 0;
+  for (int j = 1; j <= cols_; ++j) most = std::max(most, releases(row, j));
+  return most;
 }
 
 }  // namespace weave::wcode

@@ -110,3 +110,24 @@ TEST_CASE("weaving map from usage: a hole inside a column's gray span is held", 
   CHECK(build_weaving_map(k).at(3, 2) != Weave::blue);
   CHECK(woven_stitches(w) == std::vector<int>{2, 2, 3});
 }
+
+TEST_CASE("weaving map: a cell releases one stitch height unless given more, a held cell none", "[weaving][releases]") {
+  const KnitMap k = knit("<<\n>>\n");
+  WeavingMap w = build_weaving_map(k);
+  CHECK(w.releases(2, 1) == 1);
+  CHECK(w.row_releases(2) == 1);
+  const std::vector<int> before = woven_stitches(w);
+  w.set_releases(2, 1, 3);
+  CHECK(w.releases(2, 1) == 3);
+  CHECK(w.row_releases(2) == 3);
+  CHECK(woven_stitches(w)[0] == before[0] + 2);
+  CHECK(woven_stitches(w)[1] == before[1]);
+  w.set(2, 1, Weave::blue);  // held: the extra releases go with it
+  CHECK(w.releases(2, 1) == 0);
+  w.set(2, 1, Weave::green);
+  CHECK(w.releases(2, 1) == 1);
+  CHECK_THROWS(w.set_releases(2, 1, 0));
+  CHECK_THROWS(w.set_releases(2, 1, kMaxReleasesPerRow + 1));
+  w.set(2, 2, Weave::blue);
+  CHECK_THROWS(w.set_releases(2, 2, 2));
+}

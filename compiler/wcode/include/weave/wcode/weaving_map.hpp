@@ -12,10 +12,14 @@ namespace weave::wcode {
 
 /// One cell of W: what warp j does while weaving row i.
 enum class Weave : char {
-  green = 'g',    ///< released one stitch height, jacquard down
-  magenta = 'm',  ///< released one stitch height, jacquard up (lifted)
+  green = 'g',    ///< released (one stitch height, or WeavingMap::releases of them), jacquard down
+  magenta = 'm',  ///< released (one stitch height, or WeavingMap::releases of them), jacquard up (lifted)
   blue = 'b',     ///< held by its beam (not released), jacquard down
 };
+
+/// The most stitch heights one cell may release in one row (one C line each); a machine
+/// profile's stitch_height_max / s_h bounds it further (docs/wcode.md).
+inline constexpr int kMaxReleasesPerRow = 8;
 
 /// W with 1-based indices: row 1 is woven first, column j is warp j. Each row also
 /// carries its shuttle direction (0 = left to right, 1 = right to left) and the number
@@ -27,14 +31,28 @@ public:
       : rows_(rows),
         cols_(cols),
         cells_(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), Weave::green),
+        extra_(static_cast<std::size_t>(rows) * static_cast<std::size_t>(cols), 0),
         shuttle_(static_cast<std::size_t>(rows), 0),
         stitches_(static_cast<std::size_t>(rows), 0) {}
 
   int rows() const { return rows_; }  ///< N + 1
   int cols() const { return cols_; }  ///< M + 1 (warps)
   Weave at(int row, int col) const { return cells_[index(row, col)]; }
-  void set(int row, int col, Weave w) { cells_[index(row, col)] = w; }
-  int shuttle(int row) const { return shuttle_[static_cast<std::size_t>(row - 1)]; }
+  /// Sets the cell's colour. Blue (held) releases nothing, so it drops any extra releases.
+  void set(int row, int col, Weave w) {
+    cells_[index(row, col)] = w;
+    if (w == Weave::blue) extra_[index(row, col)] = 0;
+  }
+  /// Stitch heights warp `col` pays out in row `row`: 0 when blue (held), else 1 unless
+  /// set_releases gave more (a float that must bridge a gap longer than its rows, paper
+  /// Sec. 4.2's green/magenta release "a length s_h", repeated: one C line per s_h).
+  int releases(int row, int col) const {
+    return at(row, col) == Weave::blue ? 0 : 1 + extra_[index(row, col)];
+  }
+  /// Precondition: the cell is not blue and 1 <= n <= kMaxReleasesPerRow (InternalError otherwise).
+  void set_releases(int row, int col, int n);
+  /// The most releases of any cell of row `row` (0 when the row holds every warp): its C lines.
+  int row_releases(int row) const;  int shuttle(int row) const { return shuttle_[static_cast<std::size_t>(row - 1)]; }
   void set_shuttle(int row, int dir) { shuttle_[static_cast<std::size_t>(row - 1)] = dir; }
   int stitches(int row) const { return stitches_[static_cast<std::size_t>(row - 1)]; }
   void set_stitches(int row, int n) { stitches_[static_cast<std::size_t>(row - 1)] = n; }
@@ -47,6 +65,7 @@ private:
   int rows_ = 0;
   int cols_ = 0;
   std::vector<Weave> cells_;
+  std::vector<std::uint8_t> extra_;  ///< per cell, releases beyond the first (0 for blue)
   std::vector<int> shuttle_;
   std::vector<int> stitches_;
 };
@@ -86,8 +105,9 @@ struct RowTurns {
 /// build_weaving_map(K, U), before any float is released, that is the row's woven span. O(N*M).
 std::vector<RowTurns> released_span(const WeavingMap& w);
 
-/// Releases of warp j (1..M+1) in weaving rows 2..N+1 at [j-1]: the stitches W weaves on it
-/// (row 1 is the set-up shed). For a map from build_weaving_map(K, U) this is U's count.
+/// Releases of warp j (1..M+1) in weaving rows 2..N+1 at [j-1]: the stitch heights W pays out on it
+/// (row 1 is the set-up shed), WeavingMap::releases summed. For a map from build_weaving_map(K, U)
+/// this is U's count (every cell releases at most one).
 std::vector<int> woven_stitches(const WeavingMap& w);
 
 }  // namespace weave::wcode

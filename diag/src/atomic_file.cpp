@@ -138,6 +138,25 @@ bool is_link(const std::string& path) {
   return ::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
 }
 
+// Runs job(0) .. job(n - 1) on this thread and up to `helpers` more, `beside` first on this
+// one, and returns when all are done.
+void share_out(std::size_t n, std::size_t helpers, const std::function<void(std::size_t)>& job,
+               const std::function<void()>& beside = [] {}) {
+  std::atomic<std::size_t> next{0};
+  const auto work = [&] {
+    for (std::size_t i; (i = next.fetch_add(1)) < n;) job(i);
+  };
+  std::vector<std::thread> threads;
+  try {
+    while (threads.size() < std::min(n, helpers)) threads.emplace_back(work);
+  } catch (const std::system_error&) {
+    // No more threads to be had: the ones running and this one share the rest.
+  }
+  beside();
+  work();
+  for (std::thread& t : threads) t.join();
+}
+
 }  // namespace
 
 std::string resolve_links(const std::string& given) {
@@ -306,23 +325,12 @@ void OutputFiles::flush() {
   for (std::size_t k = 0; k < staged_.size(); ++k)
     if (staged_[k].fd >= 0) open.push_back(k);
   std::vector<int> errors(open.size(), 0);
-  std::atomic<std::size_t> next{0};
-  const auto work = [&] {
-    for (std::size_t i; (i = next.fetch_add(1)) < open.size();) {
-      Staged& s = staged_[open[i]];
-      const int fd = s.fd;
-      s.fd = -1;
-      if (!sync_and_close(fd)) errors[i] = errno;
-    }
-  };
-  std::vector<std::thread> threads;
-  try {
-    while (threads.size() + 1 < std::min(open.size(), kFlushThreads)) threads.emplace_back(work);
-  } catch (const std::system_error&) {
-    // No more threads to be had: the ones running and this one share the rest.
-  }
-  work();
-  for (std::thread& t : threads) t.join();
+  share_out(open.size(), kFlushThreads - 1, [&](std::size_t i) {
+    Staged& s = staged_[open[i]];
+    const int fd = s.fd;
+    s.fd = -1;
+    if (!sync_and_close(fd)) errors[i] = errno;
+  });
   for (std::size_t i = 0; i < open.size(); ++i) {
     if (errors[i] == 0) continue;
     const std::string given = staged_[open[i]].given;
@@ -336,8 +344,13 @@ void OutputFiles::commit() {
   // Every temporary on disk before any is renamed: a failed flush leaves all targets as they were.
   flush();
   committed_ = true;
-  // Then the renames, and each folder flushed once, after its last rename.
+  // Then the renames, and each folder flushed once, after its last rename. A file that a rename
+  // replaces is held (an O_PATH descriptor) across it, so the rename only swaps the names: the
+  // replaced file's blocks are freed when its hold is let go, all of them at once on several
+  // threads beside the folders' flush, not one after another inside the renames (a free waits
+  // milliseconds on a disk mounted with `discard`: most of a recompile's commit, bench/notes.md).
   std::vector<std::string> folders;
+  std::vector<int> replaced;
   auto sync_folders = [&folders] {
     for (const std::string& f : folders) sync_folder(f);
   };
@@ -346,22 +359,24 @@ void OutputFiles::commit() {
     try {
       if (s.tmp.empty()) {
         write_in_place(s.target, s.bytes);
-      } else if (::rename(s.tmp.c_str(), s.target.c_str()) != 0) {
-        fail(s.given, errno);
       } else {
+        const int old = ::open(s.target.c_str(), O_PATH | O_NOFOLLOW | O_CLOEXEC);
+        if (old >= 0) replaced.push_back(old);
+        if (::rename(s.tmp.c_str(), s.target.c_str()) != 0) fail(s.given, errno);
         const std::string folder = folder_of(s.target);
         if (std::find(folders.begin(), folders.end(), folder) == folders.end()) folders.push_back(folder);
       }
       s.tmp.clear();
     } catch (...) {
       sync_folders();
+      for (const int fd : replaced) ::close(fd);
       for (std::size_t r = k; r < staged_.size(); ++r)
         if (!staged_[r].tmp.empty()) ::unlink(staged_[r].tmp.c_str());
       staged_.clear();
       throw;
     }
   }
-  sync_folders();
+  share_out(replaced.size(), kFlushThreads, [&](std::size_t i) { ::close(replaced[i]); }, sync_folders);
   staged_.clear();
   created_folders_.clear();
 }

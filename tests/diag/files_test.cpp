@@ -160,6 +160,30 @@ TEST_CASE("OutputFiles: a large set is written whole, and an abandoned one leave
   CHECK(slurp(s.file("sub/f3")) == std::string(3 * 37, 'd'));
 }
 
+TEST_CASE("OutputFiles: the files a commit replaces are let go: no descriptor held, their blocks freed", "[diag][files]") {
+  Scratch s("replaced");
+  for (int k = 0; k < 12; ++k) diag::write_file_atomic(s.file("f" + std::to_string(k)), std::string(4096 + k, 'o'));
+  // One old file kept open here: after the commit it is unlinked (no name left), still readable.
+  const int kept = ::open(s.file("f3").c_str(), O_RDONLY | O_CLOEXEC);
+  REQUIRE(kept >= 0);
+  const std::size_t before = open_descriptors();
+  {
+    diag::OutputFiles files(true);
+    for (int k = 0; k < 12; ++k) files.stage(s.file("f" + std::to_string(k)), "NEW " + std::to_string(k));
+    files.stage(s.file("g"), "NEW g");  // no file there before
+    files.commit();
+    CHECK(open_descriptors() == before);  // every hold on a replaced file closed by the commit
+  }
+  struct stat st {};
+  REQUIRE(::fstat(kept, &st) == 0);
+  CHECK(st.st_nlink == 0);
+  CHECK(st.st_size == 4096 + 3);
+  ::close(kept);
+  for (int k = 0; k < 12; ++k) CHECK(slurp(s.file("f" + std::to_string(k))) == "NEW " + std::to_string(k));
+  CHECK(slurp(s.file("g")) == "NEW g");
+  CHECK(names_in(s.dir).size() == 13);  // no temporary left
+}
+
 TEST_CASE("FileLock: the lock file is removed when let go, kept while held, and taken over after a kill",
           "[diag][files]") {
   Scratch s("lock");

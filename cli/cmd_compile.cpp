@@ -4,8 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <system_error>
+#include <thread>
 
 #include <fmt/core.h>
+#include <tbb/parallel_invoke.h>
 
 #include "command.hpp"
 #include "json_summary.hpp"
@@ -54,6 +57,35 @@ lang::LoadOptions load_options(const CompileCliOptions& o) {
   return load;
 }
 
+// The parallel scheduler's set-up (its first parallel call loads its allocator, reads the cores
+// and starts its workers: about 0.8 ms here), begun on a thread of its own while the front end
+// reads the recipe and the standard library, which use no parallel calls: the passes then find
+// it ready (bench/notes.md, issue 23 stop 34).
+class SchedulerWarmUp {
+ public:
+  SchedulerWarmUp() {
+    try {
+      thread_ = std::thread([] { tbb::parallel_invoke([] {}, [] {}); });
+    } catch (const std::system_error&) {
+      // No thread to be had: the passes set the scheduler up themselves.
+    }
+  }
+  ~SchedulerWarmUp() {
+    if (thread_.joinable()) thread_.join();
+  }
+  SchedulerWarmUp(const SchedulerWarmUp&) = delete;
+  SchedulerWarmUp& operator=(const SchedulerWarmUp&) = delete;
+
+ private:
+  std::thread thread_;
+};
+
+// The recipe as the front end loads it, the scheduler set up beside it.
+lang::Recipe load_beside_warm_up(const CompileCliOptions& o) {
+  const SchedulerWarmUp warm_up;
+  return lang::load_recipe(o.recipe, load_options(o));
+}
+
 // The compile's options as the CLI runs them: while the outputs are flushed to disk, the geometry's
 // caches are let go and the memory the passes freed (kept by malloc for reuse, cli/main.cpp) is
 // handed back on another thread, so that the exit, which unmaps every page the process still
@@ -75,7 +107,7 @@ int compile_json(const CompileCliOptions& o) {
   j["recipe"] = o.recipe;
   j["output_dir"] = o.compile.output_dir;
   try {
-    pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o));
+    pipeline::CompileResult r = pipeline::compile(load_beside_warm_up(o), compile_options(o));
     (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
     j["ok"] = true;
     nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
@@ -123,7 +155,7 @@ int run_compile(const CompileCliOptions& o) {
   }
   if (!o.compile.debug_dir.empty()) make_debug_dir(o.compile.debug_dir);
   if (o.json) return compile_json(o);
-  pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o));
+  pipeline::CompileResult r = pipeline::compile(load_beside_warm_up(o), compile_options(o));
   (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
   if (!o.quiet)
     for (const auto& p : r.pieces)

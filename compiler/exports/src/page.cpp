@@ -2,6 +2,7 @@
 #include "weave/exports/page.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -124,9 +125,9 @@ namespace {
 // fmt's "{:.3f}" and "{}" give) without a call to append it.
 class SceneText {
  public:
-  /// `expected` bytes of text to come, and `then` more that the caller appends afterwards.
-  SceneText(std::string& s, std::size_t expected, std::size_t then) : s_(s), n_(s.size()) {
-    s_.reserve(n_ + expected + kRoom + then);
+  /// About `expected` bytes of text to come.
+  SceneText(std::string& s, std::size_t expected) : s_(s), n_(s.size()) {
+    s_.reserve(n_ + expected + kRoom);
     s_.resize(n_ + expected + kRoom);
   }
   SceneText(const SceneText&) = delete;
@@ -241,21 +242,17 @@ std::string pick_list(const PageInput& in) {
   return s;
 }
 
-// Appends the scene as JSON text to `out`, with room for `then` more bytes after it. The big
+// The scene as JSON text, in three parts that are independent (one core each, bench/notes.md)
+// and make the scene when appended in order: the positions, the triangles, and the rest. The big
 // arrays are written directly (a DOM of millions of numbers is slow).
-void scene_json(const PageInput& in, std::string& out, std::size_t then) {
-  const Draft& d = in.draft;
-  std::size_t expected = in.mesh.positions.size() * 9 + in.mesh.faces.size() * 40 +
-                         static_cast<std::size_t>(d.pick_count()) * 8 + d.warp_materials.size() * 16 + 4096;
-  for (const auto& l : in.mesh.warp_lines) expected += l.vertices.size() * 8 + 16;
-  SceneText o(out, expected, then);
-  auto ints = [&](const std::vector<int>& v) {
-    o.text('[');
-    for (std::size_t i = 0; i < v.size(); ++i) o.num(v[i], i > 0);
-    o.text(']');
-  };
+void scene_positions(const PageInput& in, std::string& out) {
+  SceneText o(out, in.mesh.positions.size() * 9 + 64);
   o.text("{\"positions\":[");
   for (std::size_t i = 0; i < in.mesh.positions.size(); ++i) o.num(in.mesh.positions[i], i > 0);
+}
+
+void scene_tris(const PageInput& in, std::string& out) {
+  SceneText o(out, in.mesh.faces.size() * 30 + 64);
   o.text("],\"tris\":[");
   bool first = true;
   for (const auto& f : in.mesh.faces)
@@ -263,8 +260,21 @@ void scene_json(const PageInput& in, std::string& out, std::size_t then) {
       o.num(f.vertices[0], !first), o.num(f.vertices[k], true), o.num(f.vertices[k + 1], true);
       first = false;
     }
+}
+
+void scene_rest(const PageInput& in, std::string& out) {
+  const Draft& d = in.draft;
+  std::size_t expected = in.mesh.vertex_warp.size() * 4 + in.mesh.faces.size() * 10 +
+                         static_cast<std::size_t>(d.pick_count()) * 8 + d.warp_materials.size() * 16 + 4096;
+  for (const auto& l : in.mesh.warp_lines) expected += l.vertices.size() * 8 + 16;
+  SceneText o(out, expected);
+  auto ints = [&](const std::vector<int>& v) {
+    o.text('[');
+    for (std::size_t i = 0; i < v.size(); ++i) o.num(v[i], i > 0);
+    o.text(']');
+  };
   o.text("],\"tri_pick\":[");
-  first = true;
+  bool first = true;
   for (const auto& f : in.mesh.faces)
     for (std::size_t k = 1; k + 1 < f.vertices.size(); ++k) {
       o.num(f.pick, !first);
@@ -788,16 +798,19 @@ std::string write_page(const PageInput& in) {
   WEAVE_ASSERT(in.mesh.vertex_warp.empty() || static_cast<int>(in.mesh.vertex_warp.size()) == in.mesh.vertex_count(),
                "a mesh's vertex warps are one per vertex");
 
-  // The scene's numbers (most of the page's work) and the rest of the page are independent: one
-  // core each, joined in the page's order.
-  std::string h, scene;
-  tbb::parallel_invoke([&] { h = page_text(in); }, [&] { scene_json(in, scene, 0); });
+  // The scene's numbers (most of the page's work, in three parts) and the rest of the page are
+  // independent: on both cores, joined in the page's order.
+  std::string h;
+  std::array<std::string, 3> scene;
+  tbb::parallel_invoke([&] { h = page_text(in); }, [&] { scene_positions(in, scene[0]); },
+                       [&] { scene_tris(in, scene[1]); }, [&] { scene_rest(in, scene[2]); });
   const std::string_view scripts[] = {checked_script(three_js(), "three.min.js"),
                                       checked_script(orbit_controls_js(), "OrbitControls.js"),
                                       checked_script(page_js(), "page.js")};
-  h.reserve(h.size() + scene.size() + scripts[0].size() + scripts[1].size() + scripts[2].size() + 256);
+  h.reserve(h.size() + scene[0].size() + scene[1].size() + scene[2].size() + scripts[0].size() + scripts[1].size() +
+            scripts[2].size() + 256);
   h += "<script type=\"application/json\" id=\"weave-data\">";
-  h += scene;
+  for (const std::string& part : scene) h += part;
   h += "</script>\n";
   h += "<script>\n";
   h += scripts[0];

@@ -1,7 +1,7 @@
 // The WIF 1.1 writer: a liftplan draft with one shaft per warp, and private sections for holds and in-lays.
 #include "weave/exports/wif.hpp"
 
-#include <iterator>
+#include <charconv>
 
 #include <fmt/format.h>
 
@@ -20,11 +20,17 @@ std::string one_line(std::string s) {
   return s;
 }
 
+// The 1-based warps whose bit `pick` accepts, comma separated: a number written in place per
+// warp (a format call per warp was most of the WIF's time, bench/notes.md).
 template <typename Pred>
 std::string warp_list(const std::vector<std::uint8_t>& bits, Pred pick) {
   std::string out;
+  char digits[24];
   for (std::size_t j = 0; j < bits.size(); ++j)
-    if (pick(bits[j])) fmt::format_to(std::back_inserter(out), "{}{}", out.empty() ? "" : ",", j + 1);
+    if (pick(bits[j])) {
+      if (!out.empty()) out += ',';
+      out.append(digits, std::to_chars(digits, digits + sizeof digits, j + 1).ptr);
+    }
   return out;
 }
 

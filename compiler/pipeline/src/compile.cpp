@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <set>
 #include <system_error>
 #include <thread>
@@ -51,6 +52,7 @@ struct Made {
   PieceOutput out;
   std::string wcode, knit, report, png, lengths_png, predicted_ply, strain_png;
   exports::Files exports;  // .wif, .jacquard.png, .html
+  std::unique_ptr<exports::PageInput> page_input;  // what the page was made from, freed beside the flush
 };
 
 // The warp on the source for surfaces (smallest |distance|), the middle one for charts.
@@ -188,7 +190,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
                                p.name + ".report.json", pictures,
-                               predicted ? std::move(predicted->page) : std::nullopt);
+                               predicted ? std::move(predicted->page) : std::nullopt, &made.page_input);
   made.out.knit_map = std::move(shape.map);
   made.out.weaving_map = std::move(weaving);
   return made;
@@ -274,11 +276,19 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
     }
     result.pieces.push_back(std::move(m.out));
   }
+  // While the disk flushes, the pages' inputs are freed and the caller's own work done, on a
+  // thread of their own (bench/notes.md, issue 23 stops 29 and 34).
+  std::vector<std::unique_ptr<exports::PageInput>> page_inputs;
+  for (Made& m : made) page_inputs.push_back(std::move(m.page_input));
   std::thread beside;
-  if (write && options.while_flushing) try {
-      beside = std::thread(options.while_flushing);
+  if (write) try {
+      beside = std::thread([&page_inputs, &options] {
+        page_inputs.clear();
+        if (options.while_flushing) options.while_flushing();
+      });
     } catch (const std::system_error&) {
-      // No thread to be had: the work beside the flush is left undone (it is never needed).
+      // No thread to be had: the pages' inputs are freed on return, the caller's work beside
+      // the flush left undone (it is never needed).
     }
   try {
     if (write) files.commit();

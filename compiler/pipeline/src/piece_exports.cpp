@@ -11,8 +11,10 @@ namespace weave::pipeline {
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              std::optional<compiler::KnittedMesh> mesh, const nlohmann::ordered_json& report,
                              const std::string& report_path, const MadePictures& made,
-                             std::optional<exports::PredictionView> prediction) {
-  exports::PageInput in;
+                             std::optional<exports::PredictionView> prediction,
+                             std::unique_ptr<exports::PageInput>* page_input) {
+  auto owned = std::make_unique<exports::PageInput>();
+  exports::PageInput& in = *owned;
   in.prediction = std::move(prediction);
   if (!in.prediction && mesh) {
     const auto error = report.find("prediction_error");
@@ -54,7 +56,9 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
         exports::add_report(in, report, report_path);
       });
   if (!mesh) in.mesh = exports::woven_layout(in.draft, &knit);
-  return exports::make_files(in);
+  exports::Files files = exports::make_files(in);
+  if (page_input) *page_input = std::move(owned);
+  return files;
 }
 
 }  // namespace weave::pipeline

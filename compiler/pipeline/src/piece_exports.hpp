@@ -1,12 +1,14 @@
 // The compile driver's exports of one piece: WIF, jacquard image and page from what compiling it made.
 #pragma once
 
+#include <memory>
 #include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "weave/compiler/stitch_output.hpp"
 #include "weave/exports/exports.hpp"
+#include "weave/exports/page.hpp"
 #include "weave/wcode/knit_map.hpp"
 #include "weave/wcode/program.hpp"
 #include "weave/wcode/weaving_map.hpp"
@@ -19,7 +21,9 @@ namespace weave::pipeline {
 /// errors (none expected). `made` holds the pictures the compile has already encoded, reused
 /// by the page when they are the ones it shows (not encoded twice). `prediction`: what the page
 /// shows of the shape prediction, when the compile ran it; a surface without one gets a line
-/// saying why (the report's `prediction_error`, or not run).
+/// saying why (the report's `prediction_error`, or not run). With `page_input`, what the page was
+/// made from is handed back there, for the caller to free when it suits it (one array per face of
+/// the page's mesh: milliseconds on a large piece), else freed here.
 struct MadePictures {
   const wcode::WeavingMap* weaving = nullptr;  ///< the compile's weaving map
   std::string weaving_png;                     ///< weaving_map_png(*weaving) (default options)
@@ -29,6 +33,7 @@ struct MadePictures {
 exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap& knit,
                              std::optional<compiler::KnittedMesh> mesh, const nlohmann::ordered_json& report,
                              const std::string& report_path, const MadePictures& made = {},
-                             std::optional<exports::PredictionView> prediction = std::nullopt);
+                             std::optional<exports::PredictionView> prediction = std::nullopt,
+                             std::unique_ptr<exports::PageInput>* page_input = nullptr);
 
 }  // namespace weave::pipeline

@@ -27,8 +27,9 @@ struct CompileOptions {
                                  ///< .strain.png). Off here, for programs that compile often (watch, the Python module);
                                  ///< `weave compile` turns it on (docs/predict.md, "On by default")
   /// When set (and writing), run on a thread of its own while the outputs are flushed to disk
-  /// (a wait on the disk, not on a core); compile() returns after both. The CLI hands the freed
-  /// memory back here, so that the process's exit has less to unmap.
+  /// (a wait on the disk, not on a core), after the pages' inputs are freed on that thread;
+  /// compile() returns after both. The CLI hands the freed memory back here, so that the
+  /// process's exit has less to unmap.
   std::function<void()> while_flushing;
 };
 

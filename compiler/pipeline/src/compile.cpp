@@ -86,17 +86,22 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   wcode::JobInfo job = job_info(r, p, machine, weaving, warp_materials, shape.row_weft_mm, shape.row_turns);
 
   t0 = Clock::now();
-  const wcode::Program program = wcode::make_program(weaving, job);
+  // The W-code (program and text), the chart text and the pictures (the piece's, and the page's
+  // when drawn at another cell size) are independent: on both cores. `wcode` times the W-code's
+  // task, `outputs` the whole stage.
+  wcode::Program program;
   Made made;
-  made.wcode = wcode::write_wcode(program);
-  timings.push_back({"wcode", ms_since(t0)});
-  t0 = Clock::now();
-  // The chart text and the pictures (the piece's, and the page's when drawn at another cell
-  // size) are independent: on both cores.
+  double wcode_ms = 0;
   MadePictures pictures;
   pictures.weaving = &weaving;
   const bool page_redraws = !wcode::same_map_picture(rows, warps, exports::kPagePictures);
-  tbb::parallel_invoke([&] { made.png = wcode::weaving_map_png(weaving); },
+  tbb::parallel_invoke([&] {
+                         const auto w0 = Clock::now();
+                         program = wcode::make_program(weaving, job);
+                         made.wcode = wcode::write_wcode(program);
+                         wcode_ms = ms_since(w0);
+                       },
+                       [&] { made.png = wcode::weaving_map_png(weaving); },
                        [&] { pictures.page_knit_png = wcode::knit_map_png(shape.map, exports::kPagePictures); },
                        [&] {
                          if (page_redraws) pictures.page_weaving_png = wcode::weaving_map_png(weaving, exports::kPagePictures);
@@ -104,6 +109,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
                        [&] { made.knit = wcode::write_knit(shape.map, fmt::format("piece {} from {}", p.name, r.path)); });
   pictures.weaving_png = made.png;
   made.lengths_png = std::move(shape.lengths_png);
+  timings.push_back({"wcode", wcode_ms});
   timings.push_back({"outputs", ms_since(t0)});
 
   // The prediction: this W-code's fabric laid on the piece's own surface, from the stitch

@@ -138,9 +138,9 @@ bool is_link(const std::string& path) {
   return ::lstat(path.c_str(), &st) == 0 && S_ISLNK(st.st_mode);
 }
 
-// Runs job(0) .. job(n - 1) on this thread and up to `helpers` more, `beside` first on this
-// one, and returns when all are done.
-void share_out(std::size_t n, std::size_t helpers, const std::function<void(std::size_t)>& job,
+// Runs job(0) .. job(n - 1) on up to `max_threads` threads, this one among them (it runs
+// `beside` first), and returns when all are done.
+void share_out(std::size_t n, std::size_t max_threads, const std::function<void(std::size_t)>& job,
                const std::function<void()>& beside = [] {}) {
   std::atomic<std::size_t> next{0};
   const auto work = [&] {
@@ -148,7 +148,7 @@ void share_out(std::size_t n, std::size_t helpers, const std::function<void(std:
   };
   std::vector<std::thread> threads;
   try {
-    while (threads.size() < std::min(n, helpers)) threads.emplace_back(work);
+    while (threads.size() + 1 < std::min(n, max_threads)) threads.emplace_back(work);
   } catch (const std::system_error&) {
     // No more threads to be had: the ones running and this one share the rest.
   }
@@ -325,7 +325,7 @@ void OutputFiles::flush() {
   for (std::size_t k = 0; k < staged_.size(); ++k)
     if (staged_[k].fd >= 0) open.push_back(k);
   std::vector<int> errors(open.size(), 0);
-  share_out(open.size(), kFlushThreads - 1, [&](std::size_t i) {
+  share_out(open.size(), kFlushThreads, [&](std::size_t i) {
     Staged& s = staged_[open[i]];
     const int fd = s.fd;
     s.fd = -1;

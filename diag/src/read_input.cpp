@@ -5,9 +5,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <climits>
 #include <cstring>
+#include <functional>
 
 #include <fmt/core.h>
 
@@ -18,6 +20,7 @@ namespace weave::diag {
 
 namespace testing {
 std::uint64_t input_limit_override = 0;
+std::function<void()> after_chunk;
 }  // namespace testing
 
 namespace {
@@ -65,7 +68,38 @@ void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t
     if (text.size() + static_cast<std::size_t>(n) > limit)
       refuse(path, kind, fmt::format("it goes on past the {} a {} may be", size_words(limit), input_name(kind)));
     text.append(buf, static_cast<std::size_t>(n));
+    if (testing::after_chunk) testing::after_chunk();
   }
+}
+
+// What tells one version of a file from another without reading it: the descriptor's fstat.
+FileStamp stamp_of(const struct stat& st) {
+  return FileStamp{static_cast<std::uint64_t>(st.st_size), st.st_mtim.tv_sec * 1'000'000'000LL + st.st_mtim.tv_nsec,
+                   static_cast<std::uint64_t>(st.st_ino), static_cast<std::uint64_t>(st.st_dev)};
+}
+
+// The error for a regular file that changed while it was read: `at_open` bytes when opened,
+// `read` read, `now` bytes now.
+[[noreturn]] void changed(const std::string& path, std::uint64_t at_open, std::uint64_t read, std::uint64_t now) {
+  throw UserError(Diagnostic::at(
+      Severity::error, Location{path, 0, 0},
+      fmt::format("the file changed while it was read ({} bytes at open, {} read{}); read it again when the program "
+                  "writing it has finished",
+                  at_open, read, now != read && now != at_open ? fmt::format(", {} now", now) : std::string())));
+}
+
+// Refuses the regular file open at `fd` (`at_open` its stamp when opened) when it changed while it
+// was read: its fstat now differs (size, mtime, inode), or the `read` bytes are not the size it had.
+// A file that had 0 bytes at open and still has (a /proc file) is taken as read.
+void check_unchanged(int fd, const std::string& path, const FileStamp& at_open, std::uint64_t read) {
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    if (read != at_open.size) changed(path, at_open.size, read, read);
+    return;
+  }
+  const FileStamp now = stamp_of(st);
+  if (now == at_open && (read == at_open.size || at_open.size == 0)) return;
+  changed(path, at_open.size, read, now.size);
 }
 
 }  // namespace
@@ -170,6 +204,7 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
   } closer{fd};
   if (S_ISREG(st.st_mode)) out.reserve(static_cast<std::size_t>(st.st_size));
   read_bounded(fd, path, kind, limit, out);
+  if (S_ISREG(st.st_mode)) check_unchanged(fd, path, stamp_of(st), out.size());
   text = std::move(out);
   return true;
 }
@@ -192,15 +227,19 @@ std::optional<InputFile> InputFile::open_regular(const std::string& path, InputK
   // A regular file's reads block as read_input's do (a file system that honours O_NONBLOCK, as
   // some FUSE ones may, would otherwise refuse a read with EAGAIN).
   if (const int fl = ::fcntl(fd, F_GETFL); fl >= 0) ::fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
-  return InputFile(path, kind, fd, static_cast<std::uint64_t>(st.st_size));
+  return InputFile(path, kind, fd, stamp_of(st));
 }
 
-InputFile::InputFile(InputFile&& o) noexcept : path_(std::move(o.path_)), kind_(o.kind_), fd_(o.fd_), size_(o.size_) { o.fd_ = -1; }
+InputFile::InputFile(InputFile&& o) noexcept
+    : path_(std::move(o.path_)), kind_(o.kind_), fd_(o.fd_), stamp_(o.stamp_), reached_(o.reached_.load()) {
+  o.fd_ = -1;
+}
 
 InputFile& InputFile::operator=(InputFile&& o) noexcept {
   if (this != &o) {
     if (fd_ >= 0) ::close(fd_);
-    path_ = std::move(o.path_), kind_ = o.kind_, fd_ = o.fd_, size_ = o.size_;
+    path_ = std::move(o.path_), kind_ = o.kind_, fd_ = o.fd_, stamp_ = o.stamp_;
+    reached_ = o.reached_.load();
     o.fd_ = -1;
   }
   return *this;
@@ -211,6 +250,8 @@ InputFile::~InputFile() {
 }
 
 std::size_t InputFile::read_at(std::uint64_t offset, char* to, std::size_t n) const {
+  // The file as it was at open: bytes beyond its size then are not read (check_unchanged() finds them).
+  n = static_cast<std::size_t>(std::min<std::uint64_t>(n, offset < stamp_.size ? stamp_.size - offset : 0));
   std::size_t got = 0;
   while (got < n) {
     const ssize_t r = ::pread(fd_, to + got, n - got, static_cast<off_t>(offset + got));
@@ -218,10 +259,29 @@ std::size_t InputFile::read_at(std::uint64_t offset, char* to, std::size_t n) co
       if (errno == EINTR) continue;
       refuse(path_, kind_, std::strerror(errno));
     }
-    if (r == 0) break;
+    // The end before the size at open: the file was cut short (truncated, or being rewritten) since.
+    if (r == 0) {
+      struct stat st {};
+      changed(path_, stamp_.size, offset + got,
+              ::fstat(fd_, &st) == 0 ? static_cast<std::uint64_t>(st.st_size) : offset + got);
+    }
     got += static_cast<std::size_t>(r);
   }
+  note_reached(offset + got);
+  if (testing::after_chunk) testing::after_chunk();
   return got;
+}
+
+void InputFile::note_reached(std::uint64_t end) const {
+  std::uint64_t was = reached_.load(std::memory_order_relaxed);
+  while (was < end && !reached_.compare_exchange_weak(was, end, std::memory_order_relaxed)) {
+  }
+}
+
+void InputFile::check_unchanged() const {
+  // A read that ended before size() threw already; a reader may stop early (at a bad line).
+  struct stat st {};
+  if (::fstat(fd_, &st) == 0 && stamp_of(st) != stamp_) changed(path_, stamp_.size, reached_.load(), static_cast<std::uint64_t>(st.st_size));
 }
 
 std::string read_input(const std::string& path, InputKind kind) {

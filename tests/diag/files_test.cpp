@@ -5,7 +5,9 @@
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
+#include <functional>
 #include <optional>
+#include <vector>
 #include <sys/inotify.h>
 #include <sys/stat.h>
 #include <thread>
@@ -274,6 +276,118 @@ TEST_CASE("InputFile: a regular file judged as read_input judges it, read in par
   const diag::InputFile moved = std::move(*in);
   CHECK(moved.read_at(0, buf, 2) == 2);
   CHECK(std::string(buf, 2) == "01");
+}
+
+// diag::testing::after_chunk for the scope: run after each chunk a reader reads.
+struct AfterChunk {
+  explicit AfterChunk(std::function<void()> f) { diag::testing::after_chunk = std::move(f); }
+  ~AfterChunk() { diag::testing::after_chunk = nullptr; }
+};
+
+// `path`'s bytes from `at` replaced by `bytes` (same size), its mtime set to 1970: a file written
+// in place meanwhile, whatever the clock's tick.
+void rewrite_in_place(const std::string& path, off_t at, const std::string& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  REQUIRE(fd >= 0);
+  REQUIRE(::pwrite(fd, bytes.data(), bytes.size(), at) == static_cast<ssize_t>(bytes.size()));
+  const struct timespec times[2] = {{1, 0}, {1, 0}};
+  REQUIRE(::futimens(fd, times) == 0);
+  ::close(fd);
+}
+
+void append_to(const std::string& path, const std::string& bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CLOEXEC);
+  REQUIRE(fd >= 0);
+  REQUIRE(::write(fd, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size()));
+  ::close(fd);
+}
+
+TEST_CASE("read_input: a file that grows, shrinks or is written between two chunks is refused, not taken as it ends", "[diag][files]") {
+  Scratch s("changed");
+  const std::string path = s.file("part.obj");
+  const std::string bytes(200000, 'x');  // four chunks of 64 KiB
+  using diag::InputKind;
+  int chunks = 0;
+  auto first_chunk_then = [&](std::function<void()> change) {
+    diag::write_file_atomic(path, bytes);
+    chunks = 0;
+    return AfterChunk([&chunks, change] {
+      if (++chunks == 1) change();
+    });
+  };
+  {
+    const AfterChunk hook = first_chunk_then([] {});
+    CHECK(diag::read_input(path, InputKind::mesh) == bytes);  // the control: unchanged, read whole
+    CHECK(chunks == 4);
+  }
+  const std::string changed = "part.obj: error: the file changed while it was read (200000 bytes at open, ";
+  const std::string again = "; read it again when the program writing it has finished";
+  {
+    const AfterChunk hook = first_chunk_then([&] { append_to(path, "v 1 2 3\nf 1 2 3\n"); });
+    CHECK_THAT(error_of([&] { diag::read_input(path, InputKind::mesh); }), Catch::Contains(changed + "200016 read)" + again));
+  }
+  {
+    const AfterChunk hook = first_chunk_then([&] { REQUIRE(::truncate(path.c_str(), 100000) == 0); });
+    CHECK_THAT(error_of([&] { diag::read_input(path, InputKind::recipe); }), Catch::Contains(changed + "100000 read)" + again));
+  }
+  {
+    const AfterChunk hook = first_chunk_then([&] { rewrite_in_place(path, 150000, "yy"); });
+    CHECK_THAT(error_of([&] { diag::read_input(path, InputKind::wcode); }), Catch::Contains(changed + "200000 read)" + again));
+  }
+  // Through SourceFile::load, as the recipe, W-code and chart readers read.
+  {
+    const AfterChunk hook = first_chunk_then([&] { REQUIRE(::truncate(path.c_str(), 70000) == 0); });
+    CHECK_THAT(error_of([&] { diag::SourceFile::load(path, InputKind::chart); }), Catch::Contains(changed + "70000 read)"));
+  }
+}
+
+TEST_CASE("InputFile: a file cut short is refused at the read, one that grew or was written by check_unchanged", "[diag][files]") {
+  Scratch s("changed_parts");
+  const std::string path = s.file("big.obj");
+  const std::string bytes(200000, 'x');
+  using diag::InputKind;
+  std::vector<char> buf(65536);
+  auto read_all = [&](const diag::InputFile& in) {
+    std::uint64_t at = 0;
+    while (const std::size_t got = in.read_at(at, buf.data(), buf.size())) at += got;
+    return at;
+  };
+  const std::string changed = "big.obj: error: the file changed while it was read (200000 bytes at open, ";
+  {
+    diag::write_file_atomic(path, bytes);
+    const auto in = diag::InputFile::open_regular(path, InputKind::mesh);
+    REQUIRE(in);
+    CHECK(in->read_at(0, buf.data(), buf.size()) == buf.size());
+    in->check_unchanged();  // the control: a reader may stop early
+    CHECK(read_all(*in) == bytes.size());
+    CHECK(error_of([&] { in->check_unchanged(); }).empty());
+  }
+  {
+    diag::write_file_atomic(path, bytes);
+    const auto in = diag::InputFile::open_regular(path, InputKind::mesh);
+    REQUIRE(in);
+    CHECK(in->read_at(0, buf.data(), buf.size()) == buf.size());
+    REQUIRE(::truncate(path.c_str(), 100000) == 0);
+    CHECK_THAT(error_of([&] { in->read_at(65536, buf.data(), buf.size()); }),
+               Catch::Contains(changed + "100000 read); read it again when the program writing it has finished"));
+  }
+  {
+    diag::write_file_atomic(path, bytes);
+    const auto in = diag::InputFile::open_regular(path, InputKind::mesh);
+    REQUIRE(in);
+    CHECK(in->read_at(0, buf.data(), buf.size()) == buf.size());
+    append_to(path, "0123456789");
+    CHECK(read_all(*in) == bytes.size());  // only the bytes it had at open
+    CHECK_THAT(error_of([&] { in->check_unchanged(); }), Catch::Contains(changed + "200000 read, 200010 now)"));
+  }
+  {
+    diag::write_file_atomic(path, bytes);
+    const auto in = diag::InputFile::open_regular(path, InputKind::mesh);
+    REQUIRE(in);
+    CHECK(in->read_at(0, buf.data(), buf.size()) == buf.size());
+    rewrite_in_place(path, 10, "yy");
+    CHECK_THAT(error_of([&] { in->check_unchanged(); }), Catch::Contains(changed + "65536 read)"));
+  }
 }
 
 TEST_CASE("InputFile: a FIFO is not opened, so a writer waiting at it is not let go before read_input reads it", "[diag][files]") {

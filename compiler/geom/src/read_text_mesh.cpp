@@ -261,8 +261,8 @@ void reserve_for(Soup& s, std::uint64_t bytes) {
 // (~75 ms for the benchmark's 35.7 MB at load 5, against ~6 ms in chunks; the 957k-face row's
 // largest serial part). Not 1 MiB: a buffer that large is mapped for itself, and the row's peak
 // RSS came out 8-10 MiB higher (5 runs each). A line that does not fit grows the buffer; a file cut
-// short while it is read ends where the read ends, as if it ended there. Returns what
-// scan_obj_part returns.
+// short while it is read is refused by read_at (and one that grew by the caller's
+// InputFile::check_unchanged). Returns what scan_obj_part returns.
 int scan_obj_file_part(const diag::InputFile& in, std::uint64_t b, std::uint64_t e, bool known, ObjPart& out) {
   reserve_for(out.s, e - b);
   std::vector<char> buf((std::size_t{1} << 16) + 1);  // and the '\0' after the last line
@@ -360,7 +360,10 @@ std::vector<Soup> scan_obj(const std::string& path, const diag::InputFile& in) {
   }
   return scan_obj(
       size, split, [&](std::uint64_t b, std::uint64_t e, bool known, ObjPart& part) { return scan_obj_file_part(in, b, e, known, part); },
-      [&] { return diag::SourceFile::load(path, diag::InputKind::mesh); });
+      [&] {
+        in.check_unchanged();  // a line cut by a writer is not worded as a bad line
+        return diag::SourceFile::load(path, diag::InputKind::mesh);
+      });
 }
 
 // OFF: header, counts, vertices, faces (comments and blank lines skipped). Small files in practice:
@@ -473,8 +476,11 @@ MeshFile to_mesh_file(const std::string& path, std::span<const Soup> parts, doub
 
 MeshFile read_text_mesh(const std::string& path, bool obj, double mm_per_unit) {
   if (obj)
-    if (const auto in = diag::InputFile::open_regular(path, diag::InputKind::mesh); in && in->size() >= kSplitAbove)
-      return to_mesh_file(path, scan_obj(path, *in), mm_per_unit);
+    if (const auto in = diag::InputFile::open_regular(path, diag::InputKind::mesh); in && in->size() >= kSplitAbove) {
+      const std::vector<Soup> parts = scan_obj(path, *in);
+      in->check_unchanged();
+      return to_mesh_file(path, parts, mm_per_unit);
+    }
   std::string text = diag::read_input(path, diag::InputKind::mesh);
   return read_text_mesh(path, std::move(text), obj, mm_per_unit);
 }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <charconv>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <string>
 #include <unistd.h>
@@ -19,6 +21,7 @@
 #include <fmt/core.h>
 
 #include "user_error.hpp"
+#include "weave/diag/read_input.hpp"
 #include "weave/geom/check_surface.hpp"
 #include "weave/geom/read_mesh_file.hpp"
 
@@ -407,4 +410,63 @@ TEST_CASE("read_mesh_file: a large OBJ read in two halves is the file read in or
   const std::string far_both = "v 0 1e300 0\n" + far_tail;
   CHECK_THAT(user_error([&] { read_mesh_file(s.write("far_both.obj", far_both), 1e10, recipe); }),
              Catch::Contains("far_both.obj:1: error: vertex 1 has a coordinate that is not a finite number"));
+}
+
+namespace {
+
+// A k x k grid as OBJ text: its vertices, then its faces.
+std::string grid_obj(int k) {
+  std::string out;
+  for (int r = 0; r < k; ++r)
+    for (int c = 0; c < k; ++c) out += fmt::format("v {:.3f} {:.3f} {:.3f}\n", c * 0.5, r * 0.5, std::sin(r * 0.1));
+  for (int r = 1; r < k; ++r)
+    for (int c = 1; c < k; ++c) {
+      const int a = (r - 1) * k + c, b = a + 1, d = a + k, e = d + 1;
+      out += fmt::format("f {} {} {}\nf {} {} {}\n", a, b, e, a, e, d);
+    }
+  return out;
+}
+
+// `change` once, after the first chunk a reader of the file reads (from any thread).
+struct ChangeAfterFirstChunk {
+  std::atomic<bool> done{false};
+  explicit ChangeAfterFirstChunk(std::function<void()> change) {
+    weave::diag::testing::after_chunk = [this, change] {
+      if (!done.exchange(true)) change();
+    };
+  }
+  ~ChangeAfterFirstChunk() { weave::diag::testing::after_chunk = nullptr; }
+};
+
+}  // namespace
+
+TEST_CASE("read_mesh_file: an OBJ cut short or grown while it is read is refused, not taken as it ends", "[geom][input]") {
+  Scratch s;
+  // Small (read whole, 64 KiB a chunk) and large (4 MB or more: in halves, one core each).
+  for (const int k : {70, 300}) {
+    const std::string text = grid_obj(k);
+    INFO("grid " << k << ", " << text.size() << " bytes");
+    REQUIRE(text.size() > 3 * 65536);
+    REQUIRE((k < 100) == (text.size() < (4u << 20)));
+    const std::string path = s.write("grid.obj", text);
+    const MeshFile whole = read_mesh_file(path, 1.0, recipe);  // the control
+    CHECK(whole.mesh.faces() == 2 * (k - 1) * (k - 1));
+    // Cut at a line's end in the faces: before, the faces before the cut made a smaller mesh, silently.
+    const std::size_t cut = text.find('\n', text.size() / 3) + 1;
+    {
+      ChangeAfterFirstChunk truncate([&] { REQUIRE(::truncate(path.c_str(), static_cast<off_t>(cut)) == 0); });
+      CHECK_THAT(user_error([&] { read_mesh_file(path, 1.0, recipe); }),
+                 Catch::Contains(fmt::format("grid.obj: error: the file changed while it was read ({} bytes at open, ", text.size())) &&
+                     Catch::Contains("read it again when the program writing it has finished"));
+      CHECK(truncate.done);
+    }
+    s.write("grid.obj", text);
+    {
+      ChangeAfterFirstChunk grow([&] { std::ofstream(path, std::ios::app) << "f 1 2 3\n"; });
+      CHECK_THAT(user_error([&] { read_mesh_file(path, 1.0, recipe); }),
+                 Catch::Contains(fmt::format("grid.obj: error: the file changed while it was read ({} bytes at open, ", text.size())));
+      CHECK(grow.done);
+    }
+    s.write("grid.obj", text);
+  }
 }

@@ -1,6 +1,7 @@
 // A regular input file read in parts (pread) after read_input()'s checks: for inputs too large to hold whole.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -10,9 +11,21 @@
 
 namespace weave::diag {
 
+/// What tells one version of a file from another without reading it (its fstat): size in
+/// bytes, modification time in ns, inode and device.
+struct FileStamp {
+  std::uint64_t size = 0;
+  long long mtime_ns = 0;
+  std::uint64_t inode = 0, device = 0;
+  bool operator==(const FileStamp&) const = default;
+};
+
 /// A regular file opened as read_input() opens it (the same checks, the same errors), to be read
 /// in parts instead of whole: a large mesh is read 64 KiB at a time on each core, never held
-/// whole. Move-only; closes the file when it goes.
+/// whole. Move-only; closes the file when it goes. Only the bytes it had when opened are read; a
+/// file that changes while it is read (an exporter still writing or truncating it) is refused as
+/// read_input() refuses it: a read that ends before that size throws at once, and
+/// check_unchanged(), after the last read, finds the rest (docs/runtime.md, "Input files").
 class InputFile {
  public:
   /// The regular file at `path`, or nothing when it is a stream ("-", a pipe or FIFO: read_input()
@@ -27,18 +40,27 @@ class InputFile {
   ~InputFile();
 
   /// The file's size when it was opened, in bytes.
-  std::uint64_t size() const { return size_; }
-  /// Reads up to `n` bytes at `offset` into `to` and returns how many: fewer than asked only at the
-  /// file's end (a file cut short while it is read ends there). Thread-safe (pread). Throws a
-  /// UserError located at the path when the system refuses the read.
+  std::uint64_t size() const { return stamp_.size; }
+  /// Reads up to `n` bytes at `offset` into `to` and returns how many: fewer than asked only at
+  /// size(), the end the file had when opened. Thread-safe (pread). Throws a UserError located at
+  /// the path when the system refuses the read, or "PATH: error: the file changed while it was
+  /// read (N bytes at open, M read); read it again when the program writing it has finished" when
+  /// the file now ends before size().
   std::size_t read_at(std::uint64_t offset, char* to, std::size_t n) const;
+  /// After the last read: throws that same UserError when the file's fstat differs from the one at
+  /// open (its size, mtime or inode: it grew, or was written meanwhile); M is the furthest byte
+  /// read, and ", K now" follows when the size now is neither. A reader that stopped early (at a
+  /// bad line) calls it too, before wording the error.
+  void check_unchanged() const;
 
  private:
-  InputFile(std::string path, InputKind kind, int fd, std::uint64_t size) : path_(std::move(path)), kind_(kind), fd_(fd), size_(size) {}
+  InputFile(std::string path, InputKind kind, int fd, FileStamp stamp) : path_(std::move(path)), kind_(kind), fd_(fd), stamp_(stamp) {}
+  void note_reached(std::uint64_t end) const;
   std::string path_;
   InputKind kind_;
   int fd_ = -1;
-  std::uint64_t size_ = 0;
+  FileStamp stamp_;
+  mutable std::atomic<std::uint64_t> reached_{0};  // the furthest byte read (reads run on several cores)
 };
 
 }  // namespace weave::diag

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -35,7 +36,11 @@ InputProblem input_problem(const std::string& path);
 /// and with a regular file's size checked before a byte is read; a stream is read up to the
 /// limit and refused beyond it. Throws UserError located at `path`: "PATH: error: cannot
 /// read the <kind>: <why>" (a missing file: "it does not exist"; too big: "it is larger
-/// than the N MiB a <kind> may be").
+/// than the N MiB a <kind> may be"), or for a regular file that changed while it was read (its
+/// fstat after the last read differs from the one at open in size, mtime or inode, or the bytes
+/// read are not its size at open) "PATH: error: the file changed while it was read (N bytes at
+/// open, M read); read it again when the program writing it has finished". A stream has no size
+/// to compare: it is read to its end.
 std::string read_input(const std::string& path, InputKind kind);
 
 /// read_input(), but false (and `text` untouched) when `path` does not exist.
@@ -44,6 +49,9 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
 namespace testing {
 /// Test hook: when non-zero, the size limit of every kind (so that a test can exceed it cheaply).
 extern std::uint64_t input_limit_override;
+/// Test hook: when set, called after each chunk read_input() (64 KiB) or InputFile::read_at()
+/// has read, so that a test can change the file between two reads of a real descriptor.
+extern std::function<void()> after_chunk;
 }  // namespace testing
 
 }  // namespace weave::diag

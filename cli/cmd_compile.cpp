@@ -67,6 +67,26 @@ pipeline::CompileOptions compile_options(const CompileCliOptions& o) {
   return c;
 }
 
+nlohmann::ordered_json pieces_json(const pipeline::CompileResult& r) {
+  nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
+  for (const auto& p : r.pieces)
+    pieces.push_back({{"piece", p.piece},
+                      {"warps", p.warp_threads},
+                      {"rows", p.weft_rows},
+                      {"estimated_minutes", p.weaving_minutes},
+                      {"files", p.files}});
+  return pieces;
+}
+
+// What was written, a line per piece (not with -q).
+void print_pieces(const CompileCliOptions& o, const pipeline::CompileResult& r) {
+  (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
+  if (!o.quiet)
+    for (const auto& p : r.pieces)
+      fmt::print("{}: {} x {}, about {} min on the machine -> {}\n", p.piece, diag::count(p.warp_threads, "warp"),
+                 diag::count(p.weft_rows, "row"), diag::number(p.weaving_minutes, 0), p.files.front());
+}
+
 // --json: one document on stdout (format weave-compile-1, docs/language.md), whether the
 // compile succeeds or not; diagnostics still go to stderr.
 int compile_json(const CompileCliOptions& o) {
@@ -78,14 +98,7 @@ int compile_json(const CompileCliOptions& o) {
     pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o));
     (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
     j["ok"] = true;
-    nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
-    for (const auto& p : r.pieces)
-      pieces.push_back({{"piece", p.piece},
-                        {"warps", p.warp_threads},
-                        {"rows", p.weft_rows},
-                        {"estimated_minutes", p.weaving_minutes},
-                        {"files", p.files}});
-    j["pieces"] = pieces;
+    j["pieces"] = pieces_json(r);
     j["diagnostics"] = diagnostics_json(r.warnings);
     print_json(j);
     return ok;
@@ -96,6 +109,15 @@ int compile_json(const CompileCliOptions& o) {
     j["diagnostics"] = diagnostics_json(e.diagnostics());
     print_json(j);
     return bad_input;
+  } catch (const pipeline::PredictionInternalError& e) {
+    // The outputs are written, the prediction broke: the pieces and the error, then exit 3.
+    (o.quiet ? e.result.warnings.without_notes() : e.result.warnings).print(stderr);
+    j["ok"] = false;
+    j["pieces"] = pieces_json(e.result);
+    j["diagnostics"] = diagnostics_json(e.result.warnings);
+    j["diagnostics"].push_back({{"severity", "internal error"}, {"message", e.what()}});
+    print_json(j);
+    throw;
   } catch (const std::exception& e) {
     // An internal error (a bug, or out of memory) still answers with one document; main()
     // then reports it and exits 3.
@@ -123,12 +145,12 @@ int run_compile(const CompileCliOptions& o) {
   }
   if (!o.compile.debug_dir.empty()) make_debug_dir(o.compile.debug_dir);
   if (o.json) return compile_json(o);
-  pipeline::CompileResult r = pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o));
-  (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
-  if (!o.quiet)
-    for (const auto& p : r.pieces)
-      fmt::print("{}: {} x {}, about {} min on the machine -> {}\n", p.piece, diag::count(p.warp_threads, "warp"),
-                 diag::count(p.weft_rows, "row"), diag::number(p.weaving_minutes, 0), p.files.front());
+  try {
+    print_pieces(o, pipeline::compile(lang::load_recipe(o.recipe, load_options(o)), compile_options(o)));
+  } catch (const pipeline::PredictionInternalError& e) {
+    print_pieces(o, e.result);  // written; main() reports the bug and exits 3
+    throw;
+  }
   return ok;
 }
 

@@ -51,6 +51,7 @@ struct Made {
   PieceOutput out;
   std::string wcode, knit, report, png, lengths_png, predicted_ply, strain_png;
   exports::Files exports;  // .wif, .jacquard.png, .html
+  std::string prediction_bug;  // the prediction's internal error ("" when none)
 };
 
 // The warp on the source for surfaces (smallest |distance|), the middle one for charts.
@@ -182,8 +183,9 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   made.out.weft_rows = rows;
   made.out.weaving_minutes = rep.estimated_weaving_min;
   made.out.report = to_json(rep);
-  if (predicted && predicted->error.empty()) made.out.report["prediction"] = std::move(predicted->json);
-  if (predicted && !predicted->error.empty()) made.out.report["prediction_error"] = predicted->error;
+  if (predicted && (predicted->error.empty() || predicted->internal)) made.out.report["prediction"] = std::move(predicted->json);
+  if (predicted && !predicted->error.empty() && !predicted->internal) made.out.report["prediction_error"] = predicted->error;
+  if (predicted && predicted->internal) made.prediction_bug = predicted->error;
   diag::tidy_numbers(made.out.report);
   made.report = made.out.report.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + "\n";
   made.exports = piece_exports(program, shape.map, std::move(shape.stitch_mesh), made.out.report,
@@ -264,8 +266,11 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
   // All or nothing: every file of every piece is staged beside its target (creating the
   // output folder when missing), and only then renamed into place.
   diag::OutputFiles files(/*create_folders=*/true);
+  std::string bugs;  // the predictions' internal errors, reported once every output is written
   for (std::size_t k = 0; k < made.size(); ++k) {
     Made& m = made[k];
+    if (!m.prediction_bug.empty())
+      bugs += fmt::format("{}piece {}: the shape prediction failed: {}", bugs.empty() ? "" : "; ", todo[k]->name, m.prediction_bug);
     for (const auto& [path, bytes] : piece_files(options.output_dir, *todo[k], &m)) {
       if (bytes->empty()) continue;
       if (write) files.stage(path, *bytes);
@@ -287,6 +292,9 @@ CompileResult compile(const Recipe& recipe, const CompileOptions& options, bool 
     throw;
   }
   if (beside.joinable()) beside.join();
+  if (!bugs.empty())
+    throw PredictionInternalError(
+        bugs + "; the W-code and the other outputs are written; `--no-predict` skips the prediction", std::move(result));
   return result;
 }
 

@@ -15,8 +15,11 @@ exports::Files piece_exports(const wcode::Program& program, const wcode::KnitMap
   exports::PageInput in;
   in.prediction = std::move(prediction);
   if (!in.prediction && mesh) {
-    const auto error = report.find("prediction_error");
-    in.no_prediction = error != report.end() && error->is_string()
+    const nlohmann::ordered_json* error = nullptr;
+    if (const auto e = report.find("prediction_error"); e != report.end()) error = &*e;
+    if (const auto p = report.find("prediction"); p != report.end() && p->is_object() && p->contains("error"))
+      error = &p->at("error");  // an internal error's
+    in.no_prediction = error && error->is_string()
                            ? "None: the prediction could not be made (" + error->get<std::string>() + ")."
                            : "Not run for this compile (weave compile --no-predict, weave watch without --predict, or the "
                              "library without it): weave compile predicts by default (docs/predict.md).";

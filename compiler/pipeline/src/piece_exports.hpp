@@ -19,7 +19,7 @@ namespace weave::pipeline {
 /// errors (none expected). `made` holds the pictures the compile has already encoded, reused
 /// by the page when they are the ones it shows (not encoded twice). `prediction`: what the page
 /// shows of the shape prediction, when the compile ran it; a surface without one gets a line
-/// saying why (the report's `prediction_error`, or not run).
+/// saying why (the report's `prediction_error` or `prediction.error`, or not run).
 struct MadePictures {
   const wcode::WeavingMap* weaving = nullptr;  ///< the compile's weaving map
   std::string weaving_png;                     ///< weaving_map_png(*weaving) (default options)

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <map>
 
@@ -51,10 +52,16 @@ std::vector<predict::NodeSample> stitch_samples(const compiler::KnittedMesh& mes
 PiecePrediction predict_program(const wcode::Program& program, const std::string& file, const geom::Mesh& target,
                                 const std::vector<predict::NodeSample>& samples, bool flat_control,
                                 const predict::PredictOptions& options) {
+  return predict_program(program, predict::fabric_of(program, file), file, target, samples, flat_control, options);
+}
+
+PiecePrediction predict_program(const wcode::Program& program, predict::Fabric fabric, const std::string& file,
+                                const geom::Mesh& target, const std::vector<predict::NodeSample>& samples,
+                                bool flat_control, const predict::PredictOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
   PiecePrediction out;
-  out.fabric = predict::fabric_of(program, file);
+  out.fabric = std::move(fabric);
   out.warn_strain_pct = options.warn_strain_pct;
   auto initial = [&](const predict::Fabric& f) {
     return samples.empty() ? predict::initial_on_form(f, target) : predict::initial_from_samples(f, samples);
@@ -227,14 +234,23 @@ CompilePrediction predicted_piece(const lang::Piece& piece, const wcode::Program
   using diag::Severity;
   CompilePrediction out;
   auto t0 = Clock::now();
-  const std::size_t picks = predict::fabric_of(program, piece.name + ".wcode").nodes.size();
-  if (kBytesPerPick * static_cast<double>(picks) > budget_bytes)
-    throw diag::UserError(fmt::format("its {} picks would need about {} MB, more than the {} MB weave may use here (a "
-                                      "larger stitch height makes fewer picks)",
-                                      picks, std::llround(kBytesPerPick * static_cast<double>(picks) / 1e6),
-                                      std::llround(budget_bytes / 1e6)));
+  // Made once: its picks are judged against the budget, then it is laid.
+  predict::Fabric fabric = predict::fabric_of(program, piece.name + ".wcode");
+  const std::size_t picks = fabric.nodes.size();
+  if (kBytesPerPick * static_cast<double>(picks) > budget_bytes) {
+    out.error = fmt::format("its {} picks would need about {} MB, more than the {} MB weave may use here (a larger "
+                            "stitch height makes fewer picks)",
+                            picks, std::llround(kBytesPerPick * static_cast<double>(picks) / 1e6),
+                            std::llround(budget_bytes / 1e6));
+    warnings.add(Diagnostic::at(Severity::warning, where,
+                                fmt::format("piece {}: no shape prediction: {}; the W-code and the other outputs are "
+                                            "written without it (no {}.predicted.ply or .strain.png)",
+                                            piece.name, out.error, piece.name)));
+    return out;
+  }
   const geom::Mesh form = target_form(piece);
-  PiecePrediction pp = predict_program(program, piece.name + ".wcode", form, samples, /*flat_control=*/true);
+  PiecePrediction pp =
+      predict_program(program, std::move(fabric), piece.name + ".wcode", form, samples, /*flat_control=*/true);
   out.timings.push_back({"predict", ms_since(t0)});
   t0 = Clock::now();
   out.strain_png = strain_map_png(pp);
@@ -257,29 +273,29 @@ CompilePrediction predicted_piece(const lang::Piece& piece, const wcode::Program
 
 }  // namespace
 
+CompilePrediction prediction_failure(std::exception_ptr error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const std::bad_alloc&) {
+    throw;
+  } catch (const diag::UserError&) {
+    throw;  // bad input (a mesh that changed since the surface read it): the compile's exit 1
+  } catch (const std::exception& e) {
+    CompilePrediction out;
+    out.internal = true;
+    out.error = fmt::format("an internal error, a bug in weave (please report it with the recipe): {}", e.what());
+    out.json = {{"error", out.error}};
+    return out;
+  }
+}
+
 CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
                                       const std::vector<predict::NodeSample>& samples, const diag::Location& where,
                                       diag::Diagnostics& warnings, double budget_bytes) {
   try {
     return predicted_piece(piece, program, samples, where, warnings, budget_bytes);
-  } catch (const std::bad_alloc&) {
-    throw;
-  } catch (const std::exception& e) {
-    const auto* user = dynamic_cast<const diag::UserError*>(&e);
-    CompilePrediction out;
-    out.error = user ? (user->diagnostics().empty() ? std::string(e.what()) : user->diagnostics().items().front().message)
-                     : fmt::format("an internal error, a bug in weave (please report it with the recipe): {}", e.what());
-    warnings.add(diag::Diagnostic::at(diag::Severity::warning, where,
-                                      fmt::format("piece {}: no shape prediction: {}; the W-code and the other outputs are "
-                                                  "written without it (no {}.predicted.ply or .strain.png)",
-                                                  piece.name, out.error, piece.name)));
-    if (user)
-      for (diag::Diagnostic d : user->diagnostics().items())
-        if (!d.where.file.empty()) {
-          d.severity = diag::Severity::note;
-          warnings.add(std::move(d));
-        }
-    return out;
+  } catch (...) {
+    return prediction_failure(std::current_exception());
   }
 }
 

@@ -1,7 +1,10 @@
-// Tests of the compile's predict stage: a prediction that cannot be made is a warning at the piece, not a failed compile.
+// Tests of the compile's predict stage: a fabric too large is a warning at the piece, bad input thrown, an internal error returned for exit 3.
 #include <catch2/catch.hpp>
 
+#include <exception>
 #include <memory>
+#include <new>
+#include <stdexcept>
 
 #include <fmt/format.h>
 
@@ -47,29 +50,41 @@ std::unique_ptr<Plate> plate(const std::string& name, const std::string& size) {
 
 }  // namespace
 
-TEST_CASE("prediction: a W-code it cannot read leaves the compile good, with a warning at the piece and the reason",
+TEST_CASE("prediction: a W-code it cannot read is bad input, thrown located in the W-code (exit 1), not a warning",
           "[pipeline][predict]") {
   const auto p = plate("cap", "width = 12 mm, height = 8 mm");
   // The paper's strict W-code has no `@stitch`: the prediction cannot size the fabric from it.
   const wcode::Program strict = wcode::lower_to_strict(p->program);
   diag::Diagnostics got;
-  pipeline::CompilePrediction c;
-  REQUIRE_NOTHROW(c = pipeline::predict_for_compile(p->piece(), strict, p->samples, p->shape.where, got, 1e12));
-  CHECK_THAT(c.error, Catch::Contains("@stitch width_mm=W height_mm=H"));
-  CHECK(c.ply.empty());
-  CHECK(c.strain_png.empty());
-  CHECK_FALSE(c.page);
-  CHECK_FALSE(got.has_errors());
-  REQUIRE(got.items().size() >= 2);
-  const diag::Diagnostic& w = got.items().front();
-  CHECK(w.severity == diag::Severity::warning);
-  CHECK(w.where.file == p->shape.where.file);
-  CHECK(w.where.line == p->shape.where.line);
-  CHECK_THAT(w.message, Catch::Contains("piece cap: no shape prediction: ") && Catch::Contains("@stitch") &&
-                            Catch::Contains("no cap.predicted.ply or .strain.png"));
-  // The prediction's own diagnostic, located in the W-code, follows as a note.
-  CHECK(got.items()[1].severity == diag::Severity::note);
-  CHECK(got.items()[1].where.file == "cap.wcode");
+  try {
+    (void)pipeline::predict_for_compile(p->piece(), strict, p->samples, p->shape.where, got, 1e12);
+    FAIL("no UserError");
+  } catch (const diag::UserError& e) {
+    REQUIRE_FALSE(e.diagnostics().empty());
+    const diag::Diagnostic& d = e.diagnostics().items().front();
+    CHECK(d.where.file == "cap.wcode");
+    CHECK_THAT(d.message, Catch::Contains("@stitch width_mm=W height_mm=H"));
+  }
+  CHECK(got.items().empty());
+}
+
+TEST_CASE("prediction: an internal error is returned as the report's prediction {error}, bad input and out of memory thrown",
+          "[pipeline][predict]") {
+  // No input makes the prediction break an invariant on demand (and no fault-injection hook exists):
+  // the mapping predict_for_compile applies to what the prediction throws, directly.
+  const pipeline::CompilePrediction bug =
+      pipeline::prediction_failure(std::make_exception_ptr(diag::InternalError("assertion `x` failed: a fabric")));
+  CHECK(bug.internal);
+  CHECK(bug.error == "an internal error, a bug in weave (please report it with the recipe): assertion `x` failed: a fabric");
+  CHECK(bug.json == nlohmann::ordered_json{{"error", bug.error}});
+  CHECK(bug.ply.empty());
+  CHECK_FALSE(bug.page);
+  const pipeline::CompilePrediction other = pipeline::prediction_failure(std::make_exception_ptr(std::out_of_range("vector")));
+  CHECK(other.internal);
+  CHECK_THAT(other.error, Catch::EndsWith("a bug in weave (please report it with the recipe): vector"));
+  CHECK_THROWS_AS(pipeline::prediction_failure(std::make_exception_ptr(diag::UserError("mesh.obj: the file changed"))),
+                  diag::UserError);
+  CHECK_THROWS_AS(pipeline::prediction_failure(std::make_exception_ptr(std::bad_alloc())), std::bad_alloc);
 }
 
 TEST_CASE("prediction: a fabric too large for the memory weave may use is a warning at the piece, not a lay",
@@ -79,6 +94,7 @@ TEST_CASE("prediction: a fabric too large for the memory weave may use is a warn
   // 1 kB: less than one pick's lay.
   const pipeline::CompilePrediction small = pipeline::predict_for_compile(p->piece(), p->program, p->samples, p->shape.where, got, 1e3);
   CHECK_THAT(small.error, Catch::Contains(" picks would need about ") && Catch::Contains("more than the 0 MB weave may use"));
+  CHECK_FALSE(small.internal);
   CHECK(small.ply.empty());
   REQUIRE(got.items().size() == 1);
   CHECK(got.items().front().severity == diag::Severity::warning);

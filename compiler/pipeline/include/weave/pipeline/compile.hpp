@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "weave/diag/diagnostics.hpp"
+
 #include "weave/pipeline/shape.hpp"
 #include "weave/lang/recipe.hpp"
 #include "weave/wcode/knit_map.hpp"
@@ -50,13 +52,24 @@ struct CompileResult {
   std::vector<PieceOutput> pieces;
 };
 
+/// What compile() throws when a piece's shape prediction met an internal error (a bug), after
+/// writing every output (the report's `prediction` is `{"error": ...}` there): what() names the
+/// piece and the error and says "the W-code and the other outputs are written; `--no-predict`
+/// skips the prediction"; `result` is what compile() would have returned. Exit code 3.
+class PredictionInternalError : public diag::InternalError {
+ public:
+  PredictionInternalError(const std::string& what, CompileResult made) : diag::InternalError(what), result(std::move(made)) {}
+  CompileResult result;
+};
+
 /// Compiles every piece of an analysed recipe (the front end, lang::load_recipe, made it; the
 /// CLI loads it) or only `options.piece`. When `write` is set, writes DIR/<piece>.wcode (extended
 /// W-code), DIR/<piece>.knit, DIR/<piece>.report.json, DIR/<piece>.png (the weaving map),
 /// DIR/<piece>.lengths.png (surfaces) and the exports DIR/<piece>.wif (WIF 1.1),
 /// DIR/<piece>.jacquard.png, DIR/<piece>.html (the piece's page, docs/exports.md) and, for a surface
 /// with options.predict, DIR/<piece>.predicted.ply and .strain.png (docs/predict.md; the report's
-/// `prediction`; a prediction that fails is a warning and the report's `prediction_error`), all or
+/// `prediction`; a fabric too large to lay is a warning and the report's `prediction_error`; an
+/// internal error in it, PredictionInternalError once the outputs are written), all or
 /// nothing (diag::OutputFiles): only once every piece compiled, and a failed write leaves DIR as it
 /// was. Throws UserError for bad input: a chart (located in the .knit), a mesh, an unknown `--piece`.
 /// With `write` unset nothing is written; each piece's `contents` still holds the files' bytes

@@ -1,6 +1,7 @@
 // Stage "predict": the fabric a piece's W-code weaves, laid on the piece's own surface, and the flat-woven control.
 #pragma once
 
+#include <exception>
 #include <optional>
 #include <string>
 #include <vector>
@@ -44,6 +45,11 @@ struct PiecePrediction {
 PiecePrediction predict_program(const wcode::Program& program, const std::string& file, const geom::Mesh& target,
                                 const std::vector<predict::NodeSample>& samples, bool flat_control,
                                 const predict::PredictOptions& options = {});
+/// The same, laying `fabric`: predict::fabric_of(program, file), made already by the caller
+/// (moved into the result's `fabric`, not made again).
+PiecePrediction predict_program(const wcode::Program& program, predict::Fabric fabric, const std::string& file,
+                                const geom::Mesh& target, const std::vector<predict::NodeSample>& samples,
+                                bool flat_control, const predict::PredictOptions& options = {});
 
 /// `<piece>.strain.png`: the knitting-map grid of `pp`'s fabric, each pick (node) coloured by its
 /// strain (Prediction::node_strain) on a scale whose top is twice the warning threshold.
@@ -59,7 +65,8 @@ exports::PredictionView page_prediction(const PiecePrediction& pp, const geom::M
 /// What `weave compile` adds to a surface piece from its prediction.
 struct CompilePrediction {
   std::string error;                        ///< why there is no prediction ("" when there is one)
-  nlohmann::ordered_json json;              ///< the report's `prediction`
+  bool internal = false;                    ///< `error` is an internal error (a bug): compile() ends with exit 3
+  nlohmann::ordered_json json;              ///< the report's `prediction` (`{"error": ...}` for an internal error)
   std::string ply, strain_png;              ///< `<piece>.predicted.ply`, `<piece>.strain.png` (empty on error)
   std::optional<exports::PredictionView> page;  ///< what the piece's page shows of it
   std::vector<geom::PassTiming> timings;    ///< `predict`, `predict_outputs`
@@ -68,14 +75,20 @@ struct CompilePrediction {
 /// `weave compile`'s prediction of one surface piece: `program`, its W-code, laid on
 /// target_form(piece) from `samples`, with the flat control, its files and its page view. The
 /// first 8 of its warnings (then a note counting them all) go into `warnings` at `where`, the
-/// piece's `surface =`. A prediction that cannot be made leaves the compile good: `error` says
-/// why, and so does a warning at `where` (a bad input's own located diagnostic follows as a note;
-/// an internal error says it is a bug), so the piece's other outputs are written without it
-/// (docs/predict.md, "On by default"). So is a fabric whose lay would need more than
-/// `budget_bytes` (about 5 KB a pick; the compile passes memory_budget_bytes()). Out of memory
-/// still throws.
+/// piece's `surface =`. A fabric whose lay would need more than `budget_bytes` (about 5 KB a pick;
+/// the compile passes memory_budget_bytes()) is not laid: `error` says why, and so does a warning
+/// at `where`, and the compile's other outputs are written without it. An internal error (a bug)
+/// is returned, not thrown: `internal`, `error` its message, `json` `{"error": ...}`, so that
+/// compile() writes every other output before it reports the bug (exit 3; docs/predict.md, "An
+/// internal error in the prediction"). Bad input (diag::UserError) and out of memory still throw.
 CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
                                       const std::vector<predict::NodeSample>& samples, const diag::Location& where,
                                       diag::Diagnostics& warnings, double budget_bytes);
+
+/// What predict_for_compile() makes of an exception (`error`) from the prediction: an internal
+/// error (any std::exception but these two) is returned as `internal`, `error` "an internal error,
+/// a bug in weave (please report it with the recipe): WHAT", `json` `{"error": error}`; bad input
+/// (diag::UserError, exit 1) and out of memory (std::bad_alloc) are thrown again.
+CompilePrediction prediction_failure(std::exception_ptr error);
 
 }  // namespace weave::pipeline

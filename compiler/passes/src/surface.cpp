@@ -12,6 +12,8 @@
 #include <numbers>
 #include <optional>
 #include <string_view>
+#include <system_error>
+#include <type_traits>
 #include <utility>
 
 #include <fmt/format.h>
@@ -298,6 +300,27 @@ void dump_candidates(const geom::Screening& screen, const std::string& path) {
   dump_bytes(text, path);
 }
 
+/// `f()` on a thread of its own, or, when no thread can be started (std::system_error: a resource
+/// limit), on this thread now: the same value either way, never a failed compile.
+template <class F>
+std::shared_future<std::invoke_result_t<F>> beside(F f) {
+  try {
+    return std::async(std::launch::async, f).share();
+  } catch (const std::system_error&) {
+    std::promise<std::invoke_result_t<F>> now;
+    now.set_value(f());
+    return now.get_future().share();
+  }
+}
+
+/// `v`, as a future that holds it already.
+template <class T>
+std::shared_future<T> ready(T v) {
+  std::promise<T> now;
+  now.set_value(std::move(v));
+  return now.get_future().share();
+}
+
 /// Thrown by FinalistRace::after_darts: the finalist cannot win.
 struct Outclassed {};
 
@@ -438,9 +461,10 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
   };
   // The surface's mirror partners, once for all finalists (the cut only appends vertices), made on a
   // thread of their own beside the finalists: a finalist reads them only for its score, at its end,
-  // and its serial passes (isocurves to the knitting map) leave a core to them.
+  // and its serial passes (isocurves to the knitting map) leave a core to them. None without a
+  // mirror plane (no thread either); made here, first, when no thread can be started.
   const std::shared_future<std::vector<int>> partners =
-      std::async(std::launch::async, [&] { return screen.mirror ? geom::mirror_partners(prepared.mesh, *screen.mirror) : std::vector<int>{}; }).share();
+      screen.mirror ? beside([&] { return geom::mirror_partners(prepared.mesh, *screen.mirror); }) : ready(std::vector<int>{});
   auto run_one = [&](geom::SourceCandidate cand, std::size_t i, FinalistRace& race) {
     SurfaceJob one = job;
     one.source = cand.spec;
@@ -477,20 +501,37 @@ SurfaceResult choose_and_compile(const SurfaceJob& job, const FitHook& fit) {
     // oneTBB arena holds the worker that shared the screening, and a finalist alone on a new
     // thread had its own arena, which the worker did not join: its field's two sides ran on one core.
     std::vector<std::future<Finished>> running;
-    for (std::size_t i = 1; i < queue.size(); ++i) {
+    std::size_t started = queue.size();  // finalists 1 .. started - 1 run on threads of their own
+    for (std::size_t i = 1; i < started; ++i) {
       try {
         running.push_back(std::async(std::launch::async, run_one, *queue[i], i, std::ref(race)));
+      } catch (const std::system_error&) {
+        // No thread to be had (a resource limit): this finalist and the ones after run on this
+        // thread once the others are done. Until then they count as done, or one already running
+        // would wait for them in after_darts while this thread waits for it (a hang).
+        for (std::size_t j = i; j < queue.size(); ++j) race.done(j, std::nullopt);
+        started = i;
       } catch (...) {
-        // A thread that cannot start: the finalists that never run are done, or one already
-        // running would wait for them in after_darts while `running` waits for it (a hang, not exit 3).
         for (std::size_t j = i; j < queue.size(); ++j) race.done(j, std::nullopt);
         race.done(0, std::nullopt);
         throw;
       }
     }
-    std::optional<Finished> here = run_one(*queue[0], 0, race);
+    std::vector<Finished> results;
+    results.push_back(run_one(*queue[0], 0, race));
+    for (std::size_t i = 1; i < started; ++i) results.push_back(running[i - 1].get());
+    for (std::size_t i = started; i < queue.size(); ++i) {
+      // Alone: the finished ones' totals can still stop it (it could not win against them).
+      FinalistRace alone(queue.size());
+      for (std::size_t j = 0; j < queue.size(); ++j)
+        if (j != i)
+          alone.done(j, j < results.size() && results[j].result && results[j].cand.score.fits
+                            ? std::optional<double>(results[j].cand.score.total)
+                            : std::nullopt);
+      results.push_back(run_one(*queue[i], i, alone));
+    }
     for (std::size_t i = 0; i < queue.size(); ++i) {
-      Finished f = i == 0 ? std::move(*here) : running[i - 1].get();
+      Finished f = std::move(results[i]);
       if (f.stopped) {
         ++stopped;
         continue;

@@ -67,6 +67,7 @@ pipeline::CompileOptions compile_options(const CompileCliOptions& o) {
   return c;
 }
 
+// The --json document's `pieces`: what was compiled and the files written.
 nlohmann::ordered_json pieces_json(const pipeline::CompileResult& r) {
   nlohmann::ordered_json pieces = nlohmann::ordered_json::array();
   for (const auto& p : r.pieces)

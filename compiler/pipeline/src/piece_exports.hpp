@@ -21,9 +21,9 @@ namespace weave::pipeline {
 /// errors (none expected). `made` holds the pictures the compile has already encoded, reused
 /// by the page when they are the ones it shows (not encoded twice). `prediction`: what the page
 /// shows of the shape prediction, when the compile ran it; a surface without one gets a line
-/// saying why (the report's `prediction_error`, or not run). With `page_input`, what the page was
-/// made from is handed back there, for the caller to free when it suits it (one array per face of
-/// the page's mesh: milliseconds on a large piece), else freed here.
+/// saying why (the report's `prediction_error` or `prediction.error`, or not run). With
+/// `page_input`, what the page was made from is handed back there, for the caller to free when it
+/// suits it (one array per face of the page's mesh: milliseconds on a large piece), else freed here.
 struct MadePictures {
   const wcode::WeavingMap* weaving = nullptr;  ///< the compile's weaving map
   std::string weaving_png;                     ///< weaving_map_png(*weaving) (default options)

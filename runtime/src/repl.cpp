@@ -313,7 +313,7 @@ void Repl::show() {
     if (s.kind != Step::Kind::command || s.row < 1 || s.row > job_->rows) continue;
     auto& r = rows[static_cast<std::size_t>(s.row)];
     if (s.op == wcode::Op::lift) r.lift = s.text.substr(1);
-    if (s.op == wcode::Op::release) r.release = s.text.substr(1);
+    if (s.op == wcode::Op::release && r.release.empty()) r.release = s.text.substr(1);  // the first C: every released warp
     if (s.op == wcode::Op::shuttle) r.dir = s.text == "D0" ? "->" : "<-";
   }
   const int current = std::min(ex_->rows_woven() + 1, job_->rows);

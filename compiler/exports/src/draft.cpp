@@ -51,6 +51,7 @@ wcode::WeavingMap Draft::weaving_map() const {
     for (int j = 1; j <= warps; ++j) {
       const auto k = static_cast<std::size_t>(j - 1);
       w.set(i, j, !p.release[k] ? wcode::Weave::blue : p.lift[k] ? wcode::Weave::magenta : wcode::Weave::green);
+      if (p.release[k] > 1) w.set_releases(i, j, p.release[k]);
     }
     w.set_shuttle(i, p.shuttle);
     w.set_stitches(i, p.stitches.value_or(0));
@@ -67,7 +68,7 @@ Draft draft_of(const wcode::Program& program, const std::string& fallback_piece)
   for (const wcode::RowView& row : wcode::rows_of(program)) {
     Pick p;
     p.lift = row.lift->bits;
-    p.release = row.release->bits;
+    for (int n : row.release_counts()) p.release.push_back(static_cast<std::uint8_t>(n));
     p.shuttle = row.shuttle->direction;
     for (const wcode::Directive* dir : row.directives) {
       if (dir->name == "weft") {

@@ -29,13 +29,17 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file) {
   f.stitch_height_mm = *sh;
   const std::vector<wcode::RowView> rows = wcode::rows_of(program);
   f.rows = static_cast<int>(rows.size());
-  f.warps = rows.empty() ? 0 : static_cast<int>(rows.front().release->bits.size());
+  f.warps = rows.empty() ? 0 : static_cast<int>(rows.front().lift->bits.size());
   WEAVE_ASSERT(f.rows > 0 && f.warps > 0, "a checked program has rows and warps");
   f.node_at.assign(static_cast<std::size_t>(f.rows) * static_cast<std::size_t>(f.warps), -1);
   f.first_warp.assign(static_cast<std::size_t>(f.rows), 0);
   f.last_warp.assign(static_cast<std::size_t>(f.rows), 0);
   f.row_length_mm.assign(static_cast<std::size_t>(f.rows), 0.0);
-  auto released = [&](int r, int j) { return rows[static_cast<std::size_t>(r - 1)].release->bits[static_cast<std::size_t>(j - 1)] != 0; };
+  // Stitch heights warp j pays out before pick r: the row's C lines whose bit j is 1.
+  std::vector<std::vector<int>> counts;
+  counts.reserve(rows.size());
+  for (const wcode::RowView& row : rows) counts.push_back(row.release_counts());
+  auto released = [&](int r, int j) { return counts[static_cast<std::size_t>(r - 1)][static_cast<std::size_t>(j - 1)]; };
 
   for (int r = 1; r <= f.rows; ++r) {
     const wcode::RowView& row = rows[static_cast<std::size_t>(r - 1)];
@@ -68,7 +72,7 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file) {
       last = static_cast<int>(*turn_last);
     } else {
       for (int j = 1; j <= f.warps; ++j)
-        if (released(r, j)) {
+        if (released(r, j) > 0) {
           if (!first) first = j;
           last = j;
         }
@@ -190,6 +194,17 @@ wcode::Program flat_woven(const wcode::Program& program) {
       warps = static_cast<int>(in->bits.size());
       break;
     }
+  // One C line a row, all 1: every warp pays out one s_h per row (a row's further C lines go).
+  std::vector<wcode::Statement> kept;
+  kept.reserve(out.statements.size());
+  bool row_released = false;
+  for (auto& st : out.statements) {
+    const auto* in = std::get_if<wcode::Instruction>(&st);
+    if (in && in->op == wcode::Op::release && row_released) continue;
+    if (in) row_released = in->op == wcode::Op::release;
+    kept.push_back(std::move(st));
+  }
+  out.statements = std::move(kept);
   for (auto& st : out.statements) {
     if (auto* in = std::get_if<wcode::Instruction>(&st); in && in->op == wcode::Op::release)
       std::fill(in->bits.begin(), in->bits.end(), std::uint8_t{1});

@@ -93,17 +93,19 @@ Program make_program(const WeavingMap& w, const JobInfo& job) {
       }
       out.emplace_back(directive("row", std::move(a)));
     }
-    Instruction b = op(Op::lift), c = op(Op::release), d = op(Op::shuttle);
+    Instruction b = op(Op::lift), d = op(Op::shuttle);
     b.bits.resize(static_cast<std::size_t>(warps));
-    c.bits.resize(static_cast<std::size_t>(warps));
-    for (int j = 1; j <= warps; ++j) {
-      Weave x = w.at(i, j);
-      b.bits[static_cast<std::size_t>(j - 1)] = x == Weave::magenta ? 1 : 0;
-      c.bits[static_cast<std::size_t>(j - 1)] = x == Weave::blue ? 0 : 1;
+    for (int j = 1; j <= warps; ++j) b.bits[static_cast<std::size_t>(j - 1)] = w.at(i, j) == Weave::magenta ? 1 : 0;
+    out.emplace_back(std::move(b));
+    // C line k releases the warps with at least k stitch heights this row, so a warp pays out
+    // releases(i, j) s_h; a row that holds every warp keeps its one all-zero C.
+    for (int k = 1; k <= std::max(1, w.row_releases(i)); ++k) {
+      Instruction c = op(Op::release);
+      c.bits.resize(static_cast<std::size_t>(warps));
+      for (int j = 1; j <= warps; ++j) c.bits[static_cast<std::size_t>(j - 1)] = w.releases(i, j) >= k ? 1 : 0;
+      out.emplace_back(std::move(c));
     }
     d.direction = w.shuttle(i);
-    out.emplace_back(std::move(b));
-    out.emplace_back(std::move(c));
     out.emplace_back(std::move(d));
   }
   out.emplace_back(op(Op::end));

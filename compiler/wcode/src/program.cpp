@@ -28,11 +28,12 @@ std::vector<RowView> rows_of(const Program& p) {
         cur.lift = in;
         break;
       case Op::release:
-        WEAVE_ASSERT(cur.lift && !cur.release, "rows_of needs a valid program: C follows B");
-        cur.release = in;
+        WEAVE_ASSERT(cur.lift && cur.releases.size() < static_cast<std::size_t>(kMaxReleasesPerRow),
+                     "rows_of needs a valid program: C follows B or C, at most kMaxReleasesPerRow a row");
+        cur.releases.push_back(in);
         break;
       case Op::shuttle:
-        WEAVE_ASSERT(cur.release && !cur.shuttle, "rows_of needs a valid program: D follows C");
+        WEAVE_ASSERT(!cur.releases.empty() && !cur.shuttle, "rows_of needs a valid program: D follows C");
         cur.shuttle = in;
         cur.index = static_cast<int>(rows.size()) + 1;
         rows.push_back(std::move(cur));
@@ -45,6 +46,19 @@ std::vector<RowView> rows_of(const Program& p) {
   }
   WEAVE_ASSERT(false, "rows_of needs a valid program: it ends with E");
   return rows;
+}
+
+int RowView::released(int j) const {
+  int n = 0;
+  for (const Instruction* c : releases) n += c->bits[static_cast<std::size_t>(j - 1)];
+  return n;
+}
+
+std::vector<int> RowView::release_counts() const {
+  std::vector<int> out(releases.empty() ? 0 : releases.front()->bits.size(), 0);
+  for (const Instruction* c : releases)
+    for (std::size_t j = 0; j < out.size(); ++j) out[j] += c->bits[j];
+  return out;
 }
 
 const Directive* header_directive(const Program& p, std::string_view name) {

@@ -2,17 +2,23 @@
 #include "structure.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include <fmt/core.h>
 
 #include "wording.hpp"
+#include "weave/diag/numbers.hpp"
 #include "weave/wcode/isa.hpp"
 
 namespace weave::wcode::detail {
 namespace {
 
-// The cross-line rules: A first, rows of B C D, E last, one width, alternating D,
-// no lift while held, the machine's width.
+constexpr std::string_view kRowShape = "each row is B (lift), one or more C (release), D (shuttle)";
+
+// The cross-line rules: A first, rows of B, C (one or more), D, E last, one width, alternating D,
+// no lift while held, at most kMaxReleasesPerRow C lines a row and within the machine's
+// height_max_mm, the machine's width.
 class Structure {
 public:
   Structure(const diag::SourceFile& src, BoundedDiagnostics& diags, const ReadLines& r)
@@ -84,6 +90,11 @@ private:
                    fmt::format("@{} after E (line {}): only comments and blank lines may follow E", d.name, e_line_));
       return;
     }
+    // The release limit needs s_h (@stitch, from where it stands on) and the machine's maximum.
+    if (d.name == "stitch")
+      if (auto h = d.number("height_mm")) stitch_height_ = {*h, d.line};
+    if (d.name == "machine")
+      if (auto hi = d.number("height_max_mm")) height_max_ = {*hi, d.line};
     if (d.name == "warp") warp_directives_.push_back(&d);
     if (d.name == "row") turns(d);
     // @row annotates the next row: its index must be that row's number.
@@ -151,7 +162,11 @@ private:
         return;
       }
       if (in.op == Op::release) {
-        c_ = &in;
+        if (state_ != State::need_d) {
+          c_ = &in;
+          c_lines_ = 0;
+        }
+        ++c_lines_;
         state_ = State::need_d;
         bits(in);
         return;
@@ -191,37 +206,42 @@ private:
       case Op::lift:
         if (state_ == State::need_c)
           diags_.error(src_, in.line, 1,
-                       fmt::format("expected C (release) after the B at line {}; each row is B, C, D", b_->line));
+                       fmt::format("expected C (release) after the B at line {}; {}", b_->line, kRowShape));
         else if (state_ == State::need_d)
           diags_.error(src_, in.line, 1,
-                       fmt::format("expected D (shuttle) to finish the row that starts at line {}; each row is B, C, D",
-                                   b_ ? b_->line : c_->line));
+                       fmt::format("expected D (shuttle) to finish the row that starts at line {}; {}",
+                                   b_ ? b_->line : c_->line, kRowShape));
         b_ = &in;
         c_ = nullptr;
         state_ = State::need_c;
         bits(in);
         break;
       case Op::release:
+        // A C after the row's first releases one more stitch height (a float longer than its rows).
+        if (state_ == State::need_d) {
+          ++c_lines_;
+          bits(in);
+          release_limits(in);
+          break;
+        }
         if (state_ != State::need_c) {
           diags_.error(src_, in.line, 1,
-                       state_ == State::need_d
-                           ? fmt::format("a second C in the row that starts at line {}; each row is B, C, D",
-                                         b_ ? b_->line : c_->line)
-                           : std::string("C without a B before it; each row is B (lift), C (release), D (shuttle)"));
-          if (state_ != State::need_d) b_ = nullptr;
+                       fmt::format("C without a B before it; {}", kRowShape));
+          b_ = nullptr;
         }
         c_ = &in;
+        c_lines_ = 1;
         state_ = State::need_d;
         bits(in);
+        release_limits(in);
         if (b_) lift_while_held(*b_, in);
         break;
       case Op::shuttle:
         if (state_ == State::need_c)
           diags_.error(src_, in.line, 1,
-                       fmt::format("expected C (release) after the B at line {}; each row is B, C, D", b_->line));
+                       fmt::format("expected C (release) after the B at line {}; {}", b_->line, kRowShape));
         else if (state_ != State::need_d)
-          diags_.error(src_, in.line, 1,
-                       "D without a B and C before it; each row is B (lift), C (release), D (shuttle)");
+          diags_.error(src_, in.line, 1, fmt::format("D without a B and C before it; {}", kRowShape));
         if (!malformed(in)) {
           if (last_d_ && last_d_->direction == in.direction)
             diags_.error(src_, in.line, 2,
@@ -260,6 +280,33 @@ private:
       diags_.error(src_, in.line, std::min(w, width_) + 2,
                    fmt::format("{} has {} bit{} but the {} at line {} has {}; every B and C line has one bit per warp",
                                spec(in.op).letter, w, w == 1 ? "" : "s", width_letter_, width_line_, width_));
+  }
+
+  // The row's c_lines_-th C: at most kMaxReleasesPerRow of them, and (when the header gives
+  // both) C lines x @stitch height_mm within @machine height_max_mm, above which the beams'
+  // release loses the tension. One error per row, at its first C line beyond the limit.
+  void release_limits(const Instruction& c) {
+    const int start = b_ ? b_->line : c_->line;
+    if (c_lines_ == kMaxReleasesPerRow + 1) {
+      diags_.error(src_, c.line, 1,
+                   fmt::format("a {}th C in the row that starts at line {}; a row has at most {} C lines (one stitch "
+                               "height each): spread the release over more rows",
+                               c_lines_, start, kMaxReleasesPerRow));
+      return;
+    }
+    // One C line is one s_h, which the runtime judges against the machine's range (@stitch).
+    if (c_lines_ < 2 || !stitch_height_ || !height_max_ || c_lines_ > kMaxReleasesPerRow) return;
+    const double h = stitch_height_->first, most = height_max_->first;
+    const double paid = c_lines_ * h;
+    if (paid <= most + 1e-9 || (c_lines_ > 2 && (c_lines_ - 1) * h > most + 1e-9)) return;
+    const int fits = static_cast<int>(std::floor((most + 1e-9) / h));
+    diags_.error(src_, c.line, 1,
+                 fmt::format("{} C lines in the row that starts at line {} release {} x {} mm = {} mm a row, beyond "
+                             "the machine's height_max_mm={} (@machine at line {}): the beams lose the tension; use "
+                             "at most {} C line{} a row at this stitch height (@stitch at line {})",
+                             c_lines_, start, c_lines_, diag::number(h),
+                             diag::number(paid), diag::number(most), height_max_->second, fits,
+                             fits == 1 ? "" : "s", stitch_height_->second));
   }
 
   void lift_while_held(const Instruction& b, const Instruction& c) {
@@ -301,7 +348,10 @@ private:
   const ReadLines& r_;
   State state_ = State::before_a;
   const Instruction* b_ = nullptr;
-  const Instruction* c_ = nullptr;
+  const Instruction* c_ = nullptr;  ///< the row's first C
+  int c_lines_ = 0;                 ///< C lines of the current row so far
+  std::optional<std::pair<double, int>> stitch_height_;  ///< @stitch height_mm and its line, as met
+  std::optional<std::pair<double, int>> height_max_;     ///< @machine height_max_mm and its line
   const Instruction* last_d_ = nullptr;
   std::vector<const Directive*> warp_directives_;
   std::vector<const Directive*> turn_directives_;  ///< @row with a well-ordered first= last=

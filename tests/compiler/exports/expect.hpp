@@ -12,7 +12,7 @@
 
 namespace weave::test {
 
-/// The B, C and D rows of a valid program, straight from rows_of.
+/// The B, C and D rows of a valid program, straight from rows_of (release: per warp, the row's C lines with its bit 1).
 struct Rows {
   std::vector<std::vector<std::uint8_t>> lift, release;
   std::vector<int> shuttle;
@@ -24,7 +24,9 @@ inline Rows rows_from(const wcode::Program& p) {
   Rows r;
   for (const auto& row : wcode::rows_of(p)) {
     r.lift.push_back(row.lift->bits);
-    r.release.push_back(row.release->bits);
+    std::vector<std::uint8_t> counts;
+    for (int n : row.release_counts()) counts.push_back(static_cast<std::uint8_t>(n));
+    r.release.push_back(std::move(counts));
     r.shuttle.push_back(row.shuttle->direction);
   }
   return r;

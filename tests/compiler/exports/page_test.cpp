@@ -261,7 +261,7 @@ TEST_CASE("page: printed, the page is the operator's pick list, equal to the W-c
     CHECK(cells[1] == std::to_string(p));
     CHECK(cells[2] == (row.shuttle->direction ? "right to left" : "left to right"));
     CHECK(parse_warps(cells[3]) == weave::test::ones(row.lift->bits, true));
-    CHECK(parse_warps(cells[4]) == weave::test::ones(row.release->bits, true));
+    CHECK(parse_warps(cells[4]) == weave::test::ones(row.releases.front()->bits, true));
     std::string weft = "-", pauses;
     for (const auto* d : row.directives)
       for (const auto& [k, v] : d->args) {

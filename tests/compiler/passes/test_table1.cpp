@@ -78,11 +78,12 @@ int check_turns(const fs::path& out, const std::string& piece, int& float_releas
       }
     REQUIRE(first);
     REQUIRE(last);
-    for (std::size_t j = 0; j < row.release->bits.size(); ++j) {
+    const std::vector<int> released = row.release_counts();
+    for (std::size_t j = 0; j < released.size(); ++j) {
       const double warp = static_cast<double>(j) + 1;
       if (warp >= *first && warp <= *last) continue;
       CHECK(row.lift->bits[j] == 0);
-      outside += row.release->bits[j];
+      outside += released[j];
     }
   }
   CHECK(outside <= float_releases);

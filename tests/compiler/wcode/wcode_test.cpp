@@ -255,7 +255,7 @@ TEST_CASE("wcode: row views, header directives and descriptions for the runtime"
   CHECK(m->get("warps", "") == "100");
   CHECK(header_directive(p, "row") == nullptr);
   CHECK(describe(*rows[1].lift) == "B lift: warps 1, 3 of 3 up");
-  CHECK(describe(*rows[0].release) == "C release: warps 1, 2, 3 of 3 released");
+  CHECK(describe(*rows[0].releases.front()) == "C release: warps 1, 2, 3 of 3 released");
   CHECK(describe(*rows[0].shuttle) == "D shuttle: right to left");
   Instruction e;
   e.op = Op::end;
@@ -334,4 +334,62 @@ TEST_CASE("wcode check: a whole number too large says so", "[wcode][check]") {
   const CheckResult s = check("@timing shuttle_ms=12a\nA\nB01\nC11\nD0\nE\n");
   REQUIRE(s.diagnostics.items().size() == 1);
   CHECK_THAT(s.diagnostics.items()[0].message, Catch::Contains("must be a whole number >= 0, not \"12a\""));
+}
+
+TEST_CASE("wcode check: a row may repeat C to release more stitch heights (mrel11)", "[wcode][check][releases]") {
+  // Two and three C lines read, count per warp, and round-trip byte for byte.
+  const std::string two = "@machine warps=3 height_max_mm=4\n@stitch width_mm=2 height_mm=2\nA\nB010\nC111\nC101\nD0\n"
+                          "B101\nC111\nD1\nE\n";
+  CheckResult r = check(two);
+  REQUIRE(r.ok());
+  CHECK(r.summary.rows == 2);
+  CHECK(write_wcode(r.program) == two);
+  const auto rows = rows_of(r.program);
+  REQUIRE(rows.size() == 2);
+  CHECK(rows[0].releases.size() == 2);
+  CHECK(rows[0].releases[1]->line == 6);
+  CHECK(rows[0].release_counts() == std::vector<int>{2, 1, 2});
+  CHECK(rows[0].released(2) == 1);
+  CHECK(rows[1].release_counts() == std::vector<int>{1, 1, 1});
+  CHECK(check("A\nB01\nC11\nC01\nC01\nD0\nE\n").ok());  // no height limit in the header: only the count's
+  // The count limit: 8 C lines are fine, a 9th is an error at that line.
+  auto cs = [](int n) {
+    std::string t = "A\nB01\n";
+    for (int k = 0; k < n; ++k) t += "C11\n";
+    return t + "D0\nE\n";
+  };
+  CHECK(check(cs(kMaxReleasesPerRow)).ok());
+  refuses(cs(kMaxReleasesPerRow + 1), 3 + kMaxReleasesPerRow, 1, "a row has at most 8 C lines");
+  refuses(cs(kMaxReleasesPerRow + 3), 3 + kMaxReleasesPerRow, 1, "spread the release over more rows");
+  // The height limit: C lines x height_mm within height_max_mm, the first line beyond it named.
+  const std::string head = "@machine warps=2 height_max_mm=5\n@stitch width_mm=2 height_mm=2.5\n";
+  CHECK(check(head + "A\nB01\nC11\nC11\nD0\nE\n").ok());  // 5 mm: at the limit
+  refuses(head + "A\nB01\nC11\nC11\nC01\nC01\nD0\nE\n", 7, 1,
+          "3 C lines in the row that starts at line 4 release 3 x 2.5 mm = 7.5 mm a row, beyond the machine's "
+          "height_max_mm=5 (@machine at line 1)");
+  refuses(head + "A\nB01\nC11\nC11\nC01\nD0\nE\n", 7, 1, "use at most 2 C lines a row at this stitch height");
+  // A C outside a row is still an error.
+  refuses("A\nB01\nC11\nD0\nC11\nD1\nE\n", 5, 1, "C without a B");
+  refuses("A\nC11\nC11\nD0\nE\n", 2, 1, "C without a B");
+  // A lifted warp must be released by the row's first C.
+  refuses("A\nB01\nC10\nC11\nD0\nE\n", 3, 3, "warp 2 lifted by the B at line 2 but held here");
+}
+
+TEST_CASE("wcode: make_program writes one C line per stitch height a row releases (mrel11)", "[wcode][writer][releases]") {
+  WeavingMap w = weaving("<<\n>>\n");
+  REQUIRE(w.rows() == 3);
+  REQUIRE(w.cols() == 3);
+  w.set(2, 1, Weave::blue);
+  w.set_releases(2, 2, 3);
+  w.set_releases(2, 3, 2);
+  JobInfo job;
+  job.machine_name.clear();
+  job.machine_warps = 0;
+  const std::string text = write_wcode(make_program(w, job));
+  // Row 2: warp 1 held, warp 2 three stitch heights, warp 3 two; nested C lines (line k: releases >= k).
+  CHECK(only_commands(text) == "A\nB010\nC111\nD1\nB001\nC011\nC011\nC010\nD0\nB010\nC111\nD1\nE\n");
+  CHECK(check(text).ok());
+  // Nothing set: one C a row, as always.
+  CHECK(only_commands(write_wcode(make_program(weaving("<<\n>>\n"), job))) ==
+        "A\nB010\nC111\nD1\nB101\nC111\nD0\nB010\nC111\nD1\nE\n");
 }

@@ -16,7 +16,7 @@ namespace weave::exports {
 /// One woven pick (= W-code weaving row = one B/C/D row), 1-based in Draft::picks.
 struct Pick {
   std::vector<std::uint8_t> lift;     ///< B: 1 = warp lifted, one entry per warp
-  std::vector<std::uint8_t> release;  ///< C: 1 = released one stitch height, 0 = held
+  std::vector<std::uint8_t> release;  ///< C: stitch heights released (the row's C lines with the bit 1), 0 = held
   int shuttle = 0;                    ///< D: 0 left to right, 1 right to left
   std::string weft;                   ///< the weft material in force ("" unknown)
   std::optional<int> stitches;        ///< @row stitches=
@@ -46,9 +46,10 @@ struct Draft {
 
   const Pick& pick(int p) const { return picks[static_cast<std::size_t>(p - 1)]; }
   int pick_count() const { return static_cast<int>(picks.size()); }
-  /// Releases of warp j (1-based) over the whole job (C bits set).
+  /// Releases of warp j (1-based) over the whole job (C bits set, over every C line).
   int releases(int warp) const;
-  /// The weaving map the W-code encodes: C 0 -> blue, else B 1 -> magenta, else green; shuttle from D.
+  /// The weaving map the W-code encodes: C 0 -> blue, else B 1 -> magenta, else green, with the
+  /// row's release count (WeavingMap::releases); shuttle from D.
   wcode::WeavingMap weaving_map() const;
 };
 

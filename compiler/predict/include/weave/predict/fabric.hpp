@@ -59,9 +59,10 @@ struct Fabric {
 /// between the warps its `@row first= last=` names (where the weft turns), or, without them
 /// (older W-code), from the first to the last warp whose C bit is 1; the columns between them
 /// are woven and each warp from the first to the last gets a node. A release outside first..last
-/// is a float: no node, its s_h goes to the warp's segment to its next pick. A warp's C bit in row r releases s_h
-/// before pick r; picks of one warp are joined in row order by warp segments whose rest is s_h
-/// times the releases from the row after the lower pick to the upper pick (held = 0 = sewn).
+/// is a float: no node, its s_h goes to the warp's segment to its next pick. Each C line of row r
+/// whose bit j is 1 releases s_h of warp j before pick r (k C lines with the bit: k s_h); picks of
+/// one warp are joined in row order by warp segments whose rest is s_h times the releases from the
+/// row after the lower pick to the upper pick (held = 0 = sewn).
 /// Throws diag::UserError (located at the directive, or the file) when the program has no
 /// `@stitch width_mm= height_mm=`, a row lacks `@row length_mm`, a row's `first`/`last` lie
 /// outside 1..warps or are reversed, or no row releases a warp.
@@ -74,8 +75,8 @@ Fabric fabric_of(const wcode::Program& program, const std::string& file = "<wcod
 /// picks. Node ids, ascending, each once. Complexity O(rows x warps).
 std::vector<int> edge_nodes(const Fabric& f);
 
-/// The same piece woven flat, the paper's 2D control: every C bit 1 (every warp released every
-/// row) and every row's weft s_w x (warps - 1), across the whole width (`@row first=1 last=warps`
+/// The same piece woven flat, the paper's 2D control: one C line a row, every bit 1 (every warp
+/// released one s_h every row) and every row's weft s_w x (warps - 1), across the whole width (`@row first=1 last=warps`
 /// where the row names its turns).
 wcode::Program flat_woven(const wcode::Program& program);
 

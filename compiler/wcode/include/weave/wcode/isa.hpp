@@ -9,7 +9,8 @@
 
 namespace weave::wcode {
 
-/// The paper's five commands (Sec. 4.2), in the order a row uses them.
+/// The paper's five commands (Sec. 4.2), in the order a row uses them: a row is B, then one or
+/// more C (each releases one stitch height of the warps whose bit is 1), then D.
 enum class Op : std::uint8_t { init, lift, release, shuttle, end };
 
 /// What follows the command letter on its line.
@@ -31,11 +32,16 @@ inline constexpr std::array<OpSpec, 5> kOps{{
     {Op::init, 'A', "init", Payload::none, "reset and home the machine for a new job"},
     {Op::lift, 'B', "lift", Payload::warp_bits, "jacquard: lift the warps whose bit is 1, drop the others"},
     {Op::release, 'C', "release", Payload::warp_bits,
-     "warp beams: release one stitch height of the warps whose bit is 1; 0 holds"},
+     "warp beams: release one stitch height of the warps whose bit is 1; 0 holds; a row may repeat C to release "
+     "more"},
     {Op::shuttle, 'D', "shuttle", Payload::direction,
      "weave one row: D0 shuttle left to right, D1 right to left"},
     {Op::end, 'E', "end", Payload::none, "park the machine and end the job"},
 }};
+
+/// The most C lines one row may have, so the most stitch heights one warp pays out in one row;
+/// the machine's stitch height maximum bounds it further: C lines x s_h <= height_max_mm (docs/wcode.md).
+inline constexpr int kMaxReleasesPerRow = 8;
 
 constexpr const OpSpec& spec(Op op) { return kOps[static_cast<std::size_t>(op)]; }
 

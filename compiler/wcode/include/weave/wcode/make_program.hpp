@@ -61,7 +61,8 @@ struct JobInfo {
 /// The extended program for `w`:
 ///   @wcode version=1, comments, @job, @machine, header_directives, @stitch, @warp..., @weft, a comment with the sizes,
 ///   A, then per weaving row i: @inlay (if any after row i-1), @row index=i [length_mm=] stitches= [first= last=],
-///   B (1 = magenta), C (0 = blue, else 1), D (w.shuttle(i)); then E.
+///   B (1 = magenta), then max(1, w.row_releases(i)) C lines (line k: 1 where w.releases(i, j) >= k, so
+///   0 = blue, and a warp releasing n stitch heights is 1 in the first n), D (w.shuttle(i)); then E.
 /// lower_to_strict(make_program(w, job)) is the paper's strict W-code of w.
 /// Preconditions (InternalError when broken): vector sizes as documented, inlay rows in 0..N.
 /// Postcondition (checked): the program passes check_program with a limit of max(width, machine).

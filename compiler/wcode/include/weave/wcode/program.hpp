@@ -65,21 +65,26 @@ struct Comment {
 
 using Statement = std::variant<Instruction, Directive, Comment>;
 
-/// A whole job in program order. A valid program is: A, then rows of B C D
+/// A whole job in program order. A valid program is: A, then rows of B, one or more C, D
 /// (with directives and comments anywhere), then E.
 struct Program {
   std::vector<Statement> statements;
 };
 
 /// One woven row of a valid program, as the runtime executes it: the directives met
-/// since the previous row's D (e.g. @row, @inlay, @pause), then B, C, D.
+/// since the previous row's D (e.g. @row, @inlay, @pause), then B, its C lines, D.
 /// Pointers are into the Program, which must outlive the view.
 struct RowView {
   int index = 0;  ///< 1-based weaving row
   std::vector<const Directive*> directives;
-  const Instruction* lift = nullptr;     ///< B
-  const Instruction* release = nullptr;  ///< C
-  const Instruction* shuttle = nullptr;  ///< D
+  const Instruction* lift = nullptr;          ///< B
+  std::vector<const Instruction*> releases;   ///< the row's C lines in order (at least one); each releases one s_h
+  const Instruction* shuttle = nullptr;       ///< D
+
+  /// Stitch heights warp `j` (1-based) pays out in this row: the C lines whose bit j is 1.
+  int released(int j) const;
+  /// Per warp (warp 1 at [0]), released(j): the row's C lines summed.
+  std::vector<int> release_counts() const;
 };
 
 /// The rows of `p` in order. Precondition: `p` passes check_wcode/check_program

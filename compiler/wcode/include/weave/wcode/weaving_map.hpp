@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "weave/wcode/isa.hpp"
 #include "weave/wcode/knit_map.hpp"
 #include "weave/wcode/warp_usage.hpp"
 
@@ -16,10 +17,6 @@ enum class Weave : char {
   magenta = 'm',  ///< released (one stitch height, or WeavingMap::releases of them), jacquard up (lifted)
   blue = 'b',     ///< held by its beam (not released), jacquard down
 };
-
-/// The most stitch heights one cell may release in one row (one C line each); a machine
-/// profile's stitch_height_max / s_h bounds it further (docs/wcode.md).
-inline constexpr int kMaxReleasesPerRow = 8;
 
 /// W with 1-based indices: row 1 is woven first, column j is warp j. Each row also
 /// carries its shuttle direction (0 = left to right, 1 = right to left) and the number

@@ -168,7 +168,7 @@ double Profile::estimate_s(const std::vector<Row>& rows, int inlays, double heig
   const Timings& t = timings;
   double s = t.reset_s + t.home_s + inlays * t.inlay_s + t.park_s;
   for (const Row& r : rows)
-    s += 2 * t.platform_s + (r.new_lift ? t.solenoids_s : 0) + (r.releases ? t.beam_s_per_mm * height_mm : 0) +
+    s += 2 * t.platform_s + (r.new_lift ? t.solenoids_s : 0) + r.releases * t.beam_s_per_mm * height_mm +
          t.shuttle_travel_s + beat_s(t);
   return s;
 }

@@ -77,6 +77,7 @@ Job plan(const wcode::Program& program, const hal::Profile& profile, diag::Sourc
   double next_weft = -1;  // < 0: none given for the next row
   std::vector<Step> pending_pauses;
   int row = 1;
+  int row_releases = 0;  // C lines of the current row so far
   bool released = false;
   job.expected_warp_mm.assign(static_cast<std::size_t>(job.warps), 0.0);
 
@@ -157,8 +158,19 @@ Job plan(const wcode::Program& program, const hal::Profile& profile, diag::Sourc
         s.text += hal::bits_text(bits);
         s.motions = {Motion::make_platform(hal::Platform::down), Motion::make_solenoids(bits),
                      Motion::make_platform(hal::Platform::up)};
+        row_releases = 0;
         break;
       case wcode::Op::release:
+        // Each C line of a row releases one s_h more; the row's total is the beams' limit.
+        if (++row_releases > 1 && row_releases * stitch_height > profile.stitch_height_max_mm + 1e-9)
+          throw fail(in->line, fmt::format("row {}'s C line {} releases {} x {} = {} a row, beyond machine `{}`'s "
+                                           "stitch height maximum {} (above it the beams lose the tension): use at "
+                                           "most {} C lines a row at this stitch height",
+                                           row, row_releases, row_releases, diag::mm(stitch_height),
+                                           diag::mm(row_releases * stitch_height), profile.name,
+                                           diag::mm(profile.stitch_height_max_mm),
+                                           static_cast<int>(std::floor((profile.stitch_height_max_mm + 1e-9) /
+                                                                       stitch_height))));
         s.row = row;
         s.text += hal::bits_text(bits);
         if (!released) job.stitch_height_mm = stitch_height;

@@ -306,6 +306,7 @@ void Repl::status() {
 void Repl::show() {
   struct Row {
     std::string lift, release;
+    std::vector<int> releases;  // per warp, the row's C lines with its bit 1
     std::string dir;
   };
   std::vector<Row> rows(static_cast<std::size_t>(job_->rows) + 1);
@@ -313,7 +314,11 @@ void Repl::show() {
     if (s.kind != Step::Kind::command || s.row < 1 || s.row > job_->rows) continue;
     auto& r = rows[static_cast<std::size_t>(s.row)];
     if (s.op == wcode::Op::lift) r.lift = s.text.substr(1);
-    if (s.op == wcode::Op::release && r.release.empty()) r.release = s.text.substr(1);  // the first C: every released warp
+    if (s.op == wcode::Op::release) {
+      if (r.release.empty()) r.release = s.text.substr(1);  // the first C: every released warp
+      r.releases.resize(s.text.size() - 1, 0);
+      for (std::size_t w = 1; w < s.text.size(); ++w) r.releases[w - 1] += s.text[w] == '1';
+    }
     if (s.op == wcode::Op::shuttle) r.dir = s.text == "D0" ? "->" : "<-";
   }
   const int current = std::min(ex_->rows_woven() + 1, job_->rows);
@@ -328,7 +333,9 @@ void Repl::show() {
       const bool rel = w < row.release.size() && row.release[w] == '1';
       // The paper's colours (Sec. 4.2): magenta = released and up, green = released and down,
       // blue = held and down; yellow marks the unusual held-and-up.
-      const char ch = up ? (rel ? '^' : '!') : (rel ? '.' : '#');
+      // A warp the row releases k > 1 stitch heights (it repeats C) shows k.
+      const int k = w < row.releases.size() ? row.releases[w] : 0;
+      const char ch = k > 1 ? static_cast<char>('0' + std::min(k, 9)) : up ? (rel ? '^' : '!') : (rel ? '.' : '#');
       if (color_) {
         const int bg = up ? (rel ? 45 : 43) : (rel ? 42 : 44);
         cells += fmt::format("\033[{};30m{}\033[0m", bg, ch);

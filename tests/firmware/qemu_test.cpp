@@ -9,11 +9,14 @@
 
 #include <fmt/core.h>
 
+#include <nlohmann/json.hpp>
+
 #include "data_path.hpp"
 #include "process.hpp"
 #include "qemu_support.hpp"
 #include "report_compare.hpp"
 #include "temp_dir.hpp"
+#include "weave/diag/atomic_file.hpp"
 
 using namespace weave;
 
@@ -74,6 +77,32 @@ TEST_CASE("qemu: the hemisphere example, compiled, weaves on the qemu board as o
   const auto res = test::run(mcu_run(emu, job, dir.file("mcu.json")), dir.path());
   INFO(res.err);
   REQUIRE(res.exit_code == 0);
+  test::check_same_weaving(sim_report(dir, job), read(dir.file("mcu.json")));
+}
+
+TEST_CASE("qemu: rows with two C lines weave on the qemu board, each beam paying out every release (mrel11)",
+          "[qemu][releases]") {
+  require_qemu();
+  test::TempDir dir("qemu-releases");
+  // Four warps, s_h 2 mm; rows 2 and 3 release warps 3 and 4 twice (a float): warp 1 pays 4 x 2 mm,
+  // warp 2 4 x 2 mm, warps 3 and 4 6 x 2 mm.
+  const std::string job = dir.file("two_c.wcode");
+  diag::write_file_atomic(job,
+                          "@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nD0\nB1010\nC1111\nC0011\nD1\n"
+                          "B0101\nC1111\nC0011\nD0\nB1010\nC1111\nD1\nE\n");
+  Emulator emu(dir, {"--speed", "0"});
+  const auto res = test::run(mcu_run(emu, job, dir.file("mcu.json")), dir.path());
+  INFO(res.err);
+  REQUIRE(res.exit_code == 0);
+  const auto mcu = nlohmann::json::parse(read(dir.file("mcu.json")));
+  CHECK(mcu.at("completed") == true);
+  CHECK(mcu.at("rows_woven") == 4);
+  const auto warp = mcu.at("warp_consumption_mm").get<std::vector<double>>();
+  REQUIRE(warp.size() >= 4);
+  CHECK(warp[0] == Approx(8.0));
+  CHECK(warp[1] == Approx(8.0));
+  CHECK(warp[2] == Approx(12.0));
+  CHECK(warp[3] == Approx(12.0));
   test::check_same_weaving(sim_report(dir, job), read(dir.file("mcu.json")));
 }
 

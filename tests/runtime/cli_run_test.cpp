@@ -99,6 +99,27 @@ TEST_CASE("weave run: malformed or too-wide W-code is refused before any motion 
   for (int i = 0; i < 101; ++i) wide.push_back(i % 2 ? '1' : '0');
   wide += "\nC" + std::string(101, '1') + "\nD0\nE\n";
   refused(wide, "101");
+  // A row's C lines beyond the beams' limit (mrel11): 3 x 2 mm over the header's 5 mm (the reader),
+  // 3 x 2 mm over the prototype's 4 mm (the plan, on the machine it runs on), a 9th C line.
+  refused("@machine warps=4 height_max_mm=5\n@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nC1111\nC0101\nD0\nE\n",
+          "bad.wcode:7:1: error: 3 C lines in the row that starts at line 4");
+  refused("@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nC1111\nC0101\nD0\nE\n",
+          "bad.wcode:6:1: error: row 1's C line 3 releases 3 x 2 mm = 6 mm a row");
+  refused("A\nB0101\n" + [] { std::string c; for (int k = 0; k < 9; ++k) c += "C0101\n"; return c; }() + "D0\nE\n",
+          "bad.wcode:11:1: error: a 9th C in the row");
+  // weave check says the same, exit 1; two C lines within the limit check and dry-run.
+  {
+    const std::string file = dir.file("c.wcode");
+    diag::write_file_atomic(file, "@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nC1111\nC0101\nD0\nE\n");
+    const auto c = test::run({test::weave_exe(), "check", file}, dir.path().string());
+    CHECK(c.exit_code == 1);
+    CHECK_THAT(c.err, Catch::Contains("c.wcode:6:1: error:") && Catch::Contains("stitch height maximum 4 mm"));
+    diag::write_file_atomic(file, "@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nC0101\nD0\nE\n");
+    const auto ok = test::run({test::weave_exe(), "check", file}, dir.path().string());
+    INFO(ok.err);
+    CHECK(ok.exit_code == 0);
+    CHECK_THAT(ok.out, Catch::Contains("warp 2..4 mm per thread"));
+  }
   const auto r = test::run({test::weave_exe(), "run", dir.file("missing.wcode")}, dir.path().string());
   CHECK(r.exit_code == 1);
 }

@@ -280,3 +280,41 @@ TEST_CASE("executor: a machine fault during a motion stops the job with its row 
   CHECK_THROWS_WITH(ex.run(), Catch::Contains("faulted"));
   CHECK(m.log.size() == 8);  // the 7 done and the faulted travel; nothing was asked of the machine after
 }
+
+TEST_CASE("executor: each C line of a row releases one stitch height, paid out and timed (mrel11)", "[runtime][accounting][releases]") {
+  const hal::Profile p = profile(3);
+  // Row 1 releases warp 2 three stitch heights, warps 1 and 3 two; row 2 one each (s_h 1.2 mm).
+  const auto prog = ProgramBuilder()
+                        .directive("stitch", {{"width_mm", "2"}, {"height_mm", "1.2"}})
+                        .A().B("010").C("111").C("111").C("010").D(0)
+                        .B("101").C("111").D(1)
+                        .E()
+                        .program();
+  const auto job = runtime::plan(prog, p);
+  CHECK(job.rows == 2);
+  REQUIRE(job.expected_warp_mm.size() == 3);
+  CHECK(job.expected_warp_mm[0] == Approx(3.6));
+  CHECK(job.expected_warp_mm[1] == Approx(4.8));
+  CHECK(job.expected_warp_mm[2] == Approx(3.6));
+  RecordingMachine m(p);
+  runtime::Executor ex(job, m);
+  REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
+  CHECK(m.state().paid_out_mm[0] == Approx(3.6));
+  CHECK(m.state().paid_out_mm[1] == Approx(4.8));
+  CHECK(m.state().paid_out_mm[2] == Approx(3.6));
+  // The time: every C line's beam time, as the compiler's estimate counts it.
+  const runtime::DryRun d = runtime::dry_run(job, p);
+  const double estimate = p.estimate_s({hal::Profile::Row{true, 3}, hal::Profile::Row{true, 1}}, 0, 1.2);
+  CHECK(d.estimated_minutes * 60 == Approx(estimate).margin(1e-6));
+  CHECK(d.estimated_minutes * 60 > p.estimate_s({hal::Profile::Row{true, 1}, hal::Profile::Row{true, 1}}, 0, 1.2) + 1);
+  // The beams' limit: C lines x s_h within the profile's stitch height maximum (4 mm here).
+  const auto over = ProgramBuilder()
+                        .directive("stitch", {{"width_mm", "2"}, {"height_mm", "1.2"}})
+                        .A().B("010").C("111").C("111").C("111").C("111").D(0).E()
+                        .program();
+  CHECK_THROWS_WITH(runtime::plan(over, p),
+                    Catch::Contains("row 1's C line 4 releases 4 x 1.2 mm = 4.8 mm a row, beyond machine `prototype`'s "
+                                    "stitch height maximum 4 mm") &&
+                        Catch::Contains("at most 3 C lines"));
+  CHECK_NOTHROW(runtime::plan(ProgramBuilder().directive("stitch", {{"height_mm", "2"}}).A().B("01").C("11").C("11").D(0).E().program(), p));
+}

@@ -178,6 +178,57 @@ TEST_CASE("resume: a crash before any motion, or between any motion and its comm
   }
 }
 
+TEST_CASE("resume: a crash between a row's C lines neither loses nor doubles a release (mrel11)", "[runtime][resume][releases]") {
+  // The journal records each W-code statement (begin/done), and each C line is its own statement:
+  // a stop after the first C line of a row resumes with the second, once.
+  hal::Profile p = hal::Profile::prototype();
+  p.warps = 3;
+  const auto prog = ProgramBuilder().A().B("010").C("111").C("010").D(0).B("101").C("111").C("010").D(1).E().program();
+  const auto job = runtime::plan(prog, p, nullptr, "hash");
+  const std::size_t second_c = job.step_of(3);  // statements: A B C C D ...; the row's second C
+  REQUIRE(second_c < job.steps.size());
+  REQUIRE(job.steps[second_c].op == wcode::Op::release);
+  REQUIRE(job.steps[second_c - 1].op == wcode::Op::release);
+  RecordingMachine ref(p);
+  runtime::Executor(job, ref, nullptr).run();
+  CHECK(ref.state().paid_out_mm == std::vector<double>{4.0, 8.0, 4.0});  // s_h 2 mm: warp 2 released 4 times
+  // Crash before every motion in turn (it did not happen), and after every motion before its commit
+  // (it happened), then resume: the end state is the uninterrupted one, each release paid once.
+  const auto total = static_cast<long>(ref.log.size());
+  for (const bool before_commit : {false, true}) {
+    int between = 0;
+    for (long crash = 0; crash < total; ++crash) {
+      INFO((before_commit ? "crash between motion " : "crash before motion ") << crash << " (" << ref.log[crash] << ")");
+      TempDir dir("resume_c");
+      const std::string state = dir.file("state.json");
+      const std::string jpath = dir.file("job.journal");
+      {
+        RecordingMachine m(p, state);
+        (before_commit ? m.crash_before_commit : m.crash_at) = crash;
+        auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
+        journal.start();
+        runtime::Executor ex(job, m, &journal);
+        CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
+      }
+      const auto contents = runtime::Journal::read(jpath, job.sha256);
+      // The first C line done, the second not: the row is cut between its C lines.
+      if (contents.done.count(job.steps[second_c - 1].stmt) && !contents.done.count(job.steps[second_c].stmt)) {
+        ++between;
+        CHECK(contents.in_flight == job.steps[second_c].stmt);
+      }
+      RecordingMachine m(p, state);
+      auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
+      journal.start();
+      runtime::Executor ex(job, m, &journal);
+      ex.resume(contents);
+      REQUIRE(ex.run() == runtime::Executor::Outcome::finished);
+      CHECK(m.state().paid_out_mm == ref.state().paid_out_mm);
+      CHECK(hal::to_json(m.state()) == hal::to_json(ref.state()));
+    }
+    CHECK(between == 1);  // the second C has one motion: one crash point falls inside it
+  }
+}
+
 TEST_CASE("resume: a state file of another job is refused", "[runtime][resume]") {
   hal::Profile p = hal::Profile::prototype();
   p.warps = 4;

@@ -82,9 +82,16 @@ std::string write_wif(const Draft& d, const Materials& materials) {
                         "WARP COLORS", "WEFT COLORS"})
     line(fmt::format("{}=true", s));
   line("");
+  // A pick that releases a warp more than one stitch height (its row repeats C): WIF cannot say it.
+  bool repeats_c = false;
+  for (const Pick& p : d.picks)
+    for (auto r : p.release) repeats_c = repeats_c || r > 1;
   line("[TEXT]");
   line("Title=" + one_line(d.piece));
   if (!d.source.empty()) line("Source=" + one_line(d.source));
+  if (repeats_c)
+    line("Notes=some picks release a warp more than one stitch height (the W-code repeats C); WIF has no place for "
+         "that: [PRIVATE WEAVE RELEASES] lists them");
   line("");
   line("[WEAVING]");
   line(fmt::format("Shafts={}", d.warps));
@@ -144,6 +151,18 @@ std::string write_wif(const Draft& d, const Materials& materials) {
     if (std::string held = warp_list(d.pick(p).release, [](auto b) { return b == 0; }); !held.empty())
       line(fmt::format("{}={}", p, held));
   line("");
+  if (repeats_c) {
+    line("[PRIVATE WEAVE RELEASES]");
+    line("; pick=warp:stitch heights, for each warp that pick releases more than once (its C lines)");
+    for (int p = 1; p <= d.pick_count(); ++p) {
+      std::string list;
+      const auto& r = d.pick(p).release;
+      for (std::size_t j = 0; j < r.size(); ++j)
+        if (r[j] > 1) list += fmt::format("{}{}:{}", list.empty() ? "" : ",", j + 1, static_cast<int>(r[j]));
+      if (!list.empty()) line(fmt::format("{}={}", p, list));
+    }
+    line("");
+  }
   line("[PRIVATE WEAVE SHUTTLE]");
   line("; pick=shuttle direction: 0 left to right, 1 right to left");
   for (int p = 1; p <= d.pick_count(); ++p) line(fmt::format("{}={}", p, d.pick(p).shuttle));

@@ -161,16 +161,16 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   rep.choice = std::move(shape.choice);
   rep.darts = std::move(shape.darts);
   // The machine time as the runtime's simulator pays it: a B like the one before (the
-  // solenoids start released) costs no solenoid time, a C without a bit no beam time.
+  // solenoids start released) costs no solenoid time, a C without a bit no beam time, each
+  // further C line of a row (WeavingMap::row_releases) one more s_h of beam time.
   std::vector<hal::Profile::Row> motion;
   std::vector<bool> lifted(static_cast<std::size_t>(warps), false);
   for (int i = 1; i <= rows; ++i) {
-    hal::Profile::Row row{false, false};
+    hal::Profile::Row row{false, weaving.row_releases(i)};
     for (int j = 1; j <= warps; ++j) {
       const bool lift = weaving.at(i, j) == wcode::Weave::magenta;
       row.new_lift = row.new_lift || lift != lifted[static_cast<std::size_t>(j - 1)];
       lifted[static_cast<std::size_t>(j - 1)] = lift;
-      row.releases = row.releases || weaving.at(i, j) != wcode::Weave::blue;
     }
     motion.push_back(row);
   }

@@ -72,7 +72,7 @@ auto knit_at(const KnitMap& k) {
   return [&k](int i, int j) { return colour(k.at(i, j)); };
 }
 auto weave_at(const WeavingMap& w) {
-  return [&w](int i, int j) { return colour(w.at(i, j)); };
+  return [&w](int i, int j) { return colour(w.at(i, j), w.releases(i, j)); };
 }
 
 }  // namespace
@@ -94,6 +94,12 @@ Rgb colour(Weave w) {
     case Weave::blue: return kBlue;
   }
   return kGreen;
+}
+
+Rgb colour(Weave w, int releases) {
+  const Rgb c = colour(w);
+  if (releases <= 1) return c;
+  return {static_cast<std::uint8_t>(c.r / 2), static_cast<std::uint8_t>(c.g / 2), static_cast<std::uint8_t>(c.b / 2)};
 }
 
 std::string knit_map_png(const KnitMap& k, const ImageOptions& opt) {

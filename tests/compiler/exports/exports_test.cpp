@@ -158,6 +158,29 @@ TEST_CASE("draft: wefts change where @weft says, in-lays follow the pick before 
   CHECK(w.at(1, 1) == wcode::Weave::green);
 }
 
+TEST_CASE("draft and wif: a row that repeats C releases its warps that many stitch heights (mrel11)",
+          "[exports][draft][wif][releases]") {
+  const wcode::Program p = read("A\nB010\nC111\nC011\nC001\nD1\nB100\nC110\nD0\nE\n");
+  const exports::Draft d = exports::draft_of(p);
+  REQUIRE(d.pick_count() == 2);
+  CHECK(d.pick(1).release == std::vector<std::uint8_t>{1, 2, 3});
+  CHECK(d.releases(3) == 3);
+  CHECK(d.releases(2) == 3);
+  const wcode::WeavingMap w = d.weaving_map();
+  CHECK(w.releases(1, 3) == 3);
+  CHECK(w.releases(1, 2) == 2);
+  CHECK(w.at(1, 2) == wcode::Weave::magenta);
+  CHECK(w.releases(2, 3) == 0);
+  const test::Ini ini = check_wif(exports::write_wif(d, {}), rows_from(p));
+  CHECK(ini.at("PRIVATE WEAVE RELEASES", "1") == "2:2,3:3");
+  CHECK(ini.get("PRIVATE WEAVE RELEASES", "2") == nullptr);
+  CHECK_THAT(ini.at("TEXT", "Notes"), Catch::Contains("more than one stitch height"));
+  // One C a row: no such section, no note (the WIF of every compiled job so far).
+  const test::Ini plain = test::parse_ini(exports::write_wif(exports::draft_of(read("A\nB01\nC11\nD0\nE\n")), {}));
+  CHECK_FALSE(plain.has("PRIVATE WEAVE RELEASES"));
+  CHECK(plain.get("TEXT", "Notes") == nullptr);
+}
+
 TEST_CASE("woven_layout: a held warp does not advance, and a chart keeps only its stitches", "[exports][page]") {
   const wcode::Program p = read("@stitch width_mm=2 height_mm=1\nA\nB010\nC111\nD1\nB100\nC110\nD0\nE\n");
   const exports::Draft d = exports::draft_of(p);

@@ -1032,3 +1032,46 @@ TEST_CASE("predict: clipped floats are left out of the fabric, and a float short
   CHECK(both.floats_clipped == 2);
   CHECK(both.rests == predict::Rests::warp);
 }
+
+TEST_CASE("predict: a float whose rows repeat C has their releases as its rest", "[predict][fabric][floats][releases]") {
+  // Five warps, 36 rows; rows 4-33 turn at warp 3, so warps 4 and 5 float over 30 rows. With one C a
+  // row the float's rest is 31 s_h; with a second C line releasing warps 4 and 5 in its rows, 61 s_h
+  // (docs/wcode.md, "Rows with more than one C"). The start puts the float's picks 61 mm apart (rows
+  // 34-36 30 mm higher): one C line leaves the float short (strain 97 %), two fit it (strain 0).
+  auto fabric = [](int c_lines) {
+    std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+    for (int r = 1; r <= 36; ++r) {
+      const bool floats = r >= 4 && r <= 33;
+      std::string b = r % 2 ? "01010" : "10101";
+      if (floats) b[3] = b[4] = '0';
+      text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
+              "B" + b + "\nC11111\n" + (floats && c_lines == 2 ? "C00011\n" : "") + "D" + (r % 2 ? "1" : "0") + "\n";
+    }
+    return predict::fabric_of(read(text + "E\n"));
+  };
+  for (const int c_lines : {1, 2}) {
+    INFO(c_lines << " C line(s) in the float's rows");
+    const predict::Fabric f = fabric(c_lines);
+    Eigen::MatrixXd X(static_cast<Eigen::Index>(f.nodes.size()), 3);
+    for (std::size_t i = 0; i < f.nodes.size(); ++i)
+      X.row(static_cast<Eigen::Index>(i)) << 2.0 * (f.nodes[i].warp - 1), f.nodes[i].row - 1 + (f.nodes[i].row >= 34 ? 30.0 : 0.0), 0.0;
+    int floats = 0;
+    for (const predict::Segment& s : f.segments) {
+      if (s.thread != predict::Thread::warp) continue;
+      if (s.warp <= 3) {
+        CHECK(s.rest_mm == Approx(1.0));  // the woven warps release one s_h a row either way
+        continue;
+      }
+      if (s.rest_mm <= 10) continue;
+      ++floats;
+      const double strain = (X.row(s.a) - X.row(s.b)).norm() / s.rest_mm - 1;
+      CHECK(s.rest_mm == Approx(c_lines == 1 ? 31.0 : 61.0));
+      CHECK(strain == Approx(c_lines == 1 ? 30.0 / 31.0 : 0.0).margin(1e-9));
+    }
+    CHECK(floats == 2);
+  }
+  // The flat control keeps one C line a row: the same fabric either way.
+  std::string two = "@stitch width_mm=2 height_mm=1\nA\n@row index=1 length_mm=8\nB01\nC11\nC01\nD1\n@row index=2 length_mm=8\nB10\nC11\nD0\nE\n";
+  const wcode::Program flat = predict::flat_woven(read(two));
+  CHECK(wcode::rows_of(flat).front().releases.size() == 1);
+}

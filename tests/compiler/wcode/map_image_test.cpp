@@ -98,6 +98,19 @@ TEST_CASE("map image: weaving map and the side-by-side picture", "[png]") {
   CHECK(both.at(8 + 4, 8 + 4) == Rgb{255, 255, 255});                         // above the shorter knitting map
 }
 
+TEST_CASE("map image: a cell that releases more than one stitch height is drawn darker (mrel11)", "[png][releases]") {
+  WeavingMap w = build_weaving_map(knit(">>\n<#\n>>\n"));  // rows from the top: mgm gbb mgm gmg
+  w.set_releases(3, 1, 2);                                 // row 3 from the bottom: green, two s_h
+  w.set_releases(4, 1, 3);                                 // the top row: magenta, three s_h
+  Image im = decode(weaving_map_png(w));
+  CHECK(cell(im, 4, 3, 1) == colour(Weave::green, 2));
+  CHECK(cell(im, 4, 4, 1) == colour(Weave::magenta, 3));
+  CHECK(cell(im, 4, 3, 2) == colour(Weave::blue));     // held: as before
+  CHECK(cell(im, 4, 4, 2) == colour(Weave::green));    // one s_h: as before
+  CHECK(colour(Weave::green, 2) != colour(Weave::green));
+  CHECK(colour(Weave::magenta, 1) == colour(Weave::magenta));
+}
+
 TEST_CASE("map image: large maps shrink their cells", "[png]") {
   KnitMap k(2, 3000, Cell::ltr);
   ImageOptions opt;

@@ -88,12 +88,13 @@ struct Profile {
   /// A phase given as 0 ms makes its motions take no time.
   void set_phases(const PhaseTimings& p);
   /// What one row asks of the machine, for estimate_s: whether its B changes the solenoids
-  /// (a B like the row before's costs no solenoid time) and whether its C releases any beam.
+  /// (a B like the row before's costs no solenoid time) and how many of its C lines release a
+  /// beam (each pays `height_mm` of beam time; a row may repeat C, docs/wcode.md).
   struct Row {
     bool new_lift = true;
-    bool releases = true;
+    int releases = 1;
   };
-  /// Job time in seconds: A + each row's B + C (`height_mm` of stitch height) + D + `inlays`
+  /// Job time in seconds: A + each row's B + its C lines (`height_mm` of stitch height each) + D + `inlays`
   /// in-lays + E, paid motion by motion as the simulator pays them, so that the runtime's
   /// dry run of the same W-code reports the same time.
   double estimate_s(const std::vector<Row>& rows, int inlays, double height_mm) const;

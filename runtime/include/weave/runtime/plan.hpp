@@ -53,7 +53,8 @@ diag::UserError job_error(const Job& job, const Step& step, const std::string& m
 /// Lowers `program` for a machine described by `profile`:
 ///   A        -> reset, home (the shuttle is put on the side the first D starts from)
 ///   B bits   -> platform down, set solenoids, platform up                    (Sec. 3.1)
-///   C bits   -> release the selected warps by s_h, all together              (Sec. 3.2)
+///   C bits   -> release the selected warps by s_h, all together              (Sec. 3.2);
+///               a row's every C line is its own step (k C lines: k s_h of the warps set in each)
 ///   D dir    -> reed near heddles, shuttle travel (paying out the row's weft), reed to
 ///               middle, limiters close, middle blade holds, clamp lifts, reed under clamp,
 ///               clamp presses, middle blade releases, limiters open, reed back (Sec. 3.3)
@@ -62,7 +63,8 @@ diag::UserError job_error(const Job& job, const Step& step, const std::string& m
 /// reed pitch); @row length_mm sets the next row's weft (default: job width x pitch);
 /// @machine warps must fit the machine; @pause and @inlay become operator pauses before the
 /// next row. Refuses (diag::UserError, nothing has moved) a job wider than the machine,
-/// B/C lines of differing widths, and malformed directive values.
+/// B/C lines of differing widths, a row whose C lines x s_h exceed the profile's
+/// stitch_height_max_mm, and malformed directive values.
 /// `source` (may be null) locates diagnostics and names the job; `sha256` is copied into the Job.
 Job plan(const wcode::Program& program, const hal::Profile& profile, diag::SourcePtr source = nullptr,
          std::string sha256 = "");

@@ -20,6 +20,9 @@ struct Rgb {
 /// The paper's colours: white/gray/yellow (>)/cyan (<) for K, green/magenta/blue for W.
 Rgb colour(Cell c);
 Rgb colour(Weave w);
+/// A weaving-map cell that releases `releases` stitch heights: colour(w), at half brightness when
+/// releases > 1 (its row repeats C, docs/wcode.md), so the picture marks the longer releases.
+Rgb colour(Weave w, int releases);
 inline constexpr Rgb kGridColour{70, 70, 70};
 
 /// A raw image for encode_png: `height` rows of `stride()` bytes, top row first, packed as

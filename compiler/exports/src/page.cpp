@@ -311,6 +311,13 @@ void scene_json(const PageInput& in, std::string& out, std::size_t then) {
   json rest = {{"piece", d.piece}, {"surface", in.mesh.on_surface}, {"step", in.mesh.step}, {"picks", d.pick_count()},
                {"warp_material", d.warp_materials}, {"materials", materials}, {"darts", darts},
                {"colours", colours_json()}, {"prediction", prediction}};
+  // [pick, warp, k] for each warp a pick releases k > 1 stitch heights (its row repeats C), for the
+  // hover; absent when no row does, so such pages are as before.
+  json releases = json::array();
+  for (int p = 1; p <= d.pick_count(); ++p)
+    for (int j = 1; j <= d.warps; ++j)
+      if (const int k = d.pick(p).release[static_cast<std::size_t>(j - 1)]; k > 1) releases.push_back({p, j, k});
+  if (!releases.empty()) rest["releases"] = releases;
   o.text(std::string_view(script_json(rest)).substr(1));  // without its opening brace
 }
 

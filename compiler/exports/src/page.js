@@ -327,6 +327,8 @@
     // Hover: the row (W-code row = pick) and the warp of the stitch under the pointer, 1-based.
     var raycaster = new THREE.Raycaster();
     var hover = document.getElementById('hover');
+    var releasesAt = {};  // "pick,warp" -> stitch heights, for a row that repeats C
+    (data.releases || []).forEach(function (r) { releasesAt[r[0] + ',' + r[1]] = r[2]; });
     main.stitchAt = function (cx, cy) {
       var rect = canvas.getBoundingClientRect();
       var m = new THREE.Vector2((cx - rect.left) / rect.width * 2 - 1, 1 - (cy - rect.top) / rect.height * 2);
@@ -343,7 +345,8 @@
     canvas.addEventListener('mousemove', function (e) {
       var s = main.stitchAt(e.clientX, e.clientY);
       if (!s) { hover.hidden = true; return; }
-      hover.textContent = 'row ' + s.row + (s.warp ? ', warp ' + s.warp : '');
+      var k = data.releases && s.warp ? releasesAt[s.row + ',' + s.warp] : 0;
+      hover.textContent = 'row ' + s.row + (s.warp ? ', warp ' + s.warp : '') + (k > 1 ? ', releases ' + k + ' s_h' : '');
       var rect = canvas.getBoundingClientRect();
       hover.style.left = (e.clientX - rect.left + 14) + 'px';
       hover.style.top = (e.clientY - rect.top + 10) + 'px';

@@ -301,6 +301,26 @@ TEST_CASE("page: one self-contained file with its data, pictures and plot", "[ex
   CHECK(html.find("REVISION=\"111\"") != std::string::npos);
 }
 
+TEST_CASE("page: its data names each warp a pick releases more than once, for the hover (mrel11)",
+          "[exports][page][releases]") {
+  auto data_of = [](const wcode::Program& p) {
+    exports::PageInput in;
+    in.draft = exports::draft_of(p, "job");
+    in.mesh = exports::woven_layout(in.draft);
+    const std::string html = exports::write_page(in);
+    const std::string open = "<script type=\"application/json\" id=\"weave-data\">";
+    const std::size_t b = html.find(open);
+    REQUIRE(b != std::string::npos);
+    const std::size_t e = html.find("</script>", b);
+    REQUIRE(e != std::string::npos);
+    return nlohmann::json::parse(html.substr(b + open.size(), e - b - open.size()));
+  };
+  CHECK_FALSE(data_of(read("A\nB01\nC11\nD0\nB10\nC11\nD1\nE\n")).contains("releases"));
+  const auto d = data_of(read("A\nB010\nC111\nC011\nC001\nD1\nB100\nC110\nD0\nE\n"));
+  REQUIRE(d.contains("releases"));
+  CHECK(d["releases"] == nlohmann::json::parse("[[1, 2, 2], [1, 3, 3]]"));
+}
+
 TEST_CASE("page: coordinates with three decimals, as std::to_chars writes them", "[exports][page]") {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-3000, 3000);

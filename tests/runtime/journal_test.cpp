@@ -29,6 +29,22 @@ std::string slurp(const std::string& path) {
   return t;
 }
 
+// Runs `job` from a fresh journal at `jpath` (machine state in `state`) until the RecordingMachine
+// crashes before motion `crash` (or, with `before_commit`, between it and its commit); returns what
+// the journal then says.
+runtime::JournalContents crash_run(const runtime::Job& job, const hal::Profile& p, const std::string& state,
+                                   const std::string& jpath, long crash, bool before_commit, runtime::Operator* op) {
+  {
+    RecordingMachine m(p, state);
+    (before_commit ? m.crash_before_commit : m.crash_at) = crash;
+    auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
+    journal.start();
+    runtime::Executor ex(job, m, &journal, op);
+    CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
+  }
+  return runtime::Journal::read(jpath, job.sha256);
+}
+
 }  // namespace
 
 TEST_CASE("digest: SHA-256 and CRC-32 known answers", "[runtime][journal]") {
@@ -156,16 +172,8 @@ TEST_CASE("resume: a crash before any motion, or between any motion and its comm
       TempDir dir("resume");
       const std::string state = dir.file("state.json");
       const std::string jpath = dir.file("job.journal");
-      {
-        RecordingMachine m(p, state);
-        (before_commit ? m.crash_before_commit : m.crash_at) = crash;
-        auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
-        journal.start();
-        runtime::Executor ex(job, m, &journal, &yes);
-        CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
-      }
+      const auto contents = crash_run(job, p, state, jpath, crash, before_commit, &yes);
       RecordingMachine m(p, state);
-      const auto contents = runtime::Journal::read(jpath, job.sha256);
       auto journal = runtime::Journal::reopen(jpath, contents, job.sha256, job.steps.size());
       journal.start();
       runtime::Executor ex(job, m, &journal, &yes);
@@ -202,15 +210,7 @@ TEST_CASE("resume: a crash between a row's C lines neither loses nor doubles a r
       TempDir dir("resume_c");
       const std::string state = dir.file("state.json");
       const std::string jpath = dir.file("job.journal");
-      {
-        RecordingMachine m(p, state);
-        (before_commit ? m.crash_before_commit : m.crash_at) = crash;
-        auto journal = runtime::Journal::create(jpath, job.sha256, job.steps.size());
-        journal.start();
-        runtime::Executor ex(job, m, &journal);
-        CHECK_THROWS_AS(ex.run(), RecordingMachine::Crash);
-      }
-      const auto contents = runtime::Journal::read(jpath, job.sha256);
+      const auto contents = crash_run(job, p, state, jpath, crash, before_commit, nullptr);
       // The first C line done, the second not: the row is cut between its C lines.
       if (contents.done.count(job.steps[second_c - 1].stmt) && !contents.done.count(job.steps[second_c].stmt)) {
         ++between;

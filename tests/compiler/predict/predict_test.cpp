@@ -118,6 +118,20 @@ wcode::Program wide_rows() {
   return read(text + "E\n");
 }
 
+// Five warps, 36 rows, s_h 1 mm: rows 4-33 turn at warp 3, so warps 4 and 5 float over 30 rows, down
+// (no weft binds them); with `c_lines` 2 those rows release them twice (a second C line, 00011).
+std::string floating_warps_wcode(int c_lines = 1) {
+  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
+  for (int r = 1; r <= 36; ++r) {
+    const bool floats = r >= 4 && r <= 33;
+    std::string b = r % 2 ? "01010" : "10101";
+    if (floats) b[3] = b[4] = '0';
+    text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
+            "B" + b + "\nC11111\n" + (floats && c_lines == 2 ? "C00011\n" : "") + "D" + (r % 2 ? "1" : "0") + "\n";
+  }
+  return text + "E\n";
+}
+
 geom::Mesh plane_100mm() {
   geom::Mesh plane;
   plane.V = Eigen::MatrixXd(4, 3);
@@ -877,15 +891,7 @@ TEST_CASE("predict: a straight float is laid at its rest, however far its picks 
   // (rest 31 s_h from the pick of row 3 to that of row 34), beside picks one s_h apart. The bending
   // term x_a - 2 x_b + x_c over the picks of rows 2, 3 and 34 is 29 s_h on the straight warp and
   // pulled the float short (docs/predict.md, "The darts' floats laid short").
-  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
-  for (int r = 1; r <= 36; ++r) {
-    const bool floats = r >= 4 && r <= 33;
-    std::string b = r % 2 ? "01010" : "10101";
-    if (floats) b[3] = b[4] = '0';  // floating warps are down: no weft binds them
-    text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
-            "B" + b + "\nC11111\nD" + (r % 2 ? "1" : "0") + "\n";
-  }
-  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  const predict::Fabric f = predict::fabric_of(read(floating_warps_wcode()));
   const geom::Mesh plane = plane_100mm();
   const predict::ClosestPoints form(plane.V, plane.F);
   predict::LayOptions o;
@@ -910,15 +916,7 @@ TEST_CASE("predict: rests from the start replace only the segments named, and th
   // Five warps, 36 rows; rows 4-33 turn at warp 3, so warps 4 and 5 float over 30 rows (rest 31 s_h).
   // The start puts every pick at (2.2 (j - 1), r - 1) mm, rows 34-36 9 mm higher: the floats' picks
   // 40 mm apart, the weft 2.2 mm a column against the W-code's 2 mm.
-  std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
-  for (int r = 1; r <= 36; ++r) {
-    const bool floats = r >= 4 && r <= 33;
-    std::string b = r % 2 ? "01010" : "10101";
-    if (floats) b[3] = b[4] = '0';
-    text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
-            "B" + b + "\nC11111\nD" + (r % 2 ? "1" : "0") + "\n";
-  }
-  const predict::Fabric f = predict::fabric_of(read(text + "E\n"));
+  const predict::Fabric f = predict::fabric_of(read(floating_warps_wcode()));
   Eigen::MatrixXd X(static_cast<Eigen::Index>(f.nodes.size()), 3);
   for (std::size_t i = 0; i < f.nodes.size(); ++i)
     X.row(static_cast<Eigen::Index>(i)) << 2.2 * (f.nodes[i].warp - 1), f.nodes[i].row - 1 + (f.nodes[i].row >= 34 ? 9.0 : 0.0), 0.0;
@@ -1038,20 +1036,9 @@ TEST_CASE("predict: a float whose rows repeat C has their releases as its rest",
   // row the float's rest is 31 s_h; with a second C line releasing warps 4 and 5 in its rows, 61 s_h
   // (docs/wcode.md, "Rows with more than one C"). The start puts the float's picks 61 mm apart (rows
   // 34-36 30 mm higher): one C line leaves the float short (strain 97 %), two fit it (strain 0).
-  auto fabric = [](int c_lines) {
-    std::string text = "@stitch width_mm=2 height_mm=1\nA\n";
-    for (int r = 1; r <= 36; ++r) {
-      const bool floats = r >= 4 && r <= 33;
-      std::string b = r % 2 ? "01010" : "10101";
-      if (floats) b[3] = b[4] = '0';
-      text += "@row index=" + std::to_string(r) + (floats ? " length_mm=4 first=1 last=3\n" : " length_mm=8 first=1 last=5\n") +
-              "B" + b + "\nC11111\n" + (floats && c_lines == 2 ? "C00011\n" : "") + "D" + (r % 2 ? "1" : "0") + "\n";
-    }
-    return predict::fabric_of(read(text + "E\n"));
-  };
   for (const int c_lines : {1, 2}) {
     INFO(c_lines << " C line(s) in the float's rows");
-    const predict::Fabric f = fabric(c_lines);
+    const predict::Fabric f = predict::fabric_of(read(floating_warps_wcode(c_lines)));
     Eigen::MatrixXd X(static_cast<Eigen::Index>(f.nodes.size()), 3);
     for (std::size_t i = 0; i < f.nodes.size(); ++i)
       X.row(static_cast<Eigen::Index>(i)) << 2.0 * (f.nodes[i].warp - 1), f.nodes[i].row - 1 + (f.nodes[i].row >= 34 ? 30.0 : 0.0), 0.0;

@@ -57,6 +57,24 @@ runtime::Job small_job(const hal::Profile& p) {
 
 }  // namespace
 
+TEST_CASE("repl: a row that repeats C is stepped whole and shown with its release counts (mrel11)", "[runtime][repl][releases]") {
+  Session s(std::nullopt);
+  // Row 1: warps 1-8 released, 7 and 8 twice more (three C lines); row 2 one C.
+  Session js(runtime::plan(ProgramBuilder()
+                               .directive("stitch", {{"height_mm", "1"}})
+                               .A().B("01010101").C("11111111").C("00000011").C("00000011").D(0)
+                               .B("10101010").C("11111111").D(1)
+                               .E()
+                               .program(),
+                           s.profile));
+  CHECK_THAT(js.run("show"), Catch::Contains("-> .^.^.^33") && Catch::Contains("<- ^.^.^.^."));
+  CHECK_THAT(js.run("step 1"), Catch::Contains("row 1/2"));
+  const auto paid = js.machine.state().paid_out_mm;
+  CHECK(paid[0] == Approx(1.0));
+  CHECK(paid[6] == Approx(3.0));
+  CHECK(paid[7] == Approx(3.0));
+}
+
 TEST_CASE("repl: step, status, show, goto, raw commands, estop and home", "[runtime][repl]") {
   Session s(std::nullopt);
   Session js(small_job(s.profile));

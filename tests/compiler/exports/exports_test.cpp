@@ -158,6 +158,29 @@ TEST_CASE("draft: wefts change where @weft says, in-lays follow the pick before 
   CHECK(w.at(1, 1) == wcode::Weave::green);
 }
 
+TEST_CASE("draft and wif: a row that repeats C releases its warps that many stitch heights (mrel11)",
+          "[exports][draft][wif][releases]") {
+  const wcode::Program p = read("A\nB010\nC111\nC011\nC001\nD1\nB100\nC110\nD0\nE\n");
+  const exports::Draft d = exports::draft_of(p);
+  REQUIRE(d.pick_count() == 2);
+  CHECK(d.pick(1).release == std::vector<std::uint8_t>{1, 2, 3});
+  CHECK(d.releases(3) == 3);
+  CHECK(d.releases(2) == 3);
+  const wcode::WeavingMap w = d.weaving_map();
+  CHECK(w.releases(1, 3) == 3);
+  CHECK(w.releases(1, 2) == 2);
+  CHECK(w.at(1, 2) == wcode::Weave::magenta);
+  CHECK(w.releases(2, 3) == 0);
+  const test::Ini ini = check_wif(exports::write_wif(d, {}), rows_from(p));
+  CHECK(ini.at("PRIVATE WEAVE RELEASES", "1") == "2:2,3:3");
+  CHECK(ini.get("PRIVATE WEAVE RELEASES", "2") == nullptr);
+  CHECK_THAT(ini.at("TEXT", "Notes"), Catch::Contains("more than one stitch height"));
+  // One C a row: no such section, no note (the WIF of every compiled job so far).
+  const test::Ini plain = test::parse_ini(exports::write_wif(exports::draft_of(read("A\nB01\nC11\nD0\nE\n")), {}));
+  CHECK_FALSE(plain.has("PRIVATE WEAVE RELEASES"));
+  CHECK(plain.get("TEXT", "Notes") == nullptr);
+}
+
 TEST_CASE("woven_layout: a held warp does not advance, and a chart keeps only its stitches", "[exports][page]") {
   const wcode::Program p = read("@stitch width_mm=2 height_mm=1\nA\nB010\nC111\nD1\nB100\nC110\nD0\nE\n");
   const exports::Draft d = exports::draft_of(p);
@@ -276,6 +299,26 @@ TEST_CASE("page: one self-contained file with its data, pictures and plot", "[ex
   // The inlined libraries.
   CHECK(html.find("OrbitControls") != std::string::npos);
   CHECK(html.find("REVISION=\"111\"") != std::string::npos);
+}
+
+TEST_CASE("page: its data names each warp a pick releases more than once, for the hover (mrel11)",
+          "[exports][page][releases]") {
+  auto data_of = [](const wcode::Program& p) {
+    exports::PageInput in;
+    in.draft = exports::draft_of(p, "job");
+    in.mesh = exports::woven_layout(in.draft);
+    const std::string html = exports::write_page(in);
+    const std::string open = "<script type=\"application/json\" id=\"weave-data\">";
+    const std::size_t b = html.find(open);
+    REQUIRE(b != std::string::npos);
+    const std::size_t e = html.find("</script>", b);
+    REQUIRE(e != std::string::npos);
+    return nlohmann::json::parse(html.substr(b + open.size(), e - b - open.size()));
+  };
+  CHECK_FALSE(data_of(read("A\nB01\nC11\nD0\nB10\nC11\nD1\nE\n")).contains("releases"));
+  const auto d = data_of(read("A\nB010\nC111\nC011\nC001\nD1\nB100\nC110\nD0\nE\n"));
+  REQUIRE(d.contains("releases"));
+  CHECK(d["releases"] == nlohmann::json::parse("[[1, 2, 2], [1, 3, 3]]"));
 }
 
 TEST_CASE("page: coordinates with three decimals, as std::to_chars writes them", "[exports][page]") {

@@ -7,6 +7,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "weave/diag/numbers.hpp"
+#include "weave/wcode/weaving_map.hpp"
+
 namespace weave::compiler {
 
 std::vector<ColumnBound> column_bounds(const std::vector<double>& L, double s_h) {
@@ -47,7 +50,7 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
                             const std::vector<double>& D, double s_h, const diag::Location& where,
                             const std::vector<std::string>& places, const std::vector<int>& held,
                             const std::vector<double>& float_mm, const std::vector<int>& float_stitches,
-                            const std::vector<FloatRows>& float_rows) {
+                            const std::vector<FloatRows>& float_rows, const FloatLimit& limit) {
   const int N = K.rows(), M = K.cols();
   WEAVE_ASSERT(static_cast<int>(L.size()) == M + 1 && D.size() == L.size() && woven.size() == L.size(),
                "one length and one stitch count per warp");
@@ -113,6 +116,15 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
       ++rep.warps_20mm;
       rep.warps_20mm_within_one_stitch += within;
     }
+    if (w.length_mm >= kLongWarpMm) {
+      // Every release, floats included, against the warp's length with its gaps bridged.
+      const double released = std::abs(w.mapped_length_mm - (w.length_mm + w.float_mm)) / s_h;
+      rep.warps_20mm_released_within_one_stitch += released <= 1 + 1e-9;
+      if (rep.worst_released_warp == 0 || released > rep.worst_released_error_stitches) {
+        rep.worst_released_error_stitches = released;
+        rep.worst_released_warp = j;
+      }
+    }
     if (err > rep.worst_warp_error_mm) {
       rep.worst_warp_error_mm = err;
       rep.worst_warp_error_stitches = err / s_h;
@@ -135,28 +147,39 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
     rep.warps.push_back(w);
   }
   if (!short_floats.empty()) {
-    // The rows beside a gap and the releases it needs both scale with 1 / s_h, so a smaller stitch
-    // height is no remedy; what is, depends on whether the row order or the stitch mesh set the rows.
-    const std::string advice =
+    // The rows beside a gap, the releases it needs and (below kMaxReleasesPerRow) the releases a row
+    // may carry all scale with 1 / s_h: a smaller stitch height helps only through the last. What
+    // else helps depends on whether the row order or the stitch mesh set the rows.
+    const std::string rows_said =
         float_rows.empty()
-            ? std::string("the rows woven beside the gap decide its length, and a smaller stitch height multiplies them "
-                          "and the releases it needs alike: moving the gap (another source, or at a dart a `dart from P "
-                          "to boundary` line in place of `darts = auto`) can lengthen it")
+            ? std::string("the rows woven beside the gap decide its length")
         : roomy.empty()
             ? std::string("no row order has more rows there (the stitch mesh puts every other row below a lower lip or "
-                          "above an upper one), and a smaller stitch height multiplies the rows beside a gap and the "
-                          "releases it needs alike: only moving the gap lengthens the float (another source, or at a "
-                          "dart a `dart from P to boundary` line in place of `darts = auto`)")
+                          "above an upper one)")
             : fmt::format("a row order the stitch mesh allows has more rows there for warp {}, but the knitting map's "
                           "order (rule 4's turns first) did not take it",
                           fmt::join(roomy, ", "));
+    const std::string per_row_said =
+        limit.per_row >= wcode::kMaxReleasesPerRow
+            ? fmt::format("{} releases a row is the most the W-code has (C lines a row)", limit.per_row)
+        : limit.stitch_height_max_mm
+            ? std::string("a smaller stitch height, or a machine with a larger `stitch_height_max` (the profile's "
+                          "`stitch_height_max_mm`), releases more a row")
+            : std::string("with a machine, a float releases up to its `stitch_height_max` a row");
+    const std::string cap =
+        limit.stitch_height_max_mm
+            ? fmt::format("at most {} a row: the machine's stitch_height_max, {}, over s_h, {}, and at most {} C lines",
+                          diag::count(limit.per_row, "stitch height"), diag::mm(*limit.stitch_height_max_mm), diag::mm(s_h),
+                          wcode::kMaxReleasesPerRow)
+            : fmt::format("at most {} a row: no machine given", diag::count(limit.per_row, "stitch height"));
     rep.warnings.push_back(diag::Diagnostic::at(
         diag::Severity::warning, where,
         fmt::format("{} float shorter than the gap it crosses by more than one stitch height (warp: float of gap): {}; "
-                    "fewer rows lie between the gap's lips than the gap needs (a warp releases s_h a row at most), "
-                    "so the fabric is held short across it; {}",
+                    "fewer rows lie between the gap's lips than the gap needs, even releasing in every one of them as "
+                    "much as a row may ({}), so the fabric is held short across it; {}; {}; moving the gap (another "
+                    "source, or at a dart a `dart from P to boundary` line in place of `darts = auto`) lengthens the float",
                     short_floats.size() == 1 ? "a warp's" : fmt::format("{} warps'", short_floats.size()),
-                    fmt::format("{}", fmt::join(short_floats, ", ")), advice)));
+                    fmt::format("{}", fmt::join(short_floats, ", ")), cap, rows_said, per_row_said)));
   }
   return rep;
 }

@@ -154,9 +154,10 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
   KnitMapBuild build = run.run(
       "knitmap", [&] { return build_knit_map(mesh, target); },
       [&](const auto& r, const std::string& p) { dump_knit(r.map, job.piece, p); });
+  const int per_row = float_releases_per_row(s_h, job.stitch_height_max_mm);
   MeshWeaving woven = run.run(
       "weaving",
-      [&] { return weave_from_mesh(mesh, build, s_h); },
+      [&] { return weave_from_mesh(mesh, build, s_h, per_row); },
       [](const auto& r, const std::string& p) { dump_bytes(wcode::weaving_map_png(r.weaving), p); });
   std::vector<std::string> places;
   for (std::size_t j = 0; j < mesh.warps.size(); ++j) places.push_back(missing_place(mesh.warps[j], woven.unused_segments[j]));
@@ -167,14 +168,15 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
         for (const AddedStitch& a : build.added) ++held[static_cast<std::size_t>(a.col) - 1];
         std::vector<FloatRows> float_rows(woven.float_mm.size());
         for (const GapFloat& g : woven.floats)
-          if (g.rows_free < g.wanted) {
+          if (g.rows_free * g.per_row < g.wanted) {
             FloatRows& fr = float_rows[static_cast<std::size_t>(g.warp - 1)];
             fr.between += g.rows_free;
             fr.wanted += g.wanted;
             fr.most += g.rows_most;
           }
         return length_control(build.map, wcode::woven_stitches(woven.weaving), lengths, distances, s_h,
-                              job.surface.where, places, held, woven.float_mm, woven.float_stitches, float_rows);
+                              job.surface.where, places, held, woven.float_mm, woven.float_stitches, float_rows,
+                              FloatLimit{per_row, job.stitch_height_max_mm});
       },
       [](const auto& r, const std::string& p) { dump_lengths(r, p); });
   // The stitch mesh PLY is this pass's own output: written whenever there is a debug folder or a dump.
@@ -201,6 +203,10 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
   out.stats["gap_floats"] = static_cast<double>(woven.floats.size());
   out.stats["gap_float_releases"] = float_releases;
   out.stats["gap_floats_short"] = lens.floats_short;
+  out.stats["gap_float_releases_per_row_max"] = per_row;
+  out.stats["warps_20mm_released_within_one_stitch"] = lens.warps_20mm_released_within_one_stitch;
+  out.stats["worst_released_warp"] = lens.worst_released_warp;
+  out.stats["worst_released_error_stitches"] = lens.worst_released_error_stitches;
   out.map = std::move(build.map);
   out.weaving = std::move(woven.weaving);
   out.row_turns = std::move(woven.row_turns);

@@ -58,7 +58,16 @@ std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& 
 
 }  // namespace
 
-MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h) {
+int float_releases_per_row(double s_h, std::optional<double> stitch_height_max_mm) {
+  WEAVE_ASSERT(s_h > 0, "stitch height must be positive");
+  if (!stitch_height_max_mm) return 1;
+  // 1e-9: a stitch_height_max that is a whole number of s_h (4 mm at s_h = 0.8 mm) allows that many.
+  const double n = std::floor(*stitch_height_max_mm / s_h + 1e-9);
+  return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(wcode::kMaxReleasesPerRow)));
+}
+
+MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h, int per_row) {
+  WEAVE_ASSERT(per_row >= 1 && per_row <= wcode::kMaxReleasesPerRow, "a float releases 1 to kMaxReleasesPerRow a row");
   const int N = build.map.rows(), M = build.map.cols();
   WEAVE_ASSERT(M == mesh.columns_count() && build.face_row.size() == mesh.faces.size(),
                "the knitting map does not belong to this stitch mesh");
@@ -112,17 +121,32 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
       out.float_mm[static_cast<std::size_t>(j)] += g.gap_mm;
       g.rows_most = rows_between.at_most(g.below, g.above);
       g.wanted = g.releases;
-      g.releases = std::min(g.releases, g.rows_free);
+      g.per_row = per_row;
+      g.releases = std::min(g.releases, g.rows_free * per_row);
       out.float_stitches[static_cast<std::size_t>(j)] += g.releases;
-      // Evenly over the free rows: release t of n in row below + 1 + floor((t + 1/2) free / n).
-      for (int t = 0; t < g.releases; ++t) {
-        const int row = g.below + 1 + static_cast<int>(std::floor((t + 0.5) * g.rows_free / g.releases));
+      // Evenly over the free rows: each floor(n / free), and the n mod free extra ones, t of them,
+      // in row below + 1 + floor((t + 1/2) free / extra) (with n <= free: one in each such row).
+      const int base = g.rows_free > 0 ? g.releases / g.rows_free : 0;
+      const int extra = g.rows_free > 0 ? g.releases % g.rows_free : 0;
+      std::vector<int> count(static_cast<std::size_t>(g.rows_free), base);
+      for (int t = 0; t < extra; ++t)
+        ++count[static_cast<std::size_t>(std::floor((t + 0.5) * g.rows_free / extra))];
+      for (int r = 0; r < g.rows_free; ++r) {
+        const int n = count[static_cast<std::size_t>(r)], row = g.below + 1 + r;
+        if (n == 0) continue;
         WEAVE_ASSERT(!out.usage.used(row, j + 1), "a row between a gap's lips weaves the warp");
+        WEAVE_ASSERT(n <= per_row, "a float row releases at most per_row");
         out.weaving.set(row + 1, j + 1, wcode::Weave::green);
+        if (n > 1) out.weaving.set_releases(row + 1, j + 1, n);
       }
       out.floats.push_back(g);
     }
   }
+  // Postcondition: only a float's cells release more than one stitch height a row.
+  for (int i = 1; i <= N; ++i)
+    for (int j = 1; j <= M + 1; ++j)
+      WEAVE_ASSERT(out.weaving.releases(i + 1, j) <= 1 || !out.usage.used(i, j),
+                   "a woven cell releases one stitch height a row");
   return out;
 }
 

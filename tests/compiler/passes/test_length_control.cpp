@@ -91,24 +91,32 @@ TEST_CASE("lengths: a warp off by more than one stitch is a warning naming it", 
   CHECK(compiler::length_control(K, {4, 2, 4}, {4, 4, 4}, {-2, 0, 2}, 1.0, {}, {}).warnings.empty());
 }
 
-TEST_CASE("lengths: a short float's advice says whether any row order has more rows, not a smaller stitch height",
+TEST_CASE("lengths: a short float's advice says whether any row order has more rows, and what the cap a row allows",
           "[passes][lengths][floats]") {
   // Warp 2 floats 2 stitches of a 10 mm gap (on the surface it weaves its 4 mm).
   const auto K = parse({"<<", ">>", "<<", ">>"});
   const std::vector<std::string> places{"", "", ""};
-  auto warning = [&](int most) {
+  auto warning = [&](int most, compiler::FloatLimit limit) {
     const auto r = compiler::length_control(K, {4, 6, 4}, {4, 4, 4}, {-2, 0, 2}, 1.0, {"x.weave", 3, 5}, places, {},
-                                            {0, 10, 0}, {0, 2, 0}, {{}, {2, 10, most}, {}});
+                                            {0, 10, 0}, {0, 2, 0}, {{}, {2, 10, most}, {}}, limit);
     CHECK(r.floats_short == 1);
     REQUIRE(r.warnings.size() == 1);
     return r.warnings[0].message;
   };
-  const std::string forced = warning(2);
+  const std::string forced = warning(2, {});
   CHECK_THAT(forced, Catch::Contains("2 (2.0 of 10.0 mm; 2 rows for 10 releases, at most 2 in any row order)"));
+  CHECK_THAT(forced, Catch::Contains("at most 1 stitch height a row: no machine given"));
   CHECK_THAT(forced, Catch::Contains("no row order has more rows there"));
-  CHECK_THAT(forced, Catch::Contains("only moving the gap lengthens the float"));
-  CHECK_THAT(forced, !Catch::Contains("gives more rows"));
-  const std::string room = warning(7);
+  CHECK_THAT(forced, Catch::Contains("moving the gap"));
+  const std::string room = warning(7, {});
   CHECK_THAT(room, Catch::Contains("a row order the stitch mesh allows has more rows there for warp 2 (up to 7 rows)"));
-  CHECK_THAT(room, !Catch::Contains("gives more rows"));
+  // Below the W-code's 8 C lines a row, a smaller stitch height raises the cap (the rows and the
+  // releases a gap needs scale alike with 1 / s_h, the cap too); at 8 only the gap's place helps.
+  const std::string capped = warning(2, {1, 1.5});
+  CHECK_THAT(capped, Catch::Contains("at most 1 stitch height a row: the machine's stitch_height_max, 1.5 mm, over s_h, 1 mm"));
+  CHECK_THAT(capped, Catch::Contains("a smaller stitch height, or a machine with a larger `stitch_height_max` (the "
+                                     "profile's `stitch_height_max_mm`), releases more a row"));
+  const std::string most = warning(2, {8, 8.0});
+  CHECK_THAT(most, Catch::Contains("8 releases a row is the most the W-code has"));
+  CHECK_THAT(most, !Catch::Contains("a smaller stitch height"));
 }

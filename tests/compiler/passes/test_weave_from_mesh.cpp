@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "analytic_warps.hpp"
@@ -245,4 +247,128 @@ TEST_CASE("weaving: a warp across a notch floats the gap's length in the rows be
   bool named = short_floats == 0;
   for (const auto& d : res.warnings) named = named || d.message.find("float shorter than the gap") != std::string::npos;
   CHECK(named);
+}
+
+TEST_CASE("weaving: a float's most releases a row come from the machine's stitch_height_max over s_h",
+          "[passes][weaving][floats]") {
+  CHECK(compiler::float_releases_per_row(1.16, std::nullopt) == 1);  // no machine: one a row
+  CHECK(compiler::float_releases_per_row(1.16, 4.0) == 3);           // the prototype at the vest's s_h
+  CHECK(compiler::float_releases_per_row(0.8, 4.0) == 5);            // a whole number of s_h allows that many
+  CHECK(compiler::float_releases_per_row(4.0, 4.0) == 1);            // s_h = stitch_height_max: one, as before
+  CHECK(compiler::float_releases_per_row(0.25, 4.0) == wcode::kMaxReleasesPerRow);  // 16 s_h, but 8 C lines
+  CHECK(compiler::float_releases_per_row(1.0, 1.999) == 1);
+}
+
+TEST_CASE("weaving: a float with fewer rows than its gap needs releases up to the cap a row, the rows evenly",
+          "[passes][weaving][floats]") {
+  // A quarter annulus (radii 10-50 mm) whose warps are its arcs about the centre (the source), with a
+  // wedge between 30 and 60 degrees cut out beyond r = 25 mm: the outer arcs leave it and come back,
+  // their lips up to 2 x 50 sin 15 deg = 25.9 mm apart, while the rows between run across the arcs
+  // inside the wedge's tip, about 25 mm x pi / 6 = 13 mm long: one release a row leaves them short.
+  const double s_h = 1.0, a0 = test::kPi / 6, a1 = test::kPi / 3, r_cut = 25.0;
+  std::vector<compiler::WarpPolyline> warps;
+  for (int k = 0; k <= 20; ++k) {
+    compiler::WarpPolyline w;
+    const double r = 10.0 + 2.0 * k;
+    w.distance_mm = r;
+    auto piece = [&](double t0, double t1) {
+      const int n = static_cast<int>(std::ceil(r * (t1 - t0) / 0.25));
+      for (int i = 0; i <= n; ++i) {
+        const double t = t0 + (t1 - t0) * i / n;
+        w.points.emplace_back(r * std::cos(t), r * std::sin(t), 0.0);
+      }
+    };
+    if (r < r_cut) {
+      piece(0.0, test::kPi / 2);
+    } else {
+      piece(0.0, a0);
+      w.piece_begin.push_back(static_cast<int>(w.points.size()));
+      piece(a1, test::kPi / 2);
+    }
+    warps.push_back(std::move(w));
+  }
+  const auto p = run(warps, 2.0, s_h);
+  int shorter = 0;
+  for (int per_row : {1, 2, 3, wcode::kMaxReleasesPerRow}) {
+    INFO(per_row << " a row at most");
+    const auto w = compiler::weave_from_mesh(p.mesh, p.build, s_h, per_row);
+    REQUIRE(w.floats.size() == 13);
+    for (const auto& g : w.floats) {
+      INFO("warp " << g.warp << ": " << g.rows_free << " rows for " << g.wanted << " releases");
+      const double r = 10.0 + 2.0 * (g.warp - 1);
+      CHECK(g.gap_mm == Approx(2 * r * std::sin((a1 - a0) / 2)).margin(0.01));
+      CHECK(g.wanted == std::lround(g.gap_mm / s_h));
+      REQUIRE(g.rows_free > 0);
+      CHECK(g.per_row == per_row);
+      CHECK(g.releases == std::min(g.wanted, g.rows_free * per_row));
+      shorter += g.rows_free < g.wanted;
+      // Every row between the lips releases floor(n / rows) or one more, never above the cap; the
+      // sum is the float's releases, and the W-code's recount says the same.
+      int sum = 0, least = per_row, most = 0;
+      for (int i = g.below + 1; i < g.above; ++i) {
+        CHECK_FALSE(w.usage.used(i, g.warp));
+        const int n = w.weaving.releases(i + 1, g.warp);
+        sum += n;
+        least = std::min(least, n);
+        most = std::max(most, n);
+        if (n > 0) CHECK(w.weaving.at(i + 1, g.warp) == wcode::Weave::green);
+      }
+      CHECK(sum == g.releases);
+      CHECK(most <= per_row);
+      CHECK(most - least <= 1);
+      CHECK(w.float_stitches[static_cast<std::size_t>(g.warp - 1)] == g.releases);
+    }
+    // A woven cell releases one stitch height, whatever the cap.
+    for (int i = 1; i <= p.build.map.rows(); ++i)
+      for (int j = 1; j <= p.build.map.cols() + 1; ++j)
+        if (w.usage.used(i, j)) CHECK(w.weaving.releases(i + 1, j) == 1);
+    // The woven stitches count every release: on the surface the warps stay within one stitch.
+    const auto woven = wcode::woven_stitches(w.weaving);
+    for (std::size_t j = 0; j < woven.size(); ++j) {
+      const double on_surface = (woven[j] - w.float_stitches[j]) * s_h;
+      CHECK(std::abs(on_surface - p.mesh.warps[j].length_mm) <= s_h + 1e-9);
+    }
+  }
+  CHECK(shorter > 0);  // the case is the one the cap is for: fewer rows than the gap needs releases
+  // Through the pipeline: without a machine one a row, and all 13 floats are named short; with the
+  // prototype's 4 mm at s_h = 1 mm (4 a row) each float is its gap's length and none is named.
+  auto with = [&](std::optional<double> height_max) {
+    compiler::SurfaceJob j = job(2.0, s_h);
+    j.stitch_height_max_mm = height_max;
+    return compiler::compile_warps(j, warps);
+  };
+  auto named = [](const compiler::SurfaceResult& r) {
+    for (const auto& d : r.warnings)
+      if (d.message.find("float shorter than the gap") != std::string::npos) return d.message;
+    return std::string();
+  };
+  const auto none = with(std::nullopt);
+  CHECK(none.stats.at("gap_float_releases_per_row_max") == 1);
+  CHECK(none.stats.at("gap_floats_short") == 13);
+  CHECK_THAT(named(none), Catch::Contains("at most 1 stitch height a row: no machine given"));
+  const auto four = with(4.0);
+  CHECK(four.stats.at("gap_float_releases_per_row_max") == 4);
+  CHECK(four.stats.at("gap_floats_short") == 0);
+  CHECK(named(four).empty());
+  for (const auto& r : four.warps) {
+    INFO("warp " << r.index);
+    CHECK(std::abs(r.float_stitches * s_h - r.float_mm) <= s_h / 2 + 1e-9);
+  }
+  // Every release against the arc with its gap bridged: the surface's error (one stitch) and the
+  // float's rounding (half a stitch) at most; without the cap every floated warp is off by more.
+  CHECK(four.stats.at("worst_released_error_stitches") <= 1.5 + 1e-9);
+  CHECK(none.stats.at("warps_20mm_released_within_one_stitch") == none.stats.at("warps_20mm") - 13);
+  // A machine of 2 mm gives two a row: the outer floats stay short, and the advice names the cap.
+  const auto two = with(2.0);
+  CHECK(two.stats.at("gap_floats_short") > 0);
+  CHECK(two.stats.at("gap_floats_short") < 13);
+  CHECK(two.stats.at("gap_float_releases") > none.stats.at("gap_float_releases"));
+  CHECK_THAT(named(two), Catch::Contains("at most 2 stitch heights a row: the machine's stitch_height_max, 2 mm, over "
+                                         "s_h, 1 mm, and at most 8 C lines"));
+  CHECK_THAT(named(two), Catch::Contains("a smaller stitch height, or a machine with a larger `stitch_height_max`"));
+  // At s_h = stitch_height_max one a row: the W-code as without a machine.
+  const auto one = with(s_h);
+  CHECK(one.stats.at("gap_float_releases_per_row_max") == 1);
+  CHECK(one.stats.at("gap_float_releases") == none.stats.at("gap_float_releases"));
+  CHECK(wcode::woven_stitches(one.weaving) == wcode::woven_stitches(none.weaving));
 }

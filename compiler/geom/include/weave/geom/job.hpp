@@ -4,6 +4,7 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -81,6 +82,9 @@ struct SurfaceJob {
   std::vector<DartSpec> darts;
   double stitch_width_mm = 2.0;   ///< s_w, the reed pitch
   double stitch_height_mm = 1.0;  ///< s_h
+  /// The machine's largest stitch height (`stitch_height_max`, mm): a float releases at most that
+  /// over s_h stitch heights a row (compiler::float_releases_per_row). None (no machine): one a row.
+  std::optional<double> stitch_height_max_mm;
   std::string debug_dir;          ///< when set: field PLY, isocurves OBJ, stitch mesh PLY go here
   std::string dump_after;         ///< pass name whose result is dumped to debug_dir ("" = none)
   /// When set: called before the surface is meshed at the stitch scale (a parametric surface,

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +32,13 @@ struct FloatRows {
   int most = 0;
 };
 
+/// The most releases a float may carry in one row (float_releases_per_row) and the machine's
+/// stitch_height_max it comes from (none: no machine, one a row), for the short-float advice.
+struct FloatLimit {
+  int per_row = 1;
+  std::optional<double> stitch_height_max_mm;
+};
+
 struct LengthReport {
   std::vector<WarpResult> warps;        ///< left to right, one per warp (M + 1)
   std::vector<int> column_stitches;     ///< per column (M): stitches of K, held ones included
@@ -42,6 +50,11 @@ struct LengthReport {
   int warps_within_one_stitch = 0;      ///< warps with |mapped - demanded| <= s_h
   int warps_20mm = 0;                   ///< warps demanding >= 20 mm
   int warps_20mm_within_one_stitch = 0; ///< of those, within one s_h
+  /// Of the warps of >= 20 mm, those whose every release (floats included: stitches x s_h) is within
+  /// one s_h of their isocurve's length with its gaps bridged (length_mm + float_mm), and the worst.
+  int warps_20mm_released_within_one_stitch = 0;
+  double worst_released_error_stitches = 0;
+  int worst_released_warp = 0;          ///< 1-based, 0 when no warp of >= 20 mm
   int floats_short = 0;                 ///< warps whose floats are more than one s_h shorter than their gaps
   std::vector<diag::Diagnostic> warnings;
 };
@@ -59,17 +72,19 @@ struct LengthReport {
 /// `float_mm[j-1]` and `float_stitches[j-1]` (empty = none): what warp j's floats must bridge
 /// across its isocurve's gaps and the float releases `woven` counts for them. The per-warp check
 /// compares the releases on the surface (woven - float_stitches) with the isocurve's length; a
-/// float shorter than its gap by more than one s_h is reported on its own (one warning naming the
-/// warps, with `float_rows[j-1]` when given, and advice from it: where no row order has more rows
-/// there, neither the order nor a smaller stitch height, which multiplies the rows beside a gap
-/// and the releases it needs alike, can lengthen the float; only moving the gap can). The
-/// columns' bands are those of the lengths on the surface.
+/// float shorter than its gap by more than one s_h is reported on its own: even `limit.per_row`
+/// releases in every row between its lips do not reach the gap (one warning naming the warps, with
+/// `float_rows[j-1]` when given, and advice from it: whether any row order has more rows there;
+/// below wcode::kMaxReleasesPerRow a row, that a smaller stitch height or a machine with a larger
+/// `stitch_height_max` releases more a row, since the rows beside a gap and the releases it needs
+/// scale alike with 1 / s_h; and that moving the gap lengthens the float). The columns' bands are
+/// those of the lengths on the surface.
 LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& woven,
                             const std::vector<double>& warp_lengths_mm, const std::vector<double>& warp_distances_mm,
                             double s_h, const diag::Location& where, const std::vector<std::string>& warp_places,
                             const std::vector<int>& held = {}, const std::vector<double>& float_mm = {},
                             const std::vector<int>& float_stitches = {},
-                            const std::vector<FloatRows>& float_rows = {});
+                            const std::vector<FloatRows>& float_rows = {}, const FloatLimit& limit = {});
 
 /// The stitches a chart's literal weaving map (Steps 1-5) weaves on each warp, from K alone:
 /// see length_control(K, L, D, s_h, where) below.

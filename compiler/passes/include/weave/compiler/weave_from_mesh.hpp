@@ -1,6 +1,7 @@
 // Pass "weaving": the weaving map from the stitch mesh (which warps each knitting row's stitches use).
 #pragma once
 
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -19,9 +20,10 @@ struct GapFloat {
   int warp = 0;            ///< 1-based
   int below = 0, above = 0;  ///< knitting rows of the picks on the gap's lips (the float lies in rows below+1..above-1)
   double gap_mm = 0;       ///< 3D distance between the lips
-  int releases = 0;        ///< float releases of s_h placed in those rows
+  int releases = 0;        ///< float releases of s_h placed in those rows (all of them, over every row)
   int wanted = 0;          ///< its share of round(sum of the warp's gaps / s_h), before the rows between cap it
-  int rows_free = 0;       ///< rows between the lips (at most this many releases fit)
+  int rows_free = 0;       ///< rows between the lips (at most rows_free x per_row releases fit)
+  int per_row = 1;         ///< the most releases one of those rows may carry (float_releases_per_row)
   int rows_most = 0;       ///< the most rows any row order of the stitch mesh puts there (rows_between_at_most)
 };
 
@@ -49,9 +51,13 @@ struct MeshWeaving {
 /// the pick below the gap and the pick above it release the warp (green: C = 1, jacquard down,
 /// like the unused warps beside it) round(gap / s_h) times in all, the warp's gaps sharing the
 /// rounding by largest remainder, spread evenly over those rows, so the fabric has a float as
-/// long as the gap instead of the two lips sewn together. A gap with fewer rows between its lips
-/// than it needs gets one release per row (GapFloat::releases < the need; length control
-/// then names the warp as short).
+/// long as the gap instead of the two lips sewn together. A row may release a float up to
+/// `per_row` stitch heights (WeavingMap::set_releases, one C line each; float_releases_per_row
+/// from the machine): a gap with fewer rows than it needs releases gets more than one in a row,
+/// the rows' counts differing by at most one (every row floor(n / rows), the n mod rows extra
+/// ones spread evenly); one with fewer than its need / per_row gets per_row in every row
+/// (GapFloat::releases < the need; length control then names the warp as short). Only a float's
+/// cells (rows between its lips, the warp unused) release more than one; a woven cell one.
 /// Postconditions (checked): a row uses at most one segment per warp (rows cross each warp
 /// once), so each warp's usage count is the number of its segments that kept faces use;
 /// every used segment is on the surface (no gap).
@@ -59,6 +65,12 @@ struct MeshWeaving {
 /// A gap across a dart's cut is floated the same way (docs/predict.md, "The turns and the darts"):
 /// the lips' distance is where the form puts them, so lips that meet get no release (sewn) and
 /// lips that lie apart get a float as long as their distance, not a sewn seam that pulls them together.
-MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h);
+MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h, int per_row = 1);
+
+/// The most stitch heights a float releases in one row: floor(stitch_height_max / s_h), the
+/// machine's bound on one row's release ("above this the beams' release loses the tension",
+/// stdlib/machines.weave), at most wcode::kMaxReleasesPerRow C lines and at least one. Without a
+/// machine (nullopt), one: the paper's release of "a length s_h" a row.
+int float_releases_per_row(double s_h, std::optional<double> stitch_height_max_mm);
 
 }  // namespace weave::compiler

@@ -233,6 +233,9 @@ TEST_CASE("compile: a surface piece becomes the geometry job the recipe says", "
   CHECK(job.stitch_width_mm == 2);
   CHECK(job.stitch_height_mm == 1.5);
   CHECK(r.machine_of(p).warps == 150);  // checked against the warps by pipeline::fit_isocurves
+  // The machine's largest stitch height bounds a float's releases a row; without a machine, none.
+  CHECK_FALSE(job.stitch_height_max_mm.has_value());
+  CHECK(pipeline::surface_job(p, "", "", &r.machine_of(p)).stitch_height_max_mm == 4.0);  // wide's, the prototype's
   CHECK(job.debug_dir == "dbg");
 
   lang::Recipe h = lang::load_recipe(test::source_path("examples/triple_peak.weave"));

@@ -105,8 +105,9 @@ LengthReport length_control(const wcode::KnitMap& K, const std::vector<int>& wov
         short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm)", j, w.float_stitches * s_h, w.float_mm));
       } else {
         const FloatRows& fr = float_rows[k];
-        short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm; {} rows for {} releases, at most {} in any row order)",
-                                           j, w.float_stitches * s_h, w.float_mm, fr.between, fr.wanted, fr.most));
+        short_floats.push_back(fmt::format("{} ({:.1f} of {:.1f} mm; {} for {}, at most {} in any row order)",
+                                           j, w.float_stitches * s_h, w.float_mm, diag::count(fr.between, "row"),
+                                           diag::count(fr.wanted, "release"), fr.most));
         if (fr.most > fr.between) roomy.push_back(fmt::format("{} (up to {} rows)", j, fr.most));
       }
     }

@@ -56,6 +56,7 @@ geom::SurfaceJob surface_job(const lang::Piece& p, const std::string& debug_dir,
   for (const auto& d : p.darts) job.darts.push_back(geom::DartSpec{d.from, d.to, d.to_boundary, d.where});
   job.stitch_width_mm = p.stitch_width_mm;
   job.stitch_height_mm = p.stitch_height_mm;
+  if (machine) job.stitch_height_max_mm = machine->stitch_height_max_mm;
   job.debug_dir = debug_dir;
   job.dump_after = dump_after;
   return job;

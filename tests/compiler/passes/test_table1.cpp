@@ -28,33 +28,54 @@ namespace {
 /// the W-code text alone, as a woven-length check on the machine's bits would: every release of
 /// rows 2.. (row 1 is the set-up shed) inside its row's `@row first= last=` is woven on the
 /// surface; those outside are floats across a gap (an armhole), the report's float_stitches,
-/// never longer than the gap by more than a stitch.
-void check_warps(const fs::path& out, const std::string& piece) {
+/// never longer than the gap by more than a stitch. Counting every release, floats included,
+/// against the isocurve's length with its gaps bridged (length_mm + float_mm): the report's
+/// `warps_20mm_released_within_one_stitch`; where no float is short (`gap_floats_short`, the
+/// warps recounted whose floats are more than a stitch short of their gaps), every such warp
+/// within 1.5 stitches (its surface's one and its floats' rounding, half a stitch).
+struct WarpCounts {
+  int long_warps = 0;       ///< warps of >= 20 mm
+  int released_within = 0;  ///< of those, within one stitch counting every release (gaps bridged)
+  int short_floats = 0;     ///< warps whose floats are more than one stitch short of their gaps
+};
+
+WarpCounts check_warps(const fs::path& out, const std::string& piece) {
   std::ifstream in(out / (piece + ".report.json"));
   const auto report = nlohmann::json::parse(in);
   const double s_h = report["stitch"]["height_mm"].get<double>();
   std::ifstream wc(out / (piece + ".wcode"));
   const test::SplitReleases bits = test::recount_c_bits_split(wc);
   REQUIRE(bits.woven.size() == report["warps"].size());
-  int long_warps = 0, within = 0;
+  int long_warps = 0, within = 0, released_within = 0, released_beyond = 0, short_floats = 0;
   for (std::size_t j = 0; j < bits.woven.size(); ++j) {
     const auto& w = report["warps"][j];
     INFO("warp " << j + 1);
     CHECK(w["stitches"].get<int>() == bits.woven[j] + bits.floats[j]);
     CHECK(w["mapped_length_mm"].get<double>() == Approx((bits.woven[j] + bits.floats[j]) * s_h));
     CHECK(w["float_stitches"].get<int>() == bits.floats[j]);
-    CHECK(bits.floats[j] * s_h <= w["float_mm"].get<double>() + s_h);
+    const double gaps = w["float_mm"].get<double>();
+    CHECK(bits.floats[j] * s_h <= gaps + s_h);
+    short_floats += bits.floats[j] * s_h < gaps - s_h * (1 + 1e-9);
     const double L = w["length_mm"].get<double>();
     if (L < 20) continue;
     const double err = std::abs(bits.woven[j] * s_h - L);
     CHECK(err <= 3 * s_h);
     ++long_warps;
     within += err <= s_h;
+    const double all = std::abs((bits.woven[j] + bits.floats[j]) * s_h - (L + gaps));
+    released_within += all <= s_h * (1 + 1e-9);
+    released_beyond += all > 1.5 * s_h * (1 + 1e-9);
   }
   INFO(within << " of " << long_warps << " warps of >= 20 mm within one stitch");
   CHECK(within >= 0.97 * long_warps);
   CHECK(report["stats"]["warps_20mm_within_one_stitch"].get<double>() == within);
+  INFO(released_within << " of them within one stitch counting every release against the path with its gaps, "
+                       << released_beyond << " beyond 1.5; " << short_floats << " short floats");
+  CHECK(report["stats"]["warps_20mm_released_within_one_stitch"].get<double>() == released_within);
+  CHECK(report["stats"]["gap_floats_short"].get<double>() == short_floats);
+  if (short_floats == 0) CHECK(released_beyond == 0);
   CHECK(fs::exists(out / (piece + ".lengths.png")));
+  return {long_warps, released_within, short_floats};
 }
 
 /// Every row of the W-code says where its weft turns (`@row first= last=`), lifts only warps
@@ -96,8 +117,10 @@ fs::path out_dir(const std::string& recipe) {
 }
 
 /// Compiles examples/table1/<recipe>.weave with the CLI; returns its knitting map and (when
-/// `floats` is given) the releases outside the rows' turns and the report's float releases.
-wcode::KnitMap compile(const std::string& recipe, const std::string& piece, std::pair<int, int>* floats = nullptr) {
+/// `floats` is given) the releases outside the rows' turns and the report's float releases, (when
+/// `counts` is) check_warps' counts.
+wcode::KnitMap compile(const std::string& recipe, const std::string& piece, std::pair<int, int>* floats = nullptr,
+                       WarpCounts* counts = nullptr) {
   const fs::path out = out_dir(recipe);
   fs::remove_all(out);
   const std::string cmd = test::weave_exe() + " compile -q --no-predict " + test::source_path("examples/table1/" + recipe + ".weave") +
@@ -105,7 +128,8 @@ wcode::KnitMap compile(const std::string& recipe, const std::string& piece, std:
   REQUIRE(std::system(cmd.c_str()) == 0);
   const auto knit = wcode::load_knit((out / (piece + ".knit")).string());
   REQUIRE(fs::exists(out / (piece + ".wcode")));
-  check_warps(out, piece);
+  const WarpCounts warp_counts = check_warps(out, piece);
+  if (counts) *counts = warp_counts;
   int float_releases = 0;
   const int outside = check_turns(out, piece, float_releases);
   if (floats) *floats = {outside, float_releases};
@@ -128,7 +152,12 @@ void check_counts(const wcode::KnitMap& K, int weft, int warp) {
 TEST_CASE("table 1: hemisphere 138 x 72", "[passes][table1]") { check_counts(compile("hemisphere_72", "hemisphere"), 138, 72); }
 TEST_CASE("table 1: vest front 170 x 71", "[passes][table1][floats]") {
   std::pair<int, int> floats;
-  check_counts(compile("vest_front_71", "vest_front", &floats), 170, 71);
+  WarpCounts counts;
+  check_counts(compile("vest_front_71", "vest_front", &floats, &counts), 170, 71);
+  // Up to 3 releases a row (the prototype's 4 mm over 1.16 mm) bridge every armhole gap: no float
+  // is short, and >= 97 % of the warps' releases are within one stitch of their paths, gaps included.
+  CHECK(counts.short_floats == 0);
+  CHECK(counts.released_within >= 0.97 * counts.long_warps);
   // Its armhole floats (at the piece's sides) all lie outside the rows' turns: the W-code says so row by row.
   CHECK(floats.second > 0);
   CHECK(floats.first == floats.second);
@@ -151,7 +180,14 @@ TEST_CASE("table 1: the vest front at every stitch height the prototype allows, 
     const fs::path out = dir / (std::string("out_") + s_h);
     const std::string cmd = test::weave_exe() + " compile -q --no-predict " + recipe.string() + " -o " + out.string();
     REQUIRE(std::system(cmd.c_str()) == 0);
-    check_warps(out, "vest_front");
+    const WarpCounts counts = check_warps(out, "vest_front");
+    // Where the cap (4 mm over s_h, at most 8) is 3 or more every armhole float bridges its gap and
+    // >= 97 % of the warps are within one stitch counting every release; at 2 and 1 a row (1.37, 2
+    // and 4 mm) some floats stay short, and check_warps finds them named by the report.
+    if (std::string(s_h) == "0.5" || std::string(s_h) == "1.16") {
+      CHECK(counts.short_floats == 0);
+      CHECK(counts.released_within >= 0.97 * counts.long_warps);
+    }
     int float_releases = 0;
     CHECK(check_turns(out, "vest_front", float_releases) == float_releases);
   }

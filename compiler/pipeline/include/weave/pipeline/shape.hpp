@@ -37,7 +37,8 @@ struct Shape {
 
 /// The geometry job of a surface piece: surface (mesh path resolved against the recipe,
 /// mm_per_unit = units x scale, parameters in mm and degrees), source, darts, stitch,
-/// debug folder and dump. For `source = auto`, `machine` (when given) bounds the candidates'
+/// debug folder and dump. `machine` (when given) gives the floats' most releases a row (its
+/// stitch_height_max; without it one a row) and, for `source = auto`, bounds the candidates'
 /// warps and rows. Precondition: `piece.surface` is set.
 geom::SurfaceJob surface_job(const lang::Piece& piece, const std::string& debug_dir = {},
                              const std::string& dump_after = {}, const lang::Machine* machine = nullptr);

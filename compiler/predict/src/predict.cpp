@@ -473,9 +473,9 @@ Prediction predict(const Fabric& f_wcode, const geom::Mesh& target, const Eigen:
   free_task.wait();
 
   // Warnings: warps, then runs of rows, over the threshold, with where they are. A warp's floats
-  // that release in every row between their picks are as long as the machine can make them (s_h a
-  // row): the warning names them, since only more rows between their picks lengthen them (which rows
-  // pass there is the stitch mesh's; a smaller stitch height multiplies them and the float's releases alike).
+  // that release one s_h in every row between their picks are named: only more rows between their
+  // picks (the stitch mesh's) or more C lines a row (up to the machine's stitch_height_max over s_h,
+  // which the compile gives a float whose gap needs them) lengthen them.
   std::vector<std::vector<std::pair<int, int>>> full_floats(static_cast<std::size_t>(f.warps));
   // Each warp's laid and rest totals: the floats' note is for a warp laid longer than its rest.
   std::vector<double> warp_laid(static_cast<std::size_t>(f.warps)), warp_rest(static_cast<std::size_t>(f.warps));
@@ -502,10 +502,10 @@ Prediction predict(const Fabric& f_wcode, const geom::Mesh& target, const Eigen:
         rows += fmt::format("{}{}-{}", n == 0 ? "" : n + 1 == std::min<std::size_t>(spans.size(), 3) ? " and " : ", ",
                             spans[n].first, spans[n].second);
       if (spans.size() > 3) rows += fmt::format(" and {} more", spans.size() - 3);
-      message += fmt::format("; it floats over rows {} releasing in every row, the most the machine can (one stitch "
-                             "height a row): only more rows between its picks give those floats more warp (the compile's "
-                             "warning about short floats says whether any row order has more; a smaller stitch height "
-                             "multiplies those rows and the releases a float needs alike)",
+      message += fmt::format("; it floats over rows {} releasing one stitch height in every row: only more rows "
+                             "between its picks, or more releases a row (up to the machine's stitch_height_max over "
+                             "s_h, one C line each), give those floats more warp (the compile's warning about short "
+                             "floats says whether its gaps needed more than their rows allow)",
                              rows);
     }
     p.warnings.push_back({j, std::nullopt, p.warp_strain[k], std::move(message)});

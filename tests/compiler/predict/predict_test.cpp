@@ -829,7 +829,7 @@ TEST_CASE("predict: the worst coverage is located at the form's sample farthest 
   CHECK(j["worst"]["strain"]["thread"] == (w.thread == predict::Thread::warp ? "warp" : "weft"));
 }
 
-TEST_CASE("predict: a strained warp's floats that release in every row are named as the machine's most",
+TEST_CASE("predict: a strained warp's floats that release one stitch height in every row are named",
           "[predict][warnings][floats]") {
   // Five warps, ten rows on a plane; rows 4-7 turn at warp 4, so warp 5 floats there. `hold` holds
   // warp 5 in the listed rows (down); holding it in rows 9 and 10, where it has picks, sews them
@@ -860,8 +860,8 @@ TEST_CASE("predict: a strained warp's floats that release in every row are named
   const std::string full = message(program({9, 10}), 5);
   INFO(full);
   CHECK_THAT(full, Catch::StartsWith("warp 5 is strained"));
-  CHECK_THAT(full, Catch::Contains("it floats over rows 4-7 releasing in every row, the most the machine can"));
-  // Held in one of the float's rows, the float is not the machine's most: not named.
+  CHECK_THAT(full, Catch::Contains("it floats over rows 4-7 releasing one stitch height in every row"));
+  // Held in one of the float's rows, the float does not release in every row: not named.
   const std::string short_of_it = message(program({5, 9, 10}), 5);
   INFO(short_of_it);
   CHECK_THAT(short_of_it, Catch::StartsWith("warp 5 is strained"));

@@ -142,8 +142,7 @@ Made compile_piece(const Recipe& r, const Piece& p, const CompileOptions& o, Dia
   for (int j = 1; j <= warps; ++j) {
     const auto k = static_cast<std::size_t>(j - 1);
     int released = 0;
-    for (int i = 1; i <= rows; ++i)
-      if (weaving.at(i, j) != wcode::Weave::blue) ++released;
+    for (int i = 1; i <= rows; ++i) released += weaving.releases(i, j);  // every C line's bit
     rep.warps.push_back({woven[k], warp_materials[k], released, released * p.stitch_height_mm});
   }
   rep.center_warp = center;

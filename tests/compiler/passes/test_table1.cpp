@@ -46,6 +46,13 @@ WarpCounts check_warps(const fs::path& out, const std::string& piece) {
   std::ifstream wc(out / (piece + ".wcode"));
   const test::SplitReleases bits = test::recount_c_bits_split(wc);
   REQUIRE(bits.woven.size() == report["warps"].size());
+  // What each beam pays out: every C line's bit, the set-up row's included (`released`).
+  std::vector<int> paid(bits.woven.size(), 0);
+  wc.clear();
+  wc.seekg(0);
+  for (std::string line; std::getline(wc, line);)
+    if (!line.empty() && line[0] == 'C')
+      for (std::size_t j = 1; j < line.size() && j <= paid.size(); ++j) paid[j - 1] += line[j] == '1';
   int long_warps = 0, within = 0, released_within = 0, released_beyond = 0, short_floats = 0;
   for (std::size_t j = 0; j < bits.woven.size(); ++j) {
     const auto& w = report["warps"][j];
@@ -53,6 +60,7 @@ WarpCounts check_warps(const fs::path& out, const std::string& piece) {
     CHECK(w["stitches"].get<int>() == bits.woven[j] + bits.floats[j]);
     CHECK(w["mapped_length_mm"].get<double>() == Approx((bits.woven[j] + bits.floats[j]) * s_h));
     CHECK(w["float_stitches"].get<int>() == bits.floats[j]);
+    CHECK(w["released"].get<int>() == paid[j]);
     const double gaps = w["float_mm"].get<double>();
     CHECK(bits.floats[j] * s_h <= gaps + s_h);
     short_floats += bits.floats[j] * s_h < gaps - s_h * (1 + 1e-9);

@@ -7,6 +7,7 @@ add_library(weave_predict
   src/closest_points.cpp
   src/triangle_walk.cpp
   src/lay_fabric.cpp
+  src/supernodal_factor.cpp
   src/predict.cpp)
 add_library(weave::predict ALIAS weave_predict)
 weave_public_headers(weave_predict ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -14,6 +14,7 @@
 #include <iostream>  // Eigen's MetisSupport writes its errors to std::cerr without including it
 
 #include <Eigen/Cholesky>
+#include <Eigen/SparseCholesky>
 #include <Eigen/MetisSupport>
 #include <Eigen/SparseCore>
 
@@ -199,14 +200,10 @@ FabricSolver::FabricSolver(const Fabric& fabric, const ClosestPoints* form, cons
   for (const int i : edge_) t.emplace_back(i, i, w.edge);  // the diagonal only: the pattern stays
   matrix_.resize(n_, n_);
   matrix_.setFromTriplets(t.begin(), t.end());
-  ldlt_.compute(matrix_);
-  WEAVE_ASSERT(ldlt_.info() == Eigen::Success, "the fabric's global matrix is positive definite");
-  // back_substitute reads the factor directly: strictly lower columns, compressed.
-  const auto& factor = ldlt_.matrixL().nestedExpression();
-  WEAVE_ASSERT(factor.isCompressed(), "SimplicialLDLT's factor is compressed");
-  for (int j = 0; j < n_; ++j)
-    WEAVE_ASSERT(factor.outerIndexPtr()[j] == factor.outerIndexPtr()[j + 1] || factor.innerIndexPtr()[factor.outerIndexPtr()[j]] > j,
-                 "SimplicialLDLT's L stores no diagonal");
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, FabricOrdering> ldlt(matrix_);
+  WEAVE_ASSERT(ldlt.info() == Eigen::Success, "the fabric's global matrix is positive definite");
+  // SimplicialLDLT's L: unit lower, its diagonal not stored (SupernodalFactor checks).
+  factor_ = SupernodalFactor(ldlt.matrixL().nestedExpression(), ldlt.vectorD(), ldlt.permutationP());
 }
 
 Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen::MatrixXd& prox, double* energy,
@@ -331,29 +328,10 @@ Eigen::MatrixXd FabricSolver::project_rhs(const Eigen::MatrixXd& X, const Eigen:
   return rhs;
 }
 
-// The global step for x, y and z at once: P^T L D L^T P x = b in one pass over L per triangle
-// (Eigen's solve takes the three columns one after another: three passes over a factor that is
-// larger than the caches). L is SimplicialLDLT's, unit lower, its diagonal not stored.
-Eigen::MatrixXd FabricSolver::back_substitute(const Eigen::MatrixXd& rhs) const {
-  using Rows = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
-  Rows y = ldlt_.permutationP() * rhs;
-  const auto& L = ldlt_.matrixL().nestedExpression();
-  const int* outer = L.outerIndexPtr();
-  const int* inner = L.innerIndexPtr();
-  const double* value = L.valuePtr();
-  const Eigen::VectorXd& d = ldlt_.vectorD();
-  for (int j = 0; j < n_; ++j) {
-    const Eigen::RowVector3d yj = y.row(j);
-    for (int p = outer[j]; p < outer[j + 1]; ++p) y.row(inner[p]) -= value[p] * yj;
-  }
-  for (int j = 0; j < n_; ++j) y.row(j) /= d(j);
-  for (int j = n_ - 1; j >= 0; --j) {
-    Eigen::RowVector3d yj = y.row(j);
-    for (int p = outer[j]; p < outer[j + 1]; ++p) yj -= value[p] * y.row(inner[p]);
-    y.row(j) = yj;
-  }
-  return ldlt_.permutationPinv() * y;
-}
+// The global step for x, y and z at once, in one pass over L per triangle (Eigen's solve takes the
+// three columns one after another: three passes over a factor that is larger than the caches), by
+// supernodes (SupernodalFactor).
+Eigen::MatrixXd FabricSolver::back_substitute(const Eigen::MatrixXd& rhs) const { return factor_.solve(rhs); }
 
 double FabricSolver::energy(const Eigen::MatrixXd& X) const {
   double e = 0;

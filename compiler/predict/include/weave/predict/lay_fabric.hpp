@@ -4,10 +4,11 @@
 #include <array>
 
 #include <Eigen/Core>
-#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include "weave/predict/closest_points.hpp"
 #include "weave/predict/fabric.hpp"
+#include "weave/predict/supernodal_factor.hpp"
 
 namespace weave::predict {
 
@@ -170,7 +171,7 @@ private:
   std::vector<int> edge_;  ///< the nodes pulled to the form's boundary curve (Weights::edge > 0 and a form with a boundary)
   double prox_ = 0;
   Eigen::SparseMatrix<double> matrix_;  ///< the global matrix (for the gradient's norm)
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, FabricOrdering> ldlt_;
+  SupernodalFactor factor_;  ///< the global matrix's L D L^T (SimplicialLDLT ordered by FabricOrdering), by supernodes
 };
 
 }  // namespace weave::predict

@@ -2,6 +2,7 @@
 #include "weave/predict/supernodal_factor.hpp"
 
 #include <algorithm>
+#include <array>
 
 #include "weave/diag/diagnostics.hpp"
 
@@ -29,17 +30,24 @@ SupernodalFactor::SupernodalFactor(const Eigen::SparseMatrix<double>& L, const E
     int w = 1;
     while (j + w < n_ && continues(j + w)) ++w;
     const int last = j + w - 1;
-    Run run{j, w, static_cast<int>(rows_.size()), outer[last + 1] - outer[last], static_cast<long long>(values_.size()), 0};
+    Run run{j, w, static_cast<int>(rows_.size()), outer[last + 1] - outer[last], static_cast<long long>(values_.size()), 0, 0};
     rows_.insert(rows_.end(), inner + outer[last], inner + outer[last + 1]);
     // The run's own triangle: the first w - 1 - k values of its column k.
     for (int k = 0; k < w; ++k) values_.insert(values_.end(), value + outer[j + k], value + outer[j + k] + (w - 1 - k));
+    // The rows below: row r's value in column k is that column's (w - 1 - k + r)-th; row by row for
+    // the backward sweep, and for a wide run column by column too, for the forward one.
+    const auto count = static_cast<std::size_t>(run.count), width = static_cast<std::size_t>(w);
     run.block = static_cast<long long>(values_.size());
-    // The rows below: row r's value in column k is that column's (w - 1 - k + r)-th.
-    values_.resize(values_.size() + static_cast<std::size_t>(run.count) * static_cast<std::size_t>(w));
+    values_.resize(values_.size() + count * width);
     double* block = values_.data() + run.block;
     for (int k = 0; k < w; ++k) {
       const double* column = value + outer[j + k] + (w - 1 - k);
-      for (int r = 0; r < run.count; ++r) block[static_cast<std::size_t>(r) * static_cast<std::size_t>(w) + static_cast<std::size_t>(k)] = column[r];
+      for (std::size_t r = 0; r < count; ++r) block[r * width + static_cast<std::size_t>(k)] = column[r];
+    }
+    run.columns = static_cast<long long>(values_.size());
+    if (w >= kWide) {
+      for (int k = 0; k < w; ++k) values_.insert(values_.end(), value + outer[j + k] + (w - 1 - k), value + outer[j + k] + (w - 1 - k) + run.count);
+      longest_ = std::max(longest_, run.count);
     }
     runs_.push_back(run);
     widest_ = std::max(widest_, w);
@@ -55,6 +63,8 @@ Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
   // Offset of column k's values in a run's own triangle of width w.
   auto triangle = [](int w, int k) { return static_cast<long long>(k) * (w - 1) - static_cast<long long>(k) * (k - 1) / 2; };
   // L y = b: each row's updates from its columns in ascending order, as a column-by-column sweep.
+  std::array<std::vector<double>, 3> gathered;
+  for (auto& g : gathered) g.resize(static_cast<std::size_t>(longest_));
   for (const Run& run : runs_) {
     const int w = run.width;
     double* own = y + 3 * static_cast<std::ptrdiff_t>(run.first);
@@ -68,9 +78,53 @@ Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
         own[3 * i + 2] -= l * y2;
       }
     }
+    const int* below = rows_.data() + run.below;
+    if (w >= kWide) {
+      // The rows below as three columns, updated by two of the run's columns at a time (each row
+      // still takes its columns one by one, ascending): loops over the rows, which vectorise.
+      double* __restrict x0 = gathered[0].data();
+      double* __restrict x1 = gathered[1].data();
+      double* __restrict x2 = gathered[2].data();
+      const int count = run.count;
+      for (int r = 0; r < count; ++r) {
+        const double* yr = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
+        x0[r] = yr[0];
+        x1[r] = yr[1];
+        x2[r] = yr[2];
+      }
+      const double* columns = values_.data() + run.columns;
+      int k = 0;
+      for (; k + 1 < w; k += 2) {
+        const double* __restrict la = columns + static_cast<std::ptrdiff_t>(k) * count;
+        const double* __restrict lb = la + count;
+        const double a0 = own[3 * k], a1 = own[3 * k + 1], a2 = own[3 * k + 2];
+        const double b0 = own[3 * k + 3], b1 = own[3 * k + 4], b2 = own[3 * k + 5];
+        for (int r = 0; r < count; ++r) {
+          x0[r] = (x0[r] - la[r] * a0) - lb[r] * b0;
+          x1[r] = (x1[r] - la[r] * a1) - lb[r] * b1;
+          x2[r] = (x2[r] - la[r] * a2) - lb[r] * b2;
+        }
+      }
+      if (k < w) {
+        const double* __restrict la = columns + static_cast<std::ptrdiff_t>(k) * count;
+        const double a0 = own[3 * k], a1 = own[3 * k + 1], a2 = own[3 * k + 2];
+        for (int r = 0; r < count; ++r) {
+          x0[r] -= la[r] * a0;
+          x1[r] -= la[r] * a1;
+          x2[r] -= la[r] * a2;
+        }
+      }
+      for (int r = 0; r < count; ++r) {
+        double* yr = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
+        yr[0] = x0[r];
+        yr[1] = x1[r];
+        yr[2] = x2[r];
+      }
+      continue;
+    }
     const double* row_values = values_.data() + run.block;
     for (int r = 0; r < run.count; ++r, row_values += w) {
-      double* yr = y + 3 * static_cast<std::ptrdiff_t>(rows_[static_cast<std::size_t>(run.below + r)]);
+      double* yr = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
       double r0 = yr[0], r1 = yr[1], r2 = yr[2];
       for (int k = 0; k < w; ++k) {
         const double l = row_values[k];
@@ -87,12 +141,55 @@ Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
   // L^T x = y: a run's columns take the rows below it first (each row read once for the whole run),
   // then their own triangle, last column first.
   std::vector<double> acc(3 * static_cast<std::size_t>(widest_));
+  std::array<std::vector<double>, 3> sums;
+  for (auto& v : sums) v.resize(static_cast<std::size_t>(widest_));
   for (auto run = runs_.rbegin(); run != runs_.rend(); ++run) {
     const int w = run->width;
     double* own = y + 3 * static_cast<std::ptrdiff_t>(run->first);
     std::copy(own, own + 3 * w, acc.begin());
     const double* row_values = values_.data() + run->block;
-    for (int r = 0; r < run->count; ++r, row_values += w) {
+    if (w >= kWide) {
+      // The run's columns as three rows of sums, two rows below at a time (each column still takes
+      // them one by one, ascending): loops over the run's columns, which vectorise.
+      double* __restrict s0 = sums[0].data();
+      double* __restrict s1 = sums[1].data();
+      double* __restrict s2 = sums[2].data();
+      for (int k = 0; k < w; ++k) {
+        s0[k] = own[3 * k];
+        s1[k] = own[3 * k + 1];
+        s2[k] = own[3 * k + 2];
+      }
+      const int* below = rows_.data() + run->below;
+      int r = 0;
+      for (; r + 1 < run->count; r += 2, row_values += 2 * w) {
+        const double* ya = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
+        const double* yb = y + 3 * static_cast<std::ptrdiff_t>(below[r + 1]);
+        const double a0 = ya[0], a1 = ya[1], a2 = ya[2], b0 = yb[0], b1 = yb[1], b2 = yb[2];
+        const double* __restrict la = row_values;
+        const double* __restrict lb = row_values + w;
+        for (int k = 0; k < w; ++k) {
+          s0[k] = (s0[k] - la[k] * a0) - lb[k] * b0;
+          s1[k] = (s1[k] - la[k] * a1) - lb[k] * b1;
+          s2[k] = (s2[k] - la[k] * a2) - lb[k] * b2;
+        }
+      }
+      if (r < run->count) {
+        const double* ya = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
+        const double a0 = ya[0], a1 = ya[1], a2 = ya[2];
+        const double* __restrict la = row_values;
+        for (int k = 0; k < w; ++k) {
+          s0[k] -= la[k] * a0;
+          s1[k] -= la[k] * a1;
+          s2[k] -= la[k] * a2;
+        }
+      }
+      for (int k = 0; k < w; ++k) {
+        acc[3 * static_cast<std::size_t>(k)] = s0[k];
+        acc[3 * static_cast<std::size_t>(k) + 1] = s1[k];
+        acc[3 * static_cast<std::size_t>(k) + 2] = s2[k];
+      }
+    }
+    for (int r = 0; w < kWide && r < run->count; ++r, row_values += w) {
       const double* yr = y + 3 * static_cast<std::ptrdiff_t>(rows_[static_cast<std::size_t>(run->below + r)]);
       const double r0 = yr[0], r1 = yr[1], r2 = yr[2];
       for (int k = 0; k < w; ++k) {

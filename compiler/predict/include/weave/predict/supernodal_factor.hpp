@@ -43,9 +43,13 @@ private:
     int count;
     long long inner;   ///< the run's own strictly lower triangle, column by column: values_[inner ..)
     long long block;   ///< the rows below, row by row (width values a row): values_[block ..)
+    long long columns; ///< a run of kWide columns or more: the rows below again, column by column (count values a column)
   };
+  /// Runs this wide sweep the rows below them as columns of numbers (loops that vectorise).
+  static constexpr int kWide = 4;
   int n_ = 0;
   int widest_ = 0;
+  int longest_ = 0;  ///< the most rows below a run of kWide columns or more
   std::vector<Run> runs_;
   std::vector<int> rows_;
   std::vector<double> values_;

@@ -45,8 +45,9 @@ private:
     long long block;   ///< the rows below, row by row (width values a row): values_[block ..)
     long long columns; ///< a run of kWide columns or more: the rows below again, column by column (count values a column)
   };
-  /// Runs this wide sweep the rows below them as columns of numbers (loops that vectorise).
-  static constexpr int kWide = 4;
+  /// Runs this wide sweep the rows below them as columns of numbers (loops that vectorise; 2 took 8 %
+  /// fewer instructions in the sweeps than 4 on hemisphere_72, 1 took 4 % more).
+  static constexpr int kWide = 2;
   int n_ = 0;
   int widest_ = 0;
   int longest_ = 0;  ///< the most rows below a run of kWide columns or more

@@ -26,16 +26,18 @@ SupernodalFactor::SupernodalFactor(const Eigen::SparseMatrix<double>& L, const E
     if (b - a != outer[c + 1] - b + 1 || inner[a] != c) return false;
     return std::equal(inner + a + 1, inner + b, inner + b);
   };
+  // Every non-zero once, and the rows below each run once: no room to spare (the factor is the
+  // solver's largest array).
+  values_.reserve(static_cast<std::size_t>(outer[n_]));
   for (int j = 0; j < n_;) {
     int w = 1;
     while (j + w < n_ && continues(j + w)) ++w;
     const int last = j + w - 1;
-    Run run{j, w, static_cast<int>(rows_.size()), outer[last + 1] - outer[last], static_cast<long long>(values_.size()), 0, 0};
+    Run run{j, w, static_cast<int>(rows_.size()), outer[last + 1] - outer[last], static_cast<long long>(values_.size()), 0};
     rows_.insert(rows_.end(), inner + outer[last], inner + outer[last + 1]);
     // The run's own triangle: the first w - 1 - k values of its column k.
     for (int k = 0; k < w; ++k) values_.insert(values_.end(), value + outer[j + k], value + outer[j + k] + (w - 1 - k));
-    // The rows below: row r's value in column k is that column's (w - 1 - k + r)-th; row by row for
-    // the backward sweep, and for a wide run column by column too, for the forward one.
+    // The rows below, row by row: row r's value in column k is that column's (w - 1 - k + r)-th.
     const auto count = static_cast<std::size_t>(run.count), width = static_cast<std::size_t>(w);
     run.block = static_cast<long long>(values_.size());
     values_.resize(values_.size() + count * width);
@@ -44,15 +46,12 @@ SupernodalFactor::SupernodalFactor(const Eigen::SparseMatrix<double>& L, const E
       const double* column = value + outer[j + k] + (w - 1 - k);
       for (std::size_t r = 0; r < count; ++r) block[r * width + static_cast<std::size_t>(k)] = column[r];
     }
-    run.columns = static_cast<long long>(values_.size());
-    if (w >= kWide) {
-      for (int k = 0; k < w; ++k) values_.insert(values_.end(), value + outer[j + k] + (w - 1 - k), value + outer[j + k] + (w - 1 - k) + run.count);
-      longest_ = std::max(longest_, run.count);
-    }
     runs_.push_back(run);
     widest_ = std::max(widest_, w);
     j += w;
   }
+  rows_.shrink_to_fit();
+  runs_.shrink_to_fit();
 }
 
 Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
@@ -63,8 +62,7 @@ Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
   // Offset of column k's values in a run's own triangle of width w.
   auto triangle = [](int w, int k) { return static_cast<long long>(k) * (w - 1) - static_cast<long long>(k) * (k - 1) / 2; };
   // L y = b: each row's updates from its columns in ascending order, as a column-by-column sweep.
-  std::array<std::vector<double>, 3> gathered;
-  for (auto& g : gathered) g.resize(static_cast<std::size_t>(longest_));
+  std::vector<Pair> broadcast(3 * static_cast<std::size_t>(widest_));
   for (const Run& run : runs_) {
     const int w = run.width;
     double* own = y + 3 * static_cast<std::ptrdiff_t>(run.first);
@@ -79,51 +77,32 @@ Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
       }
     }
     const int* below = rows_.data() + run.below;
+    int r = 0;
     if (w >= kWide) {
-      // The rows below as three columns, updated by two of the run's columns at a time (each row
-      // still takes its columns one by one, ascending): loops over the rows, which vectorise.
-      double* __restrict x0 = gathered[0].data();
-      double* __restrict x1 = gathered[1].data();
-      double* __restrict x2 = gathered[2].data();
-      const int count = run.count;
-      for (int r = 0; r < count; ++r) {
-        const double* yr = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
-        x0[r] = yr[0];
-        x1[r] = yr[1];
-        x2[r] = yr[2];
-      }
-      const double* columns = values_.data() + run.columns;
-      int k = 0;
-      for (; k + 1 < w; k += 2) {
-        const double* __restrict la = columns + static_cast<std::ptrdiff_t>(k) * count;
-        const double* __restrict lb = la + count;
-        const double a0 = own[3 * k], a1 = own[3 * k + 1], a2 = own[3 * k + 2];
-        const double b0 = own[3 * k + 3], b1 = own[3 * k + 4], b2 = own[3 * k + 5];
-        for (int r = 0; r < count; ++r) {
-          x0[r] = (x0[r] - la[r] * a0) - lb[r] * b0;
-          x1[r] = (x1[r] - la[r] * a1) - lb[r] * b1;
-          x2[r] = (x2[r] - la[r] * a2) - lb[r] * b2;
+      // Two rows below at a time, as pairs of numbers (each row still takes its columns one by one,
+      // ascending), against the run's own rows broadcast into pairs.
+      for (int k = 0; k < 3 * w; ++k) broadcast[static_cast<std::size_t>(k)] = Pair{own[k], own[k]};
+      const Pair* o = broadcast.data();
+      const double* values = values_.data() + run.block;
+      for (; r + 1 < run.count; r += 2) {
+        double* ya = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
+        double* yb = y + 3 * static_cast<std::ptrdiff_t>(below[r + 1]);
+        const double* la = values + static_cast<std::ptrdiff_t>(r) * w;
+        const double* lb = la + w;
+        Pair x0{ya[0], yb[0]}, x1{ya[1], yb[1]}, x2{ya[2], yb[2]};
+        for (int k = 0; k < w; ++k) {
+          const Pair l{la[k], lb[k]};
+          x0 -= l * o[3 * k];
+          x1 -= l * o[3 * k + 1];
+          x2 -= l * o[3 * k + 2];
         }
+        ya[0] = x0[0], yb[0] = x0[1];
+        ya[1] = x1[0], yb[1] = x1[1];
+        ya[2] = x2[0], yb[2] = x2[1];
       }
-      if (k < w) {
-        const double* __restrict la = columns + static_cast<std::ptrdiff_t>(k) * count;
-        const double a0 = own[3 * k], a1 = own[3 * k + 1], a2 = own[3 * k + 2];
-        for (int r = 0; r < count; ++r) {
-          x0[r] -= la[r] * a0;
-          x1[r] -= la[r] * a1;
-          x2[r] -= la[r] * a2;
-        }
-      }
-      for (int r = 0; r < count; ++r) {
-        double* yr = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
-        yr[0] = x0[r];
-        yr[1] = x1[r];
-        yr[2] = x2[r];
-      }
-      continue;
     }
-    const double* row_values = values_.data() + run.block;
-    for (int r = 0; r < run.count; ++r, row_values += w) {
+    const double* row_values = values_.data() + run.block + static_cast<std::ptrdiff_t>(r) * w;
+    for (; r < run.count; ++r, row_values += w) {
       double* yr = y + 3 * static_cast<std::ptrdiff_t>(below[r]);
       double r0 = yr[0], r1 = yr[1], r2 = yr[2];
       for (int k = 0; k < w; ++k) {

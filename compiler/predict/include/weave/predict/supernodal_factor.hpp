@@ -43,14 +43,13 @@ private:
     int count;
     long long inner;   ///< the run's own strictly lower triangle, column by column: values_[inner ..)
     long long block;   ///< the rows below, row by row (width values a row): values_[block ..)
-    long long columns; ///< a run of kWide columns or more: the rows below again, column by column (count values a column)
   };
-  /// Runs this wide sweep the rows below them as columns of numbers (loops that vectorise; 2 took 8 %
-  /// fewer instructions in the sweeps than 4 on hemisphere_72, 1 took 4 % more).
+  /// Runs this wide sweep two rows below them at a time as pairs of numbers (SIMD pairs, GCC's and
+  /// Clang's vector extension), the backward sweep the run's columns as rows of sums.
   static constexpr int kWide = 2;
+  using Pair = double __attribute__((vector_size(16)));
   int n_ = 0;
   int widest_ = 0;
-  int longest_ = 0;  ///< the most rows below a run of kWide columns or more
   std::vector<Run> runs_;
   std::vector<int> rows_;
   std::vector<double> values_;

@@ -125,7 +125,7 @@ Eigen::MatrixXd SupernodalFactor::solve(const Eigen::MatrixXd& b) const {
   for (auto run = runs_.rbegin(); run != runs_.rend(); ++run) {
     const int w = run->width;
     double* own = y + 3 * static_cast<std::ptrdiff_t>(run->first);
-    std::copy(own, own + 3 * w, acc.begin());
+    if (w < kWide) std::copy(own, own + 3 * w, acc.begin());
     const double* row_values = values_.data() + run->block;
     if (w >= kWide) {
       // The run's columns as three rows of sums, two rows below at a time (each column still takes

@@ -51,7 +51,11 @@ wcode::JobInfo job_info(const lang::Recipe& r, const lang::Piece& p, const lang:
   job.machine_warps = machine.warps;
   job.pitch_mm = machine.reed_pitch_mm;
   const hal::Profile prototype = hal::Profile::prototype();
-  if (machine.stitch_height_min_mm != prototype.stitch_height_min_mm ||
+  // A row that repeats C is within the machine's stitch_height_max only as compiled for it: the
+  // W-code carries that limit, so that `weave check` applies it too, not only `weave run`.
+  bool repeats_c = false;
+  for (int i = 1; i <= rows && !repeats_c; ++i) repeats_c = weaving.row_releases(i) > 1;
+  if (repeats_c || machine.stitch_height_min_mm != prototype.stitch_height_min_mm ||
       machine.stitch_height_max_mm != prototype.stitch_height_max_mm) {
     job.stitch_height_min_mm = machine.stitch_height_min_mm;
     job.stitch_height_max_mm = machine.stitch_height_max_mm;

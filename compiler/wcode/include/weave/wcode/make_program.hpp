@@ -23,7 +23,8 @@ struct JobInfo {
   int machine_warps = kPrototypeWarps;
   std::optional<double> pitch_mm = kPrototypePitchMm;
   /// @machine height_min_mm= height_max_mm=: the machine's stitch height range, written only
-  /// when set (the job's pipeline sets them when they differ from the prototype's 0.5..4 mm).
+  /// when set (the job's pipeline sets them when they differ from the prototype's 0.5..4 mm, or
+  /// when a row repeats C, whose limit they are: docs/wcode.md).
   std::optional<double> stitch_height_min_mm;
   std::optional<double> stitch_height_max_mm;
 

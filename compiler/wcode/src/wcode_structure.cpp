@@ -167,6 +167,7 @@ private:
           c_lines_ = 0;
         }
         ++c_lines_;
+        judge_lift_ = false;
         state_ = State::need_d;
         bits(in);
         return;
@@ -222,6 +223,9 @@ private:
           ++c_lines_;
           bits(in);
           release_limits(in);
+          if (malformed(in) || in.bits.size() != released_.size()) judge_lift_ = false;
+          else
+            for (std::size_t j = 0; j < released_.size(); ++j) released_[j] |= in.bits[j];
           break;
         }
         if (state_ != State::need_c) {
@@ -234,7 +238,9 @@ private:
         state_ = State::need_d;
         bits(in);
         release_limits(in);
-        if (b_) lift_while_held(*b_, in);
+        // A lifted warp must be released in the row: by any of its C lines, judged at its D.
+        judge_lift_ = b_ && !malformed(*b_) && !malformed(in);
+        released_ = in.bits;
         break;
       case Op::shuttle:
         if (state_ == State::need_c)
@@ -251,6 +257,8 @@ private:
           last_d_ = &in;
         }
         if (state_ == State::need_d && b_) ++rows_;
+        if (state_ == State::need_d && b_ && judge_lift_) lift_while_held(*b_, *c_);
+        judge_lift_ = false;
         b_ = c_ = nullptr;
         state_ = State::row_or_e;
         break;
@@ -309,20 +317,22 @@ private:
                              fits == 1 ? "" : "s", stitch_height_->second));
   }
 
+  // The row's B against released_, every C line of the row (c, its first, locates the error).
   void lift_while_held(const Instruction& b, const Instruction& c) {
-    if (malformed(b) || malformed(c)) return;
-    std::size_t n = std::min(b.bits.size(), c.bits.size());
+    std::size_t n = std::min(b.bits.size(), released_.size());
     std::vector<std::size_t> bad;
     for (std::size_t j = 0; j < n; ++j)
-      if (b.bits[j] == 1 && c.bits[j] == 0) bad.push_back(j + 1);
+      if (b.bits[j] == 1 && released_[j] == 0) bad.push_back(j + 1);
     if (bad.empty()) return;
     std::string list;
     for (std::size_t k = 0; k < bad.size() && k < 8; ++k) list += (k ? ", " : "") + std::to_string(bad[k]);
     if (bad.size() > 8) list += fmt::format(" and {} more", bad.size() - 8);
     diags_.error(src_, c.line, static_cast<int>(bad.front()) + 1,
-                 fmt::format("warp{} {} lifted by the B at line {} but held here (C bit 0); a held warp (blue) "
-                             "stays down, a lifted one (magenta) is released",
-                             bad.size() == 1 ? "" : "s", list, b.line));
+                 fmt::format("warp{} {} lifted by the B at line {} but held here (C bit 0){}; a held warp (blue) "
+                             "stays down, a lifted one (magenta) is released: set {} bit to 0 in the B or to 1 in one of the row's C lines",
+                             bad.size() == 1 ? "" : "s", list, b.line,
+                             c_lines_ > 1 ? fmt::format(" and in the row's {}", diag::count(c_lines_ - 1, "other C line")) : "",
+                             bad.size() == 1 ? "its" : "their"));
   }
 
   void finish() {
@@ -350,6 +360,8 @@ private:
   const Instruction* b_ = nullptr;
   const Instruction* c_ = nullptr;  ///< the row's first C
   int c_lines_ = 0;                 ///< C lines of the current row so far
+  std::vector<std::uint8_t> released_;  ///< the row's C lines' bits or-ed: the warps the row releases
+  bool judge_lift_ = false;         ///< the row's B and C lines are readable: judge lift_while_held at D
   std::optional<std::pair<double, int>> stitch_height_;  ///< @stitch height_mm and its line, as met
   std::optional<std::pair<double, int>> height_max_;     ///< @machine height_max_mm and its line
   const Instruction* last_d_ = nullptr;

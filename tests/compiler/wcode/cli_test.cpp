@@ -194,7 +194,7 @@ TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and 
   CHECK(r.out.empty());
   CHECK(r.err ==
         "bad.wcode:3:3: error: warp 2 lifted by the B at line 2 but held here (C bit 0); a held warp (blue) stays "
-        "down, a lifted one (magenta) is released\n  C1010\n    ^\n"
+        "down, a lifted one (magenta) is released: set its bit to 0 in the B or to 1 in one of the row's C lines\n  C1010\n    ^\n"
         "bad.wcode:4: error: the job does not end with E; add a line 'E' after the last row\n  D0\n");
   spit(s / "empty.wcode", "");
   CHECK(run_weave(s, "check empty.wcode").code == 1);

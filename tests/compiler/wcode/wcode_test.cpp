@@ -218,7 +218,7 @@ TEST_CASE("wcode check: the caret format", "[wcode][check]") {
   CheckResult r = check("A\nB0110\nC1010\nD0\nE\n");
   CHECK(r.diagnostics.str() ==
         "w.wcode:3:3: error: warp 2 lifted by the B at line 2 but held here (C bit 0); a held warp (blue) stays "
-        "down, a lifted one (magenta) is released\n  C1010\n    ^\n");
+        "down, a lifted one (magenta) is released: set its bit to 0 in the B or to 1 in one of the row's C lines\n  C1010\n    ^\n");
 }
 
 TEST_CASE("wcode: each directive lists its own keys", "[wcode][isa]") {
@@ -371,8 +371,14 @@ TEST_CASE("wcode check: a row may repeat C to release more stitch heights (mrel1
   // A C outside a row is still an error.
   refuses("A\nB01\nC11\nD0\nC11\nD1\nE\n", 5, 1, "C without a B");
   refuses("A\nC11\nC11\nD0\nE\n", 2, 1, "C without a B");
-  // A lifted warp must be released by the row's first C.
-  refuses("A\nB01\nC10\nC11\nD0\nE\n", 3, 3, "warp 2 lifted by the B at line 2 but held here");
+  // A lifted warp must be released in its row, by any of its C lines (review14: not only the first).
+  CHECK(check("A\nB01\nC10\nC11\nD0\nE\n").ok());
+  CHECK(check("A\nB01\nC11\nC01\nD0\nE\n").ok());
+  // Held by every C line of the row: one error, at the first C, the others counted.
+  refuses("A\nB011\nC100\nC001\nC001\nD0\nE\n", 3, 3,
+          "warp 2 lifted by the B at line 2 but held here (C bit 0) and in the row's 2 other C lines; a held warp "
+          "(blue) stays down, a lifted one (magenta) is released: set its bit to 0 in the B or to 1 in one of the "
+          "row's C lines");
 }
 
 TEST_CASE("wcode: make_program writes one C line per stitch height a row releases (mrel11)", "[wcode][writer][releases]") {

@@ -305,7 +305,7 @@ void Repl::status() {
 
 void Repl::show() {
   struct Row {
-    std::string lift, release;
+    std::string lift;
     std::vector<int> releases;  // per warp, the row's C lines with its bit 1
     std::string dir;
   };
@@ -315,7 +315,6 @@ void Repl::show() {
     auto& r = rows[static_cast<std::size_t>(s.row)];
     if (s.op == wcode::Op::lift) r.lift = s.text.substr(1);
     if (s.op == wcode::Op::release) {
-      if (r.release.empty()) r.release = s.text.substr(1);  // the first C: every released warp
       r.releases.resize(s.text.size() - 1, 0);
       for (std::size_t w = 1; w < s.text.size(); ++w) r.releases[w - 1] += s.text[w] == '1';
     }
@@ -330,11 +329,11 @@ void Repl::show() {
     std::string cells;
     for (std::size_t w = 0; w < row.lift.size(); ++w) {
       const bool up = row.lift[w] == '1';
-      const bool rel = w < row.release.size() && row.release[w] == '1';
       // The paper's colours (Sec. 4.2): magenta = released and up, green = released and down,
-      // blue = held and down; yellow marks the unusual held-and-up.
-      // A warp the row releases k > 1 stitch heights (it repeats C) shows k.
+      // blue = held and down; yellow marks the unusual held-and-up. Released by any of the row's
+      // C lines; a warp the row releases k > 1 stitch heights (it repeats C) shows k.
       const int k = w < row.releases.size() ? row.releases[w] : 0;
+      const bool rel = k > 0;
       const char ch = k > 1 ? static_cast<char>('0' + std::min(k, 9)) : up ? (rel ? '^' : '!') : (rel ? '.' : '#');
       if (color_) {
         const int bg = up ? (rel ? 45 : 43) : (rel ? 42 : 44);

@@ -73,6 +73,13 @@ TEST_CASE("repl: a row that repeats C is stepped whole and shown with its releas
   CHECK(paid[0] == Approx(1.0));
   CHECK(paid[6] == Approx(3.0));
   CHECK(paid[7] == Approx(3.0));
+  // A lifted warp released by a later C line only is released (magenta), not lifted and held (review14).
+  Session later(runtime::plan(
+      ProgramBuilder().directive("stitch", {{"height_mm", "1"}}).A().B("01").C("10").C("01").D(0).E().program(),
+      s.profile));
+  const std::string shown = later.run("show");
+  CHECK_THAT(shown, Catch::Contains("-> .^"));
+  CHECK_THAT(shown, !Catch::Contains("-> .!"));
 }
 
 TEST_CASE("repl: step, status, show, goto, raw commands, estop and home", "[runtime][repl]") {

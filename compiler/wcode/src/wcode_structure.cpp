@@ -223,6 +223,13 @@ private:
           ++c_lines_;
           bits(in);
           release_limits(in);
+          // A further C line that releases no warp pays out nothing: a mistake, never written.
+          if (!malformed(in) && std::find(in.bits.begin(), in.bits.end(), std::uint8_t{1}) == in.bits.end())
+            diags_.error(src_, in.line, 1,
+                         fmt::format("C line {} of the row that starts at line {} releases no warp (every bit 0): "
+                                     "only a row's first C may hold every warp; set the bits of the warps to "
+                                     "release once more, or drop the line",
+                                     c_lines_, b_ ? b_->line : c_->line));
           if (malformed(in) || in.bits.size() != released_.size()) judge_lift_ = false;
           else
             for (std::size_t j = 0; j < released_.size(); ++j) released_[j] |= in.bits[j];

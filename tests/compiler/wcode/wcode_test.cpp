@@ -374,6 +374,9 @@ TEST_CASE("wcode check: a row may repeat C to release more stitch heights (mrel1
   // A lifted warp must be released in its row, by any of its C lines (review14: not only the first).
   CHECK(check("A\nB01\nC10\nC11\nD0\nE\n").ok());
   CHECK(check("A\nB01\nC11\nC01\nD0\nE\n").ok());
+  // A further C line that releases nothing is refused, located (review14); an all-0 first C holds every warp.
+  refuses("A\nB01\nC11\nC00\nD0\nE\n", 4, 1, "C line 2 of the row that starts at line 2 releases no warp");
+  CHECK(check("A\nB00\nC00\nC01\nD0\nE\n").ok());
   // Held by every C line of the row: one error, at the first C, the others counted.
   refuses("A\nB011\nC100\nC001\nC001\nD0\nE\n", 3, 3,
           "warp 2 lifted by the B at line 2 but held here (C bit 0) and in the row's 2 other C lines; a held warp "

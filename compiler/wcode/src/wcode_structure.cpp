@@ -315,6 +315,8 @@ private:
     const double paid = c_lines_ * h;
     if (paid <= most + 1e-9 || (c_lines_ > 2 && (c_lines_ - 1) * h > most + 1e-9)) return;
     const int fits = static_cast<int>(std::floor((most + 1e-9) / h));
+    // s_h alone beyond the maximum: that is the @stitch line's error (the dry run's range check), not this row's.
+    if (fits < 1) return;
     diags_.error(src_, c.line, 1,
                  fmt::format("{} C lines in the row that starts at line {} release {} x {} mm = {} mm a row, beyond "
                              "the machine's height_max_mm={} (@machine at line {}): the beams lose the tension; use "

@@ -196,6 +196,13 @@ TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and 
         "bad.wcode:3:3: error: warp 2 lifted by the B at line 2 but held here (C bit 0); a held warp (blue) stays "
         "down, a lifted one (magenta) is released: set its bit to 0 in the B or to 1 in one of the row's C lines\n  C1010\n    ^\n"
         "bad.wcode:4: error: the job does not end with E; add a line 'E' after the last row\n  D0\n");
+  // A stitch height beyond the machine's maximum is the @stitch line's error, not "at most 0 C lines" (review14).
+  spit(s / "over.wcode", "@machine warps=2 height_min_mm=0.5 height_max_mm=1\n@stitch width_mm=2 height_mm=2\nA\nB01\n"
+                         "C11\nC01\nD0\nE\n");
+  Run over = run_weave(s, "check over.wcode");
+  CHECK(over.code == 1);
+  CHECK_THAT(over.err, Catch::Contains("over.wcode:2:1: error: @stitch height_mm=2 is outside machine"));
+  CHECK_THAT(over.err, !Catch::Contains("at most 0 C lines"));
   spit(s / "empty.wcode", "");
   CHECK(run_weave(s, "check empty.wcode").code == 1);
   // One row of one warp is counted in the singular.

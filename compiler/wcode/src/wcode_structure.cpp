@@ -212,6 +212,7 @@ private:
           diags_.error(src_, in.line, 1,
                        fmt::format("expected D (shuttle) to finish the row that starts at line {}; {}",
                                    b_ ? b_->line : c_->line, kRowShape));
+        end_row_lifts();
         b_ = &in;
         c_ = nullptr;
         state_ = State::need_c;
@@ -264,8 +265,7 @@ private:
           last_d_ = &in;
         }
         if (state_ == State::need_d && b_) ++rows_;
-        if (state_ == State::need_d && b_ && judge_lift_) lift_while_held(*b_, *c_);
-        judge_lift_ = false;
+        end_row_lifts();
         b_ = c_ = nullptr;
         state_ = State::row_or_e;
         break;
@@ -276,6 +276,7 @@ private:
                                    b_ ? b_->line : c_->line, state_ == State::need_c ? "C and D are" : "D is"));
         else if (!any_row_)
           diags_.error(src_, in.line, 1, "E right after A: a job needs at least one row (B, C, D)");
+        end_row_lifts();
         state_ = State::after_e;
         e_line_ = in.line;
         break;
@@ -326,6 +327,12 @@ private:
                              fits == 1 ? "" : "s", stitch_height_->second));
   }
 
+  // The row's C lines are all read (its D, or the B or E that cuts it short): its lifted warps are judged.
+  void end_row_lifts() {
+    if (state_ == State::need_d && b_ && c_ && judge_lift_) lift_while_held(*b_, *c_);
+    judge_lift_ = false;
+  }
+
   // The row's B against released_, every C line of the row (c, its first, locates the error).
   void lift_while_held(const Instruction& b, const Instruction& c) {
     std::size_t n = std::min(b.bits.size(), released_.size());
@@ -346,6 +353,7 @@ private:
 
   void finish() {
     if (state_ == State::after_e) return;
+    end_row_lifts();
     if (state_ == State::before_a) {
       const bool empty = src_.text().empty();
       diags_.error(src_, std::max(1, src_.line_count()), 0,

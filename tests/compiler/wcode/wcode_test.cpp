@@ -374,6 +374,10 @@ TEST_CASE("wcode check: a row may repeat C to release more stitch heights (mrel1
   // A lifted warp must be released in its row, by any of its C lines (review14: not only the first).
   CHECK(check("A\nB01\nC10\nC11\nD0\nE\n").ok());
   CHECK(check("A\nB01\nC11\nC01\nD0\nE\n").ok());
+  // A row cut short (by E, or by the next B) still has its lifted warps judged.
+  CHECK(check("A\nB01\nC10\nC10\nE\n").diagnostics.error_count() == 2);
+  CHECK(check("A\nB01\nC10\nC10\n").diagnostics.error_count() == 2);
+  CHECK(check("A\nB01\nC10\nB01\nC11\nD0\nE\n").diagnostics.error_count() == 2);
   // A further C line that releases nothing is refused, located (review14); an all-0 first C holds every warp.
   refuses("A\nB01\nC11\nC00\nD0\nE\n", 4, 1, "C line 2 of the row that starts at line 2 releases no warp");
   CHECK(check("A\nB00\nC00\nC01\nD0\nE\n").ok());

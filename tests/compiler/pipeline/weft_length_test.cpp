@@ -1,4 +1,5 @@
-// Tests of the W-code's weft per row: `@row length_mm` is the row's length on the surface, not s_w x stitches.
+// Tests of a piece's W-code job information: the weft per row (`@row length_mm` is the row's length on the
+// surface, not s_w x stitches) and the machine's stitch height limit in @machine.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,6 +10,8 @@
 #include "weave/pipeline/job_info.hpp"
 #include "weave/pipeline/shape.hpp"
 #include "weave/wcode/make_program.hpp"
+#include "weave/wcode/wcode_writer.hpp"
+#include "weave/wcode/wcode_reader.hpp"
 
 using namespace weave;
 
@@ -89,6 +92,23 @@ SurfaceRows surface_rows(const compiler::KnittedMesh& m) {
   return out;
 }
 
+// Three weaving rows of three warps, the shuttle alternating; row 2 releases warp 3 `n` times.
+wcode::WeavingMap three_rows(int n) {
+  wcode::WeavingMap w(3, 3);
+  for (int i = 1; i <= 3; ++i) {
+    w.set_shuttle(i, i % 2);
+    w.set_stitches(i, 2);
+  }
+  if (n > 1) w.set_releases(2, 3, n);
+  return w;
+}
+
+std::string wcode_of(const wcode::WeavingMap& w) {
+  const lang::Recipe r = lang::analyze_text(test::source_path("examples/weft_dome.weave"), kDome);
+  const lang::Piece& p = r.pieces.front();
+  return wcode::write_wcode(wcode::make_program(w, pipeline::job_info(r, p, r.machine_of(p), w, {})));
+}
+
 }  // namespace
 
 TEST_CASE("weft: each row's @row length_mm is its weft's length on the surface within 1 %, between its turns",
@@ -127,4 +147,25 @@ TEST_CASE("weft: each row's @row length_mm is its weft's length on the surface w
   CHECK(laid.at(1) == laid.at(2));
   // The rows cross the warps at an angle near the turns: s_w x columns would be short there.
   CHECK(longer_than_sw >= knit_rows / 10);
+}
+
+TEST_CASE("job_info: a job that repeats C carries the prototype's stitch height limit (review14)",
+          "[pipeline][wcode][releases]") {
+  // One C a row: the @machine line as always (the prototype's range is not written).
+  const std::string once = wcode_of(three_rows(1));
+  CHECK(once.find("height_max_mm") == std::string::npos);
+  // Three C lines in row 2 (3 x 1.04 mm within the prototype's 4 mm): the limit is written.
+  const std::string thrice = wcode_of(three_rows(3));
+  CHECK(thrice.find("@machine name=prototype warps=") != std::string::npos);
+  CHECK(thrice.find(" height_min_mm=0.5 height_max_mm=4\n") != std::string::npos);
+  CHECK(wcode::check_wcode(diag::SourceFile("thrice.wcode", thrice)).ok());
+  // So `weave check` refuses a fourth C line there (4 x 1.04 mm = 4.16 mm), as `weave run` on the prototype does.
+  std::string four = thrice;
+  const std::string row2 = "B000\nC111\nC001\nC001\n";
+  const auto at = four.find(row2);
+  REQUIRE(at != std::string::npos);
+  four.insert(at + row2.size(), "C001\n");
+  const auto result = wcode::check_wcode(diag::SourceFile("four.wcode", four));
+  CHECK_FALSE(result.ok());
+  CHECK(result.diagnostics.str().find("beyond the machine's height_max_mm=4") != std::string::npos);
 }

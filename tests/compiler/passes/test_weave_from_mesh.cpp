@@ -257,6 +257,14 @@ TEST_CASE("weaving: a float's most releases a row come from the machine's stitch
   CHECK(compiler::float_releases_per_row(4.0, 4.0) == 1);            // s_h = stitch_height_max: one, as before
   CHECK(compiler::float_releases_per_row(0.25, 4.0) == wcode::kMaxReleasesPerRow);  // 16 s_h, but 8 C lines
   CHECK(compiler::float_releases_per_row(1.0, 1.999) == 1);
+  // The cap is what the W-code check allows: cap x s_h within stitch_height_max + 1e-9 mm, one more
+  // beyond it, even where s_h is a hair above max / n (review14).
+  for (const double s_h : {0.8, 1.16, 4.0 / (2 - 0.75e-9), 4.0 / (3 - 1.5e-9), 4.0 / (5 - 2e-9), 1.0 + 1e-12}) {
+    const int cap = compiler::float_releases_per_row(s_h, 4.0);
+    INFO("s_h " << s_h << ": cap " << cap);
+    CHECK(cap * s_h <= 4.0 + 1e-9);
+    if (cap < wcode::kMaxReleasesPerRow) CHECK((cap + 1) * s_h > 4.0 + 1e-9);
+  }
 }
 
 TEST_CASE("weaving: a float with fewer rows than its gap needs releases up to the cap a row, the rows evenly",

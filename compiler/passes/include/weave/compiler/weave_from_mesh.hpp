@@ -67,7 +67,8 @@ struct MeshWeaving {
 /// lips that lie apart get a float as long as their distance, not a sewn seam that pulls them together.
 MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h, int per_row = 1);
 
-/// The most stitch heights a float releases in one row: floor(stitch_height_max / s_h), the
+/// The most stitch heights a float releases in one row: floor((stitch_height_max + 1e-9) / s_h)
+/// (the most C lines the W-code check and the runtime allow at s_h), the
 /// machine's bound on one row's release ("above this the beams' release loses the tension",
 /// stdlib/machines.weave), at most wcode::kMaxReleasesPerRow C lines and at least one. Without a
 /// machine (nullopt), one: the paper's release of "a length s_h" a row.

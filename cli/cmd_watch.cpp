@@ -82,6 +82,8 @@ void print_round(const WatchCliOptions& o, const watch::Round& r) {
   } else {
     fmt::print("weave watch: the compile failed; nothing written yet\n");
   }
+  // A bug in the shape prediction: the other outputs are written; the session goes on and ends with exit 3.
+  if (!r.internal_error.empty()) fmt::print(stderr, "weave watch: internal error: {}\n", r.internal_error);
   std::fflush(stdout);
 }
 
@@ -112,7 +114,10 @@ int run_watch(const WatchCliOptions& o) {
   watch::Round round = compiler.run();
   print_round(o, round);
   files.set_files(round.inputs);
-  const auto status = [](const watch::Round& r) { return watch::Status{r.generation, r.ok, r.diagnostics.str()}; };
+  const auto status = [](const watch::Round& r) {
+    return watch::Status{r.generation, r.ok, r.diagnostics.str(), r.internal_error};
+  };
+  bool bug = !round.internal_error.empty();
   if (server) {
     server->announce(status(round));
     fmt::print("weave watch: serving {} at {}\n", o.compile.output_dir, server->url());
@@ -128,10 +133,11 @@ int run_watch(const WatchCliOptions& o) {
     print_round(o, round);
     files.set_files(round.inputs);
     if (server) server->announce(status(round));
+    bug = bug || !round.internal_error.empty();
   }
   ::close(stop);
-  fmt::print("weave watch: stopped\n");
-  return ok;
+  fmt::print("weave watch: stopped{}\n", bug ? "; the shape prediction met an internal error (above): exit 3" : "");
+  return bug ? internal : ok;
 }
 
 }  // namespace

@@ -103,6 +103,52 @@ TEST_CASE("watch rounds: only the pieces whose inputs changed are compiled again
   }
 }
 
+TEST_CASE("watch rounds: a bug in the shape prediction writes the piece's other outputs, says so, and the rounds go on",
+          "[watch]") {
+  TempDir dir("watch-prediction-bug");
+  test::write_two_pieces(dir.path().string());
+  lang::LoadOptions load;
+  load.stdlib_dir = test::source_path("stdlib");
+  pipeline::CompileOptions compile;
+  compile.output_dir = dir.file("out");
+  // No input makes the prediction break an invariant: `second` is compiled as compile() would
+  // compile it, then thrown as compile() throws such a bug (with what it made, written nowhere yet).
+  bool broken = true;
+  const std::string bug = "piece second: the shape prediction failed: an internal error, a bug in weave: assertion `x` failed";
+  watch::IncrementalCompiler c(dir.file("two.weave"), load, compile,
+                               [&](const lang::Recipe& recipe, const pipeline::CompileOptions& options, bool write) {
+                                 pipeline::CompileResult made = pipeline::compile(recipe, options, write);
+                                 if (broken && options.piece == "second")
+                                   throw pipeline::PredictionInternalError(bug, std::move(made));
+                                 return made;
+                               });
+  const watch::Round first = c.run();
+  INFO(first.diagnostics.str());
+  REQUIRE(first.ok);
+  CHECK(first.generation == 1);
+  CHECK(first.compiled == Names{"chart", "second"});
+  CHECK(first.internal_error == bug);
+  CHECK_FALSE(slurp(dir.file("out/second.wcode")).empty());
+  CHECK_FALSE(slurp(dir.file("out/chart.wcode")).empty());
+
+  // Another piece edited: `second` is kept, and still said to have met the bug.
+  edit(dir.file("two.weave"), "  weft    = conductive_copper\n", "  weft    = steel_wire\n");
+  const watch::Round kept = c.run();
+  REQUIRE(kept.ok);
+  CHECK(kept.compiled == Names{"chart"});
+  CHECK(kept.reused == Names{"second"});
+  CHECK(kept.internal_error == bug);
+
+  // Fixed (here: the prediction no longer breaks) and `second` edited: the bug is gone.
+  broken = false;
+  edit(dir.file("two.weave"), "  weft    = cotton\n", "  weft    = steel_wire\n");
+  const watch::Round fixed = c.run();
+  REQUIRE(fixed.ok);
+  CHECK(fixed.compiled == Names{"second"});
+  CHECK(fixed.internal_error.empty());
+  CHECK_THAT(slurp(dir.file("out/second.report.json")), Catch::Contains("steel_wire"));
+}
+
 TEST_CASE("watch fingerprints: another piece's text does not count, this one's and its chart's do", "[watch]") {
   TempDir dir("watch-fingerprint");
   test::write_two_pieces(dir.path().string());
@@ -179,7 +225,10 @@ TEST_CASE("watch server: /events sends the status on connect and after every ann
   server.announce({1, false, "two.weave:3:1: error: bad"});
   REQUIRE(events.read_until("data: {\"generation\":1,\"message\":\"two.weave:3:1: error: bad\",\"ok\":false}\n\n"));
   server.announce({2, true, ""});
-  CHECK(events.read_until("data: {\"generation\":2,\"message\":\"\",\"ok\":true}\n\n"));
+  REQUIRE(events.read_until("data: {\"generation\":2,\"message\":\"\",\"ok\":true}\n\n"));
+  // A round whose prediction met a bug: written (ok), the bug beside the diagnostics for the page's banner.
+  server.announce({3, true, "", "piece p: the shape prediction failed"});
+  CHECK(events.read_until("data: {\"bug\":\"piece p: the shape prediction failed\",\"generation\":3,\"message\":\"\",\"ok\":true}\n\n"));
 }
 
 TEST_CASE("folder watch: saves in place, by rename and in another folder are seen, other files and a stop are not changes", "[watch]") {

@@ -79,8 +79,9 @@ std::string piece_fingerprint(const lang::Recipe& recipe, const lang::Piece& pie
 }
 
 IncrementalCompiler::IncrementalCompiler(std::string recipe_path, lang::LoadOptions load,
-                                         pipeline::CompileOptions compile)
-    : recipe_path_(std::move(recipe_path)), load_(std::move(load)), compile_(std::move(compile)) {
+                                         pipeline::CompileOptions compile, CompileFn compile_fn)
+    : recipe_path_(std::move(recipe_path)), load_(std::move(load)), compile_(std::move(compile)),
+      compile_fn_(std::move(compile_fn)) {
   inputs_.push_back(recipe_path_);
 }
 
@@ -100,17 +101,26 @@ Round IncrementalCompiler::run() {
     round.diagnostics = recipe.warnings;
 
     std::map<std::string, std::string> next;
-    std::vector<diag::Diagnostic> piece_warnings;
+    std::map<std::string, std::string> bugs;
     for (const auto& p : recipe.pieces) {
       next[p.name] = piece_fingerprint(recipe, p);
       const auto was = fingerprints_.find(p.name);
       if (was != fingerprints_.end() && was->second == next[p.name] && warnings_.count(p.name)) {
         round.reused.push_back(p.name);
+        if (const auto bug = bugs_.find(p.name); bug != bugs_.end()) bugs.insert(*bug);
         continue;
       }
       pipeline::CompileOptions one = compile_;
       one.piece = p.name;
-      pipeline::CompileResult r = pipeline::compile(recipe, one, /*write=*/false);
+      pipeline::CompileResult r;
+      try {
+        r = compile_fn_(recipe, one, /*write=*/false);
+      } catch (pipeline::PredictionInternalError& e) {
+        // A bug in the shape prediction: the piece's other outputs (its report's prediction
+        // {error}) are written as weave compile writes them, and the session goes on.
+        r = std::move(e.result);
+        bugs[p.name] = e.what();
+      }
       // compile() starts its warnings with the recipe's own; the rest are this piece's.
       const auto& items = r.warnings.items();
       warnings_[p.name].assign(items.begin() + static_cast<std::ptrdiff_t>(std::min(items.size(), recipe.warnings.items().size())),
@@ -118,7 +128,7 @@ Round IncrementalCompiler::run() {
       round.compiled.push_back(p.name);
       for (auto& out : r.pieces) round.pieces.push_back(std::move(out));
     }
-    if (recipe.pieces.empty()) pipeline::compile(recipe, compile_, /*write=*/false);  // its "no pieces" error
+    if (recipe.pieces.empty()) compile_fn_(recipe, compile_, /*write=*/false);  // its "no pieces" error
 
     diag::OutputFiles files(/*create_folders=*/true);
     for (const auto& out : round.pieces)
@@ -128,6 +138,8 @@ Round IncrementalCompiler::run() {
     for (const auto& p : recipe.pieces)
       for (const auto& d : warnings_[p.name]) round.diagnostics.add(d);
     fingerprints_ = std::move(next);
+    bugs_ = std::move(bugs);
+    for (const auto& [piece, bug] : bugs_) round.internal_error += (round.internal_error.empty() ? "" : "\n") + bug;
     round.ok = true;
     round.generation = ++generation_;
   } catch (const diag::UserError& e) {

@@ -47,8 +47,9 @@ std::string content_type(const fs::path& file) {
 }
 
 std::string status_json(const Status& s) {
-  return nlohmann::json{{"generation", s.generation}, {"ok", s.ok}, {"message", s.message}}.dump(
-      -1, ' ', false, nlohmann::json::error_handler_t::replace);
+  nlohmann::json j{{"generation", s.generation}, {"ok", s.ok}, {"message", s.message}};
+  if (!s.bug.empty()) j["bug"] = s.bug;  // only then: the data of a round without one is as before
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 // The page's side of the reload: one EventSource; `compiled` events newer than the page
@@ -60,7 +61,7 @@ constexpr const char* kReloadScript = R"(<script id="weave-watch-reload">(() => 
     const s = JSON.parse(e.data);
     if (s.ok && s.generation > loaded) { location.reload(); return; }
     let b = document.getElementById('weave-watch-status');
-    if (s.ok) { if (b) b.remove(); return; }
+    if (s.ok && !s.bug) { if (b) b.remove(); return; }
     if (!b) {
       b = document.createElement('pre');
       b.id = 'weave-watch-status';
@@ -68,8 +69,10 @@ constexpr const char* kReloadScript = R"(<script id="weave-watch-reload">(() => 
         'background:#7b241c;color:#fff;font:12px monospace;white-space:pre-wrap;max-height:40vh;overflow:auto';
       document.body.appendChild(b);
     }
-    b.dataset.status = 'failed';
-    b.textContent = 'weave watch: the last compile failed; this page shows the last good outputs.\n' + s.message;
+    b.dataset.status = s.ok ? 'bug' : 'failed';
+    b.textContent = s.ok ? 'weave watch: internal error (a bug in weave): the shape prediction failed; the other ' +
+      'outputs are written and shown.\n' + s.bug + (s.message ? '\n' + s.message : '')
+      : 'weave watch: the last compile failed; this page shows the last good outputs.\n' + s.message;
   });
 })();</script>
 )";

@@ -1,6 +1,7 @@
 // Recompiling a recipe piece by piece: only the pieces whose inputs changed since the last good round are compiled again.
 #pragma once
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -23,6 +24,10 @@ struct Round {
   std::vector<std::string> inputs;     ///< every file the recipe read (recipe, imports, meshes, charts); on a
                                        ///< failed round, the last good round's list (at least the recipe) and
                                        ///< every file its errors point into
+  /// The shape prediction's internal errors (bugs, pipeline::PredictionInternalError), one line a
+  /// piece, of the pieces compiled this round and of those kept since such a round: their other
+  /// outputs are written (the round is `ok`) and the session goes on; "" when none.
+  std::string internal_error;
 };
 
 /// A piece's inputs, as one string: every file the front end loaded (the main file with the
@@ -41,16 +46,22 @@ std::string piece_fingerprint(const lang::Recipe& recipe, const lang::Piece& pie
 /// Files of a piece removed from the recipe are left in the folder.
 class IncrementalCompiler {
 public:
-  IncrementalCompiler(std::string recipe_path, lang::LoadOptions load, pipeline::CompileOptions compile);
-  /// One round. Throws only internal errors; bad input is a failed Round.
+  /// How a piece is compiled: pipeline::compile unless a test gives another.
+  using CompileFn = std::function<pipeline::CompileResult(const lang::Recipe&, const pipeline::CompileOptions&, bool)>;
+  IncrementalCompiler(std::string recipe_path, lang::LoadOptions load, pipeline::CompileOptions compile,
+                      CompileFn compile_fn = pipeline::compile);
+  /// One round. Throws only internal errors other than the prediction's (those are the Round's
+  /// `internal_error`); bad input is a failed Round.
   Round run();
 
 private:
   std::string recipe_path_;
   lang::LoadOptions load_;
   pipeline::CompileOptions compile_;
+  CompileFn compile_fn_;
   std::map<std::string, std::string> fingerprints_;  // piece -> inputs of its outputs on disk
   std::map<std::string, std::vector<diag::Diagnostic>> warnings_;  // piece -> its last compile's own warnings
+  std::map<std::string, std::string> bugs_;  // piece -> its last compile's prediction bug (absent when none)
   std::vector<std::string> inputs_;
   int generation_ = 0;
 };

@@ -11,6 +11,7 @@ struct Status {
   int generation = 0;   ///< rounds that wrote outputs; a page loaded at an older one reloads
   bool ok = false;      ///< false: the last round failed and the folder holds older outputs
   std::string message;  ///< the round's diagnostics as printed ("" when none)
+  std::string bug;      ///< the shape prediction's internal errors (Round::internal_error; "" when none)
 };
 
 /// The file a request target names inside `root`, or why not. `status` is 200 with `file`

@@ -65,7 +65,15 @@ class SchedulerWarmUp {
  public:
   SchedulerWarmUp() {
     try {
-      thread_ = std::thread([] { tbb::parallel_invoke([] {}, [] {}); });
+      thread_ = std::thread([] {
+        // TBB throws on this thread when it cannot start its workers (std::runtime_error from
+        // pthread_create): escaping the thread, that would end the process (std::terminate).
+        // Ignored here: the passes' first parallel call meets it again and reports it.
+        try {
+          tbb::parallel_invoke([] {}, [] {});
+        } catch (...) {
+        }
+      });
     } catch (const std::system_error&) {
       // No thread to be had: the passes set the scheduler up themselves.
     }

@@ -55,8 +55,21 @@ std::string size_words(std::uint64_t bytes) {
                                  fmt::format("cannot read {}: {}", input_name(kind), why)));
 }
 
-// Reads `fd` to its end, refusing more than `limit` bytes.
-void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t limit, std::string& text) {
+// The error for a regular file that changed while it was read: `at_open` bytes when opened,
+// `read` read, `now` bytes now.
+[[noreturn]] void changed(const std::string& path, std::uint64_t at_open, std::uint64_t read, std::uint64_t now) {
+  throw UserError(Diagnostic::at(
+      Severity::error, Location{path, 0, 0},
+      fmt::format("the file changed while it was read ({} bytes at open, {} read{}); read it again when the program "
+                  "writing it has finished",
+                  at_open, read, now != read && now != at_open ? fmt::format(", {} now", now) : std::string())));
+}
+
+// Reads `fd` to its end, refusing more than `limit` bytes. `at_open`: the size of a regular file
+// when opened (within the limit, checked then), so that one growing past the limit while read is
+// refused as changed, not as too large; -1 for a stream.
+void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t limit, std::string& text,
+                  long long at_open = -1) {
   char buf[65536];
   for (;;) {
     const ssize_t n = ::read(fd, buf, sizeof buf);
@@ -65,8 +78,13 @@ void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t
       refuse(path, kind, std::strerror(errno));
     }
     if (n == 0) return;
-    if (text.size() + static_cast<std::size_t>(n) > limit)
+    if (text.size() + static_cast<std::size_t>(n) > limit) {
+      struct stat now {};
+      if (at_open >= 0)
+        changed(path, static_cast<std::uint64_t>(at_open), text.size() + static_cast<std::size_t>(n),
+                ::fstat(fd, &now) == 0 ? static_cast<std::uint64_t>(now.st_size) : text.size() + static_cast<std::size_t>(n));
       refuse(path, kind, fmt::format("it goes on past the {} a {} may be", size_words(limit), input_name(kind)));
+    }
     text.append(buf, static_cast<std::size_t>(n));
     if (testing::after_chunk) testing::after_chunk();
   }
@@ -76,16 +94,6 @@ void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t
 FileStamp stamp_of(const struct stat& st) {
   return FileStamp{static_cast<std::uint64_t>(st.st_size), st.st_mtim.tv_sec * 1'000'000'000LL + st.st_mtim.tv_nsec,
                    static_cast<std::uint64_t>(st.st_ino), static_cast<std::uint64_t>(st.st_dev)};
-}
-
-// The error for a regular file that changed while it was read: `at_open` bytes when opened,
-// `read` read, `now` bytes now.
-[[noreturn]] void changed(const std::string& path, std::uint64_t at_open, std::uint64_t read, std::uint64_t now) {
-  throw UserError(Diagnostic::at(
-      Severity::error, Location{path, 0, 0},
-      fmt::format("the file changed while it was read ({} bytes at open, {} read{}); read it again when the program "
-                  "writing it has finished",
-                  at_open, read, now != read && now != at_open ? fmt::format(", {} now", now) : std::string())));
 }
 
 // Refuses the regular file open at `fd` (`at_open` its stamp when opened) when it changed while it
@@ -203,7 +211,7 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
     ~FdCloser() { ::close(fd); }
   } closer{fd};
   if (S_ISREG(st.st_mode)) out.reserve(static_cast<std::size_t>(st.st_size));
-  read_bounded(fd, path, kind, limit, out);
+  read_bounded(fd, path, kind, limit, out, S_ISREG(st.st_mode) ? static_cast<long long>(st.st_size) : -1);
   if (S_ISREG(st.st_mode)) check_unchanged(fd, path, stamp_of(st), out.size());
   text = std::move(out);
   return true;

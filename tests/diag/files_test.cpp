@@ -358,6 +358,14 @@ TEST_CASE("read_input: a file that grows, shrinks or is written between two chun
     const AfterChunk hook = first_chunk_then([&] { rewrite_in_place(path, 150000, "yy"); });
     CHECK_THAT(error_of([&] { diag::read_input(path, InputKind::wcode); }), Catch::Contains(changed + "200000 read)" + again));
   }
+  {
+    // Within the limit at open, past it while read: changed, not "goes on past the limit".
+    diag::testing::input_limit_override = 250000;
+    const AfterChunk hook = first_chunk_then([&] { append_to(path, std::string(100000, 'x')); });
+    const std::string got = error_of([&] { diag::read_input(path, InputKind::mesh); });
+    diag::testing::input_limit_override = 0;
+    CHECK_THAT(got, Catch::Contains(changed + "262144 read, 300000 now)" + again));
+  }
   // Through SourceFile::load, as the recipe, W-code and chart readers read.
   {
     const AfterChunk hook = first_chunk_then([&] { REQUIRE(::truncate(path.c_str(), 70000) == 0); });

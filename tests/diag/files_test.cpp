@@ -186,6 +186,27 @@ TEST_CASE("OutputFiles: the files a commit replaces are let go: no descriptor he
   CHECK(names_in(s.dir).size() == 13);  // no temporary left
 }
 
+TEST_CASE("OutputFiles: a rename that fails inside a commit lets go of every replaced file it held, and leaves no temporary",
+          "[diag][files]") {
+  Scratch s("failed-rename");
+  for (int k = 0; k < 5; ++k) diag::write_file_atomic(s.file("f" + std::to_string(k)), "OLD " + std::to_string(k));
+  const std::size_t before = open_descriptors();
+  {
+    diag::OutputFiles files(true);
+    for (int k = 0; k < 5; ++k) files.stage(s.file("f" + std::to_string(k)), "NEW " + std::to_string(k));
+    // After the stage, f2 becomes a folder that is not empty: its rename fails, after f0's and f1's.
+    fs::remove(s.file("f2"));
+    fs::create_directory(s.file("f2"));
+    diag::write_file_atomic(s.file("f2/inside"), "x");
+    CHECK_THROWS_AS(files.commit(), diag::UserError);
+    CHECK(open_descriptors() == before);  // f0's, f1's and f2's holds closed on the error path
+  }
+  CHECK(open_descriptors() == before);
+  CHECK(slurp(s.file("f0")) == "NEW 0");
+  CHECK(slurp(s.file("f3")) == "OLD 3");
+  CHECK(names_in(s.dir).size() == 5);  // no temporary left
+}
+
 TEST_CASE("FileLock: the lock file is removed when let go, kept while held, and taken over after a kill",
           "[diag][files]") {
   Scratch s("lock");

@@ -10,7 +10,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string path = fuzz::write_scratch("profile.json", data, size);
   try {
     hal::Profile p = hal::Profile::load(path);
-    (void)p.estimate_s({{true, true}, {false, true}, {false, false}}, 1, p.stitch_height_mm);
+    (void)p.estimate_s({{true, 1}, {false, 2}, {false, 0}}, 1, p.stitch_height_mm);  // rows: 1, 2 and no C lines releasing
     p.set_phases(p.phases());
   } catch (const diag::UserError&) {
   }

@@ -90,6 +90,26 @@ void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t
   }
 }
 
+// Reads the first `at_open` bytes of the regular file at `fd` (its size when opened), refusing it
+// as changed when it ends before them (cut short while read).
+void read_prefix(int fd, const std::string& path, InputKind kind, std::uint64_t at_open, std::string& text) {
+  char buf[65536];
+  while (text.size() < at_open) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(sizeof buf, at_open - text.size()));
+    const ssize_t n = ::read(fd, buf, want);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      refuse(path, kind, std::strerror(errno));
+    }
+    if (n == 0) {
+      struct stat now {};
+      changed(path, at_open, text.size(), ::fstat(fd, &now) == 0 ? static_cast<std::uint64_t>(now.st_size) : text.size());
+    }
+    text.append(buf, static_cast<std::size_t>(n));
+    if (testing::after_chunk) testing::after_chunk();
+  }
+}
+
 // What tells one version of a file from another without reading it: the descriptor's fstat.
 FileStamp stamp_of(const struct stat& st) {
   return FileStamp{static_cast<std::uint64_t>(st.st_size), st.st_mtim.tv_sec * 1'000'000'000LL + st.st_mtim.tv_nsec,
@@ -211,8 +231,16 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
     ~FdCloser() { ::close(fd); }
   } closer{fd};
   if (S_ISREG(st.st_mode)) out.reserve(static_cast<std::size_t>(st.st_size));
-  read_bounded(fd, path, kind, limit, out, S_ISREG(st.st_mode) ? static_cast<long long>(st.st_size) : -1);
-  if (S_ISREG(st.st_mode)) check_unchanged(fd, path, stamp_of(st), out.size());
+  if (S_ISREG(st.st_mode) && kind == InputKind::journal) {
+    // A journal only grows, one record a line, and is read while a run appends to it (a
+    // watcher, `--resume` after the run stopped): its bytes at open are a consistent prefix
+    // (a record cut short there is the journal's torn tail), so those are read and what is
+    // appended meanwhile is left for the next read. Only a journal cut short while read is refused.
+    read_prefix(fd, path, kind, static_cast<std::uint64_t>(st.st_size), out);
+  } else {
+    read_bounded(fd, path, kind, limit, out, S_ISREG(st.st_mode) ? static_cast<long long>(st.st_size) : -1);
+    if (S_ISREG(st.st_mode)) check_unchanged(fd, path, stamp_of(st), out.size());
+  }
   text = std::move(out);
   return true;
 }

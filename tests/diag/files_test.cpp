@@ -394,6 +394,36 @@ TEST_CASE("read_input: a file that grows, shrinks or is written between two chun
   }
 }
 
+TEST_CASE("read_input: a journal that a run appends to while it is read is its bytes at open, one cut short is refused",
+          "[diag][files]") {
+  Scratch s("journal-live");
+  const std::string path = s.file("job.journal");
+  const std::string bytes(200000, 'j');  // four chunks of 64 KiB
+  using diag::InputKind;
+  diag::write_file_atomic(path, bytes);
+  {
+    int chunks = 0;
+    const AfterChunk hook([&] {
+      if (++chunks == 1) append_to(path, "done 99\n");
+    });
+    CHECK(diag::read_input(path, InputKind::journal) == bytes);  // the appended record is left for the next read
+    std::string text;
+    CHECK(diag::read_file_if_exists(path, text));  // the default kind, as the journal's watchers read it
+    std::string grown = bytes;
+    grown += "done 99\n";
+    CHECK(text == grown);
+  }
+  diag::write_file_atomic(path, bytes);
+  {
+    int chunks = 0;
+    const AfterChunk hook([&] {
+      if (++chunks == 1) REQUIRE(::truncate(path.c_str(), 100000) == 0);
+    });
+    CHECK_THAT(error_of([&] { diag::read_input(path, InputKind::journal); }),
+               Catch::Contains("job.journal: error: the file changed while it was read (200000 bytes at open, 100000 read)"));
+  }
+}
+
 TEST_CASE("InputFile: a file cut short is refused at the read, one that grew or was written by check_unchanged", "[diag][files]") {
   Scratch s("changed_parts");
   const std::string path = s.file("big.obj");

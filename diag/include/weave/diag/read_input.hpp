@@ -40,7 +40,8 @@ InputProblem input_problem(const std::string& path);
 /// fstat after the last read differs from the one at open in size, mtime or inode, or the bytes
 /// read are not its size at open) "PATH: error: the file changed while it was read (N bytes at
 /// open, M read); read it again when the program writing it has finished". A stream has no size
-/// to compare: it is read to its end.
+/// to compare: it is read to its end. A journal (append-only, read while a run appends to it) is
+/// read as its bytes at open, a consistent prefix: only one cut short while read is refused.
 std::string read_input(const std::string& path, InputKind kind);
 
 /// read_input(), but false (and `text` untouched) when `path` does not exist.

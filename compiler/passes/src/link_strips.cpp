@@ -111,6 +111,7 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   const double tail_max = std::max(0.0, o.apex_tail) * o.apex_tail_reach;
   const double skip =
       (o.skip_weight + std::max(0.0, o.apex_weight) + tail_max + 4.0 * shear_max) * o.stitch_width_mm;
+  const double gap_skip = std::max(0.0, o.gap_skip_weight) * o.stitch_width_mm;
   const int W = mB + 1;
 
   auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {
@@ -213,6 +214,33 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
             pred[uv] = u;
             how[uv] = static_cast<unsigned char>(st_);
           }
+        }
+        // Across a gap (one coarse step) of one warp, the other warp's steps beside it face the hole:
+        // leaving them unlinked costs only `gap_skip` each, so the lips' last rungs need not slant
+        // as far as a bridge reaches to save a full skip (docs/knitmap.md, "Beside a gap").
+        if (any_gap) {
+          if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))])
+            for (int k2 = 0; k2 <= k; ++k2) {
+              const int u = id[static_cast<std::size_t>((i - 1) * W + k2)];
+              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
+              const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * (k - k2);
+              if (c < cost[uv]) {
+                cost[uv] = c;
+                pred[uv] = u;
+                how[uv] = start;
+              }
+            }
+          if (k > 0 && right.gap[static_cast<std::size_t>(2 * (k - 1))])
+            for (int i2 = 0; i2 <= i; ++i2) {
+              const int u = id[static_cast<std::size_t>(i2 * W + (k - 1))];
+              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
+              const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * (i - i2);
+              if (c < cost[uv]) {
+                cost[uv] = c;
+                pred[uv] = u;
+                how[uv] = start;
+              }
+            }
         }
         const double val = cost[uv] - skip * (i + k);
         if (val < dom.v) dom = {val, v};

@@ -51,6 +51,7 @@ struct LinkOptions {
   double shear_weight = 300.0;    ///< cost of a rung sheared beyond shear_lock_deg, in s_w per unit of sin(shear) beyond it
   double shear_lock_deg = 40.0;   ///< a rung's angle off square to its warps' tangent from which shear_weight applies
   double skip_weight = 25.0;      ///< cost of a jump, in s_w per coarse step left unlinked, plus apex_weight
+  double gap_skip_weight = 25.0;  ///< cost, in s_w, of each coarse step of a warp left unlinked beside the other warp's gap (the hole's side)
 };
 
 /// Links warp j and j + 1 for every j by a shortest path over candidate bridges

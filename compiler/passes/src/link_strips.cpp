@@ -89,9 +89,24 @@ struct StripResult {
   bool linked = false;
 };
 
+/// Per coarse sample of warp w (sample 2c): 1 when a sample of warp `other` lies within `tol` (so a stitch
+/// of the strip on w's other side could link it); all 0 without such a warp.
+std::vector<char> coarse_reach(const SampledWarp& w, const SampledWarp* other, double tol) {
+  std::vector<char> r(static_cast<std::size_t>(w.segments() / 2 + 1), 0);
+  if (!other) return r;
+  for (std::size_t c = 0; c < r.size(); ++c)
+    for (const Eigen::Vector3d& q : other->points)
+      if ((w.points[2 * c] - q).squaredNorm() < tol * tol) {
+        r[c] = 1;
+        break;
+      }
+  return r;
+}
+
 StripResult link_one(int column, const SampledWarp& left, const SampledWarp& right,
                      const std::vector<Eigen::Vector3d>& prev_apex_left,
-                     const std::vector<Eigen::Vector3d>& prev_apex_right, const LinkOptions& o) {
+                     const std::vector<Eigen::Vector3d>& prev_apex_right, const std::vector<char>& left_outer,
+                     const std::vector<char>& right_outer, const LinkOptions& o) {
   const bool shear = o.shear_weight > 0;
   const double sin_lock = std::sin(o.shear_lock_deg * std::numbers::pi / 180.0);
   const Strip st{left.points,
@@ -113,6 +128,20 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
       (o.skip_weight + std::max(0.0, o.apex_weight) + tail_max + 4.0 * shear_max) * o.stitch_width_mm;
   const double gap_skip = std::max(0.0, o.gap_skip_weight) * o.stitch_width_mm;
   const int W = mB + 1;
+  // What a strip leaves unlinked before its start or after its end (di and dk coarse steps, from
+  // i0 and k0 on): as many steps on both warps as the fewer of the two could have been linked (a skip
+  // each); the rest of the longer warp lies beside the other's end, off the surface's edge, and
+  // costs gap_skip a step when every one of those samples is within reach of the warp on its other
+  // side (the strip there can weave them), else a skip (docs/knitmap.md, "Beside a gap").
+  auto reached = [](const std::vector<char>& outer, int from, int to) {
+    for (int c = from; c <= to; ++c)
+      if (!outer[static_cast<std::size_t>(c)]) return false;
+    return true;
+  };
+  auto ends_cost = [&](int i0, int di, int k0, int dk) {
+    const bool cheap = di > dk ? reached(left_outer, i0, i0 + di) : reached(right_outer, k0, k0 + dk);
+    return skip * 2.0 * std::min(di, dk) + (cheap ? std::min(skip, gap_skip) : skip) * std::abs(di - dk);
+  };
 
   auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {
     const auto k = static_cast<std::size_t>(2 * i);
@@ -202,6 +231,10 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         cost[uv] = dom.v + skip * (i + k);
         pred[uv] = dom.node;
         how[uv] = start;
+        if (const double c0 = ends_cost(0, i, 0, k); c0 < cost[uv]) {  // a start: below it, one warp's steps beside the other's end
+          cost[uv] = c0;
+          pred[uv] = -1;
+        }
         for (int st_ = s11; st_ <= s13; ++st_) {
           const int pi = i - kStepDi[st_], pk = k - kStepDk[st_];
           if (pi < 0 || pk < 0) continue;
@@ -253,7 +286,7 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   double best_cost = kInf;
   for (std::size_t v = 0; v < n; ++v) {
     const auto [i, k] = nodes[v];
-    const double c = cost[v] + skip * ((mA - i) + (mB - k));
+    const double c = cost[v] + ends_cost(i, mA - i, k, mB - k);
     if (c < best_cost) {
       best_cost = c;
       best = static_cast<int>(v);
@@ -319,7 +352,10 @@ StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& option
   for (int j = 0; j < M; ++j) {
     const auto& L = warps[static_cast<std::size_t>(j)];
     const auto& R = warps[static_cast<std::size_t>(j) + 1];
-    StripResult r = link_one(j, L, R, prev_left, prev_right, options);
+    const double tol = options.stitch_width_mm + 2.0 * options.stitch_height_mm;
+    const auto left_outer = coarse_reach(L, j > 0 ? &warps[static_cast<std::size_t>(j) - 1] : nullptr, tol);
+    const auto right_outer = coarse_reach(R, j + 2 <= M ? &warps[static_cast<std::size_t>(j) + 2] : nullptr, tol);
+    StripResult r = link_one(j, L, R, prev_left, prev_right, left_outer, right_outer, options);
     if (!r.linked)
       throw diag::UserError("warps " + std::to_string(j + 1) + " and " + std::to_string(j + 2) +
                             " never come within one stitch width plus two stitch heights of each other, so no "

@@ -127,11 +127,12 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   const double skip =
       (o.skip_weight + std::max(0.0, o.apex_weight) + tail_max + 4.0 * shear_max) * o.stitch_width_mm;
   const double gap_skip = std::max(0.0, o.gap_skip_weight) * o.stitch_width_mm;
+  const double end_skip = std::min(skip, std::max(0.0, o.end_skip_weight) * o.stitch_width_mm);
   const int W = mB + 1;
   // What a strip leaves unlinked before its start or after its end (di and dk coarse steps, from
   // i0 and k0 on): as many steps on both warps as the fewer of the two could have been linked (a skip
   // each); the rest of the longer warp lies beside the other's end, off the surface's edge, and
-  // costs gap_skip a step when every one of those samples is within reach of the warp on its other
+  // costs end_skip a step when every one of those samples is within reach of the warp on its other
   // side (the strip there can weave them), else a skip (docs/knitmap.md, "Beside a gap").
   auto reached = [](const std::vector<char>& outer, int from, int to) {
     for (int c = from; c <= to; ++c)
@@ -140,7 +141,7 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   };
   auto ends_cost = [&](int i0, int di, int k0, int dk) {
     const bool cheap = di > dk ? reached(left_outer, i0, i0 + di) : reached(right_outer, k0, k0 + dk);
-    return skip * 2.0 * std::min(di, dk) + (cheap ? std::min(skip, gap_skip) : skip) * std::abs(di - dk);
+    return skip * 2.0 * std::min(di, dk) + (cheap ? end_skip : skip) * std::abs(di - dk);
   };
 
   auto coarse_dir = [](const std::vector<Eigen::Vector3d>& P, int i, int m) {
@@ -250,12 +251,13 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         }
         // Across a gap (one coarse step) of one warp, the other warp's steps beside it face the hole:
         // leaving them unlinked costs only `gap_skip` each, so the lips' last rungs need not slant
-        // as far as a bridge reaches to save a full skip (docs/knitmap.md, "Beside a gap").
+        // as far as a bridge reaches to save a full skip (docs/knitmap.md, "Beside a gap"). Not where
+        // the other warp has a gap of its own there: its steps by its lips face the first warp's.
         if (any_gap) {
           if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))])
             for (int k2 = 0; k2 <= k; ++k2) {
               const int u = id[static_cast<std::size_t>((i - 1) * W + k2)];
-              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
+              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf || gap_in(right, k2, k - k2)) continue;
               const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * (k - k2);
               if (c < cost[uv]) {
                 cost[uv] = c;
@@ -266,7 +268,7 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
           if (k > 0 && right.gap[static_cast<std::size_t>(2 * (k - 1))])
             for (int i2 = 0; i2 <= i; ++i2) {
               const int u = id[static_cast<std::size_t>(i2 * W + (k - 1))];
-              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
+              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf || gap_in(left, i2, i - i2)) continue;
               const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * (i - i2);
               if (c < cost[uv]) {
                 cost[uv] = c;

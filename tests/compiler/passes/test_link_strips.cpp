@@ -199,7 +199,14 @@ TEST_CASE("strips: the shear term keeps rows within the lock where the attractio
       worst = std::max(worst, deg);
       beyond += deg > 40.0;
     }
-    for (int c = 0; c < m.columns_count(); ++c) CHECK(m.uncovered[static_cast<std::size_t>(c)] == 0);  // turns, never drops
+    // turns, never drops: every warp segment is woven by one of its two strips (a strip may leave a
+    // step beside its neighbour's end to the strip on the warp's other side)
+    std::vector<std::set<int>> used(m.warps.size());
+    for (const auto& face : m.faces) {
+      if (face.left_seg >= 0) used[static_cast<std::size_t>(face.column)].insert(face.left_seg);
+      if (face.right_seg >= 0) used[static_cast<std::size_t>(face.column) + 1].insert(face.right_seg);
+    }
+    for (std::size_t j = 0; j < m.warps.size(); ++j) CHECK(static_cast<int>(used[j].size()) == m.warps[j].segments());
     return beyond;
   };
   double worst_free = 0, worst = 0;
@@ -230,4 +237,42 @@ TEST_CASE("strips: warps that never meet are refused with a message", "[passes][
   auto ws = test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double) { return 20.0; });
   for (auto& p : ws[1].points) p.x() += 30.0;
   CHECK_THROWS_WITH(link(ws), Catch::Contains("never come within"));
+}
+
+TEST_CASE("strips: beside a neighbour's end the rows stay square, and every warp segment is still woven", "[passes][strips][ends]") {
+  // A plate whose bottom edge climbs 3 mm a column: each strip's right warp starts 3 mm above its left
+  // one, so reaching the right warp's first sample slants the bottom rung 56 deg. The left warp's
+  // lowest steps lie beside the right one's end, and the strip to their left weaves them.
+  const auto ws = test::plate_warps(10.0, 2.0, [](double x) { return 1.5 * x; }, [](double) { return 40.0; });
+  auto slanted = [&](double end_skip_weight, bool& all_woven) {
+    compiler::LinkOptions o;
+    o.stitch_width_mm = 2.0;
+    o.stitch_height_mm = 1.0;
+    o.end_skip_weight = end_skip_weight;
+    const auto m = compiler::link_strips(compiler::sample_warps(ws, 1.0), o);
+    int beyond = 0;
+    std::vector<std::set<int>> used(m.warps.size());
+    for (const auto& face : m.faces) {
+      const auto c = static_cast<std::size_t>(face.column);
+      if (face.left_seg >= 0) used[c].insert(face.left_seg);
+      if (face.right_seg >= 0) used[c + 1].insert(face.right_seg);
+      if (face.kind != FaceKind::quad || face.column == 0) continue;  // warp 1 has no strip on its left
+      const auto& L = m.warps[c].points;
+      const auto& R = m.warps[c + 1].points;
+      const auto l = static_cast<std::size_t>(face.left_seg), r = static_cast<std::size_t>(face.right_seg);
+      const Eigen::Vector3d rung = 0.5 * (R[r] + R[r + 1]) - 0.5 * (L[l] + L[l + 1]);
+      beyond += std::asin(std::abs(rung.y()) / rung.norm()) * 180.0 / M_PI > 45.0;
+    }
+    all_woven = true;
+    for (std::size_t j = 0; j < m.warps.size(); ++j)
+      all_woven = all_woven && static_cast<int>(used[j].size()) == m.warps[j].segments();
+    return beyond;
+  };
+  bool woven_full = false, woven = false;
+  const int full = slanted(1e9, woven_full), priced = slanted(compiler::LinkOptions{}.end_skip_weight, woven);
+  INFO("quads beyond 45 deg off square: " << full << " at a full skip beside the ends, " << priced << " at end_skip_weight");
+  CHECK(full > 0);
+  CHECK(priced == 0);
+  CHECK(woven_full);
+  CHECK(woven);
 }

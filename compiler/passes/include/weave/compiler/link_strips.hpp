@@ -52,6 +52,7 @@ struct LinkOptions {
   double shear_lock_deg = 40.0;   ///< a rung's angle off square to its warps' tangent from which shear_weight applies
   double skip_weight = 25.0;      ///< cost of a jump, in s_w per coarse step left unlinked, plus apex_weight
   double gap_skip_weight = 25.0;  ///< cost, in s_w, of each coarse step of a warp left unlinked beside the other warp's gap (the hole's side)
+  double end_skip_weight = 125.5; ///< the same beside the other warp's end, when the strip on the warp's other side reaches the step: the dearest turn (skip_weight + apex_weight + apex_tail apex_tail_reach) without its shear term
 };
 
 /// Links warp j and j + 1 for every j by a shortest path over candidate bridges
@@ -66,6 +67,10 @@ struct LinkOptions {
 /// also costs shear_weight * s_w * max(0, sin(shear) - sin(shear_lock_deg)), its shear the angle
 /// between the rung and its two warps' mean tangent off square: the attraction may not hold a turn
 /// back while the rows before it slant beyond what a woven stitch shears (docs/knitmap.md).
+/// Beside the other warp's gap a warp's steps left unlinked cost gap_skip_weight * s_w each instead (they
+/// face the hole), and beside its end, where the strip on the warp's other side reaches them,
+/// end_skip_weight * s_w: the last rungs before a gap or an end need not slant as far as a bridge
+/// reaches to save a full skip.
 /// Turn layout (what the knitting-map pass relies on): a right-ending turn's two
 /// triangles use left segments (2t+2, 2t+3), a left-ending turn's right segments
 /// (2u+1, 2u+2); quads preserve segment parity, so each row has one parity.

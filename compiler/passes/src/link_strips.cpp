@@ -254,28 +254,21 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         // as far as a bridge reaches to save a full skip (docs/knitmap.md, "Beside a gap"). Not where
         // the other warp has a gap of its own there: its steps by its lips face the first warp's.
         if (any_gap) {
+          // From u, a bridge on the gap's near lip, leaving `beside` of the other warp's steps unlinked.
+          auto across = [&](int u, int beside) {
+            if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) return;
+            if (const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * beside; c < cost[uv]) {
+              cost[uv] = c;
+              pred[uv] = u;
+              how[uv] = start;
+            }
+          };
           if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))])
-            for (int k2 = 0; k2 <= k; ++k2) {
-              const int u = id[static_cast<std::size_t>((i - 1) * W + k2)];
-              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf || gap_in(right, k2, k - k2)) continue;
-              const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * (k - k2);
-              if (c < cost[uv]) {
-                cost[uv] = c;
-                pred[uv] = u;
-                how[uv] = start;
-              }
-            }
+            for (int k2 = 0; k2 <= k; ++k2)
+              if (!gap_in(right, k2, k - k2)) across(id[static_cast<std::size_t>((i - 1) * W + k2)], k - k2);
           if (k > 0 && right.gap[static_cast<std::size_t>(2 * (k - 1))])
-            for (int i2 = 0; i2 <= i; ++i2) {
-              const int u = id[static_cast<std::size_t>(i2 * W + (k - 1))];
-              if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf || gap_in(left, i2, i - i2)) continue;
-              const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * (i - i2);
-              if (c < cost[uv]) {
-                cost[uv] = c;
-                pred[uv] = u;
-                how[uv] = start;
-              }
-            }
+            for (int i2 = 0; i2 <= i; ++i2)
+              if (!gap_in(left, i2, i - i2)) across(id[static_cast<std::size_t>(i2 * W + (k - 1))], i - i2);
         }
         const double val = cost[uv] - skip * (i + k);
         if (val < dom.v) dom = {val, v};

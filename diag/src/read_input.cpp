@@ -65,45 +65,43 @@ std::string size_words(std::uint64_t bytes) {
                   at_open, read, now != read && now != at_open ? fmt::format(", {} now", now) : std::string())));
 }
 
-// Reads `fd` to its end, refusing more than `limit` bytes. `at_open`: the size of a regular file
-// when opened (within the limit, checked then), so that one growing past the limit while read is
-// refused as changed, not as too large; -1 for a stream.
-void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t limit, std::string& text,
-                  long long at_open = -1) {
-  char buf[65536];
-  for (;;) {
-    const ssize_t n = ::read(fd, buf, sizeof buf);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      refuse(path, kind, std::strerror(errno));
-    }
-    if (n == 0) return;
-    if (text.size() + static_cast<std::size_t>(n) > limit) {
-      struct stat now {};
-      if (at_open >= 0)
-        changed(path, static_cast<std::uint64_t>(at_open), text.size() + static_cast<std::size_t>(n),
-                ::fstat(fd, &now) == 0 ? static_cast<std::uint64_t>(now.st_size) : text.size() + static_cast<std::size_t>(n));
-      refuse(path, kind, fmt::format("it goes on past the {} a {} may be", size_words(limit), input_name(kind)));
-    }
-    text.append(buf, static_cast<std::size_t>(n));
-    if (testing::after_chunk) testing::after_chunk();
-  }
-}
+// How far read_bounded() reads a descriptor.
+enum class Upto {
+  end,      // to its end (a stream, or a regular file judged by check_unchanged() after)
+  at_open,  // its first `at_open` bytes, its size when opened (a journal: what is appended meanwhile is left)
+};
 
-// Reads the first `at_open` bytes of the regular file at `fd` (its size when opened), refusing it
-// as changed when it ends before them (cut short while read).
-void read_prefix(int fd, const std::string& path, InputKind kind, std::uint64_t at_open, std::string& text) {
+// Reads `fd` into `text` as far as `upto` says, refusing more than `limit` bytes. `at_open`: the
+// size of a regular file when opened (within the limit, checked then), so that one growing past
+// the limit while read is refused as changed, not as too large, and one that ends before it
+// (Upto::at_open: cut short while read) is refused as changed; -1 for a stream (Upto::end only).
+void read_bounded(int fd, const std::string& path, InputKind kind, std::uint64_t limit, std::string& text,
+                  long long at_open = -1, Upto upto = Upto::end) {
   char buf[65536];
-  while (text.size() < at_open) {
-    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(sizeof buf, at_open - text.size()));
+  const auto size_now = [&](std::uint64_t otherwise) {
+    struct stat now {};
+    return ::fstat(fd, &now) == 0 ? static_cast<std::uint64_t>(now.st_size) : otherwise;
+  };
+  for (;;) {
+    std::size_t want = sizeof buf;
+    if (upto == Upto::at_open) {
+      const auto wanted = static_cast<std::uint64_t>(at_open);
+      if (text.size() >= wanted) return;
+      want = static_cast<std::size_t>(std::min<std::uint64_t>(want, wanted - text.size()));
+    }
     const ssize_t n = ::read(fd, buf, want);
     if (n < 0) {
       if (errno == EINTR) continue;
       refuse(path, kind, std::strerror(errno));
     }
     if (n == 0) {
-      struct stat now {};
-      changed(path, at_open, text.size(), ::fstat(fd, &now) == 0 ? static_cast<std::uint64_t>(now.st_size) : text.size());
+      if (upto == Upto::at_open) changed(path, static_cast<std::uint64_t>(at_open), text.size(), size_now(text.size()));
+      return;
+    }
+    const std::uint64_t read = text.size() + static_cast<std::size_t>(n);
+    if (read > limit) {
+      if (at_open >= 0) changed(path, static_cast<std::uint64_t>(at_open), read, size_now(read));
+      refuse(path, kind, fmt::format("it goes on past the {} a {} may be", size_words(limit), input_name(kind)));
     }
     text.append(buf, static_cast<std::size_t>(n));
     if (testing::after_chunk) testing::after_chunk();
@@ -236,7 +234,7 @@ bool read_input_if_exists(const std::string& path, InputKind kind, std::string& 
     // watcher, `--resume` after the run stopped): its bytes at open are a consistent prefix
     // (a record cut short there is the journal's torn tail), so those are read and what is
     // appended meanwhile is left for the next read. Only a journal cut short while read is refused.
-    read_prefix(fd, path, kind, static_cast<std::uint64_t>(st.st_size), out);
+    read_bounded(fd, path, kind, limit, out, static_cast<long long>(st.st_size), Upto::at_open);
   } else {
     read_bounded(fd, path, kind, limit, out, S_ISREG(st.st_mode) ? static_cast<long long>(st.st_size) : -1);
     if (S_ISREG(st.st_mode)) check_unchanged(fd, path, stamp_of(st), out.size());

@@ -119,9 +119,14 @@ nlohmann::ordered_json pieces_json(const pipeline::CompileResult& r) {
   return pieces;
 }
 
-// What was written, a line per piece (not with -q).
-void print_pieces(const CompileCliOptions& o, const pipeline::CompileResult& r) {
+// The compile's warnings and notes on stderr (-q: no notes), once a compile whatever its outcome.
+void print_warnings(const CompileCliOptions& o, const pipeline::CompileResult& r) {
   (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
+}
+
+// The warnings, then what was written, a line per piece (not with -q).
+void print_pieces(const CompileCliOptions& o, const pipeline::CompileResult& r) {
+  print_warnings(o, r);
   if (!o.quiet)
     for (const auto& p : r.pieces)
       fmt::print("{}: {} x {}, about {} min on the machine -> {}\n", p.piece, diag::count(p.warp_threads, "warp"),
@@ -137,7 +142,7 @@ int compile_json(const CompileCliOptions& o) {
   j["output_dir"] = o.compile.output_dir;
   try {
     pipeline::CompileResult r = pipeline::compile(load_beside_warm_up(o), compile_options(o));
-    (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
+    print_warnings(o, r);
     j["ok"] = true;
     j["pieces"] = pieces_json(r);
     j["diagnostics"] = diagnostics_json(r.warnings);
@@ -152,7 +157,7 @@ int compile_json(const CompileCliOptions& o) {
     return bad_input;
   } catch (const pipeline::PredictionInternalError& e) {
     // The outputs are written, the prediction broke: the pieces and the error, then exit 3.
-    (o.quiet ? e.result.warnings.without_notes() : e.result.warnings).print(stderr);
+    print_warnings(o, e.result);
     j["ok"] = false;
     j["pieces"] = pieces_json(e.result);
     j["diagnostics"] = diagnostics_json(e.result.warnings);

@@ -13,7 +13,6 @@ if(GIT_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
   endif()
 endif()
 add_subdirectory(watch)
-find_package(TBB REQUIRED)  # `weave compile` sets the parallel scheduler up beside the front end
 
 configure_file(version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp @ONLY)
 
@@ -35,7 +34,7 @@ add_executable(weave
   json_summary.cpp
 )
 target_include_directories(weave PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::predict weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator weave::watch weave::lsp CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json TBB::tbb)
+target_link_libraries(weave PRIVATE weave::lang weave::pipeline weave::predict weave::wcode weave::compiler weave::exports weave::runtime weave::hal weave::mcu_emulator weave::watch weave::lsp CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
 set_target_properties(weave PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 weave_warnings(weave)
 

@@ -5,10 +5,8 @@
 #include <filesystem>
 #include <memory>
 #include <system_error>
-#include <thread>
 
 #include <fmt/core.h>
-#include <tbb/parallel_invoke.h>
 
 #include "command.hpp"
 #include "json_summary.hpp"
@@ -17,6 +15,7 @@
 #include "weave/geom/pass_runner.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
+#include "weave/pipeline/scheduler_warm_up.hpp"
 
 namespace weave::cli {
 
@@ -57,40 +56,9 @@ lang::LoadOptions load_options(const CompileCliOptions& o) {
   return load;
 }
 
-// The parallel scheduler's set-up (its first parallel call loads its allocator, reads the cores
-// and starts its workers: about 0.8 ms here), begun on a thread of its own while the front end
-// reads the recipe and the standard library, which use no parallel calls: the passes then find
-// it ready (bench/notes.md, issue 23 stop 34).
-class SchedulerWarmUp {
- public:
-  SchedulerWarmUp() {
-    try {
-      thread_ = std::thread([] {
-        // TBB throws on this thread when it cannot start its workers (std::runtime_error from
-        // pthread_create): escaping the thread, that would end the process (std::terminate).
-        // Ignored here: the passes' first parallel call meets it again and reports it.
-        try {
-          tbb::parallel_invoke([] {}, [] {});
-        } catch (...) {
-        }
-      });
-    } catch (const std::system_error&) {
-      // No thread to be had: the passes set the scheduler up themselves.
-    }
-  }
-  ~SchedulerWarmUp() {
-    if (thread_.joinable()) thread_.join();
-  }
-  SchedulerWarmUp(const SchedulerWarmUp&) = delete;
-  SchedulerWarmUp& operator=(const SchedulerWarmUp&) = delete;
-
- private:
-  std::thread thread_;
-};
-
 // The recipe as the front end loads it, the scheduler set up beside it.
 lang::Recipe load_beside_warm_up(const CompileCliOptions& o) {
-  const SchedulerWarmUp warm_up;
+  const pipeline::SchedulerWarmUp warm_up;  // beside the front end, which makes no parallel call
   return lang::load_recipe(o.recipe, load_options(o));
 }
 

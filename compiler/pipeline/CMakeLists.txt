@@ -7,7 +7,8 @@ add_library(weave_pipeline
   src/report.cpp
   src/compile.cpp
   src/piece_exports.cpp
-  src/prediction.cpp)
+  src/prediction.cpp
+  src/scheduler_warm_up.cpp)
 add_library(weave::pipeline ALIAS weave_pipeline)
 weave_public_headers(weave_pipeline ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(weave_pipeline PUBLIC weave::recipe weave::hal weave::compiler weave::wcode weave::geom weave::predict weave::exports nlohmann_json::nlohmann_json

@@ -19,15 +19,18 @@ using test::TempDir;
 
 namespace {
 
-// `weave watch` running in the background on two.weave; stopped with SIGTERM when destroyed.
+// `weave watch` running in the background on `recipe` (two.weave), with `extra` arguments and `env`
+// entries ("NAME=value"); killed when destroyed unless stopped.
 struct Watching {
   const TempDir& dir;
   pid_t pid = -1;
-  explicit Watching(const TempDir& d, std::vector<std::string> extra = {}) : dir(d) {
-    std::vector<std::string> args{test::weave_exe(), "watch", dir.file("two.weave"), "-o", dir.file("out"),
+  explicit Watching(const TempDir& d, std::vector<std::string> extra = {}, const std::string& recipe = "two.weave",
+                    const std::vector<std::string>& env = {})
+      : dir(d) {
+    std::vector<std::string> args{test::weave_exe(), "watch", dir.file(recipe), "-o", dir.file("out"),
                                   "--stdlib", test::source_path("stdlib")};
     for (auto& e : extra) args.push_back(e);
-    pid = test::spawn(args, dir.file("watch.out"), dir.file("watch.err"));
+    pid = test::spawn(args, dir.file("watch.out"), dir.file("watch.err"), "", env);
   }
   ~Watching() {
     if (pid > 0 && !test::has_exited(pid)) ::kill(pid, SIGKILL);
@@ -113,6 +116,26 @@ TEST_CASE("watch cli: a failing edit keeps the last good outputs and says so", "
   CHECK_THAT(w.err(), Catch::Contains("two.weave:14:13: error: unknown material `linen`"));
   CHECK(test::slurp(dir.file("out/second.wcode")) == wcode);
   CHECK(w.stop() == 0);
+}
+
+TEST_CASE("watch cli: --predict goes on after a prediction's internal error and ends the session with exit 3 (tidy12)",
+          "[watch][cli][predict]") {
+  TempDir dir("watch-predict-bug");
+  diag::write_file_atomic(dir.file("dome.weave"),
+                          "import \"materials\"\npiece dome {\n  surface = hemisphere(radius = 16 mm)\n"
+                          "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
+                          "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n");
+  // The test hook (docs/testing.md) makes dome's prediction break as a bug would.
+  Watching w(dir, {"--predict"}, "dome.weave", {"WEAVE_TEST_PREDICTION_BUG=dome"});
+  REQUIRE(w.says("weave watch: watching "));
+  INFO(w.out() + w.err());
+  CHECK_THAT(w.out(), Catch::Contains("weave watch: round 1: compiled dome -> " + dir.file("out")));
+  CHECK_THAT(w.err(), Catch::Contains("weave watch: internal error: piece dome: the shape prediction failed: an internal "
+                                      "error, a bug in weave (please report it with the recipe): WEAVE_TEST_PREDICTION_BUG"));
+  CHECK_FALSE(test::slurp(dir.file("out/dome.wcode")).empty());  // the other outputs are written
+  CHECK_THAT(test::slurp(dir.file("out/dome.report.json")), Catch::Contains("WEAVE_TEST_PREDICTION_BUG"));
+  CHECK(w.stop() == 3);
+  CHECK_THAT(w.out(), Catch::EndsWith("weave watch: stopped; the shape prediction met an internal error (above): exit 3\n"));
 }
 
 TEST_CASE("watch cli: bad usage exits 2, a missing recipe or a port in use 1", "[watch][cli]") {

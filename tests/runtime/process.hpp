@@ -62,14 +62,15 @@ inline bool has_exited(pid_t pid) {
   return info.si_pid == pid;
 }
 
-/// Runs to completion and returns exit code and output. `dir` holds the capture files.
-inline ProcessResult run(const std::vector<std::string>& args, const std::string& dir, const std::string& stdin_text = "") {
+/// Runs to completion and returns exit code and output. `dir` holds the capture files; `env` as for spawn().
+inline ProcessResult run(const std::vector<std::string>& args, const std::string& dir, const std::string& stdin_text = "",
+                         const std::vector<std::string>& env = {}) {
   std::string in_path;
   if (!stdin_text.empty()) {
     in_path = dir + "/stdin.txt";
     diag::write_file_atomic(in_path, stdin_text);
   }
-  const pid_t pid = spawn(args, dir + "/out.txt", dir + "/err.txt", in_path);
+  const pid_t pid = spawn(args, dir + "/out.txt", dir + "/err.txt", in_path, env);
   ProcessResult r;
   r.exit_code = wait_exit(pid);
   diag::read_file_if_exists(dir + "/out.txt", r.out);
@@ -78,9 +79,10 @@ inline ProcessResult run(const std::vector<std::string>& args, const std::string
 }
 
 /// `weave ARGS` run to completion in `dir` (which also holds the capture files), `stdin_text` on its stdin.
-inline ProcessResult run_weave(const TempDir& dir, std::vector<std::string> args, const std::string& stdin_text = "") {
+inline ProcessResult run_weave(const TempDir& dir, std::vector<std::string> args, const std::string& stdin_text = "",
+                               const std::vector<std::string>& env = {}) {
   args.insert(args.begin(), weave_exe());
-  return run(args, dir.path().string(), stdin_text);
+  return run(args, dir.path().string(), stdin_text, env);
 }
 
 }  // namespace weave::test

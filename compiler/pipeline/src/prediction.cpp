@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <map>
@@ -289,10 +290,24 @@ CompilePrediction prediction_failure(std::exception_ptr error) {
   }
 }
 
+namespace {
+
+// A test hook (docs/testing.md): WEAVE_TEST_PREDICTION_BUG=PIECE makes the prediction of the
+// piece named PIECE break as a bug would (an internal error), so that a test can run what follows
+// one (the outputs written, the CLI's exit 3). Unset, it never fires.
+void prediction_bug_hook(const lang::Piece& piece) {
+  const char* name = std::getenv("WEAVE_TEST_PREDICTION_BUG");
+  if (name && piece.name == name)
+    throw diag::InternalError("WEAVE_TEST_PREDICTION_BUG: the test hook's internal error (not a real bug)");
+}
+
+}  // namespace
+
 CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
                                       const std::vector<predict::NodeSample>& samples, const diag::Location& where,
                                       diag::Diagnostics& warnings, double budget_bytes) {
   try {
+    prediction_bug_hook(piece);
     return predicted_piece(piece, program, samples, where, warnings, budget_bytes);
   } catch (...) {
     return prediction_failure(std::current_exception());

@@ -18,13 +18,18 @@ using test::run_weave;
 
 namespace {
 
-// A small dome recipe compiled into `dir`: with the prediction as `weave compile` does by
-// default, or with `flag` ("--no-predict", "--predict") added.
-void compile_dome(const TempDir& dir, const std::string& flag = "") {
-  std::ofstream(dir.file("dome.weave")) << "import \"materials\"\nmachine prototype\npiece dome {\n"
+// A small dome recipe, dir/dome.weave, with `more` (definitions) before the piece.
+void write_dome(const TempDir& dir, const std::string& more = "") {
+  std::ofstream(dir.file("dome.weave")) << "import \"materials\"\nmachine prototype\n" << more << "piece dome {\n"
                                            "  surface = hemisphere(radius = 16 mm)\n"
                                            "  source  = plane(normal = [1, 0, 0], point = [0, 0, 0])\n"
                                            "  stitch  = 2 mm by 1.04 mm\n  warp = cotton\n  weft = cotton\n}\n";
+}
+
+// The dome compiled into `dir`: with the prediction as `weave compile` does by default, or with
+// `flag` ("--no-predict", "--predict") added.
+void compile_dome(const TempDir& dir, const std::string& flag = "") {
+  write_dome(dir);
   std::vector<std::string> args{"compile", dir.file("dome.weave"), "-o", dir.file("out"), "-q"};
   if (!flag.empty()) args.push_back(flag);
   const ProcessResult r = run_weave(dir, args);
@@ -233,4 +238,69 @@ TEST_CASE("weave compile: predicts by default (the report's prediction, .predict
   const std::string page = test::slurp(skip.file("out/dome.html"));
   CHECK_THAT(page, !Catch::Contains("id=\"predicted-view\""));
   CHECK_THAT(page, Catch::Contains("<p class=\"note\" id=\"prediction-none\">Not run for this compile (weave compile --no-predict"));
+}
+
+namespace {
+
+// How many times `what` stands in `text`.
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+// Every warning and note of a weave-compile-1 document stands once on `err` (`weave compile --json`'s
+// stderr); how many the document has.
+int each_warning_once(const nlohmann::json& doc, const std::string& err) {
+  int n = 0;
+  for (const auto& d : doc["diagnostics"]) {
+    if (d["severity"] != "warning" && d["severity"] != "note") continue;
+    INFO(d.dump());
+    CHECK(occurrences(err, d["message"].get<std::string>()) == 1);
+    ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("weave compile: an internal error in the prediction writes the other outputs and exits 3, --json prints its "
+          "document and each warning once (tidy12)",
+          "[predict][cli][internal]") {
+  TempDir dir("predict-bug");
+  write_dome(dir, "material spare : cotton {\n}\n");  // a warning: `spare` is never used
+  // The test hook (docs/testing.md) makes dome's prediction break as a bug would.
+  const std::vector<std::string> bug{"WEAVE_TEST_PREDICTION_BUG=dome"};
+  const std::string said = "piece dome: the shape prediction failed: an internal error, a bug in weave (please report "
+                           "it with the recipe): WEAVE_TEST_PREDICTION_BUG";
+  const ProcessResult r = run_weave(dir, {"compile", dir.file("dome.weave"), "-o", dir.file("out")}, "", bug);
+  INFO(r.out + r.err);
+  CHECK(r.exit_code == 3);
+  CHECK_THAT(r.err, Catch::Contains("weave: " + said) && Catch::Contains("the W-code and the other outputs are written"));
+  CHECK_THAT(r.out, Catch::StartsWith("dome: ") && Catch::Contains(" -> " + dir.file("out/dome.wcode")));
+  CHECK_FALSE(test::slurp(dir.file("out/dome.wcode")).empty());
+  const auto report = nlohmann::json::parse(test::slurp(dir.file("out/dome.report.json")));
+  CHECK_THAT(report["prediction"]["error"].get<std::string>(), Catch::Contains("WEAVE_TEST_PREDICTION_BUG"));
+  CHECK_FALSE(std::ifstream(dir.file("out/dome.predicted.ply")).good());
+
+  const ProcessResult j = run_weave(dir, {"compile", dir.file("dome.weave"), "-o", dir.file("json"), "--json"}, "", bug);
+  INFO(j.out + j.err);
+  CHECK(j.exit_code == 3);
+  const auto doc = nlohmann::json::parse(j.out);
+  CHECK(doc["format"] == "weave-compile-1");
+  CHECK(doc["ok"] == false);
+  REQUIRE(doc["pieces"].size() == 1);
+  CHECK(doc["pieces"][0]["piece"] == "dome");
+  REQUIRE_FALSE(doc["diagnostics"].empty());
+  CHECK(doc["diagnostics"].back()["severity"] == "internal error");
+  CHECK_THAT(doc["diagnostics"].back()["message"].get<std::string>(), Catch::Contains(said));
+  CHECK(each_warning_once(doc, j.err) >= 1);
+
+  // The good compile's --json: the same warnings, each once.
+  const ProcessResult good = run_weave(dir, {"compile", dir.file("dome.weave"), "-o", dir.file("good"), "--json"});
+  INFO(good.out + good.err);
+  CHECK(good.exit_code == 0);
+  const auto good_doc = nlohmann::json::parse(good.out);
+  CHECK(good_doc["ok"] == true);
+  CHECK(each_warning_once(good_doc, good.err) >= 1);
 }

@@ -81,6 +81,8 @@ struct CompilePrediction {
 /// is returned, not thrown: `internal`, `error` its message, `json` `{"error": ...}`, so that
 /// compile() writes every other output before it reports the bug (exit 3; docs/predict.md, "An
 /// internal error in the prediction"). Bad input (diag::UserError) and out of memory still throw.
+/// The test hook WEAVE_TEST_PREDICTION_BUG=PIECE (docs/testing.md) makes it return such an
+/// internal error for the piece named PIECE.
 CompilePrediction predict_for_compile(const lang::Piece& piece, const wcode::Program& program,
                                       const std::vector<predict::NodeSample>& samples, const diag::Location& where,
                                       diag::Diagnostics& warnings, double budget_bytes);

@@ -9,6 +9,7 @@
 #include "json_summary.hpp"
 #include "weave/diag/diagnostics.hpp"
 #include "weave/diag/numbers.hpp"
+#include "weave/hal/profile.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/runtime/report.hpp"
 #include "weave/runtime/load.hpp"
@@ -106,8 +107,14 @@ int run_check(const CheckCliOptions& o) {
   auto src = diag::SourceFile::load(o.file, diag::InputKind::wcode);
   wcode::CheckOptions opt;
   if (o.machine_warps > 0) opt.machine_warps = o.machine_warps;
+  // A row that repeats C in a file that does not say the machine's height range (or s_h) is
+  // judged against the profile the dry run below and `weave run` without --profile use.
+  const hal::Profile prototype = hal::Profile::prototype();
+  opt.release_defaults = wcode::CheckOptions::ReleaseDefaults{prototype.stitch_height_max_mm, prototype.stitch_height_mm,
+                                                              "the prototype's default"};
   wcode::CheckResult r = wcode::check_wcode(*src, opt);
-  r.diagnostics.print(stderr);
+  // -q on a valid file: its warnings only (no notes); a refused one keeps its notes (errors left out, ...).
+  (o.quiet && r.ok() ? r.diagnostics.without_notes() : r.diagnostics).print(stderr);
   if (!r.ok()) {
     if (o.json) print_json(check_json(src->path(), false, &r, nullptr, r.diagnostics));
     return bad_input;

@@ -107,13 +107,16 @@ TEST_CASE("weave run: malformed or too-wide W-code is refused before any motion 
           "bad.wcode:6:1: error: row 1's C line 3 releases 3 x 2 mm = 6 mm a row");
   refused("A\nB0101\n" + [] { std::string c; for (int k = 0; k < 9; ++k) c += "C0101\n"; return c; }() + "D0\nE\n",
           "bad.wcode:11:1: error: a 9th C in the row");
-  // weave check says the same, exit 1; two C lines within the limit check and dry-run.
+  // weave check judges it against the prototype's too, exit 1, in the W-code check's words with a note
+  // naming what it used (tidy12); two C lines within the limit check and dry-run.
   {
     const std::string file = dir.file("c.wcode");
     diag::write_file_atomic(file, "@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nC1111\nC0101\nD0\nE\n");
     const auto c = test::run({test::weave_exe(), "check", file}, dir.path().string());
     CHECK(c.exit_code == 1);
-    CHECK_THAT(c.err, Catch::Contains("c.wcode:6:1: error:") && Catch::Contains("stitch height maximum 4 mm"));
+    CHECK_THAT(c.err, Catch::Contains("c.wcode:5:1: note: the row that starts at line 3 repeats C") &&
+                          Catch::Contains("c.wcode:6:1: error:") &&
+                          Catch::Contains("beyond the machine's height_max_mm=4 (the prototype's default"));
     diag::write_file_atomic(file, "@stitch width_mm=2 height_mm=2\nA\nB0101\nC1111\nC0101\nD0\nE\n");
     const auto ok = test::run({test::weave_exe(), "check", file}, dir.path().string());
     INFO(ok.err);

@@ -25,6 +25,7 @@ public:
       : src_(src), diags_(diags), r_(r) {}
 
   WcodeSummary run(const CheckOptions& options) {
+    defaults_ = options.release_defaults ? &*options.release_defaults : nullptr;
     WcodeSummary sum;
     if (options.machine_warps) {
       sum.machine_warps = *options.machine_warps;
@@ -298,9 +299,10 @@ private:
                                spec(in.op).letter, w, w == 1 ? "" : "s", width_letter_, width_line_, width_));
   }
 
-  // The row's c_lines_-th C: at most kMaxReleasesPerRow of them, and (when the header gives
-  // both) C lines x @stitch height_mm within @machine height_max_mm, above which the beams'
-  // release loses the tension. One error per row, at its first C line beyond the limit.
+  // The row's c_lines_-th C: at most kMaxReleasesPerRow of them, and C lines x s_h within the
+  // machine's height maximum, above which the beams' release loses the tension: the header's
+  // (@stitch height_mm, @machine height_max_mm), else the defaults the caller gives (a note at the
+  // first row that uses one says so). One error per row, at its first C line beyond the limit.
   void release_limits(const Instruction& c) {
     const int start = b_ ? b_->line : c_->line;
     if (c_lines_ == kMaxReleasesPerRow + 1) {
@@ -311,8 +313,26 @@ private:
       return;
     }
     // One C line is one s_h, which the runtime judges against the machine's range (@stitch).
-    if (c_lines_ < 2 || !stitch_height_ || !height_max_ || c_lines_ > kMaxReleasesPerRow) return;
-    const double h = stitch_height_->first, most = height_max_->first;
+    if (c_lines_ < 2 || c_lines_ > kMaxReleasesPerRow) return;
+    if ((!stitch_height_ || !height_max_) && !defaults_) return;
+    const double h = stitch_height_ ? stitch_height_->first : defaults_->stitch_height_mm;
+    const double most = height_max_ ? height_max_->first : defaults_->height_max_mm;
+    const std::string h_from = stitch_height_ ? fmt::format("@stitch at line {}", stitch_height_->second)
+                                              : defaults_->source + "; the file has no @stitch height_mm";
+    const std::string most_from = height_max_ ? fmt::format("@machine at line {}", height_max_->second)
+                                              : defaults_->source + "; the file has no @machine height_max_mm";
+    if (c_lines_ == 2 && (!stitch_height_ || !height_max_) && !defaults_noted_) {
+      defaults_noted_ = true;
+      const std::string missing = !height_max_ && !stitch_height_ ? "@machine height_max_mm= and @stitch height_mm="
+                                  : !height_max_                  ? "@machine height_max_mm="
+                                                                  : "@stitch height_mm=";
+      diags_.add(diag::Diagnostic::at(
+          diag::Severity::note, src_, c.line, 1,
+          fmt::format("the row that starts at line {} repeats C and the file gives no {}: it is judged as `weave "
+                      "run` without --profile judges it, with {} for that: C lines x {} mm within height_max_mm={}; "
+                      "give {} in the header for another machine",
+                      start, missing, defaults_->source, diag::number(h), diag::number(most), missing)));
+    }
     const double paid = c_lines_ * h;
     if (paid <= most + 1e-9 || (c_lines_ > 2 && (c_lines_ - 1) * h > most + 1e-9)) return;
     const int fits = static_cast<int>(std::floor((most + 1e-9) / h));
@@ -320,11 +340,10 @@ private:
     if (fits < 1) return;
     diags_.error(src_, c.line, 1,
                  fmt::format("{} C lines in the row that starts at line {} release {} x {} mm = {} mm a row, beyond "
-                             "the machine's height_max_mm={} (@machine at line {}): the beams lose the tension; use "
-                             "at most {} C line{} a row at this stitch height (@stitch at line {})",
-                             c_lines_, start, c_lines_, diag::number(h),
-                             diag::number(paid), diag::number(most), height_max_->second, fits,
-                             fits == 1 ? "" : "s", stitch_height_->second));
+                             "the machine's height_max_mm={} ({}): the beams lose the tension; use at most {} C "
+                             "line{} a row at this stitch height ({})",
+                             c_lines_, start, c_lines_, diag::number(h), diag::number(paid), diag::number(most),
+                             most_from, fits, fits == 1 ? "" : "s", h_from));
   }
 
   // The row's C lines are all read (its D, or the B or E that cuts it short): its lifted warps are judged.
@@ -381,6 +400,8 @@ private:
   bool judge_lift_ = false;         ///< the row's B and C lines are readable: judge lift_while_held at D
   std::optional<std::pair<double, int>> stitch_height_;  ///< @stitch height_mm and its line, as met
   std::optional<std::pair<double, int>> height_max_;     ///< @machine height_max_mm and its line
+  const CheckOptions::ReleaseDefaults* defaults_ = nullptr;  ///< what the header does not say, or none
+  bool defaults_noted_ = false;     ///< the note on the defaults has been given
   const Instruction* last_d_ = nullptr;
   std::vector<const Directive*> warp_directives_;
   std::vector<const Directive*> turn_directives_;  ///< @row with a well-ordered first= last=

@@ -214,6 +214,37 @@ TEST_CASE("cli check: malformed W-code exits 1 with FILE:LINE:COL, the line and 
   CHECK(run_weave(s, "check crlf.wcode").code == 0);
 }
 
+TEST_CASE("cli check: rows that repeat C in a file with no @machine height range are judged against the prototype's, "
+          "said in a note (tidy12)",
+          "[cli][releases]") {
+  Scratch s;
+  // Two C lines of the prototype's 2 mm: within its 4 mm; the note names what it was judged against.
+  spit(s / "two.wcode", "A\nB01\nC11\nC01\nD0\nE\n");
+  Run two = run_weave(s, "check two.wcode");
+  INFO(two.err);
+  CHECK(two.code == 0);
+  CHECK_THAT(two.out, Catch::StartsWith("two.wcode: ok: 1 row x 2 warps"));
+  CHECK_THAT(two.err, Catch::StartsWith("two.wcode:4:1: note: the row that starts at line 2 repeats C and the file gives "
+                                        "no @machine height_max_mm= and @stitch height_mm=: it is judged as `weave run` "
+                                        "without --profile judges it, with the prototype's default for that: C lines x "
+                                        "2 mm within height_max_mm=4"));
+  CHECK(run_weave(s, "check -q two.wcode").err.empty());  // -q: no notes
+  // Three: 6 mm, a located error at the third C, exit 1.
+  spit(s / "three.wcode", "A\nB01\nC11\nC01\nC01\nD0\nE\n");
+  Run three = run_weave(s, "check three.wcode");
+  CHECK(three.code == 1);
+  CHECK(three.out.empty());
+  CHECK_THAT(three.err, Catch::Contains("three.wcode:5:1: error: 3 C lines in the row that starts at line 2 release 3 x 2 mm "
+                                        "= 6 mm a row, beyond the machine's height_max_mm=4 (the prototype's default; the "
+                                        "file has no @machine height_max_mm)"));
+  CHECK_THAT(three.err, Catch::Contains("\n  C01\n  ^\n"));
+  // The same file in --json: ok false, the note and the error among the diagnostics.
+  Run json = run_weave(s, "check --json three.wcode");
+  CHECK(json.code == 1);
+  CHECK_THAT(json.out, Catch::Contains("\"ok\": false") && Catch::Contains("\"severity\": \"note\"") &&
+                           Catch::Contains("height_max_mm=4 (the prototype's default"));
+}
+
 TEST_CASE("cli check: a recipe is checked by the front end, located errors exit 1", "[cli]") {
   Scratch s;
   spit(s / "ok.weave",

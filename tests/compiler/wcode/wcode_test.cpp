@@ -388,6 +388,57 @@ TEST_CASE("wcode check: a row may repeat C to release more stitch heights (mrel1
           "row's C lines");
 }
 
+TEST_CASE("wcode check: a row that repeats C where the header gives no height range is judged against the given "
+          "defaults, and a note says so (tidy12)",
+          "[wcode][check][releases]") {
+  CheckOptions opt;
+  opt.release_defaults = CheckOptions::ReleaseDefaults{4.0, 2.0, "the prototype's default"};
+  // Two C lines of the default 2 mm: at the limit, accepted, with the note at the row's second C.
+  const CheckResult two = check("A\nB01\nC11\nC01\nD0\nE\n", opt);
+  REQUIRE(two.ok());
+  REQUIRE(two.diagnostics.items().size() == 1);
+  const weave::diag::Diagnostic& note = two.diagnostics.items().front();
+  CHECK(note.severity == Severity::note);
+  CHECK(note.where.line == 4);
+  CHECK(note.message ==
+        "the row that starts at line 2 repeats C and the file gives no @machine height_max_mm= and @stitch height_mm=: "
+        "it is judged as `weave run` without --profile judges it, with the prototype's default for that: C lines x 2 mm "
+        "within height_max_mm=4; give @machine height_max_mm= and @stitch height_mm= in the header for another machine");
+  // One note a file, however many rows repeat C; none for a file whose rows have one C each.
+  CHECK(check("A\nB01\nC11\nC01\nD0\nB01\nC11\nC01\nD1\nE\n", opt).diagnostics.items().size() == 1);
+  CHECK(check("A\nB01\nC11\nD0\nE\n", opt).diagnostics.empty());
+  // Three: 6 mm, over; the error at the third C, naming where each value came from.
+  refuses("A\nB01\nC11\nC01\nC01\nD0\nE\n", 5, 1,
+          "3 C lines in the row that starts at line 2 release 3 x 2 mm = 6 mm a row, beyond the machine's "
+          "height_max_mm=4 (the prototype's default; the file has no @machine height_max_mm): the beams lose the "
+          "tension; use at most 2 C lines a row at this stitch height (the prototype's default; the file has no "
+          "@stitch height_mm)",
+          opt);
+  // The header's @stitch with the default maximum, and the header's maximum with the default s_h.
+  refuses("@stitch width_mm=2 height_mm=1.5\nA\nB01\nC11\nC01\nC01\nD0\nE\n", 6, 1,
+          "3 x 1.5 mm = 4.5 mm a row, beyond the machine's height_max_mm=4 (the prototype's default; the file has no "
+          "@machine height_max_mm): the beams lose the tension; use at most 2 C lines a row at this stitch height "
+          "(@stitch at line 1)",
+          opt);
+  const CheckResult one = check("@stitch width_mm=2 height_mm=1\nA\nB01\nC11\nC01\nC01\nD0\nE\n", opt);
+  CHECK(one.ok());
+  REQUIRE(one.diagnostics.items().size() == 1);
+  CHECK_THAT(one.diagnostics.items().front().message,
+             Catch::Contains("the file gives no @machine height_max_mm=: it is judged as `weave run` without --profile "
+                             "judges it, with the prototype's default for that: C lines x 1 mm within height_max_mm=4; "
+                             "give @machine height_max_mm= in the header"));
+  refuses("@machine warps=2 height_max_mm=7\nA\nB01\nC11\nC01\nC01\nC01\nD0\nE\n", 7, 1,
+          "4 C lines in the row that starts at line 3 release 4 x 2 mm = 8 mm a row, beyond the machine's "
+          "height_max_mm=7 (@machine at line 1)",
+          opt);
+  // A header that gives both: no note, its own values (as before).
+  const CheckResult own = check("@machine warps=2 height_max_mm=6\n@stitch width_mm=2 height_mm=2\nA\nB01\nC11\nC01\nC01\nD0\nE\n", opt);
+  CHECK(own.ok());
+  CHECK(own.diagnostics.empty());
+  // No defaults given (the library's default options): only the header's values are judged.
+  CHECK(check("A\nB01\nC11\nC01\nC01\nD0\nE\n").diagnostics.empty());
+}
+
 TEST_CASE("wcode: make_program writes one C line per stitch height a row releases (mrel11)", "[wcode][writer][releases]") {
   WeavingMap w = weaving("<<\n>>\n");
   REQUIRE(w.rows() == 3);

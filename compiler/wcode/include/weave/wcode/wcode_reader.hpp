@@ -20,6 +20,18 @@ struct CheckOptions {
   bool check_width = true;
   /// Errors kept before the rest are only counted (a closing note says how many).
   std::size_t max_errors = 20;
+  /// The machine a row that repeats C is judged against when the file does not say it: its stitch
+  /// height maximum (for a file with no `@machine height_max_mm=`) and its s_h (no `@stitch
+  /// height_mm=` before the row), named `source` in the messages. `weave check` gives the
+  /// prototype profile's, what `weave run` without --profile judges against, and a note at the
+  /// first such row says so. Unset: only the header's values are judged (docs/wcode.md, "Rows
+  /// with more than one C").
+  struct ReleaseDefaults {
+    double height_max_mm = 0;
+    double stitch_height_mm = 0;
+    std::string source;  ///< "the prototype's default"
+  };
+  std::optional<ReleaseDefaults> release_defaults;
 };
 
 /// What a checked program drives.

@@ -5,10 +5,8 @@
 #include <filesystem>
 #include <memory>
 #include <system_error>
-#include <thread>
 
 #include <fmt/core.h>
-#include <tbb/parallel_invoke.h>
 
 #include "command.hpp"
 #include "json_summary.hpp"
@@ -17,6 +15,7 @@
 #include "weave/geom/pass_runner.hpp"
 #include "weave/lang/front_end.hpp"
 #include "weave/pipeline/compile.hpp"
+#include "weave/pipeline/scheduler_warm_up.hpp"
 
 namespace weave::cli {
 
@@ -57,40 +56,9 @@ lang::LoadOptions load_options(const CompileCliOptions& o) {
   return load;
 }
 
-// The parallel scheduler's set-up (its first parallel call loads its allocator, reads the cores
-// and starts its workers: about 0.8 ms here), begun on a thread of its own while the front end
-// reads the recipe and the standard library, which use no parallel calls: the passes then find
-// it ready (bench/notes.md, issue 23 stop 34).
-class SchedulerWarmUp {
- public:
-  SchedulerWarmUp() {
-    try {
-      thread_ = std::thread([] {
-        // TBB throws on this thread when it cannot start its workers (std::runtime_error from
-        // pthread_create): escaping the thread, that would end the process (std::terminate).
-        // Ignored here: the passes' first parallel call meets it again and reports it.
-        try {
-          tbb::parallel_invoke([] {}, [] {});
-        } catch (...) {
-        }
-      });
-    } catch (const std::system_error&) {
-      // No thread to be had: the passes set the scheduler up themselves.
-    }
-  }
-  ~SchedulerWarmUp() {
-    if (thread_.joinable()) thread_.join();
-  }
-  SchedulerWarmUp(const SchedulerWarmUp&) = delete;
-  SchedulerWarmUp& operator=(const SchedulerWarmUp&) = delete;
-
- private:
-  std::thread thread_;
-};
-
 // The recipe as the front end loads it, the scheduler set up beside it.
 lang::Recipe load_beside_warm_up(const CompileCliOptions& o) {
-  const SchedulerWarmUp warm_up;
+  const pipeline::SchedulerWarmUp warm_up;  // beside the front end, which makes no parallel call
   return lang::load_recipe(o.recipe, load_options(o));
 }
 
@@ -119,9 +87,14 @@ nlohmann::ordered_json pieces_json(const pipeline::CompileResult& r) {
   return pieces;
 }
 
-// What was written, a line per piece (not with -q).
-void print_pieces(const CompileCliOptions& o, const pipeline::CompileResult& r) {
+// The compile's warnings and notes on stderr (-q: no notes), once a compile whatever its outcome.
+void print_warnings(const CompileCliOptions& o, const pipeline::CompileResult& r) {
   (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
+}
+
+// The warnings, then what was written, a line per piece (not with -q).
+void print_pieces(const CompileCliOptions& o, const pipeline::CompileResult& r) {
+  print_warnings(o, r);
   if (!o.quiet)
     for (const auto& p : r.pieces)
       fmt::print("{}: {} x {}, about {} min on the machine -> {}\n", p.piece, diag::count(p.warp_threads, "warp"),
@@ -137,7 +110,7 @@ int compile_json(const CompileCliOptions& o) {
   j["output_dir"] = o.compile.output_dir;
   try {
     pipeline::CompileResult r = pipeline::compile(load_beside_warm_up(o), compile_options(o));
-    (o.quiet ? r.warnings.without_notes() : r.warnings).print(stderr);
+    print_warnings(o, r);
     j["ok"] = true;
     j["pieces"] = pieces_json(r);
     j["diagnostics"] = diagnostics_json(r.warnings);
@@ -152,7 +125,7 @@ int compile_json(const CompileCliOptions& o) {
     return bad_input;
   } catch (const pipeline::PredictionInternalError& e) {
     // The outputs are written, the prediction broke: the pieces and the error, then exit 3.
-    (o.quiet ? e.result.warnings.without_notes() : e.result.warnings).print(stderr);
+    print_warnings(o, e.result);
     j["ok"] = false;
     j["pieces"] = pieces_json(e.result);
     j["diagnostics"] = diagnostics_json(e.result.warnings);

@@ -118,20 +118,62 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
     return i < m ? Eigen::Vector3d(P[k + 2] - P[k]) : Eigen::Vector3d(P[k] - P[k - 2]);
   };
 
-  // Candidate bridges, in lexicographic (i, k) order; id grid for predecessor lookup.
-  std::vector<int> id(static_cast<std::size_t>((mA + 1) * W), -1);
+  // Candidate bridges, in lexicographic (i, k) order. A row i's bridges lie in a short band of k:
+  // each row keeps the window [lo, hi] of its k and the bridges' ids in it (-1: no bridge), not a
+  // whole (mA + 1) x (mB + 1) grid. Far from the band the row is walked by jumps: B's coarse
+  // samples beyond k are no nearer to pa than |pa - pb_k| less the length of B between them, so
+  // while that stays above tol (with a margin far above the rounding of the sums) they are skipped
+  // unread; every sample that could be a bridge is tested as before.
+  std::vector<double> along(static_cast<std::size_t>(mB + 1), 0.0);  // B's coarse polyline length to k
+  for (int k = 1; k <= mB; ++k)
+    along[static_cast<std::size_t>(k)] =
+        along[static_cast<std::size_t>(k - 1)] + (st.B[static_cast<std::size_t>(2 * k)] - st.B[static_cast<std::size_t>(2 * k - 2)]).norm();
+  const double margin = 1e-9 * (along.back() + tol) + 1e-12;
+  struct Window {
+    int lo = 1, hi = 0;  // k of the row's first and last bridge (lo > hi: none)
+    std::size_t base = 0;
+  };
+  std::vector<Window> window(static_cast<std::size_t>(mA + 1));
+  std::vector<int> window_ids;
   std::vector<std::pair<int, int>> nodes;
+  std::vector<int> row_ks;
   for (int i = 0; i <= mA; ++i) {
     const Eigen::Vector3d& pa = st.A[static_cast<std::size_t>(2 * i)];
     const Eigen::Vector3d da = coarse_dir(st.A, i, mA);
-    for (int k = 0; k <= mB; ++k) {
+    row_ks.clear();
+    for (int k = 0; k <= mB;) {
       const Eigen::Vector3d& pb = st.B[static_cast<std::size_t>(2 * k)];
-      if ((pa - pb).squaredNorm() >= tol2) continue;
-      if (da.dot(coarse_dir(st.B, k, mB)) < 0) continue;
-      id[static_cast<std::size_t>(i * W + k)] = static_cast<int>(nodes.size());
+      const double d2 = (pa - pb).squaredNorm();
+      if (d2 < tol2) {
+        if (da.dot(coarse_dir(st.B, k, mB)) >= 0) row_ks.push_back(k);
+        ++k;
+        continue;
+      }
+      const double slack = std::sqrt(d2) - tol - margin;
+      if (!(slack > 0)) {
+        ++k;
+        continue;
+      }
+      // The first sample beyond k whose distance along B reaches the slack: the ones before it are farther than tol.
+      const auto next = std::lower_bound(along.begin() + k + 1, along.end(), along[static_cast<std::size_t>(k)] + slack);
+      k = static_cast<int>(next - along.begin());
+    }
+    if (row_ks.empty()) continue;
+    Window& w = window[static_cast<std::size_t>(i)];
+    w.lo = row_ks.front();
+    w.hi = row_ks.back();
+    w.base = window_ids.size();
+    window_ids.resize(window_ids.size() + static_cast<std::size_t>(w.hi - w.lo + 1), -1);
+    for (int k : row_ks) {
+      window_ids[w.base + static_cast<std::size_t>(k - w.lo)] = static_cast<int>(nodes.size());
       nodes.emplace_back(i, k);
     }
   }
+  // The bridge at (i, k), or -1.
+  auto node_at = [&](int i, int k) {
+    const Window& w = window[static_cast<std::size_t>(i)];
+    return k < w.lo || k > w.hi ? -1 : window_ids[w.base + static_cast<std::size_t>(k - w.lo)];
+  };
   StripResult res;
   if (nodes.empty()) {
     res.uncovered = nA + nB;
@@ -145,24 +187,34 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   if (!prev_apex_right.empty())
     for (int a = 0; a <= nA; ++a) term_right[static_cast<std::size_t>(a)] = apex_term(st.A[static_cast<std::size_t>(a)], prev_apex_right, o);
 
-  auto step_cost = [&](int i, int k, int s) -> double {
+  // A step from bridge u = (i, k) adds rungs between the fine samples a = 2i + x and b = 2k + y;
+  // over the five steps they are twelve (x, y), most of them shared, each computed once per bridge
+  // (the first time a step asks for it) and summed in the steps' own order: the same bits.
+  constexpr int kRungs = 12;
+  constexpr int kRungX[kRungs] = {1, 2, 3, 4, 5, 6, 1, 1, 1, 1, 2, 2};
+  constexpr int kRungY[kRungs] = {1, 2, 2, 2, 2, 2, 2, 3, 4, 5, 4, 6};
+  enum : int { r11, r22, r32, r42, r52, r62, r12, r13, r14, r15, r24, r26 };
+  std::vector<double> rungs;  // per bridge, kRungs of them: NaN until computed
+  auto step_cost = [&](int u, int i, int k, int s) -> double {
+    double* memo = rungs.data() + static_cast<std::size_t>(u) * kRungs;
+    auto r = [&](int j) {
+      if (std::isnan(memo[j])) memo[j] = st.rung(2 * i + kRungX[j], 2 * k + kRungY[j]);
+      return memo[j];
+    };
     const int a = 2 * i, b = 2 * k;
     switch (s) {
-      case s11: return st.rung(a + 1, b + 1) + st.rung(a + 2, b + 2);
-      case s21:
-        return st.rung(a + 1, b + 1) + st.rung(a + 2, b + 2) + st.rung(a + 3, b + 2) + st.rung(a + 4, b + 2) +
-               term_left[static_cast<std::size_t>(b + 2)];
+      case s11: return r(r11) + r(r22);
+      case s21: return r(r11) + r(r22) + r(r32) + r(r42) + term_left[static_cast<std::size_t>(b + 2)];
       case s31: {
-        double c = st.rung(a + 1, b + 1);
-        for (int x = 2; x <= 6; ++x) c += st.rung(a + x, b + 2);
+        double c = r(r11);
+        for (int x = r22; x <= r62; ++x) c += r(x);
         return o.steep_penalty * (c + term_left[static_cast<std::size_t>(b + 2)]);
       }
-      case s12:
-        return st.rung(a + 1, b + 1) + st.rung(a + 1, b + 2) + st.rung(a + 1, b + 3) + st.rung(a + 2, b + 4) +
-               term_right[static_cast<std::size_t>(a + 1)];
+      case s12: return r(r11) + r(r12) + r(r13) + r(r24) + term_right[static_cast<std::size_t>(a + 1)];
       case s13: {
-        double c = st.rung(a + 2, b + 6);
-        for (int y = 1; y <= 5; ++y) c += st.rung(a + 1, b + y);
+        double c = r(r26);
+        c += r(r11);
+        for (int y = r12; y <= r15; ++y) c += r(y);
         return o.steep_penalty * (c + term_right[static_cast<std::size_t>(a + 1)]);
       }
       default: return kInf;
@@ -180,22 +232,41 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
 
   // Shortest path in (i, k) order. Besides the stitch steps, a "jump" from any earlier
   // bridge (i2 <= i, k2 <= k) leaves the coarse steps in between unlinked at `skip` each;
-  // its best origin is a running 2D prefix minimum of cost - skip (i + k), so jumps cost
-  // O(1) per grid cell. The virtual origin (0, 0) with cost 0 makes any bridge a start.
+  // its best origin is a running 2D prefix minimum of cost - skip (i + k), so a jump costs
+  // O(1). The virtual origin (0, 0) with cost 0 makes any bridge a start.
   const std::size_t n = nodes.size();
   std::vector<double> cost(n, kInf);
   std::vector<int> pred(n, -1);
   std::vector<unsigned char> how(n, start);
+  rungs.assign(n * kRungs, std::numeric_limits<double>::quiet_NaN());
   struct Best {
     double v = 0;  // min of cost - skip (i + k) over the dominated region; origin: 0
     int node = -1;
   };
-  std::vector<Best> prev_row(static_cast<std::size_t>(W)), row(static_cast<std::size_t>(W));
+  // The running minimum as one row, updated in place: before row i, cur[k] is row i - 1's minimum
+  // over k2 <= k (non-increasing in k); row i's is min(that, its left neighbour's, row i's bridge),
+  // ties to the row above. A row without bridges is the row above; one with bridges in [lo, hi] is
+  // the row above up to lo - 1, the band recomputed, and beyond hi the band's last minimum F wherever
+  // it is below the row above (strictly). Those tails are kept lazily: from `tail_from` on, a row is
+  // merge(tail, cur[k]), written only where a later band reads it, and a newer tail replaces an
+  // older one exactly when it is strictly below it (merge(F, merge(F', s)) is merge(F, s) when
+  // F < F', merge(F', s) when F' <= F). The same minima and the same nodes, bit for bit, as the
+  // full grid's recurrence, in O(band) a row.
+  std::vector<Best> cur(static_cast<std::size_t>(W));
+  auto merge = [](const Best& f, const Best& s) { return f.v < s.v ? f : s; };
+  int tail_from = W;
+  Best tail{kInf, -1};  // no tail yet: merge(tail, s) is s
   for (int i = 0; i <= mA; ++i) {
-    for (int k = 0; k <= mB; ++k) {
-      Best dom = prev_row[static_cast<std::size_t>(k)];  // i2 < i, k2 <= k
-      if (k > 0 && row[static_cast<std::size_t>(k) - 1].v < dom.v) dom = row[static_cast<std::size_t>(k) - 1];
-      const int v = id[static_cast<std::size_t>(i * W + k)];
+    const Window& win = window[static_cast<std::size_t>(i)];
+    if (win.lo > win.hi) continue;
+    if (tail_from <= win.hi) {  // the band reads the row above there
+      for (int k = tail_from; k <= win.hi; ++k) cur[static_cast<std::size_t>(k)] = merge(tail, cur[static_cast<std::size_t>(k)]);
+      tail_from = win.hi + 1;
+    }
+    for (int k = win.lo; k <= win.hi; ++k) {
+      Best dom = cur[static_cast<std::size_t>(k)];  // i2 < i, k2 <= k
+      if (k > 0 && cur[static_cast<std::size_t>(k) - 1].v < dom.v) dom = cur[static_cast<std::size_t>(k) - 1];
+      const int v = node_at(i, k);
       if (v >= 0) {
         const std::size_t uv = static_cast<std::size_t>(v);
         cost[uv] = dom.v + skip * (i + k);
@@ -204,10 +275,10 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         for (int st_ = s11; st_ <= s13; ++st_) {
           const int pi = i - kStepDi[st_], pk = k - kStepDk[st_];
           if (pi < 0 || pk < 0) continue;
-          const int u = id[static_cast<std::size_t>(pi * W + pk)];
+          const int u = node_at(pi, pk);
           if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) continue;
           if (any_gap && (gap_in(left, pi, kStepDi[st_]) || gap_in(right, pk, kStepDk[st_]))) continue;
-          const double c = cost[static_cast<std::size_t>(u)] + step_cost(pi, pk, st_);
+          const double c = cost[static_cast<std::size_t>(u)] + step_cost(u, pi, pk, st_);
           if (c < cost[uv]) {
             cost[uv] = c;
             pred[uv] = u;
@@ -217,9 +288,18 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         const double val = cost[uv] - skip * (i + k);
         if (val < dom.v) dom = {val, v};
       }
-      row[static_cast<std::size_t>(k)] = dom;
+      cur[static_cast<std::size_t>(k)] = dom;
     }
-    std::swap(prev_row, row);
+    // Beyond the band: F where it is below the row above. Below the lazy tail, F is the new tail
+    // from hi + 1 on; else it is written out up to the tail, until it is not below (nothing after
+    // that changes: the row above does not increase), and the tail stays.
+    const Best f = cur[static_cast<std::size_t>(win.hi)];
+    if (f.v < tail.v) {
+      tail = f;
+      tail_from = win.hi + 1;
+    } else {
+      for (int k = win.hi + 1; k < tail_from && f.v < cur[static_cast<std::size_t>(k)].v; ++k) cur[static_cast<std::size_t>(k)] = f;
+    }
   }
   int best = -1;
   double best_cost = kInf;

@@ -74,8 +74,10 @@ struct LinkOptions {
 /// Postconditions (checked): per column, faces use each warp segment at most once and
 /// in increasing order on both sides, never a gap segment; triangle apices lie on the
 /// face's other warp.
-/// Complexity: O(M * A * B) for candidate bridges and jump minima (A, B: coarse samples
-/// per warp; M columns), O(M * C) for the stitch steps (C candidates, ~4-8 A in practice).
+/// Complexity: per column O(A log B) to find the candidate bridges (far from them a row of the
+/// (A, B) grid is crossed by jumps along B's length) and O(C + A + D) for the stitch steps and jump
+/// minima (A, B: coarse samples per warp; C candidates, ~4-8 A in practice; D how far the bridges'
+/// band moves in B over the column); O(M * A * B) at worst (M columns).
 StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& options);
 
 }  // namespace weave::compiler

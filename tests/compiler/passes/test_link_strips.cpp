@@ -226,6 +226,22 @@ TEST_CASE("strips: warps whose ends are offset leave the overhang unlinked", "[p
   CHECK(m.columns[0].size() >= 20);
 }
 
+TEST_CASE("strips: warps offset far along their length link their overlap only", "[passes][strips]") {
+  // 100 mm each, the right one 40 mm higher: its bridges lie 19-21 coarse steps off the diagonal,
+  // past the jumps that cross the rest of each row. The path starts and ends on a slanted bridge
+  // (19 coarse steps left unlinked at each end of each warp) and turns onto the square diagonal and
+  // back (two turns: cheaper than 31 slanted steps): 60 quads and 4 triangles.
+  const auto m = link(test::plate_warps(2.0, 2.0, [](double x) { return 20.0 * x; }, [](double x) { return 100.0 + 20.0 * x; }));
+  CHECK(m.uncovered[0] == 4 * 19);
+  CHECK(count(m, 0, FaceKind::quad) == 60);
+  CHECK(count(m, 0, FaceKind::tri_left) + count(m, 0, FaceKind::tri_right) == 4);
+  // And the same warps the other way round: the bridges as far below the diagonal.
+  const auto n = link(test::plate_warps(2.0, 2.0, [](double x) { return 40.0 - 20.0 * x; }, [](double x) { return 140.0 - 20.0 * x; }));
+  CHECK(n.uncovered[0] == 4 * 19);
+  CHECK(count(n, 0, FaceKind::quad) == 60);
+  CHECK(count(n, 0, FaceKind::tri_left) + count(n, 0, FaceKind::tri_right) == 4);
+}
+
 TEST_CASE("strips: warps that never meet are refused with a message", "[passes][strips]") {
   auto ws = test::plate_warps(2.0, 2.0, [](double) { return 0.0; }, [](double) { return 20.0; });
   for (auto& p : ws[1].points) p.x() += 30.0;

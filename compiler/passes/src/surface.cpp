@@ -17,6 +17,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <tbb/parallel_invoke.h>
 
 #include "weave/diag/atomic_file.hpp"
 #include "weave/compiler/build_knit_map.hpp"
@@ -183,8 +184,17 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
       [](const auto& r, const std::string& p) { dump_lengths(r, p); });
   // The stitch mesh PLY is this pass's own output: written whenever there is a debug folder or a dump.
   const bool ply = !job.debug_dir.empty();
-  StitchOutput stitched = run.run(
-      "stitches", [&] { return stitch_output(mesh, build, s_w, s_h, woven.row_turns, ply ? run.path("stitches") : std::string()); });
+  // The lengths plot needs only the lengths: drawn on the other core while the stitches are measured.
+  StitchOutput stitched;
+  tbb::parallel_invoke(
+      [&] {
+        stitched = run.run("stitches", [&] {
+          return stitch_output(mesh, build, s_w, s_h, woven.row_turns, ply ? run.path("stitches") : std::string());
+        });
+      },
+      [&] {
+        if (picture) out.lengths_png = lengths_picture(lens.warps, s_h);
+      });
   out.stats = std::move(stitched.stats);
   out.stitch_mesh = std::move(stitched.mesh);
   out.row_weft_mm = std::move(stitched.row_weft_mm);
@@ -213,7 +223,6 @@ SurfaceResult compile_warps_as(const SurfaceJob& job, std::vector<WarpPolyline> 
   out.weaving = std::move(woven.weaving);
   out.row_turns = std::move(woven.row_turns);
   out.warps = lens.warps;
-  if (picture) out.lengths_png = lengths_picture(lens.warps, s_h);
   out.warnings = lens.warnings;
   out.timings = std::move(timings);
   return out;

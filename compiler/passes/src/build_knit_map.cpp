@@ -155,7 +155,37 @@ double deviation(int count, const std::pair<double, double>& tgt) {
   return std::max({0.0, tgt.first - count, count - tgt.second});
 }
 
-void repair(const StitchMesh& mesh, const Traced& t, const std::vector<std::pair<double, double>>& target,
+/// Per traced row, prefix sums over its columns of the warps its faces use (a face's left warp when
+/// it has a left segment, its right warp when it has a right one), `uses`, and of those two
+/// neighbouring faces share (the right warp of one is the left of the next), `shared`: the warps a
+/// row's faces in a range of columns use, each once, in O(1).
+struct WarpUse {
+  std::vector<std::vector<int>> uses, shared;
+  WarpUse(const StitchMesh& mesh, const Traced& t) : uses(t.rows.size()), shared(t.rows.size()) {
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      const std::vector<int>& faces = t.rows[r].faces;
+      std::vector<int>& u = uses[r];
+      std::vector<int>& sh = shared[r];
+      u.assign(faces.size() + 1, 0);
+      sh.assign(faces.size() + 1, 0);
+      for (std::size_t j = 0; j < faces.size(); ++j) {
+        const StitchFace& f = mesh.faces[static_cast<std::size_t>(faces[j])];
+        u[j + 1] = u[j] + (f.left_seg >= 0) + (f.right_seg >= 0);
+        sh[j + 1] = sh[j] + (j + 1 < faces.size() && f.right_seg >= 0 &&
+                             mesh.faces[static_cast<std::size_t>(faces[j + 1])].left_seg >= 0);
+      }
+    }
+  }
+  /// The warps that row r's faces in columns [lo, hi] use (`first`: the row's first column).
+  int count(std::size_t r, int first, int last, int lo, int hi) const {
+    const int a = std::max(lo, first) - first, b = std::min(hi, last) - first;
+    if (a > b) return 0;
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    return uses[r][ub + 1] - uses[r][ua] - (shared[r][ub] - shared[r][ua]);
+  }
+};
+
+void repair(const StitchMesh& mesh, const Traced& t, const WarpUse& use, const std::vector<std::pair<double, double>>& target,
             bool start_rtl, Layout& lay) {
   const int M = mesh.columns_count();
   const std::size_t R = lay.order.size();
@@ -188,14 +218,8 @@ void repair(const StitchMesh& mesh, const Traced& t, const std::vector<std::pair
   // Warps whose segment the row at `pos` uses with its kept faces in columns [lo, hi]. A row
   // crosses each warp once, on the segment its faces on both sides share.
   auto warps_used = [&](std::size_t pos, int lo, int hi) {
-    const Row& row = t.rows[static_cast<std::size_t>(lay.order[pos])];
-    int n = 0, last_warp = -1;
-    for (int c = std::max(lo, row.first); c <= std::min(hi, row.last); ++c) {
-      const StitchFace& f = mesh.faces[static_cast<std::size_t>(row.faces[static_cast<std::size_t>(c - row.first)])];
-      for (int w : {f.left_seg >= 0 ? c : -1, f.right_seg >= 0 ? c + 1 : -1})
-        if (w >= 0 && w != last_warp) ++n, last_warp = w;
-    }
-    return n;
+    const auto r = static_cast<std::size_t>(lay.order[pos]);
+    return use.count(r, t.rows[r].first, t.rows[r].last, lo, hi);
   };
   // Cost of moving one end of the row at `pos` from column `from` to `to` (right end if `right`):
   // the column terms plus kWarpStitchCost per warp that loses its stitch in this row (a dropped face's
@@ -270,9 +294,10 @@ KnitMapBuild build_knit_map(const StitchMesh& mesh, const std::vector<std::pair<
 
   Layout best;
   bool best_rtl = false;
+  const WarpUse use(mesh, t);
   for (bool start_rtl : {false, true}) {
     Layout lay = order_rows(t, start_rtl);
-    repair(mesh, t, target, start_rtl, lay);
+    repair(mesh, t, use, target, start_rtl, lay);
     // Fewer repairs first (a clean layout always wins), then the cheaper, then the fewer cells changed.
     auto key = [](const Layout& l) { return std::tuple(l.repairs > 0, l.cost, l.changed); };
     if (!start_rtl || key(lay) < key(best)) {

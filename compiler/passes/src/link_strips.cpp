@@ -334,12 +334,14 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
               how[uv] = start;
             }
           };
-          if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))])
-            for (int k2 = 0; k2 <= k; ++k2)
-              if (!gap_in(right, k2, k - k2)) across(id[static_cast<std::size_t>((i - 1) * W + k2)], k - k2);
+          if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))]) {
+            const Window& above = window[static_cast<std::size_t>(i - 1)];  // row i - 1's bridges only
+            for (int k2 = above.lo; k2 <= std::min(k, above.hi); ++k2)
+              if (!gap_in(right, k2, k - k2)) across(node_at(i - 1, k2), k - k2);
+          }
           if (k > 0 && right.gap[static_cast<std::size_t>(2 * (k - 1))])
             for (int i2 = 0; i2 <= i; ++i2)
-              if (!gap_in(left, i2, i - i2)) across(id[static_cast<std::size_t>(i2 * W + (k - 1))], i - i2);
+              if (!gap_in(left, i2, i - i2)) across(node_at(i2, k - 1), i - i2);
         }
         const double val = cost[uv] - skip * (i + k);
         if (val < dom.v) dom = {val, v};

@@ -208,6 +208,31 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   };
   const bool any_gap = std::find(left.gap.begin(), left.gap.end(), 1) != left.gap.end() ||
                        std::find(right.gap.begin(), right.gap.end(), 1) != right.gap.end();
+  // For a gap at coarse step g of one warp (lips P[2g], P[2g + 2]), the other warp's steps priced
+  // when left unlinked beside it, as prefix sums over its coarse steps: gap_skip for a step whose
+  // two ends lie between the lips (along the chord between them) and neither of which is a lip of
+  // the other warp's own gap, else a skip. Computed once a gap, when first asked for.
+  std::vector<std::vector<double>> left_prices(static_cast<std::size_t>(mA)), right_prices(static_cast<std::size_t>(mB));
+  auto facing_prices = [&](std::vector<std::vector<double>>& memo, int g, const std::vector<Eigen::Vector3d>& P,
+                           const SampledWarp& other, const std::vector<Eigen::Vector3d>& Q) -> const std::vector<double>& {
+    auto& pre = memo[static_cast<std::size_t>(g)];
+    if (!pre.empty()) return pre;
+    const Eigen::Vector3d& a = P[static_cast<std::size_t>(2 * g)];
+    const Eigen::Vector3d d = P[static_cast<std::size_t>(2 * g + 2)] - a;
+    const double dd = std::max(d.squaredNorm(), 1e-12);
+    auto between = [&](int q) {
+      const double t = (Q[static_cast<std::size_t>(q)] - a).dot(d) / dd;
+      return t > 0.0 && t < 1.0;
+    };
+    const int m = other.segments() / 2;
+    auto is_gap = [&](int c) { return c >= 0 && c < m && other.gap[static_cast<std::size_t>(2 * c)]; };
+    pre.assign(static_cast<std::size_t>(m + 1), 0.0);
+    for (int c = 0; c < m; ++c) {
+      const bool cheap = !is_gap(c) && !is_gap(c - 1) && !is_gap(c + 1) && between(2 * c) && between(2 * c + 2);
+      pre[static_cast<std::size_t>(c + 1)] = pre[static_cast<std::size_t>(c)] + (cheap ? gap_skip : skip);
+    }
+    return pre;
+  };
 
   // Shortest path in (i, k) order. Besides the stitch steps, a "jump" from any earlier
   // bridge (i2 <= i, k2 <= k) leaves the coarse steps in between unlinked at `skip` each;
@@ -251,24 +276,33 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
         }
         // Across a gap (one coarse step) of one warp, the other warp's steps beside it face the hole:
         // leaving them unlinked costs only `gap_skip` each, so the lips' last rungs need not slant
-        // as far as a bridge reaches to save a full skip (docs/knitmap.md, "Beside a gap"). Not where
-        // the other warp has a gap of its own there: its steps by its lips face the first warp's.
+        // as far as a bridge reaches to save a full skip (docs/knitmap.md, "Beside a gap"). Where
+        // the other warp has a gap of its own there, only its steps between the first warp's lips
+        // are cheap, not the steps at its own lips nor its gap: a strip still turns at a lip.
         if (any_gap) {
-          // From u, a bridge on the gap's near lip, leaving `beside` of the other warp's steps unlinked.
-          auto across = [&](int u, int beside) {
+          // From u, a bridge on the gap's near lip, leaving `beside` of the other warp's steps
+          // unlinked: `beside` x gap_skip, or their prices (pre, prefix sums) when a gap is among them.
+          auto across = [&](int u, const SampledWarp& other, const std::vector<double>& pre, int from, int to) {
             if (u < 0 || cost[static_cast<std::size_t>(u)] == kInf) return;
-            if (const double c = cost[static_cast<std::size_t>(u)] + skip + gap_skip * beside; c < cost[uv]) {
+            const bool gaps = gap_in(other, from, to - from);
+            const double beside = gaps ? pre[static_cast<std::size_t>(to)] - pre[static_cast<std::size_t>(from)]
+                                       : gap_skip * (to - from);
+            // None of them cheap: the plain jump (a skip a step) already priced it.
+            if (gaps && beside > skip * (to - from) - 0.5 * (skip - gap_skip)) return;
+            if (const double c = cost[static_cast<std::size_t>(u)] + skip + beside; c < cost[uv]) {
               cost[uv] = c;
               pred[uv] = u;
               how[uv] = start;
             }
           };
-          if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))])
-            for (int k2 = 0; k2 <= k; ++k2)
-              if (!gap_in(right, k2, k - k2)) across(id[static_cast<std::size_t>((i - 1) * W + k2)], k - k2);
-          if (k > 0 && right.gap[static_cast<std::size_t>(2 * (k - 1))])
-            for (int i2 = 0; i2 <= i; ++i2)
-              if (!gap_in(left, i2, i - i2)) across(id[static_cast<std::size_t>(i2 * W + (k - 1))], i - i2);
+          if (i > 0 && left.gap[static_cast<std::size_t>(2 * (i - 1))]) {
+            const auto& pre = facing_prices(left_prices, i - 1, st.A, right, st.B);
+            for (int k2 = 0; k2 <= k; ++k2) across(id[static_cast<std::size_t>((i - 1) * W + k2)], right, pre, k2, k);
+          }
+          if (k > 0 && right.gap[static_cast<std::size_t>(2 * (k - 1))]) {
+            const auto& pre = facing_prices(right_prices, k - 1, st.B, left, st.A);
+            for (int i2 = 0; i2 <= i; ++i2) across(id[static_cast<std::size_t>(i2 * W + (k - 1))], left, pre, i2, i);
+          }
         }
         const double val = cost[uv] - skip * (i + k);
         if (val < dom.v) dom = {val, v};

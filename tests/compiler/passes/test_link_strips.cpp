@@ -42,6 +42,41 @@ void check_full_coverage(const compiler::StitchMesh& m, int col) {
   CHECK(static_cast<int>(right.size()) == m.warps[static_cast<std::size_t>(col) + 1].segments());
 }
 
+/// Faces of the columns `counted` accepts whose rung (a quad's segment midpoints, a triangle's base
+/// midpoint to its apex) lies beyond 45 deg off the rows' square on a plate in the xy plane (warps
+/// along y), and whether every warp segment on the surface is woven by a face.
+struct Slant {
+  int beyond = 0;
+  bool all_woven = true;
+};
+
+template <class Counted>
+Slant slant_of(const compiler::StitchMesh& m, Counted counted, bool quads_only) {
+  Slant out;
+  std::vector<std::set<int>> used(m.warps.size());
+  auto mid = [](const std::vector<Eigen::Vector3d>& P, int seg) {
+    return Eigen::Vector3d(0.5 * (P[static_cast<std::size_t>(seg)] + P[static_cast<std::size_t>(seg) + 1]));
+  };
+  for (const auto& face : m.faces) {
+    const auto c = static_cast<std::size_t>(face.column);
+    if (face.left_seg >= 0) used[c].insert(face.left_seg);
+    if (face.right_seg >= 0) used[c + 1].insert(face.right_seg);
+    if (!counted(face.column) || (quads_only && face.kind != FaceKind::quad)) continue;
+    const auto& L = m.warps[c].points;
+    const auto& R = m.warps[c + 1].points;
+    const Eigen::Vector3d rung = face.kind == FaceKind::quad       ? Eigen::Vector3d(mid(R, face.right_seg) - mid(L, face.left_seg))
+                                 : face.kind == FaceKind::tri_left ? Eigen::Vector3d(R[static_cast<std::size_t>(face.apex)] - mid(L, face.left_seg))
+                                                                   : Eigen::Vector3d(mid(R, face.right_seg) - L[static_cast<std::size_t>(face.apex)]);
+    out.beyond += std::asin(std::abs(rung.y()) / rung.norm()) * 180.0 / M_PI > 45.0;
+  }
+  for (std::size_t j = 0; j < m.warps.size(); ++j) {
+    int on = 0;
+    for (int seg = 0; seg < m.warps[j].segments(); ++seg) on += !m.warps[j].gap[static_cast<std::size_t>(seg)];
+    out.all_woven = out.all_woven && static_cast<int>(used[j].size()) == on;
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("strips: equal parallel warps give only quads", "[passes][strips]") {
@@ -249,28 +284,60 @@ TEST_CASE("strips: beside a neighbour's end the rows stay square, and every warp
     o.stitch_width_mm = 2.0;
     o.stitch_height_mm = 1.0;
     o.end_skip_weight = end_skip_weight;
-    const auto m = compiler::link_strips(compiler::sample_warps(ws, 1.0), o);
-    int beyond = 0;
-    std::vector<std::set<int>> used(m.warps.size());
-    for (const auto& face : m.faces) {
-      const auto c = static_cast<std::size_t>(face.column);
-      if (face.left_seg >= 0) used[c].insert(face.left_seg);
-      if (face.right_seg >= 0) used[c + 1].insert(face.right_seg);
-      if (face.kind != FaceKind::quad || face.column == 0) continue;  // warp 1 has no strip on its left
-      const auto& L = m.warps[c].points;
-      const auto& R = m.warps[c + 1].points;
-      const auto l = static_cast<std::size_t>(face.left_seg), r = static_cast<std::size_t>(face.right_seg);
-      const Eigen::Vector3d rung = 0.5 * (R[r] + R[r + 1]) - 0.5 * (L[l] + L[l + 1]);
-      beyond += std::asin(std::abs(rung.y()) / rung.norm()) * 180.0 / M_PI > 45.0;
-    }
-    all_woven = true;
-    for (std::size_t j = 0; j < m.warps.size(); ++j)
-      all_woven = all_woven && static_cast<int>(used[j].size()) == m.warps[j].segments();
-    return beyond;
+    const auto sl = slant_of(compiler::link_strips(compiler::sample_warps(ws, 1.0), o), [](int col) { return col > 0; }, true);  // warp 1 has no strip on its left
+    all_woven = sl.all_woven;
+    return sl.beyond;
   };
   bool woven_full = false, woven = false;
   const int full = slanted(1e9, woven_full), priced = slanted(compiler::LinkOptions{}.end_skip_weight, woven);
   INFO("quads beyond 45 deg off square: " << full << " at a full skip beside the ends, " << priced << " at end_skip_weight");
+  CHECK(full > 0);
+  CHECK(priced == 0);
+  CHECK(woven_full);
+  CHECK(woven);
+}
+
+TEST_CASE("strips: at lips where both warps have gaps the rows stay square, and every warp segment is still woven",
+          "[passes][strips][gaps]") {
+  // A plate with a hole that narrows to the right, like an armhole's lower corner: warps 2-6
+  // (x = 4..12 mm) leave the plate at y = 10 + 2.5 x and come back at y = 30 + x, so in every strip
+  // between them both warps have gaps, the right one's lower lip 5 mm above the left one's and its
+  // upper lip 2 mm above: the right warp's steps below its lower lip face the left warp's gap.
+  // Priced as full skips (vest12, where both warps have gaps) the strip links them from the left
+  // warp's lip with rungs beyond 45 deg; priced at gap_skip_weight between the other warp's lips
+  // none is, and every warp segment on the plate is still woven by one of its strips.
+  const double lower = 2.5, upper = 1.0;
+  std::vector<compiler::WarpPolyline> ws;
+  for (int j = 0; j <= 8; ++j) {
+    const double x = 2.0 * j;
+    compiler::WarpPolyline w;
+    w.distance_mm = x;
+    auto piece = [&](double y0, double y1) {
+      const int n = static_cast<int>(std::ceil((y1 - y0) / 0.25));
+      for (int i = 0; i <= n; ++i) w.points.emplace_back(x, y0 + (y1 - y0) * i / n, 0.0);
+    };
+    if (j < 2 || j > 6) {
+      piece(0.0, 60.0);
+    } else {
+      piece(0.0, 10.0 + lower * x);
+      w.piece_begin.push_back(static_cast<int>(w.points.size()));
+      piece(30.0 + upper * x, 60.0);
+    }
+    ws.push_back(std::move(w));
+  }
+  auto slanted = [&](double gap_skip_weight, bool& all_woven) {
+    compiler::LinkOptions o;
+    o.stitch_width_mm = 2.0;
+    o.stitch_height_mm = 1.0;
+    o.gap_skip_weight = gap_skip_weight;
+    const auto sl = slant_of(compiler::link_strips(compiler::sample_warps(ws, 1.0), o), [](int col) { return col >= 2 && col <= 5; }, false);  // both warps with gaps
+    all_woven = sl.all_woven;
+    return sl.beyond;
+  };
+  bool woven_full = false, woven = false;
+  const int full = slanted(1e9, woven_full), priced = slanted(compiler::LinkOptions{}.gap_skip_weight, woven);
+  INFO("faces beyond 45 deg off square in strips whose warps both have gaps: " << full << " at a full skip beside the gaps, "
+                                                                                  << priced << " at gap_skip_weight");
   CHECK(full > 0);
   CHECK(priced == 0);
   CHECK(woven_full);

@@ -1062,3 +1062,28 @@ TEST_CASE("predict: a float whose rows repeat C has their releases as its rest",
   const wcode::Program flat = predict::flat_woven(read(two));
   CHECK(wcode::rows_of(flat).front().releases.size() == 1);
 }
+
+TEST_CASE("predict: the start puts a pick without a sample on its warp between its sampled picks, beside a float too",
+          "[predict][initial][floats]") {
+  // Warps 4 and 5 float over rows 4-33 (no picks there). The stitch samples miss warp 3 in rows
+  // 10-20 and warp 4 in rows 1-2 (a knitting row's faces elsewhere): those picks start interpolated
+  // along their warp (extrapolated past its first sample), on the plane where the stitches would be,
+  // so each within s_w of its row neighbour (docs/predict.md, "The picks that seemed to start far
+  // from their rows: they do not").
+  const predict::Fabric f = predict::fabric_of(read(floating_warps_wcode()));
+  auto on_plane = [](int row, int warp) { return Eigen::Vector3d(2.0 * (warp - 1), row - 1, 0.0); };
+  auto unsampled = [](const predict::Node& n) { return (n.warp == 3 && n.row >= 10 && n.row <= 20) || (n.warp == 4 && n.row <= 2); };
+  std::vector<predict::NodeSample> samples;
+  for (const predict::Node& n : f.nodes)
+    if (!unsampled(n)) samples.push_back({n.row, n.warp, on_plane(n.row, n.warp)});
+  const Eigen::MatrixXd X = predict::initial_from_samples(f, samples);
+  int missing = 0;
+  for (const predict::Node& n : f.nodes) {
+    INFO("row " << n.row << " warp " << n.warp);
+    const Eigen::Vector3d x = X.row(f.node(n.row, n.warp)).transpose();
+    CHECK((x - on_plane(n.row, n.warp)).norm() < 1e-9);
+    if (n.warp > 1) CHECK((x - X.row(f.node(n.row, n.warp - 1)).transpose()).norm() <= f.stitch_width_mm + 1e-9);
+    missing += unsampled(n);
+  }
+  CHECK(missing == 13);
+}

@@ -90,16 +90,34 @@ struct StripResult {
 };
 
 /// Per coarse sample of warp w (sample 2c): 1 when a sample of warp `other` lies within `tol` (so a stitch
-/// of the strip on w's other side could link it); all 0 without such a warp.
+/// of the strip on w's other side could link it); all 0 without such a warp. The other warp is walked by
+/// jumps, as link_one walks a row: the samples beyond q are no nearer to p than |p - q| less the length of
+/// the polyline between them, so while that stays above tol they are skipped unread (the same answer as
+/// testing every sample, in about O(samples within reach) a coarse sample instead of O(all)).
 std::vector<char> coarse_reach(const SampledWarp& w, const SampledWarp* other, double tol) {
   std::vector<char> r(static_cast<std::size_t>(w.segments() / 2 + 1), 0);
-  if (!other) return r;
-  for (std::size_t c = 0; c < r.size(); ++c)
-    for (const Eigen::Vector3d& q : other->points)
-      if ((w.points[2 * c] - q).squaredNorm() < tol * tol) {
+  if (!other || other->points.empty()) return r;
+  const std::vector<Eigen::Vector3d>& Q = other->points;
+  std::vector<double> along(Q.size(), 0.0);  // the other warp's polyline length to each sample
+  for (std::size_t m = 1; m < Q.size(); ++m) along[m] = along[m - 1] + (Q[m] - Q[m - 1]).norm();
+  const double margin = 1e-9 * (along.back() + tol) + 1e-12;
+  for (std::size_t c = 0; c < r.size(); ++c) {
+    const Eigen::Vector3d& p = w.points[2 * c];
+    for (std::size_t m = 0; m < Q.size();) {
+      const double d2 = (p - Q[m]).squaredNorm();
+      if (d2 < tol * tol) {
         r[c] = 1;
         break;
       }
+      const double slack = std::sqrt(d2) - tol - margin;
+      if (!(slack > 0)) {
+        ++m;
+        continue;
+      }
+      m = static_cast<std::size_t>(std::lower_bound(along.begin() + static_cast<std::ptrdiff_t>(m) + 1, along.end(), along[m] + slack) -
+                                   along.begin());
+    }
+  }
   return r;
 }
 
@@ -134,13 +152,18 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   // each); the rest of the longer warp lies beside the other's end, off the surface's edge, and
   // costs end_skip a step when every one of those samples is within reach of the warp on its other
   // side (the strip there can weave them), else a skip (docs/knitmap.md, "Beside a gap").
-  auto reached = [](const std::vector<char>& outer, int from, int to) {
-    for (int c = from; c <= to; ++c)
-      if (!outer[static_cast<std::size_t>(c)]) return false;
-    return true;
+  // Unreached coarse samples as prefix counts, so that "all of from..to reached" is O(1) per bridge.
+  auto unreached_before = [](const std::vector<char>& outer) {
+    std::vector<int> z(outer.size() + 1, 0);
+    for (std::size_t c = 0; c < outer.size(); ++c) z[c + 1] = z[c] + (outer[c] ? 0 : 1);
+    return z;
+  };
+  const std::vector<int> left_unreached = unreached_before(left_outer), right_unreached = unreached_before(right_outer);
+  auto reached = [](const std::vector<int>& z, int from, int to) {
+    return z[static_cast<std::size_t>(to) + 1] == z[static_cast<std::size_t>(from)];
   };
   auto ends_cost = [&](int i0, int di, int k0, int dk) {
-    const bool cheap = di > dk ? reached(left_outer, i0, i0 + di) : reached(right_outer, k0, k0 + dk);
+    const bool cheap = di > dk ? reached(left_unreached, i0, i0 + di) : reached(right_unreached, k0, k0 + dk);
     return skip * 2.0 * std::min(di, dk) + (cheap ? end_skip : skip) * std::abs(di - dk);
   };
 

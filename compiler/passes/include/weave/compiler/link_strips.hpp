@@ -83,9 +83,9 @@ struct LinkOptions {
 /// Complexity: per column O(A log B) to find the candidate bridges (far from them a row of the
 /// (A, B) grid is crossed by jumps along B's length) and O(C + A + D) for the stitch steps and jump
 /// minima (A, B: coarse samples per warp; C candidates, ~4-8 A in practice; D how far the bridges'
-/// band moves in B over the column); besides, O(A * B) per column for the reach test of the strip's
-/// ends (each coarse sample of both warps against every sample of the warp beyond it, scanned until
-/// one is within reach); O(M * A * B) at worst (M columns).
+/// band moves in B over the column); besides, the reach test of the strip's ends: each coarse sample
+/// of both warps against the warp beyond it, walked by the same jumps along its length (O(A * B) only
+/// at worst, for warps that wind back within reach); O(M * A * B) at worst (M columns).
 StitchMesh link_strips(std::vector<SampledWarp> warps, const LinkOptions& options);
 
 }  // namespace weave::compiler

@@ -150,8 +150,9 @@ StripResult link_one(int column, const SampledWarp& left, const SampledWarp& rig
   // What a strip leaves unlinked before its start or after its end (di and dk coarse steps, from
   // i0 and k0 on): as many steps on both warps as the fewer of the two could have been linked (a skip
   // each); the rest of the longer warp lies beside the other's end, off the surface's edge, and
-  // costs end_skip a step when every one of those samples is within reach of the warp on its other
-  // side (the strip there can weave them), else a skip (docs/knitmap.md, "Beside a gap").
+  // costs end_skip a step when every sample the longer warp leaves unlinked there (from the strip's
+  // end to the bridge, the shared steps too) is within reach of the warp on its other side (the
+  // strip there can weave them), else a skip (docs/knitmap.md, "Beside a gap").
   // Unreached coarse samples as prefix counts, so that "all of from..to reached" is O(1) per bridge.
   auto unreached_before = [](const std::vector<char>& outer) {
     std::vector<int> z(outer.size() + 1, 0);

@@ -30,29 +30,60 @@ std::vector<Eigen::Vector3d> resample(const std::vector<Eigen::Vector3d>& pts, c
   return out;
 }
 
+/// A share's squared error over its segments: each of a piece's 2 p segments is |L / (2 p s_h) - 1|
+/// = |e / p - 1| off the one s_h it releases (e = L / 2 s_h its exact pairs), so the piece weighs
+/// 2 p (e / p - 1)^2 = 2 (e - p)^2 / p: the warp's elastic energy, in units of its stiffness, were
+/// every segment laid at its length.
+double squared_error(const std::vector<double>& exact, const std::vector<int>& pairs) {
+  double sum = 0;
+  for (std::size_t p = 0; p < exact.size(); ++p) sum += 2.0 * (exact[p] - pairs[p]) * (exact[p] - pairs[p]) / pairs[p];
+  return sum;
+}
+
+/// The pairs for `want` in all (at least one a piece) of least squared error, or `lr` (largest
+/// remainder) where it is as good. The error is convex and separable in the pairs, so one pair at
+/// a time to the piece it lowers the most, e^2 / (p (p + 1)) - 1, is optimal (Huntington-Hill's
+/// rule, rounding e at sqrt(p (p + 1))); ties go to the first piece.
+std::vector<int> least_squared_error(const std::vector<double>& exact, int want, const std::vector<int>& lr) {
+  const std::size_t n = exact.size();
+  std::vector<int> pairs(n, 1);
+  for (int have = static_cast<int>(n); have < want; ++have) {
+    std::size_t best = 0;
+    double gain = -1e300;
+    for (std::size_t p = 0; p < n; ++p)
+      if (const double g = exact[p] * exact[p] / (static_cast<double>(pairs[p]) * (pairs[p] + 1)); g > gain) gain = g, best = p;
+    ++pairs[best];
+  }
+  return squared_error(exact, lr) <= squared_error(exact, pairs) + 1e-9 ? lr : pairs;
+}
+
 /// Segment pairs per piece of lengths `len`: the warp's total is round(sum / 2 s_h) (at least one
-/// per piece), shared out by largest remainder, so that the whole warp, not each piece on its own,
-/// is within one stitch of its length.
+/// per piece), so that the whole warp, not each piece on its own, is within one stitch of its
+/// length; shared out by least squared error over the segments (each segment releases one s_h, so
+/// a piece of 7.7 pairs given 7 is woven 10 % short across its 14 segments, given 8 3.6 % long),
+/// by largest remainder where that is as good.
 std::vector<int> pairs_per_piece(const std::vector<double>& len, double s_h) {
   const std::size_t n = len.size();
   double total = 0;
   for (double l : len) total += l;
   const int want = std::max(static_cast<int>(n), static_cast<int>(std::lround(total / (2.0 * s_h))));
   std::vector<int> pairs(n);
+  std::vector<double> exact(n);
   std::vector<std::pair<double, std::size_t>> rest;
   int have = 0;
   for (std::size_t p = 0; p < n; ++p) {
-    const double exact = len[p] / (2.0 * s_h);
-    pairs[p] = std::max(1, static_cast<int>(std::floor(exact)));
+    exact[p] = len[p] / (2.0 * s_h);
+    pairs[p] = std::max(1, static_cast<int>(std::floor(exact[p])));
     have += pairs[p];
-    rest.emplace_back(exact - pairs[p], p);
+    rest.emplace_back(exact[p] - pairs[p], p);
   }
   std::sort(rest.begin(), rest.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   for (std::size_t k = 0; have < want; k = (k + 1) % n, ++have) ++pairs[rest[k].second];
   // Pieces shorter than one pair still get one: take the surplus back from the smallest remainders.
   for (std::size_t k = n; have > want && k-- > 0;)
     if (pairs[rest[k].second] > 1) --pairs[rest[k].second], --have;
-  return pairs;
+  if (n == 1 || have != want) return pairs;
+  return least_squared_error(exact, want, pairs);
 }
 
 }  // namespace

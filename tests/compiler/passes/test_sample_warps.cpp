@@ -101,3 +101,36 @@ TEST_CASE("samples: the extra pairs go to the pieces with the largest remainders
   CHECK(segments_per_piece(compiler::sample_warps({pieces({0.4, 0.4, 0.4, 0.4, 0.4})}, 1.0)[0]) ==
         std::vector<int>{2, 2, 2, 2, 2});
 }
+
+TEST_CASE("samples: a warp's pairs go where its pieces' segments are least off their length", "[passes][samples]") {
+  // Pieces of 15.4 and 35.5 s_h: 7.7 and 17.75 pairs, the warp round(25.45) = 25. By largest
+  // remainder the long piece takes the extra pair (7 + 18): the short piece's 14 segments are then
+  // 1.1 s_h each and, each releasing one s_h, woven 10 % short (the vest front's lower armhole lip,
+  // docs/predict.md "A short piece's pairs"); squared error 2 (0.7^2 / 7 + 0.25^2 / 18) = 0.147.
+  // 8 + 17 puts every segment within 4.5 % (0.9625 and 1.044 s_h), squared error 0.089.
+  auto two_pieces = [](double a, double b) {
+    compiler::WarpPolyline w;
+    w.points = {{0, 0, 0}, {0, a, 0}, {0, a + 10.0, 0}, {0, a + 10.0 + b, 0}};
+    w.piece_begin = {0, 2};
+    return w;
+  };
+  auto piece_segments = [](const compiler::SampledWarp& s) {
+    std::vector<int> runs{0};
+    for (std::size_t k = 0; k < s.gap.size(); ++k) {
+      if (s.gap[k] && (k == 0 || !s.gap[k - 1])) runs.push_back(0);
+      if (!s.gap[k]) ++runs.back();
+    }
+    return runs;
+  };
+  const auto out = compiler::sample_warps({two_pieces(15.4, 35.5)}, 1.0)[0];
+  CHECK(piece_segments(out) == std::vector<int>{16, 34});
+  for (std::size_t k = 0; k < out.gap.size(); ++k)
+    if (!out.gap[k]) CHECK(std::abs((out.points[k + 1] - out.points[k]).norm() - 1.0) <= 0.045);
+  CHECK(std::abs(50 - out.length_mm) <= 1.0);  // the warp as a whole still within one stitch
+  // Where largest remainder is as good, it stays: 7.9 and 17.6 pairs -> 8 + 18; 7.6 and 17.8 ->
+  // 7 + 18 (squared error 0.107, 8 + 17 0.115), though 8 + 17 has the smaller worst segment.
+  CHECK(piece_segments(compiler::sample_warps({two_pieces(15.8, 35.2)}, 1.0)[0]) == std::vector<int>{16, 36});
+  CHECK(piece_segments(compiler::sample_warps({two_pieces(15.2, 35.6)}, 1.0)[0]) == std::vector<int>{14, 36});
+  // The vest front's warp 6 at s_h = 1.15 mm: 17.74 and 40.74 mm (7.71 and 17.71 pairs).
+  CHECK(piece_segments(compiler::sample_warps({two_pieces(17.74, 40.74)}, 1.15)[0]) == std::vector<int>{16, 34});
+}

@@ -33,8 +33,9 @@ struct SampledWarp {
 /// Resamples every piece by arc length into an even number of segments (at least 2), so that
 /// segment pairs ("coarse steps" of about 2 s_h, the linking pass's unit) tile each piece
 /// exactly. A warp of total length L gets round(L / (2 s_h)) pairs (at least one per piece),
-/// shared among its pieces by largest remainder: |n - L / s_h| <= 1 for the whole warp
-/// (n its segments on the surface), not only per piece.
+/// shared among its pieces by least squared error of the segments against s_h (largest
+/// remainder where that is as good): |n - L / s_h| <= 1 for the whole warp (n its segments on
+/// the surface), not only per piece.
 ///
 /// In:  polylines left to right (increasing distance), each piece with >= 2 points; s_h > 0.
 /// Out: one SampledWarp per polyline, same order.

@@ -60,7 +60,7 @@ std::vector<int> least_squared_error(const std::vector<double>& exact, int want,
 /// Segment pairs per piece of lengths `len`: the warp's total is round(sum / 2 s_h) (at least one
 /// per piece), so that the whole warp, not each piece on its own, is within one stitch of its
 /// length; shared out by least squared error over the segments (each segment releases one s_h, so
-/// a piece of 7.7 pairs given 7 is woven 10 % short across its 14 segments, given 8 3.6 % long),
+/// a piece of 7.71 pairs given 7 is woven 10 % short across its 14 segments, given 8 3.6 % long),
 /// by largest remainder where that is as good.
 std::vector<int> pairs_per_piece(const std::vector<double>& len, double s_h) {
   const std::size_t n = len.size();

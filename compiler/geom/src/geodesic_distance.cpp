@@ -332,7 +332,7 @@ struct Prior {
   int* resolved = nullptr;
 };
 
-// Indexed binary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once (no
+// Indexed 4-ary min-heap on (D[v], v) with decrease-key: each vertex is in it at most once (no
 // stale entries), and the settle order is the same as a heap of (distance, vertex) pairs (the keys
 // are distinct, so every exact priority queue pops them in one order). Each entry holds its key, so
 // the sifts compare without reading D at scattered vertices; push_or_decrease(v) takes D[v] as it
@@ -372,28 +372,40 @@ class FrontHeap {
   // false: one ordered compare instead of an equality's two flags.
   [[gnu::always_inline]] static bool less(const Entry& a, const Entry& b) { return a.d < b.d || (!(b.d < a.d) && a.v < b.v); }
   [[gnu::always_inline]] void place(std::size_t i, const Entry& e) { heap_[i] = e, pos_[static_cast<std::size_t>(e.v)] = static_cast<int>(i); }
+  // Four children a slot (4 i + 1 .. 4 i + 4): half the levels of a binary heap, so a push or a
+  // decrease (the march makes about two a settled vertex) climbs half as far and a pop's hole goes
+  // down half as many levels, at three compares a level instead of one. Any exact priority queue
+  // pops the distinct keys in one order: the same settle order, the same values.
+  static constexpr std::size_t arity = 4;
   // e into slot i or above (slot i free, every entry below it not less than e).
   [[gnu::always_inline]] void sift_up(std::size_t i, const Entry& e) {
     while (i > 0) {
-      const std::size_t p = (i - 1) / 2;
+      const std::size_t p = (i - 1) / arity;
       if (!less(e, heap_[p])) break;
       place(i, heap_[p]);
       i = p;
     }
     place(i, e);
   }
-  // e into the heap whose root slot is free: the hole goes down to a leaf along the lesser
-  // children, one compare a level instead of two, and e climbs back from there (pop() sifts the
-  // heap's last entry, which is rarely far from the bottom).
+  // e into the heap whose root slot is free: the hole goes down to a leaf along the least
+  // children, no compare with e on the way, and e climbs back from there (pop() sifts the heap's
+  // last entry, which is rarely far from the bottom).
   [[gnu::always_inline]] void sift_from_root(const Entry& e) {
     const std::size_t n = n_;
     std::size_t i = 0;
     for (;;) {
-      std::size_t c = 2 * i + 1;
+      const std::size_t c = arity * i + 1;
       if (c >= n) break;
-      if (c + 1 < n && less(heap_[c + 1], heap_[c])) ++c;
-      place(i, heap_[c]);
-      i = c;
+      std::size_t best = c;
+      if (c + arity <= n) {  // all four: two pairs, then their winners
+        const std::size_t x = less(heap_[c + 1], heap_[c]) ? c + 1 : c, y = less(heap_[c + 3], heap_[c + 2]) ? c + 3 : c + 2;
+        best = less(heap_[y], heap_[x]) ? y : x;
+      } else {
+        for (std::size_t k = c + 1; k < n; ++k)
+          if (less(heap_[k], heap_[best])) best = k;
+      }
+      place(i, heap_[best]);
+      i = best;
     }
     sift_up(i, e);
   }
@@ -464,6 +476,19 @@ struct GeodesicField::State {
   std::vector<EdgeSquares> squares;  // of the one level of a mesh too large to subdivide (no frames)
   std::array<int, 3> resolved{-1, -1, -1};
 
+  // detail::mean_edge_length(m) from m's face frames, which hold its edges' lengths: the same
+  // square roots of the same sums, added in its order (face by face, edges v0v1, v1v2, v2v0: the
+  // edges opposite corners 2, 0, 1), so the same bits without a second pass over the vertices.
+  double mean_edge_length(const Mesh& m) const {
+    if (frames.size() != static_cast<std::size_t>(m.faces())) return detail::mean_edge_length(m);
+    double s = 0;
+    for (const FaceFrame& fr : frames) {
+      s += fr.e[2];
+      s += fr.e[0];
+      s += fr.e[1];
+    }
+    return m.faces() ? s / (3.0 * m.faces()) : 0.0;
+  }
   // The field from unsigned level solves: 0 on the sources, >= 0, negated on side < 0.
   void set_values(Eigen::VectorXd D) {
     for (int v : sources) D[v] = 0;
@@ -488,7 +513,7 @@ struct GeodesicField::State {
   // level finer. First-order error: D_h = D + c h + O(h^2), so 2 D_{h/2} - D_h cancels the c h
   // term. While h/4 is pending this is the estimate that finds the interior extrema.
   void decide(const Mesh& m, bool may_refine) {
-    const double skip = 2 * detail::mean_edge_length(m);
+    const double skip = 2 * mean_edge_length(m);
     double corr = 0;
     int n = 0;
     for (int v = 0; v < nv; ++v)
@@ -816,34 +841,34 @@ Eigen::VectorXd march_impl(const Mesh& m, const detail::Csr& vf, const std::vect
   WEAVE_ASSERT(nf < (1 << 28), "too many faces for the march's face records");
   // Filled face by face (reading F in order) into each vertex's row, which lists its faces in
   // increasing order as vertex_faces does; on a large mesh the two halves of the faces on one core
-  // each, the second half's records of a vertex after its faces in the first half (found in its row).
+  // each: the first half forward from each row's start, the second backward (its faces in
+  // decreasing order) from each row's end, so that neither looks for where the halves meet.
   std::vector<Ring, FilledLater<Ring>> ring(vf.items.size());
+  auto record = [&](int f, int j, const std::array<int, 3>& c, unsigned u) {
+    const int i1 = next_corner[static_cast<std::size_t>(j)], i2 = prev_corner[static_cast<std::size_t>(j)];
+    const unsigned bits = ((u >> i1) & 1u) | (((u >> i2) & 1u) << 1);
+    return Ring{static_cast<int>(static_cast<unsigned>(f) | static_cast<unsigned>(j) << 28 | bits << 30),
+                c[static_cast<std::size_t>(i1)], c[static_cast<std::size_t>(i2)]};
+  };
   auto fill_rows = [&](int f0, int f1, int* at) {
     for (int f = f0; f < f1; ++f) {
       const std::array<int, 3> c{tri(f, 0), tri(f, 1), tri(f, 2)};
       const unsigned u = unf[static_cast<std::size_t>(f)];
-      for (int j = 0; j < 3; ++j) {
-        const int v = c[static_cast<std::size_t>(j)];
-        const int i1 = (j + 1) % 3, i2 = (j + 2) % 3;
-        const unsigned bits = ((u >> i1) & 1u) | (((u >> i2) & 1u) << 1);
-        ring[static_cast<std::size_t>(at[v]++)] = {
-            static_cast<int>(static_cast<unsigned>(f) | static_cast<unsigned>(j) << 28 | bits << 30),
-            c[static_cast<std::size_t>(i1)], c[static_cast<std::size_t>(i2)]};
-      }
+      for (int j = 0; j < 3; ++j) ring[static_cast<std::size_t>(at[c[static_cast<std::size_t>(j)]]++)] = record(f, j, c, u);
     }
   };
   std::vector<int, FilledLater<int>> fill(vf.start.begin(), vf.start.end() - 1);
   if (nf >= 20000) {
     const int half = nf / 2;
-    std::vector<int, FilledLater<int>> fill2(static_cast<std::size_t>(nv));
+    std::vector<int, FilledLater<int>> end(vf.start.begin() + 1, vf.start.end());
     tbb::parallel_invoke([&] { fill_rows(0, half, fill.data()); },
                          [&] {
-                           for (int v = 0; v < nv; ++v)
-                             fill2[static_cast<std::size_t>(v)] = static_cast<int>(
-                                 std::lower_bound(vf.items.begin() + vf.start[static_cast<std::size_t>(v)],
-                                                  vf.items.begin() + vf.start[static_cast<std::size_t>(v) + 1], half) -
-                                 vf.items.begin());
-                           fill_rows(half, nf, fill2.data());
+                           for (int f = nf - 1; f >= half; --f) {
+                             const std::array<int, 3> c{tri(f, 0), tri(f, 1), tri(f, 2)};
+                             const unsigned u = unf[static_cast<std::size_t>(f)];
+                             for (int j = 2; j >= 0; --j)  // a face twice in a row (a repeated vertex): the same order
+                               ring[static_cast<std::size_t>(--end[static_cast<std::size_t>(c[static_cast<std::size_t>(j)])])] = record(f, j, c, u);
+                           }
                          });
   } else {
     fill_rows(0, nf, fill.data());

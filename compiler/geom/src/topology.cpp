@@ -474,15 +474,17 @@ double mean_edge_length(const Mesh& m) {
     s = sum(0, nf, 0.0);
   } else {
     const int mid = nf / 2;
-    std::vector<double> rest(3 * static_cast<std::size_t>(nf - mid));
+    // Every length is written before it is read: not zeroed first.
+    const std::size_t n_rest = 3 * static_cast<std::size_t>(nf - mid);
+    const std::unique_ptr<double[]> rest(new double[n_rest]);
     tbb::parallel_invoke([&] { s = sum(0, mid, 0.0); },
                          [&] {
-                           double* out = rest.data();
+                           double* out = rest.get();
                            for (int f = mid; f < nf; ++f)
                              for (int i = 0; i < 3; ++i) *out++ = length(f, i);
                          });
     double t = s;
-    for (double x : rest) t += x;
+    for (std::size_t k = 0; k < n_rest; ++k) t += rest[k];
     s = t;
   }
   return nf ? s / (3.0 * nf) : 0.0;

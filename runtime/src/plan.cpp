@@ -162,15 +162,14 @@ Job plan(const wcode::Program& program, const hal::Profile& profile, diag::Sourc
         break;
       case wcode::Op::release:
         // Each C line of a row releases one s_h more; the row's total is the beams' limit.
-        if (++row_releases > 1 && row_releases * stitch_height > profile.stitch_height_max_mm + 1e-9)
+        if (wcode::releases_exceed(++row_releases, stitch_height, profile.stitch_height_max_mm))
           throw fail(in->line, fmt::format("row {}'s C line {} releases {} x {} = {} a row, beyond machine `{}`'s "
                                            "stitch height maximum {} (above it the beams lose the tension): use at "
                                            "most {} C lines a row at this stitch height",
                                            row, row_releases, row_releases, diag::mm(stitch_height),
                                            diag::mm(row_releases * stitch_height), profile.name,
                                            diag::mm(profile.stitch_height_max_mm),
-                                           static_cast<int>(std::floor((profile.stitch_height_max_mm + 1e-9) /
-                                                                       stitch_height))));
+                                           wcode::releases_fitting(stitch_height, profile.stitch_height_max_mm)));
         s.row = row;
         s.text += hal::bits_text(bits);
         if (!released) job.stitch_height_mm = stitch_height;

@@ -61,12 +61,9 @@ std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& 
 int float_releases_per_row(double s_h, std::optional<double> stitch_height_max_mm) {
   WEAVE_ASSERT(s_h > 0, "stitch height must be positive");
   if (!stitch_height_max_mm) return 1;
-  // The most n with n x s_h <= stitch_height_max + 1e-9 mm: the W-code check's and the runtime's
-  // test of a row's C lines, so a whole number of s_h (4 mm at s_h = 0.8 mm) allows that many, and
-  // no cap is one the check refuses (a tolerance on the ratio, not the length, let 2 x 2.00000000075
-  // mm past 4 mm).
-  const double n = std::floor((*stitch_height_max_mm + 1e-9) / s_h);
-  return static_cast<int>(std::clamp(n, 1.0, static_cast<double>(wcode::kMaxReleasesPerRow)));
+  // The W-code check's and the runtime's own limit (wcode::releases_fitting), so a whole number of
+  // s_h (4 mm at s_h = 0.8 mm) allows that many and no cap is one the check refuses.
+  return std::max(1, wcode::releases_fitting(s_h, *stitch_height_max_mm));
 }
 
 MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, double s_h, int per_row) {

@@ -333,9 +333,10 @@ private:
                       "give {} in the header for another machine",
                       start, missing, defaults_->source, diag::number(h), diag::number(most), missing)));
     }
+    // The row's first C line beyond the limit gets the error, the ones after it none.
+    if (!releases_exceed(c_lines_, h, most) || releases_exceed(c_lines_ - 1, h, most)) return;
     const double paid = c_lines_ * h;
-    if (paid <= most + 1e-9 || (c_lines_ > 2 && (c_lines_ - 1) * h > most + 1e-9)) return;
-    const int fits = static_cast<int>(std::floor((most + 1e-9) / h));
+    const int fits = releases_fitting(h, most);
     // s_h alone beyond the maximum: that is the @stitch line's error (the dry run's range check), not this row's.
     if (fits < 1) return;
     diags_.error(src_, c.line, 1,

@@ -43,6 +43,22 @@ inline constexpr std::array<OpSpec, 5> kOps{{
 /// the machine's stitch height maximum bounds it further: C lines x s_h <= height_max_mm (docs/wcode.md).
 inline constexpr int kMaxReleasesPerRow = 8;
 
+/// The beams' limit on a row that repeats C: n C lines release n x `stitch_height_mm`, and above
+/// `height_max_mm` a row the release loses the tension. One C line is never refused here (s_h alone
+/// is the @stitch range's check). The W-code check, the dry run's plan and the compiler's floats all
+/// judge by these two, so that what the compiler writes the check and the runtime accept.
+constexpr bool releases_exceed(int c_lines, double stitch_height_mm, double height_max_mm) {
+  return c_lines > 1 && c_lines * stitch_height_mm > height_max_mm + 1e-9;
+}
+
+/// The most C lines a row may have at this stitch height: the most n with n x s_h <= height_max_mm
+/// + 1e-9 mm (a tolerance on the length, not the ratio: 2 x 2.00000000075 mm is past 4 mm), before
+/// kMaxReleasesPerRow; 0 when s_h alone is beyond the maximum. Precondition: stitch_height_mm > 0.
+inline int releases_fitting(double stitch_height_mm, double height_max_mm) {
+  const double n = (height_max_mm + 1e-9) / stitch_height_mm;
+  return n >= kMaxReleasesPerRow ? kMaxReleasesPerRow : n < 0 ? 0 : static_cast<int>(n);
+}
+
 constexpr const OpSpec& spec(Op op) { return kOps[static_cast<std::size_t>(op)]; }
 
 /// The command for a line's first character, or nullptr when it is not one of A-E.

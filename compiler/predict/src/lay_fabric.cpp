@@ -63,8 +63,9 @@ std::optional<std::array<double, 3>> bend_coefficients(double l1, double l2) {
   return std::array<double, 3>{m / l1, -(m / l1 + m / l2), m / l2};
 }
 
-Laid finished(Eigen::MatrixXd X, std::vector<int> triangles, int iterations, double energy) {
+Laid finished(Eigen::MatrixXd X, std::vector<int> triangles, int iterations, double energy, bool settled) {
   Laid out;
+  out.settled = settled;
   out.X = std::move(X);
   out.triangles = std::move(triangles);
   out.iterations = iterations;
@@ -369,11 +370,15 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
   std::vector<double> history{e};
   double gradient0 = -1;
   int it = 0;
+  bool settled = false;
   for (; it < options_.max_iterations; ++it) {
     if (options_.gradient_tol > 0) {
       const double gradient = (matrix_ * (G - X)).norm();
       if (gradient0 < 0) gradient0 = gradient;
-      if (gradient <= options_.gradient_tol * gradient0) break;
+      if (gradient <= options_.gradient_tol * gradient0) {
+        settled = true;
+        break;
+      }
     }
     const auto g = flat(G);
     Eigen::VectorXd f = g - flat(X);
@@ -455,10 +460,11 @@ Laid FabricSolver::solve(Eigen::MatrixXd X) const {
     const bool stalled = fell_by_at_most(history, kWindow, options_.stall);
     if (moved < options_.tolerance_mm || stalled) {
       ++it;
+      settled = true;
       break;
     }
   }
-  return finished(std::move(X), std::move(feet.triangles), it, e);
+  return finished(std::move(X), std::move(feet.triangles), it, e, settled);
 }
 
 // L-BFGS on the energy the local step measures (Liu, Bouaziz, Kavan 2017). For these energies the
@@ -487,8 +493,12 @@ Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
   constexpr int kBacktracks = 8;
   const double gradient0 = grad.norm();
   int it = 0;
+  bool stopped = false;  // by the stopping rule, not the cap
   for (; it < options_.max_iterations; ++it) {
-    if (options_.gradient_tol > 0 && grad.norm() <= options_.gradient_tol * gradient0) break;
+    if (options_.gradient_tol > 0 && grad.norm() <= options_.gradient_tol * gradient0) {
+      stopped = true;
+      break;
+    }
     // The two-loop recursion with H0 = M^-1.
     Eigen::VectorXd q = grad;
     std::vector<double> a(S.size());
@@ -555,10 +565,11 @@ Laid FabricSolver::solve_lbfgs(Eigen::MatrixXd X) const {
     // A step the line search shortened says nothing of the distance left: only a full one counts.
     if ((alpha == 1.0 && moved < options_.tolerance_mm) || settled) {
       ++it;
+      stopped = true;
       break;
     }
   }
-  return finished(std::move(X), std::move(feet.triangles), it, e);
+  return finished(std::move(X), std::move(feet.triangles), it, e, stopped);
 }
 
 }  // namespace weave::predict

@@ -314,6 +314,7 @@ Prediction predict(const Fabric& f_wcode, const geom::Mesh& target, const Eigen:
   }
   Laid laid = FabricSolver(f, &form, o.lay).solve(std::move(start));
   p.iterations = laid.iterations;
+  p.settled = laid.settled;
   p.energy = laid.energy;
   p.laid = std::move(laid.X);
   const std::vector<int> laid_triangles = std::move(laid.triangles);
@@ -560,7 +561,7 @@ nlohmann::ordered_json to_json(const Prediction& p) {
           {"sewn_gap_max_mm", p.sewn_gap_max_mm},
           {"per_warp_strain_pct", p.warp_strain},
           {"per_row_strain_pct", p.row_strain},
-          {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"free_iterations", p.free_iterations}, {"energy", p.energy}}},
+          {"solver", {{"nodes", p.nodes}, {"segments", p.segments}, {"iterations", p.iterations}, {"settled", p.settled}, {"free_iterations", p.free_iterations}, {"energy", p.energy}}},
           {"worst", worst_json(p.worst)},
           {"warnings", warnings}};
   // A diagnosis, not the W-code's prediction: say which rests were the start's.

@@ -556,6 +556,24 @@ TEST_CASE("predict: the gradient rule stops at the minimum, sooner for a looser 
   CHECK(tight.energy <= loose.energy);
 }
 
+TEST_CASE("predict: a lay says whether its stopping rule or its cap ended it", "[predict][solve]") {
+  // The figures of a lay its cap ended are where the fabric had got to, not where it comes to rest
+  // (docs/predict.md, "How far the lay at 100 iterations is from its minimum"): the report says which.
+  for (predict::Method method : {predict::Method::anderson, predict::Method::lbfgs}) {
+    WideRowsOnPlane w;
+    w.o.method = method;
+    const predict::Laid rested = w.lay();
+    INFO("method " << (method == predict::Method::anderson ? "anderson" : "lbfgs") << ", " << rested.iterations
+                   << " iterations to rest");
+    REQUIRE(rested.iterations < w.o.max_iterations);
+    CHECK(rested.settled);
+    w.o.max_iterations = std::max(1, rested.iterations / 2);
+    const predict::Laid capped = w.lay();
+    CHECK(capped.iterations == w.o.max_iterations);
+    CHECK_FALSE(capped.settled);
+  }
+}
+
 TEST_CASE("predict: the fabric's ordering is a permutation for any size, an empty fabric lays to nothing", "[predict][solve][ordering]") {
   // METIS divides by zero on an empty graph (SIGFPE): FabricOrdering must not hand it one.
   for (int n : {0, 1, 2, 7}) {

@@ -90,6 +90,10 @@ struct Laid {
   std::vector<int> triangles;  ///< on the form: each node's last closest point's triangle (ClosestPoints::closest_walk), else empty
   int iterations = 0;
   double energy = 0;
+  /// The stopping rule ended the lay (no node moved tolerance_mm, the stall or gradient rule);
+  /// false: max_iterations did, and the fabric was still moving (the figures are where the lay had
+  /// got to: the boundary's slide along the form is the slowest mode, docs/predict.md).
+  bool settled = false;
 };
 
 /// Precompute: the constraints of `fabric` and the one sparse factorisation of the global

@@ -109,6 +109,7 @@ struct Prediction {
   std::vector<double> row_strain;   ///< per row (index row - 1): mean |weft strain|, %
   std::vector<Warning> warnings;
   int nodes = 0, segments = 0, iterations = 0, free_iterations = 0;
+  bool settled = false;  ///< the lay on the form met its stopping rule before its cap (Laid::settled)
   double energy = 0;  ///< the lay's energy on the form at its last iterate (LayOptions: how far it went)
   Rests rests = Rests::wcode;  ///< PredictOptions::rests: which rests were the start's, not the W-code's
   int floats_clipped = -1;     ///< with PredictOptions::clip_floats: the floats left out, else -1

@@ -328,11 +328,11 @@ TEST_CASE("outputs: -q prints errors only, the default adds notes and progress",
   CHECK(r.err.find("row ") != 0);
   // -q and -v together are a usage error.
   CHECK(run_weave(dir, {"run", job, "-q", "-v"}).exit_code == 2);
-  // compile -q: no "dropped an open ... piece" notes, no summary.
+  // compile -q: no "kept an open ... piece" notes (the vest front's corners), no summary.
   const std::string sensor = test::source_path("examples/touch_sensor.weave");
   r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts"), "--no-predict"});
   REQUIRE(r.exit_code == 0);
-  CHECK_THAT(r.err, Catch::Contains("note: warp isocurve") && Catch::Contains("dropped an open"));
+  CHECK_THAT(r.err, Catch::Contains("note: warp isocurve") && Catch::Contains("kept an open"));
   r = run_weave(dir, {"compile", sensor, "-o", dir.file("ts"), "-q", "--no-predict"});
   REQUIRE(r.exit_code == 0);
   CHECK(r.err.find("note:") == std::string::npos);

@@ -161,17 +161,43 @@ std::vector<Isocurve> isocurves(const Mesh& m, const Eigen::VectorXd& D, double 
     for (auto& p : pieces)
       if (p.length > 1e-9 * spacing) real.push_back(std::move(p));
     if (real.empty()) return;
-    // Fragments: when a level has several pieces, those shorter than two stitch widths (a
-    // corner grazed by the level, a ripple of the field) are dropped with a note.
+    // Fragments: when a level has several pieces, those shorter than two stitch widths are dropped
+    // with a note (a ripple of the field, a loop around one), except an open one that cuts a corner
+    // off the boundary (a vest's waist corner beyond the last warp that reaches the waist): dropped, it
+    // left up to a stitch width of field beyond the warp before unwoven (coverage 3.6 mm on
+    // vest_back_72). It is kept as a piece of its own, joined to the others by a float as at an
+    // armhole, when it is at least a quarter stitch width long (two samples apart) and lies beside the
+    // level's whole pieces along their direction. Not on a darted surface: there the short pieces are
+    // a dart's lips, and the triple peak's coverage max got worse with them (docs/geometry.md).
     if (real.size() > 1) {
       std::sort(real.begin(), real.end(), [](const Piece& a, const Piece& b) { return a.length > b.length; });
-      while (real.size() > 1 && real.back().length < 2 * spacing) {
+      std::size_t whole = 1;
+      while (whole < real.size() && real[whole].length >= 2 * spacing) ++whole;
+      Eigen::Vector3d dir = Eigen::Vector3d::Zero();
+      for (std::size_t i = 0; i < whole; ++i) dir += real[i].pts.back() - real[i].pts.front();
+      dir.normalize();
+      std::vector<Piece> kept(std::make_move_iterator(real.begin()), std::make_move_iterator(real.begin() + static_cast<long>(whole)));
+      auto beside = [&](const Piece& f) {
+        const double fs = dir.dot(f.pts.front()), fe = dir.dot(f.pts.back());
+        if (fe < fs) return false;
+        for (std::size_t i = 0; i < whole; ++i) {
+          const double s = dir.dot(kept[i].pts.front()), e = dir.dot(kept[i].pts.back());
+          if (fe > s + 0.5 * spacing && fs < e - 0.5 * spacing) return false;
+        }
+        return true;
+      };
+      for (std::size_t i = real.size(); i-- > whole;) {  // the shortest first
+        const Piece& f = real[i];
+        const bool corner = !allow_fold_back && !f.closed && f.length >= 0.25 * spacing && beside(f);
         if (notes)
           lv.notes.push_back(Diagnostic::at(Severity::note, where,
-              fmt::format("warp isocurve k = {}: dropped {} {:.1f} mm piece at {} (shorter than two stitch widths)",
-                          k, real.back().closed ? "a closed" : "an open", real.back().length, at(real.back().pts.front()))));
-        real.pop_back();
+              corner ? fmt::format("warp isocurve k = {}: kept an open {:.1f} mm piece at {} (a corner of the boundary)", k,
+                                   f.length, at(f.pts.front()))
+                     : fmt::format("warp isocurve k = {}: dropped {} {:.1f} mm piece at {} (shorter than two stitch widths)",
+                                   k, f.closed ? "a closed" : "an open", f.length, at(f.pts.front()))));
+        if (corner) kept.push_back(std::move(real[i]));
       }
+      real = std::move(kept);
     }
     int loops = 0;
     for (const auto& p : real) loops += p.closed;

@@ -174,6 +174,33 @@ TEST_CASE("isocurves: a large plate's levels, listed over chunks of faces, are w
   }
 }
 
+TEST_CASE("isocurves: a level that cuts a corner off the boundary keeps that piece", "[geom][isocurves]") {
+  // A vest back's waist corner in small: a 40 mm plate whose right side is pulled to x = 10.6 mm at the
+  // bottom corner, in to 9.4 mm above it and out to 12.5 mm at the top (an armhole's width beyond), and
+  // D = x. Level 10 crosses the top part (a whole piece) and, at the corner, a sliver shorter than two
+  // stitch widths. The sliver is woven: dropped, it left the corner 2.6 mm of field beyond level 8.
+  Mesh m = surface(SurfaceKind::plate, {{"width", 40}, {"height", 40}}, 1.0);
+  auto side = [](double y) {  // the right side's x at height y
+    if (y <= -19) return 10.6 - (y + 20) * 1.0;
+    if (y <= 0) return 9.6 - (y + 19) * (0.2 / 19);
+    return std::min(12.5, 9.4 + y * (3.1 / 4));
+  };
+  for (int v = 0; v < m.vertices(); ++v) m.V(v, 0) = (m.V(v, 0) + 20) / 40 * (side(m.V(v, 1)) + 20) - 20;
+  const Eigen::VectorXd D = m.V.col(0);
+  std::vector<weave::diag::Diagnostic> notes;
+  const auto curves = isocurves(m, D, 2.0, {"piece.weave", 3, 4}, &notes, false);
+  const auto level = std::find_if(curves.begin(), curves.end(), [](const Isocurve& c) { return c.k == 5; });
+  REQUIRE(level != curves.end());
+  REQUIRE(level->piece_begin.size() == 2);  // the corner's piece first (the warp runs up), then the top's
+  const Eigen::Vector3d corner = level->points[static_cast<std::size_t>(level->piece_begin[1]) - 1];
+  CHECK(level->points.front().y() == Approx(-20));
+  CHECK(corner.x() == Approx(10).margin(1e-9));
+  CHECK(corner.y() < -19);
+  CHECK(level->points[static_cast<std::size_t>(level->piece_begin[1])].y() > 0);
+  REQUIRE(notes.size() == 1);
+  CHECK_THAT(notes[0].message, Catch::Contains("warp isocurve k = 5: kept an open") && Catch::Contains("a corner of the boundary"));
+}
+
 TEST_CASE("isocurves: of several levels that fail, the error names the first", "[geom][isocurves]") {
   // Distance from the plate's centre: every level is a closed loop. The levels are traced on both
   // cores; the error is still the one a loop over the levels meets first.

@@ -17,7 +17,10 @@ namespace weave::geom {
 /// triangles over the edge adjacency (vertices exactly on the level count as above it) and
 /// oriented by the contract in warp_curves.hpp. Consecutive duplicate points are merged.
 /// When a level has several pieces, pieces shorter than 2 x spacing are dropped first (a note
-/// per piece goes to `notes` when given): corners grazed by a level, ripples of the field.
+/// per piece goes to `notes` when given): ripples of the field, loops around them. An open one of
+/// at least spacing / 4 that cuts a corner off the boundary (it lies beside the level's whole
+/// pieces along their direction, without overlapping them) is kept as a piece of the warp, with a
+/// note, unless allow_fold_back (on a darted surface the short pieces are a dart's lips).
 /// Postcondition, else diag::UserError at `where`: every level is open polylines from
 /// boundary to boundary, normally one; several pieces are accepted as one warp with gaps
 /// (Isocurve::piece_begin) only when they follow each other along the curve direction

@@ -11,12 +11,29 @@
 namespace weave::compiler {
 namespace {
 
+/// The floats' total for a warp woven `woven` stitch heights over pieces `length_mm` long with gaps
+/// `gap_mm` long, all together: the warp's whole release (woven + floats) is rounded once, so
+/// the floats take up what the woven pairs' rounding left (up to one s_h each way, as a kept short
+/// piece's pair can), round((length + gaps) / s_h) - woven, but stay within one s_h of the gaps
+/// (never short, never long by more than one). Without a gap of s_h / 2 or more (lips that meet:
+/// a sewn dart), or with the woven count far from the pieces (a piece nobody uses), it is
+/// round(gaps / s_h), the gaps on their own.
+int float_total(double length_mm, double gap_mm, int woven, double s_h, bool lips_apart) {
+  const double gaps = gap_mm / s_h;
+  const int own = static_cast<int>(std::lround(gaps));
+  if (!lips_apart || std::abs(length_mm / s_h - woven) > 1.0 + 1e-9) return own;
+  const int lo = std::max(0, static_cast<int>(std::ceil(gaps - 1.0 - 1e-9)));
+  const int hi = static_cast<int>(std::floor(gaps + 1.0 + 1e-9));
+  return std::clamp(static_cast<int>(std::lround((length_mm + gap_mm) / s_h)) - woven, lo, hi);
+}
+
 /// The floats of warp j (0-based): its gaps between used pieces, each with the rows between its
-/// lips and its share of round(sum of gaps / s_h) releases (largest remainder). A gap across a
-/// dart's cut is one too: its lips lie where the form has them, so a dart whose lips meet (gap
-/// near 0: the smallest remainder) gets no release and stays sewn, one whose lips lie apart floats
-/// (a gap under s_h / 2 still gets one when the other gaps' remainders round the warp's total up).
-std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, double s_h) {
+/// lips and its share (largest remainder) of the warp's float total (float_total, from the
+/// `woven` stitch heights its rows release on the surface). A gap across a dart's cut is one too:
+/// its lips lie where the form has them, so a dart whose lips meet (gap near 0: the smallest
+/// remainder) gets no release and stays sewn, one whose lips lie apart floats (a gap under s_h / 2
+/// still gets one when the other gaps' remainders round the warp's total up).
+std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& seg_row, int j, int woven, double s_h) {
   std::vector<GapFloat> out;
   const int S = w.segments();
   for (int s = 0; s < S;) {
@@ -40,9 +57,10 @@ std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& 
     }
     s = e + 1;
   }
-  double total = 0;
-  for (const auto& g : out) total += g.gap_mm / s_h;
-  int left = static_cast<int>(std::lround(total));
+  double gap_mm = 0;
+  bool lips_apart = false;
+  for (const auto& g : out) gap_mm += g.gap_mm, lips_apart = lips_apart || g.gap_mm >= 0.5 * s_h;
+  int left = float_total(w.length_mm, gap_mm, woven, s_h, lips_apart);
   std::vector<double> rest;
   for (auto& g : out) {
     g.releases = static_cast<int>(std::floor(g.gap_mm / s_h));
@@ -52,7 +70,10 @@ std::vector<GapFloat> warp_floats(const SampledWarp& w, const std::vector<int>& 
   std::vector<std::size_t> order(out.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return rest[a] > rest[b]; });
+  // Up to one more each from the largest remainders; one fewer from the smallest that has one.
   for (std::size_t k = 0; k < order.size() && left > 0; ++k, --left) ++out[order[k]].releases;
+  for (std::size_t k = order.size(); k-- > 0 && left < 0;)
+    if (out[order[k]].releases > 0) --out[order[k]].releases, ++left;
   return out;
 }
 
@@ -117,7 +138,7 @@ MeshWeaving weave_from_mesh(const StitchMesh& mesh, const KnitMapBuild& build, d
     for (int i = 1; i <= N; ++i)
       if (const int s = seg[static_cast<std::size_t>(i - 1) * static_cast<std::size_t>(M + 1) + static_cast<std::size_t>(j)]; s >= 0)
         seg_row[static_cast<std::size_t>(s)] = i;
-    for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, s_h)) {
+    for (GapFloat g : warp_floats(mesh.warps[static_cast<std::size_t>(j)], seg_row, j, out.usage.count(j + 1), s_h)) {
       out.float_mm[static_cast<std::size_t>(j)] += g.gap_mm;
       g.rows_most = rows_between.at_most(g.below, g.above);
       g.wanted = g.releases;

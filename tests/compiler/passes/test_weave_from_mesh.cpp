@@ -220,8 +220,11 @@ TEST_CASE("weaving: a warp across a notch floats the gap's length in the rows be
     }
     CHECK(w.float_mm[j] == Approx(gap).margin(0.01));
     CHECK(w.float_stitches[j] == releases);
-    // round(gap / s_h) releases, or one in every row between the lips when they are fewer.
-    CHECK(releases == std::min(static_cast<int>(std::lround(gap / s_h)), above - below - 1));
+    // The warp's whole release rounded once (what its woven pairs' rounding left, within one s_h of
+    // the gap), or one in every row between the lips when they are fewer.
+    const int woven = w.usage.count(warp);
+    const int whole = static_cast<int>(std::lround((p.mesh.warps[j].length_mm + gap) / s_h)) - woven;
+    CHECK(releases == std::min(std::clamp(whole, static_cast<int>(gap / s_h) - 1, static_cast<int>(gap / s_h) + 1), above - below - 1));
     CHECK(releases > 0);
     short_floats += releases * s_h < gap - s_h;
     ++floated;
@@ -247,6 +250,48 @@ TEST_CASE("weaving: a warp across a notch floats the gap's length in the rows be
   bool named = short_floats == 0;
   for (const auto& d : res.warnings) named = named || d.message.find("float shorter than the gap") != std::string::npos;
   CHECK(named);
+}
+
+TEST_CASE("weaving: a warp's woven pairs and its float are rounded once for the warp, not each on its own",
+          "[passes][weaving][floats]") {
+  // A 40 x 60.4 mm plate with a notch from y = 20 to 29.45 left of x = 10: each notched warp has
+  // 50.95 mm of pieces, woven as 25 pairs (50 s_h, 0.95 short), and a 9.45 mm gap. Rounded on its
+  // own the float was 9 (0.45 short): 59 releases for 60.4 mm, 1.4 s_h short. Rounded for the warp
+  // it takes up the pairs' shortfall: 10, and the warp is within one s_h (the vest front's corner
+  // pieces at s_h = 0.5 mm, corner15).
+  const double s_h = 1.0, notch_lo = 20.0, notch_hi = 29.45, top = 60.4, gap = notch_hi - notch_lo;
+  std::vector<compiler::WarpPolyline> warps;
+  for (int k = 0; k <= 20; ++k) {
+    compiler::WarpPolyline w;
+    const double x = 2.0 * k;
+    w.distance_mm = x;
+    auto piece = [&](double y0, double y1) {
+      const int n = static_cast<int>(std::ceil((y1 - y0) / 0.25));
+      for (int i = 0; i <= n; ++i) w.points.emplace_back(x, y0 + (y1 - y0) * i / n, 0.0);
+    };
+    piece(0.0, x < 10 ? notch_lo : top);
+    if (x < 10) {
+      w.piece_begin.push_back(static_cast<int>(w.points.size()));
+      piece(notch_hi, top);
+    }
+    warps.push_back(std::move(w));
+  }
+  const auto p = run(warps, 2.0, s_h);
+  const auto w = compiler::weave_from_mesh(p.mesh, p.build, s_h, 2);
+  int floated = 0;
+  for (std::size_t j = 0; j < warps.size(); ++j) {
+    if (warps[j].piece_begin.size() == 1) continue;
+    INFO("warp " << j + 1);
+    const int woven = w.usage.count(static_cast<int>(j) + 1);
+    REQUIRE(p.mesh.warps[j].length_mm == Approx(top - gap));
+    CHECK(woven == 50);
+    CHECK(w.float_mm[j] == Approx(gap));
+    CHECK(w.float_stitches[j] == 10);
+    CHECK(std::abs((woven + w.float_stitches[j]) * s_h - (top - gap + w.float_mm[j])) <= s_h);
+    CHECK(std::abs(w.float_stitches[j] * s_h - w.float_mm[j]) <= s_h);
+    ++floated;
+  }
+  CHECK(floated == 5);
 }
 
 TEST_CASE("weaving: a float's most releases a row come from the machine's stitch_height_max over s_h",
@@ -305,7 +350,9 @@ TEST_CASE("weaving: a float with fewer rows than its gap needs releases up to th
       INFO("warp " << g.warp << ": " << g.rows_free << " rows for " << g.wanted << " releases");
       const double r = 10.0 + 2.0 * (g.warp - 1);
       CHECK(g.gap_mm == Approx(2 * r * std::sin((a1 - a0) / 2)).margin(0.01));
-      CHECK(g.wanted == std::lround(g.gap_mm / s_h));
+      // One gap a warp: it wants the warp's whole release rounded once, within one s_h of the gap.
+      CHECK(std::abs(g.wanted - g.gap_mm / s_h) <= 1 + 1e-9);
+      CHECK(std::abs(w.usage.count(g.warp) + g.wanted - (p.mesh.warps[static_cast<std::size_t>(g.warp - 1)].length_mm + g.gap_mm) / s_h) <= 1 + 1e-9);
       REQUIRE(g.rows_free > 0);
       CHECK(g.per_row == per_row);
       CHECK(g.releases == std::min(g.wanted, g.rows_free * per_row));
@@ -360,11 +407,11 @@ TEST_CASE("weaving: a float with fewer rows than its gap needs releases up to th
   CHECK(named(four).empty());
   for (const auto& r : four.warps) {
     INFO("warp " << r.index);
-    CHECK(std::abs(r.float_stitches * s_h - r.float_mm) <= s_h / 2 + 1e-9);
+    CHECK(std::abs(r.float_stitches * s_h - r.float_mm) <= s_h + 1e-9);
   }
-  // Every release against the arc with its gap bridged: the surface's error (one stitch) and the
-  // float's rounding (half a stitch) at most; without the cap every floated warp is off by more.
-  CHECK(four.stats.at("worst_released_error_stitches") <= 1.5 + 1e-9);
+  // Every release against the arc with its gap bridged: one stitch at most, the warp rounded once
+  // (the float takes up its woven pairs' rounding); without the cap every floated warp is off by more.
+  CHECK(four.stats.at("worst_released_error_stitches") <= 1.0 + 1e-9);
   CHECK(none.stats.at("warps_20mm_released_within_one_stitch") == none.stats.at("warps_20mm") - 13);
   // A machine of 2 mm gives two a row: the outer floats stay short, and the advice names the cap.
   const auto two = with(2.0);

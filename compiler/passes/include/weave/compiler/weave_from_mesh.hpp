@@ -21,7 +21,7 @@ struct GapFloat {
   int below = 0, above = 0;  ///< knitting rows of the picks on the gap's lips (the float lies in rows below+1..above-1)
   double gap_mm = 0;       ///< 3D distance between the lips
   int releases = 0;        ///< float releases of s_h placed in those rows (all of them, over every row)
-  int wanted = 0;          ///< its share of round(sum of the warp's gaps / s_h), before the rows between cap it
+  int wanted = 0;          ///< its share of the warp's float total (the warp rounded once, see weave_from_mesh), before the rows between cap it
   int rows_free = 0;       ///< rows between the lips (at most rows_free x per_row releases fit)
   int per_row = 1;         ///< the most releases one of those rows may carry (float_releases_per_row)
   int rows_most = 0;       ///< the most rows any row order of the stitch mesh puts there (rows_between_at_most)
@@ -49,9 +49,14 @@ struct MeshWeaving {
 /// Floats (Sec. 4.2: a warp released where it is not woven "will become a floating thread"):
 /// where a warp's isocurve has a gap between two pieces that stitches use, the rows between
 /// the pick below the gap and the pick above it release the warp (green: C = 1, jacquard down,
-/// like the unused warps beside it) round(gap / s_h) times in all, the warp's gaps sharing the
+/// like the unused warps beside it) about gap / s_h times in all, the warp's gaps sharing the
 /// rounding by largest remainder, spread evenly over those rows, so the fabric has a float as
-/// long as the gap instead of the two lips sewn together. A row may release a float up to
+/// long as the gap instead of the two lips sewn together. The warp's whole release is rounded
+/// once: its floats total round((pieces + gaps) / s_h) minus its woven stitches, clamped to
+/// within one s_h of the gaps, so they take up what the woven pairs' rounding left and woven +
+/// floats is within one s_h of the path with its gaps (rounded apart, a short kept piece's pair
+/// and the float could add to 1.5 s_h). Without a gap of s_h / 2 or more (lips that meet) the
+/// floats are round(gaps / s_h) on their own. A row may release a float up to
 /// `per_row` stitch heights (WeavingMap::set_releases, one C line each; float_releases_per_row
 /// from the machine): a gap with fewer rows than it needs releases gets more than one in a row,
 /// the rows' counts differing by at most one (every row floor(n / rows), the n mod rows extra

@@ -53,6 +53,28 @@ std::vector<std::set<int>> mesh_segments(const Passes& p) {
   return used;
 }
 
+/// The warps x = 0, 2, ..., 40 mm of a plate from y = 0 to `top`, with a notch cut in from its
+/// left side between y = `notch_lo` and `notch_hi`: the warps left of x = 10 have two pieces.
+std::vector<compiler::WarpPolyline> notched_plate(double notch_lo, double notch_hi, double top) {
+  std::vector<compiler::WarpPolyline> warps;
+  for (int k = 0; k <= 20; ++k) {
+    compiler::WarpPolyline w;
+    const double x = 2.0 * k;
+    w.distance_mm = x;
+    auto piece = [&](double y0, double y1) {
+      const int n = static_cast<int>(std::ceil((y1 - y0) / 0.25));
+      for (int i = 0; i <= n; ++i) w.points.emplace_back(x, y0 + (y1 - y0) * i / n, 0.0);
+    };
+    piece(0.0, x < 10 ? notch_lo : top);
+    if (x < 10) {
+      w.piece_begin.push_back(static_cast<int>(w.points.size()));
+      piece(notch_hi, top);
+    }
+    warps.push_back(std::move(w));
+  }
+  return warps;
+}
+
 compiler::SurfaceJob job(double s_w, double s_h) {
   compiler::SurfaceJob j;
   j.piece = "p";
@@ -166,22 +188,7 @@ TEST_CASE("weaving: a warp across a notch floats the gap's length in the rows be
   // A 40 x 60 mm plate with a notch cut in from its left side between y = 20 and y = 35: the warps
   // left of x = 10 leave the surface there and come back, like the vest front's at its armholes.
   const double s_h = 1.0, notch_lo = 20.0, notch_hi = 35.0, gap = notch_hi - notch_lo;
-  std::vector<compiler::WarpPolyline> warps;
-  for (int k = 0; k <= 20; ++k) {
-    compiler::WarpPolyline w;
-    const double x = 2.0 * k;
-    w.distance_mm = x;
-    auto piece = [&](double y0, double y1) {
-      const int n = static_cast<int>(std::ceil((y1 - y0) / 0.25));
-      for (int i = 0; i <= n; ++i) w.points.emplace_back(x, y0 + (y1 - y0) * i / n, 0.0);
-    };
-    piece(0.0, x < 10 ? notch_lo : 60.0);
-    if (x < 10) {
-      w.piece_begin.push_back(static_cast<int>(w.points.size()));
-      piece(notch_hi, 60.0);
-    }
-    warps.push_back(std::move(w));
-  }
+  const std::vector<compiler::WarpPolyline> warps = notched_plate(notch_lo, notch_hi, 60.0);
   const auto p = run(warps, 2.0, s_h);
   const auto w = compiler::weave_from_mesh(p.mesh, p.build, s_h);
   int floated = 0, short_floats = 0;
@@ -260,22 +267,7 @@ TEST_CASE("weaving: a warp's woven pairs and its float are rounded once for the 
   // it takes up the pairs' shortfall: 10, and the warp is within one s_h (the vest front's corner
   // pieces at s_h = 0.5 mm, corner15).
   const double s_h = 1.0, notch_lo = 20.0, notch_hi = 29.45, top = 60.4, gap = notch_hi - notch_lo;
-  std::vector<compiler::WarpPolyline> warps;
-  for (int k = 0; k <= 20; ++k) {
-    compiler::WarpPolyline w;
-    const double x = 2.0 * k;
-    w.distance_mm = x;
-    auto piece = [&](double y0, double y1) {
-      const int n = static_cast<int>(std::ceil((y1 - y0) / 0.25));
-      for (int i = 0; i <= n; ++i) w.points.emplace_back(x, y0 + (y1 - y0) * i / n, 0.0);
-    };
-    piece(0.0, x < 10 ? notch_lo : top);
-    if (x < 10) {
-      w.piece_begin.push_back(static_cast<int>(w.points.size()));
-      piece(notch_hi, top);
-    }
-    warps.push_back(std::move(w));
-  }
+  const std::vector<compiler::WarpPolyline> warps = notched_plate(notch_lo, notch_hi, top);
   const auto p = run(warps, 2.0, s_h);
   const auto w = compiler::weave_from_mesh(p.mesh, p.build, s_h, 2);
   int floated = 0;
